@@ -1,0 +1,54 @@
+# Two commands, both idempotent on a fresh Debian machine (as root): `make demo` and `make test`.
+# Each installs only what is missing: Debian packages, the Python venv, the pinned three.js.
+
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+APT_PACKAGES := chromium mesa-vulkan-drivers libvulkan1 libegl1 libgl1-mesa-dri glslang-tools spirv-tools nodejs npm
+STAMP := $(VENV)/.watergraph-installed
+NODE_STAMP := node_modules/.watergraph-installed
+
+.PHONY: demo test setup system lint clean
+
+test: setup
+	$(VENV)/bin/ruff check .
+	$(PY) -m pytest
+
+demo: setup
+	$(PY) -m watergraph demo --out build/demo
+
+setup: system $(STAMP) $(NODE_STAMP)
+
+# Debian packages: apt runs only when a needed command or driver is missing.
+system:
+	@missing=""; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
+	command -v glslangValidator >/dev/null || missing="$$missing glslang-tools"; \
+	command -v spirv-opt >/dev/null || missing="$$missing spirv-tools"; \
+	command -v node >/dev/null || missing="$$missing nodejs"; \
+	command -v npm >/dev/null || missing="$$missing npm"; \
+	ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1 || missing="$$missing mesa-vulkan-drivers libvulkan1"; \
+	ls /usr/lib/*/libEGL_mesa.so.0 >/dev/null 2>&1 || missing="$$missing libegl1 libgl1-mesa-dri"; \
+	$(PYTHON) -c "import ensurepip, venv" 2>/dev/null || missing="$$missing python3-venv"; \
+	if [ -n "$$missing" ]; then \
+		echo "installing Debian packages:$$missing"; \
+		export DEBIAN_FRONTEND=noninteractive; \
+		apt-get update -q && apt-get install -y -q --no-install-recommends $$missing; \
+	fi
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test,render]'
+	@touch $@
+
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --no-audit --no-fund
+	@touch $@
+
+lint: setup
+	$(VENV)/bin/ruff check .
+
+clean:
+	rm -rf build .pytest_cache

@@ -1,0 +1,1 @@
+"""One emitter per target, plus the NumPy reference evaluator; installed as ``watergraph.backends``."""

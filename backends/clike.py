@@ -1,0 +1,338 @@
+"""The expression and statement printer that GLSL and WGSL share; dialects override only what differs.
+
+Parentheses come from one precedence table, so output has the fewest that keep the evaluation
+order exactly as the graph says (floating-point ``a + (b + c)`` is never re-associated).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from watergraph import __version__
+from watergraph.errors import TargetError
+from watergraph.naming import comment_text
+from watergraph.ops import OPS
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
+from watergraph.types import FLOAT, Type, vector_of
+
+PRIMARY = 16
+UNARY = 15
+MULTIPLICATIVE = 13
+ADDITIVE = 12
+RELATIONAL = 10
+EQUALITY = 9
+LOGICAL_AND = 5
+LOGICAL_OR = 4
+CONDITIONAL = 2
+
+BINARY_OPERATORS: dict[str, tuple[str, int]] = {
+    "add": ("+", ADDITIVE),
+    "sub": ("-", ADDITIVE),
+    "mul": ("*", MULTIPLICATIVE),
+    "div": ("/", MULTIPLICATIVE),
+    "matmul": ("*", MULTIPLICATIVE),
+    "lt": ("<", RELATIONAL),
+    "le": ("<=", RELATIONAL),
+    "gt": (">", RELATIONAL),
+    "ge": (">=", RELATIONAL),
+    "eq": ("==", EQUALITY),
+    "ne": ("!=", EQUALITY),
+    "and": ("&&", LOGICAL_AND),
+    "or": ("||", LOGICAL_OR),
+}
+ARITHMETIC = frozenset({"add", "sub", "mul", "div"})
+SAME_NAME_CALLS = (
+    "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
+    "length distance dot cross normalize reflect refract transpose"
+).split()
+STRUCTURAL = frozenset({"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop",
+                        "loop_out", "call", "swizzle", "splat", "construct"})
+
+
+def format_float(value: float) -> str:
+    """The shortest decimal that reads back as the same float32, always with a '.' or exponent."""
+    f = np.float32(value)
+    if abs(f) != 0 and (abs(f) >= 1e7 or abs(f) < 1e-4):
+        text = np.format_float_scientific(f, unique=True, trim="0", exp_digits=1)
+        mantissa, exponent = text.split("e")
+        if mantissa.endswith("."):
+            mantissa += "0"
+        return f"{mantissa}e{exponent}"
+    text = np.format_float_positional(f, unique=True, trim="0")
+    return text + "0" if text.endswith(".") else text
+
+
+def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
+    """A splat next to a vector prints as its scalar: ``v * 2.0`` rather than ``v * vec3(2.0)``.
+
+    Every target accepts vector-scalar arithmetic (GLSL, WGSL and TSL alike), so this is spelling only.
+    """
+    if other.type.kind != "vector" or operand.type.scalar != "float":
+        return operand
+    if operand.op == "splat":
+        return operand.args[0]
+    if operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1:
+        return Expr("const", (), ((operand.attrs[0][0],),), FLOAT)
+    return operand
+
+
+@dataclass
+class Line:
+    indent: int
+    text: str
+
+
+class CLikeEmitter:
+    """Prints one Program as a C-like shading language. Subclasses set the dialect tables."""
+
+    target: ClassVar[str] = ""
+    file_suffix: ClassVar[str] = ""
+    conventions: ClassVar[dict[str, str]] = {}
+    type_names: ClassVar[dict[str, str]] = {}
+    calls: ClassVar[dict[str, str]] = {}
+    indent_unit = "    "
+
+    def __init__(self, program: Program) -> None:
+        self.program = program
+        self.loop_depth = 0
+        self.in_function = False
+        self.helpers: dict[str, str] = {}
+        self.special: dict[str, Callable[[Expr], tuple[str, int]]] = {
+            "const": self.print_const,
+            "uniform": lambda e: (self.uniform_ref(e.attrs[0]), PRIMARY),
+            "builtin": lambda e: (self.builtin_ref(e.attrs[0]), PRIMARY),
+            "texture": lambda e: (e.attrs[0], PRIMARY),
+            "ref": lambda e: (e.temp.name if e.temp else "?", PRIMARY),
+            "call": lambda e: (f"{e.attrs[0].name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
+            "swizzle": self.print_swizzle,
+            "splat": lambda e: (f"{self.type_name(e.type)}({self.expr(e.args[0])})", PRIMARY),
+            "construct": lambda e: (f"{self.type_name(e.type)}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
+            "matrix": lambda e: (f"{self.type_name(e.type)}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
+            "neg": self.print_neg,
+            "not": lambda e: (f"!{self.expr(e.args[0], UNARY)}", UNARY),
+            "select": self.print_select,
+            "mod": self.print_mod,
+            "atan2": self.print_atan2,
+            "saturate": self.print_saturate,
+            "inversesqrt": self.print_inversesqrt,
+            "to_float": self.print_conversion,
+            "to_int": self.print_conversion,
+            "sample": self.print_sample,
+            "sample_level": self.print_sample,
+            "load": self.print_load,
+            "texture_size": self.print_texture_size,
+            "view_from_depth": self.print_view_from_depth,
+        }
+
+    # --- the coverage contract (tests/test_backend_coverage.py) -----------------------------------
+
+    @classmethod
+    def implemented_ops(cls) -> set[str]:
+        """Every op this emitter can print (the coverage test compares it with the op table)."""
+        probe = cls(Program("probe", [], [], Expr("const", (), ((1.0,),), FLOAT), [], [], [], None, None))
+        return set(BINARY_OPERATORS) | set(cls.calls) | set(probe.special) | {
+            "param", "loop_index", "loop_state", "loop", "loop_out"}
+
+    # --- dialect hooks -----------------------------------------------------------------------------
+
+    def type_name(self, type_: Type) -> str:
+        try:
+            return self.type_names[type_.name]
+        except KeyError:
+            raise TargetError(f"type {type_} has no {self.target} spelling", expected="a value type",
+                              found=str(type_)) from None
+
+    def float_literal(self, value: float) -> str:
+        return format_float(value)
+
+    def int_literal(self, value: int) -> str:
+        return str(int(value))
+
+    def uniform_ref(self, name: str) -> str:
+        return name
+
+    def builtin_ref(self, name: str) -> str:
+        return f"wg_{name}"
+
+    def let_statement(self, name: str, type_: Type, value: str) -> str:
+        raise NotImplementedError
+
+    def var_statement(self, name: str, type_: Type, value: str) -> str:
+        raise NotImplementedError
+
+    def loop_header(self, index: str, count: int) -> str:
+        raise NotImplementedError
+
+    def print_select(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_mod(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_atan2(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_saturate(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_inversesqrt(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_conversion(self, e: Expr) -> tuple[str, int]:
+        return f"{self.type_name(e.type)}({self.expr(e.args[0])})", PRIMARY
+
+    def print_sample(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_load(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_texture_size(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    def print_view_from_depth(self, e: Expr) -> tuple[str, int]:
+        raise NotImplementedError
+
+    # --- expressions -------------------------------------------------------------------------------
+
+    def expr(self, e: Expr, context: int = 0) -> str:
+        text, precedence = self.print_expr(e)
+        return f"({text})" if precedence < context else text
+
+    def print_expr(self, e: Expr) -> tuple[str, int]:
+        handler = self.special.get(e.op)
+        if handler is not None:
+            return handler(e)
+        if e.op in BINARY_OPERATORS:
+            return self.print_binary(e)
+        name = self.calls.get(e.op)
+        if name is None:
+            raise TargetError(f"op '{e.op}' cannot be expressed in {self.target}", op=e.op, label=e.label,
+                              location=e.loc, expected=f"an op {self.target} implements",
+                              found=OPS[e.op].doc if e.op in OPS else e.op)
+        return f"{name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY
+
+    def print_binary(self, e: Expr) -> tuple[str, int]:
+        symbol, precedence = BINARY_OPERATORS[e.op]
+        left, right = e.args
+        if e.op in ARITHMETIC:
+            left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+        return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
+
+    def print_neg(self, e: Expr) -> tuple[str, int]:
+        inner = self.expr(e.args[0], PRIMARY)
+        return f"-{inner}", UNARY
+
+    def print_swizzle(self, e: Expr) -> tuple[str, int]:
+        letters = "".join("xyzw"[i] for i in e.attrs[0])
+        return f"{self.expr(e.args[0], PRIMARY)}.{letters}", PRIMARY
+
+    def print_const(self, e: Expr) -> tuple[str, int]:
+        values = e.attrs[0]
+        type_ = e.type
+        for v in values:
+            if isinstance(v, float) and not np.isfinite(v):
+                raise TargetError(f"a non-finite constant ({v}) cannot be written in {self.target}",
+                                  op="const", label=e.label, location=e.loc,
+                                  expected="a finite float", found=str(v))
+        if type_.kind == "scalar":
+            return self.scalar_literal(type_, values[0])
+        scalar = vector_of(type_.scalar, 1)
+        parts = [self.scalar_literal(scalar, v)[0] for v in values]
+        if type_.kind == "vector" and len(set(values)) == 1:
+            parts = parts[:1]
+        return f"{self.type_name(type_)}({', '.join(parts)})", PRIMARY
+
+    def scalar_literal(self, type_: Type, value: Any) -> tuple[str, int]:
+        if type_.scalar == "bool":
+            return ("true" if value else "false"), PRIMARY
+        if type_.scalar == "int":
+            text = self.int_literal(int(value))
+        else:
+            text = self.float_literal(float(value))
+        return text, (UNARY if text.startswith("-") else PRIMARY)
+
+    # --- statements --------------------------------------------------------------------------------
+
+    def block(self, stmts: list[Stmt], indent: int) -> list[Line]:
+        lines: list[Line] = []
+        for stmt in stmts:
+            if isinstance(stmt, Let):
+                value = self.expr(stmt.value)
+                lines.append(Line(indent, self.let_statement(stmt.temp.name, stmt.temp.type, value)))
+            else:
+                lines.extend(self.loop(stmt, indent))
+        return lines
+
+    def loop(self, stmt: LoopStmt, indent: int) -> list[Line]:
+        where = f" at {stmt.loc}" if stmt.loc else ""
+        lines = [Line(indent, f"// loop '{comment_text(stmt.label or 'loop')}'{comment_text(where)}: at most "
+                              f"{stmt.count} iterations")]
+        for state, init in zip(stmt.states, stmt.inits, strict=True):
+            lines.append(Line(indent, self.var_statement(state.name, state.type, self.expr(init))))
+        lines.append(Line(indent, self.loop_header(stmt.index.name, stmt.count)))
+        self.loop_depth += 1
+        lines.extend(self.block(stmt.body, indent + 1))
+        for state, update in zip(stmt.states, stmt.updates, strict=True):
+            if update.op == "ref" and update.temp is state:
+                continue
+            lines.append(Line(indent + 1, f"{state.name} = {self.expr(update)};"))
+        if stmt.stop is not None:
+            lines.append(Line(indent + 1, f"if ({self.expr(stmt.stop)}) {{"))
+            lines.append(Line(indent + 2, "break;"))
+            lines.append(Line(indent + 1, "}"))
+        self.loop_depth -= 1
+        lines.append(Line(indent, "}"))
+        return lines
+
+    def render_lines(self, lines: list[Line]) -> list[str]:
+        return [self.indent_unit * line.indent + line.text for line in lines]
+
+    def function_lines(self, function: FunctionDef) -> list[str]:
+        self.in_function = True
+        body = self.render_lines(self.block(function.body, 1))
+        result = self.expr(function.result)
+        self.in_function = False
+        return [*body, f"{self.indent_unit}return {result};"]
+
+    # --- shared facts for templates ----------------------------------------------------------------
+
+    def header_lines(self) -> list[str]:
+        program = self.program
+        origin = f" from {program.loc}" if program.loc else ""
+        lines = [
+            f"watergraph {__version__}: graph '{program.name}'{origin}",
+            f"target: {self.target}. Generated code: edit the Python graph, not this file.",
+        ]
+        if program.doc:
+            lines.append(program.doc.strip().splitlines()[0])
+        return [comment_text(line) for line in lines]
+
+    def function_comment(self, function: FunctionDef) -> str:
+        origin = f" (defined at {function.loc})" if function.loc else ""
+        doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
+        return comment_text(f"{function.label}{origin}{doc}")
+
+    def uses(self, op: str, predicate: Callable[[Expr], bool] | None = None) -> bool:
+        exprs = walk_exprs(self.program.body) + [self.program.result]
+        for function in self.program.functions:
+            exprs += walk_exprs(function.body) + [function.result]
+        for root in exprs:
+            for node in expr_nodes(root):
+                if node.op == op and (predicate is None or predicate(node)):
+                    return True
+        return False
+
+    def per_pixel_builtins(self) -> list[str]:
+        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", "view_position", "view_normal")]
+
+    def uniform_builtins(self) -> list[str]:
+        """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
+        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", "view_position",
+                                                               "view_normal")}
+        names.add("resolution")
+        return sorted(names)

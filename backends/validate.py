@@ -1,0 +1,196 @@
+"""Run emitted files through their real compilers: glslang, moderngl (GL link), naga (wgpu), Node + three.
+
+Each validator returns :class:`ValidationResult` s; a tool that this machine lacks raises
+:class:`~watergraph.errors.BackendUnavailable` with what to install, never a silent pass.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from watergraph.errors import BackendUnavailable
+
+NODE_TOOLS = Path(__file__).parent / "node_tools"
+FULLSCREEN_VERTEX_330 = """#version 330 core
+// A full-screen triangle from gl_VertexID: no vertex buffer needed.
+void main() {
+    vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+FULLSCREEN_VERTEX_300ES = FULLSCREEN_VERTEX_330.replace("#version 330 core", "#version 300 es")
+
+
+@dataclass(frozen=True)
+class ValidationResult:
+    path: str
+    validator: str
+    ok: bool
+    message: str = ""
+
+
+def _tool(name: str, package: str) -> str:
+    found = shutil.which(name)
+    if found is None:
+        raise BackendUnavailable(f"{name} is not installed", expected=f"Debian package {package} (make setup)",
+                                 found="no such command on PATH")
+    return found
+
+
+def glslang(path: str) -> ValidationResult:
+    """glslangValidator on a .frag / .es.frag file (the #version line picks desktop or ES)."""
+    tool = _tool("glslangValidator", "glslang-tools")
+    run = subprocess.run([tool, "-S", "frag", path], capture_output=True, text=True, timeout=60)
+    return ValidationResult(path, "glslang", run.returncode == 0, (run.stdout + run.stderr).strip())
+
+
+def spirv_instruction_count(path: str, optimize: bool) -> int:
+    """SPIR-V instructions of a GLSL fragment shader (glslang -V, then spirv-opt -O if asked)."""
+    tool = _tool("glslangValidator", "glslang-tools")
+    with tempfile.TemporaryDirectory() as scratch:
+        spv = os.path.join(scratch, "shader.spv")
+        source = os.path.join(scratch, "shader.frag")
+        text = Path(path).read_text()
+        # Vulkan GLSL needs explicit locations/bindings; let glslang assign them automatically.
+        Path(source).write_text(text)
+        run = subprocess.run([tool, "-V", "--auto-map-locations", "--auto-map-bindings", "-S", "frag", source,
+                              "-o", spv], capture_output=True, text=True, timeout=60)
+        if run.returncode != 0:
+            raise BackendUnavailable("glslang could not make SPIR-V", expected="valid GLSL", found=run.stdout)
+        if optimize:
+            subprocess.run([_tool("spirv-opt", "spirv-tools"), "-O", spv, "-o", spv], check=True, timeout=60)
+        dis = subprocess.run([_tool("spirv-dis", "spirv-tools"), spv], capture_output=True, text=True, check=True)
+    return sum(1 for line in dis.stdout.splitlines() if line.strip() and not line.lstrip().startswith(";"))
+
+
+@functools.cache
+def gl_context() -> Any:
+    """One standalone OpenGL context per process (EGL: headless, llvmpipe here, any GPU elsewhere)."""
+    try:
+        import moderngl
+
+        return moderngl.create_standalone_context(require=330, backend="egl")
+    except Exception as error:
+        raise BackendUnavailable("no OpenGL 3.3 context through EGL", expected="Mesa EGL (libegl1, "
+                                 "libgl1-mesa-dri) or a GPU driver", found=f"{type(error).__name__}: {error}") from None
+
+
+def moderngl_link(path: str) -> ValidationResult:
+    """Compile and link a #version 330 fragment shader with the full-screen vertex shader."""
+    ctx = gl_context()
+    try:
+        with ctx:  # make it current again: other libraries (wgpu's GL probe) may have switched EGL contexts
+            program = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=Path(path).read_text())
+            program.release()
+        return ValidationResult(path, "moderngl", True)
+    except Exception as error:
+        return ValidationResult(path, "moderngl", False, str(error))
+
+
+@functools.cache
+def wgpu_device() -> Any:
+    """One wgpu device per process (Vulkan: lavapipe here, any GPU elsewhere)."""
+    try:
+        import wgpu
+
+        adapter = wgpu.gpu.request_adapter_sync(power_preference="high-performance")
+        if adapter is None:
+            raise RuntimeError("no adapter")
+        return adapter.request_device_sync()
+    except Exception as error:
+        raise BackendUnavailable("no wgpu device", expected="Vulkan (mesa-vulkan-drivers) or another wgpu backend",
+                                 found=f"{type(error).__name__}: {error}") from None
+
+
+def naga_pipeline(path: str) -> ValidationResult:
+    """naga parses and validates the module, then a render pipeline is created from it."""
+    device = wgpu_device()
+    try:
+        module = device.create_shader_module(code=Path(path).read_text())
+        device.create_render_pipeline(
+            layout="auto",
+            vertex={"module": module, "entry_point": "wg_vertex"},
+            fragment={"module": module, "entry_point": "wg_fragment", "targets": [{"format": "rgba32float"}]},
+            primitive={"topology": "triangle-list"},
+        )
+        return ValidationResult(path, "naga", True)
+    except Exception as error:
+        return ValidationResult(path, "naga", False, str(error))
+
+
+def node_root() -> Path:
+    """The folder whose node_modules holds the pinned three (the repository root)."""
+    return Path(os.environ.get("WATERGRAPH_NODE_ROOT_DIR", Path(__file__).resolve().parent.parent))
+
+
+def node_tsl(paths: list[str]) -> list[ValidationResult]:
+    """Import each module with the pinned three in Node, call its factory, build a NodeMaterial."""
+    node = _tool("node", "nodejs")
+    root = node_root()
+    if not (root / "node_modules" / "three" / "package.json").exists():
+        raise BackendUnavailable("three.js is not installed", expected=f"{root}/node_modules/three (npm ci)",
+                                 found="nothing")
+    env = dict(os.environ, WATERGRAPH_NODE_ROOT=root.as_uri() + "/")
+    run = subprocess.run([node, str(NODE_TOOLS / "check_tsl.mjs"), *[os.path.abspath(p) for p in paths]],
+                         capture_output=True, text=True, timeout=120, env=env)
+    results = []
+    by_file = {}
+    for line in run.stdout.splitlines():
+        if line.startswith("{"):
+            entry = json.loads(line)
+            by_file[entry["file"]] = entry
+    for path in paths:
+        entry = by_file.get(os.path.abspath(path))
+        if entry is None:
+            results.append(ValidationResult(path, "node-three", False, run.stderr.strip() or "no result"))
+        else:
+            results.append(ValidationResult(path, "node-three", bool(entry["ok"]), entry.get("message", "")))
+    return results
+
+
+def validate_files(paths: list[str]) -> list[ValidationResult]:
+    """Every validator that applies to each file, by suffix."""
+    results: list[ValidationResult] = []
+    tsl_files = []
+    for path in sorted(paths):
+        if path.endswith(".es.frag"):
+            results.append(glslang(path))
+        elif path.endswith(".frag"):
+            results.append(glslang(path))
+            results.append(moderngl_link(path))
+        elif path.endswith(".wgsl"):
+            results.append(naga_pipeline(path))
+        elif path.endswith(".tsl.js"):
+            tsl_files.append(path)
+    if tsl_files:
+        results.extend(node_tsl(tsl_files))
+    return results
+
+
+def validate_directory(directory: str) -> list[ValidationResult]:
+    paths = [str(p) for p in Path(directory).iterdir() if p.name.endswith((".frag", ".wgsl", ".tsl.js"))]
+    if not paths:
+        raise BackendUnavailable(f"no emitted files in {directory}", expected="*.frag, *.es.frag, *.wgsl, *.tsl.js",
+                                 found="none")
+    return validate_files(paths)
+
+
+def validate_sources(sources: dict[str, str], stem: str = "shader") -> list[ValidationResult]:
+    """Validate in-memory sources keyed by target name (writes them to a scratch folder)."""
+    from .registry import TARGETS
+
+    with tempfile.TemporaryDirectory(prefix="wg-validate-") as scratch:
+        paths = []
+        for target, text in sources.items():
+            path = os.path.join(scratch, stem + TARGETS[target].suffix)
+            Path(path).write_text(text)
+            paths.append(path)
+        return validate_files(paths)

@@ -1,0 +1,238 @@
+"""WGSL emitter (WebGPU): one module with a full-screen vertex stage and the graph's fragment stage.
+
+What differs from GLSL, all decided here (see :data:`CONVENTIONS`):
+
+* framebuffer origin top-left, y down: ``screen_uv = (x / w, 1 - y / h)`` from ``@builtin(position)``;
+  textures have row 0 at the top, so a screen-oriented uv is flipped once, in ``wg_texture_uv``;
+* clip-space depth in [0, 1]: ``view_from_depth`` uses the depth as NDC z directly;
+* no implicit conversions; ``select(if_false, if_true, cond)``; ``%`` truncates, so GLSL ``mod`` is a
+  helper ``x - y * floor(x / y)``; ``atan2(y, x)``;
+* ``textureSample`` needs uniform control flow: it is used only at the top level of the entry point;
+  inside loops and functions colour reads use ``textureSampleLevel(..., 0.0)``.
+
+Bindings (group 0): binding 0 is the uniform struct (layout in :func:`uniform_layout`), then each
+texture in name order (a colour texture takes two bindings: the texture, then its sampler), then
+the G-buffer maps. :func:`bindings` lists them for renderers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from watergraph.dsl import BUILTINS
+from watergraph.program import Expr, Program
+from watergraph.types import Type
+
+from .clike import PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .glsl import GBUFFER_BUILTINS, _environment
+
+CONVENTIONS = {
+    "depth_range": "zero_one",  # NDC z in [0, 1]
+    "framebuffer_origin": "top-left",
+    "texture_row0": "top",
+    "mod": "wg_mod(x, y) = x - y * floor(x / y); WGSL % truncates",
+    "atan2": "atan2(y, x)",
+    "select": "select(if_false, if_true, cond)",
+}
+_SIZE_ALIGN = {
+    "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
+    "mat3": (48, 16), "mat4": (64, 16),
+}
+
+
+@dataclass(frozen=True)
+class UniformField:
+    name: str  # the WGSL member name (user uniform name, or wg_<builtin>)
+    type: Type
+    offset: int
+    source: str  # "uniform" or "builtin"
+    input_name: str
+
+
+@dataclass(frozen=True)
+class Binding:
+    binding: int
+    name: str
+    kind: str  # "uniforms", "color", "sampler", "depth", "gbuffer"
+    input_name: str
+
+
+def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
+    """Members of the uniform struct with WGSL's alignment rules; returns (fields, struct size)."""
+    entries = [(f"wg_{b}", BUILTINS[b], "builtin", b) for b in CLikeEmitter(program).uniform_builtins()]
+    entries += [(u.name, u.type, "uniform", u.name) for u in program.uniforms]
+    fields = []
+    offset = 0
+    largest = 4
+    for name, type_, source, input_name in entries:
+        size, align = _SIZE_ALIGN[type_.name]
+        offset = (offset + align - 1) // align * align
+        fields.append(UniformField(name, type_, offset, source, input_name))
+        offset += size
+        largest = max(largest, align)
+    total = (offset + largest - 1) // largest * largest
+    return fields, max(total, 16)
+
+
+def bindings(program: Program) -> list[Binding]:
+    """Every binding of group 0, in order."""
+    result = [Binding(0, "u", "uniforms", "")]
+    for texture in program.textures:
+        if texture.kind == "depth":
+            result.append(Binding(len(result), texture.name, "depth", texture.name))
+        else:
+            result.append(Binding(len(result), texture.name, "color", texture.name))
+            result.append(Binding(len(result), f"{texture.name}_sampler", "sampler", texture.name))
+    for builtin in GBUFFER_BUILTINS:
+        if builtin in program.builtins:
+            result.append(Binding(len(result), f"wg_{builtin}_map", "gbuffer", builtin))
+    return result
+
+
+class WgslEmitter(CLikeEmitter):
+    target: ClassVar[str] = "wgsl"
+    file_suffix: ClassVar[str] = ".wgsl"
+    conventions: ClassVar[dict[str, str]] = CONVENTIONS
+    type_names: ClassVar[dict[str, str]] = {
+        "bool": "bool", "int": "i32", "float": "f32", "vec2": "vec2f", "vec3": "vec3f", "vec4": "vec4f",
+        "ivec2": "vec2i", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
+        "depth2d": "texture_2d<f32>",
+    }
+    calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
+
+    def uniform_ref(self, name: str) -> str:
+        return f"u.{name}"
+
+    def builtin_ref(self, name: str) -> str:
+        if name in ("screen_uv", "frag_coord", "view_position", "view_normal"):
+            return f"wg_{name}"
+        return f"u.wg_{name}"
+
+    def let_statement(self, name: str, type_: Type, value: str) -> str:
+        return f"let {name}: {self.type_name(type_)} = {value};"
+
+    def var_statement(self, name: str, type_: Type, value: str) -> str:
+        return f"var {name}: {self.type_name(type_)} = {value};"
+
+    def loop_header(self, index: str, count: int) -> str:
+        return f"for (var {index}: i32 = 0; {index} < {count}; {index}++) {{"
+
+    def print_select(self, e: Expr) -> tuple[str, int]:
+        condition, if_true, if_false = (self.expr(a) for a in e.args)
+        return f"select({if_false}, {if_true}, {condition})", PRIMARY
+
+    def print_mod(self, e: Expr) -> tuple[str, int]:
+        type_name = self.type_name(e.type)
+        self.helpers[f"mod_{type_name}"] = (
+            f"// GLSL mod (floored): WGSL's % truncates toward zero, which differs on negatives.\n"
+            f"fn wg_mod_{type_name}(x: {type_name}, y: {type_name}) -> {type_name} {{\n"
+            f"    return x - y * floor(x / y);\n}}"
+        )
+        return f"wg_mod_{type_name}({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
+
+    def print_atan2(self, e: Expr) -> tuple[str, int]:
+        return f"atan2({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
+
+    def print_saturate(self, e: Expr) -> tuple[str, int]:
+        return f"saturate({self.expr(e.args[0])})", PRIMARY
+
+    def print_inversesqrt(self, e: Expr) -> tuple[str, int]:
+        return f"inverseSqrt({self.expr(e.args[0])})", PRIMARY
+
+    def print_sample(self, e: Expr) -> tuple[str, int]:
+        texture = e.args[0].attrs[0]
+        uv = self.expr(e.args[1])
+        if e.args[0].type.name == "depth2d":
+            self.helpers["depth"] = DEPTH_HELPER
+            return f"wg_depth_at({texture}, {uv})", PRIMARY
+        self.helpers["uv"] = UV_HELPER
+        flipped = f"wg_texture_uv({uv})"
+        if e.op == "sample_level":
+            return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, {self.expr(e.args[2])})", PRIMARY
+        if self.loop_depth == 0 and not self.in_function:
+            return f"textureSample({texture}, {texture}_sampler, {flipped})", PRIMARY
+        return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, 0.0)", PRIMARY
+
+    def print_load(self, e: Expr) -> tuple[str, int]:
+        self.helpers["load"] = LOAD_HELPER
+        value = f"wg_texel_at({e.args[0].attrs[0]}, {self.expr(e.args[1])})"
+        return (f"{value}.x", PRIMARY) if e.args[0].type.name == "depth2d" else (value, PRIMARY)
+
+    def print_texture_size(self, e: Expr) -> tuple[str, int]:
+        return f"vec2f(textureDimensions({e.args[0].attrs[0]}))", PRIMARY
+
+    def print_view_from_depth(self, e: Expr) -> tuple[str, int]:
+        self.helpers["view_from_depth"] = VIEW_FROM_DEPTH_HELPER
+        return f"wg_view_from_depth({', '.join(self.expr(a) for a in e.args)})", PRIMARY
+
+    def emit(self) -> str:
+        program = self.program
+        functions = [
+            {"comment": self.function_comment(f),
+             "signature": f"fn {f.name}(" + ", ".join(f"{p.name}: {self.type_name(p.type)}" for p in f.params)
+                          + f") -> {self.type_name(f.return_type)}",
+             "body": self.function_lines(f)}
+            for f in program.functions
+        ]
+        main_body = self.render_lines(self.block(program.body, 1))
+        result = self.expr(program.result)
+        fields, struct_size = uniform_layout(program)
+        docs = {u.name: self.uniform_comment(u) for u in program.uniforms}
+        members = [{"name": f.name, "type": self.type_name(f.type), "offset": f.offset,
+                    "comment": docs.get(f.name, "")} for f in fields]
+        binding_rows = []
+        for b in bindings(program):
+            if b.kind == "uniforms":
+                continue
+            declared = {"color": "texture_2d<f32>", "sampler": "sampler", "depth": "texture_2d<f32>",
+                        "gbuffer": "texture_2d<f32>"}[b.kind]
+            note = {"color": "colour texture, filterable", "sampler": "linear, clamp-to-edge",
+                    "depth": "depth as r32float, read with textureLoad",
+                    "gbuffer": f"G-buffer: {b.input_name} per pixel (rgba32float, xyz)"}[b.kind]
+            binding_rows.append({"binding": b.binding, "name": b.name, "type": declared, "comment": note})
+        return _environment.get_template("wgsl.j2").render(
+            header=self.header_lines(),
+            members=members,
+            struct_size=struct_size,
+            bindings=binding_rows,
+            per_pixel=[(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
+            helpers=[self.helpers[k] for k in sorted(self.helpers)],
+            functions=functions,
+            main_body=main_body,
+            result=result,
+        )
+
+    @staticmethod
+    def uniform_comment(u: object) -> str:
+        from .glsl import GlslEmitter
+
+        return GlslEmitter.uniform_comment(u)
+
+
+UV_HELPER = """// screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
+fn wg_texture_uv(uv: vec2f) -> vec2f {
+    return vec2f(uv.x, 1.0 - uv.y);
+}"""
+DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered).
+fn wg_depth_at(depth_map: texture_2d<f32>, uv: vec2f) -> f32 {
+    let size = vec2i(textureDimensions(depth_map));
+    let texel = clamp(vec2i(floor(uv * vec2f(size))), vec2i(0), size - 1);
+    return textureLoad(depth_map, vec2i(texel.x, size.y - 1 - texel.y), 0).x;
+}"""
+LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
+fn wg_texel_at(map: texture_2d<f32>, texel: vec2i) -> vec4f {
+    let size = vec2i(textureDimensions(map));
+    let clamped = clamp(texel, vec2i(0), size - 1);
+    return textureLoad(map, vec2i(clamped.x, size.y - 1 - clamped.y), 0);
+}"""
+VIEW_FROM_DEPTH_HELPER = """// WebGPU clip space: NDC z = depth (the depth range convention lives here).
+fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec3f {
+    let clip = vec4f(uv * 2.0 - 1.0, depth, 1.0);
+    let view = inverse_projection * clip;
+    return view.xyz / view.w;
+}"""
+
+
+def emit_wgsl(program: Program) -> str:
+    return WgslEmitter(program).emit()

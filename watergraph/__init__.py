@@ -1,0 +1,117 @@
+"""watergraph: write water shading once as a typed Python node graph, emit every target, prove they agree.
+
+The public API is this module: ``import watergraph as wg``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from . import dsl as _dsl
+from .dsl import (
+    BUILTINS,
+    TextureValue,
+    TypeConstructor,
+    Value,
+    abs,
+    acos,
+    asin,
+    atan2,
+    builtin,
+    camera_far,
+    camera_near,
+    camera_position,
+    ceil,
+    clamp,
+    color2d,
+    constant,
+    cos,
+    cross,
+    depth2d,
+    distance,
+    dot,
+    exp,
+    exp2,
+    floor,
+    fract,
+    frag_coord,
+    function,
+    graph,
+    inverse_projection,
+    inverse_view,
+    inversesqrt,
+    ivec2,
+    length,
+    log,
+    log2,
+    loop,
+    mat3,
+    mat4,
+    matmul,
+    max,
+    min,
+    mix,
+    mod,
+    normalize,
+    pow,
+    projection,
+    reflect,
+    refract,
+    resolution,
+    saturate,
+    screen_uv,
+    select,
+    sign,
+    sin,
+    smoothstep,
+    sqrt,
+    step,
+    tan,
+    texture,
+    time,
+    to_float,
+    to_int,
+    trace_graph,
+    transpose,
+    uniform,
+    vec2,
+    vec3,
+    vec4,
+    view_from_depth,
+    view_matrix,
+    view_normal,
+    view_position,
+)
+from .errors import WatergraphError
+from .ir import Graph
+from .passes import compile_graph
+from .program import Program
+from .serialize import load, loads, save
+
+__version__ = "0.1.0"
+
+# The shading-language type names; ``float``, ``int`` and ``bool`` shadow Python's only as attributes.
+globals()["float"] = _dsl.float_
+globals()["int"] = _dsl.int_
+globals()["bool"] = _dsl.bool_
+
+
+def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
+    """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
+    from .backends.numpy_reference import evaluate_program
+
+    program = graph if isinstance(graph, Program) else compile_graph(graph)
+    return evaluate_program(program, inputs, size)
+
+
+__all__ = [
+    "BUILTINS", "Graph", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs", "acos",
+    "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
+    "compile_graph", "constant", "cos", "cross", "depth2d", "distance", "dot", "evaluate", "exp", "exp2", "floor",
+    "fract", "frag_coord", "function", "graph", "inverse_projection", "inverse_view", "inversesqrt", "ivec2",
+    "length", "load", "loads", "log", "log2", "loop", "mat3", "mat4", "matmul", "max", "min", "mix", "mod",
+    "normalize", "pow", "projection", "reflect", "refract", "resolution", "saturate", "save", "screen_uv",
+    "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int",
+    "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
+    "view_position",
+]

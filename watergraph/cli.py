@@ -1,0 +1,237 @@
+"""The ``watergraph`` command line: list, eval, compile, validate, conformance, demo.
+
+Every WatergraphError is printed as its message (no traceback) with exit status 2; outputs are
+written atomically, so a failed command never leaves a half-written file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import os
+import runpy
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError, WatergraphError
+from .files import write_bytes_atomically
+from .ir import Graph
+
+
+def load_graphs(path: str) -> dict[str, Graph]:
+    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
+    if path.endswith(".json"):
+        from .serialize import load
+
+        graph = load(path)
+        return {graph.name: graph}
+    if not os.path.exists(path):
+        raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
+    directory = os.path.dirname(os.path.abspath(path))
+    sys.path.insert(0, directory)
+    try:
+        namespace = runpy.run_path(path, run_name="__watergraph__")
+    except WatergraphError:
+        raise
+    except Exception as error:
+        frames = [f for f in traceback.extract_tb(error.__traceback__) if os.path.abspath(f.filename) ==
+                  os.path.abspath(path)]
+        where = f" at {path}:{frames[-1].lineno}" if frames else ""
+        raise WatergraphError(f"running {path} failed{where}", expected="a file that runs",
+                              found=f"{type(error).__name__}: {error}") from None
+    finally:
+        sys.path.remove(directory)
+    graphs: dict[str, Graph] = {}
+    for value in namespace.values():
+        if isinstance(value, Graph) and value.name not in graphs:
+            graphs[value.name] = value
+    return dict(sorted(graphs.items()))
+
+
+def pick_graphs(path: str, name: str | None) -> list[Graph]:
+    graphs = load_graphs(path)
+    if not graphs:
+        raise InputError(f"{path} defines no graph", expected="a module-level @wg.graph", found="none")
+    if name is None:
+        return list(graphs.values())
+    if name not in graphs:
+        raise InputError(f"{path} has no graph named '{name}'", expected=", ".join(graphs), found=name)
+    return [graphs[name]]
+
+
+def png_bytes(image: np.ndarray) -> bytes:
+    """RGBA float image (top row first) to PNG bytes, clamped to [0, 1] and rounded to 8 bits."""
+    from PIL import Image
+
+    rgba = np.clip(np.rint(np.nan_to_num(image, nan=0.0) * 255.0), 0, 255).astype(np.uint8)
+    buffer = io.BytesIO()
+    Image.fromarray(rgba, "RGBA").save(buffer, format="PNG", optimize=False)
+    return buffer.getvalue()
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must look like 256x256, not {text!r}") from None
+    if not (1 <= width <= 8192 and 1 <= height <= 8192):
+        raise argparse.ArgumentTypeError("size must be between 1x1 and 8192x8192")
+    return width, height
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, not {text!r}")
+    name, raw = text.split("=", 1)
+    try:
+        values = [float(v) for v in raw.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"value of {name} must be numbers separated by commas") from None
+    return name, values[0] if len(values) == 1 else values
+
+
+# --- commands -------------------------------------------------------------------------------------
+
+
+def cmd_list(args: argparse.Namespace) -> int:
+    from .passes import compile_graph
+
+    for graph in pick_graphs(args.file, None):
+        program = compile_graph(graph)
+        print(f"{graph.name}  ({graph.loc})")
+        if graph.doc:
+            print(f"  {graph.doc.splitlines()[0]}")
+        for uniform in program.uniforms:
+            default = uniform.default[0] if len(uniform.default) == 1 else list(uniform.default)
+            extra = f"  range {uniform.range}" if uniform.range else ""
+            doc = f"  {uniform.doc}" if uniform.doc else ""
+            print(f"  uniform  {uniform.name}: {uniform.type} = {default}{extra}{doc}")
+        for texture in program.textures:
+            print(f"  texture  {texture.name}: {texture.kind}{'  ' + texture.doc if texture.doc else ''}")
+        if program.builtins:
+            print(f"  builtins {', '.join(program.builtins)}")
+    return 0
+
+
+def standard_inputs(program: Any, size: tuple[int, int]) -> dict[str, Any]:
+    """Inputs for a graph when the user gives none: the conformance fixture scene."""
+    from .harness.fixtures import scene_inputs
+
+    return scene_inputs(program, size, convention="gl")
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from . import evaluate
+    from .passes import compile_graph
+
+    (graph,) = pick_graphs(args.file, args.graph) if args.graph else pick_graphs(args.file, None)[:1]
+    program = compile_graph(graph)
+    inputs = standard_inputs(program, args.size)
+    if args.inputs:
+        with np.load(args.inputs) as data:
+            inputs.update({key: data[key] for key in data.files})
+    inputs.update(dict(args.set or []))
+    image = evaluate(program, inputs, args.size)
+    write_bytes_atomically(args.out, png_bytes(image))
+    print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, graph {graph.name})")
+    return 0
+
+
+def cmd_compile(args: argparse.Namespace) -> int:
+    from .backends.registry import compile_to_files
+
+    written = []
+    for graph in pick_graphs(args.file, args.graph):
+        written += compile_to_files(graph, args.target, args.out)
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from .backends.validate import validate_directory
+
+    results = validate_directory(args.dir)
+    failed = 0
+    for result in results:
+        status = "ok  " if result.ok else "FAIL"
+        print(f"{status} {result.validator:<12} {result.path}")
+        if not result.ok:
+            failed += 1
+            for line in result.message.strip().splitlines()[:20]:
+                print(f"       {line}")
+    print(f"{len(results) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+def cmd_conformance(args: argparse.Namespace) -> int:
+    from .conformance.run import run_conformance_cli
+
+    return run_conformance_cli(args)
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from .demo import run_demo
+
+    return run_demo(args.out)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="watergraph", description=__doc__.splitlines()[0] if __doc__ else None)
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    p = commands.add_parser("list", help="the graphs a Python file defines, with their inputs")
+    p.add_argument("file")
+    p.set_defaults(run=cmd_list)
+
+    p = commands.add_parser("eval", help="render a graph with the NumPy reference evaluator to a PNG")
+    p.add_argument("file")
+    p.add_argument("--graph")
+    p.add_argument("--out", required=True)
+    p.add_argument("--size", type=parse_size, default=(256, 256))
+    p.add_argument("--set", type=parse_assignment, action="append", metavar="NAME=VALUE",
+                   help="override a uniform (comma-separated components)")
+    p.add_argument("--inputs", help="an .npz file of textures / uniforms by input name")
+    p.set_defaults(run=cmd_eval)
+
+    p = commands.add_parser("compile", help="emit shader code for one or all targets")
+    p.add_argument("file")
+    p.add_argument("--graph")
+    p.add_argument("--target", default="all", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_compile)
+
+    p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
+    p.add_argument("dir")
+    p.set_defaults(run=cmd_validate)
+
+    p = commands.add_parser("conformance", help="render graphs on every backend and diff against NumPy")
+    p.add_argument("file")
+    p.add_argument("--graph")
+    p.add_argument("--backends", help="comma-separated backend names (default: all)")
+    p.add_argument("--size", type=parse_size, default=(256, 256))
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_conformance)
+
+    p = commands.add_parser("demo", help="compile, render and check the examples (what `make demo` runs)")
+    p.add_argument("--out", default="build/demo")
+    p.set_defaults(run=cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    run: Callable[[argparse.Namespace], int] = args.run
+    try:
+        return run(args)
+    except WatergraphError as error:
+        print(f"watergraph: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("watergraph: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,201 @@
+"""The graph IR: typed nodes that record their label and the user's source line.
+
+A graph is a DAG of :class:`Node`. Three structures extend the plain DAG:
+
+* a :class:`Function` is a separately traced body, called through ``call`` nodes and emitted once;
+* a ``loop`` node owns a :class:`LoopBody` whose parameter nodes (``loop_index``, ``loop_state``)
+  are leaves; body nodes may also refer to values from outside the loop (free variables);
+* input nodes (``uniform``, ``texture``, ``builtin``) are global and may appear anywhere.
+
+Nodes are immutable after construction. Passes build new nodes rather than editing old ones.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import GraphStructureError, SourceLocation
+from .types import Type
+
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+_BACKENDS_DIR = os.path.join(os.path.dirname(_PACKAGE_DIR), "backends")
+_INTERNAL_PREFIXES = (_PACKAGE_DIR + os.sep, _BACKENDS_DIR + os.sep)
+
+
+def display_path(path: str) -> str:
+    """A path as shown to people and written into emitted headers: relative to cwd when inside it."""
+    absolute = os.path.abspath(path)
+    try:
+        relative = os.path.relpath(absolute)
+    except ValueError:
+        return absolute
+    return absolute if relative.startswith("..") else relative.replace(os.sep, "/")
+
+
+def user_location(skip: int = 1) -> SourceLocation | None:
+    """The first stack frame outside the watergraph package: the user's file and line."""
+    frame = sys._getframe(skip)
+    while frame is not None:
+        filename = frame.f_code.co_filename
+        if not filename.startswith(_INTERNAL_PREFIXES) and not filename.startswith("<frozen"):
+            return SourceLocation(display_path(filename), frame.f_lineno)
+        frame = frame.f_back
+    return None
+
+
+class Node:
+    """One operation in the graph. ``attrs`` holds the op's compile-time parameters (hashable)."""
+
+    __slots__ = ("args", "attrs", "label", "loc", "op", "type")
+
+    def __init__(
+        self,
+        op: str,
+        args: tuple[Node, ...],
+        attrs: tuple[Any, ...],
+        type: Type,
+        label: str | None = None,
+        loc: SourceLocation | None = None,
+    ) -> None:
+        self.op = op
+        self.args = args
+        self.attrs = attrs
+        self.type = type
+        self.label = label
+        self.loc = loc
+
+    def __repr__(self) -> str:
+        label = f" '{self.label}'" if self.label else ""
+        return f"<Node {self.op}{label}: {self.type}>"
+
+    @property
+    def loop_body(self) -> LoopBody:
+        assert self.op == "loop"
+        return self.attrs[1]
+
+    @property
+    def function(self) -> Function:
+        assert self.op == "call"
+        return self.attrs[0]
+
+
+@dataclass(eq=False)
+class LoopBody:
+    """The body of a bounded loop: parameters (leaves) and the nodes computing the next state.
+
+    Semantics, shared by every backend: ``state = init; for i in range(count): state = next(i, state);
+    if stop(i, state): break``. ``stop`` sees the state *after* the iteration's update.
+    """
+
+    loop_id: int
+    index: Node
+    states: tuple[Node, ...]
+    next_states: tuple[Node, ...]
+    stop: Node | None
+    state_labels: tuple[str, ...]
+
+    def roots(self) -> tuple[Node, ...]:
+        return self.next_states + ((self.stop,) if self.stop is not None else ())
+
+
+@dataclass(eq=False)
+class Function:
+    """A typed, reusable shader function, emitted once per target however often it is called."""
+
+    name: str
+    params: tuple[Node, ...]
+    param_names: tuple[str, ...]
+    result: Node
+    loc: SourceLocation | None
+    doc: str | None = None
+
+    @property
+    def return_type(self) -> Type:
+        return self.result.type
+
+    @property
+    def param_types(self) -> tuple[Type, ...]:
+        return tuple(p.type for p in self.params)
+
+
+@dataclass(eq=False)
+class Graph:
+    """A whole shader: one output node (the fragment colour) plus its metadata."""
+
+    name: str
+    output: Node
+    doc: str | None = None
+    loc: SourceLocation | None = None
+    traced_node_count: int = 0
+    tolerance: dict[str, float] = field(default_factory=dict)
+
+    def nodes(self) -> list[Node]:
+        """Every node reachable from the output, operands before users (deterministic order)."""
+        return topological_order([self.output])
+
+    def functions(self) -> list[Function]:
+        """Every function the graph calls, callees before callers, in first-use order."""
+        return functions_in_order([self.output])
+
+
+def operands(node: Node) -> tuple[Node, ...]:
+    """The nodes a node depends on; for a loop also its parameters and body roots (all before it)."""
+    if node.op == "loop":
+        body = node.loop_body
+        return node.args + (body.index, *body.states) + body.roots()
+    return node.args
+
+
+def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None = None) -> list[Node]:
+    """Iterative post-order DFS (no recursion limit), operands in argument order.
+
+    Graphs built by tracing cannot contain cycles; graphs loaded from JSON are checked on load, so
+    a cycle found here is a compiler bug unless ``on_cycle`` handles it.
+    """
+    order: list[Node] = []
+    state: dict[int, int] = {}  # 1 = on stack, 2 = done
+    for root in roots:
+        if state.get(id(root)) == 2:
+            continue
+        stack: list[tuple[Node, Iterator[Node]]] = [(root, iter(operands(root)))]
+        state[id(root)] = 1
+        while stack:
+            node, children = stack[-1]
+            for child in children:
+                mark = state.get(id(child))
+                if mark is None:
+                    state[id(child)] = 1
+                    stack.append((child, iter(operands(child))))
+                    break
+                if mark == 1:
+                    cycle = [entry[0] for entry in stack[next(i for i, e in enumerate(stack) if e[0] is child) :]]
+                    if on_cycle is not None:
+                        on_cycle(cycle)
+                    raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
+            else:
+                stack.pop()
+                state[id(node)] = 2
+                order.append(node)
+    return order
+
+
+def functions_in_order(roots: list[Node]) -> list[Function]:
+    """Functions reachable from ``roots``, each after the functions it calls."""
+    result: list[Function] = []
+    seen: set[int] = set()
+
+    def visit(roots_: list[Node]) -> None:
+        for node in topological_order(roots_):
+            if node.op == "call":
+                function = node.function
+                if id(function) not in seen:
+                    seen.add(id(function))
+                    visit([function.result])
+                    result.append(function)
+
+    visit(roots)
+    return result

@@ -1,0 +1,116 @@
+"""Identifiers that are safe in GLSL, WGSL and JavaScript at once, made from user labels.
+
+Labels are free text (they may hold quotes, newlines, ``*/``, ``</script>``, backticks, non-ASCII
+or a reserved word); :func:`sanitize` maps any of them to ``[a-z_][a-z0-9_]*`` that no target
+reserves. Emitted code therefore never contains a label verbatim outside a sanitized identifier.
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+
+_GLSL = """
+attribute const uniform varying layout centroid flat smooth noperspective patch sample break continue do for
+while switch case default if else subroutine in out inout float double int void bool true false invariant
+precise discard return mat2 mat3 mat4 dmat2 dmat3 dmat4 mat2x2 mat2x3 mat2x4 mat3x2 mat3x3 mat3x4 mat4x2 mat4x3
+mat4x4 vec2 vec3 vec4 ivec2 ivec3 ivec4 bvec2 bvec3 bvec4 dvec2 dvec3 dvec4 uint uvec2 uvec3 uvec4 lowp mediump
+highp precision sampler1D sampler2D sampler3D samplerCube sampler2DShadow struct common partition active asm
+class union enum typedef template this resource goto inline noinline public static extern external interface
+long short half fixed unsigned superp input output hvec2 hvec3 hvec4 fvec2 fvec3 fvec4 sampler3DRect filter
+sizeof cast namespace using isampler2D usampler2D texture texelFetch textureLod textureSize main
+radians degrees sin cos tan asin acos atan sinh cosh tanh pow exp log exp2 log2 sqrt inversesqrt abs sign floor
+trunc round ceil fract mod modf min max clamp mix step smoothstep isnan isinf length distance dot cross
+normalize reflect refract transpose determinant inverse lessThan greaterThan equal notEqual any all not
+dFdx dFdy fwidth
+"""
+_WGSL = """
+alias break case const const_assert continue continuing default diagnostic discard else enable false fn for if
+let loop override requires return struct switch true var while f32 f16 i32 u32 bool vec2 vec3 vec4 mat2x2
+mat3x3 mat4x4 array atomic sampler texture_2d texture_depth_2d ptr function private storage uniform workgroup
+read write read_write NULL Self abstract active alignas alignof as asm asm_fragment async attribute auto await
+become binding_array cast catch class co_await co_return co_yield coherent column_major common compile
+compile_fragment concept const_cast consteval constexpr constinit crate debugger decltype delete demote
+demote_to_helper do dynamic_cast enum explicit export extends extern external fallthrough filter final finally
+friend from fxgroup get goto groupshared highp impl implements import inline instanceof interface layout lowp
+macro macro_rules match mediump meta mod module move mut mutable namespace new nil noexcept noinline
+nointerpolation noperspective null nullptr of operator package packoffset partition pass patch pixelfragment
+precise precision premerge priv protected pub public readonly ref regardless register reinterpret_cast require
+resource restrict self set shared sizeof smooth snorm static static_assert static_cast std subroutine super
+target template this thread_local throw trait try type typedef typeid typename typeof union unless unorm unsafe
+unsized use using varying virtual volatile wgsl where with writeonly yield
+select atan2 textureSample textureSampleLevel textureLoad textureDimensions saturate bitcast
+"""
+_JAVASCRIPT = """
+await break case catch class const continue debugger default delete do else enum export extends false finally
+for function if implements import in instanceof interface let new null package private protected public return
+super switch static this throw true try typeof var void while with yield arguments eval undefined NaN Infinity
+Object Array Math JSON Number String Boolean Symbol Error globalThis window document
+"""
+_TSL = """
+Fn If Loop Break Continue Return uniform float int bool vec2 vec3 vec4 ivec2 mat3 mat4 add sub mul div mod
+negate abs sign floor ceil fract min max clamp saturate mix step smoothstep sqrt inverseSqrt pow exp exp2 log
+log2 sin cos tan asin acos atan length distance dot cross normalize reflect refract transpose select lessThan
+lessThanEqual greaterThan greaterThanEqual equal notEqual and or not texture textureLoad textureSize
+viewportSharedTexture viewportDepthTexture screenUV screenCoordinate screenSize time positionView normalView
+cameraNear cameraFar cameraProjectionMatrix cameraProjectionMatrixInverse cameraViewMatrix cameraWorldMatrix
+cameraPosition getViewPosition convertToTexture uniforms colorNode
+"""
+_WATERGRAPH = "wg color result state"
+
+RESERVED_WORDS: frozenset[str] = frozenset((_GLSL + _WGSL + _JAVASCRIPT + _TSL + _WATERGRAPH).split())
+
+_INVALID = re.compile(r"[^a-z0-9_]+")
+_MAX_IDENTIFIER = 48
+
+
+def sanitize(label: str | None, fallback: str = "value") -> str:
+    """A lower-case ASCII identifier for ``label`` that every target accepts (maybe needing a suffix)."""
+    text = unicodedata.normalize("NFKD", label or "").encode("ascii", "ignore").decode("ascii")
+    text = re.sub(r"([a-z0-9])([A-Z])", r"\1_\2", text).lower()
+    text = _INVALID.sub("_", text)
+    text = re.sub(r"_+", "_", text).strip("_")[:_MAX_IDENTIFIER].rstrip("_")
+    if not text:
+        text = fallback
+    if text[0].isdigit():
+        text = "v" + text
+    if text in RESERVED_WORDS or text.startswith(("gl_", "wg_")):
+        text = text + "_"
+    return text
+
+
+class Namer:
+    """Hands out unique identifiers within one scope, deterministically (first come, plain name)."""
+
+    def __init__(self, taken: set[str] | None = None) -> None:
+        self._taken: set[str] = set(taken or ())
+        self._counters: dict[str, int] = {}
+
+    def fresh(self, label: str | None, fallback: str = "value") -> str:
+        base = sanitize(label, fallback)
+        if base not in self._taken:
+            self._taken.add(base)
+            return base
+        count = self._counters.get(base, 1)
+        while True:
+            count += 1
+            candidate = f"{base.rstrip('_')}_{count}"
+            if candidate not in self._taken and candidate not in RESERVED_WORDS:
+                self._counters[base] = count
+                self._taken.add(candidate)
+                return candidate
+
+    def reserve(self, name: str) -> None:
+        self._taken.add(name)
+
+    def child(self) -> Namer:
+        """A nested scope that also avoids every name taken here."""
+        namer = Namer(self._taken)
+        return namer
+
+
+def comment_text(text: str) -> str:
+    """Text safe inside a ``//`` comment of any target: one line, printable ASCII, no comment closers."""
+    flat = unicodedata.normalize("NFKD", text).encode("ascii", "backslashreplace").decode("ascii")
+    flat = "".join(ch if 32 <= ord(ch) < 127 else " " for ch in flat)
+    return flat.replace("*/", "* /").replace("/*", "/ *").replace("</", "< /").strip()

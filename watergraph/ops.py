@@ -1,0 +1,467 @@
+"""The op table: per op, its signature rule, its NumPy semantics (float32) and whether it folds.
+
+This is the single source of truth for what an op means. The NumPy column *is* the reference
+semantics that every backend is diffed against, and constant folding calls the same function,
+so a folded constant can never disagree with the evaluator.
+
+NumPy value layout (shared with the evaluator): a scalar or vector value is an array of shape
+``(N, C)`` (``C = 1`` for scalars), a matrix ``(N, cols, rows)`` (GLSL's ``m[col][row]``),
+where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
+
+Adding an op: one :class:`OpSpec` here, one line in each backend's implementation table. The test
+``tests/test_backend_coverage.py`` fails while any backend lacks it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .types import BOOL, FLOAT, INT, IVEC2, MAT3, MAT4, VEC2, VEC3, VEC4, Type, float_vector
+
+F32 = np.float32
+
+
+class Mismatch(Exception):
+    """Raised by a signature rule; the caller adds the node's label and location."""
+
+    def __init__(self, expected: str, found: str) -> None:
+        super().__init__(expected, found)
+        self.expected = expected
+        self.found = found
+
+
+Infer = Callable[[tuple[Type, ...], tuple[Any, ...]], Type]
+Evaluate = Callable[..., np.ndarray]
+
+
+@dataclass(frozen=True, slots=True)
+class OpSpec:
+    name: str
+    family: str
+    arity: int | None  # None: variadic (construct, matrix)
+    infer: Infer
+    numpy: Evaluate | None  # None for structural ops the evaluator handles itself
+    foldable: bool
+    doc: str
+
+
+def _types(types: tuple[Type, ...]) -> str:
+    return ", ".join(t.name for t in types)
+
+
+# --- signature rules -----------------------------------------------------------------------------
+
+FLOATY = (FLOAT, VEC2, VEC3, VEC4)
+NUMERIC = (INT, IVEC2, FLOAT, VEC2, VEC3, VEC4)
+
+
+def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
+    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+        first = types[0]
+        if first not in allowed or any(t != first for t in types):
+            raise Mismatch(f"{len(types)} operand(s) of one type among {what}", _types(types))
+        return first
+
+    return infer
+
+
+def _sig_float_scalar_result(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types[0] not in FLOATY or any(t != types[0] for t in types):
+        raise Mismatch("float or vecN operands of one type", _types(types))
+    return FLOAT
+
+
+def _sig_compare(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    a, b = types
+    if a != b or a not in (FLOAT, INT):
+        raise Mismatch("two scalars of one type (float or int); compare vectors with step()", _types(types))
+    return BOOL
+
+
+def _sig_equality(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    a, b = types
+    if a != b or a not in (FLOAT, INT, BOOL):
+        raise Mismatch("two scalars of one type (float, int or bool)", _types(types))
+    return BOOL
+
+
+def _sig_logic(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if any(t != BOOL for t in types):
+        raise Mismatch("bool operands", _types(types))
+    return BOOL
+
+
+def _sig_mix(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    a, b, t = types
+    if a not in FLOATY or b != a or t not in (a, FLOAT):
+        raise Mismatch("mix(T, T, T or float) with T float or vecN", _types(types))
+    return a
+
+
+def _sig_refract(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    i, n, eta = types
+    if i not in (VEC2, VEC3, VEC4) or n != i or eta != FLOAT:
+        raise Mismatch("refract(vecN, vecN, float)", _types(types))
+    return i
+
+
+def _sig_cross(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types != (VEC3, VEC3):
+        raise Mismatch("cross(vec3, vec3)", _types(types))
+    return VEC3
+
+
+def _sig_reflect(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    i, n = types
+    if i not in (VEC2, VEC3, VEC4) or n != i:
+        raise Mismatch("reflect(vecN, vecN)", _types(types))
+    return i
+
+
+def _sig_select(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    c, a, b = types
+    if c != BOOL or a != b or a.kind not in ("scalar", "vector", "matrix"):
+        raise Mismatch("select(bool, T, T)", _types(types))
+    return a
+
+
+def _sig_matmul(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    a, b = types
+    if a.kind == "matrix" and b == a:
+        return a
+    if a.kind == "matrix" and b == float_vector(a.size):
+        return b
+    if b.kind == "matrix" and a == float_vector(b.size):
+        return a
+    raise Mismatch("matN * matN, matN * vecN or vecN * matN", _types(types))
+
+
+def _sig_transpose(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types[0] not in (MAT3, MAT4):
+        raise Mismatch("mat3 or mat4", _types(types))
+    return types[0]
+
+
+def _sig_splat(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (size,) = attrs
+    if types != (FLOAT,) or size not in (2, 3, 4):
+        raise Mismatch("a float splatted to vec2, vec3 or vec4", _types(types))
+    return float_vector(size)
+
+
+def _sig_construct(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (result_name,) = attrs
+    result = {"vec2": VEC2, "vec3": VEC3, "vec4": VEC4, "ivec2": IVEC2}.get(result_name)
+    if result is None:
+        raise Mismatch("vec2, vec3, vec4 or ivec2", result_name)
+    if any(t.kind not in ("scalar", "vector") or t.scalar != result.scalar for t in types):
+        raise Mismatch(f"{result.scalar} scalars or vectors to build a {result}", _types(types))
+    if sum(t.size for t in types) != result.size:
+        raise Mismatch(f"{result.size} components in total", f"{sum(t.size for t in types)} ({_types(types)})")
+    return result
+
+
+def _sig_matrix(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (size,) = attrs
+    column = float_vector(size)
+    if len(types) != size or any(t != column for t in types):
+        raise Mismatch(f"{size} {column} columns", _types(types))
+    return MAT3 if size == 3 else MAT4
+
+
+def _sig_swizzle(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (indices,) = attrs
+    (source,) = types
+    if source.kind not in ("vector", "scalar") or any(i >= source.size for i in indices) or not 1 <= len(indices) <= 4:
+        raise Mismatch(f"components of a {source}", str(indices))
+    if source.scalar == "int":
+        if len(indices) == 1:
+            return INT
+        if len(indices) == 2:
+            return IVEC2
+        raise Mismatch("at most 2 components of an ivec2", str(indices))
+    return float_vector(len(indices))
+
+
+def _sig_to_float(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (t,) = types
+    if t == INT:
+        return FLOAT
+    if t == IVEC2:
+        return VEC2
+    if t == BOOL:
+        return FLOAT
+    raise Mismatch("int, ivec2 or bool", t.name)
+
+
+def _sig_to_int(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    (t,) = types
+    if t == FLOAT:
+        return INT
+    if t == VEC2:
+        return IVEC2
+    raise Mismatch("float or vec2", t.name)
+
+
+def _sig_texture_read(coordinate: Type, extra: tuple[Type, ...] = ()) -> Infer:
+    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+        texture = types[0]
+        if texture.kind != "texture" or types[1:] != (coordinate, *extra):
+            expected = ", ".join(["texture", coordinate.name, *[e.name for e in extra]])
+            raise Mismatch(f"({expected})", _types(types))
+        return VEC4 if texture.name == "texture2d" else FLOAT
+
+    return infer
+
+
+def _sig_texture_size(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if len(types) != 1 or types[0].kind != "texture":
+        raise Mismatch("a texture", _types(types))
+    return VEC2
+
+
+def _sig_view_from_depth(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types != (VEC2, FLOAT, MAT4):
+        raise Mismatch("(vec2 screen uv, float depth in [0, 1], mat4 inverse projection)", _types(types))
+    return VEC3
+
+
+def _sig_leaf(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:  # pragma: no cover - never called
+    raise AssertionError("leaves carry their own type")
+
+
+# --- NumPy semantics -----------------------------------------------------------------------------
+
+
+def _fract(x: np.ndarray) -> np.ndarray:
+    return x - np.floor(x)
+
+
+def _mod(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """GLSL mod: x - y * floor(x / y) (the sign follows y), not C's fmod."""
+    return x - y * np.floor(x / y)
+
+
+def _div(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    if x.dtype.kind == "i":
+        safe = np.where(y == 0, 1, y)
+        return (np.trunc(x / safe)).astype(np.int32)
+    return x / y
+
+
+def _step(edge: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return np.where(x < edge, F32(0), F32(1)).astype(np.float32)
+
+
+def _smoothstep(e0: np.ndarray, e1: np.ndarray, x: np.ndarray) -> np.ndarray:
+    t = np.clip((x - e0) / (e1 - e0), F32(0), F32(1))
+    return t * t * (F32(3) - F32(2) * t)
+
+
+def _mix(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+    return a * (F32(1) - t) + b * t
+
+
+def _length(x: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.sum(x * x, axis=-1, keepdims=True))
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.sum(a * b, axis=-1, keepdims=True)
+
+
+def _normalize(x: np.ndarray) -> np.ndarray:
+    return x / _length(x)
+
+
+def _reflect(i: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return i - F32(2) * _dot(n, i) * n
+
+
+def _refract(i: np.ndarray, n: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    cos_i = _dot(n, i)
+    k = F32(1) - eta * eta * (F32(1) - cos_i * cos_i)
+    refracted = eta * i - (eta * cos_i + np.sqrt(np.maximum(k, F32(0)))) * n
+    return np.where(k < 0, F32(0), refracted).astype(np.float32)
+
+
+def _matmul(a: np.ndarray, b: np.ndarray, types: tuple[Type, ...]) -> np.ndarray:
+    ta, tb = types
+    if ta.kind == "matrix" and tb.kind == "matrix":
+        return np.einsum("nkr,nck->ncr", a, b)
+    if ta.kind == "matrix":
+        return np.einsum("ncr,nc->nr", a, b)
+    return np.einsum("nr,ncr->nc", a, b)
+
+
+def _select(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    if a.ndim == 3:
+        return np.where(c[:, :, None], a, b)
+    return np.where(c, a, b)
+
+
+def _construct(*parts: np.ndarray) -> np.ndarray:
+    n = max(p.shape[0] for p in parts)
+    return np.concatenate([np.broadcast_to(p, (n, p.shape[1])) for p in parts], axis=1)
+
+
+def _matrix(*columns: np.ndarray) -> np.ndarray:
+    n = max(c.shape[0] for c in columns)
+    return np.stack([np.broadcast_to(c, (n, c.shape[1])) for c in columns], axis=1)
+
+
+def _view_from_depth(uv: np.ndarray, depth: np.ndarray, inverse_projection: np.ndarray, depth_range: str) -> np.ndarray:
+    """Unproject a window depth. ``depth_range`` is the convention: "gl" (NDC z in -1..1) or "zero_one"."""
+    ndc_z = depth * F32(2) - F32(1) if depth_range == "gl" else depth
+    n = max(uv.shape[0], depth.shape[0])
+    clip = np.concatenate(
+        [np.broadcast_to(uv * F32(2) - F32(1), (n, 2)), np.broadcast_to(ndc_z, (n, 1)), np.ones((n, 1), np.float32)],
+        axis=1,
+    )
+    view = np.einsum("ncr,nc->nr", np.broadcast_to(inverse_projection, (n, 4, 4)), clip)
+    return (view[:, :3] / view[:, 3:4]).astype(np.float32)
+
+
+_TABLE: list[OpSpec] = []
+
+
+def _op(
+    name: str, family: str, arity: int | None, infer: Infer, numpy: Evaluate | None, doc: str, foldable: bool = True
+) -> None:
+    _TABLE.append(OpSpec(name, family, arity, infer, numpy, foldable, doc))
+
+
+# Leaves and structure (the evaluator and the emitters treat these specially).
+for _name, _doc in (
+    ("const", "a literal value"),
+    ("uniform", "a named uniform input with a default"),
+    ("texture", "a texture input (colour or depth)"),
+    ("builtin", "a value the renderer provides (screen_uv, time, camera matrices...)"),
+    ("param", "a parameter of a @function"),
+    ("loop_index", "the iteration counter of a loop (int, from 0)"),
+    ("loop_state", "a loop-carried value inside the loop body"),
+):
+    _op(_name, "leaf", 0, _sig_leaf, None, _doc, foldable=False)
+_op("call", "structure", None, _sig_leaf, None, "a call of a @function", foldable=False)
+_op("loop", "structure", None, _sig_leaf, None, "a bounded loop with carried state and early exit", foldable=False)
+_op("loop_out", "structure", 1, _sig_leaf, None, "the final value of one loop-carried state", foldable=False)
+
+_arith = _sig_same(NUMERIC, "int, ivec2, float, vecN")
+_op("add", "arithmetic", 2, _arith, lambda a, b: a + b, "a + b, componentwise")
+_op("sub", "arithmetic", 2, _arith, lambda a, b: a - b, "a - b, componentwise")
+_op("mul", "arithmetic", 2, _arith, lambda a, b: a * b, "a * b, componentwise")
+_op("div", "arithmetic", 2, _arith, _div, "a / b, componentwise; int division truncates toward zero")
+_op("neg", "arithmetic", 1, _arith, lambda a: -a, "-a")
+_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec (column vector), vec*mat (row vector)")
+_op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose")
+_op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
+
+_float1 = _sig_same(FLOATY, "float, vecN")
+_signed = _sig_same((INT, IVEC2, *FLOATY), "int, ivec2, float, vecN")
+_op("abs", "common", 1, _signed, np.abs, "absolute value")
+_op("sign", "common", 1, _signed, lambda x: np.sign(x).astype(x.dtype), "-1, 0 or 1")
+_op("floor", "common", 1, _float1, np.floor, "round toward -inf")
+_op("ceil", "common", 1, _float1, np.ceil, "round toward +inf")
+_op("fract", "common", 1, _float1, _fract, "x - floor(x)")
+_op("mod", "common", 2, _float1, _mod, "GLSL mod: x - y*floor(x/y); WGSL's % differs on negatives")
+_op("min", "common", 2, _float1, np.minimum, "componentwise minimum")
+_op("max", "common", 2, _float1, np.maximum, "componentwise maximum")
+_op("clamp", "common", 3, _float1, lambda x, lo, hi: np.minimum(np.maximum(x, lo), hi), "min(max(x, lo), hi)")
+_op("saturate", "common", 1, _float1, lambda x: np.clip(x, F32(0), F32(1)), "clamp(x, 0, 1)")
+_op("mix", "common", 3, _sig_mix, _mix, "a*(1-t) + b*t")
+_op("step", "common", 2, _float1, _step, "0 where x < edge, else 1; step(edge, x)")
+_op("smoothstep", "common", 3, _float1, _smoothstep, "Hermite 0..1 between edge0 and edge1")
+
+_op("sqrt", "exponential", 1, _float1, np.sqrt, "square root")
+_op("inversesqrt", "exponential", 1, _float1, lambda x: F32(1) / np.sqrt(x), "1 / sqrt(x)")
+_op("pow", "exponential", 2, _float1, np.power, "x^y (undefined for x < 0 on GPUs)")
+_op("exp", "exponential", 1, _float1, np.exp, "e^x")
+_op("exp2", "exponential", 1, _float1, np.exp2, "2^x")
+_op("log", "exponential", 1, _float1, np.log, "natural logarithm")
+_op("log2", "exponential", 1, _float1, np.log2, "base-2 logarithm")
+
+_op("sin", "trigonometry", 1, _float1, np.sin, "sine (radians)")
+_op("cos", "trigonometry", 1, _float1, np.cos, "cosine (radians)")
+_op("tan", "trigonometry", 1, _float1, np.tan, "tangent (radians)")
+_op("asin", "trigonometry", 1, _float1, np.arcsin, "arc sine")
+_op("acos", "trigonometry", 1, _float1, np.arccos, "arc cosine")
+_op("atan2", "trigonometry", 2, _float1, np.arctan2, "atan2(y, x): angle of (x, y); argument order differs per target")
+
+_op("length", "geometry", 1, _sig_float_scalar_result, _length, "Euclidean length")
+_op("distance", "geometry", 2, _sig_float_scalar_result, lambda a, b: _length(a - b), "length(a - b)")
+_op("dot", "geometry", 2, _sig_float_scalar_result, _dot, "dot product")
+_op("cross", "geometry", 2, _sig_cross, lambda a, b: np.cross(a, b).astype(np.float32), "cross product of vec3")
+_op("normalize", "geometry", 1, _float1, _normalize, "v / length(v)")
+_op("reflect", "geometry", 2, _sig_reflect, _reflect, "I - 2 dot(N, I) N")
+_op("refract", "geometry", 3, _sig_refract, _refract, "refraction of I through N with ratio eta; 0 on total reflection")
+
+_op("lt", "comparison", 2, _sig_compare, lambda a, b: a < b, "a < b")
+_op("le", "comparison", 2, _sig_compare, lambda a, b: a <= b, "a <= b")
+_op("gt", "comparison", 2, _sig_compare, lambda a, b: a > b, "a > b")
+_op("ge", "comparison", 2, _sig_compare, lambda a, b: a >= b, "a >= b")
+_op("eq", "comparison", 2, _sig_equality, lambda a, b: a == b, "a == b")
+_op("ne", "comparison", 2, _sig_equality, lambda a, b: a != b, "a != b")
+_op("and", "logic", 2, _sig_logic, np.logical_and, "a and b")
+_op("or", "logic", 2, _sig_logic, np.logical_or, "a or b")
+_op("not", "logic", 1, _sig_logic, np.logical_not, "not a")
+_op("select", "logic", 3, _sig_select, _select, "select(cond, a, b): a where cond is true, else b")
+
+_op("splat", "construct", 1, _sig_splat, lambda x, size: np.repeat(x, size, axis=1), "a float repeated into vecN")
+_op("construct", "construct", None, _sig_construct, _construct, "a vector from scalars and vectors")
+_op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indices)], "components of a vector")
+_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/ivec2/bool to float/vec2")
+_op("to_int", "construct", 1, _sig_to_int, lambda x: np.trunc(x).astype(np.int32), "float/vec2 to int/ivec2, toward 0")
+
+_op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear, clamp-to-edge sample at a screen-oriented uv")
+_op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
+_op("load", "texture", 2, _sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
+_op("texture_size", "texture", 1, _sig_texture_size, None, "texture size in texels, as vec2")
+_op(
+    "view_from_depth",
+    "depth",
+    3,
+    _sig_view_from_depth,
+    None,
+    "view-space position from screen uv and window depth, in the target's clip-space depth convention",
+)
+
+OPS: dict[str, OpSpec] = {spec.name: spec for spec in _TABLE}
+LEAF_OPS = frozenset(name for name, spec in OPS.items() if spec.family == "leaf")
+ATTR_NUMPY_OPS = {"splat", "swizzle"}  # NumPy functions that take the node's attrs after the operands
+TYPE_NUMPY_OPS = {"matmul"}  # NumPy functions that take the operand types
+VIEW_FROM_DEPTH = _view_from_depth
+
+
+def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
+    """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
+    dtype = {"float": np.float32, "int": np.int32, "bool": np.bool_}[type_.scalar]
+    flat = np.asarray(components, dtype=dtype)
+    if type_.kind == "matrix":
+        return flat.reshape(1, type_.size, type_.size)
+    return flat.reshape(1, type_.components)
+
+
+def array_components(type_: Type, array: np.ndarray) -> tuple[Any, ...]:
+    """The inverse of :func:`constant_array` for a (1, ...) array."""
+    flat = np.asarray(array).reshape(-1)
+    if type_.scalar == "bool":
+        return tuple(bool(x) for x in flat)
+    if type_.scalar == "int":
+        return tuple(int(x) for x in flat)
+    return tuple(float(np.float32(x)) for x in flat)
+
+
+def evaluate_op(name: str, arrays: list[np.ndarray], attrs: tuple[Any, ...], types: tuple[Type, ...]) -> np.ndarray:
+    """Run one op's NumPy semantics (float32 throughout), as the evaluator and the folder both do."""
+    spec = OPS[name]
+    assert spec.numpy is not None, name
+    with np.errstate(all="ignore"):
+        if name in ATTR_NUMPY_OPS:
+            return spec.numpy(*arrays, attrs[0])
+        if name in TYPE_NUMPY_OPS:
+            return spec.numpy(*arrays, types)
+        return spec.numpy(*arrays)

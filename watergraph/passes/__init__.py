@@ -1,0 +1,40 @@
+"""The compiler's middle: typecheck -> fold -> cse -> dce -> schedule -> name.
+
+Each pass is one module and returns what it changed; :func:`compile_graph` runs them in order and
+records the counts in ``Program.pass_report``.
+"""
+
+from __future__ import annotations
+
+from ..ir import Graph
+from ..program import Program
+from .cse import cse
+from .dce import dce
+from .fold import fold
+from .name import name_program
+from .schedule import schedule
+from .typecheck import typecheck
+
+__all__ = ["compile_graph", "cse", "dce", "fold", "name_program", "optimize", "schedule", "typecheck"]
+
+
+def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
+    """Run the graph-to-graph passes; returns the new graph and each pass's edit count."""
+    report: dict[str, int] = {}
+    graph = typecheck(graph).graph
+    report["typecheck"] = 0
+    # cse before fold lets fold see merged constants; fold may expose new duplicates, so cse again.
+    for name, run in (("cse", cse), ("fold", fold), ("cse_after_fold", cse), ("dce", dce)):
+        result = run(graph)
+        graph = result.graph
+        report[name] = result.changes
+    return graph, report
+
+
+def compile_graph(graph: Graph) -> Program:
+    """A graph all the way to a named, scheduled Program that any backend can print."""
+    optimized, report = optimize(graph)
+    program = schedule(optimized)
+    report["named"] = name_program(program)
+    program.pass_report = report
+    return program

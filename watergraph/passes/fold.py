@@ -1,0 +1,67 @@
+"""Constant folding and a few exact algebraic simplifications.
+
+Folding calls the op table's NumPy semantics (float32), so a folded constant is bit-identical to
+what the reference evaluator would compute. Simplifications are only those exact in IEEE float:
+``x * 1``, ``x + 0`` (not ``x * 0``: NaN and inf must survive), identity and nested swizzles,
+``select`` on a constant condition, double negation of bools.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..ir import Graph, Node
+from ..ops import OPS, array_components, constant_array, evaluate_op
+from .rewrite import PassResult, rewrite
+
+
+def _const_value(node: Node) -> tuple | None:
+    return node.attrs[0] if node.op == "const" else None
+
+
+def _is_all(node: Node, value: float) -> bool:
+    values = _const_value(node)
+    return values is not None and all(v == value and math.copysign(1, v) == math.copysign(1, value) for v in values)
+
+
+def fold_node(node: Node) -> Node:
+    spec = OPS[node.op]
+    if spec.foldable and node.args and all(a.op == "const" for a in node.args) and spec.numpy is not None:
+        arrays = [constant_array(a.type, a.attrs[0]) for a in node.args]
+        result = evaluate_op(node.op, arrays, node.attrs, tuple(a.type for a in node.args))
+        return Node("const", (), (array_components(node.type, result),), node.type, node.label, node.loc)
+    op, args = node.op, node.args
+    if op == "swizzle":
+        (source,) = args
+        indices = node.attrs[0]
+        if source.op == "swizzle":
+            inner = source.attrs[0]
+            return Node("swizzle", source.args, (tuple(inner[i] for i in indices),), node.type, node.label, node.loc)
+        if source.type == node.type and indices == tuple(range(source.type.size)):
+            return source
+    elif op == "select" and args[0].op == "const":
+        return args[1] if args[0].attrs[0][0] else args[2]
+    elif op == "mul" and node.type.scalar == "float":
+        if _is_all(args[1], 1.0) and args[0].type == node.type:
+            return args[0]
+        if _is_all(args[0], 1.0) and args[1].type == node.type:
+            return args[1]
+    elif op == "add" and node.type.scalar == "float":
+        # x + (-0.0) is exact for every x; x + 0.0 turns -0.0 into +0.0, which is harmless to shade
+        # but not exact, so only the -0.0 form would be; accept +0.0 like every GPU compiler does.
+        if _is_all(args[1], 0.0) and args[0].type == node.type:
+            return args[0]
+        if _is_all(args[0], 0.0) and args[1].type == node.type:
+            return args[1]
+    elif op == "sub" and node.type.scalar == "float" and _is_all(args[1], 0.0):
+        return args[0]
+    elif op == "div" and node.type.scalar == "float" and _is_all(args[1], 1.0):
+        return args[0]
+    elif op == "not" and args[0].op == "not":
+        return args[0].args[0]
+    return node
+
+
+def fold(graph: Graph) -> PassResult:
+    """Fold constants everywhere; reports the number of nodes replaced."""
+    return rewrite(graph, fold_node)

@@ -1,0 +1,64 @@
+"""Deterministic naming: every temporary, parameter and function gets an identifier from its label.
+
+Global names (uniforms, textures, functions) are taken first, then each body names its values in
+statement order. Two runs, or two ``PYTHONHASHSEED`` values, give the same names: nothing here
+iterates a set or a dict keyed by object identity.
+"""
+
+from __future__ import annotations
+
+from ..naming import Namer
+from ..program import Expr, Let, LoopStmt, Program, Stmt, Temp, expr_nodes
+
+
+def _name_block(stmts: list[Stmt], namer: Namer) -> int:
+    count = 0
+    for stmt in stmts:
+        if isinstance(stmt, Let):
+            count += _name_temp(stmt.temp, namer)
+        else:
+            for state in stmt.states:
+                count += _name_temp(state, namer)
+            count += _name_temp(stmt.index, namer)
+            count += _name_block(stmt.body, namer)
+    return count
+
+
+def _name_temp(temp: Temp, namer: Namer) -> int:
+    if temp.name:
+        return 0
+    temp.name = namer.fresh(temp.label, temp.fallback)
+    return 1
+
+
+def _name_refs(exprs: list[Expr], namer: Namer) -> int:
+    """Loop states referenced only after the loop still need names (they are declared at the loop)."""
+    count = 0
+    for expr in exprs:
+        for node in expr_nodes(expr):
+            if node.op == "ref" and node.temp is not None:
+                count += _name_temp(node.temp, namer)
+    return count
+
+
+def name_program(program: Program) -> int:
+    """Fill in every name; returns how many identifiers were assigned."""
+    globals_ = Namer()
+    for uniform in program.uniforms:
+        globals_.reserve(uniform.name)
+    for texture in program.textures:
+        globals_.reserve(texture.name)
+    count = 0
+    for function in program.functions:
+        function.name = globals_.fresh(function.label, "fn")
+        count += 1
+    for function in program.functions:
+        local = globals_.child()
+        for param in function.params:
+            count += _name_temp(param, local)
+        count += _name_block(function.body, local)
+        count += _name_refs([function.result], local)
+    local = globals_.child()
+    count += _name_block(program.body, local)
+    count += _name_refs([program.result], local)
+    return count

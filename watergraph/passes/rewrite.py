@@ -1,0 +1,80 @@
+"""The one graph-rebuilding walk that fold, cse and dce share.
+
+``rewrite`` visits every node operands-first (iteratively: 100k-node chains are fine), rebuilds a
+node when an operand changed, then lets the pass replace it. Loop parameters are never replaced
+(the loop body refers to them by identity); function bodies are rewritten once each.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..ir import Function, Graph, LoopBody, Node, topological_order
+
+Visit = Callable[[Node], Node]
+
+
+@dataclass
+class PassResult:
+    """A pass's output graph and how many edits it made (MaterialX-style reporting)."""
+
+    graph: Graph
+    changes: int
+
+
+class Rewriter:
+    def __init__(self, visit: Visit) -> None:
+        self.visit = visit
+        self.memo: dict[int, Node] = {}
+        self.functions: dict[int, Function] = {}
+        self.changes = 0
+
+    def function(self, function: Function) -> Function:
+        done = self.functions.get(id(function))
+        if done is not None:
+            return done
+        result = self.node(function.result)
+        rebuilt = function if result is function.result else Function(
+            function.name, function.params, function.param_names, result, function.loc, function.doc
+        )
+        self.functions[id(function)] = rebuilt
+        return rebuilt
+
+    def node(self, root: Node) -> Node:
+        memo = self.memo
+        for node in topological_order([root]):
+            if id(node) in memo:
+                continue
+            if node.op in ("loop_index", "loop_state", "param"):
+                memo[id(node)] = node
+                continue
+            args = tuple(memo[id(a)] for a in node.args)
+            attrs = node.attrs
+            if node.op == "loop":
+                body = node.loop_body
+                next_states = tuple(memo[id(n)] for n in body.next_states)
+                stop = memo[id(body.stop)] if body.stop is not None else None
+                if next_states != body.next_states or stop is not body.stop:
+                    attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
+                                                body.state_labels))
+            elif node.op == "call":
+                function = self.function(node.function)
+                if function is not node.function:
+                    attrs = (function,)
+            rebuilt = node
+            if attrs is not node.attrs or any(a is not b for a, b in zip(args, node.args, strict=True)):
+                rebuilt = Node(node.op, args, attrs, node.type, node.label, node.loc)
+            replaced = self.visit(rebuilt)
+            if replaced is not rebuilt:
+                self.changes += 1
+            memo[id(node)] = replaced
+        return memo[id(root)]
+
+
+def rewrite(graph: Graph, visit: Visit) -> PassResult:
+    """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls)."""
+    rewriter = Rewriter(visit)
+    output = rewriter.node(graph.output)
+    new_graph = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
+    return PassResult(new_graph, rewriter.changes)

@@ -1,0 +1,287 @@
+"""Scheduling: turn the DAG into a linear :class:`~watergraph.program.Program`.
+
+Which values become named temporaries (everything else is inlined where it is used):
+
+* a value used more than once (naga's rule), and every texture read;
+* a value the user labelled with ``.named()``;
+* a value computed outside a loop but read inside it (hoisted: computed once, not per iteration);
+* a loop's next-state values and stop condition (so the state updates are hazard-free);
+* a value whose inlined expression would nest deeper than :data:`MAX_INLINE_DEPTH` (readability,
+  and bounded recursion in every printer).
+
+Placement: a node lives in the innermost loop whose parameters it depends on; anything a loop
+does not depend on is computed before the loop. Statement order follows a deterministic
+operands-first walk, so the same graph always gives the same program.
+"""
+
+from __future__ import annotations
+
+from ..errors import GraphStructureError
+from ..ir import Function, Graph, Node, operands, topological_order
+from ..program import (
+    Expr,
+    FunctionDef,
+    Let,
+    LoopStmt,
+    Program,
+    Stmt,
+    Temp,
+    TextureInput,
+    UniformInput,
+)
+
+MAX_INLINE_DEPTH = 10
+TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
+_NEVER_BAKED = frozenset({"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state",
+                          "loop_out", "loop"})
+_FALLBACK_NAMES = {
+    "sample": "texel",
+    "sample_level": "texel",
+    "load": "texel",
+    "dot": "d",
+    "length": "len",
+    "normalize": "dir",
+    "view_from_depth": "view_pos",
+    "mix": "blend",
+    "select": "choice",
+}
+
+
+class _Scheduler:
+    """Schedules one body (the graph's main or one function) into statements."""
+
+    def __init__(self, roots: list[Node], params: dict[int, Temp], functions: dict[int, FunctionDef]) -> None:
+        self.order = topological_order(roots)
+        self.params = params
+        self.functions = functions
+        self.loops: dict[int, Node] = {}
+        self.home: dict[int, int | None] = {}  # node id -> loop id of its block (None: top level)
+        self.depth: dict[int | None, int] = {None: 0}
+        self.uses: dict[int, int] = {}
+        self.used_deeper: set[int] = set()
+        self.baked: set[int] = set()
+        self.temps: dict[int, Temp] = {}
+        self.state_temps: dict[tuple[int, int], Temp] = {}
+        self.index_temps: dict[int, Temp] = {}
+        self.exprs: dict[int, Expr] = {}
+        self.loop_roles: dict[int, str] = {}
+
+    def place(self) -> None:
+        """Home of each node: the innermost loop whose parameters it reaches (None: top level).
+
+        First the set of loops each node depends on (a loop node excludes itself), then each loop's
+        depth is the number of loops it depends on, and a node's home is its deepest such loop.
+        """
+        empty: frozenset[int] = frozenset()
+        reached: dict[int, frozenset[int]] = {}
+        for node in self.order:
+            if node.op in ("loop_index", "loop_state"):
+                reached[id(node)] = frozenset((node.attrs[0],))
+                continue
+            sets = [reached[id(a)] for a in operands(node)]
+            union = empty
+            for item in sets:
+                if item:
+                    union = union | item
+            if node.op == "loop":
+                loop_id = node.loop_body.loop_id
+                self.loops[loop_id] = node
+                union = union - {loop_id}
+                self.depth[loop_id] = len(union) + 1
+            reached[id(node)] = union
+        for node in self.order:
+            loops = reached[id(node)]
+            self.home[id(node)] = max(loops, key=lambda lid: self.depth[lid]) if loops else None
+
+    def count_uses(self) -> None:
+        for node in self.order:
+            user_home = self.home[id(node)]
+            if node.op == "loop":
+                loop_id = node.loop_body.loop_id
+                pairs = [(a, user_home) for a in node.args] + [(r, loop_id) for r in node.loop_body.roots()]
+            else:
+                pairs = [(a, user_home) for a in operands(node)]
+            for arg, where in pairs:
+                self.uses[id(arg)] = self.uses.get(id(arg), 0) + 1
+                if self.depth[where] > self.depth[self.home[id(arg)]]:
+                    self.used_deeper.add(id(arg))
+
+    def choose_baked(self) -> None:
+        loop_roots: set[int] = set()
+        for loop in self.loops.values():
+            loop_id = loop.loop_body.loop_id
+            for root in loop.loop_body.roots():
+                if self.home[id(root)] == loop_id:
+                    loop_roots.add(id(root))
+        self.loop_roles = {}
+        for loop in self.loops.values():
+            body = loop.loop_body
+            for nxt, label in zip(body.next_states, body.state_labels, strict=True):
+                self.loop_roles.setdefault(id(nxt), f"{label}_next")
+            if body.stop is not None:
+                self.loop_roles.setdefault(id(body.stop), "stop")
+        inline_depth: dict[int, int] = {}
+        for node in self.order:
+            key = id(node)
+            if node.op in _NEVER_BAKED:
+                inline_depth[key] = 0
+                continue
+            labelled = node.label is not None and node.op != "call"
+            if (
+                self.uses.get(key, 0) > 1
+                or node.op in TEXTURE_READS
+                or labelled
+                or key in self.used_deeper
+                or key in loop_roots
+            ):
+                self.baked.add(key)
+                inline_depth[key] = 0
+                continue
+            depth = 1 + max((inline_depth[id(a)] for a in node.args), default=0)
+            if depth > MAX_INLINE_DEPTH:
+                self.baked.add(key)
+                depth = 0
+            inline_depth[key] = depth
+
+    def expr(self, node: Node) -> Expr:
+        return self.exprs[id(node)]
+
+    def build(self) -> list[Stmt]:
+        self.place()
+        self.count_uses()
+        self.choose_baked()
+        blocks: dict[int | None, list[Stmt]] = {None: []}
+        for node in self.order:
+            key = id(node)
+            op = node.op
+            if op == "param":
+                self.exprs[key] = Expr.ref(self.params[key])
+            elif op == "loop_index":
+                temp = self.index_temps.setdefault(node.attrs[0], Temp(node.type, "i", "index", "i"))
+                self.exprs[key] = Expr.ref(temp)
+            elif op == "loop_state":
+                temp = self.state_temps.setdefault(
+                    (node.attrs[0], node.attrs[1]), Temp(node.type, node.label, "state", "state")
+                )
+                self.exprs[key] = Expr.ref(temp)
+            elif op == "loop":
+                blocks.setdefault(self.home[key], []).append(self.loop_stmt(node, blocks))
+            elif op == "loop_out":
+                loop = node.args[0]
+                temp = self.state_temps.setdefault(
+                    (loop.loop_body.loop_id, node.attrs[0]), Temp(node.type, node.label, "state", "state")
+                )
+                self.exprs[key] = Expr.ref(temp)
+            else:
+                attrs = node.attrs
+                if op == "call":
+                    attrs = (self.functions[id(node.function)],)
+                inline = Expr(op, tuple(self.expr(a) for a in node.args), attrs, node.type, None, node.label,
+                              node.loc)
+                if key in self.baked:
+                    temp = Temp(node.type, node.label if op != "call" else None, "let", self.fallback_name(node))
+                    blocks.setdefault(self.home[key], []).append(Let(temp, inline, node.loc))
+                    self.exprs[key] = Expr.ref(temp)
+                else:
+                    self.exprs[key] = inline
+        return blocks[None]
+
+    def fallback_name(self, node: Node) -> str:
+        """A readable name for an unlabelled temporary, from what computes it or what it feeds."""
+        role = self.loop_roles.get(id(node))
+        if role is not None:
+            return role
+        if node.op == "call":
+            return self.functions[id(node.function)].label + "_out"
+        if node.op in TEXTURE_READS and node.args[0].label:
+            return f"{node.args[0].label}_texel"
+        if node.op == "swizzle" and node.args[0].label:
+            return f"{node.args[0].label}_{''.join('xyzw'[i] for i in node.attrs[0])}"
+        return _FALLBACK_NAMES.get(node.op, "tmp")
+
+    def loop_stmt(self, node: Node, blocks: dict[int | None, list[Stmt]]) -> LoopStmt:
+        body = node.loop_body
+        loop_id = body.loop_id
+        states = [
+            self.state_temps.setdefault((loop_id, s.attrs[1]), Temp(s.type, label, "state", "state"))
+            for s, label in zip(body.states, body.state_labels, strict=True)
+        ]
+        index = self.index_temps.setdefault(loop_id, Temp(body.index.type, "i", "index", "i"))
+        return LoopStmt(
+            count=node.attrs[0],
+            index=index,
+            states=states,
+            inits=[self.expr(a) for a in node.args],
+            body=blocks.get(loop_id, []),
+            updates=[self.expr(n) for n in body.next_states],
+            stop=self.expr(body.stop) if body.stop is not None else None,
+            label=node.label,
+            loc=node.loc,
+        )
+
+
+def _check_roots_on_top(scheduler: _Scheduler, root: Node) -> None:
+    if scheduler.home[id(root)] is not None:
+        raise GraphStructureError(
+            "a value computed inside a loop body escapes the loop",
+            op=root.op,
+            label=root.label,
+            location=root.loc,
+            expected="values leave a loop only through loop_out",
+            found="the result depends on a loop parameter directly",
+        )
+
+
+def schedule_function(function: Function, functions: dict[int, FunctionDef]) -> FunctionDef:
+    params = {id(p): Temp(p.type, name, "param", "arg") for p, name in zip(function.params, function.param_names,
+                                                                              strict=True)}
+    scheduler = _Scheduler([function.result], params, functions)
+    body = scheduler.build()
+    _check_roots_on_top(scheduler, function.result)
+    return FunctionDef(
+        label=function.name,
+        params=[params[id(p)] for p in function.params],
+        body=body,
+        result=scheduler.expr(function.result),
+        return_type=function.return_type,
+        loc=function.loc,
+        doc=function.doc,
+    )
+
+
+def schedule(graph: Graph) -> Program:
+    """Schedule a (checked, optimised) graph into a Program with unnamed temporaries."""
+    function_defs: dict[int, FunctionDef] = {}
+    ordered: list[FunctionDef] = []
+    for function in graph.functions():
+        definition = schedule_function(function, function_defs)
+        function_defs[id(function)] = definition
+        ordered.append(definition)
+    scheduler = _Scheduler([graph.output], {}, function_defs)
+    body = scheduler.build()
+    _check_roots_on_top(scheduler, graph.output)
+
+    roots = [graph.output] + [f.result for f in graph.functions()]
+    uniforms: dict[str, UniformInput] = {}
+    textures: dict[str, TextureInput] = {}
+    builtins: list[str] = []
+    for node in topological_order(roots):
+        if node.op == "uniform":
+            name, default, doc, value_range = node.attrs
+            uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
+        elif node.op == "texture":
+            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, node.attrs[1]))
+        elif node.op == "builtin" and node.attrs[0] not in builtins:
+            builtins.append(node.attrs[0])
+    return Program(
+        name=graph.name,
+        functions=ordered,
+        body=body,
+        result=scheduler.expr(graph.output),
+        uniforms=sorted(uniforms.values(), key=lambda u: u.name),
+        textures=sorted(textures.values(), key=lambda x: x.name),
+        builtins=sorted(builtins),
+        loc=graph.loc,
+        doc=graph.doc,
+        tolerance=dict(graph.tolerance),
+    )

@@ -1,0 +1,102 @@
+"""The type lattice and THE promotion table: the one place that decides what converts to what.
+
+Promotion table (nothing else is implicit):
+
+=====================================  =======================================================
+operands                               result
+=====================================  =======================================================
+Python number  with  float / vecN       the number becomes a float constant splatted to vecN
+Python int     with  int                an int constant
+Python int     where float is expected  a float constant (``2`` means ``2.0``)
+Python float   where int is expected    error
+float (graph)  with  vecN (graph)       the float splats to vecN, for arithmetic and for the
+                                        scalar parameters of mix, clamp, min, max, step,
+                                        smoothstep (as GLSL allows)
+vecN with vecM (N != M)                 error
+int (graph)    with  float (graph)      error: convert explicitly with ``wg.to_float``
+=====================================  =======================================================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class Type:
+    """A value type. ``size`` is the component count (rows of a square matrix for matrices)."""
+
+    name: str
+    kind: str  # "scalar", "vector", "matrix", "texture", "loop"
+    scalar: str  # "float", "int", "bool", or "" for non-numeric types
+    size: int
+
+    def __str__(self) -> str:
+        return self.name
+
+    @property
+    def is_float_based(self) -> bool:
+        return self.scalar == "float" and self.kind in ("scalar", "vector", "matrix")
+
+    @property
+    def is_numeric(self) -> bool:
+        return self.kind in ("scalar", "vector", "matrix") and self.scalar in ("float", "int")
+
+    @property
+    def components(self) -> int:
+        return self.size * self.size if self.kind == "matrix" else self.size
+
+
+BOOL = Type("bool", "scalar", "bool", 1)
+INT = Type("int", "scalar", "int", 1)
+FLOAT = Type("float", "scalar", "float", 1)
+VEC2 = Type("vec2", "vector", "float", 2)
+VEC3 = Type("vec3", "vector", "float", 3)
+VEC4 = Type("vec4", "vector", "float", 4)
+IVEC2 = Type("ivec2", "vector", "int", 2)
+MAT3 = Type("mat3", "matrix", "float", 3)
+MAT4 = Type("mat4", "matrix", "float", 4)
+COLOR_TEXTURE = Type("texture2d", "texture", "", 4)
+DEPTH_TEXTURE = Type("depth2d", "texture", "", 1)
+LOOP = Type("loop", "loop", "", 0)
+
+ALL_TYPES: dict[str, Type] = {
+    t.name: t for t in (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
+}
+VALUE_TYPES = (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT3, MAT4)
+FLOAT_VECTORS = {2: VEC2, 3: VEC3, 4: VEC4}
+
+
+def float_vector(size: int) -> Type:
+    """The float type with ``size`` components (1 gives float)."""
+    return FLOAT if size == 1 else FLOAT_VECTORS[size]
+
+
+def vector_of(scalar: str, size: int) -> Type:
+    """The scalar or vector type with the given scalar kind and width."""
+    if size == 1:
+        return {"float": FLOAT, "int": INT, "bool": BOOL}[scalar]
+    if scalar == "float":
+        return FLOAT_VECTORS[size]
+    if scalar == "int" and size == 2:
+        return IVEC2
+    raise KeyError(f"{scalar} x {size}")
+
+
+def type_by_name(name: str) -> Type:
+    """Look a type up by its watergraph name (raises KeyError)."""
+    return ALL_TYPES[name]
+
+
+def splat_result(a: Type, b: Type) -> Type | None:
+    """The common type of two graph operands under the table above, or None if they do not combine.
+
+    Only float splats to a float vector; int never meets float implicitly.
+    """
+    if a == b:
+        return a
+    if a == FLOAT and b.kind == "vector" and b.scalar == "float":
+        return b
+    if b == FLOAT and a.kind == "vector" and a.scalar == "float":
+        return a
+    return None
