@@ -269,8 +269,8 @@ class CLikeEmitter:
         return lines
 
     def loop(self, stmt: LoopStmt, indent: int) -> list[Line]:
-        where = f" at {stmt.loc}" if stmt.loc else ""
-        lines = [Line(indent, f"// loop '{comment_text(stmt.label or 'loop')}'{comment_text(where)}: at most "
+        where = f"at {stmt.loc}" if stmt.loc else ""
+        lines = [Line(indent, f"// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                               f"{stmt.count} iterations")]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
             lines.append(Line(indent, self.var_statement(state.name, state.type, self.expr(init))))

@@ -152,6 +152,8 @@ class _Frame:
     def sample(self, texture: Expr, uv: np.ndarray) -> np.ndarray:
         data, kind = self._texture(texture)
         h, w = data.shape[:2]
+        # A NaN coordinate reads an undefined texel on a GPU; read texel 0 rather than crash.
+        uv = np.nan_to_num(uv, nan=0.0, posinf=2.0, neginf=-1.0)
         u = uv[:, 0]
         v = uv[:, 1]
         if kind == "depth":

@@ -55,16 +55,16 @@ BUILTIN_DEFAULTS = {
     "frag_coord": ("fragCoord", "vec2( screenCoordinate.x, sub( screenSize.y, screenCoordinate.y ) )",
                    ["vec2", "screenCoordinate", "screenSize", "sub"]),
     "resolution": ("resolution", "screenSize", ["screenSize"]),
-    "time": ("time", "time", ["time"]),
+    "time": ("time", "threeTime", ["time as threeTime"]),
     "view_position": ("viewPosition", "positionView", ["positionView"]),
     "view_normal": ("viewNormal", "normalView", ["normalView"]),
-    "camera_near": ("cameraNear", "cameraNear", ["cameraNear"]),
-    "camera_far": ("cameraFar", "cameraFar", ["cameraFar"]),
+    "camera_near": ("cameraNear", "threeCameraNear", ["cameraNear as threeCameraNear"]),
+    "camera_far": ("cameraFar", "threeCameraFar", ["cameraFar as threeCameraFar"]),
     "projection": ("projection", "cameraProjectionMatrix", ["cameraProjectionMatrix"]),
     "inverse_projection": ("inverseProjection", "cameraProjectionMatrixInverse", ["cameraProjectionMatrixInverse"]),
     "view": ("viewMatrix", "cameraViewMatrix", ["cameraViewMatrix"]),
     "inverse_view": ("inverseView", "cameraWorldMatrix", ["cameraWorldMatrix"]),
-    "camera_position": ("cameraPosition", "cameraPosition", ["cameraPosition"]),
+    "camera_position": ("cameraPosition", "threeCameraPosition", ["cameraPosition as threeCameraPosition"]),
 }
 TEXTURE_ROLE_DEFAULTS = {
     "scene_color": ("viewportSharedTexture()", ["viewportSharedTexture"]),
@@ -207,8 +207,8 @@ class TslEmitter:
 
     def loop(self, stmt: LoopStmt, indent: str) -> list[str]:
         self.use("Var", "Loop", "int")
-        where = f" at {stmt.loc}" if stmt.loc else ""
-        lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}'{comment_text(where)}: at most "
+        where = f"at {stmt.loc}" if stmt.loc else ""
+        lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
             lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, '{state.name}' );")

@@ -106,7 +106,8 @@ def cmd_list(args: argparse.Namespace) -> int:
         if graph.doc:
             print(f"  {graph.doc.splitlines()[0]}")
         for uniform in program.uniforms:
-            default = uniform.default[0] if len(uniform.default) == 1 else list(uniform.default)
+            values = [np.format_float_positional(np.float32(v), unique=True, trim="-") for v in uniform.default]
+            default = values[0] if len(values) == 1 else f"({', '.join(values)})"
             extra = f"  range {uniform.range}" if uniform.range else ""
             doc = f"  {uniform.doc}" if uniform.doc else ""
             print(f"  uniform  {uniform.name}: {uniform.type} = {default}{extra}{doc}")

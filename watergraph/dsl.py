@@ -982,7 +982,6 @@ class ShaderFunction:
             values.append(value)
         scope = _check_scope(values, "call")
         node = _new_node("call", tuple(v.node for v in values), (function,), function.return_type)
-        node.label = self.name
         return Value(node, scope)
 
 

@@ -126,7 +126,7 @@ class _Scheduler:
             if node.op in _NEVER_BAKED:
                 inline_depth[key] = 0
                 continue
-            labelled = node.label is not None and node.op != "call"
+            labelled = node.label is not None
             if (
                 self.uses.get(key, 0) > 1
                 or node.op in TEXTURE_READS
@@ -179,7 +179,7 @@ class _Scheduler:
                 inline = Expr(op, tuple(self.expr(a) for a in node.args), attrs, node.type, None, node.label,
                               node.loc)
                 if key in self.baked:
-                    temp = Temp(node.type, node.label if op != "call" else None, "let", self.fallback_name(node))
+                    temp = Temp(node.type, node.label, "let", self.fallback_name(node))
                     blocks.setdefault(self.home[key], []).append(Let(temp, inline, node.loc))
                     self.exprs[key] = Expr.ref(temp)
                 else:

@@ -1,0 +1,32 @@
+"""Planar mirror reflection with wave distortion, the role of three.js's ``reflector()`` in WaterMesh.
+
+The ``reflection`` texture is the image a mirrored camera rendered of the world above the water
+plane. A mirror flips left and right, so the fragment's projected screen position is mirrored
+horizontally (u -> 1 - u), as three.js's ReflectorNode does with ``screenUV.flipX()``. The wave
+normal's horizontal components offset that uv, scaled by ``strength`` and by
+``0.001 + 1 / distance`` (near ripples distort more), exactly the offset WaterMesh adds to the
+reflector's UV node. A flat normal gives zero offset. The target is trusted: a dark reflected pixel
+stays dark (there is no brightness-weighted sky fallback).
+"""
+
+from __future__ import annotations
+
+import watergraph as wg
+
+from .projection import project_to_uv
+
+
+@wg.function
+def reflection_uv(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec2:
+    """Where to read the mirror image for the surface point ``view_point`` (view space, m)."""
+    screen = project_to_uv(view_point)
+    mirrored = wg.vec2(1.0 - screen.x, screen.y)
+    distortion = world_normal.xz * (strength * (0.001 + 1.0 / wg.length(view_point)))
+    return mirrored + distortion
+
+
+@wg.function
+def planar_reflection(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec3:
+    """The mirror image's colour at the distorted, mirrored screen position."""
+    reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
+    return reflection.sample(reflection_uv(view_point, world_normal, strength)).rgb

@@ -1,0 +1,155 @@
+"""Screen-space reflection: march the reflected view ray through the depth buffer.
+
+How it works (view space, metres; screen in pixels):
+
+1. Reflect the view ray off the (wave) normal; clip the reflected segment to ``max_distance`` and
+   to just before the near plane, so both ends project in front of the camera.
+2. Project the segment's ends to pixels and march along the longer screen axis (a DDA): the
+   coarse march takes at most :data:`COARSE_STEPS` (64) taps and never more than one per pixel;
+   ``quality`` in (0, 1] sets the stride inside that cap (stride = length / (64 quality) pixels,
+   at least 1), so a ray 300 pixels long is still covered end to end.
+3. The ray's depth at each tap is interpolated perspective-correctly: view z over w and 1/w are
+   linear in screen space, never view z itself.
+4. The first tap where the ray passes behind the depth buffer is refined by
+   :data:`REFINE_STEPS` (6) bisection steps between the last miss and that tap.
+5. The candidate is confirmed by the distance from the depth-buffer point to the reflected ray,
+   against a tolerance of ``thickness`` pixels measured in view space at that depth (one pixel
+   spans ``2 |z| / (P[1][1] height)`` metres). Hits on surfaces facing away from the ray are
+   rejected: the surface's tangent inside the plane of camera and ray comes from the two refined
+   taps, so no extra depth read is needed.
+6. Confidence fades towards the screen edges and with the travelled distance; 0 is a miss.
+
+Depth reads per fragment: at most 64 + 6; colour reads: 1.
+
+The "wrong side" limitation: the depth buffer holds only what the main camera saw. A reflection of
+something the camera cannot see -- the underside of a branch over the water, the back of a box, an
+object behind the camera or off screen -- does not exist on the screen, so SSR reports a miss
+(confidence 0) where a real mirror would show it; the water composition then falls back to the
+planar reflection or a sky colour. Thin objects can also let a ray pass behind them; the thickness
+test keeps that from becoming a false hit, at the price of a miss.
+"""
+
+from __future__ import annotations
+
+import watergraph as wg
+
+from .extinction import backdrop_position
+
+COARSE_STEPS = 64
+REFINE_STEPS = 6
+
+
+@wg.function
+def project_to_pixel(view_point: wg.vec3) -> wg.vec3:
+    """(pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner."""
+    clip = wg.projection() * wg.vec4(view_point, 1.0)
+    inverse_w = 1.0 / clip.w
+    pixel = (clip.xy * inverse_w * 0.5 + 0.5) * wg.resolution()
+    return wg.vec3(pixel, inverse_w)
+
+
+@wg.function
+def ray_depth_at(fraction: wg.float, start_z_over_w: wg.float, end_z_over_w: wg.float, start_inverse_w: wg.float,
+                 end_inverse_w: wg.float) -> wg.float:
+    """View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not."""
+    z_over_w = wg.mix(start_z_over_w, end_z_over_w, fraction)
+    inverse_w = wg.mix(start_inverse_w, end_inverse_w, fraction)
+    return z_over_w / inverse_w
+
+
+@wg.function
+def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, max_distance: wg.float, quality: wg.float,
+                      thickness: wg.float, edge_fade: wg.float) -> wg.vec4:
+    """Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``."""
+    scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
+    resolution = wg.resolution()
+    view_ray = wg.normalize(view_point)
+    direction = wg.normalize(wg.reflect(view_ray, view_normal)).named("ray_direction")
+
+    # 1. clip the segment: stop 1% short of the near plane when the ray heads towards the camera.
+    near_limit = -wg.camera_near() * 1.01
+    to_near = (near_limit - view_point.z) / direction.z
+    length = wg.select(direction.z > 0.0, wg.min(max_distance, to_near), max_distance).named("ray_length")
+    end_point = view_point + direction * length
+
+    # 2. the screen-space segment and the stride along its longer axis.
+    start = project_to_pixel(view_point).named("start_pixel")
+    end = project_to_pixel(end_point).named("end_pixel")
+    delta = end.xy - start.xy
+    pixels = wg.max(wg.max(wg.abs(delta.x), wg.abs(delta.y)), 1.0).named("pixel_length")
+    stride = wg.max(pixels / (COARSE_STEPS * wg.clamp(quality, 0.05, 1.0)), 1.0)
+    step_fraction = (stride / pixels).named("step_fraction")
+    start_z_over_w = view_point.z * start.z
+    end_z_over_w = end_point.z * end.z
+
+    def sample_at(fraction: wg.Value) -> tuple[wg.Value, wg.Value, wg.Value, wg.Value]:
+        pixel = start.xy + delta * fraction
+        uv = pixel / resolution
+        ray_z = ray_depth_at(fraction, start_z_over_w, end_z_over_w, start.z, end.z)
+        scene_point = backdrop_position(uv)
+        inside = (uv.x >= 0.0) & (uv.x <= 1.0) & (uv.y >= 0.0) & (uv.y <= 1.0)
+        return uv, ray_z, scene_point, inside
+
+    # 3. coarse march: state = last miss and first crossing (fractions and depth-buffer points),
+    #    whether it crossed, whether it is finished.
+    def march(i: wg.Value, last_miss: wg.Value, crossing: wg.Value, miss_point: wg.Value, cross_point: wg.Value,
+              crossed: wg.Value, finished: wg.Value):
+        fraction = wg.min(wg.to_float(i + 1) * step_fraction, 1.0)
+        _, ray_z, scene_point, inside = sample_at(fraction)
+        behind = inside & (ray_z <= scene_point.z)
+        return (
+            wg.select(behind, last_miss, fraction),
+            fraction,
+            wg.select(behind, miss_point, scene_point),
+            scene_point,
+            behind,
+            behind | ~inside | (fraction >= 1.0),
+        )
+
+    last_miss, crossing, first_miss_point, first_cross_point, crossed, _ = wg.loop(
+        COARSE_STEPS, (0.0, 0.0, view_point, view_point, False, False), march,
+        until=lambda i, miss, cross, miss_p, cross_p, hit, done: done, name="coarse_march",
+    )
+
+    # 4. bisection between the last miss and the crossing.
+    def refine(i: wg.Value, miss: wg.Value, hit: wg.Value, miss_point: wg.Value, hit_point: wg.Value):
+        middle = (miss + hit) * 0.5
+        _, ray_z, scene_point, _ = sample_at(middle)
+        behind = ray_z <= scene_point.z
+        return (
+            wg.select(behind, miss, middle),
+            wg.select(behind, middle, hit),
+            wg.select(behind, miss_point, scene_point),
+            wg.select(behind, scene_point, hit_point),
+        )
+
+    _, hit_fraction, miss_point, hit_point = wg.loop(
+        REFINE_STEPS, (last_miss, crossing, first_miss_point, first_cross_point), refine, name="bisection"
+    )
+
+    # 5. confirm: distance to the ray within `thickness` pixels at that depth; facing the ray.
+    hit_uv = (start.xy + delta * hit_fraction) / resolution
+    pixel_size = 2.0 * wg.abs(hit_point.z) / (_focal_y() * resolution.y)
+    off_ray = wg.length(wg.cross(hit_point - view_point, direction)).named("distance_to_ray")
+    close_enough = off_ray <= thickness * pixel_size
+    plane_normal = wg.cross(direction, view_point)
+    tangent = hit_point - miss_point
+    surface_normal = wg.cross(plane_normal, tangent)
+    surface_normal = wg.select(wg.dot(surface_normal, -hit_point) < 0.0, -surface_normal, surface_normal)
+    faces_ray = wg.dot(surface_normal, direction) <= 0.0
+    confirmed = crossed & close_enough & faces_ray
+
+    # 6. fades
+    border = wg.min(wg.min(hit_uv.x, 1.0 - hit_uv.x), wg.min(hit_uv.y, 1.0 - hit_uv.y))
+    edge = wg.smoothstep(0.0, edge_fade, border)
+    travelled = wg.distance(hit_point, view_point)
+    distance_fade = 1.0 - wg.smoothstep(0.7 * max_distance, max_distance, travelled)
+    confidence = wg.select(confirmed, edge * distance_fade, 0.0).named("confidence")
+    color = scene_color.sample(hit_uv).rgb
+    return wg.vec4(color, confidence)
+
+
+def _focal_y() -> wg.Value:
+    """P[1][1] of the projection (cot(fov_y / 2)), read as column 1, row 1."""
+    column = wg.projection() * wg.vec4(0.0, 1.0, 0.0, 0.0)
+    return column.y

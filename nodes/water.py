@@ -1,0 +1,78 @@
+"""The water surface: one function wiring waves, refraction, reflection and Fresnel.
+
+Both examples call :func:`water_surface`; they differ only in ``reflection``:
+
+* ``"planar"``: the mirrored-camera target (:mod:`.reflector`);
+* ``"ssr"``: screen-space reflection (:mod:`.ssr`), falling back to ``sky_color`` where it misses;
+* ``"ssr+planar"``: screen-space reflection, falling back to the planar reflection.
+
+Refraction (:mod:`.extinction`) and Fresnel (:mod:`.fresnel`) are shared. The surface comes from
+the ``view_position`` / ``view_normal`` builtins (a water mesh's varyings; a G-buffer in a
+full-screen pass, where a zero normal marks "no water here" and the scene shows through).
+"""
+
+from __future__ import annotations
+
+import watergraph as wg
+
+from .extinction import PURE_WATER_ABSORPTION, refraction
+from .fresnel import WATER_IOR, f0_from_ior, fresnel_schlick
+from .projection import project_to_uv, view_to_world_point, world_to_view_direction
+from .reflector import planar_reflection
+from .ssr import screen_reflection
+from .waves import wave_normal
+
+REFLECTION_MODES = ("planar", "ssr", "ssr+planar")
+
+
+def water_surface(reflection: str = "planar") -> wg.Value:
+    """The colour (rgb) of the water at this fragment, with its uniforms declared on first use."""
+    if reflection not in REFLECTION_MODES:
+        raise wg.WatergraphError("unknown reflection mode", expected=", ".join(REFLECTION_MODES), found=reflection)
+    wave_amplitude = wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the analytic wave train",
+                                range=(0.0, 4.0))
+    distortion = wg.uniform("distortion_strength", wg.float, 0.35, doc="reflection uv offset per unit normal.xz",
+                            range=(0.0, 2.0))
+    refraction_offset = wg.uniform("refraction_offset", wg.float, 0.03, doc="refraction uv offset per normal.xz",
+                                   range=(0.0, 0.2))
+    sigma = wg.uniform("extinction", wg.vec3, PURE_WATER_ABSORPTION, doc="absorption per channel, 1/m")
+    fog = wg.uniform("fog_color", wg.vec3, (0.02, 0.09, 0.11), doc="in-scattered water colour")
+    ior = wg.uniform("ior", wg.float, WATER_IOR, doc="index of refraction of the water", range=(1.0, 2.0))
+
+    surface = wg.view_position()
+    world_point = view_to_world_point(surface).named("world_point")
+    world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
+    view_normal = world_to_view_direction(world_normal).named("normal")
+
+    refracted = refraction(surface, world_normal, refraction_offset, sigma, fog).named("refracted")
+    if reflection == "planar":
+        reflected = planar_reflection(surface, world_normal, distortion)
+    else:
+        quality = wg.uniform("ssr_quality", wg.float, 1.0, doc="SSR stride control inside the 64-step cap",
+                             range=(0.1, 1.0))
+        max_distance = wg.uniform("ssr_max_distance", wg.float, 30.0, doc="longest reflected ray, m",
+                                  range=(1.0, 100.0))
+        thickness = wg.uniform("ssr_thickness", wg.float, 3.0, doc="hit tolerance, pixels", range=(0.5, 16.0))
+        traced = screen_reflection(surface, view_normal, max_distance, quality, thickness, 0.05).named("ssr")
+        if reflection == "ssr":
+            sky = wg.uniform("sky_color", wg.vec3, (0.52, 0.68, 0.86), doc="fallback where SSR misses")
+            fallback = sky
+        else:
+            fallback = planar_reflection(surface, world_normal, distortion)
+        reflected = wg.mix(fallback, traced.rgb, traced.a)
+    reflected = reflected.named("reflected")
+    cos_theta = wg.dot(-wg.normalize(surface), view_normal)
+    fresnel = fresnel_schlick(cos_theta, f0_from_ior(ior)).named("fresnel")
+    return wg.mix(refracted, reflected, fresnel)
+
+
+def water_or_scene(reflection: str = "planar") -> wg.Value:
+    """The water where the surface builtins say there is water, else the scene itself."""
+    water = water_surface(reflection)
+    scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
+    covered = wg.length(wg.view_normal()) > 0.5
+    backdrop = scene_color.sample(wg.screen_uv()).rgb
+    return wg.vec4(wg.select(covered, water, backdrop), 1.0)
+
+
+__all__ = ["REFLECTION_MODES", "project_to_uv", "water_or_scene", "water_surface"]

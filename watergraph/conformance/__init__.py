@@ -1,0 +1,1 @@
+"""Conformance: metrics, reports and the pytest plugin."""

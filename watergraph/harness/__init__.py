@@ -1,0 +1,1 @@
+"""Render harnesses: fixtures, and one renderer per backend behind :func:`watergraph.harness.render`."""
