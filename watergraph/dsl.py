@@ -304,8 +304,13 @@ def _check_scope(values: Sequence[Value], op: str) -> _Scope | None:
 
 
 def _new_node(op: str, args: tuple[Node, ...], attrs: tuple[Any, ...], type_: Type) -> Node:
+    return _counted(Node(op, args, attrs, type_, None, user_location()))
+
+
+def _counted(node: Node) -> Node:
+    """Every traced node passes here, so dead-code elimination can report what it dropped."""
     _node_counter[0] += 1
-    return Node(op, args, attrs, type_, None, user_location())
+    return node
 
 
 def _make(op: str, values: Sequence[Value], attrs: tuple[Any, ...] = ()) -> Value:
@@ -799,7 +804,8 @@ def uniform(
     default_components = _components_for(np.asarray(default, dtype=np.float64).T.reshape(-1), value_type) \
         if value_type.kind == "matrix" else _components_for(default, value_type)
     value_range = None if range is None else (float(range[0]), float(range[1]))
-    node = Node("uniform", (), (name, default_components, str(doc), value_range), value_type, name, user_location())
+    node = _counted(Node("uniform", (), (name, default_components, str(doc), value_range), value_type, name,
+                         user_location()))
     return _register_input(name, node, "uniform")
 
 
@@ -813,7 +819,7 @@ def texture(name: str, kind: Any = "color", *, doc: str = "") -> TextureValue:
     else:
         raise InputError("unknown texture kind", location=user_location(), expected="'color' or 'depth'",
                          found=repr(kind))
-    node = Node("texture", (), (name, str(doc)), texture_type, name, user_location())
+    node = _counted(Node("texture", (), (name, str(doc)), texture_type, name, user_location()))
     value = _register_input(name, node, "texture")
     assert isinstance(value, TextureValue)
     return value
@@ -823,7 +829,7 @@ def builtin(name: str) -> Value:
     """A renderer-provided input, by name (see :data:`BUILTINS`)."""
     if name not in BUILTINS:
         raise InputError("unknown builtin", location=user_location(), expected=", ".join(BUILTINS), found=repr(name))
-    node = Node("builtin", (), (name,), BUILTINS[name], name, user_location())
+    node = _counted(Node("builtin", (), (name,), BUILTINS[name], name, user_location()))
     return Value(node, None)
 
 
@@ -935,7 +941,7 @@ class ShaderFunction:
         names, param_types, return_type = self._signature()
         scope = _Scope("function", _current_scope(), self.name)
         params = tuple(
-            Node("param", (), (index, pname), ptype, pname, self.loc)
+            _counted(Node("param", (), (index, pname), ptype, pname, self.loc))
             for index, (pname, ptype) in enumerate(zip(names, param_types, strict=True))
         )
         _tracing_functions.append(self)
@@ -1048,9 +1054,9 @@ def loop(
     _check_scope(initial, "loop")
     loop_id = next(_loop_ids)
     scope = _Scope("loop", outer, name)
-    index = Node("loop_index", (), (loop_id,), t.INT, "i", location)
+    index = _counted(Node("loop_index", (), (loop_id,), t.INT, "i", location))
     states = tuple(
-        Node("loop_state", (), (loop_id, k), v.type, labels[k], location) for k, v in enumerate(initial)
+        _counted(Node("loop_state", (), (loop_id, k), v.type, labels[k], location)) for k, v in enumerate(initial)
     )
     _scopes.append(scope)
     try:
@@ -1078,9 +1084,10 @@ def loop(
     finally:
         _scopes.pop()
     loop_body = LoopBody(loop_id, index, states, tuple(v.node for v in next_nodes), stop_node, tuple(labels))
-    loop_node = Node("loop", tuple(v.node for v in initial), (count, loop_body), t.LOOP, name, location)
+    loop_node = _counted(Node("loop", tuple(v.node for v in initial), (count, loop_body), t.LOOP, name, location))
     outputs = tuple(
-        Value(Node("loop_out", (loop_node,), (k,), s.type, labels[k], location), outer) for k, s in enumerate(states)
+        Value(_counted(Node("loop_out", (loop_node,), (k,), s.type, labels[k], location)), outer)
+        for k, s in enumerate(states)
     )
     return outputs[0] if single else outputs
 

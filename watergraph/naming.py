@@ -56,7 +56,7 @@ viewportSharedTexture viewportDepthTexture screenUV screenCoordinate screenSize 
 cameraNear cameraFar cameraProjectionMatrix cameraProjectionMatrixInverse cameraViewMatrix cameraWorldMatrix
 cameraPosition getViewPosition convertToTexture uniforms colorNode
 """
-_WATERGRAPH = "wg color result state"
+_WATERGRAPH = "wg"
 
 RESERVED_WORDS: frozenset[str] = frozenset((_GLSL + _WGSL + _JAVASCRIPT + _TSL + _WATERGRAPH).split())
 

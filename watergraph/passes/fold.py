@@ -36,7 +36,10 @@ def fold_node(node: Node) -> Node:
         indices = node.attrs[0]
         if source.op == "swizzle":
             inner = source.attrs[0]
-            return Node("swizzle", source.args, (tuple(inner[i] for i in indices),), node.type, node.label, node.loc)
+            source, indices = source.args[0], tuple(inner[i] for i in indices)
+            if source.type == node.type and indices == tuple(range(source.type.size)):
+                return source
+            return Node("swizzle", (source,), (indices,), node.type, node.label, node.loc)
         if source.type == node.type and indices == tuple(range(source.type.size)):
             return source
     elif op == "select" and args[0].op == "const":

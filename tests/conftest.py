@@ -1,0 +1,37 @@
+"""Shared test helpers: backend availability (fails under CI=true, skips with the reason outside)."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any
+
+import pytest
+
+from watergraph.errors import BackendUnavailable
+
+IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+
+
+def need(probe: Callable[[], Any], what: str) -> Any:
+    """Run ``probe``; if the backend is missing, fail in CI (it must be installed) or skip locally."""
+    try:
+        return probe()
+    except BackendUnavailable as error:
+        if IN_CI:
+            pytest.fail(f"{what} is required under CI=true: {error}")
+        pytest.skip(f"{what} unavailable (outside CI): {error}")  # CI never reaches this line
+
+
+@pytest.fixture(scope="session")
+def gl_context() -> Any:
+    from watergraph.backends.validate import gl_context as make
+
+    return need(make, "OpenGL through EGL")
+
+
+@pytest.fixture(scope="session")
+def wgpu_device() -> Any:
+    from watergraph.backends.validate import wgpu_device as make
+
+    return need(make, "wgpu (Vulkan)")

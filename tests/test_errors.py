@@ -1,0 +1,289 @@
+"""Bad input: each case asserts the error class and what the message names (node, label, file and
+line, expected, found). None may leak a raw traceback from inside the compiler."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import watergraph as wg
+from watergraph import errors
+from watergraph.serialize import dumps, loads
+
+THIS_FILE = "tests/test_errors.py"
+
+
+def trace(fn):
+    return wg.trace_graph(fn)
+
+
+def line_of(marker: str) -> int:
+    for number, text in enumerate(open(__file__).read().splitlines(), 1):
+        if marker in text and "line_of(" not in text:
+            return number
+    raise AssertionError(marker)
+
+
+def check(error: Exception, *fragments: str) -> None:
+    text = str(error)
+    for fragment in fragments:
+        assert fragment in text, f"{fragment!r} not in:\n{text}"
+
+
+def test_01_vector_size_mismatch_names_both_types_and_the_line():
+    def body():
+        a = wg.vec3(1.0, 2.0, 3.0).named("albedo")
+        return a + wg.vec2(0.0, 1.0)  # MARK-01
+
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(body)
+    check(info.value, "type mismatch in add", "'add' node", f"{THIS_FILE}:{line_of('MARK-01')}",
+          "found:    vec3 'albedo', vec2", "expected:")
+
+
+def test_02_int_plus_float_between_graph_values():
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(lambda: wg.vec3(wg.to_float(wg.to_int(wg.screen_uv().x) + wg.screen_uv().y)))
+    check(info.value, "type mismatch in add", "int, float")
+
+
+def test_03_python_float_where_int_is_expected():
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(lambda: wg.vec3(wg.to_float(wg.to_int(wg.screen_uv().x) + 0.5)))
+    check(info.value, "Python float where an int is expected", "found:    0.5")
+
+
+def test_04_swizzle_past_the_end():
+    with pytest.raises(errors.SwizzleError) as info:
+        trace(lambda: wg.vec2(1.0, 2.0).xyz)  # MARK-04
+    check(info.value, "reads past the end of a vec2", "components among 'xy'", f"{THIS_FILE}:{line_of('MARK-04')}")
+
+
+def test_05_swizzle_mixing_sets():
+    with pytest.raises(errors.SwizzleError) as info:
+        trace(lambda: wg.vec4(0.0, 0.0, 0.0, 0.0).xyba)
+    check(info.value, "bad swizzle '.xyba'", "a mix of xyzw and rgba")
+
+
+def test_06_swizzle_on_a_scalar():
+    with pytest.raises(errors.SwizzleError) as info:
+        trace(lambda: wg.screen_uv().x.x)
+    check(info.value, "'.x' on a float", "expected: a vector")
+
+
+def test_07_wrong_arity_of_a_function_call():
+    @wg.function
+    def twice(x: wg.float) -> wg.float:
+        return x * 2.0
+
+    with pytest.raises(errors.ArityError) as info:
+        trace(lambda: wg.vec3(twice(1.0, 2.0)))
+    check(info.value, "function 'twice' called with the wrong number of arguments", "expected: 1", "found:    2")
+
+
+def test_08_wrong_argument_type_of_a_function():
+    @wg.function
+    def shade(color: wg.vec3) -> wg.vec3:
+        return color
+
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(lambda: shade(wg.screen_uv()))
+    check(info.value, "argument 'color' of function 'shade' has the wrong type", "expected: vec3", "found:    vec2")
+
+
+def test_09_non_constant_loop_bound():
+    def body():
+        n = wg.to_int(wg.screen_uv().x * 10.0)
+        return wg.vec3(wg.loop(n, 0.0, lambda i, s: s + 1.0))  # MARK-09
+
+    with pytest.raises(errors.LoopError) as info:
+        trace(body)
+    check(info.value, "loop bound is not a compile-time constant", "a graph value (int)",
+          f"{THIS_FILE}:{line_of('MARK-09')}")
+
+
+def test_10_loop_state_changes_type():
+    with pytest.raises(errors.LoopError) as info:
+        trace(lambda: wg.vec3(wg.loop(4, 0.0, lambda i, s: wg.vec2(s, s)).x))
+    check(info.value, "loop state 's' changes type", "expected: float", "found:    vec2")
+
+
+def test_11_recursion_in_a_function():
+    @wg.function
+    def forever(x: wg.float) -> wg.float:
+        return forever(x) + 1.0
+
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: wg.vec3(forever(1.0)))
+    check(info.value, "recursion in function 'forever'", "forever -> forever")
+
+
+def test_12_function_capturing_an_outer_value():
+    def body():
+        outer = (wg.screen_uv().x * 2.0).named("outer")
+
+        @wg.function
+        def leak(x: wg.float) -> wg.float:
+            return x + outer
+
+        return wg.vec3(leak(1.0))
+
+    with pytest.raises(errors.FunctionError) as info:
+        trace(body)
+    check(info.value, "function 'leak' uses a value traced outside it", "'outer'", "pass the value in as a parameter")
+
+
+def test_13_function_without_annotations():
+    @wg.function
+    def bare(x):
+        return x
+
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: wg.vec3(bare(1.0)))
+    check(info.value, "parameter 'x' of function 'bare' has no type annotation")
+
+
+def test_14_function_returning_the_wrong_type():
+    @wg.function
+    def lies(x: wg.float) -> wg.vec3:
+        return x
+
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: lies(1.0))
+    check(info.value, "function 'lies' returns the wrong type", "expected: vec3", "found:    float")
+
+
+def test_15_python_truth_value_of_a_graph_value():
+    def body():
+        if wg.screen_uv().x > 0.5:  # MARK-15
+            return wg.vec3(1.0)
+        return wg.vec3(0.0)
+
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(body)
+    check(info.value, "no Python truth value", "wg.select", f"{THIS_FILE}:{line_of('MARK-15')}")
+
+
+def test_16_vector_comparison():
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(lambda: wg.vec3(wg.to_float(wg.screen_uv() < wg.vec2(0.5, 0.5))))
+    check(info.value, "type mismatch in lt", "compare vectors with step()")
+
+
+def test_17_unknown_builtin_and_bad_uniform_name():
+    with pytest.raises(errors.InputError) as info:
+        trace(lambda: wg.vec3(wg.builtin("sun_direction").x))
+    check(info.value, "unknown builtin", "found:    'sun_direction'")
+    with pytest.raises(errors.InputError) as info:
+        trace(lambda: wg.vec3(wg.uniform("2fast", wg.float, 0.0)))
+    check(info.value, "bad uniform name", "'2fast'")
+    with pytest.raises(errors.InputError) as info:
+        trace(lambda: wg.vec3(wg.uniform("texture", wg.float, 0.0)))
+    check(info.value, "reserved word", "'texture'")
+
+
+def test_18_uniform_declared_twice_differently():
+    def body():
+        a = wg.uniform("strength", wg.float, 0.5)
+        b = wg.uniform("strength", wg.float, 0.7)
+        return wg.vec3(a + b)
+
+    with pytest.raises(errors.InputError) as info:
+        trace(body)
+    check(info.value, "input 'strength' is declared twice with different settings")
+
+
+def test_19_graph_returning_a_matrix():
+    with pytest.raises(errors.GraphTypeError) as info:
+        trace(lambda: wg.projection())
+    check(info.value, "returns a mat4", "float, vec2, vec3 or vec4")
+
+
+def test_20_value_from_a_loop_body_used_outside():
+    leaked = {}
+
+    def body():
+        def step(i, s):
+            leaked["inner"] = (s * 2.0).named("doubled")
+            return s + 1.0
+
+        wg.loop(3, 0.0, step)
+        return wg.vec3(leaked["inner"])
+
+    with pytest.raises(errors.LoopError) as info:
+        trace(body)
+    check(info.value, "computed inside a loop body is used outside the loop", "'doubled'")
+
+
+def test_21_bad_json():
+    with pytest.raises(errors.SerializationError) as info:
+        loads("{ not json", "broken.json")
+    check(info.value, "graph file broken.json is not valid JSON", "broken.json:1:3")
+
+
+def _ramp_json() -> dict:
+    return json.loads(dumps(trace(lambda: wg.vec3(wg.screen_uv().x * 2.0))))
+
+
+def test_22_json_unknown_op_and_dangling_reference():
+    data = _ramp_json()
+    data["nodes"][1]["op"] = "teleport"
+    with pytest.raises(errors.GraphStructureError) as info:
+        loads(json.dumps(data), "g.json")
+    check(info.value, "unknown op (node #1 in g.json)", "'teleport'")
+    data = _ramp_json()
+    data["nodes"][-1]["args"][0] = 999
+    with pytest.raises(errors.GraphStructureError) as info:
+        loads(json.dumps(data), "g.json")
+    check(info.value, "dangling reference in args", "999")
+
+
+def test_23_json_cycle_prints_the_cycle():
+    data = _ramp_json()
+    mul = next(n for n in data["nodes"] if n["op"] == "mul")
+    swizzle = next(n for n in data["nodes"] if n["op"] == "swizzle")
+    swizzle["args"] = [mul["id"]]
+    swizzle["label"] = "loopy"
+    with pytest.raises(errors.GraphStructureError) as info:
+        loads(json.dumps(data), "g.json")
+    check(info.value, "cycle in graph file g.json", f"#{swizzle['id']} swizzle 'loopy' -> #{mul['id']} mul", "->")
+
+
+def test_24_json_loop_without_bound_and_wrong_type():
+    graph = trace(lambda: wg.vec3(wg.loop(4, 0.0, lambda i, s: s + 1.0)))
+    data = json.loads(dumps(graph))
+    next(n for n in data["nodes"] if n["op"] == "loop")["attrs"]["count"] = None
+    with pytest.raises(errors.LoopError) as info:
+        loads(json.dumps(data), "g.json")
+    check(info.value, "loop without a constant bound", "attrs.count")
+    data = _ramp_json()
+    next(n for n in data["nodes"] if n["op"] == "mul")["type"] = "vec2"
+    with pytest.raises(errors.GraphTypeError) as info:
+        loads(json.dumps(data))
+    check(info.value, "mul node has the wrong recorded type", "expected: float", "found:    vec2")
+
+
+def test_25_json_too_deep_is_refused_quickly():
+    with pytest.raises(errors.SerializationError) as info:
+        loads("[" * 100_000 + "]" * 100_000)
+    check(info.value, "nested too deeply")
+
+
+def test_26_non_finite_constant_cannot_be_emitted():
+    from watergraph.backends.glsl import emit_glsl
+
+    graph = trace(lambda: wg.vec3(wg.screen_uv().x * float("inf")))  # MARK-26
+    with pytest.raises(errors.TargetError) as info:
+        emit_glsl(wg.compile_graph(graph))
+    check(info.value, "non-finite constant", "glsl", f"{THIS_FILE}:{line_of('MARK-26')}")
+
+
+def test_27_evaluate_with_unknown_or_missing_inputs():
+    graph = trace(lambda: wg.texture("scene_color").sample(wg.screen_uv()).rgb)
+    with pytest.raises(errors.InputError) as info:
+        wg.evaluate(graph, {}, (4, 4))
+    check(info.value, "texture 'scene_color' was not given")
+    with pytest.raises(errors.InputError) as info:
+        wg.evaluate(graph, {"scene_colour": 1.0}, (4, 4))
+    check(info.value, "unknown input(s)", "scene_colour")
