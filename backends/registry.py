@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -37,8 +38,14 @@ def emit_all(program: Program, targets: list[str] | None = None) -> dict[str, st
     return {name: TARGETS[name].emit(program) for name in (targets or list(TARGETS))}
 
 
+def file_stem(graph_name: str) -> str:
+    """A graph name as a file name: letters, digits, '_' and '-' only (no path tricks)."""
+    stem = re.sub(r"[^A-Za-z0-9_-]+", "_", graph_name).strip("_-")
+    return stem or "graph"
+
+
 def output_path(out_dir: str, graph_name: str, target: str) -> str:
-    return os.path.join(out_dir, graph_name + TARGETS[target].suffix)
+    return os.path.join(out_dir, file_stem(graph_name) + TARGETS[target].suffix)
 
 
 def compile_to_files(graph: Graph, target: str, out_dir: str) -> list[str]:

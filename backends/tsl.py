@@ -287,7 +287,7 @@ class TslEmitter:
             imports=sorted(self.imports),
             three_version=THREE_VERSION,
             factory=factory_name(program.name),
-            graph_name=program.name,
+            graph_name=comment_text(program.name),
             params=params,
             required=required,
             uniforms=uniforms,

@@ -35,3 +35,12 @@ def wgpu_device() -> Any:
     from watergraph.backends.validate import wgpu_device as make
 
     return need(make, "wgpu (Vulkan)")
+
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
+os.chdir(ROOT)  # source locations in emitted headers are relative to the repository root
+
+
+def pytest_addoption(parser: Any) -> None:
+    parser.addoption("--update-snapshots", action="store_true", default=False,
+                     help="rewrite tests/snapshots from the current emitters (review the git diff!)")

@@ -74,7 +74,9 @@ def sanitize(label: str | None, fallback: str = "value") -> str:
         text = fallback
     if text[0].isdigit():
         text = "v" + text
-    if text in RESERVED_WORDS or text.startswith(("gl_", "wg_")):
+    if text.startswith(("gl_", "wg_")):
+        text = "v_" + text
+    if text in RESERVED_WORDS:
         text = text + "_"
     return text
 

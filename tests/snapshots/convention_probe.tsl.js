@@ -1,0 +1,33 @@
+// watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:120
+// target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
+// screen_uv in red/green, and a sample of the gradient texture at the same uv in blue/alpha.
+
+import { Const, Fn, oneMinus, screenUV, vec2, vec4 } from 'three/tsl';
+
+/** The three.js release this module was generated for and tested against. */
+export const THREE_VERSION = '0.187.0';
+
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
+const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+
+/**
+ * Builds the 'convention_probe' graph. Every input defaults to the matching three.js node; pass your
+ * own nodes to override them. Returns the colour node and the uniforms (drive them with `.value`).
+ */
+export function createConventionProbe( {
+	gradient = null,  // color texture node
+	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
+} = {} ) {
+
+	if ( gradient === null ) throw new Error( 'createConventionProbe: the texture node `gradient` is required' );
+
+	const uniforms = {
+	};
+
+	const colorNode = Fn( () => {
+		const gradient_texel = Const( gradient.sample( wgTextureUv( screenUv ) ), 'gradient_texel' );
+		return vec4( screenUv.x, screenUv.y, gradient_texel.x, gradient_texel.y );
+	} )();
+
+	return { colorNode, uniforms };
+}

@@ -1,0 +1,141 @@
+// watergraph 0.1.0: graph 'mirror_lake' from examples/mirror_lake.py:17
+// target: wgsl. Generated code: edit the Python graph, not this file.
+// Planar-mirror water over the standard scene.
+
+struct Uniforms {
+    wg_inverse_projection: mat4x4f,  // offset 0
+    wg_inverse_view: mat4x4f,  // offset 64
+    wg_projection: mat4x4f,  // offset 128
+    wg_resolution: vec2f,  // offset 192
+    wg_time: f32,  // offset 200
+    wg_view: mat4x4f,  // offset 208
+    distortion_strength: f32,  // offset 272; reflection uv offset per unit normal.xz; range 0..2
+    extinction: vec3f,  // offset 288; absorption per channel, 1/m
+    fog_color: vec3f,  // offset 304; in-scattered water colour
+    ior: f32,  // offset 316; index of refraction of the water; range 1..2
+    refraction_offset: f32,  // offset 320; refraction uv offset per normal.xz; range 0..0.2
+    wave_amplitude: f32,  // offset 324; scale of the analytic wave train; range 0..4
+}  // 336 bytes
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+@group(0) @binding(1) var reflection: texture_2d<f32>;  // colour texture, filterable
+@group(0) @binding(2) var reflection_sampler: sampler;  // linear, clamp-to-edge
+@group(0) @binding(3) var scene_color: texture_2d<f32>;  // colour texture, filterable
+@group(0) @binding(4) var scene_color_sampler: sampler;  // linear, clamp-to-edge
+@group(0) @binding(5) var scene_depth: texture_2d<f32>;  // depth as r32float, read with textureLoad
+@group(0) @binding(6) var wg_view_position_map: texture_2d<f32>;  // G-buffer: view_position per pixel (rgba32float, xyz)
+@group(0) @binding(7) var wg_view_normal_map: texture_2d<f32>;  // G-buffer: view_normal per pixel (rgba32float, xyz)
+
+// Per-pixel builtins, set first thing in the fragment entry point so functions can read them.
+var<private> wg_screen_uv: vec2f;
+var<private> wg_view_normal: vec3f;
+var<private> wg_view_position: vec3f;
+
+// Depth is read at the nearest texel, clamped to the edge (never filtered).
+fn wg_depth_at(depth_map: texture_2d<f32>, uv: vec2f) -> f32 {
+    let size = vec2i(textureDimensions(depth_map));
+    let texel = clamp(vec2i(floor(uv * vec2f(size))), vec2i(0), size - 1);
+    return textureLoad(depth_map, vec2i(texel.x, size.y - 1 - texel.y), 0).x;
+}
+
+// screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
+fn wg_texture_uv(uv: vec2f) -> vec2f {
+    return vec2f(uv.x, 1.0 - uv.y);
+}
+
+// WebGPU clip space: NDC z = depth (the depth range convention lives here).
+fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec3f {
+    let clip = vec4f(uv * 2.0 - 1.0, depth, 1.0);
+    let view = inverse_projection * clip;
+    return view.xyz / view.w;
+}
+
+// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
+fn view_to_world_point(view_point: vec3f) -> vec3f {
+    return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
+}
+
+// wave_normal (defined at nodes/waves.py:47): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
+    let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_)) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3)) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6)) + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1));
+    return normalize(vec3f(-tmp.x, 1.0, -tmp.y));
+}
+
+// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
+fn project_to_uv(view_point: vec3f) -> vec2f {
+    let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
+    return tmp.xy / tmp.w * 0.5 + 0.5;
+}
+
+// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
+fn backdrop_position(uv: vec2f) -> vec3f {
+    let scene_depth_texel: f32 = wg_depth_at(scene_depth, uv);
+    return wg_view_from_depth(uv, scene_depth_texel, u.wg_inverse_projection);
+}
+
+// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+fn transmittance(path_length: f32, sigma: vec3f) -> vec3f {
+    return exp(-sigma * path_length);
+}
+
+// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigma: vec3f, fog_color_2: vec3f) -> vec3f {
+    let project_to_uv_out: vec2f = project_to_uv(view_point);
+    let tmp: vec2f = project_to_uv_out + world_normal.xz * offset_strength;
+    let choice: vec2f = select(project_to_uv_out, tmp, backdrop_position(tmp).z < view_point.z);
+    let scene_depth_texel: f32 = wg_depth_at(scene_depth, choice);
+    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(choice), 0.0);
+    let tmp_2: vec3f = scene_color_texel.xyz;
+    let transmittance_out: vec3f = transmittance(distance(wg_view_from_depth(choice, scene_depth_texel, u.wg_inverse_projection), view_point), sigma);
+    return select(tmp_2 * transmittance_out + fog_color_2 * (1.0 - transmittance_out), tmp_2, scene_depth_texel >= 1.0);
+}
+
+// reflection_uv (defined at nodes/reflector.py:19): Where to read the mirror image for the surface point ``view_point`` (view space, m).
+fn reflection_uv(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec2f {
+    let project_to_uv_out: vec2f = project_to_uv(view_point);
+    return vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal.xz * (strength * (0.001 + 1.0 / length(view_point)));
+}
+
+// planar_reflection (defined at nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
+fn planar_reflection(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec3f {
+    let reflection_texel: vec4f = textureSampleLevel(reflection, reflection_sampler, wg_texture_uv(reflection_uv(view_point, world_normal, strength)), 0.0);
+    return reflection_texel.xyz;
+}
+
+// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+fn world_to_view_direction(direction: vec3f) -> vec3f {
+    return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
+}
+
+// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
+fn f0_from_ior(ior_2: f32) -> f32 {
+    let tmp: f32 = (ior_2 - 1.0) / (ior_2 + 1.0);
+    return tmp * tmp;
+}
+
+// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water.
+fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
+    return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
+}
+
+// A full-screen triangle, so the module renders on its own.
+@vertex
+fn wg_vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4f {
+    let corner = vec2f(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
+    wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
+    wg_view_normal = textureLoad(wg_view_normal_map, vec2i(floor(wg_position.xy)), 0).xyz;
+    wg_view_position = textureLoad(wg_view_position_map, vec2i(floor(wg_position.xy)), 0).xyz;
+    let world_point: vec3f = view_to_world_point(wg_view_position);
+    let world_normal: vec3f = wave_normal(world_point.xz, u.wg_time, u.wave_amplitude);
+    let refracted: vec3f = refraction(wg_view_position, world_normal, u.refraction_offset, u.extinction, u.fog_color);
+    let reflected: vec3f = planar_reflection(wg_view_position, world_normal, u.distortion_strength);
+    let normal: vec3f = world_to_view_direction(world_normal);
+    let fresnel: f32 = fresnel_schlick(dot(-normalize(wg_view_position), normal), f0_from_ior(u.ior));
+    let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
+    return vec4f(select(scene_color_texel.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
+}

@@ -1,0 +1,148 @@
+"""Emitters: op coverage, snapshots, real compilers, sanitised identifiers, target errors."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import watergraph as wg
+from watergraph.backends.numpy_reference import _Frame
+from watergraph.backends.registry import TARGETS, emit_all, output_path
+from watergraph.backends.validate import validate_files
+from watergraph.ops import OPS
+
+from .conftest import ROOT, need
+from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
+
+sys.path.insert(0, str(ROOT / "examples"))
+import mirror_lake  # noqa: E402
+import ssr_pond  # noqa: E402
+
+SNAPSHOTS = ROOT / "tests" / "snapshots"
+EXAMPLES = [mirror_lake.mirror_lake, ssr_pond.ssr_pond]
+SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe]
+
+
+@pytest.mark.parametrize("target", sorted(TARGETS))
+def test_every_op_has_an_implementation_in_every_backend(target):
+    missing = sorted(set(OPS) - TARGETS[target].emitter.implemented_ops())
+    assert missing == [], f"{target} lacks {missing}"
+
+
+def test_every_op_has_numpy_semantics():
+    handled_by_evaluator = {"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop",
+                            "loop_out", "call", "sample", "sample_level", "load", "texture_size", "view_from_depth"}
+    assert all(hasattr(_Frame, name) for name in ("sample", "load", "loop", "call"))
+    missing = sorted(name for name, spec in OPS.items() if spec.numpy is None and name not in handled_by_evaluator)
+    assert missing == []
+
+
+@pytest.mark.parametrize("graph", SNAPSHOT_GRAPHS, ids=lambda g: g.name)
+def test_emitted_code_matches_the_snapshots(graph, request):
+    texts = emit_all(wg.compile_graph(graph))
+    update = request.config.getoption("--update-snapshots") or os.environ.get("WATERGRAPH_UPDATE_SNAPSHOTS") == "1"
+    for target, text in texts.items():
+        path = Path(output_path(str(SNAPSHOTS), graph.name, target))
+        if update:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+        assert path.exists(), f"no snapshot {path}; run pytest --update-snapshots and review the diff"
+        assert path.read_text() == text, f"{path} differs: run pytest --update-snapshots and review git diff"
+
+
+def test_snapshots_are_accepted_by_the_real_compilers(gl_context, wgpu_device):
+    paths = sorted(str(p) for p in SNAPSHOTS.iterdir() if p.name.endswith((".frag", ".wgsl", ".tsl.js")))
+    assert len(paths) == 4 * len(SNAPSHOT_GRAPHS)
+    results = need(lambda: validate_files(paths), "the shader validators")
+    failures = [f"{r.validator} {r.path}: {r.message}" for r in results if not r.ok]
+    assert failures == []
+    assert {r.validator for r in results} == {"glslang", "moderngl", "naga", "node-three"}
+
+
+def test_every_op_family_compiles_on_every_target(tmp_path, gl_context, wgpu_device):
+    paths = []
+    for graph in OP_FAMILY_GRAPHS:
+        for target, text in emit_all(wg.compile_graph(graph)).items():
+            path = Path(output_path(str(tmp_path), graph.name, target))
+            path.write_text(text)
+            paths.append(str(path))
+    results = need(lambda: validate_files(paths), "the shader validators")
+    failures = [f"{r.validator} {r.path}: {r.message}" for r in results if not r.ok]
+    assert failures == []
+    assert len(results) == 5 * len(OP_FAMILY_GRAPHS)  # glslang x2, moderngl, naga, node
+
+
+NASTY_LABELS = [
+    'quote"d', "it's", "line\nbreak", "*/ int evil; /*", "</script><script>alert(1)</script>",
+    "`${alert(1)}`", "caf\u00e9 \u2615 \u6c34", "return", "texture", "gl_Position", "__proto__", "fn", "let",
+    "1st", "", "\\", "'); alert(1); ('",
+]
+
+
+def nasty_graph():
+    @wg.function(name="we\"ird */ fn\nname")
+    def helper(x: wg.float) -> wg.float:
+        return x * 2.0
+
+    def body():
+        uv = wg.screen_uv()
+        total = wg.constant(0.0)
+        for index, label in enumerate(NASTY_LABELS or ["x"]):
+            value = (uv.x * float(index + 1)).named(label or "empty")
+            total = total + value * value
+        looped = wg.loop(3, total, lambda i, s: s * 0.5, name="loop */ `x`")
+        return wg.vec3(helper(looped))
+
+    return wg.trace_graph(body, name="evil</script>`graph`")
+
+
+def test_labels_are_sanitised_for_every_target(tmp_path, gl_context, wgpu_device):
+    graph = nasty_graph()
+    texts = emit_all(wg.compile_graph(graph))
+    paths = []
+    for target, text in texts.items():
+        for payload in ("alert(1)", "</script>", "int evil", "\u00e9", "\u2615", "${"):
+            assert payload not in text, f"{payload!r} leaked into {target}"
+        path = Path(output_path(str(tmp_path), graph.name, target))
+        assert path.name.startswith("evil_script_graph")
+        path.write_text(text)
+        paths.append(str(path))
+    results = need(lambda: validate_files(paths), "the shader validators")
+    assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []
+    tsl = texts["tsl"]
+    check = subprocess.run(["node", "--check", "--input-type=module"], input=tsl, capture_output=True, text=True)
+    assert check.returncode == 0, check.stderr
+    # No statement was smuggled in: the module's top level is imports, helper consts and exports only.
+    top_level = [line for line in tsl.splitlines() if line and not line[0].isspace()
+                 and not line.startswith(("//", "/**", " *", "}"))]
+    assert top_level and all(line.startswith(("import {", "export const", "export function", "const wg"))
+                             for line in top_level), top_level
+
+
+def test_compile_writes_every_target_atomically(tmp_path):
+    from watergraph.backends.registry import compile_to_files
+
+    paths = compile_to_files(mirror_lake.mirror_lake, "all", str(tmp_path))
+    assert sorted(Path(p).name for p in paths) == sorted(
+        ["mirror_lake.frag", "mirror_lake.es.frag", "mirror_lake.wgsl", "mirror_lake.tsl.js"])
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".wg-")]
+
+
+def test_every_emitted_file_names_its_origin():
+    for graph in EXAMPLES:
+        for target, text in emit_all(wg.compile_graph(graph)).items():
+            assert f"graph '{graph.name}' from examples/{graph.name}.py:" in text, target
+            assert "watergraph 0.1.0" in text
+            assert "(defined at nodes/fresnel.py:" in text, target
+        assert "three 0.187.0" in emit_all(wg.compile_graph(graph), ["tsl"])["tsl"]
+
+
+def test_wgsl_samples_with_explicit_level_inside_loops_and_functions():
+    text = emit_all(wg.compile_graph(ssr_pond.ssr_pond), ["wgsl"])["wgsl"]
+    body_of_ssr = text[text.index("fn screen_reflection"):text.index("@vertex")]
+    assert "textureSample(" not in body_of_ssr
+    assert "textureSampleLevel(" in body_of_ssr
