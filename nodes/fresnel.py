@@ -21,7 +21,8 @@ def f0_from_ior(ior: wg.float) -> wg.float:
 
 @wg.function
 def fresnel_schlick(cos_theta: wg.float, f0: wg.float) -> wg.float:
-    """Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water."""
+    """Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+    0.06 below the exact curve in between (largest near 80 degrees from the normal)."""
     return f0 + (1.0 - f0) * wg.pow(1.0 - wg.saturate(cos_theta), 5.0)
 
 

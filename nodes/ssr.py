@@ -16,7 +16,8 @@ How it works (view space, metres; screen in pixels):
    against a tolerance of ``thickness`` pixels measured in view space at that depth (one pixel
    spans ``2 |z| / (P[1][1] height)`` metres). Hits on surfaces facing away from the ray are
    rejected: the surface's tangent inside the plane of camera and ray comes from the two refined
-   taps, so no extra depth read is needed.
+   taps, so no extra depth read is needed. Hits not above the water plane are
+   rejected too (by half a pixel): a grazing ray would otherwise "hit" the bed it starts over.
 6. Confidence fades towards the screen edges and with the travelled distance; 0 is a miss.
 
 Depth reads per fragment: at most 64 + 6; colour reads: 1.
@@ -58,9 +59,14 @@ def ray_depth_at(fraction: wg.float, start_z_over_w: wg.float, end_z_over_w: wg.
 
 
 @wg.function
-def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, max_distance: wg.float, quality: wg.float,
-                      thickness: wg.float, edge_fade: wg.float) -> wg.vec4:
-    """Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``."""
+def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, surface_normal: wg.vec3, max_distance: wg.float,
+                      quality: wg.float, thickness: wg.float, edge_fade: wg.float) -> wg.vec4:
+    """Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+
+    ``view_normal`` is the shading (wave) normal that reflects the ray; ``surface_normal`` is the
+    geometric normal of the water plane: a reflected ray lives above that plane, so a depth-buffer
+    point that is not above it (the bed under a grazing ray) is never a hit.
+    """
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
     resolution = wg.resolution()
     view_ray = wg.normalize(view_point)
@@ -134,10 +140,11 @@ def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, max_distance: w
     close_enough = off_ray <= thickness * pixel_size
     plane_normal = wg.cross(direction, view_point)
     tangent = hit_point - miss_point
-    surface_normal = wg.cross(plane_normal, tangent)
-    surface_normal = wg.select(wg.dot(surface_normal, -hit_point) < 0.0, -surface_normal, surface_normal)
-    faces_ray = wg.dot(surface_normal, direction) <= 0.0
-    confirmed = crossed & close_enough & faces_ray
+    hit_normal = wg.cross(plane_normal, tangent)
+    hit_normal = wg.select(wg.dot(hit_normal, -hit_point) < 0.0, -hit_normal, hit_normal)
+    faces_ray = wg.dot(hit_normal, direction) <= 0.0
+    above_surface = wg.dot(hit_point - view_point, surface_normal) > 0.5 * pixel_size
+    confirmed = crossed & close_enough & faces_ray & above_surface
 
     # 6. fades
     border = wg.min(wg.min(hit_uv.x, 1.0 - hit_uv.x), wg.min(hit_uv.y, 1.0 - hit_uv.y))

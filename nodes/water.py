@@ -53,7 +53,9 @@ def water_surface(reflection: str = "planar") -> wg.Value:
         max_distance = wg.uniform("ssr_max_distance", wg.float, 30.0, doc="longest reflected ray, m",
                                   range=(1.0, 100.0))
         thickness = wg.uniform("ssr_thickness", wg.float, 3.0, doc="hit tolerance, pixels", range=(0.5, 16.0))
-        traced = screen_reflection(surface, view_normal, max_distance, quality, thickness, 0.05).named("ssr")
+        plane_normal = wg.normalize(wg.view_normal())
+        traced = screen_reflection(surface, view_normal, plane_normal, max_distance, quality, thickness,
+                                   0.05).named("ssr")
         if reflection == "ssr":
             sky = wg.uniform("sky_color", wg.vec3, (0.52, 0.68, 0.86), doc="fallback where SSR misses")
             fallback = sky

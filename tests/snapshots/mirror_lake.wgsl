@@ -113,7 +113,7 @@ fn f0_from_ior(ior_2: f32) -> f32 {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water.
+// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
 }

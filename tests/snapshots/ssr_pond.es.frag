@@ -93,20 +93,20 @@ vec3 world_to_view_direction(vec3 direction) {
     return normalize((wg_view * vec4(direction, 0.0)).xyz);
 }
 
-// project_to_pixel (defined at nodes/ssr.py:42): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 vec3 project_to_pixel(vec3 view_point) {
     vec4 tmp = wg_projection * vec4(view_point, 1.0);
     float tmp_2 = 1.0 / tmp.w;
     return vec3((tmp.xy * tmp_2 * 0.5 + 0.5) * wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at nodes/ssr.py:51): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 float ray_depth_at(float fraction, float start_z_over_w, float end_z_over_w, float start_inverse_w, float end_inverse_w) {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at nodes/ssr.py:60): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-vec4 screen_reflection(vec3 view_point, vec3 view_normal, float max_distance, float quality, float thickness, float edge_fade) {
+// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, float max_distance, float quality, float thickness, float edge_fade) {
     vec3 start_pixel = project_to_pixel(view_point);
     vec2 start_pixel_xy = start_pixel.xy;
     vec3 ray_direction = normalize(reflect(normalize(view_point), view_normal));
@@ -122,7 +122,7 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, float max_distance, fl
     float tmp_3 = view_point_z * start_pixel_z;
     float end_pixel_z = end_pixel.z;
     float tmp_4 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:109: at most 64 iterations
+    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = view_point;
@@ -148,7 +148,7 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, float max_distance, fl
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:126: at most 6 iterations
+    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
@@ -168,11 +168,13 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, float max_distance, fl
     }
     vec2 tmp_11 = (start_pixel_xy + tmp_2 * hit) / wg_resolution;
     vec4 scene_color_texel = texture(scene_color, tmp_11);
-    float distance_to_ray = length(cross(hit_point - view_point, ray_direction));
-    vec3 tmp_12 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    float tmp_13 = tmp_11.x;
-    float tmp_14 = tmp_11.y;
-    float confidence = crossed && distance_to_ray <= thickness * (2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y)) && dot(dot(tmp_12, -hit_point) < 0.0 ? -tmp_12 : tmp_12, ray_direction) <= 0.0 ? smoothstep(0.0, edge_fade, min(min(tmp_13, 1.0 - tmp_13), min(tmp_14, 1.0 - tmp_14))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
+    vec3 tmp_12 = hit_point - view_point;
+    float distance_to_ray = length(cross(tmp_12, ray_direction));
+    float tmp_13 = 2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y);
+    vec3 tmp_14 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    float tmp_15 = tmp_11.x;
+    float tmp_16 = tmp_11.y;
+    float confidence = crossed && distance_to_ray <= thickness * tmp_13 && dot(dot(tmp_14, -hit_point) < 0.0 ? -tmp_14 : tmp_14, ray_direction) <= 0.0 && dot(tmp_12, surface_normal) > 0.5 * tmp_13 ? smoothstep(0.0, edge_fade, min(min(tmp_15, 1.0 - tmp_15), min(tmp_16, 1.0 - tmp_16))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
     return vec4(scene_color_texel.xyz, confidence);
 }
 
@@ -182,7 +184,7 @@ float f0_from_ior(float ior_2) {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water.
+// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 float fresnel_schlick(float cos_theta, float f0) {
     return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0);
 }
@@ -195,7 +197,7 @@ void main() {
     vec3 world_normal = wave_normal(world_point.xz, wg_time, wave_amplitude);
     vec3 refracted = refraction(wg_view_position, world_normal, refraction_offset, extinction, fog_color);
     vec3 normal = world_to_view_direction(world_normal);
-    vec4 ssr = screen_reflection(wg_view_position, normal, ssr_max_distance, ssr_quality, ssr_thickness, 0.05);
+    vec4 ssr = screen_reflection(wg_view_position, normal, normalize(wg_view_normal), ssr_max_distance, ssr_quality, ssr_thickness, 0.05);
     vec3 reflected = mix(sky_color, ssr.xyz, ssr.w);
     float fresnel = fresnel_schlick(dot(-normalize(wg_view_position), normal), f0_from_ior(ior));
     vec4 scene_color_texel = texture(scene_color, wg_screen_uv);

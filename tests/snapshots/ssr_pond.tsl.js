@@ -102,20 +102,20 @@ export function createSsrPond( {
 		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
 	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
 
-	// project_to_pixel (defined at nodes/ssr.py:42): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+	// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 	const project_to_pixel = Fn( ( [ view_point ] ) => {
 		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
 		const tmp_2 = Const( div( float( 1.0 ), tmp.w ), 'tmp_2' );
 		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
 	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
 
-	// ray_depth_at (defined at nodes/ssr.py:51): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+	// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 	const ray_depth_at = Fn( ( [ fraction, start_z_over_w, end_z_over_w, start_inverse_w, end_inverse_w ] ) => {
 		return div( mix( start_z_over_w, end_z_over_w, fraction ), mix( start_inverse_w, end_inverse_w, fraction ) );
 	}, { name: 'ray_depth_at', type: 'float', inputs: [ { name: 'fraction', type: 'float' }, { name: 'start_z_over_w', type: 'float' }, { name: 'end_z_over_w', type: 'float' }, { name: 'start_inverse_w', type: 'float' }, { name: 'end_inverse_w', type: 'float' } ] } );
 
-	// screen_reflection (defined at nodes/ssr.py:60): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-	const screen_reflection = Fn( ( [ view_point, view_normal, max_distance, quality, thickness, edge_fade ] ) => {
+	// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+	const screen_reflection = Fn( ( [ view_point, view_normal, surface_normal, max_distance, quality, thickness, edge_fade ] ) => {
 		const start_pixel = Const( project_to_pixel( view_point ), 'start_pixel' );
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
 		const ray_direction = Const( normalize( reflect( normalize( view_point ), view_normal ) ), 'ray_direction' );
@@ -131,7 +131,7 @@ export function createSsrPond( {
 		const tmp_3 = Const( mul( view_point_z, start_pixel_z ), 'tmp_3' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
 		const tmp_4 = Const( mul( tmp.z, end_pixel_z ), 'tmp_4' );
-		// loop 'coarse_march' at nodes/ssr.py:109: at most 64 iterations
+		// loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
 		const miss_point = Var( view_point, 'miss_point' );
@@ -157,7 +157,7 @@ export function createSsrPond( {
 				Break();
 			} );
 		} );
-		// loop 'bisection' at nodes/ssr.py:126: at most 6 iterations
+		// loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
@@ -177,13 +177,15 @@ export function createSsrPond( {
 		} );
 		const tmp_11 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_11' );
 		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_11 ) ), 'scene_color_texel' );
-		const distance_to_ray = Const( length( cross( sub( hit_point, view_point ), ray_direction ) ), 'distance_to_ray' );
-		const tmp_12 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_12' );
-		const tmp_13 = Const( tmp_11.x, 'tmp_13' );
-		const tmp_14 = Const( tmp_11.y, 'tmp_14' );
-		const confidence = Const( select( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ) ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_12, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_12 ), tmp_12 ), ray_direction ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_13, sub( float( 1.0 ), tmp_13 ) ), min( tmp_14, sub( float( 1.0 ), tmp_14 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_12 = Const( sub( hit_point, view_point ), 'tmp_12' );
+		const distance_to_ray = Const( length( cross( tmp_12, ray_direction ) ), 'distance_to_ray' );
+		const tmp_13 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_13' );
+		const tmp_14 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_14' );
+		const tmp_15 = Const( tmp_11.x, 'tmp_15' );
+		const tmp_16 = Const( tmp_11.y, 'tmp_16' );
+		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, tmp_13 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_14, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_14 ), tmp_14 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_12, surface_normal ), mul( float( 0.5 ), tmp_13 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_15, sub( float( 1.0 ), tmp_15 ) ), min( tmp_16, sub( float( 1.0 ), tmp_16 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
 		return vec4( scene_color_texel.xyz, confidence );
-	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
+	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
 
 	// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
 	const f0_from_ior = Fn( ( [ ior_2 ] ) => {
@@ -191,7 +193,7 @@ export function createSsrPond( {
 		return mul( tmp, tmp );
 	}, { name: 'f0_from_ior', type: 'float', inputs: [ { name: 'ior_2', type: 'float' } ] } );
 
-	// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water.
+	// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 	const fresnel_schlick = Fn( ( [ cos_theta, f0 ] ) => {
 		return add( f0, mul( sub( float( 1.0 ), f0 ), pow( sub( float( 1.0 ), saturate( cos_theta ) ), float( 5.0 ) ) ) );
 	}, { name: 'fresnel_schlick', type: 'float', inputs: [ { name: 'cos_theta', type: 'float' }, { name: 'f0', type: 'float' } ] } );
@@ -201,7 +203,7 @@ export function createSsrPond( {
 		const world_normal = Const( wave_normal( world_point.xz, time, wave_amplitude ), 'world_normal' );
 		const refracted = Const( refraction( viewPosition, world_normal, refraction_offset, extinction, fog_color ), 'refracted' );
 		const normal = Const( world_to_view_direction( world_normal ), 'normal' );
-		const ssr = Const( screen_reflection( viewPosition, normal, ssr_max_distance, ssr_quality, ssr_thickness, float( 0.05 ) ), 'ssr' );
+		const ssr = Const( screen_reflection( viewPosition, normal, normalize( viewNormal ), ssr_max_distance, ssr_quality, ssr_thickness, float( 0.05 ) ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
 		const fresnel = Const( fresnel_schlick( dot( negate( normalize( viewPosition ) ), normal ), f0_from_ior( ior ) ), 'fresnel' );
 		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel' );

@@ -97,20 +97,20 @@ fn world_to_view_direction(direction: vec3f) -> vec3f {
     return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
 }
 
-// project_to_pixel (defined at nodes/ssr.py:42): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 fn project_to_pixel(view_point: vec3f) -> vec3f {
     let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
     let tmp_2: f32 = 1.0 / tmp.w;
     return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at nodes/ssr.py:51): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 fn ray_depth_at(fraction: f32, start_z_over_w: f32, end_z_over_w: f32, start_inverse_w: f32, end_inverse_w: f32) -> f32 {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at nodes/ssr.py:60): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-fn screen_reflection(view_point: vec3f, view_normal: vec3f, max_distance: f32, quality: f32, thickness: f32, edge_fade: f32) -> vec4f {
+// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3f, max_distance: f32, quality: f32, thickness: f32, edge_fade: f32) -> vec4f {
     let start_pixel: vec3f = project_to_pixel(view_point);
     let start_pixel_xy: vec2f = start_pixel.xy;
     let ray_direction: vec3f = normalize(reflect(normalize(view_point), view_normal));
@@ -126,7 +126,7 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, max_distance: f32, q
     let tmp_3: f32 = view_point_z * start_pixel_z;
     let end_pixel_z: f32 = end_pixel.z;
     let tmp_4: f32 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:109: at most 64 iterations
+    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = view_point;
@@ -152,7 +152,7 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, max_distance: f32, q
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:126: at most 6 iterations
+    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
@@ -172,11 +172,13 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, max_distance: f32, q
     }
     let tmp_11: vec2f = (start_pixel_xy + tmp_2 * hit) / u.wg_resolution;
     let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_11), 0.0);
-    let distance_to_ray: f32 = length(cross(hit_point - view_point, ray_direction));
-    let tmp_12: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    let tmp_13: f32 = tmp_11.x;
-    let tmp_14: f32 = tmp_11.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_13, 1.0 - tmp_13), min(tmp_14, 1.0 - tmp_14))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * (2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y)) && dot(select(tmp_12, -tmp_12, dot(tmp_12, -hit_point) < 0.0), ray_direction) <= 0.0);
+    let tmp_12: vec3f = hit_point - view_point;
+    let distance_to_ray: f32 = length(cross(tmp_12, ray_direction));
+    let tmp_13: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
+    let tmp_14: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    let tmp_15: f32 = tmp_11.x;
+    let tmp_16: f32 = tmp_11.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_15, 1.0 - tmp_15), min(tmp_16, 1.0 - tmp_16))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * tmp_13 && dot(select(tmp_14, -tmp_14, dot(tmp_14, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_12, surface_normal) > 0.5 * tmp_13);
     return vec4f(scene_color_texel.xyz, confidence);
 }
 
@@ -186,7 +188,7 @@ fn f0_from_ior(ior_2: f32) -> f32 {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; cheap, within 1% of the exact curve for water.
+// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
 }
@@ -207,7 +209,7 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let world_normal: vec3f = wave_normal(world_point.xz, u.wg_time, u.wave_amplitude);
     let refracted: vec3f = refraction(wg_view_position, world_normal, u.refraction_offset, u.extinction, u.fog_color);
     let normal: vec3f = world_to_view_direction(world_normal);
-    let ssr: vec4f = screen_reflection(wg_view_position, normal, u.ssr_max_distance, u.ssr_quality, u.ssr_thickness, 0.05);
+    let ssr: vec4f = screen_reflection(wg_view_position, normal, normalize(wg_view_normal), u.ssr_max_distance, u.ssr_quality, u.ssr_thickness, 0.05);
     let reflected: vec3f = mix(u.sky_color, ssr.xyz, ssr.w);
     let fresnel: f32 = fresnel_schlick(dot(-normalize(wg_view_position), normal), f0_from_ior(u.ior));
     let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));

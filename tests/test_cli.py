@@ -1,0 +1,96 @@
+"""The command line: list, eval (checked against the closed-form Schlick ramp), compile, errors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from .conftest import ROOT
+
+RAMP = '''
+import watergraph as wg
+
+
+@wg.graph
+def schlick_ramp():
+    """Schlick reflectance over screen_uv.x taken as cos(theta)."""
+    f0 = wg.uniform("f0", wg.float, 0.02, doc="normal-incidence reflectance")
+    cos_theta = wg.screen_uv().x
+    return wg.vec3(f0 + (1.0 - f0) * wg.pow(1.0 - cos_theta, 5.0))
+'''
+
+
+def run(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "watergraph", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_list_shows_graphs_and_inputs():
+    result = run("list", "examples/mirror_lake.py")
+    assert result.returncode == 0, result.stderr
+    assert "mirror_lake  (examples/mirror_lake.py:" in result.stdout
+    assert "uniform  extinction: vec3 = (0.34, 0.0565, 0.00922)" in result.stdout
+    assert "texture  scene_depth: depth" in result.stdout
+
+
+def test_eval_writes_the_closed_form_schlick_ramp(tmp_path):
+    source = tmp_path / "ramp.py"
+    source.write_text(RAMP)
+    out = tmp_path / "ramp.png"
+    result = run("eval", str(source), "--graph", "schlick_ramp", "--out", str(out), "--size", "64x4")
+    assert result.returncode == 0, result.stderr
+    image = np.asarray(Image.open(out)).astype(float) / 255.0
+    cos_theta = (np.arange(64) + 0.5) / 64
+    expected = 0.02 + 0.98 * (1.0 - cos_theta) ** 5
+    assert image.shape == (4, 64, 4)
+    assert np.max(np.abs(image[2, :, 0] - expected)) <= 0.5 / 255 + 1e-6  # 8-bit rounding only
+
+
+def test_eval_set_overrides_a_uniform(tmp_path):
+    source = tmp_path / "ramp.py"
+    source.write_text(RAMP)
+    out = tmp_path / "ramp.png"
+    assert run("eval", str(source), "--out", str(out), "--size", "8x1", "--set", "f0=1").returncode == 0
+    assert np.all(np.asarray(Image.open(out))[..., 0] == 255)
+
+
+def test_errors_exit_2_with_a_message_and_no_traceback(tmp_path):
+    source = tmp_path / "bad.py"
+    source.write_text("import watergraph as wg\n\n@wg.graph\ndef bad():\n    return wg.vec3(1.0, 2.0, 3.0) + wg.vec2(0.0, 0.0)\n")
+    out = tmp_path / "out.png"
+    result = run("eval", str(source), "--out", str(out))
+    assert result.returncode == 2
+    assert "watergraph: type mismatch in add" in result.stderr and "bad.py:5" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not out.exists()
+
+
+def test_user_code_errors_are_reported_at_their_line(tmp_path):
+    source = tmp_path / "typo.py"
+    source.write_text("import watergraph as wg\n\nx = undefined_name\n")
+    result = run("list", str(source))
+    assert result.returncode == 2
+    assert "typo.py:3" in result.stderr and "NameError" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_compile_unknown_graph_and_no_half_written_output(tmp_path):
+    result = run("compile", "examples/mirror_lake.py", "--graph", "nope", "--out", str(tmp_path / "o"))
+    assert result.returncode == 2 and "has no graph named 'nope'" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_compile_then_validate(tmp_path):
+    assert run("compile", "examples/ssr_pond.py", "--target", "all", "--out", str(tmp_path)).returncode == 0
+    result = run("validate", str(tmp_path))
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "5 passed, 0 failed" in result.stdout
+
+
+def test_python_dash_m_and_console_script_agree():
+    module = run("list", "examples/ssr_pond.py")
+    script = subprocess.run([str(Path(sys.executable).parent / "watergraph"), "list", "examples/ssr_pond.py"],
+                            capture_output=True, text=True, cwd=ROOT)
+    assert module.stdout == script.stdout and module.returncode == script.returncode == 0
