@@ -183,6 +183,28 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
     return order
 
 
+def nodes_and_functions(roots: list[Node]) -> tuple[list[Node], list[Function]]:
+    """One traversal: every node reachable from ``roots`` and through the functions they call
+    (main body first), and those functions, callees before callers."""
+    main = topological_order(roots)
+    functions: list[Function] = []
+    seen: set[int] = set()
+    nodes = list(main)
+
+    def visit(order: list[Node]) -> None:
+        for node in order:
+            if node.op == "call" and id(node.function) not in seen:
+                function = node.function
+                seen.add(id(function))
+                body = topological_order([function.result])
+                nodes.extend(body)
+                visit(body)
+                functions.append(function)
+
+    visit(main)
+    return nodes, functions
+
+
 def functions_in_order(roots: list[Node]) -> list[Function]:
     """Functions reachable from ``roots``, each after the functions it calls."""
     result: list[Function] = []

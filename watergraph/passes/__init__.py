@@ -6,6 +6,8 @@ records the counts in ``Program.pass_report``.
 
 from __future__ import annotations
 
+import gc
+
 from ..ir import Graph
 from ..program import Program
 from .cse import cse
@@ -32,9 +34,20 @@ def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
 
 
 def compile_graph(graph: Graph) -> Program:
-    """A graph all the way to a named, scheduled Program that any backend can print."""
-    optimized, report = optimize(graph)
-    program = schedule(optimized)
-    report["named"] = name_program(program)
+    """A graph all the way to a named, scheduled Program that any backend can print.
+
+    The passes allocate many small objects and create no reference cycles, so the cyclic garbage
+    collector is paused while they run: on 100k-node graphs its repeated full scans made the cost
+    grow faster than linearly.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        optimized, report = optimize(graph)
+        program = schedule(optimized)
+        report["named"] = name_program(program)
+    finally:
+        if was_enabled:
+            gc.enable()
     program.pass_report = report
     return program

@@ -7,7 +7,7 @@ state (its init, its update and every node only it used) is removed.
 
 from __future__ import annotations
 
-from ..ir import Graph, LoopBody, Node, topological_order
+from ..ir import Graph, LoopBody, Node, nodes_and_functions, topological_order
 from .rewrite import PassResult, rewrite
 
 
@@ -33,8 +33,7 @@ def live_states(loop: Node, used_outside: set[int]) -> list[int]:
 
 def dce(graph: Graph) -> PassResult:
     """Remove dead loop state; reports removed states plus traced nodes that were unreachable."""
-    all_roots = [graph.output] + [f.result for f in graph.functions()]
-    reachable = topological_order(all_roots)
+    reachable, _ = nodes_and_functions([graph.output])
     used: dict[int, set[int]] = {}
     for node in reachable:
         if node.op == "loop_out":
@@ -64,6 +63,6 @@ def dce(graph: Graph) -> PassResult:
     result = rewrite(graph, visit)
     unreachable = max(0, graph.traced_node_count - len(reachable)) if graph.traced_node_count else 0
     new_graph = result.graph
-    new_graph.traced_node_count = len(topological_order([new_graph.output]))
+    new_graph.traced_node_count = len(reachable)  # what is traced from now on is what survived
     return PassResult(new_graph, removed_states + unreachable)
 

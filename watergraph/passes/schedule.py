@@ -17,7 +17,7 @@ operands-first walk, so the same graph always gives the same program.
 from __future__ import annotations
 
 from ..errors import GraphStructureError
-from ..ir import Function, Graph, Node, operands, topological_order
+from ..ir import Function, Graph, Node, nodes_and_functions, operands, topological_order
 from ..program import (
     Expr,
     FunctionDef,
@@ -253,7 +253,8 @@ def schedule(graph: Graph) -> Program:
     """Schedule a (checked, optimised) graph into a Program with unnamed temporaries."""
     function_defs: dict[int, FunctionDef] = {}
     ordered: list[FunctionDef] = []
-    for function in graph.functions():
+    all_nodes, functions = nodes_and_functions([graph.output])
+    for function in functions:
         definition = schedule_function(function, function_defs)
         function_defs[id(function)] = definition
         ordered.append(definition)
@@ -261,11 +262,10 @@ def schedule(graph: Graph) -> Program:
     body = scheduler.build()
     _check_roots_on_top(scheduler, graph.output)
 
-    roots = [graph.output] + [f.result for f in graph.functions()]
     uniforms: dict[str, UniformInput] = {}
     textures: dict[str, TextureInput] = {}
     builtins: list[str] = []
-    for node in topological_order(roots):
+    for node in all_nodes:
         if node.op == "uniform":
             name, default, doc, value_range = node.attrs
             uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
