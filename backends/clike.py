@@ -318,9 +318,9 @@ class CLikeEmitter:
         return comment_text(f"{function.label}{origin}{doc}")
 
     def uses(self, op: str, predicate: Callable[[Expr], bool] | None = None) -> bool:
-        exprs = walk_exprs(self.program.body) + [self.program.result]
+        exprs = [*walk_exprs(self.program.body), self.program.result]
         for function in self.program.functions:
-            exprs += walk_exprs(function.body) + [function.result]
+            exprs += [*walk_exprs(function.body), function.result]
         for root in exprs:
             for node in expr_nodes(root):
                 if node.op == op and (predicate is None or predicate(node)):

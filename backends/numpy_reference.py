@@ -89,7 +89,7 @@ class _Frame:
                                  found=str(data.shape))
             if texture.kind == "color" and data.shape[2] != 4:
                 data = np.concatenate([np.repeat(data, 3, axis=2) if data.shape[2] == 1 else data,
-                                       np.ones(data.shape[:2] + (1,), np.float32)], axis=2)
+                                       np.ones((*data.shape[:2], 1), np.float32)], axis=2)
             if texture.kind == "depth":
                 data = data[:, :, :1]
             self.textures[texture.name] = np.ascontiguousarray(data)

@@ -115,7 +115,7 @@ class TslEmitter:
 
     def literal(self, type_: Type, values: tuple[Any, ...], e: Expr | None = None) -> str:
         for v in values:
-            if isinstance(v, float) and v != v or isinstance(v, float) and abs(v) == float("inf"):
+            if (isinstance(v, float) and v != v) or (isinstance(v, float) and abs(v) == float("inf")):
                 raise TargetError("a non-finite constant cannot be written in tsl", op="const",
                                   label=e.label if e else None, location=e.loc if e else None,
                                   expected="a finite float", found=str(v))

@@ -10,8 +10,9 @@ modules it calls. The graph below is the whole shader: the water where the surfa
 elsewhere.
 """
 
-import watergraph as wg
 from watergraph.nodes.water import water_or_scene
+
+import watergraph as wg
 
 
 @wg.graph

@@ -5,8 +5,9 @@ with 6 bisection steps, falling back to a sky colour where it misses. It cannot 
 camera does not see (the underside of the tree's canopy): compare the two examples' renders.
 """
 
-import watergraph as wg
 from watergraph.nodes.water import water_or_scene
+
+import watergraph as wg
 
 
 @wg.graph

@@ -8,19 +8,19 @@ import sys
 from pathlib import Path
 
 import pytest
-
-import watergraph as wg
 from watergraph.backends.numpy_reference import _Frame
 from watergraph.backends.registry import TARGETS, emit_all, output_path
 from watergraph.backends.validate import validate_files
+
+import watergraph as wg
 from watergraph.ops import OPS
 
 from .conftest import ROOT, need
 from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
 
 sys.path.insert(0, str(ROOT / "examples"))
-import mirror_lake  # noqa: E402
-import ssr_pond  # noqa: E402
+import mirror_lake
+import ssr_pond
 
 SNAPSHOTS = ROOT / "tests" / "snapshots"
 EXAMPLES = [mirror_lake.mirror_lake, ssr_pond.ssr_pond]

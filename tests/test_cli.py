@@ -59,7 +59,8 @@ def test_eval_set_overrides_a_uniform(tmp_path):
 
 def test_errors_exit_2_with_a_message_and_no_traceback(tmp_path):
     source = tmp_path / "bad.py"
-    source.write_text("import watergraph as wg\n\n@wg.graph\ndef bad():\n    return wg.vec3(1.0, 2.0, 3.0) + wg.vec2(0.0, 0.0)\n")
+    source.write_text("import watergraph as wg\n\n@wg.graph\ndef bad():\n"
+                      "    return wg.vec3(1.0, 2.0, 3.0) + wg.vec2(0.0, 0.0)\n")
     out = tmp_path / "out.png"
     result = run("eval", str(source), "--out", str(out))
     assert result.returncode == 2

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 import watergraph as wg
@@ -123,7 +125,7 @@ def test_labels_and_source_lines_are_recorded():
     node = seen["v"].node
     assert node.label == "ramp"
     assert node.loc.file.endswith("tests/test_dsl_types.py")
-    assert "named(\"ramp\")" in open(__file__).read().splitlines()[node.loc.line - 1]
+    assert "named(\"ramp\")" in Path(__file__).read_text().splitlines()[node.loc.line - 1]
 
 
 def test_function_parameters_label_their_nodes_and_function_is_emitted_once():

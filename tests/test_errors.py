@@ -4,6 +4,7 @@ line, expected, found). None may leak a raw traceback from inside the compiler."
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -19,7 +20,7 @@ def trace(fn):
 
 
 def line_of(marker: str) -> int:
-    for number, text in enumerate(open(__file__).read().splitlines(), 1):
+    for number, text in enumerate(Path(__file__).read_text().splitlines(), 1):
         if marker in text and "line_of(" not in text:
             return number
     raise AssertionError(marker)

@@ -72,7 +72,7 @@ def test_dce_removes_unused_loop_state_and_counts_unreachable_nodes():
     def body():
         uv = wg.screen_uv()
         wg.sin(uv.x)  # traced, never used
-        total, unused = wg.loop(8, (0.0, 0.0), lambda i, total, unused: (total + uv.x, unused + 1.0))
+        total, _unused = wg.loop(8, (0.0, 0.0), lambda i, total, unused: (total + uv.x, unused + 1.0))
         return wg.vec3(total)
 
     graph = trace(body)
@@ -86,7 +86,7 @@ def test_dce_removes_unused_loop_state_and_counts_unreachable_nodes():
 
 def test_dce_keeps_state_that_feeds_live_state():
     def body():
-        a, b = wg.loop(4, (0.0, 1.0), lambda i, a, b: (a + b, b * 2.0))
+        a, _b = wg.loop(4, (0.0, 1.0), lambda i, a, b: (a + b, b * 2.0))
         return wg.vec3(a)
 
     result = dce(trace(body))

@@ -564,7 +564,7 @@ def _elementwise(op: str, *xs: Any, splat: bool = False) -> Value:
     return _make(op, _promoted(list(xs), splat, op))
 
 
-def abs(x: Any) -> Value:  # noqa: A001 - mirrors the shading-language name
+def abs(x: Any) -> Value:
     return _elementwise("abs", x)
 
 
@@ -589,11 +589,11 @@ def mod(x: Any, y: Any) -> Value:
     return _elementwise("mod", x, y, splat=True)
 
 
-def min(a: Any, b: Any) -> Value:  # noqa: A001
+def min(a: Any, b: Any) -> Value:
     return _elementwise("min", a, b, splat=True)
 
 
-def max(a: Any, b: Any) -> Value:  # noqa: A001
+def max(a: Any, b: Any) -> Value:
     return _elementwise("max", a, b, splat=True)
 
 
@@ -631,7 +631,7 @@ def inversesqrt(x: Any) -> Value:
     return _elementwise("inversesqrt", x)
 
 
-def pow(x: Any, y: Any) -> Value:  # noqa: A001
+def pow(x: Any, y: Any) -> Value:
     return _elementwise("pow", x, y)
 
 
@@ -785,11 +785,11 @@ def _register_input(name: str, node: Node, what: str) -> Value:
 
 def uniform(
     name: str,
-    type: Any,  # noqa: A002 - the documented keyword
+    type: Any,
     default: Any = 0.0,
     *,
     doc: str = "",
-    range: tuple[float, float] | None = None,  # noqa: A002
+    range: tuple[float, float] | None = None,
 ) -> Value:
     """A named uniform. Its default is used when a renderer is given no value for it."""
     _check_input_name(name, "uniform")

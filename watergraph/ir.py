@@ -146,7 +146,7 @@ def operands(node: Node) -> tuple[Node, ...]:
     """The nodes a node depends on; for a loop also its parameters and body roots (all before it)."""
     if node.op == "loop":
         body = node.loop_body
-        return node.args + (body.index, *body.states) + body.roots()
+        return (*node.args, body.index, *body.states, *body.roots())
     return node.args
 
 

@@ -356,7 +356,7 @@ _op("sub", "arithmetic", 2, _arith, lambda a, b: a - b, "a - b, componentwise")
 _op("mul", "arithmetic", 2, _arith, lambda a, b: a * b, "a * b, componentwise")
 _op("div", "arithmetic", 2, _arith, _div, "a / b, componentwise; int division truncates toward zero")
 _op("neg", "arithmetic", 1, _arith, lambda a: -a, "-a")
-_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec (column vector), vec*mat (row vector)")
+_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)")
 _op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose")
 _op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
 

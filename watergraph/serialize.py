@@ -331,7 +331,7 @@ def _check_acyclic(edges: list[list[int]], raw_nodes: list[Any], source: str) ->
                 stack[-1] = (node, position + 1)
                 child = edges[node][position]
                 if state[child] == 1:
-                    cycle = path[path.index(child):] + [child]
+                    cycle = [*path[path.index(child):], child]
                     described = " -> ".join(
                         f"#{i} {raw_nodes[i].get('op')}"
                         + (f" '{raw_nodes[i].get('label')}'" if raw_nodes[i].get("label") else "")

@@ -141,7 +141,7 @@ def _quantise(image: np.ndarray) -> np.ndarray:
 
 
 def _rgba(rgb: np.ndarray) -> np.ndarray:
-    return np.concatenate([rgb, np.ones(rgb.shape[:2] + (1,))], axis=2)
+    return np.concatenate([rgb, np.ones((*rgb.shape[:2], 1))], axis=2)
 
 
 def primary_rays(camera: Camera, width: int, height: int, mirror_x: bool = False) -> tuple[np.ndarray, np.ndarray]:

@@ -8,7 +8,7 @@ iterates a set or a dict keyed by object identity.
 from __future__ import annotations
 
 from ..naming import Namer
-from ..program import Expr, Let, LoopStmt, Program, Stmt, Temp, expr_nodes
+from ..program import Expr, Let, Program, Stmt, Temp, expr_nodes
 
 
 def _name_block(stmts: list[Stmt], namer: Namer) -> int:
