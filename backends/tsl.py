@@ -8,8 +8,8 @@ into a ``NodeMaterial`` as it is, while a harness can pass its own nodes.
 Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends to WebGPU's: its
 ``screenUV`` and texture coordinates have their origin at the top-left, so a screen-oriented uv is
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
-and ``view_from_depth`` defers to three's ``getViewPosition``, which applies the renderer's own
-clip-space depth convention. Math is always free-function calls (``mix(a, b, t)``); only
+and ``view_from_depth`` reads the renderer's clip-space depth convention
+(``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function calls (``mix(a, b, t)``); only
 ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes) and swizzles are member accesses.
 """
 
@@ -30,7 +30,7 @@ from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
 CONVENTIONS = {
-    "depth_range": "renderer",  # three's getViewPosition reads renderer.coordinateSystem
+    "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
     "texture_row0": "top",
     "mod": "x - y * floor(x / y), spelled out (TSL mod follows the backend's %)",
@@ -90,6 +90,7 @@ class TslEmitter:
     def __init__(self, program: Program) -> None:
         self.program = program
         self.imports: set[str] = set()
+        self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
 
@@ -119,6 +120,11 @@ class TslEmitter:
                 raise TargetError("a non-finite constant cannot be written in tsl", op="const",
                                   label=e.label if e else None, location=e.loc if e else None,
                                   expected="a finite float", found=str(v))
+        if type_.kind == "matrix":
+            # three builds a constant matrix with new Matrix3/Matrix4(...), which reads its arguments
+            # row by row (like .set()); the IR stores columns, so transpose here.
+            n = type_.size
+            values = tuple(values[col * n + row] for row in range(n) for col in range(n))
         if type_.scalar == "bool":
             parts = ["true" if v else "false" for v in values]
         elif type_.scalar == "int":
@@ -171,9 +177,10 @@ class TslEmitter:
         if op == "texture_size":
             return self.call("vec2", [self.call("textureSize", [args[0]])])
         if op == "view_from_depth":
-            self.helpers["uv"] = UV_HELPER
-            self.use("vec2", "oneMinus", "getViewPosition")
-            return f"getViewPosition( wgTextureUv( {args[0]} ), {args[1]}, {args[2]} )"
+            self.helpers["view_from_depth"] = VIEW_FROM_DEPTH_HELPER
+            self.use("Fn", "vec4", "sub", "mul", "div")
+            self.three_imports.add("WebGPUCoordinateSystem")
+            return f"wgViewFromDepth( {args[0]}, {args[1]}, {args[2]} )"
         name = FREE_CALLS.get(op)
         if name is None:
             raise TargetError(f"op '{op}' cannot be expressed in tsl", op=op, label=e.label, location=e.loc,
@@ -181,12 +188,12 @@ class TslEmitter:
         return self.call(name, args)
 
     def print_sample(self, e: Expr, args: list[str]) -> str:
-        self.helpers["uv"] = UV_HELPER
-        self.use("vec2", "oneMinus")
         if e.args[0].type.name == "depth2d":
             self.helpers["depth"] = DEPTH_HELPER
-            self.use("ivec2", "floor", "clamp", "textureSize", "sub", "mul")
+            self.use("ivec2", "vec2", "floor", "clamp", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
+        self.helpers["uv"] = UV_HELPER
+        self.use("vec2", "oneMinus")
         sampled = f"{args[0]}.sample( wgTextureUv( {args[1]} ) )"
         if e.op == "sample_level":
             return f"{sampled}.level( {args[2]} )"
@@ -285,6 +292,7 @@ class TslEmitter:
         return _environment.get_template("tsl.js.j2").render(
             header=header,
             imports=sorted(self.imports),
+            three_imports=sorted(self.three_imports),
             three_version=THREE_VERSION,
             factory=factory_name(program.name),
             graph_name=comment_text(program.name),
@@ -309,11 +317,12 @@ def _texture_role(name: str, kind: str) -> str | None:
 
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
 const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );"""
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered).
+DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
+// the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
 const wgDepthAt = ( depthMap, uv ) => {
 	const size = ivec2( textureSize( depthMap ) );
-	const texel = clamp( ivec2( floor( mul( wgTextureUv( uv ), vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
-	return depthMap.load( texel ).x;
+	const texel = clamp( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
+	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
 };"""
 LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
 const wgTexelAt = ( map, texel ) => {
@@ -321,6 +330,15 @@ const wgTexelAt = ( map, texel ) => {
 	const clamped = clamp( texel, ivec2( 0 ), sub( size, 1 ) );
 	return map.load( ivec2( clamped.x, sub( sub( size.y, 1 ), clamped.y ) ) );
 };"""
+
+
+VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader: on WebGPU the
+// NDC z is the depth itself, on WebGL it is depth * 2 - 1 (the same rule as the GLSL and WGSL output).
+const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
+	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
+	return div( view.xyz, view.w );
+} );"""
 
 
 def emit_tsl(program: Program) -> str:

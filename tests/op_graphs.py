@@ -119,9 +119,12 @@ def family_loop() -> wg.Value:
 
 @wg.graph
 def convention_probe() -> wg.Value:
-    """screen_uv in red/green, and a sample of the gradient texture at the same uv in blue/alpha."""
+    """screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
+    under uv, so filtering weights are exactly 0 and 1 and every backend must agree bit for bit."""
     uv = _uv()
-    texel = wg.texture("gradient", "color").sample(uv)
+    gradient = wg.texture("gradient", "color")
+    size = gradient.size()
+    texel = gradient.sample((wg.floor(uv * size) + 0.5) / size)
     return wg.vec4(uv.x, uv.y, texel.r, texel.g)
 
 

@@ -764,19 +764,28 @@ def _check_input_name(name: Any, what: str) -> None:
                          expected="a name free in GLSL, WGSL and JavaScript", found=repr(name))
 
 
+def _settings(node: Node) -> str:
+    if node.op == "uniform":
+        return f"default {node.attrs[1]} range {node.attrs[3]}"
+    return ""
+
+
 def _register_input(name: str, node: Node, what: str) -> Value:
     scope = _current_scope()
     if scope is not None:
         registry = scope.root().inputs
         existing = registry.get(name)
         if existing is not None:
-            if existing.op != node.op or existing.type != node.type or existing.attrs != node.attrs:
+            # The doc string may differ between declarations (the first one is kept); the rest may not.
+            settings_differ = existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
+                node.attrs[1], node.attrs[3])
+            if existing.op != node.op or existing.type != node.type or settings_differ:
                 raise InputError(
                     f"input '{name}' is declared twice with different settings",
                     op=node.op,
                     location=node.loc,
-                    expected=f"{existing.op} {existing.type} {existing.attrs[1:]}",
-                    found=f"{node.op} {node.type} {node.attrs[1:]}",
+                    expected=f"{existing.op} {existing.type} {_settings(existing)}",
+                    found=f"{node.op} {node.type} {_settings(node)}",
                 )
             node = existing
         registry[name] = node

@@ -1,7 +1,7 @@
 #version 300 es
 // watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:120
 // target: glsl-es. Generated code: edit the Python graph, not this file.
-// screen_uv in red/green, and a sample of the gradient texture at the same uv in blue/alpha.
+// screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 precision highp float;
 precision highp int;
 precision highp sampler2D;
@@ -16,6 +16,7 @@ vec2 wg_screen_uv;
 
 void main() {
     wg_screen_uv = gl_FragCoord.xy / wg_resolution;
-    vec4 gradient_texel = texture(gradient, wg_screen_uv);
+    vec2 tmp = vec2(textureSize(gradient, 0));
+    vec4 gradient_texel = texture(gradient, (floor(wg_screen_uv * tmp) + 0.5) / tmp);
     wg_frag_color = vec4(wg_screen_uv.x, wg_screen_uv.y, gradient_texel.x, gradient_texel.y);
 }

@@ -1,8 +1,8 @@
 // watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:120
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
-// screen_uv in red/green, and a sample of the gradient texture at the same uv in blue/alpha.
+// screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 
-import { Const, Fn, oneMinus, screenUV, vec2, vec4 } from 'three/tsl';
+import { Const, Fn, add, div, float, floor, mul, oneMinus, screenUV, textureSize, vec2, vec4 } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -25,7 +25,8 @@ export function createConventionProbe( {
 	};
 
 	const colorNode = Fn( () => {
-		const gradient_texel = Const( gradient.sample( wgTextureUv( screenUv ) ), 'gradient_texel' );
+		const tmp = Const( vec2( textureSize( gradient ) ), 'tmp' );
+		const gradient_texel = Const( gradient.sample( wgTextureUv( div( add( floor( mul( screenUv, tmp ) ), float( 0.5 ) ), tmp ) ) ), 'gradient_texel' );
 		return vec4( screenUv.x, screenUv.y, gradient_texel.x, gradient_texel.y );
 	} )();
 

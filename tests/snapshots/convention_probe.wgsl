@@ -1,6 +1,6 @@
 // watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:120
 // target: wgsl. Generated code: edit the Python graph, not this file.
-// screen_uv in red/green, and a sample of the gradient texture at the same uv in blue/alpha.
+// screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 
 struct Uniforms {
     wg_resolution: vec2f,  // offset 0
@@ -28,6 +28,7 @@ fn wg_vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4f {
 @fragment
 fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
-    let gradient_texel: vec4f = textureSample(gradient, gradient_sampler, wg_texture_uv(wg_screen_uv));
+    let tmp: vec2f = vec2f(textureDimensions(gradient));
+    let gradient_texel: vec4f = textureSample(gradient, gradient_sampler, wg_texture_uv((floor(wg_screen_uv * tmp) + 0.5) / tmp));
     return vec4f(wg_screen_uv.x, wg_screen_uv.y, gradient_texel.x, gradient_texel.y);
 }

@@ -1,21 +1,31 @@
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:13
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
-import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, getViewPosition, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
+import { WebGPUCoordinateSystem } from 'three';
+import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
 
-// Depth is read at the nearest texel, clamped to the edge (never filtered).
+// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
+// the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
 const wgDepthAt = ( depthMap, uv ) => {
 	const size = ivec2( textureSize( depthMap ) );
-	const texel = clamp( ivec2( floor( mul( wgTextureUv( uv ), vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
-	return depthMap.load( texel ).x;
+	const texel = clamp( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
+	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
 };
 
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
 const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+
+// The renderer's clip-space depth convention, read when three.js builds the shader: on WebGPU the
+// NDC z is the depth itself, on WebGL it is depth * 2 - 1 (the same rule as the GLSL and WGSL output).
+const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
+	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
+	return div( view.xyz, view.w );
+} );
 
 /**
  * Builds the 'ssr_pond' graph. Every input defaults to the matching three.js node; pass your
@@ -77,7 +87,7 @@ export function createSsrPond( {
 	// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
 	const backdrop_position = Fn( ( [ uv ] ) => {
 		const scene_depth_texel = Const( wgDepthAt( sceneDepth, uv ), 'scene_depth_texel' );
-		return getViewPosition( wgTextureUv( uv ), scene_depth_texel, inverseProjection );
+		return wgViewFromDepth( uv, scene_depth_texel, inverseProjection );
 	}, { name: 'backdrop_position', type: 'vec3', inputs: [ { name: 'uv', type: 'vec2' } ] } );
 
 	// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
@@ -93,7 +103,7 @@ export function createSsrPond( {
 		const scene_depth_texel = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel' );
 		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
 		const tmp_2 = Const( scene_color_texel.xyz, 'tmp_2' );
-		const transmittance_out = Const( transmittance( distance( getViewPosition( wgTextureUv( choice ), scene_depth_texel, inverseProjection ), view_point ), sigma ), 'transmittance_out' );
+		const transmittance_out = Const( transmittance( distance( wgViewFromDepth( choice, scene_depth_texel, inverseProjection ), view_point ), sigma ), 'transmittance_out' );
 		return select( greaterThanEqual( scene_depth_texel, float( 1.0 ) ), tmp_2, add( mul( tmp_2, transmittance_out ), mul( fog_color_2, sub( float( 1.0 ), transmittance_out ) ) ) );
 	}, { name: 'refraction', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'offset_strength', type: 'float' }, { name: 'sigma', type: 'vec3' }, { name: 'fog_color_2', type: 'vec3' } ] } );
 

@@ -1,0 +1,100 @@
+"""Image differences between a backend's render and the NumPy reference, and the tolerance test.
+
+Default tolerance, tighter than the anchors we compare with (three.js e2e allows 0.1% of pixels
+past pixelmatch 0.1; Filament 5/255 on 0.1%): at least 99.9% of pixels within 1/255 on every
+channel, no channel of any pixel off by more than 8/255, and a mean FLIP error <= 0.005.
+Why these numbers hold: every backend reads the same 8-bit colour and float32 depth texels and
+computes in float32, so what remains is last-bit arithmetic and GPU filtering precision (8-bit
+bilinear weights: at most 1/512 of a texel-to-texel step) -- well under 1/255, except along
+rare discontinuities (a shadow edge, an SSR hit flipping to a miss), which the 0.1% allows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+DEFAULT_TOLERANCE = {"max_fraction_over": 0.001, "max_abs": 8.0 / 255.0, "flip_mean": 0.005}
+OVER = 1.0 / 255.0
+
+
+@dataclass
+class Comparison:
+    max_abs: float
+    mean_abs: float
+    fraction_over: float  # of pixels with any channel more than 1/255 off
+    psnr: float
+    flip_mean: float | None
+    nan_mismatch: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def compare(reference: np.ndarray, test: np.ndarray) -> Comparison:
+    """Differences over all four channels; NaN in only one image counts as the worst error."""
+    reference = np.asarray(reference, dtype=np.float64)
+    test = np.asarray(test, dtype=np.float64)
+    if reference.shape != test.shape:
+        raise ValueError(f"shape {test.shape} differs from the reference {reference.shape}")
+    both_nan = np.isnan(reference) & np.isnan(test)
+    one_nan = np.isnan(reference) ^ np.isnan(test)
+    diff = np.abs(np.nan_to_num(reference, nan=0.0) - np.nan_to_num(test, nan=0.0))
+    diff[both_nan] = 0.0
+    diff[one_nan] = np.inf
+    per_pixel = diff.max(axis=-1)
+    finite = np.where(np.isfinite(diff), diff, 1.0)
+    mse = float(np.mean(finite**2))
+    psnr = float("inf") if mse == 0 else float(10 * np.log10(1.0 / mse))
+    return Comparison(
+        max_abs=float(per_pixel.max()),
+        mean_abs=float(finite.mean()),
+        fraction_over=float(np.mean(per_pixel > OVER)),
+        psnr=psnr,
+        flip_mean=flip_mean(reference, test),
+        nan_mismatch=int(one_nan.any(axis=-1).sum()),
+    )
+
+
+def flip_mean(reference: np.ndarray, test: np.ndarray) -> float | None:
+    """Mean LDR FLIP error of the RGB channels (None if the flip-evaluator package is missing)."""
+    try:
+        import flip_evaluator
+    except ImportError:
+        return None
+    ref = np.clip(np.nan_to_num(reference[..., :3], nan=0.0), 0.0, 1.0).astype(np.float32)
+    tst = np.clip(np.nan_to_num(test[..., :3], nan=0.0), 0.0, 1.0).astype(np.float32)
+    _, mean, _ = flip_evaluator.evaluate(ref, tst, "LDR", applyMagma=False)
+    return float(mean)
+
+
+def tolerance_for(graph_tolerance: dict[str, float] | None, override: dict[str, float] | None = None
+                  ) -> dict[str, float]:
+    merged = dict(DEFAULT_TOLERANCE)
+    merged.update(graph_tolerance or {})
+    merged.update(override or {})
+    return merged
+
+
+def failures(comparison: Comparison, tolerance: dict[str, float]) -> list[str]:
+    """Which limits a comparison breaks, in words (empty: within tolerance)."""
+    broken = []
+    if comparison.fraction_over > tolerance["max_fraction_over"]:
+        broken.append(f"{comparison.fraction_over:.4%} of pixels over 1/255 (limit {tolerance['max_fraction_over']:.2%})")
+    if comparison.max_abs > tolerance["max_abs"]:
+        broken.append(f"max error {comparison.max_abs * 255:.2f}/255 (limit {tolerance['max_abs'] * 255:.1f}/255)")
+    if comparison.flip_mean is not None and comparison.flip_mean > tolerance["flip_mean"]:
+        broken.append(f"FLIP mean {comparison.flip_mean:.4f} (limit {tolerance['flip_mean']})")
+    return broken
+
+
+def heat_map(reference: np.ndarray, test: np.ndarray, gain: float = 32.0) -> np.ndarray:
+    """An amplified difference image: black = equal, white = off by 1/gain or more (NaN: magenta)."""
+    diff = np.abs(np.nan_to_num(reference, nan=0.0) - np.nan_to_num(test, nan=0.0)).max(axis=-1)
+    level = np.clip(diff * gain, 0.0, 1.0)
+    image = np.stack([level, level * level, level**0.5 * 0.6, np.ones_like(level)], axis=-1)
+    mismatch = (np.isnan(reference) ^ np.isnan(test)).any(axis=-1)
+    image[mismatch] = [1.0, 0.0, 1.0, 1.0]
+    return image.astype(np.float32)

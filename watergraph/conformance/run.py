@@ -1,0 +1,210 @@
+"""Render graphs on every backend, diff each against the NumPy reference, write the report.
+
+``DIR/report.json`` (per graph and backend: the metrics, the tolerance that applied, render time),
+``DIR/<graph>/<backend>.png`` and ``<backend>.diff.png`` (an amplified difference), and
+``DIR/index.html``, a side-by-side page. Written atomically, after every render is done.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import jinja2
+import numpy as np
+
+from .. import __version__
+from ..errors import BackendUnavailable, WatergraphError
+from ..files import write_bytes_atomically, write_text_atomically
+from ..ir import Graph
+from ..passes import compile_graph
+from .metrics import compare, failures, heat_map, tolerance_for
+
+
+@dataclass
+class BackendResult:
+    backend: str
+    status: str  # "pass", "fail", "unavailable", "error"
+    seconds: float
+    metrics: dict[str, Any] = field(default_factory=dict)
+    problems: list[str] = field(default_factory=list)
+    image: str | None = None
+    diff_image: str | None = None
+    note: str = ""
+
+
+@dataclass
+class GraphResult:
+    graph: str
+    source: str
+    tolerance: dict[str, float]
+    reference_image: str
+    reference_seconds: float
+    backends: list[BackendResult]
+
+    @property
+    def ok(self) -> bool:
+        return all(b.status == "pass" for b in self.backends)
+
+
+def _png(image: np.ndarray) -> bytes:
+    from ..cli import png_bytes
+
+    return png_bytes(image)
+
+
+def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
+                  tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None
+                  ) -> tuple[GraphResult, dict[str, np.ndarray]]:
+    """Render one graph everywhere; returns its result and the images (reference under 'numpy')."""
+    from ..harness.render import render
+
+    program = compile_graph(graph)
+    applied = tolerance_for(graph.tolerance, tolerance)
+    start = time.perf_counter()
+    reference = render(program, "numpy", inputs, size)
+    reference_seconds = time.perf_counter() - start
+    images = {"numpy": reference}
+    folder = os.path.join(out_dir, graph.name) if out_dir else None
+    results = []
+    for backend in backends:
+        if backend == "numpy":
+            continue
+        if progress is not None:
+            progress.set_description(f"{graph.name} on {backend}")
+        start = time.perf_counter()
+        try:
+            image = render(program, backend, inputs, size)
+        except BackendUnavailable as error:
+            results.append(BackendResult(backend, "unavailable", time.perf_counter() - start, note=str(error)))
+        except WatergraphError as error:
+            results.append(BackendResult(backend, "error", time.perf_counter() - start, note=str(error)))
+        else:
+            seconds = time.perf_counter() - start
+            comparison = compare(reference, image)
+            problems = failures(comparison, applied)
+            images[backend] = image
+            result = BackendResult(backend, "fail" if problems else "pass", seconds, comparison.to_dict(), problems)
+            if folder:
+                result.image = f"{graph.name}/{backend}.png"
+                result.diff_image = f"{graph.name}/{backend}.diff.png"
+            results.append(result)
+        if progress is not None:
+            progress.update(1)
+    graph_result = GraphResult(graph.name, str(graph.loc), applied,
+                               f"{graph.name}/numpy.png" if folder else "", reference_seconds, results)
+    return graph_result, images
+
+
+def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
+                    tolerance: dict[str, float] | None = None, show_progress: bool = True, inputs: Any = None,
+                    extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Render, compare and write the whole report; returns the report as a dict."""
+    progress = None
+    if show_progress:
+        from tqdm import tqdm
+
+        progress = tqdm(total=len(graphs) * len([b for b in backends if b != "numpy"]), unit="render",
+                        leave=False)
+    results = []
+    files: dict[str, bytes] = {}
+    try:
+        for graph in graphs:
+            result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
+            results.append(result)
+            reference = images["numpy"]
+            files[f"{graph.name}/numpy.png"] = _png(reference)
+            for backend, image in images.items():
+                if backend != "numpy":
+                    files[f"{graph.name}/{backend}.png"] = _png(image)
+                    files[f"{graph.name}/{backend}.diff.png"] = _png(heat_map(reference, image))
+    finally:
+        if progress is not None:
+            progress.close()
+    report = {
+        "watergraph": __version__,
+        "size": list(size),
+        "backends": backends,
+        "ok": all(r.ok for r in results),
+        "graphs": [_graph_dict(r) for r in results],
+        **(extra or {}),
+    }
+    for name, data in files.items():
+        write_bytes_atomically(os.path.join(out_dir, name), data)
+    write_text_atomically(os.path.join(out_dir, "report.json"), json.dumps(report, indent=2, sort_keys=True,
+                                                                          default=_json_default) + "\n")
+    write_text_atomically(os.path.join(out_dir, "index.html"), render_html(report))
+    return report
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, float) and not np.isfinite(value):
+        return str(value)
+    raise TypeError(type(value))
+
+
+def _graph_dict(result: GraphResult) -> dict[str, Any]:
+    return {
+        "graph": result.graph,
+        "source": result.source,
+        "ok": result.ok,
+        "tolerance": result.tolerance,
+        "reference_image": result.reference_image,
+        "reference_seconds": round(result.reference_seconds, 4),
+        "backends": [
+            {"backend": b.backend, "status": b.status, "seconds": round(b.seconds, 4),
+             "metrics": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v)) for k, v in b.metrics.items()},
+             "problems": b.problems, "image": b.image, "diff_image": b.diff_image, "note": b.note}
+            for b in result.backends
+        ],
+    }
+
+
+_html = jinja2.Environment(loader=jinja2.PackageLoader("watergraph.conformance", "templates"),
+                           undefined=jinja2.StrictUndefined, autoescape=True)
+
+
+def render_html(report: dict[str, Any]) -> str:
+    return _html.get_template("index.html.j2").render(report=report)
+
+
+def summary_lines(report: dict[str, Any]) -> list[str]:
+    lines = []
+    for graph in report["graphs"]:
+        for b in graph["backends"]:
+            m = b["metrics"]
+            if b["status"] in ("pass", "fail"):
+                flip = "n/a" if m.get("flip_mean") is None else f"{m['flip_mean']:.4f}"
+                lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} max {m['max_abs'] * 255:6.2f}/255 "
+                             f"over1 {m['fraction_over']:.4%} FLIP {flip} {b['seconds']:.2f}s")
+                lines.extend(f"        {problem}" for problem in b["problems"])
+            else:
+                lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} {b['note'].splitlines()[0]}")
+    return lines
+
+
+def run_conformance_cli(args: argparse.Namespace) -> int:
+    from ..cli import pick_graphs
+    from ..harness.render import BACKENDS
+
+    graphs = pick_graphs(args.file, args.graph)
+    backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
+    unknown = [b for b in backends if b not in BACKENDS]
+    if unknown:
+        from ..errors import InputError
+
+        raise InputError("unknown backend(s)", expected=", ".join(BACKENDS), found=", ".join(unknown))
+    try:
+        report = run_conformance(graphs, backends, args.size, args.out)
+    finally:
+        from ..harness.browser import shutdown_browser
+
+        shutdown_browser()
+    for line in summary_lines(report):
+        print(line)
+    print(f"report: {os.path.join(args.out, 'index.html')}")
+    return 0 if report["ok"] else 1

@@ -1,0 +1,217 @@
+"""Native GPU renderers: GLSL 330 through moderngl (EGL) and WGSL through wgpu-py (Vulkan).
+
+Both render the graph's full-screen pass into a float (RGBA32F) target and return the image in
+watergraph's convention: (H, W, 4) float32, top row first. Inputs arrive in that convention too;
+the per-API orientation is applied here, once: OpenGL stores texture rows bottom-first and reads
+the framebuffer bottom-first, WebGPU does both top-first.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl
+from ..backends.validate import FULLSCREEN_VERTEX_330, gl_context, wgpu_device
+from ..backends.wgsl import bindings, emit_wgsl, uniform_layout
+from ..dsl import BUILTINS
+from ..errors import BackendUnavailable
+from ..program import Program
+from ..types import Type
+
+PER_PIXEL = ("screen_uv", "frag_coord", "view_position", "view_normal")
+
+
+def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, np.ndarray]:
+    """Every uniform-like value the shaders declare, by shader name, as float64/int arrays.
+
+    Matrices stay row-major here (numpy style); writers convert to column-major.
+    """
+    from ..backends.numpy_reference import BUILTIN_DEFAULTS
+
+    values: dict[str, np.ndarray] = {}
+    for uniform in program.uniforms:
+        if uniform.name in inputs:
+            values[uniform.name] = np.asarray(inputs[uniform.name], dtype=np.float64)
+        elif uniform.type.kind == "matrix":
+            n = uniform.type.size
+            values[uniform.name] = np.asarray(uniform.default, dtype=np.float64).reshape(n, n).T
+        else:
+            values[uniform.name] = np.asarray(uniform.default, dtype=np.float64)
+    for name in program.builtins:
+        if name in PER_PIXEL or name == "resolution":
+            continue
+        values[f"wg_{name}"] = np.asarray(inputs.get(name, BUILTIN_DEFAULTS[name]), dtype=np.float64)
+    values["wg_resolution"] = np.array(size, dtype=np.float64)
+    return values
+
+
+def texture_arrays(program: Program, inputs: dict[str, Any]) -> dict[str, tuple[str, np.ndarray]]:
+    """Texture name -> (kind, top-row-first data): colour as uint8 RGBA, depth as float32 R,
+    G-buffer maps as float32 RGBA."""
+    result: dict[str, tuple[str, np.ndarray]] = {}
+    for texture in program.textures:
+        data = np.asarray(inputs[texture.name], dtype=np.float32)
+        if texture.kind == "depth":
+            result[texture.name] = ("depth", np.ascontiguousarray(data.reshape(data.shape[0], data.shape[1])))
+        else:
+            if data.ndim == 2:
+                data = np.repeat(data[:, :, None], 3, axis=2)
+            if data.shape[2] == 3:
+                data = np.concatenate([data, np.ones(data.shape[:2] + (1,), np.float32)], axis=2)
+            rgba8 = np.clip(np.rint(data * 255.0), 0, 255).astype(np.uint8)
+            result[texture.name] = ("color", np.ascontiguousarray(rgba8))
+    for builtin in GBUFFER_BUILTINS:
+        if builtin in program.builtins:
+            data = np.asarray(inputs[builtin], dtype=np.float32)
+            rgba = np.concatenate([data, np.ones(data.shape[:2] + (1,), np.float32)], axis=2)
+            result[f"wg_{builtin}_map"] = ("gbuffer", np.ascontiguousarray(rgba))
+    return result
+
+
+def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
+    """The GLSL 330 output, drawn as a full-screen triangle into an RGBA32F framebuffer."""
+    import moderngl
+
+    ctx = gl_context()
+    width, height = size
+    with ctx:
+        try:
+            shader = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=emit_glsl(program))
+        except moderngl.Error as error:
+            raise BackendUnavailable("moderngl could not compile the emitted GLSL", expected="a valid shader",
+                                     found=str(error)) from None
+        target = ctx.texture((width, height), 4, dtype="f4")
+        framebuffer = ctx.framebuffer(color_attachments=[target])
+        resources: list[Any] = [shader, target, framebuffer]
+        try:
+            for name, value in uniform_values(program, inputs, size).items():
+                if name not in shader:
+                    continue  # the GL compiler removed an unused uniform
+                member = shader[name]
+                if value.ndim == 2:
+                    member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
+                elif member.fmt.endswith("i"):
+                    member.value = int(value.reshape(-1)[0])
+                else:
+                    flat = value.reshape(-1).astype(float)
+                    member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
+            unit = 0
+            for name, (kind, data) in texture_arrays(program, inputs).items():
+                rows_bottom_first = np.ascontiguousarray(data[::-1])
+                h, w = data.shape[:2]
+                if kind == "color":
+                    texture = ctx.texture((w, h), 4, rows_bottom_first.tobytes(), dtype="f1")
+                    texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+                elif kind == "depth":
+                    texture = ctx.texture((w, h), 1, rows_bottom_first.tobytes(), dtype="f4")
+                    texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+                else:
+                    texture = ctx.texture((w, h), 4, rows_bottom_first.tobytes(), dtype="f4")
+                    texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+                texture.repeat_x = texture.repeat_y = False
+                resources.append(texture)
+                if name in shader:
+                    texture.use(location=unit)
+                    shader[name].value = unit
+                    unit += 1
+            vertex_array = ctx.vertex_array(shader, [])
+            resources.append(vertex_array)
+            framebuffer.use()
+            framebuffer.clear(0.0, 0.0, 0.0, 0.0)
+            vertex_array.render(moderngl.TRIANGLES, vertices=3)
+            raw = np.frombuffer(framebuffer.read(components=4, dtype="f4"), dtype=np.float32)
+            return np.ascontiguousarray(raw.reshape(height, width, 4)[::-1])
+        finally:
+            for resource in reversed(resources):
+                resource.release()
+
+
+def pack_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> bytes:
+    """The WGSL uniform struct's bytes, laid out by :func:`~watergraph.backends.wgsl.uniform_layout`."""
+    fields, total = uniform_layout(program)
+    values = uniform_values(program, inputs, size)
+    buffer = bytearray(total)
+    for field in fields:
+        value = values[field.name]
+        buffer[field.offset:field.offset + _field_size(field.type)] = _field_bytes(field.type, value)
+    return bytes(buffer)
+
+
+def _field_size(type_: Type) -> int:
+    return {"float": 4, "int": 4, "vec2": 8, "ivec2": 8, "vec3": 12, "vec4": 16, "mat3": 48, "mat4": 64}[type_.name]
+
+
+def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
+    if type_.kind == "matrix":
+        n = type_.size
+        columns = np.asarray(value, dtype=np.float32).reshape(n, n).T  # column c = value[:, c]
+        padded = np.zeros((n, 4), np.float32)
+        padded[:, :n] = columns
+        return (padded if n == 3 else columns).tobytes()
+    dtype = np.int32 if type_.scalar == "int" else np.float32
+    flat = np.asarray(value, dtype=np.float64).reshape(-1)
+    if flat.size == 1 and type_.size > 1:
+        flat = np.repeat(flat, type_.size)
+    return flat.astype(dtype).tobytes()
+
+
+def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
+    """The WGSL output through wgpu-py into an rgba32float texture, read back top row first."""
+    import wgpu
+
+    device = wgpu_device()
+    width, height = size
+    try:
+        module = device.create_shader_module(code=emit_wgsl(program))
+        pipeline = device.create_render_pipeline(
+            layout="auto",
+            vertex={"module": module, "entry_point": "wg_vertex"},
+            fragment={"module": module, "entry_point": "wg_fragment", "targets": [{"format": "rgba32float"}]},
+            primitive={"topology": "triangle-list"},
+        )
+    except Exception as error:
+        raise BackendUnavailable("wgpu could not build the emitted WGSL", expected="a valid module",
+                                 found=str(error)) from None
+    uniform_bytes = pack_uniforms(program, inputs, size)
+    uniform_buffer = device.create_buffer_with_data(data=uniform_bytes, usage=wgpu.BufferUsage.UNIFORM)
+    arrays = texture_arrays(program, inputs)
+    entries: list[dict[str, Any]] = []
+    sampler = device.create_sampler(mag_filter="linear", min_filter="linear", address_mode_u="clamp-to-edge",
+                                    address_mode_v="clamp-to-edge")
+    for binding in bindings(program):
+        if binding.kind == "uniforms":
+            entries.append({"binding": 0, "resource": {"buffer": uniform_buffer, "offset": 0,
+                                                       "size": len(uniform_bytes)}})
+            continue
+        if binding.kind == "sampler":
+            entries.append({"binding": binding.binding, "resource": sampler})
+            continue
+        kind, data = arrays[binding.name]
+        h, w = data.shape[:2]
+        texture_format, bytes_per_texel = {"color": ("rgba8unorm", 4), "depth": ("r32float", 4),
+                                           "gbuffer": ("rgba32float", 16)}[kind]
+        texture = device.create_texture(size=(w, h, 1), format=texture_format,
+                                        usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)
+        device.queue.write_texture({"texture": texture}, data.tobytes(),
+                                   {"bytes_per_row": w * bytes_per_texel, "rows_per_image": h}, (w, h, 1))
+        entries.append({"binding": binding.binding, "resource": texture.create_view()})
+    bind_group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=entries)
+    target = device.create_texture(size=(width, height, 1), format="rgba32float",
+                                   usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC)
+    encoder = device.create_command_encoder()
+    render_pass = encoder.begin_render_pass(color_attachments=[{
+        "view": target.create_view(), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 0)}])
+    render_pass.set_pipeline(pipeline)
+    render_pass.set_bind_group(0, bind_group)
+    render_pass.draw(3)
+    render_pass.end()
+    device.queue.submit([encoder.finish()])
+    bytes_per_row = width * 16
+    raw = device.queue.read_texture({"texture": target}, {"bytes_per_row": bytes_per_row, "rows_per_image": height},
+                                    (width, height, 1))
+    return np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4).copy()
+
+
+__all__ = ["BUILTINS", "pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "uniform_values"]
