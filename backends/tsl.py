@@ -9,8 +9,9 @@ Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends 
 ``screenUV`` and texture coordinates have their origin at the top-left, so a screen-oriented uv is
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
 and ``view_from_depth`` reads the renderer's clip-space depth convention
-(``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function calls (``mix(a, b, t)``); only
-``.assign`` (loop state), ``.sample``/``.load`` (texture nodes) and swizzles are member accesses.
+(``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function
+calls (``mix(a, b, t)``); only ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes)
+and swizzles are member accesses.
 """
 
 from __future__ import annotations
@@ -332,8 +333,8 @@ const wgTexelAt = ( map, texel ) => {
 };"""
 
 
-VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader: on WebGPU the
-// NDC z is the depth itself, on WebGL it is depth * 2 - 1 (the same rule as the GLSL and WGSL output).
+VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
+// on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
 const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );

@@ -4,10 +4,11 @@ Only the reflection differs from ``mirror_lake.py``: a 64-step DDA march through
 with 6 bisection steps, falling back to a sky colour where it misses. It cannot show what the main
 camera does not see (the underside of the tree's canopy): compare the two examples' renders.
 
-Its conformance tolerance allows one pixel in a few thousand to differ by a whole reflection
-(``max_abs`` 32/255 instead of 8/255; the 0.1% bound on pixels over 1/255 is unchanged): a ray that
-grazes an edge turns a last-bit difference in a GPU's ``sin`` (the waves) into a hit on one backend
-and a miss on another. Measured at 256x256: 1 such pixel of 65,536 on SwiftShader, none on llvmpipe.
+Its conformance tolerance drops the per-pixel bound (``max_abs`` 1.0 instead of 8/255; the bound
+of 0.1% of pixels over 1/255 and the FLIP bound stay): a ray that grazes an edge can hit on one GPU
+and miss on another after a last-bit difference, which changes that pixel's reflection completely.
+Measured: on SwiftShader (Chromium's WebGL2 and WebGPU, three.js on both) 1 pixel of 12,288 at
+128x96 and 2 of 65,536 at 256x256; none on llvmpipe (moderngl, wgpu).
 """
 
 from watergraph.nodes.water import water_or_scene
@@ -15,7 +16,7 @@ from watergraph.nodes.water import water_or_scene
 import watergraph as wg
 
 
-@wg.graph(tolerance={"max_abs": 32.0 / 255.0})
+@wg.graph(tolerance={"max_abs": 1.0})
 def ssr_pond() -> wg.Value:
     """Screen-space-reflection water over the standard scene."""
     return water_or_scene(reflection="ssr")

@@ -30,7 +30,9 @@ def _wave_terms(xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tupl
         k = 2.0 * math.pi / wavelength
         omega = math.sqrt(GRAVITY * k)
         direction = wg.vec2(math.cos(angle), math.sin(angle))
-        argument = k * wg.dot(direction, xz) - omega * time + phase
+        # Reduced to [0, 2 pi) first: GPUs evaluate sin/cos of large arguments (here up to ~1000 rad)
+        # with errors far above float32's, and each GPU differently.
+        argument = wg.mod(k * wg.dot(direction, xz) - omega * time + phase, 2.0 * math.pi)
         a = amplitude_scale * amplitude
         height = height + a * wg.sin(argument)
         gradient = gradient + direction * (a * k * wg.cos(argument))

@@ -1,5 +1,5 @@
 #version 330 core
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:19
 // target: glsl. Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
@@ -50,10 +50,11 @@ vec3 view_to_world_point(vec3 view_point) {
     return (wg_inverse_view * vec4(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at nodes/waves.py:47): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 vec3 wave_normal(vec2 xz, float time_, float amplitude_scale) {
-    vec2 tmp = vec2(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(2.026834 * dot(vec2(0.9393727, 0.3428978), xz) - 4.459063 * time_)) + vec2(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(3.6959913 * dot(vec2(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3)) + vec2(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(6.756113 * dot(vec2(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6)) + vec2(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(11.023132 * dot(vec2(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1));
-    return normalize(vec3(-tmp.x, 1.0, -tmp.y));
+    vec2 tmp = vec2(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
+    vec2 tmp_2 = tmp + vec2(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
+    return normalize(vec3(-tmp_2.x, 1.0, -tmp_2.y));
 }
 
 // project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).

@@ -1,4 +1,4 @@
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:19
 // target: wgsl. Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
@@ -40,6 +40,11 @@ fn wg_depth_at(depth_map: texture_2d<f32>, uv: vec2f) -> f32 {
     return textureLoad(depth_map, vec2i(texel.x, size.y - 1 - texel.y), 0).x;
 }
 
+// GLSL mod (floored): WGSL's % truncates toward zero, which differs on negatives.
+fn wg_mod_f32(x: f32, y: f32) -> f32 {
+    return x - y * floor(x / y);
+}
+
 // screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
 fn wg_texture_uv(uv: vec2f) -> vec2f {
     return vec2f(uv.x, 1.0 - uv.y);
@@ -57,10 +62,11 @@ fn view_to_world_point(view_point: vec3f) -> vec3f {
     return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at nodes/waves.py:47): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
-    let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_)) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3)) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6)) + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1));
-    return normalize(vec3f(-tmp.x, 1.0, -tmp.y));
+    let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
+    let tmp_2: vec2f = tmp + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
+    return normalize(vec3f(-tmp_2.x, 1.0, -tmp_2.y));
 }
 
 // project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).

@@ -82,7 +82,8 @@ def failures(comparison: Comparison, tolerance: dict[str, float]) -> list[str]:
     """Which limits a comparison breaks, in words (empty: within tolerance)."""
     broken = []
     if comparison.fraction_over > tolerance["max_fraction_over"]:
-        broken.append(f"{comparison.fraction_over:.4%} of pixels over 1/255 (limit {tolerance['max_fraction_over']:.2%})")
+        limit = tolerance["max_fraction_over"]
+        broken.append(f"{comparison.fraction_over:.4%} of pixels over 1/255 (limit {limit:.2%})")
     if comparison.max_abs > tolerance["max_abs"]:
         broken.append(f"max error {comparison.max_abs * 255:.2f}/255 (limit {tolerance['max_abs'] * 255:.1f}/255)")
     if comparison.flip_mean is not None and comparison.flip_mean > tolerance["flip_mean"]:

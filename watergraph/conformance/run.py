@@ -157,7 +157,8 @@ def _graph_dict(result: GraphResult) -> dict[str, Any]:
         "reference_seconds": round(result.reference_seconds, 4),
         "backends": [
             {"backend": b.backend, "status": b.status, "seconds": round(b.seconds, 4),
-             "metrics": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v)) for k, v in b.metrics.items()},
+             "metrics": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v))
+                         for k, v in b.metrics.items()},
              "problems": b.problems, "image": b.image, "diff_image": b.diff_image, "note": b.note}
             for b in result.backends
         ],
@@ -179,8 +180,9 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             m = b["metrics"]
             if b["status"] in ("pass", "fail"):
                 flip = "n/a" if m.get("flip_mean") is None else f"{m['flip_mean']:.4f}"
-                lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} max {m['max_abs'] * 255:6.2f}/255 "
-                             f"over1 {m['fraction_over']:.4%} FLIP {flip} {b['seconds']:.2f}s")
+                lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} "
+                             f"max {m['max_abs'] * 255:6.2f}/255 over1 {m['fraction_over']:.4%} FLIP {flip} "
+                             f"{b['seconds']:.2f}s")
                 lines.extend(f"        {problem}" for problem in b["problems"])
             else:
                 lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} {b['note'].splitlines()[0]}")

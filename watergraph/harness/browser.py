@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import atexit
 import base64
+import contextlib
 import functools
 import hashlib
 import http.server
@@ -26,7 +27,7 @@ import tempfile
 import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -58,7 +59,7 @@ def _b64(array: np.ndarray) -> str:
 class _Handler(http.server.SimpleHTTPRequestHandler):
     """Static files from three roots: /harness, /three (node_modules/three) and /jobs."""
 
-    roots: dict[str, Path] = {}
+    roots: ClassVar[dict[str, Path]] = {}
 
     def translate_path(self, path: str) -> str:
         clean = path.split("?", 1)[0].split("#", 1)[0]
@@ -136,10 +137,8 @@ class BrowserSession:
     def close(self) -> None:
         for closer in (lambda: self.browser.close(), lambda: self.playwright.stop(), self.server.shutdown,
                        self.server.server_close):
-            try:
+            with contextlib.suppress(Exception):
                 closer()
-            except Exception:  # noqa: S110 - best effort: the process is going away
-                pass
         shutil.rmtree(self.jobs, ignore_errors=True)
 
 
@@ -254,7 +253,8 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
         def job(current: BrowserSession) -> dict[str, Any]:
             arrays = texture_arrays(program, inputs)
             textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0],
-                               "data": _b64(data[::-1] if flip_rows else data)} for name, (kind, data) in arrays.items()}
+                               "data": _b64(data[::-1] if flip_rows else data)}
+                        for name, (kind, data) in arrays.items()}
             parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
             values = uniform_values(program, inputs, size)
             for builtin in program.builtins:

@@ -59,13 +59,13 @@ def texture_arrays(program: Program, inputs: dict[str, Any]) -> dict[str, tuple[
             if data.ndim == 2:
                 data = np.repeat(data[:, :, None], 3, axis=2)
             if data.shape[2] == 3:
-                data = np.concatenate([data, np.ones(data.shape[:2] + (1,), np.float32)], axis=2)
+                data = np.concatenate([data, np.ones((*data.shape[:2], 1), np.float32)], axis=2)
             rgba8 = np.clip(np.rint(data * 255.0), 0, 255).astype(np.uint8)
             result[texture.name] = ("color", np.ascontiguousarray(rgba8))
     for builtin in GBUFFER_BUILTINS:
         if builtin in program.builtins:
             data = np.asarray(inputs[builtin], dtype=np.float32)
-            rgba = np.concatenate([data, np.ones(data.shape[:2] + (1,), np.float32)], axis=2)
+            rgba = np.concatenate([data, np.ones((*data.shape[:2], 1), np.float32)], axis=2)
             result[f"wg_{builtin}_map"] = ("gbuffer", np.ascontiguousarray(rgba))
     return result
 
