@@ -1,0 +1,56 @@
+"""What ``make demo`` runs: compile the examples to every target, validate them with the real
+compilers, render them on every backend and write the conformance report."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+
+from .errors import BackendUnavailable
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLES = ("mirror_lake.py", "ssr_pond.py")
+DEMO_SIZE = (256, 256)
+
+
+def run_demo(out: str) -> int:
+    from .backends.registry import compile_to_files
+    from .backends.validate import validate_files
+    from .cli import pick_graphs
+    from .conformance.run import run_conformance, summary_lines
+    from .harness.browser import shutdown_browser
+    from .harness.render import BACKENDS
+
+    started = time.perf_counter()
+    shaders = os.path.join(out, "shaders")
+    graphs = []
+    for example in EXAMPLES:
+        for graph in pick_graphs(str(ROOT / "examples" / example), None):
+            graphs.append(graph)
+            for path in compile_to_files(graph, "all", shaders):
+                print(f"compiled  {path}")
+    try:
+        results = validate_files([str(p) for p in Path(shaders).iterdir()])
+    except BackendUnavailable as error:
+        print(f"watergraph: cannot validate: {error}", file=sys.stderr)
+        return 1
+    for result in results:
+        print(f"{'valid' if result.ok else 'INVALID':<9} {result.validator:<10} {result.path}")
+    try:
+        report = run_conformance(graphs, list(BACKENDS), DEMO_SIZE, os.path.join(out, "conformance"))
+    finally:
+        shutdown_browser()
+    for line in summary_lines(report):
+        print(line)
+    web_ok = True
+    try:
+        from .webdemo import build_and_screenshot
+
+        web_ok = build_and_screenshot(os.path.join(out, "web"))
+    except ImportError:
+        pass
+    print(f"conformance report: {os.path.join(out, 'conformance', 'index.html')}")
+    print(f"demo finished in {time.perf_counter() - started:.1f} s")
+    return 0 if report["ok"] and all(r.ok for r in results) and web_ok else 1
