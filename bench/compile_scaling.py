@@ -11,9 +11,8 @@ import random
 import time
 import tracemalloc
 
-from watergraph.backends.registry import emit_all
-
 import watergraph as wg
+from watergraph.backends.registry import emit_all
 
 UNARY = [wg.sin, wg.cos, wg.fract, wg.abs, wg.sqrt, wg.exp2]
 BINARY = [lambda a, b: a + b, lambda a, b: a * b, lambda a, b: a - b, wg.min, wg.max, wg.mod]

@@ -10,9 +10,8 @@ modules it calls. The graph below is the whole shader: the water where the surfa
 elsewhere.
 """
 
-from watergraph.nodes.water import water_or_scene
-
 import watergraph as wg
+from watergraph.nodes.water import water_or_scene
 
 
 @wg.graph

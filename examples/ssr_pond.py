@@ -11,9 +11,8 @@ Measured: on SwiftShader (Chromium's WebGL2 and WebGPU, three.js on both) 1 pixe
 128x96 and 2 of 65,536 at 256x256; none on llvmpipe (moderngl, wgpu).
 """
 
-from watergraph.nodes.water import water_or_scene
-
 import watergraph as wg
+from watergraph.nodes.water import water_or_scene
 
 
 @wg.graph(tolerance={"max_abs": 1.0})

@@ -8,11 +8,11 @@ import sys
 from pathlib import Path
 
 import pytest
+
+import watergraph as wg
 from watergraph.backends.numpy_reference import _Frame
 from watergraph.backends.registry import TARGETS, emit_all, output_path
 from watergraph.backends.validate import validate_files
-
-import watergraph as wg
 from watergraph.ops import OPS
 
 from .conftest import ROOT, need

@@ -15,7 +15,7 @@ def test_readme_example_runs_as_written(tmp_path, monkeypatch):
     module = tmp_path / "readme_example.py"
     module.write_text(code)
     namespace: dict = {}
-    exec(compile(code, str(module), "exec"), namespace)  # noqa: S102 - the project's own README
+    exec(compile(code, str(module), "exec"), namespace)  # the project's own README
     image = namespace["image"]
     assert image.shape == (64, 256, 4) and image.dtype == np.float32
     cos_theta = (np.arange(256) + 0.5) / 256

@@ -10,14 +10,14 @@ import math
 
 import numpy as np
 import pytest
+
+import watergraph as wg
+from watergraph.harness.fixtures import Camera, window_depth
 from watergraph.nodes.extinction import PURE_WATER_ABSORPTION, refraction
 from watergraph.nodes.fresnel import WATER_IOR, f0_from_ior, fresnel_dielectric, fresnel_schlick
 from watergraph.nodes.reflector import planar_reflection, reflection_uv
 from watergraph.nodes.ssr import screen_reflection
 from watergraph.nodes.waves import WAVE_TRAIN, wave_height, wave_normal
-
-import watergraph as wg
-from watergraph.harness.fixtures import Camera, window_depth
 
 N = WATER_IOR
 
