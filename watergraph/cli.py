@@ -175,6 +175,12 @@ def cmd_conformance(args: argparse.Namespace) -> int:
     return run_conformance_cli(args)
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    from .webdemo import serve
+
+    return serve(args.dir, args.port)
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
@@ -217,6 +223,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=parse_size, default=(256, 256))
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_conformance)
+
+    p = commands.add_parser("serve", help="compile the examples into the browser demo and serve it on 127.0.0.1")
+    p.add_argument("dir", nargs="?", default="examples")
+    p.add_argument("--port", type=int, default=8000)
+    p.set_defaults(run=cmd_serve)
 
     p = commands.add_parser("demo", help="compile, render and check the examples (what `make demo` runs)")
     p.add_argument("--out", default="build/demo")

@@ -45,6 +45,9 @@ CHROMIUM_FLAGS = [
     "--headless=new", "--no-sandbox", "--enable-unsafe-webgpu", "--enable-unsafe-swiftshader",
     "--use-angle=swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync",
     "--no-first-run",
+    # Without these two, a WebGPU canvas that has presented a frame breaks every later GPU read-back
+    # in the page ("A valid external Instance reference no longer exists"): the browser demo needs both.
+    "--enable-features=Vulkan", "--use-vulkan=swiftshader",
 ]
 WEB_DIR = Path(__file__).parent / "web"
 RENDER_TIMEOUT_MS = 120_000

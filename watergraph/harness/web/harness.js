@@ -2,6 +2,7 @@
 // functions with a job: shader source, uniforms and textures (base64). Each returns the rendered
 // RGBA float pixels as base64, in the API's own row order; Python normalises the orientation.
 
+// Typed-array helpers: jobs carry binary data as base64 (what playwright passes through JSON).
 const decode = ( base64 ) => Uint8Array.from( atob( base64 ), ( c ) => c.charCodeAt( 0 ) ).buffer;
 
 const encode = ( buffer ) => {
@@ -15,7 +16,7 @@ const encode = ( buffer ) => {
 
 // --- raw WebGL2 ----------------------------------------------------------------------------------
 
-window.wgRenderWebGL2 = async ( job ) => {
+export async function renderWebGL2( job ) {
 
 	const canvas = document.createElement( 'canvas' );
 	canvas.width = job.width;
@@ -127,7 +128,7 @@ window.wgRenderWebGL2 = async ( job ) => {
 	gl.getExtension( 'WEBGL_lose_context' )?.loseContext();
 	return { pixels: encode( pixels ), floatTarget, rowOrder: 'bottom-first' };
 
-};
+}
 
 // --- raw WebGPU ----------------------------------------------------------------------------------
 
@@ -144,9 +145,10 @@ async function device() {
 
 }
 
-window.wgRenderWebGPU = async ( job ) => {
+export async function renderWebGPU( job, useDevice = null ) {
 
-	const gpu = await device();
+	// A page that already has a device (three.js's, in the demo) passes it: one device per page.
+	const gpu = useDevice ?? await device();
 	gpu.pushErrorScope( 'validation' );
 	const module = gpu.createShaderModule( { code: job.wgsl } );
 	const info = await module.getCompilationInfo();
@@ -199,13 +201,13 @@ window.wgRenderWebGPU = async ( job ) => {
 	[ target, readback, uniformBuffer ].forEach( ( r ) => r.destroy() );
 	return { pixels: encode( pixels ), floatTarget: true, rowOrder: 'top-first' };
 
-};
+}
 
 // --- three.js --------------------------------------------------------------------------------------
 
 const renderers = {};
 
-window.wgRenderThree = async ( job ) => {
+export async function renderThree( job ) {
 
 	const THREE = await import( 'three/webgpu' );
 	const TSL = await import( 'three/tsl' );
@@ -285,7 +287,7 @@ window.wgRenderThree = async ( job ) => {
 	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	renderer.setRenderTarget( target );
 	const started = performance.now();
-	await quad.renderAsync( renderer );
+	quad.render( renderer );
 	const pixels = await renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
 	const milliseconds = performance.now() - started;
 	renderer.setRenderTarget( null );
@@ -294,6 +296,11 @@ window.wgRenderThree = async ( job ) => {
 	disposables.forEach( ( d ) => d.dispose() );
 	return { pixels: encode( new Float32Array( pixels ) ), floatTarget: true, rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first', milliseconds };
 
-};
+}
 
+export { decode, encode };
+
+window.wgRenderWebGL2 = renderWebGL2;
+window.wgRenderWebGPU = renderWebGPU;
+window.wgRenderThree = renderThree;
 window.wgReady = true;

@@ -1,0 +1,116 @@
+"""The browser demo in real Chromium: both waters on both three.js backends, by their own measures."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from watergraph import webdemo
+from watergraph.harness import browser
+
+from .conftest import ROOT, need
+
+
+@pytest.fixture(scope="module")
+def site():
+    built = webdemo.build_site(ROOT / "examples")
+    server = need(lambda: webdemo.start_server(built), "three.js for the demo")
+    yield f"http://127.0.0.1:{server.server_port}"
+    server.shutdown()
+
+
+@pytest.fixture(scope="module")
+def chromium():
+    return need(browser.session, "headless Chromium").browser
+
+
+_views: dict[tuple[str, str, bool], tuple[dict, np.ndarray]] = {}
+
+
+def view(chromium, site: str, water: str, backend: str, raw: bool = False) -> tuple[dict, np.ndarray]:
+    """Load a view (frozen time) and return its state and the three.js canvas as an RGB array."""
+    key = (water, backend, raw)
+    if key not in _views:
+        page = chromium.new_page()
+        try:
+            state = webdemo.load_view(page, site, water, backend, raw=raw)
+            png = page.locator("#three-view").screenshot()
+        finally:
+            page.close()
+        _views[key] = (state, np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int))
+    return _views[key]
+
+
+def magenta_pixels(image: np.ndarray) -> int:
+    """Pixels tinted by the canopy's magenta underside (0.9, 0.15, 0.75): red and blue above green.
+
+    Through the water the reflection is mixed with the refracted floor by Fresnel, so the tint is
+    faint; sand (red above green, blue below) and sky, grass and water (green above red) do not count.
+    """
+    below_canopy = image[image.shape[0] // 2:, : image.shape[1] // 2]  # the tree stands left of centre
+    r, g, b = below_canopy[..., 0], below_canopy[..., 1], below_canopy[..., 2]
+    return int(np.sum((r > g + 5) & (b > g)))
+
+
+WATER_REGION = (slice(300, 400), slice(20, 620))  # rows/cols of the 640x400 canvas below the far bank
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+@pytest.mark.parametrize("water", webdemo.WATERS)
+def test_view_loads_without_errors_and_reports_itself(chromium, site, water, backend):
+    state, image = view(chromium, site, water, backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    assert state["ready"] and state["backend"] == backend and state["threeRevision"] == "187"
+    assert 0 < state["firstFrameMs"] < 120_000
+    assert image.std() > 10  # a picture, not a blank canvas
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+@pytest.mark.parametrize("water", webdemo.WATERS)
+def test_water_changes_the_water_region(chromium, site, water, backend):
+    _, with_water = view(chromium, site, water, backend)
+    _, without = view(chromium, site, "none", backend)
+    difference = np.abs(with_water[WATER_REGION] - without[WATER_REGION]).mean()
+    assert difference > 20
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_mirror_shows_the_canopy_underside_and_ssr_does_not(chromium, site, backend):
+    _, mirror = view(chromium, site, "mirror", backend)
+    _, ssr = view(chromium, site, "ssr", backend)
+    _, none = view(chromium, site, "none", backend)
+    assert magenta_pixels(none) == 0  # the camera never sees the underside itself
+    assert magenta_pixels(mirror) > 500
+    assert magenta_pixels(ssr) < 20  # the wrong-side limitation, made visible
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_picture_is_stable_across_two_loads(chromium, site, backend):
+    _, first = view(chromium, site, "mirror", backend)
+    page = chromium.new_page()
+    try:
+        webdemo.load_view(page, site, "mirror", backend, raw=False)
+        second = np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB"))
+    finally:
+        page.close()
+    assert np.array_equal(first, second.astype(int))
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_raw_shader_panel_matches_three_by_eye(chromium, site, backend):
+    page = chromium.new_page()
+    try:
+        state = webdemo.load_view(page, site, "mirror", backend, raw=True)
+        left = np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB")).astype(int)
+        right = np.asarray(Image.open(io.BytesIO(page.locator("#raw-view").screenshot())).convert("RGB")).astype(int)
+    finally:
+        page.close()
+    assert state["errors"] == [] and state["console"] == [], state
+    assert state["raw"]["language"] == ("wgsl" if backend == "webgpu" else "glsl-es")
+    # Same scene textures, same camera, same uniforms. Not bit-exact: three.js's viewport textures hold
+    # the canvas's sRGB-encoded colours, the raw panel gets linear render targets. By eye: close.
+    assert np.abs(left - right).mean() < 12
+    assert magenta_pixels(right) > 500

@@ -1,0 +1,177 @@
+"""The browser demo (``examples/web``): build its generated shaders, serve it, take its screenshots.
+
+``watergraph serve examples/`` compiles the example graphs into ``examples/web/generated/`` (every
+target, plus a manifest the raw-shader panel reads: uniform layout, bindings, inputs) and serves
+the page on 127.0.0.1 with three.js from the pinned ``node_modules``.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import json
+import os
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from .backends.clike import CLikeEmitter
+from .backends.registry import compile_to_files
+from .backends.validate import FULLSCREEN_VERTEX_300ES, node_root
+from .backends.wgsl import bindings, uniform_layout
+from .dsl import BUILTINS
+from .errors import BackendUnavailable, InputError
+from .files import write_text_atomically
+from .ir import Graph
+from .passes import compile_graph
+
+ROOT = Path(__file__).resolve().parent.parent
+HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
+DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
+WATERS = ("mirror", "ssr")
+THREE_BACKENDS = ("webgpu", "webgl2")
+DEMO_TIME = 1.25
+
+
+def manifest(graph: Graph) -> dict[str, Any]:
+    """What the raw-shader panel needs to feed the emitted GLSL ES / WGSL by itself."""
+    from .backends.tsl import factory_name
+
+    program = compile_graph(graph)
+    fields, struct_size = uniform_layout(program)
+    types = {u.name: u.type.name for u in program.uniforms}
+    types.update({f"wg_{name}": type_.name for name, type_ in BUILTINS.items()})
+    return {
+        "graph": graph.name,
+        "factory": factory_name(graph.name),
+        "textures": [{"name": t.name, "kind": t.kind} for t in program.textures],
+        "builtins": program.builtins,
+        "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
+        "uniforms": [{"name": u.name, "type": u.type.name, "default": list(u.default)} for u in program.uniforms],
+        "types": types,
+        "vertex": FULLSCREEN_VERTEX_300ES,
+        "wgsl": {
+            "fields": [{"name": f.name, "type": f.type.name, "offset": f.offset} for f in fields],
+            "size": struct_size,
+            "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name} for b in bindings(program)],
+        },
+    }
+
+
+def build_site(examples_dir: str | os.PathLike[str]) -> Path:
+    """Compile the example graphs into ``<examples>/web/generated``; returns the site folder."""
+    from .cli import pick_graphs
+
+    examples = Path(examples_dir)
+    site = examples / "web"
+    if not (site / "index.html").exists():
+        raise InputError(f"no demo page in {site}", expected="index.html", found="nothing")
+    generated = site / "generated"
+    for name in DEMO_GRAPHS:
+        for graph in pick_graphs(str(examples / name), None):
+            compile_to_files(graph, "all", str(generated))
+            write_text_atomically(generated / f"{graph.name}.manifest.json",
+                                  json.dumps(manifest(graph), indent=1, sort_keys=True) + "\n")
+    return site
+
+
+class _SiteHandler(http.server.SimpleHTTPRequestHandler):
+    """The site at /, three.js at /three/, the render harness at /harness/ (127.0.0.1 only)."""
+
+    site: Path = Path()
+    three: Path = Path()
+
+    def translate_path(self, path: str) -> str:
+        clean = path.split("?", 1)[0].split("#", 1)[0]
+        for prefix, root in (("/three/", self.three), ("/harness/", HARNESS_WEB)):
+            if clean.startswith(prefix):
+                relative = Path(clean[len(prefix):])
+                return str(root / relative) if ".." not in relative.parts else str(root / "__forbidden__")
+        relative = Path(clean.lstrip("/") or "index.html")
+        return str(self.site / relative) if ".." not in relative.parts else str(self.site / "__forbidden__")
+
+    def end_headers(self) -> None:
+        self.send_header("Cache-Control", "no-store")
+        super().end_headers()
+
+    def log_message(self, format: str, *args: Any) -> None:
+        pass
+
+
+def start_server(site: Path, port: int = 0) -> http.server.ThreadingHTTPServer:
+    three = node_root() / "node_modules" / "three"
+    if not (three / "build" / "three.webgpu.js").exists():
+        raise BackendUnavailable("three.js is not installed", expected=f"{three} (npm ci)", found="nothing")
+    handler = type("SiteHandler", (_SiteHandler,), {"site": site, "three": three})
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", port), functools.partial(handler))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    return server
+
+
+def serve(examples_dir: str, port: int) -> int:
+    site = build_site(examples_dir)
+    server = start_server(site, port)
+    print(f"serving {site} at http://127.0.0.1:{server.server_port}/  (Ctrl-C to stop)")
+    print(f"  e.g. http://127.0.0.1:{server.server_port}/?water=ssr&backend=webgl2")
+    sys.stdout.flush()
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        server.shutdown()
+    return 0
+
+
+def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True) -> dict[str, Any]:
+    """Open one view with frozen time and wait until it rendered (or failed); returns window.wgDemo."""
+    messages: list[str] = []
+
+    def on_console(message: Any) -> None:
+        if message.type in ("error", "warning"):
+            messages.append(f"{message.type}: {message.text}")
+
+    page.on("console", on_console)
+    page.on("pageerror", lambda error: messages.append(f"pageerror: {error}"))
+    page.set_viewport_size({"width": 1320, "height": 480})
+    page.goto(f"{origin}/?water={water}&backend={backend}&time={DEMO_TIME}&raw={1 if raw else 0}")
+    page.wait_for_function("window.wgDemo && (window.wgDemo.ready || window.wgDemo.errors.length > 0)",
+                           timeout=120_000)
+    state = page.evaluate("({ ...window.wgDemo, rerender: undefined })")
+    state["console"] = messages
+    return state
+
+
+def build_and_screenshot(out_dir: str) -> bool:
+    """For ``make demo``: build the site, then screenshot each water on each three.js backend."""
+    from .harness.browser import session, shutdown_browser
+
+    site = build_site(ROOT / "examples")
+    server = start_server(site)
+    origin = f"http://127.0.0.1:{server.server_port}"
+    os.makedirs(out_dir, exist_ok=True)
+    ok = True
+    try:
+        browser = session().browser
+        for water in WATERS:
+            for backend in THREE_BACKENDS:
+                page = browser.new_page()
+                try:
+                    state = load_view(page, origin, water, backend)
+                    path = os.path.join(out_dir, f"{water}-{backend}.png")
+                    page.screenshot(path=path, full_page=True)
+                    problems = state["errors"] + state["console"]
+                    ok = ok and not problems
+                    first = state.get("firstFrameMs", 0)
+                    raw = state.get("raw", {}).get("milliseconds", 0)
+                    note = f"\n          problems: {problems}" if problems else ""
+                    print(f"web demo  {water:<6} on three.js {backend:<6}: first frame {first:.0f} ms, raw panel "
+                          f"{raw:.0f} ms, screenshot {path}{note}")
+                finally:
+                    page.close()
+    finally:
+        server.shutdown()
+        shutdown_browser()
+    print(f"web demo: watergraph serve examples/  (screenshots in {out_dir})")
+    return ok
