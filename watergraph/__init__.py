@@ -96,6 +96,13 @@ globals()["int"] = _dsl.int_
 globals()["bool"] = _dsl.bool_
 
 
+def glsl(source: str, filename: str = "<glsl>") -> Any:
+    """Import GLSL functions as graph functions (see :mod:`watergraph.glsl_import` for the subset)."""
+    from .glsl_import import import_glsl
+
+    return import_glsl(source, filename)
+
+
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
     from .backends.numpy_reference import evaluate_program
@@ -108,7 +115,7 @@ __all__ = [
     "BUILTINS", "Graph", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs", "acos",
     "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
     "compile_graph", "constant", "cos", "cross", "depth2d", "distance", "dot", "evaluate", "exp", "exp2", "floor",
-    "fract", "frag_coord", "function", "graph", "inverse_projection", "inverse_view", "inversesqrt", "ivec2",
+    "fract", "frag_coord", "function", "glsl", "graph", "inverse_projection", "inverse_view", "inversesqrt", "ivec2",
     "length", "load", "loads", "log", "log2", "loop", "mat3", "mat4", "matmul", "max", "min", "mix", "mod",
     "normalize", "pow", "projection", "reflect", "refract", "resolution", "saturate", "save", "screen_uv",
     "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int",

@@ -12,11 +12,12 @@ leaves the loop only as loop state.
 from __future__ import annotations
 
 import builtins as _python
+import contextlib
 import inspect
 import itertools
 import keyword
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, overload
 
@@ -99,6 +100,17 @@ _node_counter = [0]
 
 def _current_scope() -> _Scope | None:
     return _scopes[-1] if _scopes else None
+
+
+@contextlib.contextmanager
+def global_values() -> Iterator[None]:
+    """Trace values that belong to no graph or function (shared constants, e.g. GLSL consts)."""
+    saved = _scopes[:]
+    _scopes.clear()
+    try:
+        yield
+    finally:
+        _scopes[:] = saved
 
 
 # --- values ---------------------------------------------------------------------------------------
@@ -1030,12 +1042,14 @@ def loop(
     *,
     until: Callable[..., Any] | None = None,
     name: str = "loop",
+    labels: Sequence[str] | None = None,
 ) -> Any:
     """A bounded loop carrying state, with optional early exit.
 
     ``body(i, *state)`` returns the next state (same types); ``until(i, *next_state)``, if given,
     returns a bool that ends the loop after that iteration. ``count`` must be a Python int: an
-    unbounded loop cannot be expressed. Returns the final state (a tuple, or one value).
+    unbounded loop cannot be expressed. Returns the final state (a tuple, or one value). ``labels``
+    names the state values (default: the body's parameter names).
     """
     location = user_location()
     if isinstance(count, Value) or not isinstance(count, int) or isinstance(count, bool):
@@ -1058,7 +1072,10 @@ def loop(
             initial.append(v)
         else:
             initial.append(_literal_like(v, t.FLOAT if not isinstance(v, list | tuple) else t.float_vector(len(v))))
-    labels = _state_labels(body, len(initial), name)
+    labels = list(labels) if labels is not None else _state_labels(body, len(initial), name)
+    if len(labels) != len(initial):
+        raise LoopError("loop labels do not match its state", op="loop", label=name, location=location,
+                        expected=f"{len(initial)} labels", found=str(len(labels)))
     outer = _current_scope()
     _check_scope(initial, "loop")
     loop_id = next(_loop_ids)

@@ -12,6 +12,7 @@ Nodes are immutable after construction. Passes build new nodes rather than editi
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from collections.abc import Callable, Iterator
@@ -36,8 +37,24 @@ def display_path(path: str) -> str:
     return absolute if relative.startswith("..") else relative.replace(os.sep, "/")
 
 
+_location_override: list[SourceLocation] = []
+
+
+@contextlib.contextmanager
+def located_at(location: SourceLocation) -> Iterator[None]:
+    """Attribute every node built inside the block to ``location`` (the GLSL importer uses this so
+    nodes point at the GLSL line that made them, not at the Python that imported it)."""
+    _location_override.append(location)
+    try:
+        yield
+    finally:
+        _location_override.pop()
+
+
 def user_location(skip: int = 1) -> SourceLocation | None:
     """The first stack frame outside the watergraph package: the user's file and line."""
+    if _location_override:
+        return _location_override[-1]
     frame = sys._getframe(skip)
     while frame is not None:
         filename = frame.f_code.co_filename

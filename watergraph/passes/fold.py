@@ -42,6 +42,8 @@ def fold_node(node: Node) -> Node:
             return Node("swizzle", (source,), (indices,), node.type, node.label, node.loc)
         if source.type == node.type and indices == tuple(range(source.type.size)):
             return source
+        if source.op == "construct" and len(indices) == 1 and all(a.type.kind == "scalar" for a in source.args):
+            return source.args[indices[0]]  # vec3(a, b, c).y is b
     elif op == "select" and args[0].op == "const":
         return args[1] if args[0].attrs[0][0] else args[2]
     elif op == "mul" and node.type.scalar == "float":
