@@ -430,6 +430,8 @@ class Lowering:
     # -- entry -------------------------------------------------------------------------------------
 
     def run(self, args: list[Any]) -> Any:
+        """Bind the arguments, run the body, return its value (None for void); the parameters stay
+        in the outermost scope afterwards, so an inlining caller can read its out arguments."""
         function = self.function
         assert function is not None
         if function.name in self.module._stack:
@@ -1324,24 +1326,10 @@ class Lowering:
                 args.append(self.zero(ptype))
             else:
                 args.append(self.convert(self.expression(arg_node), ptype, arg_node))
-        if function.name in self.module._stack:
-            chain = " -> ".join([*self.module._stack[self.module._stack.index(function.name):], function.name])
-            raise GlslImportError(f"recursion in GLSL function '{function.name}'", location=function.location,
-                                  expected="no function calling itself", found=chain)
-        self.module._stack.append(function.name)
-        try:
-            for (_, pname, ptype), arg in zip(function.params, args, strict=True):
-                callee.scopes[0][pname] = Variable(ptype, arg)
-            result = callee.run_body(function.body)
-        finally:
-            self.module._stack.pop()
+        result = callee.run(args)
         for (qualifier, pname, _), arg_node in zip(function.params, arg_nodes, strict=True):
-            if qualifier in ("out", "inout"):
+            if qualifier in ("out", "inout"):  # copied back to the caller's lvalue, under its condition
                 self.store(arg_node, callee.scopes[0][pname].value, node)
-        if function.return_type.kind != "void" and result is None:
-            raise GlslImportError(f"function '{function.name}' can end without returning a value",
-                                  location=function.location, expected="a return statement on every path",
-                                  found="the end of the function")
         return result
 
 
