@@ -49,8 +49,6 @@ SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
     "length distance dot cross normalize reflect refract transpose"
 ).split()
-STRUCTURAL = frozenset({"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop",
-                        "loop_out", "call", "swizzle", "splat", "construct"})
 
 
 def format_float(value: float) -> str:

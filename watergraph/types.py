@@ -63,7 +63,6 @@ LOOP = Type("loop", "loop", "", 0)
 ALL_TYPES: dict[str, Type] = {
     t.name: t for t in (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
 }
-VALUE_TYPES = (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT3, MAT4)
 FLOAT_VECTORS = {2: VEC2, 3: VEC3, 4: VEC4}
 
 

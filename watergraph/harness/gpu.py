@@ -15,7 +15,6 @@ import numpy as np
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl
 from ..backends.validate import FULLSCREEN_VERTEX_330, gl_context, wgpu_device
 from ..backends.wgsl import bindings, emit_wgsl, uniform_layout
-from ..dsl import BUILTINS
 from ..errors import BackendUnavailable
 from ..program import Program
 from ..types import Type
@@ -214,4 +213,4 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
     return np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4).copy()
 
 
-__all__ = ["BUILTINS", "pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "uniform_values"]
+__all__ = ["pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "uniform_values"]
