@@ -144,11 +144,20 @@ def pytester_like_tmp(tmp_path):
     return tmp_path
 
 
+def _harness_browser_pids() -> set[str]:
+    run = subprocess.run(["pgrep", "-f", "enable-unsafe-swiftshader"], capture_output=True, text=True)
+    return set(run.stdout.split())
+
+
 def test_browser_restarts_after_a_crash_and_leaves_no_process():
+    browser.shutdown_browser()
+    others = _harness_browser_pids()  # browsers of other runs on this machine are not ours to judge
     need(browser.session, "headless Chromium")
+    ours = _harness_browser_pids() - others
     browser.session().browser.close()  # as if it had crashed
     image = rendered(convention_probe, "chromium-webgpu")
     assert np.max(np.abs(image - reference(convention_probe))) <= 1.2e-7
+    ours |= _harness_browser_pids() - others
+    assert ours
     browser.shutdown_browser()
-    leftovers = subprocess.run(["pgrep", "-f", "enable-unsafe-swiftshader"], capture_output=True, text=True)
-    assert leftovers.stdout.strip() == ""
+    assert _harness_browser_pids() & ours == set()
