@@ -52,25 +52,6 @@ def glslang(path: str) -> ValidationResult:
     return ValidationResult(path, "glslang", run.returncode == 0, (run.stdout + run.stderr).strip())
 
 
-def spirv_instruction_count(path: str, optimize: bool) -> int:
-    """SPIR-V instructions of a GLSL fragment shader (glslang -V, then spirv-opt -O if asked)."""
-    tool = _tool("glslangValidator", "glslang-tools")
-    with tempfile.TemporaryDirectory() as scratch:
-        spv = os.path.join(scratch, "shader.spv")
-        source = os.path.join(scratch, "shader.frag")
-        text = Path(path).read_text()
-        # Vulkan GLSL needs explicit locations/bindings; let glslang assign them automatically.
-        Path(source).write_text(text)
-        run = subprocess.run([tool, "-V", "--auto-map-locations", "--auto-map-bindings", "-S", "frag", source,
-                              "-o", spv], capture_output=True, text=True, timeout=60)
-        if run.returncode != 0:
-            raise BackendUnavailable("glslang could not make SPIR-V", expected="valid GLSL", found=run.stdout)
-        if optimize:
-            subprocess.run([_tool("spirv-opt", "spirv-tools"), "-O", spv, "-o", spv], check=True, timeout=60)
-        dis = subprocess.run([_tool("spirv-dis", "spirv-tools"), spv], capture_output=True, text=True, check=True)
-    return sum(1 for line in dis.stdout.splitlines() if line.strip() and not line.lstrip().startswith(";"))
-
-
 @functools.cache
 def gl_context() -> Any:
     """One standalone OpenGL context per process (EGL: headless, llvmpipe here, any GPU elsewhere)."""
