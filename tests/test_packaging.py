@@ -1,0 +1,23 @@
+"""The wheel: one top-level package (nodes/ and backends/ live under watergraph), data files included."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import zipfile
+
+from .conftest import ROOT
+
+
+def test_wheel_has_only_the_watergraph_package(tmp_path):
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path), str(ROOT)],
+                   check=True, capture_output=True, text=True)
+    (wheel,) = tmp_path.glob("watergraph-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    assert {name.split("/")[0] for name in names} == {"watergraph", "watergraph-0.1.0.dist-info"}
+    for required in ("watergraph/py.typed", "watergraph/nodes/ssr.py", "watergraph/backends/wgsl.py",
+                     "watergraph/backends/templates/tsl.js.j2", "watergraph/glsl_import/glsl_subset.lark",
+                     "watergraph/harness/web/harness.js", "watergraph/conformance/templates/index.html.j2"):
+        assert required in names, required
+    entry_points = zipfile.ZipFile(wheel).read("watergraph-0.1.0.dist-info/entry_points.txt").decode()
+    assert "watergraph = watergraph.cli:main" in entry_points and "[pytest11]" in entry_points
