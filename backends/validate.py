@@ -108,8 +108,14 @@ def naga_pipeline(path: str) -> ValidationResult:
 
 
 def node_root() -> Path:
-    """The folder whose node_modules holds the pinned three (the repository root)."""
-    return Path(os.environ.get("WATERGRAPH_NODE_ROOT_DIR", Path(__file__).resolve().parent.parent))
+    """The folder whose node_modules holds the pinned three: $WATERGRAPH_NODE_ROOT_DIR, else the
+    current directory if it has one (a user's project), else the watergraph checkout."""
+    if "WATERGRAPH_NODE_ROOT_DIR" in os.environ:
+        return Path(os.environ["WATERGRAPH_NODE_ROOT_DIR"])
+    for candidate in (Path.cwd(), Path(__file__).resolve().parent.parent):
+        if (candidate / "node_modules" / "three" / "package.json").exists():
+            return candidate
+    return Path(__file__).resolve().parent.parent
 
 
 def node_tsl(paths: list[str]) -> list[ValidationResult]:
