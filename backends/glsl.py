@@ -15,6 +15,7 @@ from typing import ClassVar
 
 import jinja2
 
+from watergraph.naming import comment_text
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
@@ -118,8 +119,8 @@ class GlslEmitter(CLikeEmitter):
                     for u in program.uniforms]
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
                             for b in self.uniform_builtins()]
-        textures = [{"name": t.name, "comment": f"{t.kind} texture" + (f": {t.doc}" if t.doc else "")}
-                    for t in program.textures]
+        textures = [{"name": t.name, "comment": f"{t.kind} texture" + (", wrap REPEAT" if t.wrap == "repeat" else "")
+                     + (f": {comment_text(t.doc)}" if t.doc else "")} for t in program.textures]
         gbuffer = [b for b in GBUFFER_BUILTINS if b in program.builtins]
         return _environment.get_template("glsl.frag.j2").render(
             version_line=self.version_line,

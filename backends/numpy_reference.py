@@ -149,6 +149,10 @@ class _Frame:
         name = texture.attrs[0]
         return self.textures[name], ("depth" if texture.type.name == "depth2d" else "color")
 
+    @staticmethod
+    def _wrap(index: np.ndarray, size: int, mode: str) -> np.ndarray:
+        return np.mod(index, size) if mode == "repeat" else np.clip(index, 0, size - 1)
+
     def sample(self, texture: Expr, uv: np.ndarray) -> np.ndarray:
         data, kind = self._texture(texture)
         h, w = data.shape[:2]
@@ -168,10 +172,11 @@ class _Frame:
         fy = (ty - y0)[:, None]
         x0i = x0.astype(np.int64)
         y0i = y0.astype(np.int64)
-        xa = np.clip(x0i, 0, w - 1)
-        xb = np.clip(x0i + 1, 0, w - 1)
-        ya = h - 1 - np.clip(y0i, 0, h - 1)
-        yb = h - 1 - np.clip(y0i + 1, 0, h - 1)
+        wrap = texture.attrs[2]
+        xa = self._wrap(x0i, w, wrap)
+        xb = self._wrap(x0i + 1, w, wrap)
+        ya = h - 1 - self._wrap(y0i, h, wrap)
+        yb = h - 1 - self._wrap(y0i + 1, h, wrap)
         top = data[yb, xa] * (F32(1) - fx) + data[yb, xb] * fx
         bottom = data[ya, xa] * (F32(1) - fx) + data[ya, xb] * fx
         return (bottom * (F32(1) - fy) + top * fy).astype(np.float32)

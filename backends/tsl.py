@@ -284,6 +284,9 @@ class TslEmitter:
                                                       if u.range else "") if x))
             uniforms.append({"name": u.name, "value": value, "comment": doc})
         required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
+        repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+        if repeat:
+            self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
             f"watergraph {__version__}: graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
             f"target: three.js TSL, three {THREE_VERSION} (r{THREE_VERSION.split('.')[1]}). Generated code: "
@@ -299,6 +302,7 @@ class TslEmitter:
             graph_name=comment_text(program.name),
             params=params,
             required=required,
+            repeat=repeat,
             uniforms=uniforms,
             helpers=[self.helpers[k] for k in sorted(self.helpers)],
             functions=functions,

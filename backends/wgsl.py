@@ -187,7 +187,9 @@ class WgslEmitter(CLikeEmitter):
                 continue
             declared = {"color": "texture_2d<f32>", "sampler": "sampler", "depth": "texture_2d<f32>",
                         "gbuffer": "texture_2d<f32>"}[b.kind]
-            note = {"color": "colour texture, filterable", "sampler": "linear, clamp-to-edge",
+            wrap = next((t.wrap for t in program.textures if t.name == b.input_name), "clamp")
+            note = {"color": "colour texture, filterable",
+                    "sampler": "linear, " + ("repeat" if wrap == "repeat" else "clamp-to-edge"),
                     "depth": "depth as r32float, read with textureLoad",
                     "gbuffer": f"G-buffer: {b.input_name} per pixel (rgba32float, xyz)"}[b.kind]
             binding_rows.append({"binding": b.binding, "name": b.name, "type": declared, "comment": note})

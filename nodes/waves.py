@@ -62,10 +62,10 @@ def normal_map_taps(xz: wg.vec2, time: wg.float, strength: wg.float) -> wg.vec3:
 
     As three.js's WaterMesh does: four scrolled, scaled samples of one tileable map, averaged, then
     swizzled from tangent space (z up) to world space (y up). The map is the ``water_normals``
-    texture (RGB = 0.5 + 0.5 n); sampling clamps to the edge, so the taps wrap with ``fract`` and a
-    tile's outermost half texel is clamped rather than blended with the opposite edge.
+    texture (RGB = 0.5 + 0.5 n), sampled with wrap REPEAT so the taps tile without a seam.
     """
-    normals = wg.texture("water_normals", "color", doc="tileable tangent-space normal map, RGB = 0.5 + 0.5 n")
+    normals = wg.texture("water_normals", "color", doc="tileable tangent-space normal map, RGB = 0.5 + 0.5 n",
+                         wrap="repeat")
     taps = (
         (1.0 / 4.3, (0.017, 0.029)),
         (1.0 / 4.7, (-0.019, 0.031)),
@@ -74,7 +74,7 @@ def normal_map_taps(xz: wg.vec2, time: wg.float, strength: wg.float) -> wg.vec3:
     )
     total = wg.vec3(0.0, 0.0, 0.0)
     for scale, (u_speed, v_speed) in taps:
-        uv = wg.fract(xz * scale + wg.vec2(u_speed, v_speed) * time)
+        uv = xz * scale + wg.vec2(u_speed, v_speed) * time
         total = total + (normals.sample(uv).xyz * 2.0 - 1.0)
     tangent = total * 0.25
     return wg.normalize(wg.vec3(tangent.x * strength, tangent.z, tangent.y * strength))

@@ -100,10 +100,14 @@ def family_texture() -> wg.Value:
     depth = wg.texture("scene_depth", "depth")
     a = gradient.sample(uv)
     b = gradient.sample_level(uv * 0.5, 0.0)
+    tiled = wg.texture("tiles", "color", wrap="repeat").sample(uv * 2.5 - 0.3)
     size = gradient.size()
     texel = gradient.load(wg.to_int(uv * size))
     view = wg.view_from_depth(uv, depth.sample(uv), wg.inverse_projection())
-    return wg.vec4(a.r * 0.5 + b.g * 0.25 + texel.b, texel.rg * 0.5 + size / 64.0, wg.fract(view.z * 0.1))
+    # The repeat-wrapped sample goes to alpha: every backend is compared on it texel for texel, while
+    # FLIP (RGB only, and oversensitive to sub-1/255 noise along this texture's hard seams) is not.
+    return wg.vec4(a.r * 0.5 + b.g * 0.25 + texel.b, texel.rg * 0.5 + size / 64.0,
+                   wg.fract(view.z * 0.1) * 0.5 + tiled.r * 0.5)
 
 
 def _loop_body(i: wg.Value, total: wg.Value, count: wg.Value) -> tuple[wg.Value, wg.Value]:

@@ -95,7 +95,9 @@ def nasty_graph():
             value = (uv.x * float(index + 1)).named(label or "empty")
             total = total + value * value
         looped = wg.loop(3, total, lambda i, s: s * 0.5, name="loop */ `x`")
-        return wg.vec3(helper(looped))
+        sampled = wg.texture("tiles", doc="DOCPAYLOAD */ float leaked; /*\nfloat leaked2; </script>",
+                             wrap="repeat").sample(uv)
+        return wg.vec3(helper(looped) + sampled.r)
 
     return wg.trace_graph(body, name="evil</script>`graph`")
 
@@ -107,6 +109,11 @@ def test_labels_are_sanitised_for_every_target(tmp_path, gl_context, wgpu_device
     for target, text in texts.items():
         for payload in ("alert(1)", "</script>", "int evil", "\u00e9", "\u2615", "${"):
             assert payload not in text, f"{payload!r} leaked into {target}"
+        # A doc string may be quoted in a comment, but never escape it onto a line of code.
+        for line in text.splitlines():
+            if "DOCPAYLOAD" in line or "leaked" in line:
+                code = line.split("//", 1)[0]
+                assert "leaked" not in code and "DOCPAYLOAD" not in code, (target, line)
         path = Path(output_path(str(tmp_path), graph.name, target))
         assert path.name.startswith("evil_script_graph")
         path.write_text(text)

@@ -120,6 +120,31 @@ def test_bilinear_sampling_with_texel_centres_and_clamp_to_edge():
     assert at(0.99, 0.9) == pytest.approx(13.0)
 
 
+def test_repeat_wrap_tiles_and_blends_across_the_seam():
+    data = np.zeros((1, 4, 4), np.float32)
+    data[0, :, 0] = [0.0, 1.0, 2.0, 3.0]
+    data[..., 3] = 1.0
+
+    def body():
+        u = wg.uniform("u", wg.float, 0.0)
+        return wg.texture("t", wrap="repeat").sample(wg.vec2(u, 0.5)).rgb
+
+    graph = wg.compile_graph(wg.trace_graph(body))
+
+    def at(u):
+        return float(wg.evaluate(graph, {"t": data, "u": u}, (1, 1))[0, 0, 0])
+
+    assert at(0.125 + 1.0) == pytest.approx(0.0)  # one tile over: the same texel
+    assert at(-0.875) == pytest.approx(0.0)
+    assert at(0.0) == pytest.approx(1.5)  # the left edge blends texel 3 (wrapped) with texel 0
+    assert at(1.0) == pytest.approx(1.5)
+
+
+def test_depth_textures_cannot_repeat():
+    with pytest.raises(wg.WatergraphError, match="unsupported texture wrap mode"):
+        wg.trace_graph(lambda: wg.vec3(wg.texture("d", "depth", wrap="repeat").sample(wg.screen_uv())))
+
+
 def test_depth_is_read_at_the_nearest_texel():
     depth = np.array([[0.9, 0.8], [0.1, 0.2]], np.float32)  # top row first
 

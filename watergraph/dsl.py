@@ -779,7 +779,7 @@ def _check_input_name(name: Any, what: str) -> None:
 def _settings(node: Node) -> str:
     if node.op == "uniform":
         return f"default {node.attrs[1]} range {node.attrs[3]}"
-    return ""
+    return f"wrap {node.attrs[2]}" if node.op == "texture" else ""
 
 
 def _register_input(name: str, node: Node, what: str) -> Value:
@@ -789,8 +789,8 @@ def _register_input(name: str, node: Node, what: str) -> Value:
         existing = registry.get(name)
         if existing is not None:
             # The doc string may differ between declarations (the first one is kept); the rest may not.
-            settings_differ = existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
-                node.attrs[1], node.attrs[3])
+            settings_differ = (existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
+                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2])
             if existing.op != node.op or existing.type != node.type or settings_differ:
                 raise InputError(
                     f"input '{name}' is declared twice with different settings",
@@ -830,9 +830,16 @@ def uniform(
     return _register_input(name, node, "uniform")
 
 
-def texture(name: str, kind: Any = "color", *, doc: str = "") -> TextureValue:
-    """A texture input: ``"color"`` (RGBA, bilinear) or ``"depth"`` (window depth in [0, 1], nearest)."""
+def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp") -> TextureValue:
+    """A texture input: ``"color"`` (RGBA, bilinear) or ``"depth"`` (window depth in [0, 1], nearest).
+
+    ``wrap`` is how ``sample`` treats coordinates outside [0, 1]: ``"clamp"`` to the edge, or
+    ``"repeat"`` (colour textures only; a tiling normal map, say). ``load`` always clamps.
+    """
     _check_input_name(name, "texture")
+    if wrap not in ("clamp", "repeat") or (wrap == "repeat" and kind in ("depth", t.DEPTH_TEXTURE)):
+        raise InputError("unsupported texture wrap mode", location=user_location(),
+                         expected="'clamp', or 'repeat' for a colour texture", found=f"{wrap!r} on a {kind} texture")
     if kind in ("color", t.COLOR_TEXTURE):
         texture_type = t.COLOR_TEXTURE
     elif kind in ("depth", t.DEPTH_TEXTURE):
@@ -840,7 +847,7 @@ def texture(name: str, kind: Any = "color", *, doc: str = "") -> TextureValue:
     else:
         raise InputError("unknown texture kind", location=user_location(), expected="'color' or 'depth'",
                          found=repr(kind))
-    node = _counted(Node("texture", (), (name, str(doc)), texture_type, name, user_location()))
+    node = _counted(Node("texture", (), (name, str(doc), wrap), texture_type, name, user_location()))
     value = _register_input(name, node, "texture")
     assert isinstance(value, TextureValue)
     return value

@@ -416,7 +416,7 @@ _op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indice
 _op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/ivec2/bool to float/vec2")
 _op("to_int", "construct", 1, _sig_to_int, lambda x: np.trunc(x).astype(np.int32), "float/vec2 to int/ivec2, toward 0")
 
-_op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear, clamp-to-edge sample at a screen-oriented uv")
+_op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
 _op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
 _op("load", "texture", 2, _sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
 _op("texture_size", "texture", 1, _sig_texture_size, None, "texture size in texels, as vec2")

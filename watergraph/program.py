@@ -101,6 +101,7 @@ class TextureInput:
     name: str
     type: Type
     doc: str
+    wrap: str = "clamp"  # "clamp" or "repeat": the sampler state a renderer must set for it
 
     @property
     def kind(self) -> str:

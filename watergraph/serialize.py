@@ -309,7 +309,7 @@ def _attrs_from_json(op: str, raw: list[Any], where: str) -> tuple[Any, ...]:
 
     attrs = tupled(raw)
     shapes = {
-        "const": 1, "uniform": 4, "texture": 2, "builtin": 1, "param": 2, "loop_index": 1, "loop_state": 2,
+        "const": 1, "uniform": 4, "texture": 3, "builtin": 1, "param": 2, "loop_index": 1, "loop_state": 2,
         "loop_out": 1, "swizzle": 1, "splat": 1, "construct": 1, "matrix": 1,
     }
     expected = shapes.get(op, 0)

@@ -1,5 +1,5 @@
 #version 300 es
-// watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:120
+// watergraph 0.1.0: graph 'convention_probe' from tests/op_graphs.py:124
 // target: glsl-es. Generated code: edit the Python graph, not this file.
 // screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 precision highp float;

@@ -38,7 +38,7 @@ from ..backends.wgsl import bindings, emit_wgsl
 from ..dsl import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
-from .gpu import pack_uniforms, texture_arrays, uniform_values
+from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 
 CHROMIUM = os.environ.get("WATERGRAPH_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_FLAGS = [
@@ -228,8 +228,10 @@ def _gl_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]
 
 def render_webgl2(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
     def job(_: BrowserSession) -> dict[str, Any]:
+        wraps = texture_wraps(program)
         textures = [{"name": name, "kind": kind, "width": data.shape[1], "height": data.shape[0],
-                     "data": _b64(data[::-1])} for name, (kind, data) in texture_arrays(program, inputs).items()]
+                     "wrap": wraps[name], "data": _b64(data[::-1])}
+                    for name, (kind, data) in texture_arrays(program, inputs).items()]
         return {"vertex": FULLSCREEN_VERTEX_300ES, "fragment": emit_glsl_es(program), "width": size[0],
                 "height": size[1], "uniforms": _gl_uniforms(program, inputs, size), "textures": textures}
 
@@ -242,7 +244,8 @@ def render_webgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int
                     for name, (kind, data) in texture_arrays(program, inputs).items()}
         return {"wgsl": emit_wgsl(program), "width": size[0], "height": size[1],
                 "uniforms": base64.b64encode(pack_uniforms(program, inputs, size)).decode("ascii"),
-                "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name} for b in bindings(program)],
+                "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name,
+                              "wrap": texture_wraps(program).get(b.input_name, "clamp")} for b in bindings(program)],
                 "textures": textures}
 
     return _pixels(_call_with_restart("wgRenderWebGPU", job, "chromium-webgpu"), size)
@@ -255,7 +258,8 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
     def render(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
         def job(current: BrowserSession) -> dict[str, Any]:
             arrays = texture_arrays(program, inputs)
-            textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0],
+            wraps = texture_wraps(program)
+            textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
                                "data": _b64(data[::-1] if flip_rows else data)}
                         for name, (kind, data) in arrays.items()}
             parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}

@@ -268,6 +268,7 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "reflection": lambda: scene.reflection,
         "water_normals": normal_map,
         "gradient": gradient_texture,
+        "tiles": lambda: gradient_texture(8, 4),
     }
     for texture in program.textures:
         # A texture the fixtures do not know gets the scene colour image: something real to sample.

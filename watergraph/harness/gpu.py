@@ -46,6 +46,13 @@ def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, in
     return values
 
 
+def texture_wraps(program: Program) -> dict[str, str]:
+    """The sampler wrap mode each texture binding needs ("clamp" or "repeat"), G-buffer maps included."""
+    wraps = {t.name: t.wrap for t in program.textures}
+    wraps.update({f"wg_{b}_map": "clamp" for b in GBUFFER_BUILTINS})
+    return wraps
+
+
 def texture_arrays(program: Program, inputs: dict[str, Any]) -> dict[str, tuple[str, np.ndarray]]:
     """Texture name -> (kind, top-row-first data): colour as uint8 RGBA, depth as float32 R,
     G-buffer maps as float32 RGBA."""
@@ -97,6 +104,7 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
                     flat = value.reshape(-1).astype(float)
                     member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
             unit = 0
+            wraps = texture_wraps(program)
             for name, (kind, data) in texture_arrays(program, inputs).items():
                 rows_bottom_first = np.ascontiguousarray(data[::-1])
                 h, w = data.shape[:2]
@@ -109,7 +117,7 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
                 else:
                     texture = ctx.texture((w, h), 4, rows_bottom_first.tobytes(), dtype="f4")
                     texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-                texture.repeat_x = texture.repeat_y = False
+                texture.repeat_x = texture.repeat_y = wraps[name] == "repeat"
                 resources.append(texture)
                 if name in shader:
                     texture.use(location=unit)
@@ -177,15 +185,19 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
     uniform_buffer = device.create_buffer_with_data(data=uniform_bytes, usage=wgpu.BufferUsage.UNIFORM)
     arrays = texture_arrays(program, inputs)
     entries: list[dict[str, Any]] = []
-    sampler = device.create_sampler(mag_filter="linear", min_filter="linear", address_mode_u="clamp-to-edge",
-                                    address_mode_v="clamp-to-edge")
+    wraps = texture_wraps(program)
+    samplers = {
+        mode: device.create_sampler(mag_filter="linear", min_filter="linear", address_mode_u=address,
+                                    address_mode_v=address)
+        for mode, address in (("clamp", "clamp-to-edge"), ("repeat", "repeat"))
+    }
     for binding in bindings(program):
         if binding.kind == "uniforms":
             entries.append({"binding": 0, "resource": {"buffer": uniform_buffer, "offset": 0,
                                                        "size": len(uniform_bytes)}})
             continue
         if binding.kind == "sampler":
-            entries.append({"binding": binding.binding, "resource": sampler})
+            entries.append({"binding": binding.binding, "resource": samplers[wraps[binding.input_name]]})
             continue
         kind, data = arrays[binding.name]
         h, w = data.shape[:2]
@@ -213,4 +225,4 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
     return np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4).copy()
 
 
-__all__ = ["pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "uniform_values"]
+__all__ = ["pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "texture_wraps", "uniform_values"]

@@ -88,8 +88,9 @@ export async function renderWebGL2( job ) {
 		const filter = t.kind === 'color' ? gl.LINEAR : gl.NEAREST;
 		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter );
 		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter );
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE );
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE );
+		const wrap = t.wrap === 'repeat' ? gl.REPEAT : gl.CLAMP_TO_EDGE;
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap );
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap );
 		const location = gl.getUniformLocation( program, t.name );
 		if ( location !== null ) gl.uniform1i( location, unit );
 		unit ++;
@@ -163,12 +164,18 @@ export async function renderWebGPU( job, useDevice = null ) {
 	const uniformData = decode( job.uniforms );
 	const uniformBuffer = gpu.createBuffer( { size: uniformData.byteLength, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST } );
 	gpu.queue.writeBuffer( uniformBuffer, 0, uniformData );
-	const sampler = gpu.createSampler( { magFilter: 'linear', minFilter: 'linear', addressModeU: 'clamp-to-edge', addressModeV: 'clamp-to-edge' } );
+	const samplers = {};
+	for ( const [ mode, address ] of [ [ 'clamp', 'clamp-to-edge' ], [ 'repeat', 'repeat' ] ] ) {
+
+		samplers[ mode ] = gpu.createSampler( { magFilter: 'linear', minFilter: 'linear', addressModeU: address, addressModeV: address } );
+
+	}
+
 	const entries = [];
 	for ( const b of job.bindings ) {
 
 		if ( b.kind === 'uniforms' ) { entries.push( { binding: b.binding, resource: { buffer: uniformBuffer } } ); continue; }
-		if ( b.kind === 'sampler' ) { entries.push( { binding: b.binding, resource: sampler } ); continue; }
+		if ( b.kind === 'sampler' ) { entries.push( { binding: b.binding, resource: samplers[ b.wrap ?? 'clamp' ] } ); continue; }
 		const t = job.textures[ b.name ];
 		const format = { color: 'rgba8unorm', depth: 'r32float', gbuffer: 'rgba32float' }[ t.kind ];
 		const bytesPerTexel = { color: 4, depth: 4, gbuffer: 16 }[ t.kind ];
@@ -248,7 +255,7 @@ export async function renderThree( job ) {
 
 		}
 
-		texture.wrapS = texture.wrapT = THREE.ClampToEdgeWrapping;
+		texture.wrapS = texture.wrapT = t.wrap === 'repeat' ? THREE.RepeatWrapping : THREE.ClampToEdgeWrapping;
 		texture.generateMipmaps = false;
 		texture.flipY = false;
 		texture.needsUpdate = true;
