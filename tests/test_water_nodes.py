@@ -316,10 +316,10 @@ def test_ssr_hidden_point_is_a_miss_not_a_false_hit():
                 continue
             px = np.clip((uv * SSR_SIZE).astype(int), 0, SSR_SIZE - 1)
             seen = inputs["scene_color"][SSR_SIZE - 1 - px[1], px[0]]
-            if tuple(seen[:3]) == (1.0, 0.0, 1.0):  # the true hit on the wall is behind the board
-                reflected = out[row, col]
-                board = np.allclose(reflected[:3], [1.0, 0.0, 1.0], atol=0.05)
-                assert reflected[3] == 0.0 or not board or _ray_meets_board(position), (row, col, reflected)
+            # The true hit on the wall is behind the board, and the ray passes behind the board too
+            # (not through it): the camera never saw the point, so anything but a miss is a false hit.
+            if tuple(seen[:3]) == (1.0, 0.0, 1.0) and not _ray_meets_board(position):
+                assert out[row, col, 3] == 0.0, (row, col, out[row, col])
                 hidden += 1
     assert hidden > 5
 
