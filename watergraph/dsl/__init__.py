@@ -1,0 +1,107 @@
+"""The Python DSL: graph construction by tracing operator-overloaded values.
+
+Calling a ``@graph`` function runs it once with :class:`Value` objects; each operation appends a
+typed node that records the user's file and line. The modules:
+
+- :mod:`.scopes`: which graph, function or loop body a value belongs to, and who may use it;
+- :mod:`.values`: :class:`Value`, its operators, literals, the promotion rule, swizzles;
+- :mod:`.constructors`: ``wg.vec3`` and friends, types and constructors at once;
+- :mod:`.builtin_functions`: ``wg.sin``, ``wg.mix``, ... (one op each);
+- :mod:`.inputs`: uniforms, textures, renderer-provided builtins;
+- :mod:`.functions`: ``@wg.function`` and ``wg.loop``;
+- :mod:`.graphs`: ``@wg.graph``.
+
+The public surface is :mod:`watergraph` (``import watergraph as wg``); this package re-exports
+what the rest of watergraph (the GLSL importer, the CLI) builds graphs with.
+"""
+
+from __future__ import annotations
+
+from .. import types as t
+from .builtin_functions import (
+    abs,
+    acos,
+    asin,
+    atan2,
+    ceil,
+    clamp,
+    cos,
+    cross,
+    distance,
+    dot,
+    exp,
+    exp2,
+    floor,
+    fract,
+    inversesqrt,
+    length,
+    log,
+    log2,
+    max,
+    min,
+    mix,
+    normalize,
+    reflect,
+    refract,
+    saturate,
+    select,
+    sign,
+    sin,
+    smoothstep,
+    sqrt,
+    step,
+    tan,
+    to_float,
+    to_int,
+    transpose,
+    view_from_depth,
+)
+from .constructors import (
+    TypeConstructor,
+    bool_,
+    color2d,
+    depth2d,
+    float_,
+    int_,
+    ivec2,
+    mat3,
+    mat4,
+    vec2,
+    vec3,
+    vec4,
+)
+from .functions import MAX_LOOP_COUNT, ShaderFunction, function, loop
+from .graphs import graph, trace_graph
+from .inputs import (
+    BUILTINS,
+    builtin,
+    camera_far,
+    camera_near,
+    camera_position,
+    frag_coord,
+    inverse_projection,
+    inverse_view,
+    projection,
+    resolution,
+    screen_uv,
+    texture,
+    time,
+    uniform,
+    view_matrix,
+    view_normal,
+    view_position,
+)
+from .scopes import global_values
+from .values import TextureValue, Value, constant, matmul, mod, pow
+
+__all__ = [
+    "BUILTINS", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs", "acos",
+    "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
+    "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
+    "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view",
+    "inversesqrt", "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "matmul", "max", "min", "mix", "mod",
+    "normalize", "pow", "projection", "reflect", "refract", "resolution", "saturate", "screen_uv", "select",
+    "sign", "sin", "smoothstep", "sqrt", "step", "t", "tan", "texture", "time", "to_float", "to_int", "trace_graph",
+    "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
+    "view_position",
+]

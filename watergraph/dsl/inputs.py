@@ -1,0 +1,200 @@
+"""Graph inputs: uniforms, textures and the renderer-provided builtins."""
+
+from __future__ import annotations
+
+import keyword
+import re
+from typing import Any
+
+import numpy as np
+
+from .. import types as t
+from ..errors import InputError
+from ..ir import Node, user_location
+from ..types import Type
+from .constructors import _as_type
+from .scopes import _counted, _current_scope
+from .values import TextureValue, Value, _components_for
+
+BUILTINS: dict[str, Type] = {
+    "screen_uv": t.VEC2,
+    "frag_coord": t.VEC2,
+    "resolution": t.VEC2,
+    "time": t.FLOAT,
+    "view_position": t.VEC3,
+    "view_normal": t.VEC3,
+    "camera_near": t.FLOAT,
+    "camera_far": t.FLOAT,
+    "projection": t.MAT4,
+    "inverse_projection": t.MAT4,
+    "view": t.MAT4,
+    "inverse_view": t.MAT4,
+    "camera_position": t.VEC3,
+}
+"""The renderer-provided inputs. ``screen_uv`` has its origin at the bottom-left with y up, in
+[0, 1]; ``frag_coord`` is in pixels with the same origin, pixel centres at +0.5."""
+
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+_RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")
+
+# --- inputs ---------------------------------------------------------------------------------------
+
+
+def _check_input_name(name: Any, what: str) -> None:
+    if not isinstance(name, str) or not _IDENTIFIER.match(name) or keyword.iskeyword(name) or name.startswith(
+        _RESERVED_INPUT_PREFIXES
+    ):
+        raise InputError(
+            f"bad {what} name",
+            location=user_location(),
+            expected="an ASCII identifier (letter first, then letters, digits, _), not starting with gl_, wg_ or __",
+            found=repr(name),
+        )
+    from ..naming import RESERVED_WORDS
+
+    if name in RESERVED_WORDS:
+        raise InputError(f"{what} name is a reserved word in a target language", location=user_location(),
+                         expected="a name free in GLSL, WGSL and JavaScript", found=repr(name))
+
+
+def _settings(node: Node) -> str:
+    if node.op == "uniform":
+        return f"default {node.attrs[1]} range {node.attrs[3]}"
+    return f"wrap {node.attrs[2]}" if node.op == "texture" else ""
+
+
+def _register_input(name: str, node: Node, what: str) -> Value:
+    scope = _current_scope()
+    if scope is not None:
+        registry = scope.root().inputs
+        existing = registry.get(name)
+        if existing is not None:
+            # The doc string may differ between declarations (the first one is kept); the rest may not.
+            settings_differ = (existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
+                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2])
+            if existing.op != node.op or existing.type != node.type or settings_differ:
+                raise InputError(
+                    f"input '{name}' is declared twice with different settings",
+                    op=node.op,
+                    location=node.loc,
+                    expected=f"{existing.op} {existing.type} {_settings(existing)}",
+                    found=f"{node.op} {node.type} {_settings(node)}",
+                )
+            node = existing
+        registry[name] = node
+    return (TextureValue if node.type.kind == "texture" else Value)(node, None)
+
+
+def uniform(
+    name: str,
+    type: Any,
+    default: Any = 0.0,
+    *,
+    doc: str = "",
+    range: tuple[float, float] | None = None,
+) -> Value:
+    """A named uniform. Its default is used when a renderer is given no value for it."""
+    _check_input_name(name, "uniform")
+    value_type = _as_type(type)
+    if value_type.kind not in ("scalar", "vector", "matrix") or value_type.scalar == "bool":
+        raise InputError("unsupported uniform type", location=user_location(),
+                         expected="int, float, vecN or matN", found=str(value_type))
+    if default is None:
+        default = 0.0
+    if value_type.kind == "matrix" and np.ndim(default) == 0:
+        default = np.eye(value_type.size) * float(default)
+    default_components = _components_for(np.asarray(default, dtype=np.float64).T.reshape(-1), value_type) \
+        if value_type.kind == "matrix" else _components_for(default, value_type)
+    value_range = None if range is None else (float(range[0]), float(range[1]))
+    node = _counted(Node("uniform", (), (name, default_components, str(doc), value_range), value_type, name,
+                         user_location()))
+    return _register_input(name, node, "uniform")
+
+
+def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp") -> TextureValue:
+    """A texture input: ``"color"`` (RGBA, bilinear) or ``"depth"`` (window depth in [0, 1], nearest).
+
+    ``wrap`` is how ``sample`` treats coordinates outside [0, 1]: ``"clamp"`` to the edge, or
+    ``"repeat"`` (colour textures only; a tiling normal map, say). ``load`` always clamps.
+    """
+    _check_input_name(name, "texture")
+    if wrap not in ("clamp", "repeat") or (wrap == "repeat" and kind in ("depth", t.DEPTH_TEXTURE)):
+        raise InputError("unsupported texture wrap mode", location=user_location(),
+                         expected="'clamp', or 'repeat' for a colour texture", found=f"{wrap!r} on a {kind} texture")
+    if kind in ("color", t.COLOR_TEXTURE):
+        texture_type = t.COLOR_TEXTURE
+    elif kind in ("depth", t.DEPTH_TEXTURE):
+        texture_type = t.DEPTH_TEXTURE
+    else:
+        raise InputError("unknown texture kind", location=user_location(), expected="'color' or 'depth'",
+                         found=repr(kind))
+    node = _counted(Node("texture", (), (name, str(doc), wrap), texture_type, name, user_location()))
+    value = _register_input(name, node, "texture")
+    assert isinstance(value, TextureValue)
+    return value
+
+
+def builtin(name: str) -> Value:
+    """A renderer-provided input, by name (see :data:`BUILTINS`)."""
+    if name not in BUILTINS:
+        raise InputError("unknown builtin", location=user_location(), expected=", ".join(BUILTINS), found=repr(name))
+    node = _counted(Node("builtin", (), (name,), BUILTINS[name], name, user_location()))
+    return Value(node, None)
+
+
+def screen_uv() -> Value:
+    """Screen position in [0, 1]^2, origin bottom-left, y up (as gl_FragCoord / resolution)."""
+    return builtin("screen_uv")
+
+
+def frag_coord() -> Value:
+    """Pixel position, origin bottom-left, y up, pixel centres at +0.5."""
+    return builtin("frag_coord")
+
+
+def resolution() -> Value:
+    return builtin("resolution")
+
+
+def time() -> Value:
+    """Seconds, as the renderer says (the harness pins it for reproducible images)."""
+    return builtin("time")
+
+
+def view_position() -> Value:
+    """View-space position of the shaded surface point (camera at the origin, looking down -z)."""
+    return builtin("view_position")
+
+
+def view_normal() -> Value:
+    """View-space unit normal of the shaded surface (before any wave perturbation)."""
+    return builtin("view_normal")
+
+
+def camera_near() -> Value:
+    return builtin("camera_near")
+
+
+def camera_far() -> Value:
+    return builtin("camera_far")
+
+
+def projection() -> Value:
+    return builtin("projection")
+
+
+def inverse_projection() -> Value:
+    return builtin("inverse_projection")
+
+
+def view_matrix() -> Value:
+    return builtin("view")
+
+
+def inverse_view() -> Value:
+    return builtin("inverse_view")
+
+
+def camera_position() -> Value:
+    return builtin("camera_position")
+

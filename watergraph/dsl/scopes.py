@@ -1,0 +1,100 @@
+"""Tracing scopes: which graph, function or loop body a traced value belongs to, and who may use it.
+
+Scopes keep the graph well formed: a ``@function`` body may use its parameters and global inputs
+(uniforms, textures, builtins) but no value traced outside it; a value made inside a loop body
+leaves the loop only as loop state.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from ..errors import FunctionError, LoopError
+from ..ir import Node, user_location
+
+if TYPE_CHECKING:
+    from .values import Value
+
+@dataclass(eq=False)
+class _Scope:
+    kind: str  # "graph", "function", "loop"
+    parent: _Scope | None
+    name: str
+    inputs: dict[str, Node] = field(default_factory=dict)
+
+    def visible(self) -> list[_Scope]:
+        """Scopes whose values this scope may use: up to and including the nearest function/graph."""
+        chain: list[_Scope] = []
+        scope: _Scope | None = self
+        while scope is not None:
+            chain.append(scope)
+            if scope.kind in ("function", "graph"):
+                break
+            scope = scope.parent
+        return chain
+
+    def root(self) -> _Scope:
+        scope = self
+        while scope.parent is not None:
+            scope = scope.parent
+        return scope
+
+
+_scopes: list[_Scope] = []
+_node_counter = [0]
+
+
+def _current_scope() -> _Scope | None:
+    return _scopes[-1] if _scopes else None
+
+
+@contextlib.contextmanager
+def global_values() -> Iterator[None]:
+    """Trace values that belong to no graph or function (shared constants, e.g. GLSL consts)."""
+    saved = _scopes[:]
+    _scopes.clear()
+    try:
+        yield
+    finally:
+        _scopes[:] = saved
+
+def _check_scope(values: Sequence[Value], op: str) -> _Scope | None:
+    scope = _current_scope()
+    if scope is None:
+        return None
+    visible = scope.visible()
+    for v in values:
+        if v.scope is None or v.scope in visible:
+            continue
+        inner = v.scope
+        while inner is not None and inner is not scope:
+            inner = inner.parent
+        if inner is scope:
+            raise LoopError(
+                "a value computed inside a loop body is used outside the loop",
+                op=op,
+                label=v.node.label,
+                location=user_location(),
+                expected="values leave a loop only as loop state (the tuple that wg.loop returns)",
+                found=f"{v.node.op} from the body of {v.scope.name}",
+            )
+        function_scope = visible[-1]
+        raise FunctionError(
+            f"function '{function_scope.name}' uses a value traced outside it",
+            op=op,
+            label=v.node.label,
+            location=user_location(),
+            expected="a parameter of the function, a uniform, a texture or a builtin",
+            found=f"{v.node.op} value{' ' + repr(v.node.label) if v.node.label else ''} from '{v.scope.name}'",
+            hint="pass the value in as a parameter",
+        )
+    return scope
+
+
+def _counted(node: Node) -> Node:
+    """Every traced node passes here, so dead-code elimination can report what it dropped."""
+    _node_counter[0] += 1
+    return node
