@@ -45,6 +45,8 @@ BINARY_OPERATORS: dict[str, tuple[str, int]] = {
     "or": ("||", LOGICAL_OR),
 }
 ARITHMETIC = frozenset({"add", "sub", "mul", "div"})
+VERTEX_ATTRIBUTES = ("vertex_position", "vertex_normal", "vertex_uv")
+"""Builtins that are mesh attributes (vertex shader inputs), never uniforms."""
 SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
     "length distance dot cross normalize reflect refract transpose"
@@ -124,6 +126,7 @@ class CLikeEmitter:
             "load": self.print_load,
             "texture_size": self.print_texture_size,
             "view_from_depth": self.print_view_from_depth,
+            "varying": lambda e: (self.varying_ref(e.attrs[0]), PRIMARY),
         }
 
     # --- the coverage contract (tests/test_backend_coverage.py) -----------------------------------
@@ -155,6 +158,11 @@ class CLikeEmitter:
 
     def builtin_ref(self, name: str) -> str:
         return f"wg_{name}"
+
+    def varying_ref(self, index: int) -> str:
+        """A varying read in the fragment stage (its name is global, from the namer)."""
+        assert self.program.vertex is not None
+        return self.program.vertex.varyings[index].name
 
     def let_statement(self, name: str, type_: Type, value: str) -> str:
         raise NotImplementedError
@@ -331,6 +339,6 @@ class CLikeEmitter:
     def uniform_builtins(self) -> list[str]:
         """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
         names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", "view_position",
-                                                               "view_normal")}
+                                                               "view_normal") and b not in VERTEX_ATTRIBUTES}
         names.add("resolution")
         return sorted(names)

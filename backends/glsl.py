@@ -16,7 +16,7 @@ from typing import ClassVar
 import jinja2
 
 from watergraph.naming import comment_text
-from watergraph.program import Expr, Program
+from watergraph.program import Expr, Program, expr_nodes, fragment_functions, walk_exprs
 from watergraph.types import Type
 
 from .clike import CONDITIONAL, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
@@ -111,14 +111,16 @@ class GlslEmitter(CLikeEmitter):
              "signature": f"{self.type_name(f.return_type)} {f.name}("
                           + ", ".join(f"{self.type_name(p.type)} {p.name}" for p in f.params) + ")",
              "body": self.function_lines(f)}
-            for f in program.functions
+            for f in fragment_functions(program)
         ]
         main_body = self.render_lines(self.block(program.body, 1))
         result = self.expr(program.result)
+        varyings = [{"type": self.type_name(v.type), "name": v.name, "comment": comment_text(v.label or "")}
+                    for v in (program.vertex.varyings if program.vertex is not None else [])]
         uniforms = [{"type": self.type_name(u.type), "name": u.name, "comment": self.uniform_comment(u)}
                     for u in program.uniforms]
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
-                            for b in self.uniform_builtins()]
+                            for b in self.uniform_builtins() if b in self.fragment_builtins()]
         textures = [{"name": t.name, "comment": f"{t.kind} texture" + (", wrap REPEAT" if t.wrap == "repeat" else "")
                      + (f": {comment_text(t.doc)}" if t.doc else "")} for t in program.textures]
         gbuffer = [b for b in GBUFFER_BUILTINS if b in program.builtins]
@@ -130,12 +132,23 @@ class GlslEmitter(CLikeEmitter):
             builtin_uniforms=builtin_uniforms,
             textures=textures,
             gbuffer=gbuffer,
+            varyings=varyings,
             per_pixel=self.per_pixel_builtins(),
             helpers=[self.helpers[k] for k in sorted(self.helpers)],
             functions=functions,
             main_body=main_body,
             result=result,
         )
+
+    def fragment_builtins(self) -> set[str]:
+        """The builtins the fragment shader reads (a material's vertex-only ones are left out)."""
+        program = self.program
+        if program.vertex is None:
+            return set(program.builtins) | {"resolution"}
+        roots = [*walk_exprs(program.body), program.result]
+        for function in fragment_functions(program):
+            roots += [*walk_exprs(function.body), function.result]
+        return {n.attrs[0] for root in roots for n in expr_nodes(root) if n.op == "builtin"} | {"resolution"}
 
     @staticmethod
     def uniform_comment(u: object) -> str:

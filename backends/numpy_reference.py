@@ -33,6 +33,7 @@ BUILTIN_DEFAULTS: dict[str, Any] = {
     "inverse_projection": np.eye(4),
     "view": np.eye(4),
     "inverse_view": np.eye(4),
+    "model_matrix": np.eye(4),
     "camera_position": (0.0, 0.0, 0.0),
     "view_position": (0.0, 0.0, -1.0),
     "view_normal": (0.0, 0.0, 1.0),
@@ -66,6 +67,7 @@ class _Frame:
         self.height = height
         self.depth_range = depth_range
         self.values: dict[int, np.ndarray] = {}
+        self.varyings: list[np.ndarray] = []  # a material's fragment stage: the interpolated varyings
         known = {u.name for u in program.uniforms} | {t.name for t in program.textures} | set(BUILTINS)
         unknown = sorted(set(inputs) - known)
         if unknown:
@@ -129,6 +131,8 @@ class _Frame:
             return self.uniforms[e.attrs[0]]
         if op == "builtin":
             return self.builtins[e.attrs[0]]
+        if op == "varying":
+            return self.varyings[e.attrs[0]]
         if op == "texture":
             raise AssertionError("textures are only read through sample/load")
         if op == "call":

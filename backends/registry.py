@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 from watergraph.errors import InputError
 from watergraph.files import write_text_atomically
-from watergraph.ir import Graph
+from watergraph.ir import Graph, Material
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
@@ -34,8 +34,22 @@ TARGETS: dict[str, Target] = {
 
 
 def emit_all(program: Program, targets: list[str] | None = None) -> dict[str, str]:
-    """Every requested target's source text (nothing is written)."""
+    """Every requested target's source text (nothing is written); a full-screen graph's only."""
     return {name: TARGETS[name].emit(program) for name in (targets or list(TARGETS))}
+
+
+def material_files(program: Program, targets: list[str] | None = None) -> dict[str, str]:
+    """A material's files by suffix: ``.vert`` + ``.frag`` (GLSL 330), ``.es.vert`` + ``.es.frag``,
+    one two-stage ``.wgsl``, one ``.tsl.js`` factory of material nodes."""
+    from . import glsl_stages, tsl_stages, wgsl_stages
+
+    makers: dict[str, list[tuple[str, Callable[[Program], str]]]] = {
+        "glsl": [(".vert", glsl_stages.emit_glsl_vertex), (".frag", glsl.emit_glsl)],
+        "glsl-es": [(".es.vert", glsl_stages.emit_glsl_es_vertex), (".es.frag", glsl.emit_glsl_es)],
+        "wgsl": [(".wgsl", wgsl_stages.emit_wgsl_material)],
+        "tsl": [(".tsl.js", tsl_stages.emit_tsl_material)],
+    }
+    return {suffix: make(program) for name in (targets or list(makers)) for suffix, make in makers[name]}
 
 
 def file_stem(graph_name: str) -> str:
@@ -48,17 +62,20 @@ def output_path(out_dir: str, graph_name: str, target: str) -> str:
     return os.path.join(out_dir, file_stem(graph_name) + TARGETS[target].suffix)
 
 
-def compile_to_files(graph: Graph, target: str, out_dir: str) -> list[str]:
+def compile_to_files(graph: Graph | Material, target: str, out_dir: str) -> list[str]:
     """Emit ``graph`` for ``target`` (or ``"all"``) into ``out_dir``; all text is made before any write."""
     names = list(TARGETS) if target == "all" else [target]
     for name in names:
         if name not in TARGETS:
             raise InputError("unknown target", expected=", ".join([*TARGETS, "all"]), found=name)
     program = compile_graph(graph)
-    texts = emit_all(program, names)
+    if program.vertex is not None:
+        texts = {os.path.join(out_dir, file_stem(graph.name) + suffix): text
+                 for suffix, text in material_files(program, names).items()}
+    else:
+        texts = {output_path(out_dir, graph.name, name): text for name, text in emit_all(program, names).items()}
     paths = []
-    for name, text in texts.items():
-        path = output_path(out_dir, graph.name, name)
+    for path, text in texts.items():
         write_text_atomically(path, text)
         paths.append(path)
     return paths

@@ -66,6 +66,10 @@ BUILTIN_DEFAULTS = {
     "view": ("viewMatrix", "cameraViewMatrix", ["cameraViewMatrix"]),
     "inverse_view": ("inverseView", "cameraWorldMatrix", ["cameraWorldMatrix"]),
     "camera_position": ("cameraPosition", "threeCameraPosition", ["cameraPosition as threeCameraPosition"]),
+    "vertex_position": ("vertexPosition", "positionGeometry", ["positionGeometry"]),
+    "vertex_normal": ("vertexNormal", "normalGeometry", ["normalGeometry"]),
+    "vertex_uv": ("vertexUv", "threeUv()", ["uv as threeUv"]),
+    "model_matrix": ("modelMatrix", "modelWorldMatrix", ["modelWorldMatrix"]),
 }
 TEXTURE_ROLE_DEFAULTS = {
     "scene_color": ("viewportSharedTexture()", ["viewportSharedTexture"]),
@@ -100,7 +104,7 @@ class TslEmitter:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
             "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "mod", "sample",
-            "sample_level", "load", "texture_size", "view_from_depth",
+            "sample_level", "load", "texture_size", "view_from_depth", "varying",
         }
 
     def use(self, *names: str) -> None:
@@ -153,6 +157,9 @@ class TslEmitter:
             return BUILTIN_DEFAULTS[e.attrs[0]][0]
         if op == "texture":
             return camel_case(e.attrs[0])
+        if op == "varying":  # a material's: the const holding three's varying( ... ) node
+            assert self.program.vertex is not None
+            return self.program.vertex.varyings[e.attrs[0]].name
         if op in ARITHMETIC:
             left, right = e.args
             args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]

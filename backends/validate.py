@@ -27,6 +27,12 @@ void main() {
 }
 """
 FULLSCREEN_VERTEX_300ES = FULLSCREEN_VERTEX_330.replace("#version 330 core", "#version 300 es")
+MESH_BUFFER_LAYOUT = [{"array_stride": 32, "step_mode": "vertex", "attributes": [
+    {"format": "float32x3", "offset": 0, "shader_location": 0},
+    {"format": "float32x3", "offset": 12, "shader_location": 1},
+    {"format": "float32x2", "offset": 24, "shader_location": 2},
+]}]
+"""A material's mesh: one interleaved buffer, position (0), normal (1), uv (2), 32 bytes a vertex."""
 
 
 @dataclass(frozen=True)
@@ -46,9 +52,10 @@ def _tool(name: str, package: str) -> str:
 
 
 def glslang(path: str) -> ValidationResult:
-    """glslangValidator on a .frag / .es.frag file (the #version line picks desktop or ES)."""
+    """glslangValidator on a .frag / .es.frag / .vert / .es.vert file (the #version line picks desktop or ES)."""
     tool = _tool("glslangValidator", "glslang-tools")
-    run = subprocess.run([tool, "-S", "frag", path], capture_output=True, text=True, timeout=60)
+    stage = "vert" if path.endswith(".vert") else "frag"
+    run = subprocess.run([tool, "-S", stage, path], capture_output=True, text=True, timeout=60)
     return ValidationResult(path, "glslang", run.returncode == 0, (run.stdout + run.stderr).strip())
 
 
@@ -65,11 +72,14 @@ def gl_context() -> Any:
 
 
 def moderngl_link(path: str) -> ValidationResult:
-    """Compile and link a #version 330 fragment shader with the full-screen vertex shader."""
+    """Compile and link a #version 330 fragment shader with its material's ``.vert`` beside it, else
+    with the full-screen vertex shader."""
     ctx = gl_context()
+    vertex = Path(path[: -len(".frag")] + ".vert")
+    vertex_source = vertex.read_text() if vertex.exists() else FULLSCREEN_VERTEX_330
     try:
         with ctx:  # make it current again: other libraries (wgpu's GL probe) may have switched EGL contexts
-            program = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=Path(path).read_text())
+            program = ctx.program(vertex_shader=vertex_source, fragment_shader=Path(path).read_text())
             program.release()
         return ValidationResult(path, "moderngl", True)
     except Exception as error:
@@ -94,11 +104,13 @@ def wgpu_device() -> Any:
 def naga_pipeline(path: str) -> ValidationResult:
     """naga parses and validates the module, then a render pipeline is created from it."""
     device = wgpu_device()
+    source = Path(path).read_text()
     try:
-        module = device.create_shader_module(code=Path(path).read_text())
+        module = device.create_shader_module(code=source)
         device.create_render_pipeline(
             layout="auto",
-            vertex={"module": module, "entry_point": "wg_vertex"},
+            vertex={"module": module, "entry_point": "wg_vertex",
+                    "buffers": MESH_BUFFER_LAYOUT if "struct wg_Attributes" in source else []},
             fragment={"module": module, "entry_point": "wg_fragment", "targets": [{"format": "rgba32float"}]},
             primitive={"topology": "triangle-list"},
         )
@@ -148,7 +160,7 @@ def validate_files(paths: list[str]) -> list[ValidationResult]:
     results: list[ValidationResult] = []
     tsl_files = []
     for path in sorted(paths):
-        if path.endswith(".es.frag"):
+        if path.endswith((".es.frag", ".vert")):
             results.append(glslang(path))
         elif path.endswith(".frag"):
             results.append(glslang(path))
@@ -163,7 +175,7 @@ def validate_files(paths: list[str]) -> list[ValidationResult]:
 
 
 def validate_directory(directory: str) -> list[ValidationResult]:
-    paths = [str(p) for p in Path(directory).iterdir() if p.name.endswith((".frag", ".wgsl", ".tsl.js"))]
+    paths = [str(p) for p in Path(directory).iterdir() if p.name.endswith((".frag", ".vert", ".wgsl", ".tsl.js"))]
     if not paths:
         raise BackendUnavailable(f"no emitted files in {directory}", expected="*.frag, *.es.frag, *.wgsl, *.tsl.js",
                                  found="none")

@@ -177,6 +177,22 @@ class WgslEmitter(CLikeEmitter):
         ]
         main_body = self.render_lines(self.block(program.body, 1))
         result = self.expr(program.result)
+        members, struct_size, binding_rows = self.resource_declarations()
+        return _environment.get_template("wgsl.j2").render(
+            header=self.header_lines(),
+            members=members,
+            struct_size=struct_size,
+            bindings=binding_rows,
+            per_pixel=[(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
+            helpers=[self.helpers[k] for k in sorted(self.helpers)],
+            functions=functions,
+            main_body=main_body,
+            result=result,
+        )
+
+    def resource_declarations(self) -> tuple[list[dict[str, object]], int, list[dict[str, object]]]:
+        """The uniform struct's members, its size, and the texture/sampler binding rows, for templates."""
+        program = self.program
         fields, struct_size = uniform_layout(program)
         docs = {u.name: self.uniform_comment(u) for u in program.uniforms}
         members = [{"name": f.name, "type": self.type_name(f.type), "offset": f.offset,
@@ -193,17 +209,7 @@ class WgslEmitter(CLikeEmitter):
                     "depth": "depth as r32float, read with textureLoad",
                     "gbuffer": f"G-buffer: {b.input_name} per pixel (rgba32float, xyz)"}[b.kind]
             binding_rows.append({"binding": b.binding, "name": b.name, "type": declared, "comment": note})
-        return _environment.get_template("wgsl.j2").render(
-            header=self.header_lines(),
-            members=members,
-            struct_size=struct_size,
-            bindings=binding_rows,
-            per_pixel=[(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
-            helpers=[self.helpers[k] for k in sorted(self.helpers)],
-            functions=functions,
-            main_body=main_body,
-            result=result,
-        )
+        return members, struct_size, binding_rows
 
     @staticmethod
     def uniform_comment(u: object) -> str:

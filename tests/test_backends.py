@@ -35,7 +35,8 @@ def test_every_op_has_an_implementation_in_every_backend(target):
 
 def test_every_op_has_numpy_semantics():
     handled_by_evaluator = {"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop",
-                            "loop_out", "call", "sample", "sample_level", "load", "texture_size", "view_from_depth"}
+                            "loop_out", "call", "sample", "sample_level", "load", "texture_size", "view_from_depth",
+                            "varying"}
     assert all(hasattr(_Frame, name) for name in ("sample", "load", "loop", "call"))
     missing = sorted(name for name, spec in OPS.items() if spec.numpy is None and name not in handled_by_evaluator)
     assert missing == []

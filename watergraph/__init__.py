@@ -47,12 +47,16 @@ from .dsl import (
     loop,
     mat3,
     mat4,
+    material,
     matmul,
     max,
     min,
     mix,
     mod,
+    model_matrix,
     normalize,
+    per_fragment,
+    per_vertex,
     pow,
     projection,
     reflect,
@@ -77,13 +81,16 @@ from .dsl import (
     vec2,
     vec3,
     vec4,
+    vertex_normal,
+    vertex_position,
+    vertex_uv,
     view_from_depth,
     view_matrix,
     view_normal,
     view_position,
 )
 from .errors import WatergraphError
-from .ir import Graph
+from .ir import Graph, Material
 from .passes import compile_graph
 from .program import Program
 from .serialize import load, loads, save
@@ -103,6 +110,18 @@ def glsl(source: str, filename: str = "<glsl>") -> Any:
     return import_glsl(source, filename)
 
 
+def sample(function: Any, **arrays: Any) -> Any:
+    """Evaluate a CPU-evaluable ``@wg.function`` on NumPy arrays of points, vectorised, in float32.
+
+    Each argument is given by its parameter name: an array of shape ``S`` (scalar parameters) or
+    ``S + (N,)`` (vecN parameters), or a Python number / one vector, broadcast to every point. Returns
+    an array of shape ``S`` (or ``S + (N,)``) float32. See :mod:`watergraph.backends.cpu_sample`.
+    """
+    from .backends.cpu_sample import sample_function
+
+    return sample_function(function, arrays)
+
+
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
     from .backends.numpy_reference import evaluate_program
@@ -112,13 +131,13 @@ def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size:
 
 
 __all__ = [
-    "BUILTINS", "Graph", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs", "acos",
-    "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
+    "BUILTINS", "Graph", "Material", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs",
+    "acos", "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
     "compile_graph", "constant", "cos", "cross", "depth2d", "distance", "dot", "evaluate", "exp", "exp2", "floor",
     "fract", "frag_coord", "function", "glsl", "graph", "inverse_projection", "inverse_view", "inversesqrt", "ivec2",
-    "length", "load", "loads", "log", "log2", "loop", "mat3", "mat4", "matmul", "max", "min", "mix", "mod",
-    "normalize", "pow", "projection", "reflect", "refract", "resolution", "saturate", "save", "screen_uv",
-    "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int",
-    "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
-    "view_position",
+    "length", "load", "loads", "log", "log2", "loop", "mat3", "mat4", "material", "matmul", "max", "min", "mix", "mod",
+    "model_matrix", "normalize", "per_fragment", "per_vertex", "pow", "projection", "reflect", "refract", "resolution",
+    "sample", "saturate", "save", "screen_uv", "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture",
+    "time", "to_float", "to_int", "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "vertex_normal",
+    "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
 ]

@@ -119,3 +119,7 @@ class BackendUnavailable(WatergraphError):
 
 class GlslImportError(WatergraphError):
     """GLSL source outside the supported subset, or malformed."""
+
+
+class StageError(WatergraphError):
+    """A material value placed in a stage that cannot compute it (see watergraph.passes.stages)."""

@@ -238,3 +238,24 @@ def functions_in_order(roots: list[Node]) -> list[Function]:
 
     visit(roots)
     return result
+
+
+STAGE_PIN = "stage_pin"
+"""The op of a ``wg.per_vertex`` / ``wg.per_fragment`` pin (attrs: the stage). Only the stage pass
+reads it, and removes it: no other pass, backend or file format ever sees one."""
+
+
+@dataclass(eq=False)
+class Material:
+    """A shader with stages: a displaced ``position`` and optional ``normal`` per vertex, a ``color``
+    per fragment. Position and normal are in object (model) space, as three.js's ``positionNode``;
+    the colour is RGBA (vec4) like a :class:`Graph`'s output."""
+
+    name: str
+    position: Node
+    normal: Node | None
+    color: Node
+    doc: str | None = None
+    loc: SourceLocation | None = None
+    traced_node_count: int = 0
+    tolerance: dict[str, float] = field(default_factory=dict)

@@ -344,6 +344,7 @@ for _name, _doc in (
     ("param", "a parameter of a @function"),
     ("loop_index", "the iteration counter of a loop (int, from 0)"),
     ("loop_state", "a loop-carried value inside the loop body"),
+    ("varying", "a per-vertex value read per fragment, interpolated (made by the stage pass)"),
 ):
     _op(_name, "leaf", 0, _sig_leaf, None, _doc, foldable=False)
 _op("call", "structure", None, _sig_leaf, None, "a call of a @function", foldable=False)

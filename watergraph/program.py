@@ -121,9 +121,41 @@ class Program:
     doc: str | None
     tolerance: dict[str, float] = field(default_factory=dict)
     pass_report: dict[str, int] = field(default_factory=dict)
+    vertex: VertexStage | None = None  # a material's vertex stage; None for a full-screen graph
 
     def function_named(self, name: str) -> FunctionDef:
         return next(f for f in self.functions if f.name == name)
+
+
+@dataclass(eq=False)
+class Varying:
+    """A value the vertex stage writes and the fragment stage reads, interpolated (``varying`` op)."""
+
+    type: Type
+    label: str | None
+    value: Expr  # in the vertex stage
+    name: str = ""
+
+
+@dataclass(eq=False)
+class VertexStage:
+    """A material's per-vertex statements and outputs. ``position`` and ``normal`` are in object
+    space (three.js ``positionNode`` / ``normalNode``); ``clip`` is projection * view * model *
+    position, what ``gl_Position`` receives. ``functions`` are those this stage calls (a function
+    both stages call is the same :class:`FunctionDef` in both lists)."""
+
+    functions: list[FunctionDef]
+    body: list[Stmt]
+    position: Expr
+    normal: Expr | None
+    clip: Expr
+    varyings: list[Varying]
+    builtins: list[str]
+
+    def results(self) -> list[Expr]:
+        """Every expression the stage writes out, in a fixed order."""
+        extra = [self.normal] if self.normal is not None else []
+        return [self.clip, self.position, *extra, *(v.value for v in self.varyings)]
 
 
 def walk_exprs(stmts: list[Stmt]) -> list[Expr]:
@@ -150,3 +182,18 @@ def expr_nodes(expr: Expr) -> list[Expr]:
         out.append(e)
         stack.extend(reversed(e.args))
     return out
+
+
+def fragment_functions(program: Program) -> list[FunctionDef]:
+    """The functions the fragment stage calls (all of them for a full-screen graph), callees first."""
+    if program.vertex is None:
+        return program.functions
+    used: set[int] = set()
+    pending = [*walk_exprs(program.body), program.result]
+    while pending:
+        for node in expr_nodes(pending.pop()):
+            if node.op == "call" and id(node.attrs[0]) not in used:
+                used.add(id(node.attrs[0]))
+                function = node.attrs[0]
+                pending.extend([*walk_exprs(function.body), function.result])
+    return [f for f in program.functions if id(f) in used]

@@ -50,6 +50,12 @@ for ( const file of process.argv.slice( 2 ) ) {
 
 			const material = new MeshBasicNodeMaterial();
 			material.colorNode = result.colorNode;
+			for ( const stage of [ 'positionNode', 'normalNode' ] ) {  // a material's vertex-stage outputs
+
+				if ( stage in result && ! result[ stage ].isNode ) throw new Error( `${ stage } is not a node` );
+				if ( stage in result ) material[ stage ] = result[ stage ];
+
+			}
 
 		}
 

@@ -9,7 +9,8 @@ typed node that records the user's file and line. The modules:
 - :mod:`.builtin_functions`: ``wg.sin``, ``wg.mix``, ... (one op each);
 - :mod:`.inputs`: uniforms, textures, renderer-provided builtins;
 - :mod:`.functions`: ``@wg.function`` and ``wg.loop``;
-- :mod:`.graphs`: ``@wg.graph``.
+- :mod:`.graphs`: ``@wg.graph``;
+- :mod:`.materials`: ``@wg.material`` (vertex and fragment stages) and the stage pins.
 
 The public surface is :mod:`watergraph` (``import watergraph as wg``); this package re-exports
 what the rest of watergraph (the GLSL importer, the CLI) builds graphs with.
@@ -73,6 +74,7 @@ from .constructors import (
 from .functions import MAX_LOOP_COUNT, ShaderFunction, function, loop
 from .graphs import graph, trace_graph
 from .inputs import (
+    BUILTIN_STAGES,
     BUILTINS,
     builtin,
     camera_far,
@@ -81,27 +83,32 @@ from .inputs import (
     frag_coord,
     inverse_projection,
     inverse_view,
+    model_matrix,
     projection,
     resolution,
     screen_uv,
     texture,
     time,
     uniform,
+    vertex_normal,
+    vertex_position,
+    vertex_uv,
     view_matrix,
     view_normal,
     view_position,
 )
+from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
 from .values import TextureValue, Value, constant, matmul, mod, pow
 
 __all__ = [
-    "BUILTINS", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs", "acos",
-    "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
-    "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
-    "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view",
-    "inversesqrt", "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "matmul", "max", "min", "mix", "mod",
-    "normalize", "pow", "projection", "reflect", "refract", "resolution", "saturate", "screen_uv", "select",
-    "sign", "sin", "smoothstep", "sqrt", "step", "t", "tan", "texture", "time", "to_float", "to_int", "trace_graph",
-    "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
-    "view_position",
+    "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
+    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp",
+    "color2d", "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
+    "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view", "inversesqrt",
+    "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "material", "matmul", "max", "min", "mix", "mod",
+    "model_matrix", "normalize", "per_fragment", "per_vertex", "pow", "projection", "reflect", "refract", "resolution",
+    "saturate", "screen_uv", "select", "sign", "sin", "smoothstep", "sqrt", "step", "t", "tan", "texture", "time",
+    "to_float", "to_int", "trace_graph", "trace_material", "transpose", "uniform", "vec2", "vec3", "vec4",
+    "vertex_normal", "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
 ]

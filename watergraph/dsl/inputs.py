@@ -30,9 +30,28 @@ BUILTINS: dict[str, Type] = {
     "view": t.MAT4,
     "inverse_view": t.MAT4,
     "camera_position": t.VEC3,
+    "vertex_position": t.VEC3,
+    "vertex_normal": t.VEC3,
+    "vertex_uv": t.VEC2,
+    "model_matrix": t.MAT4,
 }
 """The renderer-provided inputs. ``screen_uv`` has its origin at the bottom-left with y up, in
 [0, 1]; ``frag_coord`` is in pixels with the same origin, pixel centres at +0.5."""
+
+BUILTIN_STAGES: dict[str, str] = {
+    "screen_uv": "fragment",
+    "frag_coord": "fragment",
+    "view_position": "surface",
+    "view_normal": "surface",
+    "vertex_position": "vertex",
+    "vertex_normal": "vertex",
+    "vertex_uv": "vertex",
+}
+"""The stage each builtin can be read in (absent: any stage, a per-draw value). ``vertex`` inputs
+are mesh attributes, read per vertex; ``fragment`` inputs exist per pixel. ``surface`` builtins
+(the view-space position and normal of the shaded surface) are G-buffer reads in a full-screen
+graph and, in a material, the view-space transform of its own ``position`` and ``normal`` (see
+:mod:`watergraph.passes.stages`)."""
 
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 _RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")
@@ -198,3 +217,23 @@ def inverse_view() -> Value:
 def camera_position() -> Value:
     return builtin("camera_position")
 
+
+
+def vertex_position() -> Value:
+    """The mesh vertex's position in object (model) space, before displacement (vertex stage)."""
+    return builtin("vertex_position")
+
+
+def vertex_normal() -> Value:
+    """The mesh vertex's unit normal in object space (vertex stage)."""
+    return builtin("vertex_normal")
+
+
+def vertex_uv() -> Value:
+    """The mesh vertex's texture coordinate (vertex stage; per fragment it arrives interpolated)."""
+    return builtin("vertex_uv")
+
+
+def model_matrix() -> Value:
+    """Object space to world space (three.js ``modelWorldMatrix``); one value per draw, any stage."""
+    return builtin("model_matrix")

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import gc
 
-from ..ir import Graph
+from ..ir import Graph, Material
 from ..program import Program
 from .cse import cse
 from .dce import dce
 from .fold import fold
 from .name import name_program
 from .schedule import schedule
+from .stages import check_fragment_graph
 from .typecheck import typecheck
 
 __all__ = ["compile_graph", "cse", "dce", "fold", "name_program", "optimize", "schedule", "typecheck"]
@@ -33,8 +34,8 @@ def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
     return graph, report
 
 
-def compile_graph(graph: Graph) -> Program:
-    """A graph all the way to a named, scheduled Program that any backend can print.
+def compile_graph(graph: Graph | Material) -> Program:
+    """A graph (or a material, with its vertex stage) all the way to a named, scheduled Program.
 
     The passes allocate many small objects and create no reference cycles, so the cyclic garbage
     collector is paused while they run: on 100k-node graphs its repeated full scans made the cost
@@ -43,7 +44,11 @@ def compile_graph(graph: Graph) -> Program:
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        optimized, report = optimize(graph)
+        if isinstance(graph, Material):
+            from .material import compile_material_stages
+
+            return compile_material_stages(graph, optimize)
+        optimized, report = optimize(check_fragment_graph(graph).graph)
         program = schedule(optimized)
         report["named"] = name_program(program)
     finally:

@@ -33,7 +33,7 @@ from ..program import (
 MAX_INLINE_DEPTH = 10
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 _NEVER_BAKED = frozenset({"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state",
-                          "loop_out", "loop"})
+                          "loop_out", "loop", "varying"})
 _FALLBACK_NAMES = {
     "sample": "texel",
     "sample_level": "texel",

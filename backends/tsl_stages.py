@@ -1,0 +1,146 @@
+"""three.js TSL for materials: the factory returns ``positionNode``, ``normalNode`` and ``colorNode``.
+
+The vertex stage's values are plain node constants that three.js builds into its vertex shader:
+``positionNode`` (object space, what ``material.positionNode`` expects) and one ``varying( node,
+name )`` per value the fragment stage reads interpolated. ``normalNode`` is the object-space normal,
+interpolated and turned to view space with three's ``transformNormalToView`` (what
+``material.normalNode`` expects). Mesh attributes default to ``positionGeometry``,
+``normalGeometry`` and ``uv()``, the model matrix to ``modelWorldMatrix``: the module works as is
+on a stock ``Mesh`` with either three.js backend.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from watergraph import __version__
+from watergraph.errors import TargetError
+from watergraph.naming import comment_text
+from watergraph.program import Let, Program, expr_nodes, walk_exprs
+
+from .glsl import _environment
+from .tsl import (
+    BUILTIN_DEFAULTS,
+    TEXTURE_ROLE_DEFAULTS,
+    THREE_VERSION,
+    TslEmitter,
+    _texture_role,
+    camel_case,
+    factory_name,
+)
+
+
+class TslMaterialEmitter(TslEmitter):
+    """Prints a Program with a vertex stage as a TSL factory of material nodes."""
+
+    def __init__(self, program: Program) -> None:
+        super().__init__(program)
+        if program.vertex is None:
+            raise ValueError("material nodes need a material (a Program with a vertex stage)")
+
+    def vertex_statements(self) -> tuple[list[Let], set[str]]:
+        """The vertex statements three.js needs (its own clip position replaces ours), and the
+        builtins that they and the stage outputs read."""
+        stage = self.program.vertex
+        assert stage is not None
+        roots = [stage.position, *([stage.normal] if stage.normal is not None else []),
+                 *(v.value for v in stage.varyings)]
+        needed: set[int] = set()
+        builtins: set[str] = set()
+        pending = list(roots)
+        for stmt in reversed(stage.body):
+            if isinstance(stmt, Let):
+                continue
+            pending.extend([*stmt.inits, *stmt.updates])
+        lets = {id(stmt.temp): stmt for stmt in stage.body if isinstance(stmt, Let)}
+        while pending:
+            for node in expr_nodes(pending.pop()):
+                if node.op == "builtin":
+                    builtins.add(node.attrs[0])
+                if node.op == "ref" and node.temp is not None and id(node.temp) in lets and id(node.temp) not in needed:
+                    needed.add(id(node.temp))
+                    pending.append(lets[id(node.temp)].value)
+        kept = [s for s in stage.body if not isinstance(s, Let) or id(s.temp) in needed]
+        return kept, builtins
+
+    def vertex_lines(self) -> list[str]:
+        lines = []
+        for stmt in self.vertex_statements()[0]:
+            if not isinstance(stmt, Let):
+                raise TargetError("a loop in a material's vertex stage cannot be expressed in tsl yet",
+                                  op="loop", label=stmt.label, location=stmt.loc,
+                                  expected="a vertex stage without wg.loop (unroll it in Python)",
+                                  found=f"a loop of {stmt.count} iterations")
+            lines.append(f"\tconst {stmt.temp.name} = {self.expr(stmt.value)};")
+        return lines
+
+    def emit(self) -> str:
+        program = self.program
+        stage = program.vertex
+        assert stage is not None
+        self.use("Fn", "varying")
+        functions = [self.function_block(f) for f in program.functions]
+        vertex_body = self.vertex_lines()
+        position = self.expr(stage.position)
+        varyings = [{"name": v.name, "value": self.expr(v.value)} for v in stage.varyings]
+        normal = self.expr(stage.normal) if stage.normal is not None else None
+        if normal is not None:
+            self.use("normalize", "transformNormalToView")
+        main_body = self.block(program.body, "\t\t")
+        result = self.expr(program.result)
+        params: list[dict[str, Any]] = []
+        for texture in program.textures:
+            role = _texture_role(texture.name, texture.kind)
+            default = "null"
+            if role is not None:
+                default, needed = TEXTURE_ROLE_DEFAULTS[role]
+                self.use(*needed)
+            params.append({"name": camel_case(texture.name), "default": default,
+                           "comment": comment_text(f"{texture.kind} texture node" +
+                                                   (f": {texture.doc}" if texture.doc else ""))})
+        fragment_builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
+                             for n in expr_nodes(root) if n.op == "builtin"}
+        for function in program.functions:
+            fragment_builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
+                                  for n in expr_nodes(root) if n.op == "builtin"}
+        used_builtins = fragment_builtins | self.vertex_statements()[1]
+        for builtin in sorted(used_builtins):
+            name, default, needed = BUILTIN_DEFAULTS[builtin]
+            self.use(*needed)
+            params.append({"name": name, "default": default, "comment": comment_text(f"builtin {builtin}")})
+        uniforms = []
+        for u in program.uniforms:
+            self.use("uniform")
+            doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
+                                                      if u.range else "") if x))
+            uniforms.append({"name": u.name, "value": self.literal(u.type, u.default), "comment": doc})
+        required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
+        header = [comment_text(line) for line in (
+            f"watergraph {__version__}: material '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
+            f"target: three.js TSL, three {THREE_VERSION} (r{THREE_VERSION.split('.')[1]}). Generated code: "
+            "edit the Python graph, not this file.",
+            *([program.doc.strip().splitlines()[0]] if program.doc else []),
+        )]
+        return _environment.get_template("tsl.material.js.j2").render(
+            header=header,
+            imports=sorted(self.imports),
+            three_version=THREE_VERSION,
+            factory=factory_name(program.name),
+            graph_name=comment_text(program.name),
+            params=params,
+            required=required,
+            uniforms=uniforms,
+            helpers=[self.helpers[k] for k in sorted(self.helpers)],
+            functions=functions,
+            vertex_body=vertex_body,
+            position=position,
+            varyings=varyings,
+            has_normal=normal is not None,
+            normal=normal,
+            main_body=main_body,
+            result=result,
+        )
+
+
+def emit_tsl_material(program: Program) -> str:
+    return TslMaterialEmitter(program).emit()

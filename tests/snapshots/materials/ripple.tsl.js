@@ -1,0 +1,50 @@
+// watergraph 0.1.0: material 'ripple' from tests/stage_graphs.py:14
+// target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
+// A plane displaced by a ripple; colour from its height and its view-space normal.
+
+import { Fn, add, cameraViewMatrix, cos, float, modelWorldMatrix, mul, negate, normalize, positionGeometry, saturate, sin, time as threeTime, transformNormalToView, uniform, varying, vec3, vec4 } from 'three/tsl';
+
+/** The three.js release this module was generated for and tested against. */
+export const THREE_VERSION = '0.187.0';
+
+/**
+ * Builds the 'ripple' material. Set the returned nodes on a NodeMaterial:
+ * `material.positionNode = positionNode` (object space, as three.js expects),
+ * `material.normalNode = normalNode` (view space),
+ * `material.colorNode = colorNode`. Every input defaults to the matching three.js node.
+ */
+export function createRipple( {
+	modelMatrix = modelWorldMatrix,  // builtin model_matrix
+	time = threeTime,  // builtin time
+	vertexPosition = positionGeometry,  // builtin vertex_position
+	viewMatrix = cameraViewMatrix,  // builtin view
+} = {} ) {
+
+	const uniforms = {
+		tint: uniform( vec3( 0.1, 0.4, 0.6 ) ),  // water tint
+	};
+	const tint = uniforms.tint;
+
+	// ripple_height (defined at tests/stage_graphs.py:8): A travelling sine ripple, 0.1 m high.
+	const ripple_height = Fn( ( [ x, time_ ] ) => {
+		return mul( float( 0.1 ), sin( add( mul( float( 2.0 ), x ), time_ ) ) );
+	}, { name: 'ripple_height', type: 'float', inputs: [ { name: 'x', type: 'float' }, { name: 'time_', type: 'float' } ] } );
+
+	// The vertex stage: three.js builds these nodes into its vertex shader (positionNode, varying()).
+	const vertex_position_x = vertexPosition.x;
+	const height = ripple_height( vertex_position_x, time );
+	const position = vec3( vertex_position_x, add( vertexPosition.y, height ), vertexPosition.z );
+	const normal = normalize( vec3( negate( mul( float( 0.2 ), cos( add( mul( float( 2.0 ), vertex_position_x ), time ) ) ) ), float( 1.0 ), float( 0.0 ) ) );
+	const view_normal = normalize( mul( viewMatrix, mul( modelMatrix, vec4( normal, float( 0.0 ) ) ) ).xyz );
+	const positionNode = position;
+	const v_view_normal = varying( view_normal, 'v_view_normal' );
+	const v_interpolated = varying( vec3( mul( height, float( 2.0 ) ) ), 'v_interpolated' );
+	const normalNode = normalize( transformNormalToView( varying( normal, 'v_wg_normal' ) ) );
+
+	// The fragment stage.
+	const colorNode = Fn( () => {
+		return vec4( add( mul( tint, add( float( 0.4 ), mul( float( 0.6 ), saturate( normalize( v_view_normal ).z ) ) ) ), v_interpolated ), float( 1.0 ) );
+	} )();
+
+	return { positionNode, normalNode, colorNode, uniforms };
+}

@@ -1,0 +1,41 @@
+// watergraph 0.1.0: material 'textured_plane' from tests/stage_graphs.py:27
+// target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
+// An undisplaced plane showing a texture at its interpolated uv, darkened along screen x.
+
+import { Const, Fn, float, mul, oneMinus, positionGeometry, screenUV, sub, uv as threeUv, varying, vec2, vec4 } from 'three/tsl';
+
+/** The three.js release this module was generated for and tested against. */
+export const THREE_VERSION = '0.187.0';
+
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
+const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+
+/**
+ * Builds the 'textured_plane' material. Set the returned nodes on a NodeMaterial:
+ * `material.positionNode = positionNode` (object space, as three.js expects),
+ * `material.colorNode = colorNode`. Every input defaults to the matching three.js node.
+ */
+export function createTexturedPlane( {
+	picture = null,  // color texture node: any colour texture
+	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
+	vertexPosition = positionGeometry,  // builtin vertex_position
+	vertexUv = threeUv(),  // builtin vertex_uv
+} = {} ) {
+
+	if ( picture === null ) throw new Error( 'createTexturedPlane: the texture node `picture` is required' );
+
+	const uniforms = {
+	};
+
+	// The vertex stage: three.js builds these nodes into its vertex shader (positionNode, varying()).
+	const positionNode = vertexPosition;
+	const v_vertex_uv = varying( vertexUv, 'v_vertex_uv' );
+
+	// The fragment stage.
+	const colorNode = Fn( () => {
+		const picture_texel = Const( picture.sample( wgTextureUv( v_vertex_uv ) ), 'picture_texel' );
+		return vec4( mul( picture_texel.xyz, sub( float( 1.0 ), mul( float( 0.5 ), screenUv.x ) ) ), float( 1.0 ) );
+	} )();
+
+	return { positionNode, colorNode, uniforms };
+}

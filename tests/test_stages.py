@@ -1,0 +1,207 @@
+"""Materials and the stage-placement rule (watergraph/passes/stages.py), its errors, the two-stage emitters."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import watergraph as wg
+from watergraph.backends.numpy_stages import evaluate_vertex_stage
+from watergraph.backends.registry import compile_to_files, material_files
+from watergraph.backends.validate import validate_files
+from watergraph.errors import GraphTypeError, StageError
+from watergraph.program import expr_nodes, walk_exprs
+
+from .conftest import ROOT, need
+from .stage_graphs import STAGE_MATERIALS, ripple
+
+SNAPSHOTS = ROOT / "tests" / "snapshots" / "materials"
+
+
+def _ops(stmts, results):
+    return [n.op for root in [*walk_exprs(stmts), *results] for n in expr_nodes(root)]
+
+
+def test_a_per_vertex_value_read_per_fragment_becomes_one_varying():
+    program = wg.compile_graph(ripple)
+    assert program.vertex is not None
+    varyings = {v.name: v for v in program.vertex.varyings}
+    # vec3(height * 2.0) is per vertex (all its inputs allow it), so it is interpolated whole
+    assert sorted(varyings) == ["v_interpolated", "v_view_normal"]
+    assert varyings["v_interpolated"].value.op == "splat"
+    fragment = _ops(program.body, [program.result])
+    # the uniform tint is read per fragment directly, never interpolated
+    assert "uniform" in fragment and fragment.count("varying") == 2
+    # the mesh attribute stays in the vertex stage
+    vertex = _ops(program.vertex.body, program.vertex.results())
+    assert "cos" in vertex and "call" in vertex and "cos" not in fragment and "call" not in fragment
+
+
+def test_per_fragment_computes_the_operation_per_fragment_and_interpolates_its_operand():
+    @wg.material
+    def pinned():
+        n = wg.vertex_normal()
+        return {"position": wg.vertex_position(), "color": wg.per_fragment(wg.normalize(n))}
+
+    program = wg.compile_graph(pinned)
+    assert [v.value.op for v in program.vertex.varyings] == ["builtin"]  # n itself
+    assert "normalize" in _ops(program.body, [program.result])
+
+
+def test_per_vertex_moves_even_a_uniform_value_into_the_vertex_stage():
+    @wg.material
+    def moved():
+        gain = wg.uniform("gain", wg.float, 2.0)
+        return {"position": wg.vertex_position(), "color": wg.vec3(wg.per_vertex(wg.sqrt(gain)))}
+
+    def unpinned():
+        gain = wg.uniform("gain", wg.float, 2.0)
+        return {"position": wg.vertex_position(), "color": wg.vec3(wg.sqrt(gain))}
+
+    # everything computed from a per-vertex value is per vertex too: here the whole colour (Gouraud)
+    program = wg.compile_graph(moved)
+    assert [v.value.op for v in program.vertex.varyings] == ["construct"]
+    assert program.result.op == "varying" and "sqrt" in _ops(program.vertex.body, program.vertex.results())
+    assert wg.compile_graph(wg.material(unpinned)).vertex.varyings == []
+
+
+def test_a_loop_body_value_follows_its_loops_stage():
+    @wg.material
+    def looped():
+        p = wg.vertex_position()
+        scene = wg.texture("scene")
+        total = wg.loop(3, wg.constant(0.0), lambda i, s: s + scene.sample(wg.vec2(0.5)).r * p.x, name="acc")
+        return {"position": p, "color": wg.vec3(total)}
+
+    program = wg.compile_graph(looped)
+    # p.x is per vertex (a varying); the product with the loop state happens per fragment, in the loop
+    assert [v.value.op for v in program.vertex.varyings] == ["swizzle"]
+    assert not program.vertex.body or all(s.__class__.__name__ == "Let" for s in program.vertex.body)
+
+
+def test_view_position_in_a_material_is_the_displaced_position_in_view_space():
+    program = wg.compile_graph(ripple)
+    points = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, -2.0], [-3.0, 0.0, 4.0]], np.float32)
+    view = np.eye(4)
+    view[2, 3] = -5.0
+    out = evaluate_vertex_stage(program, {"vertex_position": points, "vertex_normal": np.tile([0, 1, 0], (3, 1))},
+                                {"view": view, "time": 0.5})
+    height = 0.1 * np.sin(2.0 * points[:, 0] + 0.5)  # the ripple's formula, written out
+    assert np.allclose(out["position"][:, 1], height, atol=1e-6)
+    assert np.allclose(out["v_interpolated"], np.repeat(2.0 * height[:, None], 3, axis=1), atol=1e-6)
+    slope = 0.2 * np.cos(2.0 * points[:, 0] + 0.5)
+    normal = np.c_[-slope, np.ones(3), np.zeros(3)] / np.sqrt(slope[:, None] ** 2 + 1.0)
+    assert np.allclose(out["normal"], normal, atol=1e-6) and np.allclose(out["v_view_normal"], normal, atol=1e-6)
+    expected_clip = np.eye(4) @ view @ np.c_[out["position"], np.ones(3)].T
+    assert np.allclose(out["clip"], expected_clip.T, atol=1e-5)
+
+
+# --- errors -----------------------------------------------------------------------------------------
+
+
+def test_a_position_that_needs_a_fragment_only_input_is_an_error_naming_the_input():
+    def body():
+        p = wg.vertex_position()
+        return {"position": p + wg.vec3(wg.screen_uv().x), "color": wg.vec3(1.0)}
+
+    with pytest.raises(StageError) as error:
+        wg.compile_graph(wg.material(body))
+    text = str(error.value)
+    assert "position needs a fragment-only input" in text and "screen_uv" in text
+    assert "tests/test_stages.py:" in text
+
+
+def test_a_vertex_value_that_samples_a_texture_is_an_error():
+    def body():
+        p = wg.vertex_position()
+        height = wg.texture("heights").sample(p.xz).r
+        return {"position": wg.vec3(p.x, height, p.z), "color": wg.vec3(1.0)}
+
+    with pytest.raises(StageError, match=r"(?s)fragment-only input.*texture 'heights' .sample."):
+        wg.compile_graph(wg.material(body))
+
+
+def test_per_vertex_on_a_fragment_value_is_an_error_at_the_pin():
+    def body():
+        return {"position": wg.vertex_position(), "color": wg.vec3(wg.per_vertex(wg.screen_uv().x))}
+
+    with pytest.raises(StageError, match=r"per_vertex on a value that needs a fragment-only input.*test_stages.py:\d+"):
+        wg.compile_graph(wg.material(body))
+
+
+def test_a_material_without_color_or_with_a_wrong_position_type_is_an_error():
+    with pytest.raises(wg.WatergraphError, match="missing color"):
+        wg.material(lambda: {"position": wg.vertex_position()})
+    with pytest.raises(GraphTypeError, match=r"position has the wrong type.*\n.*expected: vec3.*\n.*found:    vec2"):
+        wg.material(lambda: {"position": wg.vertex_uv(), "color": wg.vec3(1.0)})
+    with pytest.raises(wg.WatergraphError, match="unknown 'colour'"):
+        wg.material(lambda: {"position": wg.vertex_position(), "color": 1.0, "colour": 1.0})
+
+
+def test_an_int_per_vertex_value_cannot_be_interpolated():
+    def body():
+        index = wg.to_int(wg.vertex_position().x)
+        per_pixel = index * wg.to_int(wg.screen_uv().x * 4.0)
+        return {"position": wg.vertex_position(), "color": wg.vec3(wg.to_float(per_pixel))}
+
+    with pytest.raises(StageError, match="per-vertex int value is read per fragment"):
+        wg.compile_graph(wg.material(body))
+
+
+def test_a_full_screen_graph_cannot_read_a_vertex_attribute():
+    with pytest.raises(StageError, match="vertex-only input vertex_uv"):
+        wg.compile_graph(wg.trace_graph(lambda: wg.vec3(wg.vertex_uv(), 0.0), name="flat"))
+
+
+def test_per_fragment_in_a_full_screen_graph_changes_nothing():
+    from watergraph.backends.registry import emit_all
+
+    def build(pin):
+        return wg.compile_graph(wg.trace_graph(lambda: wg.vec3(pin(wg.sqrt(wg.screen_uv().x))), name="g"))
+
+    plain, pinned = build(lambda value: value), build(wg.per_fragment)
+
+    assert emit_all(plain) == emit_all(pinned)
+
+
+# --- emitters ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("material", STAGE_MATERIALS, ids=lambda m: m.name)
+def test_material_files_match_the_snapshots(material, request):
+    files = material_files(wg.compile_graph(material))
+    update = request.config.getoption("--update-snapshots") or os.environ.get("WATERGRAPH_UPDATE_SNAPSHOTS") == "1"
+    assert sorted(files) == [".es.frag", ".es.vert", ".frag", ".tsl.js", ".vert", ".wgsl"]
+    for suffix, text in files.items():
+        path = SNAPSHOTS / f"{material.name}{suffix}"
+        if update:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+        assert path.exists(), f"no snapshot {path}; run pytest --update-snapshots and review the diff"
+        assert path.read_text() == text, f"{path} differs: run pytest --update-snapshots and review git diff"
+
+
+def test_material_files_pass_the_real_compilers(tmp_path, gl_context, wgpu_device):
+    paths = []
+    for material in STAGE_MATERIALS:
+        paths += compile_to_files(material, "all", str(tmp_path))
+    results = need(lambda: validate_files(paths), "the shader validators")
+    assert [f"{r.validator} {Path(r.path).name}: {r.message}" for r in results if not r.ok] == []
+    # glslang on all four GLSL files, the .frag linked with its .vert in moderngl, naga, Node + three
+    assert len(results) == 7 * len(STAGE_MATERIALS)
+
+
+def test_the_wgsl_module_has_both_entry_points_and_one_interface_struct():
+    text = material_files(wg.compile_graph(ripple), ["wgsl"])[".wgsl"]
+    assert text.count("@vertex") == 1 and text.count("@fragment") == 1
+    assert "fn wg_fragment(wg_in: wg_Interface)" in text and "-> wg_Interface" in text
+
+
+def test_the_tsl_factory_returns_stage_nodes_with_three_defaults():
+    text = material_files(wg.compile_graph(ripple), ["tsl"])[".tsl.js"]
+    assert "return { positionNode, normalNode, colorNode, uniforms };" in text
+    for default in ("vertexPosition = positionGeometry", "modelMatrix = modelWorldMatrix", "varying( "):
+        assert default in text

@@ -1,0 +1,157 @@
+"""A material all the way to a two-stage Program: stages -> (typecheck, cse, fold, cse, dce) -> schedule -> name.
+
+The stage pass (:mod:`.stages`) splits the traced material; the ordinary graph passes then run once
+over both stages together, so a function or an expression both stages use is merged and optimised
+once. They take one root, so the roots travel as the arguments of one ``call`` of a function that
+returns nothing anyone reads (:func:`_bundle`): every pass already rewrites call arguments. The
+bundle is opened again before scheduling and never reaches a Program.
+"""
+
+from __future__ import annotations
+
+from ..ir import Function, Graph, Material, Node, functions_in_order, nodes_and_functions
+from ..naming import Namer
+from ..program import FunctionDef, Program, TextureInput, UniformInput, Varying, VertexStage
+from ..types import FLOAT
+from .name import _name_block, _name_refs, _name_temp
+from .schedule import _NEVER_BAKED, _check_roots_on_top, _Scheduler, schedule_function
+from .stages import split_stages
+
+
+class _StageScheduler(_Scheduler):
+    """The vertex stage has several roots: a root that other values also read is baked, so that
+    it is printed once (the scheduler alone counts only uses as an operand)."""
+
+    def choose_baked(self) -> None:
+        super().choose_baked()
+        for root in self.roots:
+            if self.uses.get(id(root), 0) >= 1 and root.op not in _NEVER_BAKED:
+                self.baked.add(id(root))
+
+    def __init__(self, roots: list[Node], params: dict, functions: dict[int, FunctionDef],
+                 root_names: dict[int, str] | None = None) -> None:
+        super().__init__(roots, params, functions)
+        self.roots = roots
+        self.root_names = root_names or {}
+
+    def fallback_name(self, node: Node) -> str:
+        return self.root_names.get(id(node)) or super().fallback_name(node)
+
+
+def _bundle(roots: list[Node]) -> Node:
+    params = tuple(Node("param", (), (i, f"root{i}"), r.type, f"root{i}", None) for i, r in enumerate(roots))
+    carrier = Function("wg_stage_roots", params, tuple(p.label or "" for p in params),
+                       Node("const", (), ((0.0,),), FLOAT, None, None), None)
+    return Node("call", tuple(roots), (carrier,), FLOAT, None, None)
+
+
+def _stage_functions(roots: list[Node], definitions: dict[int, FunctionDef]) -> list[FunctionDef]:
+    return [definitions[id(f)] for f in functions_in_order(roots)]
+
+
+def compile_material_stages(material: Material, optimize) -> Program:
+    """Split, optimise, schedule and name ``material``; returns the Program with ``vertex`` set."""
+    staged = split_stages(material)
+    vertex_roots = [staged.position, *([staged.normal] if staged.normal is not None else []), staged.clip,
+                    *staged.varyings]
+    roots = [staged.color, *vertex_roots]
+    optimized, report = optimize(Graph(material.name, _bundle(roots), material.doc, material.loc,
+                                       material.traced_node_count, material.tolerance))
+    roots = list(optimized.output.args)
+    color, vertex_roots = roots[0], roots[1:]
+    has_normal = staged.normal is not None
+    position = vertex_roots[0]
+    normal = vertex_roots[1] if has_normal else None
+    clip = vertex_roots[2 if has_normal else 1]
+    varying_sources = vertex_roots[3 if has_normal else 2:]
+
+    all_nodes, functions = nodes_and_functions(roots)
+    definitions: dict[int, FunctionDef] = {}
+    ordered: list[FunctionDef] = []
+    for function in functions:
+        definition = schedule_function(function, definitions)
+        definitions[id(function)] = definition
+        ordered.append(definition)
+    fragment = _Scheduler([color], {}, definitions)
+    fragment_body = fragment.build()
+    _check_roots_on_top(fragment, color)
+    names = {id(position): "position", id(clip): "clip_position"}
+    if normal is not None:
+        names[id(normal)] = "normal"
+    vertex = _StageScheduler(vertex_roots, {}, definitions, names)
+    vertex_body = vertex.build()
+    for root in vertex_roots:
+        _check_roots_on_top(vertex, root)
+
+    uniforms: dict[str, UniformInput] = {}
+    textures: dict[str, TextureInput] = {}
+    for node in all_nodes:
+        if node.op == "uniform":
+            name, default, doc, value_range = node.attrs
+            uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
+        elif node.op == "texture":
+            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, node.attrs[1], node.attrs[2]))
+    fragment_nodes, _ = nodes_and_functions([color])
+    vertex_nodes, _ = nodes_and_functions(vertex_roots)
+    fragment_builtins = sorted({n.attrs[0] for n in fragment_nodes if n.op == "builtin"})
+    vertex_builtins = sorted({n.attrs[0] for n in vertex_nodes if n.op == "builtin"})
+    varyings = [Varying(source.type, source.label, vertex.expr(source)) for source in varying_sources]
+    stage = VertexStage(
+        functions=_stage_functions(vertex_roots, definitions),
+        body=vertex_body,
+        position=vertex.expr(position),
+        normal=vertex.expr(normal) if normal is not None else None,
+        clip=vertex.expr(clip),
+        varyings=varyings,
+        builtins=vertex_builtins,
+    )
+    program = Program(
+        name=material.name,
+        functions=ordered,
+        body=fragment_body,
+        result=fragment.expr(color),
+        uniforms=sorted(uniforms.values(), key=lambda u: u.name),
+        textures=sorted(textures.values(), key=lambda x: x.name),
+        builtins=sorted(set(fragment_builtins) | set(vertex_builtins)),
+        loc=material.loc,
+        doc=material.doc,
+        tolerance=dict(material.tolerance),
+        vertex=stage,
+    )
+    report["stages_varyings"] = len(varyings)
+    report["named"] = name_material(program)
+    program.pass_report = report
+    return program
+
+
+def name_material(program: Program) -> int:
+    """As :func:`~.name.name_program`, plus the varyings (global names) and the vertex body."""
+    assert program.vertex is not None
+    globals_ = Namer()
+    for uniform in program.uniforms:
+        globals_.reserve(uniform.name)
+    for texture in program.textures:
+        globals_.reserve(texture.name)
+    count = 0
+    for function in program.functions:
+        function.name = globals_.fresh(function.label, "fn")
+        count += 1
+    for varying in program.vertex.varyings:
+        varying.name = globals_.fresh(f"v_{varying.label or 'interpolated'}")
+        count += 1
+    for function in program.functions:
+        local = globals_.child()
+        for param in function.params:
+            count += _name_temp(param, local)
+        count += _name_block(function.body, local)
+        count += _name_refs([function.result], local)
+    local = globals_.child()
+    count += _name_block(program.body, local)
+    count += _name_refs([program.result], local)
+    local = globals_.child()
+    count += _name_block(program.vertex.body, local)
+    count += _name_refs(program.vertex.results(), local)
+    return count
+
+
+__all__ = ["compile_material_stages", "name_material"]
