@@ -45,19 +45,25 @@ def cpu_program(function: Any, target: str) -> tuple[Program, FunctionDef]:
     if definition is None:  # the call was folded away: the result does not depend on anything
         raise TargetError(f"function '{function.name}' folded to a constant", location=traced.loc,
                           expected="a function of its parameters", found="a constant")
+    refuse_non_cpu(program, target)
+    return program, definition
+
+
+def refuse_non_cpu(program: Program, target: str) -> None:
+    """Raise a TargetError naming the first texture, uniform or builtin any function reads."""
     for candidate in program.functions:
         for root in [*walk_exprs(candidate.body), candidate.result]:
             for node in expr_nodes(root):
                 if node.op in NOT_ON_CPU:
-                    name = node.attrs[0] if node.op in ("uniform", "builtin", "texture") else None
+                    name = node.attrs[0] if node.op in ("uniform", "builtin", "texture") else (
+                        node.args[0].attrs[0] if node.args and node.args[0].op == "texture" else None)
                     raise TargetError(
-                        f"function '{function.name}' cannot run on the CPU ({target}): it reads "
+                        f"function '{candidate.label}' cannot run on the CPU ({target}): it reads "
                         f"{NOT_ON_CPU[node.op]}", op=node.op, label=node.label or name,
                         location=node.loc or candidate.loc,
                         expected="math on the function's parameters only (no texture, uniform or builtin)",
                         found=f"{NOT_ON_CPU[node.op]}{' ' + repr(name) if name else ''} in '{candidate.label}'",
                         hint="pass the value in as a parameter" if node.op in ("uniform", "builtin") else None)
-    return program, definition
 
 
 def _argument(value: Any, type_: Any, name: str, function_name: str) -> tuple[np.ndarray, tuple[int, ...]]:
@@ -112,6 +118,6 @@ def sample_function(function: Any, arrays: dict[str, Any]) -> np.ndarray:
     result = np.broadcast_to(result, (count, *result.shape[1:]))
     if definition.return_type.kind == "matrix":
         result = np.swapaxes(result, 1, 2)
-        return np.ascontiguousarray(result.reshape(*shape, *result.shape[1:]))
+        return np.array(result.reshape(*shape, *result.shape[1:]))
     width = definition.return_type.components
-    return np.ascontiguousarray(result.reshape(*shape, width) if width > 1 else result.reshape(shape))
+    return np.array(result.reshape(*shape, width) if width > 1 else result.reshape(shape))

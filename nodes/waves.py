@@ -1,4 +1,4 @@
-"""Wave surfaces: an analytic sum of sines (height evaluable on the CPU) and scrolling normal-map taps.
+"""Wave surfaces: a sum of sines, Gerstner (trochoidal) displacement, scrolling normal-map taps.
 
 Units: metres and seconds, world space with y up. The analytic waves follow deep-water dispersion,
 angular frequency omega = sqrt(g k) with k = 2 pi / wavelength, so their speed is physical. The
@@ -78,3 +78,101 @@ def normal_map_taps(xz: wg.vec2, time: wg.float, strength: wg.float) -> wg.vec3:
         total = total + (normals.sample(uv).xyz * 2.0 - 1.0)
     tangent = total * 0.25
     return wg.normalize(wg.vec3(tangent.x * strength, tangent.z, tangent.y * strength))
+
+
+# --- Gerstner (trochoidal) waves: displaced geometry, the same on the GPU and the CPU ------------------
+#
+# Each wave is given by its spatial periods along x and z (m), its time period (s), its amplitude (m),
+# its phase (cycles) and its steepness Q (0: a sine, 1: the sharpest crest without loops). The periods
+# are chosen as short binary fractions (multiples of 1/16 m and 1/64 s): then ``mod(x, period)`` is
+# *exact* in float32 for |x| up to 2 km and t up to hours (n * period is exact, and Sterbenz's lemma
+# makes x - n * period exact), so the phase loses nothing to the size of x, z or t on any target. The
+# wave number and direction follow from the two spatial periods; the time periods are the deep-water
+# dispersion omega = sqrt(g k) rounded to 1/64 s (within 0.3% of it). Derived from (wavelength m,
+# direction rad): (40, 0.3), (17, -0.7), (7.3, 1.9), (3.1, -2.4).
+# (amplitude m, period along x m, period along z m, period s, phase cycles, steepness)
+GERSTNER_WAVES = (
+    (0.50, 41.875, 135.375, 5.0625, 0.00, 0.9),
+    (0.22, 22.25, -26.375, 3.296875, 0.21, 0.8),
+    (0.08, -22.5625, 7.6875, 2.15625, 0.57, 0.7),
+    (0.035, -4.1875, -4.5625, 1.40625, 0.83, 0.6),
+)
+REST_POINT_ITERATIONS = 8
+
+
+def gerstner_constants() -> list[tuple[float, float, float, float, float, float, float, float, float]]:
+    """Per wave: amplitude, period x, period z, period t, phase, steepness, wave number k, direction x, z."""
+    table = []
+    for amplitude, period_x, period_z, period_t, phase, steepness in GERSTNER_WAVES:
+        kx, kz = 2.0 * math.pi / period_x, 2.0 * math.pi / period_z
+        k = math.hypot(kx, kz)
+        table.append((amplitude, period_x, period_z, period_t, phase, steepness, k, kx / k, kz / k))
+    return table
+
+
+def gerstner_lipschitz() -> float:
+    """L = sum Q k A: a bound on how much the horizontal displacement can stretch distances (< 1)."""
+    return sum(q * k * a for a, _, _, _, _, q, k, _, _ in gerstner_constants())
+
+
+def rest_point_error_bound(iterations: int = REST_POINT_ITERATIONS, amplitude_scale: float = 1.0) -> float:
+    """Bound (m) on the height error of :func:`gerstner_height` from stopping the fixed-point solve.
+
+    The solve iterates p <- w - H(p) from p = w, where H is the horizontal displacement. H is
+    Lipschitz with L = s * sum Q k A < 1 (s the amplitude scale), so the error after n steps is at
+    most L^n |p* - w| <= L^n s sum Q A, and the height, whose slope is at most s sum k A, is off by
+    at most s sum k A * L^n * s sum Q A. (float32 rounding of p adds about |w| * 6e-8 * slope.)
+    """
+    table = gerstner_constants()
+    lipschitz = amplitude_scale * gerstner_lipschitz()
+    reach = amplitude_scale * sum(q * a for a, _, _, _, _, q, _, _, _ in table)
+    slope = amplitude_scale * sum(k * a for a, _, _, _, _, _, k, _, _ in table)
+    return slope * lipschitz ** iterations * reach
+
+
+def _gerstner_terms(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tuple[wg.Value, wg.Value]:
+    """The displacement (dx, height, dz) of the rest point ``rest_xz`` and the surface normal there."""
+    offset = wg.vec3(0.0, 0.0, 0.0)
+    slope = wg.vec3(0.0, 0.0, 0.0)  # sum of D.x k A cos, Q k A sin, D.z k A cos
+    for amplitude, period_x, period_z, period_t, phase, steepness, k, dx, dz in gerstner_constants():
+        # Exact reductions first (see GERSTNER_WAVES), then the sum of fractions in cycles.
+        cycles = (wg.mod(rest_xz.x, period_x) / period_x + wg.mod(rest_xz.y, period_z) / period_z
+                  - wg.mod(time, period_t) / period_t + phase)
+        angle = wg.fract(cycles) * (2.0 * math.pi)
+        a = amplitude_scale * amplitude
+        sine, cosine = wg.sin(angle), wg.cos(angle)
+        offset = offset + wg.vec3(steepness * dx, 0.0, steepness * dz) * (a * cosine) + wg.vec3(0.0, 1.0, 0.0) * (
+            a * sine)
+        slope = slope + wg.vec3(dx * k * cosine, steepness * k * sine, dz * k * cosine) * a
+    normal = wg.normalize(wg.vec3(-slope.x, 1.0 - slope.y, -slope.z))
+    return offset, normal
+
+
+@wg.function
+def gerstner_offset(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec3:
+    """Displacement (m) of the water particle at rest at world ``rest_xz``: (dx, height, dz)."""
+    offset, _ = _gerstner_terms(rest_xz, time, amplitude_scale)
+    return offset
+
+
+@wg.function
+def gerstner_normal(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec3:
+    """World-space unit normal of the displaced surface at the particle at rest at ``rest_xz``."""
+    _, normal = _gerstner_terms(rest_xz, time, amplitude_scale)
+    return normal
+
+
+@wg.function
+def gerstner_rest_point(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec2:
+    """The rest point whose particle is displaced to world ``world_xz`` (fixed-point iterations;
+    error bound: :func:`rest_point_error_bound`)."""
+    rest = world_xz
+    for _ in range(REST_POINT_ITERATIONS):
+        rest = world_xz - gerstner_offset(rest, time, amplitude_scale).xz
+    return rest
+
+
+@wg.function
+def gerstner_height(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
+    """Height (m) of the displaced water surface above world ``world_xz`` at ``time``."""
+    return gerstner_offset(gerstner_rest_point(world_xz, time, amplitude_scale), time, amplitude_scale).y

@@ -1,0 +1,345 @@
+"""The ``js`` target: a plain, dependency-free ES module of CPU-evaluable ``@wg.function`` s, and its ``.d.ts``.
+
+For a game loop, a physics step or a server: the same functions the shaders use, over numbers.
+
+* **Arithmetic: float64.** Every operation is JavaScript's double arithmetic, ``Math.*`` for the
+  transcendental functions; constants are the exact float32 values of the graph, written as
+  doubles. So each operation is at least as accurate as the float32 targets' (which round every
+  result to 24 bits); the js result differs from a float32 target by that target's rounding, not by
+  its own: for the Gerstner height at |x|, |z| <= 2 km and t <= 1 h the difference measured against
+  ``watergraph.sample`` is below 1e-4 m (``tests/test_js_target.py``). Integers are doubles
+  truncated toward zero where the graph converts or divides them (no 32-bit wrap-around).
+* **Calling convention.** ``float`` and ``int`` are numbers, ``bool`` is a boolean, ``vecN`` /
+  ``ivec2`` are arrays of N numbers (``[x, y, z]``), ``matN`` an array of N columns, each an array
+  of N numbers (GLSL's ``m[col][row]``). Results are new arrays; arguments are never modified.
+* Each exported name is the function's identifier from the namer (the same as in the shaders).
+
+A function that reads a texture, a uniform or a builtin is refused (:func:`.cpu_sample.cpu_program`).
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any, ClassVar
+
+from watergraph import __version__
+from watergraph.errors import TargetError
+from watergraph.ir import Function, Graph, Node
+from watergraph.naming import comment_text
+from watergraph.passes import compile_graph
+from watergraph.program import Expr, FunctionDef, Program
+from watergraph.types import FLOAT, Type
+
+from .clike import BINARY_OPERATORS, CONDITIONAL, PRIMARY, UNARY, CLikeEmitter
+from .cpu_sample import NOT_ON_CPU, refuse_non_cpu
+
+CONVENTIONS = {
+    "arithmetic": "float64 (JavaScript numbers); constants are the graph's float32 values",
+    "vectors": "arrays [x, y, z]; matrices arrays of columns",
+    "mod": "x - y * Math.floor(x / y)",
+    "atan2": "Math.atan2(y, x)",
+    "select": "cond ? a : b",
+}
+# Scalar formulas over operand names a, b, c. Those that name an operand twice are helpers (wg_<op>).
+SCALAR = {
+    "add": "a + b", "sub": "a - b", "mul": "a * b", "div": "a / b", "neg": "-a",
+    "abs": "Math.abs(a)", "sign": "Math.sign(a)", "floor": "Math.floor(a)", "ceil": "Math.ceil(a)",
+    "fract": "a - Math.floor(a)", "mod": "a - b * Math.floor(a / b)", "min": "Math.min(a, b)",
+    "max": "Math.max(a, b)", "clamp": "Math.min(Math.max(a, b), c)", "saturate": "Math.min(Math.max(a, 0), 1)",
+    "mix": "a * (1 - c) + b * c", "step": "b < a ? 0 : 1",
+    "smoothstep": "((t) => t * t * (3 - 2 * t))(Math.min(Math.max((c - a) / (b - a), 0), 1))",
+    "sqrt": "Math.sqrt(a)", "inversesqrt": "1 / Math.sqrt(a)", "pow": "Math.pow(a, b)", "exp": "Math.exp(a)",
+    "exp2": "Math.pow(2, a)", "log": "Math.log(a)", "log2": "Math.log2(a)", "sin": "Math.sin(a)",
+    "cos": "Math.cos(a)", "tan": "Math.tan(a)", "asin": "Math.asin(a)", "acos": "Math.acos(a)",
+    "atan2": "Math.atan2(a, b)",
+}
+MATH_CALLS = {"abs", "sign", "floor", "ceil", "min", "max", "sqrt", "pow", "exp", "log", "log2", "sin", "cos", "tan",
+              "asin", "acos", "atan2"}
+GEOMETRY = {
+    "dot": ("(a, b) => {sum}", "a[{i}] * b[{i}]"),
+    "length": ("(a) => Math.sqrt({sum})", "a[{i}] * a[{i}]"),
+    "distance": ("(a, b) => Math.sqrt({sum})", "(a[{i}] - b[{i}]) * (a[{i}] - b[{i}])"),
+}
+TS_TYPES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vec2", "vec3": "Vec3", "vec4": "Vec4",
+            "ivec2": "Vec2", "mat3": "Mat3", "mat4": "Mat4"}
+
+
+class JsEmitter(CLikeEmitter):
+    """Prints the functions of a CPU Program as JavaScript over numbers and arrays."""
+
+    target: ClassVar[str] = "js"
+    file_suffix: ClassVar[str] = ".js"
+    conventions: ClassVar[dict[str, str]] = CONVENTIONS
+    calls: ClassVar[dict[str, str]] = {}
+
+    def __init__(self, program: Program) -> None:
+        super().__init__(program)
+        for op in ("abs", "sign", "floor", "ceil", "fract", "min", "max", "clamp", "mix", "step", "smoothstep",
+                   "sqrt", "pow", "exp", "exp2", "log", "log2", "sin", "cos", "tan", "asin", "acos", "length",
+                   "distance", "dot", "cross", "normalize", "reflect", "refract", "transpose"):
+            self.special[op] = self.print_call
+        for op in ("splat", "construct", "matrix"):
+            self.special[op] = self.print_array
+        self.special["matmul"] = self.print_matmul
+        for op in NOT_ON_CPU:
+            self.special[op] = self.print_refused
+
+    def type_name(self, type_: Type) -> str:
+        return TS_TYPES[type_.name]
+
+    # --- statements --------------------------------------------------------------------------------
+
+    def let_statement(self, name: str, type_: Type, value: str) -> str:
+        return f"const {name} = {value};"
+
+    def var_statement(self, name: str, type_: Type, value: str) -> str:
+        return f"let {name} = {value};"
+
+    def loop_header(self, index: str, count: int) -> str:
+        return f"for (let {index} = 0; {index} < {count}; ++{index}) {{"
+
+    # --- helpers -----------------------------------------------------------------------------------
+
+    def helper(self, name: str, text: str) -> str:
+        self.helpers.setdefault(name, f"const {name} = {text};")
+        return name
+
+    def elementwise(self, op: str, args: tuple[Expr, ...], result: Type) -> str:
+        """``op`` applied per component (scalar operands repeat), as a helper call."""
+        formula = SCALAR[op]
+        if result.kind != "vector":
+            if op in MATH_CALLS:
+                return f"Math.{op}({', '.join(self.expr(a) for a in args)})"
+            name = self.helper(f"wg_{op}", f"({', '.join('abc'[: len(args)])}) => {formula}")
+            return f"{name}({', '.join(self.expr(a) for a in args)})"
+        kinds = "".join("v" if a.type.kind == "vector" else "s" for a in args)
+        components = []
+        for i in range(result.size):
+            names = [f"{'abc'[k]}[{i}]" if kind == "v" else "abc"[k] for k, kind in enumerate(kinds)]
+            components.append(_substitute(formula, names))
+        name = self.helper(f"wg_{op}{result.size}_{kinds}",
+                           f"({', '.join('abc'[: len(args)])}) => [{', '.join(components)}]")
+        return f"{name}({', '.join(self.expr(a) for a in args)})"
+
+    # --- expressions -------------------------------------------------------------------------------
+
+    def print_refused(self, e: Expr) -> tuple[str, int]:
+        raise TargetError(f"'{e.op}' cannot run on the CPU (js)", op=e.op, label=e.label, location=e.loc,
+                          expected="math on function parameters", found=NOT_ON_CPU[e.op])
+
+    def print_binary(self, e: Expr) -> tuple[str, int]:
+        if e.op in ("add", "sub", "mul", "div") and (e.type.kind == "vector"):
+            return self.elementwise(e.op, e.args, e.type), PRIMARY
+        if e.op == "div" and e.type.scalar == "int":
+            return f"Math.trunc({self.expr(e.args[0])} / {self.expr(e.args[1])})", PRIMARY
+        if e.op in ("eq", "ne"):
+            symbol = "===" if e.op == "eq" else "!=="
+            _, precedence = BINARY_OPERATORS[e.op]
+            return f"{self.expr(e.args[0], precedence)} {symbol} {self.expr(e.args[1], precedence + 1)}", precedence
+        return super().print_binary(e)
+
+    def print_neg(self, e: Expr) -> tuple[str, int]:
+        if e.type.kind == "vector":
+            return self.elementwise("neg", e.args, e.type), PRIMARY
+        return f"-{self.expr(e.args[0], PRIMARY)}", UNARY
+
+    def print_call(self, e: Expr) -> tuple[str, int]:
+        op = e.op
+        size = e.args[0].type.size
+        if op in GEOMETRY:
+            template, term = GEOMETRY[op]
+            total = " + ".join(term.format(i=i) for i in range(size))
+            name = self.helper(f"wg_{op}{size}", template.format(sum=total))
+            return f"{name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY
+        if op == "normalize":
+            length = self.helper(f"wg_length{size}", GEOMETRY["length"][0].format(
+                sum=" + ".join(GEOMETRY["length"][1].format(i=i) for i in range(size))))
+            parts = ", ".join(f"a[{i}] / n" for i in range(size))
+            name = self.helper(f"wg_normalize{size}", f"(a) => {{ const n = {length}(a); return [{parts}]; }}")
+            return f"{name}({self.expr(e.args[0])})", PRIMARY
+        if op == "cross":
+            name = self.helper("wg_cross", "(a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], "
+                                           "a[0] * b[1] - a[1] * b[0]]")
+            return f"{name}({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
+        if op == "reflect":
+            dot = self._dot(size)
+            parts = ", ".join(f"i[{k}] - 2 * d * n[{k}]" for k in range(size))
+            name = self.helper(f"wg_reflect{size}", f"(i, n) => {{ const d = {dot}(n, i); return [{parts}]; }}")
+            return f"{name}({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
+        if op == "refract":
+            dot = self._dot(size)
+            parts = ", ".join(f"k < 0 ? 0 : eta * i[{j}] - (eta * c + Math.sqrt(k)) * n[{j}]" for j in range(size))
+            name = self.helper(f"wg_refract{size}", f"(i, n, eta) => {{ const c = {dot}(n, i); "
+                                                    f"const k = 1 - eta * eta * (1 - c * c); return [{parts}]; }}")
+            return f"{name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY
+        if op == "transpose":
+            n = e.type.size
+            columns = ", ".join("[" + ", ".join(f"m[{r}][{c}]" for r in range(n)) + "]" for c in range(n))
+            name = self.helper(f"wg_transpose{n}", f"(m) => [{columns}]")
+            return f"{name}({self.expr(e.args[0])})", PRIMARY
+        return self.elementwise(op, e.args, e.type), PRIMARY
+
+    def _dot(self, size: int) -> str:
+        return self.helper(f"wg_dot{size}", GEOMETRY["dot"][0].format(
+            sum=" + ".join(GEOMETRY["dot"][1].format(i=i) for i in range(size))))
+
+    def print_matmul(self, e: Expr) -> tuple[str, int]:
+        a, b = e.args
+        if a.type.kind == "matrix" and b.type.kind == "matrix":
+            n = a.type.size
+            columns = ", ".join("[" + ", ".join(" + ".join(f"a[{k}][{r}] * b[{c}][{k}]" for k in range(n))
+                                                for r in range(n)) + "]" for c in range(n))
+            name = self.helper(f"wg_matmul{n}_mm", f"(a, b) => [{columns}]")
+        elif a.type.kind == "matrix":
+            n = a.type.size
+            rows = ", ".join(" + ".join(f"m[{c}][{r}] * v[{c}]" for c in range(n)) for r in range(n))
+            name = self.helper(f"wg_matmul{n}_mv", f"(m, v) => [{rows}]")
+        else:
+            n = b.type.size
+            columns = ", ".join(" + ".join(f"v[{r}] * m[{c}][{r}]" for r in range(n)) for c in range(n))
+            name = self.helper(f"wg_matmul{n}_vm", f"(v, m) => [{columns}]")
+        return f"{name}({self.expr(a)}, {self.expr(b)})", PRIMARY
+
+    def print_array(self, e: Expr) -> tuple[str, int]:
+        if e.op == "splat":
+            value = self.expr(e.args[0])
+            name = self.helper(f"wg_splat{e.type.size}", f"(a) => [{', '.join(['a'] * e.type.size)}]")
+            return f"{name}({value})", PRIMARY
+        parts = [self.expr(a) if a.type.kind != "vector" or e.op == "matrix" else f"...{self.expr(a, PRIMARY)}"
+                 for a in e.args]
+        return f"[{', '.join(parts)}]", PRIMARY
+
+    def print_swizzle(self, e: Expr) -> tuple[str, int]:
+        indices = e.attrs[0]
+        source = self.expr(e.args[0], PRIMARY)
+        if len(indices) == 1:
+            return f"{source}[{indices[0]}]", PRIMARY
+        letters = "".join("xyzw"[i] for i in indices)
+        name = self.helper(f"wg_swizzle_{letters}", f"(v) => [{', '.join(f'v[{i}]' for i in indices)}]")
+        return f"{name}({self.expr(e.args[0])})", PRIMARY
+
+    def print_select(self, e: Expr) -> tuple[str, int]:
+        condition, if_true, if_false = e.args
+        return (f"{self.expr(condition, CONDITIONAL + 1)} ? {self.expr(if_true, CONDITIONAL + 1)} : "
+                f"{self.expr(if_false, CONDITIONAL)}"), CONDITIONAL
+
+    def print_mod(self, e: Expr) -> tuple[str, int]:
+        return self.elementwise("mod", e.args, e.type), PRIMARY
+
+    def print_atan2(self, e: Expr) -> tuple[str, int]:
+        return self.elementwise("atan2", e.args, e.type), PRIMARY
+
+    def print_saturate(self, e: Expr) -> tuple[str, int]:
+        return self.elementwise("saturate", e.args, e.type), PRIMARY
+
+    def print_inversesqrt(self, e: Expr) -> tuple[str, int]:
+        return self.elementwise("inversesqrt", e.args, e.type), PRIMARY
+
+    def print_conversion(self, e: Expr) -> tuple[str, int]:
+        source = e.args[0]
+        if e.op == "to_float":
+            if source.type.scalar == "bool":
+                return f"({self.expr(source)} ? 1 : 0)", PRIMARY
+            return self.expr(source, PRIMARY), PRIMARY
+        if e.type.kind == "vector":
+            name = self.helper(f"wg_trunc{e.type.size}", "(a) => a.map(Math.trunc)")
+            return f"{name}({self.expr(source)})", PRIMARY
+        return f"Math.trunc({self.expr(source)})", PRIMARY
+
+    def scalar_literal(self, type_: Type, value: Any) -> tuple[str, int]:
+        if type_.scalar == "float":
+            text = repr(float(value))  # the exact double of the float32 constant
+            text = text[:-2] if text.endswith(".0") else text
+            return text, (UNARY if text.startswith("-") else PRIMARY)
+        return super().scalar_literal(type_, value)
+
+    def print_const(self, e: Expr) -> tuple[str, int]:
+        values = e.attrs[0]
+        if e.type.kind == "scalar":
+            return self.scalar_literal(e.type, values[0])
+        scalar = Type(e.type.scalar, "scalar", e.type.scalar, 1)
+        parts = [self.scalar_literal(scalar, v)[0] for v in values]
+        if e.type.kind == "matrix":
+            n = e.type.size
+            return "[" + ", ".join("[" + ", ".join(parts[c * n:(c + 1) * n]) + "]" for c in range(n)) + "]", PRIMARY
+        return f"[{', '.join(parts)}]", PRIMARY
+
+
+def _substitute(formula: str, operands: list[str]) -> str:
+    """Replace the operand names a, b, c of a scalar formula (whole words) by ``a[i]``-style operands."""
+    return re.sub(r"(?<![\w.])[abc](?![\w(])", lambda m: operands["abc".index(m.group(0))], formula)
+
+
+def _bundle(calls: list[Node]) -> Node:
+    params = tuple(Node("param", (), (i, f"r{i}"), c.type, f"r{i}", None) for i, c in enumerate(calls))
+    carrier = Function("wg_exports", params, tuple(p.label or "" for p in params),
+                       Node("const", (), ((0.0,),), FLOAT, None, None), None)
+    return Node("call", tuple(calls), (carrier,), FLOAT, None, None)
+
+
+def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list[FunctionDef]]:
+    """One Program holding every exported function (a shared callee is emitted once)."""
+    from watergraph.dsl import ShaderFunction
+
+    calls = []
+    for function in functions:
+        if not isinstance(function, ShaderFunction):
+            raise TargetError("only @wg.function s can be exported to js", expected="a @wg.function",
+                              found=type(function).__name__)
+        traced = function.traced()
+        args = tuple(Node("uniform", (), (f"wg_arg{i}", (0,) * p.type.components, "", None), p.type, None, None)
+                     for i, p in enumerate(traced.params))
+        calls.append(Node("call", args, (traced,), traced.return_type, None, traced.loc))
+    program = compile_graph(Graph(module, _bundle(calls), None, None))
+    exported_calls = program.result.args
+    if len(exported_calls) != len(functions) or any(c.op != "call" for c in exported_calls):
+        raise TargetError("an exported function folded to a constant", expected="functions of their parameters",
+                          found=", ".join(f.name for f in functions))
+    carrier = program.result.attrs[0]
+    program.functions = [f for f in program.functions if f is not carrier]
+    refuse_non_cpu(program, "js")
+    return program, [c.attrs[0] for c in exported_calls]
+
+
+def emit_js_module(functions: list[Any], module: str = "watergraph_functions") -> tuple[str, str]:
+    """The ES module and its ``.d.ts`` for ``functions`` (``@wg.function`` s, CPU-evaluable)."""
+    program, exported = cpu_module_program(functions, module)
+    emitter = JsEmitter(program)
+    blocks = []
+    for definition in program.functions:
+        params = ", ".join(p.name for p in definition.params)
+        lines = "\n".join(emitter.function_lines(definition))
+        keyword = "export function" if definition in exported else "function"
+        comment = emitter.function_comment(definition)
+        blocks.append(f"/** {comment} */\n{keyword} {definition.name}({params}) {{\n{lines}\n}}")
+    header = "\n".join(f"// {comment_text(line)}" for line in (
+        f"watergraph {__version__}: js module '{module}'",
+        "target: js, a plain ES module (no dependency). Generated code: edit the Python graph, not this file.",
+        "float64 arithmetic; vecN = [x, y, ...]; matN = array of columns (see watergraph/backends/js.py).",
+    ))
+    helpers = "\n".join(emitter.helpers[k] for k in sorted(emitter.helpers))
+    js = f"{header}\n\n{helpers}\n\n" + "\n\n".join(blocks) + "\n"
+    dts_lines = [header, "", "export type Vec2 = [number, number];", "export type Vec3 = [number, number, number];",
+                 "export type Vec4 = [number, number, number, number];", "export type Mat3 = [Vec3, Vec3, Vec3];",
+                 "export type Mat4 = [Vec4, Vec4, Vec4, Vec4];", ""]
+    for definition in exported:
+        params = ", ".join(f"{p.name}: {TS_TYPES[p.type.name]}" for p in definition.params)
+        dts_lines.append(f"/** {emitter.function_comment(definition)} */")
+        dts_lines.append(f"export declare function {definition.name}({params}): "
+                         f"{TS_TYPES[definition.return_type.name]};")
+    return js, "\n".join(dts_lines) + "\n"
+
+
+def write_js_module(functions: list[Any], path: str, module: str | None = None) -> list[str]:
+    """Write ``path`` (``NAME.js``) and ``NAME.d.ts`` beside it, atomically, after both are made."""
+    import os
+
+    from watergraph.files import write_text_atomically
+
+    stem = os.path.basename(path)[: -len(".js")] if path.endswith(".js") else os.path.basename(path)
+    js, dts = emit_js_module(functions, module or stem)
+    base = path[: -len(".js")] if path.endswith(".js") else path
+    write_text_atomically(base + ".js", js)
+    write_text_atomically(base + ".d.ts", dts)
+    return [base + ".js", base + ".d.ts"]
+
