@@ -33,3 +33,23 @@ def textured_plane():
 
 
 STAGE_MATERIALS = [ripple, textured_plane]
+
+
+def gerstner_sea_material():
+    """The Gerstner sea on a mesh placed by translation: displaced per vertex, shaded from its normal."""
+    from watergraph.nodes.waves import gerstner_normal, gerstner_offset
+
+    def gerstner_sea():
+        """Gerstner waves displacing a plane; colour from height and the analytic normal."""
+        p = wg.vertex_position()
+        world = (wg.model_matrix() @ wg.vec4(p, 1.0)).xyz.named("world")
+        scale = wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the Gerstner waves", range=(0.0, 2.0))
+        offset = gerstner_offset(world.xz, wg.time(), scale).named("offset")
+        normal = gerstner_normal(world.xz, wg.time(), scale).named("normal")
+        sun = wg.normalize(wg.vec3(0.3, 0.8, 0.5))
+        deep, crest = wg.vec3(0.02, 0.12, 0.2), wg.vec3(0.3, 0.6, 0.7)
+        light = 0.3 + 0.7 * wg.saturate(wg.dot(wg.per_fragment(wg.normalize(normal)), sun))
+        return {"position": p + offset, "normal": normal,
+                "color": wg.mix(deep, crest, wg.saturate(0.5 + offset.y)) * light}
+
+    return wg.material(gerstner_sea)

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from ..backends.clike import VERTEX_ATTRIBUTES
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl
 from ..backends.validate import FULLSCREEN_VERTEX_330, gl_context, wgpu_device
 from ..backends.wgsl import bindings, emit_wgsl, uniform_layout
@@ -39,7 +40,7 @@ def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, in
         else:
             values[uniform.name] = np.asarray(uniform.default, dtype=np.float64)
     for name in program.builtins:
-        if name in PER_PIXEL or name == "resolution":
+        if name in PER_PIXEL or name == "resolution" or name in VERTEX_ATTRIBUTES:
             continue
         values[f"wg_{name}"] = np.asarray(inputs.get(name, BUILTIN_DEFAULTS[name]), dtype=np.float64)
     values["wg_resolution"] = np.array(size, dtype=np.float64)
