@@ -130,6 +130,27 @@ def rest_point_error_bound(iterations: int = REST_POINT_ITERATIONS, amplitude_sc
     return slope * lipschitz ** iterations * reach
 
 
+@wg.function
+def sin_cos_turns(turns: wg.float) -> wg.vec2:
+    """(sin, cos) of ``2 pi turns``, to about 1e-7 on every target.
+
+    GPUs' own sin/cos differ by up to ~2e-4 (SwiftShader, measured), too coarse for heights that
+    must agree to 1e-4 m. So: reduce to the nearest quarter turn (exact in float32: q / 4 is a short
+    binary fraction), evaluate Taylor polynomials on [-pi/4, pi/4] (truncation error below 3e-9 for
+    sin, 3e-8 for cos), rotate by the quadrant.
+    """
+    fraction = wg.fract(turns)
+    quarter = wg.floor(fraction * 4.0 + 0.5)
+    x = (fraction - quarter * 0.25) * (2.0 * math.pi)
+    x2 = x * x
+    sine = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0)))))
+    cosine = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0))))
+    quadrant = wg.mod(quarter, 4.0)
+    first = wg.select(quadrant == 1.0, wg.vec2(cosine, -sine), wg.vec2(sine, cosine))
+    second = wg.select(quadrant == 3.0, wg.vec2(-cosine, sine), wg.vec2(-sine, -cosine))
+    return wg.select(quadrant < 1.5, first, second)
+
+
 def _gerstner_terms(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tuple[wg.Value, wg.Value]:
     """The displacement (dx, height, dz) of the rest point ``rest_xz`` and the surface normal there."""
     offset = wg.vec3(0.0, 0.0, 0.0)
@@ -138,9 +159,9 @@ def _gerstner_terms(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value
         # Exact reductions first (see GERSTNER_WAVES), then the sum of fractions in cycles.
         cycles = (wg.mod(rest_xz.x, period_x) / period_x + wg.mod(rest_xz.y, period_z) / period_z
                   - wg.mod(time, period_t) / period_t + phase)
-        angle = wg.fract(cycles) * (2.0 * math.pi)
         a = amplitude_scale * amplitude
-        sine, cosine = wg.sin(angle), wg.cos(angle)
+        turn = sin_cos_turns(cycles)
+        sine, cosine = turn.x, turn.y
         offset = offset + wg.vec3(steepness * dx, 0.0, steepness * dz) * (a * cosine) + wg.vec3(0.0, 1.0, 0.0) * (
             a * sine)
         slope = slope + wg.vec3(dx * k * cosine, steepness * k * sine, dz * k * cosine) * a

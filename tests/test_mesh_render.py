@@ -36,8 +36,25 @@ from watergraph.nodes.waves import gerstner_offset
 from .conftest import need
 from .stage_graphs import gerstner_sea_material
 
-PROBES = {"moderngl": (probe_vertex_moderngl, "gl"), "wgpu": (probe_vertex_wgpu, "zero_one")}
-RENDERERS = {"moderngl": (render_material_moderngl, "gl"), "wgpu": (render_material_wgpu, "zero_one")}
+
+def _browser_probe(backend):
+    from watergraph.harness.mesh_browser import probe_vertex_browser
+
+    return lambda program, inputs, mesh: probe_vertex_browser(backend, program, inputs, mesh)
+
+
+def _browser_render(backend):
+    from watergraph.harness.mesh_browser import render_material_browser
+
+    return lambda program, inputs, size, mesh: render_material_browser(backend, program, inputs, size, mesh)
+
+
+PROBES = {"moderngl": (probe_vertex_moderngl, "gl"), "wgpu": (probe_vertex_wgpu, "zero_one"),
+          "chromium-webgl2": (_browser_probe("chromium-webgl2"), "gl"),
+          "chromium-webgpu": (_browser_probe("chromium-webgpu"), "zero_one")}
+RENDERERS = {"moderngl": (render_material_moderngl, "gl"), "wgpu": (render_material_wgpu, "zero_one"),
+             **{b: (_browser_render(b), "gl" if b.endswith("webgl2") else "zero_one")
+                for b in ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")}}
 IMAGE_SIZE = (160, 120)
 LARGEST_PHASE_TIME = 3600.0
 
@@ -91,7 +108,7 @@ def image_disagreement(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     return float((difference > 2.0 / 255.0).mean()), float(difference.max())
 
 
-def test_the_displaced_surface_renders_alike_on_the_native_backends(sea, gl_context, wgpu_device):
+def test_the_displaced_surface_renders_alike_on_every_gpu_backend(sea, gl_context, wgpu_device):
     mesh = plane_mesh(128, 16.0)
     images = {}
     for backend, (render, convention) in RENDERERS.items():
@@ -100,5 +117,6 @@ def test_the_displaced_surface_renders_alike_on_the_native_backends(sea, gl_cont
     reference = images["moderngl"]
     covered = reference[..., 3] > 0.5
     assert 0.3 < covered.mean() < 0.95  # the plane and the background (its silhouette) are both in view
-    fraction, _ = image_disagreement(images["wgpu"], reference)
-    assert fraction <= 0.005
+    for backend, image in images.items():
+        fraction, _ = image_disagreement(image, reference)
+        assert fraction <= 0.005, backend

@@ -1,0 +1,105 @@
+"""Materials on the tessellated plane in headless Chromium: raw WebGL2 and WebGPU (draw and vertex
+probe) and three.js on both of its backends (draw), through the same browser session as
+:mod:`.browser`. The page side is ``web/mesh.js``.
+
+Row order and depth conventions are as for the full-screen renders (see :mod:`.browser`); the vertex
+probe is transform feedback in WebGL2 and a compute pass over ``wg_vertex_stage`` in WebGPU, as in
+:mod:`.mesh`. three.js computes its own clip position from ``positionNode`` and its camera, so it has
+no probe here: its agreement is shown by its images.
+"""
+
+from __future__ import annotations
+
+import base64
+from typing import Any
+
+import numpy as np
+
+from ..backends.glsl import emit_glsl_es
+from ..backends.glsl_stages import emit_glsl_es_vertex
+from ..backends.tsl import factory_name
+from ..backends.tsl_stages import emit_tsl_material
+from ..backends.validate import MESH_BUFFER_LAYOUT
+from ..backends.wgsl import bindings
+from ..backends.wgsl_stages import emit_wgsl_material
+from ..program import Program
+from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .mesh import Mesh, probe_entry_point, probe_vertices
+
+MESH_BACKENDS = ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
+
+
+def _wait_for_mesh_page() -> None:
+    session().page.wait_for_function("window.wgMeshReady === true", timeout=30_000)
+
+
+def _mesh_job(mesh: Mesh) -> dict[str, Any]:
+    return {"vertices": _b64(mesh.vertices), "indices": _b64(mesh.indices), "count": len(mesh.vertices)}
+
+
+def _gl_textures(program: Program, inputs: dict[str, Any]) -> list[dict[str, Any]]:
+    wraps = texture_wraps(program)
+    return [{"name": name, "kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
+             "data": _b64(data[::-1])} for name, (kind, data) in texture_arrays(program, inputs).items()]
+
+
+def render_material_browser(backend: str, program: Program, inputs: dict[str, Any], size: tuple[int, int],
+                            mesh: Mesh) -> np.ndarray:
+    """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first."""
+    _wait_for_mesh_page()
+    width, height = size
+    base = {"width": width, "height": height, **_mesh_job(mesh)}
+    if backend == "chromium-webgl2":
+        job = {**base, "vertex": emit_glsl_es_vertex(program), "fragment": emit_glsl_es(program),
+               "uniforms": _gl_uniforms(program, inputs, size), "textures": _gl_textures(program, inputs)}
+        return _pixels(_call_with_restart("wgRenderMeshWebGL2", lambda _: job, backend), size)
+    if backend == "chromium-webgpu":
+        textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "data": _b64(data)}
+                    for name, (kind, data) in texture_arrays(program, inputs).items()}
+        wraps = texture_wraps(program)
+        job = {**base, "wgsl": emit_wgsl_material(program), "buffers": _js_buffers(),
+               "uniforms": base64.b64encode(pack_uniforms(program, inputs, size)).decode("ascii"),
+               "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name,
+                             "wrap": wraps.get(b.input_name, "clamp")} for b in bindings(program)],
+               "textures": textures}
+        return _pixels(_call_with_restart("wgRenderMeshWebGPU", lambda _: job, backend), size)
+    which = "webgl2" if backend == "three-webgl2" else "webgpu"
+    values = uniform_values(program, inputs, size)
+    uniforms = {u.name: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
+    view = np.asarray(inputs["view"], dtype=np.float64)
+
+    def job(current: Any) -> dict[str, Any]:
+        return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
+                "factory": factory_name(program.name), "uniforms": uniforms,
+                "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
+                "view": [float(v) for v in view.T.reshape(-1)],
+                "inverseView": [float(v) for v in np.linalg.inv(view).T.reshape(-1)],
+                "projection": [float(v) for v in np.asarray(inputs["projection"], dtype=np.float64).T.reshape(-1)]}
+
+    return _pixels(_call_with_restart("wgRenderMeshThree", job, backend), size)
+
+
+def _js_buffers() -> list[dict[str, Any]]:
+    return [{"arrayStride": layout["array_stride"], "stepMode": layout["step_mode"],
+             "attributes": [{"format": a["format"], "offset": a["offset"], "shaderLocation": a["shader_location"]}
+                            for a in layout["attributes"]]} for layout in MESH_BUFFER_LAYOUT]
+
+
+def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any], mesh: Mesh
+                         ) -> dict[str, np.ndarray]:
+    """The vertex stage's outputs at every vertex on a raw browser backend (chromium-webgl2 / -webgpu)."""
+    _wait_for_mesh_page()
+    count = len(mesh.vertices)
+    if backend == "chromium-webgl2":
+        job = {**_mesh_job(mesh), "vertex": emit_glsl_es_vertex(program, capture=True),
+               "fragment": emit_glsl_es(program), "uniforms": _gl_uniforms(program, inputs, (1, 1))}
+        result = _call_with_restart("wgProbeMeshWebGL2", lambda _: job, backend)
+        data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 10)
+        return {"position": data[:, 0:3].copy(), "normal": data[:, 3:6].copy(), "clip": data[:, 6:10].copy()}
+    job = {"count": count, "wgsl": emit_wgsl_material(program) + probe_entry_point(program),
+           "uniforms": base64.b64encode(pack_uniforms(program, inputs, (1, 1))).decode("ascii"),
+           "probeVertices": _b64(probe_vertices(mesh))}
+    result = _call_with_restart("wgProbeMeshWebGPU", lambda _: job, backend)
+    data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 3, 4)
+    return {"position": data[:, 0, :3].copy(), "normal": data[:, 1, :3].copy(), "clip": data[:, 2].copy()}

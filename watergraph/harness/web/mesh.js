@@ -1,0 +1,378 @@
+// Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
+// three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
+
+import { decode, encode } from './harness.js';
+
+const floats = ( base64 ) => new Float32Array( decode( base64 ) );
+const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
+
+// --- raw WebGL2 ----------------------------------------------------------------------------------
+
+function glProgram( gl, vertex, fragment, captured = null ) {
+
+	const compile = ( type, source ) => {
+
+		const shader = gl.createShader( type );
+		gl.shaderSource( shader, source );
+		gl.compileShader( shader );
+		if ( ! gl.getShaderParameter( shader, gl.COMPILE_STATUS ) ) throw new Error( 'GLSL ES compile error: ' + gl.getShaderInfoLog( shader ) );
+		return shader;
+
+	};
+
+	const program = gl.createProgram();
+	gl.attachShader( program, compile( gl.VERTEX_SHADER, vertex ) );
+	gl.attachShader( program, compile( gl.FRAGMENT_SHADER, fragment ) );
+	if ( captured ) gl.transformFeedbackVaryings( program, captured, gl.INTERLEAVED_ATTRIBS );
+	gl.linkProgram( program );
+	if ( ! gl.getProgramParameter( program, gl.LINK_STATUS ) ) throw new Error( 'GLSL ES link error: ' + gl.getProgramInfoLog( program ) );
+	gl.useProgram( program );
+	return program;
+
+}
+
+function glUniforms( gl, program, uniforms ) {
+
+	for ( const u of uniforms ) {
+
+		const location = gl.getUniformLocation( program, u.name );
+		if ( location === null ) continue;
+		const v = u.value;
+		if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
+		else if ( u.type === 'int' ) gl.uniform1i( location, v[ 0 ] );
+		else if ( u.type === 'mat4' ) gl.uniformMatrix4fv( location, false, v );
+		else if ( u.type === 'mat3' ) gl.uniformMatrix3fv( location, false, v );
+		else gl[ `uniform${ v.length }fv` ]( location, v );
+
+	}
+
+}
+
+function glTextures( gl, program, textures ) {
+
+	let unit = 0;
+	gl.pixelStorei( gl.UNPACK_ALIGNMENT, 1 );
+	for ( const t of textures ) {
+
+		const texture = gl.createTexture();
+		gl.activeTexture( gl.TEXTURE0 + unit );
+		gl.bindTexture( gl.TEXTURE_2D, texture );
+		if ( t.kind === 'color' ) gl.texImage2D( gl.TEXTURE_2D, 0, gl.RGBA8, t.width, t.height, 0, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array( decode( t.data ) ) );
+		else gl.texImage2D( gl.TEXTURE_2D, 0, gl.R32F, t.width, t.height, 0, gl.RED, gl.FLOAT, floats( t.data ) );
+		const filter = t.kind === 'color' ? gl.LINEAR : gl.NEAREST;
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter );
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter );
+		const wrap = t.wrap === 'repeat' ? gl.REPEAT : gl.CLAMP_TO_EDGE;
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap );
+		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap );
+		const location = gl.getUniformLocation( program, t.name );
+		if ( location !== null ) gl.uniform1i( location, unit );
+		unit ++;
+
+	}
+
+	return unit;
+
+}
+
+function glMesh( gl, program, job ) {
+
+	gl.bindVertexArray( gl.createVertexArray() );
+	const buffer = gl.createBuffer();
+	gl.bindBuffer( gl.ARRAY_BUFFER, buffer );
+	gl.bufferData( gl.ARRAY_BUFFER, floats( job.vertices ), gl.STATIC_DRAW );
+	for ( const [ name, size, offset ] of ATTRIBUTES ) {
+
+		const location = gl.getAttribLocation( program, name );
+		if ( location < 0 ) continue;
+		gl.enableVertexAttribArray( location );
+		gl.vertexAttribPointer( location, size, gl.FLOAT, false, 32, offset );
+
+	}
+
+}
+
+export async function renderMeshWebGL2( job ) {
+
+	const canvas = document.createElement( 'canvas' );
+	canvas.width = job.width;
+	canvas.height = job.height;
+	const gl = canvas.getContext( 'webgl2', { antialias: false, premultipliedAlpha: false } );
+	if ( ! gl ) throw new Error( 'WebGL2 is not available' );
+	if ( ! gl.getExtension( 'EXT_color_buffer_float' ) ) throw new Error( 'WebGL2: no float render target' );
+	const program = glProgram( gl, job.vertex, job.fragment );
+	glUniforms( gl, program, job.uniforms );
+	const unit = glTextures( gl, program, job.textures );
+	glMesh( gl, program, job );
+	const indices = gl.createBuffer();
+	gl.bindBuffer( gl.ELEMENT_ARRAY_BUFFER, indices );
+	const indexData = new Uint32Array( decode( job.indices ) );
+	gl.bufferData( gl.ELEMENT_ARRAY_BUFFER, indexData, gl.STATIC_DRAW );
+
+	const target = gl.createTexture();
+	gl.activeTexture( gl.TEXTURE0 + unit );
+	gl.bindTexture( gl.TEXTURE_2D, target );
+	gl.texImage2D( gl.TEXTURE_2D, 0, gl.RGBA32F, job.width, job.height, 0, gl.RGBA, gl.FLOAT, null );
+	const depth = gl.createRenderbuffer();
+	gl.bindRenderbuffer( gl.RENDERBUFFER, depth );
+	gl.renderbufferStorage( gl.RENDERBUFFER, gl.DEPTH_COMPONENT32F, job.width, job.height );
+	const framebuffer = gl.createFramebuffer();
+	gl.bindFramebuffer( gl.FRAMEBUFFER, framebuffer );
+	gl.framebufferTexture2D( gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, target, 0 );
+	gl.framebufferRenderbuffer( gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth );
+	if ( gl.checkFramebufferStatus( gl.FRAMEBUFFER ) !== gl.FRAMEBUFFER_COMPLETE ) throw new Error( 'incomplete framebuffer' );
+	gl.viewport( 0, 0, job.width, job.height );
+	gl.clearColor( 0, 0, 0, 0 );
+	gl.clearDepth( 1 );
+	gl.clear( gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT );
+	gl.enable( gl.DEPTH_TEST );
+	gl.depthFunc( gl.LESS );
+	gl.drawElements( gl.TRIANGLES, indexData.length, gl.UNSIGNED_INT, 0 );
+	const pixels = new Float32Array( job.width * job.height * 4 );
+	gl.readPixels( 0, 0, job.width, job.height, gl.RGBA, gl.FLOAT, pixels );
+	const error = gl.getError();
+	if ( error !== gl.NO_ERROR ) throw new Error( 'WebGL error ' + error );
+	gl.getExtension( 'WEBGL_lose_context' )?.loseContext();
+	return { pixels: encode( pixels ), rowOrder: 'bottom-first' };
+
+}
+
+export async function probeMeshWebGL2( job ) {
+
+	const gl = document.createElement( 'canvas' ).getContext( 'webgl2' );
+	if ( ! gl ) throw new Error( 'WebGL2 is not available' );
+	const captured = [ 'wg_out_position', 'wg_out_normal', 'gl_Position' ];
+	const program = glProgram( gl, job.vertex, job.fragment, captured );
+	glUniforms( gl, program, job.uniforms );
+	glMesh( gl, program, job );
+	const count = job.count;
+	const output = gl.createBuffer();
+	gl.bindBuffer( gl.TRANSFORM_FEEDBACK_BUFFER, output );
+	gl.bufferData( gl.TRANSFORM_FEEDBACK_BUFFER, count * 10 * 4, gl.STATIC_READ );
+	const feedback = gl.createTransformFeedback();
+	gl.bindTransformFeedback( gl.TRANSFORM_FEEDBACK, feedback );
+	gl.bindBufferBase( gl.TRANSFORM_FEEDBACK_BUFFER, 0, output );
+	gl.enable( gl.RASTERIZER_DISCARD );
+	gl.beginTransformFeedback( gl.POINTS );
+	gl.drawArrays( gl.POINTS, 0, count );
+	gl.endTransformFeedback();
+	gl.disable( gl.RASTERIZER_DISCARD );
+	gl.bindTransformFeedback( gl.TRANSFORM_FEEDBACK, null );
+	const data = new Float32Array( count * 10 );
+	gl.getBufferSubData( gl.TRANSFORM_FEEDBACK_BUFFER, 0, data );
+	const error = gl.getError();
+	if ( error !== gl.NO_ERROR ) throw new Error( 'WebGL error ' + error );
+	gl.getExtension( 'WEBGL_lose_context' )?.loseContext();
+	return { values: encode( data ) };
+
+}
+
+// --- raw WebGPU ----------------------------------------------------------------------------------
+
+let gpuDevice = null;
+
+async function device() {
+
+	if ( gpuDevice ) return gpuDevice;
+	if ( ! navigator.gpu ) throw new Error( 'WebGPU is not available (navigator.gpu is missing)' );
+	const adapter = await navigator.gpu.requestAdapter();
+	if ( ! adapter ) throw new Error( 'WebGPU: no adapter' );
+	gpuDevice = await adapter.requestDevice();
+	return gpuDevice;
+
+}
+
+async function shaderModule( gpu, code ) {
+
+	const module = gpu.createShaderModule( { code } );
+	const info = await module.getCompilationInfo();
+	const errors = info.messages.filter( ( m ) => m.type === 'error' );
+	if ( errors.length ) throw new Error( 'WGSL (Tint) error: ' + errors.map( ( m ) => `${ m.lineNum }:${ m.linePos } ${ m.message }` ).join( '\n' ) );
+	return module;
+
+}
+
+function gpuBuffer( gpu, data, usage ) {
+
+	const buffer = gpu.createBuffer( { size: Math.ceil( data.byteLength / 4 ) * 4, usage: usage | GPUBufferUsage.COPY_DST } );
+	gpu.queue.writeBuffer( buffer, 0, data );
+	return buffer;
+
+}
+
+async function readBuffer( gpu, encoder, source, size ) {
+
+	const readback = gpu.createBuffer( { size, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ } );
+	encoder.copyBufferToBuffer( source, 0, readback, 0, size );
+	gpu.queue.submit( [ encoder.finish() ] );
+	await readback.mapAsync( GPUMapMode.READ );
+	const data = new Uint8Array( readback.getMappedRange() ).slice();
+	readback.unmap();
+	readback.destroy();
+	return data;
+
+}
+
+export async function renderMeshWebGPU( job ) {
+
+	const gpu = await device();
+	gpu.pushErrorScope( 'validation' );
+	const module = await shaderModule( gpu, job.wgsl );
+	const pipeline = gpu.createRenderPipeline( {
+		layout: 'auto',
+		vertex: { module, entryPoint: 'wg_vertex', buffers: job.buffers },
+		fragment: { module, entryPoint: 'wg_fragment', targets: [ { format: 'rgba32float' } ] },
+		primitive: { topology: 'triangle-list' },
+		depthStencil: { format: 'depth32float', depthWriteEnabled: true, depthCompare: 'less' },
+	} );
+	const uniforms = gpuBuffer( gpu, decode( job.uniforms ), GPUBufferUsage.UNIFORM );
+	const entries = [];
+	for ( const b of job.bindings ) {
+
+		if ( b.kind === 'uniforms' ) { entries.push( { binding: b.binding, resource: { buffer: uniforms } } ); continue; }
+		if ( b.kind === 'sampler' ) {
+
+			const address = b.wrap === 'repeat' ? 'repeat' : 'clamp-to-edge';
+			entries.push( { binding: b.binding, resource: gpu.createSampler( { magFilter: 'linear', minFilter: 'linear', addressModeU: address, addressModeV: address } ) } );
+			continue;
+
+		}
+
+		const t = job.textures[ b.name ];
+		const format = t.kind === 'color' ? 'rgba8unorm' : 'r32float';
+		const texture = gpu.createTexture( { size: [ t.width, t.height ], format, usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST } );
+		gpu.queue.writeTexture( { texture }, decode( t.data ), { bytesPerRow: t.width * 4, rowsPerImage: t.height }, [ t.width, t.height ] );
+		entries.push( { binding: b.binding, resource: texture.createView() } );
+
+	}
+
+	const bindGroup = gpu.createBindGroup( { layout: pipeline.getBindGroupLayout( 0 ), entries } );
+	const vertices = gpuBuffer( gpu, floats( job.vertices ), GPUBufferUsage.VERTEX );
+	const indexData = new Uint32Array( decode( job.indices ) );
+	const indices = gpuBuffer( gpu, indexData, GPUBufferUsage.INDEX );
+	const target = gpu.createTexture( { size: [ job.width, job.height ], format: 'rgba32float', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC } );
+	const depth = gpu.createTexture( { size: [ job.width, job.height ], format: 'depth32float', usage: GPUTextureUsage.RENDER_ATTACHMENT } );
+	const bytesPerRow = Math.ceil( job.width * 16 / 256 ) * 256;
+	const readback = gpu.createBuffer( { size: bytesPerRow * job.height, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ } );
+	const encoder = gpu.createCommandEncoder();
+	const pass = encoder.beginRenderPass( {
+		colorAttachments: [ { view: target.createView(), loadOp: 'clear', storeOp: 'store', clearValue: [ 0, 0, 0, 0 ] } ],
+		depthStencilAttachment: { view: depth.createView(), depthLoadOp: 'clear', depthStoreOp: 'store', depthClearValue: 1 },
+	} );
+	pass.setPipeline( pipeline );
+	pass.setBindGroup( 0, bindGroup );
+	pass.setVertexBuffer( 0, vertices );
+	pass.setIndexBuffer( indices, 'uint32' );
+	pass.drawIndexed( indexData.length );
+	pass.end();
+	encoder.copyTextureToBuffer( { texture: target }, { buffer: readback, bytesPerRow }, [ job.width, job.height ] );
+	gpu.queue.submit( [ encoder.finish() ] );
+	const validation = await gpu.popErrorScope();
+	if ( validation ) throw new Error( 'WebGPU validation error: ' + validation.message );
+	await readback.mapAsync( GPUMapMode.READ );
+	const padded = new Uint8Array( readback.getMappedRange() );
+	const pixels = new Uint8Array( job.width * job.height * 16 );
+	for ( let y = 0; y < job.height; y ++ ) pixels.set( padded.subarray( y * bytesPerRow, y * bytesPerRow + job.width * 16 ), y * job.width * 16 );
+	readback.unmap();
+	[ target, depth, readback, uniforms, vertices, indices ].forEach( ( r ) => r.destroy() );
+	return { pixels: encode( pixels ), rowOrder: 'top-first' };
+
+}
+
+export async function probeMeshWebGPU( job ) {
+
+	const gpu = await device();
+	gpu.pushErrorScope( 'validation' );
+	const module = await shaderModule( gpu, job.wgsl );
+	const pipeline = gpu.createComputePipeline( { layout: 'auto', compute: { module, entryPoint: 'wg_probe' } } );
+	const uniforms = gpuBuffer( gpu, decode( job.uniforms ), GPUBufferUsage.UNIFORM );
+	const source = gpuBuffer( gpu, floats( job.probeVertices ), GPUBufferUsage.STORAGE );
+	const size = job.count * 48;
+	const output = gpu.createBuffer( { size, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC } );
+	const encoder = gpu.createCommandEncoder();
+	const pass = encoder.beginComputePass();
+	pass.setPipeline( pipeline );
+	pass.setBindGroup( 0, gpu.createBindGroup( { layout: pipeline.getBindGroupLayout( 0 ), entries: [ { binding: 0, resource: { buffer: uniforms } } ] } ) );
+	pass.setBindGroup( 1, gpu.createBindGroup( { layout: pipeline.getBindGroupLayout( 1 ), entries: [
+		{ binding: 0, resource: { buffer: source } }, { binding: 1, resource: { buffer: output } } ] } ) );
+	pass.dispatchWorkgroups( Math.ceil( job.count / 64 ) );
+	pass.end();
+	const data = await readBuffer( gpu, encoder, output, size );
+	const validation = await gpu.popErrorScope();
+	if ( validation ) throw new Error( 'WebGPU validation error: ' + validation.message );
+	[ uniforms, source, output ].forEach( ( r ) => r.destroy() );
+	return { values: encode( data ) };
+
+}
+
+// --- three.js ----------------------------------------------------------------------------------------
+
+const threeRenderers = {};
+
+export async function renderMeshThree( job ) {
+
+	const THREE = await import( 'three/webgpu' );
+	const TSL = await import( 'three/tsl' );
+	if ( ! threeRenderers[ job.backend ] ) {
+
+		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
+		await renderer.init();
+		threeRenderers[ job.backend ] = renderer;
+
+	}
+
+	const renderer = threeRenderers[ job.backend ];
+	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
+	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
+	const module = await import( job.module );
+	// time is a factory parameter (default: three's clock): the job's frozen time instead
+	const { positionNode, colorNode, uniforms } = module[ job.factory ]( job.usesTime ? { time: TSL.uniform( job.time ) } : {} );
+	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
+
+		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
+		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+
+	}
+
+	const interleaved = new THREE.InterleavedBuffer( floats( job.vertices ), 8 );
+	const geometry = new THREE.BufferGeometry();
+	geometry.setAttribute( 'position', new THREE.InterleavedBufferAttribute( interleaved, 3, 0 ) );
+	geometry.setAttribute( 'normal', new THREE.InterleavedBufferAttribute( interleaved, 3, 3 ) );
+	geometry.setAttribute( 'uv', new THREE.InterleavedBufferAttribute( interleaved, 2, 6 ) );
+	geometry.setIndex( new THREE.BufferAttribute( new Uint32Array( decode( job.indices ) ), 1 ) );
+	const material = new THREE.MeshBasicNodeMaterial();
+	material.positionNode = positionNode;
+	material.colorNode = colorNode;
+	material.outputNode = TSL.vec4( colorNode );  // raw colour: no tone mapping, no colour-space conversion
+	const mesh = new THREE.Mesh( geometry, material );
+	mesh.frustumCulled = false;
+	const scene = new THREE.Scene();
+	scene.add( mesh );
+	const camera = new THREE.PerspectiveCamera();
+	camera.matrixAutoUpdate = false;
+	camera.matrixWorld.fromArray( job.inverseView );
+	camera.matrixWorldInverse.fromArray( job.view );
+	camera.projectionMatrix.fromArray( job.projection );
+	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
+	camera.updateProjectionMatrix = () => {};
+	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: true } );
+	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
+	renderer.setRenderTarget( target );
+	renderer.setClearColor( 0x000000, 0 );
+	renderer.clear();
+	renderer.render( scene, camera );
+	const pixels = await renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+	renderer.setRenderTarget( null );
+	target.dispose();
+	material.dispose();
+	geometry.dispose();
+	return { pixels: encode( new Float32Array( pixels ) ), rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
+
+}
+
+window.wgRenderMeshWebGL2 = renderMeshWebGL2;
+window.wgProbeMeshWebGL2 = probeMeshWebGL2;
+window.wgRenderMeshWebGPU = renderMeshWebGPU;
+window.wgProbeMeshWebGPU = probeMeshWebGPU;
+window.wgRenderMeshThree = renderMeshThree;
+window.wgMeshReady = true;
