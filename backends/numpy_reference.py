@@ -244,6 +244,11 @@ def evaluate_program(
     depth_range: str = CONVENTIONS["depth_range"],
 ) -> np.ndarray:
     """Render ``program`` at ``size = (width, height)``; returns ``(H, W, 4)`` float32, top row first."""
+    if program.vertex is not None:
+        raise InputError(f"'{program.name}' is a material: its image needs a mesh", expected="a full-screen "
+                         "@wg.graph", found="a @wg.material",
+                         hint="render it with watergraph.harness.mesh, or evaluate its vertex stage with "
+                              "watergraph.backends.numpy_stages.evaluate_vertex_stage")
     width, height = size
     frame = _Frame(program, dict(inputs or {}), int(width), int(height), depth_range)
     with np.errstate(all="ignore"):

@@ -115,6 +115,9 @@ class TslMaterialEmitter(TslEmitter):
                                                       if u.range else "") if x))
             uniforms.append({"name": u.name, "value": self.literal(u.type, u.default), "comment": doc})
         required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
+        repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+        if repeat:
+            self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
             f"watergraph {__version__}: material '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
             f"target: three.js TSL, three {THREE_VERSION} (r{THREE_VERSION.split('.')[1]}). Generated code: "
@@ -124,11 +127,13 @@ class TslMaterialEmitter(TslEmitter):
         return _environment.get_template("tsl.material.js.j2").render(
             header=header,
             imports=sorted(self.imports),
+            three_imports=sorted(self.three_imports),
             three_version=THREE_VERSION,
             factory=factory_name(program.name),
             graph_name=comment_text(program.name),
             params=params,
             required=required,
+            repeat=repeat,
             uniforms=uniforms,
             helpers=[self.helpers[k] for k in sorted(self.helpers)],
             functions=functions,

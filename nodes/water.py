@@ -25,8 +25,10 @@ from .waves import wave_normal
 REFLECTION_MODES = ("planar", "ssr", "ssr+planar")
 
 
-def water_surface(reflection: str = "planar") -> wg.Value:
-    """The colour (rgb) of the water at this fragment, with its uniforms declared on first use."""
+def water_surface(reflection: str = "planar", world_normal: wg.Value | None = None) -> wg.Value:
+    """The colour (rgb) of the water at this fragment, with its uniforms declared on first use.
+
+    ``world_normal`` replaces the analytic sine waves' normal (a displaced mesh passes its own)."""
     if reflection not in REFLECTION_MODES:
         raise wg.WatergraphError("unknown reflection mode", expected=", ".join(REFLECTION_MODES), found=reflection)
     wave_amplitude = wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the analytic wave train",
@@ -41,7 +43,8 @@ def water_surface(reflection: str = "planar") -> wg.Value:
 
     surface = wg.view_position()
     world_point = view_to_world_point(surface).named("world_point")
-    world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
+    if world_normal is None:
+        world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
     view_normal = world_to_view_direction(world_normal).named("normal")
 
     refracted = refraction(surface, world_normal, refraction_offset, sigma, fog).named("refracted")

@@ -114,3 +114,17 @@ def test_raw_shader_panel_matches_three_by_eye(chromium, site, backend):
     # the canvas's sRGB-encoded colours, the raw panel gets linear render targets. By eye: close.
     assert np.abs(left - right).mean() < 12
     assert magenta_pixels(right) > 500
+
+
+def test_the_boat_floats_with_the_pose_of_the_emitted_js_module(chromium, site):
+    """?water=boat: the boat's pose comes from generated/boat.js; it equals watergraph.sample's."""
+    import watergraph as wg
+    from watergraph.nodes.buoyancy import hull_water_plane
+
+    state, _ = view(chromium, site, "boat", "webgpu")
+    boat = state["boat"]
+    assert boat["time"] == webdemo.DEMO_TIME
+    expected = wg.sample(hull_water_plane, center_xz=np.array(boat["center"], np.float32), yaw=boat["yaw"],
+                         time=boat["time"], amplitude_scale=boat["amplitude"])
+    assert np.abs(np.array(boat["pose"]) - expected).max() < 1e-4
+    assert abs(boat["pose"][1]) + abs(boat["pose"][2]) > 0.01  # it pitches and rolls, not only bobs

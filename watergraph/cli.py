@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import InputError, WatergraphError
 from .files import write_bytes_atomically
-from .ir import Graph
+from .ir import Graph, Material
 
 
 def load_graphs(path: str) -> dict[str, Graph]:
@@ -47,7 +47,7 @@ def load_graphs(path: str) -> dict[str, Graph]:
         sys.path.remove(directory)
     graphs: dict[str, Graph] = {}
     for value in namespace.values():
-        if isinstance(value, Graph) and value.name not in graphs:
+        if isinstance(value, Graph | Material) and value.name not in graphs:
             graphs[value.name] = value
     return dict(sorted(graphs.items()))
 

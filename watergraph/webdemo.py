@@ -30,7 +30,8 @@ from .passes import compile_graph
 ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
 DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
-WATERS = ("mirror", "ssr")
+DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
+WATERS = ("mirror", "ssr", "boat")
 THREE_BACKENDS = ("webgpu", "webgl2")
 DEMO_TIME = 1.25
 
@@ -74,7 +75,27 @@ def build_site(examples_dir: str | os.PathLike[str]) -> Path:
             compile_to_files(graph, "all", str(generated))
             write_text_atomically(generated / f"{graph.name}.manifest.json",
                                   json.dumps(manifest(graph), indent=1, sort_keys=True) + "\n")
+    for name in DEMO_MATERIALS:
+        build_material_example(examples / name, generated)
     return site
+
+
+def build_material_example(path: Path, generated: Path) -> None:
+    """A material example: its stage files, and its ``CPU_FUNCTIONS`` as ``<stem>.js`` + ``.d.ts``."""
+    import runpy
+
+    from .backends.js import write_js_module
+    from .cli import pick_graphs
+
+    for material in pick_graphs(str(path), None):
+        compile_to_files(material, "all", str(generated))
+    sys.path.insert(0, str(path.parent))
+    try:
+        functions = runpy.run_path(str(path), run_name="__watergraph__").get("CPU_FUNCTIONS", [])
+    finally:
+        sys.path.remove(str(path.parent))
+    if functions:
+        write_js_module(functions, str(generated / f"{path.stem}.js"))
 
 
 class _SiteHandler(http.server.SimpleHTTPRequestHandler):

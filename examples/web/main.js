@@ -1,10 +1,11 @@
 // The watergraph browser demo: a small scene whose water plane's material is the emitted TSL module.
-// URL parameters (a link reproduces a view): water=mirror|ssr|none, backend=webgpu|webgl2,
+// URL parameters (a link reproduces a view): water=mirror|ssr|boat|none, backend=webgpu|webgl2,
 // time=<seconds> freezes the waves (for tests and screenshots), raw=0 hides the raw-shader panel.
 
 import * as THREE from 'three/webgpu';
 import { reflector, uniform } from 'three/tsl';
 import { renderRawPanel } from './raw_panel.js';
+import { addBoat } from './boat.js';
 
 const started = performance.now();
 const params = new URLSearchParams( location.search );
@@ -84,7 +85,15 @@ async function main() {
 
 	let uniforms = {};
 	let water = null;
-	if ( waterKind !== 'none' ) {
+	let boat = null;
+	if ( waterKind === 'boat' ) {
+
+		boat = await addBoat( { scene, frozenTime, demo } );  // displaced Gerstner water, a floating boat
+		water = boat.water;
+		uniforms = boat.uniforms;
+		window.wgDemoUniforms = uniforms;
+
+	} else if ( waterKind !== 'none' ) {
 
 		const module = await import( modules[ waterKind ] );
 		const factory = Object.values( module ).find( ( v ) => typeof v === 'function' );
@@ -124,11 +133,21 @@ async function main() {
 	await new Promise( ( resolve ) => requestAnimationFrame( resolve ) );  // the frame reached the screen
 	demo.firstFrameMs = performance.now() - started;
 	status.textContent = `first frame after ${ demo.firstFrameMs.toFixed( 0 ) } ms on three.js r${ THREE.REVISION } (${ demo.backend })`;
-	if ( frozenTime === null ) renderer.setAnimationLoop( () => renderer.render( scene, camera ) );
+	if ( frozenTime === null ) {
+
+		renderer.setAnimationLoop( () => {
+
+			boat?.update( ( performance.now() - started ) / 1000 );
+			renderer.render( scene, camera );
+
+		} );
+
+	}
+
 	demo.rerender = () => renderer.render( scene, camera );
 	window.wgDemoView = { renderer, scene, camera, water };
 
-	if ( params.get( 'raw' ) !== '0' && water !== null ) {
+	if ( params.get( 'raw' ) !== '0' && water !== null && waterKind !== 'boat' ) {
 
 		try {
 
@@ -144,7 +163,7 @@ async function main() {
 
 	} else {
 
-		document.getElementById( 'raw-caption' ).textContent = 'raw panel off';
+		document.getElementById( 'raw-caption' ).textContent = waterKind === 'boat' ? 'raw panel: full-screen waters only' : 'raw panel off';
 
 	}
 

@@ -24,6 +24,7 @@ from ..backends.validate import MESH_BUFFER_LAYOUT, gl_context, wgpu_device
 from ..backends.wgsl import bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..errors import BackendUnavailable
+from ..ir import Material, Node
 from ..program import Program
 from .fixtures import Camera
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
@@ -315,3 +316,35 @@ def render_material_wgpu(program: Program, inputs: dict[str, Any], size: tuple[i
                                     (width, height, 1))
     return np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4).copy()
 
+
+
+def surface_height_material(material: Material) -> Material:
+    """The material's own displaced surface, coloured by its world height: colour = (h, h, h, 1) with
+    h = (model * vec4(position, 1)).y, interpolated across each triangle as the rasteriser draws it."""
+    from .. import types as t
+
+    position = material.position
+    one = Node("const", (), ((1.0,),), t.FLOAT, None, position.loc)
+    model = Node("builtin", (), ("model_matrix",), t.MAT4, "model_matrix", position.loc)
+    world = Node("matmul", (model, Node("construct", (position, one), ("vec4",), t.VEC4, None, position.loc)), (),
+                 t.VEC4, None, position.loc)
+    height = Node("swizzle", (world,), ((1,),), t.FLOAT, "surface_height", position.loc)
+    color = Node("construct", (height, height, height, one), ("vec4",), t.VEC4, None, position.loc)
+    return Material(f"{material.name}_height", position, material.normal, color, material.doc, material.loc)
+
+
+def top_down_inputs(center: tuple[float, float], half_size: float, convention: str, time: float) -> dict[str, Any]:
+    """An orthographic camera looking straight down at world (x, z) = ``center``: the image's column
+    i and row r (top first) see x = cx - half + (i + 0.5) * 2 half / W, z = cz - half + (r + 0.5) * 2 half / H."""
+    eye = np.array([center[0], 100.0, center[1]])
+    view = np.eye(4)
+    view[0, :3], view[1, :3], view[2, :3] = (1.0, 0.0, 0.0), (0.0, 0.0, -1.0), (0.0, 1.0, 0.0)
+    view[:3, 3] = -view[:3, :3] @ eye
+    near, far = 1.0, 200.0
+    projection = np.diag([1.0 / half_size, 1.0 / half_size, 0.0, 1.0])
+    if convention == "gl":
+        projection[2, 2], projection[2, 3] = -2.0 / (far - near), -(far + near) / (far - near)
+    else:
+        projection[2, 2], projection[2, 3] = -1.0 / (far - near), -near / (far - near)
+    return {"view": view, "projection": projection, "model_matrix": np.eye(4), "time": time,
+            "inverse_view": np.linalg.inv(view), "inverse_projection": np.linalg.inv(projection)}
