@@ -12,7 +12,7 @@ depth textures at the nearest texel, both clamped to the edge.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -37,6 +37,9 @@ BUILTIN_DEFAULTS: dict[str, Any] = {
     "view_position": (0.0, 0.0, -1.0),
     "view_normal": (0.0, 0.0, 1.0),
 }
+Perturb = Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]
+"""``(op, result, operands) -> result``: a hook that may disturb every op's result (the fuzzer's
+conditioning rule uses it to find pixels whose value depends on last-bit rounding)."""
 CONVENTIONS = {"depth_range": "gl"}
 """The reference's clip-space depth convention: NDC z in [-1, 1] (OpenGL), as the harness feeds it."""
 
@@ -60,8 +63,10 @@ def _uniform_array(type_: Type, value: Any, name: str) -> np.ndarray:
 class _Frame:
     """The per-pixel environment of one evaluation."""
 
-    def __init__(self, program: Program, inputs: Mapping[str, Any], width: int, height: int, depth_range: str) -> None:
+    def __init__(self, program: Program, inputs: Mapping[str, Any], width: int, height: int, depth_range: str,
+                 perturb: Perturb | None = None) -> None:
         self.program = program
+        self.perturb = perturb
         self.width = width
         self.height = height
         self.depth_range = depth_range
@@ -134,7 +139,7 @@ class _Frame:
         if op == "call":
             return self.call(e.attrs[0], [self.expr(a) for a in e.args])
         if op in ("sample", "sample_level"):
-            return self.sample(e.args[0], self.expr(e.args[1]))
+            return self.disturbed(op, self.sample(e.args[0], self.expr(e.args[1])), [])
         if op == "load":
             return self.load(e.args[0], self.expr(e.args[1]))
         if op == "texture_size":
@@ -142,8 +147,12 @@ class _Frame:
             return np.array([[data.shape[1], data.shape[0]]], dtype=np.float32)
         if op == "view_from_depth":
             uv, depth, inverse = (self.expr(a) for a in e.args)
-            return VIEW_FROM_DEPTH(uv, depth, inverse, self.depth_range)
-        return evaluate_op(op, [self.expr(a) for a in e.args], e.attrs, tuple(a.type for a in e.args))
+            return self.disturbed(op, VIEW_FROM_DEPTH(uv, depth, inverse, self.depth_range), [uv, depth])
+        args = [self.expr(a) for a in e.args]
+        return self.disturbed(op, evaluate_op(op, args, e.attrs, tuple(a.type for a in e.args)), args)
+
+    def disturbed(self, op: str, result: np.ndarray, args: list[np.ndarray]) -> np.ndarray:
+        return result if self.perturb is None else self.perturb(op, result, args)
 
     def _texture(self, texture: Expr) -> tuple[np.ndarray, str]:
         name = texture.attrs[0]
@@ -237,11 +246,11 @@ class _Frame:
 
 def evaluate_program(
     program: Program, inputs: Mapping[str, Any] | None = None, size: tuple[int, int] = (64, 64),
-    depth_range: str = CONVENTIONS["depth_range"],
+    depth_range: str = CONVENTIONS["depth_range"], perturb: Perturb | None = None,
 ) -> np.ndarray:
     """Render ``program`` at ``size = (width, height)``; returns ``(H, W, 4)`` float32, top row first."""
     width, height = size
-    frame = _Frame(program, dict(inputs or {}), int(width), int(height), depth_range)
+    frame = _Frame(program, dict(inputs or {}), int(width), int(height), depth_range, perturb)
     with np.errstate(all="ignore"):
         return frame.output()
 

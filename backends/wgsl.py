@@ -33,7 +33,7 @@ CONVENTIONS = {
     "texture_row0": "top",
     "mod": "wg_mod(x, y) = x - y * floor(x / y); WGSL % truncates",
     "atan2": "atan2(y, x)",
-    "select": "select(if_false, if_true, cond)",
+    "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
 }
 _SIZE_ALIGN = {
     "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
@@ -73,6 +73,18 @@ def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
         largest = max(largest, align)
     total = (offset + largest - 1) // largest * largest
     return fields, max(total, 16)
+
+
+BINDING_LAYOUT = {
+    "uniforms": ("buffer", "uniform"),
+    "sampler": ("sampler", "filtering"),
+    "color": ("texture", "float"),
+    "depth": ("texture", "unfilterable-float"),
+    "gbuffer": ("texture", "unfilterable-float"),
+}
+"""Each binding kind's bind group layout entry (resource, type). Renderers build the layout from this
+table rather than asking for ``layout: "auto"``, which drops every binding the shader happens not to
+read (a graph that uses no uniform) and then refuses the bind group that supplies it."""
 
 
 def bindings(program: Program) -> list[Binding]:
@@ -120,6 +132,17 @@ class WgslEmitter(CLikeEmitter):
 
     def print_select(self, e: Expr) -> tuple[str, int]:
         condition, if_true, if_false = (self.expr(a) for a in e.args)
+        if e.type.kind == "matrix":
+            # WGSL's select takes scalars and vectors only: a matrix is chosen column by column, in a
+            # helper so that neither operand is printed twice.
+            type_name = self.type_name(e.type)
+            columns = ", ".join(f"select(if_false[{k}], if_true[{k}], condition)" for k in range(e.type.size))
+            self.helpers[f"select_{type_name}"] = (
+                f"// select() on a matrix, column by column (WGSL's select takes scalars and vectors only).\n"
+                f"fn wg_select_{type_name}(if_false: {type_name}, if_true: {type_name}, condition: bool) -> "
+                f"{type_name} {{\n    return {type_name}({columns});\n}}"
+            )
+            return f"wg_select_{type_name}({if_false}, {if_true}, {condition})", PRIMARY
         return f"select({if_false}, {if_true}, {condition})", PRIMARY
 
     def print_mod(self, e: Expr) -> tuple[str, int]:

@@ -771,6 +771,10 @@ def _check_input_name(name: Any, what: str) -> None:
         )
     from .naming import RESERVED_WORDS
 
+    if name in BUILTINS:
+        # inputs are given to renderers by name, so a uniform "projection" would shadow the builtin
+        raise InputError(f"{what} name is the name of a builtin input", location=user_location(),
+                         expected=f"a name other than {', '.join(BUILTINS)}", found=repr(name))
     if name in RESERVED_WORDS:
         raise InputError(f"{what} name is a reserved word in a target language", location=user_location(),
                          expected="a name free in GLSL, WGSL and JavaScript", found=repr(name))
@@ -789,9 +793,10 @@ def _register_input(name: str, node: Node, what: str) -> Value:
         existing = registry.get(name)
         if existing is not None:
             # The doc string may differ between declarations (the first one is kept); the rest may not.
-            settings_differ = (existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
-                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2])
-            if existing.op != node.op or existing.type != node.type or settings_differ:
+            same_kind = existing.op == node.op and existing.type == node.type
+            settings_differ = same_kind and ((existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
+                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2]))
+            if not same_kind or settings_differ:
                 raise InputError(
                     f"input '{name}' is declared twice with different settings",
                     op=node.op,

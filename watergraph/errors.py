@@ -114,7 +114,14 @@ class TargetError(WatergraphError):
 
 
 class BackendUnavailable(WatergraphError):
-    """A renderer or validator that this machine cannot start (missing driver, browser, tool)."""
+    """A renderer or validator that this machine cannot start (missing driver, browser, tool).
+
+    Only a missing tool or driver is "unavailable": a shader that a present compiler refuses is a
+    :class:`ShaderCompileError`, a failure of the graph or of watergraph, never a reason to skip."""
+
+
+class ShaderCompileError(WatergraphError):
+    """An emitted shader that a real compiler (GL driver, naga, Tint) refused or a pipeline rejected."""
 
 
 class GlslImportError(WatergraphError):

@@ -71,7 +71,8 @@ def sanitize(label: str | None, fallback: str = "value") -> str:
     text = _INVALID.sub("_", text)
     text = re.sub(r"_+", "_", text).strip("_")[:_MAX_IDENTIFIER].rstrip("_")
     if not text:
-        text = fallback
+        # the fallback may be built from a label too (``<label>_next``): it goes through the same rules
+        text = sanitize(fallback, "value") if fallback != "value" else "value"
     if text[0].isdigit():
         text = "v" + text
     if text.startswith(("gl_", "wg_")):

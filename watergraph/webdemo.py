@@ -20,7 +20,7 @@ from typing import Any
 from .backends.clike import CLikeEmitter
 from .backends.registry import compile_to_files
 from .backends.validate import FULLSCREEN_VERTEX_300ES, node_root
-from .backends.wgsl import bindings, uniform_layout
+from .backends.wgsl import BINDING_LAYOUT, bindings, uniform_layout
 from .dsl import BUILTINS
 from .errors import BackendUnavailable, InputError
 from .files import write_text_atomically
@@ -56,6 +56,7 @@ def manifest(graph: Graph) -> dict[str, Any]:
             "fields": [{"name": f.name, "type": f.type.name, "offset": f.offset} for f in fields],
             "size": struct_size,
             "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name} for b in bindings(program)],
+            "bindingLayout": BINDING_LAYOUT,
         },
     }
 

@@ -191,7 +191,8 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 		const jobTextures = {};
 		for ( const [ name, t ] of Object.entries( textures ) ) jobTextures[ name ] = { ...t, data: encode( t.data ) };
 		result = await renderWebGPU( { wgsl: await ( await fetch( `./generated/${ graph }.wgsl` ) ).text(), width, height,
-			uniforms: encode( new Uint8Array( bytes ) ), bindings: manifest.wgsl.bindings, textures: jobTextures },
+			uniforms: encode( new Uint8Array( bytes ) ), bindings: manifest.wgsl.bindings,
+			bindingLayout: manifest.wgsl.bindingLayout, textures: jobTextures },
 		renderer.backend.device );
 
 	} else {

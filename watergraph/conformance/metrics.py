@@ -18,6 +18,7 @@ import numpy as np
 
 DEFAULT_TOLERANCE = {"max_fraction_over": 0.001, "max_abs": 8.0 / 255.0, "flip_mean": 0.005}
 OVER = 1.0 / 255.0
+FLIP_MIN_SIZE = 8
 
 
 @dataclass
@@ -59,7 +60,12 @@ def compare(reference: np.ndarray, test: np.ndarray) -> Comparison:
 
 
 def flip_mean(reference: np.ndarray, test: np.ndarray) -> float | None:
-    """Mean LDR FLIP error of the RGB channels (None if the flip-evaluator package is missing)."""
+    """Mean LDR FLIP error of the RGB channels (None if the flip-evaluator package is missing, or the image
+    is smaller than :data:`FLIP_MIN_SIZE` on a side: FLIP's contrast-sensitivity and edge filters span
+    several pixels at its default 67 pixels per degree, so on a strip of 1 or 3 pixels its mean measures
+    the image border, not the difference; the per-pixel limits still apply there)."""
+    if min(reference.shape[0], reference.shape[1]) < FLIP_MIN_SIZE:
+        return None
     try:
         import flip_evaluator
     except ImportError:

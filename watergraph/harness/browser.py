@@ -34,7 +34,7 @@ import numpy as np
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl_es
 from ..backends.tsl import BUILTIN_DEFAULTS, camel_case, emit_tsl, factory_name
 from ..backends.validate import FULLSCREEN_VERTEX_300ES, node_root
-from ..backends.wgsl import bindings, emit_wgsl
+from ..backends.wgsl import BINDING_LAYOUT, bindings, emit_wgsl
 from ..dsl import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
@@ -246,7 +246,7 @@ def render_webgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int
                 "uniforms": base64.b64encode(pack_uniforms(program, inputs, size)).decode("ascii"),
                 "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name,
                               "wrap": texture_wraps(program).get(b.input_name, "clamp")} for b in bindings(program)],
-                "textures": textures}
+                "bindingLayout": BINDING_LAYOUT, "textures": textures}
 
     return _pixels(_call_with_restart("wgRenderWebGPU", job, "chromium-webgpu"), size)
 

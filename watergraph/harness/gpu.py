@@ -14,8 +14,8 @@ import numpy as np
 
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl
 from ..backends.validate import FULLSCREEN_VERTEX_330, gl_context, wgpu_device
-from ..backends.wgsl import bindings, emit_wgsl, uniform_layout
-from ..errors import BackendUnavailable
+from ..backends.wgsl import BINDING_LAYOUT, Binding, bindings, emit_wgsl, uniform_layout
+from ..errors import ShaderCompileError
 from ..program import Program
 from ..types import Type
 
@@ -86,7 +86,7 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
         try:
             shader = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=emit_glsl(program))
         except moderngl.Error as error:
-            raise BackendUnavailable("moderngl could not compile the emitted GLSL", expected="a valid shader",
+            raise ShaderCompileError("moderngl could not compile the emitted GLSL", expected="a valid shader",
                                      found=str(error)) from None
         target = ctx.texture((width, height), 4, dtype="f4")
         framebuffer = ctx.framebuffer(color_attachments=[target])
@@ -99,7 +99,8 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
                 if value.ndim == 2:
                     member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
                 elif member.fmt.endswith("i"):
-                    member.value = int(value.reshape(-1)[0])
+                    ints = [int(v) for v in value.reshape(-1)]
+                    member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int or ivec2
                 else:
                     flat = value.reshape(-1).astype(float)
                     member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
@@ -164,22 +165,38 @@ def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
     return flat.astype(dtype).tobytes()
 
 
+def _layout_entry(binding: Binding) -> dict[str, Any]:
+    """One bind group layout entry from :data:`~watergraph.backends.wgsl.BINDING_LAYOUT`."""
+    import wgpu
+
+    resource, kind = BINDING_LAYOUT[binding.kind]
+    visibility = wgpu.ShaderStage.FRAGMENT | (wgpu.ShaderStage.VERTEX if resource == "buffer" else 0)
+    if resource == "buffer":
+        detail: dict[str, Any] = {"type": kind}
+    elif resource == "sampler":
+        detail = {"type": kind}
+    else:
+        detail = {"sample_type": kind, "view_dimension": "2d"}
+    return {"binding": binding.binding, "visibility": visibility, resource: detail}
+
+
 def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
     """The WGSL output through wgpu-py into an rgba32float texture, read back top row first."""
     import wgpu
 
     device = wgpu_device()
     width, height = size
+    bind_group_layout = device.create_bind_group_layout(entries=[_layout_entry(b) for b in bindings(program)])
     try:
         module = device.create_shader_module(code=emit_wgsl(program))
         pipeline = device.create_render_pipeline(
-            layout="auto",
+            layout=device.create_pipeline_layout(bind_group_layouts=[bind_group_layout]),
             vertex={"module": module, "entry_point": "wg_vertex"},
             fragment={"module": module, "entry_point": "wg_fragment", "targets": [{"format": "rgba32float"}]},
             primitive={"topology": "triangle-list"},
         )
     except Exception as error:
-        raise BackendUnavailable("wgpu could not build the emitted WGSL", expected="a valid module",
+        raise ShaderCompileError("wgpu could not build the emitted WGSL", expected="a valid module",
                                  found=str(error)) from None
     uniform_bytes = pack_uniforms(program, inputs, size)
     uniform_buffer = device.create_buffer_with_data(data=uniform_bytes, usage=wgpu.BufferUsage.UNIFORM)
@@ -208,7 +225,7 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
         device.queue.write_texture({"texture": texture}, data.tobytes(),
                                    {"bytes_per_row": w * bytes_per_texel, "rows_per_image": h}, (w, h, 1))
         entries.append({"binding": binding.binding, "resource": texture.create_view()})
-    bind_group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=entries)
+    bind_group = device.create_bind_group(layout=bind_group_layout, entries=entries)
     target = device.create_texture(size=(width, height, 1), format="rgba32float",
                                    usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC)
     encoder = device.create_command_encoder()

@@ -20,20 +20,31 @@ from .typecheck import typecheck
 __all__ = ["compile_graph", "cse", "dce", "fold", "name_program", "optimize", "schedule", "typecheck"]
 
 
-def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
-    """Run the graph-to-graph passes; returns the new graph and each pass's edit count."""
+OPTIONAL_PASSES = frozenset({"cse", "fold"})
+"""Passes that only make code smaller: switching them off must not change any value (the fuzzer's
+metamorphic check renders both ways)."""
+
+
+def optimize(graph: Graph, disable: frozenset[str] = frozenset()) -> tuple[Graph, dict[str, int]]:
+    """Run the graph-to-graph passes (less those in ``disable``); returns the new graph and each pass's
+    edit count."""
+    unknown = disable - OPTIONAL_PASSES
+    if unknown:
+        raise ValueError(f"only {sorted(OPTIONAL_PASSES)} can be disabled, not {sorted(unknown)}")
     report: dict[str, int] = {}
     graph = typecheck(graph).graph
     report["typecheck"] = 0
     # cse before fold lets fold see merged constants; fold may expose new duplicates, so cse again.
     for name, run in (("cse", cse), ("fold", fold), ("cse_after_fold", cse), ("dce", dce)):
+        if name.split("_")[0] in disable:
+            continue
         result = run(graph)
         graph = result.graph
         report[name] = result.changes
     return graph, report
 
 
-def compile_graph(graph: Graph) -> Program:
+def compile_graph(graph: Graph, disable: frozenset[str] = frozenset()) -> Program:
     """A graph all the way to a named, scheduled Program that any backend can print.
 
     The passes allocate many small objects and create no reference cycles, so the cyclic garbage
@@ -43,7 +54,7 @@ def compile_graph(graph: Graph) -> Program:
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        optimized, report = optimize(graph)
+        optimized, report = optimize(graph, disable)
         program = schedule(optimized)
         report["named"] = name_program(program)
     finally:

@@ -5,7 +5,8 @@ Which values become named temporaries (everything else is inlined where it is us
 * a value used more than once (naga's rule), and every texture read;
 * a value the user labelled with ``.named()``;
 * a value computed outside a loop but read inside it (hoisted: computed once, not per iteration);
-* a loop's next-state values and stop condition (so the state updates are hazard-free);
+* a loop's next-state values and stop condition (so the state updates are hazard-free); a next
+  state or stop that *is* one of the loop's states (a swap) is copied at the end of the body;
 * a value whose inlined expression would nest deeper than :data:`MAX_INLINE_DEPTH` (readability,
   and bounded recursion in every printer).
 
@@ -207,14 +208,29 @@ class _Scheduler:
             for s, label in zip(body.states, body.state_labels, strict=True)
         ]
         index = self.index_temps.setdefault(loop_id, Temp(body.index.type, "i", "index", "i"))
+        statements = blocks.get(loop_id, [])
+        own = set(map(id, states))
+
+        def before_updates(expr: Expr, role: str, keep: Temp | None = None) -> Expr:
+            """A state read directly (a swap ``(a, b) -> (b, a)``, or ``until`` returning a state) would see
+            the value already overwritten by an earlier update: copy it first, at the end of the body."""
+            if expr.op != "ref" or expr.temp is None or id(expr.temp) not in own or expr.temp is keep:
+                return expr
+            copy = Temp(expr.type, None, "let", role)
+            statements.append(Let(copy, expr, node.loc))
+            return Expr.ref(copy)
+
+        updates = [before_updates(self.expr(n), f"{label}_next", state)
+                   for n, label, state in zip(body.next_states, body.state_labels, states, strict=True)]
+        stop = before_updates(self.expr(body.stop), "stop") if body.stop is not None else None
         return LoopStmt(
             count=node.attrs[0],
             index=index,
             states=states,
             inits=[self.expr(a) for a in node.args],
-            body=blocks.get(loop_id, []),
-            updates=[self.expr(n) for n in body.next_states],
-            stop=self.expr(body.stop) if body.stop is not None else None,
+            body=statements,
+            updates=updates,
+            stop=stop,
             label=node.label,
             loc=node.loc,
         )

@@ -155,8 +155,18 @@ export async function renderWebGPU( job, useDevice = null ) {
 	const info = await module.getCompilationInfo();
 	const errors = info.messages.filter( ( m ) => m.type === 'error' );
 	if ( errors.length ) throw new Error( 'WGSL (Tint) error: ' + errors.map( ( m ) => `${ m.lineNum }:${ m.linePos } ${ m.message }` ).join( '\n' ) );
+	// An explicit layout from the binding table: 'auto' would drop every binding the shader does not read.
+	const layoutEntries = job.bindings.map( ( b ) => {
+
+		const [ resource, type ] = job.bindingLayout[ b.kind ];
+		const visibility = GPUShaderStage.FRAGMENT | ( resource === 'buffer' ? GPUShaderStage.VERTEX : 0 );
+		const detail = resource === 'texture' ? { sampleType: type, viewDimension: '2d' } : { type };
+		return { binding: b.binding, visibility, [ resource ]: detail };
+
+	} );
+	const bindGroupLayout = gpu.createBindGroupLayout( { entries: layoutEntries } );
 	const pipeline = gpu.createRenderPipeline( {
-		layout: 'auto',
+		layout: gpu.createPipelineLayout( { bindGroupLayouts: [ bindGroupLayout ] } ),
 		vertex: { module, entryPoint: 'wg_vertex' },
 		fragment: { module, entryPoint: 'wg_fragment', targets: [ { format: 'rgba32float' } ] },
 		primitive: { topology: 'triangle-list' },
@@ -185,7 +195,7 @@ export async function renderWebGPU( job, useDevice = null ) {
 
 	}
 
-	const bindGroup = gpu.createBindGroup( { layout: pipeline.getBindGroupLayout( 0 ), entries } );
+	const bindGroup = gpu.createBindGroup( { layout: bindGroupLayout, entries } );
 	const target = gpu.createTexture( { size: [ job.width, job.height ], format: 'rgba32float', usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC } );
 	const bytesPerRow = Math.ceil( job.width * 16 / 256 ) * 256;
 	const readback = gpu.createBuffer( { size: bytesPerRow * job.height, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ } );

@@ -1,0 +1,68 @@
+"""Shrink a failing graph to a small reproducer with the same failure class.
+
+The generator reads a stream of choices where 0 is always the simplest option, so shrinking works on
+that stream, as hypothesis does on its own: delete runs of choices, then lower single choices to 0,
+keeping each step only if the graph still fails the same way (same :meth:`Failure.key`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from .generator import GraphSource, ReplayChooser, generate
+from .oracles import CPU_BACKENDS, Failure, check
+
+
+def _oracle_for(stage: str) -> Callable[[GraphSource], list[Failure]]:
+    """Only the oracle that failed, so each shrink step is cheap."""
+    backend = stage.split(":", 1)[1] if stage.startswith(("render:", "mismatch:")) else None
+    validate = stage.startswith("validate:")
+    metamorphic = stage.startswith("metamorphic:")
+    backends = (backend,) if backend and backend != "numpy" else ()
+
+    def run(source: GraphSource) -> list[Failure]:
+        return check(source, backends=backends or (), validate=validate, metamorphic=metamorphic).failures
+
+    return run
+
+
+def minimize(source: GraphSource, failure: Failure, budget_checks: int = 400) -> GraphSource:
+    """The smallest source found (by choice count, then text length) that still fails with ``failure.key()``."""
+    target = failure.key()
+    oracle = _oracle_for(failure.stage)
+    checks = 0
+
+    def still_fails(choices: list[int]) -> GraphSource | None:
+        nonlocal checks
+        checks += 1
+        candidate = generate(ReplayChooser(choices), source.budget)
+        if any(f.key() == target for f in oracle(candidate)):
+            return candidate
+        return None
+
+    best = source
+    choices = list(source.record)
+    chunk = max(1, len(choices) // 4)
+    while chunk >= 1 and checks < budget_checks:
+        start = 0
+        while start < len(choices) and checks < budget_checks:
+            trial = choices[:start] + choices[start + chunk:]
+            found = still_fails(trial)
+            if found is not None:
+                choices, best = trial, found
+            else:
+                start += chunk
+        chunk //= 2
+    for index in range(len(choices)):
+        if checks >= budget_checks:
+            break
+        if choices[index] == 0:
+            continue
+        trial = [*choices[:index], 0, *choices[index + 1:]]
+        found = still_fails(trial)
+        if found is not None:
+            choices, best = trial, found
+    return best
+
+
+__all__ = ["CPU_BACKENDS", "minimize"]

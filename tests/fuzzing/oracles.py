@@ -1,0 +1,356 @@
+"""What must hold for every generated graph, and the per-pixel conditioning rule.
+
+Oracles, in order (a graph's first failing stage names its class):
+
+1. **build**: the generated module traces without a watergraph error (it is well typed by construction);
+2. **compile** / **emit**: the passes and all four emitters run;
+3. **validate**: each file passes its real compiler: glslangValidator (330 core and 300 es), a
+   moderngl link, naga plus a wgpu render pipeline, and three.js building the material in Node
+   (batched, see :func:`validate_tsl_batch`); Tint and three.js's shader builder run in the browser tier;
+4. **render** / **mismatch**: every requested backend renders, and agrees with the NumPy reference
+   at the project's default tolerance on the *well-conditioned* pixels;
+5. **metamorphic**: switching off fold and cse changes no value; a JSON round trip changes no emitted
+   byte; renaming every label changes only identifiers.
+
+The conditioning rule (why a pixel may be left out). A GPU result differs from the float32
+reference by rounding: a few ulp per operation, fused multiply-adds on llvmpipe, and the measured
+driver errors stated in ``watergraph/conformance/metrics.py`` (SwiftShader's sin/cos/tan up to
+about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under 1/255). A pixel
+is compared only if its reference value is stable under exactly that much error: the reference is
+evaluated twice more with every op's result disturbed by a random error of that size (relative
+``2**-20`` of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on
+transcendental functions and 1/255 on filtered colour reads), and the pixel counts only if both
+disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
+an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
+it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
+compared. The tolerance itself is never loosened.
+"""
+
+from __future__ import annotations
+
+import re
+import zlib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+import watergraph as wg
+from watergraph.backends.numpy_reference import evaluate_program
+from watergraph.backends.registry import emit_all
+from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures
+from watergraph.errors import BackendUnavailable, WatergraphError
+from watergraph.harness.render import DEPTH_CONVENTION, inputs_for, render
+from watergraph.passes import compile_graph
+from watergraph.program import Program
+
+from .generator import GraphSource, ReplayChooser, generate
+
+CPU_BACKENDS = ("moderngl", "wgpu")
+BROWSER_BACKENDS = ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
+STABLE = 0.25 / 255.0
+ULP_BUDGET = 2.0**-20
+TRANSCENDENTAL_ABS = {"sin": 2e-4, "cos": 2e-4, "tan": 2e-4, "asin": 2e-4, "acos": 2e-4, "atan2": 2e-4}
+TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2": 2.0**-17, "pow": 2.0**-15,
+                      "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
+FILTERED_READ_ABS = 1.0 / 255.0
+MIN_STABLE_FRACTION = 0.5
+
+
+@dataclass
+class Failure:
+    stage: str  # build, compile, emit, validate:<tool>, render:<backend>, mismatch:<backend>, metamorphic:<check>
+    message: str
+
+    def key(self) -> str:
+        """A failure class: the stage and the message with numbers and names blurred."""
+        first = self.message.strip().splitlines()[0] if self.message.strip() else ""
+        blurred = re.sub(r"'[^']*'|\"[^\"]*\"", "'…'", first)
+        blurred = re.sub(r"\d+(\.\d+)?(e-?\d+)?", "N", blurred)
+        return f"{self.stage}: {blurred[:140]}"
+
+
+@dataclass
+class Verdict:
+    source: GraphSource
+    failures: list[Failure] = field(default_factory=list)
+    stable_fraction: float = 1.0
+    program: Program | None = None
+    texts: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ill_conditioned(self) -> bool:
+        return self.stable_fraction < MIN_STABLE_FRACTION
+
+
+# --- inputs ---------------------------------------------------------------------------------------
+
+
+def texture_data(name: str, kind: str) -> np.ndarray:
+    """A smooth, deterministic image for a texture name (its size and pattern come from the name)."""
+    seed = zlib.crc32(f"{name}/{kind}".encode())
+    rng = np.random.default_rng(seed)
+    width, height = int(rng.integers(3, 17)), int(rng.integers(2, 13))
+    x, y = np.meshgrid((np.arange(width) + 0.5) / width, (np.arange(height) + 0.5) / height)
+    channels = []
+    for _ in range(4 if kind == "color" else 1):
+        fx, fy, phase = rng.uniform(0.5, 3.0), rng.uniform(0.5, 3.0), rng.uniform(0, 6.28)
+        channels.append(0.5 + 0.45 * np.sin(fx * 6.28 * x + phase) * np.cos(fy * 6.28 * y))
+    data = np.stack(channels, axis=-1).astype(np.float32)
+    if kind == "depth":
+        return (0.2 + 0.6 * data[..., 0]).astype(np.float32)
+    return data
+
+
+def fuzz_inputs(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
+    """The standard scene's builtins, and the generated textures (the same data on every backend)."""
+    from watergraph.harness.fixtures import scene_inputs
+
+    inputs = scene_inputs(program, size, convention)
+    for texture in program.textures:
+        inputs[texture.name] = texture_data(texture.name, texture.kind)
+    return inputs
+
+
+# --- the conditioning rule ------------------------------------------------------------------------
+
+
+def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
+    """The evaluator hook that adds an error of the size a GPU may make to every op's result."""
+
+    def per_pixel_magnitude(array: np.ndarray, rows: int) -> np.ndarray:
+        flat = np.abs(np.nan_to_num(array.astype(np.float64), nan=0.0, posinf=1e30, neginf=1e30))
+        flat = flat.reshape(flat.shape[0], -1).max(axis=1)
+        return np.broadcast_to(flat, (rows,)) if flat.shape[0] in (1, rows) else np.full(rows, flat.max())
+
+    def perturb(op: str, result: np.ndarray, args: list[np.ndarray]) -> np.ndarray:
+        if result.dtype != np.float32:
+            return result
+        rows = result.shape[0]
+        scale = per_pixel_magnitude(result, rows).copy()
+        for arg in args:
+            if arg.dtype == np.float32:
+                scale = np.maximum(scale, per_pixel_magnitude(arg, max(rows, arg.shape[0]))[:rows])
+        relative = TRANSCENDENTAL_REL.get(op, 0.0) + ULP_BUDGET
+        absolute = TRANSCENDENTAL_ABS.get(op, 0.0) + (FILTERED_READ_ABS if op in ("sample", "sample_level") else 0.0)
+        bound = (relative * scale + absolute + 1e-30).reshape((rows,) + (1,) * (result.ndim - 1))
+        noise = rng.uniform(-1.0, 1.0, result.shape) * bound
+        return (result + noise).astype(np.float32)
+
+    return perturb
+
+
+def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int], reference: np.ndarray,
+                  depth_range: str = "gl", seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(H, W) bool: the pixels whose reference value survives GPU-sized errors (see the module doc);
+    and one disturbed image, whose FLIP against the reference is what that error alone costs."""
+    mask = np.isfinite(reference).all(axis=-1)
+    images = []
+    for trial in range(2):
+        rng = np.random.default_rng([seed, trial])
+        disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=disturbance(rng))
+        images.append(disturbed)
+        with np.errstate(invalid="ignore"):
+            mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
+    return mask, images[0]
+
+
+def tolerance_for_driver_error(reference: np.ndarray, disturbed: np.ndarray, mask: np.ndarray) -> dict[str, float]:
+    """The default tolerance, with the FLIP limit raised to what the stated driver error alone produces.
+
+    FLIP's HyAB colour term grows like a power of the difference: a uniform offset of only 0.1/255
+    already scores about 0.0058, over the default 0.005, so a graph full of sin() on SwiftShader
+    fails FLIP while every pixel is within a quarter of 1/255. The per-pixel limits are kept as they are.
+    """
+    from watergraph.conformance.metrics import flip_mean
+
+    zero = np.zeros(4)
+    driver_flip = flip_mean(_masked(reference, mask, zero), _masked(disturbed, mask, zero)) or 0.0
+    return {**DEFAULT_TOLERANCE, "flip_mean": max(DEFAULT_TOLERANCE["flip_mean"], 2.0 * driver_flip)}
+
+
+# --- the oracles ----------------------------------------------------------------------------------
+
+
+def build(source: GraphSource) -> wg.Graph:
+    namespace: dict[str, Any] = {}
+    exec(compile(source.text, "fuzz_case.py", "exec"), namespace)  # the generated module, as a user would run it
+    return namespace["fuzz"]
+
+
+def _masked(image: np.ndarray, mask: np.ndarray, fill: np.ndarray) -> np.ndarray:
+    return np.where(mask[..., None], image, fill)
+
+
+def _tokens(text: str) -> list[str]:
+    text = re.sub(r"//[^\n]*|/\*.*?\*/", "", text, flags=re.S)
+    return re.findall(r"\.?[A-Za-z_]\w*|\d[\w.]*|\S", text)
+
+
+def same_up_to_names(original: str, renamed: str) -> bool:
+    """Whether two emitted files differ only in the names chosen for identifiers (comments ignored).
+
+    Each identifier of ``renamed`` must stand for one identifier of ``original`` everywhere. Only that
+    direction is required: an original label may coincide with a name in another scope (a parameter
+    called ``let`` and a value labelled ``let``), which the distinct renamed labels never do. A token
+    after '.' (a field or swizzle) must match exactly.
+    """
+    a, b = _tokens(original), _tokens(renamed)
+    if len(a) != len(b):
+        return False
+    mapping: dict[str, str] = {}
+    for x, y in zip(a, b, strict=True):
+        if x[:1].isalpha() or x[:1] == "_":
+            if not (y[:1].isalpha() or y[:1] == "_") or mapping.setdefault(y, x) != x:
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validate: bool = True,
+          metamorphic: bool = True) -> Verdict:
+    """Run every oracle on one generated graph; collects all failures (a backend's failure does not
+    hide another's)."""
+    verdict = Verdict(source)
+    fail = verdict.failures
+    try:
+        graph = build(source)
+    except WatergraphError as error:
+        fail.append(Failure("build", str(error)))
+        return verdict
+    except Exception as error:  # a traceback from the DSL is a bug, whatever the input
+        fail.append(Failure("build", f"{type(error).__name__}: {error}"))
+        return verdict
+    try:
+        program = compile_graph(graph)
+    except Exception as error:  # any exception here is a compiler bug: report it, do not crash the run
+        fail.append(Failure("compile", f"{type(error).__name__}: {error}"))
+        return verdict
+    verdict.program = program
+    try:
+        verdict.texts = emit_all(program)
+    except Exception as error:
+        fail.append(Failure("emit", f"{type(error).__name__}: {error}"))
+        return verdict
+    if validate:
+        _validate(verdict.texts, fail)
+    size = source.size
+    # One reference per clip-space depth convention: a backend's builtins (projection, depth) come in
+    # its own convention, so a graph that uses them numerically is compared with NumPy fed the same.
+    references: dict[str, tuple[np.ndarray, np.ndarray, dict[str, float], dict[str, Any]]] = {}
+    conventions = ["gl"] + (["zero_one"] if any(DEPTH_CONVENTION[b] == "zero_one" for b in backends) else [])
+    for convention in conventions:
+        like = "numpy" if convention == "gl" else "wgpu"
+        try:
+            inputs = inputs_for(program, like, size, fuzz_inputs)
+            reference = evaluate_program(program, inputs, size, depth_range=convention)
+            mask, disturbed = stable_pixels(program, inputs, size, reference, convention)
+        except Exception as error:
+            fail.append(Failure("render:numpy", f"{type(error).__name__}: {error}"))
+            return verdict
+        references[convention] = (reference, mask, tolerance_for_driver_error(reference, disturbed, mask), inputs)
+    verdict.stable_fraction = min(float(m.mean()) for _, m, _, _ in references.values())
+    if not verdict.ill_conditioned:
+        for backend in backends:
+            reference, mask, tolerance, _ = references[DEPTH_CONVENTION[backend]]
+            _render_and_compare(program, backend, size, reference, mask, tolerance, fail)
+    reference, mask, _, reference_inputs = references["gl"]
+    if metamorphic:
+        _metamorphic(source, graph, program, verdict.texts, reference_inputs, reference, mask, fail)
+    return verdict
+
+
+def _validate(texts: dict[str, str], fail: list[Failure]) -> None:
+    from watergraph.backends.validate import validate_sources
+
+    try:
+        results = validate_sources({k: v for k, v in texts.items() if k != "tsl"})
+    except BackendUnavailable as error:
+        fail.append(Failure("validate:unavailable", str(error)))
+        return
+    for result in results:
+        if not result.ok:
+            fail.append(Failure(f"validate:{result.validator}", result.message))
+
+
+def validate_tsl_batch(verdicts: list[Verdict]) -> None:
+    """three.js builds every generated module's material in one Node process (a start per graph is slow)."""
+    import tempfile
+    from pathlib import Path
+
+    from watergraph.backends.validate import node_tsl
+
+    with tempfile.TemporaryDirectory(prefix="wg-fuzz-tsl-") as scratch:
+        paths = {}
+        for k, verdict in enumerate(verdicts):
+            if "tsl" in verdict.texts:
+                path = Path(scratch) / f"case{k}.tsl.js"
+                path.write_text(verdict.texts["tsl"])
+                paths[str(path)] = verdict
+        if not paths:
+            return
+        for result in node_tsl(list(paths)):
+            if not result.ok:
+                paths[result.path].failures.append(Failure("validate:node-three", result.message))
+
+
+def _render_and_compare(program: Program, backend: str, size: tuple[int, int], reference: np.ndarray,
+                        mask: np.ndarray, tolerance: dict[str, float], fail: list[Failure]) -> None:
+    try:
+        image = render(program, backend, fuzz_inputs, size)
+    except BackendUnavailable as error:
+        fail.append(Failure(f"render:{backend}", f"unavailable: {error}"))
+        return
+    except Exception as error:
+        fail.append(Failure(f"render:{backend}", f"{type(error).__name__}: {error}"))
+        return
+    comparison = compare(_masked(reference, mask, np.zeros(4)), _masked(image, mask, np.zeros(4)))
+    problems = failures(comparison, tolerance)
+    if problems:
+        worst = np.abs(np.nan_to_num(image - reference, nan=9.0)).max(axis=-1)
+        worst = np.where(mask, worst, 0.0)
+        row, col = np.unravel_index(int(np.argmax(worst)), worst.shape)
+        fail.append(Failure(f"mismatch:{backend}", "; ".join(problems) +
+                            f" (worst pixel row {row} col {col}: {image[row, col].tolist()} "
+                            f"vs {reference[row, col].tolist()})"))
+
+
+def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: dict[str, str],
+                 inputs: dict[str, Any], reference: np.ndarray, mask: np.ndarray, fail: list[Failure]) -> None:
+    size = source.size
+    # 1. the optional passes change no value
+    try:
+        plain = compile_graph(graph, disable=frozenset({"cse", "fold"}))
+        unoptimised = evaluate_program(plain, inputs_for(plain, "numpy", size, fuzz_inputs), size)
+        same = (unoptimised == reference) | (np.isnan(unoptimised) & np.isnan(reference))
+        if not same[mask].all():
+            diff = np.nanmax(np.abs(unoptimised - reference)[mask])
+            fail.append(Failure("metamorphic:passes", f"fold/cse off changes values by up to {diff:.3g}"))
+        from watergraph.backends.registry import emit_all as emit
+
+        plain_texts = emit(plain, ["glsl", "wgsl"])
+        _validate(plain_texts, fail)
+    except Exception as error:
+        fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
+    # 2. a JSON round trip emits the same bytes
+    try:
+        from watergraph import serialize
+
+        again = emit_all(compile_graph(serialize.loads(serialize.dumps(graph))))
+        for target, text in texts.items():
+            if again[target] != text:
+                fail.append(Failure("metamorphic:json", f"{target} differs after a JSON round trip"))
+    except Exception as error:
+        fail.append(Failure("metamorphic:json", f"{type(error).__name__}: {error}"))
+    # 3. renaming every label changes only names
+    try:
+        renamed_source = generate(ReplayChooser(list(source.record)), source.budget,
+                                  label=lambda text: f"renamed {text} label")
+        renamed = emit_all(compile_graph(build(renamed_source)))
+        for target, text in texts.items():
+            if not same_up_to_names(text, renamed[target]):
+                fail.append(Failure("metamorphic:labels", f"{target}: renaming labels changed more than names"))
+    except Exception as error:
+        fail.append(Failure("metamorphic:labels", f"{type(error).__name__}: {error}"))
