@@ -20,10 +20,11 @@ import re
 from typing import Any, ClassVar
 
 from watergraph import __version__
+from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
 from watergraph.naming import comment_text
 from watergraph.ops import OPS
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import Type
 
 from .clike import ARITHMETIC, arithmetic_operand, format_float
@@ -94,6 +95,7 @@ class TslEmitter:
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
+        self.function_builtins = per_pixel_builtins_by_function(program)
 
     @classmethod
     def implemented_ops(cls) -> set[str]:
@@ -159,7 +161,8 @@ class TslEmitter:
         else:
             args = [self.expr(a) for a in e.args]
         if op == "call":
-            return f"{e.attrs[0].name}( {', '.join(args)} )"
+            extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
+            return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
@@ -243,14 +246,16 @@ class TslEmitter:
         self.use("Fn")
         body = self.block(function.body, "\t\t\t")
         result = self.expr(function.result)
-        inputs = ", ".join(f"{{ name: '{p.name}', type: '{TYPE_NAMES[p.type.name]}' }}" for p in function.params)
+        extra = [(BUILTIN_DEFAULTS[b][0], BUILTINS[b]) for b in self.function_builtins.get(function.name, ())]
+        params = [(p.name, p.type) for p in function.params] + extra
+        inputs = ", ".join(f"{{ name: '{name}', type: '{TYPE_NAMES[type_.name]}' }}" for name, type_ in params)
         layout = f"{{ name: '{function.name}', type: '{TYPE_NAMES[function.return_type.name]}', inputs: [ {inputs} ] }}"
         origin = f" (defined at {function.loc})" if function.loc else ""
         doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return {
             "comment": comment_text(f"{function.label}{origin}{doc}"),
             "name": function.name,
-            "params": ", ".join(p.name for p in function.params),
+            "params": ", ".join(name for name, _ in params),
             "body": body,
             "result": result,
             "layout": layout,
@@ -309,6 +314,30 @@ class TslEmitter:
             main_body=main_body,
             result=result,
         )
+
+
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
+
+
+def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:
+    """Per-pixel builtins each function reads, itself or through the functions it calls.
+
+    three.js turns a ``Fn`` with a layout into a real shader function, and on WebGPU a fragment
+    builtin or varying (``screenUV``, ``positionView``) exists only in the entry point: read inside
+    such a function it silently becomes zero. So these builtins are passed in as extra trailing
+    parameters, named like the factory's own parameters (which they shadow).
+    """
+    needs: dict[str, list[str]] = {}
+    for function in program.functions:  # callees come before their callers
+        found: set[str] = set()
+        for root in [*walk_exprs(function.body), function.result]:
+            for node in expr_nodes(root):
+                if node.op == "builtin" and node.attrs[0] in PER_PIXEL_BUILTINS:
+                    found.add(node.attrs[0])
+                elif node.op == "call":
+                    found.update(needs.get(node.attrs[0].name, ()))
+        needs[function.name] = sorted(found)
+    return needs
 
 
 def _texture_role(name: str, kind: str) -> str | None:

@@ -24,7 +24,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
-from .clike import PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
 
 CONVENTIONS = {
@@ -34,7 +34,10 @@ CONVENTIONS = {
     "mod": "wg_mod(x, y) = x - y * floor(x / y); WGSL % truncates",
     "atan2": "atan2(y, x)",
     "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
+    "precedence": "comparisons take no comparison operand unparenthesised; && and || do not mix",
 }
+WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
+"""Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
 _SIZE_ALIGN = {
     "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
     "mat3": (48, 16), "mat4": (64, 16),
@@ -129,6 +132,20 @@ class WgslEmitter(CLikeEmitter):
 
     def loop_header(self, index: str, count: int) -> str:
         return f"for (var {index}: i32 = 0; {index} < {count}; {index}++) {{"
+
+    def print_binary(self, e: Expr) -> tuple[str, int]:
+        """WGSL's grammar is stricter than C's precedence: a comparison's operands cannot be comparisons
+        (``a == b != c`` and ``a < b == c`` need parentheses), and ``&&`` and ``||`` do not mix (their
+        operands are comparisons or tighter; a chain of one of them is fine)."""
+        if e.op not in WGSL_NON_ASSOCIATIVE:
+            return super().print_binary(e)
+        symbol, precedence = BINARY_OPERATORS[e.op]
+        left, right = e.args
+        if e.op in ("and", "or"):  # operands are comparisons or a left chain of the same operator
+            left_context = precedence if left.op == e.op else RELATIONAL
+            return f"{self.expr(left, left_context)} {symbol} {self.expr(right, RELATIONAL)}", precedence
+        strict = RELATIONAL + 1  # a comparison's operands are shift expressions or tighter
+        return f"{self.expr(left, strict)} {symbol} {self.expr(right, strict)}", precedence
 
     def print_select(self, e: Expr) -> tuple[str, int]:
         condition, if_true, if_false = (self.expr(a) for a in e.args)

@@ -78,6 +78,7 @@ class Verdict:
     stable_fraction: float = 1.0
     program: Program | None = None
     texts: dict[str, str] = field(default_factory=dict)
+    seed: int | None = None  # set by a driver that generates from seeds
 
     @property
     def ill_conditioned(self) -> bool:
@@ -189,20 +190,16 @@ def _tokens(text: str) -> list[str]:
 
 
 def same_up_to_names(original: str, renamed: str) -> bool:
-    """Whether two emitted files differ only in the names chosen for identifiers (comments ignored).
-
-    Each identifier of ``renamed`` must stand for one identifier of ``original`` everywhere. Only that
-    direction is required: an original label may coincide with a name in another scope (a parameter
-    called ``let`` and a value labelled ``let``), which the distinct renamed labels never do. A token
-    after '.' (a field or swizzle) must match exactly.
-    """
+    """Whether two emitted files differ only in identifiers (comments ignored): the same tokens, except
+    that an identifier may be another identifier. Which name is chosen where is scope-dependent (a
+    loop index is ``i`` in one body and ``i_2`` where a label took ``i``), so consistency of the
+    renaming is left to the real compilers and to the renamed graph rendering the same image."""
     a, b = _tokens(original), _tokens(renamed)
     if len(a) != len(b):
         return False
-    mapping: dict[str, str] = {}
     for x, y in zip(a, b, strict=True):
         if x[:1].isalpha() or x[:1] == "_":
-            if not (y[:1].isalpha() or y[:1] == "_") or mapping.setdefault(y, x) != x:
+            if not (y[:1].isalpha() or y[:1] == "_"):
                 return False
         elif x != y:
             return False
@@ -348,9 +345,14 @@ def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: 
     try:
         renamed_source = generate(ReplayChooser(list(source.record)), source.budget,
                                   label=lambda text: f"renamed {text} label")
-        renamed = emit_all(compile_graph(build(renamed_source)))
+        renamed_program = compile_graph(build(renamed_source))
+        renamed = emit_all(renamed_program)
         for target, text in texts.items():
             if not same_up_to_names(text, renamed[target]):
                 fail.append(Failure("metamorphic:labels", f"{target}: renaming labels changed more than names"))
+        _validate({k: v for k, v in renamed.items() if k in ("glsl", "wgsl")}, fail)
+        image = evaluate_program(renamed_program, inputs_for(renamed_program, "numpy", size, fuzz_inputs), size)
+        if not ((image == reference) | (np.isnan(image) & np.isnan(reference))).all():
+            fail.append(Failure("metamorphic:labels", "renaming labels changed the reference image"))
     except Exception as error:
         fail.append(Failure("metamorphic:labels", f"{type(error).__name__}: {error}"))

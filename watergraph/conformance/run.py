@@ -61,14 +61,19 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
                   tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None
                   ) -> tuple[GraphResult, dict[str, np.ndarray]]:
     """Render one graph everywhere; returns its result and the images (reference under 'numpy')."""
-    from ..harness.render import render
+    from ..harness.render import DEPTH_CONVENTION, reference_image, render
 
     program = compile_graph(graph)
     applied = tolerance_for(graph.tolerance, tolerance)
     start = time.perf_counter()
-    reference = render(program, "numpy", inputs, size)
+    references = {"gl": render(program, "numpy", inputs, size)}
+    if any(DEPTH_CONVENTION[b] == "zero_one" for b in backends if b in DEPTH_CONVENTION):
+        # each backend is compared with the reference fed its own depth convention (see reference_image)
+        references["zero_one"] = reference_image(program, "zero_one", inputs, size)
     reference_seconds = time.perf_counter() - start
-    images = {"numpy": reference}
+    images = {"numpy": references["gl"]}
+    if "zero_one" in references:
+        images["numpy@zero_one"] = references["zero_one"]
     folder = os.path.join(out_dir, graph.name) if out_dir else None
     results = []
     for backend in backends:
@@ -85,7 +90,7 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
             results.append(BackendResult(backend, "error", time.perf_counter() - start, note=str(error)))
         else:
             seconds = time.perf_counter() - start
-            comparison = compare(reference, image)
+            comparison = compare(references[DEPTH_CONVENTION[backend]], image)
             problems = failures(comparison, applied)
             images[backend] = image
             result = BackendResult(backend, "fail" if problems else "pass", seconds, comparison.to_dict(), problems)
@@ -104,6 +109,8 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
                     tolerance: dict[str, float] | None = None, show_progress: bool = True, inputs: Any = None,
                     extra: dict[str, Any] | None = None) -> dict[str, Any]:
     """Render, compare and write the whole report; returns the report as a dict."""
+    from ..harness.render import DEPTH_CONVENTION
+
     progress = None
     if show_progress:
         from tqdm import tqdm
@@ -116,10 +123,10 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
         for graph in graphs:
             result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
             results.append(result)
-            reference = images["numpy"]
-            files[f"{graph.name}/numpy.png"] = _png(reference)
+            files[f"{graph.name}/numpy.png"] = _png(images["numpy"])
             for backend, image in images.items():
-                if backend != "numpy":
+                if not backend.startswith("numpy"):
+                    reference = images.get(f"numpy@{DEPTH_CONVENTION[backend]}", images["numpy"])
                     files[f"{graph.name}/{backend}.png"] = _png(image)
                     files[f"{graph.name}/{backend}.diff.png"] = _png(heat_map(reference, image))
     finally:

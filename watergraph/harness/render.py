@@ -61,7 +61,23 @@ def inputs_for(program: Program, backend: str, size: tuple[int, int], inputs: In
     Colour textures are quantised to 8 bits for every backend, the reference included, because
     every GPU backend uploads them as RGBA8: all backends then see the very same texel values.
     """
-    convention = DEPTH_CONVENTION[backend]
+    return inputs_in_convention(program, DEPTH_CONVENTION[backend], size, inputs)
+
+
+def reference_image(program: Program, convention: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256)
+                    ) -> np.ndarray:
+    """The NumPy reference as a backend of ``convention`` ("gl" or "zero_one") must render it: fed the
+    inputs in that convention and unprojecting depth by it. A graph that uses ``projection()`` or a
+    depth texture numerically (not only through ``view_from_depth``) differs between the two."""
+    from ..backends.numpy_reference import evaluate_program
+
+    given = inputs_in_convention(program, convention, size, inputs)
+    return evaluate_program(program, given, (int(size[0]), int(size[1])), depth_range=convention)
+
+
+def inputs_in_convention(program: Program, convention: str, size: tuple[int, int], inputs: Inputs = None
+                         ) -> dict[str, Any]:
+    """:func:`inputs_for`, by depth convention rather than by backend."""
     if inputs is None:
         from .fixtures import scene_inputs
 

@@ -1,0 +1,106 @@
+"""The differential fuzzer in CI: random well-typed graphs must compile, validate and render alike.
+
+A fixed-seed sample (``derandomize=True``: the same graphs on every run) through hypothesis, so a
+failure is shrunk to a small graph before it is reported; ``bench/fuzz.py`` runs any number and
+writes minimised reproducers. What is checked and the per-pixel conditioning rule are in
+``tests/fuzzing/oracles.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import watergraph as wg
+from watergraph.ir import nodes_and_functions
+from watergraph.ops import OPS
+from watergraph.passes import compile_graph
+
+from .conftest import need
+from .fuzzing.generator import HypothesisChooser, RandomChooser, generate
+from .fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, build, check, stable_pixels, validate_tsl_batch
+
+CPU_EXAMPLES = 120
+BROWSER_EXAMPLES = 16
+TSL_SEEDS = 60
+_settings = dict(deadline=None, derandomize=True, database=None,
+                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+
+
+def _report(verdict) -> str:
+    lines = [f"{f.stage}: {f.message.strip()[:600]}" for f in verdict.failures]
+    return "\n".join(lines) + "\n--- reproducer ---\n" + verdict.source.text
+
+
+@pytest.fixture(scope="module")
+def cpu_backends(gl_context, wgpu_device):
+    return CPU_BACKENDS
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from watergraph.harness import browser as harness_browser
+
+    return need(harness_browser.session, "headless Chromium")
+
+
+def test_the_generator_reaches_every_op():
+    seen: set[str] = set()
+    for seed in range(300):
+        graph = build(generate(RandomChooser(seed)))
+        nodes, _ = nodes_and_functions([graph.output])
+        seen.update(node.op for node in nodes)
+    assert sorted(set(OPS) - seen) == []
+
+
+def test_generated_graphs_are_reproducible_from_their_choices():
+    from .fuzzing.generator import ReplayChooser
+
+    first = generate(RandomChooser(7))
+    again = generate(ReplayChooser(first.record), first.budget)
+    assert again.text == first.text
+
+
+@settings(max_examples=CPU_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_graphs_agree_on_the_cpu_backends(cpu_backends, data):
+    verdict = check(generate(HypothesisChooser(data)), backends=cpu_backends)
+    assert verdict.failures == [], _report(verdict)
+
+
+@settings(max_examples=BROWSER_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_graphs_agree_in_the_browsers(browser, data):
+    verdict = check(generate(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False, metamorphic=False)
+    assert verdict.failures == [], _report(verdict)
+
+
+def test_random_graphs_build_in_three_js():
+    verdicts = [check(generate(RandomChooser(seed)), backends=(), validate=False, metamorphic=False)
+                for seed in range(TSL_SEEDS)]
+    need(lambda: validate_tsl_batch(verdicts), "Node with three.js")
+    failed = [v for v in verdicts if v.failures]
+    assert failed == [], _report(failed[0])
+
+
+def test_the_conditioning_rule_excludes_exactly_the_ill_conditioned_pixels():
+    """floor() at an exact integer is unstable under last-bit error, floor() half-way between is not."""
+
+    @wg.graph
+    def on_and_between_integers() -> wg.Value:
+        x = wg.screen_uv().x * 16.0  # pixel centres: k + 0.5
+        on = wg.floor(x - 0.5)  # exactly at the integer k: one ulp decides
+        between = wg.floor(x)  # half a unit from any integer: nothing decides
+        return wg.vec4(wg.select(wg.screen_uv().y < 0.5, on, between) * 0.05, 0.0, 0.0, 1.0)
+
+    program = compile_graph(on_and_between_integers)
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    reference = evaluate_program(program, {}, (16, 4))
+    mask, _ = stable_pixels(program, {}, (16, 4), reference)
+    top_rows_between, bottom_rows_on = mask[:2], mask[2:]  # images are top row first; uv.y < 0.5 is the bottom
+    assert top_rows_between.all()
+    assert bottom_rows_on.mean() < 0.5
+    assert np.isfinite(reference).all()
