@@ -4,9 +4,26 @@ Default tolerance, tighter than the anchors we compare with (three.js e2e allows
 past pixelmatch 0.1; Filament 5/255 on 0.1%): at least 99.9% of pixels within 1/255 on every
 channel, no channel of any pixel off by more than 8/255, and a mean FLIP error <= 0.005.
 Why these numbers hold: every backend reads the same 8-bit colour and float32 depth texels and
-computes in float32, so what remains is last-bit arithmetic and GPU filtering precision (8-bit
-bilinear weights: at most 1/512 of a texel-to-texel step) -- well under 1/255, except along
+computes in float32, so what remains is last-bit arithmetic and the drivers' own error, except along
 rare discontinuities (a shadow edge, an SSR hit flipping to a miss), which the 0.1% allows.
+
+The drivers' error, measured here by ``bench/driver_error.py`` against float64 (256 samples each):
+
+==================  ===================  ===================  ============================
+backend             sin/cos/tan |x|<=100  exp2/log2/pow/sqrt   RGBA8 bilinear filter
+==================  ===================  ===================  ============================
+numpy (float32)     2.4e-7               1.0e-7               exact
+moderngl, wgpu      2.2e-7               1.3e-7               1.00/255 (llvmpipe rounds the
+(llvmpipe/lavapipe)                                           filtered value to 8 bits)
+Chromium, three.js  1.9e-4               1.4e-7               exact
+(SwiftShader)
+==================  ===================  ===================  ============================
+
+So an image whose value passes through sin() with a gain above about 20 (1.9e-4 x 20 = 1/255), or
+filters a colour texture and amplifies it, is not within these limits on every backend; the
+examples and op families are not such images. The differential fuzzer (``tests/fuzzing``) does not
+loosen these limits for such graphs: it leaves out the pixels that this much driver error can move
+(``tests/fuzzing/oracles.py``).
 """
 
 from __future__ import annotations

@@ -292,6 +292,7 @@ export async function renderThree( job ) {
 		if ( ! node ) throw new Error( `the module has no uniform ${ name }` );
 		if ( value.length === 1 ) node.value = value[ 0 ];
 		else if ( value.length === 16 ) node.value = new THREE.Matrix4().fromArray( value );
+		else if ( value.length === 9 ) node.value = new THREE.Matrix3().fromArray( value );  // column-major, like 16
 		else node.value = new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
 
 	}
