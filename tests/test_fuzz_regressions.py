@@ -218,3 +218,16 @@ def test_the_reference_follows_the_backend_depth_convention():
         "    return v * 0.5 / (wg.abs(v) + 1.0) + 0.5\n"
     )
     assert need(lambda: check(source, backends=CPU_BACKENDS, metamorphic=False), "wgpu").failures == []
+
+
+@wg.graph
+def matrix3_uniform() -> wg.Value:
+    """three.js harness: a mat3 uniform value was built as a vector ("is not a constructor")."""
+    turn = wg.uniform("turn", wg.mat3, [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    return wg.vec4(turn @ wg.vec3(wg.screen_uv(), 0.5), 1.0) * 0.5 + 0.5
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2",
+                                     "three-webgpu"])
+def test_a_mat3_uniform_renders_everywhere(backend):
+    assert agrees(matrix3_uniform, backend) == []
