@@ -21,20 +21,31 @@ from .typecheck import typecheck
 __all__ = ["compile_graph", "cse", "dce", "fold", "name_program", "optimize", "schedule", "typecheck"]
 
 
-def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
-    """Run the graph-to-graph passes; returns the new graph and each pass's edit count."""
+OPTIONAL_PASSES = frozenset({"cse", "fold"})
+"""Passes that only make code smaller: switching them off must not change any value (the fuzzer's
+metamorphic check renders both ways)."""
+
+
+def optimize(graph: Graph, disable: frozenset[str] = frozenset()) -> tuple[Graph, dict[str, int]]:
+    """Run the graph-to-graph passes (less those in ``disable``); returns the new graph and each pass's
+    edit count."""
+    unknown = disable - OPTIONAL_PASSES
+    if unknown:
+        raise ValueError(f"only {sorted(OPTIONAL_PASSES)} can be disabled, not {sorted(unknown)}")
     report: dict[str, int] = {}
     graph = typecheck(graph).graph
     report["typecheck"] = 0
     # cse before fold lets fold see merged constants; fold may expose new duplicates, so cse again.
     for name, run in (("cse", cse), ("fold", fold), ("cse_after_fold", cse), ("dce", dce)):
+        if name.split("_")[0] in disable:
+            continue
         result = run(graph)
         graph = result.graph
         report[name] = result.changes
     return graph, report
 
 
-def compile_graph(graph: Graph | Material) -> Program:
+def compile_graph(graph: Graph | Material, disable: frozenset[str] = frozenset()) -> Program:
     """A graph (or a material, with its vertex stage) all the way to a named, scheduled Program.
 
     The passes allocate many small objects and create no reference cycles, so the cyclic garbage
@@ -47,8 +58,8 @@ def compile_graph(graph: Graph | Material) -> Program:
         if isinstance(graph, Material):
             from .material import compile_material_stages
 
-            return compile_material_stages(graph, optimize)
-        optimized, report = optimize(check_fragment_graph(graph).graph)
+            return compile_material_stages(graph, lambda g: optimize(g, disable))
+        optimized, report = optimize(check_fragment_graph(graph).graph, disable)
         program = schedule(optimized)
         report["named"] = name_program(program)
     finally:
