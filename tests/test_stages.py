@@ -205,3 +205,16 @@ def test_the_tsl_factory_returns_stage_nodes_with_three_defaults():
     assert "return { positionNode, normalNode, colorNode, uniforms };" in text
     for default in ("vertexPosition = positionGeometry", "modelMatrix = modelWorldMatrix", "varying( "):
         assert default in text
+
+
+def test_the_readme_material_example_runs_as_written(tmp_path):
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    (code,) = [block for block in re.findall(r"```python\n(.*?)```", text, re.S) if "@wg.material" in block]
+    namespace: dict = {}
+    exec(compile(code, str(tmp_path / "readme_material.py"), "exec"), namespace)  # the project's own README
+    program = namespace["program"]
+    # the normal is interpolated (named after the function that made it) and normalised per fragment
+    assert [v.name for v in program.vertex.varyings] == ["v_gerstner_normal"]
+    assert namespace["heights"].shape == (4,) and namespace["heights"].dtype == np.float32

@@ -95,7 +95,8 @@ def compile_material_stages(material: Material, optimize) -> Program:
     vertex_nodes, _ = nodes_and_functions(vertex_roots)
     fragment_builtins = sorted({n.attrs[0] for n in fragment_nodes if n.op == "builtin"})
     vertex_builtins = sorted({n.attrs[0] for n in vertex_nodes if n.op == "builtin"})
-    varyings = [Varying(source.type, source.label, vertex.expr(source)) for source in varying_sources]
+    varyings = [Varying(source.type, source.label or (source.function.name if source.op == "call" else None),
+                        vertex.expr(source)) for source in varying_sources]
     stage = VertexStage(
         functions=_stage_functions(vertex_roots, definitions),
         body=vertex_body,
