@@ -232,12 +232,12 @@ def test_22_json_unknown_op_and_dangling_reference():
     data["nodes"][1]["op"] = "teleport"
     with pytest.raises(errors.GraphStructureError) as info:
         loads(json.dumps(data), "g.json")
-    check(info.value, "unknown op (node #1 in g.json)", "'teleport'")
+    check(info.value, "unknown op (node #1, field 'op', in g.json)", "'teleport'")
     data = _ramp_json()
     data["nodes"][-1]["args"][0] = 999
     with pytest.raises(errors.GraphStructureError) as info:
         loads(json.dumps(data), "g.json")
-    check(info.value, "dangling reference in args", "999")
+    check(info.value, "dangling reference (", "field 'args[0]'", "999")
 
 
 def test_23_json_cycle_prints_the_cycle():

@@ -17,13 +17,17 @@ cycles (printed), loops without a constant bound, and any type error (the typech
 
 from __future__ import annotations
 
+import gc
 import json
 import os
+import re
 from typing import Any
 
-from .errors import GraphStructureError, LoopError, SerializationError, SourceLocation, WatergraphError
+import numpy as np
+
+from .errors import GraphStructureError, SerializationError, SourceLocation
+from .graph_records import RecordChecker, check_scopes, json_type, shown
 from .ir import Function, Graph, LoopBody, Node, functions_in_order, topological_order
-from .ops import OPS
 from .passes.typecheck import typecheck
 from .types import ALL_TYPES
 
@@ -31,7 +35,7 @@ FORMAT = "watergraph-graph"
 VERSION = 1
 MAX_FILE_BYTES = 64 * 1024 * 1024
 MAX_JSON_DEPTH = 32
-MAX_NODES = 2_000_000
+MAX_NODES = 250_000
 
 
 def _loc(loc: SourceLocation | None) -> list[Any] | None:
@@ -106,153 +110,136 @@ def save(graph: Graph, path: str | os.PathLike[str]) -> None:
     write_text_atomically(path, dumps(graph))
 
 
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
+
+
 def _json_depth_ok(text: str) -> None:
-    depth = 0
-    in_string = False
-    escaped = False
-    for ch in text:
-        if in_string:
-            if escaped:
-                escaped = False
-            elif ch == "\\":
-                escaped = True
-            elif ch == '"':
-                in_string = False
-        elif ch == '"':
-            in_string = True
-        elif ch in "[{":
-            depth += 1
-            if depth > MAX_JSON_DEPTH:
-                raise SerializationError("graph file is nested too deeply", expected=f"JSON depth <= {MAX_JSON_DEPTH}",
-                                         found=f"more than {MAX_JSON_DEPTH}")
-        elif ch in "]}":
-            depth -= 1
+    """Refuse nesting deeper than MAX_JSON_DEPTH before the (recursive) parser sees it; linear, vectorised."""
+    brackets = np.frombuffer(_STRING.sub("", text).encode("utf-8", "surrogatepass"), dtype=np.uint8)
+    steps = np.zeros(brackets.shape, dtype=np.int32)
+    steps[(brackets == ord("[")) | (brackets == ord("{"))] = 1
+    steps[(brackets == ord("]")) | (brackets == ord("}"))] = -1
+    if steps.size and int(np.cumsum(steps).max()) > MAX_JSON_DEPTH:
+        raise SerializationError("graph file is nested too deeply", expected=f"JSON depth <= {MAX_JSON_DEPTH}",
+                                 found=f"more than {MAX_JSON_DEPTH}")
 
 
 def loads(text: str, source: str = "<string>") -> Graph:
     """Parse and validate a graph; raises a SerializationError/GraphStructureError/... on bad input."""
+    if not isinstance(text, str):
+        raise SerializationError(f"graph text from {source} is not a string", expected="str",
+                                 found=type(text).__name__)
     if len(text) > MAX_FILE_BYTES:
         raise SerializationError(f"graph file {source} is too large", expected=f"<= {MAX_FILE_BYTES} bytes",
                                  found=f"{len(text)} bytes")
     _json_depth_ok(text)
+    if text.count('"op"') > MAX_NODES:  # the node limit, before parsing builds millions of objects
+        raise SerializationError(f"graph file {source} has too many nodes (field 'nodes')",
+                                 expected=f"at most {MAX_NODES} nodes", found=f"about {text.count(chr(34) + 'op')}")
+    was_enabled = gc.isenabled()
+    gc.disable()  # parsing allocates one dict per node; the collector's scans would make it superlinear
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
         raise SerializationError(f"graph file {source} is not valid JSON",
                                  location=SourceLocation(source, error.lineno, error.colno),
                                  expected="JSON", found=error.msg) from None
+    except ValueError as error:  # e.g. an integer literal longer than Python's 4300-digit limit
+        raise SerializationError(f"graph file {source} holds a value JSON parsing refuses", expected="JSON",
+                                 found=str(error).splitlines()[0][:120]) from None
+    finally:
+        if was_enabled:
+            gc.enable()
     return from_dict(data, source)
 
 
 def load(path: str | os.PathLike[str]) -> Graph:
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise SerializationError(f"graph file {path} is too large", expected=f"<= {MAX_FILE_BYTES} bytes",
-                                 found=f"{size} bytes")
-    with open(path, encoding="utf-8") as handle:
-        return loads(handle.read(), os.fspath(path))
+    """Read a graph file: UTF-8 JSON of at most :data:`MAX_FILE_BYTES` bytes."""
+    from .arguments import read_input_bytes
 
-
-def _require(condition: bool, summary: str, expected: str, found: Any, where: str = "") -> None:
-    if not condition:
-        raise SerializationError(summary + (f" ({where})" if where else ""), expected=expected, found=repr(found))
+    raw = read_input_bytes(path, "graph file", MAX_FILE_BYTES)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise SerializationError(f"graph file {path} is not UTF-8 text",
+                                 location=SourceLocation(os.fspath(path), line),
+                                 expected="UTF-8 encoded JSON", found=f"byte 0x{raw[error.start]:02x} at offset "
+                                 f"{error.start}") from None
+    return loads(text, os.fspath(path))
 
 
 def _as_loc(raw: Any) -> SourceLocation | None:
-    if isinstance(raw, list) and len(raw) == 2 and isinstance(raw[0], str) and isinstance(raw[1], int):
-        return SourceLocation(raw[0], raw[1])
-    return None
+    return None if raw is None else SourceLocation(raw[0], raw[1])
 
 
 def from_dict(data: Any, source: str = "<data>") -> Graph:
-    """Build and validate a graph from its JSON form."""
-    _require(isinstance(data, dict), "graph file is not a JSON object", "an object", type(data).__name__)
-    _require(data.get("format") == FORMAT, "not a watergraph graph file", f"format '{FORMAT}'", data.get("format"))
-    _require(data.get("version") == VERSION, "unsupported graph file version", str(VERSION), data.get("version"))
+    """Build and validate a graph from its JSON form (every field checked first, by graph_records)."""
+    was_enabled = gc.isenabled()
+    gc.disable()  # as in compile_graph: the collector's full scans made 100k-node loads superlinear
+    try:
+        return _from_dict(data, source)
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def _header(data: Any, source: str) -> tuple[list[Any], list[Any]]:
+    if not isinstance(data, dict):
+        raise SerializationError(f"graph file {source} is not a JSON object", expected="an object",
+                                 found=json_type(data))
+    if data.get("format") != FORMAT:
+        raise SerializationError(f"{source} is not a watergraph graph file (field 'format')",
+                                 expected=f"'{FORMAT}'", found=shown(data.get("format")))
+    version = data.get("version")
+    if version != VERSION or isinstance(version, bool):
+        raise SerializationError(f"unsupported graph file version in {source} (field 'version')",
+                                 expected=str(VERSION), found=shown(version))
     raw_nodes = data.get("nodes")
-    _require(isinstance(raw_nodes, list), "graph file has no node list", "a 'nodes' array", type(raw_nodes).__name__)
-    _require(len(raw_nodes) <= MAX_NODES, "graph file has too many nodes", f"<= {MAX_NODES}", len(raw_nodes))
+    if not isinstance(raw_nodes, list) or not raw_nodes:
+        raise SerializationError(f"graph file {source} has no node list (field 'nodes')",
+                                 expected="a non-empty array", found=json_type(raw_nodes))
+    if len(raw_nodes) > MAX_NODES:
+        raise SerializationError(f"graph file {source} has too many nodes (field 'nodes')",
+                                 expected=f"at most {MAX_NODES} nodes", found=str(len(raw_nodes)))
     raw_functions = data.get("functions", [])
-    _require(isinstance(raw_functions, list), "bad 'functions'", "an array", type(raw_functions).__name__)
-    count = len(raw_nodes)
+    if not isinstance(raw_functions, list):
+        raise SerializationError(f"bad function list in {source} (field 'functions')", expected="an array",
+                                 found=json_type(raw_functions))
+    return raw_nodes, raw_functions
 
-    def where(index: int) -> str:
-        return f"node #{index} in {source}"
 
-    def check_ref(ref: Any, index: int, what: str) -> int:
-        if not isinstance(ref, int) or isinstance(ref, bool) or not 0 <= ref < count:
-            raise GraphStructureError(f"dangling reference in {what} ({where(index)})",
-                                      expected=f"a node id in 0..{count - 1}", found=repr(ref))
-        return ref
-
-    edges: list[list[int]] = []
-    for index, raw in enumerate(raw_nodes):
-        _require(isinstance(raw, dict), "node is not an object", "an object", type(raw).__name__, where(index))
-        op = raw.get("op")
-        if op not in OPS:
-            raise GraphStructureError(f"unknown op ({where(index)})", expected="an op of the op table", found=repr(op),
-                                      label=raw.get("label") if isinstance(raw.get("label"), str) else None)
-        _require(raw.get("type") in ALL_TYPES, "unknown type", "a watergraph type name", raw.get("type"), where(index))
-        args = raw.get("args", [])
-        _require(isinstance(args, list), "node args is not a list", "a list of node ids", args, where(index))
-        refs = [check_ref(a, index, "args") for a in args]
-        attrs = raw.get("attrs", [])
-        if op == "loop":
-            _require(isinstance(attrs, dict), "loop attrs is not an object", "an object", attrs, where(index))
-            bound = attrs.get("count")
-            if not isinstance(bound, int) or isinstance(bound, bool) or bound < 1:
-                raise LoopError(f"loop without a constant bound ({where(index)})", op="loop",
-                                expected="attrs.count: an int >= 1", found=repr(bound))
-            body_refs = [attrs.get("index"), *attrs.get("states", []), *attrs.get("next", [])]
-            if attrs.get("stop") is not None:
-                body_refs.append(attrs["stop"])
-            refs += [check_ref(r, index, "loop body") for r in body_refs]
-        if op == "call" and isinstance(attrs, list) and len(attrs) == 1 and isinstance(attrs[0], int) \
-                and 0 <= attrs[0] < len(raw_functions) and isinstance(raw_functions[attrs[0]], dict):
-            callee = raw_functions[attrs[0]]
-            refs += [check_ref(r, index, "callee") for r in [*callee.get("params", []), callee.get("result")]]
-        spec = OPS[op]
-        if spec.arity is not None and op != "loop" and len(args) != spec.arity:
-            raise WatergraphError(f"wrong number of operands ({where(index)})", op=op, expected=str(spec.arity),
-                                  found=str(len(args)))
-        edges.append(refs)
-
-    _check_acyclic(edges, raw_nodes, source)
+def _from_dict(data: Any, source: str) -> Graph:
+    raw_nodes, raw_functions = _header(data, source)
+    checker = RecordChecker(raw_nodes, raw_functions, source)
     for fn_index, raw in enumerate(raw_functions):
-        _require(isinstance(raw, dict) and isinstance(raw.get("params"), list) and "result" in raw,
-                 "bad function entry", "{name, params, result}", raw, f"function #{fn_index} in {source}")
-        for ref in [*raw["params"], raw["result"]]:
-            check_ref(ref, -1, f"function #{fn_index}")
-
-    nodes: list[Node | None] = [None] * count
-    functions: list[Function | None] = [None] * len(raw_functions)
-    loop_bodies: dict[int, int] = {}
+        checker.function(fn_index, raw)
+    edges = [checker.node(index, raw) for index, raw in enumerate(raw_nodes)]
+    checker.graph_meta(data.get("graph", {}))
+    output_ref = checker.ref(data.get("output"), None, "output")
+    _check_acyclic(edges, raw_nodes, source)
     order = _record_order(edges)
+    check_scopes(checker, order, output_ref)
+
+    nodes: list[Node | None] = [None] * len(raw_nodes)
+    functions: list[Function | None] = [None] * len(raw_functions)
     # Functions are built as soon as their result node exists; calls need them first.
     function_by_result: dict[int, list[int]] = {}
     for fn_index, raw in enumerate(raw_functions):
         function_by_result.setdefault(raw["result"], []).append(fn_index)
-    pending_calls: list[int] = []
 
     def build_function(fn_index: int) -> None:
         raw = raw_functions[fn_index]
         params = tuple(nodes[p] for p in raw["params"])
-        if any(p is None or p.op != "param" for p in params):
-            raise GraphStructureError(f"function #{fn_index} parameters are not param nodes", expected="param nodes",
-                                      found=str([raw_nodes[p].get("op") for p in raw["params"]]))
-        name = raw.get("name")
-        _require(isinstance(name, str) and bool(name), "function without a name", "a string", name)
-        functions[fn_index] = Function(name, params, tuple(p.attrs[1] for p in params), nodes[raw["result"]],
-                                       _as_loc(raw.get("loc")), raw.get("doc"))
+        assert all(p is not None for p in params), "params come before their function's result"
+        functions[fn_index] = Function(raw["name"], params, tuple(p.attrs[1] for p in params),
+                                       nodes[raw["result"]], _as_loc(raw.get("loc")), raw.get("doc"))
 
     for index in order:
         raw = raw_nodes[index]
         op = raw["op"]
-        type_ = ALL_TYPES[raw["type"]]
         args = tuple(nodes[a] for a in raw.get("args", []))
         attrs_raw = raw.get("attrs", [])
-        label = raw.get("label") if isinstance(raw.get("label"), str) else None
-        loc = _as_loc(raw.get("loc"))
         attrs: tuple[Any, ...]
         if op == "loop":
             body = LoopBody(
@@ -261,60 +248,41 @@ def from_dict(data: Any, source: str = "<data>") -> Graph:
                 states=tuple(nodes[s] for s in attrs_raw.get("states", [])),
                 next_states=tuple(nodes[n] for n in attrs_raw.get("next", [])),
                 stop=None if attrs_raw.get("stop") is None else nodes[attrs_raw["stop"]],
-                state_labels=tuple(str(x) for x in attrs_raw.get("labels", [])),
+                state_labels=tuple(attrs_raw.get("labels", [])),
             )
-            if len(body.state_labels) != len(body.states):
-                body.state_labels = tuple(s.label or f"state{k}" for k, s in enumerate(body.states))
-            loop_bodies[body.loop_id] = index
             attrs = (attrs_raw["count"], body)
         elif op == "call":
-            _require(isinstance(attrs_raw, list) and len(attrs_raw) == 1 and isinstance(attrs_raw[0], int)
-                     and 0 <= attrs_raw[0] < len(raw_functions), "call names no function", "[function index]",
-                     attrs_raw, where(index))
             function = functions[attrs_raw[0]]
             if function is None:
-                raise GraphStructureError(f"call before its function's body is defined ({where(index)})",
-                                          expected="callee nodes listed before the call", found=repr(attrs_raw))
+                checker.fail(index, "attrs[0]", "call before its function's body is defined",
+                             "callee nodes listed before the call", shown(attrs_raw), GraphStructureError)
             attrs = (function,)
-            pending_calls.append(index)
         else:
-            _require(isinstance(attrs_raw, list), "node attrs is not a list", "a list", attrs_raw, where(index))
-            attrs = _attrs_from_json(op, attrs_raw, where(index))
-        nodes[index] = Node(op, args, attrs, type_, label, loc)
+            attrs = _attrs_from_json(attrs_raw)
+        nodes[index] = Node(op, args, attrs, ALL_TYPES[raw["type"]], raw.get("label"), _as_loc(raw.get("loc")))
         for fn_index in function_by_result.get(index, []):
             build_function(fn_index)
 
     for fn_index in range(len(raw_functions)):
         if functions[fn_index] is None:
             build_function(fn_index)
-    output_ref = data.get("output")
-    check_ref(output_ref, -1, "output")
-    meta = data.get("graph", {}) if isinstance(data.get("graph"), dict) else {}
-    name = meta.get("name") if isinstance(meta.get("name"), str) and meta.get("name") else "graph"
-    tolerance = meta.get("tolerance") if isinstance(meta.get("tolerance"), dict) else {}
+    meta = data.get("graph", {})
+    name = meta.get("name") or "graph"
     output = nodes[output_ref]
     assert output is not None
     graph = Graph(name, output, meta.get("doc"), _as_loc(meta.get("loc")), 0,
-                  {str(k): float(v) for k, v in tolerance.items()})
-    typecheck(graph)
-    from .passes.schedule import schedule
-
-    schedule(graph)  # placement check: no value escapes a loop body
+                  {str(k): float(v) for k, v in meta.get("tolerance", {}).items()})
+    typecheck(graph)  # types of every node against the op table; the placement rules were checked above
     return graph
 
 
-def _attrs_from_json(op: str, raw: list[Any], where: str) -> tuple[Any, ...]:
+def _attrs_from_json(raw: list[Any]) -> tuple[Any, ...]:
+    """JSON arrays to the tuples the IR hashes (the shapes were checked by graph_records)."""
+
     def tupled(x: Any) -> Any:
         return tuple(tupled(v) for v in x) if isinstance(x, list) else x
 
-    attrs = tupled(raw)
-    shapes = {
-        "const": 1, "uniform": 4, "texture": 3, "builtin": 1, "param": 2, "loop_index": 1, "loop_state": 2,
-        "loop_out": 1, "swizzle": 1, "splat": 1, "construct": 1, "matrix": 1,
-    }
-    expected = shapes.get(op, 0)
-    _require(len(attrs) == expected, f"{op} node has the wrong attributes", f"{expected} attribute(s)", raw, where)
-    return attrs
+    return tupled(raw)
 
 
 def _check_acyclic(edges: list[list[int]], raw_nodes: list[Any], source: str) -> None:
