@@ -78,6 +78,18 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     return operand
 
 
+def int_literal_text(value: int, target: str) -> str:
+    """A 32-bit int literal; a larger constant is refused here rather than by the target's compiler."""
+    number = int(value)
+    if not -(2**31) <= number <= 2**31 - 1:
+        raise TargetError(f"integer constant out of range for {target}", op="const",
+                          expected="-2147483648..2147483647 (32-bit int)",
+                          found=str(number) if len(str(number)) <= 40 else f"{len(str(number))} digits")
+    if number == -(2**31):
+        return "(-2147483647 - 1)"  # the literal 2147483648 itself does not fit
+    return str(number)
+
+
 @dataclass
 class Line:
     indent: int
@@ -103,7 +115,7 @@ class CLikeEmitter:
             "const": self.print_const,
             "uniform": lambda e: (self.uniform_ref(e.attrs[0]), PRIMARY),
             "builtin": lambda e: (self.builtin_ref(e.attrs[0]), PRIMARY),
-            "texture": lambda e: (e.attrs[0], PRIMARY),
+            "texture": lambda e: (self.texture_ref(e), PRIMARY),
             "ref": lambda e: (e.temp.name if e.temp else "?", PRIMARY),
             "call": lambda e: (f"{e.attrs[0].name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
             "swizzle": self.print_swizzle,
@@ -148,10 +160,14 @@ class CLikeEmitter:
         return format_float(value)
 
     def int_literal(self, value: int) -> str:
-        return str(int(value))
+        return int_literal_text(value, self.target)
 
     def uniform_ref(self, name: str) -> str:
         return name
+
+    def texture_ref(self, texture: Expr) -> str:
+        """The variable of a texture input (GLSL: its name, which renderers bind by)."""
+        return texture.attrs[0]
 
     def builtin_ref(self, name: str) -> str:
         return f"wg_{name}"

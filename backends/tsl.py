@@ -21,12 +21,12 @@ from typing import Any, ClassVar
 
 from watergraph import __version__
 from watergraph.errors import TargetError
-from watergraph.naming import comment_text
+from watergraph.naming import Namer, comment_text, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt
 from watergraph.types import Type
 
-from .clike import ARITHMETIC, arithmetic_operand, format_float
+from .clike import ARITHMETIC, arithmetic_operand, format_float, int_literal_text
 from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
@@ -80,7 +80,27 @@ def camel_case(name: str) -> str:
 
 def factory_name(graph_name: str) -> str:
     words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
-    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)
+    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)[:64]
+
+
+def _temp_names(program: Program) -> set[str]:
+    """Every temporary, parameter and loop variable the naming pass gave out (TSL locals avoid them)."""
+    names: set[str] = set()
+
+    def visit(stmts: list[Stmt]) -> None:
+        for stmt in stmts:
+            if isinstance(stmt, Let):
+                names.add(stmt.temp.name)
+            else:
+                names.update(state.name for state in stmt.states)
+                names.add(stmt.index.name)
+                visit(stmt.body)
+
+    visit(program.body)
+    for function in program.functions:
+        names.update(p.name for p in function.params)
+        visit(function.body)
+    return names
 
 
 class TslEmitter:
@@ -94,6 +114,7 @@ class TslEmitter:
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
+        self._locals: dict[tuple[str, str], str] | None = None
 
     @classmethod
     def implemented_ops(cls) -> set[str]:
@@ -105,6 +126,32 @@ class TslEmitter:
 
     def use(self, *names: str) -> None:
         self.imports.update(names)
+
+    def locals(self) -> dict[tuple[str, str], str]:
+        """The factory's JavaScript variables for each texture and uniform input, from a namer.
+
+        The API keys stay the inputs' own names (``uniforms.<name>``, the factory's ``<camelName>``
+        parameter); the variables that hold them come from a namer that knows every generated
+        name (imports, helpers, builtin parameters), every function and every temporary, so a
+        uniform called ``projection`` or a texture called ``inverse_sqrt`` shadows nothing.
+        """
+        if self._locals is None:
+            taken = {f.name for f in self.program.functions} | _temp_names(self.program)
+            taken |= {BUILTIN_DEFAULTS[b][0] for b in BUILTIN_DEFAULTS} | {factory_name(self.program.name)}
+            namer = Namer(taken)
+            keys = {BUILTIN_DEFAULTS[b][0]: f"builtin {b}" for b in self.program.builtins}
+            for t in self.program.textures:  # the factory's parameter keys are API: never renamed, never shared
+                key = camel_case(t.name)
+                if key in keys:
+                    raise TargetError(f"texture '{t.name}' and {keys[key]} would both be the TSL factory "
+                                      f"parameter '{key}'", op="texture", label=t.name,
+                                      expected="texture names whose camelCase forms differ from each other and "
+                                      "from the builtins' parameters", found=key)
+                keys[key] = f"texture '{t.name}'"
+            table = {("texture", t.name): namer.claim(camel_case(t.name)) for t in self.program.textures}
+            table.update({("uniform", u.name): namer.claim(u.name) for u in self.program.uniforms})
+            self._locals = table
+        return self._locals
 
     # --- expressions -------------------------------------------------------------------------------
 
@@ -129,7 +176,7 @@ class TslEmitter:
         if type_.scalar == "bool":
             parts = ["true" if v else "false" for v in values]
         elif type_.scalar == "int":
-            parts = [str(int(v)) for v in values]
+            parts = [int_literal_text(v, "tsl") for v in values]
         else:
             parts = [format_float(v) for v in values]
         if type_.kind == "vector" and len(set(values)) == 1:
@@ -148,11 +195,11 @@ class TslEmitter:
         if op == "const":
             return self.literal(e.type, e.attrs[0], e)
         if op == "uniform":
-            return e.attrs[0]
+            return self.locals()[("uniform", e.attrs[0])]
         if op == "builtin":
             return BUILTIN_DEFAULTS[e.attrs[0]][0]
         if op == "texture":
-            return camel_case(e.attrs[0])
+            return self.locals()[("texture", e.attrs[0])]
         if op in ARITHMETIC:
             left, right = e.args
             args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]
@@ -208,7 +255,7 @@ class TslEmitter:
             if isinstance(stmt, Let):
                 self.use("Const")
                 lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
-                             f"'{stmt.temp.name}' );")
+                             f"{js_string(stmt.temp.name)} );")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
@@ -219,10 +266,10 @@ class TslEmitter:
         lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, '{state.name}' );")
+            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, {js_string(state.name)} );")
         index = stmt.index.name
         lines.append(f"{indent}Loop( {{ start: int( 0 ), end: int( {stmt.count} ), type: 'int', condition: '<', "
-                     f"name: '{index}' }}, ( {{ {index} }} ) => {{")
+                     f"name: {js_string(index)} }}, ( {{ {index} }} ) => {{")
         inner = indent + "\t"
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, inner))
@@ -243,8 +290,10 @@ class TslEmitter:
         self.use("Fn")
         body = self.block(function.body, "\t\t\t")
         result = self.expr(function.result)
-        inputs = ", ".join(f"{{ name: '{p.name}', type: '{TYPE_NAMES[p.type.name]}' }}" for p in function.params)
-        layout = f"{{ name: '{function.name}', type: '{TYPE_NAMES[function.return_type.name]}', inputs: [ {inputs} ] }}"
+        inputs = ", ".join(f"{{ name: {js_string(p.name)}, type: {js_string(TYPE_NAMES[p.type.name])} }}"
+                           for p in function.params)
+        layout = (f"{{ name: {js_string(function.name)}, type: {js_string(TYPE_NAMES[function.return_type.name])}, "
+                  f"inputs: [ {inputs} ] }}")
         origin = f" (defined at {function.loc})" if function.loc else ""
         doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return {
@@ -269,22 +318,28 @@ class TslEmitter:
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
                 self.use(*needed)
-            params.append({"name": camel_case(texture.name), "default": default,
+            params.append({"key": camel_case(texture.name), "name": self.locals()[("texture", texture.name)],
+                           "default": default,
                            "comment": comment_text(f"{texture.kind} texture node" +
                                                    (f": {texture.doc}" if texture.doc else ""))})
         for builtin in program.builtins:
             name, default, needed = BUILTIN_DEFAULTS[builtin]
             self.use(*needed)
-            params.append({"name": name, "default": default, "comment": comment_text(f"builtin {builtin}")})
+            params.append({"key": name, "name": name, "default": default,
+                           "comment": comment_text(f"builtin {builtin}")})
         uniforms = []
         for u in program.uniforms:
             self.use("uniform")
             value = self.literal(u.type, u.default)
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"name": u.name, "value": value, "comment": doc})
-        required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
-        repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+            uniforms.append({"key": u.name, "name": self.locals()[("uniform", u.name)], "value": value,
+                             "comment": doc})
+        factory = factory_name(program.name)
+        required = [{"name": self.locals()[("texture", t.name)],
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+        repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         if repeat:
             self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
@@ -297,8 +352,8 @@ class TslEmitter:
             header=header,
             imports=sorted(self.imports),
             three_imports=sorted(self.three_imports),
-            three_version=THREE_VERSION,
-            factory=factory_name(program.name),
+            three_version=js_string(THREE_VERSION),
+            factory=factory,
             graph_name=comment_text(program.name),
             params=params,
             required=required,

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from watergraph.dsl import BUILTINS
+from watergraph.naming import Namer
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
@@ -53,9 +54,19 @@ class UniformField:
 @dataclass(frozen=True)
 class Binding:
     binding: int
-    name: str
+    name: str  # the key renderers look the resource up by (texture input name, sampler name, G-buffer map)
     kind: str  # "uniforms", "color", "sampler", "depth", "gbuffer"
     input_name: str
+    identifier: str = ""  # the WGSL variable, from the namer (differs from name only to avoid a collision)
+
+
+def texture_identifiers(program: Program) -> dict[str, tuple[str, str]]:
+    """Texture input name -> (WGSL texture variable, WGSL sampler variable), from a namer that knows
+    the uniform struct ``u``, every function and every generated name: a texture called ``u``, or
+    one called ``<other>_sampler``, gets a variable of its own instead of a redefinition."""
+    namer = Namer({f.name for f in program.functions})
+    textures = {t.name: namer.claim(t.name) for t in program.textures}
+    return {name: (ident, namer.claim(f"{ident}_sampler")) for name, ident in textures.items()}
 
 
 def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
@@ -77,16 +88,18 @@ def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
 
 def bindings(program: Program) -> list[Binding]:
     """Every binding of group 0, in order."""
-    result = [Binding(0, "u", "uniforms", "")]
+    result = [Binding(0, "u", "uniforms", "", "u")]
+    identifiers = texture_identifiers(program)
     for texture in program.textures:
+        ident, sampler = identifiers[texture.name]
         if texture.kind == "depth":
-            result.append(Binding(len(result), texture.name, "depth", texture.name))
+            result.append(Binding(len(result), texture.name, "depth", texture.name, ident))
         else:
-            result.append(Binding(len(result), texture.name, "color", texture.name))
-            result.append(Binding(len(result), f"{texture.name}_sampler", "sampler", texture.name))
+            result.append(Binding(len(result), texture.name, "color", texture.name, ident))
+            result.append(Binding(len(result), f"{texture.name}_sampler", "sampler", texture.name, sampler))
     for builtin in GBUFFER_BUILTINS:
         if builtin in program.builtins:
-            result.append(Binding(len(result), f"wg_{builtin}_map", "gbuffer", builtin))
+            result.append(Binding(len(result), f"wg_{builtin}_map", "gbuffer", builtin, f"wg_{builtin}_map"))
     return result
 
 
@@ -103,6 +116,15 @@ class WgslEmitter(CLikeEmitter):
 
     def uniform_ref(self, name: str) -> str:
         return f"u.{name}"
+
+    def texture_ref(self, texture: Expr) -> str:
+        if not hasattr(self, "_textures"):
+            self._textures = texture_identifiers(self.program)
+        return self._textures[texture.attrs[0]][0]
+
+    def sampler_ref(self, texture: Expr) -> str:
+        self.texture_ref(texture)
+        return self._textures[texture.attrs[0]][1]
 
     def builtin_ref(self, name: str) -> str:
         if name in ("screen_uv", "frag_coord", "view_position", "view_normal"):
@@ -141,26 +163,27 @@ class WgslEmitter(CLikeEmitter):
         return f"inverseSqrt({self.expr(e.args[0])})", PRIMARY
 
     def print_sample(self, e: Expr) -> tuple[str, int]:
-        texture = e.args[0].attrs[0]
+        texture = self.texture_ref(e.args[0])
         uv = self.expr(e.args[1])
         if e.args[0].type.name == "depth2d":
             self.helpers["depth"] = DEPTH_HELPER
             return f"wg_depth_at({texture}, {uv})", PRIMARY
         self.helpers["uv"] = UV_HELPER
         flipped = f"wg_texture_uv({uv})"
+        sampler = self.sampler_ref(e.args[0])
         if e.op == "sample_level":
-            return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, {self.expr(e.args[2])})", PRIMARY
+            return f"textureSampleLevel({texture}, {sampler}, {flipped}, {self.expr(e.args[2])})", PRIMARY
         if self.loop_depth == 0 and not self.in_function:
-            return f"textureSample({texture}, {texture}_sampler, {flipped})", PRIMARY
-        return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, 0.0)", PRIMARY
+            return f"textureSample({texture}, {sampler}, {flipped})", PRIMARY
+        return f"textureSampleLevel({texture}, {sampler}, {flipped}, 0.0)", PRIMARY
 
     def print_load(self, e: Expr) -> tuple[str, int]:
         self.helpers["load"] = LOAD_HELPER
-        value = f"wg_texel_at({e.args[0].attrs[0]}, {self.expr(e.args[1])})"
+        value = f"wg_texel_at({self.texture_ref(e.args[0])}, {self.expr(e.args[1])})"
         return (f"{value}.x", PRIMARY) if e.args[0].type.name == "depth2d" else (value, PRIMARY)
 
     def print_texture_size(self, e: Expr) -> tuple[str, int]:
-        return f"vec2f(textureDimensions({e.args[0].attrs[0]}))", PRIMARY
+        return f"vec2f(textureDimensions({self.texture_ref(e.args[0])}))", PRIMARY
 
     def print_view_from_depth(self, e: Expr) -> tuple[str, int]:
         self.helpers["view_from_depth"] = VIEW_FROM_DEPTH_HELPER
@@ -192,7 +215,7 @@ class WgslEmitter(CLikeEmitter):
                     "sampler": "linear, " + ("repeat" if wrap == "repeat" else "clamp-to-edge"),
                     "depth": "depth as r32float, read with textureLoad",
                     "gbuffer": f"G-buffer: {b.input_name} per pixel (rgba32float, xyz)"}[b.kind]
-            binding_rows.append({"binding": b.binding, "name": b.name, "type": declared, "comment": note})
+            binding_rows.append({"binding": b.binding, "name": b.identifier, "type": declared, "comment": note})
         return _environment.get_template("wgsl.j2").render(
             header=self.header_lines(),
             members=members,

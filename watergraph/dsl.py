@@ -789,8 +789,9 @@ def _register_input(name: str, node: Node, what: str) -> Value:
         existing = registry.get(name)
         if existing is not None:
             # The doc string may differ between declarations (the first one is kept); the rest may not.
-            settings_differ = (existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
-                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2])
+            settings_differ = existing.op != node.op or (existing.op == "uniform" and (
+                existing.attrs[1], existing.attrs[3]) != (node.attrs[1], node.attrs[3])) or (
+                existing.op == "texture" and existing.attrs[2] != node.attrs[2])
             if existing.op != node.op or existing.type != node.type or settings_differ:
                 raise InputError(
                     f"input '{name}' is declared twice with different settings",

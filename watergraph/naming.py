@@ -60,6 +60,18 @@ _WATERGRAPH = "wg"
 
 RESERVED_WORDS: frozenset[str] = frozenset((_GLSL + _WGSL + _JAVASCRIPT + _TSL + _WATERGRAPH).split())
 
+# Names the emitters write themselves (beside the wg_-prefixed ones, which sanitize never returns):
+# WGSL's uniform struct and its binding, WGSL's predeclared types and the builtins it calls, the TSL
+# module's helpers, imports, exports and factory parameters. A user's name is free text and may
+# spell any of them; the namer never hands one out, so no user value can shadow a generated one.
+_GENERATED = """
+u Uniforms uniforms colorNode THREE_VERSION Const Var oneMinus threeTime threeCameraNear threeCameraFar
+threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt wgTexelAt wgViewFromDepth
+vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
+cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
+"""
+GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
+
 _INVALID = re.compile(r"[^a-z0-9_]+")
 _MAX_IDENTIFIER = 48
 
@@ -71,7 +83,8 @@ def sanitize(label: str | None, fallback: str = "value") -> str:
     text = _INVALID.sub("_", text)
     text = re.sub(r"_+", "_", text).strip("_")[:_MAX_IDENTIFIER].rstrip("_")
     if not text:
-        text = fallback
+        # The fallback is built from other labels (a swizzled value's, a loop state's): sanitized too.
+        text = sanitize(fallback, "value") if fallback != "value" else "value"
     if text[0].isdigit():
         text = "v" + text
     if text.startswith(("gl_", "wg_")):
@@ -85,7 +98,7 @@ class Namer:
     """Hands out unique identifiers within one scope, deterministically (first come, plain name)."""
 
     def __init__(self, taken: set[str] | None = None) -> None:
-        self._taken: set[str] = set(taken or ())
+        self._taken: set[str] = set(taken or ()) | GENERATED_NAMES
         self._counters: dict[str, int] = {}
 
     def fresh(self, label: str | None, fallback: str = "value") -> str:
@@ -105,6 +118,16 @@ class Namer:
     def reserve(self, name: str) -> None:
         self._taken.add(name)
 
+    def claim(self, name: str) -> str:
+        """``name`` itself when it is a free, valid identifier (an input's API name), else a fresh one."""
+        if name not in self._taken and name not in RESERVED_WORDS and is_identifier(name):
+            self._taken.add(name)
+            return name
+        return self.fresh(name)
+
+    def taken(self) -> frozenset[str]:
+        return frozenset(self._taken)
+
     def child(self) -> Namer:
         """A nested scope that also avoids every name taken here."""
         namer = Namer(self._taken)
@@ -116,3 +139,33 @@ def comment_text(text: str) -> str:
     flat = unicodedata.normalize("NFKD", text).encode("ascii", "backslashreplace").decode("ascii")
     flat = "".join(ch if 32 <= ord(ch) < 127 else " " for ch in flat)
     return flat.replace("*/", "* /").replace("/*", "/ *").replace("</", "< /").strip()
+
+
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}\Z")
+
+
+def is_identifier(name: str) -> bool:
+    """ASCII letter first, then letters, digits, ``_``; no gl_/wg_/__ prefix (valid in every target)."""
+    return bool(_IDENTIFIER.match(name)) and not name.startswith(("gl_", "wg_", "__"))
+
+
+def js_string(text: str) -> str:
+    """A single-quoted JavaScript string literal for ``text`` that cannot end early, whatever it holds.
+
+    Quotes, backslashes, line terminators (including U+2028/U+2029), ``</script>`` and every
+    non-ASCII or control character are escaped, so the literal is inert in a module or a page.
+    """
+    out = []
+    for ch in text:
+        code = ord(ch)
+        if ch in "'\\\"":
+            out.append("\\" + ch)
+        elif ch == "<" or ch == ">" or code < 32 or code > 126:
+            if code > 0xFFFF:  # a surrogate pair, as JSON and every JavaScript engine read it
+                code -= 0x10000
+                out.append(f"\\u{0xD800 + (code >> 10):04x}\\u{0xDC00 + (code & 0x3FF):04x}")
+            else:
+                out.append(f"\\u{code:04x}")
+        else:
+            out.append(ch)
+    return "'" + "".join(out) + "'"

@@ -20,9 +20,9 @@ for ( const file of process.argv.slice( 2 ) ) {
 
 		const data = new DataTexture( new Float32Array( 4 * 4 ), 2, 2, RGBAFormat, FloatType );
 		const explicit = {};
-		for ( const name of ( factory.toString().match( /^\s*(\w+) = (null|viewport\w+\(\))/gm ) || [] ) ) {
+		for ( const name of ( factory.toString().match( /^\s*(\w+)(?:: \w+)? = (null|viewport\w+\(\))/gm ) || [] ) ) {
 
-			explicit[ name.trim().split( ' ' )[ 0 ] ] = texture( data );
+			explicit[ name.trim().split( /[: ]/ )[ 0 ] ] = texture( data );
 
 		}
 

@@ -7,7 +7,8 @@ iterates a set or a dict keyed by object identity.
 
 from __future__ import annotations
 
-from ..naming import Namer
+from ..errors import InputError
+from ..naming import RESERVED_WORDS, Namer, is_identifier
 from ..program import Expr, Let, Program, Stmt, Temp, expr_nodes
 
 
@@ -44,10 +45,16 @@ def _name_refs(exprs: list[Expr], namer: Namer) -> int:
 def name_program(program: Program) -> int:
     """Fill in every name; returns how many identifiers were assigned."""
     globals_ = Namer()
-    for uniform in program.uniforms:
-        globals_.reserve(uniform.name)
+    for what, name in [*(("uniform", u.name) for u in program.uniforms), *(("texture", t.name) for t in
+                                                                          program.textures)]:
+        # Input names are emitted as they are (renderers bind them by name), so they must already be
+        # identifiers: the DSL and the JSON loader check this; a hand-built graph is checked here.
+        if not isinstance(name, str) or not is_identifier(name) or name in RESERVED_WORDS:
+            raise InputError(f"bad {what} name", expected="an ASCII identifier free in every target",
+                             found=repr(name))
+        globals_.reserve(name)
     for texture in program.textures:
-        globals_.reserve(texture.name)
+        globals_.reserve(f"{texture.name}_sampler")  # WGSL's sampler binding beside the texture
     count = 0
     for function in program.functions:
         function.name = globals_.fresh(function.label, "fn")
