@@ -106,9 +106,11 @@ def glsl(source: str, filename: str = "<glsl>") -> Any:
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
     from .backends.numpy_reference import evaluate_program
+    from .harness.inputs import check_render_inputs, check_size
 
     program = graph if isinstance(graph, Program) else compile_graph(graph)
-    return evaluate_program(program, inputs, size)
+    size = check_size(size)
+    return evaluate_program(program, check_render_inputs(program, inputs, size), size)
 
 
 __all__ = [

@@ -62,6 +62,7 @@ class RecordChecker:
         self.raw_nodes = raw_nodes
         self.raw_functions = raw_functions
         self.source = source
+        self.inputs: dict[str, tuple[int, str]] = {}  # input name -> (first node, its settings)
 
     # --- naming the place of an error ---------------------------------------------------------------
 
@@ -162,6 +163,13 @@ class RecordChecker:
             self.fail(index, "attrs[0]", f"{error.summary}", error.expected or "", error.found or shown(value))
         return value
 
+    def same_input(self, index: int, name: str, settings: str) -> None:
+        """An input declared by several nodes must be declared alike (the DSL's rule; docs may differ)."""
+        first = self.inputs.setdefault(name, (index, settings))
+        if first[1] != settings:
+            self.fail(index, "attrs", f"input '{name}' is declared twice with different settings",
+                      f"{first[1]} (as {self.node_name(first[0])})", settings, InputError)
+
     # --- records ------------------------------------------------------------------------------------
 
     def node(self, index: int, raw: Any) -> list[int]:
@@ -225,6 +233,7 @@ class RecordChecker:
             low, high = (self.number(v, index, f"attrs[3][{k}]", FLOAT) for k, v in enumerate(value_range))
             if low > high:
                 self.fail(index, "attrs[3]", "uniform range is empty", "low <= high", shown(value_range))
+        self.same_input(index, attrs[0], f"uniform {type_.name} default {attrs[1]} range {value_range}")
 
     def attrs_texture(self, index: int, attrs: list[Any], type_: Type) -> None:
         self.input_name(attrs[0], index, "texture")
@@ -235,6 +244,7 @@ class RecordChecker:
         if wrap not in WRAP_MODES or (wrap == "repeat" and type_.name == "depth2d"):
             self.fail(index, "attrs[2]", "unsupported texture wrap mode", "'clamp', or 'repeat' for a colour texture",
                       f"{shown(wrap)} on a {type_.name} texture", InputError)
+        self.same_input(index, attrs[0], f"texture {type_.name} wrap {wrap}")
 
     def attrs_builtin(self, index: int, attrs: list[Any], type_: Type) -> None:
         from .dsl import BUILTINS

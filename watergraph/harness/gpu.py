@@ -98,8 +98,9 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
                 member = shader[name]
                 if value.ndim == 2:
                     member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
-                elif member.fmt.endswith("i"):
-                    member.value = int(value.reshape(-1)[0])
+                elif member.fmt.endswith("i"):  # int or ivec2: as many ints as the uniform has
+                    ints = [int(v) for v in value.reshape(-1)]
+                    member.value = ints[0] if len(ints) == 1 else tuple(ints)
                 else:
                     flat = value.reshape(-1).astype(float)
                     member.value = float(flat[0]) if flat.size == 1 else tuple(flat)

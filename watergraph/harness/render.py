@@ -26,6 +26,7 @@ from ..errors import InputError
 from ..ir import Graph
 from ..passes import compile_graph
 from ..program import Program
+from .inputs import check_render_inputs, check_size
 
 BACKENDS = ("numpy", "moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
 DEPTH_CONVENTION = {
@@ -69,10 +70,11 @@ def inputs_for(program: Program, backend: str, size: tuple[int, int], inputs: In
     elif callable(inputs):
         given = inputs(program, size, convention)
     else:
-        given = dict(inputs)
+        given = inputs
+    given = check_render_inputs(program, given, size)  # once, for every backend (rules in harness/inputs.py)
     for texture in program.textures:
-        if texture.kind == "color" and texture.name in given:
-            data = np.asarray(given[texture.name], dtype=np.float32)
+        if texture.kind == "color":
+            data = given[texture.name]
             given[texture.name] = (np.clip(np.rint(data * 255.0), 0, 255) / 255.0).astype(np.float32)
     return given
 
@@ -86,4 +88,5 @@ def render(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tu
     """
     program = graph if isinstance(graph, Program) else compile_graph(graph)
     renderer = _renderer(backend)
-    return renderer(program, inputs_for(program, backend, size, inputs), (int(size[0]), int(size[1])))
+    size = check_size(size)
+    return renderer(program, inputs_for(program, backend, size, inputs), size)
