@@ -109,7 +109,77 @@ def read_input_bytes(path: str | os.PathLike[str], what: str, limit: int) -> byt
 
 def single_option(argv: Sequence[str], option: str) -> None:
     """Refuse an option given more than once (argparse would silently keep the last one)."""
-    given = [a for a in argv if a == option or a.startswith(option + "=")]
+    # argparse also takes unambiguous abbreviations (--tar for --target), so count those as well.
+    given = [a for a in argv if a.startswith("--") and len(a.split("=")[0]) > 3 and option.startswith(a.split("=")[0])]
     if len(given) > 1:
         raise InputError(f"{option} is given {len(given)} times", expected=f"{option} at most once",
                          found=", ".join(given))
+
+
+def read_text_input(path: str | os.PathLike[str], what: str, limit: int = 16 * 1024 * 1024) -> str:
+    """A UTF-8 text input file (GLSL source, say), with the byte offset of a bad byte in the error."""
+    from .errors import SourceLocation
+
+    raw = read_input_bytes(path, what, limit)
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        raise InputError(f"{what} {os.fspath(path)} is not UTF-8 text", location=SourceLocation(os.fspath(path), line),
+                         expected="UTF-8", found=f"byte 0x{raw[error.start]:02x} at offset {error.start}") from None
+
+
+def load_npz_inputs(path: str | os.PathLike[str], limit: int = 1024 * 1024 * 1024) -> dict[str, object]:
+    """The arrays of an ``--inputs`` .npz file by name (no pickles); a bad file is one clear error."""
+    import zipfile
+
+    import numpy as np
+
+    text = existing_file(path, "--inputs")
+    if os.path.getsize(text) > limit:
+        raise InputError(f"--inputs {text} is too large", expected=f"<= {limit} bytes",
+                         found=f"{os.path.getsize(text)} bytes")
+    try:
+        data = np.load(text, allow_pickle=False)
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise InputError(f"--inputs {text} is not a NumPy .npz file", expected="an .npz archive of arrays "
+                         "(numpy.savez)", found=str(error).splitlines()[0][:120] or type(error).__name__) from None
+    if not isinstance(data, np.lib.npyio.NpzFile):
+        raise InputError(f"--inputs {text} is a single array, not an .npz archive",
+                         expected="an .npz archive of arrays by input name (numpy.savez)", found="an .npy array")
+    try:
+        with data:
+            return {key: data[key] for key in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise InputError(f"--inputs {text} holds an array that cannot be read", expected="plain numeric arrays",
+                         found=str(error).splitlines()[0][:120] or type(error).__name__) from None
+
+
+_INPUT_FILES = {"list": "graph file", "eval": "graph file", "compile": "graph file", "conformance": "graph file",
+                "transpile": "GLSL file"}
+_OUTPUT_DIRECTORIES = ("compile", "conformance", "demo")
+_OUTPUT_FILES = ("eval", "transpile")
+
+
+def check_arguments(command: str, args: object, argv: Sequence[str]) -> None:
+    """Every path and repeated option of a parsed command line, checked before the command runs."""
+    if command in ("compile", "transpile"):
+        single_option(argv, "--target")
+    for option in ("--out", "--graph", "--inputs", "--size"):
+        single_option(argv, option)
+    file = getattr(args, "file", None)
+    if command in _INPUT_FILES and file is not None:
+        existing_file(file, _INPUT_FILES[command])
+    if command == "validate":
+        existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
+    if command == "serve":
+        existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
+    inputs = getattr(args, "inputs", None)
+    if inputs:
+        existing_file(inputs, "--inputs")
+    out = getattr(args, "out", None)
+    if out is not None:
+        if command in _OUTPUT_DIRECTORIES:
+            output_directory(out)
+        elif command in _OUTPUT_FILES:
+            output_file(out)

@@ -133,8 +133,9 @@ def cmd_eval(args: argparse.Namespace) -> int:
     program = compile_graph(graph)
     inputs = standard_inputs(program, args.size)
     if args.inputs:
-        with np.load(args.inputs) as data:
-            inputs.update({key: data[key] for key in data.files})
+        from .arguments import load_npz_inputs
+
+        inputs.update(load_npz_inputs(args.inputs))
     inputs.update(dict(args.set or []))
     image = evaluate(program, inputs, args.size)
     write_bytes_atomically(args.out, png_bytes(image))
@@ -178,11 +179,11 @@ def cmd_conformance(args: argparse.Namespace) -> int:
 def transpile_graph(path: str) -> Graph:
     """A graph that calls every function of a GLSL file once, so each is emitted (and validated)."""
     from . import dsl as wg
+    from .arguments import read_text_input
     from .glsl_import import import_glsl
     from .types import FLOAT
 
-    with open(path, encoding="utf-8") as handle:
-        module = import_glsl(handle.read(), path)
+    module = import_glsl(read_text_input(path, "GLSL file"), path)
     names = module.names()
     if not names:
         raise InputError(f"{path} has no function callable from a graph", expected="a function with 'in' parameters "
@@ -292,10 +293,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .arguments import check_arguments
+
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     run: Callable[[argparse.Namespace], int] = args.run
     try:
+        check_arguments(args.command, args, argv)  # paths and repeated options, before any work
         return run(args)
     except WatergraphError as error:
         print(f"watergraph: {error}", file=sys.stderr)
