@@ -381,6 +381,9 @@ def _components_for(value: Any, type_: Type) -> tuple[Any, ...]:
     if type_.scalar == "bool":
         return tuple(bool(x) for x in raw)
     if type_.scalar == "int":
+        if not all(-(2**31) <= x <= 2**31 - 1 for x in raw):  # every target's int is 32 bits
+            raise GraphTypeError("integer literal out of range", location=user_location(),
+                                 expected="-2147483648..2147483647 (32-bit int)", found=str(value))
         return tuple(int(x) for x in raw)
     return tuple(float(np.float32(x)) for x in raw)
 

@@ -348,7 +348,8 @@ class RecordChecker:
             self.text(raw.get("doc"), None, "doc", optional=True)
             self.location(raw.get("loc"), None, "loc")
         except WatergraphError as error:
-            raise type(error)(error.summary.replace("(graph,", f"({place},"), expected=error.expected,
+            raise type(error)(error.summary.replace("(graph,", f"(function #{fn_index} '{shown(name)[1:-1]}',"),
+                              expected=error.expected,
                               found=error.found) from None
         for k, param in enumerate(params):
             raw_param = self.raw_nodes[param]

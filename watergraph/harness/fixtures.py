@@ -271,8 +271,9 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "tiles": lambda: gradient_texture(8, 4),
     }
     for texture in program.textures:
-        # A texture the fixtures do not know gets the scene colour image: something real to sample.
-        inputs[texture.name] = textures.get(texture.name, lambda: scene.scene_color)()
+        # A texture the fixtures do not know gets the scene's image of its kind: something real to sample.
+        fallback = textures["scene_depth"] if texture.kind == "depth" else (lambda: scene.scene_color)
+        inputs[texture.name] = textures.get(texture.name, fallback)()
     builtins = {
         "projection": projection,
         "inverse_projection": np.linalg.inv(projection),
