@@ -201,7 +201,8 @@ def run_case(case: Case, folder: Path, backends: tuple[str, ...] = BACKENDS) -> 
         clear = first.startswith("watergraph:") or first.startswith("usage:") or "error:" in first
         return Outcome("clear" if clear and not outputs else "traceback", first, seconds)
     if case.cls == "names" or case.expected is None:
-        leaked = any("EVIL" in code_outside_comments_and_strings(t) or "</script" in t.lower() for t in outputs.values())
+        leaked = any("EVIL" in code_outside_comments_and_strings(t) or "</script" in t.lower()
+                     for t in outputs.values())
         return Outcome("injected" if leaked else ("silent" if case.expected else "clear"), first, seconds, outputs)
     return Outcome("silent", first or "exit status 0", seconds)
 

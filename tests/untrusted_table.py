@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .untrusted_cases import Case, cli_case, json_case, names_case, node_of, render_case
+from .untrusted_cases import Case, cli_case, json_case, names_case, render_case
 
 
 def _set(path: str, value: Any):
