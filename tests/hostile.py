@@ -47,6 +47,7 @@ JSON_ONLY_LABELS = [""]  # the DSL refuses an empty label; a file may still hold
 
 # Input names that are identifiers (the DSL accepts them) but spell a name an emitter generates.
 COLLIDING_INPUT_NAMES = [
+    # (reserved words and builtin names among these are refused by the DSL, and left out below)
     "uniforms", "colorNode", "projection", "resolution", "viewMatrix", "screenUv", "Const",
     "Var", "oneMinus", "threeTime", "tex_sampler_2", "texSampler", "wgTextureUv", "THREE_VERSION", "vec4f",
     "inverseSqrt", "createGraph",
@@ -106,9 +107,9 @@ def colliding_inputs_graph() -> wg.Graph:
 
     def body() -> wg.Value:
         total = wg.constant(0.0)
-        for name in [n for n in COLLIDING_INPUT_NAMES if n not in RESERVED_WORDS]:
+        for name in [n for n in COLLIDING_INPUT_NAMES if n not in RESERVED_WORDS and n not in wg.BUILTINS]:
             total = total + wg.uniform(name, wg.float, 0.1)
-        for name in [n for n in COLLIDING_TEXTURE_NAMES if n not in RESERVED_WORDS]:
+        for name in [n for n in COLLIDING_TEXTURE_NAMES if n not in RESERVED_WORDS and n not in wg.BUILTINS]:
             total = total + wg.texture(name, "color").sample(wg.screen_uv()).x
         depth = wg.texture("scene_depth", "depth").sample(wg.screen_uv())
         projected = wg.projection() @ wg.vec4(wg.view_position(), 1.0)

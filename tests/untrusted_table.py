@@ -257,12 +257,12 @@ NAMES_CASES = [
     names_case("function named u", None,
                "@wg.function(name='u')\ndef f(x: wg.float) -> wg.float:\n    return x * 2.0\n"
                "g = wg.trace_graph(lambda: wg.vec3(f(wg.uniform('k', wg.float, 1.0))), name='g')\n"),
-    names_case("uniform named projection", None,
+    names_case("uniform named like a builtin", "uniform name is the name of a builtin input",
                "g = wg.trace_graph(lambda: wg.vec3((wg.projection() @ wg.vec4(wg.uniform('projection', wg.float)))"
                ".x), name='g')\n"),
-    names_case("uniform named resolution", None,
-               "g = wg.trace_graph(lambda: wg.vec3(wg.uniform('resolution', wg.float) + wg.screen_uv().x), "
-               "name='g')\n"),
+    names_case("uniform named like a TSL builtin parameter", None,
+               "g = wg.trace_graph(lambda: wg.vec3((wg.view_matrix() @ wg.vec4(wg.uniform('viewMatrix', wg.float)))"
+               ".x + wg.uniform('screenUv', wg.float) + wg.screen_uv().x), name='g')\n"),
     names_case("texture named u", None,
                "g = wg.trace_graph(lambda: wg.texture('u', 'color').sample(wg.screen_uv()) + "
                "wg.uniform('k', wg.float, 0.0), name='g')\n"),
