@@ -45,3 +45,14 @@ def test_oversized_input_is_refused_before_parsing():
         assert "too large" in str(error)
     else:
         raise AssertionError("not refused")
+
+
+def test_strict_loader_accepts_every_valid_graph():
+    # The loader checks every field (watergraph/graph_records.py); it must still take back every graph
+    # the DSL can write. Random graphs from the fuzzer's generator cover loops, functions, every op.
+    from .fuzzing.generator import Generator, RandomChooser
+    from .fuzzing.oracles import build
+
+    for seed in range(40):
+        text = dumps(build(Generator(RandomChooser(seed)).module()))
+        assert dumps(loads(text)) == text, seed

@@ -8,11 +8,15 @@ Format (version 1)::
      "nodes": [{"id", "op", "type", "args": [node id], "attrs": [...], "label", "loc"}],
      "output": node id}
 
-Node ids are positions in ``nodes``; a node's ``args`` may only name nodes listed before it, and a
-loop's ``attrs`` name its parameter and body nodes the same way. Loading refuses, in time linear
-in the file: files over :data:`MAX_FILE_BYTES`, JSON nested deeper than :data:`MAX_JSON_DEPTH`,
-more than :data:`MAX_NODES` nodes, unknown ops and types, wrong arity, dangling references,
-cycles (printed), loops without a constant bound, and any type error (the typecheck pass).
+Node ids are positions in ``nodes`` (an ``id`` field must equal its position, so a duplicate id is
+refused); ``args`` and a loop's ``attrs`` refer to nodes by id. The file is untrusted: loading
+checks, in time linear in the file and before any pass runs, that it is UTF-8, at most
+:data:`MAX_FILE_BYTES` bytes, nested at most :data:`MAX_JSON_DEPTH` deep and holds at most
+:data:`MAX_NODES` nodes (counted before parsing), then every field of every record for its JSON
+type and range with the DSL's own rules (:mod:`watergraph.graph_records`: input names, the loop
+limit, wrap modes, builtins, 32-bit ints, finite float32 constants, loop and function scopes),
+then cycles (printed) and types (the typecheck pass). Every error names the node (id, op, label),
+the field and the file.
 """
 
 from __future__ import annotations
