@@ -39,7 +39,10 @@ from ..types import Type
 
 MAX_TEXTURE_SIDE = 8192  # the smallest maximum texture size among the GPU backends (WebGL2's common limit)
 MAX_TEXELS = 4096 * 4096  # per texture: 256 MiB as float32 RGBA, the most a renderer is asked to upload
-EVALUATION_BUDGET = 4e9  # pixel-operations per frame: ~1-2 minutes of the NumPy reference on one core
+# Pixel-operations per frame. The NumPy reference runs roughly 3e7 (mirror_lake) to 2e8 (ssr_pond) of them a
+# second on one core of the development machine, so the budget is one to ten minutes of it; ssr_pond
+# (6,350 operations a pixel) fits up to about 1600x1600. Measured by bench/evaluation_cost.py.
+EVALUATION_BUDGET = 1.6e10
 FLOAT_KINDS = "f"
 _PER_PIXEL = ("view_position", "view_normal")
 _DERIVED = ("screen_uv", "frag_coord", "resolution")  # computed by every renderer, never given
