@@ -287,9 +287,10 @@ class RecordChecker:
         self.integer(attrs[0], index, "attrs[0]", 2, 4)
 
     def attrs_call(self, index: int, attrs: list[Any], type_: Type) -> list[int]:
-        callee = self.integer(attrs[0], index, "attrs[0]", 0, len(self.raw_functions) - 1) \
-            if self.raw_functions else self.fail(index, "attrs[0]", "call names no function",
-                                                 "a function index (the file has no functions)", shown(attrs[0]))
+        if not self.raw_functions:
+            self.fail(index, "attrs[0]", "call names no function", "a function index (the file has no functions)",
+                      shown(attrs[0]))
+        callee = self.integer(attrs[0], index, "attrs[0]", 0, len(self.raw_functions) - 1)
         raw = self.raw_functions[callee]
         refs = []
         if isinstance(raw, dict):
