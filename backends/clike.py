@@ -90,6 +90,15 @@ def int_literal_text(value: int, target: str) -> str:
     return str(number)
 
 
+def arithmetic_operands(left: Expr, right: Expr) -> tuple[Expr, Expr]:
+    """Both operands of a vector operation, at most one of them spelled as a scalar.
+
+    ``vec2(-2.0) + vec2(-2.0)`` must not print as ``-2.0 + -2.0``: that is a float, and the value
+    would change type. The right operand is shortened only if the left is still a vector."""
+    new_left = arithmetic_operand(left, right)
+    return new_left, arithmetic_operand(right, new_left)
+
+
 @dataclass
 class Line:
     indent: int
@@ -234,7 +243,7 @@ class CLikeEmitter:
         symbol, precedence = BINARY_OPERATORS[e.op]
         left, right = e.args
         if e.op in ARITHMETIC:
-            left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+            left, right = arithmetic_operands(left, right)
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
 
     def print_neg(self, e: Expr) -> tuple[str, int]:

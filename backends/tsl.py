@@ -27,7 +27,7 @@ from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import Type
 
-from .clike import ARITHMETIC, arithmetic_operand, format_float, int_literal_text
+from .clike import ARITHMETIC, arithmetic_operands, format_float, int_literal_text
 from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
@@ -204,7 +204,7 @@ class TslEmitter:
             return self.locals()[("texture", e.attrs[0])]
         if op in ARITHMETIC:
             left, right = e.args
-            args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]
+            args = [self.expr(operand) for operand in arithmetic_operands(left, right)]
         else:
             args = [self.expr(a) for a in e.args]
         if op == "call":

@@ -231,3 +231,20 @@ def matrix3_uniform() -> wg.Value:
                                      "three-webgpu"])
 def test_a_mat3_uniform_renders_everywhere(backend):
     assert agrees(matrix3_uniform, backend) == []
+
+
+@wg.graph
+def sum_of_two_splatted_constants() -> wg.Value:
+    """glslang: 'vec2 tmp = -2.0 + -2.0': both splat operands were spelled as scalars (with fold off,
+    as the fuzzer's passes-off check compiles it), so the sum changed type from vec2 to float."""
+    uv = wg.screen_uv()
+    return wg.vec4(wg.vec2(-2.0) + wg.vec2(-2.0) + uv, 0.0, 1.0)
+
+
+def test_at_most_one_splat_operand_is_spelled_as_a_scalar():
+    program = compile_graph(sum_of_two_splatted_constants, disable=frozenset({"fold", "cse"}))
+    texts = emit_all(program)
+    results = need(lambda: validate_sources(texts), "the validators")
+    assert [r for r in results if not r.ok] == []
+    code = "\n".join(line.split("//")[0] for line in texts["glsl"].splitlines())
+    assert "-2.0 + -2.0" not in code and "-2.0 + vec2(-2.0)" in code
