@@ -80,6 +80,27 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     return operand
 
 
+def int_literal_text(value: int, target: str) -> str:
+    """A 32-bit int literal; a larger constant is refused here rather than by the target's compiler."""
+    number = int(value)
+    if not -(2**31) <= number <= 2**31 - 1:
+        raise TargetError(f"integer constant out of range for {target}", op="const",
+                          expected="-2147483648..2147483647 (32-bit int)",
+                          found=str(number) if len(str(number)) <= 40 else f"{len(str(number))} digits")
+    if number == -(2**31):
+        return "(-2147483647 - 1)"  # the literal 2147483648 itself does not fit
+    return str(number)
+
+
+def arithmetic_operands(left: Expr, right: Expr) -> tuple[Expr, Expr]:
+    """Both operands of a vector operation, at most one of them spelled as a scalar.
+
+    ``vec2(-2.0) + vec2(-2.0)`` must not print as ``-2.0 + -2.0``: that is a float, and the value
+    would change type. The right operand is shortened only if the left is still a vector."""
+    new_left = arithmetic_operand(left, right)
+    return new_left, arithmetic_operand(right, new_left)
+
+
 @dataclass
 class Line:
     indent: int
@@ -105,7 +126,7 @@ class CLikeEmitter:
             "const": self.print_const,
             "uniform": lambda e: (self.uniform_ref(e.attrs[0]), PRIMARY),
             "builtin": lambda e: (self.builtin_ref(e.attrs[0]), PRIMARY),
-            "texture": lambda e: (e.attrs[0], PRIMARY),
+            "texture": lambda e: (self.texture_ref(e), PRIMARY),
             "ref": lambda e: (e.temp.name if e.temp else "?", PRIMARY),
             "call": lambda e: (f"{e.attrs[0].name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
             "swizzle": self.print_swizzle,
@@ -151,10 +172,14 @@ class CLikeEmitter:
         return format_float(value)
 
     def int_literal(self, value: int) -> str:
-        return str(int(value))
+        return int_literal_text(value, self.target)
 
     def uniform_ref(self, name: str) -> str:
         return name
+
+    def texture_ref(self, texture: Expr) -> str:
+        """The variable of a texture input (GLSL: its name, which renderers bind by)."""
+        return texture.attrs[0]
 
     def builtin_ref(self, name: str) -> str:
         return f"wg_{name}"
@@ -226,7 +251,7 @@ class CLikeEmitter:
         symbol, precedence = BINARY_OPERATORS[e.op]
         left, right = e.args
         if e.op in ARITHMETIC:
-            left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+            left, right = arithmetic_operands(left, right)
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
 
     def print_neg(self, e: Expr) -> tuple[str, int]:

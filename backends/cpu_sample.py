@@ -37,7 +37,7 @@ def cpu_program(function: Any, target: str) -> tuple[Program, FunctionDef]:
         raise TargetError(f"only a @wg.function can be compiled for {target}", location=user_location(),
                           expected="a function decorated with @wg.function", found=type(function).__name__)
     traced = function.traced()
-    args = tuple(Node("uniform", (), (f"wg_arg{i}", (0,) * p.type.components, "", None), p.type, None, None)
+    args = tuple(Node("uniform", (), (f"cpu_argument_{i}", (0,) * p.type.components, "", None), p.type, None, None)
                  for i, p in enumerate(traced.params))
     call = Node("call", args, (traced,), traced.return_type, None, traced.loc)
     program = compile_graph(Graph(function.name, call, traced.doc, traced.loc))

@@ -287,7 +287,7 @@ def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list
             raise TargetError("only @wg.function s can be exported to js", expected="a @wg.function",
                               found=type(function).__name__)
         traced = function.traced()
-        args = tuple(Node("uniform", (), (f"wg_arg{i}", (0,) * p.type.components, "", None), p.type, None, None)
+        args = tuple(Node("uniform", (), (f"cpu_argument_{i}", (0,) * p.type.components, "", None), p.type, None, None)
                      for i, p in enumerate(traced.params))
         calls.append(Node("call", args, (traced,), traced.return_type, None, traced.loc))
     program = compile_graph(Graph(module, _bundle(calls), None, None))

@@ -15,7 +15,7 @@ from typing import Any
 
 from watergraph import __version__
 from watergraph.errors import TargetError
-from watergraph.naming import comment_text
+from watergraph.naming import comment_text, js_string
 from watergraph.program import Let, Program, expr_nodes, walk_exprs
 
 from .glsl import _environment
@@ -82,7 +82,7 @@ class TslMaterialEmitter(TslEmitter):
         functions = [self.function_block(f) for f in program.functions]
         vertex_body = self.vertex_lines()
         position = self.expr(stage.position)
-        varyings = [{"name": v.name, "value": self.expr(v.value)} for v in stage.varyings]
+        varyings = [{"name": v.name, "value": self.expr(v.value), "quoted": js_string(v.name)} for v in stage.varyings]
         normal = self.expr(stage.normal) if stage.normal is not None else None
         if normal is not None:
             self.use("normalize", "transformNormalToView")
@@ -95,7 +95,8 @@ class TslMaterialEmitter(TslEmitter):
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
                 self.use(*needed)
-            params.append({"name": camel_case(texture.name), "default": default,
+            params.append({"key": camel_case(texture.name), "name": self.locals()[("texture", texture.name)],
+                           "default": default,
                            "comment": comment_text(f"{texture.kind} texture node" +
                                                    (f": {texture.doc}" if texture.doc else ""))})
         fragment_builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
@@ -107,15 +108,20 @@ class TslMaterialEmitter(TslEmitter):
         for builtin in sorted(used_builtins):
             name, default, needed = BUILTIN_DEFAULTS[builtin]
             self.use(*needed)
-            params.append({"name": name, "default": default, "comment": comment_text(f"builtin {builtin}")})
+            params.append({"key": name, "name": name, "default": default,
+                           "comment": comment_text(f"builtin {builtin}")})
         uniforms = []
         for u in program.uniforms:
             self.use("uniform")
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"name": u.name, "value": self.literal(u.type, u.default), "comment": doc})
-        required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
-        repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+            uniforms.append({"key": u.name, "name": self.locals()[("uniform", u.name)],
+                             "value": self.literal(u.type, u.default), "comment": doc})
+        factory = factory_name(program.name)
+        required = [{"name": self.locals()[("texture", t.name)],
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+        repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         if repeat:
             self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
@@ -129,7 +135,7 @@ class TslMaterialEmitter(TslEmitter):
             imports=sorted(self.imports),
             three_imports=sorted(self.three_imports),
             three_version=THREE_VERSION,
-            factory=factory_name(program.name),
+            factory=factory,
             graph_name=comment_text(program.name),
             params=params,
             required=required,
@@ -142,6 +148,7 @@ class TslMaterialEmitter(TslEmitter):
             varyings=varyings,
             has_normal=normal is not None,
             normal=normal,
+            normal_name=js_string("v_wg_normal"),
             main_body=main_body,
             result=result,
         )

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import watergraph as wg
 from watergraph.ir import nodes_and_functions
-from watergraph.ops import OPS
+from watergraph.ops import MATERIAL_ONLY_OPS, OPS
 from watergraph.passes import compile_graph
 
 from .conftest import need
@@ -52,7 +52,7 @@ def test_the_generator_reaches_every_op():
         graph = build(generate(RandomChooser(seed)))
         nodes, _ = nodes_and_functions([graph.output])
         seen.update(node.op for node in nodes)
-    assert sorted(set(OPS) - seen) == []
+    assert sorted(set(OPS) - seen - MATERIAL_ONLY_OPS) == []
 
 
 def test_generated_graphs_are_reproducible_from_their_choices():

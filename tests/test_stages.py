@@ -79,7 +79,10 @@ def test_a_loop_body_value_follows_its_loops_stage():
     program = wg.compile_graph(looped)
     # p.x is per vertex (a varying); the product with the loop state happens per fragment, in the loop
     assert [v.value.op for v in program.vertex.varyings] == ["swizzle"]
-    assert not program.vertex.body or all(s.__class__.__name__ == "Let" for s in program.vertex.body)
+    from watergraph.program import Let, LoopStmt
+
+    assert all(isinstance(s, Let) for s in program.vertex.body)
+    assert any(isinstance(s, LoopStmt) for s in program.body)
 
 
 def test_view_position_in_a_material_is_the_displaced_position_in_view_space():

@@ -432,6 +432,7 @@ _op(
 
 OPS: dict[str, OpSpec] = {spec.name: spec for spec in _TABLE}
 LEAF_OPS = frozenset(name for name, spec in OPS.items() if spec.family == "leaf")
+MATERIAL_ONLY_OPS = frozenset({"varying"})  # made by the stage pass from a material, never in a full-screen graph
 ATTR_NUMPY_OPS = {"splat", "swizzle"}  # NumPy functions that take the node's attrs after the operands
 TYPE_NUMPY_OPS = {"matmul"}  # NumPy functions that take the operand types
 VIEW_FROM_DEPTH = _view_from_depth

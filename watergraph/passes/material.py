@@ -9,8 +9,9 @@ bundle is opened again before scheduling and never reaches a Program.
 
 from __future__ import annotations
 
+from ..errors import InputError
 from ..ir import Function, Graph, Material, Node, functions_in_order, nodes_and_functions
-from ..naming import Namer
+from ..naming import RESERVED_WORDS, Namer, is_identifier
 from ..program import FunctionDef, Program, TextureInput, UniformInput, Varying, VertexStage
 from ..types import FLOAT
 from .name import _name_block, _name_refs, _name_temp
@@ -126,13 +127,18 @@ def compile_material_stages(material: Material, optimize) -> Program:
 
 
 def name_material(program: Program) -> int:
-    """As :func:`~.name.name_program`, plus the varyings (global names) and the vertex body."""
+    """As :func:`~.name.name_program` (the same input checks and reserved names), plus the varyings
+    (global names) and the vertex body (a scope of its own)."""
     assert program.vertex is not None
     globals_ = Namer()
-    for uniform in program.uniforms:
-        globals_.reserve(uniform.name)
+    for what, name in [*(("uniform", u.name) for u in program.uniforms), *(("texture", t.name) for t in
+                                                                          program.textures)]:
+        if not isinstance(name, str) or not is_identifier(name) or name in RESERVED_WORDS:
+            raise InputError(f"bad {what} name", expected="an ASCII identifier free in every target",
+                             found=repr(name))
+        globals_.reserve(name)
     for texture in program.textures:
-        globals_.reserve(texture.name)
+        globals_.reserve(f"{texture.name}_sampler")  # WGSL's sampler binding beside the texture
     count = 0
     for function in program.functions:
         function.name = globals_.fresh(function.label, "fn")
