@@ -38,7 +38,8 @@ def probes() -> dict:
 
     return {"moderngl": (native.probe_vertex_moderngl, "gl"), "wgpu": (native.probe_vertex_wgpu, "zero_one"),
             "chromium-webgl2": (browser("chromium-webgl2"), "gl"),
-            "chromium-webgpu": (browser("chromium-webgpu"), "zero_one")}
+            "chromium-webgpu": (browser("chromium-webgpu"), "zero_one"),
+            "three-webgl2": (browser("three-webgl2"), "gl"), "three-webgpu": (browser("three-webgpu"), "zero_one")}
 
 
 def renderers() -> dict:
@@ -85,7 +86,7 @@ def main() -> None:
                 inputs = native.mesh_inputs(SIZE, convention, time=1.25)
                 found = probe(program, inputs, plane)
                 expected = evaluate_vertex_stage(program, plane.attributes, inputs)
-                errors = ", ".join(f"{k} {relative(found[k], expected[k]):.1e}" for k in ("position", "normal", "clip"))
+                errors = ", ".join(f"{k} {relative(found[k], expected[k]):.1e}" for k in found)
                 far_found = probe(program, native.mesh_inputs(SIZE, convention, time=LARGEST_PHASE_TIME), far)
                 height = far_found["position"][:, 1]
                 print(f"vertex probe {backend:<16} vs NumPy ({len(plane.vertices)} vertices), max relative: {errors}")

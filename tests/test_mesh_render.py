@@ -3,9 +3,10 @@ reference, the heights at the largest phase against the js target and watergraph
 across GPU backends.
 
 Tolerances, and why:
-* vertex probe: every output component within 1e-5 of the reference, relative to max(1, |row|): the
-  stage is float32 arithmetic (6e-8 relative per operation) over sums of a few waves, and the GPUs'
-  sin/cos of an angle already reduced to [0, 2 pi) are good to about 1e-6; measured ~2e-7.
+* vertex probe (six backends; three.js reports its positionNode): every output component within 1e-5
+  of the reference, relative to max(1, |row|): the stage is float32 arithmetic (6e-8 relative per
+  operation) over sums of a few waves, with sin/cos from nodes.waves.sin_cos_turns (the GPUs' own
+  are off by up to 2e-4 on SwiftShader); measured 1.5e-7 to 3.6e-7.
 * heights at |x|, |z| up to 2 km and t = 1 h: within 1e-4 m of the js module (float64) and of
   watergraph.sample: the Gerstner phases are exact in float32 (see nodes/waves.py), so what is left
   is float32 rounding of a ~1 m sum.
@@ -50,8 +51,8 @@ def _browser_render(backend):
 
 
 PROBES = {"moderngl": (probe_vertex_moderngl, "gl"), "wgpu": (probe_vertex_wgpu, "zero_one"),
-          "chromium-webgl2": (_browser_probe("chromium-webgl2"), "gl"),
-          "chromium-webgpu": (_browser_probe("chromium-webgpu"), "zero_one")}
+          **{b: (_browser_probe(b), "gl" if b.endswith("webgl2") else "zero_one")
+             for b in ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")}}
 RENDERERS = {"moderngl": (render_material_moderngl, "gl"), "wgpu": (render_material_wgpu, "zero_one"),
              **{b: (_browser_render(b), "gl" if b.endswith("webgl2") else "zero_one")
                 for b in ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")}}
@@ -76,7 +77,8 @@ def test_the_vertex_probe_agrees_with_the_numpy_vertex_stage(backend, sea, gl_co
     inputs = mesh_inputs(IMAGE_SIZE, convention, time=1.25)
     found = need(lambda: probe(sea, inputs, mesh), backend)
     expected = evaluate_vertex_stage(sea, mesh.attributes, inputs)
-    for output in ("position", "normal", "clip"):
+    assert "position" in found  # three.js: positionNode only (it makes its own clip position and normal)
+    for output in found:
         assert relative_error(found[output], expected[output]) < 1e-5, output
     # the probe is not trivially equal: the surface really moved
     assert np.abs(found["position"] - mesh.vertices[:, :3]).max() > 0.3

@@ -4,8 +4,9 @@ probe) and three.js on both of its backends (draw), through the same browser ses
 
 Row order and depth conventions are as for the full-screen renders (see :mod:`.browser`); the vertex
 probe is transform feedback in WebGL2 and a compute pass over ``wg_vertex_stage`` in WebGPU, as in
-:mod:`.mesh`. three.js computes its own clip position from ``positionNode`` and its camera, so it has
-no probe here: its agreement is shown by its images.
+:mod:`.mesh`. In three.js (both backends) the probe evaluates the factory's ``positionNode`` in a
+compute kernel fed storage-buffer vertices through the factory's own attribute parameters; three
+makes its clip position and normal itself, so the position is what it reports.
 """
 
 from __future__ import annotations
@@ -97,6 +98,20 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
         result = _call_with_restart("wgProbeMeshWebGL2", lambda _: job, backend)
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 10)
         return {"position": data[:, 0:3].copy(), "normal": data[:, 3:6].copy(), "clip": data[:, 6:10].copy()}
+    if backend.startswith("three-"):
+        values = uniform_values(program, inputs, (1, 1))
+
+        def three_job(current: Any) -> dict[str, Any]:
+            return {"backend": "webgl2" if backend == "three-webgl2" else "webgpu", "count": count,
+                    "module": current.publish(emit_tsl_material(program), ".tsl.js"),
+                    "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
+                    "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
+                    "uniforms": {u.name: [float(v) for v in np.asarray(values[u.name]).reshape(-1)]
+                                 for u in program.uniforms}}
+
+        result = _call_with_restart("wgProbeMeshThree", three_job, backend)
+        data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 4)
+        return {"position": data[:, :3].copy()}
     job = {"count": count, "wgsl": emit_wgsl_material(program) + probe_entry_point(program),
            "uniforms": base64.b64encode(pack_uniforms(program, inputs, (1, 1))).decode("ascii"),
            "probeVertices": _b64(probe_vertices(mesh))}

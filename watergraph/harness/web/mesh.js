@@ -370,6 +370,64 @@ export async function renderMeshThree( job ) {
 
 }
 
+// The vertex probe for three.js: the factory's positionNode, fed storage-buffer vertices instead of the
+// mesh attributes (they are factory parameters), evaluated by a compute kernel; three.js runs it as a
+// compute shader on WebGPU and through transform feedback on WebGL2.
+export async function probeMeshThree( job ) {
+
+	const THREE = await import( 'three/webgpu' );
+	const TSL = await import( 'three/tsl' );
+	if ( ! threeRenderers[ job.backend ] ) {
+
+		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
+		await renderer.init();
+		threeRenderers[ job.backend ] = renderer;
+
+	}
+
+	const renderer = threeRenderers[ job.backend ];
+	const module = await import( job.module );
+	const count = job.count;
+	// One storage attribute per vertex input, read at the invocation's own index (WebGL2 emulates
+	// storage reads as vertex attributes, so an element may only be read at instanceIndex).
+	const packed = floats( job.probeVertices );
+	const column = ( k ) => {
+
+		const data = new Float32Array( count * 4 );
+		for ( let v = 0; v < count; v ++ ) data.set( packed.subarray( v * 12 + k * 4, v * 12 + k * 4 + 4 ), v * 4 );
+		return TSL.storage( new THREE.StorageBufferAttribute( data, 4 ), 'vec4', count ).toReadOnly();
+
+	};
+
+	const output = new THREE.StorageBufferAttribute( new Float32Array( count * 4 ), 4 );
+	const results = TSL.storage( output, 'vec4', count );
+	const i = TSL.instanceIndex;
+	const args = {
+		vertexPosition: column( 0 ).element( i ).xyz,
+		vertexNormal: column( 1 ).element( i ).xyz,
+		vertexUv: column( 2 ).element( i ).xy,
+		modelMatrix: TSL.uniform( new THREE.Matrix4() ),
+	};
+	if ( job.usesTime ) args.time = TSL.uniform( job.time );
+	const { positionNode, uniforms } = module[ job.factory ]( args );
+	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
+
+		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+
+	}
+
+	const kernel = TSL.Fn( () => {
+
+		results.element( i ).assign( TSL.vec4( positionNode, 1.0 ) );
+
+	} )().compute( count );
+	await renderer.computeAsync( kernel );
+	const data = await renderer.getArrayBufferAsync( output );
+	return { values: encode( new Float32Array( data ) ) };
+
+}
+
+window.wgProbeMeshThree = probeMeshThree;
 window.wgRenderMeshWebGL2 = renderMeshWebGL2;
 window.wgProbeMeshWebGL2 = probeMeshWebGL2;
 window.wgRenderMeshWebGPU = renderMeshWebGPU;
