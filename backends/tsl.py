@@ -34,7 +34,7 @@ CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
     "texture_row0": "top",
-    "mod": "x - y * floor(x / y), spelled out (TSL mod follows the backend's %)",
+    "mod": "wgMod(x, y) = x - y * floor(x / y); TSL mod follows the backend's %",
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
 }
@@ -166,8 +166,11 @@ class TslEmitter:
         if op in ("splat", "construct", "matrix", "to_float", "to_int"):
             return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
-            x, y = args
-            return self.call("sub", [x, self.call("mul", [y, self.call("floor", [self.call("div", [x, y])])])])
+            # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
+            # would duplicate its text (and nested mods would grow exponentially).
+            self.helpers["mod"] = MOD_HELPER
+            self.use("sub", "mul", "floor", "div")
+            return f"wgMod( {args[0]}, {args[1]} )"
         if op in ("sample", "sample_level"):
             return self.print_sample(e, args)
         if op == "load":
@@ -320,6 +323,9 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
+MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
+// takes x once, so its node is shared (three.js gives a node used twice one temporary).
+const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
 const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );"""
 DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from

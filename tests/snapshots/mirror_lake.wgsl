@@ -133,9 +133,10 @@ fn wg_vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4f {
 
 @fragment
 fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
+    let wg_texel = vec2i(floor(wg_position.xy));
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
-    wg_view_normal = textureLoad(wg_view_normal_map, vec2i(floor(wg_position.xy)), 0).xyz;
-    wg_view_position = textureLoad(wg_view_position_map, vec2i(floor(wg_position.xy)), 0).xyz;
+    wg_view_normal = textureLoad(wg_view_normal_map, wg_texel, 0).xyz;
+    wg_view_position = textureLoad(wg_view_position_map, wg_texel, 0).xyz;
     let world_point: vec3f = view_to_world_point(wg_view_position);
     let world_normal: vec3f = wave_normal(world_point.xz, u.wg_time, u.wave_amplitude);
     let refracted: vec3f = refraction(wg_view_position, world_normal, u.refraction_offset, u.extinction, u.fog_color);

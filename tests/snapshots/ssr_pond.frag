@@ -188,9 +188,10 @@ float fresnel_schlick(float cos_theta, float f0) {
 }
 
 void main() {
+    ivec2 wg_texel = ivec2(gl_FragCoord.xy);
     wg_screen_uv = gl_FragCoord.xy / wg_resolution;
-    wg_view_normal = texelFetch(wg_view_normal_map, ivec2(gl_FragCoord.xy), 0).xyz;
-    wg_view_position = texelFetch(wg_view_position_map, ivec2(gl_FragCoord.xy), 0).xyz;
+    wg_view_normal = texelFetch(wg_view_normal_map, wg_texel, 0).xyz;
+    wg_view_position = texelFetch(wg_view_position_map, wg_texel, 0).xyz;
     vec3 world_point = view_to_world_point(wg_view_position);
     vec3 world_normal = wave_normal(world_point.xz, wg_time, wave_amplitude);
     vec3 refracted = refraction(wg_view_position, world_normal, refraction_offset, extinction, fog_color);
