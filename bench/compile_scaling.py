@@ -1,13 +1,16 @@
 """Compile random graphs of 1,000 / 10,000 / 100,000 nodes through every pass; print time and memory.
 
-Target (issue 2): 10,000 nodes in under 1 s on a 2-core machine, and linear growth:
-time(100k) / time(10k) <= 12. Figures are printed, never asserted.
+Targets: 10,000 nodes through all passes in under 1 s on a 2-core machine (issue 2); 100,000 nodes
+traced in under 1 s, and time(100k) / time(10k) through all passes <= 11, the median of 5 runs in
+one process (issue 15). Tracing is timed apart from drawing the random recipe (the random module's
+own cost is not the compiler's). Figures are printed, never asserted.
 """
 
 from __future__ import annotations
 
 import argparse
 import random
+import statistics
 import time
 import tracemalloc
 
@@ -16,42 +19,63 @@ from watergraph.backends.registry import emit_all
 
 UNARY = [wg.sin, wg.cos, wg.fract, wg.abs, wg.sqrt, wg.exp2]
 BINARY = [lambda a, b: a + b, lambda a, b: a * b, lambda a, b: a - b, wg.min, wg.max, wg.mod]
+RUNS = 5
 
 
-def random_graph(size: int, seed: int) -> wg.Graph:
-    """A DAG of about ``size`` float ops over screen_uv, each reading one or two earlier values."""
+def random_recipe(size: int, seed: int) -> list[tuple[int, int, int]]:
+    """What each new value does: (op index or -1 - unary index, first operand, second operand).
+
+    Each value reads one of the 64 values before it and, for a binary op, any earlier value.
+    """
     rng = random.Random(seed)
+    recipe = []
+    for count in range(3, size):
+        recent = rng.randrange(max(0, count - 64), count)
+        if rng.random() < 0.4:
+            recipe.append((-1 - rng.randrange(len(UNARY)), recent, recent))
+        else:
+            recipe.append((rng.randrange(len(BINARY)), recent, rng.randrange(count)))
+    return recipe
+
+
+def random_graph(size: int, seed: int, recipe: list[tuple[int, int, int]] | None = None) -> wg.Graph:
+    """A DAG of about ``size`` float ops over screen_uv and time, traced from ``random_recipe``."""
+    steps = recipe if recipe is not None else random_recipe(size, seed)
 
     def body() -> wg.Value:
         uv = wg.screen_uv()
         values = [uv.x, uv.y, wg.time()]
-        while len(values) < size:
-            if rng.random() < 0.4:
-                values.append(rng.choice(UNARY)(rng.choice(values[-64:])))
+        for op, first, second in steps:
+            if op < 0:
+                values.append(UNARY[-1 - op](values[first]))
             else:
-                values.append(rng.choice(BINARY)(rng.choice(values[-64:]), rng.choice(values)))
+                values.append(BINARY[op](values[first], values[second]))
         return wg.vec3(values[-1], values[-2], values[-3])
 
     return wg.trace_graph(body, name=f"random_{size}")
 
 
 def measure(size: int, seed: int) -> tuple[float, float, float, int]:
-    start = time.perf_counter()
-    graph = random_graph(size, seed)
-    traced = time.perf_counter() - start
-    compiled = float("inf")
-    for _ in range(3):  # best of three: the figure is the cost of the passes, not of a noisy neighbour
+    """Median trace time, median time through all passes, GLSL emission time, peak pass memory."""
+    recipe = random_recipe(size, seed)
+    traces = []
+    for _ in range(RUNS):
+        start = time.perf_counter()
+        graph = random_graph(size, seed, recipe)
+        traces.append(time.perf_counter() - start)
+    passes = []
+    for _ in range(RUNS):
         start = time.perf_counter()
         program = wg.compile_graph(graph)
-        compiled = min(compiled, time.perf_counter() - start)
-    tracemalloc.start()  # a second, traced run for memory (tracing slows Python down, so not timed)
+        passes.append(time.perf_counter() - start)
+    tracemalloc.start()  # a further, traced run for memory (tracing slows Python down, so not timed)
     wg.compile_graph(graph)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     start = time.perf_counter()
     emit_all(program, ["glsl"])
     emitted = time.perf_counter() - start
-    return traced, compiled, emitted, peak
+    return statistics.median(traces), statistics.median(passes), emitted, peak
 
 
 def main() -> None:
@@ -59,14 +83,19 @@ def main() -> None:
     parser.add_argument("--sizes", default="1000,10000,100000")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
-    results = {}
+    results: dict[int, float] = {}
+    traced_at: dict[int, float] = {}
+    print(f"median of {RUNS} runs in one process")
     print(f"{'nodes':>8} {'trace s':>9} {'passes s':>9} {'glsl s':>8} {'peak MiB':>9}")
     for size in (int(s) for s in args.sizes.split(",")):
         traced, compiled, emitted, peak = measure(size, args.seed)
         results[size] = compiled
+        traced_at[size] = traced
         print(f"{size:>8} {traced:>9.3f} {compiled:>9.3f} {emitted:>8.3f} {peak / 2**20:>9.1f}")
     if 10000 in results and 100000 in results:
-        print(f"passes time(100k) / time(10k) = {results[100000] / results[10000]:.1f} (target <= 12)")
+        print(f"passes time(100k) / time(10k) = {results[100000] / results[10000]:.1f} (target <= 11)")
+    if 100000 in traced_at:
+        print(f"100k nodes traced: {traced_at[100000]:.3f} s (target < 1 s)")
     if 10000 in results:
         print(f"10k nodes through all passes: {results[10000]:.3f} s (target < 1 s)")
 

@@ -51,15 +51,49 @@ def located_at(location: SourceLocation) -> Iterator[None]:
         _location_override.pop()
 
 
+# Per code object: None for watergraph's own code (skip the frame), else the display path of its
+# file. Computing a display path (abspath + relpath) costs ~20 us, which at one node per traced
+# operation was most of the tracing time; a code object's file never changes, so it is done once.
+# The cache is dropped when the working directory changes, since display paths are relative to it.
+_code_paths: dict[Any, str | None] = {}
+_locations: dict[tuple[str, int], SourceLocation] = {}
+_cache_cwd: list[str] = [""]
+
+
+def _display_path_of(code: Any) -> str | None:
+    filename = code.co_filename
+    if filename.startswith(_INTERNAL_PREFIXES) or filename.startswith("<frozen"):
+        path = None
+    else:
+        path = display_path(filename)
+    _code_paths[code] = path
+    return path
+
+
 def user_location(skip: int = 1) -> SourceLocation | None:
-    """The first stack frame outside the watergraph package: the user's file and line."""
+    """The first stack frame outside the watergraph package: the user's file and line.
+
+    Called once per traced node, so it only walks frames and looks things up: each code object's
+    display path is computed once (per working directory), and equal locations share one object.
+    """
     if _location_override:
         return _location_override[-1]
+    cwd = os.getcwd()
+    if cwd != _cache_cwd[0]:
+        _code_paths.clear()
+        _locations.clear()
+        _cache_cwd[0] = cwd
     frame = sys._getframe(skip)
+    code_paths = _code_paths
     while frame is not None:
-        filename = frame.f_code.co_filename
-        if not filename.startswith(_INTERNAL_PREFIXES) and not filename.startswith("<frozen"):
-            return SourceLocation(display_path(filename), frame.f_lineno)
+        code = frame.f_code
+        path = code_paths[code] if code in code_paths else _display_path_of(code)
+        if path is not None:
+            key = (path, frame.f_lineno)
+            location = _locations.get(key)
+            if location is None:
+                location = _locations[key] = SourceLocation(path, frame.f_lineno)
+            return location
         frame = frame.f_back
     return None
 
