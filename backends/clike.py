@@ -78,6 +78,19 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     return operand
 
 
+def inlined_comment(loc: object, current: tuple[str, object] | None) -> tuple[str | None, tuple[str, object] | None]:
+    """The provenance comment text for a statement copied out of an inlined function, when it is
+    the first of that function's statements in a row, and the new "current function"."""
+    function = getattr(loc, "function", "")
+    if not function:
+        return None, None
+    origin = (function, getattr(loc, "function_loc", None))
+    if origin == current:
+        return None, current
+    where = f" (defined at {origin[1]})" if origin[1] else ""
+    return comment_text(f"inlined {function}{where}"), origin
+
+
 @dataclass
 class Line:
     indent: int
@@ -259,6 +272,9 @@ class CLikeEmitter:
     def block(self, stmts: list[Stmt], indent: int) -> list[Line]:
         lines: list[Line] = []
         for stmt in stmts:
+            comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
+            if comment:
+                lines.append(Line(indent, f"// {comment}"))
             if isinstance(stmt, Let):
                 value = self.expr(stmt.value)
                 lines.append(Line(indent, self.let_statement(stmt.temp.name, stmt.temp.type, value)))

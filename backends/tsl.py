@@ -26,7 +26,7 @@ from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt
 from watergraph.types import Type
 
-from .clike import ARITHMETIC, arithmetic_operand, format_float
+from .clike import ARITHMETIC, arithmetic_operand, format_float, inlined_comment
 from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
@@ -208,6 +208,9 @@ class TslEmitter:
     def block(self, stmts: list[Stmt], indent: str) -> list[str]:
         lines: list[str] = []
         for stmt in stmts:
+            comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
+            if comment:
+                lines.append(f"{indent}// {comment}")
             if isinstance(stmt, Let):
                 self.use("Const")
                 lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "

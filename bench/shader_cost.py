@@ -5,6 +5,16 @@ Targets (issue 5): the SSR march does at most 64 + 6 depth reads plus a constant
 reads; the emitted code is close to optimal. glslang's own SPIR-V keeps every local in memory, so
 the fair question is what ``spirv-opt -O`` still removes after the canonical clean-up (inlining and
 promoting locals to registers), which is printed as "removed by -O after canonicalisation".
+Issue 15's target: under 10% for every example.
+
+The canonical clean-up (:data:`CANONICAL`) promotes to registers what GLSL source cannot write any
+other way: function locals, locals read a component at a time (``tmp.w`` is an access chain to
+glslang, which ``--eliminate-local-*`` alone cannot promote), and the private globals that hand
+per-pixel builtins to functions. Issue 5's shorter list (:data:`CANONICAL_ISSUE5`, no private or
+access-chain promotion) is printed too, for comparison. What -O removes beyond that is broken
+down: repeated loads of uniforms and samplers (one per use in GLSL source, merged by -O), and the
+multiply-adds -O contracts into ``Fma`` (a rounding change the IR does not make on purpose: the
+NumPy reference and every target would disagree in the last bit).
 Figures are printed, never asserted.
 """
 
@@ -15,6 +25,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,8 +38,10 @@ import watergraph as wg  # noqa: E402
 from watergraph.backends.glsl import emit_glsl  # noqa: E402
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes  # noqa: E402
 
-CANONICAL = ["--inline-entry-points-exhaustive", "--eliminate-dead-functions", "--eliminate-local-single-block",
-             "--eliminate-local-single-store", "--eliminate-local-multi-store", "--eliminate-dead-code-aggressive"]
+CANONICAL_ISSUE5 = ["--inline-entry-points-exhaustive", "--eliminate-dead-functions",
+                    "--eliminate-local-single-block", "--eliminate-local-single-store",
+                    "--eliminate-local-multi-store", "--eliminate-dead-code-aggressive"]
+CANONICAL = [*CANONICAL_ISSUE5[:2], "--private-to-local", "--convert-local-access-chains", *CANONICAL_ISSUE5[2:]]
 
 
 Cost = tuple[int, int, int]  # depth reads, colour reads, loop iterations (at most, per fragment)
@@ -81,23 +94,43 @@ def costs(program: Program) -> tuple[Cost, dict[str, Cost]]:
     return add(block_cost(program.body, functions), expr_cost(program.result, functions)), by_name
 
 
-def spirv_counts(source: str) -> tuple[int, int, int]:
+@dataclass(frozen=True)
+class SpirvCounts:
+    glslang: int
+    canonical: int  # after CANONICAL
+    canonical_issue5: int  # after CANONICAL_ISSUE5
+    optimised: int  # after spirv-opt -O
+    loads_removed: int  # OpLoad instructions -O removed from the canonical form
+    fma_created: int  # Fma instructions -O made out of multiplies and adds
+
+
+def _disassemble(path: Path) -> list[str]:
+    text = subprocess.run(["spirv-dis", str(path)], check=True, capture_output=True, text=True).stdout
+    return [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith(";")]
+
+
+def spirv_counts(source: str) -> SpirvCounts:
     with tempfile.TemporaryDirectory() as scratch:
         frag = Path(scratch) / "shader.frag"
         frag.write_text(source)
         spv = Path(scratch) / "shader.spv"
         subprocess.run(["glslangValidator", "-G", "--auto-map-locations", "--auto-map-bindings", "-S", "frag",
                         str(frag), "-o", str(spv)], check=True, capture_output=True)
+        outputs = {}
+        for name, passes in (("canonical", CANONICAL), ("issue5", CANONICAL_ISSUE5), ("optimised", ["-O"])):
+            outputs[name] = Path(scratch) / f"{name}.spv"
+            subprocess.run(["spirv-opt", *passes, str(spv), "-o", str(outputs[name])], check=True)
+        canonical, optimised = _disassemble(outputs["canonical"]), _disassemble(outputs["optimised"])
 
-        def count(path: Path) -> int:
-            text = subprocess.run(["spirv-dis", str(path)], check=True, capture_output=True, text=True).stdout
-            return sum(1 for line in text.splitlines() if line.strip() and not line.lstrip().startswith(";"))
+        def count(lines: list[str], needle: str) -> int:
+            return sum(1 for line in lines if needle in line)
 
-        canonical = Path(scratch) / "canonical.spv"
-        optimised = Path(scratch) / "optimised.spv"
-        subprocess.run(["spirv-opt", *CANONICAL, str(spv), "-o", str(canonical)], check=True)
-        subprocess.run(["spirv-opt", "-O", str(spv), "-o", str(optimised)], check=True)
-        return count(spv), count(canonical), count(optimised)
+        return SpirvCounts(
+            glslang=len(_disassemble(spv)), canonical=len(canonical),
+            canonical_issue5=len(_disassemble(outputs["issue5"])), optimised=len(optimised),
+            loads_removed=count(canonical, " OpLoad ") - count(optimised, " OpLoad "),
+            fma_created=count(optimised, " Fma ") - count(canonical, " Fma "),
+        )
 
 
 def render_seconds(graph: wg.Graph, backend: str, size: tuple[int, int], repeats: int) -> float:
@@ -116,19 +149,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--size", type=int, default=1024)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--no-render", action="store_true", help="print the static figures only")
     args = parser.parse_args()
     for graph in (mirror_lake.mirror_lake, ssr_pond.ssr_pond):
         program = wg.compile_graph(graph)
         (depth, colour, iterations), by_function = costs(program)
-        raw, canonical, optimised = spirv_counts(emit_glsl(program))
+        counts = spirv_counts(emit_glsl(program))
+        raw, canonical, optimised = counts.glslang, counts.canonical, counts.optimised
+        removed = canonical - optimised
         print(f"{graph.name}:")
         print(f"  per fragment at most: {depth} depth reads, {colour} colour reads, {iterations} loop iterations")
         if "screen_reflection" in by_function:
             d, c, n = by_function["screen_reflection"]
             print(f"  of which the SSR march (screen_reflection): {d} depth reads, {c} colour reads, {n} iterations")
-        print(f"  SPIR-V instructions: glslang {raw}, canonicalised {canonical}, spirv-opt -O {optimised}")
+        print(f"  SPIR-V instructions: glslang {raw}, canonicalised {canonical} (issue 5's list: "
+              f"{counts.canonical_issue5}), spirv-opt -O {optimised}")
         print(f"  removed by -O: {1 - optimised / raw:.1%} of glslang's output; "
-              f"{1 - optimised / canonical:.1%} after canonicalisation")
+              f"{removed / canonical:.1%} after canonicalisation (target < 10%; "
+              f"{1 - optimised / counts.canonical_issue5:.1%} after issue 5's list)")
+        print(f"    of the {removed} removed: {counts.loads_removed} repeated loads of uniforms and samplers; "
+              f"-O also made {counts.fma_created} Fma out of multiply-adds")
+        if args.no_render:
+            continue
         for backend in ("moderngl", "wgpu"):
             seconds = render_seconds(graph, backend, (args.size, args.size), args.repeats)
             print(f"  render {args.size}x{args.size} on {backend}: {seconds * 1000:.1f} ms (best of {args.repeats}, "

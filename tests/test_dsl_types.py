@@ -131,15 +131,20 @@ def test_labels_and_source_lines_are_recorded():
 def test_function_parameters_label_their_nodes_and_function_is_emitted_once():
     @wg.function
     def brighten(color: wg.vec3, amount: wg.float) -> wg.vec3:
-        return color * amount
+        # more operations than the inliner's MAX_INLINE_COST, so it stays a function
+        lifted = wg.sqrt(color * amount + 0.01) * wg.clamp(amount, 0.0, 2.0)
+        return wg.mix(color, lifted, wg.smoothstep(0.0, 1.0, amount)) + wg.fract(lifted) * 0.1 - 0.05
 
     def body():
-        c = wg.vec3(0.2, 0.3, 0.4)
+        c = wg.vec3(wg.screen_uv(), 0.4)
         return brighten(brighten(c, 2.0), 0.5)
 
     graph = trace(body)
     (function,) = graph.functions()
     assert [p.label for p in function.params] == ["color", "amount"]
+    from watergraph.passes.inline import MAX_INLINE_COST, body_cost
+
+    assert body_cost(function) > MAX_INLINE_COST
     from watergraph.backends.glsl import emit_glsl
 
     text = emit_glsl(wg.compile_graph(graph))

@@ -98,6 +98,18 @@ def user_location(skip: int = 1) -> SourceLocation | None:
     return None
 
 
+@dataclass(frozen=True, slots=True)
+class InlinedLocation(SourceLocation):
+    """The source line of a node that the inlining pass copied out of a function's body.
+
+    It prints (and reads in errors) as the plain ``file:line`` of that body line; emitters use
+    ``function`` and ``function_loc`` to write a provenance comment where inlined code starts.
+    """
+
+    function: str = ""
+    function_loc: SourceLocation | None = None
+
+
 class Node:
     """One operation in the graph. ``attrs`` holds the op's compile-time parameters (hashable)."""
 

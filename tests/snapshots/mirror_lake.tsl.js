@@ -66,84 +66,45 @@ export function createMirrorLake( {
 	const refraction_offset = uniforms.refraction_offset;
 	const wave_amplitude = uniforms.wave_amplitude;
 
-	// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
-	const view_to_world_point = Fn( ( [ view_point ] ) => {
-		return mul( inverseView, vec4( view_point, float( 1.0 ) ) ).xyz;
-	}, { name: 'view_to_world_point', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
-	const wave_normal = Fn( ( [ xz, time_, amplitude_scale ] ) => {
-		const tmp = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( amplitude_scale, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( amplitude_scale, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( amplitude_scale, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp' );
-		const tmp_2 = Const( add( tmp, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( amplitude_scale, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_2' );
-		return normalize( vec3( negate( tmp_2.x ), float( 1.0 ), negate( tmp_2.y ) ) );
-	}, { name: 'wave_normal', type: 'vec3', inputs: [ { name: 'xz', type: 'vec2' }, { name: 'time_', type: 'float' }, { name: 'amplitude_scale', type: 'float' } ] } );
-
-	// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
-	const project_to_uv = Fn( ( [ view_point ] ) => {
-		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
-		return add( mul( div( tmp.xy, tmp.w ), float( 0.5 ) ), float( 0.5 ) );
-	}, { name: 'project_to_uv', type: 'vec2', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
-	const backdrop_position = Fn( ( [ uv ] ) => {
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, uv ), 'scene_depth_texel' );
-		return wgViewFromDepth( uv, scene_depth_texel, inverseProjection );
-	}, { name: 'backdrop_position', type: 'vec3', inputs: [ { name: 'uv', type: 'vec2' } ] } );
-
-	// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
-	const transmittance = Fn( ( [ path_length, sigma ] ) => {
-		return exp( mul( negate( sigma ), path_length ) );
-	}, { name: 'transmittance', type: 'vec3', inputs: [ { name: 'path_length', type: 'float' }, { name: 'sigma', type: 'vec3' } ] } );
-
-	// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
-	const refraction = Fn( ( [ view_point, world_normal, offset_strength, sigma, fog_color_2 ] ) => {
-		const project_to_uv_out = Const( project_to_uv( view_point ), 'project_to_uv_out' );
-		const tmp = Const( add( project_to_uv_out, mul( world_normal.xz, offset_strength ) ), 'tmp' );
-		const choice = Const( select( lessThan( backdrop_position( tmp ).z, view_point.z ), tmp, project_to_uv_out ), 'choice' );
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
-		const tmp_2 = Const( scene_color_texel.xyz, 'tmp_2' );
-		const transmittance_out = Const( transmittance( distance( wgViewFromDepth( choice, scene_depth_texel, inverseProjection ), view_point ), sigma ), 'transmittance_out' );
-		return select( greaterThanEqual( scene_depth_texel, float( 1.0 ) ), tmp_2, add( mul( tmp_2, transmittance_out ), mul( fog_color_2, sub( float( 1.0 ), transmittance_out ) ) ) );
-	}, { name: 'refraction', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'offset_strength', type: 'float' }, { name: 'sigma', type: 'vec3' }, { name: 'fog_color_2', type: 'vec3' } ] } );
-
-	// reflection_uv (defined at nodes/reflector.py:19): Where to read the mirror image for the surface point ``view_point`` (view space, m).
-	const reflection_uv = Fn( ( [ view_point, world_normal, strength ] ) => {
-		const project_to_uv_out = Const( project_to_uv( view_point ), 'project_to_uv_out' );
-		return add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal.xz, mul( strength, add( float( 0.001 ), div( float( 1.0 ), length( view_point ) ) ) ) ) );
-	}, { name: 'reflection_uv', type: 'vec2', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'strength', type: 'float' } ] } );
-
-	// planar_reflection (defined at nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
-	const planar_reflection = Fn( ( [ view_point, world_normal, strength ] ) => {
-		const reflection_texel = Const( reflection.sample( wgTextureUv( reflection_uv( view_point, world_normal, strength ) ) ), 'reflection_texel' );
-		return reflection_texel.xyz;
-	}, { name: 'planar_reflection', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'strength', type: 'float' } ] } );
-
-	// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
-	const world_to_view_direction = Fn( ( [ direction ] ) => {
-		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
-	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
-
-	// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
-	const f0_from_ior = Fn( ( [ ior_2 ] ) => {
-		const tmp = Const( div( sub( ior_2, float( 1.0 ) ), add( ior_2, float( 1.0 ) ) ), 'tmp' );
-		return mul( tmp, tmp );
-	}, { name: 'f0_from_ior', type: 'float', inputs: [ { name: 'ior_2', type: 'float' } ] } );
-
-	// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
-	const fresnel_schlick = Fn( ( [ cos_theta, f0 ] ) => {
-		return add( f0, mul( sub( float( 1.0 ), f0 ), pow( sub( float( 1.0 ), saturate( cos_theta ) ), float( 5.0 ) ) ) );
-	}, { name: 'fresnel_schlick', type: 'float', inputs: [ { name: 'cos_theta', type: 'float' }, { name: 'f0', type: 'float' } ] } );
-
 	const colorNode = Fn( () => {
-		const world_point = Const( view_to_world_point( viewPosition ), 'world_point' );
-		const world_normal = Const( wave_normal( world_point.xz, time, wave_amplitude ), 'world_normal' );
-		const refracted = Const( refraction( viewPosition, world_normal, refraction_offset, extinction, fog_color ), 'refracted' );
-		const reflected = Const( planar_reflection( viewPosition, world_normal, distortion_strength ), 'reflected' );
-		const normal = Const( world_to_view_direction( world_normal ), 'normal' );
-		const fresnel = Const( fresnel_schlick( dot( negate( normalize( viewPosition ) ), normal ), f0_from_ior( ior ) ), 'fresnel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel' );
-		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel.xyz ), float( 1.0 ) );
+		// inlined project_to_uv (defined at nodes/projection.py:9)
+		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
+		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
+		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
+		// inlined wave_normal (defined at nodes/waves.py:49)
+		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
+		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
+		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const world_normal_xz = Const( world_normal.xz, 'world_normal_xz' );
+		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_6' );
+		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_6 ), 'scene_depth_texel' );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
+		const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel_2' );
+		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
+		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
+		// inlined transmittance (defined at nodes/extinction.py:37)
+		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		// inlined reflection_uv (defined at nodes/reflector.py:19)
+		const reflection_uv_out = Const( add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ), 'reflection_uv_out' );
+		// inlined planar_reflection (defined at nodes/reflector.py:28)
+		const reflection_texel = Const( reflection.sample( wgTextureUv( reflection_uv_out ) ), 'reflection_texel' );
+		const reflected = Const( reflection_texel.xyz, 'reflected' );
+		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
+		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
+		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
+		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
+		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
+		const scene_color_texel_2 = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel_2' );
+		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();
 
 	return { colorNode, uniforms };

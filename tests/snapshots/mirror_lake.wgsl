@@ -55,75 +55,6 @@ fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
-fn view_to_world_point(view_point: vec3f) -> vec3f {
-    return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
-}
-
-// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
-fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
-    let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
-    let tmp_2: vec2f = tmp + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
-    return normalize(vec3f(-tmp_2.x, 1.0, -tmp_2.y));
-}
-
-// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
-fn project_to_uv(view_point: vec3f) -> vec2f {
-    let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
-    return tmp.xy / tmp.w * 0.5 + 0.5;
-}
-
-// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
-fn backdrop_position(uv: vec2f) -> vec3f {
-    let scene_depth_texel: f32 = wg_depth_at(scene_depth, uv);
-    return wg_view_from_depth(uv, scene_depth_texel, u.wg_inverse_projection);
-}
-
-// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
-fn transmittance(path_length: f32, sigma: vec3f) -> vec3f {
-    return exp(-sigma * path_length);
-}
-
-// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
-fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigma: vec3f, fog_color_2: vec3f) -> vec3f {
-    let project_to_uv_out: vec2f = project_to_uv(view_point);
-    let tmp: vec2f = project_to_uv_out + world_normal.xz * offset_strength;
-    let choice: vec2f = select(project_to_uv_out, tmp, backdrop_position(tmp).z < view_point.z);
-    let scene_depth_texel: f32 = wg_depth_at(scene_depth, choice);
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(choice), 0.0);
-    let tmp_2: vec3f = scene_color_texel.xyz;
-    let transmittance_out: vec3f = transmittance(distance(wg_view_from_depth(choice, scene_depth_texel, u.wg_inverse_projection), view_point), sigma);
-    return select(tmp_2 * transmittance_out + fog_color_2 * (1.0 - transmittance_out), tmp_2, scene_depth_texel >= 1.0);
-}
-
-// reflection_uv (defined at nodes/reflector.py:19): Where to read the mirror image for the surface point ``view_point`` (view space, m).
-fn reflection_uv(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec2f {
-    let project_to_uv_out: vec2f = project_to_uv(view_point);
-    return vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal.xz * (strength * (0.001 + 1.0 / length(view_point)));
-}
-
-// planar_reflection (defined at nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
-fn planar_reflection(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec3f {
-    let reflection_texel: vec4f = textureSampleLevel(reflection, reflection_sampler, wg_texture_uv(reflection_uv(view_point, world_normal, strength)), 0.0);
-    return reflection_texel.xyz;
-}
-
-// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
-fn world_to_view_direction(direction: vec3f) -> vec3f {
-    return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
-}
-
-// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
-fn f0_from_ior(ior_2: f32) -> f32 {
-    let tmp: f32 = (ior_2 - 1.0) / (ior_2 + 1.0);
-    return tmp * tmp;
-}
-
-// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
-fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
-    return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
-}
-
 // A full-screen triangle, so the module renders on its own.
 @vertex
 fn wg_vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4f {
@@ -137,12 +68,42 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
     wg_view_normal = textureLoad(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = textureLoad(wg_view_position_map, wg_texel, 0).xyz;
-    let world_point: vec3f = view_to_world_point(wg_view_position);
-    let world_normal: vec3f = wave_normal(world_point.xz, u.wg_time, u.wave_amplitude);
-    let refracted: vec3f = refraction(wg_view_position, world_normal, u.refraction_offset, u.extinction, u.fog_color);
-    let reflected: vec3f = planar_reflection(wg_view_position, world_normal, u.distortion_strength);
-    let normal: vec3f = world_to_view_direction(world_normal);
-    let fresnel: f32 = fresnel_schlick(dot(-normalize(wg_view_position), normal), f0_from_ior(u.ior));
-    let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
-    return vec4f(select(scene_color_texel.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
+    // inlined project_to_uv (defined at nodes/projection.py:9)
+    let tmp: vec4f = vec4f(wg_view_position, 1.0);
+    let tmp_2: vec4f = u.wg_projection * tmp;
+    let project_to_uv_out: vec2f = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
+    let tmp_3: vec2f = (u.wg_inverse_view * tmp).xz;
+    // inlined wave_normal (defined at nodes/waves.py:49)
+    let tmp_4: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_3) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_3) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_3) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
+    let tmp_5: vec2f = tmp_4 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
+    let world_normal: vec3f = normalize(vec3f(-tmp_5.x, 1.0, -tmp_5.y));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let world_normal_xz: vec2f = world_normal.xz;
+    let tmp_6: vec2f = project_to_uv_out + world_normal_xz * u.refraction_offset;
+    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_6);
+    let backdrop_position_out: vec3f = wg_view_from_depth(tmp_6, scene_depth_texel, u.wg_inverse_projection);
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let choice: vec2f = select(project_to_uv_out, tmp_6, backdrop_position_out.z < wg_view_position.z);
+    let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
+    let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
+    let tmp_7: vec3f = scene_color_texel.xyz;
+    // inlined transmittance (defined at nodes/extinction.py:37)
+    let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let refracted: vec3f = select(tmp_7 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_7, scene_depth_texel_2 >= 1.0);
+    // inlined reflection_uv (defined at nodes/reflector.py:19)
+    let reflection_uv_out: vec2f = vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (u.distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
+    // inlined planar_reflection (defined at nodes/reflector.py:28)
+    let reflection_texel: vec4f = textureSample(reflection, reflection_sampler, wg_texture_uv(reflection_uv_out));
+    let reflected: vec3f = reflection_texel.xyz;
+    // inlined f0_from_ior (defined at nodes/fresnel.py:15)
+    let tmp_8: f32 = (u.ior - 1.0) / (u.ior + 1.0);
+    let f0_from_ior_out: f32 = tmp_8 * tmp_8;
+    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
+    // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
+    let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
+    return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }

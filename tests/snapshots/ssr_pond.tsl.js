@@ -71,63 +71,12 @@ export function createSsrPond( {
 	const ssr_thickness = uniforms.ssr_thickness;
 	const wave_amplitude = uniforms.wave_amplitude;
 
-	// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
-	const view_to_world_point = Fn( ( [ view_point ] ) => {
-		return mul( inverseView, vec4( view_point, float( 1.0 ) ) ).xyz;
-	}, { name: 'view_to_world_point', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
-	const wave_normal = Fn( ( [ xz, time_, amplitude_scale ] ) => {
-		const tmp = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( amplitude_scale, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( amplitude_scale, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( amplitude_scale, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp' );
-		const tmp_2 = Const( add( tmp, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( amplitude_scale, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_2' );
-		return normalize( vec3( negate( tmp_2.x ), float( 1.0 ), negate( tmp_2.y ) ) );
-	}, { name: 'wave_normal', type: 'vec3', inputs: [ { name: 'xz', type: 'vec2' }, { name: 'time_', type: 'float' }, { name: 'amplitude_scale', type: 'float' } ] } );
-
-	// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
-	const project_to_uv = Fn( ( [ view_point ] ) => {
-		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
-		return add( mul( div( tmp.xy, tmp.w ), float( 0.5 ) ), float( 0.5 ) );
-	}, { name: 'project_to_uv', type: 'vec2', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
-	const backdrop_position = Fn( ( [ uv ] ) => {
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, uv ), 'scene_depth_texel' );
-		return wgViewFromDepth( uv, scene_depth_texel, inverseProjection );
-	}, { name: 'backdrop_position', type: 'vec3', inputs: [ { name: 'uv', type: 'vec2' } ] } );
-
-	// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
-	const transmittance = Fn( ( [ path_length, sigma ] ) => {
-		return exp( mul( negate( sigma ), path_length ) );
-	}, { name: 'transmittance', type: 'vec3', inputs: [ { name: 'path_length', type: 'float' }, { name: 'sigma', type: 'vec3' } ] } );
-
-	// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
-	const refraction = Fn( ( [ view_point, world_normal, offset_strength, sigma, fog_color_2 ] ) => {
-		const project_to_uv_out = Const( project_to_uv( view_point ), 'project_to_uv_out' );
-		const tmp = Const( add( project_to_uv_out, mul( world_normal.xz, offset_strength ) ), 'tmp' );
-		const choice = Const( select( lessThan( backdrop_position( tmp ).z, view_point.z ), tmp, project_to_uv_out ), 'choice' );
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
-		const tmp_2 = Const( scene_color_texel.xyz, 'tmp_2' );
-		const transmittance_out = Const( transmittance( distance( wgViewFromDepth( choice, scene_depth_texel, inverseProjection ), view_point ), sigma ), 'transmittance_out' );
-		return select( greaterThanEqual( scene_depth_texel, float( 1.0 ) ), tmp_2, add( mul( tmp_2, transmittance_out ), mul( fog_color_2, sub( float( 1.0 ), transmittance_out ) ) ) );
-	}, { name: 'refraction', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'offset_strength', type: 'float' }, { name: 'sigma', type: 'vec3' }, { name: 'fog_color_2', type: 'vec3' } ] } );
-
-	// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
-	const world_to_view_direction = Fn( ( [ direction ] ) => {
-		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
-	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
-
 	// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 	const project_to_pixel = Fn( ( [ view_point ] ) => {
 		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
 		const tmp_2 = Const( div( float( 1.0 ), tmp.w ), 'tmp_2' );
 		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
 	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
-	const ray_depth_at = Fn( ( [ fraction, start_z_over_w, end_z_over_w, start_inverse_w, end_inverse_w ] ) => {
-		return div( mix( start_z_over_w, end_z_over_w, fraction ), mix( start_inverse_w, end_inverse_w, fraction ) );
-	}, { name: 'ray_depth_at', type: 'float', inputs: [ { name: 'fraction', type: 'float' }, { name: 'start_z_over_w', type: 'float' }, { name: 'end_z_over_w', type: 'float' }, { name: 'start_inverse_w', type: 'float' }, { name: 'end_inverse_w', type: 'float' } ] } );
 
 	// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 	const screen_reflection = Fn( ( [ view_point, view_normal, surface_normal, max_distance, quality, thickness, edge_fade ] ) => {
@@ -158,15 +107,19 @@ export function createSsrPond( {
 			const tmp_6 = Const( tmp_5.x, 'tmp_6' );
 			const tmp_7 = Const( tmp_5.y, 'tmp_7' );
 			const tmp_8 = Const( and( and( and( greaterThanEqual( tmp_6, float( 0.0 ) ), lessThanEqual( tmp_6, float( 1.0 ) ) ), greaterThanEqual( tmp_7, float( 0.0 ) ) ), lessThanEqual( tmp_7, float( 1.0 ) ) ), 'tmp_8' );
-			const cross_point_next = Const( backdrop_position( tmp_5 ), 'cross_point_next' );
-			const crossed_next = Const( and( tmp_8, lessThanEqual( ray_depth_at( crossing_next, tmp_3, tmp_4, start_pixel_z, end_pixel_z ), cross_point_next.z ) ), 'crossed_next' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:52)
+			const ray_depth_at_out = Const( div( mix( tmp_3, tmp_4, crossing_next ), mix( start_pixel_z, end_pixel_z, crossing_next ) ), 'ray_depth_at_out' );
+			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_5 ), 'scene_depth_texel' );
+			const backdrop_position_out = Const( wgViewFromDepth( tmp_5, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+			const crossed_next = Const( and( tmp_8, lessThanEqual( ray_depth_at_out, backdrop_position_out.z ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
-			const miss_point_next = Const( select( crossed_next, miss_point, cross_point_next ), 'miss_point_next' );
+			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out ), 'miss_point_next' );
 			const stop = Const( or( or( crossed_next, not( tmp_8 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
-			cross_point.assign( cross_point_next );
+			cross_point.assign( backdrop_position_out );
 			crossed.assign( crossed_next );
 			If( stop, () => {
 				Break();
@@ -179,50 +132,69 @@ export function createSsrPond( {
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
 			const tmp_9 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_9' );
-			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( tmp_2, tmp_9 ) ), resolution ) ), 'backdrop_position_out' );
-			const tmp_10 = Const( lessThanEqual( ray_depth_at( tmp_9, tmp_3, tmp_4, start_pixel_z, end_pixel_z ), backdrop_position_out.z ), 'tmp_10' );
-			const miss_next = Const( select( tmp_10, miss, tmp_9 ), 'miss_next' );
-			const hit_next = Const( select( tmp_10, tmp_9, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_10, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_10, backdrop_position_out, hit_point ), 'hit_point_next' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:52)
+			const ray_depth_at_out_2 = Const( div( mix( tmp_3, tmp_4, tmp_9 ), mix( start_pixel_z, end_pixel_z, tmp_9 ) ), 'ray_depth_at_out_2' );
+			const tmp_10 = Const( div( add( start_pixel_xy, mul( tmp_2, tmp_9 ) ), resolution ), 'tmp_10' );
+			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, tmp_10 ), 'scene_depth_texel_2' );
+			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_10, scene_depth_texel_2, inverseProjection ), 'backdrop_position_out_2' );
+			const tmp_11 = Const( lessThanEqual( ray_depth_at_out_2, backdrop_position_out_2.z ), 'tmp_11' );
+			const miss_next = Const( select( tmp_11, miss, tmp_9 ), 'miss_next' );
+			const hit_next = Const( select( tmp_11, tmp_9, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_11, miss_point_2, backdrop_position_out_2 ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_11, backdrop_position_out_2, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_11 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_11' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_11 ) ), 'scene_color_texel' );
-		const tmp_12 = Const( sub( hit_point, view_point ), 'tmp_12' );
-		const distance_to_ray = Const( length( cross( tmp_12, ray_direction ) ), 'distance_to_ray' );
-		const tmp_13 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_13' );
-		const tmp_14 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_14' );
-		const tmp_15 = Const( tmp_11.x, 'tmp_15' );
-		const tmp_16 = Const( tmp_11.y, 'tmp_16' );
-		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, tmp_13 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_14, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_14 ), tmp_14 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_12, surface_normal ), mul( float( 0.5 ), tmp_13 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_15, sub( float( 1.0 ), tmp_15 ) ), min( tmp_16, sub( float( 1.0 ), tmp_16 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_12 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_12' );
+		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_12 ) ), 'scene_color_texel' );
+		const tmp_13 = Const( sub( hit_point, view_point ), 'tmp_13' );
+		const distance_to_ray = Const( length( cross( tmp_13, ray_direction ) ), 'distance_to_ray' );
+		const tmp_14 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_14' );
+		const tmp_15 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_15' );
+		const tmp_16 = Const( tmp_12.x, 'tmp_16' );
+		const tmp_17 = Const( tmp_12.y, 'tmp_17' );
+		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, tmp_14 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_15, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_15 ), tmp_15 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_13, surface_normal ), mul( float( 0.5 ), tmp_14 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_16, sub( float( 1.0 ), tmp_16 ) ), min( tmp_17, sub( float( 1.0 ), tmp_17 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
 		return vec4( scene_color_texel.xyz, confidence );
 	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
 
-	// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
-	const f0_from_ior = Fn( ( [ ior_2 ] ) => {
-		const tmp = Const( div( sub( ior_2, float( 1.0 ) ), add( ior_2, float( 1.0 ) ) ), 'tmp' );
-		return mul( tmp, tmp );
-	}, { name: 'f0_from_ior', type: 'float', inputs: [ { name: 'ior_2', type: 'float' } ] } );
-
-	// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
-	const fresnel_schlick = Fn( ( [ cos_theta, f0 ] ) => {
-		return add( f0, mul( sub( float( 1.0 ), f0 ), pow( sub( float( 1.0 ), saturate( cos_theta ) ), float( 5.0 ) ) ) );
-	}, { name: 'fresnel_schlick', type: 'float', inputs: [ { name: 'cos_theta', type: 'float' }, { name: 'f0', type: 'float' } ] } );
-
 	const colorNode = Fn( () => {
-		const world_point = Const( view_to_world_point( viewPosition ), 'world_point' );
-		const world_normal = Const( wave_normal( world_point.xz, time, wave_amplitude ), 'world_normal' );
-		const refracted = Const( refraction( viewPosition, world_normal, refraction_offset, extinction, fog_color ), 'refracted' );
-		const normal = Const( world_to_view_direction( world_normal ), 'normal' );
+		// inlined project_to_uv (defined at nodes/projection.py:9)
+		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
+		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
+		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
+		// inlined wave_normal (defined at nodes/waves.py:49)
+		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
+		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
+		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_6' );
+		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_6 ), 'scene_depth_texel' );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
+		const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel_2' );
+		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
+		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
+		// inlined transmittance (defined at nodes/extinction.py:37)
+		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
 		const ssr = Const( screen_reflection( viewPosition, normal, normalize( viewNormal ), ssr_max_distance, ssr_quality, ssr_thickness, float( 0.05 ) ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
-		const fresnel = Const( fresnel_schlick( dot( negate( normalize( viewPosition ) ), normal ), f0_from_ior( ior ) ), 'fresnel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel' );
-		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel.xyz ), float( 1.0 ) );
+		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
+		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
+		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
+		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
+		const scene_color_texel_2 = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel_2' );
+		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();
 
 	return { colorNode, uniforms };

@@ -57,62 +57,11 @@ fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
-fn view_to_world_point(view_point: vec3f) -> vec3f {
-    return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
-}
-
-// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
-fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
-    let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
-    let tmp_2: vec2f = tmp + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
-    return normalize(vec3f(-tmp_2.x, 1.0, -tmp_2.y));
-}
-
-// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
-fn project_to_uv(view_point: vec3f) -> vec2f {
-    let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
-    return tmp.xy / tmp.w * 0.5 + 0.5;
-}
-
-// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
-fn backdrop_position(uv: vec2f) -> vec3f {
-    let scene_depth_texel: f32 = wg_depth_at(scene_depth, uv);
-    return wg_view_from_depth(uv, scene_depth_texel, u.wg_inverse_projection);
-}
-
-// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
-fn transmittance(path_length: f32, sigma: vec3f) -> vec3f {
-    return exp(-sigma * path_length);
-}
-
-// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
-fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigma: vec3f, fog_color_2: vec3f) -> vec3f {
-    let project_to_uv_out: vec2f = project_to_uv(view_point);
-    let tmp: vec2f = project_to_uv_out + world_normal.xz * offset_strength;
-    let choice: vec2f = select(project_to_uv_out, tmp, backdrop_position(tmp).z < view_point.z);
-    let scene_depth_texel: f32 = wg_depth_at(scene_depth, choice);
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(choice), 0.0);
-    let tmp_2: vec3f = scene_color_texel.xyz;
-    let transmittance_out: vec3f = transmittance(distance(wg_view_from_depth(choice, scene_depth_texel, u.wg_inverse_projection), view_point), sigma);
-    return select(tmp_2 * transmittance_out + fog_color_2 * (1.0 - transmittance_out), tmp_2, scene_depth_texel >= 1.0);
-}
-
-// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
-fn world_to_view_direction(direction: vec3f) -> vec3f {
-    return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
-}
-
 // project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 fn project_to_pixel(view_point: vec3f) -> vec3f {
     let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
     let tmp_2: f32 = 1.0 / tmp.w;
     return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
-}
-
-// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
-fn ray_depth_at(fraction: f32, start_z_over_w: f32, end_z_over_w: f32, start_inverse_w: f32, end_inverse_w: f32) -> f32 {
-    return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
 // screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
@@ -144,15 +93,19 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
         let tmp_6: f32 = tmp_5.x;
         let tmp_7: f32 = tmp_5.y;
         let tmp_8: bool = tmp_6 >= 0.0 && tmp_6 <= 1.0 && tmp_7 >= 0.0 && tmp_7 <= 1.0;
-        let cross_point_next: vec3f = backdrop_position(tmp_5);
-        let crossed_next: bool = tmp_8 && ray_depth_at(crossing_next, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= cross_point_next.z;
+        // inlined ray_depth_at (defined at nodes/ssr.py:52)
+        let ray_depth_at_out: f32 = mix(tmp_3, tmp_4, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
+        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_5);
+        let backdrop_position_out: vec3f = wg_view_from_depth(tmp_5, scene_depth_texel, u.wg_inverse_projection);
+        let crossed_next: bool = tmp_8 && ray_depth_at_out <= backdrop_position_out.z;
         let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
-        let miss_point_next: vec3f = select(cross_point_next, miss_point, crossed_next);
+        let miss_point_next: vec3f = select(backdrop_position_out, miss_point, crossed_next);
         let stop: bool = crossed_next || !tmp_8 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
-        cross_point = cross_point_next;
+        cross_point = backdrop_position_out;
         crossed = crossed_next;
         if (stop) {
             break;
@@ -165,38 +118,32 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
     var hit_point: vec3f = cross_point;
     for (var i_2: i32 = 0; i_2 < 6; i_2++) {
         let tmp_9: f32 = (miss + hit) * 0.5;
-        let backdrop_position_out: vec3f = backdrop_position((start_pixel_xy + tmp_2 * tmp_9) / u.wg_resolution);
-        let tmp_10: bool = ray_depth_at(tmp_9, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= backdrop_position_out.z;
-        let miss_next: f32 = select(tmp_9, miss, tmp_10);
-        let hit_next: f32 = select(hit, tmp_9, tmp_10);
-        let miss_point_next_2: vec3f = select(backdrop_position_out, miss_point_2, tmp_10);
-        let hit_point_next: vec3f = select(hit_point, backdrop_position_out, tmp_10);
+        // inlined ray_depth_at (defined at nodes/ssr.py:52)
+        let ray_depth_at_out_2: f32 = mix(tmp_3, tmp_4, tmp_9) / mix(start_pixel_z, end_pixel_z, tmp_9);
+        let tmp_10: vec2f = (start_pixel_xy + tmp_2 * tmp_9) / u.wg_resolution;
+        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, tmp_10);
+        let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_10, scene_depth_texel_2, u.wg_inverse_projection);
+        let tmp_11: bool = ray_depth_at_out_2 <= backdrop_position_out_2.z;
+        let miss_next: f32 = select(tmp_9, miss, tmp_11);
+        let hit_next: f32 = select(hit, tmp_9, tmp_11);
+        let miss_point_next_2: vec3f = select(backdrop_position_out_2, miss_point_2, tmp_11);
+        let hit_point_next: vec3f = select(hit_point, backdrop_position_out_2, tmp_11);
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    let tmp_11: vec2f = (start_pixel_xy + tmp_2 * hit) / u.wg_resolution;
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_11), 0.0);
-    let tmp_12: vec3f = hit_point - view_point;
-    let distance_to_ray: f32 = length(cross(tmp_12, ray_direction));
-    let tmp_13: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
-    let tmp_14: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    let tmp_15: f32 = tmp_11.x;
-    let tmp_16: f32 = tmp_11.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_15, 1.0 - tmp_15), min(tmp_16, 1.0 - tmp_16))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * tmp_13 && dot(select(tmp_14, -tmp_14, dot(tmp_14, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_12, surface_normal) > 0.5 * tmp_13);
+    let tmp_12: vec2f = (start_pixel_xy + tmp_2 * hit) / u.wg_resolution;
+    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_12), 0.0);
+    let tmp_13: vec3f = hit_point - view_point;
+    let distance_to_ray: f32 = length(cross(tmp_13, ray_direction));
+    let tmp_14: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
+    let tmp_15: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    let tmp_16: f32 = tmp_12.x;
+    let tmp_17: f32 = tmp_12.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_16, 1.0 - tmp_16), min(tmp_17, 1.0 - tmp_17))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * tmp_14 && dot(select(tmp_15, -tmp_15, dot(tmp_15, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_13, surface_normal) > 0.5 * tmp_14);
     return vec4f(scene_color_texel.xyz, confidence);
-}
-
-// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
-fn f0_from_ior(ior_2: f32) -> f32 {
-    let tmp: f32 = (ior_2 - 1.0) / (ior_2 + 1.0);
-    return tmp * tmp;
-}
-
-// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
-fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
-    return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
 }
 
 // A full-screen triangle, so the module renders on its own.
@@ -212,13 +159,38 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
     wg_view_normal = textureLoad(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = textureLoad(wg_view_position_map, wg_texel, 0).xyz;
-    let world_point: vec3f = view_to_world_point(wg_view_position);
-    let world_normal: vec3f = wave_normal(world_point.xz, u.wg_time, u.wave_amplitude);
-    let refracted: vec3f = refraction(wg_view_position, world_normal, u.refraction_offset, u.extinction, u.fog_color);
-    let normal: vec3f = world_to_view_direction(world_normal);
+    // inlined project_to_uv (defined at nodes/projection.py:9)
+    let tmp: vec4f = vec4f(wg_view_position, 1.0);
+    let tmp_2: vec4f = u.wg_projection * tmp;
+    let project_to_uv_out: vec2f = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
+    let tmp_3: vec2f = (u.wg_inverse_view * tmp).xz;
+    // inlined wave_normal (defined at nodes/waves.py:49)
+    let tmp_4: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_3) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_3) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_3) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
+    let tmp_5: vec2f = tmp_4 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
+    let world_normal: vec3f = normalize(vec3f(-tmp_5.x, 1.0, -tmp_5.y));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let tmp_6: vec2f = project_to_uv_out + world_normal.xz * u.refraction_offset;
+    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_6);
+    let backdrop_position_out: vec3f = wg_view_from_depth(tmp_6, scene_depth_texel, u.wg_inverse_projection);
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let choice: vec2f = select(project_to_uv_out, tmp_6, backdrop_position_out.z < wg_view_position.z);
+    let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
+    let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
+    let tmp_7: vec3f = scene_color_texel.xyz;
+    // inlined transmittance (defined at nodes/extinction.py:37)
+    let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    let refracted: vec3f = select(tmp_7 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_7, scene_depth_texel_2 >= 1.0);
+    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
     let ssr: vec4f = screen_reflection(wg_view_position, normal, normalize(wg_view_normal), u.ssr_max_distance, u.ssr_quality, u.ssr_thickness, 0.05);
     let reflected: vec3f = mix(u.sky_color, ssr.xyz, ssr.w);
-    let fresnel: f32 = fresnel_schlick(dot(-normalize(wg_view_position), normal), f0_from_ior(u.ior));
-    let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
-    return vec4f(select(scene_color_texel.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
+    // inlined f0_from_ior (defined at nodes/fresnel.py:15)
+    let tmp_8: f32 = (u.ior - 1.0) / (u.ior + 1.0);
+    let f0_from_ior_out: f32 = tmp_8 * tmp_8;
+    // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
+    let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
+    return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }

@@ -1,4 +1,4 @@
-"""The compiler's middle: typecheck -> fold -> cse -> dce -> schedule -> name.
+"""The compiler's middle: typecheck -> inline -> cse -> fold -> cse -> dce -> schedule -> name.
 
 Each pass is one module and returns what it changed; :func:`compile_graph` runs them in order and
 records the counts in ``Program.pass_report``.
@@ -13,11 +13,12 @@ from ..program import Program
 from .cse import cse
 from .dce import dce
 from .fold import fold
+from .inline import inline
 from .name import name_program
 from .schedule import schedule
 from .typecheck import typecheck
 
-__all__ = ["compile_graph", "cse", "dce", "fold", "name_program", "optimize", "schedule", "typecheck"]
+__all__ = ["compile_graph", "cse", "dce", "fold", "inline", "name_program", "optimize", "schedule", "typecheck"]
 
 
 def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
@@ -25,6 +26,10 @@ def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
     report: dict[str, int] = {}
     graph = typecheck(graph).graph
     report["typecheck"] = 0
+    # inline first: the CSE after it merges what inlined bodies share with each other and the caller.
+    result = inline(graph)
+    graph = result.graph
+    report["inline"] = result.changes
     # cse before fold lets fold see merged constants; fold may expose new duplicates, so cse again.
     for name, run in (("cse", cse), ("fold", fold), ("cse_after_fold", cse), ("dce", dce)):
         result = run(graph)
