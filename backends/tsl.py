@@ -29,6 +29,8 @@ from watergraph.types import Type
 from .clike import ARITHMETIC, arithmetic_operand, format_float, inlined_comment
 from .glsl import _environment
 
+TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
+
 THREE_VERSION = "0.187.0"
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
@@ -197,7 +199,7 @@ class TslEmitter:
             self.use("ivec2", "vec2", "floor", "clamp", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
         self.helpers["uv"] = UV_HELPER
-        self.use("vec2", "oneMinus")
+        self.use("vec2", "add", "mul")
         sampled = f"{args[0]}.sample( wgTextureUv( {args[1]} ) )"
         if e.op == "sample_level":
             return f"{sampled}.level( {args[2]} )"
@@ -211,7 +213,11 @@ class TslEmitter:
             comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
             if comment:
                 lines.append(f"{indent}// {comment}")
-            if isinstance(stmt, Let):
+            if isinstance(stmt, Let) and stmt.value.op in TEXTURE_READS:
+                # three.js stores every texture read in a variable of its own already: a named Const
+                # would only add a copy of it, so the node is held in a plain JS constant.
+                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
+            elif isinstance(stmt, Let):
                 self.use("Const")
                 lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
                              f"'{stmt.temp.name}' );")
@@ -329,8 +335,9 @@ def _texture_role(name: str, kind: str) -> str | None:
 MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );"""
+UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
 DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
 const wgDepthAt = ( depthMap, uv ) => {

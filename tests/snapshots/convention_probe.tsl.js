@@ -7,8 +7,9 @@ import { Const, Fn, add, div, float, floor, mul, oneMinus, screenUV, textureSize
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
 
-// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 /**
  * Builds the 'convention_probe' graph. Every input defaults to the matching three.js node; pass your
@@ -26,7 +27,7 @@ export function createConventionProbe( {
 
 	const colorNode = Fn( () => {
 		const tmp = Const( vec2( textureSize( gradient ) ), 'tmp' );
-		const gradient_texel = Const( gradient.sample( wgTextureUv( div( add( floor( mul( screenUv, tmp ) ), float( 0.5 ) ), tmp ) ) ), 'gradient_texel' );
+		const gradient_texel = gradient.sample( wgTextureUv( div( add( floor( mul( screenUv, tmp ) ), float( 0.5 ) ), tmp ) ) );
 		return vec4( screenUv.x, screenUv.y, gradient_texel.x, gradient_texel.y );
 	} )();
 

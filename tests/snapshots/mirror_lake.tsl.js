@@ -20,8 +20,9 @@ const wgDepthAt = ( depthMap, uv ) => {
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );
 
-// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
@@ -80,12 +81,12 @@ export function createMirrorLake( {
 		const world_normal_xz = Const( world_normal.xz, 'world_normal_xz' );
 		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_6' );
 		// inlined backdrop_position (defined at nodes/extinction.py:30)
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_6 ), 'scene_depth_texel' );
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
 		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
 		// inlined refraction (defined at nodes/extinction.py:43)
 		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
-		const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel_2' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
+		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
+		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
 		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
 		// inlined transmittance (defined at nodes/extinction.py:37)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
@@ -94,7 +95,7 @@ export function createMirrorLake( {
 		// inlined reflection_uv (defined at nodes/reflector.py:19)
 		const reflection_uv_out = Const( add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ), 'reflection_uv_out' );
 		// inlined planar_reflection (defined at nodes/reflector.py:28)
-		const reflection_texel = Const( reflection.sample( wgTextureUv( reflection_uv_out ) ), 'reflection_texel' );
+		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
 		const reflected = Const( reflection_texel.xyz, 'reflected' );
 		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
 		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
@@ -103,7 +104,7 @@ export function createMirrorLake( {
 		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
 		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
-		const scene_color_texel_2 = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel_2' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();
 

@@ -20,8 +20,9 @@ const wgDepthAt = ( depthMap, uv ) => {
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );
 
-// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
@@ -110,7 +111,7 @@ export function createSsrPond( {
 			// inlined ray_depth_at (defined at nodes/ssr.py:52)
 			const ray_depth_at_out = Const( div( mix( tmp_3, tmp_4, crossing_next ), mix( start_pixel_z, end_pixel_z, crossing_next ) ), 'ray_depth_at_out' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_5 ), 'scene_depth_texel' );
+			const scene_depth_texel = wgDepthAt( sceneDepth, tmp_5 );
 			const backdrop_position_out = Const( wgViewFromDepth( tmp_5, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
 			const crossed_next = Const( and( tmp_8, lessThanEqual( ray_depth_at_out, backdrop_position_out.z ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
@@ -136,7 +137,7 @@ export function createSsrPond( {
 			const ray_depth_at_out_2 = Const( div( mix( tmp_3, tmp_4, tmp_9 ), mix( start_pixel_z, end_pixel_z, tmp_9 ) ), 'ray_depth_at_out_2' );
 			const tmp_10 = Const( div( add( start_pixel_xy, mul( tmp_2, tmp_9 ) ), resolution ), 'tmp_10' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, tmp_10 ), 'scene_depth_texel_2' );
+			const scene_depth_texel_2 = wgDepthAt( sceneDepth, tmp_10 );
 			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_10, scene_depth_texel_2, inverseProjection ), 'backdrop_position_out_2' );
 			const tmp_11 = Const( lessThanEqual( ray_depth_at_out_2, backdrop_position_out_2.z ), 'tmp_11' );
 			const miss_next = Const( select( tmp_11, miss, tmp_9 ), 'miss_next' );
@@ -149,7 +150,7 @@ export function createSsrPond( {
 			hit_point.assign( hit_point_next );
 		} );
 		const tmp_12 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_12' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_12 ) ), 'scene_color_texel' );
+		const scene_color_texel = sceneColor.sample( wgTextureUv( tmp_12 ) );
 		const tmp_13 = Const( sub( hit_point, view_point ), 'tmp_13' );
 		const distance_to_ray = Const( length( cross( tmp_13, ray_direction ) ), 'distance_to_ray' );
 		const tmp_14 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_14' );
@@ -173,12 +174,12 @@ export function createSsrPond( {
 		// inlined refraction (defined at nodes/extinction.py:43)
 		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_6' );
 		// inlined backdrop_position (defined at nodes/extinction.py:30)
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, tmp_6 ), 'scene_depth_texel' );
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
 		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
 		// inlined refraction (defined at nodes/extinction.py:43)
 		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
-		const scene_depth_texel_2 = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel_2' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
+		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
+		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
 		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
 		// inlined transmittance (defined at nodes/extinction.py:37)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
@@ -193,7 +194,7 @@ export function createSsrPond( {
 		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
 		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
-		const scene_color_texel_2 = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel_2' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();
 
