@@ -55,27 +55,31 @@ def random_graph(size: int, seed: int, recipe: list[tuple[int, int, int]] | None
     return wg.trace_graph(body, name=f"random_{size}")
 
 
-def measure(size: int, seed: int) -> tuple[float, float, float, int]:
-    """Median trace time, median time through all passes, GLSL emission time, peak pass memory."""
+def _timed(run: object) -> tuple[object, float, float]:
+    """``run()``'s result, wall seconds and this process's CPU seconds (the latter is what the
+    compiler costs; on a shared machine the wall clock also counts other processes' turns)."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = run()  # type: ignore[operator]
+    return result, time.perf_counter() - wall, time.process_time() - cpu
+
+
+def measure(size: int, seed: int) -> dict[str, float]:
+    """Medians of trace and passes times (wall and CPU), GLSL emission time, peak pass memory."""
     recipe = random_recipe(size, seed)
-    traces = []
-    for _ in range(RUNS):
-        start = time.perf_counter()
-        graph = random_graph(size, seed, recipe)
-        traces.append(time.perf_counter() - start)
-    passes = []
-    for _ in range(RUNS):
-        start = time.perf_counter()
-        program = wg.compile_graph(graph)
-        passes.append(time.perf_counter() - start)
+    traces = [_timed(lambda: random_graph(size, seed, recipe)) for _ in range(RUNS)]
+    graph = traces[-1][0]
+    passes = [_timed(lambda: wg.compile_graph(graph)) for _ in range(RUNS)]
+    program = passes[-1][0]
     tracemalloc.start()  # a further, traced run for memory (tracing slows Python down, so not timed)
     wg.compile_graph(graph)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    start = time.perf_counter()
-    emit_all(program, ["glsl"])
-    emitted = time.perf_counter() - start
-    return statistics.median(traces), statistics.median(passes), emitted, peak
+    _, emitted, _ = _timed(lambda: emit_all(program, ["glsl"]))
+    return {
+        "trace": statistics.median(t[1] for t in traces), "trace_cpu": statistics.median(t[2] for t in traces),
+        "passes": statistics.median(p[1] for p in passes), "passes_cpu": statistics.median(p[2] for p in passes),
+        "glsl": emitted, "peak": peak,
+    }
 
 
 def main() -> None:
@@ -83,21 +87,22 @@ def main() -> None:
     parser.add_argument("--sizes", default="1000,10000,100000")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
-    results: dict[int, float] = {}
-    traced_at: dict[int, float] = {}
-    print(f"median of {RUNS} runs in one process")
-    print(f"{'nodes':>8} {'trace s':>9} {'passes s':>9} {'glsl s':>8} {'peak MiB':>9}")
+    results: dict[int, dict[str, float]] = {}
+    print(f"median of {RUNS} runs in one process; wall clock and (cpu) this process's CPU time")
+    print(f"{'nodes':>8} {'trace s':>9} {'(cpu)':>7} {'passes s':>9} {'(cpu)':>7} {'glsl s':>8} {'peak MiB':>9}")
     for size in (int(s) for s in args.sizes.split(",")):
-        traced, compiled, emitted, peak = measure(size, args.seed)
-        results[size] = compiled
-        traced_at[size] = traced
-        print(f"{size:>8} {traced:>9.3f} {compiled:>9.3f} {emitted:>8.3f} {peak / 2**20:>9.1f}")
+        r = results[size] = measure(size, args.seed)
+        print(f"{size:>8} {r['trace']:>9.3f} {r['trace_cpu']:>7.3f} {r['passes']:>9.3f} {r['passes_cpu']:>7.3f} "
+              f"{r['glsl']:>8.3f} {r['peak'] / 2**20:>9.1f}")
     if 10000 in results and 100000 in results:
-        print(f"passes time(100k) / time(10k) = {results[100000] / results[10000]:.1f} (target <= 11)")
-    if 100000 in traced_at:
-        print(f"100k nodes traced: {traced_at[100000]:.3f} s (target < 1 s)")
+        big, small = results[100000], results[10000]
+        print(f"passes time(100k) / time(10k) = {big['passes'] / small['passes']:.1f} wall, "
+              f"{big['passes_cpu'] / small['passes_cpu']:.1f} cpu (target <= 11)")
+    if 100000 in results:
+        print(f"100k nodes traced: {results[100000]['trace']:.3f} s wall, {results[100000]['trace_cpu']:.3f} s cpu "
+              "(target < 1 s)")
     if 10000 in results:
-        print(f"10k nodes through all passes: {results[10000]:.3f} s (target < 1 s)")
+        print(f"10k nodes through all passes: {results[10000]['passes']:.3f} s (target < 1 s)")
 
 
 if __name__ == "__main__":

@@ -113,7 +113,7 @@ class InlinedLocation(SourceLocation):
 class Node:
     """One operation in the graph. ``attrs`` holds the op's compile-time parameters (hashable)."""
 
-    __slots__ = ("args", "attrs", "label", "loc", "op", "type")
+    __slots__ = ("_visit", "args", "attrs", "label", "loc", "op", "type")
 
     def __init__(
         self,
@@ -130,6 +130,7 @@ class Node:
         self.type = type
         self.label = label
         self.loc = loc
+        self._visit = 0
 
     def __repr__(self) -> str:
         label = f" '{self.label}'" if self.label else ""
@@ -213,6 +214,9 @@ def operands(node: Node) -> tuple[Node, ...]:
     return node.args
 
 
+_walks = [0]
+
+
 def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None = None) -> list[Node]:
     """Iterative post-order DFS (no recursion limit), operands in argument order.
 
@@ -220,28 +224,33 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
     a cycle found here is a compiler bug unless ``on_cycle`` handles it.
     """
     order: list[Node] = []
-    state: dict[int, int] = {}  # 1 = on stack, 2 = done
+    # Marks live on the nodes (this walk's number: on the stack; its negation: done) rather than in
+    # a dict keyed by id: the node is read anyway, and on 100k-node graphs the dict's scattered
+    # lookups were the walk's main cost (it grew ~28x from 10k to 100k nodes, not 10x).
+    _walks[0] += 1
+    walk = _walks[0]
+    done = -walk
     for root in roots:
-        if state.get(id(root)) == 2:
+        if root._visit == done:
             continue
         stack: list[tuple[Node, Iterator[Node]]] = [(root, iter(operands(root)))]
-        state[id(root)] = 1
+        root._visit = walk
         while stack:
             node, children = stack[-1]
             for child in children:
-                mark = state.get(id(child))
-                if mark is None:
-                    state[id(child)] = 1
+                mark = child._visit
+                if mark != walk and mark != done:
+                    child._visit = walk
                     stack.append((child, iter(operands(child))))
                     break
-                if mark == 1:
+                if mark == walk:
                     cycle = [entry[0] for entry in stack[next(i for i, e in enumerate(stack) if e[0] is child) :]]
                     if on_cycle is not None:
                         on_cycle(cycle)
                     raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
             else:
                 stack.pop()
-                state[id(node)] = 2
+                node._visit = done
                 order.append(node)
     return order
 

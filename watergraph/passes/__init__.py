@@ -32,6 +32,9 @@ def optimize(graph: Graph) -> tuple[Graph, dict[str, int]]:
     report["inline"] = result.changes
     # cse before fold lets fold see merged constants; fold may expose new duplicates, so cse again.
     for name, run in (("cse", cse), ("fold", fold), ("cse_after_fold", cse), ("dce", dce)):
+        if name == "cse_after_fold" and report["fold"] == 0:
+            report[name] = 0  # fold replaced nothing, so the graph is cse's own output: nothing to merge
+            continue
         result = run(graph)
         graph = result.graph
         report[name] = result.changes
