@@ -12,7 +12,8 @@ alternate between the two waters, one each per round (each followed by a 1-pixel
 GPU's work is inside the time); the frame-time ratio is the median over rounds of the ratio of a
 round's two frames, which a neighbour's load on a shared machine affects alike.
 
-Targets (issue 15): size <= 1.1x and frame time <= 1.0x. ``--out`` also writes each
+Targets (issue 15): size <= 1.1x and frame time <= 1.0x. The shader three.js builds from the
+``mirror_lake`` example on the same plane (and from any ``--extra`` module) is measured too. ``--out`` also writes each
 backend's generated shaders and a screenshot of each water. Figures are printed, never asserted.
 """
 
@@ -32,6 +33,9 @@ from PIL import Image
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "examples"))
+
+import mirror_lake  # noqa: E402
 
 import watergraph as wg  # noqa: E402
 from tests.watermesh_like import watermesh_like  # noqa: E402
@@ -43,12 +47,17 @@ PAGE = Path(__file__).resolve().parent / "watermesh"
 BACKENDS = ("webgpu", "webgl2")
 
 
-def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False) -> None:
+def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
+            extra_files: list[Path] | None = None) -> None:
     from playwright.sync_api import sync_playwright
 
     module = emit_tsl(wg.compile_graph(watermesh_like))
     with tempfile.TemporaryDirectory(prefix="wg-watermesh-") as scratch:
         (Path(scratch) / "watermesh_like.tsl.js").write_text(module)
+        extras = {"mirror_lake": emit_tsl(wg.compile_graph(mirror_lake.mirror_lake))}
+        extras.update({path.name: path.read_text() for path in extra_files or []})
+        for index, text in enumerate(extras.values()):
+            (Path(scratch) / f"extra_{index}.tsl.js").write_text(text)
         three = node_root() / "node_modules" / "three"
         handler = type("Handler", (_Handler,), {"roots": {"/three": three, "/bench": PAGE, "/gen": Path(scratch)}})
         server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
@@ -67,7 +76,8 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
                 try:
                     result = page.evaluate("(job) => window.wgCompare(job)", {
                         "backend": backend, "module": f"{origin}/gen/watermesh_like.tsl.js",
-                        "rounds": rounds, "flat": flat})
+                        "rounds": rounds, "flat": flat,
+                        "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}})
                 except Exception as error:
                     print(f"{backend}: failed: {str(error).splitlines()[0]} {errors[-3:]}")
                     page.close()
@@ -95,6 +105,9 @@ def report(result: dict, out: Path | None, page: object) -> None:
           f"{vertex[ours] / vertex[mesh]:.2f}x")
     print(f"  frame time over {len(times[mesh])} rounds: median WaterMesh {median[mesh]:.1f} ms, watergraph "
           f"{median[ours]:.1f} ms; median ratio within a round {paired:.2f}x (target <= 1.0x)")
+    for name in shaders.keys() - {mesh, ours}:
+        ratio = fragment[name] / fragment[mesh]
+        print(f"  fragment shader of {name}: {fragment[name]} chars, {ratio:.2f}x WaterMesh's")
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         suffix = "wgsl" if result["backend"] == "webgpu" else "glsl"
@@ -117,12 +130,14 @@ def main() -> None:
     parser.add_argument("--backend", choices=[*BACKENDS, "both"], default="both")
     parser.add_argument("--rounds", type=int, default=40)
     parser.add_argument("--out", type=Path, default=None, help="write shaders and screenshots here")
+    parser.add_argument("--extra", type=Path, action="append", default=[],
+                        help="another emitted TSL module (e.g. an older mirror_lake.tsl.js): its shader size too")
     parser.add_argument("--flat", action="store_true",
                         help="a flat normal map: no distortion, so the two images must agree (a check)")
     args = parser.parse_args()
     if not Path(CHROMIUM).exists():
         raise SystemExit(f"Chromium is not installed ({CHROMIUM})")
-    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat)
+    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra)
 
 
 if __name__ == "__main__":

@@ -100,7 +100,7 @@ async function measure( renderer, scene, camera, target, waters, rounds ) {
 
 }
 
-window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5, flat = false } ) => {
+window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5, flat = false, extras = {} } ) => {
 
 	const canvas = document.getElementById( 'view' );
 	const renderer = new THREE.WebGPURenderer( { canvas, antialias: false, forceWebGL: backend === 'webgl2' } );
@@ -139,6 +139,25 @@ window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5
 		for ( const other of Object.values( waters ) ) other.visible = other === mesh;
 		const { fragmentShader, vertexShader } = await renderer.debug.getShaderAsync( scene, camera, mesh );
 		shaders[ name ] = { fragment: fragmentShader, vertex: vertexShader };
+
+	}
+
+	// Other emitted modules (the examples), on the same plane: their generated shader sizes only.
+	for ( const [ name, url ] of Object.entries( extras ) ) {
+
+		const factory = Object.values( await import( url ) ).find( ( v ) => typeof v === 'function' );
+		const extraMirror = reflector( { resolutionScale } );
+		const extraMaterial = new THREE.NodeMaterial();
+		extraMaterial.colorNode = factory( { reflection: extraMirror } ).colorNode;
+		extraMaterial.transparent = true;
+		const mesh = new THREE.Mesh( new THREE.PlaneGeometry( 80, 80 ), extraMaterial );
+		mesh.rotation.x = - Math.PI / 2;
+		mesh.add( extraMirror.target );
+		scene.add( mesh );
+		for ( const other of Object.values( waters ) ) other.visible = false;
+		const { fragmentShader, vertexShader } = await renderer.debug.getShaderAsync( scene, camera, mesh );
+		shaders[ name ] = { fragment: fragmentShader, vertex: vertexShader };
+		scene.remove( mesh );
 
 	}
 
