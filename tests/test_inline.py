@@ -161,6 +161,8 @@ def test_inlined_examples_compute_the_same_image_bit_for_bit(graph):
     before = compile_without_inlining(graph)
     after = wg.compile_graph(graph)
     assert len(after.functions) < len(before.functions)
+    switched_off = wg.compile_graph(graph, disable=frozenset({"inline"}))
+    assert [f.label for f in switched_off.functions] == [f.label for f in before.functions]
     inputs = scene_inputs(after, size)
     assert np.array_equal(evaluate_program(before, inputs, size), evaluate_program(after, inputs, size),
                           equal_nan=True)
