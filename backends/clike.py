@@ -231,7 +231,8 @@ class CLikeEmitter:
         symbol, precedence = BINARY_OPERATORS[e.op]
         left, right = e.args
         if e.op in ARITHMETIC:
-            left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+            left = arithmetic_operand(left, right)
+            right = arithmetic_operand(right, left)  # against the printed left: one side stays a vector
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
 
     def print_neg(self, e: Expr) -> tuple[str, int]:

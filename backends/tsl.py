@@ -159,7 +159,8 @@ class TslEmitter:
             return camel_case(e.attrs[0])
         if op in ARITHMETIC:
             left, right = e.args
-            args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]
+            left = arithmetic_operand(left, right)
+            args = [self.expr(left), self.expr(arithmetic_operand(right, left))]  # one side stays a vector
         else:
             args = [self.expr(a) for a in e.args]
         if op == "call":

@@ -10,6 +10,7 @@ import pytest
 import watergraph as wg
 from watergraph.backends.glsl import emit_glsl
 from watergraph.backends.numpy_reference import evaluate_program
+from watergraph.backends.registry import emit_all
 from watergraph.harness.fixtures import scene_inputs
 from watergraph.ir import InlinedLocation, nodes_and_functions
 from watergraph.passes import cse, dce, fold, inline, name_program, schedule, typecheck
@@ -166,3 +167,23 @@ def test_inlined_examples_compute_the_same_image_bit_for_bit(graph):
     inputs = scene_inputs(after, size)
     assert np.array_equal(evaluate_program(before, inputs, size), evaluate_program(after, inputs, size),
                           equal_nan=True)
+
+
+def test_constant_arguments_inlined_with_fold_off_still_print_a_vector_sum():
+    """Inlining can put two constant splats side by side (found by the fuzzer with cse and fold
+    off): ``vec2(-2) + vec2(-2)`` may print one side as a scalar, never both."""
+
+    @wg.function
+    def twice(v: wg.vec2) -> wg.vec2:
+        return v + v
+
+    @wg.graph
+    def doubled() -> wg.Value:
+        return wg.vec4(twice(wg.vec2(-2.0, -2.0)) * 0.1 + 0.5, 0.0, 1.0)
+
+    program = wg.compile_graph(doubled, disable=frozenset({"cse", "fold"}))
+    assert program.functions == []
+    texts = emit_all(program, ["glsl", "wgsl", "tsl"])
+    assert "-2.0 + vec2(-2.0)" in texts["glsl"]
+    assert "-2.0 + vec2f(-2.0)" in texts["wgsl"]
+    assert "add( float( -2.0 ), vec2( -2.0 ) )" in texts["tsl"]
