@@ -290,6 +290,8 @@ class CLikeEmitter:
         for state, init in zip(stmt.states, stmt.inits, strict=True):
             lines.append(Line(indent, self.var_statement(state.name, state.type, self.expr(init))))
         lines.append(Line(indent, self.loop_header(stmt.index.name, stmt.count)))
+        if not self.in_function:
+            self.entry_loop_seen = True  # a loop's early exit: what follows may not be uniform control flow
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, indent + 1))
         for state, update in zip(stmt.states, stmt.updates, strict=True):

@@ -7,8 +7,9 @@ What differs from GLSL, all decided here (see :data:`CONVENTIONS`):
 * clip-space depth in [0, 1]: ``view_from_depth`` uses the depth as NDC z directly;
 * no implicit conversions; ``select(if_false, if_true, cond)``; ``%`` truncates, so GLSL ``mod`` is a
   helper ``x - y * floor(x / y)``; ``atan2(y, x)``;
-* ``textureSample`` needs uniform control flow: it is used only at the top level of the entry point;
-  inside loops and functions colour reads use ``textureSampleLevel(..., 0.0)``.
+* ``textureSample`` needs uniform control flow: it is used only at the top level of the entry point
+  before any loop (a loop may exit early per pixel); inside and after loops and in functions colour
+  reads use ``textureSampleLevel(..., 0.0)``.
 
 Bindings (group 0): binding 0 is the uniform struct (layout in :func:`uniform_layout`), then each
 texture in name order (a colour texture takes two bindings: the texture, then its sampler), then
@@ -190,7 +191,7 @@ class WgslEmitter(CLikeEmitter):
         flipped = f"wg_texture_uv({uv})"
         if e.op == "sample_level":
             return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, {self.expr(e.args[2])})", PRIMARY
-        if self.loop_depth == 0 and not self.in_function:
+        if self.loop_depth == 0 and not self.in_function and not getattr(self, "entry_loop_seen", False):
             return f"textureSample({texture}, {texture}_sampler, {flipped})", PRIMARY
         return f"textureSampleLevel({texture}, {texture}_sampler, {flipped}, 0.0)", PRIMARY
 

@@ -149,7 +149,24 @@ def test_every_emitted_file_names_its_origin():
 
 
 def test_wgsl_samples_with_explicit_level_inside_loops_and_functions():
+    # ssr_pond's march is inlined into the entry point (one call site): implicit derivatives only
+    # before its loop, whose early exit leaves what follows in non-uniform control flow.
     text = emit_all(wg.compile_graph(ssr_pond.ssr_pond), ["wgsl"])["wgsl"]
-    body_of_ssr = text[text.index("fn screen_reflection"):text.index("@vertex")]
-    assert "textureSample(" not in body_of_ssr
-    assert "textureSampleLevel(" in body_of_ssr
+    entry = text[text.index("fn wg_fragment"):]
+    first_loop = entry.index("for (")
+    assert "textureSample(" in entry[:first_loop]
+    assert "textureSample(" not in entry[first_loop:] and "textureSampleLevel(" in entry[first_loop:]
+
+    tiles = wg.texture("tiles", "color")
+
+    @wg.function
+    def blurred(uv: wg.vec2) -> wg.vec4:  # a loop and two call sites: it stays a function
+        return wg.loop(3, [wg.vec4(0.0)], lambda i, s: [s + tiles.sample(uv + wg.to_float(i) * 0.01)])[0]
+
+    @wg.graph
+    def twice() -> wg.Value:
+        return blurred(wg.screen_uv()) + blurred(wg.screen_uv() * 0.5)
+
+    text = emit_all(wg.compile_graph(twice), ["wgsl"])["wgsl"]
+    body = text[text.index("fn blurred"):text.index("@vertex")]
+    assert "textureSample(" not in body and "textureSampleLevel(" in body

@@ -133,7 +133,8 @@ def test_function_parameters_label_their_nodes_and_function_is_emitted_once():
     def brighten(color: wg.vec3, amount: wg.float) -> wg.vec3:
         # more operations than the inliner's MAX_INLINE_COST, so it stays a function
         lifted = wg.sqrt(color * amount + 0.01) * wg.clamp(amount, 0.0, 2.0)
-        return wg.mix(color, lifted, wg.smoothstep(0.0, 1.0, amount)) + wg.fract(lifted) * 0.1 - 0.05
+        ripple = wg.fract(lifted) * 0.1 - wg.abs(wg.sin(lifted * 7.0)) * 0.05
+        return wg.mix(color, lifted, wg.smoothstep(0.0, 1.0, amount)) + ripple
 
     def body():
         c = wg.vec3(wg.screen_uv(), 0.4)

@@ -54,15 +54,16 @@ def tiny(x: wg.float) -> wg.float:
 
 @wg.function
 def chunky(x: wg.float) -> wg.float:
-    """Eleven operations (5 for ``a``, 2 for ``fract(a * a)``, 3 for the root term, the difference):
-    more than MAX_INLINE_COST, so it is inlined only where it has one call site."""
+    """Fifteen operations (5 for ``a``, 2 for ``fract(a * a)``, 3 for the root term, 3 for the
+    exponential one, the difference and the sum): more than MAX_INLINE_COST, so it is inlined only
+    at a single call site."""
     a = wg.sin(x) * 0.5 + wg.cos(x * 3.0)
-    return wg.fract(a * a) - wg.sqrt(wg.abs(a)) * 0.25
+    return wg.fract(a * a) - wg.sqrt(wg.abs(a)) * 0.25 + wg.exp2(-a) * 0.125
 
 
 @wg.function
 def looping(x: wg.float) -> wg.float:
-    """Small, but its body holds a loop: never inlined."""
+    """Small, but its body holds a loop: inlined only where it has a single call site."""
     return wg.loop(3, [x], lambda i, s: [s * 0.5])[0]
 
 
@@ -72,15 +73,16 @@ def test_cost_counts_operations_and_not_leaves():
         return wg.vec4(tiny(wg.screen_uv().x), chunky(wg.screen_uv().y), 0.0, 1.0)
 
     costs = {f.name: body_cost(f) for f in both.functions()}
-    assert costs == {"tiny": 3, "chunky": 11}
-    assert MAX_INLINE_COST < 11
+    assert costs == {"tiny": 3, "chunky": 15}
+    assert MAX_INLINE_COST < 15
 
 
 @pytest.mark.parametrize(("cost", "sites", "loop", "expected"), [
     (MAX_INLINE_COST, 4, False, True),       # small: everywhere
     (MAX_INLINE_COST + 1, 2, False, False),  # big and shared: stays a function
     (500, 1, False, True),                   # one call site: inlining adds no code
-    (1, 1, True, False),                     # a loop: never
+    (500, 1, True, True),                    # ... even with a loop: its one copy stays unique
+    (1, 2, True, False),                     # a loop called twice: never copied
 ])
 def test_the_cost_rule(cost, sites, loop, expected):
     assert should_inline(cost, sites, loop) is expected
@@ -90,17 +92,17 @@ def test_small_and_single_call_functions_are_inlined_big_shared_and_looping_ones
     @wg.graph
     def mixed() -> wg.Value:
         uv = wg.screen_uv()
-        return wg.vec4(tiny(uv.x) + tiny(uv.y), chunky(uv.x) + chunky(uv.y), looping(uv.x), 1.0)
+        return wg.vec4(tiny(uv.x) + tiny(uv.y), chunky(uv.x) + chunky(uv.y), looping(uv.x) + looping(uv.y), 1.0)
 
     assert {f.name: n for f, n in ((f, call_sites(mixed)[id(f)]) for f in mixed.functions())} == {
-        "tiny": 2, "chunky": 2, "looping": 1}
+        "tiny": 2, "chunky": 2, "looping": 2}
     program = wg.compile_graph(mixed)
     assert sorted(f.label for f in program.functions) == ["chunky", "looping"]
     assert program.pass_report["inline"] == 2
 
     @wg.graph
     def once() -> wg.Value:
-        return wg.vec4(chunky(wg.screen_uv().x), 0.0, 0.0, 1.0)
+        return wg.vec4(chunky(wg.screen_uv().x), looping(wg.screen_uv().y), 0.0, 1.0)
 
     assert wg.compile_graph(once).functions == []
 

@@ -216,7 +216,8 @@ def cmd_transpile(args: argparse.Namespace) -> int:
     from .passes import compile_graph
 
     graph = transpile_graph(args.file)
-    text = TARGETS[args.target].emit(compile_graph(graph))
+    # The point is the functions themselves, so the inliner must not fold them into the caller.
+    text = TARGETS[args.target].emit(compile_graph(graph, disable=frozenset({"inline"})))
     if args.out:
         write_text_atomically(args.out, text)
         print(f"wrote {args.out}")

@@ -48,55 +48,88 @@ vec3 wg_view_from_depth(vec2 uv, float depth, mat4 inverse_projection) {
     return view.xyz / view.w;
 }
 
-// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
-vec3 project_to_pixel(vec3 view_point) {
-    vec4 tmp = wg_projection * vec4(view_point, 1.0);
-    float tmp_2 = 1.0 / tmp.w;
-    return vec3((tmp.xy * tmp_2 * 0.5 + 0.5) * wg_resolution, tmp_2);
-}
-
-// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, float max_distance, float quality, float thickness, float edge_fade) {
-    vec3 start_pixel = project_to_pixel(view_point);
+void main() {
+    ivec2 wg_texel = ivec2(gl_FragCoord.xy);
+    wg_screen_uv = gl_FragCoord.xy / wg_resolution;
+    wg_view_normal = texelFetch(wg_view_normal_map, wg_texel, 0).xyz;
+    wg_view_position = texelFetch(wg_view_position_map, wg_texel, 0).xyz;
+    // inlined project_to_uv (defined at nodes/projection.py:9)
+    vec4 tmp = vec4(wg_view_position, 1.0);
+    vec4 tmp_2 = wg_projection * tmp;
+    vec2 tmp_3 = tmp_2.xy;
+    float tmp_4 = tmp_2.w;
+    vec2 project_to_uv_out = tmp_3 / tmp_4 * 0.5 + 0.5;
+    vec2 tmp_5 = (wg_inverse_view * tmp).xz;
+    // inlined wave_normal (defined at nodes/waves.py:49)
+    vec2 tmp_6 = vec2(0.9393727, 0.3428978) * (wave_amplitude * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), tmp_5) - 4.459063 * wg_time, 6.2831855))) + vec2(0.62161, -0.7833269) * (wave_amplitude * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), tmp_5) - 6.021435 * wg_time + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (wave_amplitude * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), tmp_5) - 8.141098 * wg_time + 2.6, 6.2831855)));
+    vec2 tmp_7 = tmp_6 + vec2(-0.8568888, -0.5155014) * (wave_amplitude * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), tmp_5) - 10.3988905 * wg_time + 4.1, 6.2831855)));
+    vec3 world_normal = normalize(vec3(-tmp_7.x, 1.0, -tmp_7.y));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    vec2 tmp_8 = project_to_uv_out + world_normal.xz * refraction_offset;
+    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    float scene_depth_texel = wg_depth_at(scene_depth, tmp_8);
+    vec3 backdrop_position_out = wg_view_from_depth(tmp_8, scene_depth_texel, wg_inverse_projection);
+    // inlined refraction (defined at nodes/extinction.py:43)
+    float view_position_z = wg_view_position.z;
+    vec2 choice = backdrop_position_out.z < view_position_z ? tmp_8 : project_to_uv_out;
+    float scene_depth_texel_2 = wg_depth_at(scene_depth, choice);
+    vec4 scene_color_texel = texture(scene_color, choice);
+    vec3 tmp_9 = scene_color_texel.xyz;
+    // inlined transmittance (defined at nodes/extinction.py:37)
+    vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
+    // inlined refraction (defined at nodes/extinction.py:43)
+    vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_9 : tmp_9 * transmittance_out + fog_color * (1.0 - transmittance_out);
+    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    float tmp_10 = 1.0 / tmp_4;
+    vec3 start_pixel = vec3((tmp_3 * tmp_10 * 0.5 + 0.5) * wg_resolution, tmp_10);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
     vec2 start_pixel_xy = start_pixel.xy;
-    vec3 ray_direction = normalize(reflect(normalize(view_point), view_normal));
+    vec3 dir = normalize(wg_view_position);
+    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    vec3 ray_direction = normalize(reflect(dir, normal));
     float ray_direction_z = ray_direction.z;
-    float view_point_z = view_point.z;
-    float ray_length = ray_direction_z > 0.0 ? min(max_distance, (-wg_camera_near * 1.01 - view_point_z) / ray_direction_z) : max_distance;
-    vec3 tmp = view_point + ray_direction * ray_length;
-    vec3 end_pixel = project_to_pixel(tmp);
-    vec2 tmp_2 = end_pixel.xy - start_pixel_xy;
-    float pixel_length = max(max(abs(tmp_2.x), abs(tmp_2.y)), 1.0);
-    float step_fraction = max(pixel_length / (64.0 * clamp(quality, 0.05, 1.0)), 1.0) / pixel_length;
+    float ray_length = ray_direction_z > 0.0 ? min(ssr_max_distance, (-wg_camera_near * 1.01 - view_position_z) / ray_direction_z) : ssr_max_distance;
+    vec3 tmp_11 = wg_view_position + ray_direction * ray_length;
+    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    vec4 tmp_12 = wg_projection * vec4(tmp_11, 1.0);
+    float tmp_13 = 1.0 / tmp_12.w;
+    vec3 end_pixel = vec3((tmp_12.xy * tmp_13 * 0.5 + 0.5) * wg_resolution, tmp_13);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    vec2 tmp_14 = end_pixel.xy - start_pixel_xy;
+    float pixel_length = max(max(abs(tmp_14.x), abs(tmp_14.y)), 1.0);
+    float step_fraction = max(pixel_length / (64.0 * clamp(ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
     float start_pixel_z = start_pixel.z;
-    float tmp_3 = view_point_z * start_pixel_z;
+    float tmp_15 = view_position_z * start_pixel_z;
     float end_pixel_z = end_pixel.z;
-    float tmp_4 = tmp.z * end_pixel_z;
+    float tmp_16 = tmp_11.z * end_pixel_z;
     // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
-    vec3 miss_point = view_point;
-    vec3 cross_point = view_point;
+    vec3 miss_point = wg_view_position;
+    vec3 cross_point = wg_view_position;
     bool crossed = false;
     for (int i = 0; i < 64; ++i) {
         float crossing_next = min(float(i + 1) * step_fraction, 1.0);
-        vec2 tmp_5 = (start_pixel_xy + tmp_2 * crossing_next) / wg_resolution;
-        float tmp_6 = tmp_5.x;
-        float tmp_7 = tmp_5.y;
-        bool tmp_8 = tmp_6 >= 0.0 && tmp_6 <= 1.0 && tmp_7 >= 0.0 && tmp_7 <= 1.0;
+        vec2 tmp_17 = (start_pixel_xy + tmp_14 * crossing_next) / wg_resolution;
+        float tmp_18 = tmp_17.x;
+        float tmp_19 = tmp_17.y;
+        bool tmp_20 = tmp_18 >= 0.0 && tmp_18 <= 1.0 && tmp_19 >= 0.0 && tmp_19 <= 1.0;
         // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        float ray_depth_at_out = mix(tmp_3, tmp_4, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
+        float ray_depth_at_out = mix(tmp_15, tmp_16, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        float scene_depth_texel = wg_depth_at(scene_depth, tmp_5);
-        vec3 backdrop_position_out = wg_view_from_depth(tmp_5, scene_depth_texel, wg_inverse_projection);
-        bool crossed_next = tmp_8 && ray_depth_at_out <= backdrop_position_out.z;
+        float scene_depth_texel_3 = wg_depth_at(scene_depth, tmp_17);
+        vec3 backdrop_position_out_2 = wg_view_from_depth(tmp_17, scene_depth_texel_3, wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        bool crossed_next = tmp_20 && ray_depth_at_out <= backdrop_position_out_2.z;
         float last_miss_next = crossed_next ? last_miss : crossing_next;
-        vec3 miss_point_next = crossed_next ? miss_point : backdrop_position_out;
-        bool stop = crossed_next || !tmp_8 || crossing_next >= 1.0;
+        vec3 miss_point_next = crossed_next ? miss_point : backdrop_position_out_2;
+        bool stop = crossed_next || !tmp_20 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
-        cross_point = backdrop_position_out;
+        cross_point = backdrop_position_out_2;
         crossed = crossed_next;
         if (stop) {
             break;
@@ -108,72 +141,41 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
     vec3 miss_point_2 = miss_point;
     vec3 hit_point = cross_point;
     for (int i_2 = 0; i_2 < 6; ++i_2) {
-        float tmp_9 = (miss + hit) * 0.5;
+        float tmp_21 = (miss + hit) * 0.5;
         // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        float ray_depth_at_out_2 = mix(tmp_3, tmp_4, tmp_9) / mix(start_pixel_z, end_pixel_z, tmp_9);
-        vec2 tmp_10 = (start_pixel_xy + tmp_2 * tmp_9) / wg_resolution;
+        float ray_depth_at_out_2 = mix(tmp_15, tmp_16, tmp_21) / mix(start_pixel_z, end_pixel_z, tmp_21);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        vec2 tmp_22 = (start_pixel_xy + tmp_14 * tmp_21) / wg_resolution;
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        float scene_depth_texel_2 = wg_depth_at(scene_depth, tmp_10);
-        vec3 backdrop_position_out_2 = wg_view_from_depth(tmp_10, scene_depth_texel_2, wg_inverse_projection);
-        bool tmp_11 = ray_depth_at_out_2 <= backdrop_position_out_2.z;
-        float miss_next = tmp_11 ? miss : tmp_9;
-        float hit_next = tmp_11 ? tmp_9 : hit;
-        vec3 miss_point_next_2 = tmp_11 ? miss_point_2 : backdrop_position_out_2;
-        vec3 hit_point_next = tmp_11 ? backdrop_position_out_2 : hit_point;
+        float scene_depth_texel_4 = wg_depth_at(scene_depth, tmp_22);
+        vec3 backdrop_position_out_3 = wg_view_from_depth(tmp_22, scene_depth_texel_4, wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        bool tmp_23 = ray_depth_at_out_2 <= backdrop_position_out_3.z;
+        float miss_next = tmp_23 ? miss : tmp_21;
+        float hit_next = tmp_23 ? tmp_21 : hit;
+        vec3 miss_point_next_2 = tmp_23 ? miss_point_2 : backdrop_position_out_3;
+        vec3 hit_point_next = tmp_23 ? backdrop_position_out_3 : hit_point;
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    vec2 tmp_12 = (start_pixel_xy + tmp_2 * hit) / wg_resolution;
-    vec4 scene_color_texel = texture(scene_color, tmp_12);
-    vec3 tmp_13 = hit_point - view_point;
-    float distance_to_ray = length(cross(tmp_13, ray_direction));
-    float tmp_14 = 2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y);
-    vec3 tmp_15 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    float tmp_16 = tmp_12.x;
-    float tmp_17 = tmp_12.y;
-    float confidence = crossed && distance_to_ray <= thickness * tmp_14 && dot(dot(tmp_15, -hit_point) < 0.0 ? -tmp_15 : tmp_15, ray_direction) <= 0.0 && dot(tmp_13, surface_normal) > 0.5 * tmp_14 ? smoothstep(0.0, edge_fade, min(min(tmp_16, 1.0 - tmp_16), min(tmp_17, 1.0 - tmp_17))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
-    return vec4(scene_color_texel.xyz, confidence);
-}
-
-void main() {
-    ivec2 wg_texel = ivec2(gl_FragCoord.xy);
-    wg_screen_uv = gl_FragCoord.xy / wg_resolution;
-    wg_view_normal = texelFetch(wg_view_normal_map, wg_texel, 0).xyz;
-    wg_view_position = texelFetch(wg_view_position_map, wg_texel, 0).xyz;
-    // inlined project_to_uv (defined at nodes/projection.py:9)
-    vec4 tmp = vec4(wg_view_position, 1.0);
-    vec4 tmp_2 = wg_projection * tmp;
-    vec2 project_to_uv_out = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
-    vec2 tmp_3 = (wg_inverse_view * tmp).xz;
-    // inlined wave_normal (defined at nodes/waves.py:49)
-    vec2 tmp_4 = vec2(0.9393727, 0.3428978) * (wave_amplitude * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), tmp_3) - 4.459063 * wg_time, 6.2831855))) + vec2(0.62161, -0.7833269) * (wave_amplitude * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), tmp_3) - 6.021435 * wg_time + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (wave_amplitude * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), tmp_3) - 8.141098 * wg_time + 2.6, 6.2831855)));
-    vec2 tmp_5 = tmp_4 + vec2(-0.8568888, -0.5155014) * (wave_amplitude * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * wg_time + 4.1, 6.2831855)));
-    vec3 world_normal = normalize(vec3(-tmp_5.x, 1.0, -tmp_5.y));
-    // inlined refraction (defined at nodes/extinction.py:43)
-    vec2 tmp_6 = project_to_uv_out + world_normal.xz * refraction_offset;
-    // inlined backdrop_position (defined at nodes/extinction.py:30)
-    float scene_depth_texel = wg_depth_at(scene_depth, tmp_6);
-    vec3 backdrop_position_out = wg_view_from_depth(tmp_6, scene_depth_texel, wg_inverse_projection);
-    // inlined refraction (defined at nodes/extinction.py:43)
-    vec2 choice = backdrop_position_out.z < wg_view_position.z ? tmp_6 : project_to_uv_out;
-    float scene_depth_texel_2 = wg_depth_at(scene_depth, choice);
-    vec4 scene_color_texel = texture(scene_color, choice);
-    vec3 tmp_7 = scene_color_texel.xyz;
-    // inlined transmittance (defined at nodes/extinction.py:37)
-    vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
-    // inlined refraction (defined at nodes/extinction.py:43)
-    vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_7 : tmp_7 * transmittance_out + fog_color * (1.0 - transmittance_out);
-    // inlined world_to_view_direction (defined at nodes/projection.py:16)
-    vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
-    vec4 ssr = screen_reflection(wg_view_position, normal, normalize(wg_view_normal), ssr_max_distance, ssr_quality, ssr_thickness, 0.05);
+    vec2 tmp_24 = (start_pixel_xy + tmp_14 * hit) / wg_resolution;
+    vec4 scene_color_texel_2 = texture(scene_color, tmp_24);
+    vec3 tmp_25 = hit_point - wg_view_position;
+    float distance_to_ray = length(cross(tmp_25, ray_direction));
+    float tmp_26 = 2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y);
+    vec3 tmp_27 = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
+    float tmp_28 = tmp_24.x;
+    float tmp_29 = tmp_24.y;
+    float confidence = crossed && distance_to_ray <= ssr_thickness * tmp_26 && dot(dot(tmp_27, -hit_point) < 0.0 ? -tmp_27 : tmp_27, ray_direction) <= 0.0 && dot(tmp_25, normalize(wg_view_normal)) > 0.5 * tmp_26 ? smoothstep(0.0, 0.05, min(min(tmp_28, 1.0 - tmp_28), min(tmp_29, 1.0 - tmp_29))) * (1.0 - smoothstep(0.7 * ssr_max_distance, ssr_max_distance, distance(hit_point, wg_view_position))) : 0.0;
+    vec4 ssr = vec4(scene_color_texel_2.xyz, confidence);
     vec3 reflected = mix(sky_color, ssr.xyz, ssr.w);
     // inlined f0_from_ior (defined at nodes/fresnel.py:15)
-    float tmp_8 = (ior - 1.0) / (ior + 1.0);
-    float f0_from_ior_out = tmp_8 * tmp_8;
+    float tmp_30 = (ior - 1.0) / (ior + 1.0);
+    float f0_from_ior_out = tmp_30 * tmp_30;
     // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
-    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-normalize(wg_view_position), normal), 0.0, 1.0), 5.0);
-    vec4 scene_color_texel_2 = texture(scene_color, wg_screen_uv);
-    wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_2.xyz, 1.0);
+    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-dir, normal), 0.0, 1.0), 5.0);
+    vec4 scene_color_texel_3 = texture(scene_color, wg_screen_uv);
+    wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_3.xyz, 1.0);
 }

@@ -72,55 +72,84 @@ export function createSsrPond( {
 	const ssr_thickness = uniforms.ssr_thickness;
 	const wave_amplitude = uniforms.wave_amplitude;
 
-	// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
-	const project_to_pixel = Fn( ( [ view_point ] ) => {
-		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
-		const tmp_2 = Const( div( float( 1.0 ), tmp.w ), 'tmp_2' );
-		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
-	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-	const screen_reflection = Fn( ( [ view_point, view_normal, surface_normal, max_distance, quality, thickness, edge_fade ] ) => {
-		const start_pixel = Const( project_to_pixel( view_point ), 'start_pixel' );
+	const colorNode = Fn( () => {
+		// inlined project_to_uv (defined at nodes/projection.py:9)
+		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
+		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
+		const tmp_3 = Const( tmp_2.xy, 'tmp_3' );
+		const tmp_4 = Const( tmp_2.w, 'tmp_4' );
+		const project_to_uv_out = Const( add( mul( div( tmp_3, tmp_4 ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const tmp_5 = Const( mul( inverseView, tmp ).xz, 'tmp_5' );
+		// inlined wave_normal (defined at nodes/waves.py:49)
+		const tmp_6 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_5 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_5 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_5 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_6' );
+		const tmp_7 = Const( add( tmp_6, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_5 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_7' );
+		const world_normal = Const( normalize( vec3( negate( tmp_7.x ), float( 1.0 ), negate( tmp_7.y ) ) ), 'world_normal' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const tmp_8 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_8' );
+		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_8 );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_8, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const view_position_z = Const( viewPosition.z, 'view_position_z' );
+		const choice = Const( select( lessThan( backdrop_position_out.z, view_position_z ), tmp_8, project_to_uv_out ), 'choice' );
+		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
+		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
+		const tmp_9 = Const( scene_color_texel.xyz, 'tmp_9' );
+		// inlined transmittance (defined at nodes/extinction.py:37)
+		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_9, add( mul( tmp_9, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		// inlined project_to_pixel (defined at nodes/ssr.py:43)
+		const tmp_10 = Const( div( float( 1.0 ), tmp_4 ), 'tmp_10' );
+		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_3, tmp_10 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_10 ), 'start_pixel' );
+		// inlined screen_reflection (defined at nodes/ssr.py:61)
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
-		const ray_direction = Const( normalize( reflect( normalize( view_point ), view_normal ) ), 'ray_direction' );
+		const dir = Const( normalize( viewPosition ), 'dir' );
+		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
+		// inlined screen_reflection (defined at nodes/ssr.py:61)
+		const ray_direction = Const( normalize( reflect( dir, normal ) ), 'ray_direction' );
 		const ray_direction_z = Const( ray_direction.z, 'ray_direction_z' );
-		const view_point_z = Const( view_point.z, 'view_point_z' );
-		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_point_z ), ray_direction_z ) ), max_distance ), 'ray_length' );
-		const tmp = Const( add( view_point, mul( ray_direction, ray_length ) ), 'tmp' );
-		const end_pixel = Const( project_to_pixel( tmp ), 'end_pixel' );
-		const tmp_2 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_2' );
-		const pixel_length = Const( max( max( abs( tmp_2.x ), abs( tmp_2.y ) ), float( 1.0 ) ), 'pixel_length' );
-		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
+		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ), 'ray_length' );
+		const tmp_11 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_11' );
+		// inlined project_to_pixel (defined at nodes/ssr.py:43)
+		const tmp_12 = Const( mul( projection, vec4( tmp_11, float( 1.0 ) ) ), 'tmp_12' );
+		const tmp_13 = Const( div( float( 1.0 ), tmp_12.w ), 'tmp_13' );
+		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_12.xy, tmp_13 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_13 ), 'end_pixel' );
+		// inlined screen_reflection (defined at nodes/ssr.py:61)
+		const tmp_14 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_14' );
+		const pixel_length = Const( max( max( abs( tmp_14.x ), abs( tmp_14.y ) ), float( 1.0 ) ), 'pixel_length' );
+		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( ssr_quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
 		const start_pixel_z = Const( start_pixel.z, 'start_pixel_z' );
-		const tmp_3 = Const( mul( view_point_z, start_pixel_z ), 'tmp_3' );
+		const tmp_15 = Const( mul( view_position_z, start_pixel_z ), 'tmp_15' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
-		const tmp_4 = Const( mul( tmp.z, end_pixel_z ), 'tmp_4' );
+		const tmp_16 = Const( mul( tmp_11.z, end_pixel_z ), 'tmp_16' );
 		// loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
-		const miss_point = Var( view_point, 'miss_point' );
-		const cross_point = Var( view_point, 'cross_point' );
+		const miss_point = Var( viewPosition, 'miss_point' );
+		const cross_point = Var( viewPosition, 'cross_point' );
 		const crossed = Var( bool( false ), 'crossed' );
 		Loop( { start: int( 0 ), end: int( 64 ), type: 'int', condition: '<', name: 'i' }, ( { i } ) => {
 			const crossing_next = Const( min( mul( float( add( i, int( 1 ) ) ), step_fraction ), float( 1.0 ) ), 'crossing_next' );
-			const tmp_5 = Const( div( add( start_pixel_xy, mul( tmp_2, crossing_next ) ), resolution ), 'tmp_5' );
-			const tmp_6 = Const( tmp_5.x, 'tmp_6' );
-			const tmp_7 = Const( tmp_5.y, 'tmp_7' );
-			const tmp_8 = Const( and( and( and( greaterThanEqual( tmp_6, float( 0.0 ) ), lessThanEqual( tmp_6, float( 1.0 ) ) ), greaterThanEqual( tmp_7, float( 0.0 ) ) ), lessThanEqual( tmp_7, float( 1.0 ) ) ), 'tmp_8' );
+			const tmp_17 = Const( div( add( start_pixel_xy, mul( tmp_14, crossing_next ) ), resolution ), 'tmp_17' );
+			const tmp_18 = Const( tmp_17.x, 'tmp_18' );
+			const tmp_19 = Const( tmp_17.y, 'tmp_19' );
+			const tmp_20 = Const( and( and( and( greaterThanEqual( tmp_18, float( 0.0 ) ), lessThanEqual( tmp_18, float( 1.0 ) ) ), greaterThanEqual( tmp_19, float( 0.0 ) ) ), lessThanEqual( tmp_19, float( 1.0 ) ) ), 'tmp_20' );
 			// inlined ray_depth_at (defined at nodes/ssr.py:52)
-			const ray_depth_at_out = Const( div( mix( tmp_3, tmp_4, crossing_next ), mix( start_pixel_z, end_pixel_z, crossing_next ) ), 'ray_depth_at_out' );
+			const ray_depth_at_out = Const( div( mix( tmp_15, tmp_16, crossing_next ), mix( start_pixel_z, end_pixel_z, crossing_next ) ), 'ray_depth_at_out' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel = wgDepthAt( sceneDepth, tmp_5 );
-			const backdrop_position_out = Const( wgViewFromDepth( tmp_5, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
-			const crossed_next = Const( and( tmp_8, lessThanEqual( ray_depth_at_out, backdrop_position_out.z ) ), 'crossed_next' );
+			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_17 );
+			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_17, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
+			// inlined screen_reflection (defined at nodes/ssr.py:61)
+			const crossed_next = Const( and( tmp_20, lessThanEqual( ray_depth_at_out, backdrop_position_out_2.z ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
-			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out ), 'miss_point_next' );
-			const stop = Const( or( or( crossed_next, not( tmp_8 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
+			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out_2 ), 'miss_point_next' );
+			const stop = Const( or( or( crossed_next, not( tmp_20 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
-			cross_point.assign( backdrop_position_out );
+			cross_point.assign( backdrop_position_out_2 );
 			crossed.assign( crossed_next );
 			If( stop, () => {
 				Break();
@@ -132,70 +161,43 @@ export function createSsrPond( {
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_9 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_9' );
+			const tmp_21 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_21' );
 			// inlined ray_depth_at (defined at nodes/ssr.py:52)
-			const ray_depth_at_out_2 = Const( div( mix( tmp_3, tmp_4, tmp_9 ), mix( start_pixel_z, end_pixel_z, tmp_9 ) ), 'ray_depth_at_out_2' );
-			const tmp_10 = Const( div( add( start_pixel_xy, mul( tmp_2, tmp_9 ) ), resolution ), 'tmp_10' );
+			const ray_depth_at_out_2 = Const( div( mix( tmp_15, tmp_16, tmp_21 ), mix( start_pixel_z, end_pixel_z, tmp_21 ) ), 'ray_depth_at_out_2' );
+			// inlined screen_reflection (defined at nodes/ssr.py:61)
+			const tmp_22 = Const( div( add( start_pixel_xy, mul( tmp_14, tmp_21 ) ), resolution ), 'tmp_22' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel_2 = wgDepthAt( sceneDepth, tmp_10 );
-			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_10, scene_depth_texel_2, inverseProjection ), 'backdrop_position_out_2' );
-			const tmp_11 = Const( lessThanEqual( ray_depth_at_out_2, backdrop_position_out_2.z ), 'tmp_11' );
-			const miss_next = Const( select( tmp_11, miss, tmp_9 ), 'miss_next' );
-			const hit_next = Const( select( tmp_11, tmp_9, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_11, miss_point_2, backdrop_position_out_2 ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_11, backdrop_position_out_2, hit_point ), 'hit_point_next' );
+			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_22 );
+			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_22, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
+			// inlined screen_reflection (defined at nodes/ssr.py:61)
+			const tmp_23 = Const( lessThanEqual( ray_depth_at_out_2, backdrop_position_out_3.z ), 'tmp_23' );
+			const miss_next = Const( select( tmp_23, miss, tmp_21 ), 'miss_next' );
+			const hit_next = Const( select( tmp_23, tmp_21, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_23, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_23, backdrop_position_out_3, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_12 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_12' );
-		const scene_color_texel = sceneColor.sample( wgTextureUv( tmp_12 ) );
-		const tmp_13 = Const( sub( hit_point, view_point ), 'tmp_13' );
-		const distance_to_ray = Const( length( cross( tmp_13, ray_direction ) ), 'distance_to_ray' );
-		const tmp_14 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_14' );
-		const tmp_15 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_15' );
-		const tmp_16 = Const( tmp_12.x, 'tmp_16' );
-		const tmp_17 = Const( tmp_12.y, 'tmp_17' );
-		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, tmp_14 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_15, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_15 ), tmp_15 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_13, surface_normal ), mul( float( 0.5 ), tmp_14 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_16, sub( float( 1.0 ), tmp_16 ) ), min( tmp_17, sub( float( 1.0 ), tmp_17 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
-		return vec4( scene_color_texel.xyz, confidence );
-	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
-
-	const colorNode = Fn( () => {
-		// inlined project_to_uv (defined at nodes/projection.py:9)
-		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
-		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
-		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
-		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
-		// inlined wave_normal (defined at nodes/waves.py:49)
-		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
-		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
-		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
-		// inlined refraction (defined at nodes/extinction.py:43)
-		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_6' );
-		// inlined backdrop_position (defined at nodes/extinction.py:30)
-		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
-		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
-		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
-		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
-		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
-		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
-		// inlined transmittance (defined at nodes/extinction.py:37)
-		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
-		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
-		// inlined world_to_view_direction (defined at nodes/projection.py:16)
-		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
-		const ssr = Const( screen_reflection( viewPosition, normal, normalize( viewNormal ), ssr_max_distance, ssr_quality, ssr_thickness, float( 0.05 ) ), 'ssr' );
+		const tmp_24 = Const( div( add( start_pixel_xy, mul( tmp_14, hit ) ), resolution ), 'tmp_24' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_24 ) );
+		const tmp_25 = Const( sub( hit_point, viewPosition ), 'tmp_25' );
+		const distance_to_ray = Const( length( cross( tmp_25, ray_direction ) ), 'distance_to_ray' );
+		const tmp_26 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_26' );
+		const tmp_27 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_27' );
+		const tmp_28 = Const( tmp_24.x, 'tmp_28' );
+		const tmp_29 = Const( tmp_24.y, 'tmp_29' );
+		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( ssr_thickness, tmp_26 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_27, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_27 ), tmp_27 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_25, normalize( viewNormal ) ), mul( float( 0.5 ), tmp_26 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_28, sub( float( 1.0 ), tmp_28 ) ), min( tmp_29, sub( float( 1.0 ), tmp_29 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const ssr = Const( vec4( scene_color_texel_2.xyz, confidence ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
 		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
-		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
-		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
+		const tmp_30 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_30' );
+		const f0_from_ior_out = Const( mul( tmp_30, tmp_30 ), 'f0_from_ior_out' );
 		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
-		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
-		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
-		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
+		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
+		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );
+		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_3.xyz ), float( 1.0 ) );
 	} )();
 
 	return { colorNode, uniforms };

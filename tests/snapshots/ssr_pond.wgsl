@@ -57,95 +57,6 @@ fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec
     return view.xyz / view.w;
 }
 
-// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
-fn project_to_pixel(view_point: vec3f) -> vec3f {
-    let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
-    let tmp_2: f32 = 1.0 / tmp.w;
-    return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
-}
-
-// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3f, max_distance: f32, quality: f32, thickness: f32, edge_fade: f32) -> vec4f {
-    let start_pixel: vec3f = project_to_pixel(view_point);
-    let start_pixel_xy: vec2f = start_pixel.xy;
-    let ray_direction: vec3f = normalize(reflect(normalize(view_point), view_normal));
-    let ray_direction_z: f32 = ray_direction.z;
-    let view_point_z: f32 = view_point.z;
-    let ray_length: f32 = select(max_distance, min(max_distance, (-u.wg_camera_near * 1.01 - view_point_z) / ray_direction_z), ray_direction_z > 0.0);
-    let tmp: vec3f = view_point + ray_direction * ray_length;
-    let end_pixel: vec3f = project_to_pixel(tmp);
-    let tmp_2: vec2f = end_pixel.xy - start_pixel_xy;
-    let pixel_length: f32 = max(max(abs(tmp_2.x), abs(tmp_2.y)), 1.0);
-    let step_fraction: f32 = max(pixel_length / (64.0 * clamp(quality, 0.05, 1.0)), 1.0) / pixel_length;
-    let start_pixel_z: f32 = start_pixel.z;
-    let tmp_3: f32 = view_point_z * start_pixel_z;
-    let end_pixel_z: f32 = end_pixel.z;
-    let tmp_4: f32 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
-    var last_miss: f32 = 0.0;
-    var crossing: f32 = 0.0;
-    var miss_point: vec3f = view_point;
-    var cross_point: vec3f = view_point;
-    var crossed: bool = false;
-    for (var i: i32 = 0; i < 64; i++) {
-        let crossing_next: f32 = min(f32(i + 1) * step_fraction, 1.0);
-        let tmp_5: vec2f = (start_pixel_xy + tmp_2 * crossing_next) / u.wg_resolution;
-        let tmp_6: f32 = tmp_5.x;
-        let tmp_7: f32 = tmp_5.y;
-        let tmp_8: bool = tmp_6 >= 0.0 && tmp_6 <= 1.0 && tmp_7 >= 0.0 && tmp_7 <= 1.0;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        let ray_depth_at_out: f32 = mix(tmp_3, tmp_4, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
-        let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_5);
-        let backdrop_position_out: vec3f = wg_view_from_depth(tmp_5, scene_depth_texel, u.wg_inverse_projection);
-        let crossed_next: bool = tmp_8 && ray_depth_at_out <= backdrop_position_out.z;
-        let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
-        let miss_point_next: vec3f = select(backdrop_position_out, miss_point, crossed_next);
-        let stop: bool = crossed_next || !tmp_8 || crossing_next >= 1.0;
-        last_miss = last_miss_next;
-        crossing = crossing_next;
-        miss_point = miss_point_next;
-        cross_point = backdrop_position_out;
-        crossed = crossed_next;
-        if (stop) {
-            break;
-        }
-    }
-    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
-    var miss: f32 = last_miss;
-    var hit: f32 = crossing;
-    var miss_point_2: vec3f = miss_point;
-    var hit_point: vec3f = cross_point;
-    for (var i_2: i32 = 0; i_2 < 6; i_2++) {
-        let tmp_9: f32 = (miss + hit) * 0.5;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        let ray_depth_at_out_2: f32 = mix(tmp_3, tmp_4, tmp_9) / mix(start_pixel_z, end_pixel_z, tmp_9);
-        let tmp_10: vec2f = (start_pixel_xy + tmp_2 * tmp_9) / u.wg_resolution;
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
-        let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, tmp_10);
-        let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_10, scene_depth_texel_2, u.wg_inverse_projection);
-        let tmp_11: bool = ray_depth_at_out_2 <= backdrop_position_out_2.z;
-        let miss_next: f32 = select(tmp_9, miss, tmp_11);
-        let hit_next: f32 = select(hit, tmp_9, tmp_11);
-        let miss_point_next_2: vec3f = select(backdrop_position_out_2, miss_point_2, tmp_11);
-        let hit_point_next: vec3f = select(hit_point, backdrop_position_out_2, tmp_11);
-        miss = miss_next;
-        hit = hit_next;
-        miss_point_2 = miss_point_next_2;
-        hit_point = hit_point_next;
-    }
-    let tmp_12: vec2f = (start_pixel_xy + tmp_2 * hit) / u.wg_resolution;
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_12), 0.0);
-    let tmp_13: vec3f = hit_point - view_point;
-    let distance_to_ray: f32 = length(cross(tmp_13, ray_direction));
-    let tmp_14: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
-    let tmp_15: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    let tmp_16: f32 = tmp_12.x;
-    let tmp_17: f32 = tmp_12.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_16, 1.0 - tmp_16), min(tmp_17, 1.0 - tmp_17))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * tmp_14 && dot(select(tmp_15, -tmp_15, dot(tmp_15, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_13, surface_normal) > 0.5 * tmp_14);
-    return vec4f(scene_color_texel.xyz, confidence);
-}
-
 // A full-screen triangle, so the module renders on its own.
 @vertex
 fn wg_vertex(@builtin(vertex_index) index: u32) -> @builtin(position) vec4f {
@@ -162,35 +73,126 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     // inlined project_to_uv (defined at nodes/projection.py:9)
     let tmp: vec4f = vec4f(wg_view_position, 1.0);
     let tmp_2: vec4f = u.wg_projection * tmp;
-    let project_to_uv_out: vec2f = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
-    let tmp_3: vec2f = (u.wg_inverse_view * tmp).xz;
+    let tmp_3: vec2f = tmp_2.xy;
+    let tmp_4: f32 = tmp_2.w;
+    let project_to_uv_out: vec2f = tmp_3 / tmp_4 * 0.5 + 0.5;
+    let tmp_5: vec2f = (u.wg_inverse_view * tmp).xz;
     // inlined wave_normal (defined at nodes/waves.py:49)
-    let tmp_4: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_3) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_3) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_3) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
-    let tmp_5: vec2f = tmp_4 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
-    let world_normal: vec3f = normalize(vec3f(-tmp_5.x, 1.0, -tmp_5.y));
+    let tmp_6: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_5) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_5) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_5) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
+    let tmp_7: vec2f = tmp_6 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_5) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
+    let world_normal: vec3f = normalize(vec3f(-tmp_7.x, 1.0, -tmp_7.y));
     // inlined refraction (defined at nodes/extinction.py:43)
-    let tmp_6: vec2f = project_to_uv_out + world_normal.xz * u.refraction_offset;
+    let tmp_8: vec2f = project_to_uv_out + world_normal.xz * u.refraction_offset;
     // inlined backdrop_position (defined at nodes/extinction.py:30)
-    let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_6);
-    let backdrop_position_out: vec3f = wg_view_from_depth(tmp_6, scene_depth_texel, u.wg_inverse_projection);
+    let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_8);
+    let backdrop_position_out: vec3f = wg_view_from_depth(tmp_8, scene_depth_texel, u.wg_inverse_projection);
     // inlined refraction (defined at nodes/extinction.py:43)
-    let choice: vec2f = select(project_to_uv_out, tmp_6, backdrop_position_out.z < wg_view_position.z);
+    let view_position_z: f32 = wg_view_position.z;
+    let choice: vec2f = select(project_to_uv_out, tmp_8, backdrop_position_out.z < view_position_z);
     let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
     let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
-    let tmp_7: vec3f = scene_color_texel.xyz;
+    let tmp_9: vec3f = scene_color_texel.xyz;
     // inlined transmittance (defined at nodes/extinction.py:37)
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at nodes/extinction.py:43)
-    let refracted: vec3f = select(tmp_7 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_7, scene_depth_texel_2 >= 1.0);
+    let refracted: vec3f = select(tmp_9 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_9, scene_depth_texel_2 >= 1.0);
+    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    let tmp_10: f32 = 1.0 / tmp_4;
+    let start_pixel: vec3f = vec3f((tmp_3 * tmp_10 * 0.5 + 0.5) * u.wg_resolution, tmp_10);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    let start_pixel_xy: vec2f = start_pixel.xy;
+    let dir: vec3f = normalize(wg_view_position);
     // inlined world_to_view_direction (defined at nodes/projection.py:16)
     let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
-    let ssr: vec4f = screen_reflection(wg_view_position, normal, normalize(wg_view_normal), u.ssr_max_distance, u.ssr_quality, u.ssr_thickness, 0.05);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    let ray_direction: vec3f = normalize(reflect(dir, normal));
+    let ray_direction_z: f32 = ray_direction.z;
+    let ray_length: f32 = select(u.ssr_max_distance, min(u.ssr_max_distance, (-u.wg_camera_near * 1.01 - view_position_z) / ray_direction_z), ray_direction_z > 0.0);
+    let tmp_11: vec3f = wg_view_position + ray_direction * ray_length;
+    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    let tmp_12: vec4f = u.wg_projection * vec4f(tmp_11, 1.0);
+    let tmp_13: f32 = 1.0 / tmp_12.w;
+    let end_pixel: vec3f = vec3f((tmp_12.xy * tmp_13 * 0.5 + 0.5) * u.wg_resolution, tmp_13);
+    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    let tmp_14: vec2f = end_pixel.xy - start_pixel_xy;
+    let pixel_length: f32 = max(max(abs(tmp_14.x), abs(tmp_14.y)), 1.0);
+    let step_fraction: f32 = max(pixel_length / (64.0 * clamp(u.ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
+    let start_pixel_z: f32 = start_pixel.z;
+    let tmp_15: f32 = view_position_z * start_pixel_z;
+    let end_pixel_z: f32 = end_pixel.z;
+    let tmp_16: f32 = tmp_11.z * end_pixel_z;
+    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+    var last_miss: f32 = 0.0;
+    var crossing: f32 = 0.0;
+    var miss_point: vec3f = wg_view_position;
+    var cross_point: vec3f = wg_view_position;
+    var crossed: bool = false;
+    for (var i: i32 = 0; i < 64; i++) {
+        let crossing_next: f32 = min(f32(i + 1) * step_fraction, 1.0);
+        let tmp_17: vec2f = (start_pixel_xy + tmp_14 * crossing_next) / u.wg_resolution;
+        let tmp_18: f32 = tmp_17.x;
+        let tmp_19: f32 = tmp_17.y;
+        let tmp_20: bool = tmp_18 >= 0.0 && tmp_18 <= 1.0 && tmp_19 >= 0.0 && tmp_19 <= 1.0;
+        // inlined ray_depth_at (defined at nodes/ssr.py:52)
+        let ray_depth_at_out: f32 = mix(tmp_15, tmp_16, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
+        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        let scene_depth_texel_3: f32 = wg_depth_at(scene_depth, tmp_17);
+        let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_17, scene_depth_texel_3, u.wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        let crossed_next: bool = tmp_20 && ray_depth_at_out <= backdrop_position_out_2.z;
+        let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
+        let miss_point_next: vec3f = select(backdrop_position_out_2, miss_point, crossed_next);
+        let stop: bool = crossed_next || !tmp_20 || crossing_next >= 1.0;
+        last_miss = last_miss_next;
+        crossing = crossing_next;
+        miss_point = miss_point_next;
+        cross_point = backdrop_position_out_2;
+        crossed = crossed_next;
+        if (stop) {
+            break;
+        }
+    }
+    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+    var miss: f32 = last_miss;
+    var hit: f32 = crossing;
+    var miss_point_2: vec3f = miss_point;
+    var hit_point: vec3f = cross_point;
+    for (var i_2: i32 = 0; i_2 < 6; i_2++) {
+        let tmp_21: f32 = (miss + hit) * 0.5;
+        // inlined ray_depth_at (defined at nodes/ssr.py:52)
+        let ray_depth_at_out_2: f32 = mix(tmp_15, tmp_16, tmp_21) / mix(start_pixel_z, end_pixel_z, tmp_21);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        let tmp_22: vec2f = (start_pixel_xy + tmp_14 * tmp_21) / u.wg_resolution;
+        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        let scene_depth_texel_4: f32 = wg_depth_at(scene_depth, tmp_22);
+        let backdrop_position_out_3: vec3f = wg_view_from_depth(tmp_22, scene_depth_texel_4, u.wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:61)
+        let tmp_23: bool = ray_depth_at_out_2 <= backdrop_position_out_3.z;
+        let miss_next: f32 = select(tmp_21, miss, tmp_23);
+        let hit_next: f32 = select(hit, tmp_21, tmp_23);
+        let miss_point_next_2: vec3f = select(backdrop_position_out_3, miss_point_2, tmp_23);
+        let hit_point_next: vec3f = select(hit_point, backdrop_position_out_3, tmp_23);
+        miss = miss_next;
+        hit = hit_next;
+        miss_point_2 = miss_point_next_2;
+        hit_point = hit_point_next;
+    }
+    let tmp_24: vec2f = (start_pixel_xy + tmp_14 * hit) / u.wg_resolution;
+    let scene_color_texel_2: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_24), 0.0);
+    let tmp_25: vec3f = hit_point - wg_view_position;
+    let distance_to_ray: f32 = length(cross(tmp_25, ray_direction));
+    let tmp_26: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
+    let tmp_27: vec3f = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
+    let tmp_28: f32 = tmp_24.x;
+    let tmp_29: f32 = tmp_24.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, 0.05, min(min(tmp_28, 1.0 - tmp_28), min(tmp_29, 1.0 - tmp_29))) * (1.0 - smoothstep(0.7 * u.ssr_max_distance, u.ssr_max_distance, distance(hit_point, wg_view_position))), crossed && distance_to_ray <= u.ssr_thickness * tmp_26 && dot(select(tmp_27, -tmp_27, dot(tmp_27, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_25, normalize(wg_view_normal)) > 0.5 * tmp_26);
+    let ssr: vec4f = vec4f(scene_color_texel_2.xyz, confidence);
     let reflected: vec3f = mix(u.sky_color, ssr.xyz, ssr.w);
     // inlined f0_from_ior (defined at nodes/fresnel.py:15)
-    let tmp_8: f32 = (u.ior - 1.0) / (u.ior + 1.0);
-    let f0_from_ior_out: f32 = tmp_8 * tmp_8;
+    let tmp_30: f32 = (u.ior - 1.0) / (u.ior + 1.0);
+    let f0_from_ior_out: f32 = tmp_30 * tmp_30;
     // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
-    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
-    let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
-    return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-dir, normal)), 5.0);
+    let scene_color_texel_3: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv), 0.0);
+    return vec4f(select(scene_color_texel_3.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }

@@ -10,12 +10,12 @@ The cost rule (:func:`should_inline`), applied to every function, callees first:
 * the **cost** of a function is the number of operations in its body once its own callees are
   inlined: every node except parameters, constants, uniforms, textures and builtins (a call that
   stays a call counts one);
-* a function whose body holds a loop is **never** inlined (its loop is a block of its own, and a
-  loop's identity must stay unique in the program);
-* otherwise it is inlined at every call site when its cost is at most :data:`MAX_INLINE_COST`
-  (a call, its parameter passing and, in TSL, its layout object cost about as much as that many
-  operations), **or** when it has exactly one call site in the whole program (the body then
-  exists once either way, so inlining adds no code).
+* a function with exactly **one call site** in the whole program is inlined: its body exists once
+  either way, so inlining adds no code, and what it computes meets its caller's values in CSE;
+* a function called from several sites is inlined when its cost is at most
+  :data:`MAX_INLINE_COST` (a call, its parameter passing and, in TSL, its layout object cost
+  about as much as that many operations) and its body holds **no loop**: a loop's parameters and
+  identity must stay unique in the program, which one copy keeps and two would not.
 
 Provenance: every node copied out of a body gets an :class:`~watergraph.ir.InlinedLocation` (the
 same file and line, plus the function's name and definition line) so emitters can say where
@@ -30,7 +30,7 @@ from __future__ import annotations
 from ..ir import Function, Graph, InlinedLocation, LoopBody, Node, nodes_and_functions, topological_order
 from .rewrite import PassResult
 
-MAX_INLINE_COST = 8
+MAX_INLINE_COST = 12
 _LEAVES = frozenset({"param", "const", "uniform", "texture", "builtin"})
 
 
@@ -44,8 +44,8 @@ def has_loop(function: Function) -> bool:
 
 
 def should_inline(cost: int, call_sites: int, loop: bool) -> bool:
-    """The cost rule: never a loop; always a small body; otherwise only a single call site."""
-    return not loop and (cost <= MAX_INLINE_COST or call_sites == 1)
+    """The cost rule: a single call site always; several only for a small body without a loop."""
+    return call_sites == 1 or (not loop and cost <= MAX_INLINE_COST)
 
 
 def call_sites(graph: Graph) -> dict[int, int]:
