@@ -163,8 +163,10 @@ def builtin_read_inside_a_function() -> wg.Value:
 
 @pytest.mark.parametrize("backend", ["three-webgpu", "three-webgl2"])
 def test_a_function_reading_a_per_pixel_builtin_on_three(backend):
-    assert agrees(builtin_read_inside_a_function, backend) == []
-    assert "screenUv ]" in emit_all(compile_graph(builtin_read_inside_a_function))["tsl"]
+    # inlining off: the function has one call site, and the bug was in a layout Fn
+    program = compile_graph(builtin_read_inside_a_function, disable=frozenset({"inline"}))
+    assert agrees(program, backend) == []
+    assert "screenUv ]" in emit_all(program)["tsl"]
 
 
 @wg.graph
