@@ -248,3 +248,19 @@ def test_at_most_one_splat_operand_is_spelled_as_a_scalar():
     assert [r for r in results if not r.ok] == []
     code = "\n".join(line.split("//")[0] for line in texts["glsl"].splitlines())
     assert "-2.0 + -2.0" not in code and "-2.0 + vec2(-2.0)" in code
+
+
+def test_a_constant_that_folds_to_nan_is_refused_with_its_line():
+    """emit: "a non-finite constant (nan) cannot be written in glsl": folding normalize(vec3(0)) made a
+    NaN literal and the error came from an emitter, naming a target. Leaving the op unfolded is no
+    fix: WGSL evaluates constant expressions at shader creation and naga refuses this one."""
+    from watergraph.errors import NonFiniteConstantError
+
+    @wg.graph
+    def normalize_of_a_zero_constant() -> wg.Value:
+        zero = wg.smoothstep(-1.0, -0.9375, wg.vec3(-2.0))  # vec3(0), known at compile time
+        return wg.vec4(wg.select(wg.screen_uv().x < 0.5, wg.normalize(zero), wg.vec3(0.25)), 1.0)
+
+    with pytest.raises(NonFiniteConstantError, match="'normalize' of constant operands") as raised:
+        compile_graph(normalize_of_a_zero_constant)
+    assert raised.value.location is not None and raised.value.location.line > 0

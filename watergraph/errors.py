@@ -109,6 +109,11 @@ class InputError(WatergraphError):
     """Inputs given to evaluate/render do not match the graph's declared inputs."""
 
 
+class NonFiniteConstantError(WatergraphError):
+    """An op whose operands are all known at compile time yields NaN or infinity (normalize of a zero
+    vector, say): the graph's value is undefined on every target."""
+
+
 class TargetError(WatergraphError):
     """A graph uses something a backend cannot express."""
 

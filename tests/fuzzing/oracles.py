@@ -17,7 +17,7 @@ reference by rounding: a few ulp per operation, fused multiply-adds on llvmpipe,
 driver errors stated in ``watergraph/conformance/metrics.py`` (SwiftShader's sin/cos/tan up to
 about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under 1/255). A pixel
 is compared only if its reference value is stable under exactly that much error: the reference is
-evaluated twice more with every op's result disturbed by a random error of that size (relative
+evaluated twice more with every op's result disturbed by an error of that size in a random direction (relative
 ``2**-20`` of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on
 transcendental functions and 1/255 on filtered colour reads), and the pixel counts only if both
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
@@ -40,7 +40,7 @@ import watergraph as wg
 from watergraph.backends.numpy_reference import evaluate_program
 from watergraph.backends.registry import emit_all
 from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures
-from watergraph.errors import BackendUnavailable, WatergraphError
+from watergraph.errors import BackendUnavailable, NonFiniteConstantError, WatergraphError
 from watergraph.harness.render import DEPTH_CONVENTION, inputs_for, render
 from watergraph.passes import compile_graph
 from watergraph.program import Program
@@ -136,7 +136,7 @@ def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.
         relative = TRANSCENDENTAL_REL.get(op, 0.0) + ULP_BUDGET
         absolute = TRANSCENDENTAL_ABS.get(op, 0.0) + (FILTERED_READ_ABS if op in ("sample", "sample_level") else 0.0)
         bound = (relative * scale + absolute + 1e-30).reshape((rows,) + (1,) * (result.ndim - 1))
-        noise = rng.uniform(-1.0, 1.0, result.shape) * bound
+        noise = rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
         return (result + noise).astype(np.float32)
 
     return perturb
@@ -222,6 +222,9 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
         return verdict
     try:
         program = compile_graph(graph)
+    except NonFiniteConstantError:  # normalize(vec3(0)): an undefined graph, rightly refused, not a bug
+        verdict.stable_fraction = 0.0
+        return verdict
     except Exception as error:  # any exception here is a compiler bug: report it, do not crash the run
         fail.append(Failure("compile", f"{type(error).__name__}: {error}"))
         return verdict

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from ..errors import NonFiniteConstantError
 from ..ir import Graph, Node
 from ..ops import OPS, array_components, constant_array, evaluate_op
 from .rewrite import PassResult, rewrite
@@ -29,6 +32,14 @@ def fold_node(node: Node) -> Node:
     if spec.foldable and node.args and all(a.op == "const" for a in node.args) and spec.numpy is not None:
         arrays = [constant_array(a.type, a.attrs[0]) for a in node.args]
         result = evaluate_op(node.op, arrays, node.attrs, tuple(a.type for a in node.args))
+        if result.dtype.kind == "f" and not np.isfinite(result).all():
+            # normalize(vec3(0)) or exp(100.0): no target can spell the literal, and leaving the op in
+            # does not help (WGSL evaluates constant expressions when the shader is created and refuses
+            # this one; GLSL leaves it undefined), so the graph is refused here, with its line
+            raise NonFiniteConstantError(
+                f"'{node.op}' of constant operands is not finite for any pixel", op=node.op, label=node.label,
+                location=node.loc, expected="a finite value (every target refuses or leaves undefined a NaN/inf)",
+                found=", ".join(str(v) for v in np.asarray(result).reshape(-1)[:4]))
         return Node("const", (), (array_components(node.type, result),), node.type, node.label, node.loc)
     op, args = node.op, node.args
     if op == "swizzle":
