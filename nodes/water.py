@@ -52,7 +52,7 @@ def water_surface(reflection: str = "planar") -> wg.Value:
                              range=(0.1, 1.0))
         max_distance = wg.uniform("ssr_max_distance", wg.float, 30.0, doc="longest reflected ray, m",
                                   range=(1.0, 100.0))
-        thickness = wg.uniform("ssr_thickness", wg.float, 3.0, doc="hit tolerance, pixels", range=(0.5, 16.0))
+        thickness = wg.uniform("ssr_thickness", wg.float, 1.5, doc="hit tolerance, pixels", range=(0.5, 16.0))
         plane_normal = wg.normalize(wg.view_normal())
         traced = screen_reflection(surface, view_normal, plane_normal, max_distance, quality, thickness,
                                    0.05).named("ssr")

@@ -91,19 +91,28 @@ vec3 world_to_view_direction(vec3 direction) {
     return normalize((wg_view * vec4(direction, 0.0)).xyz);
 }
 
-// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+// project_to_pixel (defined at nodes/ssr.py:57): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 vec3 project_to_pixel(vec3 view_point) {
     vec4 tmp = wg_projection * vec4(view_point, 1.0);
     float tmp_2 = 1.0 / tmp.w;
     return vec3((tmp.xy * tmp_2 * 0.5 + 0.5) * wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+float screen_exit_fraction(vec2 start, vec2 delta, vec2 resolution) {
+    float delta_x = delta.x;
+    float start_x = start.x;
+    float delta_y = delta.y;
+    float start_y = start.y;
+    return min(min((delta_x >= 0.0 ? resolution.x - start_x : start_x) / max(abs(delta_x), 1.0e-6), (delta_y >= 0.0 ? resolution.y - start_y : start_y) / max(abs(delta_y), 1.0e-6)), 1.0);
+}
+
+// ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 float ray_depth_at(float fraction, float start_z_over_w, float end_z_over_w, float start_inverse_w, float end_inverse_w) {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+// screen_reflection (defined at nodes/ssr.py:75): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, float max_distance, float quality, float thickness, float edge_fade) {
     vec3 start_pixel = project_to_pixel(view_point);
     vec2 start_pixel_xy = start_pixel.xy;
@@ -114,65 +123,84 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
     vec3 tmp = view_point + ray_direction * ray_length;
     vec3 end_pixel = project_to_pixel(tmp);
     vec2 tmp_2 = end_pixel.xy - start_pixel_xy;
-    float pixel_length = max(max(abs(tmp_2.x), abs(tmp_2.y)), 1.0);
+    float screen_clip = screen_exit_fraction(start_pixel_xy, tmp_2, wg_resolution);
+    vec2 pixel_delta = tmp_2 * screen_clip;
+    float pixel_length = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     float step_fraction = max(pixel_length / (64.0 * clamp(quality, 0.05, 1.0)), 1.0) / pixel_length;
     float start_pixel_z = start_pixel.z;
     float tmp_3 = view_point_z * start_pixel_z;
     float end_pixel_z = end_pixel.z;
-    float tmp_4 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+    float end_z_over_w = mix(tmp_3, tmp.z * end_pixel_z, screen_clip);
+    float end_inverse_w = mix(start_pixel_z, end_pixel_z, screen_clip);
+    float tmp_4 = (wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y;
+    // loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = view_point;
     vec3 cross_point = view_point;
+    vec3 earlier_point = view_point;
     bool crossed = false;
     for (int i = 0; i < 64; ++i) {
         float crossing_next = min(float(i + 1) * step_fraction, 1.0);
-        vec2 tmp_5 = (start_pixel_xy + tmp_2 * crossing_next) / wg_resolution;
+        vec2 tmp_5 = (start_pixel_xy + pixel_delta * crossing_next) / wg_resolution;
         float tmp_6 = tmp_5.x;
         float tmp_7 = tmp_5.y;
         bool tmp_8 = tmp_6 >= 0.0 && tmp_6 <= 1.0 && tmp_7 >= 0.0 && tmp_7 <= 1.0;
+        float ray_z = ray_depth_at(crossing_next, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
         vec3 cross_point_next = backdrop_position(tmp_5);
-        bool crossed_next = tmp_8 && ray_depth_at(crossing_next, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= cross_point_next.z;
+        float tmp_9 = cross_point_next.z;
+        float swept_from_z = ray_depth_at(crossing_next - step_fraction, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
+        float tmp_10 = 2.0 * abs(tmp_9) / tmp_4;
+        bool tmp_11 = ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10;
+        float miss_point_z = miss_point.z;
+        vec3 extended_surface = vec3(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
+        float extended_surface_z = extended_surface.z;
+        float tmp_12 = 2.0 * abs(extended_surface_z) / tmp_4;
+        bool crossed_next = tmp_8 && (tmp_11 ? tmp_11 : i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_12 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_12));
         float last_miss_next = crossed_next ? last_miss : crossing_next;
         vec3 miss_point_next = crossed_next ? miss_point : cross_point_next;
+        vec3 earlier_point_next = crossed_next ? earlier_point : miss_point;
         bool stop = crossed_next || !tmp_8 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
         cross_point = cross_point_next;
+        earlier_point = earlier_point_next;
         crossed = crossed_next;
         if (stop) {
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+    float bracket_ray_z = ray_depth_at(last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
+    // loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
     vec3 hit_point = cross_point;
     for (int i_2 = 0; i_2 < 6; ++i_2) {
-        float tmp_9 = (miss + hit) * 0.5;
-        vec3 backdrop_position_out = backdrop_position((start_pixel_xy + tmp_2 * tmp_9) / wg_resolution);
-        bool tmp_10 = ray_depth_at(tmp_9, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= backdrop_position_out.z;
-        float miss_next = tmp_10 ? miss : tmp_9;
-        float hit_next = tmp_10 ? tmp_9 : hit;
-        vec3 miss_point_next_2 = tmp_10 ? miss_point_2 : backdrop_position_out;
-        vec3 hit_point_next = tmp_10 ? backdrop_position_out : hit_point;
+        float tmp_13 = (miss + hit) * 0.5;
+        vec3 backdrop_position_out = backdrop_position((start_pixel_xy + pixel_delta * tmp_13) / wg_resolution);
+        float tmp_14 = backdrop_position_out.z;
+        float tmp_15 = 2.0 * abs(tmp_14) / tmp_4;
+        bool tmp_16 = ray_depth_at(tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_14 && tmp_14 <= bracket_ray_z + thickness * tmp_15 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_15;
+        float miss_next = tmp_16 ? miss : tmp_13;
+        float hit_next = tmp_16 ? tmp_13 : hit;
+        vec3 miss_point_next_2 = tmp_16 ? miss_point_2 : backdrop_position_out;
+        vec3 hit_point_next = tmp_16 ? backdrop_position_out : hit_point;
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    vec2 tmp_11 = (start_pixel_xy + tmp_2 * hit) / wg_resolution;
-    vec4 scene_color_texel = texture(scene_color, tmp_11);
-    vec3 tmp_12 = hit_point - view_point;
-    float distance_to_ray = length(cross(tmp_12, ray_direction));
-    float tmp_13 = 2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y);
-    vec3 tmp_14 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    float tmp_15 = tmp_11.x;
-    float tmp_16 = tmp_11.y;
-    float confidence = crossed && distance_to_ray <= thickness * tmp_13 && dot(dot(tmp_14, -hit_point) < 0.0 ? -tmp_14 : tmp_14, ray_direction) <= 0.0 && dot(tmp_12, surface_normal) > 0.5 * tmp_13 ? smoothstep(0.0, edge_fade, min(min(tmp_15, 1.0 - tmp_15), min(tmp_16, 1.0 - tmp_16))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
+    vec2 tmp_17 = (start_pixel_xy + pixel_delta * hit) / wg_resolution;
+    vec4 scene_color_texel = texture(scene_color, tmp_17);
+    vec3 tmp_18 = hit_point - view_point;
+    float distance_to_ray = length(cross(tmp_18, ray_direction));
+    float tmp_19 = 2.0 * abs(hit_point.z) / tmp_4;
+    vec3 tmp_20 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    float tmp_21 = tmp_17.x;
+    float tmp_22 = tmp_17.y;
+    float confidence = crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_19 && dot(dot(tmp_20, -hit_point) < 0.0 ? -tmp_20 : tmp_20, ray_direction) <= 0.0 && dot(tmp_18, surface_normal) > 0.5 * tmp_19 && dot(ray_direction, surface_normal) > 0.0 ? smoothstep(0.0, edge_fade, min(min(tmp_21, 1.0 - tmp_21), min(tmp_22, 1.0 - tmp_22))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
     return vec4(scene_color_texel.xyz, confidence);
 }
 

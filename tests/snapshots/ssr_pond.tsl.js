@@ -54,7 +54,7 @@ export function createSsrPond( {
 		sky_color: uniform( vec3( 0.52, 0.68, 0.86 ) ),  // fallback where SSR misses
 		ssr_max_distance: uniform( float( 30.0 ) ),  // longest reflected ray, m; range 1..100
 		ssr_quality: uniform( float( 1.0 ) ),  // SSR stride control inside the 64-step cap; range 0.1..1
-		ssr_thickness: uniform( float( 3.0 ) ),  // hit tolerance, pixels; range 0.5..16
+		ssr_thickness: uniform( float( 1.5 ) ),  // hit tolerance, pixels; range 0.5..16
 		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
 	};
 	const extinction = uniforms.extinction;
@@ -113,19 +113,28 @@ export function createSsrPond( {
 		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
 	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
 
-	// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+	// project_to_pixel (defined at nodes/ssr.py:57): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 	const project_to_pixel = Fn( ( [ view_point ] ) => {
 		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
 		const tmp_2 = Const( div( float( 1.0 ), tmp.w ), 'tmp_2' );
 		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
 	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
 
-	// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+	// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+	const screen_exit_fraction = Fn( ( [ start, delta, resolution ] ) => {
+		const delta_x = Const( delta.x, 'delta_x' );
+		const start_x = Const( start.x, 'start_x' );
+		const delta_y = Const( delta.y, 'delta_y' );
+		const start_y = Const( start.y, 'start_y' );
+		return min( min( div( select( greaterThanEqual( delta_x, float( 0.0 ) ), sub( resolution.x, start_x ), start_x ), max( abs( delta_x ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( delta_y, float( 0.0 ) ), sub( resolution.y, start_y ), start_y ), max( abs( delta_y ), float( 1.0e-6 ) ) ) ), float( 1.0 ) );
+	}, { name: 'screen_exit_fraction', type: 'float', inputs: [ { name: 'start', type: 'vec2' }, { name: 'delta', type: 'vec2' }, { name: 'resolution', type: 'vec2' } ] } );
+
+	// ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 	const ray_depth_at = Fn( ( [ fraction, start_z_over_w, end_z_over_w, start_inverse_w, end_inverse_w ] ) => {
 		return div( mix( start_z_over_w, end_z_over_w, fraction ), mix( start_inverse_w, end_inverse_w, fraction ) );
 	}, { name: 'ray_depth_at', type: 'float', inputs: [ { name: 'fraction', type: 'float' }, { name: 'start_z_over_w', type: 'float' }, { name: 'end_z_over_w', type: 'float' }, { name: 'start_inverse_w', type: 'float' }, { name: 'end_inverse_w', type: 'float' } ] } );
 
-	// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+	// screen_reflection (defined at nodes/ssr.py:75): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 	const screen_reflection = Fn( ( [ view_point, view_normal, surface_normal, max_distance, quality, thickness, edge_fade ] ) => {
 		const start_pixel = Const( project_to_pixel( view_point ), 'start_pixel' );
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
@@ -136,65 +145,84 @@ export function createSsrPond( {
 		const tmp = Const( add( view_point, mul( ray_direction, ray_length ) ), 'tmp' );
 		const end_pixel = Const( project_to_pixel( tmp ), 'end_pixel' );
 		const tmp_2 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_2' );
-		const pixel_length = Const( max( max( abs( tmp_2.x ), abs( tmp_2.y ) ), float( 1.0 ) ), 'pixel_length' );
+		const screen_clip = Const( screen_exit_fraction( start_pixel_xy, tmp_2, resolution ), 'screen_clip' );
+		const pixel_delta = Const( mul( tmp_2, screen_clip ), 'pixel_delta' );
+		const pixel_length = Const( max( max( abs( pixel_delta.x ), abs( pixel_delta.y ) ), float( 1.0 ) ), 'pixel_length' );
 		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
 		const start_pixel_z = Const( start_pixel.z, 'start_pixel_z' );
 		const tmp_3 = Const( mul( view_point_z, start_pixel_z ), 'tmp_3' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
-		const tmp_4 = Const( mul( tmp.z, end_pixel_z ), 'tmp_4' );
-		// loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+		const end_z_over_w = Const( mix( tmp_3, mul( tmp.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
+		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
+		const tmp_4 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ), 'tmp_4' );
+		// loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
 		const miss_point = Var( view_point, 'miss_point' );
 		const cross_point = Var( view_point, 'cross_point' );
+		const earlier_point = Var( view_point, 'earlier_point' );
 		const crossed = Var( bool( false ), 'crossed' );
 		Loop( { start: int( 0 ), end: int( 64 ), type: 'int', condition: '<', name: 'i' }, ( { i } ) => {
 			const crossing_next = Const( min( mul( float( add( i, int( 1 ) ) ), step_fraction ), float( 1.0 ) ), 'crossing_next' );
-			const tmp_5 = Const( div( add( start_pixel_xy, mul( tmp_2, crossing_next ) ), resolution ), 'tmp_5' );
+			const tmp_5 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_5' );
 			const tmp_6 = Const( tmp_5.x, 'tmp_6' );
 			const tmp_7 = Const( tmp_5.y, 'tmp_7' );
 			const tmp_8 = Const( and( and( and( greaterThanEqual( tmp_6, float( 0.0 ) ), lessThanEqual( tmp_6, float( 1.0 ) ) ), greaterThanEqual( tmp_7, float( 0.0 ) ) ), lessThanEqual( tmp_7, float( 1.0 ) ) ), 'tmp_8' );
+			const ray_z = Const( ray_depth_at( crossing_next, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'ray_z' );
 			const cross_point_next = Const( backdrop_position( tmp_5 ), 'cross_point_next' );
-			const crossed_next = Const( and( tmp_8, lessThanEqual( ray_depth_at( crossing_next, tmp_3, tmp_4, start_pixel_z, end_pixel_z ), cross_point_next.z ) ), 'crossed_next' );
+			const tmp_9 = Const( cross_point_next.z, 'tmp_9' );
+			const swept_from_z = Const( ray_depth_at( sub( crossing_next, step_fraction ), tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'swept_from_z' );
+			const tmp_10 = Const( div( mul( float( 2.0 ), abs( tmp_9 ) ), tmp_4 ), 'tmp_10' );
+			const tmp_11 = Const( and( and( lessThanEqual( ray_z, tmp_9 ), lessThanEqual( tmp_9, add( swept_from_z, mul( thickness, tmp_10 ) ) ) ), greaterThan( dot( sub( cross_point_next, view_point ), surface_normal ), mul( float( 0.5 ), tmp_10 ) ) ), 'tmp_11' );
+			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
+			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
+			const extended_surface_z = Const( extended_surface.z, 'extended_surface_z' );
+			const tmp_12 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_4 ), 'tmp_12' );
+			const crossed_next = Const( and( tmp_8, select( tmp_11, tmp_11, and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( thickness, tmp_12 ) ) ) ), greaterThan( dot( sub( extended_surface, view_point ), surface_normal ), mul( float( 0.5 ), tmp_12 ) ) ) ) ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
 			const miss_point_next = Const( select( crossed_next, miss_point, cross_point_next ), 'miss_point_next' );
+			const earlier_point_next = Const( select( crossed_next, earlier_point, miss_point ), 'earlier_point_next' );
 			const stop = Const( or( or( crossed_next, not( tmp_8 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
 			cross_point.assign( cross_point_next );
+			earlier_point.assign( earlier_point_next );
 			crossed.assign( crossed_next );
 			If( stop, () => {
 				Break();
 			} );
 		} );
-		// loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+		const bracket_ray_z = Const( ray_depth_at( last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'bracket_ray_z' );
+		// loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_9 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_9' );
-			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( tmp_2, tmp_9 ) ), resolution ) ), 'backdrop_position_out' );
-			const tmp_10 = Const( lessThanEqual( ray_depth_at( tmp_9, tmp_3, tmp_4, start_pixel_z, end_pixel_z ), backdrop_position_out.z ), 'tmp_10' );
-			const miss_next = Const( select( tmp_10, miss, tmp_9 ), 'miss_next' );
-			const hit_next = Const( select( tmp_10, tmp_9, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_10, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_10, backdrop_position_out, hit_point ), 'hit_point_next' );
+			const tmp_13 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_13' );
+			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( pixel_delta, tmp_13 ) ), resolution ) ), 'backdrop_position_out' );
+			const tmp_14 = Const( backdrop_position_out.z, 'tmp_14' );
+			const tmp_15 = Const( div( mul( float( 2.0 ), abs( tmp_14 ) ), tmp_4 ), 'tmp_15' );
+			const tmp_16 = Const( and( and( lessThanEqual( ray_depth_at( tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), tmp_14 ), lessThanEqual( tmp_14, add( bracket_ray_z, mul( thickness, tmp_15 ) ) ) ), greaterThan( dot( sub( backdrop_position_out, view_point ), surface_normal ), mul( float( 0.5 ), tmp_15 ) ) ), 'tmp_16' );
+			const miss_next = Const( select( tmp_16, miss, tmp_13 ), 'miss_next' );
+			const hit_next = Const( select( tmp_16, tmp_13, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_16, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_16, backdrop_position_out, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_11 = Const( div( add( start_pixel_xy, mul( tmp_2, hit ) ), resolution ), 'tmp_11' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_11 ) ), 'scene_color_texel' );
-		const tmp_12 = Const( sub( hit_point, view_point ), 'tmp_12' );
-		const distance_to_ray = Const( length( cross( tmp_12, ray_direction ) ), 'distance_to_ray' );
-		const tmp_13 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_13' );
-		const tmp_14 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_14' );
-		const tmp_15 = Const( tmp_11.x, 'tmp_15' );
-		const tmp_16 = Const( tmp_11.y, 'tmp_16' );
-		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( thickness, tmp_13 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_14, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_14 ), tmp_14 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_12, surface_normal ), mul( float( 0.5 ), tmp_13 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_15, sub( float( 1.0 ), tmp_15 ) ), min( tmp_16, sub( float( 1.0 ), tmp_16 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_17 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_17' );
+		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_17 ) ), 'scene_color_texel' );
+		const tmp_18 = Const( sub( hit_point, view_point ), 'tmp_18' );
+		const distance_to_ray = Const( length( cross( tmp_18, ray_direction ) ), 'distance_to_ray' );
+		const tmp_19 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_4 ), 'tmp_19' );
+		const tmp_20 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_20' );
+		const tmp_21 = Const( tmp_17.x, 'tmp_21' );
+		const tmp_22 = Const( tmp_17.y, 'tmp_22' );
+		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, view_point ), ray_direction ) ) ), mul( thickness, tmp_19 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_20, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_20 ), tmp_20 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_18, surface_normal ), mul( float( 0.5 ), tmp_19 ) ) ), greaterThan( dot( ray_direction, surface_normal ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_21, sub( float( 1.0 ), tmp_21 ) ), min( tmp_22, sub( float( 1.0 ), tmp_22 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
 		return vec4( scene_color_texel.xyz, confidence );
 	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
 

@@ -103,19 +103,28 @@ fn world_to_view_direction(direction: vec3f) -> vec3f {
     return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
 }
 
-// project_to_pixel (defined at nodes/ssr.py:43): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+// project_to_pixel (defined at nodes/ssr.py:57): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
 fn project_to_pixel(view_point: vec3f) -> vec3f {
     let tmp: vec4f = u.wg_projection * vec4f(view_point, 1.0);
     let tmp_2: f32 = 1.0 / tmp.w;
     return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+fn screen_exit_fraction(start: vec2f, delta: vec2f, resolution: vec2f) -> f32 {
+    let delta_x: f32 = delta.x;
+    let start_x: f32 = start.x;
+    let delta_y: f32 = delta.y;
+    let start_y: f32 = start.y;
+    return min(min(select(start_x, resolution.x - start_x, delta_x >= 0.0) / max(abs(delta_x), 1.0e-6), select(start_y, resolution.y - start_y, delta_y >= 0.0) / max(abs(delta_y), 1.0e-6)), 1.0);
+}
+
+// ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 fn ray_depth_at(fraction: f32, start_z_over_w: f32, end_z_over_w: f32, start_inverse_w: f32, end_inverse_w: f32) -> f32 {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+// screen_reflection (defined at nodes/ssr.py:75): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3f, max_distance: f32, quality: f32, thickness: f32, edge_fade: f32) -> vec4f {
     let start_pixel: vec3f = project_to_pixel(view_point);
     let start_pixel_xy: vec2f = start_pixel.xy;
@@ -126,65 +135,84 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
     let tmp: vec3f = view_point + ray_direction * ray_length;
     let end_pixel: vec3f = project_to_pixel(tmp);
     let tmp_2: vec2f = end_pixel.xy - start_pixel_xy;
-    let pixel_length: f32 = max(max(abs(tmp_2.x), abs(tmp_2.y)), 1.0);
+    let screen_clip: f32 = screen_exit_fraction(start_pixel_xy, tmp_2, u.wg_resolution);
+    let pixel_delta: vec2f = tmp_2 * screen_clip;
+    let pixel_length: f32 = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     let step_fraction: f32 = max(pixel_length / (64.0 * clamp(quality, 0.05, 1.0)), 1.0) / pixel_length;
     let start_pixel_z: f32 = start_pixel.z;
     let tmp_3: f32 = view_point_z * start_pixel_z;
     let end_pixel_z: f32 = end_pixel.z;
-    let tmp_4: f32 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+    let end_z_over_w: f32 = mix(tmp_3, tmp.z * end_pixel_z, screen_clip);
+    let end_inverse_w: f32 = mix(start_pixel_z, end_pixel_z, screen_clip);
+    let tmp_4: f32 = (u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y;
+    // loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = view_point;
     var cross_point: vec3f = view_point;
+    var earlier_point: vec3f = view_point;
     var crossed: bool = false;
     for (var i: i32 = 0; i < 64; i++) {
         let crossing_next: f32 = min(f32(i + 1) * step_fraction, 1.0);
-        let tmp_5: vec2f = (start_pixel_xy + tmp_2 * crossing_next) / u.wg_resolution;
+        let tmp_5: vec2f = (start_pixel_xy + pixel_delta * crossing_next) / u.wg_resolution;
         let tmp_6: f32 = tmp_5.x;
         let tmp_7: f32 = tmp_5.y;
         let tmp_8: bool = tmp_6 >= 0.0 && tmp_6 <= 1.0 && tmp_7 >= 0.0 && tmp_7 <= 1.0;
+        let ray_z: f32 = ray_depth_at(crossing_next, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
         let cross_point_next: vec3f = backdrop_position(tmp_5);
-        let crossed_next: bool = tmp_8 && ray_depth_at(crossing_next, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= cross_point_next.z;
+        let tmp_9: f32 = cross_point_next.z;
+        let swept_from_z: f32 = ray_depth_at(crossing_next - step_fraction, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
+        let tmp_10: f32 = 2.0 * abs(tmp_9) / tmp_4;
+        let tmp_11: bool = ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10;
+        let miss_point_z: f32 = miss_point.z;
+        let extended_surface: vec3f = vec3f(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
+        let extended_surface_z: f32 = extended_surface.z;
+        let tmp_12: f32 = 2.0 * abs(extended_surface_z) / tmp_4;
+        let crossed_next: bool = tmp_8 && select(i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_12 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_12), tmp_11, tmp_11);
         let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
         let miss_point_next: vec3f = select(cross_point_next, miss_point, crossed_next);
+        let earlier_point_next: vec3f = select(miss_point, earlier_point, crossed_next);
         let stop: bool = crossed_next || !tmp_8 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
         cross_point = cross_point_next;
+        earlier_point = earlier_point_next;
         crossed = crossed_next;
         if (stop) {
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+    let bracket_ray_z: f32 = ray_depth_at(last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
+    // loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
     var hit_point: vec3f = cross_point;
     for (var i_2: i32 = 0; i_2 < 6; i_2++) {
-        let tmp_9: f32 = (miss + hit) * 0.5;
-        let backdrop_position_out: vec3f = backdrop_position((start_pixel_xy + tmp_2 * tmp_9) / u.wg_resolution);
-        let tmp_10: bool = ray_depth_at(tmp_9, tmp_3, tmp_4, start_pixel_z, end_pixel_z) <= backdrop_position_out.z;
-        let miss_next: f32 = select(tmp_9, miss, tmp_10);
-        let hit_next: f32 = select(hit, tmp_9, tmp_10);
-        let miss_point_next_2: vec3f = select(backdrop_position_out, miss_point_2, tmp_10);
-        let hit_point_next: vec3f = select(hit_point, backdrop_position_out, tmp_10);
+        let tmp_13: f32 = (miss + hit) * 0.5;
+        let backdrop_position_out: vec3f = backdrop_position((start_pixel_xy + pixel_delta * tmp_13) / u.wg_resolution);
+        let tmp_14: f32 = backdrop_position_out.z;
+        let tmp_15: f32 = 2.0 * abs(tmp_14) / tmp_4;
+        let tmp_16: bool = ray_depth_at(tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_14 && tmp_14 <= bracket_ray_z + thickness * tmp_15 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_15;
+        let miss_next: f32 = select(tmp_13, miss, tmp_16);
+        let hit_next: f32 = select(hit, tmp_13, tmp_16);
+        let miss_point_next_2: vec3f = select(backdrop_position_out, miss_point_2, tmp_16);
+        let hit_point_next: vec3f = select(hit_point, backdrop_position_out, tmp_16);
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    let tmp_11: vec2f = (start_pixel_xy + tmp_2 * hit) / u.wg_resolution;
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_11), 0.0);
-    let tmp_12: vec3f = hit_point - view_point;
-    let distance_to_ray: f32 = length(cross(tmp_12, ray_direction));
-    let tmp_13: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
-    let tmp_14: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    let tmp_15: f32 = tmp_11.x;
-    let tmp_16: f32 = tmp_11.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_15, 1.0 - tmp_15), min(tmp_16, 1.0 - tmp_16))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && distance_to_ray <= thickness * tmp_13 && dot(select(tmp_14, -tmp_14, dot(tmp_14, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_12, surface_normal) > 0.5 * tmp_13);
+    let tmp_17: vec2f = (start_pixel_xy + pixel_delta * hit) / u.wg_resolution;
+    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_17), 0.0);
+    let tmp_18: vec3f = hit_point - view_point;
+    let distance_to_ray: f32 = length(cross(tmp_18, ray_direction));
+    let tmp_19: f32 = 2.0 * abs(hit_point.z) / tmp_4;
+    let tmp_20: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    let tmp_21: f32 = tmp_17.x;
+    let tmp_22: f32 = tmp_17.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_21, 1.0 - tmp_21), min(tmp_22, 1.0 - tmp_22))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_19 && dot(select(tmp_20, -tmp_20, dot(tmp_20, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_18, surface_normal) > 0.5 * tmp_19 && dot(ray_direction, surface_normal) > 0.0);
     return vec4f(scene_color_texel.xyz, confidence);
 }
 
