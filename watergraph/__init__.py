@@ -83,6 +83,7 @@ from .dsl import (
     view_position,
 )
 from .errors import WatergraphError
+from .frame import Frame, frame
 from .ir import Graph
 from .passes import compile_graph
 from .program import Program
@@ -122,3 +123,4 @@ __all__ = [
     "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
     "view_position",
 ]
+__all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

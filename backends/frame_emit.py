@@ -1,0 +1,158 @@
+"""The chain emitter: one shader per pass for every target, the chain description, a three.js module.
+
+Each pass of a :class:`~watergraph.frame.Frame` is an ordinary graph compiled by the ordinary
+single-graph pipeline and emitted by the ordinary emitters, so nothing here prints shader code.
+What this adds is the frame around them:
+
+* ``<frame>.frame.json``: :meth:`Frame.description` plus, per pass, the file each target's shader is in;
+* ``<frame>.frame.tsl.js``: an ES module for three.js r187 whose ``create<Frame>Frame()`` wires the
+  passes' TSL factories together (each later pass reads the previous one through
+  ``convertToTexture``), to be set as a ``RenderPipeline``'s ``outputNode``::
+
+      const pipeline = new THREE.RenderPipeline( renderer );
+      const scenePass = pass( scene, camera );
+      const frame = createLakeFrame( { camera, start: 'depth_fog', input: scenePass.getTextureNode(),
+                                       targets: { scene_depth: scenePass.getTextureNode( 'depth' ) } } );
+      pipeline.outputNode = frame.outputNode;
+
+  ``start`` names the first pass to run (the water pass is usually the scene's own material);
+  ``input`` is then the colour that pass reads as ``frame_color``. Camera builtins are bound to
+  ``camera`` (a post-process quad is drawn with a camera of its own).
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from watergraph import __version__
+from watergraph.frame import PREVIOUS_COLOR, Frame
+from watergraph.naming import comment_text
+from watergraph.passes import compile_graph
+from watergraph.program import Program
+
+from .registry import TARGETS, file_stem
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, factory_name
+
+TAB = "\t"
+CAMERA_BINDINGS = {
+    "projection": "uniform( camera.projectionMatrix )",
+    "inverse_projection": "uniform( camera.projectionMatrixInverse )",
+    "view": "uniform( camera.matrixWorldInverse )",
+    "inverse_view": "uniform( camera.matrixWorld )",
+    "camera_position": "uniform( camera.position )",
+    "camera_near": "reference( 'near', 'float', camera )",
+    "camera_far": "reference( 'far', 'float', camera )",
+}
+"""The factory arguments a post-process pass gets from the scene's camera (three.js builtins would
+name the quad's camera)."""
+
+
+def pass_stem(frame: Frame, index: int) -> str:
+    return f"{file_stem(frame.name)}.{index}.{file_stem(frame.passes[index].graph.name)}"
+
+
+def emit_frame(frame: Frame, programs: list[Program] | None = None) -> dict[str, str]:
+    """Every file of the frame, by file name (nothing is written)."""
+    programs = programs or [compile_graph(p.graph) for p in frame.passes]
+    files: dict[str, str] = {}
+    shaders: list[dict[str, str]] = []
+    for index, program in enumerate(programs):
+        stem = pass_stem(frame, index)
+        by_target = {}
+        for name, target in TARGETS.items():
+            files[stem + target.suffix] = target.emit(program)
+            by_target[name] = stem + target.suffix
+        shaders.append(by_target)
+    description = frame.description()
+    for entry, by_target in zip(description["passes"], shaders, strict=True):
+        entry["shaders"] = by_target
+    stem = file_stem(frame.name)
+    files[f"{stem}.frame.json"] = json.dumps(description, indent=2) + "\n"
+    files[f"{stem}.frame.tsl.js"] = emit_frame_tsl(frame, programs, description)
+    return files
+
+
+def frame_factory_name(frame_name: str) -> str:
+    return factory_name(frame_name) + "Frame"
+
+
+def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str, Any]) -> str:
+    """The three.js module that chains the passes' TSL factories (see the module docstring)."""
+    lines = [
+        f"// {comment_text(f'watergraph {__version__}: frame {frame.name!r}, {len(frame.passes)} passes')}",
+        f"// target: three.js TSL, three {THREE_VERSION}, for RenderPipeline. Generated code: edit the Python "
+        "graphs, not this file.",
+        "",
+        "import { convertToTexture, reference, uniform } from 'three/tsl';",
+    ]
+    factories = []
+    for index, program in enumerate(programs):
+        factory = factory_name(program.name)
+        alias = f"pass{index}"
+        lines.append(f"import {{ {factory} as {alias} }} from './{pass_stem(frame, index)}.tsl.js';")
+        factories.append(alias)
+    lines += [
+        "",
+        "/** The chain description (targets, formats, order), as in the .frame.json file. */",
+        f"export const FRAME = {json.dumps(description, indent=TAB, sort_keys=True)};",
+        "",
+        "/**",
+        f" * Builds the frame '{comment_text(frame.name)}'. `targets` maps application target names to texture",
+        " * nodes; `start` (a pass name) skips the passes before it, `input` being the colour it reads as",
+        " * frame_color; `camera` binds the camera builtins. Returns the last pass's colour node",
+        " * (`outputNode`, for RenderPipeline.outputNode) and each pass's { colorNode, uniforms }.",
+        " */",
+        f"export function {frame_factory_name(frame.name)}( {{ targets = {{}}, camera = null, start = null, "
+        "input = null } = {} ) {",
+        "",
+        "\tconst need = ( name ) => {",
+        "",
+        "\t\tif ( ! targets[ name ] ) throw new Error( `frame: the target '${ name }' is required` );",
+        "\t\treturn targets[ name ];",
+        "",
+        "\t};",
+        "\tconst cameraInputs = camera === null ? {} : {",
+    ]
+    for builtin, binding in CAMERA_BINDINGS.items():
+        lines.append(f"\t\t{BUILTIN_DEFAULTS[builtin][0]}: {binding},")
+    names = [p.graph.name for p in frame.passes]
+    lines += [
+        "\t};",
+        f"\tconst order = {json.dumps(names)};",
+        "\tconst first = start === null ? 0 : order.indexOf( start );",
+        "\tif ( first < 0 ) throw new Error( `frame: no pass named ${ start }` );",
+        "\tif ( first > 0 && input === null ) throw new Error( 'frame: `input` is required when `start` is given' );",
+        "\tconst passes = {};",
+        "\tlet previous = input;",
+    ]
+    for index, (frame_pass, program) in enumerate(zip(frame.passes, programs, strict=True)):
+        arguments = []
+        for texture in program.textures:
+            if texture.name == PREVIOUS_COLOR:
+                arguments.append(f"{camel_case(texture.name)}: previous")
+            else:
+                arguments.append(f"{camel_case(texture.name)}: need( {json.dumps(frame_pass.reads[texture.name])} )")
+        call = f"{factories[index]}( {{ ...cameraInputs, {', '.join(arguments)} }} )" if arguments else \
+            f"{factories[index]}( {{ ...cameraInputs }} )"
+        lines += [
+            f"\tif ( first <= {index} ) {{",
+            "",
+            f"\t\tpasses[ {json.dumps(frame_pass.graph.name)} ] = {call};",
+            f"\t\tprevious = passes[ {json.dumps(frame_pass.graph.name)} ].colorNode;",
+            "",
+            "\t}",
+        ]
+        if index < len(frame.passes) - 1:
+            # the next pass samples this one at arbitrary uvs: render it to a texture first
+            lines.append(f"\tif ( first <= {index} ) previous = convertToTexture( previous );")
+    lines += [
+        "\treturn { outputNode: previous, passes };",
+        "",
+        "}",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+__all__ = ["emit_frame", "emit_frame_tsl", "frame_factory_name", "pass_stem"]

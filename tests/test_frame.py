@@ -1,0 +1,92 @@
+"""Frames: the chain description as data, its errors, the chain emitter and its three.js module."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import watergraph as wg
+from watergraph.backends.frame_emit import emit_frame
+from watergraph.backends.validate import NODE_TOOLS, node_root
+from watergraph.nodes.antialias import fxaa
+from watergraph.nodes.fog import depth_fog
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))
+import ssr_pond
+
+FOG = wg.graph(depth_fog)
+FXAA = wg.graph(fxaa)
+
+
+def test_a_chain_wires_each_pass_to_the_previous_one_and_names_every_target():
+    description = wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA).description()
+    assert [p["name"] for p in description["passes"]] == ["ssr_pond", "depth_fog", "fxaa"]
+    assert [p["reads"].get("frame_color") for p in description["passes"]] == [None, "ssr_pond_color",
+                                                                             "depth_fog_color"]
+    assert description["passes"][1]["reads"]["scene_depth"] == "scene_depth"
+    assert description["passes"][-1]["writes"] == "output"
+    formats = {t["name"]: (t["format"], t.get("provided_by"), t.get("written_by")) for t in description["targets"]}
+    assert formats["scene_depth"] == ("depth32float", "application", None)
+    assert formats["scene_color"] == ("rgba8unorm", "application", None)
+    assert formats["depth_fog_color"] == ("rgba8unorm", None, "depth_fog")
+    assert len(formats) == 5
+
+
+def test_frame_errors():
+    with pytest.raises(wg.WatergraphError, match="no pass comes before it"):
+        wg.frame("f", FOG)
+    with pytest.raises(wg.WatergraphError, match="share a name"):
+        wg.frame("f", ssr_pond.ssr_pond, FXAA, FXAA)
+    with pytest.raises(wg.WatergraphError, match="at least one pass"):
+        wg.frame("f")
+
+
+def test_the_chain_emitter_writes_one_shader_per_pass_and_target_and_the_description(tmp_path):
+    files = emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA))
+    assert sorted(files) == sorted([f"lake.{i}.{name}{suffix}" for i, name in enumerate(["ssr_pond", "depth_fog",
+                                                                                         "fxaa"])
+                                    for suffix in (".frag", ".es.frag", ".wgsl", ".tsl.js")]
+                                   + ["lake.frame.json", "lake.frame.tsl.js"])
+    description = json.loads(files["lake.frame.json"])
+    assert description["passes"][2]["shaders"]["wgsl"] == "lake.2.fxaa.wgsl"
+    assert files["lake.1.depth_fog.frag"] == wg.backends.glsl.emit_glsl(wg.compile_graph(FOG))  # the ordinary emitter
+
+
+def test_the_three_module_builds_the_chain_with_the_pinned_three(tmp_path):
+    node = shutil.which("node")
+    if node is None or not (node_root() / "node_modules" / "three").exists():
+        if os.environ.get("CI"):
+            pytest.fail("node and the pinned three.js are required under CI")
+        pytest.skip("node / three.js not installed")
+    for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
+        (tmp_path / name).write_text(text)
+    shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", tmp_path)
+    (tmp_path / "check.mjs").write_text("""
+import { register } from 'node:module';
+register( './three_resolve_hook.mjs', import.meta.url );
+const THREE = await import( 'three/webgpu' );
+const { texture } = await import( 'three/tsl' );
+const m = await import( new URL( './lake.frame.tsl.js', import.meta.url ).href );
+const data = new THREE.DataTexture( new Float32Array( 16 ), 2, 2, THREE.RGBAFormat, THREE.FloatType );
+const camera = new THREE.PerspectiveCamera();
+const post = m.createLakeFrame( { camera, start: 'depth_fog', input: texture( data ),
+	targets: { scene_depth: texture( data ) } } );
+const all = m.createLakeFrame( { camera, targets: { scene_color: texture( data ), scene_depth: texture( data ),
+	reflection: texture( data ) } } );
+let missing = '';
+try { m.createLakeFrame( { start: 'depth_fog', input: texture( data ) } ); } catch ( e ) { missing = e.message; }
+console.log( JSON.stringify( { post: Object.keys( post.passes ), all: Object.keys( all.passes ),
+	node: post.outputNode.isNode, missing, passes: m.FRAME.passes.length } ) );
+""")
+    run = subprocess.run([node, str(tmp_path / "check.mjs")], capture_output=True, text=True, timeout=120,
+                         env=dict(os.environ, WATERGRAPH_NODE_ROOT=node_root().as_uri() + "/"))
+    assert run.returncode == 0, run.stderr
+    result = json.loads(run.stdout.strip().splitlines()[-1])
+    assert result == {"post": ["depth_fog", "fxaa"], "all": ["ssr_pond", "depth_fog", "fxaa"], "node": True,
+                      "missing": "frame: the target 'scene_depth' is required", "passes": 3}
