@@ -15,8 +15,8 @@ description in FXAA 3.11's header (NVIDIA, 2011), with its default console setti
 4. ``dir2 = clamp(dir1 / (min(|dir1.x|, |dir1.y|) * edge_sharpness), -2, 2)`` (sharpness 8) reaches
    further along near-axis-aligned edges: two reads at ``+-dir2`` two pixels away, and
    ``B = (N2 + P2) / 4 + A / 4``.
-5. If ``B``'s luma falls outside the corners' luma range, the long taps crossed another edge: the
-   result is ``A / 2``; else ``B``.
+5. If ``B``'s luma falls outside the corners' luma range (by more than one 8-bit step,
+   :data:`FILTER_MARGIN`), the long taps crossed another edge: the result is ``A / 2``; else ``B``.
 
 Texture reads per fragment: 9 colour (5 for the contrast test, 4 along the edge), all bilinear.
 Alpha passes through from the centre read.
@@ -32,6 +32,19 @@ LUMA_WEIGHTS = (0.299, 0.587, 0.114)
 EDGE_THRESHOLD = 0.125
 EDGE_THRESHOLD_MIN = 0.05
 EDGE_SHARPNESS = 8.0
+FILTER_MARGIN = 1.0 / 255.0
+"""Slack on step 5's range test (not in the reference): an exact "inside the range" is common (all
+four taps on one plateau), and a GPU that filters RGBA8 in 8-bit fixed point (llvmpipe) lands half
+a step outside it; without the slack that GPU takes the other branch on 2% of the pixels."""
+
+GPU_TOLERANCE = {"max_fraction_over": 0.03, "max_abs": 0.25}
+"""Conformance tolerance for an FXAA pass: llvmpipe (moderngl, wgpu) filters RGBA8 textures in
+8-bit fixed point, so each of the 8 off-centre bilinear reads is off by up to half a step and their
+blend by about 1/255 along every edge (measured on the lake frame: 2.2% of the pixels at 64x48, 0.8%
+at 128x96); and where the contrast sits at step 2's threshold, that half step flips the pixel between
+kept and blended, which moves it by at most the local contrast, under the threshold of 0.125 in luma
+(0.25 on a channel). SwiftShader (the four browser backends) filters in float and agrees with the
+reference within 1/255."""
 
 
 @wg.function
@@ -63,7 +76,7 @@ def fxaa_console(frame: wg.TextureValue, uv: wg.Value) -> wg.Value:
     reach = wg.clamp(direction / sharpness, -2.0, 2.0) * texel * 2.0
     four_tap = (frame.sample(uv - reach) + frame.sample(uv + reach)) * 0.25 + two_tap * 0.25
     luma_b = luma(four_tap.rgb)
-    crossed = (luma_b < luma_min) | (luma_b > luma_max)
+    crossed = (luma_b < luma_min - FILTER_MARGIN) | (luma_b > luma_max + FILTER_MARGIN)
     blended = wg.select(crossed, two_tap.rgb * 0.5, four_tap.rgb)
     return wg.vec4(wg.select(flat, centre.rgb, blended), centre.a)
 

@@ -1,0 +1,66 @@
+"""Render a frame (a chain of passes) on any backend: each pass's output is the next pass's input.
+
+Every pass is rendered by :func:`~watergraph.harness.render.render` like any graph; what this adds is
+the wiring the frame's description states: a pass's ``frame_color`` input is the image the previous
+pass returned on the *same* backend (so a backend is judged on its own chain, errors and all), and
+the application targets (``scene_color``, ``scene_depth``, G-buffer builtins, ...) come from the
+inputs given, or the standard fixture scene. The image travels through 8 bits, as the description's
+``rgba8unorm`` intermediate targets say (:func:`~watergraph.harness.render.inputs_for` quantises
+every colour texture the same way for every backend, the reference included).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..frame import PREVIOUS_COLOR, Frame
+from ..passes import compile_graph
+from ..program import Program
+from .render import Inputs, inputs_for, render
+
+
+def _pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
+    def provide(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
+        if inputs is None:
+            from .fixtures import scene_inputs
+
+            given = scene_inputs(program, size, convention)
+        elif callable(inputs):
+            given = dict(inputs(program, size, convention))
+        else:
+            known = {t.name for t in program.textures} | set(program.builtins) | {u.name for u in program.uniforms}
+            given = {name: value for name, value in inputs.items() if name in known}
+        if previous is not None and any(t.name == PREVIOUS_COLOR for t in program.textures):
+            given[PREVIOUS_COLOR] = previous
+        return given
+
+    return provide
+
+
+def render_frame(frame: Frame, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
+                 programs: list[Program] | None = None) -> list[np.ndarray]:
+    """Every pass's image on ``backend``, in order; the last one is the frame.
+
+    ``inputs`` is as for :func:`render` (a dict, a callable, or None for the fixture scene) and feeds
+    every pass its application targets; a dict may hold the inputs of all passes together (each pass
+    takes the ones it declares).
+    """
+    programs = programs or [compile_graph(p.graph) for p in frame.passes]
+    images: list[np.ndarray] = []
+    previous = None
+    for program in programs:
+        previous = render(program, backend, _pass_inputs(inputs, previous), size)
+        images.append(previous)
+    return images
+
+
+def pass_inputs(frame: Frame, index: int, backend: str, previous: np.ndarray | None, inputs: Inputs = None,
+                size: tuple[int, int] = (256, 256)) -> dict[str, Any]:
+    """The exact inputs pass ``index`` receives on ``backend`` given the previous pass's image."""
+    program = compile_graph(frame.passes[index].graph)
+    return inputs_for(program, backend, size, _pass_inputs(inputs, previous))
+
+
+__all__ = ["pass_inputs", "render_frame"]
