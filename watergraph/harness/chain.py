@@ -27,11 +27,10 @@ def _pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
             from .fixtures import scene_inputs
 
             given = scene_inputs(program, size, convention)
-        elif callable(inputs):
-            given = dict(inputs(program, size, convention))
         else:
+            offered = inputs(program, size, convention) if callable(inputs) else inputs
             known = {t.name for t in program.textures} | set(program.builtins) | {u.name for u in program.uniforms}
-            given = {name: value for name, value in inputs.items() if name in known}
+            given = {name: value for name, value in offered.items() if name in known}
         if previous is not None and any(t.name == PREVIOUS_COLOR for t in program.textures):
             given[PREVIOUS_COLOR] = previous
         return given
@@ -44,7 +43,7 @@ def render_frame(frame: Frame, backend: str, inputs: Inputs = None, size: tuple[
     """Every pass's image on ``backend``, in order; the last one is the frame.
 
     ``inputs`` is as for :func:`render` (a dict, a callable, or None for the fixture scene) and feeds
-    every pass its application targets; a dict may hold the inputs of all passes together (each pass
+    every pass its application targets; it may hold the inputs of all passes together (each pass
     takes the ones it declares).
     """
     programs = programs or [compile_graph(p.graph) for p in frame.passes]
