@@ -51,7 +51,7 @@ def fogged(color: wg.vec3, depth: wg.float, uv: wg.vec2, density: wg.float, fall
 
 def fog_uniforms() -> tuple[wg.Value, wg.Value, wg.Value, wg.Value]:
     """The fog's uniforms (density, height falloff, base height, colour), declared on first use."""
-    density = wg.uniform("fog_density", wg.float, 0.04, doc="extinction at the base height, 1/m",
+    density = wg.uniform("fog_density", wg.float, 0.02, doc="extinction at the base height, 1/m",
                          range=(0.0, 1.0))
     falloff = wg.uniform("fog_height_falloff", wg.float, 0.25, doc="density falls by e every 1/falloff m",
                          range=(0.0, 4.0))

@@ -27,16 +27,17 @@ def chromium():
     return need(browser.session, "headless Chromium").browser
 
 
-_views: dict[tuple[str, str, bool], tuple[dict, np.ndarray]] = {}
+_views: dict[tuple[str, str, bool, str], tuple[dict, np.ndarray]] = {}
 
 
-def view(chromium, site: str, water: str, backend: str, raw: bool = False) -> tuple[dict, np.ndarray]:
+def view(chromium, site: str, water: str, backend: str, raw: bool = False, post: str = "none"
+         ) -> tuple[dict, np.ndarray]:
     """Load a view (frozen time) and return its state and the three.js canvas as an RGB array."""
-    key = (water, backend, raw)
+    key = (water, backend, raw, post)
     if key not in _views:
         page = chromium.new_page()
         try:
-            state = webdemo.load_view(page, site, water, backend, raw=raw)
+            state = webdemo.load_view(page, site, water, backend, raw=raw, post=post)
             png = page.locator("#three-view").screenshot()
         finally:
             page.close()
@@ -114,3 +115,20 @@ def test_raw_shader_panel_matches_three_by_eye(chromium, site, backend):
     # the canvas's sRGB-encoded colours, the raw panel gets linear render targets. By eye: close.
     assert np.abs(left - right).mean() < 12
     assert magenta_pixels(right) > 500
+
+
+FAR_BANK = (slice(110, 150), slice(300, 620))  # the grassy far bank, right of the tree, above the water
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+@pytest.mark.parametrize("post", webdemo.POSTS)
+def test_the_lake_frame_runs_in_three_render_pipeline(chromium, site, backend, post):
+    """MSAA-then-fog and fog-then-FXAA: the emitted chain in RenderPipeline, on both backends; the
+    fog pales the distant bank towards the fog colour; the sky (far plane) is not fogged."""
+    state, image = view(chromium, site, "ssr", backend, post=post)
+    _, plain = view(chromium, site, "ssr", backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    assert state["ready"] and "fog_density" in state["postUniforms"]
+    assert image[FAR_BANK].mean() > plain[FAR_BANK].mean() + 20
+    sky = (slice(5, 40), slice(5, 635))
+    assert np.abs(image[sky] - plain[sky]).mean() < 1.0

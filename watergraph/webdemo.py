@@ -30,7 +30,10 @@ from .passes import compile_graph
 ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
 DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
+DEMO_FRAMES = ("lake_frame.py",)
 WATERS = ("mirror", "ssr")
+POSTS = ("msaa", "fxaa")
+"""Post-processing toggles: MSAA on the scene pass, then fog; or a single-sampled scene, fog, FXAA."""
 THREE_BACKENDS = ("webgpu", "webgl2")
 DEMO_TIME = 1.25
 
@@ -74,7 +77,24 @@ def build_site(examples_dir: str | os.PathLike[str]) -> Path:
             compile_to_files(graph, "all", str(generated))
             write_text_atomically(generated / f"{graph.name}.manifest.json",
                                   json.dumps(manifest(graph), indent=1, sort_keys=True) + "\n")
+    for name in DEMO_FRAMES:
+        write_frame_files(examples / name, generated)
     return site
+
+
+def write_frame_files(path: Path, out_dir: Path) -> None:
+    """Emit every frame (``wg.frame``) a Python file defines: one shader per pass, the chain files."""
+    import runpy
+
+    from .backends.frame_emit import emit_frame
+    from .frame import Frame
+
+    frames = [value for value in runpy.run_path(str(path)).values() if isinstance(value, Frame)]
+    if not frames:
+        raise InputError(f"no frame in {path}", expected="a wg.frame(...) at module level", found="none")
+    for frame in frames:
+        for file_name, text in emit_frame(frame).items():
+            write_text_atomically(out_dir / file_name, text)
 
 
 class _SiteHandler(http.server.SimpleHTTPRequestHandler):
@@ -124,7 +144,8 @@ def serve(examples_dir: str, port: int) -> int:
     return 0
 
 
-def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True) -> dict[str, Any]:
+def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True, post: str = "none"
+              ) -> dict[str, Any]:
     """Open one view with frozen time and wait until it rendered (or failed); returns window.wgDemo."""
     messages: list[str] = []
 
@@ -135,7 +156,7 @@ def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True
     page.on("console", on_console)
     page.on("pageerror", lambda error: messages.append(f"pageerror: {error}"))
     page.set_viewport_size({"width": 1320, "height": 480})
-    page.goto(f"{origin}/?water={water}&backend={backend}&time={DEMO_TIME}&raw={1 if raw else 0}")
+    page.goto(f"{origin}/?water={water}&backend={backend}&time={DEMO_TIME}&raw={1 if raw else 0}&post={post}")
     page.wait_for_function("window.wgDemo && (window.wgDemo.ready || window.wgDemo.errors.length > 0)",
                            timeout=120_000)
     state = page.evaluate("({ ...window.wgDemo, rerender: undefined })")

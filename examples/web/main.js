@@ -1,9 +1,11 @@
 // The watergraph browser demo: a small scene whose water plane's material is the emitted TSL module.
 // URL parameters (a link reproduces a view): water=mirror|ssr|none, backend=webgpu|webgl2,
-// time=<seconds> freezes the waves (for tests and screenshots), raw=0 hides the raw-shader panel.
+// time=<seconds> freezes the waves (for tests and screenshots), raw=0 hides the raw-shader panel,
+// post=msaa|fxaa runs the lake frame's post-processing in a RenderPipeline: a 4x MSAA scene pass then
+// fog (MSAA before fog), or a single-sampled scene pass, fog, then FXAA (FXAA after fog).
 
 import * as THREE from 'three/webgpu';
-import { reflector, uniform } from 'three/tsl';
+import { pass, reflector, uniform } from 'three/tsl';
 import { renderRawPanel } from './raw_panel.js';
 
 const started = performance.now();
@@ -11,13 +13,14 @@ const params = new URLSearchParams( location.search );
 const waterKind = params.get( 'water' ) ?? 'mirror';
 const backendName = params.get( 'backend' ) ?? 'webgpu';
 const frozenTime = params.has( 'time' ) ? Number( params.get( 'time' ) ) : null;
+const post = params.get( 'post' ) ?? 'none';
 const status = document.getElementById( 'status' );
 const modules = { mirror: './generated/mirror_lake.tsl.js', ssr: './generated/ssr_pond.tsl.js' };
 
-const demo = { ready: false, errors: [], water: waterKind, requestedBackend: backendName };
+const demo = { ready: false, errors: [], water: waterKind, requestedBackend: backendName, post };
 window.wgDemo = demo;
 
-for ( const [ id, value ] of [ [ 'water', waterKind ], [ 'backend', backendName ] ] ) {
+for ( const [ id, value ] of [ [ 'water', waterKind ], [ 'backend', backendName ], [ 'post', post ] ] ) {
 
 	const select = document.getElementById( id );
 	select.value = value;
@@ -115,20 +118,21 @@ async function main() {
 
 	}
 
+	const draw = post === 'none' ? () => renderer.render( scene, camera ) : await postPipeline( renderer, scene, camera );
 	bindControls( uniforms );
 	demo.uniformNames = Object.keys( uniforms );
 	document.getElementById( 'three-caption' ).textContent =
-		`three.js r${ THREE.REVISION }, ${ demo.backend === 'webgpu' ? 'WebGPU' : 'WebGL2' } backend, water: ${ waterKind }`;
+		`three.js r${ THREE.REVISION }, ${ demo.backend === 'webgpu' ? 'WebGPU' : 'WebGL2' } backend, water: ${ waterKind }${ post === 'none' ? '' : `, post: ${ post }` }`;
 
-	renderer.render( scene, camera );
+	draw();
 	await new Promise( ( resolve ) => requestAnimationFrame( resolve ) );  // the frame reached the screen
 	demo.firstFrameMs = performance.now() - started;
 	status.textContent = `first frame after ${ demo.firstFrameMs.toFixed( 0 ) } ms on three.js r${ THREE.REVISION } (${ demo.backend })`;
-	if ( frozenTime === null ) renderer.setAnimationLoop( () => renderer.render( scene, camera ) );
-	demo.rerender = () => renderer.render( scene, camera );
+	if ( frozenTime === null ) renderer.setAnimationLoop( draw );
+	demo.rerender = draw;
 	window.wgDemoView = { renderer, scene, camera, water };
 
-	if ( params.get( 'raw' ) !== '0' && water !== null ) {
+	if ( params.get( 'raw' ) !== '0' && water !== null && post === 'none' ) {
 
 		try {
 
@@ -149,6 +153,22 @@ async function main() {
 	}
 
 	demo.ready = true;
+
+}
+
+// The lake frame's passes after the water (the water is the scene's own material) in three.js's
+// RenderPipeline: the scene pass's colour and depth feed the emitted fog; FXAA follows it, or not.
+async function postPipeline( renderer, scene, camera ) {
+
+	const { createLakeFrame } = await import( './generated/lake.frame.tsl.js' );
+	const pipeline = new THREE.RenderPipeline( renderer );
+	const scenePass = pass( scene, camera, { samples: post === 'msaa' ? 4 : 0 } );
+	const frame = createLakeFrame( { camera, start: 'lake_fog', input: scenePass.getTextureNode(),
+		targets: { scene_depth: scenePass.getTextureNode( 'depth' ) } } );
+	pipeline.outputNode = post === 'msaa' ? frame.passes.lake_fog.colorNode : frame.outputNode;
+	demo.postUniforms = Object.keys( frame.passes.lake_fog.uniforms );
+	window.wgDemoPipeline = pipeline;
+	return () => pipeline.render();
 
 }
 
