@@ -8,7 +8,7 @@ geometry meets fog; FXAA after the fog sees the fogged colours and leaves none (
 """
 
 import watergraph as wg
-from watergraph.nodes.antialias import GPU_TOLERANCE, fxaa_console
+from watergraph.nodes.antialias import fxaa_console
 from watergraph.nodes.fog import FRAME_COLOR, depth_fog
 from watergraph.nodes.water import water_or_scene
 
@@ -25,7 +25,7 @@ def lake_fog() -> wg.Value:
     return depth_fog()
 
 
-@wg.graph(tolerance=GPU_TOLERANCE)
+@wg.graph
 def lake_fxaa() -> wg.Value:
     """FXAA 3.11 console over the fogged frame."""
     return fxaa_console(wg.texture(FRAME_COLOR, "color", doc="the previous pass's colour"), wg.screen_uv())

@@ -8,7 +8,7 @@ import pytest
 import watergraph as wg
 from watergraph.harness.chain import render_frame
 from watergraph.harness.render import BACKENDS
-from watergraph.nodes.antialias import GPU_TOLERANCE, fxaa
+from watergraph.nodes.antialias import fxaa
 from watergraph.nodes.fog import depth_fog
 
 from .conftest import need
@@ -24,7 +24,7 @@ def resolved_scene() -> wg.Value:
 
 
 FOG = wg.graph(depth_fog, name="fog")
-FXAA = wg.graph(fxaa, name="fxaa", tolerance=GPU_TOLERANCE)
+FXAA = wg.graph(fxaa, name="fxaa")
 MSAA_THEN_FOG = wg.frame("msaa_then_fog", resolved_scene, FOG)
 FOG_THEN_FXAA = wg.frame("fog_then_fxaa", resolved_scene, FOG, FXAA)
 

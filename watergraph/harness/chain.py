@@ -18,7 +18,7 @@ import numpy as np
 from ..frame import PREVIOUS_COLOR, Frame
 from ..passes import compile_graph
 from ..program import Program
-from .render import Inputs, inputs_for, render
+from .render import Inputs, render
 
 
 def _pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
@@ -50,16 +50,15 @@ def render_frame(frame: Frame, backend: str, inputs: Inputs = None, size: tuple[
     images: list[np.ndarray] = []
     previous = None
     for program in programs:
-        previous = render(program, backend, _pass_inputs(inputs, previous), size)
+        previous = render_pass(program, backend, previous, inputs, size)
         images.append(previous)
     return images
 
 
-def pass_inputs(frame: Frame, index: int, backend: str, previous: np.ndarray | None, inputs: Inputs = None,
-                size: tuple[int, int] = (256, 256)) -> dict[str, Any]:
-    """The exact inputs pass ``index`` receives on ``backend`` given the previous pass's image."""
-    program = compile_graph(frame.passes[index].graph)
-    return inputs_for(program, backend, size, _pass_inputs(inputs, previous))
+def render_pass(program: Program, backend: str, previous: np.ndarray | None, inputs: Inputs = None,
+                size: tuple[int, int] = (256, 256)) -> np.ndarray:
+    """One pass on ``backend``, reading ``previous`` as its ``frame_color`` (any backend's image)."""
+    return render(program, backend, _pass_inputs(inputs, previous), size)
 
 
-__all__ = ["pass_inputs", "render_frame"]
+__all__ = ["render_frame", "render_pass"]
