@@ -138,8 +138,7 @@ def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, surface_normal:
         # that). A receding surface (the top of a wall seen from above) recedes in the extension too.
         extended = wg.vec3(miss_point.xy, 2.0 * miss_point.z - earlier_point.z).named("extended_surface")
         grazed = (i >= 2) & (swept_from_z > miss_point.z) & within_sweep(ray_z, swept_from_z, extended)
-        # (select, not `behind | grazed`: the WGSL printer does not yet parenthesise `&&` inside `||`)
-        candidate = inside & wg.select(behind, behind, grazed)
+        candidate = inside & (behind | grazed)
         return (
             wg.select(candidate, last_miss, fraction),
             fraction,

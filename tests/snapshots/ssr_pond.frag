@@ -98,7 +98,7 @@ vec3 project_to_pixel(vec3 view_point) {
     return vec3((tmp.xy * tmp_2 * 0.5 + 0.5) * wg_resolution, tmp_2);
 }
 
-// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+// screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
 float screen_exit_fraction(vec2 start, vec2 delta, vec2 resolution) {
     float delta_x = delta.x;
     float start_x = start.x;
@@ -133,7 +133,7 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
     float end_z_over_w = mix(tmp_3, tmp.z * end_pixel_z, screen_clip);
     float end_inverse_w = mix(start_pixel_z, end_pixel_z, screen_clip);
     float tmp_4 = (wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y;
-    // loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
+    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = view_point;
@@ -151,12 +151,11 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
         float tmp_9 = cross_point_next.z;
         float swept_from_z = ray_depth_at(crossing_next - step_fraction, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
         float tmp_10 = 2.0 * abs(tmp_9) / tmp_4;
-        bool tmp_11 = ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10;
         float miss_point_z = miss_point.z;
         vec3 extended_surface = vec3(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
         float extended_surface_z = extended_surface.z;
-        float tmp_12 = 2.0 * abs(extended_surface_z) / tmp_4;
-        bool crossed_next = tmp_8 && (tmp_11 ? tmp_11 : i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_12 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_12));
+        float tmp_11 = 2.0 * abs(extended_surface_z) / tmp_4;
+        bool crossed_next = tmp_8 && (ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10 || i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_11 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_11));
         float last_miss_next = crossed_next ? last_miss : crossing_next;
         vec3 miss_point_next = crossed_next ? miss_point : cross_point_next;
         vec3 earlier_point_next = crossed_next ? earlier_point : miss_point;
@@ -172,35 +171,35 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
         }
     }
     float bracket_ray_z = ray_depth_at(last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
-    // loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
+    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
     vec3 hit_point = cross_point;
     for (int i_2 = 0; i_2 < 6; ++i_2) {
-        float tmp_13 = (miss + hit) * 0.5;
-        vec3 backdrop_position_out = backdrop_position((start_pixel_xy + pixel_delta * tmp_13) / wg_resolution);
-        float tmp_14 = backdrop_position_out.z;
-        float tmp_15 = 2.0 * abs(tmp_14) / tmp_4;
-        bool tmp_16 = ray_depth_at(tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_14 && tmp_14 <= bracket_ray_z + thickness * tmp_15 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_15;
-        float miss_next = tmp_16 ? miss : tmp_13;
-        float hit_next = tmp_16 ? tmp_13 : hit;
-        vec3 miss_point_next_2 = tmp_16 ? miss_point_2 : backdrop_position_out;
-        vec3 hit_point_next = tmp_16 ? backdrop_position_out : hit_point;
+        float tmp_12 = (miss + hit) * 0.5;
+        vec3 backdrop_position_out = backdrop_position((start_pixel_xy + pixel_delta * tmp_12) / wg_resolution);
+        float tmp_13 = backdrop_position_out.z;
+        float tmp_14 = 2.0 * abs(tmp_13) / tmp_4;
+        bool tmp_15 = ray_depth_at(tmp_12, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_13 && tmp_13 <= bracket_ray_z + thickness * tmp_14 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_14;
+        float miss_next = tmp_15 ? miss : tmp_12;
+        float hit_next = tmp_15 ? tmp_12 : hit;
+        vec3 miss_point_next_2 = tmp_15 ? miss_point_2 : backdrop_position_out;
+        vec3 hit_point_next = tmp_15 ? backdrop_position_out : hit_point;
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    vec2 tmp_17 = (start_pixel_xy + pixel_delta * hit) / wg_resolution;
-    vec4 scene_color_texel = texture(scene_color, tmp_17);
-    vec3 tmp_18 = hit_point - view_point;
-    float distance_to_ray = length(cross(tmp_18, ray_direction));
-    float tmp_19 = 2.0 * abs(hit_point.z) / tmp_4;
-    vec3 tmp_20 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    float tmp_21 = tmp_17.x;
-    float tmp_22 = tmp_17.y;
-    float confidence = crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_19 && dot(dot(tmp_20, -hit_point) < 0.0 ? -tmp_20 : tmp_20, ray_direction) <= 0.0 && dot(tmp_18, surface_normal) > 0.5 * tmp_19 && dot(ray_direction, surface_normal) > 0.0 ? smoothstep(0.0, edge_fade, min(min(tmp_21, 1.0 - tmp_21), min(tmp_22, 1.0 - tmp_22))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
+    vec2 tmp_16 = (start_pixel_xy + pixel_delta * hit) / wg_resolution;
+    vec4 scene_color_texel = texture(scene_color, tmp_16);
+    vec3 tmp_17 = hit_point - view_point;
+    float distance_to_ray = length(cross(tmp_17, ray_direction));
+    float tmp_18 = 2.0 * abs(hit_point.z) / tmp_4;
+    vec3 tmp_19 = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    float tmp_20 = tmp_16.x;
+    float tmp_21 = tmp_16.y;
+    float confidence = crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_18 && dot(dot(tmp_19, -hit_point) < 0.0 ? -tmp_19 : tmp_19, ray_direction) <= 0.0 && dot(tmp_17, surface_normal) > 0.5 * tmp_18 && dot(ray_direction, surface_normal) > 0.0 ? smoothstep(0.0, edge_fade, min(min(tmp_20, 1.0 - tmp_20), min(tmp_21, 1.0 - tmp_21))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))) : 0.0;
     return vec4(scene_color_texel.xyz, confidence);
 }
 

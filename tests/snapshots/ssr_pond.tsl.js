@@ -120,7 +120,7 @@ export function createSsrPond( {
 		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
 	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
 
-	// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+	// screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
 	const screen_exit_fraction = Fn( ( [ start, delta, resolution ] ) => {
 		const delta_x = Const( delta.x, 'delta_x' );
 		const start_x = Const( start.x, 'start_x' );
@@ -155,7 +155,7 @@ export function createSsrPond( {
 		const end_z_over_w = Const( mix( tmp_3, mul( tmp.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
 		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
 		const tmp_4 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ), 'tmp_4' );
-		// loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
+		// loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
 		const miss_point = Var( view_point, 'miss_point' );
@@ -173,12 +173,11 @@ export function createSsrPond( {
 			const tmp_9 = Const( cross_point_next.z, 'tmp_9' );
 			const swept_from_z = Const( ray_depth_at( sub( crossing_next, step_fraction ), tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'swept_from_z' );
 			const tmp_10 = Const( div( mul( float( 2.0 ), abs( tmp_9 ) ), tmp_4 ), 'tmp_10' );
-			const tmp_11 = Const( and( and( lessThanEqual( ray_z, tmp_9 ), lessThanEqual( tmp_9, add( swept_from_z, mul( thickness, tmp_10 ) ) ) ), greaterThan( dot( sub( cross_point_next, view_point ), surface_normal ), mul( float( 0.5 ), tmp_10 ) ) ), 'tmp_11' );
 			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
 			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
 			const extended_surface_z = Const( extended_surface.z, 'extended_surface_z' );
-			const tmp_12 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_4 ), 'tmp_12' );
-			const crossed_next = Const( and( tmp_8, select( tmp_11, tmp_11, and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( thickness, tmp_12 ) ) ) ), greaterThan( dot( sub( extended_surface, view_point ), surface_normal ), mul( float( 0.5 ), tmp_12 ) ) ) ) ) ), 'crossed_next' );
+			const tmp_11 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_4 ), 'tmp_11' );
+			const crossed_next = Const( and( tmp_8, or( and( and( lessThanEqual( ray_z, tmp_9 ), lessThanEqual( tmp_9, add( swept_from_z, mul( thickness, tmp_10 ) ) ) ), greaterThan( dot( sub( cross_point_next, view_point ), surface_normal ), mul( float( 0.5 ), tmp_10 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( thickness, tmp_11 ) ) ) ), greaterThan( dot( sub( extended_surface, view_point ), surface_normal ), mul( float( 0.5 ), tmp_11 ) ) ) ) ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
 			const miss_point_next = Const( select( crossed_next, miss_point, cross_point_next ), 'miss_point_next' );
 			const earlier_point_next = Const( select( crossed_next, earlier_point, miss_point ), 'earlier_point_next' );
@@ -194,35 +193,35 @@ export function createSsrPond( {
 			} );
 		} );
 		const bracket_ray_z = Const( ray_depth_at( last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'bracket_ray_z' );
-		// loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
+		// loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_13 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_13' );
-			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( pixel_delta, tmp_13 ) ), resolution ) ), 'backdrop_position_out' );
-			const tmp_14 = Const( backdrop_position_out.z, 'tmp_14' );
-			const tmp_15 = Const( div( mul( float( 2.0 ), abs( tmp_14 ) ), tmp_4 ), 'tmp_15' );
-			const tmp_16 = Const( and( and( lessThanEqual( ray_depth_at( tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), tmp_14 ), lessThanEqual( tmp_14, add( bracket_ray_z, mul( thickness, tmp_15 ) ) ) ), greaterThan( dot( sub( backdrop_position_out, view_point ), surface_normal ), mul( float( 0.5 ), tmp_15 ) ) ), 'tmp_16' );
-			const miss_next = Const( select( tmp_16, miss, tmp_13 ), 'miss_next' );
-			const hit_next = Const( select( tmp_16, tmp_13, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_16, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_16, backdrop_position_out, hit_point ), 'hit_point_next' );
+			const tmp_12 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_12' );
+			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( pixel_delta, tmp_12 ) ), resolution ) ), 'backdrop_position_out' );
+			const tmp_13 = Const( backdrop_position_out.z, 'tmp_13' );
+			const tmp_14 = Const( div( mul( float( 2.0 ), abs( tmp_13 ) ), tmp_4 ), 'tmp_14' );
+			const tmp_15 = Const( and( and( lessThanEqual( ray_depth_at( tmp_12, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), tmp_13 ), lessThanEqual( tmp_13, add( bracket_ray_z, mul( thickness, tmp_14 ) ) ) ), greaterThan( dot( sub( backdrop_position_out, view_point ), surface_normal ), mul( float( 0.5 ), tmp_14 ) ) ), 'tmp_15' );
+			const miss_next = Const( select( tmp_15, miss, tmp_12 ), 'miss_next' );
+			const hit_next = Const( select( tmp_15, tmp_12, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_15, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_15, backdrop_position_out, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_17 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_17' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_17 ) ), 'scene_color_texel' );
-		const tmp_18 = Const( sub( hit_point, view_point ), 'tmp_18' );
-		const distance_to_ray = Const( length( cross( tmp_18, ray_direction ) ), 'distance_to_ray' );
-		const tmp_19 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_4 ), 'tmp_19' );
-		const tmp_20 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_20' );
-		const tmp_21 = Const( tmp_17.x, 'tmp_21' );
-		const tmp_22 = Const( tmp_17.y, 'tmp_22' );
-		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, view_point ), ray_direction ) ) ), mul( thickness, tmp_19 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_20, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_20 ), tmp_20 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_18, surface_normal ), mul( float( 0.5 ), tmp_19 ) ) ), greaterThan( dot( ray_direction, surface_normal ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_21, sub( float( 1.0 ), tmp_21 ) ), min( tmp_22, sub( float( 1.0 ), tmp_22 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_16 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_16' );
+		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_16 ) ), 'scene_color_texel' );
+		const tmp_17 = Const( sub( hit_point, view_point ), 'tmp_17' );
+		const distance_to_ray = Const( length( cross( tmp_17, ray_direction ) ), 'distance_to_ray' );
+		const tmp_18 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_4 ), 'tmp_18' );
+		const tmp_19 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_19' );
+		const tmp_20 = Const( tmp_16.x, 'tmp_20' );
+		const tmp_21 = Const( tmp_16.y, 'tmp_21' );
+		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, view_point ), ray_direction ) ) ), mul( thickness, tmp_18 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_19, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_19 ), tmp_19 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_17, surface_normal ), mul( float( 0.5 ), tmp_18 ) ) ), greaterThan( dot( ray_direction, surface_normal ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_20, sub( float( 1.0 ), tmp_20 ) ), min( tmp_21, sub( float( 1.0 ), tmp_21 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
 		return vec4( scene_color_texel.xyz, confidence );
 	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
 

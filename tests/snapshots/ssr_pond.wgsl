@@ -110,7 +110,7 @@ fn project_to_pixel(view_point: vec3f) -> vec3f {
     return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
 }
 
-// screen_exit_fraction (defined at nodes/ssr.py:203): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
+// screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
 fn screen_exit_fraction(start: vec2f, delta: vec2f, resolution: vec2f) -> f32 {
     let delta_x: f32 = delta.x;
     let start_x: f32 = start.x;
@@ -145,7 +145,7 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
     let end_z_over_w: f32 = mix(tmp_3, tmp.z * end_pixel_z, screen_clip);
     let end_inverse_w: f32 = mix(start_pixel_z, end_pixel_z, screen_clip);
     let tmp_4: f32 = (u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y;
-    // loop 'coarse_march' at nodes/ssr.py:153: at most 64 iterations
+    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = view_point;
@@ -163,12 +163,11 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
         let tmp_9: f32 = cross_point_next.z;
         let swept_from_z: f32 = ray_depth_at(crossing_next - step_fraction, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
         let tmp_10: f32 = 2.0 * abs(tmp_9) / tmp_4;
-        let tmp_11: bool = ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10;
         let miss_point_z: f32 = miss_point.z;
         let extended_surface: vec3f = vec3f(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
         let extended_surface_z: f32 = extended_surface.z;
-        let tmp_12: f32 = 2.0 * abs(extended_surface_z) / tmp_4;
-        let crossed_next: bool = tmp_8 && select(i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_12 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_12), tmp_11, tmp_11);
+        let tmp_11: f32 = 2.0 * abs(extended_surface_z) / tmp_4;
+        let crossed_next: bool = tmp_8 && ((ray_z <= tmp_9 && tmp_9 <= swept_from_z + thickness * tmp_10 && dot(cross_point_next - view_point, surface_normal) > 0.5 * tmp_10) || (i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + thickness * tmp_11 && dot(extended_surface - view_point, surface_normal) > 0.5 * tmp_11)));
         let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
         let miss_point_next: vec3f = select(cross_point_next, miss_point, crossed_next);
         let earlier_point_next: vec3f = select(miss_point, earlier_point, crossed_next);
@@ -184,35 +183,35 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
         }
     }
     let bracket_ray_z: f32 = ray_depth_at(last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w);
-    // loop 'bisection' at nodes/ssr.py:172: at most 6 iterations
+    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
     var hit_point: vec3f = cross_point;
     for (var i_2: i32 = 0; i_2 < 6; i_2++) {
-        let tmp_13: f32 = (miss + hit) * 0.5;
-        let backdrop_position_out: vec3f = backdrop_position((start_pixel_xy + pixel_delta * tmp_13) / u.wg_resolution);
-        let tmp_14: f32 = backdrop_position_out.z;
-        let tmp_15: f32 = 2.0 * abs(tmp_14) / tmp_4;
-        let tmp_16: bool = ray_depth_at(tmp_13, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_14 && tmp_14 <= bracket_ray_z + thickness * tmp_15 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_15;
-        let miss_next: f32 = select(tmp_13, miss, tmp_16);
-        let hit_next: f32 = select(hit, tmp_13, tmp_16);
-        let miss_point_next_2: vec3f = select(backdrop_position_out, miss_point_2, tmp_16);
-        let hit_point_next: vec3f = select(hit_point, backdrop_position_out, tmp_16);
+        let tmp_12: f32 = (miss + hit) * 0.5;
+        let backdrop_position_out: vec3f = backdrop_position((start_pixel_xy + pixel_delta * tmp_12) / u.wg_resolution);
+        let tmp_13: f32 = backdrop_position_out.z;
+        let tmp_14: f32 = 2.0 * abs(tmp_13) / tmp_4;
+        let tmp_15: bool = ray_depth_at(tmp_12, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w) <= tmp_13 && tmp_13 <= bracket_ray_z + thickness * tmp_14 && dot(backdrop_position_out - view_point, surface_normal) > 0.5 * tmp_14;
+        let miss_next: f32 = select(tmp_12, miss, tmp_15);
+        let hit_next: f32 = select(hit, tmp_12, tmp_15);
+        let miss_point_next_2: vec3f = select(backdrop_position_out, miss_point_2, tmp_15);
+        let hit_point_next: vec3f = select(hit_point, backdrop_position_out, tmp_15);
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    let tmp_17: vec2f = (start_pixel_xy + pixel_delta * hit) / u.wg_resolution;
-    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_17), 0.0);
-    let tmp_18: vec3f = hit_point - view_point;
-    let distance_to_ray: f32 = length(cross(tmp_18, ray_direction));
-    let tmp_19: f32 = 2.0 * abs(hit_point.z) / tmp_4;
-    let tmp_20: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
-    let tmp_21: f32 = tmp_17.x;
-    let tmp_22: f32 = tmp_17.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_21, 1.0 - tmp_21), min(tmp_22, 1.0 - tmp_22))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_19 && dot(select(tmp_20, -tmp_20, dot(tmp_20, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_18, surface_normal) > 0.5 * tmp_19 && dot(ray_direction, surface_normal) > 0.0);
+    let tmp_16: vec2f = (start_pixel_xy + pixel_delta * hit) / u.wg_resolution;
+    let scene_color_texel: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_16), 0.0);
+    let tmp_17: vec3f = hit_point - view_point;
+    let distance_to_ray: f32 = length(cross(tmp_17, ray_direction));
+    let tmp_18: f32 = 2.0 * abs(hit_point.z) / tmp_4;
+    let tmp_19: vec3f = cross(cross(ray_direction, view_point), hit_point - miss_point_2);
+    let tmp_20: f32 = tmp_16.x;
+    let tmp_21: f32 = tmp_16.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, edge_fade, min(min(tmp_20, 1.0 - tmp_20), min(tmp_21, 1.0 - tmp_21))) * (1.0 - smoothstep(0.7 * max_distance, max_distance, distance(hit_point, view_point))), crossed && max(distance_to_ray, length(cross(miss_point_2 - view_point, ray_direction))) <= thickness * tmp_18 && dot(select(tmp_19, -tmp_19, dot(tmp_19, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_17, surface_normal) > 0.5 * tmp_18 && dot(ray_direction, surface_normal) > 0.0);
     return vec4f(scene_color_texel.xyz, confidence);
 }
 

@@ -1,7 +1,8 @@
 """Conformance of a frame: every pass, and the final image, against the NumPy reference.
 
 * Each pass alone: the backend renders it from the *reference's* image of the previous pass, and is
-  judged by that pass's own graph tolerance -- a pass's own differences, not its inputs'.
+  judged by that pass's own graph tolerance -- a pass's own differences, not its inputs'. The
+  reference is the NumPy chain in the backend's own depth convention (as for single graphs).
 * The final image: the backend renders the whole chain on its own (each pass reads what that
   backend's previous pass wrote) and is judged by :func:`final_tolerance`: the loosest limits of
   all passes, with at most :data:`CHAIN_FRACTION_OVER` of the pixels over 1/255. An intermediate
@@ -21,7 +22,7 @@ import numpy as np
 from ..errors import BackendUnavailable, WatergraphError
 from ..frame import Frame
 from ..harness.chain import render_frame, render_pass
-from ..harness.render import Inputs
+from ..harness.render import DEPTH_CONVENTION, Inputs
 from ..passes import compile_graph
 from .metrics import compare, failures, tolerance_for
 
@@ -59,8 +60,9 @@ def conform_frame(frame: Frame, backends: list[str], size: tuple[int, int], inpu
                   ) -> tuple[list[FrameBackendResult], dict[str, list[np.ndarray]]]:
     """Render the chain on every backend and compare each pass; images by backend ('numpy' included)."""
     programs = [compile_graph(p.graph) for p in frame.passes]
-    reference = render_frame(frame, "numpy", inputs, size, programs)
-    images = {"numpy": reference}
+    conventions = {"gl"} | {DEPTH_CONVENTION[b] for b in backends if b in DEPTH_CONVENTION}
+    references = {c: render_frame(frame, f"numpy@{c}", inputs, size, programs) for c in sorted(conventions)}
+    images = {"numpy": references["gl"]} | {f"numpy@{c}": references[c] for c in references if c != "gl"}
     results = []
     for backend in backends:
         if backend == "numpy":
@@ -75,6 +77,7 @@ def conform_frame(frame: Frame, backends: list[str], size: tuple[int, int], inpu
             results.append(FrameBackendResult(backend, "error", note=str(error)))
             continue
         images[backend] = chain
+        reference = references[DEPTH_CONVENTION[backend]]
         passes = []
         for index, (frame_pass, program) in enumerate(zip(frame.passes, programs, strict=True)):
             previous = reference[index - 1] if index else None

@@ -18,7 +18,7 @@ import numpy as np
 from ..frame import PREVIOUS_COLOR, Frame
 from ..passes import compile_graph
 from ..program import Program
-from .render import Inputs, render
+from .render import Inputs, reference_image, render
 
 
 def _pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
@@ -57,7 +57,12 @@ def render_frame(frame: Frame, backend: str, inputs: Inputs = None, size: tuple[
 
 def render_pass(program: Program, backend: str, previous: np.ndarray | None, inputs: Inputs = None,
                 size: tuple[int, int] = (256, 256)) -> np.ndarray:
-    """One pass on ``backend``, reading ``previous`` as its ``frame_color`` (any backend's image)."""
+    """One pass on ``backend``, reading ``previous`` as its ``frame_color`` (any backend's image).
+
+    ``backend`` may also be ``"numpy@gl"`` or ``"numpy@zero_one"``: the reference as a backend of that
+    depth convention renders it (:func:`~watergraph.harness.render.reference_image`)."""
+    if backend.startswith("numpy@"):
+        return reference_image(program, backend.split("@", 1)[1], _pass_inputs(inputs, previous), size)
     return render(program, backend, _pass_inputs(inputs, previous), size)
 
 
