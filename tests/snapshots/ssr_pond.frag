@@ -99,12 +99,12 @@ vec3 project_to_pixel(vec3 view_point) {
 }
 
 // screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
-float screen_exit_fraction(vec2 start, vec2 delta, vec2 resolution) {
+float screen_exit_fraction(vec2 start, vec2 delta, vec2 resolution_2) {
     float delta_x = delta.x;
     float start_x = start.x;
     float delta_y = delta.y;
     float start_y = start.y;
-    return min(min((delta_x >= 0.0 ? resolution.x - start_x : start_x) / max(abs(delta_x), 1.0e-6), (delta_y >= 0.0 ? resolution.y - start_y : start_y) / max(abs(delta_y), 1.0e-6)), 1.0);
+    return min(min((delta_x >= 0.0 ? resolution_2.x - start_x : start_x) / max(abs(delta_x), 1.0e-6), (delta_y >= 0.0 ? resolution_2.y - start_y : start_y) / max(abs(delta_y), 1.0e-6)), 1.0);
 }
 
 // ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.

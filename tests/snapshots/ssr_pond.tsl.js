@@ -121,13 +121,13 @@ export function createSsrPond( {
 	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
 
 	// screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
-	const screen_exit_fraction = Fn( ( [ start, delta, resolution ] ) => {
+	const screen_exit_fraction = Fn( ( [ start, delta, resolution_2 ] ) => {
 		const delta_x = Const( delta.x, 'delta_x' );
 		const start_x = Const( start.x, 'start_x' );
 		const delta_y = Const( delta.y, 'delta_y' );
 		const start_y = Const( start.y, 'start_y' );
-		return min( min( div( select( greaterThanEqual( delta_x, float( 0.0 ) ), sub( resolution.x, start_x ), start_x ), max( abs( delta_x ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( delta_y, float( 0.0 ) ), sub( resolution.y, start_y ), start_y ), max( abs( delta_y ), float( 1.0e-6 ) ) ) ), float( 1.0 ) );
-	}, { name: 'screen_exit_fraction', type: 'float', inputs: [ { name: 'start', type: 'vec2' }, { name: 'delta', type: 'vec2' }, { name: 'resolution', type: 'vec2' } ] } );
+		return min( min( div( select( greaterThanEqual( delta_x, float( 0.0 ) ), sub( resolution_2.x, start_x ), start_x ), max( abs( delta_x ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( delta_y, float( 0.0 ) ), sub( resolution_2.y, start_y ), start_y ), max( abs( delta_y ), float( 1.0e-6 ) ) ) ), float( 1.0 ) );
+	}, { name: 'screen_exit_fraction', type: 'float', inputs: [ { name: 'start', type: 'vec2' }, { name: 'delta', type: 'vec2' }, { name: 'resolution_2', type: 'vec2' } ] } );
 
 	// ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 	const ray_depth_at = Fn( ( [ fraction, start_z_over_w, end_z_over_w, start_inverse_w, end_inverse_w ] ) => {

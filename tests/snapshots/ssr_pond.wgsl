@@ -111,12 +111,12 @@ fn project_to_pixel(view_point: vec3f) -> vec3f {
 }
 
 // screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
-fn screen_exit_fraction(start: vec2f, delta: vec2f, resolution: vec2f) -> f32 {
+fn screen_exit_fraction(start: vec2f, delta: vec2f, resolution_2: vec2f) -> f32 {
     let delta_x: f32 = delta.x;
     let start_x: f32 = start.x;
     let delta_y: f32 = delta.y;
     let start_y: f32 = start.y;
-    return min(min(select(start_x, resolution.x - start_x, delta_x >= 0.0) / max(abs(delta_x), 1.0e-6), select(start_y, resolution.y - start_y, delta_y >= 0.0) / max(abs(delta_y), 1.0e-6)), 1.0);
+    return min(min(select(start_x, resolution_2.x - start_x, delta_x >= 0.0) / max(abs(delta_x), 1.0e-6), select(start_y, resolution_2.y - start_y, delta_y >= 0.0) / max(abs(delta_y), 1.0e-6)), 1.0);
 }
 
 // ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
