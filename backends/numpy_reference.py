@@ -131,9 +131,9 @@ class _Frame:
         if op == "const":
             return constant_array(e.type, e.attrs[0])
         if op == "uniform":
-            return self.uniforms[e.attrs[0]]
+            return self.disturbed(op, self.uniforms[e.attrs[0]], [])
         if op == "builtin":
-            return self.builtins[e.attrs[0]]
+            return self.disturbed(op, self.builtins[e.attrs[0]], [])
         if op == "texture":
             raise AssertionError("textures are only read through sample/load")
         if op == "call":

@@ -104,3 +104,21 @@ def test_the_conditioning_rule_excludes_exactly_the_ill_conditioned_pixels():
     assert top_rows_between.all()
     assert bottom_rows_on.mean() < 0.5
     assert np.isfinite(reference).all()
+
+
+def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
+    """SwiftShader returns pi for atan2(-0.0, x > 0) (the fuzzer's seed 10296, all four browser backends),
+    where IEEE and the other backends give -0.0: such pixels are not compared, the others are."""
+
+    @wg.graph
+    def angle_of_a_negative_zero() -> wg.Value:
+        uv = wg.screen_uv()
+        y = wg.select(uv.x < 0.5, -0.5 * (uv.y - uv.y), uv.y)  # -0.0 on the left half
+        return wg.vec4(wg.atan2(y, 16.0 * uv.x + 1.0), 0.0, 0.0, 1.0)
+
+    program = compile_graph(angle_of_a_negative_zero)
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    reference = evaluate_program(program, {}, (16, 4))
+    mask, _ = stable_pixels(program, {}, (16, 4), reference)
+    assert not mask[:, :8].any() and mask[:, 8:].all()

@@ -17,9 +17,12 @@ reference by rounding: a few ulp per operation, fused multiply-adds on llvmpipe,
 driver errors stated in ``watergraph/conformance/metrics.py`` (SwiftShader's sin/cos/tan up to
 about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under 1/255). A pixel
 is compared only if its reference value is stable under exactly that much error: the reference is
-evaluated twice more with every op's result disturbed by an error of that size in a random direction (relative
-``2**-20`` of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on
-transcendental functions and 1/255 on filtered colour reads), and the pixel counts only if both
+evaluated twice more with every op's result, uniform and builtin disturbed by an error of that size in
+a random direction (relative ``2**-20`` of the larger of the result and its operands, i.e. 8 float32
+ulp; plus 2e-4 absolute on transcendental functions and 1/255 on filtered colour reads; disturbing
+the inputs too finds the undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with
+``y`` zero up to rounding is left out as well, since the sign of a zero is not portable and SwiftShader
+returns pi for ``atan2(-0.0, x > 0)``), and the pixel counts only if both
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
 an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
 it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
@@ -137,7 +140,14 @@ def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.
         absolute = TRANSCENDENTAL_ABS.get(op, 0.0) + (FILTERED_READ_ABS if op in ("sample", "sample_level") else 0.0)
         bound = (relative * scale + absolute + 1e-30).reshape((rows,) + (1,) * (result.ndim - 1))
         noise = rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
-        return (result + noise).astype(np.float32)
+        disturbed = (result + noise).astype(np.float32)
+        if op == "atan2" and len(args) == 2:
+            # the sign of a zero is not portable, and SwiftShader returns pi for atan2(-0.0, x > 0): a
+            # pixel whose y is zero up to rounding (here already disturbed) is left out (NaN: unstable)
+            y, x = (np.abs(a.astype(np.float64)) for a in args)
+            near_zero = y <= 2.0**-16 * x + 1e-28
+            disturbed = np.where(np.broadcast_to(near_zero, disturbed.shape), np.float32(np.nan), disturbed)
+        return disturbed
 
     return perturb
 

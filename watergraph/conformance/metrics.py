@@ -19,6 +19,10 @@ Chromium, three.js  1.9e-4               1.4e-7               exact
 (SwiftShader)
 ==================  ===================  ===================  ============================
 
+SwiftShader (all four browser backends) also returns pi for ``atan2(-0.0, x)`` with x > 0, where
+IEEE and the other backends give -0.0: a zero that is negative only by the sign of a product
+(``-0.5 * 0.0``) flips the angle by pi there.
+
 So an image whose value passes through sin() with a gain above about 20 (1.9e-4 x 20 = 1/255), or
 filters a colour texture and amplifies it, is not within these limits on every backend; the
 examples and op families are not such images. The differential fuzzer (``tests/fuzzing``) does not
