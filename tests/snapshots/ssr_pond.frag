@@ -1,5 +1,5 @@
 #version 330 core
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:20
 // target: glsl. Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
@@ -76,101 +76,132 @@ void main() {
     vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at nodes/extinction.py:43)
     vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_9 : tmp_9 * transmittance_out + fog_color * (1.0 - transmittance_out);
-    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    // inlined project_to_pixel (defined at nodes/ssr.py:57)
     float tmp_10 = 1.0 / tmp_4;
     vec3 start_pixel = vec3((tmp_3 * tmp_10 * 0.5 + 0.5) * wg_resolution, tmp_10);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     vec2 start_pixel_xy = start_pixel.xy;
     vec3 dir = normalize(wg_view_position);
     // inlined world_to_view_direction (defined at nodes/projection.py:16)
     vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     vec3 ray_direction = normalize(reflect(dir, normal));
     float ray_direction_z = ray_direction.z;
     float ray_length = ray_direction_z > 0.0 ? min(ssr_max_distance, (-wg_camera_near * 1.01 - view_position_z) / ray_direction_z) : ssr_max_distance;
     vec3 tmp_11 = wg_view_position + ray_direction * ray_length;
-    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    // inlined project_to_pixel (defined at nodes/ssr.py:57)
     vec4 tmp_12 = wg_projection * vec4(tmp_11, 1.0);
     float tmp_13 = 1.0 / tmp_12.w;
     vec3 end_pixel = vec3((tmp_12.xy * tmp_13 * 0.5 + 0.5) * wg_resolution, tmp_13);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     vec2 tmp_14 = end_pixel.xy - start_pixel_xy;
-    float pixel_length = max(max(abs(tmp_14.x), abs(tmp_14.y)), 1.0);
+    // inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+    float tmp_15 = tmp_14.x;
+    float start_pixel_x = start_pixel.x;
+    float tmp_16 = tmp_14.y;
+    float resolution_y = wg_resolution.y;
+    float start_pixel_y = start_pixel.y;
+    float screen_clip = min(min((tmp_15 >= 0.0 ? wg_resolution.x - start_pixel_x : start_pixel_x) / max(abs(tmp_15), 1.0e-6), (tmp_16 >= 0.0 ? resolution_y - start_pixel_y : start_pixel_y) / max(abs(tmp_16), 1.0e-6)), 1.0);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    vec2 pixel_delta = tmp_14 * screen_clip;
+    float pixel_length = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     float step_fraction = max(pixel_length / (64.0 * clamp(ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
     float start_pixel_z = start_pixel.z;
-    float tmp_15 = view_position_z * start_pixel_z;
+    float tmp_17 = view_position_z * start_pixel_z;
     float end_pixel_z = end_pixel.z;
-    float tmp_16 = tmp_11.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+    float end_z_over_w = mix(tmp_17, tmp_11.z * end_pixel_z, screen_clip);
+    float end_inverse_w = mix(start_pixel_z, end_pixel_z, screen_clip);
+    float tmp_18 = (wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * resolution_y;
+    vec3 dir_2 = normalize(wg_view_normal);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = wg_view_position;
     vec3 cross_point = wg_view_position;
+    vec3 earlier_point = wg_view_position;
     bool crossed = false;
     for (int i = 0; i < 64; ++i) {
         float crossing_next = min(float(i + 1) * step_fraction, 1.0);
-        vec2 tmp_17 = (start_pixel_xy + tmp_14 * crossing_next) / wg_resolution;
-        float tmp_18 = tmp_17.x;
-        float tmp_19 = tmp_17.y;
-        bool tmp_20 = tmp_18 >= 0.0 && tmp_18 <= 1.0 && tmp_19 >= 0.0 && tmp_19 <= 1.0;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        float ray_depth_at_out = mix(tmp_15, tmp_16, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
+        vec2 tmp_19 = (start_pixel_xy + pixel_delta * crossing_next) / wg_resolution;
+        float tmp_20 = tmp_19.x;
+        float tmp_21 = tmp_19.y;
+        bool tmp_22 = tmp_20 >= 0.0 && tmp_20 <= 1.0 && tmp_21 >= 0.0 && tmp_21 <= 1.0;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        float ray_z = mix(tmp_17, end_z_over_w, crossing_next) / mix(start_pixel_z, end_inverse_w, crossing_next);
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        float scene_depth_texel_3 = wg_depth_at(scene_depth, tmp_17);
-        vec3 backdrop_position_out_2 = wg_view_from_depth(tmp_17, scene_depth_texel_3, wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        bool crossed_next = tmp_20 && ray_depth_at_out <= backdrop_position_out_2.z;
+        float scene_depth_texel_3 = wg_depth_at(scene_depth, tmp_19);
+        vec3 backdrop_position_out_2 = wg_view_from_depth(tmp_19, scene_depth_texel_3, wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        float backdrop_position_out_z = backdrop_position_out_2.z;
+        float tmp_23 = crossing_next - step_fraction;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        float swept_from_z = mix(tmp_17, end_z_over_w, tmp_23) / mix(start_pixel_z, end_inverse_w, tmp_23);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        float tmp_24 = 2.0 * abs(backdrop_position_out_z) / tmp_18;
+        float miss_point_z = miss_point.z;
+        vec3 extended_surface = vec3(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
+        float extended_surface_z = extended_surface.z;
+        float tmp_25 = 2.0 * abs(extended_surface_z) / tmp_18;
+        bool crossed_next = tmp_22 && (ray_z <= backdrop_position_out_z && backdrop_position_out_z <= swept_from_z + ssr_thickness * tmp_24 && dot(backdrop_position_out_2 - wg_view_position, dir_2) > 0.5 * tmp_24 || i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + ssr_thickness * tmp_25 && dot(extended_surface - wg_view_position, dir_2) > 0.5 * tmp_25));
         float last_miss_next = crossed_next ? last_miss : crossing_next;
         vec3 miss_point_next = crossed_next ? miss_point : backdrop_position_out_2;
-        bool stop = crossed_next || !tmp_20 || crossing_next >= 1.0;
+        vec3 earlier_point_next = crossed_next ? earlier_point : miss_point;
+        bool stop = crossed_next || !tmp_22 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
         cross_point = backdrop_position_out_2;
+        earlier_point = earlier_point_next;
         crossed = crossed_next;
         if (stop) {
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+    // inlined ray_depth_at (defined at nodes/ssr.py:66)
+    float bracket_ray_z = mix(tmp_17, end_z_over_w, last_miss) / mix(start_pixel_z, end_inverse_w, last_miss);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
     vec3 hit_point = cross_point;
     for (int i_2 = 0; i_2 < 6; ++i_2) {
-        float tmp_21 = (miss + hit) * 0.5;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        float ray_depth_at_out_2 = mix(tmp_15, tmp_16, tmp_21) / mix(start_pixel_z, end_pixel_z, tmp_21);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        vec2 tmp_22 = (start_pixel_xy + tmp_14 * tmp_21) / wg_resolution;
+        float tmp_26 = (miss + hit) * 0.5;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        float ray_depth_at_out = mix(tmp_17, end_z_over_w, tmp_26) / mix(start_pixel_z, end_inverse_w, tmp_26);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        vec2 tmp_27 = (start_pixel_xy + pixel_delta * tmp_26) / wg_resolution;
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        float scene_depth_texel_4 = wg_depth_at(scene_depth, tmp_22);
-        vec3 backdrop_position_out_3 = wg_view_from_depth(tmp_22, scene_depth_texel_4, wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        bool tmp_23 = ray_depth_at_out_2 <= backdrop_position_out_3.z;
-        float miss_next = tmp_23 ? miss : tmp_21;
-        float hit_next = tmp_23 ? tmp_21 : hit;
-        vec3 miss_point_next_2 = tmp_23 ? miss_point_2 : backdrop_position_out_3;
-        vec3 hit_point_next = tmp_23 ? backdrop_position_out_3 : hit_point;
+        float scene_depth_texel_4 = wg_depth_at(scene_depth, tmp_27);
+        vec3 backdrop_position_out_3 = wg_view_from_depth(tmp_27, scene_depth_texel_4, wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        float backdrop_position_out_z_2 = backdrop_position_out_3.z;
+        float tmp_28 = 2.0 * abs(backdrop_position_out_z_2) / tmp_18;
+        bool tmp_29 = ray_depth_at_out <= backdrop_position_out_z_2 && backdrop_position_out_z_2 <= bracket_ray_z + ssr_thickness * tmp_28 && dot(backdrop_position_out_3 - wg_view_position, dir_2) > 0.5 * tmp_28;
+        float miss_next = tmp_29 ? miss : tmp_26;
+        float hit_next = tmp_29 ? tmp_26 : hit;
+        vec3 miss_point_next_2 = tmp_29 ? miss_point_2 : backdrop_position_out_3;
+        vec3 hit_point_next = tmp_29 ? backdrop_position_out_3 : hit_point;
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    vec2 tmp_24 = (start_pixel_xy + tmp_14 * hit) / wg_resolution;
-    vec4 scene_color_texel_2 = texture(scene_color, tmp_24);
-    vec3 tmp_25 = hit_point - wg_view_position;
-    float distance_to_ray = length(cross(tmp_25, ray_direction));
-    float tmp_26 = 2.0 * abs(hit_point.z) / ((wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * wg_resolution.y);
-    vec3 tmp_27 = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
-    float tmp_28 = tmp_24.x;
-    float tmp_29 = tmp_24.y;
-    float confidence = crossed && distance_to_ray <= ssr_thickness * tmp_26 && dot(dot(tmp_27, -hit_point) < 0.0 ? -tmp_27 : tmp_27, ray_direction) <= 0.0 && dot(tmp_25, normalize(wg_view_normal)) > 0.5 * tmp_26 ? smoothstep(0.0, 0.05, min(min(tmp_28, 1.0 - tmp_28), min(tmp_29, 1.0 - tmp_29))) * (1.0 - smoothstep(0.7 * ssr_max_distance, ssr_max_distance, distance(hit_point, wg_view_position))) : 0.0;
+    vec2 tmp_30 = (start_pixel_xy + pixel_delta * hit) / wg_resolution;
+    vec4 scene_color_texel_2 = texture(scene_color, tmp_30);
+    vec3 tmp_31 = hit_point - wg_view_position;
+    float distance_to_ray = length(cross(tmp_31, ray_direction));
+    float tmp_32 = 2.0 * abs(hit_point.z) / tmp_18;
+    vec3 tmp_33 = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
+    float tmp_34 = tmp_30.x;
+    float tmp_35 = tmp_30.y;
+    float confidence = crossed && max(distance_to_ray, length(cross(miss_point_2 - wg_view_position, ray_direction))) <= ssr_thickness * tmp_32 && dot(dot(tmp_33, -hit_point) < 0.0 ? -tmp_33 : tmp_33, ray_direction) <= 0.0 && dot(tmp_31, dir_2) > 0.5 * tmp_32 && dot(ray_direction, dir_2) > 0.0 ? smoothstep(0.0, 0.05, min(min(tmp_34, 1.0 - tmp_34), min(tmp_35, 1.0 - tmp_35))) * (1.0 - smoothstep(0.7 * ssr_max_distance, ssr_max_distance, distance(hit_point, wg_view_position))) : 0.0;
     vec4 ssr = vec4(scene_color_texel_2.xyz, confidence);
     vec3 reflected = mix(sky_color, ssr.xyz, ssr.w);
     // inlined f0_from_ior (defined at nodes/fresnel.py:15)
-    float tmp_30 = (ior - 1.0) / (ior + 1.0);
-    float f0_from_ior_out = tmp_30 * tmp_30;
+    float tmp_36 = (ior - 1.0) / (ior + 1.0);
+    float f0_from_ior_out = tmp_36 * tmp_36;
     // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
     float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-dir, normal), 0.0, 1.0), 5.0);
     vec4 scene_color_texel_3 = texture(scene_color, wg_screen_uv);

@@ -1,4 +1,4 @@
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:20
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
@@ -59,7 +59,7 @@ export function createSsrPond( {
 		sky_color: uniform( vec3( 0.52, 0.68, 0.86 ) ),  // fallback where SSR misses
 		ssr_max_distance: uniform( float( 30.0 ) ),  // longest reflected ray, m; range 1..100
 		ssr_quality: uniform( float( 1.0 ) ),  // SSR stride control inside the 64-step cap; range 0.1..1
-		ssr_thickness: uniform( float( 3.0 ) ),  // hit tolerance, pixels; range 0.5..16
+		ssr_thickness: uniform( float( 1.5 ) ),  // hit tolerance, pixels; range 0.5..16
 		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
 	};
 	const extinction = uniforms.extinction;
@@ -99,101 +99,132 @@ export function createSsrPond( {
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
 		// inlined refraction (defined at nodes/extinction.py:43)
 		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_9, add( mul( tmp_9, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
-		// inlined project_to_pixel (defined at nodes/ssr.py:43)
+		// inlined project_to_pixel (defined at nodes/ssr.py:57)
 		const tmp_10 = Const( div( float( 1.0 ), tmp_4 ), 'tmp_10' );
 		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_3, tmp_10 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_10 ), 'start_pixel' );
-		// inlined screen_reflection (defined at nodes/ssr.py:61)
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
 		const dir = Const( normalize( viewPosition ), 'dir' );
 		// inlined world_to_view_direction (defined at nodes/projection.py:16)
 		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
-		// inlined screen_reflection (defined at nodes/ssr.py:61)
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		const ray_direction = Const( normalize( reflect( dir, normal ) ), 'ray_direction' );
 		const ray_direction_z = Const( ray_direction.z, 'ray_direction_z' );
 		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ), 'ray_length' );
 		const tmp_11 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_11' );
-		// inlined project_to_pixel (defined at nodes/ssr.py:43)
+		// inlined project_to_pixel (defined at nodes/ssr.py:57)
 		const tmp_12 = Const( mul( projection, vec4( tmp_11, float( 1.0 ) ) ), 'tmp_12' );
 		const tmp_13 = Const( div( float( 1.0 ), tmp_12.w ), 'tmp_13' );
 		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_12.xy, tmp_13 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_13 ), 'end_pixel' );
-		// inlined screen_reflection (defined at nodes/ssr.py:61)
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		const tmp_14 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_14' );
-		const pixel_length = Const( max( max( abs( tmp_14.x ), abs( tmp_14.y ) ), float( 1.0 ) ), 'pixel_length' );
+		// inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+		const tmp_15 = Const( tmp_14.x, 'tmp_15' );
+		const start_pixel_x = Const( start_pixel.x, 'start_pixel_x' );
+		const tmp_16 = Const( tmp_14.y, 'tmp_16' );
+		const resolution_y = Const( resolution.y, 'resolution_y' );
+		const start_pixel_y = Const( start_pixel.y, 'start_pixel_y' );
+		const screen_clip = Const( min( min( div( select( greaterThanEqual( tmp_15, float( 0.0 ) ), sub( resolution.x, start_pixel_x ), start_pixel_x ), max( abs( tmp_15 ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( tmp_16, float( 0.0 ) ), sub( resolution_y, start_pixel_y ), start_pixel_y ), max( abs( tmp_16 ), float( 1.0e-6 ) ) ) ), float( 1.0 ) ), 'screen_clip' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		const pixel_delta = Const( mul( tmp_14, screen_clip ), 'pixel_delta' );
+		const pixel_length = Const( max( max( abs( pixel_delta.x ), abs( pixel_delta.y ) ), float( 1.0 ) ), 'pixel_length' );
 		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( ssr_quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
 		const start_pixel_z = Const( start_pixel.z, 'start_pixel_z' );
-		const tmp_15 = Const( mul( view_position_z, start_pixel_z ), 'tmp_15' );
+		const tmp_17 = Const( mul( view_position_z, start_pixel_z ), 'tmp_17' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
-		const tmp_16 = Const( mul( tmp_11.z, end_pixel_z ), 'tmp_16' );
-		// loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+		const end_z_over_w = Const( mix( tmp_17, mul( tmp_11.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
+		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
+		const tmp_18 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution_y ), 'tmp_18' );
+		const dir_2 = Const( normalize( viewNormal ), 'dir_2' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
 		const miss_point = Var( viewPosition, 'miss_point' );
 		const cross_point = Var( viewPosition, 'cross_point' );
+		const earlier_point = Var( viewPosition, 'earlier_point' );
 		const crossed = Var( bool( false ), 'crossed' );
 		Loop( { start: int( 0 ), end: int( 64 ), type: 'int', condition: '<', name: 'i' }, ( { i } ) => {
 			const crossing_next = Const( min( mul( float( add( i, int( 1 ) ) ), step_fraction ), float( 1.0 ) ), 'crossing_next' );
-			const tmp_17 = Const( div( add( start_pixel_xy, mul( tmp_14, crossing_next ) ), resolution ), 'tmp_17' );
-			const tmp_18 = Const( tmp_17.x, 'tmp_18' );
-			const tmp_19 = Const( tmp_17.y, 'tmp_19' );
-			const tmp_20 = Const( and( and( and( greaterThanEqual( tmp_18, float( 0.0 ) ), lessThanEqual( tmp_18, float( 1.0 ) ) ), greaterThanEqual( tmp_19, float( 0.0 ) ) ), lessThanEqual( tmp_19, float( 1.0 ) ) ), 'tmp_20' );
-			// inlined ray_depth_at (defined at nodes/ssr.py:52)
-			const ray_depth_at_out = Const( div( mix( tmp_15, tmp_16, crossing_next ), mix( start_pixel_z, end_pixel_z, crossing_next ) ), 'ray_depth_at_out' );
+			const tmp_19 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_19' );
+			const tmp_20 = Const( tmp_19.x, 'tmp_20' );
+			const tmp_21 = Const( tmp_19.y, 'tmp_21' );
+			const tmp_22 = Const( and( and( and( greaterThanEqual( tmp_20, float( 0.0 ) ), lessThanEqual( tmp_20, float( 1.0 ) ) ), greaterThanEqual( tmp_21, float( 0.0 ) ) ), lessThanEqual( tmp_21, float( 1.0 ) ) ), 'tmp_22' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const ray_z = Const( div( mix( tmp_17, end_z_over_w, crossing_next ), mix( start_pixel_z, end_inverse_w, crossing_next ) ), 'ray_z' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_17 );
-			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_17, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
-			// inlined screen_reflection (defined at nodes/ssr.py:61)
-			const crossed_next = Const( and( tmp_20, lessThanEqual( ray_depth_at_out, backdrop_position_out_2.z ) ), 'crossed_next' );
+			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_19 );
+			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_19, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const backdrop_position_out_z = Const( backdrop_position_out_2.z, 'backdrop_position_out_z' );
+			const tmp_23 = Const( sub( crossing_next, step_fraction ), 'tmp_23' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const swept_from_z = Const( div( mix( tmp_17, end_z_over_w, tmp_23 ), mix( start_pixel_z, end_inverse_w, tmp_23 ) ), 'swept_from_z' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const tmp_24 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z ) ), tmp_18 ), 'tmp_24' );
+			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
+			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
+			const extended_surface_z = Const( extended_surface.z, 'extended_surface_z' );
+			const tmp_25 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_18 ), 'tmp_25' );
+			const crossed_next = Const( and( tmp_22, or( and( and( lessThanEqual( ray_z, backdrop_position_out_z ), lessThanEqual( backdrop_position_out_z, add( swept_from_z, mul( ssr_thickness, tmp_24 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_2, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_24 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( ssr_thickness, tmp_25 ) ) ) ), greaterThan( dot( sub( extended_surface, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_25 ) ) ) ) ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
 			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out_2 ), 'miss_point_next' );
-			const stop = Const( or( or( crossed_next, not( tmp_20 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
+			const earlier_point_next = Const( select( crossed_next, earlier_point, miss_point ), 'earlier_point_next' );
+			const stop = Const( or( or( crossed_next, not( tmp_22 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
 			cross_point.assign( backdrop_position_out_2 );
+			earlier_point.assign( earlier_point_next );
 			crossed.assign( crossed_next );
 			If( stop, () => {
 				Break();
 			} );
 		} );
-		// loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+		// inlined ray_depth_at (defined at nodes/ssr.py:66)
+		const bracket_ray_z = Const( div( mix( tmp_17, end_z_over_w, last_miss ), mix( start_pixel_z, end_inverse_w, last_miss ) ), 'bracket_ray_z' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_21 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_21' );
-			// inlined ray_depth_at (defined at nodes/ssr.py:52)
-			const ray_depth_at_out_2 = Const( div( mix( tmp_15, tmp_16, tmp_21 ), mix( start_pixel_z, end_pixel_z, tmp_21 ) ), 'ray_depth_at_out_2' );
-			// inlined screen_reflection (defined at nodes/ssr.py:61)
-			const tmp_22 = Const( div( add( start_pixel_xy, mul( tmp_14, tmp_21 ) ), resolution ), 'tmp_22' );
+			const tmp_26 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_26' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const ray_depth_at_out = Const( div( mix( tmp_17, end_z_over_w, tmp_26 ), mix( start_pixel_z, end_inverse_w, tmp_26 ) ), 'ray_depth_at_out' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const tmp_27 = Const( div( add( start_pixel_xy, mul( pixel_delta, tmp_26 ) ), resolution ), 'tmp_27' );
 			// inlined backdrop_position (defined at nodes/extinction.py:30)
-			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_22 );
-			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_22, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
-			// inlined screen_reflection (defined at nodes/ssr.py:61)
-			const tmp_23 = Const( lessThanEqual( ray_depth_at_out_2, backdrop_position_out_3.z ), 'tmp_23' );
-			const miss_next = Const( select( tmp_23, miss, tmp_21 ), 'miss_next' );
-			const hit_next = Const( select( tmp_23, tmp_21, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_23, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_23, backdrop_position_out_3, hit_point ), 'hit_point_next' );
+			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_27 );
+			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_27, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const backdrop_position_out_z_2 = Const( backdrop_position_out_3.z, 'backdrop_position_out_z_2' );
+			const tmp_28 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z_2 ) ), tmp_18 ), 'tmp_28' );
+			const tmp_29 = Const( and( and( lessThanEqual( ray_depth_at_out, backdrop_position_out_z_2 ), lessThanEqual( backdrop_position_out_z_2, add( bracket_ray_z, mul( ssr_thickness, tmp_28 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_3, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_28 ) ) ), 'tmp_29' );
+			const miss_next = Const( select( tmp_29, miss, tmp_26 ), 'miss_next' );
+			const hit_next = Const( select( tmp_29, tmp_26, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_29, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_29, backdrop_position_out_3, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_24 = Const( div( add( start_pixel_xy, mul( tmp_14, hit ) ), resolution ), 'tmp_24' );
-		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_24 ) );
-		const tmp_25 = Const( sub( hit_point, viewPosition ), 'tmp_25' );
-		const distance_to_ray = Const( length( cross( tmp_25, ray_direction ) ), 'distance_to_ray' );
-		const tmp_26 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ) ), 'tmp_26' );
-		const tmp_27 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_27' );
-		const tmp_28 = Const( tmp_24.x, 'tmp_28' );
-		const tmp_29 = Const( tmp_24.y, 'tmp_29' );
-		const confidence = Const( select( and( and( and( crossed, lessThanEqual( distance_to_ray, mul( ssr_thickness, tmp_26 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_27, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_27 ), tmp_27 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_25, normalize( viewNormal ) ), mul( float( 0.5 ), tmp_26 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_28, sub( float( 1.0 ), tmp_28 ) ), min( tmp_29, sub( float( 1.0 ), tmp_29 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_30 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_30' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_30 ) );
+		const tmp_31 = Const( sub( hit_point, viewPosition ), 'tmp_31' );
+		const distance_to_ray = Const( length( cross( tmp_31, ray_direction ) ), 'distance_to_ray' );
+		const tmp_32 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_18 ), 'tmp_32' );
+		const tmp_33 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_33' );
+		const tmp_34 = Const( tmp_30.x, 'tmp_34' );
+		const tmp_35 = Const( tmp_30.y, 'tmp_35' );
+		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, viewPosition ), ray_direction ) ) ), mul( ssr_thickness, tmp_32 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_33, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_33 ), tmp_33 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_31, dir_2 ), mul( float( 0.5 ), tmp_32 ) ) ), greaterThan( dot( ray_direction, dir_2 ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_34, sub( float( 1.0 ), tmp_34 ) ), min( tmp_35, sub( float( 1.0 ), tmp_35 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
 		const ssr = Const( vec4( scene_color_texel_2.xyz, confidence ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
 		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
-		const tmp_30 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_30' );
-		const f0_from_ior_out = Const( mul( tmp_30, tmp_30 ), 'f0_from_ior_out' );
+		const tmp_36 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_36' );
+		const f0_from_ior_out = Const( mul( tmp_36, tmp_36 ), 'f0_from_ior_out' );
 		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
 		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );

@@ -1,4 +1,4 @@
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:18
+// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:20
 // target: wgsl. Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
@@ -96,101 +96,132 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at nodes/extinction.py:43)
     let refracted: vec3f = select(tmp_9 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_9, scene_depth_texel_2 >= 1.0);
-    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    // inlined project_to_pixel (defined at nodes/ssr.py:57)
     let tmp_10: f32 = 1.0 / tmp_4;
     let start_pixel: vec3f = vec3f((tmp_3 * tmp_10 * 0.5 + 0.5) * u.wg_resolution, tmp_10);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     let start_pixel_xy: vec2f = start_pixel.xy;
     let dir: vec3f = normalize(wg_view_position);
     // inlined world_to_view_direction (defined at nodes/projection.py:16)
     let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     let ray_direction: vec3f = normalize(reflect(dir, normal));
     let ray_direction_z: f32 = ray_direction.z;
     let ray_length: f32 = select(u.ssr_max_distance, min(u.ssr_max_distance, (-u.wg_camera_near * 1.01 - view_position_z) / ray_direction_z), ray_direction_z > 0.0);
     let tmp_11: vec3f = wg_view_position + ray_direction * ray_length;
-    // inlined project_to_pixel (defined at nodes/ssr.py:43)
+    // inlined project_to_pixel (defined at nodes/ssr.py:57)
     let tmp_12: vec4f = u.wg_projection * vec4f(tmp_11, 1.0);
     let tmp_13: f32 = 1.0 / tmp_12.w;
     let end_pixel: vec3f = vec3f((tmp_12.xy * tmp_13 * 0.5 + 0.5) * u.wg_resolution, tmp_13);
-    // inlined screen_reflection (defined at nodes/ssr.py:61)
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
     let tmp_14: vec2f = end_pixel.xy - start_pixel_xy;
-    let pixel_length: f32 = max(max(abs(tmp_14.x), abs(tmp_14.y)), 1.0);
+    // inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+    let tmp_15: f32 = tmp_14.x;
+    let start_pixel_x: f32 = start_pixel.x;
+    let tmp_16: f32 = tmp_14.y;
+    let resolution_y: f32 = u.wg_resolution.y;
+    let start_pixel_y: f32 = start_pixel.y;
+    let screen_clip: f32 = min(min(select(start_pixel_x, u.wg_resolution.x - start_pixel_x, tmp_15 >= 0.0) / max(abs(tmp_15), 1.0e-6), select(start_pixel_y, resolution_y - start_pixel_y, tmp_16 >= 0.0) / max(abs(tmp_16), 1.0e-6)), 1.0);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    let pixel_delta: vec2f = tmp_14 * screen_clip;
+    let pixel_length: f32 = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     let step_fraction: f32 = max(pixel_length / (64.0 * clamp(u.ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
     let start_pixel_z: f32 = start_pixel.z;
-    let tmp_15: f32 = view_position_z * start_pixel_z;
+    let tmp_17: f32 = view_position_z * start_pixel_z;
     let end_pixel_z: f32 = end_pixel.z;
-    let tmp_16: f32 = tmp_11.z * end_pixel_z;
-    // loop 'coarse_march' at nodes/ssr.py:115: at most 64 iterations
+    let end_z_over_w: f32 = mix(tmp_17, tmp_11.z * end_pixel_z, screen_clip);
+    let end_inverse_w: f32 = mix(start_pixel_z, end_pixel_z, screen_clip);
+    let tmp_18: f32 = (u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * resolution_y;
+    let dir_2: vec3f = normalize(wg_view_normal);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = wg_view_position;
     var cross_point: vec3f = wg_view_position;
+    var earlier_point: vec3f = wg_view_position;
     var crossed: bool = false;
     for (var i: i32 = 0; i < 64; i++) {
         let crossing_next: f32 = min(f32(i + 1) * step_fraction, 1.0);
-        let tmp_17: vec2f = (start_pixel_xy + tmp_14 * crossing_next) / u.wg_resolution;
-        let tmp_18: f32 = tmp_17.x;
-        let tmp_19: f32 = tmp_17.y;
-        let tmp_20: bool = tmp_18 >= 0.0 && tmp_18 <= 1.0 && tmp_19 >= 0.0 && tmp_19 <= 1.0;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        let ray_depth_at_out: f32 = mix(tmp_15, tmp_16, crossing_next) / mix(start_pixel_z, end_pixel_z, crossing_next);
+        let tmp_19: vec2f = (start_pixel_xy + pixel_delta * crossing_next) / u.wg_resolution;
+        let tmp_20: f32 = tmp_19.x;
+        let tmp_21: f32 = tmp_19.y;
+        let tmp_22: bool = tmp_20 >= 0.0 && tmp_20 <= 1.0 && tmp_21 >= 0.0 && tmp_21 <= 1.0;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        let ray_z: f32 = mix(tmp_17, end_z_over_w, crossing_next) / mix(start_pixel_z, end_inverse_w, crossing_next);
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        let scene_depth_texel_3: f32 = wg_depth_at(scene_depth, tmp_17);
-        let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_17, scene_depth_texel_3, u.wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        let crossed_next: bool = tmp_20 && ray_depth_at_out <= backdrop_position_out_2.z;
+        let scene_depth_texel_3: f32 = wg_depth_at(scene_depth, tmp_19);
+        let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_19, scene_depth_texel_3, u.wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        let backdrop_position_out_z: f32 = backdrop_position_out_2.z;
+        let tmp_23: f32 = crossing_next - step_fraction;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        let swept_from_z: f32 = mix(tmp_17, end_z_over_w, tmp_23) / mix(start_pixel_z, end_inverse_w, tmp_23);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        let tmp_24: f32 = 2.0 * abs(backdrop_position_out_z) / tmp_18;
+        let miss_point_z: f32 = miss_point.z;
+        let extended_surface: vec3f = vec3f(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
+        let extended_surface_z: f32 = extended_surface.z;
+        let tmp_25: f32 = 2.0 * abs(extended_surface_z) / tmp_18;
+        let crossed_next: bool = tmp_22 && ((ray_z <= backdrop_position_out_z && backdrop_position_out_z <= swept_from_z + u.ssr_thickness * tmp_24 && dot(backdrop_position_out_2 - wg_view_position, dir_2) > 0.5 * tmp_24) || (i >= 2 && swept_from_z > miss_point_z && (ray_z <= extended_surface_z && extended_surface_z <= swept_from_z + u.ssr_thickness * tmp_25 && dot(extended_surface - wg_view_position, dir_2) > 0.5 * tmp_25)));
         let last_miss_next: f32 = select(crossing_next, last_miss, crossed_next);
         let miss_point_next: vec3f = select(backdrop_position_out_2, miss_point, crossed_next);
-        let stop: bool = crossed_next || !tmp_20 || crossing_next >= 1.0;
+        let earlier_point_next: vec3f = select(miss_point, earlier_point, crossed_next);
+        let stop: bool = crossed_next || !tmp_22 || crossing_next >= 1.0;
         last_miss = last_miss_next;
         crossing = crossing_next;
         miss_point = miss_point_next;
         cross_point = backdrop_position_out_2;
+        earlier_point = earlier_point_next;
         crossed = crossed_next;
         if (stop) {
             break;
         }
     }
-    // loop 'bisection' at nodes/ssr.py:132: at most 6 iterations
+    // inlined ray_depth_at (defined at nodes/ssr.py:66)
+    let bracket_ray_z: f32 = mix(tmp_17, end_z_over_w, last_miss) / mix(start_pixel_z, end_inverse_w, last_miss);
+    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
     var hit_point: vec3f = cross_point;
     for (var i_2: i32 = 0; i_2 < 6; i_2++) {
-        let tmp_21: f32 = (miss + hit) * 0.5;
-        // inlined ray_depth_at (defined at nodes/ssr.py:52)
-        let ray_depth_at_out_2: f32 = mix(tmp_15, tmp_16, tmp_21) / mix(start_pixel_z, end_pixel_z, tmp_21);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        let tmp_22: vec2f = (start_pixel_xy + tmp_14 * tmp_21) / u.wg_resolution;
+        let tmp_26: f32 = (miss + hit) * 0.5;
+        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        let ray_depth_at_out: f32 = mix(tmp_17, end_z_over_w, tmp_26) / mix(start_pixel_z, end_inverse_w, tmp_26);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        let tmp_27: vec2f = (start_pixel_xy + pixel_delta * tmp_26) / u.wg_resolution;
         // inlined backdrop_position (defined at nodes/extinction.py:30)
-        let scene_depth_texel_4: f32 = wg_depth_at(scene_depth, tmp_22);
-        let backdrop_position_out_3: vec3f = wg_view_from_depth(tmp_22, scene_depth_texel_4, u.wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:61)
-        let tmp_23: bool = ray_depth_at_out_2 <= backdrop_position_out_3.z;
-        let miss_next: f32 = select(tmp_21, miss, tmp_23);
-        let hit_next: f32 = select(hit, tmp_21, tmp_23);
-        let miss_point_next_2: vec3f = select(backdrop_position_out_3, miss_point_2, tmp_23);
-        let hit_point_next: vec3f = select(hit_point, backdrop_position_out_3, tmp_23);
+        let scene_depth_texel_4: f32 = wg_depth_at(scene_depth, tmp_27);
+        let backdrop_position_out_3: vec3f = wg_view_from_depth(tmp_27, scene_depth_texel_4, u.wg_inverse_projection);
+        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        let backdrop_position_out_z_2: f32 = backdrop_position_out_3.z;
+        let tmp_28: f32 = 2.0 * abs(backdrop_position_out_z_2) / tmp_18;
+        let tmp_29: bool = ray_depth_at_out <= backdrop_position_out_z_2 && backdrop_position_out_z_2 <= bracket_ray_z + u.ssr_thickness * tmp_28 && dot(backdrop_position_out_3 - wg_view_position, dir_2) > 0.5 * tmp_28;
+        let miss_next: f32 = select(tmp_26, miss, tmp_29);
+        let hit_next: f32 = select(hit, tmp_26, tmp_29);
+        let miss_point_next_2: vec3f = select(backdrop_position_out_3, miss_point_2, tmp_29);
+        let hit_point_next: vec3f = select(hit_point, backdrop_position_out_3, tmp_29);
         miss = miss_next;
         hit = hit_next;
         miss_point_2 = miss_point_next_2;
         hit_point = hit_point_next;
     }
-    let tmp_24: vec2f = (start_pixel_xy + tmp_14 * hit) / u.wg_resolution;
-    let scene_color_texel_2: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_24), 0.0);
-    let tmp_25: vec3f = hit_point - wg_view_position;
-    let distance_to_ray: f32 = length(cross(tmp_25, ray_direction));
-    let tmp_26: f32 = 2.0 * abs(hit_point.z) / ((u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * u.wg_resolution.y);
-    let tmp_27: vec3f = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
-    let tmp_28: f32 = tmp_24.x;
-    let tmp_29: f32 = tmp_24.y;
-    let confidence: f32 = select(0.0, smoothstep(0.0, 0.05, min(min(tmp_28, 1.0 - tmp_28), min(tmp_29, 1.0 - tmp_29))) * (1.0 - smoothstep(0.7 * u.ssr_max_distance, u.ssr_max_distance, distance(hit_point, wg_view_position))), crossed && distance_to_ray <= u.ssr_thickness * tmp_26 && dot(select(tmp_27, -tmp_27, dot(tmp_27, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_25, normalize(wg_view_normal)) > 0.5 * tmp_26);
+    let tmp_30: vec2f = (start_pixel_xy + pixel_delta * hit) / u.wg_resolution;
+    let scene_color_texel_2: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(tmp_30), 0.0);
+    let tmp_31: vec3f = hit_point - wg_view_position;
+    let distance_to_ray: f32 = length(cross(tmp_31, ray_direction));
+    let tmp_32: f32 = 2.0 * abs(hit_point.z) / tmp_18;
+    let tmp_33: vec3f = cross(cross(ray_direction, wg_view_position), hit_point - miss_point_2);
+    let tmp_34: f32 = tmp_30.x;
+    let tmp_35: f32 = tmp_30.y;
+    let confidence: f32 = select(0.0, smoothstep(0.0, 0.05, min(min(tmp_34, 1.0 - tmp_34), min(tmp_35, 1.0 - tmp_35))) * (1.0 - smoothstep(0.7 * u.ssr_max_distance, u.ssr_max_distance, distance(hit_point, wg_view_position))), crossed && max(distance_to_ray, length(cross(miss_point_2 - wg_view_position, ray_direction))) <= u.ssr_thickness * tmp_32 && dot(select(tmp_33, -tmp_33, dot(tmp_33, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_31, dir_2) > 0.5 * tmp_32 && dot(ray_direction, dir_2) > 0.0);
     let ssr: vec4f = vec4f(scene_color_texel_2.xyz, confidence);
     let reflected: vec3f = mix(u.sky_color, ssr.xyz, ssr.w);
     // inlined f0_from_ior (defined at nodes/fresnel.py:15)
-    let tmp_30: f32 = (u.ior - 1.0) / (u.ior + 1.0);
-    let f0_from_ior_out: f32 = tmp_30 * tmp_30;
+    let tmp_36: f32 = (u.ior - 1.0) / (u.ior + 1.0);
+    let f0_from_ior_out: f32 = tmp_36 * tmp_36;
     // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
     let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-dir, normal)), 5.0);
     let scene_color_texel_3: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv), 0.0);
