@@ -26,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from tests.fuzzing.generator import RandomChooser, generate
 from tests.fuzzing.minimize import minimize
 from tests.fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, check, validate_tsl_batch
+from watergraph.passes import OPTIONAL_PASSES
 
 
 def main() -> int:
@@ -49,7 +50,9 @@ def main() -> int:
     for k in range(args.graphs):
         seed = args.seed + k
         backends = CPU_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ())
-        verdict = check(generate(RandomChooser(seed)), backends=backends)
+        # graphs with an odd seed keep their functions in the browsers (inlining removes most of them)
+        disable = OPTIONAL_PASSES if seed % 2 and k < args.browsers else frozenset()
+        verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
         verdict.seed = seed
         pending.append(verdict)
         if len(pending) >= args.batch or k == args.graphs - 1:

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import watergraph as wg
 from watergraph.ir import nodes_and_functions
 from watergraph.ops import OPS
-from watergraph.passes import compile_graph
+from watergraph.passes import OPTIONAL_PASSES, compile_graph
 
 from .conftest import need
 from .fuzzing.generator import HypothesisChooser, RandomChooser, generate
@@ -73,12 +73,15 @@ def test_random_graphs_agree_on_the_cpu_backends(cpu_backends, data):
 @settings(max_examples=BROWSER_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_graphs_agree_in_the_browsers(browser, data):
-    verdict = check(generate(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False, metamorphic=False)
+    keep_functions = data.draw(st.booleans())  # inlining removes most functions: render both ways
+    verdict = check(generate(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False, metamorphic=False,
+                    disable=OPTIONAL_PASSES if keep_functions else frozenset())
     assert verdict.failures == [], _report(verdict)
 
 
 def test_random_graphs_build_in_three_js():
-    verdicts = [check(generate(RandomChooser(seed)), backends=(), validate=False, metamorphic=False)
+    verdicts = [check(generate(RandomChooser(seed)), backends=(), validate=False, metamorphic=False,
+                      disable=OPTIONAL_PASSES if seed % 2 else frozenset())
                 for seed in range(TSL_SEEDS)]
     need(lambda: validate_tsl_batch(verdicts), "Node with three.js")
     failed = [v for v in verdicts if v.failures]

@@ -9,8 +9,10 @@ Oracles, in order (a graph's first failing stage names its class):
    (batched, see :func:`validate_tsl_batch`); Tint and three.js's shader builder run in the browser tier;
 4. **render** / **mismatch**: every requested backend renders, and agrees with the NumPy reference
    at the project's default tolerance on the *well-conditioned* pixels;
-5. **metamorphic**: switching off fold and cse changes no value; a JSON round trip changes no emitted
-   byte; renaming every label changes only identifiers.
+5. **metamorphic**: switching off the optional passes (fold, cse, inline) changes no value in NumPy, and
+   the unoptimised program (its functions kept as functions) passes the compilers and renders the same
+   on the same backends; a JSON round trip changes no emitted byte; renaming every label changes only
+   identifiers.
 
 The conditioning rule (why a pixel may be left out). A GPU result differs from the float32
 reference by rounding: a few ulp per operation, fused multiply-adds on llvmpipe, and the measured
@@ -45,7 +47,7 @@ from watergraph.backends.registry import emit_all
 from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, WatergraphError
 from watergraph.harness.render import DEPTH_CONVENTION, inputs_for, render
-from watergraph.passes import compile_graph
+from watergraph.passes import OPTIONAL_PASSES, compile_graph
 from watergraph.program import Program
 
 from .generator import GraphSource, ReplayChooser, generate
@@ -171,13 +173,17 @@ def tolerance_for_driver_error(reference: np.ndarray, disturbed: np.ndarray, mas
     """The default tolerance, with the FLIP limit raised to what the stated driver error alone produces.
 
     FLIP's HyAB colour term grows like a power of the difference: a uniform offset of only 0.1/255
-    already scores about 0.0058, over the default 0.005, so a graph full of sin() on SwiftShader
-    fails FLIP while every pixel is within a quarter of 1/255. The per-pixel limits are kept as they are.
+    already scores about 0.0058, over the default 0.005, so a near-constant image that a GPU computes
+    a tenth of 1/255 off fails FLIP while every pixel is well within 1/255. The limit is therefore
+    twice the FLIP of the reference against (a) its disturbed evaluation and (b) itself shifted by
+    :data:`STABLE`, the most a compared pixel may move; the per-pixel limits are kept as they are.
     """
     from watergraph.conformance.metrics import flip_mean
 
     zero = np.zeros(4)
-    driver_flip = flip_mean(_masked(reference, mask, zero), _masked(disturbed, mask, zero)) or 0.0
+    base = _masked(reference, mask, zero)
+    shifted = _masked(reference + STABLE, mask, zero)
+    driver_flip = max(flip_mean(base, _masked(disturbed, mask, zero)) or 0.0, flip_mean(base, shifted) or 0.0)
     return {**DEFAULT_TOLERANCE, "flip_mean": max(DEFAULT_TOLERANCE["flip_mean"], 2.0 * driver_flip)}
 
 
@@ -217,9 +223,10 @@ def same_up_to_names(original: str, renamed: str) -> bool:
 
 
 def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validate: bool = True,
-          metamorphic: bool = True) -> Verdict:
+          metamorphic: bool = True, disable: frozenset[str] = frozenset()) -> Verdict:
     """Run every oracle on one generated graph; collects all failures (a backend's failure does not
-    hide another's)."""
+    hide another's). ``disable`` switches optional passes off for the main program (the browser tier
+    uses it to keep functions as functions, which inlining would otherwise remove)."""
     verdict = Verdict(source)
     fail = verdict.failures
     try:
@@ -231,7 +238,7 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
         fail.append(Failure("build", f"{type(error).__name__}: {error}"))
         return verdict
     try:
-        program = compile_graph(graph)
+        program = compile_graph(graph, disable=disable)
     except NonFiniteConstantError:  # normalize(vec3(0)): an undefined graph, rightly refused, not a bug
         verdict.stable_fraction = 0.0
         return verdict
@@ -266,6 +273,19 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
         for backend in backends:
             reference, mask, tolerance, _ = references[DEPTH_CONVENTION[backend]]
             _render_and_compare(program, backend, size, reference, mask, tolerance, fail)
+    if metamorphic and not verdict.ill_conditioned:
+        # the same graph with every optional pass off (so its functions stay functions) on the same backends
+        try:
+            plain = compile_graph(graph, disable=OPTIONAL_PASSES)
+        except Exception as error:
+            fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
+        else:
+            for backend in backends:
+                reference, mask, tolerance, _ = references[DEPTH_CONVENTION[backend]]
+                before = len(fail)
+                _render_and_compare(plain, backend, size, reference, mask, tolerance, fail)
+                for failure in fail[before:]:
+                    failure.stage = f"{failure.stage} (passes off)"
     reference, mask, _, reference_inputs = references["gl"]
     if metamorphic:
         _metamorphic(source, graph, program, verdict.texts, reference_inputs, reference, mask, fail)
@@ -332,16 +352,13 @@ def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: 
     size = source.size
     # 1. the optional passes change no value
     try:
-        plain = compile_graph(graph, disable=frozenset({"cse", "fold"}))
+        plain = compile_graph(graph, disable=OPTIONAL_PASSES)
         unoptimised = evaluate_program(plain, inputs_for(plain, "numpy", size, fuzz_inputs), size)
         same = (unoptimised == reference) | (np.isnan(unoptimised) & np.isnan(reference))
         if not same[mask].all():
             diff = np.nanmax(np.abs(unoptimised - reference)[mask])
-            fail.append(Failure("metamorphic:passes", f"fold/cse off changes values by up to {diff:.3g}"))
-        from watergraph.backends.registry import emit_all as emit
-
-        plain_texts = emit(plain, ["glsl", "wgsl"])
-        _validate(plain_texts, fail)
+            fail.append(Failure("metamorphic:passes", f"fold/cse/inline off changes values by up to {diff:.3g}"))
+        _validate(emit_all(plain, ["glsl", "glsl-es", "wgsl"]), fail)
     except Exception as error:
         fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
     # 2. a JSON round trip emits the same bytes
