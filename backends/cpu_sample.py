@@ -22,6 +22,8 @@ from watergraph.program import FunctionDef, Program, expr_nodes, walk_exprs
 
 from .numpy_reference import _Frame
 
+CPU_KEEPS_FUNCTIONS = frozenset({"inline"})
+"""The passes a CPU program skips: an exported function must stay a function, not be inlined."""
 NOT_ON_CPU = {
     "sample": "a texture", "sample_level": "a texture", "load": "a texture",
     "texture_size": "a texture's size", "texture": "a texture", "uniform": "a uniform", "builtin": "a builtin",
@@ -40,7 +42,7 @@ def cpu_program(function: Any, target: str) -> tuple[Program, FunctionDef]:
     args = tuple(Node("uniform", (), (f"cpu_argument_{i}", (0,) * p.type.components, "", None), p.type, None, None)
                  for i, p in enumerate(traced.params))
     call = Node("call", args, (traced,), traced.return_type, None, traced.loc)
-    program = compile_graph(Graph(function.name, call, traced.doc, traced.loc))
+    program = compile_graph(Graph(function.name, call, traced.doc, traced.loc), CPU_KEEPS_FUNCTIONS)
     definition = program.result.attrs[0] if program.result.op == "call" else None
     if definition is None:  # the call was folded away: the result does not depend on anything
         raise TargetError(f"function '{function.name}' folded to a constant", location=traced.loc,

@@ -31,7 +31,7 @@ from watergraph.program import Expr, FunctionDef, Program
 from watergraph.types import FLOAT, Type
 
 from .clike import BINARY_OPERATORS, CONDITIONAL, PRIMARY, UNARY, CLikeEmitter
-from .cpu_sample import NOT_ON_CPU, refuse_non_cpu
+from .cpu_sample import CPU_KEEPS_FUNCTIONS, NOT_ON_CPU, refuse_non_cpu
 
 CONVENTIONS = {
     "arithmetic": "float64 (JavaScript numbers); constants are the graph's float32 values",
@@ -290,7 +290,7 @@ def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list
         args = tuple(Node("uniform", (), (f"cpu_argument_{i}", (0,) * p.type.components, "", None), p.type, None, None)
                      for i, p in enumerate(traced.params))
         calls.append(Node("call", args, (traced,), traced.return_type, None, traced.loc))
-    program = compile_graph(Graph(module, _bundle(calls), None, None))
+    program = compile_graph(Graph(module, _bundle(calls), None, None), CPU_KEEPS_FUNCTIONS)
     exported_calls = program.result.args
     if len(exported_calls) != len(functions) or any(c.op != "call" for c in exported_calls):
         raise TargetError("an exported function folded to a constant", expected="functions of their parameters",

@@ -133,9 +133,9 @@ class _Frame:
         if op == "const":
             return constant_array(e.type, e.attrs[0])
         if op == "uniform":
-            return self.uniforms[e.attrs[0]]
+            return self.disturbed(op, self.uniforms[e.attrs[0]], [])
         if op == "builtin":
-            return self.builtins[e.attrs[0]]
+            return self.disturbed(op, self.builtins[e.attrs[0]], [])
         if op == "varying":
             return self.varyings[e.attrs[0]]
         if op == "texture":

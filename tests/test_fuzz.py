@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import watergraph as wg
 from watergraph.ir import nodes_and_functions
 from watergraph.ops import MATERIAL_ONLY_OPS, OPS
-from watergraph.passes import compile_graph
+from watergraph.passes import OPTIONAL_PASSES, compile_graph
 
 from .conftest import need
 from .fuzzing.generator import HypothesisChooser, RandomChooser, generate
@@ -73,12 +73,15 @@ def test_random_graphs_agree_on_the_cpu_backends(cpu_backends, data):
 @settings(max_examples=BROWSER_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_graphs_agree_in_the_browsers(browser, data):
-    verdict = check(generate(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False, metamorphic=False)
+    keep_functions = data.draw(st.booleans())  # inlining removes most functions: render both ways
+    verdict = check(generate(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False, metamorphic=False,
+                    disable=OPTIONAL_PASSES if keep_functions else frozenset())
     assert verdict.failures == [], _report(verdict)
 
 
 def test_random_graphs_build_in_three_js():
-    verdicts = [check(generate(RandomChooser(seed)), backends=(), validate=False, metamorphic=False)
+    verdicts = [check(generate(RandomChooser(seed)), backends=(), validate=False, metamorphic=False,
+                      disable=OPTIONAL_PASSES if seed % 2 else frozenset())
                 for seed in range(TSL_SEEDS)]
     need(lambda: validate_tsl_batch(verdicts), "Node with three.js")
     failed = [v for v in verdicts if v.failures]
@@ -104,3 +107,21 @@ def test_the_conditioning_rule_excludes_exactly_the_ill_conditioned_pixels():
     assert top_rows_between.all()
     assert bottom_rows_on.mean() < 0.5
     assert np.isfinite(reference).all()
+
+
+def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
+    """SwiftShader returns pi for atan2(-0.0, x > 0) (the fuzzer's seed 10296, all four browser backends),
+    where IEEE and the other backends give -0.0: such pixels are not compared, the others are."""
+
+    @wg.graph
+    def angle_of_a_negative_zero() -> wg.Value:
+        uv = wg.screen_uv()
+        y = wg.select(uv.x < 0.5, -0.5 * (uv.y - uv.y), uv.y)  # -0.0 on the left half
+        return wg.vec4(wg.atan2(y, 16.0 * uv.x + 1.0), 0.0, 0.0, 1.0)
+
+    program = compile_graph(angle_of_a_negative_zero)
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    reference = evaluate_program(program, {}, (16, 4))
+    mask, _ = stable_pixels(program, {}, (16, 4), reference)
+    assert not mask[:, :8].any() and mask[:, 8:].all()

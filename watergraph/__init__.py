@@ -90,6 +90,7 @@ from .dsl import (
     view_position,
 )
 from .errors import WatergraphError
+from .frame import Frame, frame
 from .ir import Graph, Material
 from .passes import compile_graph
 from .program import Program
@@ -143,3 +144,4 @@ __all__ = [
     "time", "to_float", "to_int", "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "vertex_normal",
     "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
 ]
+__all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

@@ -31,7 +31,10 @@ ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
 DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
 DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
+DEMO_FRAMES = ("lake_frame.py",)
 WATERS = ("mirror", "ssr", "boat")
+POSTS = ("msaa", "fxaa")
+"""Post-processing toggles: MSAA on the scene pass, then fog; or a single-sampled scene, fog, FXAA."""
 THREE_BACKENDS = ("webgpu", "webgl2")
 DEMO_TIME = 1.25
 
@@ -76,27 +79,11 @@ def build_site(examples_dir: str | os.PathLike[str]) -> Path:
             compile_to_files(graph, "all", str(generated))
             write_text_atomically(generated / f"{graph.name}.manifest.json",
                                   json.dumps(manifest(graph), indent=1, sort_keys=True) + "\n")
-    for name in DEMO_MATERIALS:
-        build_material_example(examples / name, generated)
-    return site
-
-
-def build_material_example(path: Path, generated: Path) -> None:
-    """A material example: its stage files, and its ``CPU_FUNCTIONS`` as ``<stem>.js`` + ``.d.ts``."""
-    import runpy
-
-    from .backends.js import write_js_module
-    from .cli import pick_graphs
-
-    for material in pick_graphs(str(path), None):
-        compile_to_files(material, "all", str(generated))
-    sys.path.insert(0, str(path.parent))
-    try:
-        functions = runpy.run_path(str(path), run_name="__watergraph__").get("CPU_FUNCTIONS", [])
-    finally:
-        sys.path.remove(str(path.parent))
-    if functions:
-        write_js_module(functions, str(generated / f"{path.stem}.js"))
+DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
+DEMO_FRAMES = ("lake_frame.py",)
+WATERS = ("mirror", "ssr", "boat")
+POSTS = ("msaa", "fxaa")
+"""Post-processing toggles: MSAA on the scene pass, then fog; or a single-sampled scene, fog, FXAA."""
 
 
 class _SiteHandler(http.server.SimpleHTTPRequestHandler):
@@ -146,7 +133,8 @@ def serve(examples_dir: str, port: int) -> int:
     return 0
 
 
-def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True) -> dict[str, Any]:
+def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True, post: str = "none"
+              ) -> dict[str, Any]:
     """Open one view with frozen time and wait until it rendered (or failed); returns window.wgDemo."""
     messages: list[str] = []
 
@@ -157,7 +145,7 @@ def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True
     page.on("console", on_console)
     page.on("pageerror", lambda error: messages.append(f"pageerror: {error}"))
     page.set_viewport_size({"width": 1320, "height": 480})
-    page.goto(f"{origin}/?water={water}&backend={backend}&time={DEMO_TIME}&raw={1 if raw else 0}")
+    page.goto(f"{origin}/?water={water}&backend={backend}&time={DEMO_TIME}&raw={1 if raw else 0}&post={post}")
     page.wait_for_function("window.wgDemo && (window.wgDemo.ready || window.wgDemo.errors.length > 0)",
                            timeout=120_000)
     state = page.evaluate("({ ...window.wgDemo, rerender: undefined })")

@@ -2,13 +2,14 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // An undisplaced plane showing a texture at its interpolated uv, darkened along screen x.
 
-import { Const, Fn, float, mul, oneMinus, positionGeometry, screenUV, sub, uv as threeUv, varying, vec2, vec4 } from 'three/tsl';
+import { Fn, add, float, mul, oneMinus, positionGeometry, screenUV, sub, uv as threeUv, varying, vec2, vec4 } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
 
-// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 /**
  * Builds the 'textured_plane' material. Set the returned nodes on a NodeMaterial:
@@ -33,7 +34,7 @@ export function createTexturedPlane( {
 
 	// The fragment stage.
 	const colorNode = Fn( () => {
-		const picture_texel = Const( picture.sample( wgTextureUv( v_vertex_uv ) ), 'picture_texel' );
+		const picture_texel = picture.sample( wgTextureUv( v_vertex_uv ) );
 		return vec4( mul( picture_texel.xyz, sub( float( 1.0 ), mul( float( 0.5 ), screenUv.x ) ) ), float( 1.0 ) );
 	} )();
 
