@@ -79,11 +79,44 @@ def build_site(examples_dir: str | os.PathLike[str]) -> Path:
             compile_to_files(graph, "all", str(generated))
             write_text_atomically(generated / f"{graph.name}.manifest.json",
                                   json.dumps(manifest(graph), indent=1, sort_keys=True) + "\n")
-DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
-DEMO_FRAMES = ("lake_frame.py",)
-WATERS = ("mirror", "ssr", "boat")
-POSTS = ("msaa", "fxaa")
-"""Post-processing toggles: MSAA on the scene pass, then fog; or a single-sampled scene, fog, FXAA."""
+    for name in DEMO_MATERIALS:
+        build_material_example(examples / name, generated)
+    for name in DEMO_FRAMES:
+        write_frame_files(examples / name, generated)
+    return site
+
+
+def build_material_example(path: Path, generated: Path) -> None:
+    """A material example: its stage files, and its ``CPU_FUNCTIONS`` as ``<stem>.js`` + ``.d.ts``."""
+    import runpy
+
+    from .backends.js import write_js_module
+    from .cli import pick_graphs
+
+    for material in pick_graphs(str(path), None):
+        compile_to_files(material, "all", str(generated))
+    sys.path.insert(0, str(path.parent))
+    try:
+        functions = runpy.run_path(str(path), run_name="__watergraph__").get("CPU_FUNCTIONS", [])
+    finally:
+        sys.path.remove(str(path.parent))
+    if functions:
+        write_js_module(functions, str(generated / f"{path.stem}.js"))
+
+
+def write_frame_files(path: Path, out_dir: Path) -> None:
+    """Emit every frame (``wg.frame``) a Python file defines: one shader per pass, the chain files."""
+    import runpy
+
+    from .backends.frame_emit import emit_frame
+    from .frame import Frame
+
+    frames = [value for value in runpy.run_path(str(path)).values() if isinstance(value, Frame)]
+    if not frames:
+        raise InputError(f"no frame in {path}", expected="a wg.frame(...) at module level", found="none")
+    for frame in frames:
+        for file_name, text in emit_frame(frame).items():
+            write_text_atomically(out_dir / file_name, text)
 
 
 class _SiteHandler(http.server.SimpleHTTPRequestHandler):
