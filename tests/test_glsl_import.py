@@ -104,21 +104,23 @@ def test_imported_functions_type_check_like_dsl_functions():
 
 
 ERRORS = [
-    ("float f(float x) {\n    while (x > 0.0) { x -= 1.0; }\n    return x;\n}", 2, "'while' is not supported"),
+    ("float f(float x) {\n    while (x > 0.0) { x -= 1.0; }\n    return x;\n}", 2,
+     "a 'while' loop without a constant trip count needs an iteration cap"),
     ("float f(float x) {\n    float s = 0.0;\n    for (int i = 0; i < int(x); i++) { s += 1.0; }\n    return s;\n}", 3,
-     "not a compile-time integer constant"),
-    ("float f(float x) {\n    int a = 3;\n    return float(a & 1);\n}", 3, "bitwise and shift operators"),
+     "a 'for' loop without a constant trip count needs an iteration cap"),
+    ("float f(float x) {\n    int a = 3;\n    return float(a & 1);\n}", 3, "the bitwise operator '&' is not supported"),
     ("float f(float x) {\n    return noise(x);\n}", 2, "unknown function 'noise'"),
     ("float f(float x) {\n    float y = x * 2.0\n    return y;\n}", 3, "GLSL syntax error"),
-    ("#include \"common.glsl\"\nfloat f(float x) { return x; }", 1, "unsupported preprocessor directive #include"),
-    ("uniform float strength;\nfloat f(float x) { return x * strength; }", 1, "global 'uniform' variables"),
+    ("#include \"common.glsl\"\nfloat f(float x) { return x; }", 1, "#include file 'common.glsl' not found"),
+    ("varying float fade;\nfloat f(float x) { return x * fade; }", 1, "'varying' global 'fade' has no value"),
     ("float f(float x) {\n    return f(x - 1.0);\n}", 2, "recursion in function 'f'"),
     ("float f(float x) {\n    vec3 v = vec2(x, x);\n    return v.x;\n}", 2, "cannot use a vec2 as a vec3"),
-    ("float f(vec2 uv) {\n    return texture(sceneColor, uv).r;\n}", 2, "builtin 'texture' is not supported"),
+    ("float f(vec2 uv) {\n    return texture(sceneColor, uv).r;\n}", 2, "unknown name 'sceneColor'"),
     ("float f(float x) {\n    uint n = 3u;\n    return x;\n}", 2, "type 'uint' is not supported"),
     ("float f(float x) {\n    float y;\n    y.z = x;\n    return y;\n}", 3, "on something that is not a vector"),
     ("float f(float x) {\n    if (x > 0.5) discard;\n    return x;\n}", 2, "'discard' is not supported"),
-    ("#define SQUARE(x) ((x) * (x))\nfloat f(float x) { return SQUARE(x); }", 1, "unsupported #define"),
+    ("#ifndef SQUARE\n#error SQUARE is needed\n#endif\nfloat f(float x) { return x; }", 2, "#error SQUARE is needed"),
+    ("float f(float x) {\n    mat2 m = mat2(x);\n    return m[0].x;\n}", 2, "type 'mat2' is not supported"),
 ]
 
 

@@ -1,31 +1,48 @@
 """GLSL import: existing GLSL functions become graph functions, lowered into the same IR.
 
-``watergraph.glsl(source)`` parses a GLSL ES 3.00 subset (``glsl_subset.lark``) and returns a
-:class:`~watergraph.glsl.lower.GlslModule` whose functions are called like ``@wg.function`` s.
+``watergraph.glsl(source, filename, **options)`` preprocesses (``preprocess.py``: pcpp), parses
+(``parse.py``: an LALR grammar, ``glsl_subset.lark``) and declares (``module.py``) GLSL ES 3.00
+source, and returns a :class:`GlslModule` whose functions are called like ``@wg.function`` s.
+Options: ``include_paths`` / ``includes`` (name -> text) / ``defines`` for the preprocessor,
+``uniforms`` (defaults by name), ``inputs`` (``in`` / ``varying`` name -> a callable giving its
+graph value), ``loop_limit`` (the iteration cap of loops without constant bounds).
 
-The subset, and its limits:
+What is supported:
 
-* functions (several, calling each other, prototypes allowed), parameters ``in`` / ``out`` /
-  ``inout``; no recursion; structs; arrays of constant size (indexed by constants or loop indices);
-  ``const`` globals and ``#define NAME constant-expression``;
-* statements: declarations with and without initialisers, assignment and compound assignment
-  (``+= -= *= /=``), ``++`` / ``--``, ``if`` / ``else``, ``for`` loops whose bounds are compile-time
-  constants (``for (int i = A; i < B; i += k)``, any of ``< <= > >= !=``), ``break``, ``continue``,
-  ``return``; swizzle writes (``v.xz = ...``);
-* expressions: GLSL's precedence, the ternary, swizzles, vector / matrix constructors (including
-  ``vec3(v4)`` truncation and ``mat3(s)`` diagonals), and the builtins of the op table plus
-  ``atan(x)``, ``radians``, ``degrees``, ``trunc``, ``round``;
-* types: ``bool int float vec2 vec3 vec4 ivec2 mat3 mat4``, structs of those, arrays of those.
+* the preprocessor: ``#define`` (object- and function-like), ``#undef``, ``#if`` / ``#ifdef`` /
+  ``#ifndef`` / ``#elif`` / ``#else`` / ``#endif``, ``defined()``, ``#include``, ``__LINE__``;
+  ``#version``, ``#extension`` and ``#pragma`` are ignored (``#pragma watergraph loop_limit N``
+  sets the loop cap); ``GL_ES`` and ``__VERSION__`` (300) are defined;
+* functions, calling each other, overloaded by parameter types (each overload is emitted under its
+  own name, ``mod289_vec3``), prototypes; parameters ``in`` / ``out`` / ``inout`` / ``const in``
+  in any order, precision qualifiers; no recursion; structs; arrays of constant size;
+* globals: ``const``; ``uniform`` scalars, vectors, matrices, structs and arrays of them become
+  graph uniforms (``name``, ``name_member``, ``name_0``; default 0 or ``uniforms=``);
+  ``uniform sampler2D`` becomes a ``wg.texture`` (colour) read by ``texture`` / ``texture2D``,
+  ``textureLod``, ``texelFetch(s, p, 0)``, ``textureSize(s, 0)``; ``in`` / ``varying`` globals
+  have the value ``inputs=`` gives them (``gl_FragCoord`` is ``wg.frag_coord()``), and are an
+  error where a function reads one without; a function that reads a uniform or sampler is inlined;
+* statements: declarations, assignment and compound assignment (``+= -= *= /= %=``), ``++`` /
+  ``--``, ``if`` / ``else``, ``switch`` with fall-through, ``for`` / ``while`` / ``do`` (see
+  ``loops.py``: exact trip counts between constants, an explicit cap otherwise), ``break``,
+  ``continue``, ``return``; swizzle, element, matrix column and matrix element writes;
+* expressions: GLSL's precedence, the ternary, the comma operator, swizzles, constructors
+  (``vec3(v4)``, ``mat3(s)``, ``mat3(m4)``, arrays, structs, ``vecN(bvecN)``), ``%`` on ints,
+  ``==`` on vectors, ``.length()``; the builtins of ``builtins.py``, integer ``abs`` / ``sign`` /
+  ``min`` / ``max`` / ``clamp``, ``modf``, ``lessThan`` ... ``notEqual``, ``any`` / ``all`` /
+  ``not``, ``mix`` with a bvec;
+* types: ``bool int float vec2 vec3 vec4 ivec2 mat3 mat4``, ``bvec2..4`` (componentwise, inside
+  lowering), ``sampler2D``, structs and arrays of those.
 
-Not supported, each reported with its line and column: ``while`` / ``do`` / ``switch``, loops
-with non-constant bounds, ``discard``, bitwise and shift operators, ``%`` on ints, ``uint`` /
-``bvec`` / ``ivec3`` / ``mat2`` and other types, samplers and texture calls, uniforms and other
-global variables, vector comparisons (``lessThan``...), the comma operator, and preprocessor
-directives other than ``#define`` of constants and ``#version``.
+Not supported, each reported with its name, line and column: ``discard``, the bitwise and shift
+operators and ``uint`` (the IR has no integer bit operations), ``mat2`` / ``matNxM`` /
+``ivec3`` / ``ivec4`` / ``uvec`` and other IR-less types, derivatives (``dFdx``), bit casts,
+``inverse`` / ``determinant``, cube and shadow samplers, ``continue`` in loops without constant
+bounds, and writes to globals.
 """
 
 from __future__ import annotations
 
-from .lower import GlslModule, import_glsl
+from .module import GlslModule, import_glsl
 
 __all__ = ["GlslModule", "import_glsl"]

@@ -1,0 +1,72 @@
+"""The GLSL builtin functions: those that are one DSL call, the names lowering treats itself
+(integer forms, bool vectors, out parameters, samplers) and the ones that stay unsupported, each
+with what to write instead."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .. import dsl as wg
+
+
+def _atan(*args: Any) -> Any:
+    return wg.atan2(args[0], args[1]) if len(args) == 2 else wg.atan2(args[0], 1.0)
+
+
+def _trunc(x: Any) -> Any:
+    return wg.sign(x) * wg.floor(wg.abs(x))
+
+
+def _sinh(x: Any) -> Any:
+    return (wg.exp(x) - wg.exp(-x)) * 0.5
+
+
+def _cosh(x: Any) -> Any:
+    return (wg.exp(x) + wg.exp(-x)) * 0.5
+
+
+def _tanh(x: Any) -> Any:
+    e = wg.exp(x * 2.0)
+    return (e - 1.0) / (e + 1.0)
+
+
+def _faceforward(n: Any, i: Any, reference: Any) -> Any:
+    return wg.select(wg.dot(reference, i) < 0.0, n, -n)
+
+
+# One DSL call each, on floats (the integer forms of min/max/clamp are lowered in expressions.py).
+BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
+    "abs": wg.abs, "sign": wg.sign, "floor": wg.floor, "ceil": wg.ceil, "fract": wg.fract, "mod": wg.mod,
+    "min": wg.min, "max": wg.max, "clamp": wg.clamp, "mix": wg.mix, "step": wg.step, "smoothstep": wg.smoothstep,
+    "sqrt": wg.sqrt, "inversesqrt": wg.inversesqrt, "pow": wg.pow, "exp": wg.exp, "exp2": wg.exp2, "log": wg.log,
+    "log2": wg.log2, "sin": wg.sin, "cos": wg.cos, "tan": wg.tan, "asin": wg.asin, "acos": wg.acos, "atan": _atan,
+    "length": wg.length, "distance": wg.distance, "dot": wg.dot, "cross": wg.cross, "normalize": wg.normalize,
+    "reflect": wg.reflect, "refract": wg.refract, "transpose": wg.transpose,
+    "radians": lambda x: x * (np.pi / 180.0), "degrees": lambda x: x * (180.0 / np.pi), "trunc": _trunc,
+    "round": lambda x: wg.floor(x + 0.5), "sinh": _sinh, "cosh": _cosh, "tanh": _tanh,
+    "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward,
+}
+FOLDABLE_BUILTINS = set(BUILTIN_FUNCTIONS) - {"radians", "degrees", "fma", "faceforward"}
+BUILTIN_ARITY = {"mix": "3", "clamp": "3", "smoothstep": "3", "refract": "3", "step": "2", "pow": "2", "mod": "2",
+                 "faceforward": "3", "fma": "3"}
+# Lowered by expressions.py: bool vectors, out parameters and samplers.
+COMPARISONS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
+               "notEqual": "!="}
+SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "texture", "texture2D", "textureLod",
+                    "texture2DLodEXT", "texelFetch", "textureSize"}
+UNSUPPORTED_BUILTINS = {
+    "dFdx": "no derivatives: a graph function has no neighbouring pixels", "dFdy": "no derivatives",
+    "fwidth": "no derivatives",
+    "floatBitsToInt": "no bit casts", "intBitsToFloat": "no bit casts", "floatBitsToUint": "no bit casts (no uint)",
+    "uintBitsToFloat": "no bit casts (no uint)", "packHalf2x16": "no packing builtins",
+    "unpackHalf2x16": "no packing builtins", "packUnorm2x16": "no packing builtins",
+    "inverse": "transpose (for rotations), or pass the inverse in", "determinant": "write it out",
+    "isnan": "comparisons", "isinf": "comparisons", "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",
+    "outerProduct": "matrix constructors", "matrixCompMult": "componentwise products of columns",
+    "textureProj": "texture(s, p.xy / p.w)", "textureGrad": "texture or textureLod",
+    "textureOffset": "texture(s, uv + offset / size)", "texture2DProj": "texture(s, p.xy / p.w)",
+    "textureCube": "no cube maps", "shadow2D": "no shadow samplers",
+}

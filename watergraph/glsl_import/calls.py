@@ -1,0 +1,282 @@
+"""Calls: user functions (overloads resolved by argument types; simple ones emitted once, the
+rest inlined), constructors (vectors, matrices, structs, arrays, bvecs), and the builtins that are
+more than one DSL call: integer ``min`` / ``max`` / ``clamp``, the bool-vector family, ``modf``
+and the sampler functions."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from lark import Tree
+
+from .. import dsl as wg
+from ..types import BOOL, FLOAT, INT
+from .builtins import (
+    BUILTIN_ARITY,
+    BUILTIN_FUNCTIONS,
+    COMPARISONS,
+    FOLDABLE_BUILTINS,
+    SPECIAL_BUILTINS,
+    UNSUPPORTED_BUILTINS,
+)
+from .values import ArrayValue, BoolVector, FunctionAst, Lit, StructValue
+
+if TYPE_CHECKING:
+    from .lowering import Lowering
+
+    _Base = Lowering
+else:
+    _Base = object
+
+INTEGER_FORMS = {"min", "max", "clamp"}
+
+
+class CallLowering(_Base):
+    def arguments(self, node: Tree, position: int) -> list[Tree]:
+        if len(node.children) > position and node.children[position] is not None:
+            return list(node.children[position].children)
+        return []
+
+    def x_constructor(self, node: Tree) -> Any:
+        type_node = node.children[0]
+        arg_nodes = self.arguments(node, 1)
+        name = str(type_node.children[0])
+        if len(type_node.children) > 1:  # float[3](...), Wave[2](...)
+            element = self.module.type_of(Tree("type_specifier", [type_node.children[0]], meta=type_node.meta))
+            args = [self.expression(a) for a in arg_nodes]
+            return ArrayValue(element, [self.convert(a, element, node) for a in args])
+        if name in self.module.structs:
+            args = [self.expression(a) for a in arg_nodes]
+            members = self.module.structs[name]
+            if len(args) != len(members):
+                raise self.module.fail(node, f"struct {name} takes {len(members)} values", str(len(members)),
+                                       str(len(args)))
+            return StructValue(name, {m: self.convert(a, t, node) for (m, t), a in zip(members, args, strict=True)})
+        type_ref = self.module.type_of(type_node)
+        args = [self.expression(a) for a in arg_nodes]
+        if type_ref.kind == "bvec":
+            return self.bool_vector(type_ref.length, args, node)
+        assert type_ref.value is not None
+        return self.construct(type_ref.value.name, args, node)
+
+    def bool_vector(self, size: int, args: list[Any], node: Tree) -> BoolVector:
+        parts: list[Any] = []
+        for arg in args:
+            if isinstance(arg, BoolVector):
+                parts.extend(arg.items)
+            elif isinstance(arg, Lit):
+                parts.append(wg.constant(bool(arg.value)))
+            elif isinstance(arg, wg.Value) and arg.type.kind == "vector":
+                parts.extend(getattr(arg, "xyzw"[k]) != 0 for k in range(arg.type.size))
+            else:
+                parts.append(arg if arg.type == BOOL else arg != 0)
+        if len(parts) == 1:
+            parts = parts * size
+        if len(parts) < size:
+            raise self.module.fail(node, f"bvec{size}() needs {size} components", str(size), str(len(parts)))
+        return BoolVector(parts[:size])
+
+    def construct(self, name: str, args: list[Any], node: Tree | None) -> Any:
+        from .module import VALUE_TYPES
+
+        target = VALUE_TYPES[name]
+        if len(args) == 1 and isinstance(args[0], BoolVector) and target.kind == "vector":
+            items = [wg.to_float(b) for b in args[0].items]
+            return wg.TypeConstructor(target)(*items[: target.size]) if target.scalar == "float" else \
+                wg.TypeConstructor(target)(*[wg.to_int(i) for i in items[: target.size]])
+        values = [self.plain(a) for a in args]
+        if target.kind == "matrix":
+            n = target.size
+            column = wg.TypeConstructor(wg.t.float_vector(n))
+            if len(values) == 1 and not isinstance(values[0], wg.Value):
+                s = float(values[0])
+                return wg.TypeConstructor(target)(*[column(*[s if r == c else 0.0 for r in range(n)])
+                                                    for c in range(n)])
+            if len(values) == 1 and values[0].type == FLOAT:  # mat3(s): s on the diagonal
+                return wg.TypeConstructor(target)(*[column(*[values[0] if r == c else 0.0 for r in range(n)])
+                                                    for c in range(n)])
+            if len(values) == 1 and values[0].type.kind == "matrix":  # mat3(mat4): the upper-left block
+                source = values[0]
+                size = source.type.size
+                columns = []
+                for c in range(n):
+                    if c < size:
+                        picked = getattr(self.column(source, c), "xyzw"[:n]) if size > n else self.column(source, c)
+                        columns.append(picked if size >= n else wg.TypeConstructor(wg.t.float_vector(n))(
+                            picked, *[1.0 if r == c else 0.0 for r in range(size, n)]))
+                    else:
+                        columns.append(column(*[1.0 if r == c else 0.0 for r in range(n)]))
+                return wg.TypeConstructor(target)(*columns)
+            if len(values) == n * n:
+                return wg.TypeConstructor(target)(*[column(*values[c * n:(c + 1) * n]) for c in range(n)])
+            return wg.TypeConstructor(target)(*values)
+        if target.kind == "scalar":
+            if len(values) != 1:
+                raise self.module.fail(node, f"{name}() takes one value", "1", str(len(values)))
+            value = values[0]
+            if isinstance(value, wg.Value) and value.type.kind == "vector":
+                value = value.x
+            if target == BOOL:
+                if isinstance(value, wg.Value):
+                    return value if value.type == BOOL else value != 0
+                return Lit(bool(value), "bool")
+            if not isinstance(value, wg.Value):
+                if target == INT:
+                    return Lit(int(value), "int")
+                return Lit(float(np.float32(value)), "float")
+            if value.type == BOOL:
+                return wg.to_float(value) if target == FLOAT else wg.to_int(wg.to_float(value))
+            return wg.TypeConstructor(target)(value)
+        if len(values) == 1 and isinstance(values[0], wg.Value) and values[0].type.kind == "vector" and \
+                values[0].type.size > target.size:
+            values = [getattr(values[0], "xyzw"[: target.size])]
+        if target.scalar == "float" and any(isinstance(v, wg.Value) and v.type == INT for v in values):
+            values = [wg.to_float(v) if isinstance(v, wg.Value) and v.type == INT else v for v in values]
+        return wg.TypeConstructor(target)(*values)
+
+    def x_call(self, node: Tree) -> Any:
+        name = str(node.children[0])
+        arg_nodes = self.arguments(node, 1)
+        if name in self.module.functions:
+            return self.call_function(name, arg_nodes, node)
+        if name in SPECIAL_BUILTINS:
+            return self.special_builtin(name, arg_nodes, node)
+        if name in BUILTIN_FUNCTIONS:
+            args = [self.expression(a) for a in arg_nodes]
+            if any(isinstance(a, BoolVector) for a in args):
+                return self.bool_vector_builtin(name, args, node)
+            args = [self.plain(a) for a in args]
+            if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar == "int" for a in args):
+                return self.integer_builtin(name, args, node)
+            if all(not isinstance(a, wg.Value) for a in args) and name in FOLDABLE_BUILTINS:
+                if name in ("abs", "sign", *INTEGER_FORMS) and all(isinstance(a, int) for a in args):
+                    return Lit(self.integer_builtin(name, args, node), "int")
+                return BUILTIN_FUNCTIONS[name](*[wg.constant(float(a)) for a in args])
+            try:
+                result = BUILTIN_FUNCTIONS[name](*args)
+                return Lit(float(np.float32(result)), "float") if isinstance(result, float | int) else result
+            except TypeError:
+                raise self.module.fail(node, f"wrong number of arguments for {name}", BUILTIN_ARITY.get(name, "?"),
+                                       str(len(args))) from None
+        if name in UNSUPPORTED_BUILTINS:
+            raise self.module.fail(node, f"builtin '{name}' is not supported", UNSUPPORTED_BUILTINS[name])
+        raise self.module.fail(node, f"unknown function '{name}'", "a function defined in this source or a builtin")
+
+    def integer_builtin(self, name: str, args: list[Any], node: Tree) -> Any:
+        """abs / sign / min / max / clamp on ints: folded on constants, else comparisons and
+        selects (the op table's min, max and clamp are float-only)."""
+        if all(isinstance(a, int) for a in args):
+            folded = {"abs": lambda x: abs(x), "sign": lambda x: int(np.sign(x)), "min": min, "max": max,
+                      "clamp": lambda x, lo, hi: min(max(x, lo), hi)}[name]
+            return folded(*args)
+        if any((isinstance(a, wg.Value) and a.type != INT) or isinstance(a, float) for a in args):
+            raise self.module.fail(node, f"{name}() mixes ints with other types", "all int or all float operands",
+                                   ", ".join(str(self.type_of_value(a)) if isinstance(a, wg.Value) else
+                                             type(a).__name__ for a in args))
+        values = [a if isinstance(a, wg.Value) else wg.constant(int(a), INT) for a in args]
+        if name == "min":
+            return wg.select(values[0] < values[1], values[0], values[1])
+        if name == "max":
+            return wg.select(values[0] > values[1], values[0], values[1])
+        raised = wg.select(values[0] > values[1], values[0], values[1])
+        return wg.select(raised < values[2], raised, values[2])
+
+    def bool_vector_builtin(self, name: str, args: list[Any], node: Tree) -> Any:
+        if name == "mix" and len(args) == 3 and isinstance(args[2], BoolVector):  # mix(a, b, bvec): a select
+            a, b = self.plain(args[0]), self.plain(args[1])
+            size = len(args[2].items)
+            parts = [wg.select(args[2].items[k], getattr(b, "xyzw"[k]) if isinstance(b, wg.Value) else b,
+                               getattr(a, "xyzw"[k]) if isinstance(a, wg.Value) else a) for k in range(size)]
+            return wg.TypeConstructor(wg.t.float_vector(size))(*parts)
+        raise self.module.fail(node, f"{name}() of a bvec is not supported", "mix(a, b, bvec), any, all, not")
+
+    def special_builtin(self, name: str, arg_nodes: list[Tree], node: Tree) -> Any:
+        if name == "modf":
+            return self.modf(arg_nodes, node)
+        args = [self.expression(a) for a in arg_nodes]
+        if name in COMPARISONS:
+            if len(args) != 2:
+                raise self.module.fail(node, f"{name} takes 2 vectors", "2", str(len(args)))
+            a, b = self.plain(args[0]), self.plain(args[1])
+            if not (isinstance(a, wg.Value) and isinstance(b, wg.Value) and a.type == b.type and a.type.kind ==
+                    "vector"):
+                raise self.module.fail(node, f"{name} compares two vectors of one type", "vecN, vecN",
+                                       f"{self.type_of_value(args[0])}, {self.type_of_value(args[1])}")
+            op = COMPARISONS[name]
+            return BoolVector([self.operate(getattr(a, "xyzw"[k]), op, getattr(b, "xyzw"[k]), node)
+                               for k in range(a.type.size)])
+        if name in ("any", "all", "not"):
+            if len(args) != 1 or not isinstance(args[0], BoolVector):
+                raise self.module.fail(node, f"{name}() takes a bvec", "bvec2, bvec3 or bvec4",
+                                       str(self.type_of_value(args[0])) if args else "nothing")
+            items = args[0].items
+            if name == "not":
+                return BoolVector([~b for b in items])
+            result = items[0]
+            for item in items[1:]:
+                result = result | item if name == "any" else result & item
+            return result
+        return self.sampler_builtin(name, args, node)
+
+    def modf(self, arg_nodes: list[Tree], node: Tree) -> Any:
+        """``modf(x, out i)``: i = trunc(x), returns x - trunc(x) (both with x's sign)."""
+        if len(arg_nodes) != 2:
+            raise self.module.fail(node, "modf takes 2 arguments", "modf(x, out whole)", str(len(arg_nodes)))
+        x = self.plain(self.expression(arg_nodes[0]))
+        if not isinstance(x, wg.Value):
+            x = wg.constant(float(x))
+        whole = BUILTIN_FUNCTIONS["trunc"](x)
+        self.store(arg_nodes[1], whole, node)
+        return x - whole
+
+    def sampler_builtin(self, name: str, args: list[Any], node: Tree) -> Any:
+        if not args or not isinstance(args[0], wg.TextureValue):
+            raise self.module.fail(node, f"{name}() needs a sampler2D uniform first", f"{name}(sampler, ...)")
+        sampler, rest = args[0], [self.plain(a) for a in args[1:]]
+        if name in ("texture", "texture2D") and len(rest) == 1:
+            return sampler.sample(rest[0])
+        if name in ("textureLod", "texture2DLodEXT") and len(rest) == 2:
+            return sampler.sample_level(rest[0], float(rest[1]) if not isinstance(rest[1], wg.Value) else rest[1])
+        if name == "texelFetch" and len(rest) == 2:
+            if rest[1] not in (0,):
+                raise self.module.fail(node, "texelFetch from a mip level other than 0 is not supported", "lod 0",
+                                       str(rest[1]))
+            return sampler.load(rest[0])
+        if name == "textureSize" and len(rest) == 1:
+            if rest[0] not in (0,):
+                raise self.module.fail(node, "textureSize of a mip level other than 0 is not supported", "lod 0",
+                                       str(rest[0]))
+            return wg.to_int(sampler.size())
+        expected = {"texture": "texture(s, uv) (no bias)", "texture2D": "texture2D(s, uv)",
+                    "textureLod": "textureLod(s, uv, lod)", "texelFetch": "texelFetch(s, ivec2, 0)",
+                    "textureSize": "textureSize(s, 0)"}.get(name, name)
+        raise self.module.fail(node, f"unsupported form of {name}()", expected, f"{len(args)} arguments")
+
+    def call_function(self, name: str, arg_nodes: list[Tree], node: Tree) -> Any:
+        args = [self.expression(a) for a in arg_nodes]  # out arguments too: reading a variable is harmless
+        function = self.module.resolve(name, args, node)
+        if function.simple:
+            converted = [self.convert(a, t, n) for a, (_, _, t), n in zip(args, function.params, arg_nodes,
+                                                                            strict=True)]
+            return self.module.shader_function(function)(*converted)
+        return self.inline(function, args, arg_nodes, node)
+
+    def inline(self, function: FunctionAst, args: list[Any], arg_nodes: list[Tree], node: Tree) -> Any:
+        """out/inout parameters, structs, arrays and uniform readers: run the body in place."""
+        from .lowering import Lowering
+
+        callee = Lowering(self.module, function)
+        values = []
+        for (qualifier, pname, ptype), arg, arg_node in zip(function.params, args, arg_nodes, strict=True):
+            if qualifier == "out":
+                if not self.base_name(arg_node):
+                    raise self.module.fail(arg_node, f"out argument '{pname}' is not assignable", "a variable")
+                values.append(self.zero(ptype))
+            else:
+                values.append(self.convert(arg, ptype, arg_node))
+        result = callee.run(values)
+        for (qualifier, pname, _), arg_node in zip(function.params, arg_nodes, strict=True):
+            if qualifier in ("out", "inout"):  # copied back to the caller's lvalue, under its condition
+                self.store(arg_node, callee.scopes[0][pname].value, node)
+        return result
