@@ -71,11 +71,18 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     """
     if other.type.kind != "vector" or operand.type.scalar != "float":
         return operand
+    if _spells_as_scalar(other) and (operand.op == other.op or operand.op == "splat"):
+        return operand  # both sides would print as scalars: this one keeps the vector (the const goes)
     if operand.op == "splat":
         return operand.args[0]
-    if operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1:
+    if _spells_as_scalar(operand):
         return Expr("const", (), ((operand.attrs[0][0],),), FLOAT)
     return operand
+
+
+def _spells_as_scalar(operand: Expr) -> bool:
+    return operand.type.scalar == "float" and (operand.op == "splat" or (
+        operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1))
 
 
 @dataclass

@@ -153,3 +153,17 @@ def test_wgsl_samples_with_explicit_level_inside_loops_and_functions():
     body_of_ssr = text[text.index("fn screen_reflection"):text.index("@vertex")]
     assert "textureSample(" not in body_of_ssr
     assert "textureSampleLevel(" in body_of_ssr
+
+
+def test_a_splat_times_a_splatted_constant_stays_a_vector(tmp_path, gl_context, wgpu_device):
+    """vec3(x) * 0.5 may print one side as a scalar, never both (vec4(x * 0.5, 1.0) does not compile)."""
+    graph = wg.trace_graph(lambda: wg.vec4(wg.vec3(wg.screen_uv().x) * 0.5 + 0.5, 1.0), name="splat_scale")
+    texts = emit_all(wg.compile_graph(graph))
+    assert "vec3(wg_screen_uv.x) * 0.5 + 0.5" in texts["glsl"]
+    paths = []
+    for target, text in texts.items():
+        path = Path(output_path(str(tmp_path), "splat_scale", target))
+        path.write_text(text)
+        paths.append(str(path))
+    results = need(lambda: validate_files(paths), "the shader validators")
+    assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []
