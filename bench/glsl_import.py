@@ -28,7 +28,7 @@ def import_file(file, probes) -> tuple[dict[str, str | None], float, float]:
     outcome: dict[str, str | None] = {}
     start = time.perf_counter()
     try:
-        module = wg.glsl(source, f"{file.name}.glsl", **import_options(file))
+        module = wg.glsl(source, f"{file.name}.glsl", **file.import_options())
     except wg.WatergraphError as error:
         elapsed = time.perf_counter() - start
         return {p.label: error.summary for p in probes}, elapsed, elapsed
@@ -44,13 +44,6 @@ def import_file(file, probes) -> tuple[dict[str, str | None], float, float]:
 
 def probe_body(module, name: str):
     return lambda: module[name](wg.screen_uv())
-
-
-def import_options(file) -> dict:
-    import inspect
-
-    parameters = inspect.signature(wg.glsl).parameters
-    return {"uniforms": dict(file.uniforms)} if "uniforms" in parameters else {}
 
 
 def main() -> None:

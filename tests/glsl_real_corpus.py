@@ -31,6 +31,13 @@ class RealFile:
     prelude: tuple[str, ...] = ()  # corpus files the library itself puts before this one
     uniforms: dict[str, object] = field(default_factory=dict)  # uniform values for the probes (both sides)
     textures: tuple[str, ...] = ()  # sampler uniforms, bound to the fixture colour texture
+    includes: dict[str, str] = field(default_factory=dict)  # `#include <name>` -> corpus file, as three.js does
+    defines: dict[str, object] = field(default_factory=dict)  # the material's defines
+
+    def import_options(self) -> dict[str, object]:
+        """How a user imports it: the library's chunks as an include mapping, its defines, uniforms."""
+        return {"uniforms": dict(self.uniforms), "defines": dict(self.defines),
+                "includes": {name: (REAL / f"{file}.glsl").read_text() for name, file in self.includes.items()}}
 
 
 FILES = [
@@ -46,6 +53,9 @@ FILES = [
     RealFile("three_tonemapping", uniforms={"toneMappingExposure": 1.0}),
     RealFile("three_water", uniforms={"time": 0.75, "sunColor": (1.0, 0.9, 0.7), "sunDirection": (0.6, 0.7, 0.38)},
              textures=("normalSampler", "mirrorSampler")),
+    RealFile("three_bokeh", uniforms={"nearClip": 0.5, "farClip": 2.0}, textures=("tDepth", "tColor"),
+             includes={"common": "three_common", "packing": "three_packing"},
+             defines={"DEPTH_PACKING": 1, "PERSPECTIVE_CAMERA": 1}),
 ]
 
 SCALAR_ARGS = ["uv.x", "uv.y", "0.5", "0.25", "0.75", "0.6", "0.4"]
@@ -71,7 +81,11 @@ ARGUMENTS: dict[tuple[str, str], list[str]] = {
     ("sunLight", "vec3,vec3,float,float,float,vec3,vec3"): [
         "normalize(vec3(uv - 0.5, 1.0))", "normalize(vec3(0.1, 0.2, 1.0))", "20.0", "2.0", "0.5", "vec3(0.1)",
         "vec3(0.0)"],
-    ("getNoise", "vec2"): ["uv * 300.0"],
+    # pow(x, y) is undefined in GLSL for x < 0 (GPUs return NaN), which the second half of this
+    # easing's domain hits as written: probe the half where it is defined.
+    ("qinticInOut", "float"): ["uv.x * 0.5"],  # (sic: the library spells it so)
+    ("getNoise", "vec2"): ["uv * 100.0"],
+    ("getDepth", "vec2"): ["uv"],
     ("perspectiveDepthToViewZ", "float,float,float"): ["uv.x", "0.5", "10.0"],
     ("orthographicDepthToViewZ", "float,float,float"): ["uv.x", "0.5", "2.0"],
     ("viewZToOrthographicDepth", "float,float,float"): ["-0.5 - uv.x", "0.5", "2.0"],
@@ -141,6 +155,16 @@ class Probe:
 def source_of(file: RealFile) -> str:
     """The verbatim text the library puts together: its prelude files, then the file."""
     return "\n".join((REAL / f"{name}.glsl").read_text() for name in (*file.prelude, file.name))
+
+
+def resolved_source(file: RealFile, text: str) -> str:
+    """``text`` as three.js hands it to the GL compiler: its defines first, each
+    ``#include <chunk>`` replaced by the chunk (the ground truth's view of the same file)."""
+    def chunk(match: re.Match[str]) -> str:
+        return (REAL / f"{file.includes[match.group(1)]}.glsl").read_text()
+
+    defines = "".join(f"#define {name} {value}\n" for name, value in file.defines.items())
+    return defines + re.sub(r"^[ \t]*#include\s*<(\w+)>[ \t]*$", chunk, text, flags=re.M)
 
 
 def probes_of(file: RealFile, start: int = 0) -> list[Probe]:

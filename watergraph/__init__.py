@@ -96,11 +96,12 @@ globals()["int"] = _dsl.int_
 globals()["bool"] = _dsl.bool_
 
 
-def glsl(source: str, filename: str = "<glsl>") -> Any:
-    """Import GLSL functions as graph functions (see :mod:`watergraph.glsl_import` for the subset)."""
+def glsl(source: str, filename: str = "<glsl>", **options: Any) -> Any:
+    """Import GLSL functions as graph functions (see :mod:`watergraph.glsl_import` for the subset
+    and the options: include_paths, includes, defines, uniforms, inputs, loop_limit)."""
     from .glsl_import import import_glsl
 
-    return import_glsl(source, filename)
+    return import_glsl(source, filename, **options)
 
 
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:

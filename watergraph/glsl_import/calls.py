@@ -140,6 +140,8 @@ class CallLowering(_Base):
         arg_nodes = self.arguments(node, 1)
         if name in self.module.functions:
             return self.call_function(name, arg_nodes, node)
+        if name in self.module.broken:
+            raise self.module.broken[name]
         if name in SPECIAL_BUILTINS:
             return self.special_builtin(name, arg_nodes, node)
         if name in BUILTIN_FUNCTIONS:

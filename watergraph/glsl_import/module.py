@@ -47,6 +47,7 @@ class GlslModule:
         self.input_values = dict(inputs or {"gl_FragCoord": wg.frag_coord})
         self.structs: dict[str, list[tuple[str, TypeRef]]] = {}
         self.functions: dict[str, list[FunctionAst]] = {}
+        self.broken: dict[str, GlslImportError] = {}  # functions whose declaration is unsupported
         self.constants: dict[str, Variable] = {}
         self.globals: dict[str, tuple[str, TypeRef, Tree]] = {}  # name -> (qualifier, type, declaration)
         self._lowered: dict[str, wg.ShaderFunction] = {}
@@ -121,24 +122,30 @@ class GlslModule:
                     self.globals[name] = (storage, declared, declarator)
             return
         if kind == "function_definition":
-            header, body = item.children
-            qualifiers, type_node = self.qualifiers(header.children[0])
-            return_type = self.type_of(type_node, allow_void=True)
-            name = str(header.children[1])
-            params: list[tuple[str, str, TypeRef]] = []
-            if len(header.children) > 2 and header.children[2] is not None:
-                for parameter in header.children[2].children:
-                    params.extend(self.parameter(parameter))
-            if name in VALUE_TYPES or name in BUILTIN_FUNCTIONS:
-                raise self.fail(item, f"function '{name}' redefines a builtin", "a new name")
-            function = FunctionAst(name, return_type, params, body, self.location(item), emitted_name=name)
-            overloads = self.functions.setdefault(name, [])
-            if any(o.signature == function.signature for o in overloads):
-                raise self.fail(item, f"function '{name}({', '.join(map(str, function.signature))})' is defined "
-                                "twice", "one definition per signature (overloads differ in parameter types)")
-            overloads.append(function)
+            try:
+                self._declare_function(item)
+            except GlslImportError as error:  # reported where the function is used, so the others still work
+                self.broken.setdefault(str(item.children[0].children[1]), error)
             return
         raise self.fail(item, f"unsupported declaration ({kind})", "functions, structs, consts and uniforms")
+
+    def _declare_function(self, item: Tree) -> None:
+        header, body = item.children
+        _qualifiers, type_node = self.qualifiers(header.children[0])
+        return_type = self.type_of(type_node, allow_void=True)
+        name = str(header.children[1])
+        params: list[tuple[str, str, TypeRef]] = []
+        if len(header.children) > 2 and header.children[2] is not None:
+            for parameter in header.children[2].children:
+                params.extend(self.parameter(parameter))
+        if name in VALUE_TYPES or name in BUILTIN_FUNCTIONS:
+            raise self.fail(item, f"function '{name}' redefines a builtin", "a new name")
+        function = FunctionAst(name, return_type, params, body, self.location(item), emitted_name=name)
+        overloads = self.functions.setdefault(name, [])
+        if any(o.signature == function.signature for o in overloads):
+            raise self.fail(item, f"function '{name}({', '.join(map(str, function.signature))})' is defined "
+                            "twice", "one definition per signature (overloads differ in parameter types)")
+        overloads.append(function)
 
     def parameter(self, node: Tree) -> list[tuple[str, str, TypeRef]]:
         words = [str(c) for c in node.children if isinstance(c, Token)]
@@ -338,6 +345,8 @@ class GlslModule:
         return self[name]
 
     def __getitem__(self, name: str) -> Any:
+        if name in self.broken and name not in self.functions:
+            raise self.broken[name]
         if name not in self.functions:
             raise GlslImportError(f"no function '{name}' in {self.filename}", expected=", ".join(self.functions)
                                   or "a function", found=repr(name))
