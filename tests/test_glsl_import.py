@@ -149,3 +149,21 @@ def test_transpile_cli(tmp_path):
     run = subprocess.run([sys.executable, "-m", "watergraph", "transpile", str(bad), "--target", "wgsl"],
                          capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 2 and "bad.glsl:1:20" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_transpile_reports_every_unsupported_function_and_can_skip_them(tmp_path):
+    source = tmp_path / "mixed.glsl"
+    source.write_text("float good(float x) { return x * 2.0; }\n"
+                      "float masked(float x) {\n    if (x > 0.5) discard;\n    return x;\n}\n"
+                      "float shifted(float x) { int a = 3; return float(a << 1) * x; }\n")
+    command = [sys.executable, "-m", "watergraph", "transpile", str(source), "--target", "glsl-es"]
+    run = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 2 and run.stdout == "", run.stderr
+    assert "2 functions of mixed.glsl cannot be imported" in run.stderr
+    assert "'discard' is not supported" in run.stderr and "mixed.glsl:3:18" in run.stderr
+    assert "the bitwise operator '<<' is not supported" in run.stderr and "mixed.glsl:6:" in run.stderr
+    run = subprocess.run([*command, "--skip-unsupported"], capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert "graph 'mixed' from mixed.glsl:1" in run.stdout  # the GLSL file is the source, not the CLI
+    assert "float good(float x)" in run.stdout and "masked" not in run.stdout and "shifted" not in run.stdout
+    assert run.stderr.count("watergraph: skipped:") == 2

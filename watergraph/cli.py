@@ -175,48 +175,16 @@ def cmd_conformance(args: argparse.Namespace) -> int:
     return run_conformance_cli(args)
 
 
-def transpile_graph(path: str) -> Graph:
-    """A graph that calls every function of a GLSL file once, so each is emitted (and validated)."""
-    from . import dsl as wg
-    from .glsl_import import import_glsl
-    from .types import FLOAT
-
-    with open(path, encoding="utf-8") as handle:
-        module = import_glsl(handle.read(), path)
-    names = module.names()
-    if not names:
-        raise InputError(f"{path} has no function callable from a graph", expected="a function with 'in' parameters "
-                         "returning a value", found="none")
-
-    def body() -> wg.Value:
-        total = wg.constant(0.0)
-        for name in names:
-            function = module[name]
-            traced = function.traced()
-            args = [wg.constant(0 if p.type.scalar == "int" else (False if p.type.scalar == "bool" else 0.0), p.type)
-                    if p.type.kind != "matrix" else wg.constant(tuple([0.0] * p.type.components), p.type)
-                    for p in traced.params]
-            result = function(*args)
-            kind = result.type
-            if kind.kind == "vector":
-                result = result.x
-            elif kind.kind == "matrix":
-                result = (result * wg.TypeConstructor(wg.t.float_vector(kind.size))(*([1.0] * kind.size))).x
-            if result.type != FLOAT:
-                result = wg.to_float(result)
-            total = total + result
-        return wg.vec3(total)
-
-    return wg.trace_graph(body, name=os.path.splitext(os.path.basename(path))[0])
-
-
 def cmd_transpile(args: argparse.Namespace) -> int:
     from .backends.registry import TARGETS
     from .files import write_text_atomically
+    from .glsl_import.transpile import transpile_graph
     from .passes import compile_graph
 
-    graph = transpile_graph(args.file)
-    text = TARGETS[args.target].emit(compile_graph(graph))
+    transpiled = transpile_graph(args.file, skip_unsupported=args.skip_unsupported)
+    for error in transpiled.skipped:
+        print(f"watergraph: skipped: {error}", file=sys.stderr)
+    text = TARGETS[args.target].emit(compile_graph(transpiled.graph))
     if args.out:
         write_text_atomically(args.out, text)
         print(f"wrote {args.out}")
@@ -278,6 +246,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file")
     p.add_argument("--target", required=True, choices=["wgsl", "tsl", "glsl-es", "glsl"])
     p.add_argument("--out", help="output file (default: standard output)")
+    p.add_argument("--skip-unsupported", action="store_true",
+                   help="emit the functions that import, list the others (default: report them all, emit nothing)")
     p.set_defaults(run=cmd_transpile)
 
     p = commands.add_parser("serve", help="compile the examples into the browser demo and serve it on 127.0.0.1")
