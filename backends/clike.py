@@ -226,6 +226,10 @@ class CLikeEmitter:
         left, right = e.args
         if e.op in ARITHMETIC:
             left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+        if e.op in ("and", "or"):  # WGSL rejects a || b && c unparenthesised; the others read better so
+            return " ".join((self.expr(left, UNARY if left.op in ("and", "or") and left.op != e.op else precedence),
+                             symbol, self.expr(right, UNARY if right.op in ("and", "or") else precedence + 1))
+                            ), precedence
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
 
     def print_neg(self, e: Expr) -> tuple[str, int]:

@@ -167,3 +167,15 @@ def test_a_splat_times_a_splatted_constant_stays_a_vector(tmp_path, gl_context, 
         paths.append(str(path))
     results = need(lambda: validate_files(paths), "the shader validators")
     assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []
+
+
+def test_mixed_and_or_are_parenthesised(tmp_path, gl_context, wgpu_device):
+    """WGSL (Tint) rejects `a || b && c`; every target gets `a || (b && c)`."""
+    def body() -> wg.Value:
+        uv = wg.screen_uv()
+        a, b, c = uv.x > 0.5, uv.y > 0.5, uv.x > uv.y
+        return wg.vec3(wg.select(a | (b & c), 1.0, 0.0), wg.select((a | b) & c, 1.0, 0.0), 0.0)
+
+    texts = emit_all(wg.compile_graph(wg.trace_graph(body, name="mixed_logic")), ["glsl", "wgsl"])
+    for text in texts.values():
+        assert "|| (" in text and ") &&" in text
