@@ -341,4 +341,83 @@ float series(float x) {
     return acc;
 }
 """, "vec4(vec3(series(uv.x)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.series(uv.x)), 1.0)),
+    # The constructs added for real code (issue 13); each is compared with the GLSL run as written.
+    Entry("while_loop_capped", """
+#pragma watergraph loop_limit 16
+float halvings(float x) {
+    float steps = 0.0;
+    float v = 1.0 + x * 100.0;
+    while (v > 1.0) { v *= 0.5; steps += 1.0; }
+    return steps / 8.0;
+}
+""", "vec4(vec3(halvings(uv.x)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.halvings(uv.x)), 1.0)),
+    Entry("do_while_and_dynamic_for", """
+#pragma watergraph loop_limit 8
+float counted(vec2 uv) {
+    int n = int(uv.x * 7.0);
+    float s = 0.0;
+    for (int i = 0; i < n; i++) { s += 0.1; }
+    int k = 0;
+    do { k++; } while (k < n / 2 + int(uv.y * 3.0));
+    return s + float(k) * 0.05;
+}
+""", "vec4(vec3(counted(uv)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.counted(uv)), 1.0)),
+    Entry("switch_fallthrough", """
+vec3 palette(float x) {
+    int band = int(x * 5.0);
+    vec3 c = vec3(0.0);
+    switch (band) {
+        case 0: c.r = 1.0; break;
+        case 1: c.g = 1.0;   // falls through into case 2
+        case 2: c.b = 1.0; break;
+        default: c = vec3(0.5);
+    }
+    return c;
+}
+""", "vec4(palette(uv.x), 1.0)", lambda m, uv: wg.vec4(m.palette(uv.x), 1.0)),
+    Entry("integer_ops", """
+float intMath(vec2 uv) {
+    int a = int(uv.x * 17.0);
+    int b = int(uv.y * 5.0) + 1;
+    int r = a % b;
+    int m = max(min(a, 12), 3);
+    int c = clamp(a - b, 0, 6);
+    return float(r) / 5.0 * 0.5 + float(m) / 24.0 + float(abs(c - 3)) / 12.0 + float(sign(b - 3)) * 0.05;
+}
+""", "vec4(vec3(intMath(uv)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.intMath(uv)), 1.0)),
+    Entry("bvec_and_vector_equality", """
+vec3 mask(vec3 c) {
+    bvec3 big = greaterThan(c, vec3(0.5));
+    bvec3 small = not(big);
+    float anyBig = any(big) ? 1.0 : 0.0;
+    float allSmall = all(small) ? 1.0 : 0.0;
+    vec3 picked = mix(c * 0.25, c, big);  // mix with a bvec selects per component
+    bool same = floor(c.xy * 4.0) == floor(c.yx * 4.0);
+    return picked * 0.5 + vec3(anyBig, allSmall, same ? 1.0 : 0.0) * 0.5 + vec3(equal(c, c)) * 0.01;
+}
+""", "vec4(mask(vec3(uv, 0.4)), 1.0)", lambda m, uv: wg.vec4(m.mask(wg.vec3(uv, 0.4)), 1.0)),
+    Entry("matrix_writes", """
+vec3 twist(vec3 p, float a) {
+    mat3 m = mat3(1.0);
+    m[0] = vec3(cos(a), sin(a), 0.0);
+    m[1][0] = -sin(a);
+    m[1][1] = cos(a);
+    mat3 s = mat3(a * 0.5 + 0.5);   // a non-constant diagonal
+    mat3 halved = 0.5 * m;
+    return (halved * p) + (s * p) * 0.25 + 0.25;
+}
+""", "vec4(twist(vec3(uv, 0.5), uv.x * 3.0), 1.0)",
+          lambda m, uv: wg.vec4(m.twist(wg.vec3(uv, 0.5), uv.x * 3.0), 1.0)),
+    Entry("modf_comma_length_overloads", """
+float parts(float x) {
+    float whole;
+    float f = modf(x * 4.3, whole);
+    float arr[3] = float[3](0.1, 0.2, 0.3);
+    float t = 0.0;
+    for (int i = 0; i < arr.length(); i++) { t += arr[i]; }
+    float u = (t = t * 0.5, t + 0.1);
+    return f * 0.5 + whole / 8.0 + u * 0.25;
+}
+float parts(const in vec2 p) { return parts(p.x) * 0.5 + parts(p.y) * 0.5; }
+""", "vec4(vec3(parts(uv)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.parts(uv)), 1.0)),
 ]
