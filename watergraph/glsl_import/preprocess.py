@@ -24,6 +24,7 @@ from pcpp import Preprocessor
 
 from ..dsl import MAX_LOOP_COUNT as MAX_LOOP_LIMIT
 from ..errors import GlslImportError, SourceLocation
+from ..ir import display_path
 
 IGNORED_DIRECTIVES = ("version", "extension", "pragma", "line")
 PREDEFINED = {"GL_ES": "1", "__VERSION__": "300"}
@@ -46,6 +47,16 @@ class Preprocessed:
         return SourceLocation(filename, line, column)
 
 
+def _shown(source: str | None, filename: str) -> str:
+    """How a token's file is named in errors: the mapping's own name, or the path as found."""
+    if not source or source == filename:
+        return filename
+    absolute = os.path.abspath(source)
+    if absolute.startswith(_MAPPING_ROOT + os.sep):
+        return os.path.relpath(absolute, _MAPPING_ROOT).replace(os.sep, "/")
+    return display_path(source)
+
+
 class _GlslPreprocessor(Preprocessor):
     """pcpp with GLSL's rules; the first problem is kept and raised after the run."""
 
@@ -60,7 +71,7 @@ class _GlslPreprocessor(Preprocessor):
 
     def fail(self, source: str | None, line: int, summary: str, expected: str, found: str) -> None:
         if self.problem is None:
-            name = source or self.filename
+            name = _shown(source, self.filename)
             lines = self.texts.get(name, "").splitlines()
             text = lines[line - 1] if 0 < line <= len(lines) else ""
             column = text.index("#") + 1 if "#" in text else 1  # directives are reported at their '#'
@@ -102,7 +113,7 @@ class _GlslPreprocessor(Preprocessor):
                 self.fail(directive.source, directive.lineno, "bad #pragma watergraph loop_limit",
                           f"#pragma watergraph loop_limit N, N in 1..{MAX_LOOP_LIMIT}", text)
             else:
-                self.loop_limits.append((directive.source or self.filename, directive.lineno, int(words[2])))
+                self.loop_limits.append((_shown(directive.source, self.filename), directive.lineno, int(words[2])))
             return True
         if directive.value in IGNORED_DIRECTIVES:
             return True
@@ -148,16 +159,17 @@ def preprocess(source: str, filename: str = "<glsl>", *, include_paths: Sequence
         if processor.problem is not None:
             break
         value = token.value
+        source = _shown(token.source, filename)
         if origin is None and value.strip():
-            origin = (token.source or filename, token.lineno)
+            origin = (source, token.lineno)
         pieces = value.split("\n")
         current.append(pieces[0])
         for offset, piece in enumerate(pieces[1:], 1):  # newlines, also inside block comments
             lines.append("".join(current))
-            origins.append(origin or (token.source or filename, token.lineno + offset - 1))
+            origins.append(origin or (source, token.lineno + offset - 1))
             current, origin = [piece], None
             if piece.strip():
-                origin = (token.source or filename, token.lineno + offset)
+                origin = (source, token.lineno + offset)
     if current and "".join(current).strip():
         lines.append("".join(current))
         origins.append(origin or (filename, len(lines)))
