@@ -39,7 +39,8 @@ CONVENTIONS = {
     "select": "select(cond, a, b)",
 }
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
-              "ivec2": "ivec2", "mat3": "mat3", "mat4": "mat4"}
+              "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
+              "mat4": "mat4"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",

@@ -37,7 +37,7 @@ CONVENTIONS = {
 }
 _SIZE_ALIGN = {
     "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
-    "mat3": (48, 16), "mat4": (64, 16),
+    "mat2": (16, 8), "mat3": (48, 16), "mat4": (64, 16),
 }
 
 
@@ -96,7 +96,7 @@ class WgslEmitter(CLikeEmitter):
     conventions: ClassVar[dict[str, str]] = CONVENTIONS
     type_names: ClassVar[dict[str, str]] = {
         "bool": "bool", "int": "i32", "float": "f32", "vec2": "vec2f", "vec3": "vec3f", "vec4": "vec4f",
-        "ivec2": "vec2i", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
+        "ivec2": "vec2i", "mat2": "mat2x2f", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
         "depth2d": "texture_2d<f32>",
     }
     calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}

@@ -25,7 +25,6 @@ from .glsl_real_corpus import FILES, THREE_PREFIX, Probe, RealFile, all_probes, 
 WIDTH, BAND = 32, 6
 # The functions that do not import verbatim, and the construct that stops each.
 KNOWN_UNSUPPORTED = {
-    "rotation_2d:rotation2d(float)": "type 'mat2' is not supported",
     "three_water:getNoise(vec2)": "uniform 'time': uniform name is a reserved word in a target language",
 }
 # sin-based hashes (fract(sin(x) * 43758.5453)) are unspecified across GPUs: Vulkan and WebGPU allow

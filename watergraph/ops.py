@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .types import BOOL, FLOAT, INT, IVEC2, MAT3, MAT4, VEC2, VEC3, VEC4, Type, float_vector
+from .types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, VEC2, VEC3, VEC4, Type, float_vector
 
 F32 = np.float32
 
@@ -141,8 +141,8 @@ def _sig_matmul(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
 
 
 def _sig_transpose(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in (MAT3, MAT4):
-        raise Mismatch("mat3 or mat4", _types(types))
+    if types[0] not in (MAT2, MAT3, MAT4):
+        raise Mismatch("mat2, mat3 or mat4", _types(types))
     return types[0]
 
 
@@ -167,10 +167,12 @@ def _sig_construct(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
 
 def _sig_matrix(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     (size,) = attrs
+    if size not in (2, 3, 4):
+        raise Mismatch("a 2x2, 3x3 or 4x4 matrix", f"size {size}")
     column = float_vector(size)
     if len(types) != size or any(t != column for t in types):
         raise Mismatch(f"{size} {column} columns", _types(types))
-    return MAT3 if size == 3 else MAT4
+    return {2: MAT2, 3: MAT3, 4: MAT4}[size]
 
 
 def _sig_swizzle(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:

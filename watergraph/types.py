@@ -54,6 +54,7 @@ VEC2 = Type("vec2", "vector", "float", 2)
 VEC3 = Type("vec3", "vector", "float", 3)
 VEC4 = Type("vec4", "vector", "float", 4)
 IVEC2 = Type("ivec2", "vector", "int", 2)
+MAT2 = Type("mat2", "matrix", "float", 2)
 MAT3 = Type("mat3", "matrix", "float", 3)
 MAT4 = Type("mat4", "matrix", "float", 4)
 COLOR_TEXTURE = Type("texture2d", "texture", "", 4)
@@ -61,7 +62,7 @@ DEPTH_TEXTURE = Type("depth2d", "texture", "", 1)
 LOOP = Type("loop", "loop", "", 0)
 
 ALL_TYPES: dict[str, Type] = {
-    t.name: t for t in (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
+    t.name: t for t in (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
 }
 FLOAT_VECTORS = {2: VEC2, 3: VEC3, 4: VEC4}
 

@@ -31,11 +31,11 @@ What is supported:
   ``==`` on vectors, ``.length()``; the builtins of ``builtins.py``, integer ``abs`` / ``sign`` /
   ``min`` / ``max`` / ``clamp``, ``modf``, ``lessThan`` ... ``notEqual``, ``any`` / ``all`` /
   ``not``, ``mix`` with a bvec;
-* types: ``bool int float vec2 vec3 vec4 ivec2 mat3 mat4``, ``bvec2..4`` (componentwise, inside
-  lowering), ``sampler2D``, structs and arrays of those.
+* types: ``bool int float vec2 vec3 vec4 ivec2 mat2 mat3 mat4`` (no ``mat2`` uniforms), ``bvec2..4``
+  (componentwise, inside lowering), ``sampler2D``, structs and arrays of those.
 
 Not supported, each reported with its name, line and column: ``discard``, the bitwise and shift
-operators and ``uint`` (the IR has no integer bit operations), ``mat2`` / ``matNxM`` /
+operators and ``uint`` (the IR has no integer bit operations), ``matNxM`` /
 ``ivec3`` / ``ivec4`` / ``uvec`` and other IR-less types, derivatives (``dFdx``), bit casts,
 ``inverse`` / ``determinant``, cube and shadow samplers, ``continue`` in loops without constant
 bounds, and writes to globals.

@@ -147,7 +147,8 @@ def pack_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int
 
 
 def _field_size(type_: Type) -> int:
-    return {"float": 4, "int": 4, "vec2": 8, "ivec2": 8, "vec3": 12, "vec4": 16, "mat3": 48, "mat4": 64}[type_.name]
+    return {"float": 4, "int": 4, "vec2": 8, "ivec2": 8, "vec3": 12, "vec4": 16, "mat2": 16, "mat3": 48,
+            "mat4": 64}[type_.name]
 
 
 def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
