@@ -27,6 +27,7 @@ RELATIONAL = 10
 EQUALITY = 9
 LOGICAL_AND = 5
 LOGICAL_OR = 4
+BITWISE = 3  # below everything: a bitwise operation inside another is always parenthesised (WGSL needs it)
 CONDITIONAL = 2
 
 BINARY_OPERATORS: dict[str, tuple[str, int]] = {
@@ -43,7 +44,13 @@ BINARY_OPERATORS: dict[str, tuple[str, int]] = {
     "ne": ("!=", EQUALITY),
     "and": ("&&", LOGICAL_AND),
     "or": ("||", LOGICAL_OR),
+    "bit_and": ("&", BITWISE),
+    "bit_or": ("|", BITWISE),
+    "bit_xor": ("^", BITWISE),
+    "shl": ("<<", BITWISE),
+    "shr": (">>", BITWISE),
 }
+BIT_OPERATORS = frozenset({"bit_and", "bit_or", "bit_xor", "shl", "shr"})
 ARITHMETIC = frozenset({"add", "sub", "mul", "div"})
 SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
@@ -119,6 +126,10 @@ class CLikeEmitter:
             "matrix": lambda e: (f"{self.type_name(e.type)}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
             "neg": self.print_neg,
             "not": lambda e: (f"!{self.expr(e.args[0], UNARY)}", UNARY),
+            "bit_not": lambda e: (f"~{self.expr(e.args[0], UNARY)}", UNARY),
+            "to_uint": self.print_conversion,
+            "float_bits_to_uint": self.print_bitcast,
+            "uint_bits_to_float": self.print_bitcast,
             "select": self.print_select,
             "mod": self.print_mod,
             "atan2": self.print_atan2,
@@ -226,11 +237,21 @@ class CLikeEmitter:
         left, right = e.args
         if e.op in ARITHMETIC:
             left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+        if e.op in BIT_OPERATORS:  # operands are unary expressions in WGSL's grammar: parenthesise the rest
+            right_text = self.shift_amount(right) if e.op in ("shl", "shr") else self.expr(right, UNARY)
+            return f"{self.expr(left, UNARY)} {symbol} {right_text}", precedence
         if e.op in ("and", "or"):  # WGSL rejects a || b && c unparenthesised; the others read better so
             return " ".join((self.expr(left, UNARY if left.op in ("and", "or") and left.op != e.op else precedence),
                              symbol, self.expr(right, UNARY if right.op in ("and", "or") else precedence + 1))
                             ), precedence
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
+
+    def shift_amount(self, amount: Expr) -> str:
+        return self.expr(amount, UNARY)
+
+    def print_bitcast(self, e: Expr) -> tuple[str, int]:
+        name = "floatBitsToUint" if e.op == "float_bits_to_uint" else "uintBitsToFloat"
+        return f"{name}({self.expr(e.args[0])})", PRIMARY
 
     def print_neg(self, e: Expr) -> tuple[str, int]:
         inner = self.expr(e.args[0], PRIMARY)
@@ -261,6 +282,8 @@ class CLikeEmitter:
             return ("true" if value else "false"), PRIMARY
         if type_.scalar == "int":
             text = self.int_literal(int(value))
+        elif type_.scalar == "uint":
+            text = f"{int(value)}u"
         else:
             text = self.float_literal(float(value))
         return text, (UNARY if text.startswith("-") else PRIMARY)

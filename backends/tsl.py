@@ -40,7 +40,7 @@ CONVENTIONS = {
 }
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
-              "mat4": "mat4"}
+              "mat4": "mat4", "uint": "uint"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
@@ -50,7 +50,9 @@ FREE_CALLS = {
     "length": "length", "distance": "distance", "dot": "dot", "cross": "cross", "normalize": "normalize",
     "reflect": "reflect", "refract": "refract", "transpose": "transpose", "lt": "lessThan", "le": "lessThanEqual",
     "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
-    "not": "not", "select": "select",
+    "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
+    "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
+    "uint_bits_to_float": "uintBitsToFloat",
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),
@@ -100,7 +102,7 @@ class TslEmitter:
     def implemented_ops(cls) -> set[str]:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
-            "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "mod", "sample",
+            "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "to_uint", "mod", "sample",
             "sample_level", "load", "texture_size", "view_from_depth",
         }
 
@@ -129,7 +131,7 @@ class TslEmitter:
             values = tuple(values[col * n + row] for row in range(n) for col in range(n))
         if type_.scalar == "bool":
             parts = ["true" if v else "false" for v in values]
-        elif type_.scalar == "int":
+        elif type_.scalar in ("int", "uint"):
             parts = [str(int(v)) for v in values]
         else:
             parts = [format_float(v) for v in values]
@@ -159,12 +161,15 @@ class TslEmitter:
             args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]
         else:
             args = [self.expr(a) for a in e.args]
+        if op in ("shl", "shr") and e.args[1].type.scalar == "int":  # WGSL shifts by a u32: say so in TSL too
+            args[1] = f"uint( {args[1]} )"
+            self.use("uint")
         if op == "call":
             return f"{e.attrs[0].name}( {', '.join(args)} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
-        if op in ("splat", "construct", "matrix", "to_float", "to_int"):
+        if op in ("splat", "construct", "matrix", "to_float", "to_int", "to_uint"):
             return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
             x, y = args

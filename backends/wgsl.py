@@ -24,7 +24,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
-from .clike import PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .clike import PRIMARY, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
 
 CONVENTIONS = {
@@ -97,12 +97,20 @@ class WgslEmitter(CLikeEmitter):
     type_names: ClassVar[dict[str, str]] = {
         "bool": "bool", "int": "i32", "float": "f32", "vec2": "vec2f", "vec3": "vec3f", "vec4": "vec4f",
         "ivec2": "vec2i", "mat2": "mat2x2f", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
-        "depth2d": "texture_2d<f32>",
+        "depth2d": "texture_2d<f32>", "uint": "u32",
     }
     calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
 
     def uniform_ref(self, name: str) -> str:
         return f"u.{name}"
+
+    def shift_amount(self, amount: Expr) -> str:
+        """WGSL shifts by a u32."""
+        text = self.expr(amount, UNARY)
+        return text if amount.type.scalar == "uint" else f"u32({text})"
+
+    def print_bitcast(self, e: Expr) -> tuple[str, int]:
+        return f"bitcast<{self.type_name(e.type)}>({self.expr(e.args[0])})", PRIMARY
 
     def builtin_ref(self, name: str) -> str:
         if name in ("screen_uv", "frag_coord", "view_position", "view_normal"):

@@ -420,4 +420,19 @@ float parts(float x) {
 }
 float parts(const in vec2 p) { return parts(p.x) * 0.5 + parts(p.y) * 0.5; }
 """, "vec4(vec3(parts(uv)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.parts(uv)), 1.0)),
+    Entry("uint_pcg_hash_and_bits", """
+// PCG hash (Jarzynski and Olano 2020): uint arithmetic that wraps, shifts, xor, a float built from bits
+uint pcg(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+float hashToFloat(vec2 p) {
+    uint h = pcg(uint(int(p.x)) + pcg(uint(int(p.y))));
+    int low = (int(p.x) << 1) & 6 | (int(p.y) % 3 ^ 1);
+    uint mantissa = floatBitsToUint(float(low) * 0.125 + 1.0) & ~0xff800000u;
+    return uintBitsToFloat((h >> 9u) | 0x3f800000u) - 1.0 + float(mantissa >> 20u) / 64.0;
+}
+""", "vec4(vec3(hashToFloat(floor(uv * 16.0))), 1.0)",
+          lambda m, uv: wg.vec4(wg.vec3(m.hashToFloat(wg.floor(uv * 16.0))), 1.0)),
 ]

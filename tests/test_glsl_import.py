@@ -108,7 +108,7 @@ ERRORS = [
      "a 'while' loop without a constant trip count needs an iteration cap"),
     ("float f(float x) {\n    float s = 0.0;\n    for (int i = 0; i < int(x); i++) { s += 1.0; }\n    return s;\n}", 3,
      "a 'for' loop without a constant trip count needs an iteration cap"),
-    ("float f(float x) {\n    int a = 3;\n    return float(a & 1);\n}", 3, "the bitwise operator '&' is not supported"),
+    ("float f(float x) {\n    float a = 3.0;\n    return a & x;\n}", 3, "'&' needs ints or uints"),
     ("float f(float x) {\n    return noise(x);\n}", 2, "unknown function 'noise'"),
     ("float f(float x) {\n    float y = x * 2.0\n    return y;\n}", 3, "GLSL syntax error"),
     ("#include \"common.glsl\"\nfloat f(float x) { return x; }", 1, "#include file 'common.glsl' not found"),
@@ -116,7 +116,7 @@ ERRORS = [
     ("float f(float x) {\n    return f(x - 1.0);\n}", 2, "recursion in function 'f'"),
     ("float f(float x) {\n    vec3 v = vec2(x, x);\n    return v.x;\n}", 2, "cannot use a vec2 as a vec3"),
     ("float f(vec2 uv) {\n    return texture(sceneColor, uv).r;\n}", 2, "unknown name 'sceneColor'"),
-    ("float f(float x) {\n    uint n = 3u;\n    return x;\n}", 2, "type 'uint' is not supported"),
+    ("float f(float x) {\n    uvec2 n = uvec2(3u);\n    return x;\n}", 2, "type 'uvec2' is not supported"),
     ("float f(float x) {\n    float y;\n    y.z = x;\n    return y;\n}", 3, "on something that is not a vector"),
     ("float f(float x) {\n    if (x > 0.5) discard;\n    return x;\n}", 2, "'discard' is not supported"),
     ("#ifndef SQUARE\n#error SQUARE is needed\n#endif\nfloat f(float x) { return x; }", 2, "#error SQUARE is needed"),
@@ -155,13 +155,13 @@ def test_transpile_reports_every_unsupported_function_and_can_skip_them(tmp_path
     source = tmp_path / "mixed.glsl"
     source.write_text("float good(float x) { return x * 2.0; }\n"
                       "float masked(float x) {\n    if (x > 0.5) discard;\n    return x;\n}\n"
-                      "float shifted(float x) { int a = 3; return float(a << 1) * x; }\n")
+                      "float shifted(float x) { int a = 3; return float(a << x); }\n")
     command = [sys.executable, "-m", "watergraph", "transpile", str(source), "--target", "glsl-es"]
     run = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 2 and run.stdout == "", run.stderr
     assert "2 functions of mixed.glsl cannot be imported" in run.stderr
     assert "'discard' is not supported" in run.stderr and "mixed.glsl:3:18" in run.stderr
-    assert "the bitwise operator '<<' is not supported" in run.stderr and "mixed.glsl:6:" in run.stderr
+    assert "'<<' needs ints or uints" in run.stderr and "mixed.glsl:6:" in run.stderr
     run = subprocess.run([*command, "--skip-unsupported"], capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert "graph 'mixed' from mixed.glsl:1" in run.stdout  # the GLSL file is the source, not the CLI

@@ -380,7 +380,7 @@ def _components_for(value: Any, type_: Type) -> tuple[Any, ...]:
         )
     if type_.scalar == "bool":
         return tuple(bool(x) for x in raw)
-    if type_.scalar == "int":
+    if type_.scalar in ("int", "uint"):
         return tuple(int(x) for x in raw)
     return tuple(float(np.float32(x)) for x in raw)
 

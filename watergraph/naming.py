@@ -48,7 +48,8 @@ super switch static this throw true try typeof var void while with yield argumen
 Object Array Math JSON Number String Boolean Symbol Error globalThis window document
 """
 _TSL = """
-Fn If Loop Break Continue Return uniform float int bool vec2 vec3 vec4 ivec2 mat2 mat3 mat4 add sub mul div mod
+Fn If Loop Break Continue Return uniform float int uint bool vec2 vec3 vec4 ivec2 mat2 mat3 mat4 add sub mul div mod
+bitAnd bitOr bitXor bitNot shiftLeft shiftRight floatBitsToUint uintBitsToFloat
 negate abs sign floor ceil fract min max clamp saturate mix step smoothstep sqrt inverseSqrt pow exp exp2 log
 log2 sin cos tan asin acos atan length distance dot cross normalize reflect refract transpose select lessThan
 lessThanEqual greaterThan greaterThanEqual equal notEqual and or not texture textureLoad textureSize

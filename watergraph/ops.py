@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, VEC2, VEC3, VEC4, Type, float_vector
+from .types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type, float_vector
 
 F32 = np.float32
 
@@ -56,7 +56,8 @@ def _types(types: tuple[Type, ...]) -> str:
 # --- signature rules -----------------------------------------------------------------------------
 
 FLOATY = (FLOAT, VEC2, VEC3, VEC4)
-NUMERIC = (INT, IVEC2, FLOAT, VEC2, VEC3, VEC4)
+NUMERIC = (INT, UINT, IVEC2, FLOAT, VEC2, VEC3, VEC4)
+INTEGERS = (INT, UINT)
 
 
 def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
@@ -77,15 +78,15 @@ def _sig_float_scalar_result(types: tuple[Type, ...], attrs: tuple[Any, ...]) ->
 
 def _sig_compare(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     a, b = types
-    if a != b or a not in (FLOAT, INT):
-        raise Mismatch("two scalars of one type (float or int); compare vectors with step()", _types(types))
+    if a != b or a not in (FLOAT, INT, UINT):
+        raise Mismatch("two scalars of one type (float, int or uint); compare vectors with step()", _types(types))
     return BOOL
 
 
 def _sig_equality(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     a, b = types
-    if a != b or a not in (FLOAT, INT, BOOL):
-        raise Mismatch("two scalars of one type (float, int or bool)", _types(types))
+    if a != b or a not in (FLOAT, INT, UINT, BOOL):
+        raise Mismatch("two scalars of one type (float, int, uint or bool)", _types(types))
     return BOOL
 
 
@@ -195,18 +196,45 @@ def _sig_to_float(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
         return FLOAT
     if t == IVEC2:
         return VEC2
-    if t == BOOL:
+    if t in (BOOL, UINT):
         return FLOAT
-    raise Mismatch("int, ivec2 or bool", t.name)
+    raise Mismatch("int, uint, ivec2 or bool", t.name)
 
 
 def _sig_to_int(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     (t,) = types
-    if t == FLOAT:
+    if t in (FLOAT, UINT):
         return INT
     if t == VEC2:
         return IVEC2
-    raise Mismatch("float or vec2", t.name)
+    raise Mismatch("float, uint or vec2", t.name)
+
+
+def _sig_to_uint(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types[0] not in (INT, FLOAT, BOOL):
+        raise Mismatch("int, float or bool", types[0].name)
+    return UINT
+
+
+def _sig_bitwise(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types[0] not in INTEGERS or any(t != types[0] for t in types):
+        raise Mismatch(f"{len(types)} operand(s) of one type among int, uint", _types(types))
+    return types[0]
+
+
+def _sig_shift(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    if types[0] not in INTEGERS or types[1] not in INTEGERS:
+        raise Mismatch("(int or uint) shifted by (int or uint)", _types(types))
+    return types[0]
+
+
+def _sig_bits(source: Type, result: Type) -> Infer:
+    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+        if types != (source,):
+            raise Mismatch(source.name, _types(types))
+        return result
+
+    return infer
 
 
 def _sig_texture_read(coordinate: Type, extra: tuple[Type, ...] = ()) -> Infer:
@@ -249,9 +277,9 @@ def _mod(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def _div(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    if x.dtype.kind == "i":
+    if x.dtype.kind in "iu":
         safe = np.where(y == 0, 1, y)
-        return (np.trunc(x / safe)).astype(np.int32)
+        return (np.trunc(x / safe)).astype(x.dtype)
     return x / y
 
 
@@ -314,6 +342,12 @@ def _construct(*parts: np.ndarray) -> np.ndarray:
 def _matrix(*columns: np.ndarray) -> np.ndarray:
     n = max(c.shape[0] for c in columns)
     return np.stack([np.broadcast_to(c, (n, c.shape[1])) for c in columns], axis=1)
+
+
+def _to_uint(x: np.ndarray) -> np.ndarray:
+    if x.dtype.kind == "f":  # GLSL: the float truncated (negative values are undefined; 0 here)
+        return np.trunc(np.maximum(x, F32(0))).astype(np.uint32)
+    return x.astype(np.int64).astype(np.uint32) if x.dtype.kind != "b" else x.astype(np.uint32)
 
 
 def _view_from_depth(uv: np.ndarray, depth: np.ndarray, inverse_projection: np.ndarray, depth_range: str) -> np.ndarray:
@@ -418,6 +452,20 @@ _op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indice
 _op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/ivec2/bool to float/vec2")
 _op("to_int", "construct", 1, _sig_to_int, lambda x: np.trunc(x).astype(np.int32), "float/vec2 to int/ivec2, toward 0")
 
+_op("to_uint", "construct", 1, _sig_to_uint, _to_uint, "int/float/bool to uint (ints keep their bits)")
+_op("bit_and", "bits", 2, _sig_bitwise, np.bitwise_and, "a & b on int or uint")
+_op("bit_or", "bits", 2, _sig_bitwise, np.bitwise_or, "a | b on int or uint")
+_op("bit_xor", "bits", 2, _sig_bitwise, np.bitwise_xor, "a ^ b on int or uint")
+_op("bit_not", "bits", 1, _sig_bitwise, np.invert, "~a on int or uint")
+_op("shl", "bits", 2, _sig_shift, lambda a, b: np.left_shift(a, b.astype(a.dtype)).astype(a.dtype),
+    "a << b (b below 32; int or uint)")
+_op("shr", "bits", 2, _sig_shift, lambda a, b: np.right_shift(a, b.astype(a.dtype)).astype(a.dtype),
+    "a >> b (b below 32): arithmetic on int, logical on uint")
+_op("float_bits_to_uint", "bits", 1, _sig_bits(FLOAT, UINT),
+    lambda x: np.ascontiguousarray(x, np.float32).view(np.uint32), "the IEEE-754 bits of a float")
+_op("uint_bits_to_float", "bits", 1, _sig_bits(UINT, FLOAT),
+    lambda x: np.ascontiguousarray(x, np.uint32).view(np.float32), "the float with these IEEE-754 bits")
+
 _op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
 _op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
 _op("load", "texture", 2, _sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
@@ -440,7 +488,7 @@ VIEW_FROM_DEPTH = _view_from_depth
 
 def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
     """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
-    dtype = {"float": np.float32, "int": np.int32, "bool": np.bool_}[type_.scalar]
+    dtype = {"float": np.float32, "int": np.int32, "uint": np.uint32, "bool": np.bool_}[type_.scalar]
     flat = np.asarray(components, dtype=dtype)
     if type_.kind == "matrix":
         return flat.reshape(1, type_.size, type_.size)
@@ -452,7 +500,7 @@ def array_components(type_: Type, array: np.ndarray) -> tuple[Any, ...]:
     flat = np.asarray(array).reshape(-1)
     if type_.scalar == "bool":
         return tuple(bool(x) for x in flat)
-    if type_.scalar == "int":
+    if type_.scalar in ("int", "uint"):
         return tuple(int(x) for x in flat)
     return tuple(float(np.float32(x)) for x in flat)
 

@@ -40,7 +40,7 @@ class Type:
 
     @property
     def is_numeric(self) -> bool:
-        return self.kind in ("scalar", "vector", "matrix") and self.scalar in ("float", "int")
+        return self.kind in ("scalar", "vector", "matrix") and self.scalar in ("float", "int", "uint")
 
     @property
     def components(self) -> int:
@@ -49,6 +49,7 @@ class Type:
 
 BOOL = Type("bool", "scalar", "bool", 1)
 INT = Type("int", "scalar", "int", 1)
+UINT = Type("uint", "scalar", "uint", 1)
 FLOAT = Type("float", "scalar", "float", 1)
 VEC2 = Type("vec2", "vector", "float", 2)
 VEC3 = Type("vec3", "vector", "float", 3)
@@ -62,7 +63,8 @@ DEPTH_TEXTURE = Type("depth2d", "texture", "", 1)
 LOOP = Type("loop", "loop", "", 0)
 
 ALL_TYPES: dict[str, Type] = {
-    t.name: t for t in (BOOL, INT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
+    t.name: t
+    for t in (BOOL, INT, UINT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
 }
 FLOAT_VECTORS = {2: VEC2, 3: VEC3, 4: VEC4}
 
@@ -75,7 +77,7 @@ def float_vector(size: int) -> Type:
 def vector_of(scalar: str, size: int) -> Type:
     """The scalar or vector type with the given scalar kind and width."""
     if size == 1:
-        return {"float": FLOAT, "int": INT, "bool": BOOL}[scalar]
+        return {"float": FLOAT, "int": INT, "uint": UINT, "bool": BOOL}[scalar]
     if scalar == "float":
         return FLOAT_VECTORS[size]
     if scalar == "int" and size == 2:

@@ -55,13 +55,14 @@ BUILTIN_ARITY = {"mix": "3", "clamp": "3", "smoothstep": "3", "refract": "3", "s
 # Lowered by expressions.py: bool vectors, out parameters and samplers.
 COMPARISONS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
                "notEqual": "!="}
-SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "texture", "texture2D", "textureLod",
+SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "floatBitsToUint", "uintBitsToFloat", "texture",
+                    "texture2D", "textureLod",
                     "texture2DLodEXT", "texelFetch", "textureSize"}
 UNSUPPORTED_BUILTINS = {
     "dFdx": "no derivatives: a graph function has no neighbouring pixels", "dFdy": "no derivatives",
     "fwidth": "no derivatives",
-    "floatBitsToInt": "no bit casts", "intBitsToFloat": "no bit casts", "floatBitsToUint": "no bit casts (no uint)",
-    "uintBitsToFloat": "no bit casts (no uint)", "packHalf2x16": "no packing builtins",
+    "floatBitsToInt": "int(floatBitsToUint(x))", "intBitsToFloat": "uintBitsToFloat(uint(i))",
+    "packHalf2x16": "no packing builtins",
     "unpackHalf2x16": "no packing builtins", "packUnorm2x16": "no packing builtins",
     "inverse": "transpose (for rotations), or pass the inverse in", "determinant": "write it out",
     "isnan": "comparisons", "isinf": "comparisons", "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",

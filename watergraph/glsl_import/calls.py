@@ -10,8 +10,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from lark import Tree
 
+from .. import bits
 from .. import dsl as wg
-from ..types import BOOL, FLOAT, INT
+from ..types import BOOL, FLOAT, INT, UINT
 from .builtins import (
     BUILTIN_ARITY,
     BUILTIN_FUNCTIONS,
@@ -111,6 +112,15 @@ class CallLowering(_Base):
             if len(values) == n * n:
                 return wg.TypeConstructor(target)(*[column(*values[c * n:(c + 1) * n]) for c in range(n)])
             return wg.TypeConstructor(target)(*values)
+        if target == UINT:
+            if len(values) != 1:
+                raise self.module.fail(node, "uint() takes one value", "1", str(len(values)))
+            value = values[0]
+            if not isinstance(value, wg.Value):
+                return Lit(int(value) % 2**32 if not isinstance(value, float) else int(max(value, 0.0)), "uint")
+            if value.type.kind == "vector":
+                value = value.x
+            return bits.uint(value)
         if target.kind == "scalar":
             if len(values) != 1:
                 raise self.module.fail(node, f"{name}() takes one value", "1", str(len(values)))
@@ -196,6 +206,13 @@ class CallLowering(_Base):
     def special_builtin(self, name: str, arg_nodes: list[Tree], node: Tree) -> Any:
         if name == "modf":
             return self.modf(arg_nodes, node)
+        if name in ("floatBitsToUint", "uintBitsToFloat"):
+            if len(arg_nodes) != 1:
+                raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
+            value = self.plain(self.expression(arg_nodes[0]))
+            if name == "floatBitsToUint":
+                return bits.float_bits_to_uint(value if isinstance(value, wg.Value) else wg.constant(float(value)))
+            return bits.uint_bits_to_float(value)
         args = [self.expression(a) for a in arg_nodes]
         if name in COMPARISONS:
             if len(args) != 2:

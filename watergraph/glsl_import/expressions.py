@@ -9,9 +9,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from lark import Token, Tree
 
+from .. import bits
 from .. import dsl as wg
 from ..errors import GlslImportError
-from ..types import BOOL, INT
+from ..types import BOOL, INT, UINT
 from .calls import CallLowering
 from .values import ArrayValue, BoolVector, Lit, StructValue, TypeRef
 
@@ -22,6 +23,7 @@ if TYPE_CHECKING:
 else:
     _Base = object
 
+BIT_OPERATORS = {"&", "|", "^", "<<", ">>"}
 ARITHMETIC = {"+": lambda a, b: a + b, "-": lambda a, b: a - b, "*": lambda a, b: a * b, "/": lambda a, b: a / b}
 COMPARE = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
            "==": lambda a, b: a == b, "!=": lambda a, b: a != b}
@@ -42,10 +44,15 @@ class ExpressionLowering(CallLowering, _Base):
 
     def x_int_literal(self, node: Tree) -> Lit:
         text = str(node.children[0])
-        if text[-1] in "uU":
-            raise self.module.fail(node, "unsigned integers are not supported", "an int literal", text)
-        return Lit(int(text, 16) if text.lower().startswith("0x") else int(text, 8) if len(text) > 1 and
-                   text.startswith("0") else int(text), "int")
+        unsigned = text[-1] in "uU"
+        digits = text.rstrip("uU")
+        value = int(digits, 16) if digits.lower().startswith("0x") else int(digits, 8) if len(digits) > 1 and \
+            digits.startswith("0") else int(digits)
+        if value >= 2**32 or (not unsigned and value >= 2**31 and not digits.lower().startswith("0x")):
+            raise self.module.fail(node, "integer literal out of range", "a 32-bit int or uint", text)
+        if not unsigned and value >= 2**31:  # 0xFFFFFFFF: the bits of a negative int, as GLSL reads it
+            value -= 2**32
+        return Lit(value, "uint" if unsigned else "int")
 
     def x_bool_literal(self, node: Tree) -> Lit:
         return Lit(str(node.children[0]) == "true", "bool")
@@ -58,8 +65,32 @@ class ExpressionLowering(CallLowering, _Base):
         return self.expression(node.children[1])
 
     def x_bitwise(self, node: Tree) -> Any:
-        raise self.module.fail(node, f"the bitwise operator '{node.children[1]}' is not supported",
-                               "float arithmetic (the IR has no integer bit operations yet)")
+        left, op, right = node.children
+        return self.operate(self.expression(left), str(op), self.expression(right), node)
+
+    def bitwise(self, a: Any, op: str, b: Any, node: Tree) -> Any:
+        """& | ^ << >> on int or uint (a literal takes the other side's type)."""
+        if isinstance(a, Lit) and isinstance(b, Lit):
+            return self.fold(a, op, b, node)
+        for side in (a, b):
+            if (isinstance(side, Lit) and side.kind not in ("int", "uint")) or (isinstance(side, wg.Value) and \
+                    side.type not in (INT, UINT)):
+                raise self.module.fail(node, f"'{op}' needs ints or uints", "int or uint operands",
+                                       str(self.type_of_value(side)))
+        a, b = (self.as_integer(a, b), self.as_integer(b, a)) if op not in ("<<", ">>") else (
+            self.as_integer(a, b), self.as_integer(b, None))
+        if op not in ("<<", ">>") and a.type != b.type:
+            raise self.module.fail(node, f"'{op}' between an {a.type} and a {b.type}", "two ints or two uints",
+                                   f"{a.type}, {b.type}")
+        return {"&": bits.bit_and, "|": bits.bit_or, "^": bits.bit_xor, "<<": bits.shift_left,
+                ">>": bits.shift_right}[op](a, b)
+
+    def as_integer(self, value: Any, other: Any) -> Any:
+        if not isinstance(value, Lit):
+            return value
+        if value.kind == "uint" or (isinstance(other, wg.Value) and other.type == UINT and value.value >= 0):
+            return bits.uint(int(value.value) % 2**32)
+        return wg.constant(int(value.value), INT)
 
     def x_ternary(self, node: Tree) -> Any:
         condition = self.expression(node.children[0])
@@ -109,6 +140,8 @@ class ExpressionLowering(CallLowering, _Base):
         return self.operate(self.expression(left), str(op), self.expression(right), node)
 
     def operate(self, a: Any, op: str, b: Any, node: Tree) -> Any:
+        if op in BIT_OPERATORS:
+            return self.bitwise(a, op, b, node)
         if isinstance(a, Lit) and isinstance(b, Lit):
             return self.fold(a, op, b, node)
         if op == "%":
@@ -153,8 +186,8 @@ class ExpressionLowering(CallLowering, _Base):
         """``a % b`` on ints: a - b * (a / b) with truncating division (GLSL leaves negative operands
         undefined; this is C's answer)."""
         a, b = self.plain(a), self.plain(b)
-        kinds = {v.type.scalar if isinstance(v, wg.Value) else "int" if isinstance(v, int) else "float" for v in (a, b)}
-        if kinds != {"int"}:
+        graph_kinds = {v.type.scalar for v in (a, b) if isinstance(v, wg.Value)}
+        if any(isinstance(v, float) for v in (a, b)) or graph_kinds not in ({"int"}, {"uint"}):
             raise self.module.fail(node, "'%' needs ints", "int % int (mod(x, y) for floats)",
                                    f"{self.type_of_value(a) if isinstance(a, wg.Value) else type(a).__name__}")
         return a - b * (a / b)
@@ -165,13 +198,20 @@ class ExpressionLowering(CallLowering, _Base):
             return Lit(COMPARE[op](a.value, b.value), "bool")
         if "bool" in (a.kind, b.kind):
             raise self.module.fail(node, "arithmetic on bools", "numbers")
-        if a.kind == b.kind == "int":
+        if a.kind in ("int", "uint") and b.kind in ("int", "uint"):
+            kind = "uint" if ("uint" in (a.kind, b.kind) and op not in ("<<", ">>")) or a.kind == "uint" else "int"
             x, y = int(a.value), int(b.value)
             if op in ("/", "%") and y == 0:
                 raise self.module.fail(node, "integer division by zero", "a non-zero divisor")
             quotient = int(x / y) if y else 0
-            result = {"+": x + y, "-": x - y, "*": x * y, "/": quotient, "%": x - y * quotient}[op]
-            return Lit(result, "int")
+            result = {"+": x + y, "-": x - y, "*": x * y, "/": quotient, "%": x - y * quotient, "&": x & y,
+                      "|": x | y, "^": x ^ y, "<<": x << (y & 31), ">>": x >> (y & 31)}[op]
+            result %= 2**32  # 32-bit wrap-around, as the GPU computes
+            if kind == "int" and result >= 2**31:
+                result -= 2**32
+            return Lit(result, kind)
+        if op in BIT_OPERATORS:
+            raise self.module.fail(node, f"'{op}' needs ints or uints", "int or uint operands")
         if op == "%":
             raise self.module.fail(node, "'%' needs ints", "int % int (mod(x, y) for floats)")
         x, y = np.float32(a.value), np.float32(b.value)
@@ -182,7 +222,13 @@ class ExpressionLowering(CallLowering, _Base):
     def x_unary(self, node: Tree) -> Any:
         op, operand = str(node.children[0]), self.expression(node.children[1])
         if op == "~":
-            raise self.module.fail(node, "the bitwise operator '~' is not supported", "float arithmetic")
+            if isinstance(operand, Lit) and operand.kind in ("int", "uint"):
+                inverted = ~int(operand.value) % 2**32
+                return Lit(inverted if operand.kind == "uint" else inverted - 2**32 * (inverted >= 2**31), operand.kind)
+            if not (isinstance(operand, wg.Value) and operand.type in (INT, UINT)):
+                raise self.module.fail(node, "'~' needs an int or a uint", "int or uint",
+                                       str(self.type_of_value(operand)))
+            return bits.bit_not(operand)
         if isinstance(operand, Lit):
             if op == "-":
                 return Lit(-operand.value if operand.kind == "int" else float(np.float32(-operand.value)),
@@ -206,8 +252,8 @@ class ExpressionLowering(CallLowering, _Base):
 
     def increment(self, target: Tree, op: str, node: Tree, post: bool) -> Any:
         old = self.expression(target)
-        integer = self.type_of_value(old).value is not None and self.type_of_value(old).value.scalar == "int"
-        one = Lit(1, "int") if integer else Lit(1.0, "float")
+        scalar = self.type_of_value(old).value.scalar if self.type_of_value(old).value is not None else "float"
+        one = Lit(1, scalar) if scalar in ("int", "uint") else Lit(1.0, "float")
         new = self.fold(old, "+" if op == "++" else "-", one, node) if isinstance(old, Lit) else (
             old + one.value if op == "++" else old - one.value)
         self.store(target, new, node)
@@ -219,8 +265,6 @@ class ExpressionLowering(CallLowering, _Base):
         op = str(op)
         if op != "=":
             arithmetic = op[:-1]
-            if arithmetic not in ("+", "-", "*", "/", "%"):
-                raise self.module.fail(node, f"the bitwise operator '{op}' is not supported", "=, +=, -=, *=, /=, %=")
             value = self.operate(self.expression(target), arithmetic, value, node)
         self.store(target, value, node)
         return value

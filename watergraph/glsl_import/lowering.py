@@ -24,7 +24,7 @@ from lark import Token, Tree
 from .. import dsl as wg
 from ..errors import GlslImportError, WatergraphError
 from ..ir import located_at
-from ..types import BOOL, FLOAT, INT, Type
+from ..types import BOOL, FLOAT, INT, UINT, Type
 from .expressions import ExpressionLowering
 from .loops import LoopLowering
 from .statements import StatementLowering
@@ -51,7 +51,7 @@ if TYPE_CHECKING:
 
 def type_of_value(value: Any) -> TypeRef:
     if isinstance(value, Lit):
-        return TypeRef("value", {"int": INT, "float": FLOAT, "bool": BOOL}[value.kind])
+        return TypeRef("value", {"int": INT, "uint": UINT, "float": FLOAT, "bool": BOOL}[value.kind])
     if isinstance(value, StructValue):
         return TypeRef("struct", struct=value.type_name)
     if isinstance(value, ArrayValue):
@@ -171,8 +171,13 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
             assert type_ref.value is not None
             target = type_ref.value
             if isinstance(value, Lit):
-                if value.kind == "float" and target.scalar == "int":
-                    raise self.module.fail(node, "a float where an int is expected", str(target), str(value.value))
+                if value.kind == "float" and target.scalar in ("int", "uint"):
+                    raise self.module.fail(node, f"a float where an {target} is expected", str(target),
+                                           str(value.value))
+                if (value.kind == "uint" and target.scalar != "uint") or (target.scalar == "uint" and (
+                        value.kind == "int" and value.value < 0)):
+                    raise self.module.fail(node, f"a {value.kind} where a {target} is expected", str(target),
+                                           str(value.value))
                 if (value.kind == "bool") != (target.scalar == "bool"):
                     raise self.module.fail(node, f"a {value.kind} where a {target} is expected", str(target),
                                            str(value.value))
@@ -191,9 +196,10 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
 
     def keep_literal(self, value: Any, type_ref: TypeRef, node: Tree | Token) -> Any:
         """A const keeps a literal value (so it can bound a loop), typed as declared."""
-        if isinstance(value, Lit) and type_ref.kind == "value" and type_ref.value in (INT, FLOAT, BOOL):
+        if isinstance(value, Lit) and type_ref.kind == "value" and type_ref.value in (INT, UINT, FLOAT, BOOL):
             kind = type_ref.value.scalar
-            if (value.kind == "float" and kind == "int") or (value.kind == "bool") != (kind == "bool"):
+            if (value.kind == "float" and kind in ("int", "uint")) or (value.kind == "bool") != (kind == "bool") or (
+                    value.kind == "uint" and kind != "uint"):
                 raise self.module.fail(node, f"a {value.kind} where a {type_ref} is expected", str(type_ref),
                                        str(value.value))
             return Lit(float(np.float32(value.value)) if kind == "float" else value.value, kind)

@@ -11,14 +11,14 @@ from lark import Token, Tree
 
 from .. import dsl as wg
 from ..errors import GlslImportError, SourceLocation
-from ..types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, VEC2, VEC3, VEC4, Type
+from ..types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
 from .values import SAMPLER, VOID, ArrayValue, BoolVector, FunctionAst, Lit, StructValue, TypeRef, Variable
 
-VALUE_TYPES: dict[str, Type] = {"bool": BOOL, "int": INT, "float": FLOAT, "vec2": VEC2, "vec3": VEC3, "vec4": VEC4,
-                                "ivec2": IVEC2, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4}
+VALUE_TYPES: dict[str, Type] = {"bool": BOOL, "int": INT, "uint": UINT, "float": FLOAT, "vec2": VEC2, "vec3": VEC3,
+                                "vec4": VEC4, "ivec2": IVEC2, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4}
 SAMPLER_TYPES = {"sampler2D"}
 BVEC_TYPES = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
 INPUT_QUALIFIERS = {"in", "varying", "attribute"}
@@ -288,6 +288,9 @@ class GlslModule:
         try:
             if type_ref.kind == "sampler":
                 return wg.texture(name, "color", wrap=default if default in ("clamp", "repeat") else "clamp")
+            if type_ref.kind == "value" and type_ref.value == UINT:
+                raise self.fail(node, f"uniform '{name}': uint uniforms are not supported", "an int uniform",
+                                "uniform uint")
             if type_ref.kind == "value" and type_ref.value == MAT2:
                 raise self.fail(node, f"uniform '{name}': mat2 uniforms are not supported",
                                 "a vec4 uniform (three.js has no 2x2 matrix uniform), built into a mat2 in code",
