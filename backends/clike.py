@@ -240,10 +240,6 @@ class CLikeEmitter:
         if e.op in BIT_OPERATORS:  # operands are unary expressions in WGSL's grammar: parenthesise the rest
             right_text = self.shift_amount(right) if e.op in ("shl", "shr") else self.expr(right, UNARY)
             return f"{self.expr(left, UNARY)} {symbol} {right_text}", precedence
-        if e.op in ("and", "or"):  # WGSL rejects a || b && c unparenthesised; the others read better so
-            return " ".join((self.expr(left, UNARY if left.op in ("and", "or") and left.op != e.op else precedence),
-                             symbol, self.expr(right, UNARY if right.op in ("and", "or") else precedence + 1))
-                            ), precedence
         return f"{self.expr(left, precedence)} {symbol} {self.expr(right, precedence + 1)}", precedence
 
     def shift_amount(self, amount: Expr) -> str:

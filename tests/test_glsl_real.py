@@ -25,7 +25,7 @@ from .glsl_real_corpus import FILES, THREE_PREFIX, Probe, RealFile, all_probes, 
 WIDTH, BAND = 32, 6
 # The functions that do not import verbatim, and the construct that stops each.
 KNOWN_UNSUPPORTED = {
-    "three_water:getNoise(vec2)": "uniform 'time': uniform name is a reserved word in a target language",
+    "three_water:getNoise(vec2)": "uniform 'time': uniform name is the name of a builtin input",
 }
 # sin-based hashes (fract(sin(x) * 43758.5453)) are unspecified across GPUs: Vulkan and WebGPU allow
 # sin an absolute error of 2^-11, which the factor 43758 turns into any value in [0, 1]. llvmpipe
