@@ -32,11 +32,15 @@ class RealFile:
     uniforms: dict[str, object] = field(default_factory=dict)  # uniform values for the probes (both sides)
     textures: tuple[str, ...] = ()  # sampler uniforms, bound to the fixture colour texture
     includes: dict[str, str] = field(default_factory=dict)  # `#include <name>` -> corpus file, as three.js does
+    builtins: tuple[str, ...] = ()  # uniforms that are watergraph builtins (inputs=), by the builtin's name
     defines: dict[str, object] = field(default_factory=dict)  # the material's defines
 
     def import_options(self) -> dict[str, object]:
         """How a user imports it: the library's chunks as an include mapping, its defines, uniforms."""
+        import watergraph as wg
+
         return {"uniforms": dict(self.uniforms), "defines": dict(self.defines),
+                "inputs": {name: getattr(wg, name) for name in self.builtins},
                 "includes": {name: (REAL / f"{file}.glsl").read_text() for name, file in self.includes.items()}}
 
 
@@ -51,8 +55,8 @@ FILES = [
     RealFile("rotation_3d"), RealFile("three_common"), RealFile("three_packing"),
     RealFile("three_colorspace"), RealFile("three_bsdfs", prelude=("three_common",)),
     RealFile("three_tonemapping", uniforms={"toneMappingExposure": 1.0}),
-    RealFile("three_water", uniforms={"time": 0.75, "sunColor": (1.0, 0.9, 0.7), "sunDirection": (0.6, 0.7, 0.38)},
-             textures=("normalSampler", "mirrorSampler")),
+    RealFile("three_water", uniforms={"sunColor": (1.0, 0.9, 0.7), "sunDirection": (0.6, 0.7, 0.38)},
+             textures=("normalSampler", "mirrorSampler"), builtins=("time",)),
     RealFile("three_bokeh", uniforms={"nearClip": 0.5, "farClip": 2.0}, textures=("tDepth", "tColor"),
              includes={"common": "three_common", "packing": "three_packing"},
              defines={"DEPTH_PACKING": 1, "PERSPECTIVE_CAMERA": 1}),

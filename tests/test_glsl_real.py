@@ -16,7 +16,7 @@ import watergraph as wg
 from watergraph.backends.registry import emit_all, output_path
 from watergraph.backends.validate import FULLSCREEN_VERTEX_330, validate_files
 from watergraph.conformance.metrics import compare, failures, tolerance_for
-from watergraph.harness.fixtures import normal_map, scene_inputs
+from watergraph.harness.fixtures import DEFAULT_TIME, normal_map, scene_inputs
 from watergraph.harness.render import BACKENDS, render
 
 from .conftest import need
@@ -24,9 +24,7 @@ from .glsl_real_corpus import FILES, THREE_PREFIX, Probe, RealFile, all_probes, 
 
 WIDTH, BAND = 32, 6
 # The functions that do not import verbatim, and the construct that stops each.
-KNOWN_UNSUPPORTED = {
-    "three_water:getNoise(vec2)": "uniform 'time': uniform name is the name of a builtin input",
-}
+KNOWN_UNSUPPORTED: dict[str, str] = {}
 # sin-based hashes (fract(sin(x) * 43758.5453)) are unspecified across GPUs: Vulkan and WebGPU allow
 # sin an absolute error of 2^-11, which the factor 43758 turns into any value in [0, 1]. llvmpipe
 # happens to match NumPy; lavapipe and SwiftShader do not (measured: the whole band differs). So the
@@ -37,6 +35,7 @@ CHAOTIC_FILES = {"random": 1, "three_common": 1}
 # which FLIP on a 32 x 12 image of steep gradients scores 0.0056, over the default 0.005.
 FILTERED_FILES = {"three_bokeh": {"flip_mean": 0.01}}
 PROBES = all_probes()
+BUILTIN_VALUES = {"time": DEFAULT_TIME}  # what the harness gives the builtins (scene_inputs)
 
 
 def live_probes(file: RealFile) -> list[Probe]:
@@ -103,7 +102,7 @@ def as_written(file: RealFile, ctx) -> np.ndarray:
     with ctx:
         program = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=fragment)
         program["wg_resolution"].value = (float(width), float(height))
-        for name, value in file.uniforms.items():
+        for name, value in {**file.uniforms, **{b: BUILTIN_VALUES[b] for b in file.builtins}}.items():
             if name in program:
                 program[name].value = value
         resources = []

@@ -4,7 +4,7 @@
 (``parse.py``: an LALR grammar, ``glsl_subset.lark``) and declares (``module.py``) GLSL ES 3.00
 source, and returns a :class:`GlslModule` whose functions are called like ``@wg.function`` s.
 Options: ``include_paths`` / ``includes`` (name -> text) / ``defines`` for the preprocessor,
-``uniforms`` (defaults by name), ``inputs`` (``in`` / ``varying`` name -> a callable giving its
+``uniforms`` (defaults by name), ``inputs`` (``in`` / ``varying`` / uniform name -> a callable giving its
 graph value), ``loop_limit`` (the iteration cap of loops without constant bounds).
 
 What is supported:

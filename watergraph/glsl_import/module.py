@@ -28,7 +28,8 @@ class GlslModule:
     """Imported GLSL: its functions by name, callable from the DSL like ``@wg.function`` s.
 
     ``uniforms`` gives uniform defaults by name (GLSL's own default is 0); ``inputs`` maps
-    ``in`` / ``varying`` globals to callables returning their graph value (``{"vUv": wg.screen_uv}``);
+    ``in`` / ``varying`` globals, or uniforms, to callables returning their graph value
+    (``{"vUv": wg.screen_uv, "time": wg.time}``);
     ``include_paths`` / ``includes`` / ``defines`` go to the preprocessor.
     """
 
@@ -273,6 +274,9 @@ class GlslModule:
 
     def global_input(self, name: str) -> Variable:
         storage, type_ref, declarator = self.globals[name]
+        if name in self.input_values:  # the caller says what this global is in the graph
+            value = self.input_values[name]()
+            return Variable(type_ref, value if isinstance(value, wg.Value) else wg.constant(value), const=True)
         if storage in INPUT_QUALIFIERS:
             if name not in self.input_values:
                 raise self.fail(declarator, f"'{storage}' global '{name}' has no value in an imported function",
