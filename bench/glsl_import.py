@@ -2,7 +2,9 @@
 and the time per file through preprocess + parse + lowering (every probe traced to a graph).
 
 Target (issue 13): a 200-line file through preprocess, parse and lowering in under 50 ms, and 90%
-of the corpus functions imported verbatim. Figures are printed, never asserted.
+of the corpus functions imported verbatim. Figures are printed, never asserted. Times are this
+process's CPU time (best of --repeat): on a machine shared with other work, wall time measures the
+neighbours too.
 
     .venv/bin/python bench/glsl_import.py [--repeat 3]
 """
@@ -26,20 +28,20 @@ def import_file(file, probes) -> tuple[dict[str, str | None], float, float]:
     """Import the file with its probes; per probe None (imported) or the error summary."""
     source = probed_source(file, probes)
     outcome: dict[str, str | None] = {}
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         module = wg.glsl(source, f"{file.name}.glsl", **file.import_options())
     except wg.WatergraphError as error:
-        elapsed = time.perf_counter() - start
+        elapsed = time.process_time() - start
         return {p.label: error.summary for p in probes}, elapsed, elapsed
-    parsed = time.perf_counter() - start
+    parsed = time.process_time() - start
     for probe in probes:
         try:
             wg.trace_graph(probe_body(module, probe.name), name=probe.name)
             outcome[probe.label] = None
         except wg.WatergraphError as error:
             outcome[probe.label] = error.summary
-    return outcome, parsed, time.perf_counter() - start
+    return outcome, parsed, time.process_time() - start
 
 
 def probe_body(module, name: str):
@@ -52,7 +54,8 @@ def main() -> None:
     args = parser.parse_args()
     reasons: Counter[str] = Counter()
     total = imported = 0
-    print(f"{'file':28s} {'lines':>5s} {'funcs':>5s} {'ok':>3s} {'parse ms':>9s} {'total ms':>9s}")
+    print(f"{'file':28s} {'lines':>5s} {'funcs':>5s} {'ok':>3s} {'parse ms':>9s} {'total ms':>9s}  (CPU time; parse ="
+          " preprocess + parse + declarations, total = + lowering every function to a graph)")
     start = 0
     for file in FILES:
         probes = probes_of(file, start)
