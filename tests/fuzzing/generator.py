@@ -282,6 +282,7 @@ class Generator:
                         "vec3": f"wg.vec4({squashed}, 1.0)"}[result_type]
         lines = [
             "import watergraph as wg",
+            "from watergraph import bits",
             "",
             *self.functions,
             "",
@@ -432,7 +433,9 @@ def _to_float(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str,
 
 
 def _int_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
-    op = g.c.pick(("to_int", "add", "sub", "mul", "div", "neg", "abs", "sign", "construct"))
+    op = g.c.pick(("to_int", "add", "sub", "mul", "div", "neg", "abs", "sign", "construct", "bits"))
+    if op == "bits":
+        return _bits(type_, g, scope, depth)
     if op == "to_int":
         source = "float" if type_ == "int" else "vec2"
         return f"wg.{type_}(wg.clamp({g.value(source, scope, depth)}, -64.0, 64.0))", "to_int"
@@ -451,6 +454,26 @@ def _int_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str,
             return f"{a} / wg.select({b} == 0, 1, {b})", op
         return f"{a} / wg.ivec2(wg.select({b}.x == 0, 1, {b}.x), wg.select({b}.y == 0, 1, {b}.y))", op
     return f"{a} {'+' if op == 'add' else '-'} {b}", op
+
+
+def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
+    """The bit operations (watergraph.bits) on values that stay well-conditioned: int bit logic and
+    shifts by 0..7, and uint through a float's mantissa and back (exact on every target)."""
+    a = g.value("int", scope, depth)
+    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts"))
+    if kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
+        mantissa = f"bits.shift_left(bits.bit_and(bits.uint({a}), 127), 16)"
+        as_float = f"bits.uint_bits_to_float(bits.bit_or({mantissa}, 0x3F800000))"
+        text = f"wg.int(bits.shift_right(bits.float_bits_to_uint({as_float}), 16))"
+    elif kind == "not":
+        text = f"bits.bit_not({a})"
+    else:
+        b = g.value("int", scope, depth)
+        text = f"bits.shift_right(bits.shift_left({a}, bits.bit_and({b}, 7)), 2)" if kind == "shifts" else \
+            f"bits.bit_{kind}({a}, {b})"
+    if type_ == "ivec2":
+        return f"wg.ivec2({text}, {g.value('int', scope, depth)})", "construct"
+    return text, {"casts": "to_int", "shifts": "shr"}.get(kind, f"bit_{kind}")
 
 
 def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
