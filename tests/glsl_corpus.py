@@ -435,4 +435,15 @@ float hashToFloat(vec2 p) {
 }
 """, "vec4(vec3(hashToFloat(floor(uv * 16.0))), 1.0)",
           lambda m, uv: wg.vec4(wg.vec3(m.hashToFloat(wg.floor(uv * 16.0))), 1.0)),
+    Entry("matrix_builtins_and_int_bits", """
+float matrixMath(vec2 uv) {
+    mat3 m = mat3(1.0 + uv.x, 0.2, 0.1, 0.3, 1.0 + uv.y, 0.2, 0.1, 0.4, 1.5);
+    mat3 o = outerProduct(vec3(uv, 0.5), vec3(0.5, uv.y, uv.x));
+    mat3 p = matrixCompMult(m, o);
+    mat2 r = mat2(cos(uv.x), sin(uv.x), -sin(uv.x), cos(uv.x) + uv.y);
+    int bitsOfHalf = floatBitsToInt(0.5 + uv.x * 0.25);
+    float back = intBitsToFloat(bitsOfHalf);
+    return determinant(m) * 0.2 + determinant(r) * 0.1 + p[1].y + back * 0.1;
+}
+""", "vec4(vec3(matrixMath(uv)), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.matrixMath(uv)), 1.0)),
 ]

@@ -27,18 +27,22 @@ What is supported:
   ``loops.py``: exact trip counts between constants, an explicit cap otherwise), ``break``,
   ``continue``, ``return``; swizzle, element, matrix column and matrix element writes;
 * expressions: GLSL's precedence, the ternary, the comma operator, swizzles, constructors
-  (``vec3(v4)``, ``mat3(s)``, ``mat3(m4)``, arrays, structs, ``vecN(bvecN)``), ``%`` on ints,
-  ``==`` on vectors, ``.length()``; the builtins of ``builtins.py``, integer ``abs`` / ``sign`` /
-  ``min`` / ``max`` / ``clamp``, ``modf``, ``lessThan`` ... ``notEqual``, ``any`` / ``all`` /
-  ``not``, ``mix`` with a bvec;
-* types: ``bool int float vec2 vec3 vec4 ivec2 mat2 mat3 mat4`` (no ``mat2`` uniforms), ``bvec2..4``
-  (componentwise, inside lowering), ``sampler2D``, structs and arrays of those.
+  (``vec3(v4)``, ``mat3(s)``, ``mat3(m4)``, arrays, structs, ``vecN(bvecN)``), ``%`` on ints and
+  uints, ``& | ^ ~ << >>`` on ints and uints, ``==`` on vectors, ``.length()``; the builtins of
+  ``builtins.py``, integer ``abs`` / ``sign`` / ``min`` / ``max`` / ``clamp``, ``modf``,
+  ``lessThan`` ... ``notEqual``, ``any`` / ``all`` / ``not``, ``mix`` with a bvec,
+  ``floatBitsToUint`` / ``uintBitsToFloat`` / ``floatBitsToInt`` / ``intBitsToFloat``,
+  ``outerProduct``, ``matrixCompMult``, ``determinant`` (mat2, mat3);
+* types: ``bool int uint float vec2 vec3 vec4 ivec2 mat2 mat3 mat4`` (no ``uint`` or ``mat2``
+  uniforms), ``bvec2..4`` (componentwise, inside lowering), ``sampler2D``, structs and arrays.
 
-Not supported, each reported with its name, line and column: ``discard``, the bitwise and shift
-operators and ``uint`` (the IR has no integer bit operations), ``matNxM`` /
-``ivec3`` / ``ivec4`` / ``uvec`` and other IR-less types, derivatives (``dFdx``), bit casts,
-``inverse`` / ``determinant``, cube and shadow samplers, ``continue`` in loops without constant
-bounds, and writes to globals.
+Not supported, each reported with its name, line and column: ``discard``; ``matNxM``, ``ivec3`` /
+``ivec4``, ``uvec2..4`` and other types the IR lacks (TSL has no ``matNxM``); derivatives
+(``dFdx``, ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``inverse``,
+``determinant`` of a mat4, ``isnan`` / ``isinf``, the packing builtins; cube, 3D and shadow
+samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level other than 0;
+``continue`` in loops without constant bounds and inside ``switch``; writes to globals; redefining
+a builtin (``inverse`` in GLSL ES 1.00 libraries).
 """
 
 from __future__ import annotations

@@ -55,18 +55,17 @@ BUILTIN_ARITY = {"mix": "3", "clamp": "3", "smoothstep": "3", "refract": "3", "s
 # Lowered by expressions.py: bool vectors, out parameters and samplers.
 COMPARISONS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
                "notEqual": "!="}
-SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "floatBitsToUint", "uintBitsToFloat", "texture",
+SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "floatBitsToUint", "uintBitsToFloat", "floatBitsToInt",
+                    "intBitsToFloat", "outerProduct", "matrixCompMult", "determinant", "texture",
                     "texture2D", "textureLod",
                     "texture2DLodEXT", "texelFetch", "textureSize"}
 UNSUPPORTED_BUILTINS = {
     "dFdx": "no derivatives: a graph function has no neighbouring pixels", "dFdy": "no derivatives",
     "fwidth": "no derivatives",
-    "floatBitsToInt": "int(floatBitsToUint(x))", "intBitsToFloat": "uintBitsToFloat(uint(i))",
     "packHalf2x16": "no packing builtins",
     "unpackHalf2x16": "no packing builtins", "packUnorm2x16": "no packing builtins",
-    "inverse": "transpose (for rotations), or pass the inverse in", "determinant": "write it out",
+    "inverse": "transpose (for rotations), or pass the inverse in",
     "isnan": "comparisons", "isinf": "comparisons", "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",
-    "outerProduct": "matrix constructors", "matrixCompMult": "componentwise products of columns",
     "textureProj": "texture(s, p.xy / p.w)", "textureGrad": "texture or textureLod",
     "textureOffset": "texture(s, uv + offset / size)", "texture2DProj": "texture(s, p.xy / p.w)",
     "textureCube": "no cube maps", "shadow2D": "no shadow samplers",

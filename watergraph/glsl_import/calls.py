@@ -12,7 +12,7 @@ from lark import Tree
 
 from .. import bits
 from .. import dsl as wg
-from ..types import BOOL, FLOAT, INT, UINT
+from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT
 from .builtins import (
     BUILTIN_ARITY,
     BUILTIN_FUNCTIONS,
@@ -31,6 +31,8 @@ else:
     _Base = object
 
 INTEGER_FORMS = {"min", "max", "clamp"}
+MATRIX_BUILTINS = {"outerProduct", "matrixCompMult", "determinant"}
+VALUE_MATRICES = {2: MAT2, 3: MAT3, 4: MAT4}
 
 
 class CallLowering(_Base):
@@ -206,6 +208,17 @@ class CallLowering(_Base):
     def special_builtin(self, name: str, arg_nodes: list[Tree], node: Tree) -> Any:
         if name == "modf":
             return self.modf(arg_nodes, node)
+        if name in MATRIX_BUILTINS:
+            return self.matrix_builtin(name, [self.plain(self.expression(a)) for a in arg_nodes], node)
+        if name in ("floatBitsToInt", "intBitsToFloat"):
+            if len(arg_nodes) != 1:
+                raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
+            value = self.plain(self.expression(arg_nodes[0]))
+            if name == "floatBitsToInt":
+                return wg.to_int(bits.float_bits_to_uint(value if isinstance(value, wg.Value) else
+                                                         wg.constant(float(value))))
+            return bits.uint_bits_to_float(bits.uint(value if isinstance(value, wg.Value) else
+                                                     wg.constant(int(value), INT)))
         if name in ("floatBitsToUint", "uintBitsToFloat"):
             if len(arg_nodes) != 1:
                 raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
@@ -237,6 +250,33 @@ class CallLowering(_Base):
                 result = result | item if name == "any" else result & item
             return result
         return self.sampler_builtin(name, args, node)
+
+    def matrix_builtin(self, name: str, args: list[Any], node: Tree) -> Any:
+        """outerProduct, matrixCompMult and determinant, written out column by column."""
+        if name == "outerProduct":
+            column, row = args
+            if not (isinstance(column, wg.Value) and isinstance(row, wg.Value) and column.type == row.type and
+                    column.type.kind == "vector"):
+                raise self.module.fail(node, "outerProduct of two vectors of one size", "vecN, vecN (square)",
+                                       f"{self.type_of_value(column)}, {self.type_of_value(row)}")
+            size = column.type.size
+            return wg.TypeConstructor(VALUE_MATRICES[size])(*[column * getattr(row, "xyzw"[k]) for k in range(size)])
+        matrices = [a for a in args if isinstance(a, wg.Value) and a.type.kind == "matrix"]
+        if len(matrices) != len(args):
+            raise self.module.fail(node, f"{name} takes matrices", "matN", ", ".join(
+                str(self.type_of_value(a)) for a in args))
+        if name == "matrixCompMult":
+            a, b = args
+            if a.type != b.type:
+                raise self.module.fail(node, "matrixCompMult of two matrices of one size", str(a.type), str(b.type))
+            return wg.TypeConstructor(a.type)(*[self.column(a, k) * self.column(b, k) for k in range(a.type.size)])
+        (m,) = args
+        c = [self.column(m, k) for k in range(m.type.size)]
+        if m.type.size == 2:
+            return c[0].x * c[1].y - c[1].x * c[0].y
+        if m.type.size == 3:
+            return wg.dot(c[0], wg.cross(c[1], c[2]))
+        raise self.module.fail(node, "determinant of a mat4 is not supported", "mat2 or mat3 (write a mat4 out)")
 
     def modf(self, arg_nodes: list[Tree], node: Tree) -> Any:
         """``modf(x, out i)``: i = trunc(x), returns x - trunc(x) (both with x's sign)."""
