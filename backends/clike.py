@@ -78,18 +78,32 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     """
     if other.type.kind != "vector" or operand.type.scalar != "float":
         return operand
-    if _spells_as_scalar(other) and (operand.op == other.op or operand.op == "splat"):
-        return operand  # both sides would print as scalars: this one keeps the vector (the const goes)
     if operand.op == "splat":
         return operand.args[0]
-    if _spells_as_scalar(operand):
+    if operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1:
         return Expr("const", (), ((operand.attrs[0][0],),), FLOAT)
     return operand
 
 
-def _spells_as_scalar(operand: Expr) -> bool:
-    return operand.type.scalar == "float" and (operand.op == "splat" or (
-        operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1))
+def int_literal_text(value: int, target: str) -> str:
+    """A 32-bit int literal; a larger constant is refused here rather than by the target's compiler."""
+    number = int(value)
+    if not -(2**31) <= number <= 2**31 - 1:
+        raise TargetError(f"integer constant out of range for {target}", op="const",
+                          expected="-2147483648..2147483647 (32-bit int)",
+                          found=str(number) if len(str(number)) <= 40 else f"{len(str(number))} digits")
+    if number == -(2**31):
+        return "(-2147483647 - 1)"  # the literal 2147483648 itself does not fit
+    return str(number)
+
+
+def arithmetic_operands(left: Expr, right: Expr) -> tuple[Expr, Expr]:
+    """Both operands of a vector operation, at most one of them spelled as a scalar.
+
+    ``vec2(-2.0) + vec2(-2.0)`` must not print as ``-2.0 + -2.0``: that is a float, and the value
+    would change type. The right operand is shortened only if the left is still a vector."""
+    new_left = arithmetic_operand(left, right)
+    return new_left, arithmetic_operand(right, new_left)
 
 
 @dataclass
@@ -117,7 +131,7 @@ class CLikeEmitter:
             "const": self.print_const,
             "uniform": lambda e: (self.uniform_ref(e.attrs[0]), PRIMARY),
             "builtin": lambda e: (self.builtin_ref(e.attrs[0]), PRIMARY),
-            "texture": lambda e: (e.attrs[0], PRIMARY),
+            "texture": lambda e: (self.texture_ref(e), PRIMARY),
             "ref": lambda e: (e.temp.name if e.temp else "?", PRIMARY),
             "call": lambda e: (f"{e.attrs[0].name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY),
             "swizzle": self.print_swizzle,
@@ -166,10 +180,14 @@ class CLikeEmitter:
         return format_float(value)
 
     def int_literal(self, value: int) -> str:
-        return str(int(value))
+        return int_literal_text(value, self.target)
 
     def uniform_ref(self, name: str) -> str:
         return name
+
+    def texture_ref(self, texture: Expr) -> str:
+        """The variable of a texture input (GLSL: its name, which renderers bind by)."""
+        return texture.attrs[0]
 
     def builtin_ref(self, name: str) -> str:
         return f"wg_{name}"
@@ -236,7 +254,7 @@ class CLikeEmitter:
         symbol, precedence = BINARY_OPERATORS[e.op]
         left, right = e.args
         if e.op in ARITHMETIC:
-            left, right = arithmetic_operand(left, right), arithmetic_operand(right, left)
+            left, right = arithmetic_operands(left, right)
         if e.op in BIT_OPERATORS:  # operands are unary expressions in WGSL's grammar: parenthesise the rest
             right_text = self.shift_amount(right) if e.op in ("shl", "shr") else self.expr(right, UNARY)
             return f"{self.expr(left, UNARY)} {symbol} {right_text}", precedence

@@ -83,6 +83,7 @@ from .dsl import (
     view_position,
 )
 from .errors import WatergraphError
+from .frame import Frame, frame
 from .ir import Graph
 from .passes import compile_graph
 from .program import Program
@@ -107,9 +108,11 @@ def glsl(source: str, filename: str = "<glsl>", **options: Any) -> Any:
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
     from .backends.numpy_reference import evaluate_program
+    from .harness.inputs import check_render_inputs, check_size
 
     program = graph if isinstance(graph, Program) else compile_graph(graph)
-    return evaluate_program(program, inputs, size)
+    size = check_size(size)
+    return evaluate_program(program, check_render_inputs(program, inputs, size), size)
 
 
 __all__ = [
@@ -123,3 +126,4 @@ __all__ = [
     "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "view_from_depth", "view_matrix", "view_normal",
     "view_position",
 ]
+__all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

@@ -133,8 +133,9 @@ def cmd_eval(args: argparse.Namespace) -> int:
     program = compile_graph(graph)
     inputs = standard_inputs(program, args.size)
     if args.inputs:
-        with np.load(args.inputs) as data:
-            inputs.update({key: data[key] for key in data.files})
+        from .arguments import load_npz_inputs
+
+        inputs.update(load_npz_inputs(args.inputs))
     inputs.update(dict(args.set or []))
     image = evaluate(program, inputs, args.size)
     write_bytes_atomically(args.out, png_bytes(image))
@@ -262,10 +263,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .arguments import check_arguments
+
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     run: Callable[[argparse.Namespace], int] = args.run
     try:
+        check_arguments(args.command, args, argv)  # paths and repeated options, before any work
         return run(args)
     except WatergraphError as error:
         print(f"watergraph: {error}", file=sys.stderr)

@@ -56,8 +56,9 @@ def _lower_alone(module: GlslModule, function: FunctionAst) -> None:
 
 
 def transpile_graph(path: str, skip_unsupported: bool = False) -> Transpiled:
-    with open(path, encoding="utf-8") as handle:
-        source = handle.read()
+    from ..arguments import read_text_input
+
+    source = read_text_input(path, "GLSL file")
     shown = display_path(path)
     module = GlslModule(source, shown, include_paths=[os.path.dirname(os.path.abspath(path))])
     errors = function_errors(module)
