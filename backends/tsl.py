@@ -27,15 +27,17 @@ from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import Type
 
-from .clike import ARITHMETIC, arithmetic_operands, format_float, int_literal_text
+from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
+
+TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 
 THREE_VERSION = "0.187.0"
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
     "texture_row0": "top",
-    "mod": "x - y * floor(x / y), spelled out (TSL mod follows the backend's %)",
+    "mod": "wgMod(x, y) = x - y * floor(x / y); TSL mod follows the backend's %",
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
 }
@@ -224,8 +226,11 @@ class TslEmitter:
         if op in ("splat", "construct", "matrix", "to_float", "to_int", "to_uint"):
             return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
-            x, y = args
-            return self.call("sub", [x, self.call("mul", [y, self.call("floor", [self.call("div", [x, y])])])])
+            # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
+            # would duplicate its text (and nested mods would grow exponentially).
+            self.helpers["mod"] = MOD_HELPER
+            self.use("sub", "mul", "floor", "div")
+            return f"wgMod( {args[0]}, {args[1]} )"
         if op in ("sample", "sample_level"):
             return self.print_sample(e, args)
         if op == "load":
@@ -252,7 +257,7 @@ class TslEmitter:
             self.use("ivec2", "vec2", "floor", "clamp", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
         self.helpers["uv"] = UV_HELPER
-        self.use("vec2", "oneMinus")
+        self.use("vec2", "add", "mul")
         sampled = f"{args[0]}.sample( wgTextureUv( {args[1]} ) )"
         if e.op == "sample_level":
             return f"{sampled}.level( {args[2]} )"
@@ -263,7 +268,14 @@ class TslEmitter:
     def block(self, stmts: list[Stmt], indent: str) -> list[str]:
         lines: list[str] = []
         for stmt in stmts:
-            if isinstance(stmt, Let):
+            comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
+            if comment:
+                lines.append(f"{indent}// {comment}")
+            if isinstance(stmt, Let) and stmt.value.op in TEXTURE_READS:
+                # three.js stores every texture read in a variable of its own already: a named Const
+                # would only add a copy of it, so the node is held in a plain JS constant.
+                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
+            elif isinstance(stmt, Let):
                 self.use("Const")
                 lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
                              f"{js_string(stmt.temp.name)} );")
@@ -412,8 +424,12 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );"""
+MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
+// takes x once, so its node is shared (three.js gives a node used twice one temporary).
+const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""
+UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
 DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
 const wgDepthAt = ( depthMap, uv ) => {

@@ -40,7 +40,7 @@ float both(vec2 p) { return mod289(vec3(p, 300.0)).z + mod289(p * 1000.0).x; }
 """)
     graph = wg.trace_graph(lambda: wg.vec3(module.both(wg.screen_uv()), module.mod289(wg.screen_uv()).x, 0.0),
                            name="overloads")
-    text = emit_all(wg.compile_graph(graph), ["glsl"])["glsl"]
+    text = emit_all(wg.compile_graph(graph, disable=frozenset({"inline"})), ["glsl"])["glsl"]  # keep the functions
     assert "vec3 mod289_vec3(vec3 x)" in text and "vec2 mod289_vec2(vec2 x)" in text
     uv = (np.array([0.5, 1.5]) / 2.0).astype(np.float32)  # the pixel centres of a 2 x 1 image
     image = wg.evaluate(graph, {}, (2, 1))

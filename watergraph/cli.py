@@ -185,7 +185,8 @@ def cmd_transpile(args: argparse.Namespace) -> int:
     transpiled = transpile_graph(args.file, skip_unsupported=args.skip_unsupported)
     for error in transpiled.skipped:
         print(f"watergraph: skipped: {error}", file=sys.stderr)
-    text = TARGETS[args.target].emit(compile_graph(transpiled.graph))
+    # The point is the functions themselves, so the inliner must not fold them into the caller.
+    text = TARGETS[args.target].emit(compile_graph(transpiled.graph, disable=frozenset({"inline"})))
     if args.out:
         write_text_atomically(args.out, text)
         print(f"wrote {args.out}")

@@ -16,8 +16,13 @@ const wgDepthAt = ( depthMap, uv ) => {
 	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
 };
 
-// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
-const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
+// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
+// takes x once, so its node is shared (three.js gives a node used twice one temporary).
+const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );
+
+// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
+// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
@@ -67,185 +72,163 @@ export function createSsrPond( {
 	const ssr_thickness = uniforms.ssr_thickness;
 	const wave_amplitude = uniforms.wave_amplitude;
 
-	// view_to_world_point (defined at nodes/projection.py:22): A view-space point in world space.
-	const view_to_world_point = Fn( ( [ view_point ] ) => {
-		return mul( inverseView, vec4( view_point, float( 1.0 ) ) ).xyz;
-	}, { name: 'view_to_world_point', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// wave_normal (defined at nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
-	const wave_normal = Fn( ( [ xz, time_, amplitude_scale ] ) => {
-		const tmp = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( amplitude_scale, float( 0.02 ) ), float( 2.026834 ) ), cos( sub( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), mul( float( 6.2831855 ), floor( div( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), float( 6.2831855 ) ) ) ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( amplitude_scale, float( 0.012 ) ), float( 3.6959913 ) ), cos( sub( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( amplitude_scale, float( 0.008 ) ), float( 6.756113 ) ), cos( sub( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), 'tmp' );
-		const tmp_2 = Const( add( tmp, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( amplitude_scale, float( 0.005 ) ), float( 11.023132 ) ), cos( sub( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), 'tmp_2' );
-		return normalize( vec3( negate( tmp_2.x ), float( 1.0 ), negate( tmp_2.y ) ) );
-	}, { name: 'wave_normal', type: 'vec3', inputs: [ { name: 'xz', type: 'vec2' }, { name: 'time_', type: 'float' }, { name: 'amplitude_scale', type: 'float' } ] } );
-
-	// project_to_uv (defined at nodes/projection.py:9): Screen uv in [0, 1] at which the camera sees ``view_point`` (x and y only: no depth convention).
-	const project_to_uv = Fn( ( [ view_point ] ) => {
-		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
-		return add( mul( div( tmp.xy, tmp.w ), float( 0.5 ) ), float( 0.5 ) );
-	}, { name: 'project_to_uv', type: 'vec2', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// backdrop_position (defined at nodes/extinction.py:30): View-space position of the opaque scene seen at ``uv``.
-	const backdrop_position = Fn( ( [ uv ] ) => {
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, uv ), 'scene_depth_texel' );
-		return wgViewFromDepth( uv, scene_depth_texel, inverseProjection );
-	}, { name: 'backdrop_position', type: 'vec3', inputs: [ { name: 'uv', type: 'vec2' } ] } );
-
-	// transmittance (defined at nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
-	const transmittance = Fn( ( [ path_length, sigma ] ) => {
-		return exp( mul( negate( sigma ), path_length ) );
-	}, { name: 'transmittance', type: 'vec3', inputs: [ { name: 'path_length', type: 'float' }, { name: 'sigma', type: 'vec3' } ] } );
-
-	// refraction (defined at nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
-	const refraction = Fn( ( [ view_point, world_normal, offset_strength, sigma, fog_color_2 ] ) => {
-		const project_to_uv_out = Const( project_to_uv( view_point ), 'project_to_uv_out' );
-		const tmp = Const( add( project_to_uv_out, mul( world_normal.xz, offset_strength ) ), 'tmp' );
-		const choice = Const( select( lessThan( backdrop_position( tmp ).z, view_point.z ), tmp, project_to_uv_out ), 'choice' );
-		const scene_depth_texel = Const( wgDepthAt( sceneDepth, choice ), 'scene_depth_texel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( choice ) ), 'scene_color_texel' );
-		const tmp_2 = Const( scene_color_texel.xyz, 'tmp_2' );
-		const transmittance_out = Const( transmittance( distance( wgViewFromDepth( choice, scene_depth_texel, inverseProjection ), view_point ), sigma ), 'transmittance_out' );
-		return select( greaterThanEqual( scene_depth_texel, float( 1.0 ) ), tmp_2, add( mul( tmp_2, transmittance_out ), mul( fog_color_2, sub( float( 1.0 ), transmittance_out ) ) ) );
-	}, { name: 'refraction', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'offset_strength', type: 'float' }, { name: 'sigma', type: 'vec3' }, { name: 'fog_color_2', type: 'vec3' } ] } );
-
-	// world_to_view_direction (defined at nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
-	const world_to_view_direction = Fn( ( [ direction ] ) => {
-		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
-	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
-
-	// project_to_pixel (defined at nodes/ssr.py:57): (pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
-	const project_to_pixel = Fn( ( [ view_point ] ) => {
-		const tmp = Const( mul( projection, vec4( view_point, float( 1.0 ) ) ), 'tmp' );
-		const tmp_2 = Const( div( float( 1.0 ), tmp.w ), 'tmp_2' );
-		return vec3( mul( add( mul( mul( tmp.xy, tmp_2 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_2 );
-	}, { name: 'project_to_pixel', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
-
-	// screen_exit_fraction (defined at nodes/ssr.py:202): How much of the pixel segment ``start + delta t`` (t in [0, 1]) stays on the screen.
-	const screen_exit_fraction = Fn( ( [ start, delta, resolution_2 ] ) => {
-		const delta_x = Const( delta.x, 'delta_x' );
-		const start_x = Const( start.x, 'start_x' );
-		const delta_y = Const( delta.y, 'delta_y' );
-		const start_y = Const( start.y, 'start_y' );
-		return min( min( div( select( greaterThanEqual( delta_x, float( 0.0 ) ), sub( resolution_2.x, start_x ), start_x ), max( abs( delta_x ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( delta_y, float( 0.0 ) ), sub( resolution_2.y, start_y ), start_y ), max( abs( delta_y ), float( 1.0e-6 ) ) ) ), float( 1.0 ) );
-	}, { name: 'screen_exit_fraction', type: 'float', inputs: [ { name: 'start', type: 'vec2' }, { name: 'delta', type: 'vec2' }, { name: 'resolution_2', type: 'vec2' } ] } );
-
-	// ray_depth_at (defined at nodes/ssr.py:66): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
-	const ray_depth_at = Fn( ( [ fraction, start_z_over_w, end_z_over_w, start_inverse_w, end_inverse_w ] ) => {
-		return div( mix( start_z_over_w, end_z_over_w, fraction ), mix( start_inverse_w, end_inverse_w, fraction ) );
-	}, { name: 'ray_depth_at', type: 'float', inputs: [ { name: 'fraction', type: 'float' }, { name: 'start_z_over_w', type: 'float' }, { name: 'end_z_over_w', type: 'float' }, { name: 'start_inverse_w', type: 'float' }, { name: 'end_inverse_w', type: 'float' } ] } );
-
-	// screen_reflection (defined at nodes/ssr.py:75): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
-	const screen_reflection = Fn( ( [ view_point, view_normal, surface_normal, max_distance, quality, thickness, edge_fade ] ) => {
-		const start_pixel = Const( project_to_pixel( view_point ), 'start_pixel' );
+	const colorNode = Fn( () => {
+		// inlined project_to_uv (defined at nodes/projection.py:9)
+		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
+		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
+		const tmp_3 = Const( tmp_2.xy, 'tmp_3' );
+		const tmp_4 = Const( tmp_2.w, 'tmp_4' );
+		const project_to_uv_out = Const( add( mul( div( tmp_3, tmp_4 ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const tmp_5 = Const( mul( inverseView, tmp ).xz, 'tmp_5' );
+		// inlined wave_normal (defined at nodes/waves.py:49)
+		const tmp_6 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_5 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_5 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_5 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_6' );
+		const tmp_7 = Const( add( tmp_6, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_5 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_7' );
+		const world_normal = Const( normalize( vec3( negate( tmp_7.x ), float( 1.0 ), negate( tmp_7.y ) ) ), 'world_normal' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const tmp_8 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_8' );
+		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_8 );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_8, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const view_position_z = Const( viewPosition.z, 'view_position_z' );
+		const choice = Const( select( lessThan( backdrop_position_out.z, view_position_z ), tmp_8, project_to_uv_out ), 'choice' );
+		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
+		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
+		const tmp_9 = Const( scene_color_texel.xyz, 'tmp_9' );
+		// inlined transmittance (defined at nodes/extinction.py:37)
+		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
+		// inlined refraction (defined at nodes/extinction.py:43)
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_9, add( mul( tmp_9, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		// inlined project_to_pixel (defined at nodes/ssr.py:57)
+		const tmp_10 = Const( div( float( 1.0 ), tmp_4 ), 'tmp_10' );
+		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_3, tmp_10 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_10 ), 'start_pixel' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
-		const ray_direction = Const( normalize( reflect( normalize( view_point ), view_normal ) ), 'ray_direction' );
+		const dir = Const( normalize( viewPosition ), 'dir' );
+		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		const ray_direction = Const( normalize( reflect( dir, normal ) ), 'ray_direction' );
 		const ray_direction_z = Const( ray_direction.z, 'ray_direction_z' );
-		const view_point_z = Const( view_point.z, 'view_point_z' );
-		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_point_z ), ray_direction_z ) ), max_distance ), 'ray_length' );
-		const tmp = Const( add( view_point, mul( ray_direction, ray_length ) ), 'tmp' );
-		const end_pixel = Const( project_to_pixel( tmp ), 'end_pixel' );
-		const tmp_2 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_2' );
-		const screen_clip = Const( screen_exit_fraction( start_pixel_xy, tmp_2, resolution ), 'screen_clip' );
-		const pixel_delta = Const( mul( tmp_2, screen_clip ), 'pixel_delta' );
+		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ), 'ray_length' );
+		const tmp_11 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_11' );
+		// inlined project_to_pixel (defined at nodes/ssr.py:57)
+		const tmp_12 = Const( mul( projection, vec4( tmp_11, float( 1.0 ) ) ), 'tmp_12' );
+		const tmp_13 = Const( div( float( 1.0 ), tmp_12.w ), 'tmp_13' );
+		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_12.xy, tmp_13 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_13 ), 'end_pixel' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		const tmp_14 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_14' );
+		// inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+		const tmp_15 = Const( tmp_14.x, 'tmp_15' );
+		const start_pixel_x = Const( start_pixel.x, 'start_pixel_x' );
+		const tmp_16 = Const( tmp_14.y, 'tmp_16' );
+		const resolution_y = Const( resolution.y, 'resolution_y' );
+		const start_pixel_y = Const( start_pixel.y, 'start_pixel_y' );
+		const screen_clip = Const( min( min( div( select( greaterThanEqual( tmp_15, float( 0.0 ) ), sub( resolution.x, start_pixel_x ), start_pixel_x ), max( abs( tmp_15 ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( tmp_16, float( 0.0 ) ), sub( resolution_y, start_pixel_y ), start_pixel_y ), max( abs( tmp_16 ), float( 1.0e-6 ) ) ) ), float( 1.0 ) ), 'screen_clip' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		const pixel_delta = Const( mul( tmp_14, screen_clip ), 'pixel_delta' );
 		const pixel_length = Const( max( max( abs( pixel_delta.x ), abs( pixel_delta.y ) ), float( 1.0 ) ), 'pixel_length' );
-		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
+		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( ssr_quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
 		const start_pixel_z = Const( start_pixel.z, 'start_pixel_z' );
-		const tmp_3 = Const( mul( view_point_z, start_pixel_z ), 'tmp_3' );
+		const tmp_17 = Const( mul( view_position_z, start_pixel_z ), 'tmp_17' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
-		const end_z_over_w = Const( mix( tmp_3, mul( tmp.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
+		const end_z_over_w = Const( mix( tmp_17, mul( tmp_11.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
 		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
-		const tmp_4 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution.y ), 'tmp_4' );
+		const tmp_18 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution_y ), 'tmp_18' );
+		const dir_2 = Const( normalize( viewNormal ), 'dir_2' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		// loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
-		const miss_point = Var( view_point, 'miss_point' );
-		const cross_point = Var( view_point, 'cross_point' );
-		const earlier_point = Var( view_point, 'earlier_point' );
+		const miss_point = Var( viewPosition, 'miss_point' );
+		const cross_point = Var( viewPosition, 'cross_point' );
+		const earlier_point = Var( viewPosition, 'earlier_point' );
 		const crossed = Var( bool( false ), 'crossed' );
 		Loop( { start: int( 0 ), end: int( 64 ), type: 'int', condition: '<', name: 'i' }, ( { i } ) => {
 			const crossing_next = Const( min( mul( float( add( i, int( 1 ) ) ), step_fraction ), float( 1.0 ) ), 'crossing_next' );
-			const tmp_5 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_5' );
-			const tmp_6 = Const( tmp_5.x, 'tmp_6' );
-			const tmp_7 = Const( tmp_5.y, 'tmp_7' );
-			const tmp_8 = Const( and( and( and( greaterThanEqual( tmp_6, float( 0.0 ) ), lessThanEqual( tmp_6, float( 1.0 ) ) ), greaterThanEqual( tmp_7, float( 0.0 ) ) ), lessThanEqual( tmp_7, float( 1.0 ) ) ), 'tmp_8' );
-			const ray_z = Const( ray_depth_at( crossing_next, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'ray_z' );
-			const cross_point_next = Const( backdrop_position( tmp_5 ), 'cross_point_next' );
-			const tmp_9 = Const( cross_point_next.z, 'tmp_9' );
-			const swept_from_z = Const( ray_depth_at( sub( crossing_next, step_fraction ), tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'swept_from_z' );
-			const tmp_10 = Const( div( mul( float( 2.0 ), abs( tmp_9 ) ), tmp_4 ), 'tmp_10' );
+			const tmp_19 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_19' );
+			const tmp_20 = Const( tmp_19.x, 'tmp_20' );
+			const tmp_21 = Const( tmp_19.y, 'tmp_21' );
+			const tmp_22 = Const( and( and( and( greaterThanEqual( tmp_20, float( 0.0 ) ), lessThanEqual( tmp_20, float( 1.0 ) ) ), greaterThanEqual( tmp_21, float( 0.0 ) ) ), lessThanEqual( tmp_21, float( 1.0 ) ) ), 'tmp_22' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const ray_z = Const( div( mix( tmp_17, end_z_over_w, crossing_next ), mix( start_pixel_z, end_inverse_w, crossing_next ) ), 'ray_z' );
+			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_19 );
+			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_19, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const backdrop_position_out_z = Const( backdrop_position_out_2.z, 'backdrop_position_out_z' );
+			const tmp_23 = Const( sub( crossing_next, step_fraction ), 'tmp_23' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const swept_from_z = Const( div( mix( tmp_17, end_z_over_w, tmp_23 ), mix( start_pixel_z, end_inverse_w, tmp_23 ) ), 'swept_from_z' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const tmp_24 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z ) ), tmp_18 ), 'tmp_24' );
 			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
 			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
 			const extended_surface_z = Const( extended_surface.z, 'extended_surface_z' );
-			const tmp_11 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_4 ), 'tmp_11' );
-			const crossed_next = Const( and( tmp_8, or( and( and( lessThanEqual( ray_z, tmp_9 ), lessThanEqual( tmp_9, add( swept_from_z, mul( thickness, tmp_10 ) ) ) ), greaterThan( dot( sub( cross_point_next, view_point ), surface_normal ), mul( float( 0.5 ), tmp_10 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( thickness, tmp_11 ) ) ) ), greaterThan( dot( sub( extended_surface, view_point ), surface_normal ), mul( float( 0.5 ), tmp_11 ) ) ) ) ) ), 'crossed_next' );
+			const tmp_25 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_18 ), 'tmp_25' );
+			const crossed_next = Const( and( tmp_22, or( and( and( lessThanEqual( ray_z, backdrop_position_out_z ), lessThanEqual( backdrop_position_out_z, add( swept_from_z, mul( ssr_thickness, tmp_24 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_2, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_24 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( ssr_thickness, tmp_25 ) ) ) ), greaterThan( dot( sub( extended_surface, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_25 ) ) ) ) ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
-			const miss_point_next = Const( select( crossed_next, miss_point, cross_point_next ), 'miss_point_next' );
+			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out_2 ), 'miss_point_next' );
 			const earlier_point_next = Const( select( crossed_next, earlier_point, miss_point ), 'earlier_point_next' );
-			const stop = Const( or( or( crossed_next, not( tmp_8 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
+			const stop = Const( or( or( crossed_next, not( tmp_22 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
-			cross_point.assign( cross_point_next );
+			cross_point.assign( backdrop_position_out_2 );
 			earlier_point.assign( earlier_point_next );
 			crossed.assign( crossed_next );
 			If( stop, () => {
 				Break();
 			} );
 		} );
-		const bracket_ray_z = Const( ray_depth_at( last_miss, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), 'bracket_ray_z' );
+		// inlined ray_depth_at (defined at nodes/ssr.py:66)
+		const bracket_ray_z = Const( div( mix( tmp_17, end_z_over_w, last_miss ), mix( start_pixel_z, end_inverse_w, last_miss ) ), 'bracket_ray_z' );
+		// inlined screen_reflection (defined at nodes/ssr.py:75)
 		// loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_12 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_12' );
-			const backdrop_position_out = Const( backdrop_position( div( add( start_pixel_xy, mul( pixel_delta, tmp_12 ) ), resolution ) ), 'backdrop_position_out' );
-			const tmp_13 = Const( backdrop_position_out.z, 'tmp_13' );
-			const tmp_14 = Const( div( mul( float( 2.0 ), abs( tmp_13 ) ), tmp_4 ), 'tmp_14' );
-			const tmp_15 = Const( and( and( lessThanEqual( ray_depth_at( tmp_12, tmp_3, end_z_over_w, start_pixel_z, end_inverse_w ), tmp_13 ), lessThanEqual( tmp_13, add( bracket_ray_z, mul( thickness, tmp_14 ) ) ) ), greaterThan( dot( sub( backdrop_position_out, view_point ), surface_normal ), mul( float( 0.5 ), tmp_14 ) ) ), 'tmp_15' );
-			const miss_next = Const( select( tmp_15, miss, tmp_12 ), 'miss_next' );
-			const hit_next = Const( select( tmp_15, tmp_12, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_15, miss_point_2, backdrop_position_out ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_15, backdrop_position_out, hit_point ), 'hit_point_next' );
+			const tmp_26 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_26' );
+			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			const ray_depth_at_out = Const( div( mix( tmp_17, end_z_over_w, tmp_26 ), mix( start_pixel_z, end_inverse_w, tmp_26 ) ), 'ray_depth_at_out' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const tmp_27 = Const( div( add( start_pixel_xy, mul( pixel_delta, tmp_26 ) ), resolution ), 'tmp_27' );
+			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_27 );
+			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_27, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
+			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			const backdrop_position_out_z_2 = Const( backdrop_position_out_3.z, 'backdrop_position_out_z_2' );
+			const tmp_28 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z_2 ) ), tmp_18 ), 'tmp_28' );
+			const tmp_29 = Const( and( and( lessThanEqual( ray_depth_at_out, backdrop_position_out_z_2 ), lessThanEqual( backdrop_position_out_z_2, add( bracket_ray_z, mul( ssr_thickness, tmp_28 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_3, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_28 ) ) ), 'tmp_29' );
+			const miss_next = Const( select( tmp_29, miss, tmp_26 ), 'miss_next' );
+			const hit_next = Const( select( tmp_29, tmp_26, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_29, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_29, backdrop_position_out_3, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_16 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_16' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( tmp_16 ) ), 'scene_color_texel' );
-		const tmp_17 = Const( sub( hit_point, view_point ), 'tmp_17' );
-		const distance_to_ray = Const( length( cross( tmp_17, ray_direction ) ), 'distance_to_ray' );
-		const tmp_18 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_4 ), 'tmp_18' );
-		const tmp_19 = Const( cross( cross( ray_direction, view_point ), sub( hit_point, miss_point_2 ) ), 'tmp_19' );
-		const tmp_20 = Const( tmp_16.x, 'tmp_20' );
-		const tmp_21 = Const( tmp_16.y, 'tmp_21' );
-		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, view_point ), ray_direction ) ) ), mul( thickness, tmp_18 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_19, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_19 ), tmp_19 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_17, surface_normal ), mul( float( 0.5 ), tmp_18 ) ) ), greaterThan( dot( ray_direction, surface_normal ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), edge_fade, min( min( tmp_20, sub( float( 1.0 ), tmp_20 ) ), min( tmp_21, sub( float( 1.0 ), tmp_21 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), max_distance ), max_distance, distance( hit_point, view_point ) ) ) ), float( 0.0 ) ), 'confidence' );
-		return vec4( scene_color_texel.xyz, confidence );
-	}, { name: 'screen_reflection', type: 'vec4', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'view_normal', type: 'vec3' }, { name: 'surface_normal', type: 'vec3' }, { name: 'max_distance', type: 'float' }, { name: 'quality', type: 'float' }, { name: 'thickness', type: 'float' }, { name: 'edge_fade', type: 'float' } ] } );
-
-	// f0_from_ior (defined at nodes/fresnel.py:15): Normal-incidence reflectance ((n - 1) / (n + 1))^2 for light arriving from air.
-	const f0_from_ior = Fn( ( [ ior_2 ] ) => {
-		const tmp = Const( div( sub( ior_2, float( 1.0 ) ), add( ior_2, float( 1.0 ) ) ), 'tmp' );
-		return mul( tmp, tmp );
-	}, { name: 'f0_from_ior', type: 'float', inputs: [ { name: 'ior_2', type: 'float' } ] } );
-
-	// fresnel_schlick (defined at nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
-	const fresnel_schlick = Fn( ( [ cos_theta, f0 ] ) => {
-		return add( f0, mul( sub( float( 1.0 ), f0 ), pow( sub( float( 1.0 ), saturate( cos_theta ) ), float( 5.0 ) ) ) );
-	}, { name: 'fresnel_schlick', type: 'float', inputs: [ { name: 'cos_theta', type: 'float' }, { name: 'f0', type: 'float' } ] } );
-
-	const colorNode = Fn( () => {
-		const world_point = Const( view_to_world_point( viewPosition ), 'world_point' );
-		const world_normal = Const( wave_normal( world_point.xz, time, wave_amplitude ), 'world_normal' );
-		const refracted = Const( refraction( viewPosition, world_normal, refraction_offset, extinction, fog_color ), 'refracted' );
-		const normal = Const( world_to_view_direction( world_normal ), 'normal' );
-		const ssr = Const( screen_reflection( viewPosition, normal, normalize( viewNormal ), ssr_max_distance, ssr_quality, ssr_thickness, float( 0.05 ) ), 'ssr' );
+		const tmp_30 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_30' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_30 ) );
+		const tmp_31 = Const( sub( hit_point, viewPosition ), 'tmp_31' );
+		const distance_to_ray = Const( length( cross( tmp_31, ray_direction ) ), 'distance_to_ray' );
+		const tmp_32 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_18 ), 'tmp_32' );
+		const tmp_33 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_33' );
+		const tmp_34 = Const( tmp_30.x, 'tmp_34' );
+		const tmp_35 = Const( tmp_30.y, 'tmp_35' );
+		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, viewPosition ), ray_direction ) ) ), mul( ssr_thickness, tmp_32 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_33, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_33 ), tmp_33 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_31, dir_2 ), mul( float( 0.5 ), tmp_32 ) ) ), greaterThan( dot( ray_direction, dir_2 ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_34, sub( float( 1.0 ), tmp_34 ) ), min( tmp_35, sub( float( 1.0 ), tmp_35 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const ssr = Const( vec4( scene_color_texel_2.xyz, confidence ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
-		const fresnel = Const( fresnel_schlick( dot( negate( normalize( viewPosition ) ), normal ), f0_from_ior( ior ) ), 'fresnel' );
-		const scene_color_texel = Const( sceneColor.sample( wgTextureUv( screenUv ) ), 'scene_color_texel' );
-		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel.xyz ), float( 1.0 ) );
+		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
+		const tmp_36 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_36' );
+		const f0_from_ior_out = Const( mul( tmp_36, tmp_36 ), 'f0_from_ior_out' );
+		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
+		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );
+		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_3.xyz ), float( 1.0 ) );
 	} )();
 
 	return { colorNode, uniforms };
