@@ -42,7 +42,8 @@ CONVENTIONS = {
     "select": "select(cond, a, b)",
 }
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
-              "ivec2": "ivec2", "mat3": "mat3", "mat4": "mat4"}
+              "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
+              "mat4": "mat4", "uint": "uint"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
@@ -52,7 +53,9 @@ FREE_CALLS = {
     "length": "length", "distance": "distance", "dot": "dot", "cross": "cross", "normalize": "normalize",
     "reflect": "reflect", "refract": "refract", "transpose": "transpose", "lt": "lessThan", "le": "lessThanEqual",
     "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
-    "not": "not", "select": "select",
+    "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
+    "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
+    "uint_bits_to_float": "uintBitsToFloat",
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),
@@ -131,7 +134,7 @@ class TslEmitter:
     def implemented_ops(cls) -> set[str]:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
-            "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "mod", "sample",
+            "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "to_uint", "mod", "sample",
             "sample_level", "load", "texture_size", "view_from_depth", "varying",
         }
 
@@ -188,6 +191,8 @@ class TslEmitter:
             parts = ["true" if v else "false" for v in values]
         elif type_.scalar == "int":
             parts = [int_literal_text(v, "tsl") for v in values]
+        elif type_.scalar == "uint":
+            parts = [str(int(v)) for v in values]
         else:
             parts = [format_float(v) for v in values]
         if type_.kind == "vector" and len(set(values)) == 1:
@@ -219,13 +224,16 @@ class TslEmitter:
             args = [self.expr(operand) for operand in arithmetic_operands(left, right)]
         else:
             args = [self.expr(a) for a in e.args]
+        if op in ("shl", "shr") and e.args[1].type.scalar == "int":  # WGSL shifts by a u32: say so in TSL too
+            args[1] = f"uint( {args[1]} )"
+            self.use("uint")
         if op == "call":
             extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
             return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
-        if op in ("splat", "construct", "matrix", "to_float", "to_int"):
+        if op in ("splat", "construct", "matrix", "to_float", "to_int", "to_uint"):
             return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
             # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice

@@ -26,7 +26,7 @@ from watergraph.naming import Namer
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
-from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, CLikeEmitter
+from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
 
 CONVENTIONS = {
@@ -42,7 +42,7 @@ WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
 _SIZE_ALIGN = {
     "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
-    "mat3": (48, 16), "mat4": (64, 16),
+    "mat2": (16, 8), "mat3": (48, 16), "mat4": (64, 16),
 }
 
 
@@ -125,13 +125,21 @@ class WgslEmitter(CLikeEmitter):
     conventions: ClassVar[dict[str, str]] = CONVENTIONS
     type_names: ClassVar[dict[str, str]] = {
         "bool": "bool", "int": "i32", "float": "f32", "vec2": "vec2f", "vec3": "vec3f", "vec4": "vec4f",
-        "ivec2": "vec2i", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
-        "depth2d": "texture_2d<f32>",
+        "ivec2": "vec2i", "mat2": "mat2x2f", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
+        "depth2d": "texture_2d<f32>", "uint": "u32",
     }
     calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
 
     def uniform_ref(self, name: str) -> str:
         return f"u.{name}"
+
+    def shift_amount(self, amount: Expr) -> str:
+        """WGSL shifts by a u32."""
+        text = self.expr(amount, UNARY)
+        return text if amount.type.scalar == "uint" else f"u32({text})"
+
+    def print_bitcast(self, e: Expr) -> tuple[str, int]:
+        return f"bitcast<{self.type_name(e.type)}>({self.expr(e.args[0])})", PRIMARY
 
     def texture_ref(self, texture: Expr) -> str:
         if not hasattr(self, "_textures"):

@@ -171,3 +171,14 @@ def test_wgsl_samples_with_explicit_level_inside_loops_and_functions():
     text = emit_all(wg.compile_graph(twice), ["wgsl"])["wgsl"]
     body = text[text.index("fn blurred"):text.index("@vertex")]
     assert "textureSample(" not in body and "textureSampleLevel(" in body
+
+
+def test_mixed_and_or_are_parenthesised(tmp_path, gl_context, wgpu_device):
+    """WGSL (Tint) rejects `a || b && c`: it gets `a || (b && c)` (the GLSL import's switch makes such)."""
+    def body() -> wg.Value:
+        uv = wg.screen_uv()
+        a, b, c = uv.x > 0.5, uv.y > 0.5, uv.x > uv.y
+        return wg.vec3(wg.select(a | (b & c), 1.0, 0.0), wg.select((a | b) & c, 1.0, 0.0), 0.0)
+
+    text = emit_all(wg.compile_graph(wg.trace_graph(body, name="mixed_logic")), ["wgsl"])["wgsl"]
+    assert "|| (" in text and ") &&" in text
