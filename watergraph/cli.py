@@ -7,70 +7,17 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
-import io
 import os
-import runpy
 import sys
-import traceback
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
 from .errors import InputError, WatergraphError
-from .files import write_bytes_atomically
+from .files import png_bytes, write_bytes_atomically
 from .ir import Graph
-
-
-def load_graphs(path: str) -> dict[str, Graph]:
-    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
-    if path.endswith(".json"):
-        from .serialize import load
-
-        graph = load(path)
-        return {graph.name: graph}
-    if not os.path.exists(path):
-        raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
-    directory = os.path.dirname(os.path.abspath(path))
-    sys.path.insert(0, directory)
-    try:
-        namespace = runpy.run_path(path, run_name="__watergraph__")
-    except WatergraphError:
-        raise
-    except Exception as error:
-        frames = [f for f in traceback.extract_tb(error.__traceback__) if os.path.abspath(f.filename) ==
-                  os.path.abspath(path)]
-        where = f" at {path}:{frames[-1].lineno}" if frames else ""
-        raise WatergraphError(f"running {path} failed{where}", expected="a file that runs",
-                              found=f"{type(error).__name__}: {error}") from None
-    finally:
-        sys.path.remove(directory)
-    graphs: dict[str, Graph] = {}
-    for value in namespace.values():
-        if isinstance(value, Graph) and value.name not in graphs:
-            graphs[value.name] = value
-    return dict(sorted(graphs.items()))
-
-
-def pick_graphs(path: str, name: str | None) -> list[Graph]:
-    graphs = load_graphs(path)
-    if not graphs:
-        raise InputError(f"{path} defines no graph", expected="a module-level @wg.graph", found="none")
-    if name is None:
-        return list(graphs.values())
-    if name not in graphs:
-        raise InputError(f"{path} has no graph named '{name}'", expected=", ".join(graphs), found=name)
-    return [graphs[name]]
-
-
-def png_bytes(image: np.ndarray) -> bytes:
-    """RGBA float image (top row first) to PNG bytes, clamped to [0, 1] and rounded to 8 bits."""
-    from PIL import Image
-
-    rgba = np.clip(np.rint(np.nan_to_num(image, nan=0.0) * 255.0), 0, 255).astype(np.uint8)
-    buffer = io.BytesIO()
-    Image.fromarray(rgba, "RGBA").save(buffer, format="PNG", optimize=False)
-    return buffer.getvalue()
+from .loader import pick_graphs
 
 
 def parse_size(text: str) -> tuple[int, int]:

@@ -18,10 +18,10 @@ DEMO_SIZE = (256, 256)
 def run_demo(out: str) -> int:
     from .backends.registry import compile_to_files
     from .backends.validate import validate_files
-    from .cli import pick_graphs
     from .conformance.run import run_conformance, summary_lines
     from .harness.browser import shutdown_browser
     from .harness.render import BACKENDS
+    from .loader import pick_graphs
 
     started = time.perf_counter()
     shaders = os.path.join(out, "shaders")

@@ -1,9 +1,12 @@
-"""Atomic file output: a reader (or a crash) never sees a half-written file."""
+"""File output: atomic writes (a reader, or a crash, never sees a half-written file) and PNG images."""
 
 from __future__ import annotations
 
+import io
 import os
 import tempfile
+
+import numpy as np
 
 
 def write_bytes_atomically(path: str | os.PathLike[str], data: bytes) -> None:
@@ -24,3 +27,13 @@ def write_bytes_atomically(path: str | os.PathLike[str], data: bytes) -> None:
 
 def write_text_atomically(path: str | os.PathLike[str], text: str) -> None:
     write_bytes_atomically(path, text.encode("utf-8"))
+
+
+def png_bytes(image: np.ndarray) -> bytes:
+    """RGBA float image (top row first) to PNG bytes, clamped to [0, 1] and rounded to 8 bits."""
+    from PIL import Image
+
+    rgba = np.clip(np.rint(np.nan_to_num(image, nan=0.0) * 255.0), 0, 255).astype(np.uint8)
+    buffer = io.BytesIO()
+    Image.fromarray(rgba, "RGBA").save(buffer, format="PNG", optimize=False)
+    return buffer.getvalue()

@@ -62,7 +62,7 @@ def manifest(graph: Graph) -> dict[str, Any]:
 
 def build_site(examples_dir: str | os.PathLike[str]) -> Path:
     """Compile the example graphs into ``<examples>/web/generated``; returns the site folder."""
-    from .cli import pick_graphs
+    from .loader import pick_graphs
 
     examples = Path(examples_dir)
     site = examples / "web"

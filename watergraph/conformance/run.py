@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import BackendUnavailable, WatergraphError
-from ..files import write_bytes_atomically, write_text_atomically
+from ..files import png_bytes, write_bytes_atomically, write_text_atomically
 from ..ir import Graph
 from ..passes import compile_graph
 from .metrics import compare, failures, heat_map, tolerance_for
@@ -49,12 +49,6 @@ class GraphResult:
     @property
     def ok(self) -> bool:
         return all(b.status == "pass" for b in self.backends)
-
-
-def _png(image: np.ndarray) -> bytes:
-    from ..cli import png_bytes
-
-    return png_bytes(image)
 
 
 def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
@@ -117,11 +111,11 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
             result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
             results.append(result)
             reference = images["numpy"]
-            files[f"{graph.name}/numpy.png"] = _png(reference)
+            files[f"{graph.name}/numpy.png"] = png_bytes(reference)
             for backend, image in images.items():
                 if backend != "numpy":
-                    files[f"{graph.name}/{backend}.png"] = _png(image)
-                    files[f"{graph.name}/{backend}.diff.png"] = _png(heat_map(reference, image))
+                    files[f"{graph.name}/{backend}.png"] = png_bytes(image)
+                    files[f"{graph.name}/{backend}.diff.png"] = png_bytes(heat_map(reference, image))
     finally:
         if progress is not None:
             progress.close()
@@ -190,8 +184,8 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
 
 
 def run_conformance_cli(args: argparse.Namespace) -> int:
-    from ..cli import pick_graphs
     from ..harness.render import BACKENDS
+    from ..loader import pick_graphs
 
     graphs = pick_graphs(args.file, args.graph)
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]

@@ -1,0 +1,57 @@
+"""Loading a user's graph file: run the Python (or read the .json) and collect the graphs it defines.
+
+Lives apart from the CLI so that the CLI, the demo, the web demo and conformance all use it
+without importing each other (the CLI sits on top; nothing imports it).
+"""
+
+from __future__ import annotations
+
+import os
+import runpy
+import sys
+import traceback
+
+from .errors import InputError, WatergraphError
+from .ir import Graph
+
+
+def load_graphs(path: str) -> dict[str, Graph]:
+    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
+    if path.endswith(".json"):
+        from .serialize import load
+
+        graph = load(path)
+        return {graph.name: graph}
+    if not os.path.exists(path):
+        raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
+    directory = os.path.dirname(os.path.abspath(path))
+    sys.path.insert(0, directory)
+    try:
+        namespace = runpy.run_path(path, run_name="__watergraph__")
+    except WatergraphError:
+        raise
+    except Exception as error:
+        frames = [f for f in traceback.extract_tb(error.__traceback__) if os.path.abspath(f.filename) ==
+                  os.path.abspath(path)]
+        where = f" at {path}:{frames[-1].lineno}" if frames else ""
+        raise WatergraphError(f"running {path} failed{where}", expected="a file that runs",
+                              found=f"{type(error).__name__}: {error}") from None
+    finally:
+        sys.path.remove(directory)
+    graphs: dict[str, Graph] = {}
+    for value in namespace.values():
+        if isinstance(value, Graph) and value.name not in graphs:
+            graphs[value.name] = value
+    return dict(sorted(graphs.items()))
+
+
+def pick_graphs(path: str, name: str | None) -> list[Graph]:
+    """The graphs of ``path`` (all, or the one named ``name``); an error when there is none."""
+    graphs = load_graphs(path)
+    if not graphs:
+        raise InputError(f"{path} defines no graph", expected="a module-level @wg.graph", found="none")
+    if name is None:
+        return list(graphs.values())
+    if name not in graphs:
+        raise InputError(f"{path} has no graph named '{name}'", expected=", ".join(graphs), found=name)
+    return [graphs[name]]
