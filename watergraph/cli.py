@@ -126,10 +126,11 @@ def transpile_graph(path: str) -> Graph:
     """A graph that calls every function of a GLSL file once, so each is emitted (and validated)."""
     from . import dsl as wg
     from .glsl_import import import_glsl
+    from .provenance import source_name
     from .types import FLOAT
 
     with open(path, encoding="utf-8") as handle:
-        module = import_glsl(handle.read(), path)
+        module = import_glsl(handle.read(), source_name(path))
     names = module.names()
     if not names:
         raise InputError(f"{path} has no function callable from a graph", expected="a function with 'in' parameters "

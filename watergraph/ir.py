@@ -20,21 +20,22 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import GraphStructureError, SourceLocation
+from .provenance import source_name
 from .types import Type
 
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _BACKENDS_DIR = os.path.join(os.path.dirname(_PACKAGE_DIR), "backends")
-_INTERNAL_PREFIXES = (_PACKAGE_DIR + os.sep, _BACKENDS_DIR + os.sep)
+# Frames in these files are watergraph's own, skipped when looking for the user's line. The node
+# library (watergraph/nodes) is written like user code and keeps its own lines: it is installed
+# inside the package folder but lives beside it in a checkout, so it is left out by name.
+_INTERNAL_PREFIXES = (*(os.path.join(_PACKAGE_DIR, entry) for entry in sorted(os.listdir(_PACKAGE_DIR))
+                        if entry != "nodes"), _BACKENDS_DIR + os.sep)
 
 
 def display_path(path: str) -> str:
-    """A path as shown to people and written into emitted headers: relative to cwd when inside it."""
-    absolute = os.path.abspath(path)
-    try:
-        relative = os.path.relpath(absolute)
-    except ValueError:
-        return absolute
-    return absolute if relative.startswith("..") else relative.replace(os.sep, "/")
+    """A path as shown to people and written into emitted code: relative and the same from any
+    machine or install location (the rule is in :mod:`watergraph.provenance`)."""
+    return source_name(path)
 
 
 _location_override: list[SourceLocation] = []

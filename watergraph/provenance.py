@@ -1,0 +1,68 @@
+"""Where a graph came from, as written into emitted code and error messages: a relative name.
+
+Emitted files are a product that ends up in other people's bundles, so the name must be the same
+from any checkout or install location and must not leak the building machine's directories. The
+rule:
+
+* a file of watergraph itself is named inside the package as it is installed:
+  ``watergraph/nodes/projection.py`` (in a checkout ``nodes/`` and ``backends/`` are installed as
+  ``watergraph/nodes`` and ``watergraph/backends``, so both layouts give the same name);
+* any other file is named relative to its project root: the nearest folder above it holding one
+  of :data:`PROJECT_MARKERS` (``pyproject.toml``, ``package.json``, ``.git``, ...);
+* a file with no project around it is named by its base name alone.
+
+Paths use ``/`` on every system. A name that is not a real file (``<stdin>``, a GLSL source's
+own label) is kept as it is.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+
+PROJECT_MARKERS = ("pyproject.toml", "setup.py", "setup.cfg", "package.json", ".git", ".hg")
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+
+
+def _package_roots() -> list[tuple[str, str]]:
+    """(folder, installed name) for watergraph's own sources, longest folder first."""
+    roots = [(_PACKAGE_DIR, "watergraph")]
+    for sub in ("nodes", "backends"):
+        for folder in (os.path.join(_PACKAGE_DIR, sub), os.path.join(os.path.dirname(_PACKAGE_DIR), sub)):
+            if os.path.isfile(os.path.join(folder, "__init__.py")):
+                roots.append((folder, f"watergraph/{sub}"))
+                break
+    return sorted(roots, key=lambda root: len(root[0]), reverse=True)
+
+
+_PACKAGE_ROOTS = _package_roots()
+
+
+def project_root(path: str) -> str | None:
+    """The nearest folder at or above ``path``'s folder that holds a project marker, if any."""
+    folder = os.path.dirname(os.path.abspath(path))
+    while True:
+        if any(os.path.exists(os.path.join(folder, marker)) for marker in PROJECT_MARKERS):
+            return folder
+        parent = os.path.dirname(folder)
+        if parent == folder:
+            return None
+        folder = parent
+
+
+@functools.lru_cache(maxsize=4096)
+def _source_name(absolute: str) -> str:
+    for folder, name in _PACKAGE_ROOTS:
+        if absolute.startswith(folder + os.sep):
+            return name + "/" + os.path.relpath(absolute, folder).replace(os.sep, "/")
+    root = project_root(absolute)
+    if root is None:
+        return os.path.basename(absolute)
+    return os.path.relpath(absolute, root).replace(os.sep, "/")
+
+
+def source_name(path: str) -> str:
+    """The relative, machine-independent name of a source file (see the module docstring)."""
+    if not path or path.startswith("<"):
+        return path
+    return _source_name(os.path.abspath(path))
