@@ -2,6 +2,8 @@
 
 Each validator returns :class:`ValidationResult` s; a tool that this machine lacks raises
 :class:`~watergraph.errors.BackendUnavailable` with what to install, never a silent pass.
+:func:`validate_files` with ``report_missing=True`` (the CLI) turns each missing tool into an
+"unavailable" result for the files it would have checked and runs the validators that are there.
 """
 
 from __future__ import annotations
@@ -9,7 +11,6 @@ from __future__ import annotations
 import functools
 import json
 import os
-import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from watergraph.errors import BackendUnavailable
+from watergraph.tools import find_command, find_three
 
 NODE_TOOLS = Path(__file__).parent / "node_tools"
 FULLSCREEN_VERTEX_330 = """#version 330 core
@@ -35,19 +37,12 @@ class ValidationResult:
     validator: str
     ok: bool
     message: str = ""
-
-
-def _tool(name: str, package: str) -> str:
-    found = shutil.which(name)
-    if found is None:
-        raise BackendUnavailable(f"{name} is not installed", expected=f"Debian package {package} (make setup)",
-                                 found="no such command on PATH")
-    return found
+    available: bool = True  # False: the validator's tool is missing here (``message`` says which and the fix)
 
 
 def glslang(path: str) -> ValidationResult:
     """glslangValidator on a .frag / .es.frag file (the #version line picks desktop or ES)."""
-    tool = _tool("glslangValidator", "glslang-tools")
+    tool = find_command("glslangValidator")
     run = subprocess.run([tool, "-S", "frag", path], capture_output=True, text=True, timeout=60)
     return ValidationResult(path, "glslang", run.returncode == 0, (run.stdout + run.stderr).strip())
 
@@ -107,24 +102,13 @@ def naga_pipeline(path: str) -> ValidationResult:
         return ValidationResult(path, "naga", False, str(error))
 
 
-def node_root() -> Path:
-    """The folder whose node_modules holds the pinned three: $WATERGRAPH_NODE_ROOT_DIR, else the
-    current directory if it has one (a user's project), else the watergraph checkout."""
-    if "WATERGRAPH_NODE_ROOT_DIR" in os.environ:
-        return Path(os.environ["WATERGRAPH_NODE_ROOT_DIR"])
-    for candidate in (Path.cwd(), Path(__file__).resolve().parent.parent):
-        if (candidate / "node_modules" / "three" / "package.json").exists():
-            return candidate
-    return Path(__file__).resolve().parent.parent
-
-
 def node_tsl(paths: list[str]) -> list[ValidationResult]:
-    """Import each module with the pinned three in Node, call its factory, build a NodeMaterial."""
-    node = _tool("node", "nodejs")
-    root = node_root()
-    if not (root / "node_modules" / "three" / "package.json").exists():
-        raise BackendUnavailable("three.js is not installed", expected=f"{root}/node_modules/three (npm ci)",
-                                 found="nothing")
+    """Import each module with the pinned three in Node, call its factory, build a NodeMaterial.
+
+    The modules are loaded as ES modules whatever the nearest ``package.json`` says (``npm init -y``
+    writes ``"type": "commonjs"``), and ``three`` resolves to the one :func:`find_three` found."""
+    node = find_command("node")
+    root = find_three().parent.parent
     env = dict(os.environ, WATERGRAPH_NODE_ROOT=root.as_uri() + "/")
     run = subprocess.run([node, str(NODE_TOOLS / "check_tsl.mjs"), *[os.path.abspath(p) for p in paths]],
                          capture_output=True, text=True, timeout=120, env=env)
@@ -143,31 +127,46 @@ def node_tsl(paths: list[str]) -> list[ValidationResult]:
     return results
 
 
-def validate_files(paths: list[str]) -> list[ValidationResult]:
-    """Every validator that applies to each file, by suffix."""
+def validate_files(paths: list[str], report_missing: bool = False) -> list[ValidationResult]:
+    """Every validator that applies to each file, by suffix.
+
+    A missing tool raises BackendUnavailable, or with ``report_missing`` gives one unavailable
+    result per file it would have checked while the other validators still run."""
     results: list[ValidationResult] = []
     tsl_files = []
+
+    def run(validator: str, check: Any, path: Any) -> None:
+        try:
+            outcome = check(path)
+        except BackendUnavailable as error:
+            if not report_missing:
+                raise
+            for one in path if isinstance(path, list) else [path]:
+                results.append(ValidationResult(one, validator, False, str(error), available=False))
+            return
+        results.extend(outcome if isinstance(outcome, list) else [outcome])
+
     for path in sorted(paths):
         if path.endswith(".es.frag"):
-            results.append(glslang(path))
+            run("glslang", glslang, path)
         elif path.endswith(".frag"):
-            results.append(glslang(path))
-            results.append(moderngl_link(path))
+            run("glslang", glslang, path)
+            run("moderngl", moderngl_link, path)
         elif path.endswith(".wgsl"):
-            results.append(naga_pipeline(path))
+            run("naga", naga_pipeline, path)
         elif path.endswith(".tsl.js"):
             tsl_files.append(path)
     if tsl_files:
-        results.extend(node_tsl(tsl_files))
+        run("node-three", node_tsl, tsl_files)
     return results
 
 
-def validate_directory(directory: str) -> list[ValidationResult]:
+def validate_directory(directory: str, report_missing: bool = False) -> list[ValidationResult]:
     paths = [str(p) for p in Path(directory).iterdir() if p.name.endswith((".frag", ".wgsl", ".tsl.js"))]
     if not paths:
         raise BackendUnavailable(f"no emitted files in {directory}", expected="*.frag, *.es.frag, *.wgsl, *.tsl.js",
                                  found="none")
-    return validate_files(paths)
+    return validate_files(paths, report_missing)
 
 
 def validate_sources(sources: dict[str, str], stem: str = "shader") -> list[ValidationResult]:

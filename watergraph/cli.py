@@ -1,4 +1,4 @@
-"""The ``watergraph`` command line: list, eval, compile, validate, conformance, demo.
+"""The ``watergraph`` command line: list, eval, compile, validate, doctor, conformance, demo.
 
 Every WatergraphError is printed as its message (no traceback) with exit status 2; outputs are
 written atomically, so a failed command never leaves a half-written file.
@@ -103,17 +103,34 @@ def cmd_compile(args: argparse.Namespace) -> int:
 def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
-    results = validate_directory(args.dir)
-    failed = 0
+    results = validate_directory(args.dir, report_missing=True)
+    failed = missing = 0
+    explained: set[str] = set()
     for result in results:
-        status = "ok  " if result.ok else "FAIL"
+        status = "ok  " if result.ok else ("n/a " if not result.available else "FAIL")
         print(f"{status} {result.validator:<12} {result.path}")
-        if not result.ok:
+        if not result.available:
+            missing += 1
+            if result.validator in explained:
+                continue
+            explained.add(result.validator)
+        elif not result.ok:
             failed += 1
+        if not result.ok:
             for line in result.message.strip().splitlines()[:20]:
                 print(f"       {line}")
-    print(f"{len(results) - failed} passed, {failed} failed")
-    return 1 if failed else 0
+    print(f"{len(results) - failed - missing} passed, {failed} failed" + (f", {missing} unavailable" if missing
+                                                                             else ""))
+    return 1 if failed or missing else 0
+
+
+def cmd_doctor(args: argparse.Namespace) -> int:
+    from .doctor import checks, doctor_lines
+
+    found = checks()
+    for line in doctor_lines(found):
+        print(line)
+    return 0 if all(check.found for check in found) else 1
 
 
 def cmd_conformance(args: argparse.Namespace) -> int:
@@ -213,6 +230,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
     p.add_argument("dir")
     p.set_defaults(run=cmd_validate)
+
+    p = commands.add_parser("doctor", help="which outside tools (three.js, Chromium, glslang, ...) are found, "
+                            "and the command that installs each missing one")
+    p.set_defaults(run=cmd_doctor)
 
     p = commands.add_parser("conformance", help="render graphs on every backend and diff against NumPy")
     p.add_argument("file")

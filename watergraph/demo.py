@@ -4,11 +4,8 @@ compilers, render them on every backend and write the conformance report."""
 from __future__ import annotations
 
 import os
-import sys
 import time
 from pathlib import Path
-
-from .errors import BackendUnavailable
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ("mirror_lake.py", "ssr_pond.py")
@@ -31,13 +28,10 @@ def run_demo(out: str) -> int:
             graphs.append(graph)
             for path in compile_to_files(graph, "all", shaders):
                 print(f"compiled  {path}")
-    try:
-        results = validate_files([str(p) for p in Path(shaders).iterdir()])
-    except BackendUnavailable as error:
-        print(f"watergraph: cannot validate: {error}", file=sys.stderr)
-        return 1
+    results = validate_files([str(p) for p in Path(shaders).iterdir()], report_missing=True)
     for result in results:
-        print(f"{'valid' if result.ok else 'INVALID':<9} {result.validator:<10} {result.path}")
+        status = "valid" if result.ok else ("n/a" if not result.available else "INVALID")
+        print(f"{status:<9} {result.validator:<10} {result.path}")
     try:
         report = run_conformance(graphs, list(BACKENDS), DEMO_SIZE, os.path.join(out, "conformance"))
     finally:

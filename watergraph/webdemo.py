@@ -19,13 +19,14 @@ from typing import Any
 
 from .backends.clike import CLikeEmitter
 from .backends.registry import compile_to_files
-from .backends.validate import FULLSCREEN_VERTEX_300ES, node_root
+from .backends.validate import FULLSCREEN_VERTEX_300ES
 from .backends.wgsl import bindings, uniform_layout
 from .dsl import BUILTINS
-from .errors import BackendUnavailable, InputError
+from .errors import InputError
 from .files import write_text_atomically
 from .ir import Graph
 from .passes import compile_graph
+from .tools import find_three
 
 ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
@@ -101,9 +102,7 @@ class _SiteHandler(http.server.SimpleHTTPRequestHandler):
 
 
 def start_server(site: Path, port: int = 0) -> http.server.ThreadingHTTPServer:
-    three = node_root() / "node_modules" / "three"
-    if not (three / "build" / "three.webgpu.js").exists():
-        raise BackendUnavailable("three.js is not installed", expected=f"{three} (npm ci)", found="nothing")
+    three = find_three()
     handler = type("SiteHandler", (_SiteHandler,), {"site": site, "three": three})
     server = http.server.ThreadingHTTPServer(("127.0.0.1", port), functools.partial(handler))
     threading.Thread(target=server.serve_forever, daemon=True).start()

@@ -1,4 +1,6 @@
-// Resolve `three` and `three/*` from watergraph's pinned install, wherever the importing module lives.
+// Resolve `three` and `three/*` from the three.js watergraph found (a project's node_modules, or
+// $WATERGRAPH_NODE_ROOT_DIR), wherever the importing module lives; load emitted `.tsl.js` files as
+// ES modules even under a package.json with "type": "commonjs" (what `npm init -y` writes).
 const root = process.env.WATERGRAPH_NODE_ROOT;
 
 export async function resolve( specifier, context, nextResolve ) {
@@ -9,6 +11,8 @@ export async function resolve( specifier, context, nextResolve ) {
 
 	}
 
-	return nextResolve( specifier, context );
+	const resolved = await nextResolve( specifier, context );
+	if ( resolved.url.startsWith( 'file:' ) && resolved.url.endsWith( '.tsl.js' ) ) return { ...resolved, format: 'module' };
+	return resolved;
 
 }

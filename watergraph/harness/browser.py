@@ -21,7 +21,6 @@ import contextlib
 import functools
 import hashlib
 import http.server
-import os
 import shutil
 import tempfile
 import threading
@@ -33,14 +32,14 @@ import numpy as np
 
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl_es
 from ..backends.tsl import BUILTIN_DEFAULTS, camel_case, emit_tsl, factory_name
-from ..backends.validate import FULLSCREEN_VERTEX_300ES, node_root
+from ..backends.validate import FULLSCREEN_VERTEX_300ES
 from ..backends.wgsl import bindings, emit_wgsl
 from ..dsl import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
+from ..tools import find_chromium, find_three
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 
-CHROMIUM = os.environ.get("WATERGRAPH_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_FLAGS = [
     "--headless=new", "--no-sandbox", "--enable-unsafe-webgpu", "--enable-unsafe-swiftshader",
     "--use-angle=swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -86,26 +85,28 @@ class BrowserSession:
     """A static server, a playwright driver, one Chromium and one harness page."""
 
     def __init__(self) -> None:
-        if not Path(CHROMIUM).exists():
-            raise BackendUnavailable("Chromium is not installed", expected=f"{CHROMIUM} (Debian package chromium)",
-                                     found="nothing")
+        chromium = find_chromium()
         try:
             from playwright.sync_api import sync_playwright
         except ImportError:
-            raise BackendUnavailable("playwright is not installed", expected="pip install playwright (the render "
-                                     "extra)", found="no module") from None
-        three = node_root() / "node_modules" / "three"
-        if not (three / "build" / "three.webgpu.js").exists():
-            raise BackendUnavailable("three.js is not installed", expected=f"{three} (npm ci)", found="nothing")
+            raise BackendUnavailable("playwright is not installed", expected="the playwright Python package",
+                                     found="no module", hint="pip install 'watergraph[render]'") from None
+        # The raw WebGL2 / WebGPU pages need no three.js: it is served when found and asked for
+        # only by the three.js renders (three_backends_ready).
+        try:
+            self.three: Path | None = find_three()
+        except BackendUnavailable as missing:
+            self.three, self.three_missing = None, missing
         self.jobs = Path(tempfile.mkdtemp(prefix="wg-jobs-"))
-        handler = type("Handler", (_Handler,), {"roots": {"/harness": WEB_DIR, "/three": three, "/jobs": self.jobs}})
+        roots = {"/harness": WEB_DIR, "/jobs": self.jobs, **({"/three": self.three} if self.three else {})}
+        handler = type("Handler", (_Handler,), {"roots": roots})
         self.server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
         self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
         self.thread.start()
         self.console: list[str] = []
         self.playwright = sync_playwright().start()
         try:
-            self.browser = self.playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS,
+            self.browser = self.playwright.chromium.launch(executable_path=chromium, args=CHROMIUM_FLAGS,
                                                            headless=True)
             self.page = self.browser.new_page()
             self.page.on("console", lambda m: self.console.append(f"{m.type}: {m.text}"))
@@ -257,6 +258,8 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
 
     def render(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
         def job(current: BrowserSession) -> dict[str, Any]:
+            if current.three is None:
+                raise current.three_missing
             arrays = texture_arrays(program, inputs)
             wraps = texture_wraps(program)
             textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
