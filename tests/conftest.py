@@ -44,3 +44,16 @@ os.chdir(ROOT)  # source locations in emitted headers are relative to the reposi
 def pytest_addoption(parser: Any) -> None:
     parser.addoption("--update-snapshots", action="store_true", default=False,
                      help="rewrite tests/snapshots from the current emitters (review the git diff!)")
+
+
+@pytest.fixture(scope="session")
+def watergraph_wheel(tmp_path_factory: Any) -> Any:
+    """The wheel of this checkout, built once per test session (pip wheel, no dependencies)."""
+    import subprocess
+    import sys
+
+    folder = tmp_path_factory.mktemp("wheel")
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(folder), str(ROOT)],
+                   check=True, capture_output=True, text=True)
+    (wheel,) = folder.glob("watergraph-*.whl")
+    return wheel

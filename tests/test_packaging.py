@@ -2,17 +2,11 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import zipfile
 
-from .conftest import ROOT
 
-
-def test_wheel_has_only_the_watergraph_package(tmp_path):
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path), str(ROOT)],
-                   check=True, capture_output=True, text=True)
-    (wheel,) = tmp_path.glob("watergraph-*.whl")
+def test_wheel_has_only_the_watergraph_package(watergraph_wheel):
+    wheel = watergraph_wheel
     names = zipfile.ZipFile(wheel).namelist()
     assert {name.split("/")[0] for name in names} == {"watergraph", "watergraph-0.1.0.dist-info"}
     for required in ("watergraph/py.typed", "watergraph/nodes/ssr.py", "watergraph/backends/wgsl.py",
