@@ -55,10 +55,16 @@ def compile_to_files(graph: Graph, target: str, out_dir: str) -> list[str]:
         if name not in TARGETS:
             raise InputError("unknown target", expected=", ".join([*TARGETS, "all"]), found=name)
     program = compile_graph(graph)
-    texts = emit_all(program, names)
-    paths = []
-    for name, text in texts.items():
-        path = output_path(out_dir, graph.name, name)
+    files = {output_path(out_dir, graph.name, name): text for name, text in emit_all(program, names).items()}
+    if "tsl" in names:  # the module's TypeScript declarations beside it
+        from .tsl_types import emit_tsl_types
+
+        files[types_path(out_dir, graph.name)] = emit_tsl_types(program)
+    for path, text in files.items():
         write_text_atomically(path, text)
-        paths.append(path)
-    return paths
+    return list(files)
+
+
+def types_path(out_dir: str, graph_name: str) -> str:
+    """``<stem>.tsl.d.ts``: where TypeScript looks for the declarations of ``<stem>.tsl.js``."""
+    return os.path.join(out_dir, file_stem(graph_name) + ".tsl.d.ts")

@@ -78,6 +78,11 @@ def camel_case(name: str) -> str:
     return head + "".join(part[:1].upper() + part[1:] for part in rest)
 
 
+def uniform_key(name: str) -> str:
+    """The key of a uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``)."""
+    return name
+
+
 def factory_name(graph_name: str) -> str:
     words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
     return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)
@@ -339,7 +344,8 @@ const wgTexelAt = ( map, texel ) => {
 
 VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+// Pure: a bundler drops it with the factory when the factory is unused.
+const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );

@@ -82,7 +82,7 @@ def test_readme_install_into_your_own_project(tmp_path, watergraph_wheel):
     status, output = step("watergraph compile")
     assert status == 0, output
     names = sorted(p.name for p in (project / "shaders").iterdir())
-    assert names == ["sky_glint.es.frag", "sky_glint.frag", "sky_glint.tsl.js", "sky_glint.wgsl"]
+    assert names == ["sky_glint.es.frag", "sky_glint.frag", "sky_glint.tsl.d.ts", "sky_glint.tsl.js", "sky_glint.wgsl"]
     tsl = (project / "shaders" / "sky_glint.tsl.js").read_text()
     assert "from water.py:" in tsl and str(tmp_path) not in tsl and "site-packages" not in tsl
 

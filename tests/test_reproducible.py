@@ -55,7 +55,7 @@ def test_same_bytes_from_two_install_locations_and_the_checkout(tmp_path):
     first = compile_all(str(first_site), first_project, first_project, tmp_path / "out1")
     second = compile_all(str(second_site), second_project, tmp_path, tmp_path / "out2")
     checkout = compile_all(None, second_project, second_project / "shaders", tmp_path / "out3")
-    assert len(first) == 4 * len(GRAPH_FILES)
+    assert len(first) == 5 * len(GRAPH_FILES)  # four targets and the .tsl.d.ts
     assert first == second == checkout
     for name, data in first.items():
         text = data.decode()

@@ -21,7 +21,8 @@ const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+// Pure: a bundler drops it with the factory when the factory is unused.
+const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );

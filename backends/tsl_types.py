@@ -1,0 +1,88 @@
+"""TypeScript declarations (``.tsl.d.ts``) for an emitted TSL module, written from the graph's types.
+
+A TypeScript app that imports ``./water.tsl.js`` gets the declarations beside it: the factory's
+options as ``@types/three`` node types (a texture input is a ``TextureNode``, so ``reflector()`` or
+``texture(map)`` fit; a builtin is a ``Node`` of its exact type), each uniform as
+``UniformNode<type, value>`` (``.value`` is a ``number``, ``Vector3``, ``Matrix4``, ...), and the
+exact ``colorNode`` type. Texture inputs without a three.js default are required properties, so a
+missing one is a compile error, not only the factory's run-time error.
+"""
+
+from __future__ import annotations
+
+from watergraph import __version__
+from watergraph.dsl import BUILTINS
+from watergraph.naming import comment_text
+from watergraph.program import Program
+
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_key
+
+# The value a UniformNode of each watergraph type holds in three.js (UniformNode.d.ts: UniformValue).
+UNIFORM_VALUES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vector2", "vec3": "Vector3",
+                  "vec4": "Vector4", "ivec2": "Vector2", "mat3": "Matrix3", "mat4": "Matrix4"}
+VALUE_IMPORTS = ("Matrix3", "Matrix4", "Vector2", "Vector3", "Vector4")
+
+
+def _doc(text: str, indent: str) -> list[str]:
+    return [f"{indent}/** {comment_text(text)} */"] if text else []
+
+
+def type_prefix(graph_name: str) -> str:
+    """``createMirrorLake`` -> ``MirrorLake``: the prefix of the declared interfaces."""
+    return factory_name(graph_name)[len("create"):] or "Graph"
+
+
+def emit_tsl_types(program: Program) -> str:
+    prefix = type_prefix(program.name)
+    factory = factory_name(program.name)
+    used = {"Node"}
+    options: list[str] = []
+    required = False
+    for texture in program.textures:
+        has_default = _texture_role(texture.name, texture.kind) is not None
+        required = required or not has_default
+        used.add("TextureNode")
+        default = "" if not has_default else " Default: the renderer's viewport texture."
+        options += _doc(f"{texture.kind} texture node" + (f": {texture.doc}." if texture.doc else ".") + default,
+                        "\t")
+        options.append(f"\t{camel_case(texture.name)}{'' if not has_default else '?'}: TextureNode;")
+    for builtin in program.builtins:
+        name, default, imports = BUILTIN_DEFAULTS[builtin]
+        for spelled in imports:  # name the three.js node, not the module's import alias
+            if " as " in spelled:
+                original, alias = spelled.split(" as ")
+                default = default.replace(alias, original)
+        options += _doc(f"builtin {builtin}; default: {default}", "\t")
+        options.append(f"\t{name}?: Node<'{BUILTINS[builtin].name}'>;")
+    uniforms: list[str] = []
+    for u in program.uniforms:
+        value = UNIFORM_VALUES[u.type.name]
+        if value != "number" and value != "boolean":
+            used.add(value)
+        used.add("UniformNode")
+        doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
+        uniforms += _doc(doc, "\t")
+        uniforms.append(f"\t{uniform_key(u.name)}: UniformNode<'{u.type.name}', {value}>;")
+    result_type = program.result.type.name
+    header = [comment_text(line) for line in (
+        f"watergraph {__version__}: types of graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
+        f"three {THREE_VERSION}, @types/three {THREE_VERSION}. Generated: edit the Python graph, not this file.",
+    )]
+    lines = [f"// {line}" for line in header]
+    lines += ["", f"import type {{ {', '.join(sorted(used))} }} from 'three/webgpu';", "",
+              "/** The three.js release this module was generated for and tested against. */",
+              f"export declare const THREE_VERSION: '{THREE_VERSION}';", "",
+              f"/** The inputs of {factory}: each defaults to the matching three.js node unless marked required. */",
+              f"export interface {prefix}Options {{", *options, "}", "",
+              f"/** The uniforms of '{comment_text(program.name)}': set `.value` to drive them. */",
+              f"export interface {prefix}Uniforms {{", *uniforms, "}", "",
+              f"export interface {prefix}Result {{",
+              "\t/** The graph's colour, for a NodeMaterial's colorNode. */",
+              f"\tcolorNode: Node<'{result_type}'>;",
+              f"\tuniforms: {prefix}Uniforms;",
+              "}", ""]
+    if program.doc:
+        lines += _doc(program.doc.strip().splitlines()[0], "")
+    lines.append(f"export declare function {factory}( options{'' if required else '?'}: {prefix}Options ): "
+                 f"{prefix}Result;")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,58 @@
+// watergraph 0.1.0: types of graph 'mirror_lake' from examples/mirror_lake.py:17
+// three 0.187.0, @types/three 0.187.0. Generated: edit the Python graph, not this file.
+
+import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';
+
+/** The three.js release this module was generated for and tested against. */
+export declare const THREE_VERSION: '0.187.0';
+
+/** The inputs of createMirrorLake: each defaults to the matching three.js node unless marked required. */
+export interface MirrorLakeOptions {
+	/** color texture node: mirrored-camera render of the world above the water. */
+	reflection: TextureNode;
+	/** color texture node: the scene rendered without water. Default: the renderer's viewport texture. */
+	sceneColor?: TextureNode;
+	/** depth texture node: window depth of the scene without water, in [0, 1]. Default: the renderer's viewport texture. */
+	sceneDepth?: TextureNode;
+	/** builtin inverse_projection; default: cameraProjectionMatrixInverse */
+	inverseProjection?: Node<'mat4'>;
+	/** builtin inverse_view; default: cameraWorldMatrix */
+	inverseView?: Node<'mat4'>;
+	/** builtin projection; default: cameraProjectionMatrix */
+	projection?: Node<'mat4'>;
+	/** builtin screen_uv; default: vec2( screenUV.x, oneMinus( screenUV.y ) ) */
+	screenUv?: Node<'vec2'>;
+	/** builtin time; default: time */
+	time?: Node<'float'>;
+	/** builtin view; default: cameraViewMatrix */
+	viewMatrix?: Node<'mat4'>;
+	/** builtin view_normal; default: normalView */
+	viewNormal?: Node<'vec3'>;
+	/** builtin view_position; default: positionView */
+	viewPosition?: Node<'vec3'>;
+}
+
+/** The uniforms of 'mirror_lake': set `.value` to drive them. */
+export interface MirrorLakeUniforms {
+	/** reflection uv offset per unit normal.xz; range 0..2 */
+	distortion_strength: UniformNode<'float', number>;
+	/** absorption per channel, 1/m */
+	extinction: UniformNode<'vec3', Vector3>;
+	/** in-scattered water colour */
+	fog_color: UniformNode<'vec3', Vector3>;
+	/** index of refraction of the water; range 1..2 */
+	ior: UniformNode<'float', number>;
+	/** refraction uv offset per normal.xz; range 0..0.2 */
+	refraction_offset: UniformNode<'float', number>;
+	/** scale of the analytic wave train; range 0..4 */
+	wave_amplitude: UniformNode<'float', number>;
+}
+
+export interface MirrorLakeResult {
+	/** The graph's colour, for a NodeMaterial's colorNode. */
+	colorNode: Node<'vec4'>;
+	uniforms: MirrorLakeUniforms;
+}
+
+/** Planar-mirror water over the standard scene. */
+export declare function createMirrorLake( options: MirrorLakeOptions ): MirrorLakeResult;

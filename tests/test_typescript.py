@@ -1,0 +1,84 @@
+"""The ``.tsl.d.ts`` declarations: snapshots, and a strict TypeScript consumer checked by ``tsc``.
+
+The consumer uses the modules as an app would (``reflector()`` for the mirror input, ``.value`` of
+typed uniforms) and marks with ``@ts-expect-error`` what must not compile (a missing required
+texture, a vector given to a float uniform, an unknown option): if the declarations decayed to
+``any`` those lines would compile and ``tsc`` would fail on the unused expectations.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import watergraph as wg
+from watergraph.backends.registry import compile_to_files, types_path
+from watergraph.backends.tsl_types import emit_tsl_types
+from watergraph.errors import BackendUnavailable
+
+from .conftest import ROOT, need
+from .test_backends import SNAPSHOT_GRAPHS, SNAPSHOTS, mirror_lake, ssr_pond
+
+TSC = ROOT / "node_modules" / ".bin" / "tsc"
+TSCONFIG = """{ "compilerOptions": { "strict": true, "noEmit": true, "module": "ESNext", "moduleResolution": "bundler",
+  "target": "ES2022", "lib": ["ES2022", "DOM"], "skipLibCheck": true, "types": [] }, "include": ["*.ts"] }
+"""
+CONSUMER = """
+import { reflector, texture, vec2 } from 'three/tsl';
+import { DataTexture, MeshBasicNodeMaterial, Vector3, type Node } from 'three/webgpu';
+import { createMirrorLake, THREE_VERSION } from './mirror_lake.tsl.js';
+import { createSsrPond } from './ssr_pond.tsl.js';
+
+const lake = createMirrorLake( { reflection: reflector() } );
+lake.uniforms.wave_amplitude.value = 2;
+lake.uniforms.extinction.value.set( 0.1, 0.2, 0.3 );
+const color: Node<'vec4'> = lake.colorNode;
+const material = new MeshBasicNodeMaterial();
+material.colorNode = color;
+const pond = createSsrPond( { sceneColor: texture( new DataTexture() ), screenUv: vec2( 0.5, 0.5 ) } );
+const fog: Vector3 = pond.uniforms.fog_color.value;
+const version: '0.187.0' = THREE_VERSION;
+
+// @ts-expect-error the reflection texture has no three.js default: it is required
+createMirrorLake( {} );
+// @ts-expect-error a float uniform holds a number
+lake.uniforms.ior.value = new Vector3();
+// @ts-expect-error screenUv is a vec2 node
+createSsrPond( { screenUv: lake.colorNode } );
+// @ts-expect-error no such option
+createSsrPond( { sceneColour: reflector() } );
+
+export { fog, version };
+"""
+
+
+def tsc_available() -> Path:
+    if not TSC.exists():
+        raise BackendUnavailable("typescript is not installed", expected=str(TSC), hint="npm ci")
+    return TSC
+
+
+@pytest.mark.parametrize("graph", SNAPSHOT_GRAPHS, ids=lambda g: g.name)
+def test_declarations_match_the_snapshots(graph, request):
+    text = emit_tsl_types(wg.compile_graph(graph))
+    path = Path(types_path(str(SNAPSHOTS), graph.name))
+    if request.config.getoption("--update-snapshots") or os.environ.get("WATERGRAPH_UPDATE_SNAPSHOTS") == "1":
+        path.write_text(text)
+    assert path.exists() and path.read_text() == text, f"{path} differs: run pytest --update-snapshots"
+
+
+def test_a_strict_typescript_consumer_compiles(tmp_path):
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    for graph in (mirror_lake.mirror_lake, ssr_pond.ssr_pond):
+        compile_to_files(graph, "tsl", str(tmp_path))
+    (tmp_path / "node_modules").symlink_to(ROOT / "node_modules")
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
+    (tmp_path / "app.ts").write_text(CONSUMER.replace("// @ts-expect-error no such option\n", ""))
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode != 0 and "sceneColour" in run.stdout  # the check does see errors
