@@ -135,7 +135,7 @@ def test_compile_writes_every_target_atomically(tmp_path):
 
     paths = compile_to_files(mirror_lake.mirror_lake, "all", str(tmp_path))
     assert sorted(Path(p).name for p in paths) == sorted(
-        ["mirror_lake.frag", "mirror_lake.es.frag", "mirror_lake.wgsl", "mirror_lake.tsl.js"])
+        ["mirror_lake.frag", "mirror_lake.es.frag", "mirror_lake.wgsl", "mirror_lake.tsl.js", "mirror_lake.tsl.d.ts"])
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".wg-")]
 
 
