@@ -5,6 +5,12 @@ exports ``create<GraphName>({ ...inputs } = {})`` returning ``{ colorNode, unifo
 and builtin input is a parameter whose default is the matching three.js node, so the module drops
 into a ``NodeMaterial`` as it is, while a harness can pass its own nodes.
 
+JavaScript conventions: option and uniform keys are camelCase (``uniforms.waveAmplitude``); each
+uniform is named in three.js with the graph's name (``.setName('wave_amplitude')``), so three's
+generated shaders and its debugging output show it; the factory warns once when the running
+three.js revision is not the one the module was tested with. Nothing runs at import time, so an
+unused factory is dropped whole by a bundler.
+
 Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends to WebGPU's: its
 ``screenUV`` and texture coordinates have their origin at the top-left, so a screen-oriented uv is
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
@@ -79,8 +85,9 @@ def camel_case(name: str) -> str:
 
 
 def uniform_key(name: str) -> str:
-    """The key of a uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``)."""
-    return name
+    """The key of a uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``): camelCase,
+    as JavaScript APIs spell keys; the Python side keeps the graph's own name."""
+    return camel_case(name)
 
 
 def factory_name(graph_name: str) -> str:
@@ -282,14 +289,21 @@ class TslEmitter:
             self.use(*needed)
             params.append({"name": name, "default": default, "comment": comment_text(f"builtin {builtin}")})
         uniforms = []
+        keys: dict[str, str] = {}
         for u in program.uniforms:
+            if uniform_key(u.name) in keys:
+                raise TargetError(f"uniforms '{keys[uniform_key(u.name)]}' and '{u.name}' have the same JavaScript key",
+                                  op="uniform", label=u.name, expected="names that differ in camelCase",
+                                  found=uniform_key(u.name))
+            keys[uniform_key(u.name)] = u.name
             self.use("uniform")
             value = self.literal(u.type, u.default)
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"name": u.name, "value": value, "comment": doc})
+            uniforms.append({"name": u.name, "key": uniform_key(u.name), "value": value, "comment": doc})
         required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
         repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+        self.three_imports.add("REVISION")
         if repeat:
             self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
@@ -303,6 +317,7 @@ class TslEmitter:
             imports=sorted(self.imports),
             three_imports=sorted(self.three_imports),
             three_version=THREE_VERSION,
+            three_revision=THREE_VERSION.split(".")[1],
             factory=factory_name(program.name),
             graph_name=comment_text(program.name),
             params=params,

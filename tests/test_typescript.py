@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 import watergraph as wg
-from watergraph.backends.registry import compile_to_files, types_path
+from watergraph.backends.registry import compile_to_files, emit_all, types_path
 from watergraph.backends.tsl_types import emit_tsl_types
 from watergraph.errors import BackendUnavailable
 
@@ -33,13 +33,13 @@ import { createMirrorLake, THREE_VERSION } from './mirror_lake.tsl.js';
 import { createSsrPond } from './ssr_pond.tsl.js';
 
 const lake = createMirrorLake( { reflection: reflector() } );
-lake.uniforms.wave_amplitude.value = 2;
+lake.uniforms.waveAmplitude.value = 2;
 lake.uniforms.extinction.value.set( 0.1, 0.2, 0.3 );
 const color: Node<'vec4'> = lake.colorNode;
 const material = new MeshBasicNodeMaterial();
 material.colorNode = color;
 const pond = createSsrPond( { sceneColor: texture( new DataTexture() ), screenUv: vec2( 0.5, 0.5 ) } );
-const fog: Vector3 = pond.uniforms.fog_color.value;
+const fog: Vector3 = pond.uniforms.fogColor.value;
 const version: '0.187.0' = THREE_VERSION;
 
 // @ts-expect-error the reflection texture has no three.js default: it is required
@@ -82,3 +82,18 @@ def test_a_strict_typescript_consumer_compiles(tmp_path):
     (tmp_path / "app.ts").write_text(CONSUMER.replace("// @ts-expect-error no such option\n", ""))
     run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert run.returncode != 0 and "sceneColour" in run.stdout  # the check does see errors
+
+
+def test_uniform_keys_are_camel_case_and_named_in_three():
+    text = emit_all(wg.compile_graph(mirror_lake.mirror_lake), ["tsl"])["tsl"]
+    assert "waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' )," in text
+    assert "const wave_amplitude = uniforms.waveAmplitude;" in text
+
+
+def test_two_uniforms_with_one_javascript_key_are_an_error():
+    @wg.graph
+    def clash() -> wg.Value:
+        return wg.vec3(wg.uniform("fog_color", wg.float, 0.5) + wg.uniform("fogColor", wg.float, 0.25))
+
+    with pytest.raises(wg.errors.TargetError, match="same JavaScript key"):
+        emit_all(wg.compile_graph(clash), ["tsl"])

@@ -100,6 +100,15 @@ def cmd_compile(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_package(args: argparse.Namespace) -> int:
+    from .npm_package import write_package
+
+    graphs = [graph for path in args.files for graph in pick_graphs(path, None)]
+    for path in write_package(graphs, args.out, args.name, args.version):
+        print(f"wrote {path}")
+    return 0
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
@@ -226,6 +235,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--target", default="all", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_compile)
+
+    p = commands.add_parser("package", help="the graphs of FILES as an npm package (TSL modules, types, exports)")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("--out", required=True)
+    p.add_argument("--name", help="npm package name (default: the output folder's name)")
+    p.add_argument("--version", default="0.1.0", help="package version (default: 0.1.0)")
+    p.set_defaults(run=cmd_package)
 
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
     p.add_argument("dir")

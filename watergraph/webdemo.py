@@ -38,7 +38,7 @@ DEMO_TIME = 1.25
 
 def manifest(graph: Graph) -> dict[str, Any]:
     """What the raw-shader panel needs to feed the emitted GLSL ES / WGSL by itself."""
-    from .backends.tsl import factory_name
+    from .backends.tsl import factory_name, uniform_key
 
     program = compile_graph(graph)
     fields, struct_size = uniform_layout(program)
@@ -50,7 +50,8 @@ def manifest(graph: Graph) -> dict[str, Any]:
         "textures": [{"name": t.name, "kind": t.kind} for t in program.textures],
         "builtins": program.builtins,
         "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
-        "uniforms": [{"name": u.name, "type": u.type.name, "default": list(u.default)} for u in program.uniforms],
+        "uniforms": [{"name": u.name, "key": uniform_key(u.name), "type": u.type.name, "default": list(u.default)}
+                     for u in program.uniforms],
         "types": types,
         "vertex": FULLSCREEN_VERTEX_300ES,
         "wgsl": {

@@ -164,8 +164,8 @@ function bindControls( uniforms ) {
 	};
 
 	const u = uniforms;
-	range( 'distortion_strength', () => u.distortion_strength?.value, ( v ) => { u.distortion_strength.value = v; } );
-	range( 'ssr_quality', () => u.ssr_quality?.value, ( v ) => { u.ssr_quality.value = v; } );
+	range( 'distortion_strength', () => u.distortionStrength?.value, ( v ) => { u.distortionStrength.value = v; } );
+	range( 'ssr_quality', () => u.ssrQuality?.value, ( v ) => { u.ssrQuality.value = v; } );
 	for ( const [ i, channel ] of [ 'r', 'g', 'b' ].entries() ) {
 
 		range( `extinction_${ channel }`, () => u.extinction?.value.getComponent( i ),
@@ -174,13 +174,13 @@ function bindControls( uniforms ) {
 	}
 
 	const fog = document.getElementById( 'fog_color' );
-	if ( u.fog_color ) {
+	if ( u.fogColor ) {
 
-		fog.value = '#' + new THREE.Color( u.fog_color.value.x, u.fog_color.value.y, u.fog_color.value.z ).getHexString();
+		fog.value = '#' + new THREE.Color( u.fogColor.value.x, u.fogColor.value.y, u.fogColor.value.z ).getHexString();
 		fog.addEventListener( 'input', () => {
 
 			const c = new THREE.Color( fog.value );
-			u.fog_color.value.set( c.r, c.g, c.b );
+			u.fogColor.value.set( c.r, c.g, c.b );
 			demo.rerender?.();
 
 		} );

@@ -180,7 +180,7 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 	}
 
 	const values = {};
-	for ( const u of manifest.uniforms ) values[ u.name ] = uniformValue( u, window.wgDemoUniforms?.[ u.name ] );
+	for ( const u of manifest.uniforms ) values[ u.name ] = uniformValue( u, window.wgDemoUniforms?.[ u.key ] );
 	for ( const b of manifest.uniformBuiltins ) values[ `wg_${ b }` ] = builtinValue( b, camera, size, frozenTime );
 
 	let result;

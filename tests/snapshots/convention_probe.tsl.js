@@ -2,10 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 
+import { REVISION } from 'three';
 import { Const, Fn, add, div, float, floor, mul, oneMinus, screenUV, textureSize, vec2, vec4 } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left).
 const wgTextureUv = ( uv ) => vec2( uv.x, oneMinus( uv.y ) );
@@ -18,6 +20,9 @@ export function createConventionProbe( {
 	gradient = null,  // color texture node
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
 } = {} ) {
+
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createConventionProbe: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	wgRevisionCheck.done = true;
 
 	if ( gradient === null ) throw new Error( 'createConventionProbe: the texture node `gradient` is required' );
 

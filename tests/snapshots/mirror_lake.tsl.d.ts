@@ -35,17 +35,17 @@ export interface MirrorLakeOptions {
 /** The uniforms of 'mirror_lake': set `.value` to drive them. */
 export interface MirrorLakeUniforms {
 	/** reflection uv offset per unit normal.xz; range 0..2 */
-	distortion_strength: UniformNode<'float', number>;
+	distortionStrength: UniformNode<'float', number>;
 	/** absorption per channel, 1/m */
 	extinction: UniformNode<'vec3', Vector3>;
 	/** in-scattered water colour */
-	fog_color: UniformNode<'vec3', Vector3>;
+	fogColor: UniformNode<'vec3', Vector3>;
 	/** index of refraction of the water; range 1..2 */
 	ior: UniformNode<'float', number>;
 	/** refraction uv offset per normal.xz; range 0..0.2 */
-	refraction_offset: UniformNode<'float', number>;
+	refractionOffset: UniformNode<'float', number>;
 	/** scale of the analytic wave train; range 0..4 */
-	wave_amplitude: UniformNode<'float', number>;
+	waveAmplitude: UniformNode<'float', number>;
 }
 
 export interface MirrorLakeResult {

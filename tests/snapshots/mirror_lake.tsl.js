@@ -2,11 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Planar-mirror water over the standard scene.
 
-import { WebGPUCoordinateSystem } from 'three';
+import { REVISION, WebGPUCoordinateSystem } from 'three';
 import { Const, Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
@@ -46,22 +47,25 @@ export function createMirrorLake( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	wgRevisionCheck.done = true;
+
 	if ( reflection === null ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );
 
 	const uniforms = {
-		distortion_strength: uniform( float( 0.35 ) ),  // reflection uv offset per unit normal.xz; range 0..2
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ),  // absorption per channel, 1/m
-		fog_color: uniform( vec3( 0.02, 0.09, 0.11 ) ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ),  // index of refraction of the water; range 1..2
-		refraction_offset: uniform( float( 0.03 ) ),  // refraction uv offset per normal.xz; range 0..0.2
-		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
+		distortionStrength: uniform( float( 0.35 ) ).setName( 'distortion_strength' ),  // reflection uv offset per unit normal.xz; range 0..2
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
-	const distortion_strength = uniforms.distortion_strength;
+	const distortion_strength = uniforms.distortionStrength;
 	const extinction = uniforms.extinction;
-	const fog_color = uniforms.fog_color;
+	const fog_color = uniforms.fogColor;
 	const ior = uniforms.ior;
-	const refraction_offset = uniforms.refraction_offset;
-	const wave_amplitude = uniforms.wave_amplitude;
+	const refraction_offset = uniforms.refractionOffset;
+	const wave_amplitude = uniforms.waveAmplitude;
 
 	// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
 	const view_to_world_point = Fn( ( [ view_point ] ) => {

@@ -39,21 +39,21 @@ export interface SsrPondUniforms {
 	/** absorption per channel, 1/m */
 	extinction: UniformNode<'vec3', Vector3>;
 	/** in-scattered water colour */
-	fog_color: UniformNode<'vec3', Vector3>;
+	fogColor: UniformNode<'vec3', Vector3>;
 	/** index of refraction of the water; range 1..2 */
 	ior: UniformNode<'float', number>;
 	/** refraction uv offset per normal.xz; range 0..0.2 */
-	refraction_offset: UniformNode<'float', number>;
+	refractionOffset: UniformNode<'float', number>;
 	/** fallback where SSR misses */
-	sky_color: UniformNode<'vec3', Vector3>;
+	skyColor: UniformNode<'vec3', Vector3>;
 	/** longest reflected ray, m; range 1..100 */
-	ssr_max_distance: UniformNode<'float', number>;
+	ssrMaxDistance: UniformNode<'float', number>;
 	/** SSR stride control inside the 64-step cap; range 0.1..1 */
-	ssr_quality: UniformNode<'float', number>;
+	ssrQuality: UniformNode<'float', number>;
 	/** hit tolerance, pixels; range 0.5..16 */
-	ssr_thickness: UniformNode<'float', number>;
+	ssrThickness: UniformNode<'float', number>;
 	/** scale of the analytic wave train; range 0..4 */
-	wave_amplitude: UniformNode<'float', number>;
+	waveAmplitude: UniformNode<'float', number>;
 }
 
 export interface SsrPondResult {

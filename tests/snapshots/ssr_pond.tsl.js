@@ -2,11 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
-import { WebGPUCoordinateSystem } from 'three';
+import { REVISION, WebGPUCoordinateSystem } from 'three';
 import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
@@ -47,26 +48,29 @@ export function createSsrPond( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createSsrPond: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	wgRevisionCheck.done = true;
+
 	const uniforms = {
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ),  // absorption per channel, 1/m
-		fog_color: uniform( vec3( 0.02, 0.09, 0.11 ) ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ),  // index of refraction of the water; range 1..2
-		refraction_offset: uniform( float( 0.03 ) ),  // refraction uv offset per normal.xz; range 0..0.2
-		sky_color: uniform( vec3( 0.52, 0.68, 0.86 ) ),  // fallback where SSR misses
-		ssr_max_distance: uniform( float( 30.0 ) ),  // longest reflected ray, m; range 1..100
-		ssr_quality: uniform( float( 1.0 ) ),  // SSR stride control inside the 64-step cap; range 0.1..1
-		ssr_thickness: uniform( float( 3.0 ) ),  // hit tolerance, pixels; range 0.5..16
-		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		skyColor: uniform( vec3( 0.52, 0.68, 0.86 ) ).setName( 'sky_color' ),  // fallback where SSR misses
+		ssrMaxDistance: uniform( float( 30.0 ) ).setName( 'ssr_max_distance' ),  // longest reflected ray, m; range 1..100
+		ssrQuality: uniform( float( 1.0 ) ).setName( 'ssr_quality' ),  // SSR stride control inside the 64-step cap; range 0.1..1
+		ssrThickness: uniform( float( 3.0 ) ).setName( 'ssr_thickness' ),  // hit tolerance, pixels; range 0.5..16
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
 	const extinction = uniforms.extinction;
-	const fog_color = uniforms.fog_color;
+	const fog_color = uniforms.fogColor;
 	const ior = uniforms.ior;
-	const refraction_offset = uniforms.refraction_offset;
-	const sky_color = uniforms.sky_color;
-	const ssr_max_distance = uniforms.ssr_max_distance;
-	const ssr_quality = uniforms.ssr_quality;
-	const ssr_thickness = uniforms.ssr_thickness;
-	const wave_amplitude = uniforms.wave_amplitude;
+	const refraction_offset = uniforms.refractionOffset;
+	const sky_color = uniforms.skyColor;
+	const ssr_max_distance = uniforms.ssrMaxDistance;
+	const ssr_quality = uniforms.ssrQuality;
+	const ssr_thickness = uniforms.ssrThickness;
+	const wave_amplitude = uniforms.waveAmplitude;
 
 	// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
 	const view_to_world_point = Fn( ( [ view_point ] ) => {

@@ -31,7 +31,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl_es
-from ..backends.tsl import BUILTIN_DEFAULTS, camel_case, emit_tsl, factory_name
+from ..backends.tsl import BUILTIN_DEFAULTS, camel_case, emit_tsl, factory_name, uniform_key
 from ..backends.validate import FULLSCREEN_VERTEX_300ES
 from ..backends.wgsl import bindings, emit_wgsl
 from ..dsl import BUILTINS
@@ -283,7 +283,7 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
                 flat = value.T.reshape(-1) if u.type.kind == "matrix" else np.asarray(value).reshape(-1)
                 if flat.size == 1 and u.type.components > 1:
                     flat = np.repeat(flat, u.type.components)
-                uniforms[u.name] = [float(v) for v in flat]
+                uniforms[uniform_key(u.name)] = [float(v) for v in flat]
             return {"backend": which, "module": current.publish(emit_tsl(program), ".tsl.js"),
                     "factory": factory_name(program.name), "width": size[0], "height": size[1],
                     "textures": textures, "parameters": parameters, "uniforms": uniforms}

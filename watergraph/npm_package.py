@@ -1,0 +1,90 @@
+"""``watergraph package``: graphs as an npm package an app adds with ``npm install ./DIR``.
+
+The package holds each graph's ``.tsl.js`` and ``.tsl.d.ts``, an ``index.js`` / ``index.d.ts``
+re-exporting every factory, and a ``package.json`` with ``"type": "module"``, an ``exports`` map
+(``.`` and one subpath per graph), ``types``, ``sideEffects: false`` (an unused factory leaves no
+bytes in a bundle) and a ``peerDependencies`` entry on the exact three release the modules were
+tested with: the app provides three, so there is one copy of it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+
+from .errors import InputError
+from .files import write_text_atomically
+from .ir import Graph
+from .passes import compile_graph
+
+NPM_NAME = re.compile(r"^(@[a-z0-9][a-z0-9._~-]*/)?[a-z0-9][a-z0-9._~-]*$")
+
+
+def default_name(out_dir: str) -> str:
+    """The output folder's name as an npm package name (lower case; anything else becomes '-')."""
+    name = re.sub(r"[^a-z0-9._~-]+", "-", os.path.basename(os.path.abspath(out_dir)).lower()).strip("-._~")
+    return name or "watergraph-shaders"
+
+
+def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str]:
+    """Every file of the package by its path inside it (nothing is written)."""
+    from . import __version__
+    from .backends.registry import file_stem
+    from .backends.tsl import THREE_VERSION, emit_tsl, factory_name
+    from .backends.tsl_types import emit_tsl_types, type_prefix
+
+    if not NPM_NAME.match(name) or len(name) > 214:
+        raise InputError("not a valid npm package name", expected="lower-case letters, digits, '-', '.', '_', "
+                         "optionally @scope/", found=name)
+    if not graphs:
+        raise InputError("no graph to package", expected="files defining @wg.graph", found="none")
+    files: dict[str, str] = {}
+    exports: dict[str, dict[str, str]] = {".": {"types": "./index.d.ts", "default": "./index.js"}}
+    index_js, index_dts = [], []
+    seen: dict[str, str] = {}
+    for graph in graphs:
+        stem, factory = file_stem(graph.name), factory_name(graph.name)
+        for key in (stem, factory):
+            if key in seen:
+                raise InputError(f"two graphs would share the name '{key}'", expected="distinct graph names",
+                                 found=f"{seen[key]} and {graph.name}", location=graph.loc)
+            seen[key] = graph.name
+        program = compile_graph(graph)
+        files[f"{stem}.tsl.js"] = emit_tsl(program)
+        files[f"{stem}.tsl.d.ts"] = emit_tsl_types(program)
+        exports[f"./{stem}"] = {"types": f"./{stem}.tsl.d.ts", "default": f"./{stem}.tsl.js"}
+        prefix = type_prefix(graph.name)
+        index_js.append(f"export {{ {factory} }} from './{stem}.tsl.js';")
+        index_dts.append(f"export {{ {factory}, type {prefix}Options, type {prefix}Uniforms, type {prefix}Result }} "
+                         f"from './{stem}.tsl.js';")
+    first = file_stem(graphs[0].name)
+    header = f"// watergraph {__version__}: the package's entry; every graph's factory. Generated code."
+    files["index.js"] = "\n".join([header, *index_js, f"export {{ THREE_VERSION }} from './{first}.tsl.js';"]) + "\n"
+    files["index.d.ts"] = "\n".join([header, *index_dts, f"export {{ THREE_VERSION }} from './{first}.tsl.js';"]) + "\n"
+    manifest = {
+        "name": name,
+        "version": version,
+        "description": f"Shaders compiled by watergraph {__version__} to three.js TSL: "
+                       + ", ".join(g.name for g in graphs),
+        "type": "module",
+        "sideEffects": False,
+        "main": "./index.js",
+        "types": "./index.d.ts",
+        "exports": exports,
+        "files": sorted(files),
+        "peerDependencies": {"three": THREE_VERSION},
+    }
+    files["package.json"] = json.dumps(manifest, indent=2) + "\n"
+    return files
+
+
+def write_package(graphs: list[Graph], out_dir: str, name: str | None = None, version: str = "0.1.0") -> list[str]:
+    """Write the package into ``out_dir`` (every text made before the first write); returns the paths."""
+    files = package_files(graphs, name or default_name(out_dir), version)
+    paths = []
+    for relative, text in files.items():
+        path = os.path.join(out_dir, relative)
+        write_text_atomically(path, text)
+        paths.append(path)
+    return paths
