@@ -40,7 +40,7 @@ system:
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,render]'
+	$(PY) -m pip install -q -e '.[test,render,watch]'
 	@touch $@
 
 $(NODE_STAMP): package.json package-lock.json

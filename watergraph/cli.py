@@ -109,6 +109,12 @@ def cmd_package(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_watch(args: argparse.Namespace) -> int:
+    from .watch import watch
+
+    return watch(args.file, args.target, args.out, args.graph)
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
@@ -235,6 +241,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--target", default="all", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_compile)
+
+    p = commands.add_parser("watch", help="compile FILE again on every save (errors are printed, the watch goes on)")
+    p.add_argument("file")
+    p.add_argument("--graph")
+    p.add_argument("--target", default="tsl", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_watch)
 
     p = commands.add_parser("package", help="the graphs of FILES as an npm package (TSL modules, types, exports)")
     p.add_argument("files", nargs="+", metavar="FILE")
