@@ -8,7 +8,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.watergraph-installed
 NODE_STAMP := node_modules/.watergraph-installed
 
-.PHONY: demo test setup system lint clean
+.PHONY: demo test docs setup system lint clean
 
 test: setup
 	$(VENV)/bin/ruff check .
@@ -40,12 +40,15 @@ system:
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,render,watch]'
+	$(PY) -m pip install -q -e '.[test,render,watch,docs]'
 	@touch $@
 
 $(NODE_STAMP): package.json package-lock.json
 	npm ci --no-audit --no-fund
 	@touch $@
+
+docs: setup
+	$(PY) docs/build.py --out build/docs
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -29,21 +29,61 @@ PURE_WATER_ABSORPTION = (0.340, 0.0565, 0.00922)
 
 @wg.function
 def backdrop_position(uv: wg.vec2) -> wg.vec3:
-    """View-space position of the opaque scene seen at ``uv``."""
+    """View-space position of the opaque scene seen at ``uv``.
+
+    Args:
+        uv: screen position, origin bottom-left (uv, [0, 1]).
+
+    Returns:
+        the scene point behind the water in view space (m).
+
+    Textures:
+        scene_depth: window depth of the scene without water (depth, [0, 1]).
+
+    Builtins:
+        inverse_projection: clip space to view space.
+    """
     depth = wg.texture("scene_depth", "depth", doc="window depth of the scene without water, in [0, 1]")
     return wg.view_from_depth(uv, depth.sample(uv), wg.inverse_projection())
 
 
 @wg.function
 def transmittance(path_length: wg.float, sigma: wg.vec3) -> wg.vec3:
-    """Beer-Lambert: the fraction of each channel left after ``path_length`` metres."""
+    """Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+
+    Args:
+        path_length: distance the light travels through water (m).
+        sigma: extinction coefficient per channel, e.g. :data:`PURE_WATER_ABSORPTION` (1/m).
+
+    Returns:
+        exp(-sigma path_length) per channel (fraction, [0, 1]).
+    """
     return wg.exp(-sigma * path_length)
 
 
 @wg.function
 def refraction(view_point: wg.vec3, world_normal: wg.vec3, offset_strength: wg.float, sigma: wg.vec3,
                fog_color: wg.vec3) -> wg.vec3:
-    """The scene seen through the water surface at ``view_point``, extinguished and fogged."""
+    """The scene seen through the water surface at ``view_point``, extinguished and fogged.
+
+    Args:
+        view_point: the water surface point in view space (m).
+        world_normal: the wave normal in world space (unit vector).
+        offset_strength: screen uv offset per unit of the normal's xz (uv per unit normal).
+        sigma: extinction coefficient per channel (1/m).
+        fog_color: colour of the light the water scatters in (linear RGB).
+
+    Returns:
+        the refracted scene colour (linear RGB); sky (depth 1) is left unfogged.
+
+    Textures:
+        scene_color: the scene rendered without water (linear RGB).
+        scene_depth: window depth of the scene without water (depth, [0, 1]).
+
+    Builtins:
+        inverse_projection: clip space to view space.
+        projection: view space to clip space.
+    """
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
     scene_depth = wg.texture("scene_depth", "depth", doc="window depth of the scene without water, in [0, 1]")
     screen = project_to_uv(view_point)

@@ -18,7 +18,19 @@ from .projection import project_to_uv
 
 @wg.function
 def reflection_uv(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec2:
-    """Where to read the mirror image for the surface point ``view_point`` (view space, m)."""
+    """Where to read the mirror image for the surface point ``view_point`` (view space, m).
+
+    Args:
+        view_point: the water surface point in view space (m).
+        world_normal: the wave normal in world space (unit vector).
+        strength: distortion, scaled by 0.001 + 1 / distance (uv per unit normal).
+
+    Returns:
+        the mirrored, distorted screen position (uv, origin bottom-left).
+
+    Builtins:
+        projection: view space to clip space.
+    """
     screen = project_to_uv(view_point)
     mirrored = wg.vec2(1.0 - screen.x, screen.y)
     distortion = world_normal.xz * (strength * (0.001 + 1.0 / wg.length(view_point)))
@@ -27,6 +39,21 @@ def reflection_uv(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float
 
 @wg.function
 def planar_reflection(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec3:
-    """The mirror image's colour at the distorted, mirrored screen position."""
+    """The mirror image's colour at the distorted, mirrored screen position.
+
+    Args:
+        view_point: the water surface point in view space (m).
+        world_normal: the wave normal in world space (unit vector).
+        strength: distortion, as in :func:`reflection_uv` (uv per unit normal).
+
+    Returns:
+        the reflected colour (linear RGB).
+
+    Textures:
+        reflection: mirrored-camera render of the world above the water (linear RGB).
+
+    Builtins:
+        projection: view space to clip space.
+    """
     reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
     return reflection.sample(reflection_uv(view_point, world_normal, strength)).rgb

@@ -42,7 +42,18 @@ REFINE_STEPS = 6
 
 @wg.function
 def project_to_pixel(view_point: wg.vec3) -> wg.vec3:
-    """(pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner."""
+    """(pixel x, pixel y, 1/w) of a view-space point; pixels from the bottom-left corner.
+
+    Args:
+        view_point: a point in view space (m).
+
+    Returns:
+        pixel x and y from the bottom-left corner (pixels) and 1/w of its clip position (1/m).
+
+    Builtins:
+        projection: view space to clip space.
+        resolution: the render target's size in pixels.
+    """
     clip = wg.projection() * wg.vec4(view_point, 1.0)
     inverse_w = 1.0 / clip.w
     pixel = (clip.xy * inverse_w * 0.5 + 0.5) * wg.resolution()
@@ -52,7 +63,18 @@ def project_to_pixel(view_point: wg.vec3) -> wg.vec3:
 @wg.function
 def ray_depth_at(fraction: wg.float, start_z_over_w: wg.float, end_z_over_w: wg.float, start_inverse_w: wg.float,
                  end_inverse_w: wg.float) -> wg.float:
-    """View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not."""
+    """View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+
+    Args:
+        fraction: position along the projected segment, 0 at the start, 1 at the end (unitless).
+        start_z_over_w: view z over clip w at the start (unitless).
+        end_z_over_w: view z over clip w at the end (unitless).
+        start_inverse_w: 1 / clip w at the start (1/m).
+        end_inverse_w: 1 / clip w at the end (1/m).
+
+    Returns:
+        the ray's view-space z there (m, negative in front of the camera).
+    """
     z_over_w = wg.mix(start_z_over_w, end_z_over_w, fraction)
     inverse_w = wg.mix(start_inverse_w, end_inverse_w, fraction)
     return z_over_w / inverse_w
@@ -66,6 +88,28 @@ def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, surface_normal:
     ``view_normal`` is the shading (wave) normal that reflects the ray; ``surface_normal`` is the
     geometric normal of the water plane: a reflected ray lives above that plane, so a depth-buffer
     point that is not above it (the bed under a grazing ray) is never a hit.
+
+    Args:
+        view_point: the water surface point in view space (m).
+        view_normal: the shading (wave) normal in view space (unit vector).
+        surface_normal: the water plane's geometric normal in view space (unit vector).
+        max_distance: longest reflected ray; the examples use 30 (m).
+        quality: stride control inside the 64-tap cap, 1 = one tap per pixel where it fits (unitless, (0, 1]).
+        thickness: how far from the ray a depth-buffer point may lie and still be a hit (pixels).
+        edge_fade: width of the fade-out towards the screen edges; the examples use 0.05 (uv).
+
+    Returns:
+        the reflected colour (linear RGB) and its confidence in alpha (fraction, 0 = miss).
+
+    Textures:
+        scene_color: the scene rendered without water (linear RGB).
+        scene_depth: window depth of the scene without water (depth, [0, 1]).
+
+    Builtins:
+        camera_near: near plane distance.
+        inverse_projection: clip space to view space.
+        projection: view space to clip space.
+        resolution: the render target's size in pixels.
     """
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
     resolution = wg.resolution()

@@ -41,7 +41,16 @@ def _wave_terms(xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tupl
 
 @wg.function
 def wave_height(xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
-    """Surface height (m) above the rest plane at world position xz (m) and time (s)."""
+    """Surface height (m) above the rest plane at world position xz (m) and time (s).
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the height above the rest plane (m).
+    """
     height, _ = _wave_terms(xz, time, amplitude_scale)
     return height
 
@@ -51,6 +60,14 @@ def wave_normal(xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.ve
     """World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 
     ``amplitude_scale = 0`` gives the flat normal (0, 1, 0) exactly.
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the surface normal in world space, y up (unit vector).
     """
     _, gradient = _wave_terms(xz, time, amplitude_scale)
     return wg.normalize(wg.vec3(-gradient.x, 1.0, -gradient.y))
@@ -63,6 +80,17 @@ def normal_map_taps(xz: wg.vec2, time: wg.float, strength: wg.float) -> wg.vec3:
     As three.js's WaterMesh does: four scrolled, scaled samples of one tileable map, averaged, then
     swizzled from tangent space (z up) to world space (y up). The map is the ``water_normals``
     texture (RGB = 0.5 + 0.5 n), sampled with wrap REPEAT so the taps tile without a seam.
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        strength: factor on the map's horizontal components, 1 = as the map is (unitless).
+
+    Returns:
+        the surface normal in world space, y up (unit vector).
+
+    Textures:
+        water_normals: tileable tangent-space normal map, RGB = 0.5 + 0.5 n (wrap repeat).
     """
     normals = wg.texture("water_normals", "color", doc="tileable tangent-space normal map, RGB = 0.5 + 0.5 n",
                          wrap="repeat")

@@ -45,12 +45,12 @@ vec3 wg_view_from_depth(vec2 uv, float depth, mat4 inverse_projection) {
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
+// view_to_world_point (defined at watergraph/nodes/projection.py:42): A view-space point in world space.
 vec3 view_to_world_point(vec3 view_point) {
     return (wg_inverse_view * vec4(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at watergraph/nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at watergraph/nodes/waves.py:58): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 vec3 wave_normal(vec2 xz, float time_, float amplitude_scale) {
     vec2 tmp = vec2(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
     vec2 tmp_2 = tmp + vec2(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
@@ -69,12 +69,12 @@ vec3 backdrop_position(vec2 uv) {
     return wg_view_from_depth(uv, scene_depth_texel, wg_inverse_projection);
 }
 
-// transmittance (defined at watergraph/nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+// transmittance (defined at watergraph/nodes/extinction.py:50): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
 vec3 transmittance(float path_length, vec3 sigma) {
     return exp(-sigma * path_length);
 }
 
-// refraction (defined at watergraph/nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+// refraction (defined at watergraph/nodes/extinction.py:64): The scene seen through the water surface at ``view_point``, extinguished and fogged.
 vec3 refraction(vec3 view_point, vec3 world_normal, float offset_strength, vec3 sigma, vec3 fog_color_2) {
     vec2 project_to_uv_out = project_to_uv(view_point);
     vec2 tmp = project_to_uv_out + world_normal.xz * offset_strength;
@@ -92,13 +92,13 @@ vec2 reflection_uv(vec3 view_point, vec3 world_normal, float strength) {
     return vec2(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal.xz * (strength * (0.001 + 1.0 / length(view_point)));
 }
 
-// planar_reflection (defined at watergraph/nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
+// planar_reflection (defined at watergraph/nodes/reflector.py:40): The mirror image's colour at the distorted, mirrored screen position.
 vec3 planar_reflection(vec3 view_point, vec3 world_normal, float strength) {
     vec4 reflection_texel = texture(reflection, reflection_uv(view_point, world_normal, strength));
     return reflection_texel.xyz;
 }
 
-// world_to_view_direction (defined at watergraph/nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+// world_to_view_direction (defined at watergraph/nodes/projection.py:26): A world-space direction in view space (the view matrix without translation).
 vec3 world_to_view_direction(vec3 direction) {
     return normalize((wg_view * vec4(direction, 0.0)).xyz);
 }
@@ -109,7 +109,7 @@ float f0_from_ior(float ior_2) {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at watergraph/nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+// fresnel_schlick (defined at watergraph/nodes/fresnel.py:29): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 float fresnel_schlick(float cos_theta, float f0) {
     return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0);
 }

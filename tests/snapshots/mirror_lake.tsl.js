@@ -67,12 +67,12 @@ export function createMirrorLake( {
 	const refraction_offset = uniforms.refractionOffset;
 	const wave_amplitude = uniforms.waveAmplitude;
 
-	// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
+	// view_to_world_point (defined at watergraph/nodes/projection.py:42): A view-space point in world space.
 	const view_to_world_point = Fn( ( [ view_point ] ) => {
 		return mul( inverseView, vec4( view_point, float( 1.0 ) ) ).xyz;
 	}, { name: 'view_to_world_point', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' } ] } );
 
-	// wave_normal (defined at watergraph/nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+	// wave_normal (defined at watergraph/nodes/waves.py:58): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 	const wave_normal = Fn( ( [ xz, time_, amplitude_scale ] ) => {
 		const tmp = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( amplitude_scale, float( 0.02 ) ), float( 2.026834 ) ), cos( sub( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), mul( float( 6.2831855 ), floor( div( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), xz ) ), mul( float( 4.459063 ), time_ ) ), float( 6.2831855 ) ) ) ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( amplitude_scale, float( 0.012 ) ), float( 3.6959913 ) ), cos( sub( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), xz ) ), mul( float( 6.021435 ), time_ ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( amplitude_scale, float( 0.008 ) ), float( 6.756113 ) ), cos( sub( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), xz ) ), mul( float( 8.141098 ), time_ ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), 'tmp' );
 		const tmp_2 = Const( add( tmp, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( amplitude_scale, float( 0.005 ) ), float( 11.023132 ) ), cos( sub( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), mul( float( 6.2831855 ), floor( div( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), xz ) ), mul( float( 10.3988905 ), time_ ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ) ) ) ), 'tmp_2' );
@@ -91,12 +91,12 @@ export function createMirrorLake( {
 		return wgViewFromDepth( uv, scene_depth_texel, inverseProjection );
 	}, { name: 'backdrop_position', type: 'vec3', inputs: [ { name: 'uv', type: 'vec2' } ] } );
 
-	// transmittance (defined at watergraph/nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+	// transmittance (defined at watergraph/nodes/extinction.py:50): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
 	const transmittance = Fn( ( [ path_length, sigma ] ) => {
 		return exp( mul( negate( sigma ), path_length ) );
 	}, { name: 'transmittance', type: 'vec3', inputs: [ { name: 'path_length', type: 'float' }, { name: 'sigma', type: 'vec3' } ] } );
 
-	// refraction (defined at watergraph/nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+	// refraction (defined at watergraph/nodes/extinction.py:64): The scene seen through the water surface at ``view_point``, extinguished and fogged.
 	const refraction = Fn( ( [ view_point, world_normal, offset_strength, sigma, fog_color_2 ] ) => {
 		const project_to_uv_out = Const( project_to_uv( view_point ), 'project_to_uv_out' );
 		const tmp = Const( add( project_to_uv_out, mul( world_normal.xz, offset_strength ) ), 'tmp' );
@@ -114,13 +114,13 @@ export function createMirrorLake( {
 		return add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal.xz, mul( strength, add( float( 0.001 ), div( float( 1.0 ), length( view_point ) ) ) ) ) );
 	}, { name: 'reflection_uv', type: 'vec2', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'strength', type: 'float' } ] } );
 
-	// planar_reflection (defined at watergraph/nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
+	// planar_reflection (defined at watergraph/nodes/reflector.py:40): The mirror image's colour at the distorted, mirrored screen position.
 	const planar_reflection = Fn( ( [ view_point, world_normal, strength ] ) => {
 		const reflection_texel = Const( reflection.sample( wgTextureUv( reflection_uv( view_point, world_normal, strength ) ) ), 'reflection_texel' );
 		return reflection_texel.xyz;
 	}, { name: 'planar_reflection', type: 'vec3', inputs: [ { name: 'view_point', type: 'vec3' }, { name: 'world_normal', type: 'vec3' }, { name: 'strength', type: 'float' } ] } );
 
-	// world_to_view_direction (defined at watergraph/nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+	// world_to_view_direction (defined at watergraph/nodes/projection.py:26): A world-space direction in view space (the view matrix without translation).
 	const world_to_view_direction = Fn( ( [ direction ] ) => {
 		return normalize( mul( viewMatrix, vec4( direction, float( 0.0 ) ) ).xyz );
 	}, { name: 'world_to_view_direction', type: 'vec3', inputs: [ { name: 'direction', type: 'vec3' } ] } );
@@ -131,7 +131,7 @@ export function createMirrorLake( {
 		return mul( tmp, tmp );
 	}, { name: 'f0_from_ior', type: 'float', inputs: [ { name: 'ior_2', type: 'float' } ] } );
 
-	// fresnel_schlick (defined at watergraph/nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+	// fresnel_schlick (defined at watergraph/nodes/fresnel.py:29): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 	const fresnel_schlick = Fn( ( [ cos_theta, f0 ] ) => {
 		return add( f0, mul( sub( float( 1.0 ), f0 ), pow( sub( float( 1.0 ), saturate( cos_theta ) ), float( 5.0 ) ) ) );
 	}, { name: 'fresnel_schlick', type: 'float', inputs: [ { name: 'cos_theta', type: 'float' }, { name: 'f0', type: 'float' } ] } );

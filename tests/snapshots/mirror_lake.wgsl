@@ -55,12 +55,12 @@ fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
+// view_to_world_point (defined at watergraph/nodes/projection.py:42): A view-space point in world space.
 fn view_to_world_point(view_point: vec3f) -> vec3f {
     return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at watergraph/nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at watergraph/nodes/waves.py:58): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
     let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
     let tmp_2: vec2f = tmp + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
@@ -79,12 +79,12 @@ fn backdrop_position(uv: vec2f) -> vec3f {
     return wg_view_from_depth(uv, scene_depth_texel, u.wg_inverse_projection);
 }
 
-// transmittance (defined at watergraph/nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+// transmittance (defined at watergraph/nodes/extinction.py:50): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
 fn transmittance(path_length: f32, sigma: vec3f) -> vec3f {
     return exp(-sigma * path_length);
 }
 
-// refraction (defined at watergraph/nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+// refraction (defined at watergraph/nodes/extinction.py:64): The scene seen through the water surface at ``view_point``, extinguished and fogged.
 fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigma: vec3f, fog_color_2: vec3f) -> vec3f {
     let project_to_uv_out: vec2f = project_to_uv(view_point);
     let tmp: vec2f = project_to_uv_out + world_normal.xz * offset_strength;
@@ -102,13 +102,13 @@ fn reflection_uv(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec2f
     return vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal.xz * (strength * (0.001 + 1.0 / length(view_point)));
 }
 
-// planar_reflection (defined at watergraph/nodes/reflector.py:28): The mirror image's colour at the distorted, mirrored screen position.
+// planar_reflection (defined at watergraph/nodes/reflector.py:40): The mirror image's colour at the distorted, mirrored screen position.
 fn planar_reflection(view_point: vec3f, world_normal: vec3f, strength: f32) -> vec3f {
     let reflection_texel: vec4f = textureSampleLevel(reflection, reflection_sampler, wg_texture_uv(reflection_uv(view_point, world_normal, strength)), 0.0);
     return reflection_texel.xyz;
 }
 
-// world_to_view_direction (defined at watergraph/nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+// world_to_view_direction (defined at watergraph/nodes/projection.py:26): A world-space direction in view space (the view matrix without translation).
 fn world_to_view_direction(direction: vec3f) -> vec3f {
     return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
 }
@@ -119,7 +119,7 @@ fn f0_from_ior(ior_2: f32) -> f32 {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at watergraph/nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+// fresnel_schlick (defined at watergraph/nodes/fresnel.py:29): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
 }

@@ -48,12 +48,12 @@ vec3 wg_view_from_depth(vec2 uv, float depth, mat4 inverse_projection) {
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
+// view_to_world_point (defined at watergraph/nodes/projection.py:42): A view-space point in world space.
 vec3 view_to_world_point(vec3 view_point) {
     return (wg_inverse_view * vec4(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at watergraph/nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at watergraph/nodes/waves.py:58): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 vec3 wave_normal(vec2 xz, float time_, float amplitude_scale) {
     vec2 tmp = vec2(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
     vec2 tmp_2 = tmp + vec2(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
@@ -72,12 +72,12 @@ vec3 backdrop_position(vec2 uv) {
     return wg_view_from_depth(uv, scene_depth_texel, wg_inverse_projection);
 }
 
-// transmittance (defined at watergraph/nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+// transmittance (defined at watergraph/nodes/extinction.py:50): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
 vec3 transmittance(float path_length, vec3 sigma) {
     return exp(-sigma * path_length);
 }
 
-// refraction (defined at watergraph/nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+// refraction (defined at watergraph/nodes/extinction.py:64): The scene seen through the water surface at ``view_point``, extinguished and fogged.
 vec3 refraction(vec3 view_point, vec3 world_normal, float offset_strength, vec3 sigma, vec3 fog_color_2) {
     vec2 project_to_uv_out = project_to_uv(view_point);
     vec2 tmp = project_to_uv_out + world_normal.xz * offset_strength;
@@ -89,7 +89,7 @@ vec3 refraction(vec3 view_point, vec3 world_normal, float offset_strength, vec3 
     return scene_depth_texel >= 1.0 ? tmp_2 : tmp_2 * transmittance_out + fog_color_2 * (1.0 - transmittance_out);
 }
 
-// world_to_view_direction (defined at watergraph/nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+// world_to_view_direction (defined at watergraph/nodes/projection.py:26): A world-space direction in view space (the view matrix without translation).
 vec3 world_to_view_direction(vec3 direction) {
     return normalize((wg_view * vec4(direction, 0.0)).xyz);
 }
@@ -101,12 +101,12 @@ vec3 project_to_pixel(vec3 view_point) {
     return vec3((tmp.xy * tmp_2 * 0.5 + 0.5) * wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at watergraph/nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// ray_depth_at (defined at watergraph/nodes/ssr.py:63): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 float ray_depth_at(float fraction, float start_z_over_w, float end_z_over_w, float start_inverse_w, float end_inverse_w) {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at watergraph/nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+// screen_reflection (defined at watergraph/nodes/ssr.py:83): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, float max_distance, float quality, float thickness, float edge_fade) {
     vec3 start_pixel = project_to_pixel(view_point);
     vec2 start_pixel_xy = start_pixel.xy;
@@ -123,7 +123,7 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
     float tmp_3 = view_point_z * start_pixel_z;
     float end_pixel_z = end_pixel.z;
     float tmp_4 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at watergraph/nodes/ssr.py:115: at most 64 iterations
+    // loop 'coarse_march' at watergraph/nodes/ssr.py:159: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = view_point;
@@ -149,7 +149,7 @@ vec4 screen_reflection(vec3 view_point, vec3 view_normal, vec3 surface_normal, f
             break;
         }
     }
-    // loop 'bisection' at watergraph/nodes/ssr.py:132: at most 6 iterations
+    // loop 'bisection' at watergraph/nodes/ssr.py:176: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
@@ -185,7 +185,7 @@ float f0_from_ior(float ior_2) {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at watergraph/nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+// fresnel_schlick (defined at watergraph/nodes/fresnel.py:29): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 float fresnel_schlick(float cos_theta, float f0) {
     return f0 + (1.0 - f0) * pow(1.0 - clamp(cos_theta, 0.0, 1.0), 5.0);
 }

@@ -57,12 +57,12 @@ fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec
     return view.xyz / view.w;
 }
 
-// view_to_world_point (defined at watergraph/nodes/projection.py:22): A view-space point in world space.
+// view_to_world_point (defined at watergraph/nodes/projection.py:42): A view-space point in world space.
 fn view_to_world_point(view_point: vec3f) -> vec3f {
     return (u.wg_inverse_view * vec4f(view_point, 1.0)).xyz;
 }
 
-// wave_normal (defined at watergraph/nodes/waves.py:49): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
+// wave_normal (defined at watergraph/nodes/waves.py:58): World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 fn wave_normal(xz: vec2f, time_: f32, amplitude_scale: f32) -> vec3f {
     let tmp: vec2f = vec2f(0.9393727, 0.3428978) * (amplitude_scale * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), xz) - 4.459063 * time_, 6.2831855))) + vec2f(0.62161, -0.7833269) * (amplitude_scale * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), xz) - 6.021435 * time_ + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (amplitude_scale * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), xz) - 8.141098 * time_ + 2.6, 6.2831855)));
     let tmp_2: vec2f = tmp + vec2f(-0.8568888, -0.5155014) * (amplitude_scale * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), xz) - 10.3988905 * time_ + 4.1, 6.2831855)));
@@ -81,12 +81,12 @@ fn backdrop_position(uv: vec2f) -> vec3f {
     return wg_view_from_depth(uv, scene_depth_texel, u.wg_inverse_projection);
 }
 
-// transmittance (defined at watergraph/nodes/extinction.py:37): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
+// transmittance (defined at watergraph/nodes/extinction.py:50): Beer-Lambert: the fraction of each channel left after ``path_length`` metres.
 fn transmittance(path_length: f32, sigma: vec3f) -> vec3f {
     return exp(-sigma * path_length);
 }
 
-// refraction (defined at watergraph/nodes/extinction.py:43): The scene seen through the water surface at ``view_point``, extinguished and fogged.
+// refraction (defined at watergraph/nodes/extinction.py:64): The scene seen through the water surface at ``view_point``, extinguished and fogged.
 fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigma: vec3f, fog_color_2: vec3f) -> vec3f {
     let project_to_uv_out: vec2f = project_to_uv(view_point);
     let tmp: vec2f = project_to_uv_out + world_normal.xz * offset_strength;
@@ -98,7 +98,7 @@ fn refraction(view_point: vec3f, world_normal: vec3f, offset_strength: f32, sigm
     return select(tmp_2 * transmittance_out + fog_color_2 * (1.0 - transmittance_out), tmp_2, scene_depth_texel >= 1.0);
 }
 
-// world_to_view_direction (defined at watergraph/nodes/projection.py:16): A world-space direction in view space (the view matrix without translation).
+// world_to_view_direction (defined at watergraph/nodes/projection.py:26): A world-space direction in view space (the view matrix without translation).
 fn world_to_view_direction(direction: vec3f) -> vec3f {
     return normalize((u.wg_view * vec4f(direction, 0.0)).xyz);
 }
@@ -110,12 +110,12 @@ fn project_to_pixel(view_point: vec3f) -> vec3f {
     return vec3f((tmp.xy * tmp_2 * 0.5 + 0.5) * u.wg_resolution, tmp_2);
 }
 
-// ray_depth_at (defined at watergraph/nodes/ssr.py:52): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
+// ray_depth_at (defined at watergraph/nodes/ssr.py:63): View z of the ray at ``fraction`` of its screen-space length: z/w and 1/w are linear, z is not.
 fn ray_depth_at(fraction: f32, start_z_over_w: f32, end_z_over_w: f32, start_inverse_w: f32, end_inverse_w: f32) -> f32 {
     return mix(start_z_over_w, end_z_over_w, fraction) / mix(start_inverse_w, end_inverse_w, fraction);
 }
 
-// screen_reflection (defined at watergraph/nodes/ssr.py:61): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
+// screen_reflection (defined at watergraph/nodes/ssr.py:83): Reflected colour (rgb) and confidence (a, in [0, 1]) for the surface point ``view_point``.
 fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3f, max_distance: f32, quality: f32, thickness: f32, edge_fade: f32) -> vec4f {
     let start_pixel: vec3f = project_to_pixel(view_point);
     let start_pixel_xy: vec2f = start_pixel.xy;
@@ -132,7 +132,7 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
     let tmp_3: f32 = view_point_z * start_pixel_z;
     let end_pixel_z: f32 = end_pixel.z;
     let tmp_4: f32 = tmp.z * end_pixel_z;
-    // loop 'coarse_march' at watergraph/nodes/ssr.py:115: at most 64 iterations
+    // loop 'coarse_march' at watergraph/nodes/ssr.py:159: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = view_point;
@@ -158,7 +158,7 @@ fn screen_reflection(view_point: vec3f, view_normal: vec3f, surface_normal: vec3
             break;
         }
     }
-    // loop 'bisection' at watergraph/nodes/ssr.py:132: at most 6 iterations
+    // loop 'bisection' at watergraph/nodes/ssr.py:176: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
@@ -194,7 +194,7 @@ fn f0_from_ior(ior_2: f32) -> f32 {
     return tmp * tmp;
 }
 
-// fresnel_schlick (defined at watergraph/nodes/fresnel.py:22): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
+// fresnel_schlick (defined at watergraph/nodes/fresnel.py:29): Schlick: F0 + (1 - F0)(1 - cos theta)^5; exact at 0 and 90 degrees, and for water at most
 fn fresnel_schlick(cos_theta: f32, f0: f32) -> f32 {
     return f0 + (1.0 - f0) * pow(1.0 - saturate(cos_theta), 5.0);
 }
