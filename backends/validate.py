@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from watergraph.errors import BackendUnavailable
-from watergraph.tools import find_command, find_three
+from watergraph.tools import find_command, find_three, private_runtime_dir
 
 NODE_TOOLS = Path(__file__).parent / "node_tools"
 FULLSCREEN_VERTEX_330 = """#version 330 core
@@ -74,6 +74,7 @@ def moderngl_link(path: str) -> ValidationResult:
 @functools.cache
 def wgpu_device() -> Any:
     """One wgpu device per process (Vulkan: lavapipe here, any GPU elsewhere)."""
+    private_runtime_dir()  # no libwayland complaint from wgpu's EGL probe on a headless machine
     try:
         import wgpu
 

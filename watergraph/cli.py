@@ -119,23 +119,33 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
     results = validate_directory(args.dir, report_missing=True)
-    failed = missing = 0
+    failed = sum(1 for r in results if r.available and not r.ok)
+    missing = sum(1 for r in results if not r.available)
+    if args.json:
+        import json
+
+        print(json.dumps({"ok": not failed and not missing, "passed": len(results) - failed - missing,
+                          "failed": failed, "unavailable": missing,
+                          "results": [{"path": r.path, "validator": r.validator,
+                                       "status": "ok" if r.ok else ("unavailable" if not r.available else "failed"),
+                                       "message": r.message} for r in results]}, indent=2))
+        return 1 if failed or missing else 0
     explained: set[str] = set()
     for result in results:
+        if result.ok and args.quiet:
+            continue
         status = "ok  " if result.ok else ("n/a " if not result.available else "FAIL")
         print(f"{status} {result.validator:<12} {result.path}")
         if not result.available:
-            missing += 1
             if result.validator in explained:
                 continue
             explained.add(result.validator)
-        elif not result.ok:
-            failed += 1
         if not result.ok:
             for line in result.message.strip().splitlines()[:20]:
                 print(f"       {line}")
-    print(f"{len(results) - failed - missing} passed, {failed} failed" + (f", {missing} unavailable" if missing
-                                                                             else ""))
+    if not args.quiet:
+        print(f"{len(results) - failed - missing} passed, {failed} failed" + (f", {missing} unavailable" if missing
+                                                                                 else ""))
     return 1 if failed or missing else 0
 
 
@@ -217,6 +227,13 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return run_demo(args.out)
 
 
+def add_output_flags(parser: argparse.ArgumentParser) -> None:
+    """--quiet / --json for the commands whose output tools read; the exit status is the same."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--quiet", "-q", action="store_true", help="print only failures (no progress, no summary)")
+    group.add_argument("--json", action="store_true", help="print one JSON document on stdout, nothing else")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="watergraph", description=__doc__.splitlines()[0] if __doc__ else None)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -258,6 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
     p.add_argument("dir")
+    add_output_flags(p)
     p.set_defaults(run=cmd_validate)
 
     p = commands.add_parser("doctor", help="which outside tools (three.js, Chromium, glslang, ...) are found, "
@@ -270,6 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--backends", help="comma-separated backend names (default: all)")
     p.add_argument("--size", type=parse_size, default=(256, 256))
     p.add_argument("--out", required=True)
+    add_output_flags(p)
     p.set_defaults(run=cmd_conformance)
 
     p = commands.add_parser("transpile", help="GLSL functions to WGSL, TSL or GLSL ES (a shader calling each)")

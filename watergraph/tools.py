@@ -20,6 +20,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -106,3 +108,24 @@ class Check:
     found: str | None
     problem: str = ""
     fix: str = ""
+
+
+def private_runtime_dir() -> None:
+    """Give a headless session an empty, private ``XDG_RUNTIME_DIR`` when it has none.
+
+    wgpu probes its OpenGL backend through EGL, which asks libwayland for a display; without the
+    variable libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set" on every run. An empty
+    folder of our own answers "no display" quietly. A desktop session (the variable set) is left as
+    it is, and so is a folder of that name we do not own.
+    """
+    if os.environ.get("XDG_RUNTIME_DIR") or not sys.platform.startswith("linux"):
+        return
+    folder = Path(tempfile.gettempdir()) / f"watergraph-runtime-{os.getuid()}"
+    try:
+        folder.mkdir(mode=0o700, exist_ok=True)
+        status = folder.lstat()
+    except OSError:
+        return
+    if folder.is_symlink() or status.st_uid != os.getuid() or status.st_mode & 0o077:
+        return
+    os.environ["XDG_RUNTIME_DIR"] = str(folder)

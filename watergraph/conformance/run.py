@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -95,10 +96,15 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
 
 
 def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
-                    tolerance: dict[str, float] | None = None, show_progress: bool = True, inputs: Any = None,
-                    extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Render, compare and write the whole report; returns the report as a dict."""
+                    tolerance: dict[str, float] | None = None, show_progress: bool | None = None,
+                    inputs: Any = None, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Render, compare and write the whole report; returns the report as a dict.
+
+    The progress bar is shown only on a terminal (``show_progress=None``), so logs and pipes get
+    the results alone."""
     progress = None
+    if show_progress is None:
+        show_progress = sys.stderr.isatty()
     if show_progress:
         from tqdm import tqdm
 
@@ -194,13 +200,20 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
         from ..errors import InputError
 
         raise InputError("unknown backend(s)", expected=", ".join(BACKENDS), found=", ".join(unknown))
+    quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
-        report = run_conformance(graphs, backends, args.size, args.out)
+        report = run_conformance(graphs, backends, args.size, args.out,
+                                 show_progress=False if quiet or as_json else None)
     finally:
         from ..harness.browser import shutdown_browser
 
         shutdown_browser()
+    if as_json:
+        print(json.dumps(report, indent=2, sort_keys=True, default=_json_default))
+        return 0 if report["ok"] else 1
     for line in summary_lines(report):
-        print(line)
-    print(f"report: {os.path.join(args.out, 'index.html')}")
+        if not quiet or not line.startswith("pass "):
+            print(line)
+    if not quiet:
+        print(f"report: {os.path.join(args.out, 'index.html')}")
     return 0 if report["ok"] else 1

@@ -22,6 +22,7 @@ import functools
 import hashlib
 import http.server
 import shutil
+import sys
 import tempfile
 import threading
 from collections.abc import Callable
@@ -191,7 +192,7 @@ def _call_with_restart(function: str, job_for: Callable[[BrowserSession], dict[s
             crashed = "Target crashed" in text or "closed" in text or "timed out" in text
             if crashed and attempt == 1:
                 print(f"watergraph: the browser failed during a {backend} render ({text.splitlines()[0]}); "
-                      "restarting it once")
+                      "restarting it once", file=sys.stderr)  # stdout stays the results (--json)
                 shutdown_browser()
                 continue
             unavailable = any(s in text for s in ("is not available", "no adapter", "started its"))
