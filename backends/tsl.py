@@ -23,20 +23,22 @@ and swizzles are member accesses.
 from __future__ import annotations
 
 import re
+from collections import Counter
 from typing import Any, ClassVar
 
 from watergraph import __version__
 from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
-from watergraph.naming import comment_text
+from watergraph.naming import Namer, comment_text, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import Type
 
-from .clike import ARITHMETIC, arithmetic_operand, format_float
+from .clike import ARITHMETIC, arithmetic_operands, format_float, int_literal_text
 from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
+THREE_REVISION = THREE_VERSION.split(".")[1]
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
@@ -85,15 +87,41 @@ def camel_case(name: str) -> str:
     return head + "".join(part[:1].upper() + part[1:] for part in rest)
 
 
-def uniform_key(name: str) -> str:
-    """The key of a uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``): camelCase,
-    as JavaScript APIs spell keys; the Python side keeps the graph's own name."""
-    return camel_case(name)
+def uniform_keys(names: list[str]) -> dict[str, str]:
+    """The key of each uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``).
+
+    camelCase, as JavaScript APIs spell keys (the Python side keeps the graph's own names); where
+    two uniforms would share a key (``fog_color`` and ``fogColor``), each of them keeps its graph
+    name, which are distinct, and which no camelCase key of another uniform can equal (a name with
+    an underscore is never a camelCase key; one without is its own camelCase form)."""
+    camel = {name: camel_case(name) for name in names}
+    shared = Counter(camel.values())
+    return {name: key if shared[key] == 1 else name for name, key in camel.items()}
 
 
 def factory_name(graph_name: str) -> str:
     words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
-    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)
+    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)[:64]
+
+
+def _temp_names(program: Program) -> set[str]:
+    """Every temporary, parameter and loop variable the naming pass gave out (TSL locals avoid them)."""
+    names: set[str] = set()
+
+    def visit(stmts: list[Stmt]) -> None:
+        for stmt in stmts:
+            if isinstance(stmt, Let):
+                names.add(stmt.temp.name)
+            else:
+                names.update(state.name for state in stmt.states)
+                names.add(stmt.index.name)
+                visit(stmt.body)
+
+    visit(program.body)
+    for function in program.functions:
+        names.update(p.name for p in function.params)
+        visit(function.body)
+    return names
 
 
 class TslEmitter:
@@ -108,6 +136,7 @@ class TslEmitter:
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
         self.function_builtins = per_pixel_builtins_by_function(program)
+        self._locals: dict[tuple[str, str], str] | None = None
 
     @classmethod
     def implemented_ops(cls) -> set[str]:
@@ -119,6 +148,32 @@ class TslEmitter:
 
     def use(self, *names: str) -> None:
         self.imports.update(names)
+
+    def locals(self) -> dict[tuple[str, str], str]:
+        """The factory's JavaScript variables for each texture and uniform input, from a namer.
+
+        The API keys stay the inputs' own names (``uniforms.<name>``, the factory's ``<camelName>``
+        parameter); the variables that hold them come from a namer that knows every generated
+        name (imports, helpers, builtin parameters), every function and every temporary, so a
+        uniform called ``projection`` or a texture called ``inverse_sqrt`` shadows nothing.
+        """
+        if self._locals is None:
+            taken = {f.name for f in self.program.functions} | _temp_names(self.program)
+            taken |= {BUILTIN_DEFAULTS[b][0] for b in BUILTIN_DEFAULTS} | {factory_name(self.program.name)}
+            namer = Namer(taken)
+            keys = {BUILTIN_DEFAULTS[b][0]: f"builtin {b}" for b in self.program.builtins}
+            for t in self.program.textures:  # the factory's parameter keys are API: never renamed, never shared
+                key = camel_case(t.name)
+                if key in keys:
+                    raise TargetError(f"texture '{t.name}' and {keys[key]} would both be the TSL factory "
+                                      f"parameter '{key}'", op="texture", label=t.name,
+                                      expected="texture names whose camelCase forms differ from each other and "
+                                      "from the builtins' parameters", found=key)
+                keys[key] = f"texture '{t.name}'"
+            table = {("texture", t.name): namer.claim(camel_case(t.name)) for t in self.program.textures}
+            table.update({("uniform", u.name): namer.claim(u.name) for u in self.program.uniforms})
+            self._locals = table
+        return self._locals
 
     # --- expressions -------------------------------------------------------------------------------
 
@@ -143,7 +198,7 @@ class TslEmitter:
         if type_.scalar == "bool":
             parts = ["true" if v else "false" for v in values]
         elif type_.scalar == "int":
-            parts = [str(int(v)) for v in values]
+            parts = [int_literal_text(v, "tsl") for v in values]
         else:
             parts = [format_float(v) for v in values]
         if type_.kind == "vector" and len(set(values)) == 1:
@@ -162,14 +217,14 @@ class TslEmitter:
         if op == "const":
             return self.literal(e.type, e.attrs[0], e)
         if op == "uniform":
-            return e.attrs[0]
+            return self.locals()[("uniform", e.attrs[0])]
         if op == "builtin":
             return BUILTIN_DEFAULTS[e.attrs[0]][0]
         if op == "texture":
-            return camel_case(e.attrs[0])
+            return self.locals()[("texture", e.attrs[0])]
         if op in ARITHMETIC:
             left, right = e.args
-            args = [self.expr(arithmetic_operand(left, right)), self.expr(arithmetic_operand(right, left))]
+            args = [self.expr(operand) for operand in arithmetic_operands(left, right)]
         else:
             args = [self.expr(a) for a in e.args]
         if op == "call":
@@ -223,7 +278,7 @@ class TslEmitter:
             if isinstance(stmt, Let):
                 self.use("Const")
                 lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
-                             f"'{stmt.temp.name}' );")
+                             f"{js_string(stmt.temp.name)} );")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
@@ -234,10 +289,10 @@ class TslEmitter:
         lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, '{state.name}' );")
+            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, {js_string(state.name)} );")
         index = stmt.index.name
         lines.append(f"{indent}Loop( {{ start: int( 0 ), end: int( {stmt.count} ), type: 'int', condition: '<', "
-                     f"name: '{index}' }}, ( {{ {index} }} ) => {{")
+                     f"name: {js_string(index)} }}, ( {{ {index} }} ) => {{")
         inner = indent + "\t"
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, inner))
@@ -260,8 +315,10 @@ class TslEmitter:
         result = self.expr(function.result)
         extra = [(BUILTIN_DEFAULTS[b][0], BUILTINS[b]) for b in self.function_builtins.get(function.name, ())]
         params = [(p.name, p.type) for p in function.params] + extra
-        inputs = ", ".join(f"{{ name: '{name}', type: '{TYPE_NAMES[type_.name]}' }}" for name, type_ in params)
-        layout = f"{{ name: '{function.name}', type: '{TYPE_NAMES[function.return_type.name]}', inputs: [ {inputs} ] }}"
+        inputs = ", ".join(f"{{ name: {js_string(name)}, type: {js_string(TYPE_NAMES[type_.name])} }}"
+                           for name, type_ in params)
+        layout = (f"{{ name: {js_string(function.name)}, type: {js_string(TYPE_NAMES[function.return_type.name])}, "
+                  f"inputs: [ {inputs} ] }}")
         origin = f" (defined at {function.loc})" if function.loc else ""
         doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return {
@@ -286,28 +343,29 @@ class TslEmitter:
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
                 self.use(*needed)
-            params.append({"name": camel_case(texture.name), "default": default,
+            params.append({"key": camel_case(texture.name), "name": self.locals()[("texture", texture.name)],
+                           "default": default,
                            "comment": comment_text(f"{texture.kind} texture node" +
                                                    (f": {texture.doc}" if texture.doc else ""))})
         for builtin in program.builtins:
             name, default, needed = BUILTIN_DEFAULTS[builtin]
             self.use(*needed)
-            params.append({"name": name, "default": default, "comment": comment_text(f"builtin {builtin}")})
+            params.append({"key": name, "name": name, "default": default,
+                           "comment": comment_text(f"builtin {builtin}")})
         uniforms = []
-        keys: dict[str, str] = {}
+        keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
-            if uniform_key(u.name) in keys:
-                raise TargetError(f"uniforms '{keys[uniform_key(u.name)]}' and '{u.name}' have the same JavaScript key",
-                                  op="uniform", label=u.name, expected="names that differ in camelCase",
-                                  found=uniform_key(u.name))
-            keys[uniform_key(u.name)] = u.name
             self.use("uniform")
             value = self.literal(u.type, u.default)
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"name": u.name, "key": uniform_key(u.name), "value": value, "comment": doc})
-        required = [camel_case(t.name) for t in program.textures if _texture_role(t.name, t.kind) is None]
-        repeat = [camel_case(t.name) for t in program.textures if t.wrap == "repeat"]
+            uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)],
+                             "three_name": js_string(u.name), "value": value, "comment": doc})
+        factory = factory_name(program.name)
+        required = [{"name": self.locals()[("texture", t.name)],
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+        repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         self.three_imports.add("REVISION")
         if repeat:
             self.three_imports.add("RepeatWrapping")
@@ -321,9 +379,11 @@ class TslEmitter:
             header=header,
             imports=sorted(self.imports),
             three_imports=sorted(self.three_imports),
-            three_version=THREE_VERSION,
-            three_revision=THREE_VERSION.split(".")[1],
-            factory=factory_name(program.name),
+            three_version=js_string(THREE_VERSION),
+            three_revision=js_string(THREE_REVISION),
+            revision_warning=js_string(f"{factory}: generated for three r{THREE_REVISION} ({THREE_VERSION}), "
+                                       "running r"),
+            factory=factory,
             graph_name=comment_text(program.name),
             params=params,
             required=required,

@@ -15,7 +15,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.naming import comment_text
 from watergraph.program import Program
 
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_key
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_keys
 
 # The value a UniformNode of each watergraph type holds in three.js (UniformNode.d.ts: UniformValue).
 UNIFORM_VALUES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vector2", "vec3": "Vector3",
@@ -55,6 +55,7 @@ def emit_tsl_types(program: Program) -> str:
         options += _doc(f"builtin {builtin}; default: {default}", "\t")
         options.append(f"\t{name}?: Node<'{BUILTINS[builtin].name}'>;")
     uniforms: list[str] = []
+    keys = uniform_keys([u.name for u in program.uniforms])
     for u in program.uniforms:
         value = UNIFORM_VALUES[u.type.name]
         if value != "number" and value != "boolean":
@@ -62,7 +63,7 @@ def emit_tsl_types(program: Program) -> str:
         used.add("UniformNode")
         doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
         uniforms += _doc(doc, "\t")
-        uniforms.append(f"\t{uniform_key(u.name)}: UniformNode<'{u.type.name}', {value}>;")
+        uniforms.append(f"\t{keys[u.name]}: UniformNode<'{u.type.name}', {value}>;")
     result_type = program.result.type.name
     header = [comment_text(line) for line in (
         f"watergraph {__version__}: types of graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),

@@ -218,3 +218,33 @@ def test_the_reference_follows_the_backend_depth_convention():
         "    return v * 0.5 / (wg.abs(v) + 1.0) + 0.5\n"
     )
     assert need(lambda: check(source, backends=CPU_BACKENDS, metamorphic=False), "wgpu").failures == []
+
+
+@wg.graph
+def matrix3_uniform() -> wg.Value:
+    """three.js harness: a mat3 uniform value was built as a vector ("is not a constructor")."""
+    turn = wg.uniform("turn", wg.mat3, [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    return wg.vec4(turn @ wg.vec3(wg.screen_uv(), 0.5), 1.0) * 0.5 + 0.5
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2",
+                                     "three-webgpu"])
+def test_a_mat3_uniform_renders_everywhere(backend):
+    assert agrees(matrix3_uniform, backend) == []
+
+
+@wg.graph
+def sum_of_two_splatted_constants() -> wg.Value:
+    """glslang: 'vec2 tmp = -2.0 + -2.0': both splat operands were spelled as scalars (with fold off,
+    as the fuzzer's passes-off check compiles it), so the sum changed type from vec2 to float."""
+    uv = wg.screen_uv()
+    return wg.vec4(wg.vec2(-2.0) + wg.vec2(-2.0) + uv, 0.0, 1.0)
+
+
+def test_at_most_one_splat_operand_is_spelled_as_a_scalar():
+    program = compile_graph(sum_of_two_splatted_constants, disable=frozenset({"fold", "cse"}))
+    texts = emit_all(program)
+    results = need(lambda: validate_sources(texts), "the validators")
+    assert [r for r in results if not r.ok] == []
+    code = "\n".join(line.split("//")[0] for line in texts["glsl"].splitlines())
+    assert "-2.0 + -2.0" not in code and "-2.0 + vec2(-2.0)" in code

@@ -90,10 +90,17 @@ def test_uniform_keys_are_camel_case_and_named_in_three():
     assert "const wave_amplitude = uniforms.waveAmplitude;" in text
 
 
-def test_two_uniforms_with_one_javascript_key_are_an_error():
+def test_two_uniforms_with_one_javascript_key_keep_their_graph_names():
     @wg.graph
     def clash() -> wg.Value:
-        return wg.vec3(wg.uniform("fog_color", wg.float, 0.5) + wg.uniform("fogColor", wg.float, 0.25))
+        return wg.vec3(wg.uniform("fog_color", wg.float, 0.5) + wg.uniform("fogColor", wg.float, 0.25)
+                       + wg.uniform("wave_height", wg.float, 0.125))
 
-    with pytest.raises(wg.errors.TargetError, match="same JavaScript key"):
-        emit_all(wg.compile_graph(clash), ["tsl"])
+    program = wg.compile_graph(clash)
+    text = emit_all(program, ["tsl"])["tsl"]
+    assert "fog_color: uniform( float( 0.5 ) ).setName( 'fog_color' )," in text
+    assert "fogColor: uniform( float( 0.25 ) ).setName( 'fogColor' )," in text
+    assert "waveHeight: uniform( float( 0.125 ) ).setName( 'wave_height' )," in text
+    declarations = emit_tsl_types(program)
+    assert all(f"\t{key}: UniformNode<'float', number>;" in declarations
+               for key in ("fog_color", "fogColor", "waveHeight"))

@@ -38,9 +38,10 @@ DEMO_TIME = 1.25
 
 def manifest(graph: Graph) -> dict[str, Any]:
     """What the raw-shader panel needs to feed the emitted GLSL ES / WGSL by itself."""
-    from .backends.tsl import factory_name, uniform_key
+    from .backends.tsl import factory_name, uniform_keys
 
     program = compile_graph(graph)
+    keys = uniform_keys([u.name for u in program.uniforms])
     fields, struct_size = uniform_layout(program)
     types = {u.name: u.type.name for u in program.uniforms}
     types.update({f"wg_{name}": type_.name for name, type_ in BUILTINS.items()})
@@ -50,7 +51,7 @@ def manifest(graph: Graph) -> dict[str, Any]:
         "textures": [{"name": t.name, "kind": t.kind} for t in program.textures],
         "builtins": program.builtins,
         "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
-        "uniforms": [{"name": u.name, "key": uniform_key(u.name), "type": u.type.name, "default": list(u.default)}
+        "uniforms": [{"name": u.name, "key": keys[u.name], "type": u.type.name, "default": list(u.default)}
                      for u in program.uniforms],
         "types": types,
         "vertex": FULLSCREEN_VERTEX_300ES,

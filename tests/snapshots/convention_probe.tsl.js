@@ -21,7 +21,7 @@ export function createConventionProbe( {
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
 } = {} ) {
 
-	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createConventionProbe: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createConventionProbe: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
 	if ( gradient === null ) throw new Error( 'createConventionProbe: the texture node `gradient` is required' );

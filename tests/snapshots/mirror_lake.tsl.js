@@ -47,7 +47,7 @@ export function createMirrorLake( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
-	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
 	if ( reflection === null ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );

@@ -48,7 +48,7 @@ export function createSsrPond( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
-	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createSsrPond: generated for three r187 (' + THREE_VERSION + '), running r' + REVISION );
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createSsrPond: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
 	const uniforms = {
