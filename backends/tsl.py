@@ -6,7 +6,7 @@ and builtin input is a parameter whose default is the matching three.js node, so
 into a ``NodeMaterial`` as it is, while a harness can pass its own nodes.
 
 JavaScript conventions: option and uniform keys are camelCase (``uniforms.waveAmplitude``); each
-uniform is named in three.js with the graph's name (``.setName('wave_amplitude')``), so three's
+uniform is named in three.js after the graph's name (``.setName('wg_wave_amplitude')``), so three's
 generated shaders and its debugging output show it; the factory warns once when the running
 three.js revision is not the one the module was tested with. Nothing runs at import time, so an
 unused factory is dropped whole by a bundler.
@@ -39,6 +39,10 @@ from .glsl import _environment
 
 THREE_VERSION = "0.187.0"
 THREE_REVISION = THREE_VERSION.split(".")[1]
+THREE_UNIFORM_PREFIX = "wg_"
+"""Each uniform is named ``wg_<graph name>`` in three.js (``.setName``): its shaders show the graph's
+names, and never clash with three's own identifiers (``fragColor``, ``cameraNear``, ``u_cameraIndex``),
+which three does not rename. Graph input names cannot start with ``wg_``."""
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
@@ -360,7 +364,7 @@ class TslEmitter:
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
             uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)],
-                             "three_name": js_string(u.name), "value": value, "comment": doc})
+                             "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
                      "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}

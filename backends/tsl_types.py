@@ -5,7 +5,8 @@ options as ``@types/three`` node types (a texture input is a ``TextureNode``, so
 ``texture(map)`` fit; a builtin is a ``Node`` of its exact type), each uniform as
 ``UniformNode<type, value>`` (``.value`` is a ``number``, ``Vector3``, ``Matrix4``, ...), and the
 exact ``colorNode`` type. Texture inputs without a three.js default are required properties, so a
-missing one is a compile error, not only the factory's run-time error.
+missing one is a compile error, not only the factory's run-time error. The interfaces are
+``Options``, ``Uniforms`` and ``Result`` in every module.
 """
 
 from __future__ import annotations
@@ -27,13 +28,10 @@ def _doc(text: str, indent: str) -> list[str]:
     return [f"{indent}/** {comment_text(text)} */"] if text else []
 
 
-def type_prefix(graph_name: str) -> str:
-    """``createMirrorLake`` -> ``MirrorLake``: the prefix of the declared interfaces."""
-    return factory_name(graph_name)[len("create"):] or "Graph"
-
-
 def emit_tsl_types(program: Program) -> str:
-    prefix = type_prefix(program.name)
+    # The interfaces have fixed names (the module is their namespace: ``import type { Uniforms } from
+    # './water.tsl.js'``): no identifier but the factory's is made from the graph's name.
+    prefix = ""
     factory = factory_name(program.name)
     used = {"Node"}
     options: list[str] = []

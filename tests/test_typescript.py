@@ -29,7 +29,7 @@ TSCONFIG = """{ "compilerOptions": { "strict": true, "noEmit": true, "module": "
 CONSUMER = """
 import { reflector, texture, vec2 } from 'three/tsl';
 import { DataTexture, MeshBasicNodeMaterial, Vector3, type Node } from 'three/webgpu';
-import { createMirrorLake, THREE_VERSION } from './mirror_lake.tsl.js';
+import { createMirrorLake, THREE_VERSION, type Options, type Uniforms } from './mirror_lake.tsl.js';
 import { createSsrPond } from './ssr_pond.tsl.js';
 
 const lake = createMirrorLake( { reflection: reflector() } );
@@ -41,6 +41,8 @@ material.colorNode = color;
 const pond = createSsrPond( { sceneColor: texture( new DataTexture() ), screenUv: vec2( 0.5, 0.5 ) } );
 const fog: Vector3 = pond.uniforms.fogColor.value;
 const version: '0.187.0' = THREE_VERSION;
+const typed: Uniforms = lake.uniforms;
+const options: Options = { reflection: reflector() };
 
 // @ts-expect-error the reflection texture has no three.js default: it is required
 createMirrorLake( {} );
@@ -51,7 +53,7 @@ createSsrPond( { screenUv: lake.colorNode } );
 // @ts-expect-error no such option
 createSsrPond( { sceneColour: reflector() } );
 
-export { fog, version };
+export { fog, options, typed, version };
 """
 
 
@@ -86,7 +88,7 @@ def test_a_strict_typescript_consumer_compiles(tmp_path):
 
 def test_uniform_keys_are_camel_case_and_named_in_three():
     text = emit_all(wg.compile_graph(mirror_lake.mirror_lake), ["tsl"])["tsl"]
-    assert "waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' )," in text
+    assert "waveAmplitude: uniform( float( 1.0 ) ).setName( 'wg_wave_amplitude' )," in text
     assert "const wave_amplitude = uniforms.waveAmplitude;" in text
 
 
@@ -98,9 +100,9 @@ def test_two_uniforms_with_one_javascript_key_keep_their_graph_names():
 
     program = wg.compile_graph(clash)
     text = emit_all(program, ["tsl"])["tsl"]
-    assert "fog_color: uniform( float( 0.5 ) ).setName( 'fog_color' )," in text
-    assert "fogColor: uniform( float( 0.25 ) ).setName( 'fogColor' )," in text
-    assert "waveHeight: uniform( float( 0.125 ) ).setName( 'wave_height' )," in text
+    assert "fog_color: uniform( float( 0.5 ) ).setName( 'wg_fog_color' )," in text
+    assert "fogColor: uniform( float( 0.25 ) ).setName( 'wg_fogColor' )," in text
+    assert "waveHeight: uniform( float( 0.125 ) ).setName( 'wg_wave_height' )," in text
     declarations = emit_tsl_types(program)
     assert all(f"\t{key}: UniformNode<'float', number>;" in declarations
                for key in ("fog_color", "fogColor", "waveHeight"))

@@ -40,7 +40,7 @@ def test_hostile_names_that_compile_pass_every_real_compiler(tmp_path):
     for case in [c for c in CASES if c.cls == "names" and c.expected is None]:
         folder = scratch(tmp_path, case.name)
         result = run_case(case, folder)
-        assert result.outcome == "clear" and len(result.outputs) == 4, (case.name, result.message)
+        assert result.outcome == "clear" and len(result.outputs) == 5, (case.name, result.message)  # 4 targets + .d.ts
         paths += [str(p) for p in (folder / "out").iterdir()]
     results = need(lambda: validate_files(paths), "the shader validators")
     failed = [f"{r.validator} {r.path}: {r.message[:300]}" for r in results if not r.ok]

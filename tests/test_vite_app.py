@@ -66,7 +66,7 @@ def test_the_app_type_checks_and_builds_without_the_unused_factory(app):
     run([str(app / "node_modules" / ".bin" / "tsc"), "--noEmit", "-p", "."], app)
     run([str(app / "node_modules" / ".bin" / "vite"), "build", "--logLevel", "warn"], app)
     bundle = "".join(p.read_text() for p in (app / "dist" / "assets").glob("*.js"))
-    assert re.search(r"[`'\"]tint_color[`'\"]", bundle)  # the used factory, its uniform named in three.js
+    assert re.search(r"[`'\"]wg_tint_color[`'\"]", bundle)  # the used factory, its uniform named in three.js
     assert "createMirrorLake" not in bundle and "the texture node" not in bundle and "distortion_strength" \
         not in bundle  # the unused factory: nothing
 

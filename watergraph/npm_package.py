@@ -32,7 +32,7 @@ def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str
     from . import __version__
     from .backends.registry import file_stem
     from .backends.tsl import THREE_VERSION, emit_tsl, factory_name
-    from .backends.tsl_types import emit_tsl_types, type_prefix
+    from .backends.tsl_types import emit_tsl_types
 
     if not NPM_NAME.match(name) or len(name) > 214:
         raise InputError("not a valid npm package name", expected="lower-case letters, digits, '-', '.', '_', "
@@ -54,10 +54,8 @@ def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str
         files[f"{stem}.tsl.js"] = emit_tsl(program)
         files[f"{stem}.tsl.d.ts"] = emit_tsl_types(program)
         exports[f"./{stem}"] = {"types": f"./{stem}.tsl.d.ts", "default": f"./{stem}.tsl.js"}
-        prefix = type_prefix(graph.name)
         index_js.append(f"export {{ {factory} }} from './{stem}.tsl.js';")
-        index_dts.append(f"export {{ {factory}, type {prefix}Options, type {prefix}Uniforms, type {prefix}Result }} "
-                         f"from './{stem}.tsl.js';")
+        index_dts.append(f"export {{ {factory} }} from './{stem}.tsl.js';")  # types: from the graph's subpath
     first = file_stem(graphs[0].name)
     header = f"// watergraph {__version__}: the package's entry; every graph's factory. Generated code."
     files["index.js"] = "\n".join([header, *index_js, f"export {{ THREE_VERSION }} from './{first}.tsl.js';"]) + "\n"

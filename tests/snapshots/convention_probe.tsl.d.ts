@@ -7,7 +7,7 @@ import type { Node, TextureNode } from 'three/webgpu';
 export declare const THREE_VERSION: '0.187.0';
 
 /** The inputs of createConventionProbe: each defaults to the matching three.js node unless marked required. */
-export interface ConventionProbeOptions {
+export interface Options {
 	/** color texture node. */
 	gradient: TextureNode;
 	/** builtin screen_uv; default: vec2( screenUV.x, oneMinus( screenUV.y ) ) */
@@ -15,14 +15,14 @@ export interface ConventionProbeOptions {
 }
 
 /** The uniforms of 'convention_probe': set `.value` to drive them. */
-export interface ConventionProbeUniforms {
+export interface Uniforms {
 }
 
-export interface ConventionProbeResult {
+export interface Result {
 	/** The graph's colour, for a NodeMaterial's colorNode. */
 	colorNode: Node<'vec4'>;
-	uniforms: ConventionProbeUniforms;
+	uniforms: Uniforms;
 }
 
 /** screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel */
-export declare function createConventionProbe( options: ConventionProbeOptions ): ConventionProbeResult;
+export declare function createConventionProbe( options: Options ): Result;

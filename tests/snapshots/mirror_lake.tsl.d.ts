@@ -7,7 +7,7 @@ import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';
 export declare const THREE_VERSION: '0.187.0';
 
 /** The inputs of createMirrorLake: each defaults to the matching three.js node unless marked required. */
-export interface MirrorLakeOptions {
+export interface Options {
 	/** color texture node: mirrored-camera render of the world above the water. */
 	reflection: TextureNode;
 	/** color texture node: the scene rendered without water. Default: the renderer's viewport texture. */
@@ -33,7 +33,7 @@ export interface MirrorLakeOptions {
 }
 
 /** The uniforms of 'mirror_lake': set `.value` to drive them. */
-export interface MirrorLakeUniforms {
+export interface Uniforms {
 	/** reflection uv offset per unit normal.xz; range 0..2 */
 	distortionStrength: UniformNode<'float', number>;
 	/** absorption per channel, 1/m */
@@ -48,11 +48,11 @@ export interface MirrorLakeUniforms {
 	waveAmplitude: UniformNode<'float', number>;
 }
 
-export interface MirrorLakeResult {
+export interface Result {
 	/** The graph's colour, for a NodeMaterial's colorNode. */
 	colorNode: Node<'vec4'>;
-	uniforms: MirrorLakeUniforms;
+	uniforms: Uniforms;
 }
 
 /** Planar-mirror water over the standard scene. */
-export declare function createMirrorLake( options: MirrorLakeOptions ): MirrorLakeResult;
+export declare function createMirrorLake( options: Options ): Result;

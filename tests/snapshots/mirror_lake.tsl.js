@@ -53,12 +53,12 @@ export function createMirrorLake( {
 	if ( reflection === null ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );
 
 	const uniforms = {
-		distortionStrength: uniform( float( 0.35 ) ).setName( 'distortion_strength' ),  // reflection uv offset per unit normal.xz; range 0..2
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'extinction' ),  // absorption per channel, 1/m
-		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'fog_color' ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ).setName( 'ior' ),  // index of refraction of the water; range 1..2
-		refractionOffset: uniform( float( 0.03 ) ).setName( 'refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
-		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' ),  // scale of the analytic wave train; range 0..4
+		distortionStrength: uniform( float( 0.35 ) ).setName( 'wg_distortion_strength' ),  // reflection uv offset per unit normal.xz; range 0..2
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'wg_extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'wg_fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'wg_ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'wg_refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wg_wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
 	const distortion_strength = uniforms.distortionStrength;
 	const extinction = uniforms.extinction;

@@ -7,7 +7,7 @@ import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';
 export declare const THREE_VERSION: '0.187.0';
 
 /** The inputs of createSsrPond: each defaults to the matching three.js node unless marked required. */
-export interface SsrPondOptions {
+export interface Options {
 	/** color texture node: the scene rendered without water. Default: the renderer's viewport texture. */
 	sceneColor?: TextureNode;
 	/** depth texture node: window depth of the scene without water, in [0, 1]. Default: the renderer's viewport texture. */
@@ -35,7 +35,7 @@ export interface SsrPondOptions {
 }
 
 /** The uniforms of 'ssr_pond': set `.value` to drive them. */
-export interface SsrPondUniforms {
+export interface Uniforms {
 	/** absorption per channel, 1/m */
 	extinction: UniformNode<'vec3', Vector3>;
 	/** in-scattered water colour */
@@ -56,11 +56,11 @@ export interface SsrPondUniforms {
 	waveAmplitude: UniformNode<'float', number>;
 }
 
-export interface SsrPondResult {
+export interface Result {
 	/** The graph's colour, for a NodeMaterial's colorNode. */
 	colorNode: Node<'vec4'>;
-	uniforms: SsrPondUniforms;
+	uniforms: Uniforms;
 }
 
 /** Screen-space-reflection water over the standard scene. */
-export declare function createSsrPond( options?: SsrPondOptions ): SsrPondResult;
+export declare function createSsrPond( options?: Options ): Result;

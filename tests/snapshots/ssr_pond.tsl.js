@@ -52,15 +52,15 @@ export function createSsrPond( {
 	wgRevisionCheck.done = true;
 
 	const uniforms = {
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'extinction' ),  // absorption per channel, 1/m
-		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'fog_color' ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ).setName( 'ior' ),  // index of refraction of the water; range 1..2
-		refractionOffset: uniform( float( 0.03 ) ).setName( 'refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
-		skyColor: uniform( vec3( 0.52, 0.68, 0.86 ) ).setName( 'sky_color' ),  // fallback where SSR misses
-		ssrMaxDistance: uniform( float( 30.0 ) ).setName( 'ssr_max_distance' ),  // longest reflected ray, m; range 1..100
-		ssrQuality: uniform( float( 1.0 ) ).setName( 'ssr_quality' ),  // SSR stride control inside the 64-step cap; range 0.1..1
-		ssrThickness: uniform( float( 3.0 ) ).setName( 'ssr_thickness' ),  // hit tolerance, pixels; range 0.5..16
-		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wave_amplitude' ),  // scale of the analytic wave train; range 0..4
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'wg_extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'wg_fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'wg_ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'wg_refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		skyColor: uniform( vec3( 0.52, 0.68, 0.86 ) ).setName( 'wg_sky_color' ),  // fallback where SSR misses
+		ssrMaxDistance: uniform( float( 30.0 ) ).setName( 'wg_ssr_max_distance' ),  // longest reflected ray, m; range 1..100
+		ssrQuality: uniform( float( 1.0 ) ).setName( 'wg_ssr_quality' ),  // SSR stride control inside the 64-step cap; range 0.1..1
+		ssrThickness: uniform( float( 3.0 ) ).setName( 'wg_ssr_thickness' ),  // hit tolerance, pixels; range 0.5..16
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wg_wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
 	const extinction = uniforms.extinction;
 	const fog_color = uniforms.fogColor;
