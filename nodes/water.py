@@ -43,7 +43,7 @@ def water_surface(reflection: str = "planar") -> wg.Value:
         ior: index of refraction of the water (unitless, 1..2), default 1.333.
         ssr_quality: SSR stride control inside the 64-step cap (unitless, 0.1..1; ssr modes), default 1.
         ssr_max_distance: longest reflected ray (m, 1..100; ssr modes), default 30.
-        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 3.
+        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 1.5.
         sky_color: fallback where SSR misses (linear RGB; "ssr" only), default (0.52, 0.68, 0.86).
 
     Textures:
@@ -87,7 +87,7 @@ def water_surface(reflection: str = "planar") -> wg.Value:
                              range=(0.1, 1.0))
         max_distance = wg.uniform("ssr_max_distance", wg.float, 30.0, doc="longest reflected ray, m",
                                   range=(1.0, 100.0))
-        thickness = wg.uniform("ssr_thickness", wg.float, 3.0, doc="hit tolerance, pixels", range=(0.5, 16.0))
+        thickness = wg.uniform("ssr_thickness", wg.float, 1.5, doc="hit tolerance, pixels", range=(0.5, 16.0))
         plane_normal = wg.normalize(wg.view_normal())
         traced = screen_reflection(surface, view_normal, plane_normal, max_distance, quality, thickness,
                                    0.05).named("ssr")
@@ -121,7 +121,7 @@ def water_or_scene(reflection: str = "planar") -> wg.Value:
         ior: index of refraction of the water (unitless, 1..2), default 1.333.
         ssr_quality: SSR stride control inside the 64-step cap (unitless, 0.1..1; ssr modes), default 1.
         ssr_max_distance: longest reflected ray (m, 1..100; ssr modes), default 30.
-        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 3.
+        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 1.5.
         sky_color: fallback where SSR misses (linear RGB; "ssr" only), default (0.52, 0.68, 0.86).
 
     Textures:

@@ -7,8 +7,9 @@ no leading underscore. Its docstring (Google style, as pdoc renders it) must hav
   ``(unitless)``, ...), and for a Python parameter with a default, that default;
 * ``Returns:`` with the unit of the result in parentheses;
 * ``Uniforms:``, ``Textures:`` and ``Builtins:`` entries for every input the node reads, found by
-  tracing it (each of its ``reflection`` modes where it has them), a uniform's entry giving its unit
-  in parentheses and its default as declared.
+  tracing it (each of its ``reflection`` modes where it has them; a Python helper that needs graph
+  values as arguments reads only those), a uniform's entry giving its unit in parentheses and its
+  default as declared.
 """
 
 from __future__ import annotations
@@ -70,10 +71,12 @@ def sections(doc: str) -> dict[str, dict[str, str]]:
     return found
 
 
-def zero(type_: wg.t.Type) -> wg.Value:
-    if type_.kind == "matrix":
-        return wg.constant(tuple([0.0] * type_.components), type_)
-    return wg.constant(0 if type_.scalar == "int" else (False if type_.scalar == "bool" else 0.0), type_)
+PROBE = "docprobe"
+
+
+def probe_argument(index: int, type_: wg.t.Type) -> wg.Value:
+    """A uniform, not a constant: a constant argument would be folded (and 1/0 refused) at trace time."""
+    return wg.uniform(f"{PROBE}{index}", type_, tuple([0.5] * type_.components) if type_.components > 1 else 0.5)
 
 
 def traced_inputs(node: object) -> tuple[dict[str, tuple[float, ...]], set[str], set[str]]:
@@ -82,14 +85,18 @@ def traced_inputs(node: object) -> tuple[dict[str, tuple[float, ...]], set[str],
 
     calls = []
     if isinstance(node, ShaderFunction):
-        calls.append(lambda: node(*[zero(p.type) for p in node.traced().params]))
+        calls.append(lambda: node(*[probe_argument(i, p.type) for i, p in enumerate(node.traced().params)]))
     elif "reflection" in inspect.signature(node).parameters:
         calls += [lambda mode=mode: node(mode) for mode in REFLECTION_MODES]
-    else:
+    elif all(p.default is not inspect.Parameter.empty for p in inspect.signature(node).parameters.values()):
         calls.append(node)
+    # else: a Python helper of graph values (a texture, say): what it reads is what it is given
     uniforms, textures, builtins = {}, set(), set()
     def probe(call) -> wg.Value:
         value = call()
+        if isinstance(value, tuple):  # a node that declares several values (fog_uniforms)
+            value = sum((v.x if v.type.kind == "vector" else v for v in value[1:]), value[0] if
+                        value[0].type.kind != "vector" else value[0].x)
         if value.type.kind == "vector" and value.type.size == 4:
             return value
         return wg.vec4(value.x if value.type.kind == "vector" else value, 0.0, 0.0, 1.0)
@@ -99,7 +106,7 @@ def traced_inputs(node: object) -> tuple[dict[str, tuple[float, ...]], set[str],
 
     for call in calls:
         program = wg.compile_graph(wg.trace_graph(graph_of(call), name="probe"))
-        uniforms.update({u.name: u.default for u in program.uniforms})
+        uniforms.update({u.name: u.default for u in program.uniforms if not u.name.startswith(PROBE)})
         textures |= {t.name for t in program.textures}
         builtins |= set(program.builtins)
     return uniforms, textures, builtins

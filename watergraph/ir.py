@@ -52,23 +52,69 @@ def located_at(location: SourceLocation) -> Iterator[None]:
         _location_override.pop()
 
 
+# Per code object: None for watergraph's own code (skip the frame), else the display path of its
+# file. Computing a display path (abspath + relpath) costs ~20 us, which at one node per traced
+# operation was most of the tracing time; a code object's file never changes, so it is done once.
+# The cache is dropped when the working directory changes, since display paths are relative to it.
+_code_paths: dict[Any, str | None] = {}
+_locations: dict[tuple[str, int], SourceLocation] = {}
+_cache_cwd: list[str] = [""]
+
+
+def _display_path_of(code: Any) -> str | None:
+    filename = code.co_filename
+    if filename.startswith(_INTERNAL_PREFIXES) or filename.startswith("<frozen"):
+        path = None
+    else:
+        path = display_path(filename)
+    _code_paths[code] = path
+    return path
+
+
 def user_location(skip: int = 1) -> SourceLocation | None:
-    """The first stack frame outside the watergraph package: the user's file and line."""
+    """The first stack frame outside the watergraph package: the user's file and line.
+
+    Called once per traced node, so it only walks frames and looks things up: each code object's
+    display path is computed once (per working directory), and equal locations share one object.
+    """
     if _location_override:
         return _location_override[-1]
+    cwd = os.getcwd()
+    if cwd != _cache_cwd[0]:
+        _code_paths.clear()
+        _locations.clear()
+        _cache_cwd[0] = cwd
     frame = sys._getframe(skip)
+    code_paths = _code_paths
     while frame is not None:
-        filename = frame.f_code.co_filename
-        if not filename.startswith(_INTERNAL_PREFIXES) and not filename.startswith("<frozen"):
-            return SourceLocation(display_path(filename), frame.f_lineno)
+        code = frame.f_code
+        path = code_paths[code] if code in code_paths else _display_path_of(code)
+        if path is not None:
+            key = (path, frame.f_lineno)
+            location = _locations.get(key)
+            if location is None:
+                location = _locations[key] = SourceLocation(path, frame.f_lineno)
+            return location
         frame = frame.f_back
     return None
+
+
+@dataclass(frozen=True, slots=True)
+class InlinedLocation(SourceLocation):
+    """The source line of a node that the inlining pass copied out of a function's body.
+
+    It prints (and reads in errors) as the plain ``file:line`` of that body line; emitters use
+    ``function`` and ``function_loc`` to write a provenance comment where inlined code starts.
+    """
+
+    function: str = ""
+    function_loc: SourceLocation | None = None
 
 
 class Node:
     """One operation in the graph. ``attrs`` holds the op's compile-time parameters (hashable)."""
 
-    __slots__ = ("args", "attrs", "label", "loc", "op", "type")
+    __slots__ = ("_visit", "args", "attrs", "label", "loc", "op", "type")
 
     def __init__(
         self,
@@ -85,6 +131,7 @@ class Node:
         self.type = type
         self.label = label
         self.loc = loc
+        self._visit = 0
 
     def __repr__(self) -> str:
         label = f" '{self.label}'" if self.label else ""
@@ -168,6 +215,9 @@ def operands(node: Node) -> tuple[Node, ...]:
     return node.args
 
 
+_walks = [0]
+
+
 def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None = None) -> list[Node]:
     """Iterative post-order DFS (no recursion limit), operands in argument order.
 
@@ -175,28 +225,33 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
     a cycle found here is a compiler bug unless ``on_cycle`` handles it.
     """
     order: list[Node] = []
-    state: dict[int, int] = {}  # 1 = on stack, 2 = done
+    # Marks live on the nodes (this walk's number: on the stack; its negation: done) rather than in
+    # a dict keyed by id: the node is read anyway, and on 100k-node graphs the dict's scattered
+    # lookups were the walk's main cost (it grew ~28x from 10k to 100k nodes, not 10x).
+    _walks[0] += 1
+    walk = _walks[0]
+    done = -walk
     for root in roots:
-        if state.get(id(root)) == 2:
+        if root._visit == done:
             continue
         stack: list[tuple[Node, Iterator[Node]]] = [(root, iter(operands(root)))]
-        state[id(root)] = 1
+        root._visit = walk
         while stack:
             node, children = stack[-1]
             for child in children:
-                mark = state.get(id(child))
-                if mark is None:
-                    state[id(child)] = 1
+                mark = child._visit
+                if mark != walk and mark != done:
+                    child._visit = walk
                     stack.append((child, iter(operands(child))))
                     break
-                if mark == 1:
+                if mark == walk:
                     cycle = [entry[0] for entry in stack[next(i for i, e in enumerate(stack) if e[0] is child) :]]
                     if on_cycle is not None:
                         on_cycle(cycle)
                     raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
             else:
                 stack.pop()
-                state[id(node)] = 2
+                node._visit = done
                 order.append(node)
     return order
 
