@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from watergraph.errors import BackendUnavailable
-from watergraph.tools import find_command, find_three, private_runtime_dir
+from watergraph.tools import find_command, node_root, private_runtime_dir
 
 NODE_TOOLS = Path(__file__).parent / "node_tools"
 FULLSCREEN_VERTEX_330 = """#version 330 core
@@ -109,7 +109,7 @@ def node_tsl(paths: list[str]) -> list[ValidationResult]:
     The modules are loaded as ES modules whatever the nearest ``package.json`` says (``npm init -y``
     writes ``"type": "commonjs"``), and ``three`` resolves to the one :func:`find_three` found."""
     node = find_command("node")
-    root = find_three().parent.parent
+    root = node_root()
     env = dict(os.environ, WATERGRAPH_NODE_ROOT=root.as_uri() + "/")
     run = subprocess.run([node, str(NODE_TOOLS / "check_tsl.mjs"), *[os.path.abspath(p) for p in paths]],
                          capture_output=True, text=True, timeout=120, env=env)

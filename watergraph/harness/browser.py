@@ -21,6 +21,7 @@ import contextlib
 import functools
 import hashlib
 import http.server
+import os
 import shutil
 import sys
 import tempfile
@@ -41,6 +42,8 @@ from ..program import Program
 from ..tools import find_chromium, find_three
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 
+CHROMIUM = os.environ.get("WATERGRAPH_CHROMIUM", "/usr/bin/chromium")
+"""For scripts that launch Chromium themselves (bench/); the harness uses tools.find_chromium()."""
 CHROMIUM_FLAGS = [
     "--headless=new", "--no-sandbox", "--enable-unsafe-webgpu", "--enable-unsafe-swiftshader",
     "--use-angle=swiftshader", "--disable-background-networking", "--disable-component-update", "--disable-sync",
