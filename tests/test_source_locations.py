@@ -53,13 +53,14 @@ def test_errors_name_the_label_file_and_line():
     assert "vec2 'uv_here'" in str(caught.value)
 
 
-def test_a_new_working_directory_gives_paths_relative_to_it(monkeypatch):
-    """Display paths are cached per code object; the cache must follow the working directory."""
+def test_a_new_working_directory_keeps_project_relative_paths(monkeypatch):
+    """Display paths are cached per code object; they are relative to the project root (issue 14's
+    reproducible provenance), so a new working directory changes nothing."""
     before, line = _labelled_uv()
     monkeypatch.chdir(os.path.dirname(os.path.abspath(__file__)))
     after, line_after = _labelled_uv()
     assert before.node.loc == SourceLocation(THIS_FILE, line)
-    assert after.node.loc == SourceLocation(os.path.basename(__file__), line_after)
+    assert after.node.loc == SourceLocation(THIS_FILE, line_after)
     monkeypatch.undo()
     again, _ = _labelled_uv()
     assert again.node.loc.file == THIS_FILE

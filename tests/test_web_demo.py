@@ -128,7 +128,7 @@ def test_the_lake_frame_runs_in_three_render_pipeline(chromium, site, backend, p
     state, image = view(chromium, site, "ssr", backend, post=post)
     _, plain = view(chromium, site, "ssr", backend)
     assert state["errors"] == [] and state["console"] == [], state
-    assert state["ready"] and "fog_density" in state["postUniforms"]
+    assert state["ready"] and "fogDensity" in state["postUniforms"]  # camelCase keys in JS
     assert image[FAR_BANK].mean() > plain[FAR_BANK].mean() + 20
     sky = (slice(5, 40), slice(5, 635))
     assert np.abs(image[sky] - plain[sky]).mean() < 1.0
