@@ -33,6 +33,7 @@ BUILTIN_DEFAULTS: dict[str, Any] = {
     "inverse_projection": np.eye(4),
     "view": np.eye(4),
     "inverse_view": np.eye(4),
+    "model_matrix": np.eye(4),
     "camera_position": (0.0, 0.0, 0.0),
     "view_position": (0.0, 0.0, -1.0),
     "view_normal": (0.0, 0.0, 1.0),
@@ -71,6 +72,7 @@ class _Frame:
         self.height = height
         self.depth_range = depth_range
         self.values: dict[int, np.ndarray] = {}
+        self.varyings: list[np.ndarray] = []  # a material's fragment stage: the interpolated varyings
         known = {u.name for u in program.uniforms} | {t.name for t in program.textures} | set(BUILTINS)
         unknown = sorted(set(inputs) - known)
         if unknown:
@@ -134,6 +136,8 @@ class _Frame:
             return self.disturbed(op, self.uniforms[e.attrs[0]], [])
         if op == "builtin":
             return self.disturbed(op, self.builtins[e.attrs[0]], [])
+        if op == "varying":
+            return self.varyings[e.attrs[0]]
         if op == "texture":
             raise AssertionError("textures are only read through sample/load")
         if op == "call":
@@ -249,6 +253,11 @@ def evaluate_program(
     depth_range: str = CONVENTIONS["depth_range"], perturb: Perturb | None = None,
 ) -> np.ndarray:
     """Render ``program`` at ``size = (width, height)``; returns ``(H, W, 4)`` float32, top row first."""
+    if program.vertex is not None:
+        raise InputError(f"'{program.name}' is a material: its image needs a mesh", expected="a full-screen "
+                         "@wg.graph", found="a @wg.material",
+                         hint="render it with watergraph.harness.mesh, or evaluate its vertex stage with "
+                              "watergraph.backends.numpy_stages.evaluate_vertex_stage")
     width, height = size
     frame = _Frame(program, dict(inputs or {}), int(width), int(height), depth_range, perturb)
     with np.errstate(all="ignore"):

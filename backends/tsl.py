@@ -81,6 +81,10 @@ BUILTIN_DEFAULTS = {
     "view": ("viewMatrix", "cameraViewMatrix", ["cameraViewMatrix"]),
     "inverse_view": ("inverseView", "cameraWorldMatrix", ["cameraWorldMatrix"]),
     "camera_position": ("cameraPosition", "threeCameraPosition", ["cameraPosition as threeCameraPosition"]),
+    "vertex_position": ("vertexPosition", "positionGeometry", ["positionGeometry"]),
+    "vertex_normal": ("vertexNormal", "normalGeometry", ["normalGeometry"]),
+    "vertex_uv": ("vertexUv", "threeUv()", ["uv as threeUv"]),
+    "model_matrix": ("modelMatrix", "modelWorldMatrix", ["modelWorldMatrix"]),
 }
 TEXTURE_ROLE_DEFAULTS = {
     "scene_color": ("viewportSharedTexture()", ["viewportSharedTexture"]),
@@ -127,6 +131,9 @@ def _temp_names(program: Program) -> set[str]:
     for function in program.functions:
         names.update(p.name for p in function.params)
         visit(function.body)
+    if program.vertex is not None:  # a material's vertex stage and varyings are factory locals too
+        visit(program.vertex.body)
+        names.update(v.name for v in program.vertex.varyings)
     return names
 
 
@@ -149,7 +156,7 @@ class TslEmitter:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
             "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "mod", "sample",
-            "sample_level", "load", "texture_size", "view_from_depth",
+            "sample_level", "load", "texture_size", "view_from_depth", "varying",
         }
 
     def use(self, *names: str) -> None:
@@ -228,6 +235,9 @@ class TslEmitter:
             return BUILTIN_DEFAULTS[e.attrs[0]][0]
         if op == "texture":
             return self.locals()[("texture", e.attrs[0])]
+        if op == "varying":  # a material's: the const holding three's varying( ... ) node
+            assert self.program.vertex is not None
+            return self.program.vertex.varyings[e.attrs[0]].name
         if op in ARITHMETIC:
             left, right = e.args
             args = [self.expr(operand) for operand in arithmetic_operands(left, right)]

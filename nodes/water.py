@@ -25,11 +25,14 @@ from .waves import wave_normal
 REFLECTION_MODES = ("planar", "ssr", "ssr+planar")
 
 
-def water_surface(reflection: str = "planar") -> wg.Value:
+def water_surface(reflection: str = "planar", world_normal: wg.Value | None = None) -> wg.Value:
     """The colour (rgb) of the water at this fragment, with its uniforms declared on first use.
+
+    ``world_normal`` replaces the analytic sine waves' normal (a displaced mesh passes its own).
 
     Args:
         reflection: "planar", "ssr" or "ssr+planar"; default 'planar' (mode, see the module docstring).
+        world_normal: the surface normal in world space, default None: the analytic waves' (unit vector).
 
     Returns:
         the water's colour (linear RGB).
@@ -76,7 +79,8 @@ def water_surface(reflection: str = "planar") -> wg.Value:
 
     surface = wg.view_position()
     world_point = view_to_world_point(surface).named("world_point")
-    world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
+    if world_normal is None:
+        world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
     view_normal = world_to_view_direction(world_normal).named("normal")
 
     refracted = refraction(surface, world_normal, refraction_offset, sigma, fog).named("refracted")

@@ -1,7 +1,8 @@
 """Reference docs: ``make docs`` (pdoc) builds without a warning, and every public node documents itself.
 
-A public node is a module-level function or ``@wg.function`` of ``watergraph.nodes.*`` whose name has
-no leading underscore. Its docstring (Google style, as pdoc renders it) must have:
+A public node is a module-level ``@wg.function``, or a function returning graph values (``wg.*``),
+of ``watergraph.nodes.*`` whose name has no leading underscore (plain-number helpers are not nodes).
+Its docstring (Google style, as pdoc renders it) must have:
 
 * ``Args:`` with one entry per parameter, each stating its unit in parentheses (``(m)``, ``(s)``,
   ``(unitless)``, ...), and for a Python parameter with a default, that default;
@@ -41,7 +42,8 @@ def public_nodes() -> list[tuple[str, object]]:
             if name.startswith("_"):
                 continue
             if (isinstance(value, ShaderFunction) and value.fn.__module__ == module.__name__) or (
-                    inspect.isfunction(value) and value.__module__ == module.__name__):
+                    inspect.isfunction(value) and value.__module__ == module.__name__
+                    and "wg." in str(inspect.signature(value).return_annotation)):
                 nodes.append((f"{info.name}.{name}", value))
     return nodes
 

@@ -117,6 +117,20 @@ def test_raw_shader_panel_matches_three_by_eye(chromium, site, backend):
     assert magenta_pixels(right) > 500
 
 
+def test_the_boat_floats_with_the_pose_of_the_emitted_js_module(chromium, site):
+    """?water=boat: the boat's pose comes from generated/boat.js; it equals watergraph.sample's."""
+    import watergraph as wg
+    from watergraph.nodes.buoyancy import hull_water_plane
+
+    state, _ = view(chromium, site, "boat", "webgpu")
+    boat = state["boat"]
+    assert boat["time"] == webdemo.DEMO_TIME
+    expected = wg.sample(hull_water_plane, center_xz=np.array(boat["center"], np.float32), yaw=boat["yaw"],
+                         time=boat["time"], amplitude_scale=boat["amplitude"])
+    assert np.abs(np.array(boat["pose"]) - expected).max() < 1e-4
+    assert abs(boat["pose"][1]) + abs(boat["pose"][2]) > 0.01  # it pitches and rolls, not only bobs
+
+
 FAR_BANK = (slice(110, 150), slice(300, 620))  # the grassy far bank, right of the tree, above the water
 
 

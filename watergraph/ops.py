@@ -344,6 +344,7 @@ for _name, _doc in (
     ("param", "a parameter of a @function"),
     ("loop_index", "the iteration counter of a loop (int, from 0)"),
     ("loop_state", "a loop-carried value inside the loop body"),
+    ("varying", "a per-vertex value read per fragment, interpolated (made by the stage pass)"),
 ):
     _op(_name, "leaf", 0, _sig_leaf, None, _doc, foldable=False)
 _op("call", "structure", None, _sig_leaf, None, "a call of a @function", foldable=False)
@@ -431,6 +432,7 @@ _op(
 
 OPS: dict[str, OpSpec] = {spec.name: spec for spec in _TABLE}
 LEAF_OPS = frozenset(name for name, spec in OPS.items() if spec.family == "leaf")
+MATERIAL_ONLY_OPS = frozenset({"varying"})  # made by the stage pass from a material, never in a full-screen graph
 ATTR_NUMPY_OPS = {"splat", "swizzle"}  # NumPy functions that take the node's attrs after the operands
 TYPE_NUMPY_OPS = {"matmul"}  # NumPy functions that take the operand types
 VIEW_FROM_DEPTH = _view_from_depth

@@ -1,5 +1,5 @@
 // The watergraph browser demo: a small scene whose water plane's material is the emitted TSL module.
-// URL parameters (a link reproduces a view): water=mirror|ssr|none, backend=webgpu|webgl2,
+// URL parameters (a link reproduces a view): water=mirror|ssr|boat|none, backend=webgpu|webgl2,
 // time=<seconds> freezes the waves (for tests and screenshots), raw=0 hides the raw-shader panel,
 // post=msaa|fxaa runs the lake frame's post-processing in a RenderPipeline: a 4x MSAA scene pass then
 // fog (MSAA before fog), or a single-sampled scene pass, fog, then FXAA (FXAA after fog).
@@ -7,6 +7,7 @@
 import * as THREE from 'three/webgpu';
 import { pass, reflector, uniform } from 'three/tsl';
 import { renderRawPanel } from './raw_panel.js';
+import { addBoat } from './boat.js';
 
 const started = performance.now();
 const params = new URLSearchParams( location.search );
@@ -87,7 +88,15 @@ async function main() {
 
 	let uniforms = {};
 	let water = null;
-	if ( waterKind !== 'none' ) {
+	let boat = null;
+	if ( waterKind === 'boat' ) {
+
+		boat = await addBoat( { scene, frozenTime, demo } );  // displaced Gerstner water, a floating boat
+		water = boat.water;
+		uniforms = boat.uniforms;
+		window.wgDemoUniforms = uniforms;
+
+	} else if ( waterKind !== 'none' ) {
 
 		const module = await import( modules[ waterKind ] );
 		const factory = Object.values( module ).find( ( v ) => typeof v === 'function' );
@@ -128,11 +137,21 @@ async function main() {
 	await new Promise( ( resolve ) => requestAnimationFrame( resolve ) );  // the frame reached the screen
 	demo.firstFrameMs = performance.now() - started;
 	status.textContent = `first frame after ${ demo.firstFrameMs.toFixed( 0 ) } ms on three.js r${ THREE.REVISION } (${ demo.backend })`;
-	if ( frozenTime === null ) renderer.setAnimationLoop( draw );
+	if ( frozenTime === null ) {
+
+		renderer.setAnimationLoop( () => {
+
+			boat?.update( ( performance.now() - started ) / 1000 );  // the boat's pose from the emitted js module
+			draw();
+
+		} );
+
+	}
+
 	demo.rerender = draw;
 	window.wgDemoView = { renderer, scene, camera, water };
 
-	if ( params.get( 'raw' ) !== '0' && water !== null && post === 'none' ) {
+	if ( params.get( 'raw' ) !== '0' && water !== null && post === 'none' && waterKind !== 'boat' ) {
 
 		try {
 
@@ -148,7 +167,7 @@ async function main() {
 
 	} else {
 
-		document.getElementById( 'raw-caption' ).textContent = 'raw panel off';
+		document.getElementById( 'raw-caption' ).textContent = waterKind === 'boat' ? 'raw panel: full-screen waters only' : 'raw panel off';
 
 	}
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import gc
 
-from ..ir import Graph
+from ..ir import Graph, Material
 from ..program import Program
 from .cse import cse
 from .dce import dce
@@ -16,6 +16,7 @@ from .fold import fold
 from .inline import inline
 from .name import name_program
 from .schedule import schedule
+from .stages import check_fragment_graph
 from .typecheck import typecheck
 
 __all__ = ["compile_graph", "cse", "dce", "fold", "inline", "name_program", "optimize", "schedule", "typecheck"]
@@ -53,8 +54,8 @@ def optimize(graph: Graph, disable: frozenset[str] = frozenset()) -> tuple[Graph
     return graph, report
 
 
-def compile_graph(graph: Graph, disable: frozenset[str] = frozenset()) -> Program:
-    """A graph all the way to a named, scheduled Program that any backend can print.
+def compile_graph(graph: Graph | Material, disable: frozenset[str] = frozenset()) -> Program:
+    """A graph (or a material, with its vertex stage) all the way to a named, scheduled Program.
 
     The passes allocate many small objects and create no reference cycles, so the cyclic garbage
     collector is paused while they run: on 100k-node graphs its repeated full scans made the cost
@@ -63,7 +64,12 @@ def compile_graph(graph: Graph, disable: frozenset[str] = frozenset()) -> Progra
     was_enabled = gc.isenabled()
     gc.disable()
     try:
-        optimized, report = optimize(graph, disable)
+        if isinstance(graph, Material):
+            from .material import compile_material_stages
+
+            # no inlining yet: the stage roots travel as one call's arguments (see .material)
+            return compile_material_stages(graph, lambda g: optimize(g, disable | {"inline"}))
+        optimized, report = optimize(check_fragment_graph(graph).graph, disable)
         program = schedule(optimized)
         report["named"] = name_program(program)
     finally:
