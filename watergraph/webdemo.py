@@ -94,7 +94,7 @@ def build_material_example(path: Path, generated: Path) -> None:
     import runpy
 
     from .backends.js import write_js_module
-    from .cli import pick_graphs
+    from .loader import pick_graphs
 
     for material in pick_graphs(str(path), None):
         compile_to_files(material, "all", str(generated))
