@@ -5,6 +5,12 @@ exports ``create<GraphName>({ ...inputs } = {})`` returning ``{ colorNode, unifo
 and builtin input is a parameter whose default is the matching three.js node, so the module drops
 into a ``NodeMaterial`` as it is, while a harness can pass its own nodes.
 
+JavaScript conventions: option and uniform keys are camelCase (``uniforms.waveAmplitude``); each
+uniform is named in three.js after the graph's name (``.setName('wg_wave_amplitude')``), so three's
+generated shaders and its debugging output show it; the factory warns once when the running
+three.js revision is not the one the module was tested with. Nothing runs at import time, so an
+unused factory is dropped whole by a bundler.
+
 Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends to WebGPU's: its
 ``screenUV`` and texture coordinates have their origin at the top-left, so a screen-oriented uv is
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
@@ -17,6 +23,7 @@ and swizzles are member accesses.
 from __future__ import annotations
 
 import re
+from collections import Counter
 from typing import Any, ClassVar
 
 from watergraph import __version__
@@ -33,6 +40,11 @@ from .glsl import _environment
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 
 THREE_VERSION = "0.187.0"
+THREE_REVISION = THREE_VERSION.split(".")[1]
+THREE_UNIFORM_PREFIX = "wg_"
+"""Each uniform is named ``wg_<graph name>`` in three.js (``.setName``): its shaders show the graph's
+names, and never clash with three's own identifiers (``fragColor``, ``cameraNear``, ``u_cameraIndex``),
+which three does not rename. Graph input names cannot start with ``wg_``."""
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
@@ -86,6 +98,18 @@ TEXTURE_ROLE_DEFAULTS = {
 def camel_case(name: str) -> str:
     head, *rest = name.split("_")
     return head + "".join(part[:1].upper() + part[1:] for part in rest)
+
+
+def uniform_keys(names: list[str]) -> dict[str, str]:
+    """The key of each uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``).
+
+    camelCase, as JavaScript APIs spell keys (the Python side keeps the graph's own names); where
+    two uniforms would share a key (``fog_color`` and ``fogColor``), each of them keeps its graph
+    name, which are distinct, and which no camelCase key of another uniform can equal (a name with
+    an underscore is never a camelCase key; one without is its own camelCase form)."""
+    camel = {name: camel_case(name) for name in names}
+    shared = Counter(camel.values())
+    return {name: key if shared[key] == 1 else name for name, key in camel.items()}
 
 
 def factory_name(graph_name: str) -> str:
@@ -363,18 +387,20 @@ class TslEmitter:
             params.append({"key": name, "name": name, "default": default,
                            "comment": comment_text(f"builtin {builtin}")})
         uniforms = []
+        keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
             self.use("uniform")
             value = self.literal(u.type, u.default)
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"key": u.name, "name": self.locals()[("uniform", u.name)], "value": value,
-                             "comment": doc})
+            uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)],
+                             "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
                      "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
                     for t in program.textures if _texture_role(t.name, t.kind) is None]
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
+        self.three_imports.add("REVISION")
         if repeat:
             self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
@@ -388,6 +414,9 @@ class TslEmitter:
             imports=sorted(self.imports),
             three_imports=sorted(self.three_imports),
             three_version=js_string(THREE_VERSION),
+            three_revision=js_string(THREE_REVISION),
+            revision_warning=js_string(f"{factory}: generated for three r{THREE_REVISION} ({THREE_VERSION}), "
+                                       "running r"),
             factory=factory,
             graph_name=comment_text(program.name),
             params=params,
@@ -457,7 +486,8 @@ const wgTexelAt = ( map, texel ) => {
 
 VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+// Pure: a bundler drops it with the factory when the factory is unused.
+const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );

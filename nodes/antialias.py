@@ -44,13 +44,28 @@ EDGE_SHARPNESS = 8.0
 
 @wg.function
 def luma(rgb: wg.vec3) -> wg.float:
-    """Rec. 601 luma, the weights FXAA's reference shader uses when luma is not in alpha."""
+    """Rec. 601 luma, the weights FXAA's reference shader uses when luma is not in alpha.
+
+    Args:
+        rgb: a colour (linear RGB).
+
+    Returns:
+        its luma (unitless, [0, 1] for colours in [0, 1]).
+    """
     return wg.dot(rgb, wg.vec3(*LUMA_WEIGHTS))
 
 
 def bilinear(frame: wg.TextureValue, uv: wg.Value) -> wg.Value:
     """The bilinear value of ``frame`` at ``uv`` from its four texels (clamped to the edge), in float:
-    the same on every backend, where a sampler's filtering precision is not (see the module)."""
+    the same on every backend, where a sampler's filtering precision is not (see the module).
+
+    Args:
+        frame: a colour texture the size of the render target (texture).
+        uv: screen position, origin bottom-left (uv, [0, 1]).
+
+    Returns:
+        the filtered texel value (the texture's channels, rgba).
+    """
     position = uv * wg.resolution() - 0.5
     base = wg.floor(position)
     weight = position - base
@@ -63,7 +78,15 @@ def bilinear(frame: wg.TextureValue, uv: wg.Value) -> wg.Value:
 def fxaa_console(frame: wg.TextureValue, uv: wg.Value) -> wg.Value:
     """The anti-aliased colour (rgba) of ``frame`` at ``uv`` (FXAA 3.11 console, see the module).
 
-    ``uv`` must be this fragment's own screen position (the corners come from its 3x3 texels)."""
+    ``uv`` must be this fragment's own screen position (the corners come from its 3x3 texels).
+
+    Args:
+        frame: the frame to anti-alias, the size of the render target (texture).
+        uv: this fragment's screen position, origin bottom-left (uv, [0, 1]).
+
+    Returns:
+        the anti-aliased colour (linear RGBA).
+    """
     texel = 1.0 / wg.resolution()
     here = wg.ivec2(wg.floor(uv * wg.resolution()))
     block = {(dx, dy): frame.load(here + wg.ivec2(dx, dy)) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx or dy}
@@ -98,7 +121,18 @@ def fxaa_console(frame: wg.TextureValue, uv: wg.Value) -> wg.Value:
 
 
 def fxaa() -> wg.Value:
-    """The anti-aliasing pass: FXAA 3.11 console over the previous pass's colour."""
+    """The anti-aliasing pass: FXAA 3.11 console over the previous pass's colour.
+
+    Returns:
+        the anti-aliased frame (linear RGBA).
+
+    Textures:
+        frame_color: the previous pass's colour (linear RGBA).
+
+    Builtins:
+        resolution: the render target's size in pixels.
+        screen_uv: this fragment's screen position.
+    """
     frame = wg.texture(FRAME_COLOR, "color", doc="the previous pass's colour")
     return fxaa_console(frame, wg.screen_uv())
 

@@ -33,7 +33,17 @@ def plane_fit_weights(points: tuple[tuple[float, float], ...] = HULL_POINTS) -> 
 @wg.function
 def hull_water_plane(center_xz: wg.vec2, yaw: wg.float, time: wg.float, amplitude_scale: wg.float) -> wg.vec3:
     """The water plane under the hull at world ``center_xz`` heading ``yaw`` (rad, about +y):
-    (heave m, pitch rad, roll rad), least squares through the heights at :data:`HULL_POINTS`."""
+    (heave m, pitch rad, roll rad), least squares through the heights at :data:`HULL_POINTS`.
+
+    Args:
+        center_xz: the hull's centre on the rest plane, world space (m).
+        yaw: heading about +y (rad).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude (unitless).
+
+    Returns:
+        heave (m), pitch (rad) and roll (rad) of the fitted water plane.
+    """
     weights = plane_fit_weights()
     forward = wg.vec2(wg.cos(yaw), wg.sin(yaw))
     starboard = wg.vec2(-wg.sin(yaw), wg.cos(yaw))
@@ -46,7 +56,16 @@ def hull_water_plane(center_xz: wg.vec2, yaw: wg.float, time: wg.float, amplitud
 
 @wg.function
 def hull_point_world(center_xz: wg.vec2, yaw: wg.float, body_xz: wg.vec2) -> wg.vec2:
-    """World (x, z) of the body-space hull point ``body_xz``."""
+    """World (x, z) of the body-space hull point ``body_xz``.
+
+    Args:
+        center_xz: the hull's centre on the rest plane, world space (m).
+        yaw: heading about +y (rad).
+        body_xz: the point in the hull's body frame (m).
+
+    Returns:
+        the point's world (x, z) (m).
+    """
     forward = wg.vec2(wg.cos(yaw), wg.sin(yaw))
     starboard = wg.vec2(-wg.sin(yaw), wg.cos(yaw))
     return center_xz + forward * body_xz.x + starboard * body_xz.y
@@ -56,7 +75,18 @@ def hull_point_world(center_xz: wg.vec2, yaw: wg.float, body_xz: wg.vec2) -> wg.
 def damped_pose_velocity(pose: wg.vec3, velocity: wg.vec3, target: wg.vec3, stiffness: wg.float,
                          dt: wg.float) -> wg.vec3:
     """One semi-implicit Euler step of a critically damped spring towards ``target``: the new velocity.
-    (The caller then moves ``pose += velocity * dt``.) ``stiffness`` is the natural frequency, 1/s."""
+    (The caller then moves ``pose += velocity * dt``.) ``stiffness`` is the natural frequency, 1/s.
+
+    Args:
+        pose: the current heave, pitch and roll (m, rad).
+        velocity: its rate of change (m/s, rad/s).
+        target: the pose the spring pulls towards (m, rad).
+        stiffness: the spring's natural frequency (1/s).
+        dt: the time step (s).
+
+    Returns:
+        the new velocity (m/s, rad/s).
+    """
     acceleration = (target - pose) * (stiffness * stiffness) - velocity * (2.0 * stiffness)
     return velocity + acceleration * dt
 

@@ -29,7 +29,19 @@ SCENE_DEPTH = "scene_depth"
 @wg.function
 def fog_optical_depth(distance: wg.float, eye_height: wg.float, point_height: wg.float, density: wg.float,
                       falloff: wg.float, base_height: wg.float) -> wg.float:
-    """Optical depth of exponential height fog along a straight segment (closed form, see the module)."""
+    """Optical depth of exponential height fog along a straight segment (closed form, see the module).
+
+    Args:
+        distance: length of the segment from the eye to the point (m).
+        eye_height: world height of the eye (m).
+        point_height: world height of the point (m).
+        density: extinction at the base height (1/m).
+        falloff: the density falls by e every 1 / falloff metres of height (1/m).
+        base_height: the height at which the density is ``density`` (m).
+
+    Returns:
+        the optical depth along the segment (unitless; transmittance is exp(-depth)).
+    """
     k = falloff * (point_height - eye_height)
     series = 1.0 - k * 0.5 + k * k / 6.0
     quotient = wg.select(wg.abs(k) < 1e-3, series, (1.0 - wg.exp(-k)) / wg.select(k == 0.0, 1.0, k))
@@ -39,7 +51,25 @@ def fog_optical_depth(distance: wg.float, eye_height: wg.float, point_height: wg
 @wg.function
 def fogged(color: wg.vec3, depth: wg.float, uv: wg.vec2, density: wg.float, falloff: wg.float,
            base_height: wg.float, fog_color: wg.vec3) -> wg.vec3:
-    """``color`` seen through the fog at window depth ``depth`` and screen ``uv``; the sky is kept."""
+    """``color`` seen through the fog at window depth ``depth`` and screen ``uv``; the sky is kept.
+
+    Args:
+        color: the unfogged colour (linear RGB).
+        depth: window depth there, 1 = sky (depth, [0, 1]).
+        uv: screen position, origin bottom-left (uv, [0, 1]).
+        density: extinction at the base height (1/m).
+        falloff: the density falls by e every 1 / falloff metres of height (1/m).
+        base_height: the height at which the density is ``density`` (m).
+        fog_color: the light the fog scatters in (linear RGB).
+
+    Returns:
+        the fogged colour (linear RGB).
+
+    Builtins:
+        camera_position: the eye in world space.
+        inverse_projection: clip space to view space.
+        inverse_view: view space to world space.
+    """
     view_point = wg.view_from_depth(uv, depth, wg.inverse_projection())
     world_point = (wg.inverse_view() * wg.vec4(view_point, 1.0)).xyz
     eye = wg.camera_position()
@@ -50,7 +80,17 @@ def fogged(color: wg.vec3, depth: wg.float, uv: wg.vec2, density: wg.float, fall
 
 
 def fog_uniforms() -> tuple[wg.Value, wg.Value, wg.Value, wg.Value]:
-    """The fog's uniforms (density, height falloff, base height, colour), declared on first use."""
+    """The fog's uniforms (density, height falloff, base height, colour), declared on first use.
+
+    Returns:
+        density (1/m), falloff (1/m), base height (m) and colour (linear RGB), as graph values.
+
+    Uniforms:
+        fog_density: extinction at the base height (1/m, 0..1), default 0.02.
+        fog_height_falloff: density falls by e every 1/falloff m (1/m, 0..4), default 0.25.
+        fog_base_height: height of the given density (m, -10..10), default 0.
+        fog_color: in-scattered light (linear RGB), default (0.78, 0.84, 0.9).
+    """
     density = wg.uniform("fog_density", wg.float, 0.02, doc="extinction at the base height, 1/m",
                          range=(0.0, 1.0))
     falloff = wg.uniform("fog_height_falloff", wg.float, 0.25, doc="density falls by e every 1/falloff m",
@@ -62,7 +102,27 @@ def fog_uniforms() -> tuple[wg.Value, wg.Value, wg.Value, wg.Value]:
 
 
 def depth_fog() -> wg.Value:
-    """The fog pass: the previous pass's colour, fogged by the scene depth (alpha kept)."""
+    """The fog pass: the previous pass's colour, fogged by the scene depth (alpha kept).
+
+    Returns:
+        the fogged frame (linear RGBA).
+
+    Uniforms:
+        fog_density: extinction at the base height (1/m, 0..1), default 0.02.
+        fog_height_falloff: density falls by e every 1/falloff m (1/m, 0..4), default 0.25.
+        fog_base_height: height of the given density (m, -10..10), default 0.
+        fog_color: in-scattered light (linear RGB), default (0.78, 0.84, 0.9).
+
+    Textures:
+        frame_color: the previous pass's colour (linear RGBA).
+        scene_depth: window depth of the frame (depth, [0, 1]).
+
+    Builtins:
+        camera_position: the eye in world space.
+        inverse_projection: clip space to view space.
+        inverse_view: view space to world space.
+        screen_uv: this fragment's screen position.
+    """
     frame = wg.texture(FRAME_COLOR, "color", doc="the previous pass's colour")
     depth = wg.texture(SCENE_DEPTH, "depth", doc="window depth of the frame, in [0, 1]")
     uv = wg.screen_uv()

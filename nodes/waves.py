@@ -41,7 +41,16 @@ def _wave_terms(xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tupl
 
 @wg.function
 def wave_height(xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
-    """Surface height (m) above the rest plane at world position xz (m) and time (s)."""
+    """Surface height (m) above the rest plane at world position xz (m) and time (s).
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the height above the rest plane (m).
+    """
     height, _ = _wave_terms(xz, time, amplitude_scale)
     return height
 
@@ -51,6 +60,14 @@ def wave_normal(xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.ve
     """World-space unit normal of the analytic surface: normalize(-dh/dx, 1, -dh/dz).
 
     ``amplitude_scale = 0`` gives the flat normal (0, 1, 0) exactly.
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the surface normal in world space, y up (unit vector).
     """
     _, gradient = _wave_terms(xz, time, amplitude_scale)
     return wg.normalize(wg.vec3(-gradient.x, 1.0, -gradient.y))
@@ -63,6 +80,17 @@ def normal_map_taps(xz: wg.vec2, time: wg.float, strength: wg.float) -> wg.vec3:
     As three.js's WaterMesh does: four scrolled, scaled samples of one tileable map, averaged, then
     swizzled from tangent space (z up) to world space (y up). The map is the ``water_normals``
     texture (RGB = 0.5 + 0.5 n), sampled with wrap REPEAT so the taps tile without a seam.
+
+    Args:
+        xz: world position on the rest plane (m).
+        time: time since the start (s).
+        strength: factor on the map's horizontal components, 1 = as the map is (unitless).
+
+    Returns:
+        the surface normal in world space, y up (unit vector).
+
+    Textures:
+        water_normals: tileable tangent-space normal map, RGB = 0.5 + 0.5 n (wrap repeat).
     """
     normals = wg.texture("water_normals", "color", doc="tileable tangent-space normal map, RGB = 0.5 + 0.5 n",
                          wrap="repeat")
@@ -138,6 +166,12 @@ def sin_cos_turns(turns: wg.float) -> wg.vec2:
     must agree to 1e-4 m. So: reduce to the nearest quarter turn (exact in float32: q / 4 is a short
     binary fraction), evaluate Taylor polynomials on [-pi/4, pi/4] (truncation error below 3e-9 for
     sin, 3e-8 for cos), rotate by the quadrant.
+
+    Args:
+        turns: the angle in whole turns, 1 = 2 pi rad (turns).
+
+    Returns:
+        (sin, cos) of the angle (unitless).
     """
     fraction = wg.fract(turns)
     quarter = wg.floor(fraction * 4.0 + 0.5)
@@ -171,14 +205,32 @@ def _gerstner_terms(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value
 
 @wg.function
 def gerstner_offset(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec3:
-    """Displacement (m) of the water particle at rest at world ``rest_xz``: (dx, height, dz)."""
+    """Displacement (m) of the water particle at rest at world ``rest_xz``: (dx, height, dz).
+
+    Args:
+        rest_xz: the particle's rest position on the plane, world space (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        (dx, height, dz) of the particle (m).
+    """
     offset, _ = _gerstner_terms(rest_xz, time, amplitude_scale)
     return offset
 
 
 @wg.function
 def gerstner_normal(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec3:
-    """World-space unit normal of the displaced surface at the particle at rest at ``rest_xz``."""
+    """World-space unit normal of the displaced surface at the particle at rest at ``rest_xz``.
+
+    Args:
+        rest_xz: the particle's rest position on the plane, world space (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the surface normal in world space, y up (unit vector).
+    """
     _, normal = _gerstner_terms(rest_xz, time, amplitude_scale)
     return normal
 
@@ -186,7 +238,16 @@ def gerstner_normal(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float)
 @wg.function
 def gerstner_rest_point(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.vec2:
     """The rest point whose particle is displaced to world ``world_xz`` (fixed-point iterations;
-    error bound: :func:`rest_point_error_bound`)."""
+    error bound: :func:`rest_point_error_bound`).
+
+    Args:
+        world_xz: a world position on the plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the rest position whose particle is displaced there (m).
+    """
     rest = world_xz
     for _ in range(REST_POINT_ITERATIONS):
         rest = world_xz - gerstner_offset(rest, time, amplitude_scale).xz
@@ -195,5 +256,14 @@ def gerstner_rest_point(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.f
 
 @wg.function
 def gerstner_height(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
-    """Height (m) of the displaced water surface above world ``world_xz`` at ``time``."""
+    """Height (m) of the displaced water surface above world ``world_xz`` at ``time``.
+
+    Args:
+        world_xz: a world position on the plane (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the height above the rest plane (m).
+    """
     return gerstner_offset(gerstner_rest_point(world_xz, time, amplitude_scale), time, amplitude_scale).y

@@ -136,7 +136,7 @@ def test_compile_writes_every_target_atomically(tmp_path):
 
     paths = compile_to_files(mirror_lake.mirror_lake, "all", str(tmp_path))
     assert sorted(Path(p).name for p in paths) == sorted(
-        ["mirror_lake.frag", "mirror_lake.es.frag", "mirror_lake.wgsl", "mirror_lake.tsl.js"])
+        ["mirror_lake.frag", "mirror_lake.es.frag", "mirror_lake.wgsl", "mirror_lake.tsl.js", "mirror_lake.tsl.d.ts"])
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".wg-")]
 
 
@@ -145,7 +145,7 @@ def test_every_emitted_file_names_its_origin():
         for target, text in emit_all(wg.compile_graph(graph)).items():
             assert f"graph '{graph.name}' from examples/{graph.name}.py:" in text, target
             assert "watergraph 0.1.0" in text
-            assert "(defined at nodes/fresnel.py:" in text, target
+            assert "(defined at watergraph/nodes/fresnel.py:" in text, target
         assert "three 0.187.0" in emit_all(wg.compile_graph(graph), ["tsl"])["tsl"]
 
 

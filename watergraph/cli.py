@@ -1,4 +1,4 @@
-"""The ``watergraph`` command line: list, eval, compile, validate, conformance, demo.
+"""The ``watergraph`` command line: list, eval, compile, validate, doctor, conformance, demo.
 
 Every WatergraphError is printed as its message (no traceback) with exit status 2; outputs are
 written atomically, so a failed command never leaves a half-written file.
@@ -7,70 +7,17 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
-import io
 import os
-import runpy
 import sys
-import traceback
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
 from .errors import InputError, WatergraphError
-from .files import write_bytes_atomically
-from .ir import Graph, Material
-
-
-def load_graphs(path: str) -> dict[str, Graph]:
-    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
-    if path.endswith(".json"):
-        from .serialize import load
-
-        graph = load(path)
-        return {graph.name: graph}
-    if not os.path.exists(path):
-        raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
-    directory = os.path.dirname(os.path.abspath(path))
-    sys.path.insert(0, directory)
-    try:
-        namespace = runpy.run_path(path, run_name="__watergraph__")
-    except WatergraphError:
-        raise
-    except Exception as error:
-        frames = [f for f in traceback.extract_tb(error.__traceback__) if os.path.abspath(f.filename) ==
-                  os.path.abspath(path)]
-        where = f" at {path}:{frames[-1].lineno}" if frames else ""
-        raise WatergraphError(f"running {path} failed{where}", expected="a file that runs",
-                              found=f"{type(error).__name__}: {error}") from None
-    finally:
-        sys.path.remove(directory)
-    graphs: dict[str, Graph] = {}
-    for value in namespace.values():
-        if isinstance(value, Graph | Material) and value.name not in graphs:
-            graphs[value.name] = value
-    return dict(sorted(graphs.items()))
-
-
-def pick_graphs(path: str, name: str | None) -> list[Graph]:
-    graphs = load_graphs(path)
-    if not graphs:
-        raise InputError(f"{path} defines no graph", expected="a module-level @wg.graph", found="none")
-    if name is None:
-        return list(graphs.values())
-    if name not in graphs:
-        raise InputError(f"{path} has no graph named '{name}'", expected=", ".join(graphs), found=name)
-    return [graphs[name]]
-
-
-def png_bytes(image: np.ndarray) -> bytes:
-    """RGBA float image (top row first) to PNG bytes, clamped to [0, 1] and rounded to 8 bits."""
-    from PIL import Image
-
-    rgba = np.clip(np.rint(np.nan_to_num(image, nan=0.0) * 255.0), 0, 255).astype(np.uint8)
-    buffer = io.BytesIO()
-    Image.fromarray(rgba, "RGBA").save(buffer, format="PNG", optimize=False)
-    return buffer.getvalue()
+from .files import png_bytes, write_bytes_atomically
+from .ir import Graph
+from .loader import pick_graphs
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -154,20 +101,62 @@ def cmd_compile(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_package(args: argparse.Namespace) -> int:
+    from .npm_package import write_package
+
+    graphs = [graph for path in args.files for graph in pick_graphs(path, None)]
+    for path in write_package(graphs, args.out, args.name, args.version):
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_watch(args: argparse.Namespace) -> int:
+    from .watch import watch
+
+    return watch(args.file, args.target, args.out, args.graph)
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
-    results = validate_directory(args.dir)
-    failed = 0
+    results = validate_directory(args.dir, report_missing=True)
+    failed = sum(1 for r in results if r.available and not r.ok)
+    missing = sum(1 for r in results if not r.available)
+    if args.json:
+        import json
+
+        print(json.dumps({"ok": not failed and not missing, "passed": len(results) - failed - missing,
+                          "failed": failed, "unavailable": missing,
+                          "results": [{"path": r.path, "validator": r.validator,
+                                       "status": "ok" if r.ok else ("unavailable" if not r.available else "failed"),
+                                       "message": r.message} for r in results]}, indent=2))
+        return 1 if failed or missing else 0
+    explained: set[str] = set()
     for result in results:
-        status = "ok  " if result.ok else "FAIL"
+        if result.ok and args.quiet:
+            continue
+        status = "ok  " if result.ok else ("n/a " if not result.available else "FAIL")
         print(f"{status} {result.validator:<12} {result.path}")
+        if not result.available:
+            if result.validator in explained:
+                continue
+            explained.add(result.validator)
         if not result.ok:
-            failed += 1
             for line in result.message.strip().splitlines()[:20]:
                 print(f"       {line}")
-    print(f"{len(results) - failed} passed, {failed} failed")
-    return 1 if failed else 0
+    if not args.quiet:
+        print(f"{len(results) - failed - missing} passed, {failed} failed" + (f", {missing} unavailable" if missing
+                                                                                 else ""))
+    return 1 if failed or missing else 0
+
+
+def cmd_doctor(args: argparse.Namespace) -> int:
+    from .doctor import checks, doctor_lines
+
+    found = checks()
+    for line in doctor_lines(found):
+        print(line)
+    return 0 if all(check.found for check in found) else 1
 
 
 def cmd_conformance(args: argparse.Namespace) -> int:
@@ -207,6 +196,13 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return run_demo(args.out)
 
 
+def add_output_flags(parser: argparse.ArgumentParser) -> None:
+    """--quiet / --json for the commands whose output tools read; the exit status is the same."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--quiet", "-q", action="store_true", help="print only failures (no progress, no summary)")
+    group.add_argument("--json", action="store_true", help="print one JSON document on stdout, nothing else")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="watergraph", description=__doc__.splitlines()[0] if __doc__ else None)
     commands = parser.add_subparsers(dest="command", required=True)
@@ -232,9 +228,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_compile)
 
+    p = commands.add_parser("watch", help="compile FILE again on every save (errors are printed, the watch goes on)")
+    p.add_argument("file")
+    p.add_argument("--graph")
+    p.add_argument("--target", default="tsl", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_watch)
+
+    p = commands.add_parser("package", help="the graphs of FILES as an npm package (TSL modules, types, exports)")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("--out", required=True)
+    p.add_argument("--name", help="npm package name (default: the output folder's name)")
+    p.add_argument("--version", default="0.1.0", help="package version (default: 0.1.0)")
+    p.set_defaults(run=cmd_package)
+
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
     p.add_argument("dir")
+    add_output_flags(p)
     p.set_defaults(run=cmd_validate)
+
+    p = commands.add_parser("doctor", help="which outside tools (three.js, Chromium, glslang, ...) are found, "
+                            "and the command that installs each missing one")
+    p.set_defaults(run=cmd_doctor)
 
     p = commands.add_parser("conformance", help="render graphs on every backend and diff against NumPy")
     p.add_argument("file")
@@ -242,6 +257,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--backends", help="comma-separated backend names (default: all)")
     p.add_argument("--size", type=parse_size, default=(256, 256))
     p.add_argument("--out", required=True)
+    add_output_flags(p)
     p.set_defaults(run=cmd_conformance)
 
     p = commands.add_parser("transpile", help="GLSL functions to WGSL, TSL or GLSL ES (a shader calling each)")

@@ -4,11 +4,8 @@ compilers, render them on every backend and write the conformance report."""
 from __future__ import annotations
 
 import os
-import sys
 import time
 from pathlib import Path
-
-from .errors import BackendUnavailable
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ("mirror_lake.py", "ssr_pond.py")
@@ -18,10 +15,10 @@ DEMO_SIZE = (256, 256)
 def run_demo(out: str) -> int:
     from .backends.registry import compile_to_files
     from .backends.validate import validate_files
-    from .cli import pick_graphs
     from .conformance.run import run_conformance, summary_lines
     from .harness.browser import shutdown_browser
     from .harness.render import BACKENDS
+    from .loader import pick_graphs
 
     started = time.perf_counter()
     shaders = os.path.join(out, "shaders")
@@ -31,13 +28,10 @@ def run_demo(out: str) -> int:
             graphs.append(graph)
             for path in compile_to_files(graph, "all", shaders):
                 print(f"compiled  {path}")
-    try:
-        results = validate_files([str(p) for p in Path(shaders).iterdir()])
-    except BackendUnavailable as error:
-        print(f"watergraph: cannot validate: {error}", file=sys.stderr)
-        return 1
+    results = validate_files([str(p) for p in Path(shaders).iterdir()], report_missing=True)
     for result in results:
-        print(f"{'valid' if result.ok else 'INVALID':<9} {result.validator:<10} {result.path}")
+        status = "valid" if result.ok else ("n/a" if not result.available else "INVALID")
+        print(f"{status:<9} {result.validator:<10} {result.path}")
     try:
         report = run_conformance(graphs, list(BACKENDS), DEMO_SIZE, os.path.join(out, "conformance"))
     finally:

@@ -19,13 +19,14 @@ from typing import Any
 
 from .backends.clike import CLikeEmitter
 from .backends.registry import compile_to_files
-from .backends.validate import FULLSCREEN_VERTEX_300ES, node_root
+from .backends.validate import FULLSCREEN_VERTEX_300ES
 from .backends.wgsl import BINDING_LAYOUT, bindings, uniform_layout
 from .dsl import BUILTINS
-from .errors import BackendUnavailable, InputError
+from .errors import InputError
 from .files import write_text_atomically
 from .ir import Graph
 from .passes import compile_graph
+from .tools import find_three
 
 ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
@@ -41,9 +42,10 @@ DEMO_TIME = 1.25
 
 def manifest(graph: Graph) -> dict[str, Any]:
     """What the raw-shader panel needs to feed the emitted GLSL ES / WGSL by itself."""
-    from .backends.tsl import factory_name
+    from .backends.tsl import factory_name, uniform_keys
 
     program = compile_graph(graph)
+    keys = uniform_keys([u.name for u in program.uniforms])
     fields, struct_size = uniform_layout(program)
     types = {u.name: u.type.name for u in program.uniforms}
     types.update({f"wg_{name}": type_.name for name, type_ in BUILTINS.items()})
@@ -53,7 +55,8 @@ def manifest(graph: Graph) -> dict[str, Any]:
         "textures": [{"name": t.name, "kind": t.kind} for t in program.textures],
         "builtins": program.builtins,
         "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
-        "uniforms": [{"name": u.name, "type": u.type.name, "default": list(u.default)} for u in program.uniforms],
+        "uniforms": [{"name": u.name, "key": keys[u.name], "type": u.type.name, "default": list(u.default)}
+                     for u in program.uniforms],
         "types": types,
         "vertex": FULLSCREEN_VERTEX_300ES,
         "wgsl": {
@@ -67,7 +70,7 @@ def manifest(graph: Graph) -> dict[str, Any]:
 
 def build_site(examples_dir: str | os.PathLike[str]) -> Path:
     """Compile the example graphs into ``<examples>/web/generated``; returns the site folder."""
-    from .cli import pick_graphs
+    from .loader import pick_graphs
 
     examples = Path(examples_dir)
     site = examples / "web"
@@ -91,7 +94,7 @@ def build_material_example(path: Path, generated: Path) -> None:
     import runpy
 
     from .backends.js import write_js_module
-    from .cli import pick_graphs
+    from .loader import pick_graphs
 
     for material in pick_graphs(str(path), None):
         compile_to_files(material, "all", str(generated))
@@ -143,9 +146,7 @@ class _SiteHandler(http.server.SimpleHTTPRequestHandler):
 
 
 def start_server(site: Path, port: int = 0) -> http.server.ThreadingHTTPServer:
-    three = node_root() / "node_modules" / "three"
-    if not (three / "build" / "three.webgpu.js").exists():
-        raise BackendUnavailable("three.js is not installed", expected=f"{three} (npm ci)", found="nothing")
+    three = find_three()
     handler = type("SiteHandler", (_SiteHandler,), {"site": site, "three": three})
     server = http.server.ThreadingHTTPServer(("127.0.0.1", port), functools.partial(handler))
     threading.Thread(target=server.serve_forever, daemon=True).start()

@@ -2,11 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Planar-mirror water over the standard scene.
 
-import { WebGPUCoordinateSystem } from 'three';
+import { REVISION, WebGPUCoordinateSystem } from 'three';
 import { Const, Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
@@ -26,7 +27,8 @@ const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+// Pure: a bundler drops it with the factory when the factory is unused.
+const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );
@@ -50,59 +52,62 @@ export function createMirrorLake( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (0.187.0), running r' + REVISION );
+	wgRevisionCheck.done = true;
+
 	if ( reflection === null ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );
 
 	const uniforms = {
-		distortion_strength: uniform( float( 0.35 ) ),  // reflection uv offset per unit normal.xz; range 0..2
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ),  // absorption per channel, 1/m
-		fog_color: uniform( vec3( 0.02, 0.09, 0.11 ) ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ),  // index of refraction of the water; range 1..2
-		refraction_offset: uniform( float( 0.03 ) ),  // refraction uv offset per normal.xz; range 0..0.2
-		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
+		distortionStrength: uniform( float( 0.35 ) ).setName( 'wg_distortion_strength' ),  // reflection uv offset per unit normal.xz; range 0..2
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'wg_extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'wg_fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'wg_ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'wg_refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wg_wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
-	const distortion_strength = uniforms.distortion_strength;
+	const distortion_strength = uniforms.distortionStrength;
 	const extinction = uniforms.extinction;
-	const fog_color = uniforms.fog_color;
+	const fog_color = uniforms.fogColor;
 	const ior = uniforms.ior;
-	const refraction_offset = uniforms.refraction_offset;
-	const wave_amplitude = uniforms.wave_amplitude;
+	const refraction_offset = uniforms.refractionOffset;
+	const wave_amplitude = uniforms.waveAmplitude;
 
 	const colorNode = Fn( () => {
-		// inlined project_to_uv (defined at nodes/projection.py:9)
+		// inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
 		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
 		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
 		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
 		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
-		// inlined wave_normal (defined at nodes/waves.py:49)
+		// inlined wave_normal (defined at watergraph/nodes/waves.py:58)
 		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
 		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
 		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const world_normal_xz = Const( world_normal.xz, 'world_normal_xz' );
 		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_6' );
-		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
 		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
 		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
 		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
 		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
 		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
-		// inlined transmittance (defined at nodes/extinction.py:37)
+		// inlined transmittance (defined at watergraph/nodes/extinction.py:50)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
-		// inlined reflection_uv (defined at nodes/reflector.py:19)
+		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
 		const reflection_uv_out = Const( add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ), 'reflection_uv_out' );
-		// inlined planar_reflection (defined at nodes/reflector.py:28)
+		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
 		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
 		const reflected = Const( reflection_texel.xyz, 'reflected' );
-		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
+		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
 		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
 		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
-		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
 		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
-		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
 		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );

@@ -68,41 +68,41 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
     wg_view_normal = textureLoad(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = textureLoad(wg_view_position_map, wg_texel, 0).xyz;
-    // inlined project_to_uv (defined at nodes/projection.py:9)
+    // inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
     let tmp: vec4f = vec4f(wg_view_position, 1.0);
     let tmp_2: vec4f = u.wg_projection * tmp;
     let project_to_uv_out: vec2f = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
     let tmp_3: vec2f = (u.wg_inverse_view * tmp).xz;
-    // inlined wave_normal (defined at nodes/waves.py:49)
+    // inlined wave_normal (defined at watergraph/nodes/waves.py:58)
     let tmp_4: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_3) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_3) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_3) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
     let tmp_5: vec2f = tmp_4 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
     let world_normal: vec3f = normalize(vec3f(-tmp_5.x, 1.0, -tmp_5.y));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let world_normal_xz: vec2f = world_normal.xz;
     let tmp_6: vec2f = project_to_uv_out + world_normal_xz * u.refraction_offset;
-    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
     let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_6);
     let backdrop_position_out: vec3f = wg_view_from_depth(tmp_6, scene_depth_texel, u.wg_inverse_projection);
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let choice: vec2f = select(project_to_uv_out, tmp_6, backdrop_position_out.z < wg_view_position.z);
     let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
     let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
     let tmp_7: vec3f = scene_color_texel.xyz;
-    // inlined transmittance (defined at nodes/extinction.py:37)
+    // inlined transmittance (defined at watergraph/nodes/extinction.py:50)
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let refracted: vec3f = select(tmp_7 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_7, scene_depth_texel_2 >= 1.0);
-    // inlined reflection_uv (defined at nodes/reflector.py:19)
+    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
     let reflection_uv_out: vec2f = vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (u.distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
-    // inlined planar_reflection (defined at nodes/reflector.py:28)
+    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
     let reflection_texel: vec4f = textureSample(reflection, reflection_sampler, wg_texture_uv(reflection_uv_out));
     let reflected: vec3f = reflection_texel.xyz;
-    // inlined f0_from_ior (defined at nodes/fresnel.py:15)
+    // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
     let tmp_8: f32 = (u.ior - 1.0) / (u.ior + 1.0);
     let f0_from_ior_out: f32 = tmp_8 * tmp_8;
-    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
     let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
-    // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+    // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
     let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
     let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
     return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);

@@ -50,59 +50,59 @@ void main() {
     wg_screen_uv = gl_FragCoord.xy / wg_resolution;
     wg_view_normal = texelFetch(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = texelFetch(wg_view_position_map, wg_texel, 0).xyz;
-    // inlined project_to_uv (defined at nodes/projection.py:9)
+    // inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
     vec4 tmp = vec4(wg_view_position, 1.0);
     vec4 tmp_2 = wg_projection * tmp;
     vec2 tmp_3 = tmp_2.xy;
     float tmp_4 = tmp_2.w;
     vec2 project_to_uv_out = tmp_3 / tmp_4 * 0.5 + 0.5;
     vec2 tmp_5 = (wg_inverse_view * tmp).xz;
-    // inlined wave_normal (defined at nodes/waves.py:49)
+    // inlined wave_normal (defined at watergraph/nodes/waves.py:58)
     vec2 tmp_6 = vec2(0.9393727, 0.3428978) * (wave_amplitude * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), tmp_5) - 4.459063 * wg_time, 6.2831855))) + vec2(0.62161, -0.7833269) * (wave_amplitude * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), tmp_5) - 6.021435 * wg_time + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (wave_amplitude * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), tmp_5) - 8.141098 * wg_time + 2.6, 6.2831855)));
     vec2 tmp_7 = tmp_6 + vec2(-0.8568888, -0.5155014) * (wave_amplitude * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), tmp_5) - 10.3988905 * wg_time + 4.1, 6.2831855)));
     vec3 world_normal = normalize(vec3(-tmp_7.x, 1.0, -tmp_7.y));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     vec2 tmp_8 = project_to_uv_out + world_normal.xz * refraction_offset;
-    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
     float scene_depth_texel = wg_depth_at(scene_depth, tmp_8);
     vec3 backdrop_position_out = wg_view_from_depth(tmp_8, scene_depth_texel, wg_inverse_projection);
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     float view_position_z = wg_view_position.z;
     vec2 choice = backdrop_position_out.z < view_position_z ? tmp_8 : project_to_uv_out;
     float scene_depth_texel_2 = wg_depth_at(scene_depth, choice);
     vec4 scene_color_texel = texture(scene_color, choice);
     vec3 tmp_9 = scene_color_texel.xyz;
-    // inlined transmittance (defined at nodes/extinction.py:37)
+    // inlined transmittance (defined at watergraph/nodes/extinction.py:50)
     vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_9 : tmp_9 * transmittance_out + fog_color * (1.0 - transmittance_out);
-    // inlined project_to_pixel (defined at nodes/ssr.py:57)
+    // inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
     float tmp_10 = 1.0 / tmp_4;
     vec3 start_pixel = vec3((tmp_3 * tmp_10 * 0.5 + 0.5) * wg_resolution, tmp_10);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     vec2 start_pixel_xy = start_pixel.xy;
     vec3 dir = normalize(wg_view_position);
-    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
     vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     vec3 ray_direction = normalize(reflect(dir, normal));
     float ray_direction_z = ray_direction.z;
     float ray_length = ray_direction_z > 0.0 ? min(ssr_max_distance, (-wg_camera_near * 1.01 - view_position_z) / ray_direction_z) : ssr_max_distance;
     vec3 tmp_11 = wg_view_position + ray_direction * ray_length;
-    // inlined project_to_pixel (defined at nodes/ssr.py:57)
+    // inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
     vec4 tmp_12 = wg_projection * vec4(tmp_11, 1.0);
     float tmp_13 = 1.0 / tmp_12.w;
     vec3 end_pixel = vec3((tmp_12.xy * tmp_13 * 0.5 + 0.5) * wg_resolution, tmp_13);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     vec2 tmp_14 = end_pixel.xy - start_pixel_xy;
-    // inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+    // inlined screen_exit_fraction (defined at watergraph/nodes/ssr.py:246)
     float tmp_15 = tmp_14.x;
     float start_pixel_x = start_pixel.x;
     float tmp_16 = tmp_14.y;
     float resolution_y = wg_resolution.y;
     float start_pixel_y = start_pixel.y;
     float screen_clip = min(min((tmp_15 >= 0.0 ? wg_resolution.x - start_pixel_x : start_pixel_x) / max(abs(tmp_15), 1.0e-6), (tmp_16 >= 0.0 ? resolution_y - start_pixel_y : start_pixel_y) / max(abs(tmp_16), 1.0e-6)), 1.0);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     vec2 pixel_delta = tmp_14 * screen_clip;
     float pixel_length = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     float step_fraction = max(pixel_length / (64.0 * clamp(ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
@@ -113,8 +113,8 @@ void main() {
     float end_inverse_w = mix(start_pixel_z, end_pixel_z, screen_clip);
     float tmp_18 = (wg_projection * vec4(0.0, 1.0, 0.0, 0.0)).y * resolution_y;
     vec3 dir_2 = normalize(wg_view_normal);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
-    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+    // loop 'coarse_march' at watergraph/nodes/ssr.py:196: at most 64 iterations
     float last_miss = 0.0;
     float crossing = 0.0;
     vec3 miss_point = wg_view_position;
@@ -127,17 +127,17 @@ void main() {
         float tmp_20 = tmp_19.x;
         float tmp_21 = tmp_19.y;
         bool tmp_22 = tmp_20 >= 0.0 && tmp_20 <= 1.0 && tmp_21 >= 0.0 && tmp_21 <= 1.0;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         float ray_z = mix(tmp_17, end_z_over_w, crossing_next) / mix(start_pixel_z, end_inverse_w, crossing_next);
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
         float scene_depth_texel_3 = wg_depth_at(scene_depth, tmp_19);
         vec3 backdrop_position_out_2 = wg_view_from_depth(tmp_19, scene_depth_texel_3, wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         float backdrop_position_out_z = backdrop_position_out_2.z;
         float tmp_23 = crossing_next - step_fraction;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         float swept_from_z = mix(tmp_17, end_z_over_w, tmp_23) / mix(start_pixel_z, end_inverse_w, tmp_23);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         float tmp_24 = 2.0 * abs(backdrop_position_out_z) / tmp_18;
         float miss_point_z = miss_point.z;
         vec3 extended_surface = vec3(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
@@ -158,24 +158,24 @@ void main() {
             break;
         }
     }
-    // inlined ray_depth_at (defined at nodes/ssr.py:66)
+    // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
     float bracket_ray_z = mix(tmp_17, end_z_over_w, last_miss) / mix(start_pixel_z, end_inverse_w, last_miss);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
-    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+    // loop 'bisection' at watergraph/nodes/ssr.py:215: at most 6 iterations
     float miss = last_miss;
     float hit = crossing;
     vec3 miss_point_2 = miss_point;
     vec3 hit_point = cross_point;
     for (int i_2 = 0; i_2 < 6; ++i_2) {
         float tmp_26 = (miss + hit) * 0.5;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         float ray_depth_at_out = mix(tmp_17, end_z_over_w, tmp_26) / mix(start_pixel_z, end_inverse_w, tmp_26);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         vec2 tmp_27 = (start_pixel_xy + pixel_delta * tmp_26) / wg_resolution;
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
         float scene_depth_texel_4 = wg_depth_at(scene_depth, tmp_27);
         vec3 backdrop_position_out_3 = wg_view_from_depth(tmp_27, scene_depth_texel_4, wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         float backdrop_position_out_z_2 = backdrop_position_out_3.z;
         float tmp_28 = 2.0 * abs(backdrop_position_out_z_2) / tmp_18;
         bool tmp_29 = ray_depth_at_out <= backdrop_position_out_z_2 && backdrop_position_out_z_2 <= bracket_ray_z + ssr_thickness * tmp_28 && dot(backdrop_position_out_3 - wg_view_position, dir_2) > 0.5 * tmp_28;
@@ -199,10 +199,10 @@ void main() {
     float confidence = crossed && max(distance_to_ray, length(cross(miss_point_2 - wg_view_position, ray_direction))) <= ssr_thickness * tmp_32 && dot(dot(tmp_33, -hit_point) < 0.0 ? -tmp_33 : tmp_33, ray_direction) <= 0.0 && dot(tmp_31, dir_2) > 0.5 * tmp_32 && dot(ray_direction, dir_2) > 0.0 ? smoothstep(0.0, 0.05, min(min(tmp_34, 1.0 - tmp_34), min(tmp_35, 1.0 - tmp_35))) * (1.0 - smoothstep(0.7 * ssr_max_distance, ssr_max_distance, distance(hit_point, wg_view_position))) : 0.0;
     vec4 ssr = vec4(scene_color_texel_2.xyz, confidence);
     vec3 reflected = mix(sky_color, ssr.xyz, ssr.w);
-    // inlined f0_from_ior (defined at nodes/fresnel.py:15)
+    // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
     float tmp_36 = (ior - 1.0) / (ior + 1.0);
     float f0_from_ior_out = tmp_36 * tmp_36;
-    // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+    // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
     float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-dir, normal), 0.0, 1.0), 5.0);
     vec4 scene_color_texel_3 = texture(scene_color, wg_screen_uv);
     wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_3.xyz, 1.0);

@@ -2,11 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
-import { WebGPUCoordinateSystem } from 'three';
+import { REVISION, WebGPUCoordinateSystem } from 'three';
 import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
@@ -26,7 +27,8 @@ const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-const wgViewFromDepth = Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+// Pure: a bundler drops it with the factory when the factory is unused.
+const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );
@@ -51,81 +53,84 @@ export function createSsrPond( {
 	viewPosition = positionView,  // builtin view_position
 } = {} ) {
 
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createSsrPond: generated for three r187 (0.187.0), running r' + REVISION );
+	wgRevisionCheck.done = true;
+
 	const uniforms = {
-		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ),  // absorption per channel, 1/m
-		fog_color: uniform( vec3( 0.02, 0.09, 0.11 ) ),  // in-scattered water colour
-		ior: uniform( float( 1.333 ) ),  // index of refraction of the water; range 1..2
-		refraction_offset: uniform( float( 0.03 ) ),  // refraction uv offset per normal.xz; range 0..0.2
-		sky_color: uniform( vec3( 0.52, 0.68, 0.86 ) ),  // fallback where SSR misses
-		ssr_max_distance: uniform( float( 30.0 ) ),  // longest reflected ray, m; range 1..100
-		ssr_quality: uniform( float( 1.0 ) ),  // SSR stride control inside the 64-step cap; range 0.1..1
-		ssr_thickness: uniform( float( 1.5 ) ),  // hit tolerance, pixels; range 0.5..16
-		wave_amplitude: uniform( float( 1.0 ) ),  // scale of the analytic wave train; range 0..4
+		extinction: uniform( vec3( 0.34, 0.0565, 0.00922 ) ).setName( 'wg_extinction' ),  // absorption per channel, 1/m
+		fogColor: uniform( vec3( 0.02, 0.09, 0.11 ) ).setName( 'wg_fog_color' ),  // in-scattered water colour
+		ior: uniform( float( 1.333 ) ).setName( 'wg_ior' ),  // index of refraction of the water; range 1..2
+		refractionOffset: uniform( float( 0.03 ) ).setName( 'wg_refraction_offset' ),  // refraction uv offset per normal.xz; range 0..0.2
+		skyColor: uniform( vec3( 0.52, 0.68, 0.86 ) ).setName( 'wg_sky_color' ),  // fallback where SSR misses
+		ssrMaxDistance: uniform( float( 30.0 ) ).setName( 'wg_ssr_max_distance' ),  // longest reflected ray, m; range 1..100
+		ssrQuality: uniform( float( 1.0 ) ).setName( 'wg_ssr_quality' ),  // SSR stride control inside the 64-step cap; range 0.1..1
+		ssrThickness: uniform( float( 1.5 ) ).setName( 'wg_ssr_thickness' ),  // hit tolerance, pixels; range 0.5..16
+		waveAmplitude: uniform( float( 1.0 ) ).setName( 'wg_wave_amplitude' ),  // scale of the analytic wave train; range 0..4
 	};
 	const extinction = uniforms.extinction;
-	const fog_color = uniforms.fog_color;
+	const fog_color = uniforms.fogColor;
 	const ior = uniforms.ior;
-	const refraction_offset = uniforms.refraction_offset;
-	const sky_color = uniforms.sky_color;
-	const ssr_max_distance = uniforms.ssr_max_distance;
-	const ssr_quality = uniforms.ssr_quality;
-	const ssr_thickness = uniforms.ssr_thickness;
-	const wave_amplitude = uniforms.wave_amplitude;
+	const refraction_offset = uniforms.refractionOffset;
+	const sky_color = uniforms.skyColor;
+	const ssr_max_distance = uniforms.ssrMaxDistance;
+	const ssr_quality = uniforms.ssrQuality;
+	const ssr_thickness = uniforms.ssrThickness;
+	const wave_amplitude = uniforms.waveAmplitude;
 
 	const colorNode = Fn( () => {
-		// inlined project_to_uv (defined at nodes/projection.py:9)
+		// inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
 		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
 		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
 		const tmp_3 = Const( tmp_2.xy, 'tmp_3' );
 		const tmp_4 = Const( tmp_2.w, 'tmp_4' );
 		const project_to_uv_out = Const( add( mul( div( tmp_3, tmp_4 ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
 		const tmp_5 = Const( mul( inverseView, tmp ).xz, 'tmp_5' );
-		// inlined wave_normal (defined at nodes/waves.py:49)
+		// inlined wave_normal (defined at watergraph/nodes/waves.py:58)
 		const tmp_6 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_5 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_5 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_5 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_6' );
 		const tmp_7 = Const( add( tmp_6, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_5 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_7' );
 		const world_normal = Const( normalize( vec3( negate( tmp_7.x ), float( 1.0 ), negate( tmp_7.y ) ) ), 'world_normal' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const tmp_8 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_8' );
-		// inlined backdrop_position (defined at nodes/extinction.py:30)
+		// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
 		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_8 );
 		const backdrop_position_out = Const( wgViewFromDepth( tmp_8, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const view_position_z = Const( viewPosition.z, 'view_position_z' );
 		const choice = Const( select( lessThan( backdrop_position_out.z, view_position_z ), tmp_8, project_to_uv_out ), 'choice' );
 		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
 		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
 		const tmp_9 = Const( scene_color_texel.xyz, 'tmp_9' );
-		// inlined transmittance (defined at nodes/extinction.py:37)
+		// inlined transmittance (defined at watergraph/nodes/extinction.py:50)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
-		// inlined refraction (defined at nodes/extinction.py:43)
+		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_9, add( mul( tmp_9, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
-		// inlined project_to_pixel (defined at nodes/ssr.py:57)
+		// inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
 		const tmp_10 = Const( div( float( 1.0 ), tmp_4 ), 'tmp_10' );
 		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_3, tmp_10 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_10 ), 'start_pixel' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
 		const dir = Const( normalize( viewPosition ), 'dir' );
-		// inlined world_to_view_direction (defined at nodes/projection.py:16)
+		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
 		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		const ray_direction = Const( normalize( reflect( dir, normal ) ), 'ray_direction' );
 		const ray_direction_z = Const( ray_direction.z, 'ray_direction_z' );
 		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ), 'ray_length' );
 		const tmp_11 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_11' );
-		// inlined project_to_pixel (defined at nodes/ssr.py:57)
+		// inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
 		const tmp_12 = Const( mul( projection, vec4( tmp_11, float( 1.0 ) ) ), 'tmp_12' );
 		const tmp_13 = Const( div( float( 1.0 ), tmp_12.w ), 'tmp_13' );
 		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_12.xy, tmp_13 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_13 ), 'end_pixel' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		const tmp_14 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_14' );
-		// inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+		// inlined screen_exit_fraction (defined at watergraph/nodes/ssr.py:246)
 		const tmp_15 = Const( tmp_14.x, 'tmp_15' );
 		const start_pixel_x = Const( start_pixel.x, 'start_pixel_x' );
 		const tmp_16 = Const( tmp_14.y, 'tmp_16' );
 		const resolution_y = Const( resolution.y, 'resolution_y' );
 		const start_pixel_y = Const( start_pixel.y, 'start_pixel_y' );
 		const screen_clip = Const( min( min( div( select( greaterThanEqual( tmp_15, float( 0.0 ) ), sub( resolution.x, start_pixel_x ), start_pixel_x ), max( abs( tmp_15 ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( tmp_16, float( 0.0 ) ), sub( resolution_y, start_pixel_y ), start_pixel_y ), max( abs( tmp_16 ), float( 1.0e-6 ) ) ) ), float( 1.0 ) ), 'screen_clip' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		const pixel_delta = Const( mul( tmp_14, screen_clip ), 'pixel_delta' );
 		const pixel_length = Const( max( max( abs( pixel_delta.x ), abs( pixel_delta.y ) ), float( 1.0 ) ), 'pixel_length' );
 		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( ssr_quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
@@ -136,8 +141,8 @@ export function createSsrPond( {
 		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
 		const tmp_18 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution_y ), 'tmp_18' );
 		const dir_2 = Const( normalize( viewNormal ), 'dir_2' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
-		// loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+		// loop 'coarse_march' at watergraph/nodes/ssr.py:196: at most 64 iterations
 		const last_miss = Var( float( 0.0 ), 'last_miss' );
 		const crossing = Var( float( 0.0 ), 'crossing' );
 		const miss_point = Var( viewPosition, 'miss_point' );
@@ -150,17 +155,17 @@ export function createSsrPond( {
 			const tmp_20 = Const( tmp_19.x, 'tmp_20' );
 			const tmp_21 = Const( tmp_19.y, 'tmp_21' );
 			const tmp_22 = Const( and( and( and( greaterThanEqual( tmp_20, float( 0.0 ) ), lessThanEqual( tmp_20, float( 1.0 ) ) ), greaterThanEqual( tmp_21, float( 0.0 ) ) ), lessThanEqual( tmp_21, float( 1.0 ) ) ), 'tmp_22' );
-			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
 			const ray_z = Const( div( mix( tmp_17, end_z_over_w, crossing_next ), mix( start_pixel_z, end_inverse_w, crossing_next ) ), 'ray_z' );
-			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
 			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_19 );
 			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_19, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
-			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const backdrop_position_out_z = Const( backdrop_position_out_2.z, 'backdrop_position_out_z' );
 			const tmp_23 = Const( sub( crossing_next, step_fraction ), 'tmp_23' );
-			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
 			const swept_from_z = Const( div( mix( tmp_17, end_z_over_w, tmp_23 ), mix( start_pixel_z, end_inverse_w, tmp_23 ) ), 'swept_from_z' );
-			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const tmp_24 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z ) ), tmp_18 ), 'tmp_24' );
 			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
 			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
@@ -181,24 +186,24 @@ export function createSsrPond( {
 				Break();
 			} );
 		} );
-		// inlined ray_depth_at (defined at nodes/ssr.py:66)
+		// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
 		const bracket_ray_z = Const( div( mix( tmp_17, end_z_over_w, last_miss ), mix( start_pixel_z, end_inverse_w, last_miss ) ), 'bracket_ray_z' );
-		// inlined screen_reflection (defined at nodes/ssr.py:75)
-		// loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
+		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+		// loop 'bisection' at watergraph/nodes/ssr.py:215: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
 		const hit = Var( crossing, 'hit' );
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
 			const tmp_26 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_26' );
-			// inlined ray_depth_at (defined at nodes/ssr.py:66)
+			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
 			const ray_depth_at_out = Const( div( mix( tmp_17, end_z_over_w, tmp_26 ), mix( start_pixel_z, end_inverse_w, tmp_26 ) ), 'ray_depth_at_out' );
-			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const tmp_27 = Const( div( add( start_pixel_xy, mul( pixel_delta, tmp_26 ) ), resolution ), 'tmp_27' );
-			// inlined backdrop_position (defined at nodes/extinction.py:30)
+			// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
 			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_27 );
 			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_27, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
-			// inlined screen_reflection (defined at nodes/ssr.py:75)
+			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const backdrop_position_out_z_2 = Const( backdrop_position_out_3.z, 'backdrop_position_out_z_2' );
 			const tmp_28 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z_2 ) ), tmp_18 ), 'tmp_28' );
 			const tmp_29 = Const( and( and( lessThanEqual( ray_depth_at_out, backdrop_position_out_z_2 ), lessThanEqual( backdrop_position_out_z_2, add( bracket_ray_z, mul( ssr_thickness, tmp_28 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_3, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_28 ) ) ), 'tmp_29' );
@@ -222,10 +227,10 @@ export function createSsrPond( {
 		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, viewPosition ), ray_direction ) ) ), mul( ssr_thickness, tmp_32 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_33, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_33 ), tmp_33 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_31, dir_2 ), mul( float( 0.5 ), tmp_32 ) ) ), greaterThan( dot( ray_direction, dir_2 ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_34, sub( float( 1.0 ), tmp_34 ) ), min( tmp_35, sub( float( 1.0 ), tmp_35 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
 		const ssr = Const( vec4( scene_color_texel_2.xyz, confidence ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
-		// inlined f0_from_ior (defined at nodes/fresnel.py:15)
+		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
 		const tmp_36 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_36' );
 		const f0_from_ior_out = Const( mul( tmp_36, tmp_36 ), 'f0_from_ior_out' );
-		// inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
 		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_3.xyz ), float( 1.0 ) );

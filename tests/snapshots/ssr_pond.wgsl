@@ -70,59 +70,59 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     wg_screen_uv = vec2f(wg_position.x / u.wg_resolution.x, 1.0 - wg_position.y / u.wg_resolution.y);
     wg_view_normal = textureLoad(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = textureLoad(wg_view_position_map, wg_texel, 0).xyz;
-    // inlined project_to_uv (defined at nodes/projection.py:9)
+    // inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
     let tmp: vec4f = vec4f(wg_view_position, 1.0);
     let tmp_2: vec4f = u.wg_projection * tmp;
     let tmp_3: vec2f = tmp_2.xy;
     let tmp_4: f32 = tmp_2.w;
     let project_to_uv_out: vec2f = tmp_3 / tmp_4 * 0.5 + 0.5;
     let tmp_5: vec2f = (u.wg_inverse_view * tmp).xz;
-    // inlined wave_normal (defined at nodes/waves.py:49)
+    // inlined wave_normal (defined at watergraph/nodes/waves.py:58)
     let tmp_6: vec2f = vec2f(0.9393727, 0.3428978) * (u.wave_amplitude * 0.02 * 2.026834 * cos(wg_mod_f32(2.026834 * dot(vec2f(0.9393727, 0.3428978), tmp_5) - 4.459063 * u.wg_time, 6.2831855))) + vec2f(0.62161, -0.7833269) * (u.wave_amplitude * 0.012 * 3.6959913 * cos(wg_mod_f32(3.6959913 * dot(vec2f(0.62161, -0.7833269), tmp_5) - 6.021435 * u.wg_time + 1.3, 6.2831855))) + vec2f(-0.5048461, 0.86320937) * (u.wave_amplitude * 0.008 * 6.756113 * cos(wg_mod_f32(6.756113 * dot(vec2f(-0.5048461, 0.86320937), tmp_5) - 8.141098 * u.wg_time + 2.6, 6.2831855)));
     let tmp_7: vec2f = tmp_6 + vec2f(-0.8568888, -0.5155014) * (u.wave_amplitude * 0.005 * 11.023132 * cos(wg_mod_f32(11.023132 * dot(vec2f(-0.8568888, -0.5155014), tmp_5) - 10.3988905 * u.wg_time + 4.1, 6.2831855)));
     let world_normal: vec3f = normalize(vec3f(-tmp_7.x, 1.0, -tmp_7.y));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let tmp_8: vec2f = project_to_uv_out + world_normal.xz * u.refraction_offset;
-    // inlined backdrop_position (defined at nodes/extinction.py:30)
+    // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
     let scene_depth_texel: f32 = wg_depth_at(scene_depth, tmp_8);
     let backdrop_position_out: vec3f = wg_view_from_depth(tmp_8, scene_depth_texel, u.wg_inverse_projection);
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let view_position_z: f32 = wg_view_position.z;
     let choice: vec2f = select(project_to_uv_out, tmp_8, backdrop_position_out.z < view_position_z);
     let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
     let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
     let tmp_9: vec3f = scene_color_texel.xyz;
-    // inlined transmittance (defined at nodes/extinction.py:37)
+    // inlined transmittance (defined at watergraph/nodes/extinction.py:50)
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
-    // inlined refraction (defined at nodes/extinction.py:43)
+    // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let refracted: vec3f = select(tmp_9 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_9, scene_depth_texel_2 >= 1.0);
-    // inlined project_to_pixel (defined at nodes/ssr.py:57)
+    // inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
     let tmp_10: f32 = 1.0 / tmp_4;
     let start_pixel: vec3f = vec3f((tmp_3 * tmp_10 * 0.5 + 0.5) * u.wg_resolution, tmp_10);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     let start_pixel_xy: vec2f = start_pixel.xy;
     let dir: vec3f = normalize(wg_view_position);
-    // inlined world_to_view_direction (defined at nodes/projection.py:16)
+    // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
     let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     let ray_direction: vec3f = normalize(reflect(dir, normal));
     let ray_direction_z: f32 = ray_direction.z;
     let ray_length: f32 = select(u.ssr_max_distance, min(u.ssr_max_distance, (-u.wg_camera_near * 1.01 - view_position_z) / ray_direction_z), ray_direction_z > 0.0);
     let tmp_11: vec3f = wg_view_position + ray_direction * ray_length;
-    // inlined project_to_pixel (defined at nodes/ssr.py:57)
+    // inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
     let tmp_12: vec4f = u.wg_projection * vec4f(tmp_11, 1.0);
     let tmp_13: f32 = 1.0 / tmp_12.w;
     let end_pixel: vec3f = vec3f((tmp_12.xy * tmp_13 * 0.5 + 0.5) * u.wg_resolution, tmp_13);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     let tmp_14: vec2f = end_pixel.xy - start_pixel_xy;
-    // inlined screen_exit_fraction (defined at nodes/ssr.py:202)
+    // inlined screen_exit_fraction (defined at watergraph/nodes/ssr.py:246)
     let tmp_15: f32 = tmp_14.x;
     let start_pixel_x: f32 = start_pixel.x;
     let tmp_16: f32 = tmp_14.y;
     let resolution_y: f32 = u.wg_resolution.y;
     let start_pixel_y: f32 = start_pixel.y;
     let screen_clip: f32 = min(min(select(start_pixel_x, u.wg_resolution.x - start_pixel_x, tmp_15 >= 0.0) / max(abs(tmp_15), 1.0e-6), select(start_pixel_y, resolution_y - start_pixel_y, tmp_16 >= 0.0) / max(abs(tmp_16), 1.0e-6)), 1.0);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
     let pixel_delta: vec2f = tmp_14 * screen_clip;
     let pixel_length: f32 = max(max(abs(pixel_delta.x), abs(pixel_delta.y)), 1.0);
     let step_fraction: f32 = max(pixel_length / (64.0 * clamp(u.ssr_quality, 0.05, 1.0)), 1.0) / pixel_length;
@@ -133,8 +133,8 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let end_inverse_w: f32 = mix(start_pixel_z, end_pixel_z, screen_clip);
     let tmp_18: f32 = (u.wg_projection * vec4f(0.0, 1.0, 0.0, 0.0)).y * resolution_y;
     let dir_2: vec3f = normalize(wg_view_normal);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
-    // loop 'coarse_march' at nodes/ssr.py:152: at most 64 iterations
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+    // loop 'coarse_march' at watergraph/nodes/ssr.py:196: at most 64 iterations
     var last_miss: f32 = 0.0;
     var crossing: f32 = 0.0;
     var miss_point: vec3f = wg_view_position;
@@ -147,17 +147,17 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
         let tmp_20: f32 = tmp_19.x;
         let tmp_21: f32 = tmp_19.y;
         let tmp_22: bool = tmp_20 >= 0.0 && tmp_20 <= 1.0 && tmp_21 >= 0.0 && tmp_21 <= 1.0;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         let ray_z: f32 = mix(tmp_17, end_z_over_w, crossing_next) / mix(start_pixel_z, end_inverse_w, crossing_next);
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
         let scene_depth_texel_3: f32 = wg_depth_at(scene_depth, tmp_19);
         let backdrop_position_out_2: vec3f = wg_view_from_depth(tmp_19, scene_depth_texel_3, u.wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         let backdrop_position_out_z: f32 = backdrop_position_out_2.z;
         let tmp_23: f32 = crossing_next - step_fraction;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         let swept_from_z: f32 = mix(tmp_17, end_z_over_w, tmp_23) / mix(start_pixel_z, end_inverse_w, tmp_23);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         let tmp_24: f32 = 2.0 * abs(backdrop_position_out_z) / tmp_18;
         let miss_point_z: f32 = miss_point.z;
         let extended_surface: vec3f = vec3f(miss_point.xy, 2.0 * miss_point_z - earlier_point.z);
@@ -178,24 +178,24 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
             break;
         }
     }
-    // inlined ray_depth_at (defined at nodes/ssr.py:66)
+    // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
     let bracket_ray_z: f32 = mix(tmp_17, end_z_over_w, last_miss) / mix(start_pixel_z, end_inverse_w, last_miss);
-    // inlined screen_reflection (defined at nodes/ssr.py:75)
-    // loop 'bisection' at nodes/ssr.py:171: at most 6 iterations
+    // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
+    // loop 'bisection' at watergraph/nodes/ssr.py:215: at most 6 iterations
     var miss: f32 = last_miss;
     var hit: f32 = crossing;
     var miss_point_2: vec3f = miss_point;
     var hit_point: vec3f = cross_point;
     for (var i_2: i32 = 0; i_2 < 6; i_2++) {
         let tmp_26: f32 = (miss + hit) * 0.5;
-        // inlined ray_depth_at (defined at nodes/ssr.py:66)
+        // inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
         let ray_depth_at_out: f32 = mix(tmp_17, end_z_over_w, tmp_26) / mix(start_pixel_z, end_inverse_w, tmp_26);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         let tmp_27: vec2f = (start_pixel_xy + pixel_delta * tmp_26) / u.wg_resolution;
-        // inlined backdrop_position (defined at nodes/extinction.py:30)
+        // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
         let scene_depth_texel_4: f32 = wg_depth_at(scene_depth, tmp_27);
         let backdrop_position_out_3: vec3f = wg_view_from_depth(tmp_27, scene_depth_texel_4, u.wg_inverse_projection);
-        // inlined screen_reflection (defined at nodes/ssr.py:75)
+        // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
         let backdrop_position_out_z_2: f32 = backdrop_position_out_3.z;
         let tmp_28: f32 = 2.0 * abs(backdrop_position_out_z_2) / tmp_18;
         let tmp_29: bool = ray_depth_at_out <= backdrop_position_out_z_2 && backdrop_position_out_z_2 <= bracket_ray_z + u.ssr_thickness * tmp_28 && dot(backdrop_position_out_3 - wg_view_position, dir_2) > 0.5 * tmp_28;
@@ -219,10 +219,10 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let confidence: f32 = select(0.0, smoothstep(0.0, 0.05, min(min(tmp_34, 1.0 - tmp_34), min(tmp_35, 1.0 - tmp_35))) * (1.0 - smoothstep(0.7 * u.ssr_max_distance, u.ssr_max_distance, distance(hit_point, wg_view_position))), crossed && max(distance_to_ray, length(cross(miss_point_2 - wg_view_position, ray_direction))) <= u.ssr_thickness * tmp_32 && dot(select(tmp_33, -tmp_33, dot(tmp_33, -hit_point) < 0.0), ray_direction) <= 0.0 && dot(tmp_31, dir_2) > 0.5 * tmp_32 && dot(ray_direction, dir_2) > 0.0);
     let ssr: vec4f = vec4f(scene_color_texel_2.xyz, confidence);
     let reflected: vec3f = mix(u.sky_color, ssr.xyz, ssr.w);
-    // inlined f0_from_ior (defined at nodes/fresnel.py:15)
+    // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
     let tmp_36: f32 = (u.ior - 1.0) / (u.ior + 1.0);
     let f0_from_ior_out: f32 = tmp_36 * tmp_36;
-    // inlined fresnel_schlick (defined at nodes/fresnel.py:22)
+    // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
     let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-dir, normal)), 5.0);
     let scene_color_texel_3: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv), 0.0);
     return vec4f(select(scene_color_texel_3.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);

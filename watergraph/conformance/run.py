@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -19,7 +20,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import BackendUnavailable, WatergraphError
-from ..files import write_bytes_atomically, write_text_atomically
+from ..files import png_bytes, write_bytes_atomically, write_text_atomically
 from ..ir import Graph
 from ..passes import compile_graph
 from .metrics import compare, failures, heat_map, tolerance_for
@@ -49,12 +50,6 @@ class GraphResult:
     @property
     def ok(self) -> bool:
         return all(b.status == "pass" for b in self.backends)
-
-
-def _png(image: np.ndarray) -> bytes:
-    from ..cli import png_bytes
-
-    return png_bytes(image)
 
 
 def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
@@ -106,12 +101,17 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
 
 
 def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
-                    tolerance: dict[str, float] | None = None, show_progress: bool = True, inputs: Any = None,
-                    extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Render, compare and write the whole report; returns the report as a dict."""
+                    tolerance: dict[str, float] | None = None, show_progress: bool | None = None,
+                    inputs: Any = None, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Render, compare and write the whole report; returns the report as a dict.
+
+    The progress bar is shown only on a terminal (``show_progress=None``), so logs and pipes get
+    the results alone."""
     from ..harness.render import DEPTH_CONVENTION
 
     progress = None
+    if show_progress is None:
+        show_progress = sys.stderr.isatty()
     if show_progress:
         from tqdm import tqdm
 
@@ -123,12 +123,12 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
         for graph in graphs:
             result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
             results.append(result)
-            files[f"{graph.name}/numpy.png"] = _png(images["numpy"])
+            files[f"{graph.name}/numpy.png"] = png_bytes(images["numpy"])
             for backend, image in images.items():
                 if not backend.startswith("numpy"):
                     reference = images.get(f"numpy@{DEPTH_CONVENTION[backend]}", images["numpy"])
-                    files[f"{graph.name}/{backend}.png"] = _png(image)
-                    files[f"{graph.name}/{backend}.diff.png"] = _png(heat_map(reference, image))
+                    files[f"{graph.name}/{backend}.png"] = png_bytes(image)
+                    files[f"{graph.name}/{backend}.diff.png"] = png_bytes(heat_map(reference, image))
     finally:
         if progress is not None:
             progress.close()
@@ -197,8 +197,8 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
 
 
 def run_conformance_cli(args: argparse.Namespace) -> int:
-    from ..cli import pick_graphs
     from ..harness.render import BACKENDS
+    from ..loader import pick_graphs
 
     graphs = pick_graphs(args.file, args.graph)
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
@@ -207,13 +207,20 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
         from ..errors import InputError
 
         raise InputError("unknown backend(s)", expected=", ".join(BACKENDS), found=", ".join(unknown))
+    quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
-        report = run_conformance(graphs, backends, args.size, args.out)
+        report = run_conformance(graphs, backends, args.size, args.out,
+                                 show_progress=False if quiet or as_json else None)
     finally:
         from ..harness.browser import shutdown_browser
 
         shutdown_browser()
+    if as_json:
+        print(json.dumps(report, indent=2, sort_keys=True, default=_json_default))
+        return 0 if report["ok"] else 1
     for line in summary_lines(report):
-        print(line)
-    print(f"report: {os.path.join(args.out, 'index.html')}")
+        if not quiet or not line.startswith("pass "):
+            print(line)
+    if not quiet:
+        print(f"report: {os.path.join(args.out, 'index.html')}")
     return 0 if report["ok"] else 1
