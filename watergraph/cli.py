@@ -7,16 +7,14 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
-from .errors import InputError, WatergraphError
+from .errors import WatergraphError
 from .files import png_bytes, write_bytes_atomically
-from .ir import Graph
 from .loader import pick_graphs
 
 

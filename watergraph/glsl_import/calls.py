@@ -21,7 +21,7 @@ from .builtins import (
     SPECIAL_BUILTINS,
     UNSUPPORTED_BUILTINS,
 )
-from .values import ArrayValue, BoolVector, FunctionAst, Lit, StructValue
+from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, StructValue
 
 if TYPE_CHECKING:
     from .lowering import Lowering
@@ -81,8 +81,6 @@ class CallLowering(_Base):
         return BoolVector(parts[:size])
 
     def construct(self, name: str, args: list[Any], node: Tree | None) -> Any:
-        from .module import VALUE_TYPES
-
         target = VALUE_TYPES[name]
         if len(args) == 1 and isinstance(args[0], BoolVector) and target.kind == "vector":
             items = [wg.to_float(b) for b in args[0].items]
@@ -322,10 +320,9 @@ class CallLowering(_Base):
         return self.inline(function, args, arg_nodes, node)
 
     def inline(self, function: FunctionAst, args: list[Any], arg_nodes: list[Tree], node: Tree) -> Any:
-        """out/inout parameters, structs, arrays and uniform readers: run the body in place."""
-        from .lowering import Lowering
-
-        callee = Lowering(self.module, function)
+        """out/inout parameters, structs, arrays and uniform readers: run the body in place (with a
+        lowering of the same class as this one, which composes this mixin: no import of it needed)."""
+        callee = type(self)(self.module, function)  # type: ignore[call-arg]
         values = []
         for (qualifier, pname, ptype), arg, arg_node in zip(function.params, args, arg_nodes, strict=True):
             if qualifier == "out":

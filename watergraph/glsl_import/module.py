@@ -11,14 +11,12 @@ from lark import Token, Tree
 
 from .. import dsl as wg
 from ..errors import GlslImportError, SourceLocation
-from ..types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
+from ..types import FLOAT, MAT2, UINT
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
-from .values import SAMPLER, VOID, ArrayValue, BoolVector, FunctionAst, Lit, StructValue, TypeRef, Variable
+from .values import SAMPLER, VALUE_TYPES, VOID, ArrayValue, BoolVector, FunctionAst, Lit, StructValue, TypeRef, Variable
 
-VALUE_TYPES: dict[str, Type] = {"bool": BOOL, "int": INT, "uint": UINT, "float": FLOAT, "vec2": VEC2, "vec3": VEC3,
-                                "vec4": VEC4, "ivec2": IVEC2, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4}
 SAMPLER_TYPES = {"sampler2D"}
 BVEC_TYPES = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
 INPUT_QUALIFIERS = {"in", "varying", "attribute"}
