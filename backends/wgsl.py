@@ -36,7 +36,8 @@ CONVENTIONS = {
     "mod": "wg_mod(x, y) = x - y * floor(x / y); WGSL % truncates",
     "atan2": "atan2(y, x)",
     "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
-    "precedence": "comparisons take no comparison operand unparenthesised; && and || do not mix",
+    "precedence": "comparisons take no comparison operand unparenthesised; && and || do not mix; "
+                  "`name < x` is parenthesised (WGSL's template-list discovery)",
 }
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
@@ -176,7 +177,13 @@ class WgslEmitter(CLikeEmitter):
             left_context = precedence if left.op == e.op else RELATIONAL
             return f"{self.expr(left, left_context)} {symbol} {self.expr(right, RELATIONAL)}", precedence
         strict = RELATIONAL + 1  # a comparison's operands are shift expressions or tighter
-        return f"{self.expr(left, strict)} {symbol} {self.expr(right, strict)}", precedence
+        left_text = self.expr(left, strict)
+        text = f"{left_text} {symbol} {self.expr(right, strict)}"
+        if e.op == "lt" and (left_text[-1:].isalnum() or left_text.endswith("_")):
+            # `name < ...` opens a candidate template list that a later `>` at the same depth closes
+            # (`select(a < b, c > d, e)` reads as `a<b, c>`): inside parentheses it cannot
+            return f"({text})", PRIMARY
+        return text, precedence
 
     def print_select(self, e: Expr) -> tuple[str, int]:
         condition, if_true, if_false = (self.expr(a) for a in e.args)

@@ -266,3 +266,19 @@ def test_a_constant_that_folds_to_nan_is_refused_with_its_line():
     with pytest.raises(NonFiniteConstantError, match="'normalize' of constant operands") as raised:
         compile_graph(normalize_of_a_zero_constant)
     assert raised.value.location is not None and raised.value.location.line > 0
+
+
+@wg.graph
+def less_than_before_greater_than() -> wg.Value:
+    """naga: "expected `)`, found 'u'": in `select(a < b, c > d, e)` WGSL's template-list discovery reads
+    `a<b, c>` as template arguments; `a < b` is now printed in parentheses."""
+    uv = wg.screen_uv()
+    a, b = uv.x.named("a"), uv.y.named("b")
+    either = wg.select(a + b > 1.0, b > a, a < b)  # WGSL: select(a < b, b > a, a + b > 1.0)
+    return wg.vec4(wg.select(either, 1.0, 0.0), 0.0, 0.0, 1.0)
+
+
+@pytest.mark.parametrize("backend", ["wgpu", "chromium-webgpu", "three-webgpu"])
+def test_a_less_than_is_not_read_as_a_template_list(backend):
+    assert "(a < b)" in emit_all(compile_graph(less_than_before_greater_than))["wgsl"]
+    assert agrees(less_than_before_greater_than, backend) == []
