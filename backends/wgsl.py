@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from watergraph.dsl import BUILTINS
-from watergraph.naming import Namer
+from watergraph.naming import texture_binding_names
 from watergraph.program import Expr, Program
 from watergraph.types import Type
 
@@ -66,12 +66,9 @@ class Binding:
 
 
 def texture_identifiers(program: Program) -> dict[str, tuple[str, str]]:
-    """Texture input name -> (WGSL texture variable, WGSL sampler variable), from a namer that knows
-    the uniform struct ``u``, every function and every generated name: a texture called ``u``, or
-    one called ``<other>_sampler``, gets a variable of its own instead of a redefinition."""
-    namer = Namer({f.name for f in program.functions})
-    textures = {t.name: namer.claim(t.name) for t in program.textures}
-    return {name: (ident, namer.claim(f"{ident}_sampler")) for name, ident in textures.items()}
+    """Texture input name -> (WGSL texture variable, WGSL sampler variable): see
+    :func:`watergraph.naming.texture_binding_names`, which the naming pass reserves."""
+    return texture_binding_names([t.name for t in program.textures])
 
 
 def uniform_layout(program: Program) -> tuple[list[UniformField], int]:

@@ -282,3 +282,34 @@ def less_than_before_greater_than() -> wg.Value:
 def test_a_less_than_is_not_read_as_a_template_list(backend):
     assert "(a < b)" in emit_all(compile_graph(less_than_before_greater_than))["wgsl"]
     assert agrees(less_than_before_greater_than, backend) == []
+
+
+@wg.function(name="u")
+def first_u(x: wg.float) -> wg.float:
+    return x * 0.5
+
+
+@wg.function(name="u")
+def second_u(x: wg.float) -> wg.float:
+    return x + 0.25
+
+
+@wg.graph
+def texture_named_like_the_uniform_struct() -> wg.Value:
+    """naga: "expected an image, but found `u_4`": a texture called `u` became the WGSL variable `u_4`
+    (u is the uniform struct; two functions called u took u_2 and u_3), and a value labelled `u` was
+    named `u_4` too, shadowing it."""
+    shade = wg.screen_uv().xyxy.named("u")
+    texel = wg.texture("u").sample(shade.xy)  # read after the value named u is declared
+    return texel * first_u(shade.x) + shade * second_u(shade.y)
+
+
+def test_a_value_never_shadows_a_renamed_texture():
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(texture_named_like_the_uniform_struct, disable=OPTIONAL_PASSES)  # keep the functions
+    results = need(lambda: validate_sources(emit_all(program)), "the validators")
+    assert [r for r in results if not r.ok] == []
+    reference = render(program, "numpy", size=SIZE)
+    assert failures(compare(reference, need(lambda: render(program, "wgpu", size=SIZE), "wgpu")),
+                    DEFAULT_TOLERANCE) == []

@@ -170,3 +170,14 @@ def js_string(text: str) -> str:
         else:
             out.append(ch)
     return "'" + "".join(out) + "'"
+
+
+def texture_binding_names(texture_names: list[str]) -> dict[str, tuple[str, str]]:
+    """Texture input name -> (shader texture variable, sampler variable) for targets that bind a sampler
+    beside each texture (WGSL). It depends on the texture names alone, so the naming pass reserves
+    exactly these before it names functions and values: a texture called ``u`` (the uniform struct) or
+    ``<other>_sampler`` gets a variable of its own, and no local or function can shadow it."""
+    namer = Namer()
+    textures = {name: namer.claim(name) for name in texture_names}
+    return {name: (ident, namer.claim(f"{ident}_sampler")) for name, ident in textures.items()}
+

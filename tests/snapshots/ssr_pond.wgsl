@@ -88,7 +88,7 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let backdrop_position_out: vec3f = wg_view_from_depth(tmp_8, scene_depth_texel, u.wg_inverse_projection);
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let view_position_z: f32 = wg_view_position.z;
-    let choice: vec2f = select(project_to_uv_out, tmp_8, backdrop_position_out.z < view_position_z);
+    let choice: vec2f = select(project_to_uv_out, tmp_8, (backdrop_position_out.z < view_position_z));
     let scene_depth_texel_2: f32 = wg_depth_at(scene_depth, choice);
     let scene_color_texel: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(choice));
     let tmp_9: vec3f = scene_color_texel.xyz;

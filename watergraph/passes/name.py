@@ -8,7 +8,7 @@ iterates a set or a dict keyed by object identity.
 from __future__ import annotations
 
 from ..errors import InputError
-from ..naming import RESERVED_WORDS, Namer, is_identifier
+from ..naming import RESERVED_WORDS, Namer, is_identifier, texture_binding_names
 from ..program import Expr, Let, Program, Stmt, Temp, expr_nodes
 
 
@@ -53,8 +53,9 @@ def name_program(program: Program) -> int:
             raise InputError(f"bad {what} name", expected="an ASCII identifier free in every target",
                              found=repr(name))
         globals_.reserve(name)
-    for texture in program.textures:
-        globals_.reserve(f"{texture.name}_sampler")  # WGSL's sampler binding beside the texture
+    for texture, sampler in texture_binding_names([t.name for t in program.textures]).values():
+        globals_.reserve(texture)  # the texture and sampler variables a target with samplers declares
+        globals_.reserve(sampler)
     count = 0
     for function in program.functions:
         function.name = globals_.fresh(function.label, "fn")
