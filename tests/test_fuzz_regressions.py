@@ -313,3 +313,19 @@ def test_a_value_never_shadows_a_renamed_texture():
     reference = render(program, "numpy", size=SIZE)
     assert failures(compare(reference, need(lambda: render(program, "wgpu", size=SIZE), "wgpu")),
                     DEFAULT_TOLERANCE) == []
+
+
+def test_the_reference_sums_in_one_order_whatever_the_shapes():
+    """metamorphic: switching the passes off changed a value by one ulp (seed 22504): einsum summed a
+    matrix product of a per-draw matrix in another order than the same product of a per-pixel one."""
+    from watergraph.ops import evaluate_op
+    from watergraph.types import MAT4, VEC4
+
+    rng = np.random.default_rng(22504)
+    m = rng.normal(size=(1, 4, 4)).astype(np.float32)
+    v = rng.normal(size=(64, 4)).astype(np.float32)
+    per_pixel = evaluate_op("matmul", [np.repeat(m, 64, axis=0), v], (), (MAT4, VEC4))
+    per_draw = evaluate_op("matmul", [m, v], (), (MAT4, VEC4))
+    assert np.array_equal(per_pixel, per_draw)
+    exact_order = ((m[0, 0] * v[:, :1] + m[0, 1] * v[:, 1:2]) + m[0, 2] * v[:, 2:3]) + m[0, 3] * v[:, 3:4]
+    assert np.array_equal(per_draw, exact_order)

@@ -296,12 +296,25 @@ def _mix(a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
     return a * (F32(1) - t) + b * t
 
 
+def _sum_in_order(terms: np.ndarray) -> np.ndarray:
+    """The sum over the last axis, added left to right: ``((t0 + t1) + t2) + t3``.
+
+    ``np.sum`` and ``einsum`` pick their order (pairwise, SIMD lanes, BLAS) by array shape, so the
+    same dot product of a uniform and of a per-pixel value could differ in the last bit; an explicit
+    order makes the reference depend on the values only (and is the order a shader compiler starts from).
+    """
+    total = terms[..., 0]
+    for k in range(1, terms.shape[-1]):
+        total = total + terms[..., k]
+    return total
+
+
 def _length(x: np.ndarray) -> np.ndarray:
-    return np.sqrt(np.sum(x * x, axis=-1, keepdims=True))
+    return np.sqrt(_sum_in_order(x * x)[..., None])
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.sum(a * b, axis=-1, keepdims=True)
+    return _sum_in_order(a * b)[..., None]
 
 
 def _normalize(x: np.ndarray) -> np.ndarray:
@@ -321,11 +334,12 @@ def _refract(i: np.ndarray, n: np.ndarray, eta: np.ndarray) -> np.ndarray:
 
 def _matmul(a: np.ndarray, b: np.ndarray, types: tuple[Type, ...]) -> np.ndarray:
     ta, tb = types
-    if ta.kind == "matrix" and tb.kind == "matrix":
-        return np.einsum("nkr,nck->ncr", a, b)
-    if ta.kind == "matrix":
-        return np.einsum("ncr,nc->nr", a, b)
-    return np.einsum("nr,ncr->nc", a, b)
+    # layout: a matrix is (N, column, row); every product sums its k terms in order (see _sum_in_order)
+    if ta.kind == "matrix" and tb.kind == "matrix":  # (a b)[c][r] = sum_k a[k][r] * b[c][k]
+        return _sum_in_order(a[:, None, :, :].swapaxes(2, 3) * b[:, :, None, :])
+    if ta.kind == "matrix":  # (m v)[r] = sum_c m[c][r] * v[c]
+        return _sum_in_order(a.swapaxes(1, 2) * b[:, None, :])
+    return _sum_in_order(a[:, None, :] * b)  # (v m)[c] = sum_r v[r] * m[c][r]
 
 
 def _select(c: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
