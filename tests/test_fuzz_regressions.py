@@ -329,3 +329,24 @@ def test_the_reference_sums_in_one_order_whatever_the_shapes():
     assert np.array_equal(per_pixel, per_draw)
     exact_order = ((m[0, 0] * v[:, :1] + m[0, 1] * v[:, 1:2]) + m[0, 2] * v[:, 2:3]) + m[0, 3] * v[:, 3:4]
     assert np.array_equal(per_draw, exact_order)
+
+
+def test_no_input_name_can_shadow_a_name_the_tsl_module_uses():
+    """three.js rendered black: a uniform called `wgMod` (a legal input name) became the factory local
+    `wgMod`, shadowing the `mod` helper added later. Every name the TSL emitter writes itself (imports,
+    helpers, builtin parameters, defaults) must be refused to an input by the namer."""
+    import re
+
+    from watergraph.backends import tsl
+    from watergraph.naming import Namer
+
+    written = set(tsl.FREE_CALLS.values()) | set(tsl.TYPE_NAMES.values())
+    for parameter, _, imports in tsl.BUILTIN_DEFAULTS.values():
+        written.add(parameter)
+        written.update(name.split(" as ")[-1] for name in imports)
+    for _, imports in tsl.TEXTURE_ROLE_DEFAULTS.values():
+        written.update(imports)
+    for text in (getattr(tsl, name) for name in dir(tsl) if name.endswith("_HELPER")):
+        written.update(re.findall(r"^const (\w+) =", text, flags=re.M))  # module level; helper bodies are scopes
+    taken = sorted(name for name in written if Namer().claim(name) == name)
+    assert taken == []

@@ -70,6 +70,8 @@ u Uniforms uniforms colorNode THREE_VERSION Const Var oneMinus threeTime threeCa
 threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt wgTexelAt wgViewFromDepth
 vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
+wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
+modelWorldMatrix positionNode normalNode
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 
@@ -120,8 +122,12 @@ class Namer:
         self._taken.add(name)
 
     def claim(self, name: str) -> str:
-        """``name`` itself when it is a free, valid identifier (an input's API name), else a fresh one."""
-        if name not in self._taken and name not in RESERVED_WORDS and is_identifier(name):
+        """``name`` itself when it is a free, valid identifier (an input's API name), else a fresh one.
+
+        ``wgSomething`` is the emitters' own spelling (``wgMod``, ``wgTextureUv``), like ``wg_`` is: an
+        input called that never keeps it, whether or not the helper exists today."""
+        generated_spelling = name.startswith("wg") and name[2:3].isupper()
+        if name not in self._taken and name not in RESERVED_WORDS and is_identifier(name) and not generated_spelling:
             self._taken.add(name)
             return name
         return self.fresh(name)
