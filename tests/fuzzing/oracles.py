@@ -288,7 +288,7 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
                     failure.stage = f"{failure.stage} (passes off)"
     reference, mask, _, reference_inputs = references["gl"]
     if metamorphic:
-        _metamorphic(source, graph, program, verdict.texts, reference_inputs, reference, mask, fail)
+        _metamorphic(source, graph, verdict.texts, reference_inputs, reference, mask, fail, disable)
     return verdict
 
 
@@ -347,8 +347,10 @@ def _render_and_compare(program: Program, backend: str, size: tuple[int, int], r
                             f"vs {reference[row, col].tolist()})"))
 
 
-def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: dict[str, str],
-                 inputs: dict[str, Any], reference: np.ndarray, mask: np.ndarray, fail: list[Failure]) -> None:
+def _metamorphic(source: GraphSource, graph: wg.Graph, texts: dict[str, str], inputs: dict[str, Any],
+                 reference: np.ndarray, mask: np.ndarray, fail: list[Failure], disable: frozenset[str]) -> None:
+    """The checks that need no reference backend; ``texts`` were compiled with ``disable``, and so is
+    every program compared with them."""
     size = source.size
     # 1. the optional passes change no value
     try:
@@ -365,7 +367,7 @@ def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: 
     try:
         from watergraph import serialize
 
-        again = emit_all(compile_graph(serialize.loads(serialize.dumps(graph))))
+        again = emit_all(compile_graph(serialize.loads(serialize.dumps(graph)), disable=disable))
         for target, text in texts.items():
             if again[target] != text:
                 fail.append(Failure("metamorphic:json", f"{target} differs after a JSON round trip"))
@@ -375,7 +377,7 @@ def _metamorphic(source: GraphSource, graph: wg.Graph, program: Program, texts: 
     try:
         renamed_source = generate(ReplayChooser(list(source.record)), source.budget,
                                   label=lambda text: f"renamed {text} label")
-        renamed_program = compile_graph(build(renamed_source))
+        renamed_program = compile_graph(build(renamed_source), disable=disable)
         renamed = emit_all(renamed_program)
         for target, text in texts.items():
             if not same_up_to_names(text, renamed[target]):
