@@ -370,6 +370,15 @@ class TslEmitter:
         functions = [self.function_block(f) for f in program.functions]
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
+        return _environment.get_template("tsl.js.j2").render(
+            functions=functions, main_body=main_body, result=result, **self.factory_parts("graph", program.builtins))
+
+    def factory_parts(self, kind: str, builtins: list[str]) -> dict[str, Any]:
+        """What every TSL module's factory is made of, for a graph and a material alike: its parameters
+        (texture nodes, then the builtins it reads), its uniforms (camelCase keys, named in three.js),
+        the textures it requires, the header and the revision check. Call it after the bodies are
+        printed: it reads the imports they used."""
+        program = self.program
         params = []
         for texture in program.textures:
             role = _texture_role(texture.name, texture.kind)
@@ -381,7 +390,7 @@ class TslEmitter:
                            "default": default,
                            "comment": comment_text(f"{texture.kind} texture node" +
                                                    (f": {texture.doc}" if texture.doc else ""))})
-        for builtin in program.builtins:
+        for builtin in builtins:
             name, default, needed = BUILTIN_DEFAULTS[builtin]
             self.use(*needed)
             params.append({"key": name, "name": name, "default": default,
@@ -404,30 +413,27 @@ class TslEmitter:
         if repeat:
             self.three_imports.add("RepeatWrapping")
         header = [comment_text(line) for line in (
-            f"watergraph {__version__}: graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
+            f"watergraph {__version__}: {kind} '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
             f"target: three.js TSL, three {THREE_VERSION} (r{THREE_VERSION.split('.')[1]}). Generated code: "
             "edit the Python graph, not this file.",
-            *( [program.doc.strip().splitlines()[0]] if program.doc else []),
+            *([program.doc.strip().splitlines()[0]] if program.doc else []),
         )]
-        return _environment.get_template("tsl.js.j2").render(
-            header=header,
-            imports=sorted(self.imports),
-            three_imports=sorted(self.three_imports),
-            three_version=js_string(THREE_VERSION),
-            three_revision=js_string(THREE_REVISION),
-            revision_warning=js_string(f"{factory}: generated for three r{THREE_REVISION} ({THREE_VERSION}), "
-                                       "running r"),
-            factory=factory,
-            graph_name=comment_text(program.name),
-            params=params,
-            required=required,
-            repeat=repeat,
-            uniforms=uniforms,
-            helpers=[self.helpers[k] for k in sorted(self.helpers)],
-            functions=functions,
-            main_body=main_body,
-            result=result,
-        )
+        return {
+            "header": header,
+            "imports": sorted(self.imports),
+            "three_imports": sorted(self.three_imports),
+            "three_version": js_string(THREE_VERSION),
+            "three_revision": js_string(THREE_REVISION),
+            "revision_warning": js_string(f"{factory}: generated for three r{THREE_REVISION} ({THREE_VERSION}), "
+                                          "running r"),
+            "factory": factory,
+            "graph_name": comment_text(program.name),
+            "params": params,
+            "required": required,
+            "repeat": repeat,
+            "uniforms": uniforms,
+            "helpers": [self.helpers[k] for k in sorted(self.helpers)],
+        }
 
 
 PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")

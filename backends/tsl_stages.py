@@ -11,22 +11,13 @@ on a stock ``Mesh`` with either three.js backend.
 
 from __future__ import annotations
 
-from typing import Any
-
-from watergraph import __version__
 from watergraph.errors import TargetError
-from watergraph.naming import comment_text, js_string
+from watergraph.naming import js_string
 from watergraph.program import Let, Program, expr_nodes, walk_exprs
 
 from .glsl import _environment
 from .tsl import (
-    BUILTIN_DEFAULTS,
-    TEXTURE_ROLE_DEFAULTS,
-    THREE_VERSION,
     TslEmitter,
-    _texture_role,
-    camel_case,
-    factory_name,
 )
 
 
@@ -88,60 +79,13 @@ class TslMaterialEmitter(TslEmitter):
             self.use("normalize", "transformNormalToView")
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
-        params: list[dict[str, Any]] = []
-        for texture in program.textures:
-            role = _texture_role(texture.name, texture.kind)
-            default = "null"
-            if role is not None:
-                default, needed = TEXTURE_ROLE_DEFAULTS[role]
-                self.use(*needed)
-            params.append({"key": camel_case(texture.name), "name": self.locals()[("texture", texture.name)],
-                           "default": default,
-                           "comment": comment_text(f"{texture.kind} texture node" +
-                                                   (f": {texture.doc}" if texture.doc else ""))})
         fragment_builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
                              for n in expr_nodes(root) if n.op == "builtin"}
         for function in program.functions:
             fragment_builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
                                   for n in expr_nodes(root) if n.op == "builtin"}
-        used_builtins = fragment_builtins | self.vertex_statements()[1]
-        for builtin in sorted(used_builtins):
-            name, default, needed = BUILTIN_DEFAULTS[builtin]
-            self.use(*needed)
-            params.append({"key": name, "name": name, "default": default,
-                           "comment": comment_text(f"builtin {builtin}")})
-        uniforms = []
-        for u in program.uniforms:
-            self.use("uniform")
-            doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
-                                                      if u.range else "") if x))
-            uniforms.append({"key": u.name, "name": self.locals()[("uniform", u.name)],
-                             "value": self.literal(u.type, u.default), "comment": doc})
-        factory = factory_name(program.name)
-        required = [{"name": self.locals()[("texture", t.name)],
-                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
-                    for t in program.textures if _texture_role(t.name, t.kind) is None]
-        repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
-        if repeat:
-            self.three_imports.add("RepeatWrapping")
-        header = [comment_text(line) for line in (
-            f"watergraph {__version__}: material '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
-            f"target: three.js TSL, three {THREE_VERSION} (r{THREE_VERSION.split('.')[1]}). Generated code: "
-            "edit the Python graph, not this file.",
-            *([program.doc.strip().splitlines()[0]] if program.doc else []),
-        )]
+        used_builtins = sorted(fragment_builtins | self.vertex_statements()[1])
         return _environment.get_template("tsl.material.js.j2").render(
-            header=header,
-            imports=sorted(self.imports),
-            three_imports=sorted(self.three_imports),
-            three_version=THREE_VERSION,
-            factory=factory,
-            graph_name=comment_text(program.name),
-            params=params,
-            required=required,
-            repeat=repeat,
-            uniforms=uniforms,
-            helpers=[self.helpers[k] for k in sorted(self.helpers)],
             functions=functions,
             vertex_body=vertex_body,
             position=position,
@@ -151,6 +95,7 @@ class TslMaterialEmitter(TslEmitter):
             normal_name=js_string("v_wg_normal"),
             main_body=main_body,
             result=result,
+            **self.factory_parts("material", used_builtins),
         )
 
 

@@ -48,7 +48,7 @@ export async function addBoat( { scene, frozenTime, demo } ) {
 
 	const boat = hullMesh();
 	scene.add( boat );
-	const amplitude = () => built.uniforms.wave_amplitude.value;
+	const amplitude = () => built.uniforms.waveAmplitude.value;
 	let pose = cpu.hull_water_plane( CENTER, YAW, frozenTime ?? 0, amplitude() );
 	let velocity = [ 0, 0, 0 ];
 	const place = ( seconds ) => {

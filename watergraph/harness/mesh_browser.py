@@ -18,7 +18,7 @@ import numpy as np
 
 from ..backends.glsl import emit_glsl_es
 from ..backends.glsl_stages import emit_glsl_es_vertex
-from ..backends.tsl import factory_name
+from ..backends.tsl import factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import bindings
@@ -67,7 +67,8 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
         return _pixels(_call_with_restart("wgRenderMeshWebGPU", lambda _: job, backend), size)
     which = "webgl2" if backend == "three-webgl2" else "webgpu"
     values = uniform_values(program, inputs, size)
-    uniforms = {u.name: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
+    keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
+    uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
     view = np.asarray(inputs["view"], dtype=np.float64)
 
     def job(current: Any) -> dict[str, Any]:
@@ -106,8 +107,8 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
                     "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
-                    "uniforms": {u.name: [float(v) for v in np.asarray(values[u.name]).reshape(-1)]
-                                 for u in program.uniforms}}
+                    "uniforms": {uniform_keys([w.name for w in program.uniforms])[u.name]:
+                                 [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}}
 
         result = _call_with_restart("wgProbeMeshThree", three_job, backend)
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 4)

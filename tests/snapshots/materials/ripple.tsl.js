@@ -2,10 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // A plane displaced by a ripple; colour from its height and its view-space normal.
 
+import { REVISION } from 'three';
 import { Fn, add, cameraViewMatrix, cos, float, modelWorldMatrix, mul, negate, normalize, positionGeometry, saturate, sin, time as threeTime, transformNormalToView, uniform, varying, vec3, vec4 } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 /**
  * Builds the 'ripple' material. Set the returned nodes on a NodeMaterial:
@@ -20,8 +22,11 @@ export function createRipple( {
 	viewMatrix = cameraViewMatrix,  // builtin view
 } = {} ) {
 
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createRipple: generated for three r187 (0.187.0), running r' + REVISION );
+	wgRevisionCheck.done = true;
+
 	const uniforms = {
-		tint: uniform( vec3( 0.1, 0.4, 0.6 ) ),  // water tint
+		tint: uniform( vec3( 0.1, 0.4, 0.6 ) ).setName( 'wg_tint' ),  // water tint
 	};
 	const tint = uniforms.tint;
 

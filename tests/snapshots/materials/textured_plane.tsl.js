@@ -2,10 +2,12 @@
 // target: three.js TSL, three 0.187.0 (r187). Generated code: edit the Python graph, not this file.
 // An undisplaced plane showing a texture at its interpolated uv, darkened along screen x.
 
+import { REVISION } from 'three';
 import { Fn, add, float, mul, oneMinus, positionGeometry, screenUV, sub, uv as threeUv, varying, vec2, vec4 } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
+const wgRevisionCheck = { done: false };
 
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
@@ -22,6 +24,9 @@ export function createTexturedPlane( {
 	vertexPosition = positionGeometry,  // builtin vertex_position
 	vertexUv = threeUv(),  // builtin vertex_uv
 } = {} ) {
+
+	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createTexturedPlane: generated for three r187 (0.187.0), running r' + REVISION );
+	wgRevisionCheck.done = true;
 
 	if ( picture === null ) throw new Error( 'createTexturedPlane: the texture node `picture` is required' );
 
