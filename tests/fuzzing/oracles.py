@@ -21,7 +21,7 @@ about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under
 is compared only if its reference value is stable under exactly that much error: the reference is
 evaluated twice more with every op's result, uniform and builtin disturbed by an error of that size in
 a random direction (relative ``2**-20`` of the larger of the result and its operands, i.e. 8 float32
-ulp; plus 2e-4 absolute on transcendental functions and 1/255 on filtered colour reads; disturbing
+ulp; plus 2e-4 absolute on transcendental functions and 1.5/255 on filtered colour reads; disturbing
 the inputs too finds the undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with
 ``y`` zero up to rounding is left out as well, since the sign of a zero is not portable and SwiftShader
 returns pi for ``atan2(-0.0, x > 0)``), and the pixel counts only if both
@@ -59,7 +59,7 @@ ULP_BUDGET = 2.0**-20
 TRANSCENDENTAL_ABS = {"sin": 2e-4, "cos": 2e-4, "tan": 2e-4, "asin": 2e-4, "acos": 2e-4, "atan2": 2e-4}
 TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2": 2.0**-17, "pow": 2.0**-15,
                       "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
-FILTERED_READ_ABS = 1.0 / 255.0
+FILTERED_READ_ABS = 1.5 / 255.0  # llvmpipe: 1.00/255 on bench/driver_error.py, 1.14/255 seen by the fuzzer
 MIN_STABLE_FRACTION = 0.5
 
 

@@ -14,7 +14,8 @@ backend             sin/cos/tan |x|<=100  exp2/log2/pow/sqrt   RGBA8 bilinear fi
 ==================  ===================  ===================  ============================
 numpy (float32)     2.4e-7               1.0e-7               exact
 moderngl, wgpu      2.2e-7               1.3e-7               1.00/255 (llvmpipe rounds the
-(llvmpipe/lavapipe)                                           filtered value to 8 bits)
+(llvmpipe/lavapipe)                                           filtered value to 8 bits; up to
+                                                              1.14/255 seen with repeat wrap)
 Chromium, three.js  1.9e-4               1.4e-7               exact
 (SwiftShader)
 ==================  ===================  ===================  ============================
