@@ -15,9 +15,11 @@ from .oracles import CPU_BACKENDS, Failure, check
 
 def _oracle_for(stage: str) -> Callable[[GraphSource], list[Failure]]:
     """Only the oracle that failed, so each shrink step is cheap."""
+    passes_off = stage.endswith(" (passes off)")  # found on the unoptimised program, a metamorphic check
+    stage = stage.removesuffix(" (passes off)")
     backend = stage.split(":", 1)[1] if stage.startswith(("render:", "mismatch:")) else None
     validate = stage.startswith("validate:")
-    metamorphic = stage.startswith("metamorphic:")
+    metamorphic = stage.startswith("metamorphic:") or passes_off
     backends = (backend,) if backend and backend != "numpy" else ()
 
     def run(source: GraphSource) -> list[Failure]:
