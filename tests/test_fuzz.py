@@ -125,3 +125,56 @@ def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
     reference = evaluate_program(program, {}, (16, 4))
     mask, _ = stable_pixels(program, {}, (16, 4), reference)
     assert not mask[:, :8].any() and mask[:, 8:].all()
+
+
+def test_the_conditioning_rule_tries_each_error_direction_and_its_opposite():
+    """Seed 21304, shrunk: ``step(edge, uv.x)`` with ``edge`` a component of ``refract`` of a
+    normalised repeat-wrapped colour read. At two pixels the reference's edge lies 7e-5 from ``uv.x``
+    and llvmpipe's filtered read (0.7/255 off) moves it across; the error a read can make along
+    itself is removed by ``normalize``, and two independent random directions both missed the
+    crossing (one chance in four). Each direction with its opposite tries the crossing both ways; for
+    each of 12 seeds of the directions, the pixels within the read's error of the edge are left out and
+    those far from it are kept (see ``DIRECTION_PAIRS`` for the rate at which it still misses)."""
+    from watergraph.backends.numpy_reference import evaluate_program
+    from watergraph.harness.render import inputs_for
+
+    from .fuzzing.oracles import fuzz_inputs
+
+    @wg.graph
+    def step_at_a_normalised_read() -> wg.Value:
+        uv = wg.screen_uv()
+        color = wg.texture("albedo_sampler", "color", wrap="repeat").sample(uv)
+        normal = wg.normalize(wg.tan(wg.vec4(-0.625, -0.5, 0.4375, 0.4375)))
+        edge = wg.refract(wg.normalize(color), normal, 0.5).z + 0.9375
+        return wg.vec4(wg.step(edge, uv.x), 0.0, 0.0, 1.0)
+
+    size = (31, 17)
+    program = compile_graph(step_at_a_normalised_read)
+    inputs = inputs_for(program, "numpy", size, fuzz_inputs)  # the texels as every backend gets them
+    reference = evaluate_program(program, inputs, size)
+    masks = [stable_pixels(program, inputs, size, reference, seed=seed)[0] for seed in range(12)]
+    # the edge's distance from uv.x, in float64 from the same texels (bilinear, repeat), independently
+    texels = inputs["albedo_sampler"].astype(np.float64)
+    th, tw = texels.shape[:2]
+    cols, rows = np.meshgrid(np.arange(size[0]) + 0.5, np.arange(size[1]) + 0.5)
+    u, v = cols / size[0], 1.0 - rows / size[1]  # images are top row first; screen_uv.y points up
+    x, y = u * tw - 0.5, v * th - 0.5
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
+
+    def texel(i, j):  # texture rows are stored top row first too
+        return texels[th - 1 - j % th, i % tw]
+
+    color = ((texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy)
+             + (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy)
+    incident = color / np.linalg.norm(color, axis=-1, keepdims=True)
+    normal = np.tan([-0.625, -0.5, 0.4375, 0.4375])
+    normal /= np.linalg.norm(normal)
+    cosine = incident @ normal
+    k = 1.0 - 0.25 * (1.0 - cosine**2)
+    refracted = 0.5 * incident - (0.5 * cosine + np.sqrt(k))[..., None] * normal
+    margin = np.abs(refracted[..., 2] + 0.9375 - u)
+    assert (margin < 1e-4).any(), "the scene must put the edge within a read's error of a pixel"
+    for mask in masks:  # whatever the random directions
+        assert not mask[margin < 1e-4].any()
+        assert mask[margin > 0.02].all()

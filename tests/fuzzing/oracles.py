@@ -19,12 +19,13 @@ reference by rounding: a few ulp per operation, fused multiply-adds on llvmpipe,
 driver errors stated in ``watergraph/conformance/metrics.py`` (SwiftShader's sin/cos/tan up to
 about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under 1/255). A pixel
 is compared only if its reference value is stable under exactly that much error: the reference is
-evaluated twice more with every op's result, uniform and builtin disturbed by an error of that size in
-a random direction (relative ``2**-20`` of the larger of the result and its operands, i.e. 8 float32
-ulp; plus 2e-4 absolute on transcendental functions and 1.5/255 on filtered colour reads; disturbing
-the inputs too finds the undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with
-``y`` zero up to rounding is left out as well, since the sign of a zero is not portable and SwiftShader
-returns pi for ``atan2(-0.0, x > 0)``), and the pixel counts only if both
+evaluated six more times with every op's result, uniform and builtin disturbed by an error of that
+size, in three random directions and in their opposites (:data:`DIRECTION_PAIRS`): relative ``2**-20``
+of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on
+transcendental functions and 1.5/255 on filtered colour reads; disturbing the inputs too finds the
+undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with ``y`` zero up to rounding
+is left out as well, since the sign of a zero is not portable and SwiftShader returns pi for
+``atan2(-0.0, x > 0)``. The pixel counts only if all six
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
 an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
 it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
@@ -61,6 +62,13 @@ TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2"
                       "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
 FILTERED_READ_ABS = 1.5 / 255.0  # llvmpipe: 1.00/255 on bench/driver_error.py, 1.14/255 seen by the fuzzer
 MIN_STABLE_FRACTION = 0.5
+DIRECTION_PAIRS = 3
+"""Random error directions tried per pixel, each with its opposite: a discontinuity (``step``, a
+comparison, ``atan2``'s branch cut) that a direction's first-order error crosses one way is crossed by
+its opposite the other way. A direction can still miss it where the error cancels along the way (seed
+21304: ``normalize`` of a filtered read removes the part of the read's error along the read). On that
+seed's edge pixel, 6.4e-5 from the edge, the rule kept the pixel for 14.5%, 2.5%, 0.5% and 0% of 200
+direction seeds with 1, 2, 3 and 4 pairs (two independent directions, the rule before: 25%)."""
 
 
 @dataclass
@@ -122,8 +130,12 @@ def fuzz_inputs(program: Program, size: tuple[int, int], convention: str) -> dic
 # --- the conditioning rule ------------------------------------------------------------------------
 
 
-def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
-    """The evaluator hook that adds an error of the size a GPU may make to every op's result."""
+def disturbance(rng: np.random.Generator, sign: float = 1.0
+                ) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
+    """The evaluator hook that adds an error of the size a GPU may make to every op's result.
+
+    The directions come from ``rng`` in evaluation order, so two evaluations with equal generators
+    and opposite ``sign`` disturb every op by exactly opposite errors (an antithetic pair)."""
 
     def per_pixel_magnitude(array: np.ndarray, rows: int) -> np.ndarray:
         flat = np.abs(np.nan_to_num(array.astype(np.float64), nan=0.0, posinf=1e30, neginf=1e30))
@@ -141,7 +153,7 @@ def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.
         relative = TRANSCENDENTAL_REL.get(op, 0.0) + ULP_BUDGET
         absolute = TRANSCENDENTAL_ABS.get(op, 0.0) + (FILTERED_READ_ABS if op in ("sample", "sample_level") else 0.0)
         bound = (relative * scale + absolute + 1e-30).reshape((rows,) + (1,) * (result.ndim - 1))
-        noise = rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
+        noise = sign * rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
         disturbed = (result + noise).astype(np.float32)
         if op == "atan2" and len(args) == 2:
             # the sign of a zero is not portable, and SwiftShader returns pi for atan2(-0.0, x > 0): a
@@ -160,12 +172,14 @@ def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int
     and one disturbed image, whose FLIP against the reference is what that error alone costs."""
     mask = np.isfinite(reference).all(axis=-1)
     images = []
-    for trial in range(2):
-        rng = np.random.default_rng([seed, trial])
-        disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=disturbance(rng))
-        images.append(disturbed)
-        with np.errstate(invalid="ignore"):
-            mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
+    for pair in range(DIRECTION_PAIRS):
+        for sign in (1.0, -1.0):
+            rng = np.random.default_rng([seed, pair])
+            disturbed = evaluate_program(program, inputs, size, depth_range=depth_range,
+                                         perturb=disturbance(rng, sign))
+            images.append(disturbed)
+            with np.errstate(invalid="ignore"):
+                mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
     return mask, images[0]
 
 
