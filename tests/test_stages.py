@@ -144,14 +144,49 @@ def test_a_material_without_color_or_with_a_wrong_position_type_is_an_error():
         wg.material(lambda: {"position": wg.vertex_position(), "color": 1.0, "colour": 1.0})
 
 
-def test_an_int_per_vertex_value_cannot_be_interpolated():
+def test_a_per_vertex_int_read_per_fragment_is_computed_again_from_its_interpolated_operands():
     def body():
         index = wg.to_int(wg.vertex_position().x)
         per_pixel = index * wg.to_int(wg.screen_uv().x * 4.0)
         return {"position": wg.vertex_position(), "color": wg.vec3(wg.to_float(per_pixel))}
 
-    with pytest.raises(StageError, match="per-vertex int value is read per fragment"):
+    program = wg.compile_graph(wg.material(body))
+    assert [v.type.name for v in program.vertex.varyings] == ["float"]  # the position's x, not the int
+    assert "to_int" in _ops(program.body, [program.result])  # the conversion runs per fragment
+
+
+def test_a_per_vertex_loop_result_of_another_type_read_per_fragment_is_an_error():
+    def body():
+        count, = wg.loop(3, (wg.to_int(wg.vertex_position().x),), lambda i, n: (n + i,))
+        return {"position": wg.vertex_position(), "color": wg.vec3(wg.to_float(count * wg.to_int(wg.screen_uv().x)))}
+
+    with pytest.raises(StageError, match=r"per-vertex int value is read per fragment(.|\n)*from a loop"):
         wg.compile_graph(wg.material(body))
+
+
+def test_a_per_vertex_comparison_splits_the_surface_where_the_interpolated_position_crosses(gl_context,
+                                                                                           wgpu_device):
+    """``vertex_position().x < 0`` read by the colour is compared per fragment: the camera looks down
+    the plane's x = 0 line, so the left half of the covered image is red and the right half is not,
+    up to the pixel column the line falls in."""
+    from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
+
+    def body():
+        left = wg.vertex_position().x < 0.0
+        return {"position": wg.vertex_position(),
+                "color": wg.select(left, wg.vec4(1.0, 0.0, 0.0, 1.0), wg.vec4(0.0, 0.0, 1.0, 1.0))}
+
+    program = wg.compile_graph(wg.material(body))
+    size = (64, 48)
+    mesh = plane_mesh(7, 16.0)  # x = 0 lies half-way inside the middle quads: no vertex on it
+    for render, convention in ((render_material_moderngl, "gl"), (render_material_wgpu, "zero_one")):
+        image = need(lambda r=render, c=convention: r(program, mesh_inputs(size, c), size, mesh), convention)
+        covered = image[..., 3] > 0.5
+        red = image[..., 0] > 0.5
+        middle = size[0] // 2
+        assert covered[:, : middle - 1].any() and covered[:, middle + 1:].any()
+        assert red[:, : middle - 1][covered[:, : middle - 1]].all()
+        assert not red[:, middle + 1:][covered[:, middle + 1:]].any()
 
 
 def test_a_full_screen_graph_cannot_read_a_vertex_attribute():

@@ -18,7 +18,11 @@ The rule, implemented by :func:`split_stages` and nowhere else:
    loop's stage.
 5. **Varyings.** Where a per-fragment value reads a per-vertex one, that operand becomes a varying:
    the vertex stage writes it, the rasteriser interpolates it (perspective-correct), the fragment
-   stage reads it. Only ``float`` and ``vecN`` values can be varyings.
+   stage reads it. Only ``float`` and ``vecN`` values can be varyings: a per-vertex value of another
+   type (``bool``, ``int``, a matrix) read per fragment is computed again in the fragment stage from
+   its operands, by this same rule (so ``vertex_position().x < 0.5`` read by the colour compares the
+   interpolated position per fragment, as three.js does). Loops and calls are not recomputed: one of
+   those read per fragment is an error that says so and names ``wg.per_fragment``.
 6. **Outputs.** ``position`` and ``normal`` are vertex-stage outputs: needing the fragment stage is
    an error that names the fragment-only input they reach.
 
@@ -206,12 +210,6 @@ class _FragmentBuilder:
         leaf = self.varying_leaves.get(id(source))
         if leaf is not None:
             return leaf
-        if source.type.scalar != "float" or source.type.kind not in ("scalar", "vector"):
-            raise StageError(f"a per-vertex {source.type} value is read per fragment", op=source.op,
-                             label=source.label, location=source.loc, expected="a float or vecN varying",
-                             found=f"{source.type}, read by '{reader.op}'" + (f" at {reader.loc}" if reader.loc
-                                                                              else ""),
-                             hint="pin the value with wg.per_fragment(...) to compute it per fragment")
         if len(self.varyings) == MAX_VARYINGS:
             raise StageError("too many varyings", op=source.op, label=source.label, location=source.loc,
                              expected=f"at most {MAX_VARYINGS} per-vertex values read per fragment",
@@ -224,8 +222,27 @@ class _FragmentBuilder:
 
     def operand(self, arg: Node, reader: Node) -> Node:
         if arg.op not in ("loop_index", "loop_state") and self.placement.stage(arg) == VERTEX:
-            return self.varying(arg, reader)
+            if _interpolatable(arg):
+                return self.varying(arg, reader)
+            return self.recompute(arg, reader)
         return self.node(arg)
+
+    def recompute(self, source: Node, reader: Node) -> Node:
+        """A per-vertex value that cannot be interpolated, computed per fragment from its operands."""
+        done = self.memo.get(id(source))
+        if done is not None:
+            return done
+        if source.op in ("loop", "loop_out", "call") or self.placement.loops_reached[id(source)]:
+            raise StageError(f"a per-vertex {source.type} value is read per fragment", op=source.op,
+                             label=source.label, location=source.loc,
+                             expected="a float or vecN value (interpolated), or a plain operation (computed "
+                             "again per fragment)",
+                             found=f"{source.type} from a {'call' if source.op == 'call' else 'loop'}, read by "
+                             f"'{reader.op}'" + (f" at {reader.loc}" if reader.loc else ""),
+                             hint="pin the value with wg.per_fragment(...) to compute it per fragment")
+        rebuilt = self.rebuild(source)
+        self.memo[id(source)] = rebuilt
+        return rebuilt
 
     def node(self, root: Node) -> Node:
         """Iterative: rebuild ``root`` and every non-vertex node under it, operands first."""
@@ -262,6 +279,10 @@ class _FragmentBuilder:
         if attrs is node.attrs and all(a is b for a, b in zip(args, node.args, strict=True)):
             return node
         return Node(node.op, args, attrs, node.type, node.label, node.loc)
+
+
+def _interpolatable(node: Node) -> bool:
+    return node.type.scalar == "float" and node.type.kind in ("scalar", "vector")
 
 
 def split_stages(material: Material) -> StagedMaterial:
