@@ -57,3 +57,34 @@ def planar_reflection(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.f
     """
     reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
     return reflection.sample(reflection_uv(view_point, world_normal, strength)).rgb
+
+
+@wg.function
+def planar_reflection_over_sky(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float,
+                               sky: wg.vec3) -> wg.vec3:
+    """The mirror image composited over ``sky`` by its alpha: the planar mirror with a sky behind it.
+
+    The mirror image's alpha is its coverage: 1 where the mirrored camera drew something, 0 where it
+    cleared to transparent (render the reflection with a transparent clear and no scene background),
+    so the ``sky`` shows exactly where the mirror saw nothing. An opaque mirror image is unchanged.
+    Cleared texels are (0, 0, 0, 0), so a filtered read across a silhouette is premultiplied by its
+    coverage: the composite is ``rgb + sky (1 - a)``, not a mix, or the edge would darken.
+
+    Args:
+        view_point: the water surface point in view space (m).
+        world_normal: the wave normal in world space (unit vector).
+        strength: distortion, as in :func:`reflection_uv` (uv per unit normal).
+        sky: the sky along the reflected ray, e.g. :func:`watergraph.nodes.sky.reflected_sky` (linear RGB).
+
+    Returns:
+        the reflected colour (linear RGB).
+
+    Textures:
+        reflection: mirrored-camera render of the world above the water (linear RGB).
+
+    Builtins:
+        projection: view space to clip space.
+    """
+    reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
+    mirrored = reflection.sample(reflection_uv(view_point, world_normal, strength))
+    return mirrored.rgb + sky * (1.0 - mirrored.a)

@@ -5,6 +5,7 @@ Public signature::
     sky_radiance(direction: vec3, sun_direction: vec3, turbidity: float, rayleigh: float,
                  mie_coefficient: float, mie_directional_g: float, sun_disc: float) -> vec3
     analytic_sky(direction: Value) -> Value      # the same, with the sky_* / sun_direction uniforms
+    reflected_sky(view_point: vec3, world_normal: vec3) -> vec3   # along the reflected view ray
 
 Usage::
 
@@ -216,3 +217,32 @@ def analytic_sky(direction: wg.Value) -> wg.Value:
     g = wg.uniform("sky_mie_directional_g", wg.float, 0.8, doc="aerosol glow asymmetry", range=(0.0, 0.999))
     disc = wg.uniform("sky_sun_disc", wg.float, 1.0, doc="1 draws the solar disc, 0 hides it", range=(0.0, 1.0))
     return sky_radiance(direction, sun, turbidity, rayleigh, mie, g, disc).named("sky")
+
+
+@wg.function
+def reflected_sky(view_point: wg.vec3, world_normal: wg.vec3) -> wg.vec3:
+    """:func:`analytic_sky` along the view ray through ``view_point`` reflected off ``world_normal``.
+
+    What a mirror-like surface shows where nothing else is reflected: the fallback where SSR misses
+    and the planar mirror's sky (:func:`watergraph.nodes.water.water_surface`, ``sky="analytic"``).
+
+    Args:
+        view_point: the surface point in view space (m).
+        world_normal: the surface (wave) normal in world space (unit vector).
+
+    Returns:
+        the sky's radiance along the reflected ray (linear RGB, SkyMesh's units, unclamped HDR).
+
+    Uniforms:
+        sun_direction: towards the sun (world space, unit vector), default (0, 0.422618, -0.906308).
+        sky_turbidity: haze (unitless, 1..20), default 2.
+        sky_rayleigh: molecular scattering factor (unitless, 0..4), default 1.
+        sky_mie_coefficient: aerosol scattering factor (unitless, 0..0.1), default 0.005.
+        sky_mie_directional_g: aerosol glow asymmetry (unitless, 0..0.999), default 0.8.
+        sky_sun_disc: 1 draws the solar disc, 0 hides it (fraction, 0..1), default 1.
+
+    Builtins:
+        inverse_view: view space to world space.
+    """
+    world_ray = (wg.inverse_view() * wg.vec4(view_point, 0.0)).xyz  # eye to surface, in world space
+    return analytic_sky(wg.reflect(wg.normalize(world_ray), world_normal)).named("reflected_sky")

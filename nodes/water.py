@@ -18,21 +18,27 @@ import watergraph as wg
 from .extinction import PURE_WATER_ABSORPTION, refraction
 from .fresnel import WATER_IOR, f0_from_ior, fresnel_schlick
 from .projection import project_to_uv, view_to_world_point, world_to_view_direction
-from .reflector import planar_reflection
+from .reflector import planar_reflection, planar_reflection_over_sky
+from .sky import reflected_sky
 from .ssr import screen_reflection
 from .waves import wave_normal
 
 REFLECTION_MODES = ("planar", "ssr", "ssr+planar")
+SKY_MODES = ("color", "analytic")
 
 
-def water_surface(reflection: str = "planar", world_normal: wg.Value | None = None) -> wg.Value:
+def water_surface(reflection: str = "planar", world_normal: wg.Value | None = None, sky: str = "color") -> wg.Value:
     """The colour (rgb) of the water at this fragment, with its uniforms declared on first use.
 
     ``world_normal`` replaces the analytic sine waves' normal (a displaced mesh passes its own).
+    ``sky="analytic"`` reflects :func:`watergraph.nodes.sky.reflected_sky` (its ``sky_*`` and
+    ``sun_direction`` uniforms) where SSR misses ("ssr", instead of ``sky_color``) and behind the
+    planar mirror ("planar", "ssr+planar": the mirror image over the sky by its alpha).
 
     Args:
         reflection: "planar", "ssr" or "ssr+planar"; default 'planar' (mode, see the module docstring).
         world_normal: the surface normal in world space, default None: the analytic waves' (unit vector).
+        sky: "color" (the sky_color uniform) or "analytic"; default 'color' (mode).
 
     Returns:
         the water's colour (linear RGB).
@@ -67,6 +73,8 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     """
     if reflection not in REFLECTION_MODES:
         raise wg.WatergraphError("unknown reflection mode", expected=", ".join(REFLECTION_MODES), found=reflection)
+    if sky not in SKY_MODES:
+        raise wg.WatergraphError("unknown sky mode", expected=", ".join(SKY_MODES), found=sky)
     wave_amplitude = wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the analytic wave train",
                                 range=(0.0, 4.0))
     distortion = wg.uniform("distortion_strength", wg.float, 0.35, doc="reflection uv offset per unit normal.xz",
@@ -84,8 +92,14 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     view_normal = world_to_view_direction(world_normal).named("normal")
 
     refracted = refraction(surface, world_normal, refraction_offset, sigma, fog).named("refracted")
+
+    def mirror() -> wg.Value:
+        if sky == "analytic":
+            return planar_reflection_over_sky(surface, world_normal, distortion, reflected_sky(surface, world_normal))
+        return planar_reflection(surface, world_normal, distortion)
+
     if reflection == "planar":
-        reflected = planar_reflection(surface, world_normal, distortion)
+        reflected = mirror()
     else:
         quality = wg.uniform("ssr_quality", wg.float, 1.0, doc="SSR stride control inside the 64-step cap",
                              range=(0.1, 1.0))
@@ -95,11 +109,12 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
         plane_normal = wg.normalize(wg.view_normal())
         traced = screen_reflection(surface, view_normal, plane_normal, max_distance, quality, thickness,
                                    0.05).named("ssr")
-        if reflection == "ssr":
-            sky = wg.uniform("sky_color", wg.vec3, (0.52, 0.68, 0.86), doc="fallback where SSR misses")
-            fallback = sky
+        if reflection == "ssr" and sky == "analytic":
+            fallback = reflected_sky(surface, world_normal)
+        elif reflection == "ssr":
+            fallback = wg.uniform("sky_color", wg.vec3, (0.52, 0.68, 0.86), doc="fallback where SSR misses")
         else:
-            fallback = planar_reflection(surface, world_normal, distortion)
+            fallback = mirror()
         reflected = wg.mix(fallback, traced.rgb, traced.a)
     reflected = reflected.named("reflected")
     cos_theta = wg.dot(-wg.normalize(surface), view_normal)
@@ -107,11 +122,12 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     return wg.mix(refracted, reflected, fresnel)
 
 
-def water_or_scene(reflection: str = "planar") -> wg.Value:
+def water_or_scene(reflection: str = "planar", sky: str = "color") -> wg.Value:
     """The water where the surface builtins say there is water, else the scene itself.
 
     Args:
         reflection: as in :func:`water_surface`: "planar", "ssr" or "ssr+planar"; default 'planar' (mode).
+        sky: as in :func:`water_surface`: "color" or "analytic"; default 'color' (mode).
 
     Returns:
         the water where the surface builtins say there is water, else the scene (linear RGB, alpha 1).
@@ -145,11 +161,11 @@ def water_or_scene(reflection: str = "planar") -> wg.Value:
         view_normal: the water mesh's normal; a zero normal means "no water here".
         view_position: the water surface point in view space.
     """
-    water = water_surface(reflection)
+    water = water_surface(reflection, sky=sky)
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")
     covered = wg.length(wg.view_normal()) > 0.5
     backdrop = scene_color.sample(wg.screen_uv()).rgb
     return wg.vec4(wg.select(covered, water, backdrop), 1.0)
 
 
-__all__ = ["REFLECTION_MODES", "project_to_uv", "water_or_scene", "water_surface"]
+__all__ = ["REFLECTION_MODES", "SKY_MODES", "project_to_uv", "water_or_scene", "water_surface"]

@@ -18,6 +18,7 @@ import pytest
 import watergraph as wg
 from watergraph.conformance.metrics import compare, failures, tolerance_for
 from watergraph.errors import BackendUnavailable
+from watergraph.harness.fixtures import Camera
 from watergraph.harness.render import BACKENDS, render
 from watergraph.nodes.sky import (
     MIE_CONSTANT,
@@ -220,3 +221,66 @@ def test_sky_dome_agrees_on_every_backend_at_the_default_tolerance(backend):
     expected = render(sky_dome, "numpy", size=size)
     image = need(lambda: render(sky_dome, backend, size=size), backend)
     assert failures(compare(expected, image), tolerance_for(sky_dome.tolerance)) == []
+
+
+INVERSE_VIEW = np.array([[0.8, 0.0, 0.6, 1.0], [0.0, 1.0, 0.0, 2.0], [-0.6, 0.0, 0.8, -3.0], [0.0, 0.0, 0.0, 1.0]])
+"""A camera 2 m up, turned about y (a rotation with a translation: the ray must ignore the latter)."""
+TILTED_NORMAL = np.array([0.1, 1.0, 0.2]) / np.linalg.norm([0.1, 1.0, 0.2])
+
+
+def screen_view_points(width: int, height: int) -> np.ndarray:
+    u, v = (np.arange(width) + 0.5) / width, (np.arange(height)[::-1] + 0.5) / height
+    uu, vv = np.meshgrid(u, v)
+    return np.stack([uu - 0.5, vv - 0.8, -np.ones_like(uu)], axis=-1)  # mostly below the horizon: water
+
+
+def test_reflected_sky_is_the_sky_along_the_mirrored_world_ray():
+    from watergraph.nodes.sky import DEFAULT_SUN_DIRECTION, reflected_sky
+
+    def graph() -> wg.Value:
+        uv = wg.screen_uv()
+        view_point = wg.vec3(uv.x - 0.5, uv.y - 0.8, -1.0)
+        return wg.vec4(1.0 - wg.exp(-reflected_sky(view_point, wg.vec3(*TILTED_NORMAL)) * 0.25), 1.0)
+
+    out = wg.evaluate(wg.trace_graph(graph), {"inverse_view": INVERSE_VIEW}, (16, 12))
+    ray = screen_view_points(16, 12) @ INVERSE_VIEW[:3, :3].T
+    ray /= np.linalg.norm(ray, axis=-1, keepdims=True)
+    mirrored = ray - 2 * (ray @ TILTED_NORMAL)[..., None] * TILTED_NORMAL
+    expected = 1 - np.exp(-sky_model.sky(mirrored, np.array(DEFAULT_SUN_DIRECTION)) * 0.25)
+    assert np.max(np.abs(out[..., :3] - expected)) < 1e-5
+
+
+def test_mirror_over_sky_shows_the_sky_where_the_mirror_saw_nothing():
+    """Premultiplied composite: alpha 1 keeps the mirror image exactly, alpha 0 (a transparent
+    clear) shows the sky, a half-covered texel (filtered across a silhouette) both halves."""
+    from watergraph.nodes.reflector import planar_reflection_over_sky
+
+    sky = (0.3, 0.5, 0.9)
+
+    def graph() -> wg.Value:
+        view_point = wg.vec3(0.0, -0.5, -2.0)  # projects to the centre column of the mirror image
+        return wg.vec4(planar_reflection_over_sky(view_point, wg.vec3(0.0, 1.0, 0.0), 0.0, wg.vec3(*sky)), 1.0)
+
+    projection = Camera(fov_y_degrees=60.0, near=0.1, far=100.0).projection(1.0, "gl")
+    for rgb, alpha in (((0.2, 0.1, 0.05), 1.0), ((0.0, 0.0, 0.0), 0.0), ((0.1, 0.05, 0.025), 0.5)):
+        texture = np.broadcast_to(np.array([*rgb, alpha], np.float32), (8, 8, 4)).copy()
+        out = wg.evaluate(wg.trace_graph(graph), {"reflection": texture, "projection": projection}, (1, 1))
+        assert np.allclose(out[0, 0, :3], np.array(rgb) + np.array(sky) * (1 - alpha), atol=1e-6)
+
+
+def test_water_sky_option_keeps_an_opaque_mirror_and_replaces_the_ssr_sky_colour():
+    from watergraph.harness.fixtures import scene_inputs
+    from watergraph.nodes.water import water_or_scene
+
+    size = (48, 32)
+    planar = wg.compile_graph(wg.trace_graph(lambda: water_or_scene("planar"), name="planar"))
+    planar_sky = wg.compile_graph(wg.trace_graph(lambda: water_or_scene("planar", sky="analytic"), name="sky"))
+    inputs = scene_inputs(planar, size)  # the fixture's mirror image is opaque: sky baked in, alpha 1
+    assert np.all(inputs["reflection"][..., 3] == 1)
+    assert np.array_equal(wg.evaluate(planar, inputs, size),
+                          wg.evaluate(planar_sky, dict(scene_inputs(planar_sky, size)), size))
+    ssr = wg.compile_graph(wg.trace_graph(lambda: water_or_scene("ssr", sky="analytic"), name="ssr_sky"))
+    names = {u.name for u in ssr.uniforms}
+    assert "sky_color" not in names and {"sun_direction", "sky_turbidity", "sky_mie_directional_g"} <= names
+    with pytest.raises(wg.WatergraphError, match="unknown sky mode"):
+        water_or_scene("ssr", sky="preetham")
