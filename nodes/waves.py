@@ -185,14 +185,20 @@ def sin_cos_turns(turns: wg.float) -> wg.vec2:
     return wg.select(quadrant < 1.5, first, second)
 
 
+def _gerstner_cycles(rest_xz: wg.Value, time: wg.Value, period_x: float, period_z: float, period_t: float,
+                     phase: float) -> wg.Value:
+    """One wave's phase theta / (2 pi) at ``rest_xz``: exact reductions first (see GERSTNER_WAVES),
+    then the sum of fractions in cycles."""
+    return (wg.mod(rest_xz.x, period_x) / period_x + wg.mod(rest_xz.y, period_z) / period_z
+            - wg.mod(time, period_t) / period_t + phase)
+
+
 def _gerstner_terms(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value) -> tuple[wg.Value, wg.Value]:
     """The displacement (dx, height, dz) of the rest point ``rest_xz`` and the surface normal there."""
     offset = wg.vec3(0.0, 0.0, 0.0)
     slope = wg.vec3(0.0, 0.0, 0.0)  # sum of D.x k A cos, Q k A sin, D.z k A cos
     for amplitude, period_x, period_z, period_t, phase, steepness, k, dx, dz in gerstner_constants():
-        # Exact reductions first (see GERSTNER_WAVES), then the sum of fractions in cycles.
-        cycles = (wg.mod(rest_xz.x, period_x) / period_x + wg.mod(rest_xz.y, period_z) / period_z
-                  - wg.mod(time, period_t) / period_t + phase)
+        cycles = _gerstner_cycles(rest_xz, time, period_x, period_z, period_t, phase)
         a = amplitude_scale * amplitude
         turn = sin_cos_turns(cycles)
         sine, cosine = turn.x, turn.y
@@ -267,3 +273,51 @@ def gerstner_height(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float
         the height above the rest plane (m).
     """
     return gerstner_offset(gerstner_rest_point(world_xz, time, amplitude_scale), time, amplitude_scale).y
+
+
+
+def gerstner_jacobian_of(rest_xz: wg.Value, time: wg.Value, amplitude_scale: wg.Value,
+                         waves: list[tuple[float, ...]]) -> wg.Value:
+    """:func:`gerstner_jacobian` for any wave table in the :func:`gerstner_constants` layout.
+
+    Each wave moves the particle by Q A d cos(theta) horizontally, theta = k d.x - omega t + phase, so
+    with s_i = Q k A sin(theta_i) the derivative of the horizontal map is I - sum s_i d_i d_i^T and
+    J = (1 - sum s dx^2)(1 - sum s dz^2) - (sum s dx dz)^2. One wave alone gives J = 1 - Q k A
+    sin(theta), negative (the surface folds over itself, the crest loops) exactly where Q k A > 1.
+
+    Args:
+        rest_xz: the particle's rest position on the plane, world space (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+        waves: per wave (amplitude, period x, period z, period t, phase, steepness, k, direction x, z),
+            as :func:`gerstner_constants` gives them (m, m, m, s, cycles, unitless, rad/m, unit vector).
+
+    Returns:
+        the Jacobian determinant of the horizontal displacement (unitless, 1 = undistorted).
+    """
+    squeeze = wg.vec3(0.0, 0.0, 0.0)  # sum of s dx^2, s dx dz, s dz^2
+    for amplitude, period_x, period_z, period_t, phase, steepness, k, dx, dz in waves:
+        sine = sin_cos_turns(_gerstner_cycles(rest_xz, time, period_x, period_z, period_t, phase)).x
+        squeeze = squeeze + wg.vec3(dx * dx, dx * dz, dz * dz) * (steepness * k * amplitude * amplitude_scale * sine)
+    return (1.0 - squeeze.x) * (1.0 - squeeze.z) - squeeze.y * squeeze.y
+
+
+@wg.function
+def gerstner_jacobian(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
+    """J = det d(x + Dx, z + Dz) / d(x, z) of the Gerstner waves: how the surface's area is squeezed.
+
+    J = 1 on still water, J < 1 where the horizontal motion squeezes the surface together (the
+    crests), J > 1 where it stretches it (the troughs), J < 0 where it folds over itself. The
+    default waves have sum Q k A = 0.23 (:func:`gerstner_lipschitz`), so J stays within about
+    (1 -+ 0.23)^2 at amplitude_scale 1; foam thresholds are set on that scale (:mod:`.foam`).
+    Closed form: :func:`gerstner_jacobian_of`.
+
+    Args:
+        rest_xz: the particle's rest position on the plane, world space (m).
+        time: time since the start (s).
+        amplitude_scale: factor on every wave's amplitude, 0 = still water (unitless).
+
+    Returns:
+        the Jacobian determinant of the horizontal displacement (unitless, 1 = undistorted).
+    """
+    return gerstner_jacobian_of(rest_xz, time, amplitude_scale, gerstner_constants())
