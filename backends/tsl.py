@@ -381,7 +381,7 @@ class TslEmitter:
         program = self.program
         params = []
         for texture in program.textures:
-            role = _texture_role(texture.name, texture.kind)
+            role = None if texture.required else _texture_role(texture.name, texture.kind)
             default = "null"
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
@@ -406,8 +406,15 @@ class TslEmitter:
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
-                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
-                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required"),
+                     "strict": False}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None and not t.required]
+        required += [{"name": self.locals()[("texture", t.name)], "key": camel_case(t.name), "strict": True,
+                      "message": js_string(f"{factory}: {kind} '{program.name}' requires the texture `"
+                                           f"{camel_case(t.name)}`" + (f" ({t.doc})" if t.doc else "") +
+                                           f": pass {camel_case(t.name)}: texture( yourTexture ) (three/tsl), "
+                                           "a texture node holding a loaded THREE.Texture; found ")}
+                     for t in program.textures if t.required]
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         self.three_imports.add("REVISION")
         if repeat:

@@ -9,17 +9,35 @@ one-wave closed form J = 1 - Q k A sin(theta), and smoothstep written out.
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import watergraph as wg
+from watergraph.harness.fixtures import Camera, primary_rays, window_depth
+from watergraph.harness.foam_texture import foam_intensity, foam_texture, foam_texture_rgba8
+from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
+from watergraph.harness.render import render
+from watergraph.nodes.foam import (
+    SKY_DEPTH,
+    crest_foam,
+    crest_foam_coverage,
+    foam_pattern,
+    shore_foam,
+    shore_foam_coverage,
+    water_depth_below,
+)
 from watergraph.nodes.waves import (
     GERSTNER_WAVES,
     gerstner_jacobian,
     gerstner_jacobian_of,
     gerstner_offset,
 )
+from watergraph.serialize import dumps
+
+from .conftest import ROOT
 
 
 def numpy_gerstner_offset(xz: np.ndarray, time: float, scale: float, waves=GERSTNER_WAVES) -> np.ndarray:
@@ -109,3 +127,200 @@ def test_one_wave_is_the_closed_form_and_folds_exactly_when_qka_exceeds_one(qka)
 def test_still_water_is_undistorted():
     found = wg.sample(gerstner_jacobian, rest_xz=POINTS[:16], time=2.0, amplitude_scale=0.0)
     assert np.array_equal(found, np.ones(16, np.float32))
+
+
+def smoothstep(edge0, edge1, x):
+    t = np.clip((x - edge0) / (edge1 - edge0), 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def test_crest_coverage_is_the_documented_ramp():
+    jacobian = np.linspace(0.4, 1.2, 64)
+    found = wg.sample(crest_foam_coverage, jacobian=jacobian, threshold=0.9, softness=0.15)
+    assert np.abs(found - (1.0 - smoothstep(0.75, 0.9, jacobian))).max() < 1e-6
+    assert found[jacobian >= 0.9].max() == 0.0 and found[jacobian <= 0.75].min() == 1.0
+
+
+def constant_foam(value: int) -> np.ndarray:
+    """A foam texture of one 8-bit value everywhere (uint8: normalised by 1/255 on every backend)."""
+    return np.full((8, 8, 4), value, np.uint8)
+
+
+def points_as_pixels(points: np.ndarray) -> np.ndarray:
+    """Points (N, 2) as a (1, N, 3) view_position map, x and z in its x and z: one point per pixel."""
+    return np.stack([points[:, 0], np.zeros(len(points)), points[:, 1]], axis=-1)[None].astype(np.float32)
+
+
+def test_crest_foam_follows_the_finite_difference_jacobian():
+    """crest_foam = texture x ramp(J), with J from the independent float64 displacement. A steep sea
+    (amplitude x 3.5) so that the ramp is crossed. Tolerance 2e-4: the ramp's slope is at most 1.5 /
+    softness = 10 and J agrees to 2e-5 (test above). The rest points ride in on view_position."""
+    points = POINTS[:64].astype(np.float32).astype(np.float64)
+    graph = wg.trace_graph(lambda: wg.vec3(crest_foam(wg.view_position().xz, wg.vec2(0.0, 0.0), wg.time(), 3.5,
+                                                      0.9, 0.15, 4.0)))
+    found = wg.evaluate(graph, {"foam_texture": constant_foam(200), "time": 7.5,
+                                "view_position": points_as_pixels(points)}, (64, 1))[0, :, 0]
+    expected = 200 / 255 * (1.0 - smoothstep(0.75, 0.9, finite_difference_jacobian(points, 7.5, 3.5)))
+    assert np.abs(found - expected).max() < 2e-4
+    assert expected.max() > 0.5 and expected.min() == 0.0  # foamed and clear points both
+
+
+SHORE_CAMERA = Camera(position=(0.0, 6.0, 4.0), target=(0.0, 0.0, -4.0), fov_y_degrees=50.0, near=0.1, far=100.0)
+
+
+def flat_bottom_inputs(bottom_depth: float, size=(32, 24)) -> tuple[dict, np.ndarray]:
+    """Every pixel sees the water plane y = 0 over a flat bottom at y = -bottom_depth; the right
+    quarter of the columns sees sky behind the water (depth 1). Also returns the path length
+    along each view ray between surface and bottom."""
+    width, height = size
+    origin, direction = primary_rays(SHORE_CAMERA, width, height)
+    assert direction[:, 1].max() < 0  # every ray goes down to the water
+    t_water = -origin[:, 1] / direction[:, 1]
+    t_bottom = (-bottom_depth - origin[:, 1]) / direction[:, 1]
+    view = SHORE_CAMERA.view_matrix()
+    projection = SHORE_CAMERA.projection(width / height, "gl")
+    surface = (origin + direction * t_water[:, None]) @ view[:3, :3].T + view[:3, 3]
+    bottom = (origin + direction * t_bottom[:, None]) @ view[:3, :3].T + view[:3, 3]
+    depth = window_depth(-bottom[:, 2].reshape(height, width), projection, "gl")
+    depth[:, width * 3 // 4:] = 1.0
+    inputs = {"view_position": surface.reshape(height, width, 3).astype(np.float32), "scene_depth": depth,
+              "projection": projection, "inverse_projection": np.linalg.inv(projection), "view": view,
+              "inverse_view": np.linalg.inv(view)}
+    return inputs, (t_bottom - t_water).reshape(height, width)
+
+
+def test_water_depth_is_vertical_the_same_from_every_view_angle():
+    """A flat bottom 0.8 m down reads 0.8 m at every pixel, though the view rays cross 0.9 to 4.1 m of
+    water. Tolerance 1e-3 m: float32 window depth (ulp 6e-8, dz/d(depth) ~ 1000 at 10 m) unprojected."""
+    inputs, ray_length = flat_bottom_inputs(0.8)
+    found = wg.evaluate(wg.trace_graph(lambda: wg.vec3(water_depth_below(wg.view_position()))), inputs,
+                        (32, 24))[..., 0]
+    water = found[:, :24]
+    assert np.abs(water - 0.8).max() < 1e-3
+    assert ray_length[:, :24].max() > 1.5 * ray_length[:, :24].min()  # along the ray would not be constant
+    assert np.all(found[:, 24:] == np.float32(SKY_DEPTH))
+
+
+@pytest.mark.parametrize("bottom_depth", [0.15, 0.3, 0.45, 0.9])
+def test_shore_foam_is_the_band_times_the_texture(bottom_depth):
+    inputs, _ = flat_bottom_inputs(bottom_depth)
+    inputs["foam_texture"] = constant_foam(180)
+    graph = wg.trace_graph(lambda: wg.vec3(shore_foam(wg.view_position(), wg.vec2(0.0, 0.0), 0.6, 4.0)))
+    found = wg.evaluate(graph, inputs, (32, 24))[..., 0]
+    expected = 180 / 255 * (1.0 - smoothstep(0.0, 0.6, bottom_depth))
+    assert np.abs(found[:, :24] - expected).max() < 5e-3  # ramp slope <= 1.5 / 0.6 times 1e-3 m, then some
+    assert np.all(found[:, 24:] == 0.0)  # sky behind: no shore
+
+
+def test_shore_coverage_is_zero_above_the_water_and_one_at_the_waterline():
+    depth = np.array([-0.5, -1e-3, 0.0, 0.2, 0.6, 3.0])
+    found = wg.sample(shore_foam_coverage, water_depth=depth, band_width=0.6)
+    assert np.abs(found - np.where(depth < 0, 0.0, 1.0 - smoothstep(0.0, 0.6, depth))).max() < 1e-6
+
+
+# --- the required foam texture ------------------------------------------------------------------------
+
+
+def foam_probe() -> wg.Value:
+    """Foam texture at the pixel (uv * 4 m, one tile): what the required-texture tests render."""
+    return wg.vec3(foam_pattern(wg.screen_uv() * 4.0, 4.0))
+
+
+FOAM_PROBE = wg.trace_graph(foam_probe, name="foam_probe")
+
+
+def test_a_missing_foam_texture_is_an_error_naming_it_and_the_graph():
+    with pytest.raises(wg.WatergraphError) as info:
+        wg.evaluate(FOAM_PROBE, {}, (4, 4))
+    assert "required texture 'foam_texture' was not given to graph 'foam_probe'" in str(info.value)
+    with pytest.raises(wg.WatergraphError, match="texture 'foam_texture' is not numeric"):
+        wg.evaluate(FOAM_PROBE, {"foam_texture": None}, (4, 4))
+
+
+def test_the_test_scene_gives_the_procedural_foam_and_no_stand_in_for_another_required_texture():
+    image = render(FOAM_PROBE, "numpy", size=(16, 16))
+    texture = foam_texture()
+    # screen_uv * 4 m over a 4 m tile: pixel (r, c)'s centre lies halfway between texels 16 r + 7 and
+    # 16 r + 8 (and likewise in c), both arrays top row first: bilinear filtering averages those four.
+    expected = texture[:, :, 0].reshape(16, 16, 16, 16)[:, 7:9, :, 7:9].mean(axis=(1, 3))
+    assert np.abs(image[..., 0] - expected).max() < 2e-3  # filtering weights in float32 / 8-bit fixed point
+    assert image[..., 0].std() > 0.05  # a pattern, not a flat stand-in
+
+    def other() -> wg.Value:
+        return wg.texture("sea_lace", required=True).sample(wg.screen_uv())
+
+    with pytest.raises(wg.WatergraphError, match="required texture 'sea_lace' is not part of the test scene"):
+        render(wg.trace_graph(other, name="other"), "numpy", size=(4, 4))
+
+    def optional() -> wg.Value:  # not required: the scene's own image stands in, as before
+        return wg.texture("sea_lace").sample(wg.screen_uv())
+
+    assert render(wg.trace_graph(optional, name="optional"), "numpy", size=(4, 4)).shape == (4, 4, 4)
+
+
+def test_mesh_renderers_refuse_a_missing_foam_texture_before_drawing():
+    def foamy_plane():
+        """A flat plane showing the foam texture at its world xz."""
+        p = wg.vertex_position()
+        return {"position": p, "color": wg.vec3(foam_pattern(wg.per_fragment(p.xz), 4.0))}
+
+    program = wg.compile_graph(wg.material(foamy_plane))
+    inputs = mesh_inputs((8, 8), "gl")
+    for render_material in (render_material_moderngl, render_material_wgpu):
+        with pytest.raises(wg.WatergraphError, match="required texture 'foam_texture' was not given to graph"):
+            render_material(program, inputs, (8, 8), plane_mesh(2))
+
+
+def test_required_survives_json_and_must_agree_between_declarations():
+    loaded = wg.loads(dumps(FOAM_PROBE))
+    assert [t.required for t in wg.compile_graph(loaded).textures] == [True]
+
+    def twice() -> wg.Value:
+        a = wg.texture("foam_texture", wrap="repeat", required=True).sample(wg.screen_uv())
+        return a + wg.texture("foam_texture", wrap="repeat").sample(wg.screen_uv())
+
+    with pytest.raises(wg.WatergraphError, match="declared twice with different settings"):
+        wg.trace_graph(twice)
+
+
+# --- the procedural foam texture ----------------------------------------------------------------------
+
+
+def test_the_foam_pattern_wraps_at_its_edges():
+    """The texel after the last column (row) is the first one: the generator has period 1 in u and v,
+    exactly; and the step across each edge is no larger than the steps inside the image."""
+    size = 64
+    centres = (np.arange(size) + 0.5) / size
+    beyond = 1.0 + 0.5 / size  # where texel `size` would be: the first texel's centre plus one period
+    assert np.array_equal(foam_intensity(np.full(size, beyond), centres), foam_intensity(np.full(size, 0.5 / size),
+                                                                                          centres))
+    assert np.array_equal(foam_intensity(centres, np.full(size, beyond)), foam_intensity(centres,
+                                                                                          np.full(size, 0.5 / size)))
+    texture = foam_texture_rgba8()[..., 0].astype(np.int32)
+    inner_columns = np.abs(np.diff(texture, axis=1)).max(axis=0)
+    inner_rows = np.abs(np.diff(texture, axis=0)).max(axis=1)
+    assert np.abs(texture[:, -1] - texture[:, 0]).max() <= inner_columns.max()
+    assert np.abs(texture[-1] - texture[0]).max() <= inner_rows.max()
+    assert np.abs(texture[:, -1] - texture[:, 0]).mean() <= 2 * np.abs(np.diff(texture, axis=1)).mean()
+    assert np.abs(texture[-1] - texture[0]).mean() <= 2 * np.abs(np.diff(texture, axis=0)).mean()
+
+
+def test_the_foam_pattern_is_deterministic_and_foam_like():
+    texture = foam_texture_rgba8()
+    assert np.array_equal(texture, foam_texture_rgba8())
+    cover = texture[..., 0] / 255.0
+    assert 0.1 < cover.mean() < 0.4 and (cover > 0.5).mean() > 0.05  # a web of foam, mostly open water
+    assert np.all(texture[..., 0] == texture[..., 1]) and np.all(texture[..., 3] == 255)
+
+
+def test_the_committed_png_is_the_scripts_output(tmp_path):
+    from PIL import Image
+
+    out = tmp_path / "foam.png"
+    run = subprocess.run([sys.executable, str(ROOT / "examples" / "web" / "make_foam_texture.py"), str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    written = np.asarray(Image.open(out).convert("RGBA"))
+    committed = np.asarray(Image.open(ROOT / "examples" / "web" / "foam.png").convert("RGBA"))
+    assert np.array_equal(written, foam_texture_rgba8())
+    assert np.array_equal(committed, written)

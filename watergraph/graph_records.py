@@ -27,7 +27,7 @@ INT32_MIN, INT32_MAX = -(2**31), 2**31 - 1  # every target's int is a 32-bit two
 FLOAT32_MAX = 3.4028234663852886e38
 WRAP_MODES = ("clamp", "repeat")
 ATTR_COUNTS = {
-    "const": 1, "uniform": 4, "texture": 3, "builtin": 1, "param": 2, "loop_index": 1, "loop_state": 2,
+    "const": 1, "uniform": 4, "texture": 4, "builtin": 1, "param": 2, "loop_index": 1, "loop_state": 2,
     "loop_out": 1, "swizzle": 1, "splat": 1, "construct": 1, "matrix": 1, "call": 1,
 }
 
@@ -244,7 +244,9 @@ class RecordChecker:
         if wrap not in WRAP_MODES or (wrap == "repeat" and type_.name == "depth2d"):
             self.fail(index, "attrs[2]", "unsupported texture wrap mode", "'clamp', or 'repeat' for a colour texture",
                       f"{shown(wrap)} on a {type_.name} texture", InputError)
-        self.same_input(index, attrs[0], f"texture {type_.name} wrap {wrap}")
+        if not isinstance(attrs[3], bool):
+            self.fail(index, "attrs[3]", "texture 'required' is not a boolean", "true or false", shown(attrs[3]))
+        self.same_input(index, attrs[0], f"texture {type_.name} wrap {wrap} required {attrs[3]}")
 
     def attrs_builtin(self, index: int, attrs: list[Any], type_: Type) -> None:
         from .dsl import BUILTINS

@@ -102,6 +102,7 @@ class TextureInput:
     type: Type
     doc: str
     wrap: str = "clamp"  # "clamp" or "repeat": the sampler state a renderer must set for it
+    required: bool = False  # no stand-in anywhere: see watergraph.dsl.texture
 
     @property
     def kind(self) -> str:

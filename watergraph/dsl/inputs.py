@@ -83,7 +83,7 @@ def _check_input_name(name: Any, what: str) -> None:
 def _settings(node: Node) -> str:
     if node.op == "uniform":
         return f"default {node.attrs[1]} range {node.attrs[3]}"
-    return f"wrap {node.attrs[2]}" if node.op == "texture" else ""
+    return f"wrap {node.attrs[2]}{' required' if node.attrs[3] else ''}" if node.op == "texture" else ""
 
 
 def _register_input(name: str, node: Node, what: str) -> Value:
@@ -95,7 +95,7 @@ def _register_input(name: str, node: Node, what: str) -> Value:
             # The doc string may differ between declarations (the first one is kept); the rest may not.
             same_kind = existing.op == node.op and existing.type == node.type
             settings_differ = same_kind and ((existing.op == "uniform" and (existing.attrs[1], existing.attrs[3]) != (
-                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2] != node.attrs[2]))
+                node.attrs[1], node.attrs[3])) or (existing.op == "texture" and existing.attrs[2:] != node.attrs[2:]))
             if not same_kind or settings_differ:
                 raise InputError(
                     f"input '{name}' is declared twice with different settings",
@@ -135,11 +135,19 @@ def uniform(
     return _register_input(name, node, "uniform")
 
 
-def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp") -> TextureValue:
+def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp",
+            required: bool = False) -> TextureValue:
     """A texture input: ``"color"`` (RGBA, bilinear) or ``"depth"`` (window depth in [0, 1], nearest).
 
     ``wrap`` is how ``sample`` treats coordinates outside [0, 1]: ``"clamp"`` to the edge, or
     ``"repeat"`` (colour textures only; a tiling normal map, say). ``load`` always clamps.
+
+    Every texture must be given to a render (``watergraph.harness.inputs``, the TSL factory).
+    ``required=True`` also rules out every stand-in: the harness's test scene does not substitute
+    an image of its own for it, and the three.js factory has no default for it even where it has
+    one (``scene_color``, ``scene_depth``) and refuses anything but a texture node holding a texture.
+    Use it for an image that only its author can give (a foam pattern): without it the graph
+    renders something plausible and wrong.
     """
     _check_input_name(name, "texture")
     if wrap not in ("clamp", "repeat") or (wrap == "repeat" and kind in ("depth", t.DEPTH_TEXTURE)):
@@ -152,7 +160,10 @@ def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp
     else:
         raise InputError("unknown texture kind", location=user_location(), expected="'color' or 'depth'",
                          found=repr(kind))
-    node = _counted(Node("texture", (), (name, str(doc), wrap), texture_type, name, user_location()))
+    if not isinstance(required, bool):
+        raise InputError("texture 'required' is not a bool", location=user_location(), expected="True or False",
+                         found=repr(required))
+    node = _counted(Node("texture", (), (name, str(doc), wrap, required), texture_type, name, user_location()))
     value = _register_input(name, node, "texture")
     assert isinstance(value, TextureValue)
     return value

@@ -9,6 +9,11 @@ Everything a renderer needs comes out of :func:`scene_inputs` in one convention:
 [-1, 1], OpenGL projection) or "zero_one" (WebGPU). The view-space positions are the same in
 both; only the depth values and the projection matrices differ, which is the point.
 
+Textures the scene knows by name: ``scene_color``, ``scene_depth``, ``reflection``,
+``water_normals`` (a tileable normal map), ``gradient`` and ``tiles`` (convention probes) and
+``foam_texture`` (the procedural foam of :mod:`.foam_texture`). Any other texture gets the scene's
+image of its kind as a stand-in, unless it is declared ``required=True``: then it must be given.
+
 Images follow the watergraph convention: (H, W, C) arrays, top row first. Colour textures are
 quantised to 8 bits here, because every renderer uploads them as RGBA8.
 """
@@ -20,7 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import InputError
 from ..program import Program
+from .foam_texture import foam_texture
 
 SKY_HORIZON = np.array([0.80, 0.87, 0.95])
 SKY_ZENITH = np.array([0.30, 0.50, 0.85])
@@ -269,8 +276,13 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "water_normals": normal_map,
         "gradient": gradient_texture,
         "tiles": lambda: gradient_texture(8, 4),
+        "foam_texture": foam_texture,
     }
     for texture in program.textures:
+        if texture.required and texture.name not in textures:  # its author's image, and only that, will do
+            raise InputError(f"required texture '{texture.name}' is not part of the test scene (graph "
+                             f"'{program.name}')", expected="the texture given in the render inputs, or one of "
+                             "the scene's own: " + ", ".join(sorted(textures)), found="nothing")
         # A texture the fixtures do not know gets the scene's image of its kind: something real to sample.
         fallback = textures["scene_depth"] if texture.kind == "depth" else (lambda: scene.scene_color)
         inputs[texture.name] = textures.get(texture.name, fallback)()

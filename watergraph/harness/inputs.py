@@ -197,6 +197,23 @@ def estimated_cost(program: Program, size: tuple[int, int]) -> float:
     return (block_cost(program.body) + expr_cost(program.result)) * size[0] * size[1]
 
 
+def require_textures(program: Program, inputs: Mapping[str, Any]) -> None:
+    """Every texture ``program`` reads is in ``inputs``, or one :class:`InputError` naming it and the graph.
+
+    No renderer substitutes anything for a missing texture (a black or stand-in image renders
+    something plausible and wrong); the renderers that skip :func:`check_render_inputs` (the mesh
+    draws) call this first. A texture declared ``required=True`` is missing the same way, and
+    the test scene (``fixtures.scene_inputs``) refuses to stand in for it as well.
+    """
+    for texture in program.textures:
+        if texture.name not in inputs or inputs[texture.name] is None:
+            what = "required " if texture.required else ""
+            raise InputError(f"{what}texture '{texture.name}' was not given to graph '{program.name}'"
+                             + (f" ({texture.kind}: {texture.doc})" if texture.doc else f" ({texture.kind})"),
+                             expected="an (H, W, 4) or (H, W) array" if texture.kind == "color" else
+                             "an (H, W) array of window depths", found="nothing")
+
+
 def check_render_inputs(program: Program, inputs: Mapping[str, Any] | None, size: Any) -> dict[str, Any]:
     """Validate ``inputs`` for ``program`` at ``size`` and return them in canonical form (module doc)."""
     from ..dsl import BUILTINS
@@ -229,10 +246,7 @@ def check_render_inputs(program: Program, inputs: Mapping[str, Any] | None, size
             result[name] = _per_pixel(name, value, width, height)
         else:
             result[name] = _uniform(name, BUILTINS[name], value, "builtin")
-    missing = [t.name for t in program.textures if t.name not in result]
-    if missing:
-        raise InputError(f"texture '{missing[0]}' was not given", expected="an (H, W, 4) or (H, W) array",
-                         found="nothing")
+    require_textures(program, result)
     from ..backends.numpy_reference import BUILTIN_DEFAULTS
 
     for name in _PER_PIXEL:  # every renderer needs the G-buffer map; a missing one is the reference's default

@@ -28,6 +28,7 @@ from ..ir import Material, Node
 from ..program import Program
 from .fixtures import Camera
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .inputs import require_textures
 
 MESH_CAMERA = Camera(position=(0.0, 9.0, 16.0), target=(0.0, 0.0, -2.0), fov_y_degrees=55.0, near=0.5, far=200.0)
 
@@ -116,6 +117,7 @@ def render_material_moderngl(program: Program, inputs: dict[str, Any], size: tup
     """The material's .vert + .frag drawing ``mesh`` into RGBA32F with a depth test; top row first."""
     import moderngl
 
+    require_textures(program, inputs)
     ctx = gl_context()
     width, height = size
     with ctx:
@@ -259,6 +261,7 @@ def probe_vertex_wgpu(program: Program, inputs: dict[str, Any], mesh: Mesh) -> d
 
 def render_material_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh) -> np.ndarray:
     """The material's two-stage WGSL drawing ``mesh`` into rgba32float with a depth test; top row first."""
+    require_textures(program, inputs)
     import wgpu
 
     device = wgpu_device()

@@ -26,6 +26,7 @@ from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
 from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
 
 MESH_BACKENDS = ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
@@ -48,6 +49,7 @@ def _gl_textures(program: Program, inputs: dict[str, Any]) -> list[dict[str, Any
 def render_material_browser(backend: str, program: Program, inputs: dict[str, Any], size: tuple[int, int],
                             mesh: Mesh) -> np.ndarray:
     """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first."""
+    require_textures(program, inputs)
     _wait_for_mesh_page()
     width, height = size
     base = {"width": width, "height": height, **_mesh_job(mesh)}

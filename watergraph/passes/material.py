@@ -91,7 +91,7 @@ def compile_material_stages(material: Material, optimize) -> Program:
             name, default, doc, value_range = node.attrs
             uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
         elif node.op == "texture":
-            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, node.attrs[1], node.attrs[2]))
+            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, *node.attrs[1:4]))
     fragment_nodes, _ = nodes_and_functions([color])
     vertex_nodes, _ = nodes_and_functions(vertex_roots)
     fragment_builtins = sorted({n.attrs[0] for n in fragment_nodes if n.op == "builtin"})

@@ -286,7 +286,7 @@ def schedule(graph: Graph) -> Program:
             name, default, doc, value_range = node.attrs
             uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
         elif node.op == "texture":
-            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, node.attrs[1], node.attrs[2]))
+            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, *node.attrs[1:4]))
         elif node.op == "builtin" and node.attrs[0] not in builtins:
             builtins.append(node.attrs[0])
     return Program(
