@@ -413,8 +413,10 @@ class TslEmitter:
                       "message": js_string(f"{factory}: {kind} '{program.name}' requires the texture `"
                                            f"{camel_case(t.name)}`" + (f" ({t.doc})" if t.doc else "") +
                                            f": pass {camel_case(t.name)}: texture( yourTexture ) (three/tsl), "
-                                           "a texture node holding a loaded THREE.Texture; found ")}
+                                           "a texture node holding a THREE.Texture; found ")}
                      for t in program.textures if t.required]
+        if any(t.required for t in program.textures):
+            self.helpers["required_texture"] = REQUIRED_TEXTURE_HELPER
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         self.three_imports.add("REVISION")
         if repeat:
@@ -476,6 +478,14 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
+REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
+// a texture node holding a texture is refused, and the error says what was given (never its value).
+const wgHoldsTexture = ( node ) =>
+	node != null && node.isTextureNode === true && node.value != null && node.value.isTexture === true;
+const wgGivenInstead = ( node ) => node == null ? 'nothing'
+	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
+	: node.isTextureNode === true ? 'a texture node without a texture'
+	: typeof node === 'string' ? 'a string (a file name? load the texture first)' : typeof node;"""
 MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""

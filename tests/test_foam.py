@@ -324,3 +324,59 @@ def test_the_committed_png_is_the_scripts_output(tmp_path):
     committed = np.asarray(Image.open(ROOT / "examples" / "web" / "foam.png").convert("RGBA"))
     assert np.array_equal(written, foam_texture_rgba8())
     assert np.array_equal(committed, written)
+
+
+def test_the_tsl_factory_throws_naming_the_texture_and_the_graph(tmp_path):
+    """In Node, with the pinned three.js: missing, a file name, a bare THREE.Texture are refused with the
+    message; a texture node holding a texture is accepted and builds a colour node."""
+    import json
+    import os
+    import shutil
+
+    from watergraph.backends.tsl import emit_tsl
+    from watergraph.backends.validate import NODE_TOOLS, node_root
+
+    from .conftest import IN_CI
+
+    node = shutil.which("node")
+    if node is None or not (node_root() / "node_modules" / "three").exists():
+        if IN_CI:
+            pytest.fail("node and the pinned three.js are required under CI")
+        pytest.skip("node / three.js not installed")
+    (tmp_path / "foam_probe.tsl.js").write_text(emit_tsl(wg.compile_graph(FOAM_PROBE)))
+    shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", tmp_path)
+    (tmp_path / "check.mjs").write_text("""
+import { register } from 'node:module';
+register( './three_resolve_hook.mjs', import.meta.url );
+const THREE = await import( 'three/webgpu' );
+const { texture } = await import( 'three/tsl' );
+const m = await import( new URL( './foam_probe.tsl.js', import.meta.url ).href );
+const attempt = ( inputs ) => { try { m.createFoamProbe( inputs ); return 'ok'; } catch ( e ) { return e.message; } };
+const map = new THREE.DataTexture( new Uint8Array( 16 ), 2, 2 );
+console.log( JSON.stringify( { missing: attempt( {} ), undefined: attempt( { foamTexture: undefined } ),
+	file: attempt( { foamTexture: 'foam.png' } ), bare: attempt( { foamTexture: map } ),
+	given: attempt( { foamTexture: texture( map ) } ), wrap: map.wrapS === THREE.RepeatWrapping } ) );
+""")
+    run = subprocess.run([node, str(tmp_path / "check.mjs")], capture_output=True, text=True, timeout=120,
+                         env=dict(os.environ, WATERGRAPH_NODE_ROOT=node_root().as_uri() + "/"))
+    assert run.returncode == 0, run.stderr
+    result = json.loads(run.stdout.strip().splitlines()[-1])
+    prefix = ("createFoamProbe: graph 'foam_probe' requires the texture `foamTexture` (tiling foam pattern, foam "
+              "cover in red): pass foamTexture: texture( yourTexture ) (three/tsl), a texture node holding a "
+              "THREE.Texture; found ")
+    assert result == {"missing": prefix + "nothing", "undefined": prefix + "nothing",
+                      "file": prefix + "a string (a file name? load the texture first)",
+                      "bare": prefix + "a THREE.Texture, not a node: wrap it in texture( ... )",
+                      "given": "ok", "wrap": True}
+
+
+def test_a_required_scene_texture_loses_its_three_js_default():
+    from watergraph.backends.tsl import emit_tsl
+
+    def backdrop(required: bool):
+        return lambda: wg.texture("scene_color", required=required).sample(wg.screen_uv())
+
+    optional = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(False), name="plain")))
+    required = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
+    assert "sceneColor = viewportSharedTexture()" in optional and "wgHoldsTexture" not in optional
+    assert "sceneColor = null" in required and "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
