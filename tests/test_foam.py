@@ -16,10 +16,11 @@ import numpy as np
 import pytest
 
 import watergraph as wg
+from watergraph.conformance.metrics import compare, failures, tolerance_for
 from watergraph.harness.fixtures import Camera, primary_rays, window_depth
 from watergraph.harness.foam_texture import foam_intensity, foam_texture, foam_texture_rgba8
 from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
-from watergraph.harness.render import render
+from watergraph.harness.render import BACKENDS, render
 from watergraph.nodes.foam import (
     SKY_DEPTH,
     crest_foam,
@@ -28,7 +29,9 @@ from watergraph.nodes.foam import (
     shore_foam,
     shore_foam_coverage,
     water_depth_below,
+    with_foam,
 )
+from watergraph.nodes.projection import view_to_world_point
 from watergraph.nodes.waves import (
     GERSTNER_WAVES,
     gerstner_jacobian,
@@ -37,7 +40,7 @@ from watergraph.nodes.waves import (
 )
 from watergraph.serialize import dumps
 
-from .conftest import ROOT
+from .conftest import ROOT, need
 
 
 def numpy_gerstner_offset(xz: np.ndarray, time: float, scale: float, waves=GERSTNER_WAVES) -> np.ndarray:
@@ -380,3 +383,39 @@ def test_a_required_scene_texture_loses_its_three_js_default():
     required = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
     assert "sceneColor = viewportSharedTexture()" in optional and "wgHoldsTexture" not in optional
     assert "sceneColor = null" in required and "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
+
+
+# --- conformance: crest and shore foam on all seven backends ---------------------------------------
+
+
+@wg.graph
+def foam_family() -> wg.Value:
+    """Crest and shore foam over the test scene's water (crest red, shore green, foamed water blue).
+
+    The rest points are the water's world xz times 6, so that the scene's few metres of water cross
+    many crests of a steep sea (amplitude x 3); the foam texture is the scene's procedural one.
+    """
+    surface = wg.view_position()
+    world = view_to_world_point(surface).named("world")
+    amplitude = wg.uniform("wave_amplitude", wg.float, 3.0, doc="a steep sea, so that crests foam", range=(0.0, 4.0))
+    crest = crest_foam(world.xz * 6.0, world.xz, wg.time(), amplitude, 0.9, 0.15, 1.0).named("crest")
+    shore = shore_foam(surface, world.xz, 0.6, 1.0).named("shore")
+    covered = wg.length(wg.view_normal()) > 0.5
+    foamed = with_foam(wg.vec3(0.05, 0.2, 0.3), wg.max(crest, shore), wg.vec3(0.9, 0.95, 1.0))
+    return wg.select(covered, wg.vec4(crest, shore, foamed.b, 1.0), wg.vec4(0.0, 0.0, 0.0, 1.0))
+
+
+FAMILY_SIZE = (64, 48)
+
+
+@pytest.fixture(scope="module")
+def foam_reference() -> np.ndarray:
+    image = render(foam_family, "numpy", size=FAMILY_SIZE)
+    assert (image[..., 0] > 0.05).mean() > 0.03 and (image[..., 1] > 0.05).mean() > 0.005  # both kinds of foam
+    return image
+
+
+@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "numpy"])
+def test_foam_agrees_on_every_backend(backend, foam_reference):
+    image = need(lambda: render(foam_family, backend, size=FAMILY_SIZE), backend)
+    assert failures(compare(foam_reference, image), tolerance_for(foam_family.tolerance)) == []
