@@ -28,9 +28,8 @@ the interpolation and the fragment stage are disturbed in one random direction a
 
 from __future__ import annotations
 
-from typing import Any
-
 import dataclasses
+from typing import Any
 
 import numpy as np
 
@@ -218,8 +217,12 @@ def _disturbed(evaluate: Any, seed: int = 0) -> list[Any]:
 def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BACKENDS, validate: bool = True
                    ) -> Verdict:
     """Every material oracle on one generated material (all failures are collected)."""
-    from watergraph.harness.mesh import (probe_vertex_moderngl, probe_vertex_wgpu, render_material_moderngl,
-                                         render_material_wgpu)
+    from watergraph.harness.mesh import (
+        probe_vertex_moderngl,
+        probe_vertex_wgpu,
+        render_material_moderngl,
+        render_material_wgpu,
+    )
 
     verdict = Verdict(source)
     fail = verdict.failures
