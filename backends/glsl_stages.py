@@ -67,6 +67,7 @@ class GlslVertexEmitter(GlslEmitter):
             clip=self.expr(stage.clip),
             position=self.expr(stage.position),
             normal=normal,
+            helpers=[self.helpers[k] for k in sorted(self.helpers)],  # filled by the printing above
         )
 
     def uniforms_used(self, stage: object) -> set[str]:

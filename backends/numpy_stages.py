@@ -24,10 +24,11 @@ ATTRIBUTE_WIDTHS = {"vertex_position": 3, "vertex_normal": 3, "vertex_uv": 2}
 
 
 def evaluate_vertex_stage(program: Program, attributes: Mapping[str, Any], inputs: Mapping[str, Any] | None = None,
-                          perturb: Perturb | None = None) -> dict[str, np.ndarray]:
+                          perturb: Perturb | None = None, depth_range: str = "gl") -> dict[str, np.ndarray]:
     """``position``, ``normal`` (object space), ``clip`` and each varying by name, ``(N, C)`` float32.
     ``perturb`` is the evaluator hook of :func:`~.numpy_reference.evaluate_program` (the fuzzer's
-    conditioning rule disturbs every op with it)."""
+    conditioning rule disturbs every op with it). ``depth_range`` is the clip-space convention of the
+    backend being matched ("gl" or "zero_one"), which ``view_from_depth`` reads, as for the fragments."""
     stage = program.vertex
     if stage is None:
         raise InputError(f"'{program.name}' has no vertex stage", expected="a @wg.material", found="a @wg.graph")
@@ -49,7 +50,7 @@ def evaluate_vertex_stage(program: Program, attributes: Mapping[str, Any], input
     if count is None:
         raise InputError("no mesh attributes given", expected="vertex_position (N, 3) at least", found="nothing")
     uniform_only = dataclasses.replace(program, builtins=[b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
-    frame = _Frame(uniform_only, dict(inputs or {}), count, 1, "gl", perturb)
+    frame = _Frame(uniform_only, dict(inputs or {}), count, 1, depth_range, perturb)
     frame.builtins.update(given)
     with np.errstate(all="ignore"):
         frame.run(stage.body)

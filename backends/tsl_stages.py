@@ -11,9 +11,8 @@ on a stock ``Mesh`` with either three.js backend.
 
 from __future__ import annotations
 
-from watergraph.errors import TargetError
 from watergraph.naming import js_string
-from watergraph.program import Let, Program, expr_nodes, walk_exprs
+from watergraph.program import Expr, Let, Program, expr_nodes, walk_exprs
 
 from .glsl import _environment
 from .tsl import (
@@ -42,7 +41,7 @@ class TslMaterialEmitter(TslEmitter):
         for stmt in reversed(stage.body):
             if isinstance(stmt, Let):
                 continue
-            pending.extend([*stmt.inits, *stmt.updates])
+            pending.extend(walk_exprs([stmt]))  # its inits, body, updates and stop
         lets = {id(stmt.temp): stmt for stmt in stage.body if isinstance(stmt, Let)}
         while pending:
             for node in expr_nodes(pending.pop()):
@@ -55,15 +54,26 @@ class TslMaterialEmitter(TslEmitter):
         return kept, builtins
 
     def vertex_lines(self) -> list[str]:
-        lines = []
-        for stmt in self.vertex_statements()[0]:
-            if not isinstance(stmt, Let):
-                raise TargetError("a loop in a material's vertex stage cannot be expressed in tsl yet",
-                                  op="loop", label=stmt.label, location=stmt.loc,
-                                  expected="a vertex stage without wg.loop (unroll it in Python)",
-                                  found=f"a loop of {stmt.count} iterations")
-            lines.append(f"\tconst {stmt.temp.name} = {self.expr(stmt.value)};")
-        return lines
+        """Straight-line vertex statements as plain node constants; a stage with a loop as a
+        ``Fn`` (TSL's ``Loop`` needs one) returning every vertex output in one ``struct``, whose
+        members :meth:`vertex_output` then reads."""
+        statements = self.vertex_statements()[0]
+        self.vertex_struct = any(not isinstance(stmt, Let) for stmt in statements)
+        if not self.vertex_struct:
+            return [f"\tconst {stmt.temp.name} = {self.expr(stmt.value)};" for stmt in statements]
+        stage = self.program.vertex
+        assert stage is not None
+        self.use("Fn", "struct")
+        members = [("position", stage.position), *(("normal", n) for n in [stage.normal] if n is not None),
+                   *((v.name, v.value) for v in stage.varyings)]
+        layout = ", ".join(f"{name}: {js_string(value.type.name)}" for name, value in members)
+        body = self.block(statements, "\t\t")
+        values = ", ".join(self.expr(value) for _, value in members)
+        return [f"\tconst wgVertexOutputs = struct( {{ {layout} }} );", "\tconst wgVertex = Fn( () => {", *body,
+                f"\t\treturn wgVertexOutputs( {values} );", "\t} )();"]
+
+    def vertex_output(self, name: str, value: Expr) -> str:
+        return f"wgVertex.get( {js_string(name)} )" if self.vertex_struct else self.expr(value)
 
     def emit(self) -> str:
         program = self.program
@@ -72,9 +82,10 @@ class TslMaterialEmitter(TslEmitter):
         self.use("Fn", "varying")
         functions = [self.function_block(f) for f in program.functions]
         vertex_body = self.vertex_lines()
-        position = self.expr(stage.position)
-        varyings = [{"name": v.name, "value": self.expr(v.value), "quoted": js_string(v.name)} for v in stage.varyings]
-        normal = self.expr(stage.normal) if stage.normal is not None else None
+        position = self.vertex_output("position", stage.position)
+        varyings = [{"name": v.name, "value": self.vertex_output(v.name, v.value), "quoted": js_string(v.name)}
+                    for v in stage.varyings]
+        normal = self.vertex_output("normal", stage.normal) if stage.normal is not None else None
         if normal is not None:
             self.use("normalize", "transformNormalToView")
         main_body = self.block(program.body, "\t\t")

@@ -35,7 +35,7 @@ class WgslMaterialEmitter(WgslEmitter):
 
     def builtin_ref(self, name: str) -> str:
         if name in ATTRIBUTE_FIELDS:
-            return f"wg_attributes.{ATTRIBUTE_FIELDS[name]}"
+            return f"wg_{name}"  # a private global the vertex stage sets first, so functions can read it
         return super().builtin_ref(name)
 
     def varying_ref(self, index: int) -> str:
@@ -55,13 +55,13 @@ class WgslMaterialEmitter(WgslEmitter):
         ]
         vertex_body = self.render_lines(self.block(stage.body, 1))
         normal = self.expr(stage.normal) if stage.normal is not None else (
-            "wg_attributes.normal" if "vertex_normal" in stage.builtins else "vec3f(0.0)")
+            "wg_vertex_normal" if "vertex_normal" in stage.builtins else "vec3f(0.0)")
         varyings = [{"name": v.name, "type": self.type_name(v.type), "value": self.expr(v.value),
                      "comment": comment_text(v.label or "")} for v in stage.varyings]
         outputs = [self.expr(stage.position), normal, self.expr(stage.clip), *(v["value"] for v in varyings)]
         interface = ["outputs.clip", *(f"outputs.{v['name']}" for v in varyings)]
         used = [name for name in VERTEX_ATTRIBUTES if name in stage.builtins] or ["vertex_position"]
-        attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "name": ATTRIBUTE_FIELDS[name],
+        attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "name": ATTRIBUTE_FIELDS[name], "builtin": name,
                        "type": self.type_name(BUILTINS[name])} for name in used]
         main_body = self.render_lines(self.block(program.body, 1))
         result = self.expr(program.result)

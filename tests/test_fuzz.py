@@ -23,6 +23,7 @@ from .fuzzing.generator import HypothesisChooser, RandomChooser, generate
 from .fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, build, check, stable_pixels, validate_tsl_batch
 
 CPU_EXAMPLES = 120
+MATERIAL_EXAMPLES = 12
 BROWSER_EXAMPLES = 16
 TSL_SEEDS = 60
 _settings = dict(deadline=None, derandomize=True, database=None,
@@ -67,6 +68,17 @@ def test_generated_graphs_are_reproducible_from_their_choices():
 @given(st.data())
 def test_random_graphs_agree_on_the_cpu_backends(cpu_backends, data):
     verdict = check(generate(HypothesisChooser(data)), backends=cpu_backends)
+    assert verdict.failures == [], _report(verdict)
+
+
+@settings(max_examples=MATERIAL_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_materials_agree_on_the_cpu_backends(cpu_backends, data):
+    """Materials (both stages): real compilers, vertex probes and the clip-space grid image against
+    NumPy on moderngl and wgpu (``tests/fuzzing/materials.py``)."""
+    from .fuzzing.materials import check_material, generate_material
+
+    verdict = check_material(generate_material(HypothesisChooser(data)), backends=cpu_backends)
     assert verdict.failures == [], _report(verdict)
 
 

@@ -350,3 +350,120 @@ def test_no_input_name_can_shadow_a_name_the_tsl_module_uses():
         written.update(re.findall(r"^const (\w+) =", text, flags=re.M))  # module level; helper bodies are scopes
     taken = sorted(name for name in written if Namer().claim(name) == name)
     assert taken == []
+
+
+# --- materials (tests/fuzzing/materials.py) ---------------------------------------------------------
+
+
+def _material_compiles_everywhere(material) -> wg.Program:
+    import tempfile
+
+    from watergraph.backends.registry import compile_to_files
+    from watergraph.backends.validate import validate_files
+
+    with tempfile.TemporaryDirectory() as scratch:
+        paths = compile_to_files(material, "all", scratch)
+        results = need(lambda: validate_files(paths), "the validators")
+        assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []
+    return compile_graph(material)
+
+
+def _probe_agrees(program, backend: str, tolerance: float = 1e-5) -> None:
+    from watergraph.backends.numpy_stages import evaluate_vertex_stage
+    from watergraph.harness.mesh import mesh_inputs, plane_mesh, probe_vertex_moderngl, probe_vertex_wgpu
+
+    probe, convention = {"moderngl": (probe_vertex_moderngl, "gl"), "wgpu": (probe_vertex_wgpu, "zero_one")}[backend]
+    mesh = plane_mesh(4, 3.0)
+    inputs = mesh_inputs((8, 8), convention)
+    found = need(lambda: probe(program, inputs, mesh), backend)
+    expected = evaluate_vertex_stage(program, mesh.attributes, inputs, depth_range=convention)
+    for output in ("position", "clip"):
+        scale = np.maximum(1.0, np.abs(expected[output]))
+        assert (np.abs(found[output] - expected[output]) / scale).max() < tolerance, output
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu"])
+def test_a_function_that_reads_a_mesh_attribute_compiles_and_probes_alike(backend, gl_context, wgpu_device):
+    """validate:naga: ``wg_attributes`` (the WGSL vertex entry's parameter) was out of scope in a
+    @wg.function that reads ``vertex_position``: attributes are private globals set first."""
+
+    @wg.function
+    def lifted(amount: wg.float) -> wg.vec3:
+        return wg.vertex_position() + wg.vec3(0.0, amount, 0.0)
+
+    program = _material_compiles_everywhere(wg.material(lambda: {
+        "position": lifted(0.25 * wg.vertex_uv().x), "color": wg.vec4(1.0)}, name="attribute_in_function"))
+    _probe_agrees(program, backend)
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu"])
+def test_view_from_depth_in_the_vertex_stage_has_its_helper_and_its_convention(backend, gl_context, wgpu_device):
+    """validate:glslang: the vertex shader called ``wg_view_from_depth`` without defining it; and
+    the NumPy vertex stage unprojected in GL's depth range for WebGPU's backends too."""
+
+    def body():
+        p = wg.vertex_position()
+        unprojected = wg.view_from_depth(wg.fract(p.xz * 0.3), 0.25, wg.inverse_projection())
+        return {"position": p + unprojected * 0.05, "color": wg.vec4(1.0)}
+
+    program = _material_compiles_everywhere(wg.material(body, name="unprojecting_vertices"))
+    _probe_agrees(program, backend, tolerance=1e-4)
+
+
+def test_an_attribute_read_only_for_a_varying_leaves_the_probe_working(gl_context):
+    """vertex:moderngl KeyError 'wg_vertex_uv': transform feedback drops the varyings, so the linker
+    removes an attribute that only feeds one; the vertex array skips what the linker removed."""
+    program = compile_graph(wg.material(lambda: {
+        "position": wg.vertex_position(), "color": wg.vec4(wg.vertex_uv(), 0.0, 1.0)}, name="uv_colour"))
+    _probe_agrees(program, "moderngl")
+
+
+def test_an_int_vector_uniform_and_a_loaded_texture_in_a_material_render(gl_context, wgpu_device):
+    """image:moderngl TypeError for an ivec2 uniform (an int was written to a 2i member), and
+    image:wgpu 'bindings in bind group descriptor (3) does not match layout (2)': an automatic layout
+    drops the sampler of a texture read only by ``load``; the layout is now every declared binding."""
+    from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
+
+    def body():
+        texel = wg.uniform("texel", wg.ivec2, [1, 0])
+        color = wg.texture("albedo", "color").load(texel)
+        return {"position": wg.vertex_position(), "color": wg.vec4(color.rgb, 1.0)}
+
+    program = compile_graph(wg.material(body, name="loaded_texel"))
+    texels = np.zeros((2, 2, 4), np.float32)
+    texels[..., 3] = 1.0
+    texels[1, 1, :3] = (1.0, 0.5, 0.25)  # row 1 of a top-row-first image is texel row 0, column 1
+    size = (16, 12)
+    for draw, convention in ((render_material_moderngl, "gl"), (render_material_wgpu, "zero_one")):
+        inputs = {**mesh_inputs(size, convention), "albedo": texels}
+        image = need(lambda d=draw, i=inputs: d(program, i, size, plane_mesh(2, 16.0)), convention)
+        covered = image[..., 3] > 0.5
+        assert covered.any()
+        assert np.abs(image[covered][:, :3] - (1.0, 0.5, 0.25)).max() < 1.5 / 255
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_loop_in_the_vertex_stage_builds_in_three(backend, gl_context):
+    """emit: 'a loop in a material's vertex stage cannot be expressed in tsl yet'. The vertex stage of
+    a material with a loop is one ``Fn`` returning every vertex output in a ``struct``; it draws and
+    probes on both three.js backends like moderngl and the NumPy vertex stage (the sin terms carry
+    SwiftShader's 2e-4, three terms of amplitude 0.3: the probe bound is 5e-4)."""
+    from watergraph.backends.numpy_stages import evaluate_vertex_stage
+    from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl
+    from watergraph.harness.mesh_browser import probe_vertex_browser, render_material_browser
+
+    def body():
+        p = wg.vertex_position()
+        height, _ = wg.loop(3, (0.0, wg.time()), lambda i, h, phase: (
+            h + wg.sin(p.x * 0.7 * wg.to_float(i + 1) + phase) * 0.3, phase + 0.5))
+        return {"position": p + wg.vec3(0.0, height, 0.0), "color": wg.vec4(wg.vec3(height * 0.5 + 0.5), 1.0)}
+
+    program = compile_graph(wg.material(body, name="looped_vertices"))
+    mesh, size = plane_mesh(32, 16.0), (64, 48)
+    convention = "zero_one" if backend == "three-webgpu" else "gl"
+    reference = need(lambda: render_material_moderngl(program, mesh_inputs(size, "gl"), size, mesh), "moderngl")
+    image = need(lambda: render_material_browser(backend, program, mesh_inputs(size, convention), size, mesh), backend)
+    assert (np.abs(image - reference).max(axis=2) > 2.0 / 255.0).mean() <= 0.005  # silhouette pixels only
+    found = probe_vertex_browser(backend, program, mesh_inputs(size, convention), mesh)
+    expected = evaluate_vertex_stage(program, mesh.attributes, mesh_inputs(size, convention))
+    assert np.abs(found["position"] - expected["position"]).max() < 5e-4

@@ -167,11 +167,11 @@ def _known_inputs(program: Program) -> set[str]:
 
 
 def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh,
-                         perturb: Any = None) -> np.ndarray:
+                         perturb: Any = None, depth_range: str = "gl") -> np.ndarray:
     """The material's image on :func:`clip_space_grid` by NumPy: top row first, (H, W, 4)."""
     stage = program.vertex
     assert stage is not None
-    outputs = evaluate_vertex_stage(program, mesh.attributes, inputs, perturb)
+    outputs = evaluate_vertex_stage(program, mesh.attributes, inputs, perturb, depth_range)
     width, height = size
     cols, rows = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
     x = (cols / width * 2.0 - 1.0).reshape(-1)
@@ -185,7 +185,7 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
     weights = np.where(lower[:, None], np.stack([1 - fx - fy, fx, fy, 0 * fx], 1),
                        np.stack([0 * fx, 1 - fy, 1 - fx, fx + fy - 1], 1))
     fragment = dataclasses.replace(program, builtins=[b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
-    frame = _Frame(fragment, inputs, width, height, "gl", perturb)
+    frame = _Frame(fragment, inputs, width, height, depth_range, perturb)
     for varying in stage.varyings:
         values = outputs[varying.name].astype(np.float64)
         interpolated = sum(weights[:, k:k + 1] * values[corner] for k, corner in enumerate((a, b, c, d)))
@@ -194,7 +194,13 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
             interpolated = perturb("mix", interpolated, [interpolated])
         frame.varyings.append(interpolated)
     with np.errstate(all="ignore"):
-        return frame.output()
+        image = frame.output()
+    # A vertex whose position is not exactly its grid point (offset * 0 is NaN where the offset is
+    # not finite) is dropped or moved by a GPU: the pixels of its triangles are left out (NaN).
+    moved = ~(outputs["position"] == mesh.vertices[:, :3]).all(axis=1)
+    corners = np.where(lower[:, None], np.stack([a, b, c], 1), np.stack([b, d, c], 1))
+    image.reshape(-1, 4)[moved[corners].any(axis=1)] = np.nan
+    return image
 
 
 def _stable(values: list[np.ndarray], reference: np.ndarray, limit: float, relative: bool) -> np.ndarray:
@@ -262,8 +268,9 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         inputs = _with_textures(program, mesh_inputs(IMAGE_SIZE, convention))
         inputs.setdefault("fuzz_displacement", 1.0)
         try:
-            reference = evaluate_vertex_stage(program, surface.attributes, inputs)
-            disturbed = _disturbed(lambda hook, i=inputs: evaluate_vertex_stage(program, surface.attributes, i, hook))
+            reference = evaluate_vertex_stage(program, surface.attributes, inputs, depth_range=convention)
+            disturbed = _disturbed(lambda hook, i=inputs, c=convention: evaluate_vertex_stage(
+                program, surface.attributes, i, hook, c))
             found = probe(program, inputs, surface)
         except BackendUnavailable as error:
             fail.append(Failure(f"vertex:{backend}", f"unavailable: {error}"))
@@ -272,7 +279,8 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
             fail.append(Failure(f"vertex:{backend}", f"{type(error).__name__}: {error}"))
             continue
         for output in ("position", "normal", "clip"):
-            if output not in found:
+            if output not in found or (output == "normal" and program.vertex.normal is None):
+                # without a normal output the probes report none (zeros): the draw uses three's own
                 continue
             mask = _stable([d[output] for d in disturbed], reference[output], VERTEX_STABLE, True)
             scale = np.maximum(1.0, np.abs(reference[output]))
@@ -287,8 +295,9 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         draw, convention = draws[backend]
         inputs = identity_inputs(program, IMAGE_SIZE, convention)
         try:
-            reference = rasterised_reference(program, inputs, IMAGE_SIZE, grid)
-            disturbed = _disturbed(lambda hook, i=inputs: rasterised_reference(program, i, IMAGE_SIZE, grid, hook))
+            reference = rasterised_reference(program, inputs, IMAGE_SIZE, grid, depth_range=convention)
+            disturbed = _disturbed(lambda hook, i=inputs, c=convention: rasterised_reference(
+                program, i, IMAGE_SIZE, grid, hook, c))
             image = draw(program, inputs, IMAGE_SIZE, grid)
         except BackendUnavailable as error:
             fail.append(Failure(f"image:{backend}", f"unavailable: {error}"))

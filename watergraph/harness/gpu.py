@@ -167,7 +167,7 @@ def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
     return flat.astype(dtype).tobytes()
 
 
-def _layout_entry(binding: Binding) -> dict[str, Any]:
+def layout_entry(binding: Binding) -> dict[str, Any]:
     """One bind group layout entry from :data:`~watergraph.backends.wgsl.BINDING_LAYOUT`."""
     import wgpu
 
@@ -188,7 +188,7 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
 
     device = wgpu_device()
     width, height = size
-    bind_group_layout = device.create_bind_group_layout(entries=[_layout_entry(b) for b in bindings(program)])
+    bind_group_layout = device.create_bind_group_layout(entries=[layout_entry(b) for b in bindings(program)])
     try:
         module = device.create_shader_module(code=emit_wgsl(program))
         pipeline = device.create_render_pipeline(

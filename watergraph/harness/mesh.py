@@ -27,7 +27,7 @@ from ..errors import BackendUnavailable
 from ..ir import Material, Node
 from ..program import Program
 from .fixtures import Camera
-from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .gpu import layout_entry, pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .inputs import require_textures
 
 MESH_CAMERA = Camera(position=(0.0, 9.0, 16.0), target=(0.0, 0.0, -2.0), fov_y_degrees=55.0, near=0.5, far=200.0)
@@ -92,22 +92,29 @@ def _set_gl_uniforms(shader: Any, program: Program, inputs: dict[str, Any], size
         if value.ndim == 2:
             member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
         elif member.fmt.endswith("i"):
-            member.value = int(value.reshape(-1)[0])
+            ints = [int(v) for v in value.reshape(-1)]
+            member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int or ivec2
         else:
             flat = value.reshape(-1).astype(float)
             member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
+
+
+def _attribute_format(shader: Any, program: Program) -> tuple[str, ...]:
+    """moderngl's buffer format and attribute names for the interleaved vertex buffer. An attribute
+    the linker removed (it feeds only outputs this draw does not use, such as a varying in a
+    transform-feedback probe) is skipped like an unused one."""
+    layout = {"vertex_position": "3f", "vertex_normal": "3f", "vertex_uv": "2f"}
+    used = {name for name in _used_attributes(program) if f"wg_{name}" in shader}
+    fmt = " ".join(layout[name] if name in used else layout[name].replace("f", "x4") for name in ATTRIBUTE_LOCATIONS)
+    return (fmt, *(f"wg_{name}" for name in ATTRIBUTE_LOCATIONS if name in used))
 
 
 def _gl_vertex_array(ctx: Any, shader: Any, program: Program, mesh: Mesh, resources: list[Any]) -> Any:
     buffer = ctx.buffer(mesh.vertices.tobytes())
     index = ctx.buffer(mesh.indices.tobytes())
     resources += [buffer, index]
-    layout = {"vertex_position": "3f", "vertex_normal": "3f", "vertex_uv": "2f"}
-    used = set(_used_attributes(program))
-    fmt = " ".join(layout[name] if name in used else layout[name].replace("f", "x4")
-                   for name in ATTRIBUTE_LOCATIONS)
-    names = [f"wg_{name}" for name in ATTRIBUTE_LOCATIONS if name in used]
-    vertex_array = ctx.vertex_array(shader, [(buffer, fmt, *names)], index_buffer=index, index_element_size=4)
+    vertex_array = ctx.vertex_array(shader, [(buffer, *_attribute_format(shader, program))], index_buffer=index,
+                                    index_element_size=4)
     resources.append(vertex_array)
     return vertex_array
 
@@ -175,11 +182,7 @@ def probe_vertex_moderngl(program: Program, inputs: dict[str, Any], mesh: Mesh) 
             buffer = ctx.buffer(mesh.vertices.tobytes())
             captured = ctx.buffer(reserve=count * 10 * 4)
             resources += [buffer, captured]
-            used = set(_used_attributes(program))
-            layout = {"vertex_position": "3f", "vertex_normal": "3f", "vertex_uv": "2f"}
-            fmt = " ".join(layout[n] if n in used else layout[n].replace("f", "x4") for n in ATTRIBUTE_LOCATIONS)
-            names = [f"wg_{n}" for n in ATTRIBUTE_LOCATIONS if n in used]
-            vertex_array = ctx.vertex_array(shader, [(buffer, fmt, *names)])
+            vertex_array = ctx.vertex_array(shader, [(buffer, *_attribute_format(shader, program))])
             framebuffer = ctx.simple_framebuffer((1, 1))  # a bound, complete framebuffer: EGL has no default
             resources += [vertex_array, framebuffer]
             framebuffer.use()
@@ -267,8 +270,11 @@ def render_material_wgpu(program: Program, inputs: dict[str, Any], size: tuple[i
     device = wgpu_device()
     width, height = size
     module = device.create_shader_module(code=emit_wgsl_material(program))
+    # the layout of every declared binding, not "auto": a binding the shader compiler finds unused
+    # (a sampler beside a texture read only by load) would be left out of an automatic layout
+    bind_group_layout = device.create_bind_group_layout(entries=[layout_entry(b) for b in bindings(program)])
     pipeline = device.create_render_pipeline(
-        layout="auto",
+        layout=device.create_pipeline_layout(bind_group_layouts=[bind_group_layout]),
         vertex={"module": module, "entry_point": "wg_vertex", "buffers": MESH_BUFFER_LAYOUT},
         fragment={"module": module, "entry_point": "wg_fragment", "targets": [{"format": "rgba32float"}]},
         primitive={"topology": "triangle-list"},
@@ -295,7 +301,7 @@ def render_material_wgpu(program: Program, inputs: dict[str, Any], size: tuple[i
             device.queue.write_texture({"texture": texture}, data.tobytes(), {"bytes_per_row": w * texel,
                                                                                "rows_per_image": h}, (w, h, 1))
             entries.append({"binding": binding.binding, "resource": texture.create_view()})
-    bind_group = device.create_bind_group(layout=pipeline.get_bind_group_layout(0), entries=entries)
+    bind_group = device.create_bind_group(layout=bind_group_layout, entries=entries)
     vertex_buffer = device.create_buffer_with_data(data=mesh.vertices.tobytes(), usage=wgpu.BufferUsage.VERTEX)
     index_buffer = device.create_buffer_with_data(data=mesh.indices.tobytes(), usage=wgpu.BufferUsage.INDEX)
     target = device.create_texture(size=(width, height, 1), format="rgba32float",

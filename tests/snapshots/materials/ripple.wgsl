@@ -34,6 +34,9 @@ struct wg_Interface {
     @location(1) v_interpolated: vec3f,
 }
 
+// The mesh attributes, set first thing in the vertex stage so functions can read them.
+var<private> wg_vertex_position: vec3f;
+
 // ripple_height (defined at tests/stage_graphs.py:8): A travelling sine ripple, 0.1 m high.
 fn ripple_height(x: f32, time_: f32) -> f32 {
     return 0.1 * sin(2.0 * x + time_);
@@ -41,9 +44,10 @@ fn ripple_height(x: f32, time_: f32) -> f32 {
 
 // The vertex stage as a function, so an entry point of any kind (a vertex probe) can run it.
 fn wg_vertex_stage(wg_attributes: wg_Attributes) -> wg_VertexOutputs {
-    let vertex_position_x: f32 = wg_attributes.position.x;
+    wg_vertex_position = wg_attributes.position;
+    let vertex_position_x: f32 = wg_vertex_position.x;
     let height: f32 = ripple_height(vertex_position_x, u.wg_time);
-    let position: vec3f = vec3f(vertex_position_x, wg_attributes.position.y + height, wg_attributes.position.z);
+    let position: vec3f = vec3f(vertex_position_x, wg_vertex_position.y + height, wg_vertex_position.z);
     let normal: vec3f = normalize(vec3f(-(0.2 * cos(2.0 * vertex_position_x + u.wg_time)), 1.0, 0.0));
     let view_position: vec3f = (u.wg_view * (u.wg_model_matrix * vec4f(position, 1.0))).xyz;
     let clip_position: vec4f = u.wg_projection * vec4f(view_position, 1.0);

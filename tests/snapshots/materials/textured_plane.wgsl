@@ -33,6 +33,10 @@ struct wg_Interface {
     @location(0) v_vertex_uv: vec2f,  // vertex_uv
 }
 
+// The mesh attributes, set first thing in the vertex stage so functions can read them.
+var<private> wg_vertex_position: vec3f;
+var<private> wg_vertex_uv: vec2f;
+
 // Per-pixel builtins, set first thing in the fragment entry point so functions can read them.
 var<private> wg_screen_uv: vec2f;
 
@@ -43,9 +47,11 @@ fn wg_texture_uv(uv: vec2f) -> vec2f {
 
 // The vertex stage as a function, so an entry point of any kind (a vertex probe) can run it.
 fn wg_vertex_stage(wg_attributes: wg_Attributes) -> wg_VertexOutputs {
-    let view_position: vec3f = (u.wg_view * (u.wg_model_matrix * vec4f(wg_attributes.position, 1.0))).xyz;
+    wg_vertex_position = wg_attributes.position;
+    wg_vertex_uv = wg_attributes.uv;
+    let view_position: vec3f = (u.wg_view * (u.wg_model_matrix * vec4f(wg_vertex_position, 1.0))).xyz;
     let clip_position: vec4f = u.wg_projection * vec4f(view_position, 1.0);
-    return wg_VertexOutputs(wg_attributes.position, vec3f(0.0), clip_position, wg_attributes.uv);
+    return wg_VertexOutputs(wg_vertex_position, vec3f(0.0), clip_position, wg_vertex_uv);
 }
 
 @vertex
