@@ -284,3 +284,57 @@ def test_water_sky_option_keeps_an_opaque_mirror_and_replaces_the_ssr_sky_colour
     assert "sky_color" not in names and {"sun_direction", "sky_turbidity", "sky_mie_directional_g"} <= names
     with pytest.raises(wg.WatergraphError, match="unknown sky mode"):
         water_or_scene("ssr", sky="preetham")
+
+
+def _exposed_water(reflection: str) -> wg.Graph:
+    """The water of the standard scene with the analytic sky, exposed by 1 - exp(-L) into [0, 1).
+
+    Exposed because the reflected sky is HDR (SkyMesh's units: about 8 along grazing reflections
+    near the horizon) and is meant to be tone-mapped: compared raw, SwiftShader's transcendentals
+    (about 6e-4 relative off the NumPy reference on this model, measured) move such values by more
+    than 1/255 in absolute terms, which says nothing about what a display shows."""
+    from watergraph.nodes.water import water_or_scene
+
+    def graph() -> wg.Value:
+        return wg.vec4(1.0 - wg.exp(-water_or_scene(reflection, sky="analytic").rgb), 1.0)
+
+    return wg.trace_graph(graph, name=f"{reflection}_water_analytic_sky")
+
+
+SKY_WATER = {mode: _exposed_water(mode) for mode in ("ssr", "planar")}
+
+
+def mirror_with_holes(program, size, convention):
+    """The standard scene, its mirror image fading from transparent ((0, 0, 0, 0), nothing drawn)
+    at the left edge to opaque at the right, premultiplied (as a filtered read of a transparent
+    clear is), so the planar mirror shows the analytic sky on the left. A ramp, not a hard-edged
+    hole: GPUs filter with 8-bit weights (up to contrast / 512 off at an edge; the fuzzer's bound
+    is 1.5/255), and a hard edge between the mirror image and the bright sky turns that into more
+    than 1/255 on a few pixels of any backend, which is the filter's, not the sky's."""
+    from watergraph.harness.fixtures import scene_inputs
+
+    inputs = dict(scene_inputs(program, size, convention))
+    if "reflection" in inputs:
+        mirror = np.array(inputs["reflection"], np.float32)
+        coverage = np.linspace(0.0, 1.0, mirror.shape[1], dtype=np.float32)[None, :, None]
+        # rgb and alpha premultiplied, in 8-bit steps as every GPU backend uploads colour textures
+        inputs["reflection"] = (np.round(mirror * coverage * 255) / 255).astype(np.float32)
+    return inputs
+
+
+@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "numpy"])
+@pytest.mark.parametrize("mode", sorted(SKY_WATER))
+def test_water_with_the_analytic_sky_agrees_on_every_backend(mode, backend):
+    size = (64, 48)
+    graph = SKY_WATER[mode]
+    expected = render(graph, "numpy", inputs=mirror_with_holes, size=size)
+    image = need(lambda: render(graph, backend, inputs=mirror_with_holes, size=size), backend)
+    assert failures(compare(expected, image), tolerance_for(graph.tolerance)) == []
+
+
+def test_the_mirror_shows_the_sky_through_its_holes():
+    size = (64, 48)
+    holes = render(SKY_WATER["planar"], "numpy", inputs=mirror_with_holes, size=size)
+    from watergraph.harness.fixtures import scene_inputs
+    opaque = render(SKY_WATER["planar"], "numpy", inputs=scene_inputs, size=size)
+    assert np.any(np.abs(holes - opaque) > 0.01)  # the sky, not the fixture's mirror image, shows there
