@@ -170,8 +170,9 @@ def sky_radiance(direction: wg.vec3, sun_direction: wg.vec3, turbidity: wg.float
     view = wg.normalize(direction).named("sky_view")
     sun = wg.normalize(sun_direction).named("sun")
     sun_e = sun_intensity(sun.y).named("sun_intensity")
-    sun_fade = 1.0 - wg.clamp(1.0 - wg.exp(sun_direction.y / 450000.0), 0.0, 1.0)
-    beta_r = wg.vec3(*TOTAL_RAYLEIGH) * (rayleigh - (1.0 - sun_fade))
+    # SkyMesh's sun fade f = 1 - clamp(1 - exp(y / 450000)) lowers the factor by 1 - f
+    fade = wg.clamp(1.0 - wg.exp(sun_direction.y / 450000.0), 0.0, 1.0)
+    beta_r = wg.vec3(*TOTAL_RAYLEIGH) * (rayleigh - fade)
     beta_m = wg.vec3(*MIE_CONSTANT) * (0.434 * 0.2e-17 * turbidity * mie_coefficient)
     beta_r, beta_m = beta_r.named("beta_rayleigh"), beta_m.named("beta_mie")
 

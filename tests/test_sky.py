@@ -338,3 +338,16 @@ def test_the_mirror_shows_the_sky_through_its_holes():
     from watergraph.harness.fixtures import scene_inputs
     opaque = render(SKY_WATER["planar"], "numpy", inputs=scene_inputs, size=size)
     assert np.any(np.abs(holes - opaque) > 0.01)  # the sky, not the fixture's mirror image, shows there
+
+
+@pytest.mark.parametrize("graph", [sky_dome, *SKY_WATER.values()], ids=lambda g: g.name)
+def test_the_sky_graphs_print_no_expression_twice(graph):
+    """As tests/test_emitted_duplication.py checks the examples (its stated size: 8 characters)."""
+    from watergraph.backends.registry import TARGETS, emit_all
+
+    from .duplication import duplicated, ir_copies
+
+    program = wg.compile_graph(graph)
+    assert ir_copies(program) == []
+    for target, source in emit_all(program, sorted(TARGETS)).items():
+        assert duplicated(source, 8) == [], target
