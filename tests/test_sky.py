@@ -351,3 +351,21 @@ def test_the_sky_graphs_print_no_expression_twice(graph):
     assert ir_copies(program) == []
     for target, source in emit_all(program, sorted(TARGETS)).items():
         assert duplicated(source, 8) == [], target
+
+
+def test_the_js_target_computes_the_same_sky(tmp_path):
+    """The emitted dependency-free ES module (float64 arithmetic on the graph's float32 constants),
+    called in Node, against the float64 model: the constants' float32 rounding (6e-8 relative)
+    stays within the float32 bound."""
+    from watergraph.backends.js import write_js_module
+
+    from .test_js_target import call_in_node
+
+    module = tmp_path / "sky.js"
+    write_js_module([sky_radiance], str(module))
+    directions = hemisphere(200, seed=5)
+    sun = sky_model.sun_vector(12.0, -40.0)
+    js = np.array(call_in_node(module, [("sky_radiance", [d.tolist(), sun.tolist(), 3.0, 1.5, 0.01, 0.8, 1.0])
+                                        for d in directions]))
+    expected = sky_model.sky(directions, sun, 3.0, 1.5, 0.01, 0.8)
+    assert np.max(np.abs(js - expected) / expected) < FLOAT32_RELATIVE
