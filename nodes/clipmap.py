@@ -49,6 +49,15 @@ def _snapped(centre_xz: wg.Value, step: wg.Value) -> wg.Value:
     return wg.floor(centre_xz / step + 0.5) * step
 
 
+def _grid_index_and_lattice(grid_position: wg.Value, spacing: wg.Value, centre_xz: wg.Value
+                            ) -> tuple[wg.Value, wg.Value]:
+    """The vertex's integer grid index (i, j), rounded so that a loose division cannot move it, and
+    its lattice point: the level's centre snapped to 2 s, plus (i, j) s (exact: small integers times
+    a power of two, added to a multiple of 2 s)."""
+    index = wg.floor(grid_position.xz / spacing + 0.5).named("grid_index")
+    return index, _snapped(centre_xz, spacing * 2.0) + index * spacing
+
+
 @wg.function
 def clipmap_lattice_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec2) -> wg.vec2:
     """World (x, z) of a clipmap vertex on its level's snapped lattice, before the morph and clamp.
@@ -61,9 +70,7 @@ def clipmap_lattice_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec
     Returns:
         the lattice point (i, j) s + the level's snapped centre, a multiple of s (m).
     """
-    spacing = level.x
-    index = wg.floor(grid_position.xz / spacing + 0.5)  # the integer (i, j), robust to a loose division
-    return _snapped(centre_xz, spacing * 2.0) + index * spacing
+    return _grid_index_and_lattice(grid_position, level.x, centre_xz)[1]
 
 
 @wg.function
@@ -77,20 +84,22 @@ def clipmap_world_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec2)
 
     Returns:
         (x, z, morph): the vertex's world position on the rest plane (m) and how far it has morphed
-        towards the next coarser level's grid, 0 to 1 (unitless).
+        towards the next coarser level's grid, 0 to 1 (unitless). The morph is the vertex's own
+        (it is 1 at an odd vertex folded onto an even one whose own may be less): use it per
+        vertex, e.g. to fade per-vertex detail; the position is what is continuous.
     """
     spacing = level.x
-    inner = level.y > 0.0
-    half_size = wg.abs(level.y)
-    lattice = clipmap_lattice_xz(grid_position, level, centre_xz).named("clipmap_lattice")
-    index = wg.floor(grid_position.xz / spacing + 0.5)
+    inner = (level.y > 0.0).named("has_coarser_level")
+    half_size = wg.abs(level.y).named("square_half_size")
+    index, lattice = _grid_index_and_lattice(grid_position, spacing, centre_xz)
+    lattice = lattice.named("clipmap_lattice")
     odd = wg.mod(index, 2.0)  # 1 where the index is odd: the vertices the coarser grid lacks
     away = wg.abs(lattice - centre_xz)
-    distance = wg.max(away.x, away.y)  # Chebyshev: the squares are axis-aligned
+    distance = wg.max(away.x, away.y).named("centre_distance")  # Chebyshev: the squares are axis-aligned
     ramp_start = half_size * 0.5 + spacing * 1.5
     ramp = wg.saturate((distance - ramp_start) / (half_size * 0.5 - spacing * 4.0))
     morph = wg.select(inner, ramp, 0.0).named("clipmap_morph")
     morphed = lattice - odd * (spacing * morph)
-    square_centre = wg.select(inner, _snapped(centre_xz, spacing * 4.0), centre_xz)
+    square_centre = wg.select(inner, _snapped(centre_xz, spacing * 4.0), centre_xz).named("square_centre")
     world = wg.clamp(morphed, square_centre - half_size, square_centre + half_size)
     return wg.vec3(world, morph)
