@@ -411,3 +411,18 @@ def test_the_three_helper_ships_in_the_wheel_beside_the_node(watergraph_wheel):
     names = zipfile.ZipFile(watergraph_wheel).namelist()
     assert {"watergraph/nodes/clipmap.py", "watergraph/nodes/clipmap_geometry.py",
             "watergraph/nodes/clipmap_geometry.js"} <= set(names)
+
+
+def test_the_readme_clipmap_example_runs_as_written(tmp_path):
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    (code,) = [block for block in re.findall(r"```python\n(.*?)```", text, re.S) if "clipmap_geometry(" in block]
+    namespace: dict = {}
+    exec(compile(code, str(tmp_path / "readme_clipmap.py"), "exec"), namespace)  # the project's own README
+    levels, half_cells = 7, 32
+    side = 2 * (half_cells + 2) + 1
+    assert len(namespace["geometry"].vertices) == side**2 + (levels - 1) * (side**2 - (half_cells - 1) ** 2) == 27561
+    assert "camera_position" in namespace["program"].vertex.builtins
+    vertices = namespace["geometry"].vertices
+    assert float(np.abs(vertices[:, 7]).max()) == 1024.0  # the outermost square's half-size: the reach

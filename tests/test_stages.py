@@ -249,7 +249,7 @@ def test_the_readme_material_example_runs_as_written(tmp_path):
     import re
 
     text = (ROOT / "README.md").read_text()
-    (code,) = [block for block in re.findall(r"```python\n(.*?)```", text, re.S) if "@wg.material" in block]
+    (code,) = [block for block in re.findall(r"```python\n(.*?)```", text, re.S) if "def sea():" in block]
     namespace: dict = {}
     exec(compile(code, str(tmp_path / "readme_material.py"), "exec"), namespace)  # the project's own README
     program = namespace["program"]
