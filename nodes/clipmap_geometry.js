@@ -12,6 +12,7 @@
 // spacing and the half-size of the square it shows, negative on the outermost level. Triangles are
 // counter-clockwise seen from +y. The bounding sphere is infinite: the vertices move with the camera,
 // so three.js must not cull the mesh by where its vertices sit before the shader moves them.
+// Types: clipmap_geometry.d.ts beside this file. Both ship in the watergraph wheel (watergraph/nodes/).
 
 import { BufferAttribute, BufferGeometry, Sphere, Vector3 } from 'three';
 

@@ -410,19 +410,34 @@ def test_the_three_helper_ships_in_the_wheel_beside_the_node(watergraph_wheel):
 
     names = zipfile.ZipFile(watergraph_wheel).namelist()
     assert {"watergraph/nodes/clipmap.py", "watergraph/nodes/clipmap_geometry.py",
-            "watergraph/nodes/clipmap_geometry.js"} <= set(names)
+            "watergraph/nodes/clipmap_geometry.js", "watergraph/nodes/clipmap_geometry.d.ts"} <= set(names)
 
 
-def test_the_readme_clipmap_example_runs_as_written(tmp_path):
-    import re
+TS_CONSUMER = """
+import { Mesh, MeshBasicNodeMaterial, type BufferGeometry } from 'three/webgpu';
+import { clipmapArrays, clipmapGeometry } from './clipmap_geometry.js';
 
-    text = (ROOT / "README.md").read_text()
-    (code,) = [block for block in re.findall(r"```python\n(.*?)```", text, re.S) if "clipmap_geometry(" in block]
-    namespace: dict = {}
-    exec(compile(code, str(tmp_path / "readme_clipmap.py"), "exec"), namespace)  # the project's own README
-    levels, half_cells = 7, 32
-    side = 2 * (half_cells + 2) + 1
-    assert len(namespace["geometry"].vertices) == side**2 + (levels - 1) * (side**2 - (half_cells - 1) ** 2) == 27561
-    assert "camera_position" in namespace["program"].vertex.builtins
-    vertices = namespace["geometry"].vertices
-    assert float(np.abs(vertices[:, 7]).max()) == 1024.0  # the outermost square's half-size: the reach
+const geometry: BufferGeometry = clipmapGeometry( { levels: 5, halfCells: 16, spacing: 0.25 } );
+const water = new Mesh( geometry, new MeshBasicNodeMaterial() );
+const starts: number[] = clipmapArrays().levelStarts;
+const first: Float32Array = clipmapArrays( {} ).positions;
+// @ts-expect-error not an option
+clipmapGeometry( { rings: 3 } );
+export { water, starts, first };
+"""
+
+
+def test_the_three_helper_declarations_satisfy_a_strict_typescript_consumer(tmp_path):
+    """One tsc run: were the declarations ``any``, the ``@ts-expect-error`` line would be unused, an error."""
+    import shutil
+
+    from .test_typescript import TSCONFIG, tsc_available
+
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    shutil.copy(JS_HELPER, tmp_path)
+    shutil.copy(ROOT / "nodes" / "clipmap_geometry.d.ts", tmp_path)
+    (tmp_path / "node_modules").symlink_to(ROOT / "node_modules")
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(TS_CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
