@@ -360,6 +360,57 @@ def test_the_clipmap_sea_renders_like_the_numpy_rasteriser_on_every_gpu_backend(
         assert float(difference.max()) <= 1.0 / 255.0, (backend, float(difference.max()) * 255.0)
 
 
+# --- conformance: the node as a full-screen family on all seven backends ----------------------------------
+
+FAMILY_EXTENT = HALF_CELLS + 2  # grid indices -E..E on every level
+FAMILY_SIDE = 2 * FAMILY_EXTENT + 1
+
+
+@wg.graph
+def clipmap_family() -> wg.Value:
+    """The clipmap node at every grid index of every level (hole included), one pixel each: the levels
+    side by side along x, index j along y; colour = the world (x, z) around the centre and the morph."""
+    pixel = wg.floor(wg.frag_coord().xy)
+    level = wg.floor(pixel.x / FAMILY_SIDE)
+    index = wg.vec2(pixel.x - level * FAMILY_SIDE, pixel.y) - float(FAMILY_EXTENT)
+    spacing = SPACING * wg.exp2(level)
+    half_size = wg.select(level < LEVELS - 1.0, HALF_CELLS * spacing, -HALF_CELLS * spacing)
+    centre = wg.uniform("clipmap_centre", wg.vec2, CENTRE, doc="the world (x, z) the clipmap follows (m)")
+    grid = wg.vec3(index.x * spacing, 0.0, index.y * spacing)
+    surface = clipmap_world_xz(grid, wg.vec2(spacing, half_size), centre)
+    reach = 2.0 * (HALF_CELLS + 2) * level_spacing(LEVELS - 1)
+    return wg.vec4(0.5 + (surface.xy - centre) / reach, surface.z, 1.0)
+
+
+FAMILY_SIZE = (LEVELS * FAMILY_SIDE, FAMILY_SIDE)
+
+
+@pytest.fixture(scope="module")
+def family_reference() -> np.ndarray:
+    from watergraph.harness.render import render
+
+    image = render(clipmap_family, "numpy", size=FAMILY_SIZE)
+    # independently: the pixels of the mesh's own vertices hold the node's output there (wg.sample)
+    out = world(CENTRE)
+    index = GEOMETRY.grid_indices() + FAMILY_EXTENT
+    column = GEOMETRY.level_of_vertices() * FAMILY_SIDE + index[:, 0]
+    row = FAMILY_SIDE - 1 - index[:, 1]  # top row first
+    reach = 2.0 * (HALF_CELLS + 2) * level_spacing(LEVELS - 1)
+    expected = np.concatenate([0.5 + (out[:, :2] - np.asarray(CENTRE, np.float32)) / reach, out[:, 2:]], axis=1)
+    assert np.allclose(image[row, column, :3], expected, atol=1e-6)
+    assert 0.0 < image[..., 2].mean() < 1.0
+    return image
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu", *BROWSER_BACKENDS])
+def test_the_clipmap_family_agrees_on_every_backend(backend, family_reference):
+    from watergraph.conformance.metrics import compare, failures, tolerance_for
+    from watergraph.harness.render import render
+
+    image = need(lambda: render(clipmap_family, backend, size=FAMILY_SIZE), backend)
+    assert failures(compare(family_reference, image), tolerance_for(clipmap_family.tolerance)) == []
+
+
 # --- the three.js helper ----------------------------------------------------------------------------------
 
 JS_HELPER = ROOT / "nodes" / "clipmap_geometry.js"
