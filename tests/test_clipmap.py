@@ -492,3 +492,11 @@ def test_the_three_helper_declarations_satisfy_a_strict_typescript_consumer(tmp_
     (tmp_path / "app.ts").write_text(TS_CONSUMER)
     run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_the_browser_demo_site_gets_the_helper_beside_its_generated_modules(tmp_path):
+    from watergraph.webdemo import write_node_helpers
+
+    written = write_node_helpers(tmp_path)
+    assert tmp_path / "clipmap_geometry.js" in written and tmp_path / "clipmap_geometry.d.ts" in written
+    assert (tmp_path / "clipmap_geometry.js").read_bytes() == JS_HELPER.read_bytes()

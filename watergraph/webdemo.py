@@ -86,7 +86,22 @@ def build_site(examples_dir: str | os.PathLike[str]) -> Path:
         build_material_example(examples / name, generated)
     for name in DEMO_FRAMES:
         write_frame_files(examples / name, generated)
+    write_node_helpers(generated)
     return site
+
+
+def write_node_helpers(generated: Path) -> list[Path]:
+    """Copy the node library's hand-written three.js helpers (``watergraph/nodes/*.js`` and their
+    ``.d.ts``, e.g. the clipmap mesh) beside the generated modules, so the page imports them from
+    ``./generated/`` as an app imports them from its own folder."""
+    from importlib.resources import files
+
+    written = []
+    for helper in sorted(files("watergraph.nodes").iterdir(), key=lambda entry: entry.name):
+        if helper.name.endswith((".js", ".d.ts")):
+            write_text_atomically(generated / helper.name, helper.read_text(encoding="utf-8"))
+            written.append(generated / helper.name)
+    return written
 
 
 def build_material_example(path: Path, generated: Path) -> None:
