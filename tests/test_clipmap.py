@@ -411,6 +411,18 @@ def test_the_clipmap_family_agrees_on_every_backend(backend, family_reference):
     assert failures(compare(family_reference, image), tolerance_for(clipmap_family.tolerance)) == []
 
 
+def test_no_expression_is_printed_twice_in_the_clipmap_shaders(sea):
+    from watergraph.backends.registry import TARGETS, emit_all, material_files
+
+    from .duplication import duplicated, function_bodies
+
+    family = wg.compile_graph(clipmap_family)
+    sources = {**emit_all(family, sorted(TARGETS)), **material_files(sea)}
+    for name, source in sources.items():
+        assert function_bodies(source), name
+        assert duplicated(source, 8) == [], name  # tests/test_emitted_duplication.py's MIN_LENGTH
+
+
 # --- the three.js helper ----------------------------------------------------------------------------------
 
 JS_HELPER = ROOT / "nodes" / "clipmap_geometry.js"
