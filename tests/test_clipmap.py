@@ -18,7 +18,10 @@ Tolerances, and why:
   morphed finer level coincides with the coarser one; the Gerstner displacement is Lipschitz with
   sum over waves of A k (|d/dw (Q d A cos, A sin, Q d A cos)| <= A k for Q <= 1); 4 ulp of the
   largest coordinate covers float32 rounding of the positions.
-* vertex probe against the NumPy vertex stage: 1e-5 relative, as in tests/test_mesh_render.py.
+* vertex probe against the NumPy vertex stage: every component within 2 ulp (float32) of the row's
+  largest coordinate (1.2e-4 m at 1000 m): the positions before the waves are exact, the Gerstner
+  offset (nodes.waves.sin_cos_turns, exact phases) is good to about 1e-7 m, and adding it to a
+  ~1000 m coordinate rounds once (measured: at most 1 ulp, 6.1e-5 m, on all six backends).
 * images against the NumPy rasteriser (top-down, orthographic): every pixel within 1/255. The colour
   is continuous over the surface (no crack, and made of the height and the rest position only), with
   a gradient below 0.4 * sum A k + 0.02 = 0.14 per m; a GPU's sub-pixel snapping (1/256 pixel =
@@ -302,8 +305,8 @@ def test_shared_edges_are_bit_identical_on_every_gpu_backend(backend, sea, gl_co
     probe, convention = PROBES[backend]
     found = need(lambda: probe(sea, probe_inputs(convention), MESH), backend)["position"]
     expected = evaluate_vertex_stage(sea, MESH.attributes, probe_inputs(convention))["position"]
-    scale = np.maximum(1.0, np.abs(expected).max(axis=1))
-    assert float((np.abs(found - expected).max(axis=1) / scale).max()) < 1e-5
+    ulp = np.spacing(np.abs(expected).max(axis=1).astype(np.float32))[:, None]
+    assert (np.abs(found - expected) <= 2 * ulp).all()  # so the NumPy pop bound holds here, 4 ulp looser
     pairs = shared_edges(CENTRE)
     assert sum(len(fine) for fine, _ in pairs) > 100
     for fine, coarse in pairs:
