@@ -256,3 +256,24 @@ def test_the_readme_material_example_runs_as_written(tmp_path):
     # the normal is interpolated (named after the function that made it) and normalised per fragment
     assert [v.name for v in program.vertex.varyings] == ["v_gerstner_normal"]
     assert namespace["heights"].shape == (4,) and namespace["heights"].dtype == np.float32
+
+
+def test_a_per_vertex_int_from_a_call_is_recomputed_unless_the_function_reads_an_attribute():
+    @wg.function
+    def quantised(x: wg.float) -> wg.int:
+        return wg.to_int(x * 4.0)
+
+    @wg.function
+    def quantised_height() -> wg.int:
+        return wg.to_int(wg.vertex_position().y * 4.0)
+
+    def body(function):
+        level = function(wg.vertex_position().x) if function is quantised else function()
+        return {"position": wg.vertex_position(),
+                "color": wg.vec3(wg.to_float(level * wg.to_int(wg.screen_uv().x * 2.0)))}
+
+    program = wg.compile_graph(wg.material(lambda: body(quantised)))
+    assert [v.type.name for v in program.vertex.varyings] == ["float"]
+    assert "call" in _ops(program.body, [program.result])
+    with pytest.raises(StageError, match=r"per-vertex int value is read per fragment(.|\n)*from a call"):
+        wg.compile_graph(wg.material(lambda: body(quantised_height)))

@@ -194,7 +194,7 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
             interpolated = perturb("mix", interpolated, [interpolated])
         frame.varyings.append(interpolated)
     with np.errstate(all="ignore"):
-        image = frame.output()
+        image = np.array(frame.output())  # writable
     # A vertex whose position is not exactly its grid point (offset * 0 is NaN where the offset is
     # not finite) is dropped or moved by a GPU: the pixels of its triangles are left out (NaN).
     moved = ~(outputs["position"] == mesh.vertices[:, :3]).all(axis=1)
@@ -240,7 +240,7 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         verdict.stable_fraction = 0.0
         return verdict
     except StageError as error:
-        if "from a loop" in str(error):  # documented: a non-float loop result is not recomputed per fragment
+        if "from a loop" in str(error) or "from a call" in str(error):  # documented: not recomputed per fragment
             verdict.stable_fraction = 0.0
             return verdict
         fail.append(Failure("build", str(error)))

@@ -21,8 +21,9 @@ The rule, implemented by :func:`split_stages` and nowhere else:
    stage reads it. Only ``float`` and ``vecN`` values can be varyings: a per-vertex value of another
    type (``bool``, ``int``, a matrix) read per fragment is computed again in the fragment stage from
    its operands, by this same rule (so ``vertex_position().x < 0.5`` read by the colour compares the
-   interpolated position per fragment, as three.js does). Loops and calls are not recomputed: one of
-   those read per fragment is an error that says so and names ``wg.per_fragment``.
+   interpolated position per fragment, as three.js does). Loops, and calls of functions that read a
+   mesh attribute, are not recomputed: one of those read per fragment is an error that says so and
+   names ``wg.per_fragment``.
 6. **Outputs.** ``position`` and ``normal`` are vertex-stage outputs: needing the fragment stage is
    an error that names the fragment-only input they reach.
 
@@ -232,7 +233,8 @@ class _FragmentBuilder:
         done = self.memo.get(id(source))
         if done is not None:
             return done
-        if source.op in ("loop", "loop_out", "call") or self.placement.loops_reached[id(source)]:
+        reads_attributes = source.op == "call" and VERTEX in self.placement.function_needs[id(source.function)]
+        if source.op in ("loop", "loop_out") or reads_attributes or self.placement.loops_reached[id(source)]:
             raise StageError(f"a per-vertex {source.type} value is read per fragment", op=source.op,
                              label=source.label, location=source.loc,
                              expected="a float or vecN value (interpolated), or a plain operation (computed "
