@@ -419,3 +419,45 @@ def foam_reference() -> np.ndarray:
 def test_foam_agrees_on_every_backend(backend, foam_reference):
     image = need(lambda: render(foam_family, backend, size=FAMILY_SIZE), backend)
     assert failures(compare(foam_reference, image), tolerance_for(foam_family.tolerance)) == []
+
+
+def test_the_demo_loads_the_foam_texture_texel_for_texel():
+    """examples/web/foam.js in Chromium, served as the demo serves examples/web: the loader resolves to
+    a texture node whose texture repeats, has no colour-space conversion, and holds the PNG's texels."""
+    import base64
+
+    from watergraph import webdemo
+    from watergraph.harness import browser
+
+    chromium = need(browser.session, "headless Chromium").browser
+    server = need(lambda: webdemo.start_server(ROOT / "examples" / "web"), "three.js for the demo")
+    page = chromium.new_page()
+    try:
+        origin = f"http://127.0.0.1:{server.server_port}"
+        blank = ('<!doctype html><script type="importmap">{ "imports": { "three": "/three/build/three.webgpu.js",'
+                 ' "three/webgpu": "/three/build/three.webgpu.js", "three/tsl": "/three/build/three.tsl.js" } }'
+                 '</script>')  # the demo page's import map, on a page of the demo's origin
+        page.route(f"{origin}/foam_check.html", lambda route: route.fulfill(body=blank, content_type="text/html"))
+        page.goto(f"{origin}/foam_check.html")
+        result = page.evaluate("""async () => {
+            const THREE = await import( 'three/webgpu' );
+            const { loadFoamTexture } = await import( '/foam.js' );
+            const node = await loadFoamTexture();
+            const image = node.value.image;
+            const canvas = document.createElement( 'canvas' );
+            canvas.width = image.width; canvas.height = image.height;
+            const context = canvas.getContext( '2d' );
+            context.drawImage( image, 0, 0 );
+            const data = context.getImageData( 0, 0, image.width, image.height ).data;
+            let text = '';
+            for ( let i = 0; i < data.length; i ++ ) text += String.fromCharCode( data[ i ] );
+            return { node: node.isTextureNode === true, repeat: node.value.wrapS === THREE.RepeatWrapping &&
+                node.value.wrapT === THREE.RepeatWrapping, colorSpace: node.value.colorSpace === THREE.NoColorSpace,
+                width: image.width, height: image.height, pixels: btoa( text ) };
+        }""")
+    finally:
+        page.close()
+        server.shutdown()
+    pixels = np.frombuffer(base64.b64decode(result.pop("pixels")), np.uint8).reshape(256, 256, 4)
+    assert result == {"node": True, "repeat": True, "colorSpace": True, "width": 256, "height": 256}
+    assert np.array_equal(pixels, foam_texture_rgba8())
