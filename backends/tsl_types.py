@@ -37,10 +37,12 @@ def emit_tsl_types(program: Program) -> str:
     options: list[str] = []
     required = False
     for texture in program.textures:
-        has_default = _texture_role(texture.name, texture.kind) is not None
+        has_default = not texture.required and _texture_role(texture.name, texture.kind) is not None
         required = required or not has_default
         used.add("TextureNode")
         default = "" if not has_default else " Default: the renderer's viewport texture."
+        if texture.required:
+            default = " Required, no stand-in: a texture node holding a THREE.Texture."
         options += _doc(f"{texture.kind} texture node" + (f": {texture.doc}." if texture.doc else ".") + default,
                         "\t")
         options.append(f"\t{camel_case(texture.name)}{'' if not has_default else '?'}: TextureNode;")

@@ -383,6 +383,10 @@ def test_a_required_scene_texture_loses_its_three_js_default():
     required = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
     assert "sceneColor = viewportSharedTexture()" in optional and "wgHoldsTexture" not in optional
     assert "sceneColor = null" in required and "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
+    from watergraph.backends.tsl_types import emit_tsl_types
+
+    declared = emit_tsl_types(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
+    assert "\tsceneColor: TextureNode;" in declared and "createStrict( options: Options )" in declared
 
 
 # --- conformance: crest and shore foam on all seven backends ---------------------------------------
