@@ -278,6 +278,17 @@ def test_required_survives_json_and_must_agree_between_declarations():
     loaded = wg.loads(dumps(FOAM_PROBE))
     assert [t.required for t in wg.compile_graph(loaded).textures] == [True]
 
+    import json
+
+    record = json.loads(dumps(FOAM_PROBE))
+    texture = next(node for node in record["nodes"] if node["op"] == "texture")
+    assert texture["attrs"][3] is True
+    texture["attrs"] = texture["attrs"][:3]  # a file written before `required`: loads as not required
+    assert [t.required for t in wg.compile_graph(wg.loads(json.dumps(record))).textures] == [False]
+    texture["attrs"] = [*texture["attrs"], "yes"]
+    with pytest.raises(wg.WatergraphError, match="texture 'required' is not a boolean"):
+        wg.loads(json.dumps(record))
+
     def twice() -> wg.Value:
         a = wg.texture("foam_texture", wrap="repeat", required=True).sample(wg.screen_uv())
         return a + wg.texture("foam_texture", wrap="repeat").sample(wg.screen_uv())

@@ -205,6 +205,8 @@ class RecordChecker:
         if not isinstance(attrs, list):
             self.fail(index, "attrs", "wrong JSON type", "an array", json_type(attrs))
         expected = ATTR_COUNTS.get(op, 0)
+        if op == "texture" and len(attrs) == 3:  # written before textures had `required`: not required
+            attrs = [*attrs, False]
         if len(attrs) != expected:
             self.fail(index, "attrs", f"{op} node has the wrong attributes", f"{expected} attribute(s)",
                       f"{len(attrs)}: {shown(attrs)}")

@@ -263,6 +263,8 @@ def _from_dict(data: Any, source: str) -> Graph:
             attrs = (function,)
         else:
             attrs = _attrs_from_json(attrs_raw)
+            if op == "texture" and len(attrs) == 3:  # a file from before `required` (graph_records accepts it)
+                attrs = (*attrs, False)
         nodes[index] = Node(op, args, attrs, ALL_TYPES[raw["type"]], raw.get("label"), _as_loc(raw.get("loc")))
         for fn_index in function_by_result.get(index, []):
             build_function(fn_index)
