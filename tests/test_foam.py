@@ -476,3 +476,34 @@ def test_the_demo_loads_the_foam_texture_texel_for_texel():
     pixels = np.frombuffer(base64.b64decode(result.pop("pixels")), np.uint8).reshape(256, 256, 4)
     assert result == {"node": True, "repeat": True, "colorSpace": True, "width": 256, "height": 256}
     assert np.array_equal(pixels, foam_texture_rgba8())
+
+
+def foam_sea():
+    """Gerstner waves displacing a plane, foamed where the Jacobian at each vertex is low (a varying)."""
+    p = wg.vertex_position()
+    scale = wg.uniform("wave_amplitude", wg.float, 3.0, doc="a steep sea, so that crests foam", range=(0.0, 4.0))
+    offset = gerstner_offset(p.xz, wg.time(), scale).named("offset")
+    jacobian = gerstner_jacobian(p.xz, wg.time(), scale).named("jacobian")
+    foam = crest_foam_coverage(jacobian, 0.9, 0.15) * foam_pattern(wg.per_fragment(p.xz + offset.xz), 8.0)
+    return {"position": p + offset, "color": with_foam(wg.vec3(0.02, 0.12, 0.2), foam, wg.vec3(0.9, 0.95, 1.0))}
+
+
+def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
+    """The textured material on the mesh harness, three.js included (its factory gets the texture).
+    Tolerance as tests/test_mesh_render.py's (at most 0.5% of the pixels over 2/255: rasterisers
+    differ on silhouette coverage). The foam texture is the generator's at 16 x 16 texels over 8 m,
+    so that no pixel minifies it: unfiltered by mipmaps, a finer texture aliases, and then the
+    rasterisers' slightly different varyings pick visibly different texels."""
+    from .test_mesh_render import RENDERERS, image_disagreement
+
+    program = wg.compile_graph(wg.material(foam_sea))
+    # the Jacobian (and the ramp of it, whose edges are constants) per vertex, interpolated
+    assert "v_crest_foam_coverage" in [v.name for v in program.vertex.varyings]
+    size, mesh = (160, 120), plane_mesh(128, 16.0)
+    images = {backend: need(lambda r=render_material, c=convention: r(
+        program, mesh_inputs(size, c, extra={"foam_texture": foam_texture(16)}), size, mesh), backend)
+        for backend, (render_material, convention) in RENDERERS.items()}
+    reference = images["moderngl"]
+    assert (reference[..., 0] > 0.1).mean() > 0.003  # foam on the crests (the water itself has red 0.02)
+    for backend, image in images.items():
+        assert image_disagreement(image, reference)[0] <= 0.005, backend
