@@ -28,6 +28,7 @@ from watergraph.nodes.foam import (
     foam_pattern,
     shore_foam,
     shore_foam_coverage,
+    surface_foam,
     water_depth_below,
     with_foam,
 )
@@ -507,3 +508,22 @@ def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
     assert (reference[..., 0] > 0.1).mean() > 0.003  # foam on the crests (the water itself has red 0.02)
     for backend, image in images.items():
         assert image_disagreement(image, reference)[0] <= 0.005, backend
+
+
+def test_no_foam_expression_is_printed_twice():
+    """tests/test_emitted_duplication.py's rule, on foam_family and the surface_foam node's graph."""
+    from watergraph.backends.registry import TARGETS, emit_all
+
+    from .duplication import duplicated, function_bodies, ir_copies
+    from .test_emitted_duplication import MIN_LENGTH
+
+    def surface() -> wg.Value:
+        world = view_to_world_point(wg.view_position())
+        return wg.vec3(surface_foam(world.xz, wg.view_position(), world.xz, 1.0))
+
+    for graph in (foam_family, wg.trace_graph(surface, name="surface")):
+        program = wg.compile_graph(graph)
+        assert ir_copies(program) == []
+        for target, source in emit_all(program, sorted(TARGETS)).items():
+            assert function_bodies(source), target
+            assert duplicated(source, MIN_LENGTH) == [], target
