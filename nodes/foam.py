@@ -22,8 +22,10 @@ the horizontal displacement (:func:`watergraph.nodes.waves.gerstner_jacobian`) s
 on still water, below 1 on a squeezed crest, below 0 where the surface folds over itself (a
 breaking crest). Foam covers the surface where J is below ``threshold``, ramping smoothly
 (smoothstep) from none at J = threshold to full at J = threshold - softness. The default waves
-stay above J = 0.6 (their sum Q k A is 0.23), so the default threshold 0.9 foams their steepest
-crests; steeper seas (``amplitude_scale`` above 1) foam more and fold below 0.
+have sum Q k A = 0.23, so J stays within (1 -+ 0.23)^2 (sampled: 0.79..1.24); the default
+threshold 0.9 lightly foams the steepest 12% of the surface at ``amplitude_scale`` 1, and the
+crests foam fully from ``amplitude_scale`` 2 (J down to 0.61; 0.31 at 4, where 25% is below 0.75).
+The surface folds (J < 0) only where sum Q k A exceeds 1.
 
 **Shoreline foam** comes from the water depth under the surface. It is measured **vertically**:
 the height of the water surface point above the scene point seen behind it (``scene_depth``,

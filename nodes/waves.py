@@ -308,8 +308,9 @@ def gerstner_jacobian(rest_xz: wg.vec2, time: wg.float, amplitude_scale: wg.floa
 
     J = 1 on still water, J < 1 where the horizontal motion squeezes the surface together (the
     crests), J > 1 where it stretches it (the troughs), J < 0 where it folds over itself. The
-    default waves have sum Q k A = 0.23 (:func:`gerstner_lipschitz`), so J stays within about
-    (1 -+ 0.23)^2 at amplitude_scale 1; foam thresholds are set on that scale (:mod:`.foam`).
+    default waves have sum Q k A = 0.23 (:func:`gerstner_lipschitz`), so J stays within
+    (1 -+ 0.23)^2 at amplitude_scale 1 (sampled: 0.79..1.24); the foam thresholds of :mod:`.foam`
+    are set on that scale.
     Closed form: :func:`gerstner_jacobian_of`.
 
     Args:
