@@ -17,7 +17,7 @@ import pytest
 
 import watergraph as wg
 from watergraph.conformance.metrics import compare, failures, tolerance_for
-from watergraph.harness.fixtures import Camera, primary_rays, window_depth
+from watergraph.harness.fixtures import Camera, primary_rays, scene_inputs, window_depth
 from watergraph.harness.foam_texture import foam_intensity, foam_texture, foam_texture_rgba8
 from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
 from watergraph.harness.render import BACKENDS, render
@@ -253,8 +253,13 @@ def test_the_test_scene_gives_the_procedural_foam_and_no_stand_in_for_another_re
     def other() -> wg.Value:
         return wg.texture("sea_lace", required=True).sample(wg.screen_uv())
 
-    with pytest.raises(wg.WatergraphError, match="required texture 'sea_lace' is not part of the test scene"):
+    with pytest.raises(wg.WatergraphError, match="required texture 'sea_lace' was not given to graph 'other'"):
         render(wg.trace_graph(other, name="other"), "numpy", size=(4, 4))
+    sea_lace = np.full((2, 2, 4), 128, np.uint8)  # given, it is used (the scene gives everything else)
+    given = render(wg.trace_graph(other, name="other"), "numpy", size=(4, 4),
+                   inputs=lambda program, size, convention: {**scene_inputs(program, size, convention),
+                                                             "sea_lace": sea_lace})
+    assert np.all(given == np.float32(128 / 255))
 
     def optional() -> wg.Value:  # not required: the scene's own image stands in, as before
         return wg.texture("sea_lace").sample(wg.screen_uv())
@@ -527,3 +532,19 @@ def test_no_foam_expression_is_printed_twice():
         for target, source in emit_all(program, sorted(TARGETS)).items():
             assert function_bodies(source), target
             assert duplicated(source, MIN_LENGTH) == [], target
+
+
+def test_the_cli_refuses_a_missing_required_texture_and_takes_a_given_one(tmp_path):
+    (tmp_path / "lace.py").write_text("import watergraph as wg\n\n\n@wg.graph\ndef lace():\n"
+                                      "    return wg.texture('sea_lace', required=True).sample(wg.screen_uv())\n")
+    np.savez(tmp_path / "in.npz", sea_lace=np.full((2, 2, 4), 64, np.uint8))
+
+    def run(*extra: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "watergraph", "eval", str(tmp_path / "lace.py"), "--size", "4x4",
+                               "--out", str(tmp_path / "out.png"), *extra], capture_output=True, text=True,
+                              timeout=120)
+
+    missing = run()
+    assert missing.returncode != 0 and "required texture 'sea_lace' was not given to graph 'lace'" in missing.stderr
+    assert "Traceback" not in missing.stderr and not (tmp_path / "out.png").exists()
+    assert run("--inputs", str(tmp_path / "in.npz")).returncode == 0 and (tmp_path / "out.png").exists()

@@ -25,7 +25,6 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError
 from ..program import Program
 from .foam_texture import foam_texture
 
@@ -279,10 +278,8 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "foam_texture": foam_texture,
     }
     for texture in program.textures:
-        if texture.required and texture.name not in textures:  # its author's image, and only that, will do
-            raise InputError(f"required texture '{texture.name}' is not part of the test scene (graph "
-                             f"'{program.name}')", expected="the texture given in the render inputs, or one of "
-                             "the scene's own: " + ", ".join(sorted(textures)), found="nothing")
+        if texture.required and texture.name not in textures:
+            continue  # no stand-in: its author's image, and only that, will do (inputs.require_textures says so)
         # A texture the fixtures do not know gets the scene's image of its kind: something real to sample.
         fallback = textures["scene_depth"] if texture.kind == "depth" else (lambda: scene.scene_color)
         inputs[texture.name] = textures.get(texture.name, fallback)()

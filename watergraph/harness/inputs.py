@@ -210,8 +210,10 @@ def require_textures(program: Program, inputs: Mapping[str, Any]) -> None:
             what = "required " if texture.required else ""
             raise InputError(f"{what}texture '{texture.name}' was not given to graph '{program.name}'"
                              + (f" ({texture.kind}: {texture.doc})" if texture.doc else f" ({texture.kind})"),
-                             expected="an (H, W, 4) or (H, W) array" if texture.kind == "color" else
-                             "an (H, W) array of window depths", found="nothing")
+                             expected=("an (H, W, 4) or (H, W) array" if texture.kind == "color" else
+                                       "an (H, W) array of window depths") +
+                             (" (a required texture has no stand-in, not even in the test scene)"
+                              if texture.required else ""), found="nothing")
 
 
 def check_render_inputs(program: Program, inputs: Mapping[str, Any] | None, size: Any) -> dict[str, Any]:
