@@ -219,6 +219,13 @@ def with_foam(color: wg.vec3, foam: wg.float, foam_color: wg.vec3) -> wg.vec3:
 def surface_foam(rest_xz: wg.vec2, view_point: wg.vec3, world_xz: wg.vec2, amplitude_scale: wg.float) -> wg.float:
     """Crest and shore foam together (the larger of the two), set by four uniforms.
 
+    In a material, ``rest_xz`` is a varying and the Jacobian is evaluated per fragment at the
+    interpolated rest point, which is exact (the rest point is linear across a triangle), rather
+    than interpolated between vertices: a clipmap's outer rings space their vertices metres apart,
+    too coarse for a crest's foam. The cost is four ``sin_cos_turns`` per fragment (bench/foam_cost.py);
+    to pay it per vertex instead, call :func:`gerstner_jacobian` and :func:`crest_foam_coverage`
+    at the top level of the material, with vertex inputs.
+
     Args:
         rest_xz: the water particle's rest position, world space (m).
         view_point: the displaced surface point in view space (m).
