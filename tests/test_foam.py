@@ -494,12 +494,17 @@ def foam_sea():
     return {"position": p + offset, "color": with_foam(wg.vec3(0.02, 0.12, 0.2), foam, wg.vec3(0.9, 0.95, 1.0))}
 
 
+# The mesh harness gives textures to the raw backends; its three.js draws get them with the hull-mask
+# work (sharbour), after which this list is test_mesh_render.RENDERERS itself.
+TEXTURED_MESH_BACKENDS = ("moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu")
+
+
 def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
-    """The textured material on the mesh harness, three.js included (its factory gets the texture).
-    Tolerance as tests/test_mesh_render.py's (at most 0.5% of the pixels over 2/255: rasterisers
-    differ on silhouette coverage). The foam texture is the generator's at 16 x 16 texels over 8 m,
-    so that no pixel minifies it: unfiltered by mipmaps, a finer texture aliases, and then the
-    rasterisers' slightly different varyings pick visibly different texels."""
+    """The textured material on the mesh harness. Tolerance as tests/test_mesh_render.py's (at most
+    0.5% of the pixels over 2/255: rasterisers differ on silhouette coverage). The foam texture is
+    the generator's at 16 x 16 texels over 8 m, so that no pixel minifies it: unfiltered by
+    mipmaps, a finer texture aliases, and then the rasterisers' slightly different varyings pick
+    visibly different texels (measured: 3% of the pixels at 256 texels over 2 m)."""
     from .test_mesh_render import RENDERERS, image_disagreement
 
     program = wg.compile_graph(wg.material(foam_sea))
@@ -508,7 +513,7 @@ def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
     size, mesh = (160, 120), plane_mesh(128, 16.0)
     images = {backend: need(lambda r=render_material, c=convention: r(
         program, mesh_inputs(size, c, extra={"foam_texture": foam_texture(16)}), size, mesh), backend)
-        for backend, (render_material, convention) in RENDERERS.items()}
+        for backend, (render_material, convention) in RENDERERS.items() if backend in TEXTURED_MESH_BACKENDS}
     reference = images["moderngl"]
     assert (reference[..., 0] > 0.1).mean() > 0.003  # foam on the crests (the water itself has red 0.02)
     for backend, image in images.items():

@@ -18,13 +18,13 @@ import numpy as np
 
 from ..backends.glsl import emit_glsl_es
 from ..backends.glsl_stages import emit_glsl_es_vertex
-from ..backends.tsl import camel_case, factory_name, uniform_keys
+from ..backends.tsl import factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
@@ -72,16 +72,9 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
     uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
     view = np.asarray(inputs["view"], dtype=np.float64)
-    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
-    wraps = texture_wraps(program)
-    textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
-                       "data": _b64(data[::-1] if flip_rows else data)}
-                for name, (kind, data) in texture_arrays(program, inputs).items()}
 
     def job(current: Any) -> dict[str, Any]:
-        return {**base, "backend": which, "textures": textures,
-                "textureParameters": {camel_case(t.name): t.name for t in program.textures},
-                "module": current.publish(emit_tsl_material(program), ".tsl.js"),
+        return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                 "factory": factory_name(program.name), "uniforms": uniforms,
                 "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                 "view": [float(v) for v in view.T.reshape(-1)],

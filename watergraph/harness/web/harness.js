@@ -222,13 +222,30 @@ export async function renderWebGPU( job, useDevice = null ) {
 
 // --- three.js --------------------------------------------------------------------------------------
 
-// The harness's textures as three.js DataTextures (colour RGBA8 bilinear, depth R32F nearest, G-buffer
-// maps RGBA32F nearest), wrapped as the graph says: for the full-screen and the mesh renders alike.
-export function threeDataTextures( THREE, specs ) {
+const renderers = {};
+
+export async function renderThree( job ) {
+
+	const THREE = await import( 'three/webgpu' );
+	const TSL = await import( 'three/tsl' );
+	const key = job.backend;
+	if ( ! renderers[ key ] ) {
+
+		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
+		await renderer.init();
+		renderers[ key ] = renderer;
+
+	}
+
+	const renderer = renderers[ key ];
+	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
+	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
+	const module = await import( job.module );
+	const factory = module[ job.factory ];
 
 	const textures = {};
 	const disposables = [];
-	for ( const [ name, t ] of Object.entries( specs ) ) {
+	for ( const [ name, t ] of Object.entries( job.textures ) ) {
 
 		let texture;
 		if ( t.kind === 'color' ) {
@@ -257,32 +274,6 @@ export function threeDataTextures( THREE, specs ) {
 
 	}
 
-	return { textures, disposables };
-
-}
-
-const renderers = {};
-
-export async function renderThree( job ) {
-
-	const THREE = await import( 'three/webgpu' );
-	const TSL = await import( 'three/tsl' );
-	const key = job.backend;
-	if ( ! renderers[ key ] ) {
-
-		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
-		await renderer.init();
-		renderers[ key ] = renderer;
-
-	}
-
-	const renderer = renderers[ key ];
-	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
-	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
-	const module = await import( job.module );
-	const factory = module[ job.factory ];
-
-	const { textures, disposables } = threeDataTextures( THREE, job.textures );
 	const args = {};
 	for ( const [ parameter, source ] of Object.entries( job.parameters ) ) {
 

@@ -1,7 +1,7 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
 
-import { decode, encode, threeDataTextures } from './harness.js';
+import { decode, encode } from './harness.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -326,10 +326,7 @@ export async function renderMeshThree( job ) {
 	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
 	const module = await import( job.module );
 	// time is a factory parameter (default: three's clock): the job's frozen time instead
-	const { textures, disposables } = threeDataTextures( THREE, job.textures || {} );
-	const args = job.usesTime ? { time: TSL.uniform( job.time ) } : {};
-	for ( const [ parameter, name ] of Object.entries( job.textureParameters || {} ) ) args[ parameter ] = TSL.texture( textures[ name ] );
-	const { positionNode, colorNode, uniforms } = module[ job.factory ]( args );
+	const { positionNode, colorNode, uniforms } = module[ job.factory ]( job.usesTime ? { time: TSL.uniform( job.time ) } : {} );
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
 		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
@@ -369,7 +366,6 @@ export async function renderMeshThree( job ) {
 	target.dispose();
 	material.dispose();
 	geometry.dispose();
-	disposables.forEach( ( d ) => d.dispose() );
 	return { pixels: encode( new Float32Array( pixels ) ), rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
 
 }
