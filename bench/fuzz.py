@@ -1,6 +1,7 @@
 """Run the graph fuzzer on any number of graphs; print failures per class, write a report and reproducers.
 
     python bench/fuzz.py --graphs 5000 --seed 0 --browsers 500 --out build/fuzz
+    python bench/fuzz.py --materials --graphs 500 --seed 0 --out build/fuzz-materials
 
 Graph ``seed + k`` is generated from ``random.Random(seed + k)``, so a run is reproducible and a
 failing graph is named by its seed. Every graph goes through the CPU tier (real compilers, NumPy,
@@ -24,6 +25,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from tests.fuzzing.generator import RandomChooser, generate
+from tests.fuzzing.materials import check_material, generate_material
 from tests.fuzzing.minimize import minimize
 from tests.fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, check, validate_tsl_batch
 from watergraph.passes import OPTIONAL_PASSES
@@ -37,6 +39,8 @@ def main() -> int:
     parser.add_argument("--out", default="build/fuzz", help="report folder")
     parser.add_argument("--no-minimize", action="store_true", help="write the failing graphs as generated")
     parser.add_argument("--batch", type=int, default=100, help="graphs per Node (three.js) batch")
+    parser.add_argument("--materials", action="store_true",
+                        help="generate materials (both stages; tests/fuzzing/materials.py) on moderngl and wgpu")
     args = parser.parse_args()
     out = Path(args.out)
     (out / "reproducers").mkdir(parents=True, exist_ok=True)
@@ -52,7 +56,10 @@ def main() -> int:
         backends = CPU_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ())
         # graphs with an odd seed keep their functions in the browsers (inlining removes most of them)
         disable = OPTIONAL_PASSES if seed % 2 and k < args.browsers else frozenset()
-        verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
+        if args.materials:
+            verdict = check_material(generate_material(RandomChooser(seed)))
+        else:
+            verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
         verdict.seed = seed
         pending.append(verdict)
         if len(pending) >= args.batch or k == args.graphs - 1:
@@ -71,7 +78,7 @@ def main() -> int:
 
     reproducers = {}
     for key, (seed, verdict, failure) in first.items():
-        source = verdict.source if args.no_minimize else minimize(verdict.source, failure)
+        source = verdict.source if args.no_minimize else minimize(verdict.source, failure, material=args.materials)
         name = re.sub(r"[^a-z0-9]+", "_", key.lower()).strip("_")[:60] + f"_seed{seed}.py"
         text = f"# {key}\n# seed {seed}; {failure.message.strip().splitlines()[0][:200]}\n" + source.text
         (out / "reproducers" / name).write_text(text)

@@ -28,16 +28,27 @@ def _oracle_for(stage: str) -> Callable[[GraphSource], list[Failure]]:
     return run
 
 
-def minimize(source: GraphSource, failure: Failure, budget_checks: int = 400) -> GraphSource:
-    """The smallest source found (by choice count, then text length) that still fails with ``failure.key()``."""
+def _material_oracle(source: GraphSource) -> list[Failure]:
+    from .materials import check_material
+
+    return check_material(source).failures
+
+
+def minimize(source: GraphSource, failure: Failure, budget_checks: int = 400, material: bool = False
+             ) -> GraphSource:
+    """The smallest source found (by choice count, then text length) that still fails with ``failure.key()``;
+    ``material``: the source came from :func:`.materials.generate_material` (all its oracles rerun)."""
+    from .materials import generate_material
+
     target = failure.key()
-    oracle = _oracle_for(failure.stage)
+    oracle = _material_oracle if material else _oracle_for(failure.stage)
+    regenerate = generate_material if material else generate
     checks = 0
 
     def still_fails(choices: list[int]) -> GraphSource | None:
         nonlocal checks
         checks += 1
-        candidate = generate(ReplayChooser(choices), source.budget)
+        candidate = regenerate(ReplayChooser(choices), source.budget)
         if any(f.key() == target for f in oracle(candidate)):
             return candidate
         return None
