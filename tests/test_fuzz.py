@@ -190,3 +190,13 @@ def test_the_conditioning_rule_tries_each_error_direction_and_its_opposite():
     for mask in masks:  # whatever the random directions
         assert not mask[margin < 1e-4].any()
         assert mask[margin > 0.02].all()
+
+
+def test_the_material_tier_compares_most_materials(gl_context, wgpu_device):
+    """The material oracles must not pass by leaving everything out: most generated materials are
+    well-conditioned (their images compared), and a clean one is compared on all its pixels."""
+    from .fuzzing.materials import check_material, generate_material
+
+    verdicts = [check_material(generate_material(RandomChooser(seed)), validate=False) for seed in range(6)]
+    assert sum(not v.ill_conditioned for v in verdicts) >= 4
+    assert max(v.stable_fraction for v in verdicts) == 1.0

@@ -37,14 +37,14 @@ from watergraph.backends.clike import VERTEX_ATTRIBUTES
 from watergraph.backends.numpy_reference import _Frame
 from watergraph.backends.numpy_stages import evaluate_vertex_stage
 from watergraph.backends.registry import material_files
-from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures
+from watergraph.conformance.metrics import DEFAULT_TOLERANCE
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, StageError, WatergraphError
 from watergraph.harness.mesh import Mesh, mesh_inputs, plane_mesh
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
 from .generator import FLOATS, RULES, Chooser, Generator, GraphSource, _Scope, _texture_read
-from .oracles import DIRECTION_PAIRS, STABLE, Failure, Verdict, disturbance, texture_data
+from .oracles import DIRECTION_PAIRS, STABLE, Failure, Verdict, compare_images, disturbance, guarded, texture_data
 
 MATERIAL_BACKENDS = ("moderngl", "wgpu")
 GRID = 6
@@ -197,7 +197,8 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
         image = np.array(frame.output())  # writable
     # A vertex whose position is not exactly its grid point (offset * 0 is NaN where the offset is
     # not finite) is dropped or moved by a GPU: the pixels of its triangles are left out (NaN).
-    moved = ~(outputs["position"] == mesh.vertices[:, :3]).all(axis=1)
+    exact = outputs if perturb is None else evaluate_vertex_stage(program, mesh.attributes, inputs, None, depth_range)
+    moved = ~(exact["position"] == mesh.vertices[:, :3]).all(axis=1)
     corners = np.where(lower[:, None], np.stack([a, b, c], 1), np.stack([b, d, c], 1))
     image.reshape(-1, 4)[moved[corners].any(axis=1)] = np.nan
     return image
@@ -267,17 +268,13 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         probe, convention = probes[backend]
         inputs = _with_textures(program, mesh_inputs(IMAGE_SIZE, convention))
         inputs.setdefault("fuzz_displacement", 1.0)
-        try:
-            reference = evaluate_vertex_stage(program, surface.attributes, inputs, depth_range=convention)
-            disturbed = _disturbed(lambda hook, i=inputs, c=convention: evaluate_vertex_stage(
-                program, surface.attributes, i, hook, c))
-            found = probe(program, inputs, surface)
-        except BackendUnavailable as error:
-            fail.append(Failure(f"vertex:{backend}", f"unavailable: {error}"))
+        probed = guarded(f"vertex:{backend}", fail, lambda i=inputs, c=convention, p=probe: (
+            evaluate_vertex_stage(program, surface.attributes, i, depth_range=c),
+            _disturbed(lambda hook: evaluate_vertex_stage(program, surface.attributes, i, hook, c)),
+            p(program, i, surface)))
+        if probed is None:
             continue
-        except Exception as error:
-            fail.append(Failure(f"vertex:{backend}", f"{type(error).__name__}: {error}"))
-            continue
+        reference, disturbed, found = probed
         for output in ("position", "normal", "clip"):
             if output not in found or (output == "normal" and program.vertex.normal is None):
                 # without a normal output the probes report none (zeros): the draw uses three's own
@@ -294,29 +291,18 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
     for backend in backends:
         draw, convention = draws[backend]
         inputs = identity_inputs(program, IMAGE_SIZE, convention)
-        try:
-            reference = rasterised_reference(program, inputs, IMAGE_SIZE, grid, depth_range=convention)
-            disturbed = _disturbed(lambda hook, i=inputs, c=convention: rasterised_reference(
-                program, i, IMAGE_SIZE, grid, hook, c))
-            image = draw(program, inputs, IMAGE_SIZE, grid)
-        except BackendUnavailable as error:
-            fail.append(Failure(f"image:{backend}", f"unavailable: {error}"))
+        drawn = guarded(f"image:{backend}", fail, lambda i=inputs, c=convention, d=draw: (
+            rasterised_reference(program, i, IMAGE_SIZE, grid, depth_range=c),
+            _disturbed(lambda hook: rasterised_reference(program, i, IMAGE_SIZE, grid, hook, c)),
+            d(program, i, IMAGE_SIZE, grid)))
+        if drawn is None:
             continue
-        except Exception as error:
-            fail.append(Failure(f"image:{backend}", f"{type(error).__name__}: {error}"))
-            continue
+        reference, disturbed, image = drawn
         mask = _stable(disturbed, reference, STABLE, False)
         verdict.stable_fraction = min(verdict.stable_fraction, float(mask.mean()))
         if verdict.ill_conditioned:
             continue
-        blank = np.zeros(4)
-        problems = failures(compare(np.where(mask[..., None], reference, blank),
-                                    np.where(mask[..., None], image, blank)), DEFAULT_TOLERANCE)
-        if problems:
-            worst = np.where(mask, np.abs(np.nan_to_num(image - reference, nan=9.0)).max(axis=-1), 0.0)
-            row, col = np.unravel_index(int(np.argmax(worst)), worst.shape)
-            fail.append(Failure(f"image:{backend}", "; ".join(problems) + f" (worst pixel row {row} col {col}: "
-                                f"{image[row, col].tolist()} vs {reference[row, col].tolist()})"))
+        compare_images(f"image:{backend}", image, reference, mask, DEFAULT_TOLERANCE, fail)
     return verdict
 
 

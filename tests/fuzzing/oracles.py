@@ -342,23 +342,34 @@ def validate_tsl_batch(verdicts: list[Verdict]) -> None:
 
 def _render_and_compare(program: Program, backend: str, size: tuple[int, int], reference: np.ndarray,
                         mask: np.ndarray, tolerance: dict[str, float], fail: list[Failure]) -> None:
-    try:
-        image = render(program, backend, fuzz_inputs, size)
-    except BackendUnavailable as error:
-        fail.append(Failure(f"render:{backend}", f"unavailable: {error}"))
+    image = guarded(f"render:{backend}", fail, lambda: render(program, backend, fuzz_inputs, size))
+    if image is None:
         return
-    except Exception as error:
-        fail.append(Failure(f"render:{backend}", f"{type(error).__name__}: {error}"))
-        return
+    compare_images(f"mismatch:{backend}", image, reference, mask, tolerance, fail)
+
+
+def compare_images(stage: str, image: np.ndarray, reference: np.ndarray, mask: np.ndarray,
+                   tolerance: dict[str, float], fail: list[Failure]) -> None:
+    """A failure of ``stage`` if the compared (``mask``) pixels break ``tolerance``, naming the worst."""
     comparison = compare(_masked(reference, mask, np.zeros(4)), _masked(image, mask, np.zeros(4)))
     problems = failures(comparison, tolerance)
     if problems:
         worst = np.abs(np.nan_to_num(image - reference, nan=9.0)).max(axis=-1)
         worst = np.where(mask, worst, 0.0)
         row, col = np.unravel_index(int(np.argmax(worst)), worst.shape)
-        fail.append(Failure(f"mismatch:{backend}", "; ".join(problems) +
-                            f" (worst pixel row {row} col {col}: {image[row, col].tolist()} "
-                            f"vs {reference[row, col].tolist()})"))
+        fail.append(Failure(stage, "; ".join(problems) + f" (worst pixel row {row} col {col}: "
+                            f"{image[row, col].tolist()} vs {reference[row, col].tolist()})"))
+
+
+def guarded(stage: str, fail: list[Failure], run: Callable[[], Any]) -> Any:
+    """``run()``, or None with a failure of ``stage`` (an unavailable backend says so)."""
+    try:
+        return run()
+    except BackendUnavailable as error:
+        fail.append(Failure(stage, f"unavailable: {error}"))
+    except Exception as error:  # any exception from a backend is a failure of the graph, reported
+        fail.append(Failure(stage, f"{type(error).__name__}: {error}"))
+    return None
 
 
 def _metamorphic(source: GraphSource, graph: wg.Graph, texts: dict[str, str], inputs: dict[str, Any],
