@@ -6,7 +6,9 @@
 Graph ``seed + k`` is generated from ``random.Random(seed + k)``, so a run is reproducible and a
 failing graph is named by its seed. Every graph goes through the CPU tier (real compilers, NumPy,
 moderngl, wgpu, the metamorphic checks; the TSL modules are built by three.js in Node in one batch);
-the first ``--browsers`` graphs also render on the four browser backends. For each failure class the
+the first ``--browsers`` graphs also render on the four browser backends. The report is rewritten
+after every batch, and SIGTERM or Ctrl-C ends the run after the current graph with a report of what
+was done (``"complete": false``). For each failure class the
 first failing graph is shrunk (``tests/fuzzing/minimize.py``) and written as a runnable Python file:
 ``python -m watergraph compile REPRO.py --target all`` shows the problem.
 """
@@ -18,6 +20,7 @@ import collections
 import json
 import os
 import re
+import signal
 import sys
 import time
 from pathlib import Path
@@ -48,33 +51,48 @@ def main() -> int:
     start = time.perf_counter()
     classes: collections.Counter[str] = collections.Counter()
     first: dict[str, tuple[int, object, object]] = {}
-    failing_graphs = 0
-    ill_conditioned = 0
+    seeds: dict[str, list[int]] = collections.defaultdict(list)
+    counts = {"graphs": 0, "failing": 0, "ill_conditioned": 0}
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append("SIGTERM"))  # finish the batch, write the report
+
+    def write_report(complete: bool, reproducers: dict[str, str]) -> dict:
+        report = {
+            "graphs": counts["graphs"], "requested": args.graphs, "complete": complete, "seed": args.seed,
+            "materials": args.materials, "browser_graphs": min(args.browsers, counts["graphs"]),
+            "failing_graphs": counts["failing"], "ill_conditioned": counts["ill_conditioned"],
+            "seconds": round(time.perf_counter() - start, 1),
+            "classes": [{"class": key, "count": count, "first_seed": first[key][0], "seeds": seeds[key][:50],
+                         "reproducer": reproducers.get(key)} for key, count in classes.most_common()],
+        }
+        (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+        return report
+
     pending = []
-    for k in range(args.graphs):
-        seed = args.seed + k
-        backends = CPU_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ())
-        # graphs with an odd seed keep their functions in the browsers (inlining removes most of them)
-        disable = OPTIONAL_PASSES if seed % 2 and k < args.browsers else frozenset()
-        if args.materials:
-            verdict = check_material(generate_material(RandomChooser(seed)))
-        else:
-            verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
-        verdict.seed = seed
-        pending.append(verdict)
-        if len(pending) >= args.batch or k == args.graphs - 1:
-            validate_tsl_batch(pending)
-            for done in pending:
-                ill_conditioned += done.ill_conditioned
-                failing_graphs += bool(done.failures)
-                for failure in done.failures:
-                    key = failure.key()
-                    classes[key] += 1
-                    first.setdefault(key, (done.seed, done, failure))
-            pending = []
-            elapsed = time.perf_counter() - start
-            print(f"{k + 1} graphs, {failing_graphs} failing, {ill_conditioned} ill-conditioned, {elapsed:.0f} s",
-                  flush=True)
+    try:
+        for k in range(args.graphs):
+            if stop:
+                break
+            seed = args.seed + k
+            backends = CPU_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ())
+            # graphs with an odd seed keep their functions in the browsers (inlining removes most of them)
+            disable = OPTIONAL_PASSES if seed % 2 and k < args.browsers else frozenset()
+            if args.materials:
+                verdict = check_material(generate_material(RandomChooser(seed)))
+            else:
+                verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
+            verdict.seed = seed
+            pending.append(verdict)
+            if len(pending) >= args.batch or k == args.graphs - 1:
+                _finish_batch(pending, counts, classes, first, seeds)
+                pending = []
+                write_report(False, {})
+                print(f"{counts['graphs']} graphs, {counts['failing']} failing, {counts['ill_conditioned']} "
+                      f"ill-conditioned, {time.perf_counter() - start:.0f} s", flush=True)
+    except KeyboardInterrupt:
+        stop.append("interrupted")
+    if pending:
+        _finish_batch(pending, counts, classes, first, seeds)
 
     reproducers = {}
     for key, (seed, verdict, failure) in first.items():
@@ -83,23 +101,33 @@ def main() -> int:
         text = f"# {key}\n# seed {seed}; {failure.message.strip().splitlines()[0][:200]}\n" + source.text
         (out / "reproducers" / name).write_text(text)
         reproducers[key] = name
-    elapsed = time.perf_counter() - start
-    report = {
-        "graphs": args.graphs, "seed": args.seed, "browser_graphs": min(args.browsers, args.graphs),
-        "failing_graphs": failing_graphs, "ill_conditioned": ill_conditioned, "seconds": round(elapsed, 1),
-        "classes": [{"class": key, "count": count, "first_seed": first[key][0], "reproducer": reproducers[key]}
-                    for key, count in classes.most_common()],
-    }
-    (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
-    print(f"\n{args.graphs} graphs ({report['browser_graphs']} also in the browsers) in {elapsed:.0f} s: "
-          f"{failing_graphs} failing, {ill_conditioned} ill-conditioned (not compared)")
+    report = write_report(not stop, reproducers)
+    print(f"\n{report['graphs']} graphs ({report['browser_graphs']} also in the browsers) in {report['seconds']:.0f} s"
+          f"{' (stopped early: ' + stop[0] + ')' if stop else ''}: {report['failing_graphs']} failing, "
+          f"{report['ill_conditioned']} ill-conditioned (not compared)")
     for key, count in classes.most_common():
         print(f"{count:6d}  {key}  -> {reproducers[key]}")
     print(f"report: {os.path.join(args.out, 'report.json')}")
     from watergraph.harness.browser import shutdown_browser
 
     shutdown_browser()
-    return 1 if failing_graphs else 0
+    return 1 if counts["failing"] else 0
+
+
+def _finish_batch(pending: list, counts: dict[str, int], classes: collections.Counter, first: dict,
+                  seeds: dict[str, list[int]]) -> None:
+    """Build the batch's TSL modules in Node (one process for the batch), then count its verdicts."""
+    validate_tsl_batch(pending)
+    for done in pending:
+        counts["graphs"] += 1
+        counts["ill_conditioned"] += done.ill_conditioned
+        counts["failing"] += bool(done.failures)
+        for failure in done.failures:
+            key = failure.key()
+            classes[key] += 1
+            first.setdefault(key, (done.seed, done, failure))
+            if done.seed not in seeds[key]:
+                seeds[key].append(done.seed)
 
 
 if __name__ == "__main__":
