@@ -74,16 +74,17 @@ def format_float(value: float) -> str:
 
 
 def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
-    """A splat next to a vector prints as its scalar: ``v * 2.0`` rather than ``v * vec3(2.0)``.
+    """A splat next to a vector prints as its scalar: ``v * 2.0`` rather than ``v * vec3(2.0)`` (and
+    ``u * 5u`` for integer vectors; bit operations keep their vectors, as WGSL requires).
 
     Every target accepts vector-scalar arithmetic (GLSL, WGSL and TSL alike), so this is spelling only.
     """
-    if other.type.kind != "vector" or operand.type.scalar != "float":
+    if other.type.kind != "vector" or operand.type.scalar not in ("float", "int", "uint"):
         return operand
     if operand.op == "splat":
         return operand.args[0]
     if operand.op == "const" and operand.type.kind == "vector" and len(set(operand.attrs[0])) == 1:
-        return Expr("const", (), ((operand.attrs[0][0],),), FLOAT)
+        return Expr("const", (), ((operand.attrs[0][0],),), vector_of(operand.type.scalar, 1))
     return operand
 
 

@@ -70,7 +70,7 @@ def refuse_non_cpu(program: Program, target: str) -> None:
 
 def _argument(value: Any, type_: Any, name: str, function_name: str) -> tuple[np.ndarray, tuple[int, ...]]:
     """One argument as (points, C) or (points, n, n) plus its point shape (() when broadcast)."""
-    dtype = np.int32 if type_.scalar == "int" else (np.bool_ if type_.scalar == "bool" else np.float32)
+    dtype = {"int": np.int32, "uint": np.uint32, "bool": np.bool_}.get(type_.scalar, np.float32)
     array = np.asarray(value)
     if type_.kind == "matrix":
         n = type_.size

@@ -49,7 +49,8 @@ class GlslEmitter(CLikeEmitter):
     type_names: ClassVar[dict[str, str]] = {
         "bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
         "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3", "mat4": "mat4", "texture2d": "sampler2D",
-        "depth2d": "sampler2D", "uint": "uint",
+        "depth2d": "sampler2D", "uint": "uint", "ivec3": "ivec3", "ivec4": "ivec4", "uvec2": "uvec2",
+        "uvec3": "uvec3", "uvec4": "uvec4",
     }
     calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
 

@@ -7,10 +7,13 @@ For a game loop, a physics step or a server: the same functions the shaders use,
   doubles. So each operation is at least as accurate as the float32 targets' (which round every
   result to 24 bits); the js result differs from a float32 target by that target's rounding, not by
   its own: for the Gerstner height at |x|, |z| <= 2 km and t <= 1 h the difference measured against
-  ``watergraph.sample`` is below 1e-4 m (``tests/test_js_target.py``). Integers are doubles
-  truncated toward zero where the graph converts or divides them (no 32-bit wrap-around).
-* **Calling convention.** ``float`` and ``int`` are numbers, ``bool`` is a boolean, ``vecN`` /
-  ``ivec2`` are arrays of N numbers (``[x, y, z]``), ``matN`` an array of N columns, each an array
+  ``watergraph.sample`` is below 1e-4 m (``tests/test_js_target.py``).
+* **Integers: 32 bits, as on the GPU.** ``int`` and ``uint`` arithmetic wraps (``(a + b) | 0``,
+  ``Math.imul(a, b) >>> 0``), bit operations and shifts are JavaScript's 32-bit ones (``>>>`` for a
+  uint's right shift), division truncates toward zero, and ``floatBitsToUint`` reads the bits of the
+  value rounded to float32 (a ``Float32Array``), so a GLSL hash gives the same bits here.
+* **Calling convention.** ``float``, ``int`` and ``uint`` are numbers, ``bool`` is a boolean, ``vecN`` /
+  ``ivecN`` / ``uvecN`` are arrays of N numbers (``[x, y, z]``), ``matN`` an array of N columns, each an array
   of N numbers (GLSL's ``m[col][row]``). Results are new arrays; arguments are never modified.
 * Each exported name is the function's identifier from the namer (the same as in the shaders).
 
@@ -60,8 +63,28 @@ GEOMETRY = {
     "length": ("(a) => Math.sqrt({sum})", "a[{i}] * a[{i}]"),
     "distance": ("(a, b) => Math.sqrt({sum})", "(a[{i}] - b[{i}]) * (a[{i}] - b[{i}])"),
 }
-TS_TYPES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vec2", "vec3": "Vec3", "vec4": "Vec4",
-            "ivec2": "Vec2", "mat3": "Mat3", "mat4": "Mat4"}
+TS_TYPES = {"float": "number", "int": "number", "uint": "number", "bool": "boolean", "vec2": "Vec2", "vec3": "Vec3",
+            "vec4": "Vec4", "ivec2": "Vec2", "ivec3": "Vec3", "ivec4": "Vec4", "uvec2": "Vec2", "uvec3": "Vec3",
+            "uvec4": "Vec4", "mat2": "Mat2", "mat3": "Mat3", "mat4": "Mat4"}
+# 32-bit integer formulas (int, uint), where they differ from the float ones: GPU integers wrap.
+INTEGER = {
+    "int": {"add": "(a + b) | 0", "sub": "(a - b) | 0", "mul": "Math.imul(a, b)", "div": "Math.trunc(a / b) | 0",
+            "neg": "-a | 0", "bit_and": "a & b", "bit_or": "a | b", "bit_xor": "a ^ b", "bit_not": "~a",
+            "shl": "a << b", "shr": "a >> b"},
+    "uint": {"add": "(a + b) >>> 0", "sub": "(a - b) >>> 0", "mul": "Math.imul(a, b) >>> 0",
+             "div": "Math.trunc(a / b) >>> 0", "neg": "-a >>> 0", "bit_and": "(a & b) >>> 0",
+             "bit_or": "(a | b) >>> 0", "bit_xor": "(a ^ b) >>> 0", "bit_not": "~a >>> 0", "shl": "(a << b) >>> 0",
+             "shr": "a >>> b"},
+}
+CONVERSION = {  # (to, from scalar kind) -> formula over a
+    ("int", "float"): "Math.trunc(a) | 0", ("int", "uint"): "a | 0", ("int", "bool"): "a ? 1 : 0",
+    ("uint", "float"): "Math.trunc(Math.max(a, 0)) >>> 0", ("uint", "int"): "a >>> 0", ("uint", "bool"): "a ? 1 : 0",
+    ("float", "int"): "a", ("float", "uint"): "a", ("float", "bool"): "a ? 1 : 0",
+}
+BIT_CASTS = {
+    "float_bits_to_uint": "(a) => { wg_f32[0] = a; return wg_u32[0]; }",
+    "uint_bits_to_float": "(a) => { wg_u32[0] = a; return wg_f32[0]; }",
+}
 
 
 class JsEmitter(CLikeEmitter):
@@ -83,6 +106,8 @@ class JsEmitter(CLikeEmitter):
         self.special["matmul"] = self.print_matmul
         for op in NOT_ON_CPU:
             self.special[op] = self.print_refused
+        for op in ("bit_not", "float_bits_to_uint", "uint_bits_to_float"):
+            self.special[op] = self.print_integer
 
     def type_name(self, type_: Type) -> str:
         return TS_TYPES[type_.name]
@@ -104,9 +129,14 @@ class JsEmitter(CLikeEmitter):
         self.helpers.setdefault(name, f"const {name} = {text};")
         return name
 
-    def elementwise(self, op: str, args: tuple[Expr, ...], result: Type) -> str:
+    def elementwise(self, op: str, args: tuple[Expr, ...], result: Type, formula: str = "") -> str:
         """``op`` applied per component (scalar operands repeat), as a helper call."""
-        formula = SCALAR[op]
+        integer = INTEGER.get(result.scalar, {}).get(op)
+        formula = formula or integer or SCALAR[op]
+        if integer or op not in SCALAR:
+            op = f"{result.scalar}_{op}"  # the helper's name says which semantics it has
+        if result.kind != "vector" and integer:  # each integer formula names each operand once: inline it
+            return f"({_substitute(formula, [self.expr(a, PRIMARY) for a in args] + ['', ''])})"
         if result.kind != "vector":
             if op in MATH_CALLS:
                 return f"Math.{op}({', '.join(self.expr(a) for a in args)})"
@@ -127,7 +157,20 @@ class JsEmitter(CLikeEmitter):
         raise TargetError(f"'{e.op}' cannot run on the CPU (js)", op=e.op, label=e.label, location=e.loc,
                           expected="math on function parameters", found=NOT_ON_CPU[e.op])
 
+    def print_integer(self, e: Expr) -> tuple[str, int]:
+        """bit_not and the bit casts (their own helpers; the casts share one Float32Array)."""
+        if e.op not in BIT_CASTS:
+            return self.elementwise(e.op, e.args, e.type), PRIMARY
+        self.helpers.setdefault("wg_f32", "const wg_f32 = new Float32Array(1);")
+        self.helpers.setdefault("wg_u32", "const wg_u32 = new Uint32Array(wg_f32.buffer);")
+        cast = self.helper(f"wg_{e.op}", BIT_CASTS[e.op])
+        if e.type.kind == "vector":
+            return f"{self.expr(e.args[0], PRIMARY)}.map({cast})", PRIMARY
+        return f"{cast}({self.expr(e.args[0])})", PRIMARY
+
     def print_binary(self, e: Expr) -> tuple[str, int]:
+        if e.type.scalar in INTEGER and e.op in INTEGER[e.type.scalar]:
+            return self.elementwise(e.op, e.args, e.type), PRIMARY
         if e.op in ("add", "sub", "mul", "div") and (e.type.kind == "vector"):
             return self.elementwise(e.op, e.args, e.type), PRIMARY
         if e.op == "div" and e.type.scalar == "int":
@@ -139,7 +182,7 @@ class JsEmitter(CLikeEmitter):
         return super().print_binary(e)
 
     def print_neg(self, e: Expr) -> tuple[str, int]:
-        if e.type.kind == "vector":
+        if e.type.kind == "vector" or e.type.scalar in INTEGER:
             return self.elementwise("neg", e.args, e.type), PRIMARY
         return f"-{self.expr(e.args[0], PRIMARY)}", UNARY
 
@@ -237,20 +280,22 @@ class JsEmitter(CLikeEmitter):
 
     def print_conversion(self, e: Expr) -> tuple[str, int]:
         source = e.args[0]
-        if e.op == "to_float":
-            if source.type.scalar == "bool":
-                return f"({self.expr(source)} ? 1 : 0)", PRIMARY
+        formula = CONVERSION[(e.type.scalar, source.type.scalar)]
+        if formula == "a":
             return self.expr(source, PRIMARY), PRIMARY
         if e.type.kind == "vector":
-            name = self.helper(f"wg_trunc{e.type.size}", "(a) => a.map(Math.trunc)")
+            name = self.helper(f"wg_{e.type.scalar}_from_{source.type.scalar}",
+                               f"(v) => v.map((a) => {formula})")
             return f"{name}({self.expr(source)})", PRIMARY
-        return f"Math.trunc({self.expr(source)})", PRIMARY
+        return f"({_substitute(formula, [self.expr(source, PRIMARY), '', ''])})", PRIMARY
 
     def scalar_literal(self, type_: Type, value: Any) -> tuple[str, int]:
         if type_.scalar == "float":
             text = repr(float(value))  # the exact double of the float32 constant
             text = text[:-2] if text.endswith(".0") else text
             return text, (UNARY if text.startswith("-") else PRIMARY)
+        if type_.scalar == "uint":
+            return str(int(value)), PRIMARY  # a plain number: JavaScript has no 'u' suffix
         return super().scalar_literal(type_, value)
 
     def print_const(self, e: Expr) -> tuple[str, int]:
@@ -320,7 +365,8 @@ def emit_js_module(functions: list[Any], module: str = "watergraph_functions") -
     helpers = "\n".join(emitter.helpers[k] for k in sorted(emitter.helpers))
     js = f"{header}\n\n{helpers}\n\n" + "\n\n".join(blocks) + "\n"
     dts_lines = [header, "", "export type Vec2 = [number, number];", "export type Vec3 = [number, number, number];",
-                 "export type Vec4 = [number, number, number, number];", "export type Mat3 = [Vec3, Vec3, Vec3];",
+                 "export type Vec4 = [number, number, number, number];", "export type Mat2 = [Vec2, Vec2];",
+                 "export type Mat3 = [Vec3, Vec3, Vec3];",
                  "export type Mat4 = [Vec4, Vec4, Vec4, Vec4];", ""]
     for definition in exported:
         params = ", ".join(f"{p.name}: {TS_TYPES[p.type.name]}" for p in definition.params)

@@ -57,8 +57,8 @@ def _uniform_array(type_: Type, value: Any, name: str) -> np.ndarray:
     if array.size != type_.components:
         raise InputError(f"uniform '{name}' has the wrong number of components", expected=str(type_.components),
                          found=str(array.size))
-    dtype = np.int32 if type_.scalar == "int" else np.float32
-    return array.reshape(1, type_.components).astype(dtype)
+    dtype = {"int": np.int32, "uint": np.uint32}.get(type_.scalar, np.float32)
+    return array.reshape(1, type_.components).astype(np.int64 if dtype != np.float32 else dtype).astype(dtype)
 
 
 class _Frame:

@@ -32,7 +32,7 @@ from watergraph.errors import TargetError
 from watergraph.naming import Namer, comment_text, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
-from watergraph.types import Type
+from watergraph.types import MAT2, VEC4, Type, vector_of
 
 from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
@@ -55,7 +55,8 @@ CONVENTIONS = {
 }
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
-              "mat4": "mat4", "uint": "uint"}
+              "mat4": "mat4", "uint": "uint", "ivec3": "ivec3", "ivec4": "ivec4", "uvec2": "uvec2", "uvec3": "uvec3",
+              "uvec4": "uvec4"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
@@ -249,8 +250,7 @@ class TslEmitter:
         else:
             args = [self.expr(a) for a in e.args]
         if op in ("shl", "shr") and e.args[1].type.scalar == "int":  # WGSL shifts by a u32: say so in TSL too
-            args[1] = f"uint( {args[1]} )"
-            self.use("uint")
+            args[1] = f"{self.type_ctor(vector_of('uint', e.args[1].type.size))}( {args[1]} )"
         if op == "call":
             extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
             return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
@@ -399,10 +399,15 @@ class TslEmitter:
         keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
             self.use("uniform")
-            value = self.literal(u.type, u.default)
+            stored = uniform_storage(u.type)
+            value = self.literal(stored, u.default)
+            name = self.locals()[("uniform", u.name)]
+            read = f"uniforms.{keys[u.name]}"
+            if stored != u.type:  # a mat2 kept as a vec4 of its columns, rebuilt where it is read
+                read = f"{self.call('mat2', [read + '.xy', read + '.zw'])}"
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)],
+            uniforms.append({"key": keys[u.name], "name": name, "read": read,
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
@@ -434,6 +439,13 @@ class TslEmitter:
             "uniforms": uniforms,
             "helpers": [self.helpers[k] for k in sorted(self.helpers)],
         }
+
+
+def uniform_storage(type_: Type) -> Type:
+    """The type a uniform of ``type_`` has in three.js: its own, but a mat2 is a vec4 of its two columns
+    (x, y = column 0; z, w = column 1). three r187 declares a ``mat2`` uniform but never uploads it
+    (its ``UniformsGroup`` has no Matrix2 update, so the shader reads zeros)."""
+    return VEC4 if type_ == MAT2 else type_
 
 
 PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")

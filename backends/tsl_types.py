@@ -16,11 +16,20 @@ from watergraph.dsl import BUILTINS
 from watergraph.naming import comment_text
 from watergraph.program import Program
 
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_keys
+from .tsl import (
+    BUILTIN_DEFAULTS,
+    THREE_VERSION,
+    _texture_role,
+    camel_case,
+    factory_name,
+    uniform_keys,
+    uniform_storage,
+)
 
 # The value a UniformNode of each watergraph type holds in three.js (UniformNode.d.ts: UniformValue).
-UNIFORM_VALUES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vector2", "vec3": "Vector3",
-                  "vec4": "Vector4", "ivec2": "Vector2", "mat3": "Matrix3", "mat4": "Matrix4"}
+UNIFORM_VALUES = {"float": "number", "int": "number", "uint": "number", "bool": "boolean", "vec2": "Vector2",
+                  "vec3": "Vector3", "vec4": "Vector4", "ivec2": "Vector2", "ivec3": "Vector3", "ivec4": "Vector4",
+                  "uvec2": "Vector2", "uvec3": "Vector3", "uvec4": "Vector4", "mat3": "Matrix3", "mat4": "Matrix4"}
 VALUE_IMPORTS = ("Matrix3", "Matrix4", "Vector2", "Vector3", "Vector4")
 
 
@@ -55,13 +64,14 @@ def emit_tsl_types(program: Program) -> str:
     uniforms: list[str] = []
     keys = uniform_keys([u.name for u in program.uniforms])
     for u in program.uniforms:
-        value = UNIFORM_VALUES[u.type.name]
+        stored = uniform_storage(u.type)  # a mat2 is a vec4 of its columns (see uniform_storage)
+        value = UNIFORM_VALUES[stored.name]
         if value != "number" and value != "boolean":
             used.add(value)
         used.add("UniformNode")
         doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
         uniforms += _doc(doc, "\t")
-        uniforms.append(f"\t{keys[u.name]}: UniformNode<'{u.type.name}', {value}>;")
+        uniforms.append(f"\t{keys[u.name]}: UniformNode<'{stored.name}', {value}>;")
     result_type = program.result.type.name
     header = [comment_text(line) for line in (
         f"watergraph {__version__}: types of graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),

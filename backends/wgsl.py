@@ -24,7 +24,7 @@ from typing import ClassVar
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.program import Expr, Program
-from watergraph.types import Type
+from watergraph.types import Type, vector_of
 
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
@@ -42,7 +42,8 @@ CONVENTIONS = {
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
 _SIZE_ALIGN = {
-    "float": (4, 4), "int": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "vec3": (12, 16), "vec4": (16, 16),
+    "float": (4, 4), "int": (4, 4), "uint": (4, 4), "vec2": (8, 8), "ivec2": (8, 8), "uvec2": (8, 8),
+    "vec3": (12, 16), "ivec3": (12, 16), "uvec3": (12, 16), "vec4": (16, 16), "ivec4": (16, 16), "uvec4": (16, 16),
     "mat2": (16, 8), "mat3": (48, 16), "mat4": (64, 16),
 }
 
@@ -124,7 +125,8 @@ class WgslEmitter(CLikeEmitter):
     type_names: ClassVar[dict[str, str]] = {
         "bool": "bool", "int": "i32", "float": "f32", "vec2": "vec2f", "vec3": "vec3f", "vec4": "vec4f",
         "ivec2": "vec2i", "mat2": "mat2x2f", "mat3": "mat3x3f", "mat4": "mat4x4f", "texture2d": "texture_2d<f32>",
-        "depth2d": "texture_2d<f32>", "uint": "u32",
+        "depth2d": "texture_2d<f32>", "uint": "u32", "ivec3": "vec3i", "ivec4": "vec4i", "uvec2": "vec2u",
+        "uvec3": "vec3u", "uvec4": "vec4u",
     }
     calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
 
@@ -132,9 +134,10 @@ class WgslEmitter(CLikeEmitter):
         return f"u.{name}"
 
     def shift_amount(self, amount: Expr) -> str:
-        """WGSL shifts by a u32."""
-        text = self.expr(amount, UNARY)
-        return text if amount.type.scalar == "uint" else f"u32({text})"
+        """WGSL shifts by a u32 (a vecNu for a vector)."""
+        if amount.type.scalar == "uint":
+            return self.expr(amount, UNARY)
+        return f"{self.type_name(vector_of('uint', amount.type.size))}({self.expr(amount)})"
 
     def print_bitcast(self, e: Expr) -> tuple[str, int]:
         return f"bitcast<{self.type_name(e.type)}>({self.expr(e.args[0])})", PRIMARY

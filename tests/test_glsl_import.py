@@ -18,7 +18,11 @@ from watergraph.errors import GlslImportError
 from watergraph.harness.render import BACKENDS, render
 
 from .conftest import ROOT, need
-from .glsl_corpus import ENTRIES, Entry
+from .glsl_corpus import ENTRIES as BASE_ENTRIES
+from .glsl_corpus import Entry
+from .glsl_corpus_types import TYPE_ENTRIES
+
+ENTRIES = [*BASE_ENTRIES, *TYPE_ENTRIES]
 
 SIZE = (48, 32)
 
@@ -117,7 +121,7 @@ ERRORS = [
     ("float f(float x) {\n    return f(x - 1.0);\n}", 2, "recursion in function 'f'"),
     ("float f(float x) {\n    vec3 v = vec2(x, x);\n    return v.x;\n}", 2, "cannot use a vec2 as a vec3"),
     ("float f(vec2 uv) {\n    return texture(sceneColor, uv).r;\n}", 2, "unknown name 'sceneColor'"),
-    ("float f(float x) {\n    uvec2 n = uvec2(3u);\n    return x;\n}", 2, "type 'uvec2' is not supported"),
+    ("float f(float x) {\n    dvec2 n = dvec2(3.0);\n    return x;\n}", 2, "type 'dvec2' is not supported"),
     ("float f(float x) {\n    float y;\n    y.z = x;\n    return y;\n}", 3, "on something that is not a vector"),
     ("float f(float x) {\n    if (x > 0.5) discard;\n    return x;\n}", 2, "'discard' is not supported"),
     ("#ifndef SQUARE\n#error SQUARE is needed\n#endif\nfloat f(float x) { return x; }", 2, "#error SQUARE is needed"),

@@ -20,7 +20,25 @@ from typing import Any
 
 import numpy as np
 
-from .types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type, float_vector
+from .types import (
+    BOOL,
+    FLOAT,
+    INT,
+    INTEGER_TYPES,
+    IVEC2,
+    IVEC3,
+    IVEC4,
+    MAT2,
+    MAT3,
+    MAT4,
+    UINT,
+    VEC2,
+    VEC3,
+    VEC4,
+    Type,
+    float_vector,
+    vector_of,
+)
 
 F32 = np.float32
 
@@ -56,8 +74,8 @@ def _types(types: tuple[Type, ...]) -> str:
 # --- signature rules -----------------------------------------------------------------------------
 
 FLOATY = (FLOAT, VEC2, VEC3, VEC4)
-NUMERIC = (INT, UINT, IVEC2, FLOAT, VEC2, VEC3, VEC4)
-INTEGERS = (INT, UINT)
+NUMERIC = (*INTEGER_TYPES, FLOAT, VEC2, VEC3, VEC4)
+VECTORS = {t.name: t for t in (VEC2, VEC3, VEC4, *INTEGER_TYPES) if t.kind == "vector"}
 
 
 def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
@@ -149,16 +167,16 @@ def _sig_transpose(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
 
 def _sig_splat(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     (size,) = attrs
-    if types != (FLOAT,) or size not in (2, 3, 4):
-        raise Mismatch("a float splatted to vec2, vec3 or vec4", _types(types))
-    return float_vector(size)
+    if types[0] not in (FLOAT, INT, UINT) or size not in (2, 3, 4):
+        raise Mismatch("a float, int or uint splatted to 2, 3 or 4 components", _types(types))
+    return vector_of(types[0].scalar, size)
 
 
 def _sig_construct(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     (result_name,) = attrs
-    result = {"vec2": VEC2, "vec3": VEC3, "vec4": VEC4, "ivec2": IVEC2}.get(result_name)
+    result = VECTORS.get(result_name)
     if result is None:
-        raise Mismatch("vec2, vec3, vec4 or ivec2", result_name)
+        raise Mismatch("vecN, ivecN or uvecN", result_name)
     if any(t.kind not in ("scalar", "vector") or t.scalar != result.scalar for t in types):
         raise Mismatch(f"{result.scalar} scalars or vectors to build a {result}", _types(types))
     if sum(t.size for t in types) != result.size:
@@ -181,58 +199,52 @@ def _sig_swizzle(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
     (source,) = types
     if source.kind not in ("vector", "scalar") or any(i >= source.size for i in indices) or not 1 <= len(indices) <= 4:
         raise Mismatch(f"components of a {source}", str(indices))
-    if source.scalar == "int":
-        if len(indices) == 1:
-            return INT
-        if len(indices) == 2:
-            return IVEC2
-        raise Mismatch("at most 2 components of an ivec2", str(indices))
-    return float_vector(len(indices))
+    if source.scalar not in ("float", "int", "uint"):
+        raise Mismatch("components of a float, int or uint vector", source.name)
+    return vector_of(source.scalar, len(indices))
 
 
-def _sig_to_float(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (t,) = types
-    if t == INT:
-        return FLOAT
-    if t == IVEC2:
-        return VEC2
-    if t in (BOOL, UINT):
-        return FLOAT
-    raise Mismatch("int, uint, ivec2 or bool", t.name)
+def _sig_conversion(result_scalar: str, sources: tuple[str, ...]) -> Infer:
+    """A componentwise conversion to ``result_scalar``: a scalar or vector of one of ``sources`` kinds
+    (a bool converts as a scalar only: the IR has no bool vectors)."""
+
+    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+        (t,) = types
+        if (t.kind == "scalar" and t.scalar in (*sources, "bool")) or (t.kind == "vector" and t.scalar in sources):
+            return vector_of(result_scalar, t.size)
+        names = " / ".join(f"{s} or its vectors" for s in sources)
+        raise Mismatch(f"{names} (or a bool)", t.name)
+
+    return infer
 
 
-def _sig_to_int(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (t,) = types
-    if t in (FLOAT, UINT):
-        return INT
-    if t == VEC2:
-        return IVEC2
-    raise Mismatch("float, uint or vec2", t.name)
-
-
-def _sig_to_uint(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in (INT, FLOAT, BOOL):
-        raise Mismatch("int, float or bool", types[0].name)
-    return UINT
+_sig_to_float = _sig_conversion("float", ("int", "uint"))
+_sig_to_int = _sig_conversion("int", ("float", "uint"))
+_sig_to_uint = _sig_conversion("uint", ("int", "float"))
 
 
 def _sig_bitwise(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in INTEGERS or any(t != types[0] for t in types):
-        raise Mismatch(f"{len(types)} operand(s) of one type among int, uint", _types(types))
+    if types[0] not in INTEGER_TYPES or any(t != types[0] for t in types):
+        raise Mismatch(f"{len(types)} operand(s) of one type among int, uint, ivecN, uvecN", _types(types))
     return types[0]
 
 
 def _sig_shift(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in INTEGERS or types[1] not in INTEGERS:
-        raise Mismatch("(int or uint) shifted by (int or uint)", _types(types))
-    return types[0]
+    value, amount = types
+    if value not in INTEGER_TYPES or amount not in INTEGER_TYPES or amount.size != value.size:
+        raise Mismatch("(int, uint, ivecN or uvecN) shifted by an int or uint amount of as many components",
+                       _types(types))
+    return value
 
 
-def _sig_bits(source: Type, result: Type) -> Infer:
+def _sig_bits(source: str, result: str) -> Infer:
+    """A bit cast, componentwise: ``source`` scalar or vector to the ``result`` one of the same width."""
+
     def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        if types != (source,):
-            raise Mismatch(source.name, _types(types))
-        return result
+        (t,) = types
+        if t.scalar != source or t.kind not in ("scalar", "vector"):
+            raise Mismatch(f"{source} or a {source} vector", _types(types))
+        return vector_of(result, t.size)
 
     return infer
 
@@ -364,6 +376,12 @@ def _to_uint(x: np.ndarray) -> np.ndarray:
     return x.astype(np.int64).astype(np.uint32) if x.dtype.kind != "b" else x.astype(np.uint32)
 
 
+def _to_int(x: np.ndarray) -> np.ndarray:
+    if x.dtype.kind in "iub":  # a uint keeps its bits (GLSL int(uint)): 4294967295u is -1
+        return x.astype(np.int64).astype(np.int32)
+    return np.trunc(x).astype(np.int32)
+
+
 def _view_from_depth(uv: np.ndarray, depth: np.ndarray, inverse_projection: np.ndarray, depth_range: str) -> np.ndarray:
     """Unproject a window depth. ``depth_range`` is the convention: "gl" (NDC z in -1..1) or "zero_one"."""
     ndc_z = depth * F32(2) - F32(1) if depth_range == "gl" else depth
@@ -401,7 +419,7 @@ _op("call", "structure", None, _sig_leaf, None, "a call of a @function", foldabl
 _op("loop", "structure", None, _sig_leaf, None, "a bounded loop with carried state and early exit", foldable=False)
 _op("loop_out", "structure", 1, _sig_leaf, None, "the final value of one loop-carried state", foldable=False)
 
-_arith = _sig_same(NUMERIC, "int, ivec2, float, vecN")
+_arith = _sig_same(NUMERIC, "int, uint, ivecN, uvecN, float, vecN")
 _op("add", "arithmetic", 2, _arith, lambda a, b: a + b, "a + b, componentwise")
 _op("sub", "arithmetic", 2, _arith, lambda a, b: a - b, "a - b, componentwise")
 _op("mul", "arithmetic", 2, _arith, lambda a, b: a * b, "a * b, componentwise")
@@ -412,7 +430,7 @@ _op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "m
 _op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
 
 _float1 = _sig_same(FLOATY, "float, vecN")
-_signed = _sig_same((INT, IVEC2, *FLOATY), "int, ivec2, float, vecN")
+_signed = _sig_same((INT, IVEC2, IVEC3, IVEC4, *FLOATY), "int, ivecN, float, vecN")
 _op("abs", "common", 1, _signed, np.abs, "absolute value")
 _op("sign", "common", 1, _signed, lambda x: np.sign(x).astype(x.dtype), "-1, 0 or 1")
 _op("floor", "common", 1, _float1, np.floor, "round toward -inf")
@@ -464,10 +482,10 @@ _op("select", "logic", 3, _sig_select, _select, "select(cond, a, b): a where con
 _op("splat", "construct", 1, _sig_splat, lambda x, size: np.repeat(x, size, axis=1), "a float repeated into vecN")
 _op("construct", "construct", None, _sig_construct, _construct, "a vector from scalars and vectors")
 _op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indices)], "components of a vector")
-_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/ivec2/bool to float/vec2")
-_op("to_int", "construct", 1, _sig_to_int, lambda x: np.trunc(x).astype(np.int32), "float/vec2 to int/ivec2, toward 0")
+_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/uint/bool (vectors) to float")
+_op("to_int", "construct", 1, _sig_to_int, _to_int, "float/uint (vectors) to int: floats toward 0, uints keep bits")
 
-_op("to_uint", "construct", 1, _sig_to_uint, _to_uint, "int/float/bool to uint (ints keep their bits)")
+_op("to_uint", "construct", 1, _sig_to_uint, _to_uint, "int/float/bool (vectors) to uint (ints keep their bits)")
 _op("bit_and", "bits", 2, _sig_bitwise, np.bitwise_and, "a & b on int or uint")
 _op("bit_or", "bits", 2, _sig_bitwise, np.bitwise_or, "a | b on int or uint")
 _op("bit_xor", "bits", 2, _sig_bitwise, np.bitwise_xor, "a ^ b on int or uint")
@@ -476,9 +494,9 @@ _op("shl", "bits", 2, _sig_shift, lambda a, b: np.left_shift(a, b.astype(a.dtype
     "a << b (b below 32; int or uint)")
 _op("shr", "bits", 2, _sig_shift, lambda a, b: np.right_shift(a, b.astype(a.dtype)).astype(a.dtype),
     "a >> b (b below 32): arithmetic on int, logical on uint")
-_op("float_bits_to_uint", "bits", 1, _sig_bits(FLOAT, UINT),
+_op("float_bits_to_uint", "bits", 1, _sig_bits("float", "uint"),
     lambda x: np.ascontiguousarray(x, np.float32).view(np.uint32), "the IEEE-754 bits of a float")
-_op("uint_bits_to_float", "bits", 1, _sig_bits(UINT, FLOAT),
+_op("uint_bits_to_float", "bits", 1, _sig_bits("uint", "float"),
     lambda x: np.ascontiguousarray(x, np.uint32).view(np.float32), "the float with these IEEE-754 bits")
 
 _op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")

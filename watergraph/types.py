@@ -11,7 +11,8 @@ Python int     where float is expected  a float constant (``2`` means ``2.0``)
 Python float   where int is expected    error
 float (graph)  with  vecN (graph)       the float splats to vecN, for arithmetic and for the
                                         scalar parameters of mix, clamp, min, max, step,
-                                        smoothstep (as GLSL allows)
+                                        smoothstep (as GLSL allows); likewise an int with an
+                                        ivecN and a uint with a uvecN (arithmetic, bit ops)
 vecN with vecM (N != M)                 error
 int (graph)    with  float (graph)      error: convert explicitly with ``wg.to_float``
 =====================================  =======================================================
@@ -55,6 +56,11 @@ VEC2 = Type("vec2", "vector", "float", 2)
 VEC3 = Type("vec3", "vector", "float", 3)
 VEC4 = Type("vec4", "vector", "float", 4)
 IVEC2 = Type("ivec2", "vector", "int", 2)
+IVEC3 = Type("ivec3", "vector", "int", 3)
+IVEC4 = Type("ivec4", "vector", "int", 4)
+UVEC2 = Type("uvec2", "vector", "uint", 2)
+UVEC3 = Type("uvec3", "vector", "uint", 3)
+UVEC4 = Type("uvec4", "vector", "uint", 4)
 MAT2 = Type("mat2", "matrix", "float", 2)
 MAT3 = Type("mat3", "matrix", "float", 3)
 MAT4 = Type("mat4", "matrix", "float", 4)
@@ -64,9 +70,14 @@ LOOP = Type("loop", "loop", "", 0)
 
 ALL_TYPES: dict[str, Type] = {
     t.name: t
-    for t in (BOOL, INT, UINT, FLOAT, VEC2, VEC3, VEC4, IVEC2, MAT2, MAT3, MAT4, COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
+    for t in (BOOL, INT, UINT, FLOAT, VEC2, VEC3, VEC4, IVEC2, IVEC3, IVEC4, UVEC2, UVEC3, UVEC4, MAT2, MAT3, MAT4,
+              COLOR_TEXTURE, DEPTH_TEXTURE, LOOP)
 }
 FLOAT_VECTORS = {2: VEC2, 3: VEC3, 4: VEC4}
+INT_VECTORS = {2: IVEC2, 3: IVEC3, 4: IVEC4}
+UINT_VECTORS = {2: UVEC2, 3: UVEC3, 4: UVEC4}
+INTEGER_TYPES = (INT, UINT, IVEC2, IVEC3, IVEC4, UVEC2, UVEC3, UVEC4)
+"""The int and uint scalars and vectors: what the bit operations and integer arithmetic take."""
 
 
 def float_vector(size: int) -> Type:
@@ -78,11 +89,10 @@ def vector_of(scalar: str, size: int) -> Type:
     """The scalar or vector type with the given scalar kind and width."""
     if size == 1:
         return {"float": FLOAT, "int": INT, "uint": UINT, "bool": BOOL}[scalar]
-    if scalar == "float":
-        return FLOAT_VECTORS[size]
-    if scalar == "int" and size == 2:
-        return IVEC2
-    raise KeyError(f"{scalar} x {size}")
+    vectors = {"float": FLOAT_VECTORS, "int": INT_VECTORS, "uint": UINT_VECTORS}.get(scalar, {})
+    if size not in vectors:
+        raise KeyError(f"{scalar} x {size}")
+    return vectors[size]
 
 
 def type_by_name(name: str) -> Type:
@@ -93,12 +103,12 @@ def type_by_name(name: str) -> Type:
 def splat_result(a: Type, b: Type) -> Type | None:
     """The common type of two graph operands under the table above, or None if they do not combine.
 
-    Only float splats to a float vector; int never meets float implicitly.
+    A scalar splats to a vector of its own kind only; int never meets float (or uint) implicitly.
     """
     if a == b:
         return a
-    if a == FLOAT and b.kind == "vector" and b.scalar == "float":
+    if a.kind == "scalar" and b.kind == "vector" and a.scalar == b.scalar and a.scalar != "bool":
         return b
-    if b == FLOAT and a.kind == "vector" and a.scalar == "float":
+    if b.kind == "scalar" and a.kind == "vector" and a.scalar == b.scalar and a.scalar != "bool":
         return a
     return None

@@ -122,7 +122,7 @@ def uniform(
     value_type = _as_type(type)
     if value_type.kind not in ("scalar", "vector", "matrix") or value_type.scalar == "bool":
         raise InputError("unsupported uniform type", location=user_location(),
-                         expected="int, float, vecN or matN", found=str(value_type))
+                         expected="int, uint, float, vecN, ivecN, uvecN or matN", found=str(value_type))
     if default is None:
         default = 0.0
     if value_type.kind == "matrix" and np.ndim(default) == 0:

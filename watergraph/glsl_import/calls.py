@@ -12,7 +12,7 @@ from lark import Tree
 
 from .. import bits
 from .. import dsl as wg
-from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT
+from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT, vector_of
 from .builtins import (
     BUILTIN_ARITY,
     BUILTIN_FUNCTIONS,
@@ -83,9 +83,8 @@ class CallLowering(_Base):
     def construct(self, name: str, args: list[Any], node: Tree | None) -> Any:
         target = VALUE_TYPES[name]
         if len(args) == 1 and isinstance(args[0], BoolVector) and target.kind == "vector":
-            items = [wg.to_float(b) for b in args[0].items]
-            return wg.TypeConstructor(target)(*items[: target.size]) if target.scalar == "float" else \
-                wg.TypeConstructor(target)(*[wg.to_int(i) for i in items[: target.size]])
+            scalar = wg.TypeConstructor(vector_of(target.scalar, 1))
+            return wg.TypeConstructor(target)(*[scalar(b) for b in args[0].items[: target.size]])
         values = [self.plain(a) for a in args]
         if target.kind == "matrix":
             n = target.size
@@ -132,8 +131,9 @@ class CallLowering(_Base):
                     return value if value.type == BOOL else value != 0
                 return Lit(bool(value), "bool")
             if not isinstance(value, wg.Value):
-                if target == INT:
-                    return Lit(int(value), "int")
+                if target == INT:  # int(4294967295u) is -1: the bits are kept
+                    whole = int(value) % 2**32
+                    return Lit(whole - 2**32 if whole >= 2**31 else whole, "int")
                 return Lit(float(np.float32(value)), "float")
             if value.type == BOOL:
                 return wg.to_float(value) if target == FLOAT else wg.to_int(wg.to_float(value))
@@ -141,9 +141,20 @@ class CallLowering(_Base):
         if len(values) == 1 and isinstance(values[0], wg.Value) and values[0].type.kind == "vector" and \
                 values[0].type.size > target.size:
             values = [getattr(values[0], "xyzw"[: target.size])]
-        if target.scalar == "float" and any(isinstance(v, wg.Value) and v.type == INT for v in values):
-            values = [wg.to_float(v) if isinstance(v, wg.Value) and v.type == INT else v for v in values]
-        return wg.TypeConstructor(target)(*values)
+        return wg.TypeConstructor(target)(*[self.vector_part(v, target.scalar) for v in values])
+
+    def vector_part(self, value: Any, scalar: str) -> Any:
+        """One argument of a vector constructor in the vector's scalar kind: GLSL converts each
+        (``uvec3(ivec2, 1)``, ``vec3(u)``); a literal converts as GLSL does (``uvec3(-1)`` is all ones,
+        ``ivec2(1.5)`` truncates)."""
+        if isinstance(value, wg.Value):
+            if value.type.scalar == scalar:
+                return value
+            return wg.TypeConstructor(vector_of(scalar, value.type.size))(value)
+        if scalar == "float":
+            return float(value)
+        whole = int(value)  # bools and floats truncate toward 0
+        return whole % 2**32 if scalar == "uint" else whole
 
     def x_call(self, node: Tree) -> Any:
         name = str(node.children[0])
@@ -159,7 +170,8 @@ class CallLowering(_Base):
             if any(isinstance(a, BoolVector) for a in args):
                 return self.bool_vector_builtin(name, args, node)
             args = [self.plain(a) for a in args]
-            if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar == "int" for a in args):
+            if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar in ("int", "uint")
+                                             for a in args):
                 return self.integer_builtin(name, args, node)
             if all(not isinstance(a, wg.Value) for a in args) and name in FOLDABLE_BUILTINS:
                 if name in ("abs", "sign", *INTEGER_FORMS) and all(isinstance(a, int) for a in args):
@@ -182,11 +194,21 @@ class CallLowering(_Base):
             folded = {"abs": lambda x: abs(x), "sign": lambda x: int(np.sign(x)), "min": min, "max": max,
                       "clamp": lambda x, lo, hi: min(max(x, lo), hi)}[name]
             return folded(*args)
-        if any((isinstance(a, wg.Value) and a.type != INT) or isinstance(a, float) for a in args):
-            raise self.module.fail(node, f"{name}() mixes ints with other types", "all int or all float operands",
-                                   ", ".join(str(self.type_of_value(a)) if isinstance(a, wg.Value) else
-                                             type(a).__name__ for a in args))
-        values = [a if isinstance(a, wg.Value) else wg.constant(int(a), INT) for a in args]
+        kinds = {a.type.scalar for a in args if isinstance(a, wg.Value)}
+        widths = {a.type.size for a in args if isinstance(a, wg.Value)}
+        if len(kinds) != 1 or any(isinstance(a, float) for a in args) or not widths <= {1, max(widths)}:
+            raise self.module.fail(node, f"{name}() mixes ints with other types", "operands of one integer kind "
+                                   "(scalars beside a vector are splatted)", ", ".join(
+                                       str(self.type_of_value(a)) if isinstance(a, wg.Value) else type(a).__name__
+                                       for a in args))
+        like = vector_of(kinds.pop(), max(widths))
+        if like.kind == "vector":  # componentwise, each a scalar select
+            parts = [self.integer_builtin(name, [getattr(a, "xyzw"[k]) if isinstance(a, wg.Value) and
+                                                 a.type.kind == "vector" else a for a in args], node)
+                     for k in range(like.size)]
+            return wg.TypeConstructor(like)(*parts)
+        values = [a if isinstance(a, wg.Value) else wg.constant(int(a) % 2**32 if like == UINT else int(a), like)
+                  for a in args]
         if name == "min":
             return wg.select(values[0] < values[1], values[0], values[1])
         if name == "max":

@@ -12,7 +12,7 @@ from lark import Token, Tree
 from .. import bits
 from .. import dsl as wg
 from ..errors import GlslImportError
-from ..types import BOOL, INT, UINT
+from ..types import BOOL, INT, INTEGER_TYPES
 from .calls import CallLowering
 from .values import ArrayValue, BoolVector, Lit, StructValue, TypeRef
 
@@ -74,21 +74,27 @@ class ExpressionLowering(CallLowering, _Base):
             return self.fold(a, op, b, node)
         for side in (a, b):
             if (isinstance(side, Lit) and side.kind not in ("int", "uint")) or (isinstance(side, wg.Value) and \
-                    side.type not in (INT, UINT)):
-                raise self.module.fail(node, f"'{op}' needs ints or uints", "int or uint operands",
+                    side.type not in INTEGER_TYPES):
+                raise self.module.fail(node, f"'{op}' needs ints or uints", "int, uint, ivecN or uvecN operands",
                                        str(self.type_of_value(side)))
-        a, b = (self.as_integer(a, b), self.as_integer(b, a)) if op not in ("<<", ">>") else (
-            self.as_integer(a, b), self.as_integer(b, None))
-        if op not in ("<<", ">>") and a.type != b.type:
-            raise self.module.fail(node, f"'{op}' between an {a.type} and a {b.type}", "two ints or two uints",
-                                   f"{a.type}, {b.type}")
+        shift = op in ("<<", ">>")
+        a = self.as_integer(a, None if shift else b)  # a shifted literal keeps its own kind, as in GLSL
+        b = self.as_integer(b, a)
+        if shift:  # any integer amount: a scalar one shifts every component
+            same_kind = b.type.kind == "scalar" or a.type.size == b.type.size
+        else:
+            same_kind = a.type.scalar == b.type.scalar and (a.type.kind == "scalar" or b.type.kind == "scalar" or
+                                                            a.type == b.type)
+        if not same_kind:
+            raise self.module.fail(node, f"'{op}' between an {a.type} and a {b.type}", "two operands of one "
+                                   "integer kind (a scalar beside a vector is splatted)", f"{a.type}, {b.type}")
         return {"&": bits.bit_and, "|": bits.bit_or, "^": bits.bit_xor, "<<": bits.shift_left,
                 ">>": bits.shift_right}[op](a, b)
 
     def as_integer(self, value: Any, other: Any) -> Any:
         if not isinstance(value, Lit):
             return value
-        if value.kind == "uint" or (isinstance(other, wg.Value) and other.type == UINT and value.value >= 0):
+        if value.kind == "uint" or (isinstance(other, wg.Value) and other.type.scalar == "uint" and value.value >= 0):
             return bits.uint(int(value.value) % 2**32)
         return wg.constant(int(value.value), INT)
 
@@ -225,7 +231,7 @@ class ExpressionLowering(CallLowering, _Base):
             if isinstance(operand, Lit) and operand.kind in ("int", "uint"):
                 inverted = ~int(operand.value) % 2**32
                 return Lit(inverted if operand.kind == "uint" else inverted - 2**32 * (inverted >= 2**31), operand.kind)
-            if not (isinstance(operand, wg.Value) and operand.type in (INT, UINT)):
+            if not (isinstance(operand, wg.Value) and operand.type in INTEGER_TYPES):
                 raise self.module.fail(node, "'~' needs an int or a uint", "int or uint",
                                        str(self.type_of_value(operand)))
             return bits.bit_not(operand)

@@ -11,7 +11,7 @@ from lark import Token, Tree
 
 from .. import dsl as wg
 from ..errors import GlslImportError, SourceLocation
-from ..types import FLOAT, MAT2, UINT
+from ..types import FLOAT
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
@@ -290,13 +290,6 @@ class GlslModule:
         try:
             if type_ref.kind == "sampler":
                 return wg.texture(name, "color", wrap=default if default in ("clamp", "repeat") else "clamp")
-            if type_ref.kind == "value" and type_ref.value == UINT:
-                raise self.fail(node, f"uniform '{name}': uint uniforms are not supported", "an int uniform",
-                                "uniform uint")
-            if type_ref.kind == "value" and type_ref.value == MAT2:
-                raise self.fail(node, f"uniform '{name}': mat2 uniforms are not supported",
-                                "a vec4 uniform (three.js has no 2x2 matrix uniform), built into a mat2 in code",
-                                "uniform mat2")
             if type_ref.kind == "value" and type_ref.value is not None and type_ref.value.scalar != "bool":
                 return wg.uniform(name, wg.TypeConstructor(type_ref.value), 0.0 if default is None else default,
                                   doc="GLSL uniform")
@@ -315,7 +308,7 @@ class GlslModule:
         except wg.WatergraphError as error:
             raise self.fail(node, f"uniform '{name}': {error.summary}", error.expected, error.found) from None
         raise self.fail(node, f"uniform '{name}' of type {type_ref} is not supported",
-                        "int, float, vecN, matN, structs and arrays of them, sampler2D")
+                        "int, uint, float, vecN, ivecN, uvecN, matN, structs and arrays of them, sampler2D")
 
     # -- overloads -----------------------------------------------------------------------------------
 

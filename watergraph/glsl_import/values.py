@@ -10,10 +10,11 @@ from typing import Any
 from lark import Tree
 
 from ..errors import SourceLocation
-from ..types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
+from ..types import BOOL, FLOAT, INT, INTEGER_TYPES, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
 
 VALUE_TYPES: dict[str, Type] = {"bool": BOOL, "int": INT, "uint": UINT, "float": FLOAT, "vec2": VEC2, "vec3": VEC3,
-                                "vec4": VEC4, "ivec2": IVEC2, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4}
+                                "vec4": VEC4, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4,
+                                **{t.name: t for t in INTEGER_TYPES if t.kind == "vector"}}
 """GLSL value type names and their watergraph types (here, below every room that needs them)."""
 
 

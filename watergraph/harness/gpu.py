@@ -99,9 +99,9 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
                 member = shader[name]
                 if value.ndim == 2:
                     member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
-                elif member.fmt.endswith("i"):
+                elif member.fmt[-1] in "iI":
                     ints = [int(v) for v in value.reshape(-1)]
-                    member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int or ivec2
+                    member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int, uint, ivecN or uvecN
                 else:
                     flat = value.reshape(-1).astype(float)
                     member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
@@ -149,8 +149,9 @@ def pack_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int
 
 
 def _field_size(type_: Type) -> int:
-    return {"float": 4, "int": 4, "vec2": 8, "ivec2": 8, "vec3": 12, "vec4": 16, "mat2": 16, "mat3": 48,
-            "mat4": 64}[type_.name]
+    if type_.kind == "matrix":
+        return {"mat2": 16, "mat3": 48, "mat4": 64}[type_.name]
+    return 4 * type_.size  # scalars and vectors of 4-byte components (float, int, uint)
 
 
 def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
@@ -160,11 +161,11 @@ def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
         padded = np.zeros((n, 4), np.float32)
         padded[:, :n] = columns
         return (padded if n == 3 else columns).tobytes()
-    dtype = np.int32 if type_.scalar == "int" else np.float32
+    dtype = {"int": np.int32, "uint": np.uint32}.get(type_.scalar, np.float32)
     flat = np.asarray(value, dtype=np.float64).reshape(-1)
     if flat.size == 1 and type_.size > 1:
         flat = np.repeat(flat, type_.size)
-    return flat.astype(dtype).tobytes()
+    return (flat.astype(np.int64) if dtype != np.float32 else flat).astype(dtype).tobytes()
 
 
 def _layout_entry(binding: Binding) -> dict[str, Any]:

@@ -16,7 +16,7 @@ backend sees the very same numbers. The rules:
   or RGBA array is refused: it is a colour image, not a depth map.
 * Either kind: 1 <= H, W <= :data:`MAX_TEXTURE_SIDE` and at most :data:`MAX_TEXELS` texels.
 * **Uniforms and uniform-like builtins**: real numbers (bool/complex/strings refused), finite. A
-  scalar is one number; ``vecN``/``ivec2`` take N numbers or one number (splatted); ``matN`` an
+  scalar is one number; ``vecN``/``ivecN``/``uvecN`` take N numbers or one number (splatted); ``matN`` an
   ``(N, N)`` array (row-major, numpy style). Integer uniforms must hold integers in the 32-bit range.
 * **Per-pixel builtins** (``view_position``, ``view_normal``): an ``(H, W, 3)`` array at the render
   size, or one vec3 used for every pixel; finite.
@@ -116,9 +116,10 @@ def _uniform(name: str, type_: Type, value: Any, what: str = "uniform") -> np.nd
     if type_.kind == "matrix":
         expected = f"a ({type_.size}, {type_.size}) array of numbers"
     elif type_.components == 1:
-        expected = "one number" + (" (an integer)" if type_.scalar == "int" else "")
+        expected = "one number" + {"int": " (an integer)", "uint": " (an integer >= 0)"}.get(type_.scalar, "")
     else:
-        expected = f"{type_.components} numbers or one" + (" (integers)" if type_.scalar == "int" else "")
+        expected = f"{type_.components} numbers or one" + {"int": " (integers)", "uint": " (integers >= 0)"}.get(
+            type_.scalar, "")
     array = _numeric(value, label, expected)
     _finite(array, label, expected)
     if type_.kind == "matrix":
@@ -130,9 +131,10 @@ def _uniform(name: str, type_: Type, value: Any, what: str = "uniform") -> np.nd
         flat = np.repeat(flat, type_.components)
     if flat.size != type_.components:
         raise InputError(f"{label} has the wrong number of components", expected=expected, found=_describe(array))
-    if type_.scalar == "int":
-        if not np.array_equal(flat, np.trunc(flat)) or np.abs(flat).max() > 2**31 - 1:
-            raise InputError(f"{label} needs integers", expected="integers in the 32-bit range",
+    if type_.scalar in ("int", "uint"):
+        low, high = (-(2**31), 2**31 - 1) if type_.scalar == "int" else (0, 2**32 - 1)
+        if not np.array_equal(flat, np.trunc(flat)) or flat.min() < low or flat.max() > high:
+            raise InputError(f"{label} needs integers", expected=f"integers in {low}..{high}",
                              found=_describe(array))
         flat = flat.astype(np.int64)
     else:

@@ -55,6 +55,13 @@ export async function renderWebGL2( job ) {
 			case 'vec3': gl.uniform3fv( location, v ); break;
 			case 'vec4': gl.uniform4fv( location, v ); break;
 			case 'ivec2': gl.uniform2iv( location, v ); break;
+			case 'ivec3': gl.uniform3iv( location, v ); break;
+			case 'ivec4': gl.uniform4iv( location, v ); break;
+			case 'uint': gl.uniform1ui( location, v[ 0 ] ); break;
+			case 'uvec2': gl.uniform2uiv( location, v ); break;
+			case 'uvec3': gl.uniform3uiv( location, v ); break;
+			case 'uvec4': gl.uniform4uiv( location, v ); break;
+			case 'mat2': gl.uniformMatrix2fv( location, false, v ); break;
 			case 'mat3': gl.uniformMatrix3fv( location, false, v ); break;
 			case 'mat4': gl.uniformMatrix4fv( location, false, v ); break;
 			default: throw new Error( 'unknown uniform type ' + u.type );
