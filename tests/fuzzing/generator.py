@@ -460,8 +460,10 @@ def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
     """The bit operations (watergraph.bits) on values that stay well-conditioned: int bit logic and
     shifts by 0..7, and uint through a float's mantissa and back (exact on every target)."""
     a = g.value("int", scope, depth)
-    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts"))
-    if kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
+    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts", "vectors"))
+    if kind == "vectors":
+        text, kind = _integer_vectors(a, g, scope, depth)
+    elif kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
         mantissa = f"bits.shift_left(bits.bit_and(bits.uint({a}), 127), 16)"
         as_float = f"bits.uint_bits_to_float(bits.bit_or({mantissa}, 0x3F800000))"
         text = f"wg.int(bits.shift_right(bits.float_bits_to_uint({as_float}), 16))"
@@ -474,6 +476,26 @@ def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
     if type_ == "ivec2":
         return f"wg.ivec2({text}, {g.value('int', scope, depth)})", "construct"
     return text, {"casts": "to_int", "shifts": "shr"}.get(kind, f"bit_{kind}")
+
+
+def _integer_vectors(a: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
+    """An int through the integer vector types (s13): a wrapping uvecN / ivecN hash of ``a`` and a drawn
+    int, masked to 8 bits. Integer arithmetic is exact on every target, so any value is well-conditioned."""
+    b = g.value("int", scope, depth)
+    size = g.c.pick((2, 3, 4))
+    unsigned = g.c.chance(0.5)
+    lanes = f"wg.{'u' if unsigned else 'i'}vec{size}(wg.ivec{size}({a}, {b}{', 7' * (size - 2)}))"
+    step = g.c.pick(("mul", "shr", "xor", "bits_of"))
+    if step == "mul":
+        lanes = f"{lanes} * {g.c.integer(3, 2**20)} + {g.c.integer(0, 2**20)}"
+    elif step == "shr":
+        lanes = f"bits.shift_right({lanes}, {g.c.integer(0, 7)})"
+    elif step == "xor":
+        lanes = f"bits.bit_xor({lanes}, bits.shift_left({lanes}, {g.c.integer(1, 9)}))"
+    else:  # the bits of small floats: exact, as every target stores float32 alike
+        lanes = f"bits.float_bits_to_uint(wg.vec{size}({lanes}))"
+    lane = g.c.pick("xyzw"[:size])
+    return f"bits.bit_and(wg.int(({lanes}).{lane}), 255)", "bit_and"
 
 
 def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:

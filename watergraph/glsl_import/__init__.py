@@ -28,16 +28,21 @@ What is supported:
   ``continue``, ``return``; swizzle, element, matrix column and matrix element writes;
 * expressions: GLSL's precedence, the ternary, the comma operator, swizzles, constructors
   (``vec3(v4)``, ``mat3(s)``, ``mat3(m4)``, arrays, structs, ``vecN(bvecN)``), ``%`` on ints and
-  uints, ``& | ^ ~ << >>`` on ints and uints, ``==`` on vectors, ``.length()``; the builtins of
+  uints, ``& | ^ ~ << >>`` on ints, uints and their vectors (a scalar beside a vector, or a scalar
+  shift amount, is splatted), ``==`` on vectors, ``.length()``; the builtins of
   ``builtins.py``, integer ``abs`` / ``sign`` / ``min`` / ``max`` / ``clamp``, ``modf``,
   ``lessThan`` ... ``notEqual``, ``any`` / ``all`` / ``not``, ``mix`` with a bvec,
   ``floatBitsToUint`` / ``uintBitsToFloat`` / ``floatBitsToInt`` / ``intBitsToFloat``,
   ``outerProduct``, ``matrixCompMult``, ``determinant`` (mat2, mat3);
-* types: ``bool int uint float vec2 vec3 vec4 ivec2 mat2 mat3 mat4`` (no ``uint`` or ``mat2``
-  uniforms), ``bvec2..4`` (componentwise, inside lowering), ``sampler2D``, structs and arrays.
+* types: ``bool int uint float vec2 vec3 vec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 mat2 mat3 mat4``
+  (IR types on every target, uniforms of each included), ``bvec2..4`` (componentwise, inside
+  lowering), ``sampler2D``, structs and arrays. A vector constructor converts each part to its
+  component kind (``uvec3(ivec2, 1)``, ``vec3(u)``, ``uvec3(-1)`` is all ones); integer arithmetic
+  wraps modulo 2**32 on every target (the ``js`` one too); a ``mat2`` uniform is a ``vec4`` of its
+  two columns in the TSL module (three r187 does not upload ``mat2`` uniforms).
 
-Not supported, each reported with its name, line and column: ``discard``; ``matNxM``, ``ivec3`` /
-``ivec4``, ``uvec2..4`` and other types the IR lacks (TSL has no ``matNxM``); derivatives
+Not supported, each reported with its name, line and column: ``discard``; ``matNxM``, ``double``
+and the other types the IR lacks; derivatives
 (``dFdx``, ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``inverse``,
 ``determinant`` of a mat4, ``isnan`` / ``isinf``, the packing builtins; cube, 3D and shadow
 samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level other than 0;
