@@ -20,6 +20,7 @@ from watergraph.program import Expr, Program, expr_nodes, fragment_functions, wa
 from watergraph.types import Type
 
 from .clike import CONDITIONAL, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .packing_helpers import GLSL_ES_NATIVE, PACKING_OPS, glsl_helper
 
 CONVENTIONS = {
     "depth_range": "gl",  # NDC z in [-1, 1]
@@ -52,7 +53,21 @@ class GlslEmitter(CLikeEmitter):
         "depth2d": "sampler2D", "uint": "uint", "ivec3": "ivec3", "ivec4": "ivec4", "uvec2": "uvec2",
         "uvec3": "uvec3", "uvec4": "uvec4",
     }
-    calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
+    calls: ClassVar[dict[str, str]] = {**{name: name for name in SAME_NAME_CALLS}, "inverse": "inverse"}
+    native_packing: ClassVar[dict[str, str]] = {}  # GLSL 330 has no packing builtin (they are 4.00+)
+
+    def __init__(self, program: Program) -> None:
+        super().__init__(program)
+        for op in PACKING_OPS:
+            self.special[op] = self.print_packing
+
+    def print_packing(self, e: Expr) -> tuple[str, int]:
+        """The dialect's builtin where it has one, else a ``wg_<op>`` helper (packing_helpers.py)."""
+        name = self.native_packing.get(e.op)
+        if name is None:
+            self.helpers[e.op] = glsl_helper(e.op)
+            name = f"wg_{e.op}"
+        return f"{name}({self.expr(e.args[0])})", PRIMARY
 
     def let_statement(self, name: str, type_: Type, value: str) -> str:
         return f"{self.type_name(type_)} {name} = {value};"
@@ -168,6 +183,7 @@ class GlslEsEmitter(GlslEmitter):
     target: ClassVar[str] = "glsl-es"
     file_suffix: ClassVar[str] = ".es.frag"
     version_line: ClassVar[str] = "#version 300 es"
+    native_packing: ClassVar[dict[str, str]] = GLSL_ES_NATIVE  # the 2x16 forms; 4x8 is ES 3.10
 
 
 def _builtin_type(name: str) -> Type:

@@ -35,6 +35,7 @@ from watergraph.types import FLOAT, Type
 
 from .clike import BINARY_OPERATORS, CONDITIONAL, PRIMARY, UNARY, CLikeEmitter
 from .cpu_sample import CPU_KEEPS_FUNCTIONS, NOT_ON_CPU, refuse_non_cpu
+from .packing_helpers import JS_HALF, JS_HALF_SUPPORT, JS_INVERSE, PACKING_OPS, js_helper
 
 CONVENTIONS = {
     "arithmetic": "float64 (JavaScript numbers); constants are the graph's float32 values",
@@ -108,6 +109,8 @@ class JsEmitter(CLikeEmitter):
             self.special[op] = self.print_refused
         for op in ("bit_not", "float_bits_to_uint", "uint_bits_to_float"):
             self.special[op] = self.print_integer
+        for op in (*PACKING_OPS, "inverse"):
+            self.special[op] = self.print_packing
 
     def type_name(self, type_: Type) -> str:
         return TS_TYPES[type_.name]
@@ -167,6 +170,19 @@ class JsEmitter(CLikeEmitter):
         if e.type.kind == "vector":
             return f"{self.expr(e.args[0], PRIMARY)}.map({cast})", PRIMARY
         return f"{cast}({self.expr(e.args[0])})", PRIMARY
+
+    def print_packing(self, e: Expr) -> tuple[str, int]:
+        """The packing builtins and the matrix inverse, as helpers (packing_helpers.py)."""
+        if e.op == "inverse":
+            name = self.helper("wg_inverse", JS_INVERSE)
+        else:
+            if e.op in JS_HALF:
+                self.helpers.setdefault("wg_f32", "const wg_f32 = new Float32Array(1);")
+                self.helpers.setdefault("wg_u32", "const wg_u32 = new Uint32Array(wg_f32.buffer);")
+                for support, text in JS_HALF_SUPPORT.items():
+                    self.helper(support, text)
+            name = self.helper(f"wg_{e.op}", js_helper(e.op))
+        return f"{name}({self.expr(e.args[0])})", PRIMARY
 
     def print_binary(self, e: Expr) -> tuple[str, int]:
         if e.type.scalar in INTEGER and e.op in INTEGER[e.type.scalar]:

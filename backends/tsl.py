@@ -36,6 +36,7 @@ from watergraph.types import MAT2, VEC4, Type, vector_of
 
 from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
+from .packing_helpers import TSL_NAMES
 
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 
@@ -68,7 +69,7 @@ FREE_CALLS = {
     "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
     "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
     "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
-    "uint_bits_to_float": "uintBitsToFloat",
+    "uint_bits_to_float": "uintBitsToFloat", "inverse": "inverse", **TSL_NAMES,
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),

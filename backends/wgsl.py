@@ -28,6 +28,7 @@ from watergraph.types import Type, vector_of
 
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
+from .packing_helpers import WGSL_NATIVE, wgsl_inverse
 
 CONVENTIONS = {
     "depth_range": "zero_one",  # NDC z in [0, 1]
@@ -128,7 +129,16 @@ class WgslEmitter(CLikeEmitter):
         "depth2d": "texture_2d<f32>", "uint": "u32", "ivec3": "vec3i", "ivec4": "vec4i", "uvec2": "vec2u",
         "uvec3": "vec3u", "uvec4": "vec4u",
     }
-    calls: ClassVar[dict[str, str]] = {name: name for name in SAME_NAME_CALLS}
+    calls: ClassVar[dict[str, str]] = {**{name: name for name in SAME_NAME_CALLS}, **WGSL_NATIVE}
+
+    def __init__(self, program: Program) -> None:
+        super().__init__(program)
+        self.special["inverse"] = self.print_inverse
+
+    def print_inverse(self, e: Expr) -> tuple[str, int]:
+        size = e.type.size
+        self.helpers[f"inverse_{size}"] = wgsl_inverse(size)
+        return f"wg_inverse_{size}({self.expr(e.args[0])})", PRIMARY
 
     def uniform_ref(self, name: str) -> str:
         return f"u.{name}"

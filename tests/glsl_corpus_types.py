@@ -70,4 +70,48 @@ vec4 latticeShow(vec2 uv) {
     return vec4(vec3(v.xyz + 9) / 30.0, float(asUnsigned.w) / 40.0 + (odd.x ? 0.125 : 0.0));
 }
 """, "latticeShow(uv)", lambda m, uv: m.latticeShow(uv)),
+    Entry("inverse_matrices", """
+// inverse() of mat2 / mat3 / mat4 (WGSL has none: a helper; TSL's inverse; GLSL's builtin)
+float inverseCheck(vec2 uv) {
+    mat2 a = mat2(2.0 + uv.x, 0.5, -0.25, 1.5 + uv.y);
+    mat3 b = mat3(1.5, uv.x, 0.2, -0.3, 2.0 + uv.y, 0.1, 0.25, 0.4, 1.25);
+    mat4 c = mat4(2.0, 0.1, uv.y, 0.0, 0.3, 1.5 + uv.x, 0.0, 0.2, -0.4, 0.0, 1.0, 0.1, 0.5, uv.x, -0.5, 1.0);
+    vec2 p = inverse(a) * vec2(1.0, uv.y);
+    vec3 q = inverse(b) * vec3(uv, 0.5);
+    vec4 r = inverse(c) * vec4(uv, 0.25, 1.0);
+    return dot(p, vec2(0.5)) + dot(q, vec3(0.25)) + dot(r, vec4(0.2)) + determinant(inverse(a)) * 0.1;
+}
+""", "vec4(vec3(inverseCheck(uv) * 0.5 + 0.25), 1.0)",
+          lambda m, uv: wg.vec4(wg.vec3(m.inverseCheck(uv) * 0.5 + 0.25), 1.0)),
+    Entry("packing_round_trips", """
+#extension GL_ARB_shading_language_packing : require
+// every packing builtin; the packed bits are shown too (the low byte of their xor)
+vec4 packs(vec2 uv) {
+    vec4 colour = vec4(uv, 1.0 - uv.x, uv.x * uv.y);
+    uint n8 = packUnorm4x8(colour);
+    uint s8 = packSnorm4x8(colour * 2.0 - 1.0);
+    uint n16 = packUnorm2x16(uv);
+    uint s16 = packSnorm2x16(uv - 0.5);
+    uint h = packHalf2x16(uv * 4.0 - 2.0);
+    vec4 back = unpackUnorm4x8(n8) + (unpackSnorm4x8(s8) + 1.0) * 0.5;
+    vec2 more = unpackUnorm2x16(n16) + unpackSnorm2x16(s16) + unpackHalf2x16(h) * 0.25;
+    float bitsShown = float((n8 ^ s8 ^ n16 ^ s16 ^ h) & 255u) / 255.0;
+    return vec4(back.xy * 0.5, more.x * 0.25 + more.y * 0.25, bitsShown);
+}
+""", "packs(uv)", lambda m, uv: m.packs(uv)),
+    Entry("nan_and_inf", """
+// isnan / isinf on the float's bits: NaN and -inf made from bits (every target keeps them), and from
+// arithmetic (sqrt(-x), 1/0, exp overflow, 0/0: undefined in GLSL and indeterminate in WGSL, but
+// IEEE on llvmpipe, lavapipe and SwiftShader, which all give NaN / inf here)
+vec4 special(vec2 uv) {
+    float zero = uv.x * 0.0;
+    float nan = uintBitsToFloat(0x7fc00000u + uint(zero));
+    float inf = uintBitsToFloat(0xff800000u + uint(zero));
+    bvec2 n = isnan(vec2(nan, uv.y));
+    float made = float(isnan(sqrt(-1.0 - uv.x))) + float(isinf(1.0 / zero)) + float(isinf(exp(100.0 + uv.y)))
+        + float(isnan(zero / zero));
+    return vec4(isnan(nan) ? 1.0 : 0.0, isinf(inf) ? 1.0 : 0.0, float(n.y) + float(isinf(uv.x)) + made * 0.25,
+                any(isnan(vec3(uv, inf))) ? 0.5 : 0.25);
+}
+""", "special(uv)", lambda m, uv: m.special(uv)),
 ]

@@ -37,7 +37,13 @@ def as_written(entry: Entry, ctx) -> np.ndarray:
     import moderngl
 
     main = f"void main() {{\n    vec2 uv = gl_FragCoord.xy / wg_resolution;\n    wg_frag_color = {entry.glsl};\n}}\n"
-    fragment = "#version 330 core\nuniform vec2 wg_resolution;\nout vec4 wg_frag_color;\n" + entry.source + "\n" + main
+    # an entry's #extension lines (GL_ARB_shading_language_packing: GLSL 330 has no packing builtins)
+    # go right after #version, where GLSL requires them; watergraph ignores them
+    lines = entry.source.splitlines()
+    extensions = "".join(f"{line}\n" for line in lines if line.startswith("#extension"))
+    body = "\n".join(line for line in lines if not line.startswith("#extension"))
+    fragment = ("#version 330 core\n" + extensions + "uniform vec2 wg_resolution;\nout vec4 wg_frag_color;\n" + body +
+                "\n" + main)
     width, height = SIZE
     with ctx:
         program = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=fragment)

@@ -1,4 +1,4 @@
-"""Integer bit operations and ``uint``: the DSL functions for the op table's "bits" family.
+"""Integer bit operations and ``uint``: the DSL functions for the op table's "bits" and "packing" families.
 
 GLSL hash functions (PCG, xxhash, Jarzynski & Olano) are written with ``uint``, ``& | ^ ~ << >>``
 and ``floatBitsToUint``; these build the same ops for graphs (the GLSL importer uses them).
@@ -93,3 +93,68 @@ def float_bits_to_uint(x: Any) -> dsl.Value:
 def uint_bits_to_float(x: Any) -> dsl.Value:
     """The float with these IEEE-754 bits (componentwise on a uvecN)."""
     return _make("uint_bits_to_float", (x if isinstance(x, dsl.Value) and x.type.kind == "vector" else uint(x),))
+
+
+def is_nan(x: Any) -> dsl.Value:
+    """Whether a float is a NaN, decided on its IEEE-754 bits (exponent all ones, mantissa not zero).
+
+    A bit test rather than ``x != x``: shader compilers that assume no NaNs (fast math) may fold
+    ``x != x`` to false, but not an integer comparison of the stored bits. A target whose arithmetic
+    never produces a NaN (WGSL leaves ``0.0 / 0.0`` indeterminate) still yields a NaN's bits from
+    ``uint_bits_to_float`` and from textures and buffers, which is what this sees."""
+    return bit_and(float_bits_to_uint(x), 0x7FFFFFFF) > uint(0x7F800000)
+
+
+def is_inf(x: Any) -> dsl.Value:
+    """Whether a float is +inf or -inf, on its IEEE-754 bits (see :func:`is_nan`)."""
+    return bit_and(float_bits_to_uint(x), 0x7FFFFFFF) == uint(0x7F800000)
+
+
+def pack_unorm2x16(v: Any) -> dsl.Value:
+    """A vec2 in [0, 1] as two 16-bit unorm fields of a uint, x in the low half (GLSL packUnorm2x16)."""
+    return _make("pack_unorm2x16", (v,))
+
+
+def unpack_unorm2x16(p: Any) -> dsl.Value:
+    """The inverse of :func:`pack_unorm2x16`: a vec2 in [0, 1]."""
+    return _make("unpack_unorm2x16", (uint(p),))
+
+
+def pack_snorm2x16(v: Any) -> dsl.Value:
+    """A vec2 in [-1, 1] as two 16-bit snorm fields of a uint (GLSL packSnorm2x16)."""
+    return _make("pack_snorm2x16", (v,))
+
+
+def unpack_snorm2x16(p: Any) -> dsl.Value:
+    """The inverse of :func:`pack_snorm2x16`: a vec2 in [-1, 1]."""
+    return _make("unpack_snorm2x16", (uint(p),))
+
+
+def pack_half2x16(v: Any) -> dsl.Value:
+    """A vec2 as two IEEE binary16 halves of a uint, rounded to nearest even (GLSL packHalf2x16)."""
+    return _make("pack_half2x16", (v,))
+
+
+def unpack_half2x16(p: Any) -> dsl.Value:
+    """The inverse of :func:`pack_half2x16`: a vec2."""
+    return _make("unpack_half2x16", (uint(p),))
+
+
+def pack_unorm4x8(v: Any) -> dsl.Value:
+    """A vec4 in [0, 1] as four 8-bit unorm fields of a uint, x in the low byte (GLSL packUnorm4x8)."""
+    return _make("pack_unorm4x8", (v,))
+
+
+def unpack_unorm4x8(p: Any) -> dsl.Value:
+    """The inverse of :func:`pack_unorm4x8`: a vec4 in [0, 1]."""
+    return _make("unpack_unorm4x8", (uint(p),))
+
+
+def pack_snorm4x8(v: Any) -> dsl.Value:
+    """A vec4 in [-1, 1] as four 8-bit snorm fields of a uint (GLSL packSnorm4x8)."""
+    return _make("pack_snorm4x8", (v,))
+
+
+def unpack_snorm4x8(p: Any) -> dsl.Value:
+    """The inverse of :func:`pack_snorm4x8`: a vec4 in [-1, 1]."""
+    return _make("unpack_snorm4x8", (uint(p),))

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from . import packing
 from .types import (
     BOOL,
     FLOAT,
@@ -249,6 +250,15 @@ def _sig_bits(source: str, result: str) -> Infer:
     return infer
 
 
+def _sig_exact(source: Type, result: Type) -> Infer:
+    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+        if types != (source,):
+            raise Mismatch(source.name, _types(types))
+        return result
+
+    return infer
+
+
 def _sig_texture_read(coordinate: Type, extra: tuple[Type, ...] = ()) -> Infer:
     def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
         texture = types[0]
@@ -428,6 +438,7 @@ _op("neg", "arithmetic", 1, _arith, lambda a: -a, "-a")
 _op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)")
 _op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose")
 _op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
+_op("inverse", "matrix", 1, _sig_transpose, packing.inverse, "matrix inverse (NaN where singular)")
 
 _float1 = _sig_same(FLOATY, "float, vecN")
 _signed = _sig_same((INT, IVEC2, IVEC3, IVEC4, *FLOATY), "int, ivecN, float, vecN")
@@ -498,6 +509,21 @@ _op("float_bits_to_uint", "bits", 1, _sig_bits("float", "uint"),
     lambda x: np.ascontiguousarray(x, np.float32).view(np.uint32), "the IEEE-754 bits of a float")
 _op("uint_bits_to_float", "bits", 1, _sig_bits("uint", "float"),
     lambda x: np.ascontiguousarray(x, np.uint32).view(np.float32), "the float with these IEEE-754 bits")
+
+for _bits, _count, _vector in ((16, 2, VEC2), (8, 4, VEC4)):
+    _layout = f"{_count}x{_bits}"
+    _op(f"pack_unorm{_layout}", "packing", 1, _sig_exact(_vector, UINT), packing.pack_unorm(_bits),
+        f"{_vector} in [0, 1] to {_count} {_bits}-bit unorm fields of a uint (x lowest), rounding half up")
+    _op(f"unpack_unorm{_layout}", "packing", 1, _sig_exact(UINT, _vector), packing.unpack_unorm(_bits, _count),
+        f"{_count} {_bits}-bit unorm fields of a uint to a {_vector} in [0, 1]")
+    _op(f"pack_snorm{_layout}", "packing", 1, _sig_exact(_vector, UINT), packing.pack_snorm(_bits),
+        f"{_vector} in [-1, 1] to {_count} {_bits}-bit snorm fields of a uint, rounding half up")
+    _op(f"unpack_snorm{_layout}", "packing", 1, _sig_exact(UINT, _vector), packing.unpack_snorm(_bits, _count),
+        f"{_count} {_bits}-bit snorm fields of a uint to a {_vector} in [-1, 1]")
+_op("pack_half2x16", "packing", 1, _sig_exact(VEC2, UINT), packing.pack_half2x16,
+    "vec2 to two IEEE binary16 halves of a uint (x lowest), rounded to nearest even")
+_op("unpack_half2x16", "packing", 1, _sig_exact(UINT, VEC2), packing.unpack_half2x16,
+    "two IEEE binary16 halves of a uint to a vec2")
 
 _op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
 _op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")

@@ -25,6 +25,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .type_rules import _integer_vectors, _packing  # s13: integer vector and packing rules
+
 FLOATS = ("float", "vec2", "vec3", "vec4")
 VALUE_TYPES = (*FLOATS, "int", "ivec2", "bool", "mat3", "mat4")
 SIZE = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4, "int": 1, "ivec2": 2, "bool": 1, "mat3": 3, "mat4": 4}
@@ -478,26 +480,6 @@ def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
     return text, {"casts": "to_int", "shifts": "shr"}.get(kind, f"bit_{kind}")
 
 
-def _integer_vectors(a: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
-    """An int through the integer vector types (s13): a wrapping uvecN / ivecN hash of ``a`` and a drawn
-    int, masked to 8 bits. Integer arithmetic is exact on every target, so any value is well-conditioned."""
-    b = g.value("int", scope, depth)
-    size = g.c.pick((2, 3, 4))
-    unsigned = g.c.chance(0.5)
-    lanes = f"wg.{'u' if unsigned else 'i'}vec{size}(wg.ivec{size}({a}, {b}{', 7' * (size - 2)}))"
-    step = g.c.pick(("mul", "shr", "xor", "bits_of"))
-    if step == "mul":
-        lanes = f"{lanes} * {g.c.integer(3, 2**20)} + {g.c.integer(0, 2**20)}"
-    elif step == "shr":
-        lanes = f"bits.shift_right({lanes}, {g.c.integer(0, 7)})"
-    elif step == "xor":
-        lanes = f"bits.bit_xor({lanes}, bits.shift_left({lanes}, {g.c.integer(1, 9)}))"
-    else:  # the bits of small floats: exact, as every target stores float32 alike
-        lanes = f"bits.float_bits_to_uint(wg.vec{size}({lanes}))"
-    lane = g.c.pick("xyzw"[:size])
-    return f"bits.bit_and(wg.int(({lanes}).{lane}), 255)", "bit_and"
-
-
 def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
     op = g.c.pick(("lt", "le", "gt", "ge", "eq", "ne", "and", "or", "not"))
     if op in ("and", "or", "not"):
@@ -515,7 +497,11 @@ def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str
 
 def _matrix_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
     n = SIZE[type_]
-    op = g.c.pick(("matrix", "transpose", "matmul"))
+    op = g.c.pick(("matrix", "transpose", "matmul", "inverse"))
+    if op == "inverse":  # of a diagonally dominant matrix (4 + [0, 1] on the diagonal, [0, 1] off it): s13
+        columns = ", ".join(f"wg.saturate({g.value(f'vec{n}', scope, depth)}) + wg.vec{n}("
+                            f"{', '.join('4.0' if r == c else '0.0' for r in range(n))})" for c in range(n))
+        return f"wg.inverse(wg.{type_}({columns}))", op
     if op == "matrix":
         columns = ", ".join(g.value(f"vec{n}", scope, depth) for _ in range(n))
         return f"wg.{type_}({columns})", op
@@ -605,7 +591,8 @@ def _loop(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
 Rule = Callable[[str, Generator, _Scope, int], tuple[str, str]]
 RULES: dict[str, list[Rule]] = {
     "float": [_binary, _float_unary, _float_binary_call, _geometry, _from_matrix, _texture_read, _to_float],
-    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float],
+    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float,
+             _packing],
     "vec3": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,
              _view_from_depth],
     "vec4": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,

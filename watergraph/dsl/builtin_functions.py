@@ -152,6 +152,11 @@ def transpose(m: Any) -> Value:
     return _make("transpose", (m,))
 
 
+def inverse(m: Any) -> Value:
+    """The inverse of a mat2, mat3 or mat4 (NaN components where the matrix is singular)."""
+    return _make("inverse", (m,))
+
+
 def to_float(x: Any) -> Value:
     """int -> float, ivec2 -> vec2, bool -> 0.0/1.0: the one explicit way across the int/float wall."""
     return _make("to_float", (x,))

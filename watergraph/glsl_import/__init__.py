@@ -33,7 +33,16 @@ What is supported:
   ``builtins.py``, integer ``abs`` / ``sign`` / ``min`` / ``max`` / ``clamp``, ``modf``,
   ``lessThan`` ... ``notEqual``, ``any`` / ``all`` / ``not``, ``mix`` with a bvec,
   ``floatBitsToUint`` / ``uintBitsToFloat`` / ``floatBitsToInt`` / ``intBitsToFloat``,
-  ``outerProduct``, ``matrixCompMult``, ``determinant`` (mat2, mat3);
+  ``outerProduct``, ``matrixCompMult``, ``determinant`` (mat2, mat3), ``inverse`` (mat2, mat3, mat4; a
+  helper in WGSL, which has none); the packing builtins ``pack``/``unpack`` ``Unorm2x16``,
+  ``Snorm2x16``, ``Half2x16``, ``Unorm4x8``, ``Snorm4x8`` (WGSL's ``pack2x16unorm`` ..., TSL's
+  ``packUnorm2x16`` ..., GLSL ES 3.00's 2x16 builtins, helpers for GLSL 330, which has none, and for
+  the 4x8 ones, which are ES 3.10; rounding as WGSL defines it, see ``watergraph/packing.py``);
+  ``isnan`` / ``isinf``, decided on the float's IEEE-754 bits (``watergraph.bits.is_nan``), so a
+  compiler that assumes no NaNs cannot fold them away: NaNs and infinities made from bits, read from
+  textures or produced by arithmetic on an IEEE device (llvmpipe, lavapipe and SwiftShader all make
+  them from ``sqrt(-x)``, ``1/0``, ``0/0`` and overflow, which GLSL leaves undefined and WGSL
+  indeterminate) are all seen;
 * types: ``bool int uint float vec2 vec3 vec4 ivec2 ivec3 ivec4 uvec2 uvec3 uvec4 mat2 mat3 mat4``
   (IR types on every target, uniforms of each included), ``bvec2..4`` (componentwise, inside
   lowering), ``sampler2D``, structs and arrays. A vector constructor converts each part to its
@@ -43,11 +52,11 @@ What is supported:
 
 Not supported, each reported with its name, line and column: ``discard``; ``matNxM``, ``double``
 and the other types the IR lacks; derivatives
-(``dFdx``, ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``inverse``,
-``determinant`` of a mat4, ``isnan`` / ``isinf``, the packing builtins; cube, 3D and shadow
+(``dFdx``, ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``determinant`` of
+a mat4; cube, 3D and shadow
 samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level other than 0;
 ``continue`` in loops without constant bounds and inside ``switch``; writes to globals; redefining
-a builtin (``inverse`` in GLSL ES 1.00 libraries).
+a builtin (``inverse`` in GLSL ES 1.00 libraries: GLSL ES 3.00 forbids it too).
 """
 
 from __future__ import annotations

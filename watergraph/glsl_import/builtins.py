@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import bits
 from .. import dsl as wg
 
 
@@ -47,25 +48,31 @@ BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "reflect": wg.reflect, "refract": wg.refract, "transpose": wg.transpose,
     "radians": lambda x: x * (np.pi / 180.0), "degrees": lambda x: x * (180.0 / np.pi), "trunc": _trunc,
     "round": lambda x: wg.floor(x + 0.5), "sinh": _sinh, "cosh": _cosh, "tanh": _tanh,
-    "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward,
+    "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward, "inverse": wg.inverse,
 }
-FOLDABLE_BUILTINS = set(BUILTIN_FUNCTIONS) - {"radians", "degrees", "fma", "faceforward"}
+PACKING_BUILTINS: dict[str, Callable[..., Any]] = {
+    "packUnorm2x16": bits.pack_unorm2x16, "unpackUnorm2x16": bits.unpack_unorm2x16,
+    "packSnorm2x16": bits.pack_snorm2x16, "unpackSnorm2x16": bits.unpack_snorm2x16,
+    "packHalf2x16": bits.pack_half2x16, "unpackHalf2x16": bits.unpack_half2x16,
+    "packUnorm4x8": bits.pack_unorm4x8, "unpackUnorm4x8": bits.unpack_unorm4x8,
+    "packSnorm4x8": bits.pack_snorm4x8, "unpackSnorm4x8": bits.unpack_snorm4x8,
+}
+"""GLSL ES 3.00's packing builtins (and ES 3.10's 4x8 ones): the op table's "packing" family."""
+BUILTIN_FUNCTIONS.update(PACKING_BUILTINS)
+FOLDABLE_BUILTINS = set(BUILTIN_FUNCTIONS) - {"radians", "degrees", "fma", "faceforward", *PACKING_BUILTINS}
 BUILTIN_ARITY = {"mix": "3", "clamp": "3", "smoothstep": "3", "refract": "3", "step": "2", "pow": "2", "mod": "2",
                  "faceforward": "3", "fma": "3"}
 # Lowered by expressions.py: bool vectors, out parameters and samplers.
 COMPARISONS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
                "notEqual": "!="}
 SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "floatBitsToUint", "uintBitsToFloat", "floatBitsToInt",
-                    "intBitsToFloat", "outerProduct", "matrixCompMult", "determinant", "texture",
+                    "intBitsToFloat", "outerProduct", "matrixCompMult", "determinant", "isnan", "isinf", "texture",
                     "texture2D", "textureLod",
                     "texture2DLodEXT", "texelFetch", "textureSize"}
 UNSUPPORTED_BUILTINS = {
     "dFdx": "no derivatives: a graph function has no neighbouring pixels", "dFdy": "no derivatives",
     "fwidth": "no derivatives",
-    "packHalf2x16": "no packing builtins",
-    "unpackHalf2x16": "no packing builtins", "packUnorm2x16": "no packing builtins",
-    "inverse": "transpose (for rotations), or pass the inverse in",
-    "isnan": "comparisons", "isinf": "comparisons", "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",
+    "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",
     "textureProj": "texture(s, p.xy / p.w)", "textureGrad": "texture or textureLod",
     "textureOffset": "texture(s, uv + offset / size)", "texture2DProj": "texture(s, p.xy / p.w)",
     "textureCube": "no cube maps", "shadow2D": "no shadow samplers",

@@ -239,6 +239,16 @@ class CallLowering(_Base):
                                                          wg.constant(float(value))))
             return bits.uint_bits_to_float(bits.uint(value if isinstance(value, wg.Value) else
                                                      wg.constant(int(value), INT)))
+        if name in ("isnan", "isinf"):  # on the float's bits (bits.is_nan says why); a vector componentwise
+            if len(arg_nodes) != 1:
+                raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
+            value = self.plain(self.expression(arg_nodes[0]))
+            test = bits.is_nan if name == "isnan" else bits.is_inf
+            if not isinstance(value, wg.Value):
+                return Lit(False, "bool")  # a literal is always finite
+            if value.type.kind == "vector":
+                return BoolVector([test(getattr(value, "xyzw"[k])) for k in range(value.type.size)])
+            return test(value)
         if name in ("floatBitsToUint", "uintBitsToFloat"):
             if len(arg_nodes) != 1:
                 raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
