@@ -114,4 +114,65 @@ vec4 special(vec2 uv) {
                 any(isnan(vec3(uv, inf))) ? 0.5 : 0.25);
 }
 """, "special(uv)", lambda m, uv: m.special(uv)),
+    Entry("continue_everywhere", """
+#pragma watergraph loop_limit 16
+// continue in a loop with a non-constant bound (the step still runs), in a do-while (the condition
+// still runs) and inside a switch in a loop (it ends the switch and continues the loop)
+float skips(vec2 uv) {
+    float sum = 0.0;
+    int n = int(uv.x * 8.0) + 3;
+    for (int i = 0; i < n; i++) {
+        if (i == 1) continue;
+        sum += float(i) * 0.05;
+        if (sum > 0.6 + uv.y) continue;
+        sum += 0.01;
+    }
+    int k = 0;
+    do {
+        k++;
+        if (k % 2 == 0) continue;
+        sum += 0.02;
+    } while (k < int(uv.y * 6.0) + 1);
+    for (int j = 0; j < 6; j++) {
+        switch (j % 3) {
+            case 0:
+                sum += 0.03;
+                if (uv.x > 0.5) continue;
+                sum += 0.01;
+                break;
+            case 1:
+                continue;
+            default:
+                sum -= 0.02;
+        }
+        sum += 0.005;
+    }
+    return sum;
+}
+""", "vec4(vec3(skips(uv) * 0.5), 1.0)", lambda m, uv: wg.vec4(wg.vec3(m.skips(uv) * 0.5), 1.0)),
+    Entry("global_variables", """
+// global variables written by functions: an RNG state (as path tracers keep one), an accumulator, an
+// array element; written under an if, in a loop with a break, and read after each call
+uint rngState = 12345u;
+float total = 0.0;
+vec2 offsets[2] = vec2[2](vec2(0.1, 0.2), vec2(0.3, 0.4));
+float nextRandom() {
+    rngState = rngState * 747796405u + 2891336453u;
+    uint word = ((rngState >> ((rngState >> 28u) + 4u)) ^ rngState) * 277803737u;
+    return float((word >> 22u) ^ word) / 4294967295.0;
+}
+void accumulate(float x) { total += x; offsets[1].x += x * 0.1; }
+vec4 globalsShow(vec2 uv) {
+    rngState += uint(uv.x * 16.0) + uint(uv.y * 16.0) * 16u;
+    float a = nextRandom();
+    if (uv.x > 0.5) {
+        accumulate(a);
+    }
+    for (int i = 0; i < 3; i++) {
+        accumulate(nextRandom() * 0.25);
+        if (total > 0.6) break;
+    }
+    return vec4(a, total * 0.5, offsets[1].x, nextRandom());
+}
+""", "globalsShow(uv)", lambda m, uv: m.globalsShow(uv)),
 ]

@@ -25,7 +25,14 @@ What is supported:
 * statements: declarations, assignment and compound assignment (``+= -= *= /= %=``), ``++`` /
   ``--``, ``if`` / ``else``, ``switch`` with fall-through, ``for`` / ``while`` / ``do`` (see
   ``loops.py``: exact trip counts between constants, an explicit cap otherwise), ``break``,
-  ``continue``, ``return``; swizzle, element, matrix column and matrix element writes;
+  ``continue`` (in every loop: a ``for`` step and a ``do`` condition still run after it; inside a
+  ``switch`` it ends the switch and continues the enclosing loop), ``return``; swizzle, element,
+  matrix column and matrix element writes;
+* global variables (non-const, with or without an initializer; none means zero, where GLSL leaves
+  the value undefined): read and written by any function, as state threaded through the functions
+  that use them (those are inlined; a write in a callee holds only where the call runs, and loops
+  carry the globals their body or its callees write). Each call from Python starts from the initial
+  values, as each shader invocation does;
 * expressions: GLSL's precedence, the ternary, the comma operator, swizzles, constructors
   (``vec3(v4)``, ``mat3(s)``, ``mat3(m4)``, arrays, structs, ``vecN(bvecN)``), ``%`` on ints and
   uints, ``& | ^ ~ << >>`` on ints, uints and their vectors (a scalar beside a vector, or a scalar
@@ -50,13 +57,13 @@ What is supported:
   wraps modulo 2**32 on every target (the ``js`` one too); a ``mat2`` uniform is a ``vec4`` of its
   two columns in the TSL module (three r187 does not upload ``mat2`` uniforms).
 
-Not supported, each reported with its name, line and column: ``discard``; ``matNxM``, ``double``
-and the other types the IR lacks; derivatives
-(``dFdx``, ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``determinant`` of
-a mat4; cube, 3D and shadow
-samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level other than 0;
-``continue`` in loops without constant bounds and inside ``switch``; writes to globals; redefining
-a builtin (``inverse`` in GLSL ES 1.00 libraries: GLSL ES 3.00 forbids it too).
+Not supported, each reported with its name, line and column: ``discard`` (an imported function
+computes a value for the graph and cannot end the fragment that calls it: return a mask and apply it
+in the graph); ``matNxM``, ``double`` and the other types the IR lacks; derivatives (``dFdx``,
+``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``determinant`` of a mat4; cube,
+3D and shadow samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level
+other than 0; redefining a builtin (``inverse`` in GLSL ES 1.00 libraries: GLSL ES 3.00 forbids it
+too).
 """
 
 from __future__ import annotations

@@ -355,6 +355,10 @@ class CallLowering(_Base):
         """out/inout parameters, structs, arrays and uniform readers: run the body in place (with a
         lowering of the same class as this one, which composes this mixin: no import of it needed)."""
         callee = type(self)(self.module, function)  # type: ignore[call-arg]
+        callee.global_state = self.global_state  # global variables: one state through every inlined call
+        for name in function.writes_globals:
+            self.lookup(name, node)  # made now, so that a write in the callee merges with the value before it
+        before = {name: variable.value for name, variable in self.global_state.items()}
         values = []
         for (qualifier, pname, ptype), arg, arg_node in zip(function.params, args, arg_nodes, strict=True):
             if qualifier == "out":
@@ -364,6 +368,10 @@ class CallLowering(_Base):
             else:
                 values.append(self.convert(arg, ptype, arg_node))
         result = callee.run(values)
+        condition = self.condition()
+        for name, variable in self.global_state.items():  # the callee's writes hold where this call runs
+            if name in before and variable.value is not before[name]:
+                variable.value = self.merge(before[name], variable.value, condition)
         for (qualifier, pname, _), arg_node in zip(function.params, arg_nodes, strict=True):
             if qualifier in ("out", "inout"):  # copied back to the caller's lvalue, under its condition
                 self.store(arg_node, callee.scopes[0][pname].value, node)

@@ -50,11 +50,8 @@ class LoopLowering(_Base):
                 self.declaration(init)
             elif init is not None and init.children and init.children[0] is not None:
                 self.expression(init.children[0])
-            statements = ([self.exit_unless(condition)] if condition is not None else []) + [body]
-            if step is not None:
-                if any(True for _ in body.find_data("continue_statement")):
-                    raise self.module.fail(node, "'continue' in a loop without constant bounds is not supported",
-                                           "an if around the rest of the body")
+            statements = ([self.exit_unless(condition)] if condition is not None else []) + [self.until_continue(body)]
+            if step is not None:  # after the body's continues: a continue skips to the step, as in C
                 statements.append(Tree("expression_statement", [step], meta=step.meta))
             self.bounded_loop(node, statements, self.iteration_cap(node), HIDDEN_COUNTER, 0, 1)
         finally:
@@ -66,10 +63,13 @@ class LoopLowering(_Base):
 
     def do_statement(self, node: Tree) -> None:
         body, condition = node.children
-        if any(True for _ in body.find_data("continue_statement")):
-            raise self.module.fail(node, "'continue' in a do-while loop is not supported",
-                                   "an if around the rest of the body")
-        self.bounded_loop(node, [body, self.exit_unless(condition)], self.iteration_cap(node), HIDDEN_COUNTER, 0, 1)
+        self.bounded_loop(node, [self.until_continue(body), self.exit_unless(condition)], self.iteration_cap(node),
+                          HIDDEN_COUNTER, 0, 1)
+
+    @staticmethod
+    def until_continue(body: Tree) -> Tree:
+        """The body, as far as a ``continue`` skips: what follows it (a step, a do-while condition) runs."""
+        return Tree("continue_scope", [body], meta=body.meta)
 
     @staticmethod
     def exit_unless(condition: Tree) -> Tree:
@@ -265,8 +265,8 @@ class LoopLowering(_Base):
         """Variables of enclosing scopes that the body may assign (its own declarations excluded)."""
         declared = {str(d.children[0]) for decl in body.find_data("declaration")
                     for d in decl.children if isinstance(d, Tree) and d.data == "init_declarator"}
-        return {name for name in self.assigned_names(body) if name not in declared and any(
-            name in scope for scope in self.scopes)}
+        return {name for name in self.assigned_names(body) if name not in declared and (any(
+            name in scope for scope in self.scopes) or name in self.module.mutables)}
 
     def assigned_names(self, body: Tree) -> set[str]:
         names: set[str] = set()
@@ -280,6 +280,7 @@ class LoopLowering(_Base):
                 arguments = node.children[1].children if len(node.children) > 1 and node.children[1] else []
                 overloads = self.module.functions.get(name, [])
                 for function in overloads:
+                    names.update(function.writes_globals)  # an inlined callee assigns these
                     for (qualifier, _, _), arg in zip(function.params, arguments, strict=False):
                         if qualifier in ("out", "inout"):
                             names.add(self.base_name(arg))

@@ -70,6 +70,9 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
         self.module = module
         self.function = function
         self.scopes: list[dict[str, Variable]] = [{}]
+        # the global variables as this call sees them: made from their initializers when first read,
+        # shared with the functions it inlines, so a write in one is read in the next
+        self.global_state: dict[str, Variable] = {}
         self.active: Any = None
         self.frame = Frame(function.name if function else "<constant>", function.return_type if function else VOID)
 
@@ -139,6 +142,10 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
         for scope in reversed(self.scopes):
             if name in scope:
                 return scope[name]
+        if name in self.module.mutables:
+            if name not in self.global_state:
+                self.global_state[name] = Variable(*self.module.initial_value(name))
+            return self.global_state[name]
         constant = self.module.constant(name)
         if constant is not None:
             return constant

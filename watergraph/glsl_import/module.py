@@ -52,6 +52,7 @@ class GlslModule:
         self._lowered: dict[str, wg.ShaderFunction] = {}
         self._stack: list[str] = []
         self._pending_constants: dict[str, tuple[Tree, TypeRef, Any]] = {}
+        self.mutables: dict[str, tuple[Tree, TypeRef]] = {}  # non-const globals: (declarator, type)
         for item in tree.children:
             self._declare(item)
         self._name_overloads()
@@ -106,12 +107,11 @@ class GlslModule:
             storage = next((q for q in qualifiers if q in ("const", "uniform", *INPUT_QUALIFIERS, "out",
                                                            "buffer", "shared")), "")
             for declarator in item.children[1:]:
-                name, size, value = self.declarator(declarator)
+                name, size, _ = self.declarator(declarator)
                 declared = self.with_array(type_ref, size)
-                if storage in ("const", ""):
-                    if storage == "" and value is None:
-                        raise self.fail(declarator, f"global variable '{name}' without a value is not supported",
-                                        "const globals, uniforms, or a local variable")
+                if storage == "":  # a variable: threaded through the functions that use it (lowering.py)
+                    self.mutables[name] = (declarator, declared)
+                elif storage == "const":
                     self._pending_constants[name] = (declarator, declared, item)
                 elif storage in ("out", "buffer", "shared"):
                     continue  # shader outputs and storage: no function reads them as inputs
@@ -221,25 +221,35 @@ class GlslModule:
                     function.emitted_name = f"{name}_{suffix}"
 
     def _mark_global_readers(self) -> None:
-        """Functions that read uniforms or samplers (directly or through calls) are inlined."""
+        """Functions that read uniforms, samplers or global variables (directly or through calls) are
+        inlined; each also learns which global variables it may write (for loops around its calls)."""
         direct: dict[int, bool] = {}
+        writes: dict[int, set[str]] = {}
         calls: dict[int, set[str]] = {}
         all_functions = [f for overloads in self.functions.values() for f in overloads]
         for function in all_functions:
             names = {str(n.children[0]) for n in function.body.find_data("variable")}
-            locals_ = {p for _, p, _ in function.params}
-            direct[id(function)] = any(n in self.globals and n not in locals_ for n in names)
+            locals_ = {p for _, p, _ in function.params} | {
+                str(d.children[0]) for decl in function.body.find_data("declaration")
+                for d in decl.children if isinstance(d, Tree) and d.data == "init_declarator"}
+            direct[id(function)] = any((n in self.globals or n in self.mutables) and n not in locals_ for n in names)
+            writes[id(function)] = {n for n in _assigned_bases(function.body) if n in self.mutables and
+                                    n not in locals_}
             calls[id(function)] = {str(n.children[0]) for n in function.body.find_data("call")}
         changed = True
         while changed:
             changed = False
             for function in all_functions:
-                if direct[id(function)]:
-                    continue
-                if any(direct[id(o)] for name in calls[id(function)] for o in self.functions.get(name, [])):
+                callees = [o for name in calls[id(function)] for o in self.functions.get(name, [])]
+                reached = set().union(writes[id(function)], *(writes[id(o)] for o in callees))
+                if reached != writes[id(function)]:
+                    writes[id(function)] = reached
+                    changed = True
+                if not direct[id(function)] and any(direct[id(o)] for o in callees):
                     direct[id(function)] = changed = True
         for function in all_functions:
             function.reads_globals = direct[id(function)]
+            function.writes_globals = frozenset(writes[id(function)])
 
     def loop_limit(self, line: int) -> int | None:
         """The iteration cap for a loop at this line of the main file: the last
@@ -269,6 +279,20 @@ class GlslModule:
             value = lowering.keep_literal(lowering.expression(value_node), type_ref, declarator)
             self.constants[name] = Variable(type_ref, value, const=True)
             return self.constants[name]
+
+    def initial_value(self, name: str) -> tuple[TypeRef, Any]:
+        """A global variable's type and initial value (its initializer, else zero), made outside any
+        loop: each call from Python starts from it, as each shader invocation does."""
+        from .lowering import Lowering
+
+        declarator, type_ref = self.mutables[name]
+        _, _, value_node = self.declarator(declarator)
+        with wg.global_values():
+            lowering = Lowering(self, None)
+            if value_node is None:
+                return type_ref, lowering.zero(type_ref)
+            with lowering.at(declarator):
+                return type_ref, lowering.convert(lowering.expression(value_node), type_ref, declarator)
 
     def global_input(self, name: str) -> Variable:
         storage, type_ref, declarator = self.globals[name]
@@ -388,6 +412,19 @@ class GlslModule:
         shader_function.doc = "imported from GLSL"
         self._lowered[key] = shader_function
         return shader_function
+
+
+def _assigned_bases(body: Tree) -> set[str]:
+    """The variables a body assigns (the base name of each lvalue: ``v`` of ``v.x += 1``)."""
+    names = set()
+    for node in body.iter_subtrees():
+        target = node.children[1] if node.data == "pre_increment" else node.children[0] if node.data in (
+            "assign", "post_increment") else None
+        while isinstance(target, Tree) and target.data in ("field", "index"):
+            target = target.children[0]
+        if isinstance(target, Tree) and target.data == "variable":
+            names.add(str(target.children[0]))
+    return names
 
 
 class Overloads:

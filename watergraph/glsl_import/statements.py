@@ -3,6 +3,7 @@ fall-through), ``return`` / ``break`` / ``continue`` (static where unconditional
 
 from __future__ import annotations
 
+import contextlib
 from typing import TYPE_CHECKING, Any
 
 from lark import Token, Tree
@@ -19,8 +20,10 @@ else:
     _Base = object
 
 UNSUPPORTED_STATEMENTS = {
-    "discard_statement": ("'discard' is not supported: an imported function computes a value, it does not end "
-                          "the pixel", "a value returned to the graph (mask it there)"),
+    "discard_statement": ("'discard' is not supported: an imported function computes a value for the graph and "
+                          "cannot end the fragment that calls it (the graph has no 'no pixel' value; the NumPy "
+                          "reference and the js target have no fragment to end)",
+                          "return a mask (0.0 or 1.0) and apply it in the graph, e.g. as the alpha"),
     "case_label": ("'case' outside a switch", "case labels directly inside a switch block"),
     "default_label": ("'default' outside a switch", "a default label directly inside a switch block"),
 }
@@ -61,6 +64,10 @@ class StatementLowering(_Base):
             self.return_statement(node)
         elif kind == "break_statement" or kind == "continue_statement":
             self.jump(node, kind)
+        elif kind == "continue_scope":  # made by loops.py around a body that a step or condition follows
+            with contextlib.suppress(StaticContinue):
+                self.block(node.children[0])
+            self.frame.loops[-1].continued = None
         elif kind in UNSUPPORTED_STATEMENTS:
             summary, expected = UNSUPPORTED_STATEMENTS[kind]
             raise self.module.fail(node, summary, expected)
@@ -131,7 +138,7 @@ class StatementLowering(_Base):
                                    str(self.type_of_value(selector)))
         labels = [self.constant_int(s.children[0]) for s in body.children if s.data == "case_label"]
         saved = self.active
-        loop = LoopContext()
+        loop = LoopContext(switch=True)
         self.frame.loops.append(loop)
         self.scopes.append({})
         falling: Any = wg.constant(False)
@@ -148,10 +155,6 @@ class StatementLowering(_Base):
                         falling = falling | hit
                     self.active = both(saved, falling)
                     continue
-                if statement.data == "continue_statement" or any(True for _ in statement.find_data(
-                        "continue_statement")):
-                    raise self.module.fail(statement, "'continue' inside a switch is not supported",
-                                           "break, or an if around the statements")
                 try:
                     self.statement(statement)
                 except StaticBreak:
@@ -185,6 +188,17 @@ class StatementLowering(_Base):
         if not self.frame.loops:
             raise self.module.fail(node, f"'{kind.split('_')[0]}' outside a loop", "a loop around it")
         cond = self.condition()
+        if kind == "continue_statement" and self.frame.loops[-1].switch:
+            # a continue in a switch ends the switch (like a break) and continues the loop around it
+            loops = [c for c in self.frame.loops if not c.switch]
+            if not loops:
+                raise self.module.fail(node, "'continue' in a switch outside a loop", "a loop around the switch")
+            with self.at(node):
+                cond = cond if cond is not None else wg.constant(True)
+                for context in self.frame.loops[self.frame.loops.index(loops[-1]) + 1:]:
+                    context.broken = either(context.broken, cond)
+                loops[-1].continued = either(loops[-1].continued, cond)
+            return
         if cond is None:
             raise StaticBreak() if kind == "break_statement" else StaticContinue()
         loop = self.frame.loops[-1]

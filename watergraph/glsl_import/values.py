@@ -91,6 +91,7 @@ class Variable:
 class LoopContext:
     broken: Any = None  # bool Value, or None: not broken
     continued: Any = None
+    switch: bool = False  # a switch's context: break ends it, continue belongs to the loop around it
 
 
 @dataclass
@@ -125,7 +126,8 @@ class FunctionAst:
     body: Tree
     location: SourceLocation
     emitted_name: str = ""  # distinct per overload
-    reads_globals: bool = False  # uniforms or samplers: inlined, so the inputs belong to the graph
+    reads_globals: bool = False  # uniforms, samplers or global variables: inlined, so they belong to the graph
+    writes_globals: frozenset[str] = frozenset()  # the global variables it (or a callee) may assign
 
     @property
     def signature(self) -> tuple[TypeRef, ...]:
