@@ -67,3 +67,15 @@ def test_discard_says_why_it_cannot_be_lowered():
         wg.trace_graph(lambda: wg.vec3(wg.glsl(source, "d.glsl").f(wg.screen_uv().x)), name="d")
     text = str(error.value)
     assert "'discard' is not supported" in text and "cannot end the fragment" in text and "mask" in text
+
+
+@pytest.mark.parametrize("source, reason", [
+    ("uniform samplerCube sky;\nfloat f(float x) { return x; }", "2D colour and depth textures only"),
+    ("float f(float x) {\n    mat2x3 m = mat2x3(x);\n    return m[0].x;\n}", "only square matrices"),
+    ("float f(float x) {\n    return dFdx(x);\n}", "no 2x2 quad of neighbours"),
+    ("float f(float x) {\n    return fwidth(x);\n}", "cannot reproduce exactly"),
+])
+def test_what_stays_unsupported_says_why(source, reason):
+    with pytest.raises(GlslImportError, match="is not supported") as error:
+        wg.trace_graph(lambda: wg.vec3(wg.glsl(source, "u.glsl").f(wg.screen_uv().x)), name="u")
+    assert reason in str(error.value)

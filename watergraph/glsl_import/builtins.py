@@ -70,10 +70,14 @@ SPECIAL_BUILTINS = {*COMPARISONS, "any", "all", "not", "modf", "floatBitsToUint"
                     "texture2D", "textureLod",
                     "texture2DLodEXT", "texelFetch", "textureSize"}
 UNSUPPORTED_BUILTINS = {
-    "dFdx": "no derivatives: a graph function has no neighbouring pixels", "dFdy": "no derivatives",
-    "fwidth": "no derivatives",
+    **{name: "no derivatives: a graph function computes one pixel's value, with no 2x2 quad of neighbours; a GPU "
+       "takes the difference across its quad, which the NumPy reference cannot reproduce exactly (which pixel pairs "
+       "and how coarse is the driver's choice). Pass the derivative in as a parameter or compute it analytically"
+       for name in ("dFdx", "dFdy", "fwidth", "dFdxFine", "dFdyFine", "dFdxCoarse", "dFdyCoarse", "fwidthFine",
+                    "fwidthCoarse")},
     "frexp": "log2 and exp2", "ldexp": "x * exp2(e)",
     "textureProj": "texture(s, p.xy / p.w)", "textureGrad": "texture or textureLod",
     "textureOffset": "texture(s, uv + offset / size)", "texture2DProj": "texture(s, p.xy / p.w)",
-    "textureCube": "no cube maps", "shadow2D": "no shadow samplers",
+    **{name: "no cube, 3D or shadow textures: the graph, the targets and the harness have 2D colour and depth "
+       "textures only" for name in ("textureCube", "shadow2D", "texture3D", "shadow2DProj", "textureCubeLodEXT")},
 }

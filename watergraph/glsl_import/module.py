@@ -19,6 +19,18 @@ from .values import SAMPLER, VALUE_TYPES, VOID, ArrayValue, BoolVector, Function
 
 SAMPLER_TYPES = {"sampler2D"}
 BVEC_TYPES = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
+_NO_SUCH_TEXTURES = ("watergraph's graphs, targets and harness have 2D colour and depth textures only (no cube, 3D, "
+                     "array, integer or comparison texture to bind or to check against)")
+UNSUPPORTED_TYPES = {
+    **{name: _NO_SUCH_TEXTURES for name in (
+        "samplerCube", "sampler3D", "sampler2DShadow", "samplerCubeShadow", "sampler2DArray", "sampler2DArrayShadow",
+        "isampler2D", "usampler2D", "isampler3D", "usampler3D", "isamplerCube", "usamplerCube")},
+    **{f"mat{c}x{r}": "only square matrices (mat2, mat3, mat4) are IR types; write it as its column vectors"
+       for c in (2, 3, 4) for r in (2, 3, 4) if c != r},
+    **{name: "no double precision on the targets (WGSL and WebGL have none)" for name in (
+        "double", "dvec2", "dvec3", "dvec4", "dmat2", "dmat3", "dmat4")},
+}
+"""GLSL types that stay unsupported, with why (the error names the type and gives the reason)."""
 INPUT_QUALIFIERS = {"in", "varying", "attribute"}
 
 
@@ -196,7 +208,8 @@ class GlslModule:
         elif name in SAMPLER_TYPES:
             type_ref = SAMPLER
         else:
-            raise self.fail(node, f"type '{name}' is not supported", ", ".join([*VALUE_TYPES, *BVEC_TYPES]) +
+            reason = f": {UNSUPPORTED_TYPES[name]}" if name in UNSUPPORTED_TYPES else ""
+            raise self.fail(node, f"type '{name}' is not supported{reason}", ", ".join([*VALUE_TYPES, *BVEC_TYPES]) +
                             ", sampler2D, structs, arrays")
         size = node.children[1] if len(node.children) > 1 else None
         return self.with_array(type_ref, size)
