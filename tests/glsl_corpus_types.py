@@ -175,4 +175,28 @@ vec4 globalsShow(vec2 uv) {
     return vec4(a, total * 0.5, offsets[1].x, nextRandom());
 }
 """, "globalsShow(uv)", lambda m, uv: m.globalsShow(uv)),
+    Entry("non_square_matrices", """
+// matCxR with C != R: constructors, products both ways and with square matrices, transpose,
+// outerProduct, matrixCompMult, column and element writes, negation (lowered column by column)
+mat3x2 project(vec2 uv) {
+    return mat3x2(1.0 + uv.x, 0.2, -0.3, 1.0 + uv.y, 0.1, 0.4);
+}
+vec4 nonSquare(vec2 uv) {
+    mat3x2 a = project(uv);
+    mat2x3 b = transpose(a);
+    mat2x3 c = mat2x3(vec3(uv, 0.5), vec3(0.25));
+    c[1] = c[1] * 2.0 - vec3(uv.y);
+    c[0].z += 0.125;
+    mat2 square = a * b;
+    mat3 big = b * a;
+    vec2 p = a * vec3(uv, 1.0);
+    vec3 q = vec2(0.5, uv.x) * a;
+    mat4x3 d = mat4x3(1.0 + uv.x);
+    mat3x4 e = outerProduct(vec4(uv, 0.5, 1.0), vec3(0.2, uv.y, 0.3));
+    mat3 f = mat3(e * d) + mat3(matrixCompMult(c, c + 1.0));
+    mat2x4 g = mat2x4(mat2(uv.x, 0.1, 0.2, uv.y));
+    float sum = square[0].x + square[1].y * 0.5 + big[2].z + p.x * 0.25 + q.z + f[1][1] * 0.1 + g[1].y;
+    return vec4(fract(sum), p.y * 0.5, q.x * 0.25, (-c)[1].x * 0.5 + 0.5);
+}
+""", "nonSquare(uv)", lambda m, uv: m.nonSquare(uv)),
 ]

@@ -131,7 +131,7 @@ ERRORS = [
     ("float f(float x) {\n    float y;\n    y.z = x;\n    return y;\n}", 3, "on something that is not a vector"),
     ("float f(float x) {\n    if (x > 0.5) discard;\n    return x;\n}", 2, "'discard' is not supported"),
     ("#ifndef SQUARE\n#error SQUARE is needed\n#endif\nfloat f(float x) { return x; }", 2, "#error SQUARE is needed"),
-    ("float f(float x) {\n    mat2x3 m = mat2x3(x);\n    return m[0].x;\n}", 2, "type 'mat2x3' is not supported"),
+    ("float f(float x) {\n    dmat2 m = dmat2(x);\n    return float(m[0].x);\n}", 2, "type 'dmat2' is not supported"),
 ]
 
 

@@ -117,7 +117,7 @@ def test_loop_caps_come_from_the_pragma_or_the_option_never_silently():
 
 
 def test_unsupported_declarations_do_not_hide_the_other_functions():
-    module = wg.glsl("mat3x2 spin(float a) { return mat3x2(a); }\nfloat ok(float x) { return x + 1.0; }")
+    module = wg.glsl("dmat3 spin(float a) { return dmat3(a); }\nfloat ok(float x) { return x + 1.0; }")
     assert evaluate(lambda: wg.vec3(module.ok(1.0)))[0, 0, 0] == 2.0
-    with pytest.raises(GlslImportError, match="type 'mat3x2' is not supported"):
+    with pytest.raises(GlslImportError, match="type 'dmat3' is not supported"):
         module["spin"]

@@ -71,7 +71,7 @@ def test_discard_says_why_it_cannot_be_lowered():
 
 @pytest.mark.parametrize("source, reason", [
     ("uniform samplerCube sky;\nfloat f(float x) { return x; }", "2D colour and depth textures only"),
-    ("float f(float x) {\n    mat2x3 m = mat2x3(x);\n    return m[0].x;\n}", "only square matrices"),
+    ("float f(float x) {\n    dvec3 m = dvec3(x);\n    return float(m.x);\n}", "no double precision"),
     ("float f(float x) {\n    return dFdx(x);\n}", "no 2x2 quad of neighbours"),
     ("float f(float x) {\n    return fwidth(x);\n}", "cannot reproduce exactly"),
 ])

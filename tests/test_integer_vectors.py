@@ -147,16 +147,19 @@ uniform ivec3 steps;
 uniform uvec2 pair;
 uniform uvec4 quad;
 uniform mat2 turn;
+uniform mat3x2 warp;
 vec4 uniformShow(vec2 uv) {
     vec2 turned = turn * (uv - 0.5);
     float high = float(seed >> 24u) / 255.0 + float(cells.z >> 28u) / 16.0;
     int sum = offsets.x + offsets.y + offsets.z + offsets.w + steps.x + steps.y + steps.z;
     float low = float(sum) / 16.0 + float(pair.x + pair.y) / 64.0;
-    return vec4(turned + 0.5, high * 0.5 + low * 0.1, float((quad.w >> 28u) + quad.x) / 32.0);
+    return vec4(turned + 0.5, high * 0.5 + low * 0.1,
+                float((quad.w >> 28u) + quad.x) / 32.0 + (warp * vec3(uv, 1.0)).y * 0.125);
 }
 """
 UNIFORMS = {"seed": 3000000000, "cells": (1, 2, 4000000000), "offsets": (-3, 5, -7, 9), "steps": (1, -2, 3),
             "pair": (7, 8), "quad": (9, 10, 11, 4294967295), "turn": ((0.5, 0.125), (-0.25, 0.75))}
+WARP = ((0.5, -0.25), (0.125, 0.75), (0.1, 0.2))  # mat3x2 columns: the importer makes uniforms warp_0..2
 SIZE = (16, 8)
 
 
@@ -174,6 +177,7 @@ def uniform_truth(ctx) -> np.ndarray:
                 program[name].write(np.asarray(value, "f4").T.tobytes())  # column-major
             else:
                 program[name].value = value
+        program["warp"].write(np.asarray(WARP, "f4").tobytes())  # already columns
         target = ctx.texture(SIZE, 4, dtype="f4")
         framebuffer = ctx.framebuffer(color_attachments=[target])
         framebuffer.use()
@@ -186,7 +190,7 @@ def uniform_truth(ctx) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def uniform_graph() -> wg.Graph:
-    module = wg.glsl(UNIFORM_SOURCE, "uniforms.glsl", uniforms=UNIFORMS)
+    module = wg.glsl(UNIFORM_SOURCE, "uniforms.glsl", uniforms={**UNIFORMS, "warp": WARP})
     return wg.trace_graph(lambda: module.uniformShow(wg.screen_uv()), name="uniform_types")
 
 

@@ -55,11 +55,16 @@ What is supported:
   lowering), ``sampler2D``, structs and arrays. A vector constructor converts each part to its
   component kind (``uvec3(ivec2, 1)``, ``vec3(u)``, ``uvec3(-1)`` is all ones); integer arithmetic
   wraps modulo 2**32 on every target (the ``js`` one too); a ``mat2`` uniform is a ``vec4`` of its
-  two columns in the TSL module (three r187 does not upload ``mat2`` uniforms).
+  two columns in the TSL module (three r187 does not upload ``mat2`` uniforms). ``mat2x3`` ... ``mat4x3``
+  (C != R) are lowered as their C column vectors (``matrices.py``): constructors, products with
+  vectors and matrices of any matching shape, ``transpose``, ``outerProduct``, ``matrixCompMult``,
+  ``+ - * /``, ``==``, column and element reads and writes; a square result is an IR matrix again;
+  a function taking or returning one is inlined; a uniform is one ``vecR`` uniform per column
+  (``name_0`` ...). They are not IR types, so the DSL has none and a Python caller cannot receive one.
 
 Not supported, each reported with its name, line and column: ``discard`` (an imported function
 computes a value for the graph and cannot end the fragment that calls it: return a mask and apply it
-in the graph); ``matNxM``, ``double`` and the other types the IR lacks; derivatives (``dFdx``,
+in the graph); ``double`` and the other types the IR lacks; derivatives (``dFdx``,
 ``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``determinant`` of a mat4; cube,
 3D and shadow samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level
 other than 0; redefining a builtin (``inverse`` in GLSL ES 1.00 libraries: GLSL ES 3.00 forbids it

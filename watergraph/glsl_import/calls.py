@@ -21,7 +21,7 @@ from .builtins import (
     SPECIAL_BUILTINS,
     UNSUPPORTED_BUILTINS,
 )
-from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, StructValue
+from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, MatrixColumns, StructValue
 
 if TYPE_CHECKING:
     from .lowering import Lowering
@@ -61,6 +61,10 @@ class CallLowering(_Base):
         if type_ref.kind == "bvec":
             return self.bool_vector(type_ref.length, args, node)
         assert type_ref.value is not None
+        if type_ref.kind == "columns" or (type_ref.value.kind == "matrix" and any(
+                isinstance(a, MatrixColumns) for a in args)):
+            rows = type_ref.value.size
+            return self.construct_matrix(type_ref.length if type_ref.kind == "columns" else rows, rows, args, node)
         return self.construct(type_ref.value.name, args, node)
 
     def bool_vector(self, size: int, args: list[Any], node: Tree) -> BoolVector:
@@ -169,6 +173,8 @@ class CallLowering(_Base):
             args = [self.expression(a) for a in arg_nodes]
             if any(isinstance(a, BoolVector) for a in args):
                 return self.bool_vector_builtin(name, args, node)
+            if any(isinstance(a, MatrixColumns) for a in args):
+                return self.matrix_builtin_columns(name, args, node)
             args = [self.plain(a) for a in args]
             if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar in ("int", "uint")
                                              for a in args):
@@ -229,7 +235,11 @@ class CallLowering(_Base):
         if name == "modf":
             return self.modf(arg_nodes, node)
         if name in MATRIX_BUILTINS:
-            return self.matrix_builtin(name, [self.plain(self.expression(a)) for a in arg_nodes], node)
+            args = [self.expression(a) for a in arg_nodes]
+            if any(isinstance(a, MatrixColumns) for a in args) or (name == "outerProduct" and len(args) == 2 and all(
+                    isinstance(a, wg.Value) for a in args) and args[0].type != args[1].type):
+                return self.matrix_builtin_columns(name, args, node)
+            return self.matrix_builtin(name, [self.plain(a) for a in args], node)
         if name in ("floatBitsToInt", "intBitsToFloat"):
             if len(arg_nodes) != 1:
                 raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))

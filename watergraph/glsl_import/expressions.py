@@ -14,7 +14,7 @@ from .. import dsl as wg
 from ..errors import GlslImportError
 from ..types import BOOL, INT, INTEGER_TYPES
 from .calls import CallLowering
-from .values import ArrayValue, BoolVector, Lit, StructValue, TypeRef
+from .values import ArrayValue, BoolVector, Lit, MatrixColumns, StructValue, TypeRef
 
 if TYPE_CHECKING:
     from .lowering import Lowering
@@ -104,7 +104,7 @@ class ExpressionLowering(CallLowering, _Base):
         b = self.expression(node.children[2])
         if isinstance(condition, Lit):
             return a if condition.value else b
-        if isinstance(a, StructValue | ArrayValue | BoolVector):
+        if isinstance(a, StructValue | ArrayValue | BoolVector | MatrixColumns):
             return self.merge(b, a, condition)
         if isinstance(a, Lit) and isinstance(b, Lit) and a.kind != b.kind:
             raise self.module.fail(node, "the two sides of '?:' have different types", a.kind, b.kind)
@@ -150,6 +150,9 @@ class ExpressionLowering(CallLowering, _Base):
             return self.bitwise(a, op, b, node)
         if isinstance(a, Lit) and isinstance(b, Lit):
             return self.fold(a, op, b, node)
+        if isinstance(a, MatrixColumns) or isinstance(b, MatrixColumns) or (op in ("+", "-", "/") and all(
+                isinstance(v, wg.Value) and v.type.kind == "matrix" for v in (a, b))):  # columnwise
+            return self.matrix_operate(a, op, b, node)
         if op == "%":
             return self.integer_remainder(a, b, node)
         a, b = self.plain(a), self.plain(b)
@@ -243,6 +246,8 @@ class ExpressionLowering(CallLowering, _Base):
                 return Lit(not operand.value, "bool")
             return operand
         if op == "-":
+            if isinstance(operand, MatrixColumns):
+                return MatrixColumns([-column for column in operand.columns])
             if isinstance(operand, wg.Value) and operand.type.kind == "matrix":
                 return self.matrix_columns(operand, lambda column: -column)
             return -operand
@@ -322,6 +327,8 @@ class ExpressionLowering(CallLowering, _Base):
         return wg.TypeConstructor(base.type)(*components)
 
     def index_write(self, base: Any, index: Any, value: Any, node: Tree) -> Any:
+        if isinstance(base, MatrixColumns):
+            return self.matrix_index_write(base, index, value, node)
         if isinstance(base, ArrayValue):
             items = list(base.items)
             value = self.convert(value, base.element, node)
@@ -364,6 +371,8 @@ class ExpressionLowering(CallLowering, _Base):
         base = self.expression(node.children[0])
         if str(node.children[1]) == "length" and isinstance(base, ArrayValue):
             return Lit(len(base.items), "int")
+        if str(node.children[1]) == "length" and isinstance(base, MatrixColumns):
+            return Lit(len(base.columns), "int")
         if str(node.children[1]) == "length" and isinstance(base, wg.Value) and base.type.kind in ("vector", "matrix"):
             return Lit(base.type.size, "int")
         raise self.module.fail(node, f"method '.{node.children[1]}()' is not supported", ".length() of an array")
@@ -373,6 +382,8 @@ class ExpressionLowering(CallLowering, _Base):
         index = self.expression(node.children[1])
         if (isinstance(index, wg.Value) and index.type != INT) or (isinstance(index, Lit) and index.kind != "int"):
             raise self.module.fail(node, "an index must be an int", "int", str(self.type_of_value(index)))
+        if isinstance(base, MatrixColumns):
+            return self.matrix_index(base, index)
         if isinstance(base, ArrayValue | BoolVector):
             items = base.items
             if isinstance(index, Lit):

@@ -27,6 +27,7 @@ from ..ir import located_at
 from ..types import BOOL, FLOAT, INT, UINT, Type
 from .expressions import ExpressionLowering
 from .loops import LoopLowering
+from .matrices import MatrixLowering
 from .statements import StatementLowering
 from .values import (
     VOID,
@@ -35,6 +36,7 @@ from .values import (
     Frame,
     FunctionAst,
     Lit,
+    MatrixColumns,
     StaticBreak,
     StaticContinue,
     StaticReturn,
@@ -58,12 +60,14 @@ def type_of_value(value: Any) -> TypeRef:
         return TypeRef("array", element=value.element, length=len(value.items))
     if isinstance(value, BoolVector):
         return TypeRef("bvec", length=len(value.items))
+    if isinstance(value, MatrixColumns):
+        return TypeRef("columns", value=value.columns[0].type, length=len(value.columns))
     if isinstance(value, wg.TextureValue):
         return TypeRef("sampler")
     return TypeRef("value", value.type)
 
 
-class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
+class Lowering(StatementLowering, LoopLowering, MatrixLowering, ExpressionLowering):
     """Interprets one function body (or a constant expression) with the DSL."""
 
     def __init__(self, module: GlslModule, function: FunctionAst | None) -> None:
@@ -167,6 +171,9 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
                 type_ref.struct)]})
         if type_ref.kind == "bvec":
             return BoolVector([wg.constant(False) for _ in range(type_ref.length)])
+        if type_ref.kind == "columns":
+            assert type_ref.value is not None
+            return MatrixColumns([wg.constant(0.0, type_ref.value) for _ in range(type_ref.length)])
         assert type_ref.element is not None
         return ArrayValue(type_ref.element, [self.zero(type_ref.element) for _ in range(type_ref.length)])
 
@@ -223,6 +230,8 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
                                                                                    strict=True)])
         if isinstance(new, BoolVector):
             return BoolVector([self.merge(o, n, cond) for o, n in zip(old.items, new.items, strict=True)])
+        if isinstance(new, MatrixColumns):
+            return MatrixColumns([self.merge(o, n, cond) for o, n in zip(old.columns, new.columns, strict=True)])
         if isinstance(new, Lit):
             new = wg.constant(new.value, old.type) if isinstance(old, wg.Value) else new
         if isinstance(old, Lit):
@@ -248,6 +257,8 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
             return [value], None
         if type_ref.kind == "bvec":
             return list(value.items), None
+        if type_ref.kind == "columns":
+            return list(value.columns), None
         if type_ref.kind == "struct":
             leaves, shapes = [], []
             for name, member in self.module.structs[str(type_ref.struct)]:
@@ -268,6 +279,8 @@ class Lowering(StatementLowering, LoopLowering, ExpressionLowering):
             return leaves[position], position + 1
         if type_ref.kind == "bvec":
             return BoolVector(list(leaves[position:position + type_ref.length])), position + type_ref.length
+        if type_ref.kind == "columns":
+            return MatrixColumns(list(leaves[position:position + type_ref.length])), position + type_ref.length
         if type_ref.kind == "struct":
             fields = {}
             for (name, member), sub in zip(self.module.structs[str(type_ref.struct)], shape, strict=True):

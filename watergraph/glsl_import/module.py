@@ -4,6 +4,7 @@ uniforms, samplers, inputs), overload resolution, and its functions as graph fun
 from __future__ import annotations
 
 import inspect
+import re
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -11,11 +12,23 @@ from lark import Token, Tree
 
 from .. import dsl as wg
 from ..errors import GlslImportError, SourceLocation
-from ..types import FLOAT
+from ..types import FLOAT, float_vector
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
-from .values import SAMPLER, VALUE_TYPES, VOID, ArrayValue, BoolVector, FunctionAst, Lit, StructValue, TypeRef, Variable
+from .values import (
+    SAMPLER,
+    VALUE_TYPES,
+    VOID,
+    ArrayValue,
+    BoolVector,
+    FunctionAst,
+    Lit,
+    MatrixColumns,
+    StructValue,
+    TypeRef,
+    Variable,
+)
 
 SAMPLER_TYPES = {"sampler2D"}
 BVEC_TYPES = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
@@ -25,8 +38,6 @@ UNSUPPORTED_TYPES = {
     **{name: _NO_SUCH_TEXTURES for name in (
         "samplerCube", "sampler3D", "sampler2DShadow", "samplerCubeShadow", "sampler2DArray", "sampler2DArrayShadow",
         "isampler2D", "usampler2D", "isampler3D", "usampler3D", "isamplerCube", "usamplerCube")},
-    **{f"mat{c}x{r}": "only square matrices (mat2, mat3, mat4) are IR types; write it as its column vectors"
-       for c in (2, 3, 4) for r in (2, 3, 4) if c != r},
     **{name: "no double precision on the targets (WGSL and WebGL have none)" for name in (
         "double", "dvec2", "dvec3", "dvec4", "dmat2", "dmat3", "dmat4")},
 }
@@ -199,8 +210,11 @@ class GlslModule:
             if not allow_void:
                 raise self.fail(node, "void is not a value type", "a value type")
             return VOID
-        if name in VALUE_TYPES:
-            type_ref = TypeRef("value", VALUE_TYPES[name])
+        shape = re.fullmatch(r"mat([234])x([234])", name)
+        if shape and shape.group(1) != shape.group(2):  # non-square: its columns (matrices.py)
+            type_ref = TypeRef("columns", value=float_vector(int(shape.group(2))), length=int(shape.group(1)))
+        elif shape or name in VALUE_TYPES:
+            type_ref = TypeRef("value", VALUE_TYPES[f"mat{shape.group(1)}" if shape else name])
         elif name in self.structs:
             type_ref = TypeRef("struct", struct=name)
         elif name in BVEC_TYPES:
@@ -330,6 +344,12 @@ class GlslModule:
             if type_ref.kind == "value" and type_ref.value is not None and type_ref.value.scalar != "bool":
                 return wg.uniform(name, wg.TypeConstructor(type_ref.value), 0.0 if default is None else default,
                                   doc="GLSL uniform")
+            if type_ref.kind == "columns" and type_ref.value is not None:  # a non-square matrix: one per column
+                defaults = list(default) if isinstance(default, list | tuple) else []
+                column = wg.TypeConstructor(type_ref.value)
+                return MatrixColumns([wg.uniform(f"{name}_{k}", column, defaults[k] if k < len(defaults) else 0.0,
+                                                 doc=f"GLSL uniform: column {k} of {name}")
+                                      for k in range(type_ref.length)])
             if type_ref.kind == "struct":
                 defaults = default if isinstance(default, Mapping) else {}
                 return StructValue(str(type_ref.struct), {

@@ -47,11 +47,24 @@ class BoolVector:
     items: list[Any]
 
 
+@dataclass
+class MatrixColumns:
+    """A ``matCxR`` with C != R (``mat2x3`` ...): its C column vectors (vecR graph values). The IR has
+    square matrices only; these are lowered column by column (``matrices.py``), which is what their
+    products, transposes and column reads mean, so they reach every target as vector code."""
+
+    columns: list[Any]
+
+    @property
+    def rows(self) -> int:
+        return int(self.columns[0].type.size)
+
+
 @dataclass(frozen=True)
 class TypeRef:
     """A GLSL type: a value type, a struct (by name), an array of a TypeRef, a bvec, a sampler."""
 
-    kind: str  # "value", "struct", "array", "bvec", "sampler", "void"
+    kind: str  # "value", "struct", "array", "bvec", "columns" (matCxR: value = the column type), "sampler", "void"
     value: Type | None = None
     struct: str | None = None
     element: TypeRef | None = None
@@ -66,6 +79,8 @@ class TypeRef:
             return f"{self.element}[{self.length}]"
         if self.kind == "bvec":
             return f"bvec{self.length}"
+        if self.kind == "columns":
+            return f"mat{self.length}x{self.value.size if self.value else 0}"
         if self.kind == "sampler":
             return "sampler2D"
         return "void"
