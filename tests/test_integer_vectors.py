@@ -215,3 +215,18 @@ def test_a_mat2_uniform_is_a_vec4_of_columns_in_three_js(uniform_graph):
     assert "turn: uniform( vec4( 0.5, -0.25, 0.125, 0.75 ) )" in module
     assert "mat2( uniforms.turn.xy, uniforms.turn.zw )" in module
     assert "turn: UniformNode<'vec4', Vector4>;" in types and "seed: UniformNode<'uint', number>;" in types
+
+
+def test_graphs_with_the_new_types_and_ops_survive_json(uniform_graph):
+    from watergraph.serialize import dumps
+
+    def body() -> wg.Value:
+        lanes = pcg3d(wg.uvec3(wg.ivec3(wg.floor(wg.vec3(wg.screen_uv() * 9.0, 2.0)))))
+        word = bits.pack_snorm4x8(wg.vec4(wg.vec3(bits.shift_right(lanes, 8)) / 16777215.0, 0.5))
+        turned = wg.inverse(wg.mat2(wg.vec2(2.0, 0.0), wg.vec2(0.5, 1.0) + wg.screen_uv())) * wg.screen_uv()
+        return wg.vec4(bits.unpack_snorm4x8(word).xyz * 0.5 + 0.5, turned.x)
+
+    for graph in (wg.trace_graph(body, name="json_types"), uniform_graph):
+        again = wg.loads(dumps(graph))
+        assert dumps(again) == dumps(graph)
+        np.testing.assert_array_equal(wg.evaluate(again, {}, (8, 4)), wg.evaluate(graph, {}, (8, 4)))
