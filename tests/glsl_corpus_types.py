@@ -79,7 +79,8 @@ float inverseCheck(vec2 uv) {
     vec2 p = inverse(a) * vec2(1.0, uv.y);
     vec3 q = inverse(b) * vec3(uv, 0.5);
     vec4 r = inverse(c) * vec4(uv, 0.25, 1.0);
-    return dot(p, vec2(0.5)) + dot(q, vec3(0.25)) + dot(r, vec4(0.2)) + determinant(inverse(a)) * 0.1;
+    return dot(p, vec2(0.5)) + dot(q, vec3(0.25)) + dot(r, vec4(0.2)) + determinant(inverse(a)) * 0.1
+        + determinant(c) * 0.05;
 }
 """, "vec4(vec3(inverseCheck(uv) * 0.5 + 0.25), 1.0)",
           lambda m, uv: wg.vec4(wg.vec3(m.inverseCheck(uv) * 0.5 + 0.25), 1.0)),

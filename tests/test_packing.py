@@ -12,6 +12,7 @@ import struct
 import subprocess
 
 import numpy as np
+import pytest
 
 import watergraph as wg
 from watergraph import bits
@@ -166,3 +167,18 @@ def test_each_target_spells_the_builtins_as_documented():
     assert "wg_unpack_unorm4x8(" in texts["glsl-es"] and "inverse(" in texts["glsl"]
     assert "unpack4x8unorm(pack2x16float(" in texts["wgsl"] and "fn wg_inverse_2(m: mat2x2f)" in texts["wgsl"]
     assert "unpackUnorm4x8( packHalf2x16(" in texts["tsl"] and "inverse( mat2(" in texts["tsl"]
+
+
+def test_imported_determinant_of_a_mat4_is_the_determinant():
+    module = wg.glsl("float d(vec4 a, vec4 b, vec4 c, vec4 e) { return determinant(mat4(a, b, c, e)); }", "d.glsl")
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        columns = rng.uniform(-1.0, 1.0, (4, 4)).astype(np.float32)
+        got = wg.evaluate(determinant_graph(module, columns), {}, (1, 1))[0, 0, 0]
+        assert got == pytest.approx(np.linalg.det(columns.astype(np.float64)), abs=1e-5)  # float32 products of 1s
+
+
+def determinant_graph(module, columns: np.ndarray) -> wg.Graph:
+    vectors = [tuple(map(float, c)) for c in columns]
+    return wg.trace_graph(lambda: wg.vec3(module.d(*[wg.vec4(*c) + wg.screen_uv().x * 0.0 for c in vectors])),
+                          name="det")

@@ -40,7 +40,7 @@ What is supported:
   ``builtins.py``, integer ``abs`` / ``sign`` / ``min`` / ``max`` / ``clamp``, ``modf``,
   ``lessThan`` ... ``notEqual``, ``any`` / ``all`` / ``not``, ``mix`` with a bvec,
   ``floatBitsToUint`` / ``uintBitsToFloat`` / ``floatBitsToInt`` / ``intBitsToFloat``,
-  ``outerProduct``, ``matrixCompMult``, ``determinant`` (mat2, mat3), ``inverse`` (mat2, mat3, mat4; a
+  ``outerProduct``, ``matrixCompMult``, ``determinant``, ``inverse`` (mat2, mat3, mat4; a
   helper in WGSL, which has none); the packing builtins ``pack``/``unpack`` ``Unorm2x16``,
   ``Snorm2x16``, ``Half2x16``, ``Unorm4x8``, ``Snorm4x8`` (WGSL's ``pack2x16unorm`` ..., TSL's
   ``packUnorm2x16`` ..., GLSL ES 3.00's 2x16 builtins, helpers for GLSL 330, which has none, and for
@@ -65,7 +65,7 @@ What is supported:
 Not supported, each reported with its name, line and column: ``discard`` (an imported function
 computes a value for the graph and cannot end the fragment that calls it: return a mask and apply it
 in the graph); ``double`` and the other types the IR lacks; derivatives (``dFdx``,
-``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); ``determinant`` of a mat4; cube,
+``dFdy``, ``fwidth``: a graph function has no neighbouring pixels); cube,
 3D and shadow samplers, ``texture`` with a bias, ``texelFetch`` / ``textureSize`` of a mip level
 other than 0; redefining a builtin (``inverse`` in GLSL ES 1.00 libraries: GLSL ES 3.00 forbids it
 too).

@@ -316,7 +316,15 @@ class CallLowering(_Base):
             return c[0].x * c[1].y - c[1].x * c[0].y
         if m.type.size == 3:
             return wg.dot(c[0], wg.cross(c[1], c[2]))
-        raise self.module.fail(node, "determinant of a mat4 is not supported", "mat2 or mat3 (write a mat4 out)")
+        a, b, e, f = c  # mat4: Laplace expansion over the 2x2 minors of the first two columns
+        minor = [x * y - z * w for x, y, z, w in (
+            (a.x, b.y, b.x, a.y), (a.x, b.z, b.x, a.z), (a.x, b.w, b.x, a.w),
+            (a.y, b.z, b.y, a.z), (a.y, b.w, b.y, a.w), (a.z, b.w, b.z, a.w))]
+        cofactor = [x * y - z * w for x, y, z, w in (
+            (e.z, f.w, f.z, e.w), (e.y, f.w, f.y, e.w), (e.y, f.z, f.y, e.z),
+            (e.x, f.w, f.x, e.w), (e.x, f.z, f.x, e.z), (e.x, f.y, f.x, e.y))]
+        return (minor[0] * cofactor[0] - minor[1] * cofactor[1] + minor[2] * cofactor[2] + minor[3] * cofactor[3]
+                - minor[4] * cofactor[4] + minor[5] * cofactor[5])
 
     def modf(self, arg_nodes: list[Tree], node: Tree) -> Any:
         """``modf(x, out i)``: i = trunc(x), returns x - trunc(x) (both with x's sign)."""
