@@ -128,7 +128,8 @@ def _annotation_type(annotation: Any, what: str, fn: ShaderFunction) -> Type:
     if isinstance(annotation, Type) and annotation.kind != "texture":
         return annotation
     raise FunctionError(f"{what} of function '{fn.name}' is not a watergraph value type", location=fn.loc,
-                        expected="wg.bool, wg.int, wg.float, wg.vec2/3/4, wg.ivec2, wg.mat3/4", found=repr(annotation))
+                        expected="wg.bool, wg.int, wg.uint, wg.float, wg.vecN, wg.ivecN, wg.uvecN, wg.mat2/3/4",
+                        found=repr(annotation))
 
 
 @overload
