@@ -12,7 +12,7 @@ from lark import Tree
 
 from .. import bits
 from .. import dsl as wg
-from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT
+from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT, vector_of
 from .builtins import (
     BUILTIN_ARITY,
     BUILTIN_FUNCTIONS,
@@ -21,7 +21,7 @@ from .builtins import (
     SPECIAL_BUILTINS,
     UNSUPPORTED_BUILTINS,
 )
-from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, StructValue
+from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, MatrixColumns, StructValue
 
 if TYPE_CHECKING:
     from .lowering import Lowering
@@ -61,6 +61,10 @@ class CallLowering(_Base):
         if type_ref.kind == "bvec":
             return self.bool_vector(type_ref.length, args, node)
         assert type_ref.value is not None
+        if type_ref.kind == "columns" or (type_ref.value.kind == "matrix" and any(
+                isinstance(a, MatrixColumns) for a in args)):
+            rows = type_ref.value.size
+            return self.construct_matrix(type_ref.length if type_ref.kind == "columns" else rows, rows, args, node)
         return self.construct(type_ref.value.name, args, node)
 
     def bool_vector(self, size: int, args: list[Any], node: Tree) -> BoolVector:
@@ -83,9 +87,8 @@ class CallLowering(_Base):
     def construct(self, name: str, args: list[Any], node: Tree | None) -> Any:
         target = VALUE_TYPES[name]
         if len(args) == 1 and isinstance(args[0], BoolVector) and target.kind == "vector":
-            items = [wg.to_float(b) for b in args[0].items]
-            return wg.TypeConstructor(target)(*items[: target.size]) if target.scalar == "float" else \
-                wg.TypeConstructor(target)(*[wg.to_int(i) for i in items[: target.size]])
+            scalar = wg.TypeConstructor(vector_of(target.scalar, 1))
+            return wg.TypeConstructor(target)(*[scalar(b) for b in args[0].items[: target.size]])
         values = [self.plain(a) for a in args]
         if target.kind == "matrix":
             n = target.size
@@ -132,8 +135,9 @@ class CallLowering(_Base):
                     return value if value.type == BOOL else value != 0
                 return Lit(bool(value), "bool")
             if not isinstance(value, wg.Value):
-                if target == INT:
-                    return Lit(int(value), "int")
+                if target == INT:  # int(4294967295u) is -1: the bits are kept
+                    whole = int(value) % 2**32
+                    return Lit(whole - 2**32 if whole >= 2**31 else whole, "int")
                 return Lit(float(np.float32(value)), "float")
             if value.type == BOOL:
                 return wg.to_float(value) if target == FLOAT else wg.to_int(wg.to_float(value))
@@ -141,9 +145,20 @@ class CallLowering(_Base):
         if len(values) == 1 and isinstance(values[0], wg.Value) and values[0].type.kind == "vector" and \
                 values[0].type.size > target.size:
             values = [getattr(values[0], "xyzw"[: target.size])]
-        if target.scalar == "float" and any(isinstance(v, wg.Value) and v.type == INT for v in values):
-            values = [wg.to_float(v) if isinstance(v, wg.Value) and v.type == INT else v for v in values]
-        return wg.TypeConstructor(target)(*values)
+        return wg.TypeConstructor(target)(*[self.vector_part(v, target.scalar) for v in values])
+
+    def vector_part(self, value: Any, scalar: str) -> Any:
+        """One argument of a vector constructor in the vector's scalar kind: GLSL converts each
+        (``uvec3(ivec2, 1)``, ``vec3(u)``); a literal converts as GLSL does (``uvec3(-1)`` is all ones,
+        ``ivec2(1.5)`` truncates)."""
+        if isinstance(value, wg.Value):
+            if value.type.scalar == scalar:
+                return value
+            return wg.TypeConstructor(vector_of(scalar, value.type.size))(value)
+        if scalar == "float":
+            return float(value)
+        whole = int(value)  # bools and floats truncate toward 0
+        return whole % 2**32 if scalar == "uint" else whole
 
     def x_call(self, node: Tree) -> Any:
         name = str(node.children[0])
@@ -158,8 +173,11 @@ class CallLowering(_Base):
             args = [self.expression(a) for a in arg_nodes]
             if any(isinstance(a, BoolVector) for a in args):
                 return self.bool_vector_builtin(name, args, node)
+            if any(isinstance(a, MatrixColumns) for a in args):
+                return self.matrix_builtin_columns(name, args, node)
             args = [self.plain(a) for a in args]
-            if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar == "int" for a in args):
+            if name in INTEGER_FORMS and any(isinstance(a, wg.Value) and a.type.scalar in ("int", "uint")
+                                             for a in args):
                 return self.integer_builtin(name, args, node)
             if all(not isinstance(a, wg.Value) for a in args) and name in FOLDABLE_BUILTINS:
                 if name in ("abs", "sign", *INTEGER_FORMS) and all(isinstance(a, int) for a in args):
@@ -182,11 +200,21 @@ class CallLowering(_Base):
             folded = {"abs": lambda x: abs(x), "sign": lambda x: int(np.sign(x)), "min": min, "max": max,
                       "clamp": lambda x, lo, hi: min(max(x, lo), hi)}[name]
             return folded(*args)
-        if any((isinstance(a, wg.Value) and a.type != INT) or isinstance(a, float) for a in args):
-            raise self.module.fail(node, f"{name}() mixes ints with other types", "all int or all float operands",
-                                   ", ".join(str(self.type_of_value(a)) if isinstance(a, wg.Value) else
-                                             type(a).__name__ for a in args))
-        values = [a if isinstance(a, wg.Value) else wg.constant(int(a), INT) for a in args]
+        kinds = {a.type.scalar for a in args if isinstance(a, wg.Value)}
+        widths = {a.type.size for a in args if isinstance(a, wg.Value)}
+        if len(kinds) != 1 or any(isinstance(a, float) for a in args) or not widths <= {1, max(widths)}:
+            raise self.module.fail(node, f"{name}() mixes ints with other types", "operands of one integer kind "
+                                   "(scalars beside a vector are splatted)", ", ".join(
+                                       str(self.type_of_value(a)) if isinstance(a, wg.Value) else type(a).__name__
+                                       for a in args))
+        like = vector_of(kinds.pop(), max(widths))
+        if like.kind == "vector":  # componentwise, each a scalar select
+            parts = [self.integer_builtin(name, [getattr(a, "xyzw"[k]) if isinstance(a, wg.Value) and
+                                                 a.type.kind == "vector" else a for a in args], node)
+                     for k in range(like.size)]
+            return wg.TypeConstructor(like)(*parts)
+        values = [a if isinstance(a, wg.Value) else wg.constant(int(a) % 2**32 if like == UINT else int(a), like)
+                  for a in args]
         if name == "min":
             return wg.select(values[0] < values[1], values[0], values[1])
         if name == "max":
@@ -207,7 +235,11 @@ class CallLowering(_Base):
         if name == "modf":
             return self.modf(arg_nodes, node)
         if name in MATRIX_BUILTINS:
-            return self.matrix_builtin(name, [self.plain(self.expression(a)) for a in arg_nodes], node)
+            args = [self.expression(a) for a in arg_nodes]
+            if any(isinstance(a, MatrixColumns) for a in args) or (name == "outerProduct" and len(args) == 2 and all(
+                    isinstance(a, wg.Value) for a in args) and args[0].type != args[1].type):
+                return self.matrix_builtin_columns(name, args, node)
+            return self.matrix_builtin(name, [self.plain(a) for a in args], node)
         if name in ("floatBitsToInt", "intBitsToFloat"):
             if len(arg_nodes) != 1:
                 raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
@@ -217,6 +249,16 @@ class CallLowering(_Base):
                                                          wg.constant(float(value))))
             return bits.uint_bits_to_float(bits.uint(value if isinstance(value, wg.Value) else
                                                      wg.constant(int(value), INT)))
+        if name in ("isnan", "isinf"):  # on the float's bits (bits.is_nan says why); a vector componentwise
+            if len(arg_nodes) != 1:
+                raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
+            value = self.plain(self.expression(arg_nodes[0]))
+            test = bits.is_nan if name == "isnan" else bits.is_inf
+            if not isinstance(value, wg.Value):
+                return Lit(False, "bool")  # a literal is always finite
+            if value.type.kind == "vector":
+                return BoolVector([test(getattr(value, "xyzw"[k])) for k in range(value.type.size)])
+            return test(value)
         if name in ("floatBitsToUint", "uintBitsToFloat"):
             if len(arg_nodes) != 1:
                 raise self.module.fail(node, f"{name} takes one value", "1", str(len(arg_nodes)))
@@ -274,7 +316,15 @@ class CallLowering(_Base):
             return c[0].x * c[1].y - c[1].x * c[0].y
         if m.type.size == 3:
             return wg.dot(c[0], wg.cross(c[1], c[2]))
-        raise self.module.fail(node, "determinant of a mat4 is not supported", "mat2 or mat3 (write a mat4 out)")
+        a, b, e, f = c  # mat4: Laplace expansion over the 2x2 minors of the first two columns
+        minor = [x * y - z * w for x, y, z, w in (
+            (a.x, b.y, b.x, a.y), (a.x, b.z, b.x, a.z), (a.x, b.w, b.x, a.w),
+            (a.y, b.z, b.y, a.z), (a.y, b.w, b.y, a.w), (a.z, b.w, b.z, a.w))]
+        cofactor = [x * y - z * w for x, y, z, w in (
+            (e.z, f.w, f.z, e.w), (e.y, f.w, f.y, e.w), (e.y, f.z, f.y, e.z),
+            (e.x, f.w, f.x, e.w), (e.x, f.z, f.x, e.z), (e.x, f.y, f.x, e.y))]
+        return (minor[0] * cofactor[0] - minor[1] * cofactor[1] + minor[2] * cofactor[2] + minor[3] * cofactor[3]
+                - minor[4] * cofactor[4] + minor[5] * cofactor[5])
 
     def modf(self, arg_nodes: list[Tree], node: Tree) -> Any:
         """``modf(x, out i)``: i = trunc(x), returns x - trunc(x) (both with x's sign)."""
@@ -323,6 +373,10 @@ class CallLowering(_Base):
         """out/inout parameters, structs, arrays and uniform readers: run the body in place (with a
         lowering of the same class as this one, which composes this mixin: no import of it needed)."""
         callee = type(self)(self.module, function)  # type: ignore[call-arg]
+        callee.global_state = self.global_state  # global variables: one state through every inlined call
+        for name in function.writes_globals:
+            self.lookup(name, node)  # made now, so that a write in the callee merges with the value before it
+        before = {name: variable.value for name, variable in self.global_state.items()}
         values = []
         for (qualifier, pname, ptype), arg, arg_node in zip(function.params, args, arg_nodes, strict=True):
             if qualifier == "out":
@@ -332,6 +386,10 @@ class CallLowering(_Base):
             else:
                 values.append(self.convert(arg, ptype, arg_node))
         result = callee.run(values)
+        condition = self.condition()
+        for name, variable in self.global_state.items():  # the callee's writes hold where this call runs
+            if name in before and variable.value is not before[name]:
+                variable.value = self.merge(before[name], variable.value, condition)
         for (qualifier, pname, _), arg_node in zip(function.params, arg_nodes, strict=True):
             if qualifier in ("out", "inout"):  # copied back to the caller's lvalue, under its condition
                 self.store(arg_node, callee.scopes[0][pname].value, node)
