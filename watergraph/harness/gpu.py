@@ -77,6 +77,23 @@ def texture_arrays(program: Program, inputs: dict[str, Any]) -> dict[str, tuple[
     return result
 
 
+def set_gl_uniforms(shader: Any, program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> None:
+    """Every uniform of ``program`` (builtins included) into a linked moderngl program; one the GL
+    compiler removed as unused is skipped. Matrices go column-major, ints and uints by their format."""
+    for name, value in uniform_values(program, inputs, size).items():
+        if name not in shader:
+            continue
+        member = shader[name]
+        if value.ndim == 2:
+            member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
+        elif member.fmt[-1] in "iI":
+            ints = [int(v) for v in value.reshape(-1)]
+            member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int, uint, ivecN or uvecN
+        else:
+            flat = value.reshape(-1).astype(float)
+            member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
+
+
 def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
     """The GLSL 330 output, drawn as a full-screen triangle into an RGBA32F framebuffer."""
     import moderngl
@@ -93,18 +110,7 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
         framebuffer = ctx.framebuffer(color_attachments=[target])
         resources: list[Any] = [shader, target, framebuffer]
         try:
-            for name, value in uniform_values(program, inputs, size).items():
-                if name not in shader:
-                    continue  # the GL compiler removed an unused uniform
-                member = shader[name]
-                if value.ndim == 2:
-                    member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
-                elif member.fmt[-1] in "iI":
-                    ints = [int(v) for v in value.reshape(-1)]
-                    member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int, uint, ivecN or uvecN
-                else:
-                    flat = value.reshape(-1).astype(float)
-                    member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
+            set_gl_uniforms(shader, program, inputs, size)
             unit = 0
             wraps = texture_wraps(program)
             for name, (kind, data) in texture_arrays(program, inputs).items():

@@ -27,7 +27,7 @@ from ..errors import BackendUnavailable
 from ..ir import Material, Node
 from ..program import Program
 from .fixtures import Camera
-from .gpu import layout_entry, pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .gpu import layout_entry, pack_uniforms, set_gl_uniforms, texture_arrays, texture_wraps
 from .inputs import require_textures
 
 MESH_CAMERA = Camera(position=(0.0, 9.0, 16.0), target=(0.0, 0.0, -2.0), fov_y_degrees=55.0, near=0.5, far=200.0)
@@ -84,21 +84,6 @@ def _used_attributes(program: Program) -> list[str]:
 # --- moderngl ----------------------------------------------------------------------------------------
 
 
-def _set_gl_uniforms(shader: Any, program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> None:
-    for name, value in uniform_values(program, inputs, size).items():
-        if name not in shader:
-            continue
-        member = shader[name]
-        if value.ndim == 2:
-            member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
-        elif member.fmt.endswith("i"):
-            ints = [int(v) for v in value.reshape(-1)]
-            member.value = ints[0] if len(ints) == 1 else tuple(ints)  # int or ivec2
-        else:
-            flat = value.reshape(-1).astype(float)
-            member.value = float(flat[0]) if flat.size == 1 else tuple(flat)
-
-
 def _attribute_format(shader: Any, program: Program) -> tuple[str, ...]:
     """moderngl's buffer format and attribute names for the interleaved vertex buffer. An attribute
     the linker removed (it feeds only outputs this draw does not use, such as a varying in a
@@ -138,7 +123,7 @@ def render_material_moderngl(program: Program, inputs: dict[str, Any], size: tup
         framebuffer = ctx.framebuffer(color_attachments=[target], depth_attachment=depth)
         resources: list[Any] = [shader, target, depth, framebuffer]
         try:
-            _set_gl_uniforms(shader, program, inputs, size)
+            set_gl_uniforms(shader, program, inputs, size)
             unit = 0
             wraps = texture_wraps(program)
             for name, (kind, data) in texture_arrays(program, inputs).items():
@@ -178,7 +163,7 @@ def probe_vertex_moderngl(program: Program, inputs: dict[str, Any], mesh: Mesh) 
                              varyings=["wg_out_position", "wg_out_normal", "gl_Position"])
         resources: list[Any] = [shader]
         try:
-            _set_gl_uniforms(shader, program, inputs, (1, 1))
+            set_gl_uniforms(shader, program, inputs, (1, 1))
             buffer = ctx.buffer(mesh.vertices.tobytes())
             captured = ctx.buffer(reserve=count * 10 * 4)
             resources += [buffer, captured]
