@@ -32,7 +32,8 @@ from watergraph.passes import compile_graph
 from watergraph.program import Program
 
 from .registry import TARGETS, file_stem
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, factory_name
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, emit_tsl, factory_name
+from .tsl_types import emit_tsl_types
 
 TAB = "\t"
 CAMERA_BINDINGS = {
@@ -61,8 +62,9 @@ def emit_frame(frame: Frame, programs: list[Program] | None = None) -> dict[str,
         stem = pass_stem(frame, index)
         by_target = {}
         for name, target in TARGETS.items():
-            files[stem + target.suffix] = target.emit(program)
+            files[stem + target.suffix] = emit_tsl(program, stem) if name == "tsl" else target.emit(program)
             by_target[name] = stem + target.suffix
+        files[stem + ".tsl.d.ts"] = emit_tsl_types(program)  # the pass module's JSDoc imports its types
         shaders.append(by_target)
     description = frame.description()
     for entry, by_target in zip(description["passes"], shaders, strict=True):
@@ -78,7 +80,12 @@ def frame_factory_name(frame_name: str) -> str:
 
 
 def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str, Any]) -> str:
-    """The three.js module that chains the passes' TSL factories (see the module docstring)."""
+    """The three.js module that chains the passes' TSL factories (see the module docstring).
+
+    Typed for ``tsc --checkJs`` by its JSDoc: each pass's result is ``ReturnType`` of its factory
+    (whose ``.tsl.d.ts`` is beside it), the texture a pass reads is a ``TextureNode`` (the previous
+    pass's colour through ``convertToTexture``, or ``input``), and the last pass always runs, so
+    ``outputNode`` is its colour node."""
     lines = [
         f"// {comment_text(f'watergraph {__version__}: frame {frame.name!r}, {len(frame.passes)} passes')}",
         f"// target: three.js TSL, three {THREE_VERSION}, for RenderPipeline. Generated code: edit the Python "
@@ -92,7 +99,12 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
         alias = f"pass{index}"
         lines.append(f"import {{ {factory} as {alias} }} from './{pass_stem(frame, index)}.tsl.js';")
         factories.append(alias)
+    names = [p.graph.name for p in frame.passes]
+    pass_types = "; ".join(f"{json.dumps(name)}?: ReturnType<typeof {alias}>"
+                           for name, alias in zip(names, factories, strict=True))
     lines += [
+        "/** @import { Camera } from 'three' */",
+        "/** @import { Node, TextureNode } from 'three/webgpu' */",
         "",
         "/** The chain description (targets, formats, order), as in the .frame.json file. */",
         f"export const FRAME = {json.dumps(description, indent=TAB, sort_keys=True)};",
@@ -102,10 +114,18 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
         " * nodes; `start` (a pass name) skips the passes before it, `input` being the colour it reads as",
         " * frame_color; `camera` binds the camera builtins. Returns the last pass's colour node",
         " * (`outputNode`, for RenderPipeline.outputNode) and each pass's { colorNode, uniforms }.",
+        " *",
+        " * @param {object} [options]",
+        " * @param {Record<string, TextureNode>} [options.targets] the application's render targets, by name",
+        " * @param {Camera | null} [options.camera] the camera whose matrices the passes read",
+        " * @param {string | null} [options.start] the first pass to run",
+        " * @param {TextureNode | null} [options.input] the colour that pass reads as frame_color",
+        f" * @returns {{{{ outputNode: Node<'vec4'>, passes: {{ {pass_types} }} }}}}",
         " */",
         f"export function {frame_factory_name(frame.name)}( {{ targets = {{}}, camera = null, start = null, "
         "input = null } = {} ) {",
         "",
+        "\t/** @type {( name: string ) => TextureNode} */",
         "\tconst need = ( name ) => {",
         "",
         "\t\tif ( ! targets[ name ] ) throw new Error( `frame: the target '${ name }' is required` );",
@@ -116,38 +136,49 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
     ]
     for builtin, binding in CAMERA_BINDINGS.items():
         lines.append(f"\t\t{BUILTIN_DEFAULTS[builtin][0]}: {binding},")
-    names = [p.graph.name for p in frame.passes]
     lines += [
         "\t};",
         f"\tconst order = {json.dumps(names)};",
         "\tconst first = start === null ? 0 : order.indexOf( start );",
         "\tif ( first < 0 ) throw new Error( `frame: no pass named ${ start }` );",
-        "\tif ( first > 0 && input === null ) throw new Error( 'frame: `input` is required when `start` is given' );",
-        "\tconst passes = {};",
+        "\t/** @type {TextureNode | null} */",
         "\tlet previous = input;",
+        "\t/** @type {() => TextureNode} */",
+        "\tconst frameColor = () => {",
+        "",
+        "\t\tif ( previous === null ) throw new Error( 'frame: `input` is required when `start` is given' );",
+        "\t\treturn previous;",
+        "",
+        "\t};",
+        f"\t/** @type {{{{ {pass_types} }}}} */",
+        "\tconst passes = {};",
     ]
+    last = len(frame.passes) - 1
     for index, (frame_pass, program) in enumerate(zip(frame.passes, programs, strict=True)):
         arguments = []
         for texture in program.textures:
             if texture.name == PREVIOUS_COLOR:
-                arguments.append(f"{camel_case(texture.name)}: previous")
+                arguments.append(f"{camel_case(texture.name)}: frameColor()")
             else:
                 arguments.append(f"{camel_case(texture.name)}: need( {json.dumps(frame_pass.reads[texture.name])} )")
         call = f"{factories[index]}( {{ ...cameraInputs, {', '.join(arguments)} }} )" if arguments else \
             f"{factories[index]}( {{ ...cameraInputs }} )"
+        key = json.dumps(frame_pass.graph.name)
+        if index == last:  # always runs (start names one of the passes): its colour is the output
+            lines += [f"\tconst output = {call};", f"\tpasses[ {key} ] = output;"]
+            break
         lines += [
             f"\tif ( first <= {index} ) {{",
             "",
-            f"\t\tpasses[ {json.dumps(frame_pass.graph.name)} ] = {call};",
-            f"\t\tprevious = passes[ {json.dumps(frame_pass.graph.name)} ].colorNode;",
+            f"\t\tconst result = {call};",
+            f"\t\tpasses[ {key} ] = result;",
+            "\t\t// the next pass samples this one at arbitrary uvs: render it to a texture first",
+            "\t\tprevious = convertToTexture( result.colorNode );",
             "",
             "\t}",
         ]
-        if index < len(frame.passes) - 1:
-            # the next pass samples this one at arbitrary uvs: render it to a texture first
-            lines.append(f"\tif ( first <= {index} ) previous = convertToTexture( previous );")
     lines += [
-        "\treturn { outputNode: previous, passes };",
+        "\treturn { outputNode: output.colorNode, passes };",
         "",
         "}",
         "",

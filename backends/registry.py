@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from watergraph.errors import InputError
 from watergraph.files import write_text_atomically
 from watergraph.ir import Graph, Material
+from watergraph.naming import file_stem
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
@@ -52,12 +52,6 @@ def material_files(program: Program, targets: list[str] | None = None) -> dict[s
     return {suffix: make(program) for name in (targets or list(makers)) for suffix, make in makers[name]}
 
 
-def file_stem(graph_name: str) -> str:
-    """A graph name as a file name: letters, digits, '_' and '-' only (no path tricks)."""
-    stem = re.sub(r"[^A-Za-z0-9_-]+", "_", graph_name).strip("_-")
-    return stem or "graph"
-
-
 def output_path(out_dir: str, graph_name: str, target: str) -> str:
     return os.path.join(out_dir, file_stem(graph_name) + TARGETS[target].suffix)
 
@@ -74,10 +68,10 @@ def compile_to_files(graph: Graph | Material, target: str, out_dir: str) -> list
                  for suffix, text in material_files(program, names).items()}
     else:
         files = {output_path(out_dir, graph.name, name): text for name, text in emit_all(program, names).items()}
-        if "tsl" in names:  # the module's TypeScript declarations beside it
-            from .tsl_types import emit_tsl_types
+    if "tsl" in names:  # the module's TypeScript declarations beside it (its JSDoc imports them too)
+        from .tsl_types import emit_tsl_types
 
-            files[types_path(out_dir, graph.name)] = emit_tsl_types(program)
+        files[types_path(out_dir, graph.name)] = emit_tsl_types(program)
     for path, text in files.items():
         write_text_atomically(path, text)
     return list(files)

@@ -16,8 +16,17 @@ Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends 
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
 and ``view_from_depth`` reads the renderer's clip-space depth convention
 (``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function
-calls (``mix(a, b, t)``); only ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes)
-and swizzles are member accesses.
+calls (``mix(a, b, t)``); only ``.toConst(name)`` / ``.toVar(name)`` (named temporaries and loop
+state), ``.assign``, ``.sample``/``.load`` (texture nodes) and swizzles are member accesses.
+
+Types: the module passes ``tsc --strict --checkJs`` against ``@types/three`` (tests/test_checkjs.py).
+Its JSDoc imports ``Options`` and ``Result`` from the ``.tsl.d.ts`` beside it (so the check also
+proves the module implements its declarations), types each helper and each ``Fn``'s parameters
+from the graph's types (:func:`node_type`), and uses what the typings accept: ``x.toConst(name)``
+(typed by its node; ``Const(x, name)`` is not), one floored-mod helper per operand types. Where
+@types/three 0.187 lacks a declaration, one commented helper states it: ``wgTextureSize`` (the
+uvec2 of ``textureSize``), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s
+``name`` option).
 """
 
 from __future__ import annotations
@@ -29,7 +38,7 @@ from typing import Any, ClassVar
 from watergraph import __version__
 from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
-from watergraph.naming import Namer, comment_text, js_string
+from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import Type
@@ -145,8 +154,9 @@ class TslEmitter:
     file_suffix: ClassVar[str] = ".tsl.js"
     conventions: ClassVar[dict[str, str]] = CONVENTIONS
 
-    def __init__(self, program: Program) -> None:
+    def __init__(self, program: Program, module_stem: str | None = None) -> None:
         self.program = program
+        self.module_stem = module_stem or file_stem(program.name)
         self.imports: set[str] = set()
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
@@ -262,33 +272,54 @@ class TslEmitter:
         if op == "mod":
             # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
             # would duplicate its text (and nested mods would grow exponentially).
-            self.helpers["mod"] = MOD_HELPER
+            name, text = mod_helper(e.args[0].type, e.args[1].type)
+            self.helpers.setdefault("mod", MOD_COMMENT)
+            self.helpers[f"mod {name}"] = text
             self.use("sub", "mul", "floor", "div")
-            return f"wgMod( {args[0]}, {args[1]} )"
+            return f"{name}( {args[0]}, {args[1]} )"
         if op in ("sample", "sample_level"):
             return self.print_sample(e, args)
         if op == "load":
             self.helpers["load"] = LOAD_HELPER
-            self.use("ivec2", "clamp", "textureSize", "sub")
+            self.helpers["size"] = SIZE_HELPER
+            self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
+            self.use("ivec2", "textureSize", "sub")
             value = f"wgTexelAt( {args[0]}, {args[1]} )"
             return f"{value}.x" if e.args[0].type.name == "depth2d" else value
         if op == "texture_size":
-            return self.call("vec2", [self.call("textureSize", [args[0]])])
+            self.helpers["size"] = SIZE_HELPER
+            self.use("textureSize")
+            return self.call("vec2", [f"wgTextureSize( {args[0]} )"])
         if op == "view_from_depth":
             self.helpers["view_from_depth"] = VIEW_FROM_DEPTH_HELPER
             self.use("Fn", "vec4", "sub", "mul", "div")
             self.three_imports.add("WebGPUCoordinateSystem")
             return f"wgViewFromDepth( {args[0]}, {args[1]}, {args[2]} )"
         name = FREE_CALLS.get(op)
+        if op in INTEGER_UNTYPED and e.type.scalar in ("int", "uint"):
+            return f"{self.integer_call(op, e.type, *(a.type for a in e.args))}( {', '.join(args)} )"
         if name is None:
             raise TargetError(f"op '{op}' cannot be expressed in tsl", op=op, label=e.label, location=e.loc,
                               expected="an op the TSL emitter implements", found=OPS[op].doc if op in OPS else op)
         return self.call(name, args)
 
+    def integer_call(self, op: str, result: Type, *operands: Type) -> str:
+        """The typed alias of ``min``/``max``/``clamp`` over integer operands (see :data:`INTEGER_COMMENT`)."""
+        words = [TYPE_NAMES[t.name][:1].upper() + TYPE_NAMES[t.name][1:] for t in dict.fromkeys(operands)]
+        name = f"wg{op[:1].upper()}{op[1:]}{''.join(words)}"
+        params = ", ".join(f"{'abc'[i]}: {node_type(t)}" for i, t in enumerate(operands))
+        self.helpers.setdefault("integer", INTEGER_COMMENT)
+        self.helpers[f"integer {name}"] = (f"const {name} = /** @type {{( {params} ) => {node_type(result)}}} */ "
+                                           f"( /** @type {{unknown}} */ ( {op} ) );")
+        self.use(op)
+        return name
+
     def print_sample(self, e: Expr, args: list[str]) -> str:
         if e.args[0].type.name == "depth2d":
             self.helpers["depth"] = DEPTH_HELPER
-            self.use("ivec2", "vec2", "floor", "clamp", "textureSize", "sub", "mul")
+            self.helpers["size"] = SIZE_HELPER
+            self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
+            self.use("ivec2", "vec2", "floor", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
         self.helpers["uv"] = UV_HELPER
         self.use("vec2", "add", "mul")
@@ -310,23 +341,22 @@ class TslEmitter:
                 # would only add a copy of it, so the node is held in a plain JS constant.
                 lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
             elif isinstance(stmt, Let):
-                self.use("Const")
-                lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
+                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)}.toConst( "
                              f"{js_string(stmt.temp.name)} );")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
 
     def loop(self, stmt: LoopStmt, indent: str) -> list[str]:
-        self.use("Var", "Loop", "int")
+        self.use("Loop", "int")
+        self.helpers["loop"] = LOOP_HELPER
         where = f"at {stmt.loc}" if stmt.loc else ""
         lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, {js_string(state.name)} );")
+            lines.append(f"{indent}const {state.name} = {self.expr(init)}.toVar( {js_string(state.name)} );")
         index = stmt.index.name
-        lines.append(f"{indent}Loop( {{ start: int( 0 ), end: int( {stmt.count} ), type: 'int', condition: '<', "
-                     f"name: {js_string(index)} }}, ( {{ {index} }} ) => {{")
+        lines.append(f"{indent}wgLoop( {stmt.count}, {js_string(index)}, ( {{ {index} }} ) => {{")
         inner = indent + "\t"
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, inner))
@@ -359,6 +389,7 @@ class TslEmitter:
             "comment": comment_text(f"{function.label}{origin}{doc}"),
             "name": function.name,
             "params": ", ".join(name for name, _ in params),
+            "param_types": ", ".join(node_type(type_) for _, type_ in params),
             "body": body,
             "result": result,
             "layout": layout,
@@ -371,9 +402,10 @@ class TslEmitter:
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
         return _environment.get_template("tsl.js.j2").render(
-            functions=functions, main_body=main_body, result=result, **self.factory_parts("graph", program.builtins))
+            functions=functions, main_body=main_body, result=result,
+            **self.factory_parts("graph", program.builtins, functions))
 
-    def factory_parts(self, kind: str, builtins: list[str]) -> dict[str, Any]:
+    def factory_parts(self, kind: str, builtins: list[str], functions: list[dict[str, Any]]) -> dict[str, Any]:
         """What every TSL module's factory is made of, for a graph and a material alike: its parameters
         (texture nodes, then the builtins it reads), its uniforms (camelCase keys, named in three.js),
         the textures it requires, the header and the revision check. Call it after the bodies are
@@ -382,7 +414,7 @@ class TslEmitter:
         params = []
         for texture in program.textures:
             role = _texture_role(texture.name, texture.kind)
-            default = "null"
+            default = None
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
                 self.use(*needed)
@@ -409,6 +441,8 @@ class TslEmitter:
                      "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
                     for t in program.textures if _texture_role(t.name, t.kind) is None]
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
+        helpers = self.helper_texts()
+        typed = "\n".join([*helpers, *(f["param_types"] for f in functions)])
         self.three_imports.add("REVISION")
         if repeat:
             self.three_imports.add("RepeatWrapping")
@@ -432,8 +466,20 @@ class TslEmitter:
             "required": required,
             "repeat": repeat,
             "uniforms": uniforms,
-            "helpers": [self.helpers[k] for k in sorted(self.helpers)],
+            "helpers": helpers,
+            "type_imports": [name for name in ("Node", "NodeBuilder", "TextureNode")
+                             if re.search(rf"\b{name}\b", typed)],
+            "types_module": js_string(f"./{self.module_stem}.tsl.js"),
+            "options_type": "{Partial<Options>}" if required else "{Options}",
         }
+
+
+    def helper_texts(self) -> list[str]:
+        """The module's helpers in a stable order; each group (``mod``, ``integer``) under its one comment."""
+        groups: dict[str, list[str]] = {}
+        for key in sorted(self.helpers):
+            groups.setdefault(key.split(" ")[0], []).append(self.helpers[key])
+        return ["\n".join(texts) for _, texts in sorted(groups.items())]
 
 
 PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
@@ -469,36 +515,80 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
-MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
-// takes x once, so its node is shared (three.js gives a node used twice one temporary).
-const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""
+INTEGER_UNTYPED = frozenset({"min", "max", "clamp"})
+INT_IVEC2 = Type("ivec2", "vector", "int", 2)
+INTEGER_COMMENT = """// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
+// for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
+// is declared on an alias of three's function (a cast through unknown: the two types are unrelated)."""
+MOD_COMMENT = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
+// takes x once, so its node is shared (three.js gives a node used twice one temporary)."""
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
 const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
+SIZE_HELPER = """// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
+// @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
+// asks for unrelated types) states the type three.js gives it.
+/** @type {( map: TextureNode ) => Node<'uvec2'>} */
+const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );"""
 DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
+/** @type {( depthMap: TextureNode, uv: Node<'vec2'> ) => Node<'float'>} */
 const wgDepthAt = ( depthMap, uv ) => {
-	const size = ivec2( textureSize( depthMap ) );
-	const texel = clamp( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
+	const size = ivec2( wgTextureSize( depthMap ) );
+	const texel = wgClampIvec2( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
 	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
 };"""
 LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
+/** @type {( map: TextureNode, texel: Node<'ivec2'> ) => TextureNode} */
 const wgTexelAt = ( map, texel ) => {
-	const size = ivec2( textureSize( map ) );
-	const clamped = clamp( texel, ivec2( 0 ), sub( size, 1 ) );
+	const size = ivec2( wgTextureSize( map ) );
+	const clamped = wgClampIvec2( texel, ivec2( 0 ), sub( size, 1 ) );
 	return map.load( ivec2( clamped.x, sub( sub( size.y, 1 ), clamped.y ) ) );
+};"""
+LOOP_HELPER = """// Loop from 0 to count - 1, its index named `name` in the shader and in the body's argument (three's
+// LoopNode.js reads `name`; @types/three 0.187 does not declare it, so the range is passed as the
+// type it declares: an upcast, not a cast to something it is not).
+/** @type {( count: number, name: string, body: ( index: Record<string, Node<'int'>> ) => void ) => void} */
+const wgLoop = ( count, name, body ) => {
+	const range = { start: int( 0 ), end: int( count ), type: 'int', condition: '<', name };
+	Loop( /** @type {{ start: Node<'int'>, end: Node<'int'> }} */ ( range ), body );
 };"""
 
 
 VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
 // Pure: a bundler drops it with the factory when the factory is unused.
-const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+const wgViewFromDepth = /*#__PURE__*/ Fn( (
+	/** @type {[ Node<'vec2'>, Node<'float'>, Node<'mat4'> ]} */ [ uv, depth, inverseProjection ],
+	/** @type {NodeBuilder} */ builder,
+) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );
 } );"""
 
 
-def emit_tsl(program: Program) -> str:
-    return TslEmitter(program).emit()
+def node_type(type_: Type) -> str:
+    """The ``@types/three`` type of a node holding a value of ``type_`` (JSDoc in the module, the ``.d.ts``)."""
+    if type_.kind == "texture":
+        return "TextureNode"
+    return f"Node<'{TYPE_NAMES[type_.name]}'>"
+
+
+def mod_helper(x: Type, y: Type) -> tuple[str, str]:
+    """The floored-mod helper for operands of types ``x`` and ``y``: its name and its typed line.
+
+    One per pair of types the module uses: @types/three types each operator per operand type, so a
+    helper generic over types would not type-check (``wgMod`` is the float one)."""
+    words = [TYPE_NAMES[t.name][:1].upper() + TYPE_NAMES[t.name][1:] for t in ((x,) if x == y else (x, y))]
+    name = "wgMod" if x.name == y.name == "float" else "wgMod" + "".join(words)
+    result = x if x.kind != "scalar" else y
+    return name, (f"/** @type {{( x: {node_type(x)}, y: {node_type(y)} ) => {node_type(result)}}} */\n"
+                  f"const {name} = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );")
+
+
+def emit_tsl(program: Program, module_stem: str | None = None) -> str:
+    """The module's text; ``module_stem`` is its file name without ``.tsl.js`` (default: from the graph's
+    name), which its JSDoc names to import its types from the ``.tsl.d.ts`` beside it."""
+    return TslEmitter(program, module_stem).emit()

@@ -24,8 +24,8 @@ from .tsl import (
 class TslMaterialEmitter(TslEmitter):
     """Prints a Program with a vertex stage as a TSL factory of material nodes."""
 
-    def __init__(self, program: Program) -> None:
-        super().__init__(program)
+    def __init__(self, program: Program, module_stem: str | None = None) -> None:
+        super().__init__(program, module_stem)
         if program.vertex is None:
             raise ValueError("material nodes need a material (a Program with a vertex stage)")
 
@@ -54,6 +54,17 @@ class TslMaterialEmitter(TslEmitter):
         kept = [s for s in stage.body if not isinstance(s, Let) or id(s.temp) in needed]
         return kept, builtins
 
+    def factory_builtins(self) -> list[str]:
+        """The builtins the factory takes as options: those the fragment stage, the functions and the
+        vertex statements three.js needs read (the ``.tsl.d.ts`` declares the same list)."""
+        program = self.program
+        builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
+                    for n in expr_nodes(root) if n.op == "builtin"}
+        for function in program.functions:
+            builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
+                         for n in expr_nodes(root) if n.op == "builtin"}
+        return sorted(builtins | self.vertex_statements()[1])
+
     def vertex_lines(self) -> list[str]:
         lines = []
         for stmt in self.vertex_statements()[0]:
@@ -79,12 +90,7 @@ class TslMaterialEmitter(TslEmitter):
             self.use("normalize", "transformNormalToView")
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
-        fragment_builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
-                             for n in expr_nodes(root) if n.op == "builtin"}
-        for function in program.functions:
-            fragment_builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
-                                  for n in expr_nodes(root) if n.op == "builtin"}
-        used_builtins = sorted(fragment_builtins | self.vertex_statements()[1])
+        used_builtins = self.factory_builtins()
         return _environment.get_template("tsl.material.js.j2").render(
             functions=functions,
             vertex_body=vertex_body,
@@ -95,7 +101,7 @@ class TslMaterialEmitter(TslEmitter):
             normal_name=js_string("v_wg_normal"),
             main_body=main_body,
             result=result,
-            **self.factory_parts("material", used_builtins),
+            **self.factory_parts("material", used_builtins, functions),
         )
 
 

@@ -17,6 +17,7 @@ from watergraph.naming import comment_text
 from watergraph.program import Program
 
 from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_keys
+from .tsl_stages import TslMaterialEmitter
 
 # The value a UniformNode of each watergraph type holds in three.js (UniformNode.d.ts: UniformValue).
 UNIFORM_VALUES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vector2", "vec3": "Vector3",
@@ -44,7 +45,10 @@ def emit_tsl_types(program: Program) -> str:
         options += _doc(f"{texture.kind} texture node" + (f": {texture.doc}." if texture.doc else ".") + default,
                         "\t")
         options.append(f"\t{camel_case(texture.name)}{'' if not has_default else '?'}: TextureNode;")
-    for builtin in program.builtins:
+    material = program.vertex is not None
+    kind = "material" if material else "graph"
+    builtins = TslMaterialEmitter(program).factory_builtins() if material else program.builtins
+    for builtin in builtins:
         name, default, imports = BUILTIN_DEFAULTS[builtin]
         for spelled in imports:  # name the three.js node, not the module's import alias
             if " as " in spelled:
@@ -63,8 +67,16 @@ def emit_tsl_types(program: Program) -> str:
         uniforms += _doc(doc, "\t")
         uniforms.append(f"\t{keys[u.name]}: UniformNode<'{u.type.name}', {value}>;")
     result_type = program.result.type.name
+    stage_nodes = []
+    if material:
+        assert program.vertex is not None
+        stage_nodes = ["\t/** The displaced vertex position in object space, for a NodeMaterial's positionNode. */",
+                       "\tpositionNode: Node<'vec3'>;"]
+        if program.vertex.normal is not None:
+            stage_nodes += ["\t/** The normal in view space, for a NodeMaterial's normalNode. */",
+                            "\tnormalNode: Node<'vec3'>;"]
     header = [comment_text(line) for line in (
-        f"watergraph {__version__}: types of graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
+        f"watergraph {__version__}: types of {kind} '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
         f"three {THREE_VERSION}, @types/three {THREE_VERSION}. Generated: edit the Python graph, not this file.",
     )]
     lines = [f"// {line}" for line in header]
@@ -75,8 +87,8 @@ def emit_tsl_types(program: Program) -> str:
               f"export interface {prefix}Options {{", *options, "}", "",
               f"/** The uniforms of '{comment_text(program.name)}': set `.value` to drive them. */",
               f"export interface {prefix}Uniforms {{", *uniforms, "}", "",
-              f"export interface {prefix}Result {{",
-              "\t/** The graph's colour, for a NodeMaterial's colorNode. */",
+              f"export interface {prefix}Result {{", *stage_nodes,
+              f"\t/** The {kind}'s colour, for a NodeMaterial's colorNode. */",
               f"\tcolorNode: Node<'{result_type}'>;",
               f"\tuniforms: {prefix}Uniforms;",
               "}", ""]

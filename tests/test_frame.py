@@ -53,7 +53,7 @@ def test_the_chain_emitter_writes_one_shader_per_pass_and_target_and_the_descrip
     files = emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA))
     assert sorted(files) == sorted([f"lake.{i}.{name}{suffix}" for i, name in enumerate(["ssr_pond", "depth_fog",
                                                                                          "fxaa"])
-                                    for suffix in (".frag", ".es.frag", ".wgsl", ".tsl.js")]
+                                    for suffix in (".frag", ".es.frag", ".wgsl", ".tsl.js", ".tsl.d.ts")]
                                    + ["lake.frame.json", "lake.frame.tsl.js"])
     description = json.loads(files["lake.frame.json"])
     assert description["passes"][2]["shaders"]["wgsl"] == "lake.2.fxaa.wgsl"

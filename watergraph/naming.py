@@ -71,7 +71,7 @@ threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt 
 vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
-modelWorldMatrix positionNode normalNode
+modelWorldMatrix positionNode normalNode Node NodeBuilder TextureNode UniformNode Options Result
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 
@@ -187,3 +187,8 @@ def texture_binding_names(texture_names: list[str]) -> dict[str, tuple[str, str]
     textures = {name: namer.claim(name) for name in texture_names}
     return {name: (ident, namer.claim(f"{ident}_sampler")) for name, ident in textures.items()}
 
+
+def file_stem(graph_name: str) -> str:
+    """A graph name as a file name: letters, digits, '_' and '-' only (no path tricks)."""
+    stem = re.sub(r"[^A-Za-z0-9_-]+", "_", graph_name).strip("_-")
+    return stem or "graph"

@@ -20,9 +20,10 @@ for ( const file of process.argv.slice( 2 ) ) {
 
 		const data = new DataTexture( new Float32Array( 4 * 4 ), 2, 2, RGBAFormat, FloatType );
 		const explicit = {};
-		for ( const name of ( factory.toString().match( /^\s*(\w+)(?:: \w+)? = (null|viewport\w+\(\))/gm ) || [] ) ) {
+		// every texture option (the factory's `key,  // color texture node ...` lines), required or not
+		for ( const name of ( factory.toString().match( /^\s*(\w+)(?:: \w+)?(?: = \w+\(\))?,\s*\/\/ \w+ texture node/gm ) || [] ) ) {
 
-			explicit[ name.trim().split( /[: ]/ )[ 0 ] ] = texture( data );
+			explicit[ name.trim().split( /[:, ]/ )[ 0 ] ] = texture( data );
 
 		}
 

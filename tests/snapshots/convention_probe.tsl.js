@@ -3,35 +3,47 @@
 // screen_uv in red/green; in blue/alpha the gradient texture sampled at the centre of the texel
 
 import { REVISION } from 'three';
-import { Const, Fn, add, div, float, floor, mul, oneMinus, screenUV, textureSize, vec2, vec4 } from 'three/tsl';
+import { Fn, add, div, float, floor, mul, oneMinus, screenUV, textureSize, vec2, vec4 } from 'three/tsl';
+/** @import { Node, TextureNode } from 'three/webgpu' */
+/** @import { Options, Result } from './convention_probe.tsl.js' */
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
 const wgRevisionCheck = { done: false };
 
+// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
+// @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
+// asks for unrelated types) states the type three.js gives it.
+/** @type {( map: TextureNode ) => Node<'uvec2'>} */
+const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );
+
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
 const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 /**
  * Builds the 'convention_probe' graph. Every input defaults to the matching three.js node; pass your
  * own nodes to override them. Returns the colour node and the uniforms (drive them with `.value`).
+ *
+ * @param {Partial<Options>} [options] the inputs (types: the .tsl.d.ts beside this file)
+ * @returns {Result}
  */
 export function createConventionProbe( {
-	gradient = null,  // color texture node
+	gradient,  // color texture node
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
 } = {} ) {
 
 	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createConventionProbe: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
-	if ( gradient === null ) throw new Error( 'createConventionProbe: the texture node `gradient` is required' );
+	if ( gradient === undefined ) throw new Error( 'createConventionProbe: the texture node `gradient` is required' );
 
 	const uniforms = {
 	};
 
 	const colorNode = Fn( () => {
-		const tmp = Const( vec2( textureSize( gradient ) ), 'tmp' );
+		const tmp = vec2( wgTextureSize( gradient ) ).toConst( 'tmp' );
 		const gradient_texel = gradient.sample( wgTextureUv( div( add( floor( mul( screenUv, tmp ) ), float( 0.5 ) ), tmp ) ) );
 		return vec4( screenUv.x, screenUv.y, gradient_texel.x, gradient_texel.y );
 	} )();

@@ -3,7 +3,9 @@
 // Planar-mirror water over the standard scene.
 
 import { REVISION, WebGPUCoordinateSystem } from 'three';
-import { Const, Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
+import { Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
+/** @import { Node, NodeBuilder, TextureNode } from 'three/webgpu' */
+/** @import { Options, Result } from './mirror_lake.tsl.js' */
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -11,24 +13,41 @@ const wgRevisionCheck = { done: false };
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
 // the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
+/** @type {( depthMap: TextureNode, uv: Node<'vec2'> ) => Node<'float'>} */
 const wgDepthAt = ( depthMap, uv ) => {
-	const size = ivec2( textureSize( depthMap ) );
-	const texel = clamp( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
+	const size = ivec2( wgTextureSize( depthMap ) );
+	const texel = wgClampIvec2( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
 	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
 };
 
+// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
+// for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
+// is declared on an alias of three's function (a cast through unknown: the two types are unrelated).
+const wgClampIvec2 = /** @type {( a: Node<'ivec2'>, b: Node<'ivec2'>, c: Node<'ivec2'> ) => Node<'ivec2'>} */ ( /** @type {unknown} */ ( clamp ) );
+
 // GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
+/** @type {( x: Node<'float'>, y: Node<'float'> ) => Node<'float'>} */
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );
+
+// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
+// @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
+// asks for unrelated types) states the type three.js gives it.
+/** @type {( map: TextureNode ) => Node<'uvec2'>} */
+const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );
 
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
 const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 // The renderer's clip-space depth convention, read when three.js builds the shader:
 // on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
 // Pure: a bundler drops it with the factory when the factory is unused.
-const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
+const wgViewFromDepth = /*#__PURE__*/ Fn( (
+	/** @type {[ Node<'vec2'>, Node<'float'>, Node<'mat4'> ]} */ [ uv, depth, inverseProjection ],
+	/** @type {NodeBuilder} */ builder,
+) => {
 	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );
@@ -37,9 +56,12 @@ const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], bu
 /**
  * Builds the 'mirror_lake' graph. Every input defaults to the matching three.js node; pass your
  * own nodes to override them. Returns the colour node and the uniforms (drive them with `.value`).
+ *
+ * @param {Partial<Options>} [options] the inputs (types: the .tsl.d.ts beside this file)
+ * @returns {Result}
  */
 export function createMirrorLake( {
-	reflection = null,  // color texture node: mirrored-camera render of the world above the water
+	reflection,  // color texture node: mirrored-camera render of the world above the water
 	sceneColor = viewportSharedTexture(),  // color texture node: the scene rendered without water
 	sceneDepth = viewportDepthTexture(),  // depth texture node: window depth of the scene without water, in [0, 1]
 	inverseProjection = cameraProjectionMatrixInverse,  // builtin inverse_projection
@@ -55,7 +77,7 @@ export function createMirrorLake( {
 	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
-	if ( reflection === null ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );
+	if ( reflection === undefined ) throw new Error( 'createMirrorLake: the texture node `reflection` is required' );
 
 	const uniforms = {
 		distortionStrength: uniform( float( 0.35 ) ).setName( 'wg_distortion_strength' ),  // reflection uv offset per unit normal.xz; range 0..2
@@ -74,41 +96,41 @@ export function createMirrorLake( {
 
 	const colorNode = Fn( () => {
 		// inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
-		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
-		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
-		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
-		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
+		const tmp = vec4( viewPosition, float( 1.0 ) ).toConst( 'tmp' );
+		const tmp_2 = mul( projection, tmp ).toConst( 'tmp_2' );
+		const project_to_uv_out = add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ).toConst( 'project_to_uv_out' );
+		const tmp_3 = mul( inverseView, tmp ).xz.toConst( 'tmp_3' );
 		// inlined wave_normal (defined at watergraph/nodes/waves.py:58)
-		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
-		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
-		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
+		const tmp_4 = add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ).toConst( 'tmp_4' );
+		const tmp_5 = add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ).toConst( 'tmp_5' );
+		const world_normal = normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ).toConst( 'world_normal' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const world_normal_xz = Const( world_normal.xz, 'world_normal_xz' );
-		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_6' );
+		const world_normal_xz = world_normal.xz.toConst( 'world_normal_xz' );
+		const tmp_6 = add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ).toConst( 'tmp_6' );
 		// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
 		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
-		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		const backdrop_position_out = wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ).toConst( 'backdrop_position_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
+		const choice = select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ).toConst( 'choice' );
 		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
 		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
-		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
+		const tmp_7 = scene_color_texel.xyz.toConst( 'tmp_7' );
 		// inlined transmittance (defined at watergraph/nodes/extinction.py:50)
-		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
+		const transmittance_out = exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ).toConst( 'transmittance_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		const refracted = select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ).toConst( 'refracted' );
 		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
-		const reflection_uv_out = Const( add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ), 'reflection_uv_out' );
+		const reflection_uv_out = add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ).toConst( 'reflection_uv_out' );
 		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
 		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
-		const reflected = Const( reflection_texel.xyz, 'reflected' );
+		const reflected = reflection_texel.xyz.toConst( 'reflected' );
 		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
-		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
-		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
+		const tmp_8 = div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ).toConst( 'tmp_8' );
+		const f0_from_ior_out = mul( tmp_8, tmp_8 ).toConst( 'f0_from_ior_out' );
 		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
+		const normal = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
+		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
 		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();

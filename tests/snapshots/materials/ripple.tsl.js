@@ -4,6 +4,8 @@
 
 import { REVISION } from 'three';
 import { Fn, add, cameraViewMatrix, cos, float, modelWorldMatrix, mul, negate, normalize, positionGeometry, saturate, sin, time as threeTime, transformNormalToView, uniform, varying, vec3, vec4 } from 'three/tsl';
+/** @import { Node } from 'three/webgpu' */
+/** @import { Options, Result } from './ripple.tsl.js' */
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -14,6 +16,9 @@ const wgRevisionCheck = { done: false };
  * `material.positionNode = positionNode` (object space, as three.js expects),
  * `material.normalNode = normalNode` (view space),
  * `material.colorNode = colorNode`. Every input defaults to the matching three.js node.
+ *
+ * @param {Options} [options] the inputs (types: the .tsl.d.ts beside this file)
+ * @returns {Result}
  */
 export function createRipple( {
 	modelMatrix = modelWorldMatrix,  // builtin model_matrix
@@ -31,7 +36,7 @@ export function createRipple( {
 	const tint = uniforms.tint;
 
 	// ripple_height (defined at tests/stage_graphs.py:8): A travelling sine ripple, 0.1 m high.
-	const ripple_height = Fn( ( [ x, time_ ] ) => {
+	const ripple_height = Fn( ( /** @type {[ Node<'float'>, Node<'float'> ]} */ [ x, time_ ] ) => {
 		return mul( float( 0.1 ), sin( add( mul( float( 2.0 ), x ), time_ ) ) );
 	}, { name: 'ripple_height', type: 'float', inputs: [ { name: 'x', type: 'float' }, { name: 'time_', type: 'float' } ] } );
 

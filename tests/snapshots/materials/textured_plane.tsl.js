@@ -4,6 +4,8 @@
 
 import { REVISION } from 'three';
 import { Fn, add, float, mul, oneMinus, positionGeometry, screenUV, sub, uv as threeUv, varying, vec2, vec4 } from 'three/tsl';
+/** @import { Node } from 'three/webgpu' */
+/** @import { Options, Result } from './textured_plane.tsl.js' */
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -11,15 +13,19 @@ const wgRevisionCheck = { done: false };
 
 // screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
+/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
 const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );
 
 /**
  * Builds the 'textured_plane' material. Set the returned nodes on a NodeMaterial:
  * `material.positionNode = positionNode` (object space, as three.js expects),
  * `material.colorNode = colorNode`. Every input defaults to the matching three.js node.
+ *
+ * @param {Partial<Options>} [options] the inputs (types: the .tsl.d.ts beside this file)
+ * @returns {Result}
  */
 export function createTexturedPlane( {
-	picture = null,  // color texture node: any colour texture
+	picture,  // color texture node: any colour texture
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
 	vertexPosition = positionGeometry,  // builtin vertex_position
 	vertexUv = threeUv(),  // builtin vertex_uv
@@ -28,7 +34,7 @@ export function createTexturedPlane( {
 	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createTexturedPlane: generated for three r187 (0.187.0), running r' + REVISION );
 	wgRevisionCheck.done = true;
 
-	if ( picture === null ) throw new Error( 'createTexturedPlane: the texture node `picture` is required' );
+	if ( picture === undefined ) throw new Error( 'createTexturedPlane: the texture node `picture` is required' );
 
 	const uniforms = {
 	};

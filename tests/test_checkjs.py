@@ -1,0 +1,104 @@
+"""Every emitted ``.tsl.js`` passes ``tsc --strict --checkJs`` against ``@types/three`` 0.187.0.
+
+The modules are typed by their own JSDoc: typed helpers, typed ``Fn`` parameters (from the graph's
+types), the factory's ``Options`` / ``Result`` imported from the ``.tsl.d.ts`` beside each module, so
+the check also proves each module implements its declarations. Checked: both examples, every
+op-family graph, the materials (``examples/boat.py`` and the stage materials) and the lake frame
+(its pass modules and the ``.frame.tsl.js`` that chains them). No module may silence the checker
+(``@ts-nocheck``, ``@ts-ignore``, ``any``); the few casts the @types/three gaps need are named in
+``backends/tsl.py`` and counted here, so a new one is a decision, not an accident.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from watergraph.backends.frame_emit import emit_frame
+from watergraph.backends.registry import compile_to_files
+
+from .conftest import ROOT, need
+from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
+from .stage_graphs import STAGE_MATERIALS
+from .test_typescript import tsc_available
+
+sys.path.insert(0, str(ROOT / "examples"))
+import boat
+import lake_frame
+import mirror_lake
+import ssr_pond
+
+CLASSES = {
+    "examples": [mirror_lake.mirror_lake, ssr_pond.ssr_pond],
+    "ops": [*OP_FAMILY_GRAPHS, convention_probe],
+    "materials": [boat.boat_water, *STAGE_MATERIALS],
+}
+TSCONFIG = {"compilerOptions": {"strict": True, "noEmit": True, "allowJs": True, "checkJs": True,
+                                "module": "ESNext", "moduleResolution": "bundler", "target": "ES2022",
+                                "lib": ["ES2022", "DOM"], "skipLibCheck": True, "types": []}}
+# The casts the modules may hold (backends/tsl.py says why each is needed): textureSize()'s node type,
+# and integer min/max/clamp. Each is spelled `/** @type {unknown} */ ( ... )`, the loop helper's
+# upcast aside (a plain `/** @type {...} */ ( range )`).
+CAST = re.compile(r"/\*\* @type \{unknown\} \*/")
+
+
+def emitted_modules(out: Path) -> list[Path]:
+    """Emit every class of module into ``out/<class>/`` and return the ``.js`` files."""
+    for name, graphs in CLASSES.items():
+        (out / name).mkdir(parents=True)
+        for graph in graphs:
+            compile_to_files(graph, "tsl", str(out / name))
+    (out / "frames").mkdir()
+    for name, text in emit_frame(lake_frame.lake_frame).items():
+        if name.endswith((".tsl.js", ".tsl.d.ts")):
+            (out / "frames" / name).write_text(text)
+    return sorted(out.rglob("*.js"))
+
+
+def check(out: Path, files: list[Path]) -> subprocess.CompletedProcess[str]:
+    # The files are listed one by one: a glob would leave out each .js that has a .d.ts beside it.
+    config = dict(TSCONFIG, files=[str(f.relative_to(out)) for f in files])
+    (out / "tsconfig.json").write_text(json.dumps(config))
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    return subprocess.run([str(tsc), "-p", "."], cwd=out, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def modules(tmp_path_factory):
+    out = tmp_path_factory.mktemp("checkjs")
+    (out / "node_modules").symlink_to(ROOT / "node_modules")
+    return out, emitted_modules(out)
+
+
+def test_every_emitted_module_passes_tsc_strict_check_js(modules):
+    """One ``tsc`` run over every module and a control: a copy of ``mirror_lake`` whose result no longer
+    fits its ``Result`` type. The control's error must be reported, and it must be the only one."""
+    out, files = modules
+    assert {f.parent.name for f in files} == {*CLASSES, "frames"} and len(files) == 4 + sum(map(len, CLASSES.values()))
+    control = out / "control"
+    control.mkdir(exist_ok=True)
+    for path in (out / "examples").glob("mirror_lake.*"):
+        (control / path.name).write_text(path.read_text())
+    broken = control / "mirror_lake.tsl.js"
+    broken.write_text(broken.read_text().replace("return { colorNode, uniforms };",
+                                                 "return { colorNode: 1, uniforms };"))
+    run = check(out, [*files, broken])
+    errors = [line for line in run.stdout.splitlines() if ": error TS" in line]
+    assert errors and all(line.startswith("control/mirror_lake.tsl.js") for line in errors), run.stdout[-6000:]
+    assert "Node<'vec4'>" in run.stdout.replace('"', "'")
+
+
+def test_no_module_silences_the_checker_and_the_casts_are_the_named_ones(modules):
+    _, files = modules
+    for path in files:
+        text = path.read_text()
+        assert "@ts-" not in text and not re.search(r"\{\s*any\s*\}|\bany\b\s*[,>)\]]", text), path
+        casts = len(CAST.findall(text))
+        named = text.count("const wgTextureSize") + text.count("( /** @type {unknown} */ ( clamp ) )") \
+            + text.count("( /** @type {unknown} */ ( min ) )") + text.count("( /** @type {unknown} */ ( max ) )")
+        assert casts == named, path
