@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -20,6 +21,7 @@ from watergraph.backends.tsl_types import emit_tsl_types
 from watergraph.errors import BackendUnavailable
 
 from .conftest import ROOT, need
+from .stage_graphs import STAGE_MATERIALS
 from .test_backends import SNAPSHOT_GRAPHS, SNAPSHOTS, mirror_lake, ssr_pond
 
 TSC = ROOT / "node_modules" / ".bin" / "tsc"
@@ -63,10 +65,11 @@ def tsc_available() -> Path:
     return TSC
 
 
-@pytest.mark.parametrize("graph", SNAPSHOT_GRAPHS, ids=lambda g: g.name)
+@pytest.mark.parametrize("graph", [*SNAPSHOT_GRAPHS, *STAGE_MATERIALS], ids=lambda g: g.name)
 def test_declarations_match_the_snapshots(graph, request):
     text = emit_tsl_types(wg.compile_graph(graph))
-    path = Path(types_path(str(SNAPSHOTS), graph.name))
+    folder = SNAPSHOTS / "materials" if graph in STAGE_MATERIALS else SNAPSHOTS
+    path = Path(types_path(str(folder), graph.name))
     if request.config.getoption("--update-snapshots") or os.environ.get("WATERGRAPH_UPDATE_SNAPSHOTS") == "1":
         path.write_text(text)
     assert path.exists() and path.read_text() == text, f"{path} differs: run pytest --update-snapshots"
@@ -106,3 +109,50 @@ def test_two_uniforms_with_one_javascript_key_keep_their_graph_names():
     declarations = emit_tsl_types(program)
     assert all(f"\t{key}: UniformNode<'float', number>;" in declarations
                for key in ("fog_color", "fogColor", "waveHeight"))
+
+
+PACKAGE_CONSUMER = """
+import { reflector } from 'three/tsl';
+import { MeshStandardNodeMaterial, type Node } from 'three/webgpu';
+import { createBoatWater, type Result } from 'water/boat_water';
+import { damped_pose_velocity, gerstner_height, gerstner_offset, type Vec3 } from 'water/boat.cpu';
+
+const water: Result = createBoatWater( { reflection: reflector() } );
+const material = new MeshStandardNodeMaterial();
+material.positionNode = water.positionNode;
+material.normalNode = water.normalNode;
+material.colorNode = water.colorNode;
+water.uniforms.waveAmplitude.value = 0.5;
+const height: number = gerstner_height( [ 1, 2 ], 0.5, 1 );
+const offset: Vec3 = gerstner_offset( [ 1, 2 ], 0.5, 1 );
+const velocity: Vec3 = damped_pose_velocity( offset, [ 0, 0, 0 ], [ 0, height, 0 ], 4, 1 / 60 );
+
+// @ts-expect-error the reflection texture has no three.js default: it is required
+createBoatWater( {} );
+// @ts-expect-error positionNode is a vec3 node
+const position: Node<'vec4'> = water.positionNode;
+// @ts-expect-error world_xz is a pair of numbers
+gerstner_height( [ 1, 2, 3 ], 0.5, 1 );
+// @ts-expect-error a height is a number, not a vector
+const notVector: Vec3 = gerstner_height( [ 1, 2 ], 0, 1 );
+// @ts-expect-error damped_pose_velocity takes five arguments
+damped_pose_velocity( offset, offset, offset, 4 );
+
+export { position, notVector, velocity };
+"""
+
+
+def test_a_strict_typescript_consumer_of_a_packaged_material_and_cpu_module_compiles(tmp_path):
+    """``watergraph package examples/boat.py``: the material's ``.tsl.d.ts`` (positionNode, normalNode,
+    colorNode, its required reflection) and the ``js`` target's ``boat.cpu.d.ts`` (tuples in, a
+    number or a tuple out), imported through the package's ``exports`` map as an app would."""
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    run = subprocess.run([sys.executable, "-m", "watergraph", "package", "examples/boat.py", "--out",
+                          str(tmp_path / "node_modules" / "water")], cwd=ROOT, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    for shared in ("three", "@types"):
+        (tmp_path / "node_modules" / shared).symlink_to(ROOT / "node_modules" / shared)
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(PACKAGE_CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr

@@ -7,6 +7,7 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -15,7 +16,7 @@ import numpy as np
 
 from .errors import WatergraphError
 from .files import png_bytes, write_bytes_atomically
-from .loader import pick_graphs
+from .loader import load_cpu_functions, pick_graphs
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -103,7 +104,9 @@ def cmd_package(args: argparse.Namespace) -> int:
     from .npm_package import write_package
 
     graphs = [graph for path in args.files for graph in pick_graphs(path, None)]
-    for path in write_package(graphs, args.out, args.name, args.version):
+    cpu_modules = {os.path.splitext(os.path.basename(path))[0]: functions for path in args.files
+                   if (functions := load_cpu_functions(path))}
+    for path in write_package(graphs, args.out, args.name, args.version, cpu_modules):
         print(f"wrote {path}")
     return 0
 

@@ -10,24 +10,20 @@ import os
 import runpy
 import sys
 import traceback
+from typing import Any
 
 from .errors import InputError, WatergraphError
 from .ir import Graph, Material
 
 
-def load_graphs(path: str) -> dict[str, Graph]:
-    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
-    if path.endswith(".json"):
-        from .serialize import load
-
-        graph = load(path)
-        return {graph.name: graph}
+def _run(path: str) -> dict[str, Any]:
+    """The module namespace of the user's Python file, run with its folder on ``sys.path``."""
     if not os.path.exists(path):
         raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
     directory = os.path.dirname(os.path.abspath(path))
     sys.path.insert(0, directory)
     try:
-        namespace = runpy.run_path(path, run_name="__watergraph__")
+        return runpy.run_path(path, run_name="__watergraph__")
     except WatergraphError:
         raise
     except Exception as error:
@@ -38,11 +34,35 @@ def load_graphs(path: str) -> dict[str, Graph]:
                               found=f"{type(error).__name__}: {error}") from None
     finally:
         sys.path.remove(directory)
+
+
+def load_graphs(path: str) -> dict[str, Graph]:
+    """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
+    if path.endswith(".json"):
+        from .serialize import load
+
+        graph = load(path)
+        return {graph.name: graph}
     graphs: dict[str, Graph] = {}
-    for value in namespace.values():
+    for value in _run(path).values():
         if isinstance(value, Graph | Material) and value.name not in graphs:
             graphs[value.name] = value
     return dict(sorted(graphs.items()))
+
+
+def load_cpu_functions(path: str) -> list[Any]:
+    """The ``@wg.function`` s a Python graph file lists in ``CPU_FUNCTIONS`` for the ``js`` target
+    (empty when it has none; a .json graph has none)."""
+    if path.endswith(".json"):
+        return []
+    from .dsl import ShaderFunction
+
+    functions = list(_run(path).get("CPU_FUNCTIONS", []))
+    for function in functions:
+        if not isinstance(function, ShaderFunction):
+            raise InputError(f"{path}: CPU_FUNCTIONS lists something that is not a @wg.function",
+                             expected="a list of @wg.function s", found=type(function).__name__)
+    return functions
 
 
 def pick_graphs(path: str, name: str | None) -> list[Graph]:

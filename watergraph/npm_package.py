@@ -1,10 +1,13 @@
 """``watergraph package``: graphs as an npm package an app adds with ``npm install ./DIR``.
 
-The package holds each graph's ``.tsl.js`` and ``.tsl.d.ts``, an ``index.js`` / ``index.d.ts``
-re-exporting every factory, and a ``package.json`` with ``"type": "module"``, an ``exports`` map
-(``.`` and one subpath per graph), ``types``, ``sideEffects: false`` (an unused factory leaves no
-bytes in a bundle) and a ``peerDependencies`` entry on the exact three release the modules were
-tested with: the app provides three, so there is one copy of it.
+The package holds each graph's and material's ``.tsl.js`` and ``.tsl.d.ts``, an ``index.js`` /
+``index.d.ts`` re-exporting every factory, the CPU functions a file lists in ``CPU_FUNCTIONS`` (the
+``js`` target: ``<file>.cpu.js`` and its ``.d.ts``, exported as the subpath ``./<file>.cpu``, not
+from the index, since two files may name a function alike), and a ``package.json`` with
+``"type": "module"``, an ``exports`` map (``.`` and one subpath per graph), ``types``,
+``sideEffects: false`` (an unused factory leaves no bytes in a bundle) and a ``peerDependencies``
+entry on the exact three release the modules were tested with: the app provides three, so there
+is one copy of it.
 """
 
 from __future__ import annotations
@@ -12,10 +15,11 @@ from __future__ import annotations
 import json
 import os
 import re
+from typing import Any
 
 from .errors import InputError
 from .files import write_text_atomically
-from .ir import Graph
+from .ir import Graph, Material
 from .passes import compile_graph
 
 NPM_NAME = re.compile(r"^(@[a-z0-9][a-z0-9._~-]*/)?[a-z0-9][a-z0-9._~-]*$")
@@ -27,11 +31,15 @@ def default_name(out_dir: str) -> str:
     return name or "watergraph-shaders"
 
 
-def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str]:
-    """Every file of the package by its path inside it (nothing is written)."""
+def package_files(graphs: list[Graph | Material], name: str, version: str,
+                  cpu_modules: dict[str, list[Any]] | None = None) -> dict[str, str]:
+    """Every file of the package by its path inside it (nothing is written). ``cpu_modules`` maps a
+    module name (a file's stem) to the ``@wg.function`` s it exports on the ``js`` target."""
     from . import __version__
+    from .backends.js import emit_js_module
     from .backends.registry import file_stem
     from .backends.tsl import THREE_VERSION, emit_tsl, factory_name
+    from .backends.tsl_stages import emit_tsl_material
     from .backends.tsl_types import emit_tsl_types
 
     if not NPM_NAME.match(name) or len(name) > 214:
@@ -51,11 +59,18 @@ def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str
                                  found=f"{seen[key]} and {graph.name}", location=graph.loc)
             seen[key] = graph.name
         program = compile_graph(graph)
-        files[f"{stem}.tsl.js"] = emit_tsl(program)
+        files[f"{stem}.tsl.js"] = emit_tsl_material(program) if program.vertex is not None else emit_tsl(program)
         files[f"{stem}.tsl.d.ts"] = emit_tsl_types(program)
         exports[f"./{stem}"] = {"types": f"./{stem}.tsl.d.ts", "default": f"./{stem}.tsl.js"}
         index_js.append(f"export {{ {factory} }} from './{stem}.tsl.js';")
         index_dts.append(f"export {{ {factory} }} from './{stem}.tsl.js';")  # types: from the graph's subpath
+    for module, functions in sorted((cpu_modules or {}).items()):
+        stem = file_stem(module) + ".cpu"
+        if f"./{stem}" in exports:
+            raise InputError(f"two files would share the CPU module '{stem}'", expected="distinct file names",
+                             found=module)
+        files[f"{stem}.js"], files[f"{stem}.d.ts"] = emit_js_module(functions, file_stem(module))
+        exports[f"./{stem}"] = {"types": f"./{stem}.d.ts", "default": f"./{stem}.js"}
     first = file_stem(graphs[0].name)
     header = f"// watergraph {__version__}: the package's entry; every graph's factory. Generated code."
     files["index.js"] = "\n".join([header, *index_js, f"export {{ THREE_VERSION }} from './{first}.tsl.js';"]) + "\n"
@@ -77,9 +92,10 @@ def package_files(graphs: list[Graph], name: str, version: str) -> dict[str, str
     return files
 
 
-def write_package(graphs: list[Graph], out_dir: str, name: str | None = None, version: str = "0.1.0") -> list[str]:
+def write_package(graphs: list[Graph | Material], out_dir: str, name: str | None = None, version: str = "0.1.0",
+                  cpu_modules: dict[str, list[Any]] | None = None) -> list[str]:
     """Write the package into ``out_dir`` (every text made before the first write); returns the paths."""
-    files = package_files(graphs, name or default_name(out_dir), version)
+    files = package_files(graphs, name or default_name(out_dir), version, cpu_modules)
     paths = []
     for relative, text in files.items():
         path = os.path.join(out_dir, relative)
