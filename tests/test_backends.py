@@ -143,7 +143,7 @@ def test_compile_writes_every_target_atomically(tmp_path):
 def test_every_emitted_file_names_its_origin():
     for graph in EXAMPLES:
         for target, text in emit_all(wg.compile_graph(graph)).items():
-            assert f"graph '{graph.name}' from examples/{graph.name}.py:" in text, target
+            assert f"graph '{graph.name}' from watergraph/examples/{graph.name}.py:" in text, target
             assert "watergraph 0.1.0" in text
             assert "(defined at watergraph/nodes/fresnel.py:" in text, target
         assert "three 0.187.0" in emit_all(wg.compile_graph(graph), ["tsl"])["tsl"]

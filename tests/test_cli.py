@@ -31,7 +31,7 @@ def run(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
 def test_list_shows_graphs_and_inputs():
     result = run("list", "examples/mirror_lake.py")
     assert result.returncode == 0, result.stderr
-    assert "mirror_lake  (examples/mirror_lake.py:" in result.stdout
+    assert "mirror_lake  (watergraph/examples/mirror_lake.py:" in result.stdout
     assert "uniform  extinction: vec3 = (0.34, 0.0565, 0.00922)" in result.stdout
     assert "texture  scene_depth: depth" in result.stdout
 

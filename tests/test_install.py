@@ -120,3 +120,41 @@ def test_readme_install_into_your_own_project(tmp_path, watergraph_wheel):
     statuses = {b["backend"]: b["status"] for b in report["graphs"][0]["backends"]}
     assert statuses == {name: "pass" for name in ("moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu",
                                                    "three-webgl2", "three-webgpu")}, statuses
+
+    # The browser demo from the install: the shipped examples and page, built into the user's folder,
+    # served with the project's three.js, and one view rendered in Chromium without a message.
+    serve_shipped_demo_and_render_one_view(project)
+
+
+def serve_shipped_demo_and_render_one_view(project) -> None:
+    import urllib.request
+
+    from watergraph import webdemo
+    from watergraph.harness import browser
+
+    server = subprocess.Popen([str(project / ".venv" / "bin" / "watergraph"), "serve", "--port", "0"], cwd=project,
+                              env=clean_environment(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        lines, match = [], None
+        for line in server.stdout:  # ends if the server exits
+            lines.append(line)
+            if match := re.search(r"serving (\S+) at (http://127\.0\.0\.1:\d+)/", line):
+                break
+        assert match, "".join(lines)
+        site, origin = project / "watergraph-web", match.group(2)
+        assert (project / match.group(1)).resolve() == site.resolve() and (site / "index.html").exists()
+        assert (site / "generated" / "boat_water.tsl.js").exists() and (site / "generated" / "boat.js").exists()
+        installed = next((project / ".venv").rglob("site-packages/watergraph/examples/web"))
+        assert not (installed / "generated").exists()  # the install is only read
+        module = urllib.request.urlopen(f"{origin}/generated/mirror_lake.tsl.js", timeout=30).read().decode()
+        assert "from watergraph/examples/mirror_lake.py:" in module and "site-packages" not in module
+        chromium = need(browser.session, "headless Chromium").browser
+        page = chromium.new_page()
+        try:
+            state = webdemo.load_view(page, origin, "boat", "webgl2", raw=False)
+        finally:
+            page.close()
+        assert state["ready"] and not state["errors"] and not state["console"], state
+    finally:
+        server.terminate()
+        server.wait(timeout=30)

@@ -172,8 +172,10 @@ def check_arguments(command: str, args: object, argv: Sequence[str]) -> None:
         existing_file(file, _INPUT_FILES[command])
     if command == "validate":
         existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
-    if command == "serve":
+    if command == "serve" and args.dir is not None:  # type: ignore[attr-defined]  (None: the shipped examples)
         existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
+    if command == "serve" and args.site is not None:  # type: ignore[attr-defined]
+        output_directory(args.site, "--site")  # type: ignore[attr-defined]
     inputs = getattr(args, "inputs", None)
     if inputs:
         existing_file(inputs, "--inputs")

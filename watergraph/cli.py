@@ -188,13 +188,13 @@ def cmd_transpile(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from .webdemo import serve
 
-    return serve(args.dir, args.port)
+    return serve(args.dir, args.port, args.site)
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
-    return run_demo(args.out)
+    return run_demo(args.out, args.size)
 
 
 def add_output_flags(parser: argparse.ArgumentParser) -> None:
@@ -270,12 +270,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_transpile)
 
     p = commands.add_parser("serve", help="compile the examples into the browser demo and serve it on 127.0.0.1")
-    p.add_argument("dir", nargs="?", default="examples")
+    p.add_argument("dir", nargs="?", default=None,
+                   help="a folder of examples with the page in web/ (default: the examples watergraph ships)")
+    p.add_argument("--site", help="where the page and its generated shaders go (default: DIR/web; for the "
+                   "shipped examples ./watergraph-web)")
     p.add_argument("--port", type=int, default=8000)
     p.set_defaults(run=cmd_serve)
 
     p = commands.add_parser("demo", help="compile, render and check the examples (what `make demo` runs)")
     p.add_argument("--out", default="build/demo")
+    p.add_argument("--size", type=parse_size, default=(256, 256), help="conformance image size, WxH (default 256x256)")
     p.set_defaults(run=cmd_demo)
     return parser
 

@@ -1,5 +1,7 @@
-"""What ``make demo`` runs: compile the examples to every target, validate them with the real
-compilers, render them on every backend and write the conformance report."""
+"""What ``make demo`` and ``watergraph demo`` run: compile the shipped examples to every target,
+validate them with the real compilers, render them on every backend, write the conformance report
+and screenshot the browser demo. The examples come from the package (``watergraph.examples``), so
+the demo runs from an install as from a checkout; everything it writes goes under ``out``."""
 
 from __future__ import annotations
 
@@ -7,24 +9,23 @@ import os
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ("mirror_lake.py", "ssr_pond.py")
 DEMO_SIZE = (256, 256)
 
 
-def run_demo(out: str) -> int:
+def run_demo(out: str, size: tuple[int, int] = DEMO_SIZE) -> int:
     from .backends.registry import compile_to_files
     from .backends.validate import validate_files
     from .conformance.run import run_conformance, summary_lines
     from .harness.browser import shutdown_browser
     from .harness.render import BACKENDS
-    from .loader import pick_graphs
+    from .loader import pick_graphs, shipped_examples
 
     started = time.perf_counter()
     shaders = os.path.join(out, "shaders")
     graphs = []
     for example in EXAMPLES:
-        for graph in pick_graphs(str(ROOT / "examples" / example), None):
+        for graph in pick_graphs(str(shipped_examples() / example), None):
             graphs.append(graph)
             for path in compile_to_files(graph, "all", shaders):
                 print(f"compiled  {path}")
@@ -33,7 +34,7 @@ def run_demo(out: str) -> int:
         status = "valid" if result.ok else ("n/a" if not result.available else "INVALID")
         print(f"{status:<9} {result.validator:<10} {result.path}")
     try:
-        report = run_conformance(graphs, list(BACKENDS), DEMO_SIZE, os.path.join(out, "conformance"))
+        report = run_conformance(graphs, list(BACKENDS), size, os.path.join(out, "conformance"))
     finally:
         shutdown_browser()
     for line in summary_lines(report):

@@ -10,6 +10,7 @@ import os
 import runpy
 import sys
 import traceback
+from pathlib import Path
 from typing import Any
 
 from .errors import InputError, WatergraphError
@@ -63,6 +64,14 @@ def load_cpu_functions(path: str) -> list[Any]:
             raise InputError(f"{path}: CPU_FUNCTIONS lists something that is not a @wg.function",
                              expected="a list of @wg.function s", found=type(function).__name__)
     return functions
+
+
+def shipped_examples() -> Path:
+    """The folder of the examples watergraph ships (``watergraph.examples``: the checkout's ``examples/``,
+    installed beside the package's own modules), with the demo page in ``web/``."""
+    import watergraph.examples
+
+    return Path(watergraph.examples.__file__).resolve().parent
 
 
 def pick_graphs(path: str, name: str | None) -> list[Graph]:

@@ -5,8 +5,9 @@ from any checkout or install location and must not leak the building machine's d
 rule:
 
 * a file of watergraph itself is named inside the package as it is installed:
-  ``watergraph/nodes/projection.py`` (in a checkout ``nodes/`` and ``backends/`` are installed as
-  ``watergraph/nodes`` and ``watergraph/backends``, so both layouts give the same name);
+  ``watergraph/nodes/projection.py`` (in a checkout ``nodes/``, ``backends/`` and ``examples/`` are
+  installed as ``watergraph/nodes``, ``watergraph/backends`` and ``watergraph/examples``, so both
+  layouts give the same name);
 * any other file is named relative to its project root: the nearest folder above it holding one
   of :data:`PROJECT_MARKERS` (``pyproject.toml``, ``package.json``, ``.git``, ...);
 * a file with no project around it is named by its base name alone.
@@ -27,7 +28,7 @@ _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 def _package_roots() -> list[tuple[str, str]]:
     """(folder, installed name) for watergraph's own sources, longest folder first."""
     roots = [(_PACKAGE_DIR, "watergraph")]
-    for sub in ("nodes", "backends"):
+    for sub in ("nodes", "backends", "examples"):
         for folder in (os.path.join(_PACKAGE_DIR, sub), os.path.join(os.path.dirname(_PACKAGE_DIR), sub)):
             if os.path.isfile(os.path.join(folder, "__init__.py")):
                 roots.append((folder, f"watergraph/{sub}"))

@@ -2,7 +2,9 @@
 
 ``watergraph serve examples/`` compiles the example graphs into ``examples/web/generated/`` (every
 target, plus a manifest the raw-shader panel reads: uniform layout, bindings, inputs) and serves
-the page on 127.0.0.1 with three.js from the pinned ``node_modules``.
+the page on 127.0.0.1 with three.js from the pinned ``node_modules``. ``watergraph serve`` alone
+serves the examples watergraph ships (``watergraph.examples``): their page is copied into a site
+folder of the user's (``--site``, default ``watergraph-web``), never built inside the install.
 """
 
 from __future__ import annotations
@@ -28,7 +30,6 @@ from .ir import Graph
 from .passes import compile_graph
 from .tools import find_three
 
-ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
 DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
 DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
@@ -68,14 +69,26 @@ def manifest(graph: Graph) -> dict[str, Any]:
     }
 
 
-def build_site(examples_dir: str | os.PathLike[str]) -> Path:
-    """Compile the example graphs into ``<examples>/web/generated``; returns the site folder."""
+PAGE_SUFFIXES = (".html", ".js")
+
+
+def build_site(examples_dir: str | os.PathLike[str], site_dir: str | os.PathLike[str] | None = None) -> Path:
+    """Compile the example graphs into ``<site>/generated``; returns the site folder.
+
+    The site is ``<examples>/web`` itself by default; given ``site_dir``, the page's files
+    (``web/*.html``, ``web/*.js``) are copied there first, so an installed package is only read."""
+    from .files import write_bytes_atomically
     from .loader import pick_graphs
 
     examples = Path(examples_dir)
-    site = examples / "web"
-    if not (site / "index.html").exists():
-        raise InputError(f"no demo page in {site}", expected="index.html", found="nothing")
+    page = examples / "web"
+    if not (page / "index.html").exists():
+        raise InputError(f"no demo page in {page}", expected="index.html", found="nothing")
+    site = page if site_dir is None else Path(site_dir)
+    if site.resolve() != page.resolve():
+        for source in sorted(page.iterdir()):
+            if source.is_file() and source.suffix in PAGE_SUFFIXES:
+                write_bytes_atomically(str(site / source.name), source.read_bytes())
     generated = site / "generated"
     for name in DEMO_GRAPHS:
         for graph in pick_graphs(str(examples / name), None):
@@ -153,8 +166,15 @@ def start_server(site: Path, port: int = 0) -> http.server.ThreadingHTTPServer:
     return server
 
 
-def serve(examples_dir: str, port: int) -> int:
-    site = build_site(examples_dir)
+def serve(examples_dir: str | None, port: int, site_dir: str | None = None) -> int:
+    """Build the site (the shipped examples into ``site_dir`` or ``watergraph-web`` when ``examples_dir``
+    is None) and serve it until interrupted."""
+    from .loader import shipped_examples
+
+    if examples_dir is None:
+        site = build_site(shipped_examples(), site_dir or "watergraph-web")
+    else:
+        site = build_site(examples_dir, site_dir)
     server = start_server(site, port)
     print(f"serving {site} at http://127.0.0.1:{server.server_port}/  (Ctrl-C to stop)")
     print(f"  e.g. http://127.0.0.1:{server.server_port}/?water=ssr&backend=webgl2")
@@ -188,10 +208,12 @@ def load_view(page: Any, origin: str, water: str, backend: str, raw: bool = True
 
 
 def build_and_screenshot(out_dir: str) -> bool:
-    """For ``make demo``: build the site, then screenshot each water on each three.js backend."""
+    """For ``make demo``: build the site from the shipped examples into ``<out>/site``, then screenshot
+    each water on each three.js backend into ``out``."""
     from .harness.browser import session, shutdown_browser
+    from .loader import shipped_examples
 
-    site = build_site(ROOT / "examples")
+    site = build_site(shipped_examples(), os.path.join(out_dir, "site"))
     server = start_server(site)
     origin = f"http://127.0.0.1:{server.server_port}"
     os.makedirs(out_dir, exist_ok=True)
@@ -217,5 +239,5 @@ def build_and_screenshot(out_dir: str) -> bool:
     finally:
         server.shutdown()
         shutdown_browser()
-    print(f"web demo: watergraph serve examples/  (screenshots in {out_dir})")
+    print(f"web demo: watergraph serve  (screenshots in {out_dir}, the page in {site})")
     return ok

@@ -1,5 +1,5 @@
 #version 330 core
-// watergraph 0.1.0: graph 'mirror_lake' from examples/mirror_lake.py:17
+// watergraph 0.1.0: graph 'mirror_lake' from watergraph/examples/mirror_lake.py:17
 // target: glsl. Generated code: edit the Python graph, not this file.
 // Planar-mirror water over the standard scene.
 

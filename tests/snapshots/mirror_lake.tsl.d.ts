@@ -1,4 +1,4 @@
-// watergraph 0.1.0: types of graph 'mirror_lake' from examples/mirror_lake.py:17
+// watergraph 0.1.0: types of graph 'mirror_lake' from watergraph/examples/mirror_lake.py:17
 // three 0.187.0, @types/three 0.187.0. Generated: edit the Python graph, not this file.
 
 import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';

@@ -1,4 +1,4 @@
-// watergraph 0.1.0: graph 'mirror_lake' from examples/mirror_lake.py:17
+// watergraph 0.1.0: graph 'mirror_lake' from watergraph/examples/mirror_lake.py:17
 // target: wgsl. Generated code: edit the Python graph, not this file.
 // Planar-mirror water over the standard scene.
 

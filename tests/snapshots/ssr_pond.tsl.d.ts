@@ -1,4 +1,4 @@
-// watergraph 0.1.0: types of graph 'ssr_pond' from examples/ssr_pond.py:20
+// watergraph 0.1.0: types of graph 'ssr_pond' from watergraph/examples/ssr_pond.py:20
 // three 0.187.0, @types/three 0.187.0. Generated: edit the Python graph, not this file.
 
 import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';

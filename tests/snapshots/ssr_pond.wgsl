@@ -1,4 +1,4 @@
-// watergraph 0.1.0: graph 'ssr_pond' from examples/ssr_pond.py:20
+// watergraph 0.1.0: graph 'ssr_pond' from watergraph/examples/ssr_pond.py:20
 // target: wgsl. Generated code: edit the Python graph, not this file.
 // Screen-space-reflection water over the standard scene.
 
