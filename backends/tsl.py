@@ -413,7 +413,7 @@ class TslEmitter:
         program = self.program
         params = []
         for texture in program.textures:
-            role = _texture_role(texture.name, texture.kind)
+            role = None if texture.required else _texture_role(texture.name, texture.kind)
             default = None
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
@@ -438,8 +438,17 @@ class TslEmitter:
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
-                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
-                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required"),
+                     "strict": False}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None and not t.required]
+        required += [{"name": self.locals()[("texture", t.name)], "key": camel_case(t.name), "strict": True,
+                      "message": js_string(f"{factory}: {kind} '{program.name}' requires the texture `"
+                                           f"{camel_case(t.name)}`" + (f" ({t.doc})" if t.doc else "") +
+                                           f": pass {camel_case(t.name)}: texture( yourTexture ) (three/tsl), "
+                                           "a texture node holding a THREE.Texture; found ")}
+                     for t in program.textures if t.required]
+        if any(t.required for t in program.textures):
+            self.helpers["required_texture"] = REQUIRED_TEXTURE_HELPER
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         helpers = self.helper_texts()
         typed = "\n".join([*helpers, *(f["param_types"] for f in functions)])
@@ -520,6 +529,18 @@ INT_IVEC2 = Type("ivec2", "vector", "int", 2)
 INTEGER_COMMENT = """// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
 // for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
 // is declared on an alias of three's function (a cast through unknown: the two types are unrelated)."""
+REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
+// a texture node holding a texture is refused, and the error says what was given (never its value).
+// Typed for what a JavaScript caller may pass instead; a texture node passes the check as itself.
+/** @typedef {{ isTextureNode?: boolean, isTexture?: boolean, value?: { isTexture?: boolean } | null }} WgGiven */
+/** @type {( node: WgGiven | string | null | undefined ) => node is TextureNode} */
+const wgHoldsTexture = ( node ) => node != null && typeof node === 'object' && node.isTextureNode === true &&
+	node.value != null && node.value.isTexture === true;
+/** @type {( node: WgGiven | string | null | undefined ) => string} */
+const wgGivenInstead = ( node ) => node == null ? 'nothing'
+	: typeof node === 'string' ? 'a string (a file name? load the texture first)'
+	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
+	: node.isTextureNode === true ? 'a texture node without a texture' : typeof node;"""
 MOD_COMMENT = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
 // takes x once, so its node is shared (three.js gives a node used twice one temporary)."""
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):

@@ -25,6 +25,7 @@ from watergraph.backends.registry import compile_to_files
 from .conftest import ROOT, need
 from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
 from .stage_graphs import STAGE_MATERIALS
+from .test_foam import FOAM_PROBE
 from .test_typescript import tsc_available
 
 sys.path.insert(0, str(ROOT / "examples"))
@@ -35,7 +36,7 @@ import ssr_pond
 
 CLASSES = {
     "examples": [mirror_lake.mirror_lake, ssr_pond.ssr_pond],
-    "ops": [*OP_FAMILY_GRAPHS, convention_probe],
+    "ops": [*OP_FAMILY_GRAPHS, convention_probe, FOAM_PROBE],  # a required texture (wgHoldsTexture)
     "materials": [boat.boat_water, *STAGE_MATERIALS],
 }
 TSCONFIG = {"compilerOptions": {"strict": True, "noEmit": True, "allowJs": True, "checkJs": True,

@@ -69,14 +69,14 @@ def manifest(graph: Graph) -> dict[str, Any]:
     }
 
 
-PAGE_SUFFIXES = (".html", ".js")
+PAGE_SUFFIXES = (".html", ".js", ".png")
 
 
 def build_site(examples_dir: str | os.PathLike[str], site_dir: str | os.PathLike[str] | None = None) -> Path:
     """Compile the example graphs into ``<site>/generated``; returns the site folder.
 
     The site is ``<examples>/web`` itself by default; given ``site_dir``, the page's files
-    (``web/*.html``, ``web/*.js``) are copied there first, so an installed package is only read."""
+    (``web/*.html``, ``web/*.js``, ``web/*.png``) are copied there first, so an installed package is only read."""
     from .files import write_bytes_atomically
     from .loader import pick_graphs
 
