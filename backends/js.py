@@ -13,6 +13,9 @@ For a game loop, a physics step or a server: the same functions the shaders use,
   ``ivec2`` are arrays of N numbers (``[x, y, z]``), ``matN`` an array of N columns, each an array
   of N numbers (GLSL's ``m[col][row]``). Results are new arrays; arguments are never modified.
 * Each exported name is the function's identifier from the namer (the same as in the shaders).
+* **Types.** The ``.d.ts`` declares each export over tuple types (``Vec3 = [number, number, number]``);
+  the module itself passes ``tsc --strict --checkJs``: the same tuples as ``@typedef`` s, a JSDoc type
+  on every function, helper and array-valued local (tests/test_checkjs.py).
 
 A function that reads a texture, a uniform or a builtin is refused (:func:`.cpu_sample.cpu_program`).
 """
@@ -61,7 +64,20 @@ GEOMETRY = {
     "distance": ("(a, b) => Math.sqrt({sum})", "(a[{i}] - b[{i}]) * (a[{i}] - b[{i}])"),
 }
 TS_TYPES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vec2", "vec3": "Vec3", "vec4": "Vec4",
-            "ivec2": "Vec2", "mat3": "Mat3", "mat4": "Mat4"}
+            "ivec2": "Vec2", "mat2": "Mat2", "mat3": "Mat3", "mat4": "Mat4"}
+TYPE_ALIASES = [("Vec2", "[number, number]"), ("Vec3", "[number, number, number]"),
+                ("Vec4", "[number, number, number, number]"), ("Mat2", "[Vec2, Vec2]"), ("Mat3", "[Vec3, Vec3, Vec3]"),
+                ("Mat4", "[Vec4, Vec4, Vec4, Vec4]")]
+"""The tuple types of ``vecN`` / ``matN`` values: ``export type`` in the ``.d.ts``, ``@typedef`` in the
+module, whose JSDoc types every function, helper and array-valued local (``tsc --checkJs``)."""
+
+
+def vec(size: int) -> str:
+    return f"Vec{size}"
+
+
+def mat(size: int) -> str:
+    return f"Mat{size}"
 
 
 class JsEmitter(CLikeEmitter):
@@ -89,19 +105,25 @@ class JsEmitter(CLikeEmitter):
 
     # --- statements --------------------------------------------------------------------------------
 
+    def typed(self, type_: Type) -> str:
+        """A JSDoc type for an array-valued local (an array literal alone would be ``number[]``)."""
+        name = TS_TYPES.get(type_.name) if type_.kind in ("vector", "matrix") else None
+        return f"/** @type {{{name}}} */ " if name else ""
+
     def let_statement(self, name: str, type_: Type, value: str) -> str:
-        return f"const {name} = {value};"
+        return f"{self.typed(type_)}const {name} = {value};"
 
     def var_statement(self, name: str, type_: Type, value: str) -> str:
-        return f"let {name} = {value};"
+        return f"{self.typed(type_)}let {name} = {value};"
 
     def loop_header(self, index: str, count: int) -> str:
         return f"for (let {index} = 0; {index} < {count}; ++{index}) {{"
 
     # --- helpers -----------------------------------------------------------------------------------
 
-    def helper(self, name: str, text: str) -> str:
-        self.helpers.setdefault(name, f"const {name} = {text};")
+    def helper(self, name: str, text: str, signature: str) -> str:
+        """``const name = text;``, typed by ``signature`` (a TypeScript function type) for ``--checkJs``."""
+        self.helpers.setdefault(name, f"/** @type {{{signature}}} */\nconst {name} = {text};")
         return name
 
     def elementwise(self, op: str, args: tuple[Expr, ...], result: Type) -> str:
@@ -110,15 +132,19 @@ class JsEmitter(CLikeEmitter):
         if result.kind != "vector":
             if op in MATH_CALLS:
                 return f"Math.{op}({', '.join(self.expr(a) for a in args)})"
-            name = self.helper(f"wg_{op}", f"({', '.join('abc'[: len(args)])}) => {formula}")
+            params = ", ".join(f"{'abc'[i]}: number" for i in range(len(args)))
+            name = self.helper(f"wg_{op}", f"({', '.join('abc'[: len(args)])}) => {formula}", f"({params}) => number")
             return f"{name}({', '.join(self.expr(a) for a in args)})"
         kinds = "".join("v" if a.type.kind == "vector" else "s" for a in args)
         components = []
         for i in range(result.size):
             names = [f"{'abc'[k]}[{i}]" if kind == "v" else "abc"[k] for k, kind in enumerate(kinds)]
             components.append(_substitute(formula, names))
+        params = ", ".join(f"{'abc'[i]}: {vec(result.size) if kind == 'v' else 'number'}"
+                           for i, kind in enumerate(kinds))
         name = self.helper(f"wg_{op}{result.size}_{kinds}",
-                           f"({', '.join('abc'[: len(args)])}) => [{', '.join(components)}]")
+                           f"({', '.join('abc'[: len(args)])}) => [{', '.join(components)}]",
+                           f"({params}) => {vec(result.size)}")
         return f"{name}({', '.join(self.expr(a) for a in args)})"
 
     # --- expressions -------------------------------------------------------------------------------
@@ -149,39 +175,44 @@ class JsEmitter(CLikeEmitter):
         if op in GEOMETRY:
             template, term = GEOMETRY[op]
             total = " + ".join(term.format(i=i) for i in range(size))
-            name = self.helper(f"wg_{op}{size}", template.format(sum=total))
+            params = ", ".join(f"{n}: {vec(size)}" for n in "ab"[: len(e.args)])
+            name = self.helper(f"wg_{op}{size}", template.format(sum=total), f"({params}) => number")
             return f"{name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY
         if op == "normalize":
             length = self.helper(f"wg_length{size}", GEOMETRY["length"][0].format(
-                sum=" + ".join(GEOMETRY["length"][1].format(i=i) for i in range(size))))
+                sum=" + ".join(GEOMETRY["length"][1].format(i=i) for i in range(size))), f"(a: {vec(size)}) => number")
             parts = ", ".join(f"a[{i}] / n" for i in range(size))
-            name = self.helper(f"wg_normalize{size}", f"(a) => {{ const n = {length}(a); return [{parts}]; }}")
+            name = self.helper(f"wg_normalize{size}", f"(a) => {{ const n = {length}(a); return [{parts}]; }}",
+                               f"(a: {vec(size)}) => {vec(size)}")
             return f"{name}({self.expr(e.args[0])})", PRIMARY
         if op == "cross":
             name = self.helper("wg_cross", "(a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], "
-                                           "a[0] * b[1] - a[1] * b[0]]")
+                                           "a[0] * b[1] - a[1] * b[0]]", "(a: Vec3, b: Vec3) => Vec3")
             return f"{name}({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
         if op == "reflect":
             dot = self._dot(size)
             parts = ", ".join(f"i[{k}] - 2 * d * n[{k}]" for k in range(size))
-            name = self.helper(f"wg_reflect{size}", f"(i, n) => {{ const d = {dot}(n, i); return [{parts}]; }}")
+            name = self.helper(f"wg_reflect{size}", f"(i, n) => {{ const d = {dot}(n, i); return [{parts}]; }}",
+                               f"(i: {vec(size)}, n: {vec(size)}) => {vec(size)}")
             return f"{name}({self.expr(e.args[0])}, {self.expr(e.args[1])})", PRIMARY
         if op == "refract":
             dot = self._dot(size)
             parts = ", ".join(f"k < 0 ? 0 : eta * i[{j}] - (eta * c + Math.sqrt(k)) * n[{j}]" for j in range(size))
             name = self.helper(f"wg_refract{size}", f"(i, n, eta) => {{ const c = {dot}(n, i); "
-                                                    f"const k = 1 - eta * eta * (1 - c * c); return [{parts}]; }}")
+                                                    f"const k = 1 - eta * eta * (1 - c * c); return [{parts}]; }}",
+                               f"(i: {vec(size)}, n: {vec(size)}, eta: number) => {vec(size)}")
             return f"{name}({', '.join(self.expr(a) for a in e.args)})", PRIMARY
         if op == "transpose":
             n = e.type.size
             columns = ", ".join("[" + ", ".join(f"m[{r}][{c}]" for r in range(n)) + "]" for c in range(n))
-            name = self.helper(f"wg_transpose{n}", f"(m) => [{columns}]")
+            name = self.helper(f"wg_transpose{n}", f"(m) => [{columns}]", f"(m: {mat(n)}) => {mat(n)}")
             return f"{name}({self.expr(e.args[0])})", PRIMARY
         return self.elementwise(op, e.args, e.type), PRIMARY
 
     def _dot(self, size: int) -> str:
         return self.helper(f"wg_dot{size}", GEOMETRY["dot"][0].format(
-            sum=" + ".join(GEOMETRY["dot"][1].format(i=i) for i in range(size))))
+            sum=" + ".join(GEOMETRY["dot"][1].format(i=i) for i in range(size))),
+            f"(a: {vec(size)}, b: {vec(size)}) => number")
 
     def print_matmul(self, e: Expr) -> tuple[str, int]:
         a, b = e.args
@@ -189,25 +220,36 @@ class JsEmitter(CLikeEmitter):
             n = a.type.size
             columns = ", ".join("[" + ", ".join(" + ".join(f"a[{k}][{r}] * b[{c}][{k}]" for k in range(n))
                                                 for r in range(n)) + "]" for c in range(n))
-            name = self.helper(f"wg_matmul{n}_mm", f"(a, b) => [{columns}]")
+            name = self.helper(f"wg_matmul{n}_mm", f"(a, b) => [{columns}]", f"(a: {mat(n)}, b: {mat(n)}) => {mat(n)}")
         elif a.type.kind == "matrix":
             n = a.type.size
             rows = ", ".join(" + ".join(f"m[{c}][{r}] * v[{c}]" for c in range(n)) for r in range(n))
-            name = self.helper(f"wg_matmul{n}_mv", f"(m, v) => [{rows}]")
+            name = self.helper(f"wg_matmul{n}_mv", f"(m, v) => [{rows}]", f"(m: {mat(n)}, v: {vec(n)}) => {vec(n)}")
         else:
             n = b.type.size
             columns = ", ".join(" + ".join(f"v[{r}] * m[{c}][{r}]" for r in range(n)) for c in range(n))
-            name = self.helper(f"wg_matmul{n}_vm", f"(v, m) => [{columns}]")
+            name = self.helper(f"wg_matmul{n}_vm", f"(v, m) => [{columns}]", f"(v: {vec(n)}, m: {mat(n)}) => {vec(n)}")
         return f"{name}({self.expr(a)}, {self.expr(b)})", PRIMARY
 
     def print_array(self, e: Expr) -> tuple[str, int]:
         if e.op == "splat":
             value = self.expr(e.args[0])
-            name = self.helper(f"wg_splat{e.type.size}", f"(a) => [{', '.join(['a'] * e.type.size)}]")
+            name = self.helper(f"wg_splat{e.type.size}", f"(a) => [{', '.join(['a'] * e.type.size)}]",
+                               f"(a: number) => {vec(e.type.size)}")
             return f"{name}({value})", PRIMARY
-        parts = [self.expr(a) if a.type.kind != "vector" or e.op == "matrix" else f"...{self.expr(a, PRIMARY)}"
+        parts = [self.expr(a) if a.type.kind != "vector" or e.op == "matrix" else f"...{self.spread(a)}"
                  for a in e.args]
         return f"[{', '.join(parts)}]", PRIMARY
+
+    def spread(self, operand: Expr) -> str:
+        """A vector operand spread into a constructor. A choice between array literals is passed through
+        a typed identity (``wg_tuple3``): spread as it is, TypeScript would type its literals
+        ``number[]`` and the constructed value would not be a ``Vec4`` (``--checkJs``)."""
+        if operand.op != "select":
+            return self.expr(operand, PRIMARY)
+        size = operand.type.size
+        name = self.helper(f"wg_tuple{size}", "(a) => a", f"(a: {vec(size)}) => {vec(size)}")
+        return f"{name}({self.expr(operand)})"
 
     def print_swizzle(self, e: Expr) -> tuple[str, int]:
         indices = e.attrs[0]
@@ -215,7 +257,8 @@ class JsEmitter(CLikeEmitter):
         if len(indices) == 1:
             return f"{source}[{indices[0]}]", PRIMARY
         letters = "".join("xyzw"[i] for i in indices)
-        name = self.helper(f"wg_swizzle_{letters}", f"(v) => [{', '.join(f'v[{i}]' for i in indices)}]")
+        name = self.helper(f"wg_swizzle_{letters}", f"(v) => [{', '.join(f'v[{i}]' for i in indices)}]",
+                           f"(v: number[]) => {vec(len(indices))}")  # any source size: one helper per letters
         return f"{name}({self.expr(e.args[0])})", PRIMARY
 
     def print_select(self, e: Expr) -> tuple[str, int]:
@@ -242,7 +285,9 @@ class JsEmitter(CLikeEmitter):
                 return f"({self.expr(source)} ? 1 : 0)", PRIMARY
             return self.expr(source, PRIMARY), PRIMARY
         if e.type.kind == "vector":
-            name = self.helper(f"wg_trunc{e.type.size}", "(a) => a.map(Math.trunc)")
+            parts = ", ".join(f"Math.trunc(a[{i}])" for i in range(e.type.size))
+            name = self.helper(f"wg_trunc{e.type.size}", f"(a) => [{parts}]",
+                               f"(a: {vec(e.type.size)}) => {vec(e.type.size)}")
             return f"{name}({self.expr(source)})", PRIMARY
         return f"Math.trunc({self.expr(source)})", PRIMARY
 
@@ -311,17 +356,19 @@ def emit_js_module(functions: list[Any], module: str = "watergraph_functions") -
         lines = "\n".join(emitter.function_lines(definition))
         keyword = "export function" if definition in exported else "function"
         comment = emitter.function_comment(definition)
-        blocks.append(f"/** {comment} */\n{keyword} {definition.name}({params}) {{\n{lines}\n}}")
+        tags = [f" * @param {{{TS_TYPES[p.type.name]}}} {p.name}" for p in definition.params]
+        tags.append(f" * @returns {{{TS_TYPES[definition.return_type.name]}}}")
+        doc = "\n".join(["/**", f" * {comment}", *tags, " */"])
+        blocks.append(f"{doc}\n{keyword} {definition.name}({params}) {{\n{lines}\n}}")
     header = "\n".join(f"// {comment_text(line)}" for line in (
         f"watergraph {__version__}: js module '{module}'",
         "target: js, a plain ES module (no dependency). Generated code: edit the Python graph, not this file.",
         "float64 arithmetic; vecN = [x, y, ...]; matN = array of columns (see watergraph/backends/js.py).",
     ))
     helpers = "\n".join(emitter.helpers[k] for k in sorted(emitter.helpers))
-    js = f"{header}\n\n{helpers}\n\n" + "\n\n".join(blocks) + "\n"
-    dts_lines = [header, "", "export type Vec2 = [number, number];", "export type Vec3 = [number, number, number];",
-                 "export type Vec4 = [number, number, number, number];", "export type Mat3 = [Vec3, Vec3, Vec3];",
-                 "export type Mat4 = [Vec4, Vec4, Vec4, Vec4];", ""]
+    typedefs = "\n".join(f"/** @typedef {{{shape}}} {name} */" for name, shape in TYPE_ALIASES)
+    js = f"{header}\n\n{typedefs}\n\n{helpers}\n\n" + "\n\n".join(blocks) + "\n"
+    dts_lines = [header, "", *(f"export type {name} = {shape};" for name, shape in TYPE_ALIASES), ""]
     for definition in exported:
         params = ", ".join(f"{p.name}: {TS_TYPES[p.type.name]}" for p in definition.params)
         dts_lines.append(f"/** {emitter.function_comment(definition)} */")

@@ -1,12 +1,14 @@
-"""Every emitted ``.tsl.js`` passes ``tsc --strict --checkJs`` against ``@types/three`` 0.187.0.
+"""Every emitted ``.tsl.js`` (and ``js`` target module) passes ``tsc --strict --checkJs`` (@types/three 0.187.0).
 
 The modules are typed by their own JSDoc: typed helpers, typed ``Fn`` parameters (from the graph's
 types), the factory's ``Options`` / ``Result`` imported from the ``.tsl.d.ts`` beside each module, so
 the check also proves each module implements its declarations. Checked: both examples, every
 op-family graph, the materials (``examples/boat.py`` and the stage materials) and the lake frame
-(its pass modules and the ``.frame.tsl.js`` that chains them). No module may silence the checker
-(``@ts-nocheck``, ``@ts-ignore``, ``any``); the few casts the @types/three gaps need are named in
-``backends/tsl.py`` and counted here, so a new one is a decision, not an accident.
+(its pass modules and the ``.frame.tsl.js`` that chains them); the ``js`` target's modules are
+typed by their JSDoc tuples (``@typedef {[number, number]} Vec2``, each helper and array local).
+No module may silence the checker (``@ts-nocheck``, ``@ts-ignore``, ``any``); the few casts the
+@types/three gaps need are named in ``backends/tsl.py`` and counted here, so a new one is a
+decision, not an accident.
 """
 
 from __future__ import annotations
@@ -49,7 +51,15 @@ CAST = re.compile(r"/\*\* @type \{unknown\} \*/")
 
 
 def emitted_modules(out: Path) -> list[Path]:
-    """Emit every class of module into ``out/<class>/`` and return the ``.js`` files."""
+    """Emit every class of module into ``out/<class>/`` and return the ``.js`` files (the ``js`` target's
+    CPU modules in ``out/cpu``: the boat's functions and every statement kind of tests/test_js_target)."""
+    from watergraph.backends.js import write_js_module
+
+    from .test_js_target import exercise
+
+    (out / "cpu").mkdir(parents=True)
+    write_js_module(boat.CPU_FUNCTIONS, str(out / "cpu" / "boat.js"))
+    write_js_module([exercise], str(out / "cpu" / "exercise.js"))
     for name, graphs in CLASSES.items():
         (out / name).mkdir(parents=True)
         for graph in graphs:
@@ -80,7 +90,8 @@ def test_every_emitted_module_passes_tsc_strict_check_js(modules):
     """One ``tsc`` run over every module and a control: a copy of ``mirror_lake`` whose result no longer
     fits its ``Result`` type. The control's error must be reported, and it must be the only one."""
     out, files = modules
-    assert {f.parent.name for f in files} == {*CLASSES, "frames"} and len(files) == 4 + sum(map(len, CLASSES.values()))
+    assert {f.parent.name for f in files} == {*CLASSES, "frames", "cpu"}
+    assert len(files) == 4 + 2 + sum(map(len, CLASSES.values()))
     control = out / "control"
     control.mkdir(exist_ok=True)
     for path in (out / "examples").glob("mirror_lake.*"):
