@@ -97,7 +97,6 @@ from .inputs import (
     view_normal,
     view_position,
 )
-from .inputs import _check_input_name as _check_input_name  # the JSON loader checks names by the same rule
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
 from .values import TextureValue, Value, constant, matmul, mod, pow
