@@ -42,6 +42,8 @@ def emit_tsl_types(program: Program) -> str:
         required = required or not has_default
         used.add("TextureNode")
         default = "" if not has_default else " Default: the renderer's viewport texture."
+        if texture.required:
+            default = " Required, no stand-in: a texture node holding a THREE.Texture."
         options += _doc(f"{texture.kind} texture node" + (f": {texture.doc}." if texture.doc else ".") + default,
                         "\t")
         options.append(f"\t{camel_case(texture.name)}{'' if not has_default else '?'}: TextureNode;")
