@@ -15,9 +15,7 @@ from watergraph.naming import js_string
 from watergraph.program import Expr, Let, Program, expr_nodes, walk_exprs
 
 from .glsl import _environment
-from .tsl import (
-    TslEmitter,
-)
+from .tsl import TslEmitter, node_type
 
 
 class TslMaterialEmitter(TslEmitter):
@@ -81,10 +79,14 @@ class TslMaterialEmitter(TslEmitter):
         body = self.block(statements, "\t\t")
         values = ", ".join(self.expr(value) for _, value in members)
         return [f"\tconst wgVertexOutputs = struct( {{ {layout} }} );", "\tconst wgVertex = Fn( () => {", *body,
-                f"\t\treturn wgVertexOutputs( {values} );", "\t} )();"]
+                f"\t\treturn wgVertexOutputs( {values} );", "\t} )();",
+                "\t// @types/three 0.187 types a struct member (StructNode.get) as a Node of no type: each read",
+                "\t// below states its member's type, as the struct's layout declares it (one cast per output)."]
 
     def vertex_output(self, name: str, value: Expr) -> str:
-        return f"wgVertex.get( {js_string(name)} )" if self.vertex_struct else self.expr(value)
+        if not self.vertex_struct:
+            return self.expr(value)
+        return f"/** @type {{{node_type(value.type)}}} */ ( wgVertex.get( {js_string(name)} ) )"
 
     def emit(self) -> str:
         program = self.program

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pytest
 
+import watergraph as wg
 from watergraph.backends.frame_emit import emit_frame
 from watergraph.backends.registry import compile_to_files
 
@@ -36,10 +37,20 @@ import lake_frame
 import mirror_lake
 import ssr_pond
 
+
+def _looped_vertices():
+    """A material whose vertex stage has a loop: emitted as a Fn returning a struct of the outputs."""
+    p = wg.vertex_position()
+    height, _ = wg.loop(3, (0.0, wg.time()), lambda i, h, phase: (
+        h + wg.sin(p.x * 0.7 * wg.to_float(i + 1) + phase) * 0.3, phase + 0.5))
+    return {"position": p + wg.vec3(0.0, height, 0.0), "color": wg.vec4(wg.vec3(height * 0.5 + 0.5), 1.0)}
+
+
+LOOPED_VERTICES = wg.material(_looped_vertices, name="looped_vertices")
 CLASSES = {
     "examples": [mirror_lake.mirror_lake, ssr_pond.ssr_pond],
     "ops": [*OP_FAMILY_GRAPHS, convention_probe, FOAM_PROBE],  # a required texture (wgHoldsTexture)
-    "materials": [boat.boat_water, *STAGE_MATERIALS],
+    "materials": [boat.boat_water, *STAGE_MATERIALS, LOOPED_VERTICES],
 }
 TSCONFIG = {"compilerOptions": {"strict": True, "noEmit": True, "allowJs": True, "checkJs": True,
                                 "module": "ESNext", "moduleResolution": "bundler", "target": "ES2022",
