@@ -6,7 +6,10 @@ options as ``@types/three`` node types (a texture input is a ``TextureNode``, so
 ``UniformNode<type, value>`` (``.value`` is a ``number``, ``Vector3``, ``Matrix4``, ...), and the
 exact ``colorNode`` type. Texture inputs without a three.js default are required properties, so a
 missing one is a compile error, not only the factory's run-time error. The interfaces are
-``Options``, ``Uniforms`` and ``Result`` in every module.
+``Options``, ``Uniforms`` and ``Result`` in every module; a material's ``Result`` adds its
+``positionNode`` (and ``normalNode``), and its options are the builtins its factory takes
+(:meth:`.TslMaterialEmitter.factory_builtins`). The module's own JSDoc imports ``Options`` and
+``Result`` from here, so ``tsc --checkJs`` holds the module to these declarations.
 """
 
 from __future__ import annotations
