@@ -22,7 +22,7 @@ state), ``.assign``, ``.sample``/``.load`` (texture nodes) and swizzles are memb
 Types: the module passes ``tsc --strict --checkJs`` against ``@types/three`` (tests/test_checkjs.py).
 Its JSDoc imports ``Options`` and ``Result`` from the ``.tsl.d.ts`` beside it (so the check also
 proves the module implements its declarations), types each helper and each ``Fn``'s parameters
-from the graph's types (:func:`node_type`), and uses what the typings accept: ``x.toConst(name)``
+from the graph's types (:func:`.tsl_helpers.node_type`), and uses what the typings accept: ``x.toConst(name)``
 (typed by its node; ``Const(x, name)`` is not), one floored-mod helper per operand types. Where
 @types/three 0.187 lacks a declaration, one commented helper states it: ``wgTextureSize`` (the
 uvec2 of ``textureSize``), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s
@@ -45,6 +45,22 @@ from watergraph.types import Type
 
 from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
+from .tsl_helpers import (
+    DEPTH_HELPER,
+    INT_IVEC2,
+    INTEGER_COMMENT,
+    INTEGER_UNTYPED,
+    LOAD_HELPER,
+    LOOP_HELPER,
+    MOD_COMMENT,
+    REQUIRED_TEXTURE_HELPER,
+    SIZE_HELPER,
+    TYPE_NAMES,
+    UV_HELPER,
+    VIEW_FROM_DEPTH_HELPER,
+    mod_helper,
+    node_type,
+)
 
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 
@@ -62,9 +78,6 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
 }
-TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
-              "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
-              "mat4": "mat4", "uint": "uint"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
@@ -522,91 +535,6 @@ def _texture_role(name: str, kind: str) -> str | None:
     if name == "scene_depth" and kind == "depth":
         return "scene_depth"
     return None
-
-
-INTEGER_UNTYPED = frozenset({"min", "max", "clamp"})
-INT_IVEC2 = Type("ivec2", "vector", "int", 2)
-INTEGER_COMMENT = """// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
-// for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
-// is declared on an alias of three's function (a cast through unknown: the two types are unrelated)."""
-REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
-// a texture node holding a texture is refused, and the error says what was given (never its value).
-// Typed for what a JavaScript caller may pass instead; a texture node passes the check as itself.
-/** @typedef {{ isTextureNode?: boolean, isTexture?: boolean, value?: { isTexture?: boolean } | null }} WgGiven */
-/** @type {( node: WgGiven | string | null | undefined ) => node is TextureNode} */
-const wgHoldsTexture = ( node ) => node != null && typeof node === 'object' && node.isTextureNode === true &&
-	node.value != null && node.value.isTexture === true;
-/** @type {( node: WgGiven | string | null | undefined ) => string} */
-const wgGivenInstead = ( node ) => node == null ? 'nothing'
-	: typeof node === 'string' ? 'a string (a file name? load the texture first)'
-	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
-	: node.isTextureNode === true ? 'a texture node without a texture' : typeof node;"""
-MOD_COMMENT = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
-// takes x once, so its node is shared (three.js gives a node used twice one temporary)."""
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
-// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
-/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
-const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
-SIZE_HELPER = """// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
-// @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
-// asks for unrelated types) states the type three.js gives it.
-/** @type {( map: TextureNode ) => Node<'uvec2'>} */
-const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );"""
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
-// the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
-/** @type {( depthMap: TextureNode, uv: Node<'vec2'> ) => Node<'float'>} */
-const wgDepthAt = ( depthMap, uv ) => {
-	const size = ivec2( wgTextureSize( depthMap ) );
-	const texel = wgClampIvec2( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
-	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
-};"""
-LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
-/** @type {( map: TextureNode, texel: Node<'ivec2'> ) => TextureNode} */
-const wgTexelAt = ( map, texel ) => {
-	const size = ivec2( wgTextureSize( map ) );
-	const clamped = wgClampIvec2( texel, ivec2( 0 ), sub( size, 1 ) );
-	return map.load( ivec2( clamped.x, sub( sub( size.y, 1 ), clamped.y ) ) );
-};"""
-LOOP_HELPER = """// Loop from 0 to count - 1, its index named `name` in the shader and in the body's argument (three's
-// LoopNode.js reads `name`; @types/three 0.187 does not declare it, so the range is passed as the
-// type it declares: an upcast, not a cast to something it is not).
-/** @type {( count: number, name: string, body: ( index: Record<string, Node<'int'>> ) => void ) => void} */
-const wgLoop = ( count, name, body ) => {
-	const range = { start: int( 0 ), end: int( count ), type: 'int', condition: '<', name };
-	Loop( /** @type {{ start: Node<'int'>, end: Node<'int'> }} */ ( range ), body );
-};"""
-
-
-VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
-// on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-// Pure: a bundler drops it with the factory when the factory is unused.
-const wgViewFromDepth = /*#__PURE__*/ Fn( (
-	/** @type {[ Node<'vec2'>, Node<'float'>, Node<'mat4'> ]} */ [ uv, depth, inverseProjection ],
-	/** @type {NodeBuilder} */ builder,
-) => {
-	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
-	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
-	return div( view.xyz, view.w );
-} );"""
-
-
-def node_type(type_: Type) -> str:
-    """The ``@types/three`` type of a node holding a value of ``type_`` (JSDoc in the module, the ``.d.ts``)."""
-    if type_.kind == "texture":
-        return "TextureNode"
-    return f"Node<'{TYPE_NAMES[type_.name]}'>"
-
-
-def mod_helper(x: Type, y: Type) -> tuple[str, str]:
-    """The floored-mod helper for operands of types ``x`` and ``y``: its name and its typed line.
-
-    One per pair of types the module uses: @types/three types each operator per operand type, so a
-    helper generic over types would not type-check (``wgMod`` is the float one)."""
-    words = [TYPE_NAMES[t.name][:1].upper() + TYPE_NAMES[t.name][1:] for t in ((x,) if x == y else (x, y))]
-    name = "wgMod" if x.name == y.name == "float" else "wgMod" + "".join(words)
-    result = x if x.kind != "scalar" else y
-    return name, (f"/** @type {{( x: {node_type(x)}, y: {node_type(y)} ) => {node_type(result)}}} */\n"
-                  f"const {name} = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );")
 
 
 def emit_tsl(program: Program, module_stem: str | None = None) -> str:
