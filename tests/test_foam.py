@@ -399,7 +399,8 @@ def test_a_required_scene_texture_loses_its_three_js_default():
     optional = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(False), name="plain")))
     required = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
     assert "sceneColor = viewportSharedTexture()" in optional and "wgHoldsTexture" not in optional
-    assert "sceneColor = null" in required and "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
+    assert "\tsceneColor,  // color texture node" in required and "sceneColor =" not in required
+    assert "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
     from watergraph.backends.tsl_types import emit_tsl_types
 
     declared = emit_tsl_types(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
