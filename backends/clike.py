@@ -172,6 +172,7 @@ class CLikeEmitter:
             "texture_size": self.print_texture_size,
             "view_from_depth": self.print_view_from_depth,
             "varying": lambda e: (self.varying_ref(e.attrs[0]), PRIMARY),
+            "index": self.print_index,
         }
 
     # --- the coverage contract (tests/test_backend_coverage.py) -----------------------------------
@@ -186,11 +187,32 @@ class CLikeEmitter:
     # --- dialect hooks -----------------------------------------------------------------------------
 
     def type_name(self, type_: Type) -> str:
+        if type_.kind == "array":
+            return self.array_type_name(type_)
         try:
             return self.type_names[type_.name]
         except KeyError:
             raise TargetError(f"type {type_} has no {self.target} spelling", expected="a value type",
                               found=str(type_)) from None
+
+    def array_type_name(self, type_: Type) -> str:
+        """A uniform array's declared type (GLSL ``vec4[16]``)."""
+        assert type_.element is not None
+        return f"{self.type_name(type_.element)}[{type_.size}]"
+
+    def array_element_suffix(self, type_: Type) -> str:
+        """What follows ``array[i]`` to read the element (WGSL reads padded vec4 slots)."""
+        return ""
+
+    def print_index(self, e: Expr) -> tuple[str, int]:
+        """``array[i]`` with i clamped to the array: a constant is clamped here, a value by ``clamp``."""
+        array, index = e.args
+        last = array.type.size - 1
+        if index.op == "const":
+            position = self.int_literal(min(max(int(index.attrs[0][0]), 0), last))
+        else:
+            position = f"clamp({self.expr(index)}, 0, {last})"
+        return f"{self.expr(array, PRIMARY)}[{position}]{self.array_element_suffix(array.type)}", PRIMARY
 
     def float_literal(self, value: float) -> str:
         return format_float(value)

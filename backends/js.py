@@ -127,6 +127,17 @@ class JsEmitter(CLikeEmitter):
         raise TargetError(f"'{e.op}' cannot run on the CPU (js)", op=e.op, label=e.label, location=e.loc,
                           expected="math on function parameters", found=NOT_ON_CPU[e.op])
 
+    def print_index(self, e: Expr) -> tuple[str, int]:
+        """``array[i]`` clamped like every target. Only a uniform holds an array, and the CPU refuses
+        uniforms, so in practice this runs when a future array parameter reaches the CPU."""
+        array, index = e.args
+        last = array.type.size - 1
+        if index.op == "const":
+            position = str(min(max(int(index.attrs[0][0]), 0), last))
+        else:
+            position = f"Math.min(Math.max({self.expr(index)}, 0), {last})"
+        return f"{self.expr(array, PRIMARY)}[{position}]", PRIMARY
+
     def print_binary(self, e: Expr) -> tuple[str, int]:
         if e.op in ("add", "sub", "mul", "div") and (e.type.kind == "vector"):
             return self.elementwise(e.op, e.args, e.type), PRIMARY

@@ -47,6 +47,12 @@ CONVENTIONS = {"depth_range": "gl"}
 
 def _uniform_array(type_: Type, value: Any, name: str) -> np.ndarray:
     array = np.asarray(value, dtype=np.float64)
+    if type_.kind == "array":  # one row per element: (length, C), or (length,) for float elements
+        assert type_.element is not None
+        shape = (type_.size, type_.element.components)
+        if array.shape not in (shape, shape[:1] if shape[1] == 1 else shape):
+            raise InputError(f"uniform array '{name}' has the wrong shape", expected=str(shape), found=str(array.shape))
+        return array.reshape(1, *shape).astype(np.float32)
     if type_.kind == "matrix":
         if array.shape != (type_.size, type_.size):
             raise InputError(f"uniform '{name}' has the wrong shape", expected=f"({type_.size}, {type_.size})",

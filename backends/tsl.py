@@ -16,8 +16,8 @@ Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends 
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
 and ``view_from_depth`` reads the renderer's clip-space depth convention
 (``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function
-calls (``mix(a, b, t)``); only ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes)
-and swizzles are member accesses.
+calls (``mix(a, b, t)``); only ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes),
+``.element`` (a ``uniformArray``, the only way to read it padded) and swizzles are member accesses.
 """
 
 from __future__ import annotations
@@ -159,7 +159,7 @@ class TslEmitter:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
             "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "to_uint", "mod", "sample",
-            "sample_level", "load", "texture_size", "view_from_depth", "varying",
+            "sample_level", "load", "texture_size", "view_from_depth", "varying", "index",
         }
 
     def use(self, *names: str) -> None:
@@ -223,6 +223,22 @@ class TslEmitter:
             parts = parts[:1]
         return f"{self.type_ctor(type_)}( {', '.join(parts)} )"
 
+    def array_literal(self, type_: Type, values: tuple[Any, ...]) -> str:
+        """A ``uniformArray``'s initial elements: numbers for float elements, else three.js vectors
+        (``node.array[k]`` is what a user updates), and the element type."""
+        element = type_.element
+        assert element is not None
+        if element.size == 1:
+            items = [format_float(v) for v in values]
+        else:
+            vector = f"Vector{element.size}"
+            self.three_imports.add(vector)
+            items = [f"new {vector}( {', '.join(format_float(v) for v in values[k:k + element.size])} )"
+                     for k in range(0, len(values), element.size)]
+        if len(set(items)) == 1:  # one value repeated (a zero default): say it once
+            return f"Array.from( {{ length: {type_.size} }}, () => {items[0]} ), {js_string(element.name)}"
+        return f"[ {', '.join(items)} ], {js_string(element.name)}"
+
     def call(self, name: str, args: list[str]) -> str:
         self.use(name)
         return f"{name}( {', '.join(args)} )"
@@ -254,6 +270,14 @@ class TslEmitter:
         if op == "call":
             extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
             return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
+        if op == "index":  # the element read clamped, as every target does (uniformArray pads to vec4)
+            last = e.args[0].type.size - 1
+            if e.args[1].op == "const":
+                position = self.literal(e.args[1].type, (min(max(int(e.args[1].attrs[0][0]), 0), last),))
+            else:
+                position = self.call("clamp", [args[1], self.literal(e.args[1].type, (0,)),
+                                               self.literal(e.args[1].type, (last,))])
+            return f"{args[0]}.element( {position} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
@@ -398,11 +422,12 @@ class TslEmitter:
         uniforms = []
         keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
-            self.use("uniform")
-            value = self.literal(u.type, u.default)
+            call = "uniformArray" if u.type.kind == "array" else "uniform"
+            self.use(call)
+            value = self.array_literal(u.type, u.default) if u.type.kind == "array" else self.literal(u.type, u.default)
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)],
+            uniforms.append({"key": keys[u.name], "name": self.locals()[("uniform", u.name)], "call": call,
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],

@@ -55,11 +55,16 @@ def emit_tsl_types(program: Program) -> str:
     uniforms: list[str] = []
     keys = uniform_keys([u.name for u in program.uniforms])
     for u in program.uniforms:
+        doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
+        if u.type.kind == "array":  # a uniformArray: update its elements in `.array` (numbers or vectors)
+            used.add("UniformArrayNode")
+            uniforms += _doc(f"{doc}{'; ' if doc else ''}{u.type}: set the elements of `.array`", "\t")
+            uniforms.append(f"\t{keys[u.name]}: UniformArrayNode;")
+            continue
         value = UNIFORM_VALUES[u.type.name]
         if value != "number" and value != "boolean":
             used.add(value)
         used.add("UniformNode")
-        doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
         uniforms += _doc(doc, "\t")
         uniforms.append(f"\t{keys[u.name]}: UniformNode<'{u.type.name}', {value}>;")
     result_type = program.result.type.name

@@ -13,7 +13,9 @@ What differs from GLSL, all decided here (see :data:`CONVENTIONS`):
 
 Bindings (group 0): binding 0 is the uniform struct (layout in :func:`uniform_layout`), then each
 texture in name order (a colour texture takes two bindings: the texture, then its sampler), then
-the G-buffer maps. :func:`bindings` lists them for renderers.
+the G-buffer maps. :func:`bindings` lists them for renderers. A uniform array is a struct member
+``array<vec4f, N>`` (the uniform address space needs a 16-byte element stride): a float, vec2 or
+vec3 element sits in the leading components of its slot, the rest is padding.
 """
 
 from __future__ import annotations
@@ -79,7 +81,7 @@ def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
     offset = 0
     largest = 4
     for name, type_, source, input_name in entries:
-        size, align = _SIZE_ALIGN[type_.name]
+        size, align = (16 * type_.size, 16) if type_.kind == "array" else _SIZE_ALIGN[type_.name]
         offset = (offset + align - 1) // align * align
         fields.append(UniformField(name, type_, offset, source, input_name))
         offset += size
@@ -130,6 +132,14 @@ class WgslEmitter(CLikeEmitter):
 
     def uniform_ref(self, name: str) -> str:
         return f"u.{name}"
+
+    def array_type_name(self, type_: Type) -> str:
+        """Uniform arrays need a 16-byte element stride: every element is stored in a vec4f."""
+        return f"array<vec4f, {type_.size}>"
+
+    def array_element_suffix(self, type_: Type) -> str:
+        assert type_.element is not None
+        return {1: ".x", 2: ".xy", 3: ".xyz", 4: ""}[type_.element.size]
 
     def shift_amount(self, amount: Expr) -> str:
         """WGSL shifts by a u32."""

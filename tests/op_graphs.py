@@ -132,5 +132,23 @@ def convention_probe() -> wg.Value:
     return wg.vec4(uv.x, uv.y, texel.r, texel.g)
 
 
+@wg.graph
+def family_array() -> wg.Value:
+    """Uniform arrays: a weighted sum over a loop index that runs past the end (clamped), a per-pixel
+    index from -1 to 5 into a 5-element array (both ends clamp), constant indices, float, vec2,
+    vec3 and vec4 elements."""
+    uv = _uv()
+    points = wg.uniform("points", wg.array(wg.vec4, 5), [[0.1, 0.2, 0.3, 0.4], [0.5, 0.1, 0.9, 0.2],
+                                                          [0.3, 0.7, 0.2, 0.6], [0.8, 0.4, 0.6, 0.1],
+                                                          [0.2, 0.9, 0.5, 0.7]], doc="five RGBA points")
+    weights = wg.uniform("weights", wg.array(wg.float, 3), [0.5, 0.3, 0.2], doc="blend weights")
+    shifts = wg.uniform("shifts", wg.array(wg.vec2, 2), [[0.05, -0.05], [0.1, 0.02]])
+    tints = wg.uniform("tints", wg.array(wg.vec3, 2), [[0.1, 0.0, 0.2], [0.0, 0.15, 0.05]])
+    picked = points[wg.to_int(uv.x * 7.0) - 1]  # -1..5 across the screen
+    total = wg.loop(7, wg.vec4(0.0), lambda i, acc: acc + points[i] * weights[i], name="weighted", labels=["acc"])
+    tint = wg.vec4(tints[1] + tints[0] * uv.y, 0.0)
+    return picked * 0.5 + total * 0.2 + tint + wg.vec4(shifts[0] * uv.y + shifts[1], 0.0, 0.0)
+
+
 OP_FAMILY_GRAPHS = [family_arithmetic, family_common, family_exponential, family_trigonometry, family_geometry,
-                    family_comparison_logic, family_matrix, family_texture, family_loop]
+                    family_comparison_logic, family_matrix, family_texture, family_loop, family_array]

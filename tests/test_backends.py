@@ -16,7 +16,7 @@ from watergraph.backends.validate import validate_files
 from watergraph.ops import OPS
 
 from .conftest import ROOT, need
-from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
+from .op_graphs import OP_FAMILY_GRAPHS, convention_probe, family_array
 
 sys.path.insert(0, str(ROOT / "examples"))
 import mirror_lake
@@ -24,7 +24,7 @@ import ssr_pond
 
 SNAPSHOTS = ROOT / "tests" / "snapshots"
 EXAMPLES = [mirror_lake.mirror_lake, ssr_pond.ssr_pond]
-SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe]
+SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe, family_array]
 
 
 @pytest.mark.parametrize("target", sorted(TARGETS))

@@ -10,11 +10,13 @@ from typing import Any
 from . import dsl as _dsl
 from .dsl import (
     BUILTINS,
+    ArrayValue,
     TextureValue,
     TypeConstructor,
     Value,
     abs,
     acos,
+    array,
     asin,
     atan2,
     builtin,
@@ -145,4 +147,5 @@ __all__ = [
     "time", "to_float", "to_int", "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "vertex_normal",
     "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
 ]
+__all__ += ["ArrayValue", "array"]  # uniform arrays: wg.uniform(name, wg.array(wg.vec4, 16), ...)
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

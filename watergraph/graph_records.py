@@ -19,7 +19,7 @@ import math
 from typing import Any
 
 from .errors import GraphStructureError, InputError, LoopError, SerializationError, WatergraphError
-from .types import ALL_TYPES, Type
+from .types import ALL_TYPES, Type, is_type_name, type_by_name
 
 MAX_TEXT = 4096  # longest label, name, doc or file name accepted from a file (characters)
 MAX_LOOP_NESTING = 32  # loops inside loops, at most (the cost of the scope check is nodes x nesting)
@@ -190,9 +190,10 @@ class RecordChecker:
         if not isinstance(op, str) or op not in OPS:
             self.fail(index, "op", "unknown op", "an op of the op table", shown(op), GraphStructureError)
         type_name = raw.get("type")
-        if not isinstance(type_name, str) or type_name not in ALL_TYPES:
-            self.fail(index, "type", "unknown type", "a watergraph type name", shown(type_name))
-        type_ = ALL_TYPES[type_name]
+        if not isinstance(type_name, str) or not is_type_name(type_name):
+            self.fail(index, "type", "unknown type", "a watergraph type name (an array: element[1..128])",
+                      shown(type_name))
+        type_ = type_by_name(type_name)
         self.text(raw.get("label"), index, "label", optional=True)
         self.location(raw.get("loc"), index, "loc")
         refs = self.refs(raw.get("args", []), index, "args")
@@ -220,8 +221,9 @@ class RecordChecker:
 
     def attrs_uniform(self, index: int, attrs: list[Any], type_: Type) -> None:
         self.input_name(attrs[0], index, "uniform")
-        if type_.kind not in ("scalar", "vector", "matrix") or type_.scalar == "bool":
-            self.fail(index, "type", "unsupported uniform type", "int, float, vecN or matN", type_.name)
+        if type_.kind not in ("scalar", "vector", "matrix", "array") or type_.scalar == "bool":
+            self.fail(index, "type", "unsupported uniform type", "int, float, vecN, matN or a uniform array",
+                      type_.name)
         self.components(attrs[1], index, "attrs[1]", type_)
         self.text(attrs[2], index, "attrs[2]")
         value_range = attrs[3]

@@ -71,7 +71,7 @@ threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt 
 vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
-modelWorldMatrix positionNode normalNode
+modelWorldMatrix positionNode normalNode uniformArray Vector2 Vector3 Vector4
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 

@@ -5,8 +5,8 @@ semantics that every backend is diffed against, and constant folding calls the s
 so a folded constant can never disagree with the evaluator.
 
 NumPy value layout (shared with the evaluator): a scalar or vector value is an array of shape
-``(N, C)`` (``C = 1`` for scalars), a matrix ``(N, cols, rows)`` (GLSL's ``m[col][row]``),
-where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
+``(N, C)`` (``C = 1`` for scalars), a matrix ``(N, cols, rows)`` (GLSL's ``m[col][row]``), a
+uniform array ``(1, length, C)``, where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
 
 Adding an op: one :class:`OpSpec` here, one line in each backend's implementation table. The test
 ``tests/test_backend_coverage.py`` fails while any backend lacks it.
@@ -260,6 +260,14 @@ def _sig_view_from_depth(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Typ
     return VEC3
 
 
+def _sig_index(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    array, index = types
+    if array.kind != "array" or index != INT:
+        raise Mismatch("(a uniform array, an int index)", _types(types))
+    assert array.element is not None
+    return array.element
+
+
 def _sig_leaf(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:  # pragma: no cover - never called
     raise AssertionError("leaves carry their own type")
 
@@ -362,6 +370,14 @@ def _to_uint(x: np.ndarray) -> np.ndarray:
     if x.dtype.kind == "f":  # GLSL: the float truncated (negative values are undefined; 0 here)
         return np.trunc(np.maximum(x, F32(0))).astype(np.uint32)
     return x.astype(np.int64).astype(np.uint32) if x.dtype.kind != "b" else x.astype(np.uint32)
+
+
+def _index(array: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Element ``clamp(index, 0, length - 1)`` of an array laid out as (1 or N, length, C)."""
+    clamped = np.clip(index[:, 0].astype(np.int64), 0, array.shape[1] - 1)
+    if array.shape[0] == 1:
+        return array[0, clamped]
+    return array[np.arange(array.shape[0]), clamped]
 
 
 def _view_from_depth(uv: np.ndarray, depth: np.ndarray, inverse_projection: np.ndarray, depth_range: str) -> np.ndarray:
@@ -481,6 +497,9 @@ _op("float_bits_to_uint", "bits", 1, _sig_bits(FLOAT, UINT),
 _op("uint_bits_to_float", "bits", 1, _sig_bits(UINT, FLOAT),
     lambda x: np.ascontiguousarray(x, np.uint32).view(np.float32), "the float with these IEEE-754 bits")
 
+_op("index", "array", 2, _sig_index, _index,
+    "element i of a uniform array, i clamped to 0..length-1 (the same on every target)")
+
 _op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
 _op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
 _op("load", "texture", 2, _sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
@@ -506,6 +525,9 @@ def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
     """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
     dtype = {"float": np.float32, "int": np.int32, "uint": np.uint32, "bool": np.bool_}[type_.scalar]
     flat = np.asarray(components, dtype=dtype)
+    if type_.kind == "array":
+        assert type_.element is not None
+        return flat.reshape(1, type_.size, type_.element.components)
     if type_.kind == "matrix":
         return flat.reshape(1, type_.size, type_.size)
     return flat.reshape(1, type_.components)

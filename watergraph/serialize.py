@@ -33,7 +33,7 @@ from .errors import GraphStructureError, SerializationError, SourceLocation
 from .graph_records import RecordChecker, check_scopes, json_type, shown
 from .ir import Function, Graph, LoopBody, Node, functions_in_order, topological_order
 from .passes.typecheck import typecheck
-from .types import ALL_TYPES
+from .types import type_by_name
 
 FORMAT = "watergraph-graph"
 VERSION = 1
@@ -263,7 +263,7 @@ def _from_dict(data: Any, source: str) -> Graph:
             attrs = (function,)
         else:
             attrs = _attrs_from_json(attrs_raw)
-        nodes[index] = Node(op, args, attrs, ALL_TYPES[raw["type"]], raw.get("label"), _as_loc(raw.get("loc")))
+        nodes[index] = Node(op, args, attrs, type_by_name(raw["type"]), raw.get("label"), _as_loc(raw.get("loc")))
         for fn_index in function_by_result.get(index, []):
             build_function(fn_index)
 

@@ -19,6 +19,7 @@ int (graph)    with  float (graph)      error: convert explicitly with ``wg.to_f
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 
@@ -27,9 +28,10 @@ class Type:
     """A value type. ``size`` is the component count (rows of a square matrix for matrices)."""
 
     name: str
-    kind: str  # "scalar", "vector", "matrix", "texture", "loop"
+    kind: str  # "scalar", "vector", "matrix", "texture", "loop", "array"
     scalar: str  # "float", "int", "bool", or "" for non-numeric types
-    size: int
+    size: int  # an array's element count
+    element: Type | None = None  # an array's element type (see :func:`array_of`)
 
     def __str__(self) -> str:
         return self.name
@@ -44,6 +46,9 @@ class Type:
 
     @property
     def components(self) -> int:
+        if self.kind == "array":
+            assert self.element is not None
+            return self.size * self.element.components
         return self.size * self.size if self.kind == "matrix" else self.size
 
 
@@ -85,9 +90,46 @@ def vector_of(scalar: str, size: int) -> Type:
     raise KeyError(f"{scalar} x {size}")
 
 
+ARRAY_ELEMENTS = ("float", "vec2", "vec3", "vec4")
+"""The element types a uniform array may have. Every target stores each element in 16 bytes (GLSL's
+std140 array stride, WGSL's rule for arrays in the uniform address space, three.js's padded
+``uniformArray``); WGSL declares the array of vec4f and reads the element's leading components."""
+MAX_ARRAY_LENGTH = 128
+"""The longest uniform array: 128 vec4s (2 KiB) stay well inside GLSL ES 3.00's minimum of 224
+fragment uniform vectors, with room for the graph's other uniforms."""
+_ARRAY_NAME = re.compile(r"([a-z0-9]+)\[([0-9]{1,4})\]\Z")
+
+
+def array_of(element: Type, length: int) -> Type:
+    """The fixed-size array type ``element[length]`` (``vec4[16]``); raises ValueError outside the rules."""
+    if element.name not in ARRAY_ELEMENTS:
+        raise ValueError(f"array elements are {', '.join(ARRAY_ELEMENTS)}, not {element}")
+    if isinstance(length, bool) or not isinstance(length, int) or not 1 <= length <= MAX_ARRAY_LENGTH:
+        raise ValueError(f"an array length is an int in 1..{MAX_ARRAY_LENGTH}, not {length!r}")
+    return Type(f"{element.name}[{length}]", "array", element.scalar, length, element)
+
+
 def type_by_name(name: str) -> Type:
-    """Look a type up by its watergraph name (raises KeyError)."""
-    return ALL_TYPES[name]
+    """Look a type up by its watergraph name, arrays (``vec4[16]``) included (raises KeyError)."""
+    found = ALL_TYPES.get(name)
+    if found is not None:
+        return found
+    match = _ARRAY_NAME.match(name) if isinstance(name, str) else None
+    if match is None or match.group(1) not in ALL_TYPES:
+        raise KeyError(name)
+    try:
+        return array_of(ALL_TYPES[match.group(1)], int(match.group(2)))
+    except ValueError:
+        raise KeyError(name) from None
+
+
+def is_type_name(name: object) -> bool:
+    """Whether ``name`` is the name of a watergraph type (what a graph file may write)."""
+    try:
+        type_by_name(name)  # type: ignore[arg-type]
+    except KeyError:
+        return False
+    return True
 
 
 def splat_result(a: Type, b: Type) -> Type | None:

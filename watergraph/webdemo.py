@@ -57,6 +57,8 @@ def manifest(graph: Graph) -> dict[str, Any]:
         "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
         "uniforms": [{"name": u.name, "key": keys[u.name], "type": u.type.name, "default": list(u.default)}
                      for u in program.uniforms],
+        # uniform arrays: element count (values are flat components; WGSL gives each element 16 bytes)
+        "lengths": {u.name: u.type.size for u in program.uniforms if u.type.kind == "array"},
         "types": types,
         "vertex": FULLSCREEN_VERTEX_300ES,
         "wgsl": {

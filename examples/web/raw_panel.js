@@ -69,6 +69,7 @@ function builtinValue( name, camera, size, frozenTime ) {
 
 function uniformValue( uniform, node ) {
 
+	if ( node && node.isArrayBufferNode ) return node.array.flatMap( ( e ) => ( typeof e === 'number' ? [ e ] : e.toArray() ) );
 	const v = node ? node.value : null;
 	if ( v === null || v === undefined ) return uniform.default;
 	if ( typeof v === 'number' ) return [ v ];
@@ -76,7 +77,7 @@ function uniformValue( uniform, node ) {
 
 }
 
-function packStruct( fields, size ) {
+function packStruct( fields, size, lengths ) {
 
 	const buffer = new ArrayBuffer( size );
 	const floats = new Float32Array( buffer );
@@ -84,7 +85,13 @@ function packStruct( fields, size ) {
 	for ( const field of fields ) {
 
 		const base = field.offset / 4;
-		if ( field.type === 'mat3' ) {
+		const length = lengths[ field.name ];
+		if ( length ) {  // a uniform array: element k in the 16-byte slot k (array<vec4f, N>)
+
+			const width = field.value.length / length;
+			field.value.forEach( ( x, i ) => { floats[ base + Math.floor( i / width ) * 4 + ( i % width ) ] = x; } );
+
+		} else if ( field.type === 'mat3' ) {
 
 			for ( let c = 0; c < 3; c ++ ) for ( let r = 0; r < 3; r ++ ) floats[ base + c * 4 + r ] = field.value[ c * 3 + r ];
 
@@ -187,7 +194,7 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 	if ( backend === 'webgpu' ) {
 
 		const fields = manifest.wgsl.fields.map( ( f ) => ( { ...f, value: values[ f.name ] } ) );
-		const bytes = packStruct( fields, manifest.wgsl.size );
+		const bytes = packStruct( fields, manifest.wgsl.size, manifest.lengths );
 		const jobTextures = {};
 		for ( const [ name, t ] of Object.entries( textures ) ) jobTextures[ name ] = { ...t, data: encode( t.data ) };
 		result = await renderWebGPU( { wgsl: await ( await fetch( `./generated/${ graph }.wgsl` ) ).text(), width, height,
@@ -197,7 +204,8 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 
 	} else {
 
-		const uniforms = Object.entries( values ).map( ( [ name, value ] ) => ( { name, type: manifest.types[ name ], value } ) );
+		const uniforms = Object.entries( values ).map( ( [ name, value ] ) => ( { name, type: manifest.types[ name ], value,
+			length: manifest.lengths[ name ] } ) );
 		const jobTextures = Object.entries( textures ).map( ( [ name, t ] ) => {
 
 			// WebGL takes rows bottom-first.

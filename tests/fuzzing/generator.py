@@ -9,7 +9,7 @@ What it covers: every op of the op table (``tests/test_fuzz.py`` checks that a s
 all), every value type (float, vecN, int, ivec2, bool, mat3, mat4), swizzles and constructors,
 ``select`` on every type, comparisons, loops with early exit and permuted state, nested
 ``@wg.function`` s with names that are reserved words of some target or that generated code also
-uses, uniforms, and colour and depth textures in both wrap modes.
+uses, uniforms, uniform arrays read at any int (clamped), and colour and depth textures in both wrap modes.
 
 Conditioning (see ``oracles.py``): every op gets operands in its defined domain by construction
 (``sqrt(abs(x))``, ``log(abs(x) + 0.5)``, ``clamp(x, min(a, b), max(a, b))``, constant smoothstep
@@ -418,6 +418,23 @@ def _texture_read(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[
     return text, how
 
 
+def _array_read(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
+    """An element of a uniform array (one per element type, ``table_<type>``) at an int value, which
+    may be out of range (the index clamps on every target), or at a constant index in range."""
+    length = {"float": 3, "vec2": 4, "vec3": 2, "vec4": 5}[type_]
+    name = f"table_{type_}"
+    defaults = g.uniforms.get(name, ("", ""))[1]
+    if not defaults:  # one row per element; a float array is a flat list
+        rows = [[g.c.number(-1, 1) for _ in range(SIZE[type_])] for _ in range(length)]
+        defaults = repr([row[0] for row in rows] if type_ == "float" else rows)
+    g.uniforms[name] = (f"array_{type_}", defaults)
+    g.ops.add("uniform")
+    table = f"wg.uniform({name!r}, wg.array(wg.{type_}, {length}), {defaults})"
+    if g.c.chance(0.3):
+        return f"{table}[{g.c.integer(0, length - 1)}]", "index"
+    return f"{table}[{g.value('int', scope, depth)}]", "index"
+
+
 def _view_from_depth(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
     uv = g.value("vec2", scope, depth)
     d = g.value("float", scope, depth)
@@ -582,12 +599,14 @@ def _loop(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
 
 Rule = Callable[[str, Generator, _Scope, int], tuple[str, str]]
 RULES: dict[str, list[Rule]] = {
-    "float": [_binary, _float_unary, _float_binary_call, _geometry, _from_matrix, _texture_read, _to_float],
-    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float],
+    "float": [_binary, _float_unary, _float_binary_call, _geometry, _from_matrix, _texture_read, _to_float,
+              _array_read],
+    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float,
+             _array_read],
     "vec3": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,
-             _view_from_depth],
+             _view_from_depth, _array_read],
     "vec4": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,
-             _texture_read],
+             _texture_read, _array_read],
     "int": [_int_rule],
     "ivec2": [_int_rule],
     "bool": [_bool_rule],

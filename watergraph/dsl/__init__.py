@@ -59,6 +59,7 @@ from .builtin_functions import (
 )
 from .constructors import (
     TypeConstructor,
+    array,
     bool_,
     color2d,
     depth2d,
@@ -100,7 +101,7 @@ from .inputs import (
 from .inputs import _check_input_name as _check_input_name  # the JSON loader checks names by the same rule
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
-from .values import TextureValue, Value, constant, matmul, mod, pow
+from .values import ArrayValue, TextureValue, Value, constant, matmul, mod, pow
 
 __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
@@ -113,3 +114,4 @@ __all__ = [
     "to_float", "to_int", "trace_graph", "trace_material", "transpose", "uniform", "vec2", "vec3", "vec4",
     "vertex_normal", "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
 ]
+__all__ += ["ArrayValue", "array"]  # uniform arrays

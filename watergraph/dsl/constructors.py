@@ -83,6 +83,21 @@ color2d = t.COLOR_TEXTURE
 depth2d = t.DEPTH_TEXTURE
 
 
+def array(element: Any, length: int) -> Type:
+    """The type of a fixed-size uniform array, for ``wg.uniform``: ``wg.array(wg.vec4, 16)``.
+
+    Elements are float, vec2, vec3 or vec4; the length is 1..128. Each element takes 16 bytes on
+    every target (std140 / WGSL uniform arrays), so pack small values into vec4 where it matters.
+    """
+    element_type = _as_type(element)
+    try:
+        return t.array_of(element_type, length)
+    except ValueError as error:
+        raise GraphTypeError("unsupported uniform array type", location=user_location(),
+                             expected=f"wg.array(float | vec2 | vec3 | vec4, 1..{t.MAX_ARRAY_LENGTH})",
+                             found=f"wg.array({element_type}, {length!r}): {error}") from None
+
+
 def _as_type(x: Any) -> Type:
     if isinstance(x, TypeConstructor):
         return x.type

@@ -125,9 +125,10 @@ class ShaderFunction:
 def _annotation_type(annotation: Any, what: str, fn: ShaderFunction) -> Type:
     if isinstance(annotation, TypeConstructor):
         return annotation.type
-    if isinstance(annotation, Type) and annotation.kind != "texture":
+    if isinstance(annotation, Type) and annotation.kind not in ("texture", "array"):
         return annotation
-    raise FunctionError(f"{what} of function '{fn.name}' is not a watergraph value type", location=fn.loc,
+    hint = " (a function reads a uniform array directly, as a global input)" if isinstance(annotation, Type) else ""
+    raise FunctionError(f"{what} of function '{fn.name}' is not a watergraph value type{hint}", location=fn.loc,
                         expected="wg.bool, wg.int, wg.float, wg.vec2/3/4, wg.ivec2, wg.mat3/4", found=repr(annotation))
 
 
@@ -178,6 +179,10 @@ def loop(
     for v in init_values:
         if isinstance(v, bool):
             initial.append(constant(v, t.BOOL))
+        elif isinstance(v, Value) and v.type.kind == "array":
+            raise LoopError("a uniform array cannot be loop state", op="loop", label=name, location=location,
+                            expected="a scalar, vector or matrix (read the array by index inside the body)",
+                            found=str(v.type))
         elif isinstance(v, Value):
             initial.append(v)
         else:

@@ -14,7 +14,7 @@ from ..ir import Node, user_location
 from ..types import Type
 from .constructors import _as_type
 from .scopes import _counted, _current_scope
-from .values import TextureValue, Value, _components_for
+from .values import ArrayValue, TextureValue, Value, _components_for
 
 BUILTINS: dict[str, Type] = {
     "screen_uv": t.VEC2,
@@ -117,9 +117,16 @@ def uniform(
     doc: str = "",
     range: tuple[float, float] | None = None,
 ) -> Value:
-    """A named uniform. Its default is used when a renderer is given no value for it."""
+    """A named uniform. Its default is used when a renderer is given no value for it.
+
+    ``type`` may be a uniform array, ``wg.array(wg.vec4, 16)``: its default is one number (every
+    component) or a ``(16, 4)`` array (a ``(16,)`` one for float elements), and the value it returns
+    is read by index (:class:`~watergraph.dsl.values.ArrayValue`). Renderers take the same shapes.
+    """
     _check_input_name(name, "uniform")
     value_type = _as_type(type)
+    if value_type.kind == "array":
+        return _array_uniform(name, value_type, default, str(doc), range)
     if value_type.kind not in ("scalar", "vector", "matrix") or value_type.scalar == "bool":
         raise InputError("unsupported uniform type", location=user_location(),
                          expected="int, float, vecN or matN", found=str(value_type))
@@ -133,6 +140,20 @@ def uniform(
     node = _counted(Node("uniform", (), (name, default_components, str(doc), value_range), value_type, name,
                          user_location()))
     return _register_input(name, node, "uniform")
+
+
+def _array_uniform(name: str, value_type: Type, default: Any, doc: str, value_range: Any) -> ArrayValue:
+    assert value_type.element is not None
+    shape = (value_type.size,) if value_type.element.size == 1 else (value_type.size, value_type.element.size)
+    raw = np.asarray(0.0 if default is None else default, dtype=np.float64)
+    if raw.ndim != 0 and raw.shape != shape:
+        raise InputError(f"uniform array '{name}' has a default of the wrong shape", location=user_location(),
+                         expected=f"one number or an array of shape {shape}", found=f"shape {raw.shape}")
+    components = _components_for(np.broadcast_to(raw, shape).reshape(-1), value_type)
+    bounds = None if value_range is None else (float(value_range[0]), float(value_range[1]))
+    node = _counted(Node("uniform", (), (name, components, doc, bounds), value_type, name, user_location()))
+    value = _register_input(name, node, "uniform")
+    return ArrayValue(value.node, None)
 
 
 def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp") -> TextureValue:

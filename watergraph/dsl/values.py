@@ -178,6 +178,42 @@ class TextureValue(Value):
         raise AttributeError(f"a texture has no attribute '{name}' (use .sample, .sample_level, .size, .load)")
 
 
+class ArrayValue(Value):
+    """A uniform array (``wg.uniform(name, wg.array(wg.vec4, 16))``): read it by index.
+
+    ``path[i]`` with an int graph value (a loop index) is clamped to ``0..len(path) - 1`` on every
+    target; ``path[3]`` with a Python int must be in range (it is checked while tracing, as Python
+    would). ``len(path)`` is the fixed length, and ``for sample in path`` unrolls over it.
+    """
+
+    __slots__ = ()
+
+    def __len__(self) -> int:
+        return self.type.size
+
+    def __getitem__(self, index: Any) -> Value:
+        if isinstance(index, Value):
+            return _make("index", (self, index))
+        if isinstance(index, bool) or not isinstance(index, int | np.integer):
+            raise GraphTypeError("a uniform array is indexed by an int", op="index", label=self.node.label,
+                                 location=user_location(), expected="a Python int or an int graph value",
+                                 found=f"{type(index).__name__} {index!r}")
+        if not 0 <= int(index) < self.type.size:
+            raise GraphTypeError("uniform array index out of range", op="index", label=self.node.label,
+                                 location=user_location(), expected=f"0..{self.type.size - 1}", found=str(index))
+        return _make("index", (self, constant(int(index), t.INT)))
+
+    def __iter__(self) -> Any:
+        return (self[k] for k in range(self.type.size))
+
+    def __getattr__(self, name: str) -> Value:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        raise GraphTypeError(f"a uniform array has no component '{name}'", label=self.node.label,
+                             location=user_location(), expected="an element first: array[i]." + name,
+                             found=f"{self.type}.{name}")
+
+
 def _is_matrix(x: Any) -> bool:
     return isinstance(x, Value) and x.type.kind == "matrix"
 

@@ -40,6 +40,7 @@ from ..dsl import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
 from ..tools import find_chromium, find_three
+from ..types import Type
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 
 CHROMIUM = os.environ.get("WATERGRAPH_CHROMIUM", "/usr/bin/chromium")
@@ -227,8 +228,23 @@ def _gl_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]
         flat = flat.T.reshape(-1) if type_.kind == "matrix" else flat.reshape(-1)
         if flat.size == 1 and type_.components > 1:
             flat = np.repeat(flat, type_.components)
-        result.append({"name": name, "type": type_.name, "value": [float(v) for v in flat]})
+        entry: dict[str, Any] = {"name": name, "type": type_.name, "value": [float(v) for v in flat]}
+        if type_.kind == "array":
+            entry["length"] = type_.size  # set with uniform{N}fv, N = len(value) / length
+        result.append(entry)
     return result
+
+
+def three_uniform_value(type_: Type, value: Any) -> list[Any]:
+    """A uniform's value as the three.js pages set it: flat components (matrices column-major), or
+    for a uniform array one list of components per element (``node.array[k]``)."""
+    array = np.asarray(value, dtype=np.float64)
+    if type_.kind == "array":
+        return [[float(v) for v in row] for row in array.reshape(type_.size, -1)]
+    flat = array.T.reshape(-1) if type_.kind == "matrix" else array.reshape(-1)
+    if flat.size == 1 and type_.components > 1:
+        flat = np.repeat(flat, type_.components)
+    return [float(v) for v in flat]
 
 
 def render_webgl2(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
@@ -284,11 +300,7 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
             uniforms = {}
             keys = uniform_keys([u.name for u in program.uniforms])
             for u in program.uniforms:
-                value = values[u.name]
-                flat = value.T.reshape(-1) if u.type.kind == "matrix" else np.asarray(value).reshape(-1)
-                if flat.size == 1 and u.type.components > 1:
-                    flat = np.repeat(flat, u.type.components)
-                uniforms[keys[u.name]] = [float(v) for v in flat]
+                uniforms[keys[u.name]] = three_uniform_value(u.type, values[u.name])
             return {"backend": which, "module": current.publish(emit_tsl(program), ".tsl.js"),
                     "factory": factory_name(program.name), "width": size[0], "height": size[1],
                     "textures": textures, "parameters": parameters, "uniforms": uniforms}

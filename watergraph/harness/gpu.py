@@ -32,7 +32,12 @@ def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, in
 
     values: dict[str, np.ndarray] = {}
     for uniform in program.uniforms:
-        if uniform.name in inputs:
+        if uniform.type.kind == "array":  # (length, element components), one row per element
+            assert uniform.type.element is not None
+            shape = (uniform.type.size, uniform.type.element.components)
+            values[uniform.name] = np.asarray(inputs.get(uniform.name, uniform.default), dtype=np.float64).reshape(
+                shape)
+        elif uniform.name in inputs:
             values[uniform.name] = np.asarray(inputs[uniform.name], dtype=np.float64)
         elif uniform.type.kind == "matrix":
             n = uniform.type.size
@@ -45,6 +50,11 @@ def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, in
         values[f"wg_{name}"] = np.asarray(inputs.get(name, BUILTIN_DEFAULTS[name]), dtype=np.float64)
     values["wg_resolution"] = np.array(size, dtype=np.float64)
     return values
+
+
+def array_uniform_names(program: Program) -> set[str]:
+    """The uniforms that are arrays (set as one block of element values)."""
+    return {u.name for u in program.uniforms if u.type.kind == "array"}
 
 
 def texture_wraps(program: Program) -> dict[str, str]:
@@ -93,11 +103,14 @@ def render_moderngl(program: Program, inputs: dict[str, Any], size: tuple[int, i
         framebuffer = ctx.framebuffer(color_attachments=[target])
         resources: list[Any] = [shader, target, framebuffer]
         try:
+            arrays = array_uniform_names(program)
             for name, value in uniform_values(program, inputs, size).items():
                 if name not in shader:
                     continue  # the GL compiler removed an unused uniform
                 member = shader[name]
-                if value.ndim == 2:
+                if name in arrays:  # tightly packed; GL may report fewer elements, up to the last one read
+                    member.write(np.ascontiguousarray(value[:member.array_length], dtype="f4").tobytes())
+                elif value.ndim == 2:
                     member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
                 elif member.fmt.endswith("i"):
                     ints = [int(v) for v in value.reshape(-1)]
@@ -149,11 +162,18 @@ def pack_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int
 
 
 def _field_size(type_: Type) -> int:
+    if type_.kind == "array":
+        return 16 * type_.size
     return {"float": 4, "int": 4, "vec2": 8, "ivec2": 8, "vec3": 12, "vec4": 16, "mat2": 16, "mat3": 48,
             "mat4": 64}[type_.name]
 
 
 def _field_bytes(type_: Type, value: np.ndarray) -> bytes:
+    if type_.kind == "array":  # each element in a 16-byte slot (array<vec4f, N>)
+        elements = np.asarray(value, dtype=np.float32).reshape(type_.size, -1)
+        padded = np.zeros((type_.size, 4), np.float32)
+        padded[:, :elements.shape[1]] = elements
+        return padded.tobytes()
     if type_.kind == "matrix":
         n = type_.size
         columns = np.asarray(value, dtype=np.float32).reshape(n, n).T  # column c = value[:, c]
@@ -244,4 +264,5 @@ def render_wgpu(program: Program, inputs: dict[str, Any], size: tuple[int, int])
     return np.frombuffer(raw, dtype=np.float32).reshape(height, width, 4).copy()
 
 
-__all__ = ["pack_uniforms", "render_moderngl", "render_wgpu", "texture_arrays", "texture_wraps", "uniform_values"]
+__all__ = ["array_uniform_names", "pack_uniforms",
+           "render_moderngl", "render_wgpu", "texture_arrays", "texture_wraps", "uniform_values"]

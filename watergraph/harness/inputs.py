@@ -18,6 +18,8 @@ backend sees the very same numbers. The rules:
 * **Uniforms and uniform-like builtins**: real numbers (bool/complex/strings refused), finite. A
   scalar is one number; ``vecN``/``ivec2`` take N numbers or one number (splatted); ``matN`` an
   ``(N, N)`` array (row-major, numpy style). Integer uniforms must hold integers in the 32-bit range.
+  A uniform array ``T[L]`` takes exactly an ``(L, C)`` array (``(L,)`` for float elements), one
+  row per element, no broadcasting.
 * **Per-pixel builtins** (``view_position``, ``view_normal``): an ``(H, W, 3)`` array at the render
   size, or one vec3 used for every pixel; finite.
 
@@ -111,8 +113,26 @@ def _texture(name: str, kind: str, value: Any) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
+def _array_uniform(label: str, type_: Type, value: Any) -> np.ndarray:
+    """A uniform array's value: exactly one row per element, ``(length, C)`` (``(length,)`` for float
+    elements); no broadcasting, since a wrong count of path samples is a bug worth hearing about."""
+    assert type_.element is not None
+    shape = (type_.size, type_.element.components)
+    shapes = [shape, shape[:1]] if shape[1] == 1 else [shape]
+    expected = " or ".join(f"an array of shape {s}" for s in shapes) + " of numbers"
+    array = _numeric(value, label, expected)
+    if array.shape not in shapes:
+        raise InputError(f"{label} has the wrong shape", expected=expected, found=_describe(array))
+    _finite(array, label, expected)
+    if np.abs(array).max(initial=0.0) > 3.4e38:
+        raise InputError(f"{label} does not fit in float32", expected="|x| < 3.4e38", found=_describe(array))
+    return array.astype(np.float64).reshape(shape)
+
+
 def _uniform(name: str, type_: Type, value: Any, what: str = "uniform") -> np.ndarray:
     label = f"{what} '{name}' ({type_})"
+    if type_.kind == "array":
+        return _array_uniform(label, type_, value)
     if type_.kind == "matrix":
         expected = f"a ({type_.size}, {type_.size}) array of numbers"
     elif type_.components == 1:

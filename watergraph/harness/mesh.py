@@ -27,7 +27,7 @@ from ..errors import BackendUnavailable
 from ..ir import Material, Node
 from ..program import Program
 from .fixtures import Camera
-from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .gpu import array_uniform_names, pack_uniforms, texture_arrays, texture_wraps, uniform_values
 
 MESH_CAMERA = Camera(position=(0.0, 9.0, 16.0), target=(0.0, 0.0, -2.0), fov_y_degrees=55.0, near=0.5, far=200.0)
 
@@ -84,11 +84,14 @@ def _used_attributes(program: Program) -> list[str]:
 
 
 def _set_gl_uniforms(shader: Any, program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> None:
+    arrays = array_uniform_names(program)
     for name, value in uniform_values(program, inputs, size).items():
         if name not in shader:
             continue
         member = shader[name]
-        if value.ndim == 2:
+        if name in arrays:  # tightly packed; GL may report fewer elements, up to the last one read
+            member.write(np.ascontiguousarray(value[:member.array_length], dtype="f4").tobytes())
+        elif value.ndim == 2:
             member.write(np.ascontiguousarray(value.T, dtype="f4").tobytes())  # column-major
         elif member.fmt.endswith("i"):
             member.value = int(value.reshape(-1)[0])

@@ -24,7 +24,7 @@ from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session, three_uniform_value
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .mesh import Mesh, probe_entry_point, probe_vertices
 
@@ -68,7 +68,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     which = "webgl2" if backend == "three-webgl2" else "webgpu"
     values = uniform_values(program, inputs, size)
     keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
-    uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
+    uniforms = {keys[u.name]: three_uniform_value(u.type, values[u.name]) for u in program.uniforms}
     view = np.asarray(inputs["view"], dtype=np.float64)
 
     def job(current: Any) -> dict[str, Any]:
@@ -108,7 +108,7 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                     "uniforms": {uniform_keys([w.name for w in program.uniforms])[u.name]:
-                                 [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}}
+                                 three_uniform_value(u.type, values[u.name]) for u in program.uniforms}}
 
         result = _call_with_restart("wgProbeMeshThree", three_job, backend)
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 4)

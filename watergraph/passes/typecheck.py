@@ -60,6 +60,12 @@ def check_node(node: Node) -> None:
         if state.type != node.type:
             _fail(node, "loop_out has the wrong type", str(state.type), str(node.type))
         return
+    if any(a.type.kind == "array" for a in node.args) and node.op != "index":
+        # an array is a uniform read by index; it is never copied into a value, a parameter or a state
+        _fail(node, f"a uniform array is an operand of {node.op}", "a uniform array only as index's array operand",
+              ", ".join(str(a.type) for a in node.args))
+    if node.op == "index" and node.args and node.args[0].op != "uniform":
+        _fail(node, "index reads a uniform array", "a uniform node as index's first operand", node.args[0].op)
     if node.op == "call":
         function = node.function
         found = tuple(a.type for a in node.args)

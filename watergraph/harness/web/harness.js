@@ -47,6 +47,13 @@ export async function renderWebGL2( job ) {
 		const location = gl.getUniformLocation( program, u.name );
 		if ( location === null ) continue;
 		const v = u.value;
+		if ( u.length ) { // a uniform array: every element at once, tightly packed
+
+			gl[ `uniform${ v.length / u.length }fv` ]( location, v );
+			continue;
+
+		}
+
 		switch ( u.type ) {
 
 			case 'float': gl.uniform1f( location, v[ 0 ] ); break;
@@ -290,7 +297,8 @@ export async function renderThree( job ) {
 
 		const node = uniforms[ name ];
 		if ( ! node ) throw new Error( `the module has no uniform ${ name }` );
-		if ( value.length === 1 ) node.value = value[ 0 ];
+		if ( Array.isArray( value[ 0 ] ) ) setUniformArray( node, value );
+		else if ( value.length === 1 ) node.value = value[ 0 ];
 		else if ( value.length === 16 ) node.value = new THREE.Matrix4().fromArray( value );
 		else if ( value.length === 9 ) node.value = new THREE.Matrix3().fromArray( value );  // column-major, like 16
 		else node.value = new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
@@ -322,3 +330,15 @@ window.wgRenderWebGL2 = renderWebGL2;
 window.wgRenderWebGPU = renderWebGPU;
 window.wgRenderThree = renderThree;
 window.wgReady = true;
+
+// A uniformArray node's elements, one list of components per element (numbers for float elements).
+export function setUniformArray( node, elements ) {
+
+	elements.forEach( ( element, k ) => {
+
+		if ( element.length === 1 ) node.array[ k ] = element[ 0 ];
+		else node.array[ k ].fromArray( element );
+
+	} );
+
+}

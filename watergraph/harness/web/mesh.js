@@ -1,7 +1,7 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
 
-import { decode, encode } from './harness.js';
+import { decode, encode, setUniformArray } from './harness.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -38,7 +38,8 @@ function glUniforms( gl, program, uniforms ) {
 		const location = gl.getUniformLocation( program, u.name );
 		if ( location === null ) continue;
 		const v = u.value;
-		if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
+		if ( u.length ) gl[ `uniform${ v.length / u.length }fv` ]( location, v );  // a uniform array, tightly packed
+		else if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
 		else if ( u.type === 'int' ) gl.uniform1i( location, v[ 0 ] );
 		else if ( u.type === 'mat4' ) gl.uniformMatrix4fv( location, false, v );
 		else if ( u.type === 'mat3' ) gl.uniformMatrix3fv( location, false, v );
@@ -330,7 +331,8 @@ export async function renderMeshThree( job ) {
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
 		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+		if ( Array.isArray( value[ 0 ] ) ) setUniformArray( uniforms[ name ], value );
+		else uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
 
 	}
 
@@ -412,7 +414,8 @@ export async function probeMeshThree( job ) {
 	const { positionNode, uniforms } = module[ job.factory ]( args );
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+		if ( Array.isArray( value[ 0 ] ) ) setUniformArray( uniforms[ name ], value );
+		else uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
 
 	}
 
