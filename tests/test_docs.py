@@ -99,6 +99,8 @@ def traced_inputs(node: object) -> tuple[dict[str, tuple[float, ...]], set[str],
         if isinstance(value, tuple):  # a node that declares several values (fog_uniforms)
             value = sum((v.x if v.type.kind == "vector" else v for v in value[1:]), value[0] if
                         value[0].type.kind != "vector" else value[0].x)
+        if value.type.kind == "array":  # a uniform array (wake.boat_path): read its first element
+            value = value[0]
         if value.type.kind == "vector" and value.type.size == 4:
             return value
         return wg.vec4(value.x if value.type.kind == "vector" else value, 0.0, 0.0, 1.0)
@@ -116,6 +118,8 @@ def traced_inputs(node: object) -> tuple[dict[str, tuple[float, ...]], set[str],
 
 def spelled(default: tuple[float, ...]) -> str:
     values = [f"{v:g}" for v in default]
+    if len(values) > 16 and len(set(values)) == 1:  # a uniform array filled with one value says it once
+        return values[0]
     return values[0] if len(values) == 1 else f"({', '.join(values)})"
 
 

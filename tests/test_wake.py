@@ -1,0 +1,189 @@
+"""The Kelvin wake node (nodes/wake.py): half-angle, fading with age, a turning path, all 7 backends."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import watergraph as wg
+from watergraph.conformance.metrics import compare, failures, tolerance_for
+from watergraph.harness.render import BACKENDS, render
+from watergraph.nodes.wake import KELVIN_HALF_ANGLE, PATH_SAMPLES, boat_path, kelvin_envelope, kelvin_wake, wake_normal
+
+from .conftest import need
+
+SPEED, STEP, NOW = 5.0, 0.5, 10.0  # a boat at 5 m/s, one path sample every 0.5 s
+X0, X1, Z0, Z1 = -30.0, 2.0, -14.0, 14.0  # the grid's world window (m); the boat is at the origin
+GRID = (321, 281)  # 0.1 m cells
+
+
+def _window_xz() -> wg.Value:
+    uv = wg.screen_uv()
+    return wg.vec2(X0 + (X1 - X0) * uv.x, Z0 + (Z1 - Z0) * uv.y)
+
+
+@wg.graph
+def wake_envelope_grid() -> wg.Value:
+    """The wake's envelope (r) and its height, slopes and foam (g, b, a) over the window."""
+    xz = _window_xz()
+    path = boat_path()
+    wake = kelvin_wake(xz, wg.time(), path)
+    return wg.vec4(kelvin_envelope(xz, wg.time(), path), wake.x, wake.w, wake.y)
+
+
+def _straight_path(strengths: np.ndarray | None = None) -> np.ndarray:
+    ages = np.arange(PATH_SAMPLES) * STEP
+    strength = np.ones(PATH_SAMPLES) if strengths is None else strengths
+    return np.stack([-SPEED * ages, np.zeros(PATH_SAMPLES), NOW - ages, strength], axis=1)
+
+
+def _grid_axes() -> tuple[np.ndarray, np.ndarray]:
+    xs = X0 + (X1 - X0) * (np.arange(GRID[0]) + 0.5) / GRID[0]
+    zs = Z0 + (Z1 - Z0) * (np.arange(GRID[1]) + 0.5) / GRID[1]
+    return xs, zs
+
+
+def _evaluate(path: np.ndarray, time: float = NOW) -> np.ndarray:
+    image = wg.evaluate(wake_envelope_grid, {"boat_path": path, "time": time}, GRID)
+    return image[::-1]  # row 0 at z = Z0
+
+
+def test_straight_run_makes_the_kelvin_half_angle():
+    image = _evaluate(_straight_path())
+    xs, zs = _grid_axes()
+    envelope = image[..., 0]
+    behind = (-xs >= 6.0) & (-xs <= 22.0)  # from well clear of the bow to where the 16 samples' V still reaches
+    cusp = []
+    for j in np.flatnonzero(behind):
+        for side in (1, -1):
+            column = np.where(side * zs > 0.3, envelope[:, j], -1.0)
+            cusp.append((-xs[j], abs(zs[np.argmax(column)])))
+    distance, offset = np.array(cusp).T
+    slope = np.polyfit(distance, offset, 1)[0]
+    measured = math.degrees(math.atan(slope))
+    # Tolerance from the sampling: the cusp row is found to +-dz/2 in each column, which bounds the
+    # fitted slope's error by dz / (fit length); between the samples' tangent points the discrete
+    # rings lie inside the envelope by a chord sag whose mean is U dt^2 / (12 tau), tau = x / (0.667 U)
+    # the age at distance x, so its change over the fit range tilts the line by at most that much more.
+    dz = (Z1 - Z0) / GRID[1]
+    span = distance.max() - distance.min()
+    sag = [SPEED * STEP**2 / (12.0 * (x / (0.667 * SPEED))) for x in (distance.min(), distance.max())]
+    slope_error = dz / span + (sag[0] - sag[1]) / span
+    tolerance = math.degrees(slope_error / (1.0 + slope**2))
+    assert abs(KELVIN_HALF_ANGLE - math.degrees(math.asin(1.0 / 3.0))) < 1e-12
+    assert tolerance < 0.6
+    assert abs(measured - KELVIN_HALF_ANGLE) <= tolerance, (measured, tolerance)
+    # and nothing outside the V: three ring widths (0.8 m) beyond the cusp line, a Gaussian band is
+    # down to exp(-9); the envelope there is below 1 % of its peak
+    alpha = math.radians(KELVIN_HALF_ANGLE)
+    beyond = np.abs(zs)[:, None] * math.cos(alpha) - (-xs[None, :]) * math.sin(alpha)
+    outside = (beyond > 3.0 * 0.8) & behind[None, :]
+    assert envelope[outside].max() < 0.01 * envelope.max()
+
+
+@pytest.mark.parametrize("age", [0.5, 2.0, 5.0, 9.0])
+def test_a_ring_fades_with_age_as_the_closed_form_says(age):
+    # One live sample (its neighbours, strength 0, only give it its velocity), read on its own ring.
+    k = 4
+    strengths = np.zeros(PATH_SAMPLES)
+    strengths[k] = 1.0
+    path = _straight_path(strengths)
+    emitted = path[k, 2]
+    radius = SPEED * age / 4.0
+    centre = path[k, :2] + np.array([radius, 0.0])
+
+    @wg.graph
+    def on_the_ring() -> wg.Value:
+        point = wg.uniform("point", wg.vec2, 0.0)
+        return wg.vec4(kelvin_envelope(point, wg.time(), boat_path()), 0.0, 0.0, 1.0)
+
+    points = [centre + radius * np.array([np.cos(a), np.sin(a)]) for a in (0.3, 1.2, 2.0)]
+    expected = math.exp(-age / 8.0) * math.sqrt(0.8 / (0.8 + radius))  # lifetime 8 s, ring width 0.8 m
+    for point in points:
+        value = wg.evaluate(on_the_ring, {"boat_path": path, "time": emitted + age, "point": point}, (1, 1))[0, 0, 0]
+        assert abs(value - expected) < 1e-5 * max(1.0, expected) + 2e-6  # float32 exp/sqrt on values near 1
+
+
+def test_the_foam_trail_fades_behind_the_boat():
+    image = _evaluate(_straight_path())
+    xs, zs = _grid_axes()
+    foam = image[..., 2]
+    near = (-xs > 4) & (-xs < 8)
+    far = (-xs > 16) & (-xs < 20)
+    on_track = np.argmin(np.abs(zs))
+    assert foam[on_track, near].mean() > 1.5 * foam[on_track, far].mean() > 0.0  # exp(-tau / 5 s)
+    assert foam[np.abs(zs) > 8.0].max() == 0.0  # the trail stays within its widened half-width
+
+
+def test_the_wake_follows_a_turning_path():
+    # A quarter circle of radius 12 m at 5 m/s, the boat now at (0, 12) heading -x; older samples
+    # lie on the arc towards (12, 0). A straight run would have left them along +x from (0, 12).
+    radius = 12.0
+    ages = np.arange(PATH_SAMPLES) * STEP
+    angles = math.pi / 2 - SPEED * ages / radius  # angle of each sample on the circle about the origin
+    path = np.stack([radius * np.cos(angles), radius * np.sin(angles),
+                     NOW - ages, np.ones(PATH_SAMPLES)], axis=1)
+
+    @wg.graph
+    def at_points() -> wg.Value:
+        point = wg.uniform("point", wg.vec2, 0.0)
+        wake = kelvin_wake(point, wg.time(), boat_path())
+        return wg.vec4(wake.w, kelvin_envelope(point, wg.time(), boat_path()), 0.0, 1.0)
+
+    def at(point: np.ndarray) -> np.ndarray:
+        return wg.evaluate(at_points, {"boat_path": path, "time": NOW, "point": point}, (1, 1))[0, 0]
+
+    for k in (3, 6, 9):  # foam on the curved path itself, none where a straight run would have gone
+        on_path = at(path[k, :2])
+        straight = at(path[0, :2] + np.array([SPEED * ages[k], 0.0]))
+        assert on_path[0] > 0.2 and straight[0] == 0.0, (k, on_path, straight)
+    # the waves too: each sample's ring lies along the heading the boat had there (the central
+    # difference of its neighbours, computed here in float64), not along the current heading
+    for k in (4, 8, 12):
+        velocity = (path[k - 1, :2] - path[k + 1, :2]) / (path[k - 1, 2] - path[k + 1, 2])
+        speed = np.linalg.norm(velocity)
+        heading = velocity / speed
+        ring = speed * ages[k] / 4.0
+        on_ring = path[k, :2] + ring * heading + ring * np.array([-heading[1], heading[0]])
+        own = math.exp(-ages[k] / 8.0) * math.sqrt(0.8 / (0.8 + ring))  # its own ring's closed-form value
+        assert at(on_ring)[1] >= own - 1e-5, k
+
+
+def test_the_normal_of_still_water_is_up():
+    @wg.graph
+    def normal_of_no_wake() -> wg.Value:
+        return wg.vec4(wake_normal(kelvin_wake(_window_xz(), wg.time(), boat_path())), 1.0)
+
+    image = wg.evaluate(normal_of_no_wake, {}, (8, 8))
+    assert np.array_equal(image[..., :3], np.broadcast_to(np.float32([0.0, 1.0, 0.0]), (8, 8, 3)))
+
+
+ARC = [(6.0 * math.cos(0.35 * k), -4.0 + 6.0 * math.sin(0.35 * k), 1.25 - 0.4 * k, 1.0 if k < 14 else 0.0)
+       for k in range(PATH_SAMPLES)]
+
+
+@wg.graph
+def wake_family() -> wg.Value:
+    """The wake of a curving path (the uniform's default), the time pinned by the harness (1.25 s):
+    height and slopes in rgb, foam in alpha."""
+    uv = wg.screen_uv()
+    xz = wg.vec2(-12.0 + 24.0 * uv.x, -12.0 + 24.0 * uv.y)
+    path = wg.uniform("boat_path", wg.array(wg.vec4, PATH_SAMPLES), ARC, doc="a curving run, newest first")
+    wake = kelvin_wake(xz, wg.time(), path)
+    return wg.vec4(wake.x * 4.0 + 0.5, wake.y * 2.0 + 0.5, wake.z * 2.0 + 0.5, wake.w)
+
+
+_reference: dict[str, np.ndarray] = {}
+
+
+@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "numpy"])
+def test_the_wake_renders_alike_on_every_backend(backend):
+    size = (64, 64)
+    if "image" not in _reference:
+        _reference["image"] = render(wake_family, "numpy", size=size)
+    reference = _reference["image"]
+    assert reference[..., 3].max() > 0.5 and np.ptp(reference[..., 0]) > 0.2  # a wake is in the picture
+    image = need(lambda: render(wake_family, backend, size=size), backend)
+    assert failures(compare(reference, image), tolerance_for(wake_family.tolerance)) == []
