@@ -6,6 +6,8 @@ Public signature and use::
     wake = kelvin_wake(world_xz, wg.time(), path)      # vec4(height m, dh/dx, dh/dz, foam 0..1)
     normal = wake_normal(wake)                         # world-space unit normal of the wake alone
 
+(``kelvin_wake(..., unroll=True)`` in a material's vertex stage that three.js must also draw.)
+
 **The path.** ``boat_path`` is a uniform array of :data:`PATH_SAMPLES` vec4 samples
 ``(x m, z m, emission time s, strength)``, sample 0 the newest (the boat now), each next one older.
 ``strength`` 0 marks an unused slot (a boat that has only just started), 1 a full-size wake. The
@@ -69,27 +71,28 @@ def boat_path(name: str = "boat_path", samples: int = PATH_SAMPLES) -> wg.ArrayV
 def _sample_terms(xz: wg.Value, time: wg.Value, newer: wg.Value, sample: wg.Value, older: wg.Value,
                   amplitude: float, ring_width: float, lifetime: float) -> tuple[wg.Value, wg.Value]:
     """One path sample's ring: (height, dh/dx, dh/dz, envelope) and nothing else."""
-    origin = sample.xy
-    since = time - sample.z
+    origin = sample.xy.named("origin")
+    since = (time - sample.z).named("since_emission")
     alive = wg.step(0.0, since) * sample.w  # a future or unused sample adds nothing
-    age = wg.max(since, 0.0)  # and its terms stay finite
-    velocity = (newer.xy - older.xy) / wg.max(newer.z - older.z, 1e-3)
-    speed = wg.length(velocity)
-    heading = velocity / wg.max(speed, 1e-4)
-    radius = speed * age * 0.25  # the stationary waves' energy circle: diameter U tau / 2 along the heading
-    off_ring = (wg.distance(xz, origin + heading * radius) - radius) / ring_width
+    age = wg.max(since, 0.0).named("age")  # and its terms stay finite
+    velocity = ((newer.xy - older.xy) / wg.max(newer.z - older.z, 1e-3)).named("velocity")
+    speed = wg.length(velocity).named("speed")
+    heading = (velocity / wg.max(speed, 1e-4)).named("heading")
+    # the stationary waves' energy circle: diameter U tau / 2 along the heading
+    radius = (speed * age * 0.25).named("ring_radius")
+    off_ring = ((wg.distance(xz, origin + heading * radius) - radius) / ring_width).named("off_ring")
     band = wg.exp(-off_ring * off_ring)
     fade = wg.exp(-age / lifetime) * wg.sqrt(ring_width / (ring_width + radius))
-    offset = xz - origin
-    distance = wg.length(offset)
-    direction = offset / wg.max(distance, 1e-4)
-    cos_theta = wg.dot(direction, heading)
+    offset = (xz - origin).named("offset")
+    distance = wg.length(offset).named("distance")
+    direction = (offset / wg.max(distance, 1e-4)).named("direction")
+    cos_theta = wg.dot(direction, heading).named("cos_theta")
     hull_filter = wg.smoothstep(0.25, 0.5, cos_theta)
-    phase_speed = wg.max(speed * cos_theta, speed * MIN_PHASE_SPEED) + 1e-3
-    wavenumber = GRAVITY / (phase_speed * phase_speed)
-    phase = wg.mod(wavenumber * distance - GRAVITY / phase_speed * age, 2.0 * math.pi)
+    phase_speed = (wg.max(speed * cos_theta, speed * MIN_PHASE_SPEED) + 1e-3).named("phase_speed")
+    wavenumber = (GRAVITY / (phase_speed * phase_speed)).named("wavenumber")
+    phase = wg.mod(wavenumber * distance - GRAVITY / phase_speed * age, 2.0 * math.pi).named("phase")
     envelope = (alive * fade * band).named("ring_envelope")
-    wave = amplitude * envelope * hull_filter
+    wave = (amplitude * envelope * hull_filter).named("wave_amplitude")
     slope = direction * (-wave * wg.sin(phase) * wavenumber)
     return wg.vec4(wave * wg.cos(phase), slope, envelope), age
 
@@ -98,25 +101,39 @@ def _trail_foam(xz: wg.Value, sample: wg.Value, older: wg.Value, age: wg.Value, 
                 foam_width: float, foam_lifetime: float) -> wg.Value:
     """Foam of the path segment from this sample to the next older one (0..1)."""
     start = sample.xy
-    along = older.xy - start
-    t = wg.saturate(wg.dot(xz - start, along) / wg.max(wg.dot(along, along), 1e-6))
-    closest_age = wg.mix(age, time - older.z, t)
+    along = (older.xy - start).named("segment")
+    t = wg.saturate(wg.dot(xz - start, along) / wg.max(wg.dot(along, along), 1e-6)).named("along_segment")
+    closest_age = wg.mix(age, time - older.z, t).named("trail_age")
     gap = wg.distance(xz, start + along * t)
-    half_width = foam_width * (1.0 + 0.2 * wg.max(closest_age, 0.0))
+    trail_age = wg.max(closest_age, 0.0).named("trail_age_clamped")
+    half_width = (foam_width * (1.0 + 0.2 * trail_age)).named("trail_half_width")
     core = 1.0 - wg.smoothstep(0.35 * half_width, half_width, gap)
     alive = wg.step(0.0, closest_age) * wg.min(sample.w, older.w)
-    return core * alive * wg.exp(-wg.max(closest_age, 0.0) / foam_lifetime)
+    return core * alive * wg.exp(-trail_age / foam_lifetime)
 
 
 def _wake_sums(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitude: float, ring_width: float,
-               lifetime: float, foam_width: float, foam_lifetime: float) -> tuple[wg.Value, wg.Value]:
-    def body(i: wg.Value, waves: wg.Value, foam: wg.Value) -> tuple[wg.Value, wg.Value]:
-        sample, older = path[i], path[i + 1]  # the last sample's "older" clamps to itself: no segment
-        terms, age = _sample_terms(world_xz, time, path[i - 1], sample, older, amplitude, ring_width, lifetime)
+               lifetime: float, foam_width: float, foam_lifetime: float, unroll: bool = False
+               ) -> tuple[wg.Value, wg.Value]:
+    last = len(path) - 1
+
+    def at(i: wg.Value | int, step: int) -> wg.Value:
+        # past either end the index clamps (a graph index on every target, a Python one here): the
+        # last sample's "older" and the first one's "newer" are the sample itself, so no segment there
+        return path[min(max(i + step, 0), last)] if isinstance(i, int) else path[i + step]
+
+    def body(i: wg.Value | int, waves: wg.Value, foam: wg.Value) -> tuple[wg.Value, wg.Value]:
+        sample, older, newer = at(i, 0).named("sample"), at(i, 1).named("older"), at(i, -1).named("newer")
+        terms, age = _sample_terms(world_xz, time, newer, sample, older, amplitude, ring_width, lifetime)
         return waves + terms, wg.max(foam, _trail_foam(world_xz, sample, older, age, time, foam_width,
                                                        foam_lifetime))
 
-    return wg.loop(len(path), (wg.vec4(0.0), 0.0), body, name="wake_samples", labels=["waves", "foam"])
+    if not unroll:
+        return wg.loop(len(path), (wg.vec4(0.0), 0.0), body, name="wake_samples", labels=["waves", "foam"])
+    waves, foam = wg.vec4(0.0), wg.constant(0.0)
+    for k in range(len(path)):
+        waves, foam = body(k, waves, foam)
+    return waves, foam
 
 
 def _turbulence(world_xz: wg.Value, time: wg.Value) -> wg.Value:
@@ -128,7 +145,7 @@ def _turbulence(world_xz: wg.Value, time: wg.Value) -> wg.Value:
 
 def kelvin_wake(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitude: float = 0.06,
                 ring_width: float = 0.8, lifetime: float = 8.0, foam_width: float = 0.9,
-                foam_lifetime: float = 5.0) -> wg.Value:
+                foam_lifetime: float = 5.0, unroll: bool = False) -> wg.Value:
     """The wake of a boat's path at world ``world_xz``: vec4(height, dh/dx, dh/dz, foam).
 
     Add the height to the water's and the slopes to its gradient (or use :func:`wake_normal`); the
@@ -143,11 +160,15 @@ def kelvin_wake(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitu
         lifetime: e-folding time of the waves' viscous decay (s); default 8.0.
         foam_width: half-width of the fresh foam trail (m); default 0.9.
         foam_lifetime: e-folding time of the trail's foam (s); default 5.0.
+        unroll: one copy of the per-sample code per sample instead of a loop (bool); default False.
+            Needed in a material's vertex stage on three.js, whose TSL material printer cannot
+            print a loop there yet; every other target takes the loop in either stage.
 
     Returns:
         vec4(height m, dh/dx unitless, dh/dz unitless, foam 0..1 (unitless)).
     """
-    waves, foam = _wake_sums(world_xz, time, path, amplitude, ring_width, lifetime, foam_width, foam_lifetime)
+    waves, foam = _wake_sums(world_xz, time, path, amplitude, ring_width, lifetime, foam_width, foam_lifetime,
+                             unroll)
     return wg.vec4(waves.xyz, wg.saturate(foam * _turbulence(world_xz, time))).named("kelvin_wake")
 
 

@@ -169,7 +169,7 @@ def wake_family() -> wg.Value:
     """The wake of a curving path (the uniform's default), the time pinned by the harness (1.25 s):
     height and slopes in rgb, foam in alpha."""
     uv = wg.screen_uv()
-    xz = wg.vec2(-12.0 + 24.0 * uv.x, -12.0 + 24.0 * uv.y)
+    xz = wg.vec2(-12.0 + 24.0 * uv.x, -12.0 + 24.0 * uv.y).named("world_xz")
     path = wg.uniform("boat_path", wg.array(wg.vec4, PATH_SAMPLES), ARC, doc="a curving run, newest first")
     wake = kelvin_wake(xz, wg.time(), path)
     return wg.vec4(wake.x * 4.0 + 0.5, wake.y * 2.0 + 0.5, wake.z * 2.0 + 0.5, wake.w)
@@ -187,3 +187,47 @@ def test_the_wake_renders_alike_on_every_backend(backend):
     assert reference[..., 3].max() > 0.5 and np.ptp(reference[..., 0]) > 0.2  # a wake is in the picture
     image = need(lambda: render(wake_family, backend, size=size), backend)
     assert failures(compare(reference, image), tolerance_for(wake_family.tolerance)) == []
+
+
+@wg.material
+def wake_sea():
+    """A plane displaced by the wake of the curving default path (vertex stage), foam per fragment."""
+    p = wg.vertex_position()
+    path = wg.uniform("boat_path", wg.array(wg.vec4, PATH_SAMPLES), ARC, doc="a curving run, newest first")
+    wake = kelvin_wake(p.xz, wg.time(), path, unroll=True)  # three.js prints no loop in a vertex stage yet
+    return {"position": p + wg.vec3(0.0, wake.x, 0.0), "normal": wake_normal(wake),
+            "color": wg.vec4(wg.vec3(0.1, 0.3, 0.4) + wg.per_fragment(wake.w), 1.0)}
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2",
+                                     "three-webgpu"])
+def test_the_uniform_array_reaches_the_vertex_stage_on_every_backend(backend, gl_context, wgpu_device):
+    from watergraph.backends.numpy_stages import evaluate_vertex_stage
+    from watergraph.harness.mesh import mesh_inputs, plane_mesh
+
+    from .test_mesh_render import PROBES
+
+    program = wg.compile_graph(wake_sea)
+    probe, convention = PROBES[backend]
+    mesh = plane_mesh(24, 12.0)
+    inputs = mesh_inputs((64, 48), convention, time=1.25)
+    found = need(lambda: probe(program, inputs, mesh), backend)["position"]
+    expected = evaluate_vertex_stage(program, mesh.attributes, inputs)["position"]
+    assert np.abs(expected[:, 1]).max() > 0.02  # the wake really lifts the plane
+    assert np.array_equal(found[:, [0, 2]], expected[:, [0, 2]])  # x and z pass through untouched
+    # The height is a sum of at most 16 rings of amplitude 0.06 m, each times a cos whose GPU value
+    # may be off by 2e-4 (SwiftShader's sin/cos; exp and sqrt are closer): at most 16 * 0.06 * 2e-4.
+    assert np.abs(found[:, 1] - expected[:, 1]).max() < 16 * 0.06 * 2e-4, backend
+
+
+def test_the_unrolled_wake_is_the_loop_wake():
+    def graph(unroll: bool) -> wg.Graph:
+        def build() -> wg.Value:
+            return kelvin_wake(_window_xz(), wg.time(), boat_path(), unroll=unroll)
+
+        return wg.trace_graph(build, name=f"wake_unroll_{unroll}")
+
+    inputs = {"boat_path": _straight_path(), "time": NOW}
+    looped, unrolled = (wg.evaluate(graph(u), inputs, (48, 40)) for u in (False, True))
+    assert np.abs(looped).max() > 0.01
+    assert np.array_equal(looped, unrolled)  # the same float32 operations in the same order
