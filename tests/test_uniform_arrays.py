@@ -164,3 +164,20 @@ def test_targets_declare_and_clamp_the_same_way():
     from backends.tsl_types import emit_tsl_types
 
     assert "points: UniformArrayNode;" in emit_tsl_types(wg.compile_graph(family_array))
+
+
+def test_cli_eval_takes_an_array_element_after_element(tmp_path, capsys):
+    from PIL import Image
+
+    from watergraph.cli import main
+
+    source = tmp_path / "arrays.py"
+    source.write_text("import watergraph as wg\n\n\n@wg.graph\ndef arrays():\n"
+                      "    w = wg.uniform('w', wg.array(wg.vec2, 2), [[0.25, 0.5], [0.75, 1.0]])\n"
+                      "    return wg.vec4(w[0], w[1])\n")
+    out = tmp_path / "a.png"
+    assert main(["eval", str(source), "--out", str(out), "--size", "2x2", "--set", "w=0.2,0.4,0.6,0.8"]) == 0
+    pixel = np.asarray(Image.open(out))[0, 0]
+    assert np.array_equal(pixel, np.round(np.array([0.2, 0.4, 0.6, 0.8]) * 255))  # PNG: 8-bit, rounded
+    assert main(["eval", str(source), "--out", str(out), "--size", "2x2", "--set", "w=0.2,0.4,0.6"]) != 0
+    assert "uniform 'w' (vec2[2]) has the wrong shape" in capsys.readouterr().err

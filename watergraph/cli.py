@@ -81,7 +81,11 @@ def cmd_eval(args: argparse.Namespace) -> int:
         from .arguments import load_npz_inputs
 
         inputs.update(load_npz_inputs(args.inputs))
-    inputs.update(dict(args.set or []))
+    arrays = {u.name: u.type for u in program.uniforms if u.type.kind == "array"}
+    for name, value in args.set or []:  # a uniform array's components come flat, element after element
+        flat = np.asarray(value, dtype=np.float64).reshape(-1)
+        fits = name in arrays and flat.size == arrays[name].components and arrays[name].components > arrays[name].size
+        inputs[name] = flat.reshape(arrays[name].size, -1) if fits else value
     image = evaluate(program, inputs, args.size)
     write_bytes_atomically(args.out, png_bytes(image))
     print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, graph {graph.name})")
