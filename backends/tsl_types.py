@@ -59,7 +59,8 @@ def emit_tsl_types(program: Program) -> str:
         if u.type.kind == "array":  # a uniformArray: update its elements in `.array` (numbers or vectors)
             used.add("UniformArrayNode")
             uniforms += _doc(f"{doc}{'; ' if doc else ''}{u.type}: set the elements of `.array`", "\t")
-            uniforms.append(f"\t{keys[u.name]}: UniformArrayNode;")
+            assert u.type.element is not None
+            uniforms.append(f"\t{keys[u.name]}: UniformArrayNode<'{u.type.element.name}'>;")
             continue
         value = UNIFORM_VALUES[u.type.name]
         if value != "number" and value != "boolean":

@@ -13,7 +13,7 @@ from watergraph.harness.gpu import pack_uniforms
 from watergraph.harness.render import BACKENDS, render
 from watergraph.serialize import dumps, loads
 
-from .conftest import need
+from .conftest import ROOT, need
 from .op_graphs import family_array
 
 SIZE = (40, 24)
@@ -163,7 +163,7 @@ def test_targets_declare_and_clamp_the_same_way():
     assert "uniformArray( [ new Vector4(" in tsl and "weights.element( clamp( i, int( 0 ), int( 2 ) ) )" in tsl
     from backends.tsl_types import emit_tsl_types
 
-    assert "points: UniformArrayNode;" in emit_tsl_types(wg.compile_graph(family_array))
+    assert "points: UniformArrayNode<'vec4'>;" in emit_tsl_types(wg.compile_graph(family_array))
 
 
 def test_cli_eval_takes_an_array_element_after_element(tmp_path, capsys):
@@ -181,3 +181,36 @@ def test_cli_eval_takes_an_array_element_after_element(tmp_path, capsys):
     assert np.array_equal(pixel, np.round(np.array([0.2, 0.4, 0.6, 0.8]) * 255))  # PNG: 8-bit, rounded
     assert main(["eval", str(source), "--out", str(out), "--size", "2x2", "--set", "w=0.2,0.4,0.6"]) != 0
     assert "uniform 'w' (vec2[2]) has the wrong shape" in capsys.readouterr().err
+
+
+ARRAY_CONSUMER = """
+import { Vector4 } from 'three/webgpu';
+import { createFamilyArray } from './family_array.tsl.js';
+const made = createFamilyArray();
+( made.uniforms.points.array[ 0 ] as Vector4 ).set( 1, 2, 3, 4 );
+made.uniforms.weights.array[ 1 ] = 0.5;
+const element = made.uniforms.points.element( 2 );
+// @ts-expect-error an element is read at a node or a number index
+made.uniforms.points.element( 'two' );
+// @ts-expect-error an array node is not a plain uniform: it has no .value of a vector
+const v: Vector4 = made.uniforms.points.value;
+export { element, v };
+"""
+
+
+def test_a_typescript_consumer_sees_a_typed_uniform_array(tmp_path):
+    # If the declaration decayed to `any` (a UniformArrayNode without its type argument does, in a
+    # declaration file that skipLibCheck skips), both expected errors would vanish and tsc would fail.
+    import subprocess
+
+    from watergraph.backends.registry import compile_to_files
+
+    from .test_typescript import TSCONFIG, tsc_available
+
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    compile_to_files(family_array, "tsl", str(tmp_path))
+    (tmp_path / "node_modules").symlink_to(ROOT / "node_modules")
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(ARRAY_CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
