@@ -214,3 +214,13 @@ def test_a_typescript_consumer_sees_a_typed_uniform_array(tmp_path):
     (tmp_path / "app.ts").write_text(ARRAY_CONSUMER)
     run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_the_demo_manifest_gives_the_raw_panel_array_lengths_and_slots():
+    from watergraph.webdemo import manifest
+
+    data = manifest(family_array)
+    assert data["lengths"] == {"points": 5, "shifts": 2, "tints": 2, "weights": 3}
+    fields = {f["name"]: f for f in data["wgsl"]["fields"]}
+    assert fields["points"]["type"] == "vec4[5]" and fields["points"]["offset"] % 16 == 0
+    assert data["wgsl"]["size"] >= fields["weights"]["offset"] + 16 * 3  # every element in a 16-byte slot
