@@ -6,7 +6,7 @@ Public signature and use::
     wake = kelvin_wake(world_xz, wg.time(), path)      # vec4(height m, dh/dx, dh/dz, foam 0..1)
     normal = wake_normal(wake)                         # world-space unit normal of the wake alone
 
-(``kelvin_wake(..., unroll=True)`` in a material's vertex stage that three.js must also draw.)
+(It works in either stage of a material: displace by the height per vertex, shade the normal and foam per fragment.)
 
 **The path.** ``boat_path`` is a uniform array of :data:`PATH_SAMPLES` vec4 samples
 ``(x m, z m, emission time s, strength)``, sample 0 the newest (the boat now), each next one older.
@@ -113,27 +113,16 @@ def _trail_foam(xz: wg.Value, sample: wg.Value, older: wg.Value, age: wg.Value, 
 
 
 def _wake_sums(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitude: float, ring_width: float,
-               lifetime: float, foam_width: float, foam_lifetime: float, unroll: bool = False
-               ) -> tuple[wg.Value, wg.Value]:
-    last = len(path) - 1
-
-    def at(i: wg.Value | int, step: int) -> wg.Value:
-        # past either end the index clamps (a graph index on every target, a Python one here): the
-        # last sample's "older" and the first one's "newer" are the sample itself, so no segment there
-        return path[min(max(i + step, 0), last)] if isinstance(i, int) else path[i + step]
-
-    def body(i: wg.Value | int, waves: wg.Value, foam: wg.Value) -> tuple[wg.Value, wg.Value]:
-        sample, older, newer = at(i, 0).named("sample"), at(i, 1).named("older"), at(i, -1).named("newer")
+               lifetime: float, foam_width: float, foam_lifetime: float) -> tuple[wg.Value, wg.Value]:
+    def body(i: wg.Value, waves: wg.Value, foam: wg.Value) -> tuple[wg.Value, wg.Value]:
+        # past either end the index clamps: the last sample's "older" and the first one's "newer" are
+        # the sample itself, so there is no segment beyond the path and the velocity is one-sided
+        sample, older, newer = path[i].named("sample"), path[i + 1].named("older"), path[i - 1].named("newer")
         terms, age = _sample_terms(world_xz, time, newer, sample, older, amplitude, ring_width, lifetime)
         return waves + terms, wg.max(foam, _trail_foam(world_xz, sample, older, age, time, foam_width,
                                                        foam_lifetime))
 
-    if not unroll:
-        return wg.loop(len(path), (wg.vec4(0.0), 0.0), body, name="wake_samples", labels=["waves", "foam"])
-    waves, foam = wg.vec4(0.0), wg.constant(0.0)
-    for k in range(len(path)):
-        waves, foam = body(k, waves, foam)
-    return waves, foam
+    return wg.loop(len(path), (wg.vec4(0.0), 0.0), body, name="wake_samples", labels=["waves", "foam"])
 
 
 def _turbulence(world_xz: wg.Value, time: wg.Value) -> wg.Value:
@@ -145,7 +134,7 @@ def _turbulence(world_xz: wg.Value, time: wg.Value) -> wg.Value:
 
 def kelvin_wake(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitude: float = 0.06,
                 ring_width: float = 0.8, lifetime: float = 8.0, foam_width: float = 0.9,
-                foam_lifetime: float = 5.0, unroll: bool = False) -> wg.Value:
+                foam_lifetime: float = 5.0) -> wg.Value:
     """The wake of a boat's path at world ``world_xz``: vec4(height, dh/dx, dh/dz, foam).
 
     Add the height to the water's and the slopes to its gradient (or use :func:`wake_normal`); the
@@ -160,15 +149,11 @@ def kelvin_wake(world_xz: wg.Value, time: wg.Value, path: wg.ArrayValue, amplitu
         lifetime: e-folding time of the waves' viscous decay (s); default 8.0.
         foam_width: half-width of the fresh foam trail (m); default 0.9.
         foam_lifetime: e-folding time of the trail's foam (s); default 5.0.
-        unroll: one copy of the per-sample code per sample instead of a loop (bool); default False.
-            Needed in a material's vertex stage on three.js, whose TSL material printer cannot
-            print a loop there yet; every other target takes the loop in either stage.
 
     Returns:
         vec4(height m, dh/dx unitless, dh/dz unitless, foam 0..1 (unitless)).
     """
-    waves, foam = _wake_sums(world_xz, time, path, amplitude, ring_width, lifetime, foam_width, foam_lifetime,
-                             unroll)
+    waves, foam = _wake_sums(world_xz, time, path, amplitude, ring_width, lifetime, foam_width, foam_lifetime)
     return wg.vec4(waves.xyz, wg.saturate(foam * _turbulence(world_xz, time))).named("kelvin_wake")
 
 

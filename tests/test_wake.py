@@ -194,7 +194,7 @@ def wake_sea():
     """A plane displaced by the wake of the curving default path (vertex stage), foam per fragment."""
     p = wg.vertex_position()
     path = wg.uniform("boat_path", wg.array(wg.vec4, PATH_SAMPLES), ARC, doc="a curving run, newest first")
-    wake = kelvin_wake(p.xz, wg.time(), path, unroll=True)  # three.js prints no loop in a vertex stage yet
+    wake = kelvin_wake(p.xz, wg.time(), path)
     return {"position": p + wg.vec3(0.0, wake.x, 0.0), "normal": wake_normal(wake),
             "color": wg.vec4(wg.vec3(0.1, 0.3, 0.4) + wg.per_fragment(wake.w), 1.0)}
 
@@ -219,15 +219,3 @@ def test_the_uniform_array_reaches_the_vertex_stage_on_every_backend(backend, gl
     # may be off by 2e-4 (SwiftShader's sin/cos; exp and sqrt are closer): at most 16 * 0.06 * 2e-4.
     assert np.abs(found[:, 1] - expected[:, 1]).max() < 16 * 0.06 * 2e-4, backend
 
-
-def test_the_unrolled_wake_is_the_loop_wake():
-    def graph(unroll: bool) -> wg.Graph:
-        def build() -> wg.Value:
-            return kelvin_wake(_window_xz(), wg.time(), boat_path(), unroll=unroll)
-
-        return wg.trace_graph(build, name=f"wake_unroll_{unroll}")
-
-    inputs = {"boat_path": _straight_path(), "time": NOW}
-    looped, unrolled = (wg.evaluate(graph(u), inputs, (48, 40)) for u in (False, True))
-    assert np.abs(looped).max() > 0.01
-    assert np.array_equal(looped, unrolled)  # the same float32 operations in the same order
