@@ -251,7 +251,8 @@ class _Frame:
     def output(self) -> np.ndarray:
         self.run(self.program.body)
         color = np.broadcast_to(self.expr(self.program.result), (self.width * self.height, 4))
-        return np.ascontiguousarray(color.reshape(self.height, self.width, 4), dtype=np.float32)
+        # a copy, always: a per-pixel result is a read-only broadcast view that ascontiguousarray would return as is
+        return np.array(color.reshape(self.height, self.width, 4), dtype=np.float32)
 
 
 def evaluate_program(

@@ -201,3 +201,11 @@ def test_functions_evaluate_like_inline_code():
 
     image = wg.evaluate(trace(lambda: wg.vec3(square(wg.screen_uv().x))), {}, (8, 1))
     assert np.allclose(image[0, :, 0], ramp(8) ** 2, atol=1e-7)
+
+
+def test_the_image_is_a_fresh_writable_array():
+    # a per-pixel result used to come back as a read-only broadcast view (the fuzzer's material tier
+    # writes NaN into its reference image, and a user may well edit what evaluate returns)
+    image = wg.evaluate(wg.trace_graph(lambda: wg.vec4(wg.screen_uv(), 0.0, 1.0)), {}, (4, 3))
+    assert image.flags.writeable and image.flags.c_contiguous and image.shape == (3, 4, 4)
+    image[0, 0] = 0.0
