@@ -17,7 +17,7 @@ import pytest
 
 import watergraph as wg
 from watergraph.conformance.metrics import compare, failures, tolerance_for
-from watergraph.harness.fixtures import Camera, primary_rays, window_depth
+from watergraph.harness.fixtures import Camera, primary_rays, scene_inputs, window_depth
 from watergraph.harness.foam_texture import foam_intensity, foam_texture, foam_texture_rgba8
 from watergraph.harness.mesh import mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
 from watergraph.harness.render import BACKENDS, render
@@ -28,6 +28,7 @@ from watergraph.nodes.foam import (
     foam_pattern,
     shore_foam,
     shore_foam_coverage,
+    surface_foam,
     water_depth_below,
     with_foam,
 )
@@ -252,8 +253,13 @@ def test_the_test_scene_gives_the_procedural_foam_and_no_stand_in_for_another_re
     def other() -> wg.Value:
         return wg.texture("sea_lace", required=True).sample(wg.screen_uv())
 
-    with pytest.raises(wg.WatergraphError, match="required texture 'sea_lace' is not part of the test scene"):
+    with pytest.raises(wg.WatergraphError, match="required texture 'sea_lace' was not given to graph 'other'"):
         render(wg.trace_graph(other, name="other"), "numpy", size=(4, 4))
+    sea_lace = np.full((2, 2, 4), 128, np.uint8)  # given, it is used (the scene gives everything else)
+    given = render(wg.trace_graph(other, name="other"), "numpy", size=(4, 4),
+                   inputs=lambda program, size, convention: {**scene_inputs(program, size, convention),
+                                                             "sea_lace": sea_lace})
+    assert np.all(given == np.float32(128 / 255))
 
     def optional() -> wg.Value:  # not required: the scene's own image stands in, as before
         return wg.texture("sea_lace").sample(wg.screen_uv())
@@ -277,6 +283,17 @@ def test_mesh_renderers_refuse_a_missing_foam_texture_before_drawing():
 def test_required_survives_json_and_must_agree_between_declarations():
     loaded = wg.loads(dumps(FOAM_PROBE))
     assert [t.required for t in wg.compile_graph(loaded).textures] == [True]
+
+    import json
+
+    record = json.loads(dumps(FOAM_PROBE))
+    texture = next(node for node in record["nodes"] if node["op"] == "texture")
+    assert texture["attrs"][3] is True
+    texture["attrs"] = texture["attrs"][:3]  # a file written before `required`: loads as not required
+    assert [t.required for t in wg.compile_graph(wg.loads(json.dumps(record))).textures] == [False]
+    texture["attrs"] = [*texture["attrs"], "yes"]
+    with pytest.raises(wg.WatergraphError, match="texture 'required' is not a boolean"):
+        wg.loads(json.dumps(record))
 
     def twice() -> wg.Value:
         a = wg.texture("foam_texture", wrap="repeat", required=True).sample(wg.screen_uv())
@@ -383,6 +400,10 @@ def test_a_required_scene_texture_loses_its_three_js_default():
     required = emit_tsl(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
     assert "sceneColor = viewportSharedTexture()" in optional and "wgHoldsTexture" not in optional
     assert "sceneColor = null" in required and "if ( ! wgHoldsTexture( sceneColor ) ) throw" in required
+    from watergraph.backends.tsl_types import emit_tsl_types
+
+    declared = emit_tsl_types(wg.compile_graph(wg.trace_graph(backdrop(True), name="strict")))
+    assert "\tsceneColor: TextureNode;" in declared and "createStrict( options: Options )" in declared
 
 
 # --- conformance: crest and shore foam on all seven backends ---------------------------------------
@@ -419,3 +440,116 @@ def foam_reference() -> np.ndarray:
 def test_foam_agrees_on_every_backend(backend, foam_reference):
     image = need(lambda: render(foam_family, backend, size=FAMILY_SIZE), backend)
     assert failures(compare(foam_reference, image), tolerance_for(foam_family.tolerance)) == []
+
+
+def test_the_demo_loads_the_foam_texture_texel_for_texel():
+    """examples/web/foam.js in Chromium, served as the demo serves examples/web: the loader resolves to
+    a texture node whose texture repeats, has no colour-space conversion, and holds the PNG's texels."""
+    import base64
+
+    from watergraph import webdemo
+    from watergraph.harness import browser
+
+    chromium = need(browser.session, "headless Chromium").browser
+    server = need(lambda: webdemo.start_server(ROOT / "examples" / "web"), "three.js for the demo")
+    page = chromium.new_page()
+    try:
+        origin = f"http://127.0.0.1:{server.server_port}"
+        blank = ('<!doctype html><script type="importmap">{ "imports": { "three": "/three/build/three.webgpu.js",'
+                 ' "three/webgpu": "/three/build/three.webgpu.js", "three/tsl": "/three/build/three.tsl.js" } }'
+                 '</script>')  # the demo page's import map, on a page of the demo's origin
+        page.route(f"{origin}/foam_check.html", lambda route: route.fulfill(body=blank, content_type="text/html"))
+        page.goto(f"{origin}/foam_check.html")
+        result = page.evaluate("""async () => {
+            const THREE = await import( 'three/webgpu' );
+            const { loadFoamTexture } = await import( '/foam.js' );
+            const node = await loadFoamTexture();
+            const image = node.value.image;
+            const canvas = document.createElement( 'canvas' );
+            canvas.width = image.width; canvas.height = image.height;
+            const context = canvas.getContext( '2d' );
+            context.drawImage( image, 0, 0 );
+            const data = context.getImageData( 0, 0, image.width, image.height ).data;
+            let text = '';
+            for ( let i = 0; i < data.length; i ++ ) text += String.fromCharCode( data[ i ] );
+            return { node: node.isTextureNode === true, repeat: node.value.wrapS === THREE.RepeatWrapping &&
+                node.value.wrapT === THREE.RepeatWrapping, colorSpace: node.value.colorSpace === THREE.NoColorSpace,
+                width: image.width, height: image.height, pixels: btoa( text ) };
+        }""")
+    finally:
+        page.close()
+        server.shutdown()
+    pixels = np.frombuffer(base64.b64decode(result.pop("pixels")), np.uint8).reshape(256, 256, 4)
+    assert result == {"node": True, "repeat": True, "colorSpace": True, "width": 256, "height": 256}
+    assert np.array_equal(pixels, foam_texture_rgba8())
+
+
+def foam_sea():
+    """Gerstner waves displacing a plane, foamed where the Jacobian at each vertex is low (a varying)."""
+    p = wg.vertex_position()
+    scale = wg.uniform("wave_amplitude", wg.float, 3.0, doc="a steep sea, so that crests foam", range=(0.0, 4.0))
+    offset = gerstner_offset(p.xz, wg.time(), scale).named("offset")
+    jacobian = gerstner_jacobian(p.xz, wg.time(), scale).named("jacobian")
+    foam = crest_foam_coverage(jacobian, 0.9, 0.15) * foam_pattern(wg.per_fragment(p.xz + offset.xz), 8.0)
+    return {"position": p + offset, "color": with_foam(wg.vec3(0.02, 0.12, 0.2), foam, wg.vec3(0.9, 0.95, 1.0))}
+
+
+# The mesh harness gives textures to the raw backends; its three.js draws get them with the hull-mask
+# work (sharbour), after which this list is test_mesh_render.RENDERERS itself.
+TEXTURED_MESH_BACKENDS = ("moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu")
+
+
+def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
+    """The textured material on the mesh harness. Tolerance as tests/test_mesh_render.py's (at most
+    0.5% of the pixels over 2/255: rasterisers differ on silhouette coverage). The foam texture is
+    the generator's at 16 x 16 texels over 8 m, so that no pixel minifies it: unfiltered by
+    mipmaps, a finer texture aliases, and then the rasterisers' slightly different varyings pick
+    visibly different texels (measured: 3% of the pixels at 256 texels over 2 m)."""
+    from .test_mesh_render import RENDERERS, image_disagreement
+
+    program = wg.compile_graph(wg.material(foam_sea))
+    # the Jacobian (and the ramp of it, whose edges are constants) per vertex, interpolated
+    assert "v_crest_foam_coverage" in [v.name for v in program.vertex.varyings]
+    size, mesh = (160, 120), plane_mesh(128, 16.0)
+    images = {backend: need(lambda r=render_material, c=convention: r(
+        program, mesh_inputs(size, c, extra={"foam_texture": foam_texture(16)}), size, mesh), backend)
+        for backend, (render_material, convention) in RENDERERS.items() if backend in TEXTURED_MESH_BACKENDS}
+    reference = images["moderngl"]
+    assert (reference[..., 0] > 0.1).mean() > 0.003  # foam on the crests (the water itself has red 0.02)
+    for backend, image in images.items():
+        assert image_disagreement(image, reference)[0] <= 0.005, backend
+
+
+def test_no_foam_expression_is_printed_twice():
+    """tests/test_emitted_duplication.py's rule, on foam_family and the surface_foam node's graph."""
+    from watergraph.backends.registry import TARGETS, emit_all
+
+    from .duplication import duplicated, function_bodies, ir_copies
+    from .test_emitted_duplication import MIN_LENGTH
+
+    def surface() -> wg.Value:
+        world = view_to_world_point(wg.view_position())
+        return wg.vec3(surface_foam(world.xz, wg.view_position(), world.xz, 1.0))
+
+    for graph in (foam_family, wg.trace_graph(surface, name="surface")):
+        program = wg.compile_graph(graph)
+        assert ir_copies(program) == []
+        for target, source in emit_all(program, sorted(TARGETS)).items():
+            assert function_bodies(source), target
+            assert duplicated(source, MIN_LENGTH) == [], target
+
+
+def test_the_cli_refuses_a_missing_required_texture_and_takes_a_given_one(tmp_path):
+    (tmp_path / "lace.py").write_text("import watergraph as wg\n\n\n@wg.graph\ndef lace():\n"
+                                      "    return wg.texture('sea_lace', required=True).sample(wg.screen_uv())\n")
+    np.savez(tmp_path / "in.npz", sea_lace=np.full((2, 2, 4), 64, np.uint8))
+
+    def run(*extra: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "watergraph", "eval", str(tmp_path / "lace.py"), "--size", "4x4",
+                               "--out", str(tmp_path / "out.png"), *extra], capture_output=True, text=True,
+                              timeout=120)
+
+    missing = run()
+    assert missing.returncode != 0 and "required texture 'sea_lace' was not given to graph 'lace'" in missing.stderr
+    assert "Traceback" not in missing.stderr and not (tmp_path / "out.png").exists()
+    assert run("--inputs", str(tmp_path / "in.npz")).returncode == 0 and (tmp_path / "out.png").exists()
