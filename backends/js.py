@@ -220,6 +220,17 @@ class JsEmitter(CLikeEmitter):
             name = self.helper(f"wg_{e.op}", js_helper(e.op), f"(a: {given}) => {returned}")
         return f"{name}({self.expr(e.args[0])})", PRIMARY
 
+    def print_index(self, e: Expr) -> tuple[str, int]:
+        """``array[i]`` clamped like every target. Only a uniform holds an array, and the CPU refuses
+        uniforms, so in practice this runs when a future array parameter reaches the CPU."""
+        array, index = e.args
+        last = array.type.size - 1
+        if index.op == "const":
+            position = str(min(max(int(index.attrs[0][0]), 0), last))
+        else:
+            position = f"Math.min(Math.max({self.expr(index)}, 0), {last})"
+        return f"{self.expr(array, PRIMARY)}[{position}]", PRIMARY
+
     def print_binary(self, e: Expr) -> tuple[str, int]:
         if e.type.scalar in INTEGER and e.op in INTEGER[e.type.scalar]:
             return self.elementwise(e.op, e.args, e.type), PRIMARY

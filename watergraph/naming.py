@@ -72,7 +72,7 @@ vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolutio
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
 modelWorldMatrix positionNode normalNode wgVertexOutputs wgVertex struct Node NodeBuilder TextureNode
-UniformNode Options Result
+UniformNode Options Result uniformArray Vector2 Vector3 Vector4
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 
