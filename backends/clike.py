@@ -54,6 +54,9 @@ BIT_OPERATORS = frozenset({"bit_and", "bit_or", "bit_xor", "shl", "shr"})
 ARITHMETIC = frozenset({"add", "sub", "mul", "div"})
 VERTEX_ATTRIBUTES = ("vertex_position", "vertex_normal", "vertex_uv")
 """Builtins that are mesh attributes (vertex shader inputs), never uniforms."""
+GBUFFER_BUILTINS = ("view_position", "view_normal", "world_position")
+"""The surface builtins (``BUILTIN_STAGES`` "surface"): a full-screen pass reads each per pixel from
+an RGBA32F G-buffer texture ``wg_<name>_map`` (xyz) that the renderer provides."""
 SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
     "length distance dot cross normalize reflect refract transpose"
@@ -400,11 +403,11 @@ class CLikeEmitter:
         return False
 
     def per_pixel_builtins(self) -> list[str]:
-        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", "view_position", "view_normal")]
+        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)]
 
     def uniform_builtins(self) -> list[str]:
         """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
-        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", "view_position",
-                                                               "view_normal") and b not in VERTEX_ATTRIBUTES}
+        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)
+                 and b not in VERTEX_ATTRIBUTES}
         names.add("resolution")
         return sorted(names)

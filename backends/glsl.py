@@ -5,8 +5,9 @@ the bottom-left, so ``screen_uv = gl_FragCoord.xy / resolution`` and textures ar
 directly (the harness uploads top-row-first images flipped, as ``glTexImage2D`` expects); clip-space
 depth in [-1, 1]; GLSL's own ``mod`` and two-argument ``atan(y, x)``; ``select`` as ``c ? a : b``.
 
-Per-pixel builtins that a full-screen pass cannot derive (``view_position``, ``view_normal``) are
-read from RGBA32F G-buffer textures ``wg_view_position_map`` / ``wg_view_normal_map``.
+Per-pixel builtins that a full-screen pass cannot derive (``view_position``, ``view_normal``,
+``world_position``) are read from RGBA32F G-buffer textures ``wg_view_position_map``,
+``wg_view_normal_map``, ``wg_world_position_map``.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from watergraph.naming import comment_text
 from watergraph.program import Expr, Program, expr_nodes, fragment_functions, walk_exprs
 from watergraph.types import Type
 
-from .clike import CONDITIONAL, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .clike import CONDITIONAL, GBUFFER_BUILTINS, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
 
 CONVENTIONS = {
     "depth_range": "gl",  # NDC z in [-1, 1]
@@ -29,7 +30,6 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "cond ? a : b",
 }
-GBUFFER_BUILTINS = ("view_position", "view_normal")
 
 _environment = jinja2.Environment(
     loader=jinja2.PackageLoader("watergraph.backends", "templates"),

@@ -24,7 +24,7 @@ from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt
 from watergraph.types import Type
 
 F32 = np.float32
-PER_PIXEL_BUILTINS = ("view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("view_position", "view_normal", "world_position")
 BUILTIN_DEFAULTS: dict[str, Any] = {
     "time": 0.0,
     "camera_near": 0.1,
@@ -37,6 +37,7 @@ BUILTIN_DEFAULTS: dict[str, Any] = {
     "camera_position": (0.0, 0.0, 0.0),
     "view_position": (0.0, 0.0, -1.0),
     "view_normal": (0.0, 0.0, 1.0),
+    "world_position": (0.0, 0.0, -1.0),  # view_position's default seen through the identity inverse_view
 }
 Perturb = Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]
 """``(op, result, operands) -> result``: a hook that may disturb every op's result (the fuzzer's

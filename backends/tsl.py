@@ -77,6 +77,7 @@ BUILTIN_DEFAULTS = {
     "time": ("time", "threeTime", ["time as threeTime"]),
     "view_position": ("viewPosition", "positionView", ["positionView"]),
     "view_normal": ("viewNormal", "normalView", ["normalView"]),
+    "world_position": ("worldPosition", "positionWorld", ["positionWorld"]),
     "camera_near": ("cameraNear", "threeCameraNear", ["cameraNear as threeCameraNear"]),
     "camera_far": ("cameraFar", "threeCameraFar", ["cameraFar as threeCameraFar"]),
     "projection": ("projection", "cameraProjectionMatrix", ["cameraProjectionMatrix"]),
@@ -436,7 +437,7 @@ class TslEmitter:
         }
 
 
-PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position")
 
 
 def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:

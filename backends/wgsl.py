@@ -149,7 +149,7 @@ class WgslEmitter(CLikeEmitter):
         return self._textures[texture.attrs[0]][1]
 
     def builtin_ref(self, name: str) -> str:
-        if name in ("screen_uv", "frag_coord", "view_position", "view_normal"):
+        if name in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS):
             return f"wg_{name}"
         return f"u.wg_{name}"
 

@@ -12,7 +12,7 @@ import numpy as np
 import watergraph as wg
 from watergraph.backends.numpy_reference import evaluate_program
 from watergraph.backends.registry import TARGETS, emit_all
-from watergraph.harness.fixtures import scene_inputs
+from watergraph.harness.fixtures import render_scene, scene_inputs
 from watergraph.program import expr_nodes, walk_exprs
 
 from .watermesh_like import F0, WATER_GREY, watermesh_like
@@ -52,9 +52,11 @@ def test_with_a_flat_normal_map_the_shading_is_watermesh_s_formula():
     inputs["sun_direction"] = sun.astype(np.float32)
     image = evaluate_program(program, inputs, size)
 
-    view = inputs["view_position"].astype(np.float64)
-    world = (np.concatenate([view, np.ones((*view.shape[:2], 1))], axis=-1) @ inputs["inverse_view"].T)[..., :3]
-    to_eye = inputs["camera_position"] - world
+    scene = render_scene(*size)  # the world point from the fixture's view-space point and camera, in float64
+    view = scene.view_position.astype(np.float64)
+    inverse_view = np.linalg.inv(scene.camera.view_matrix())
+    world = (np.concatenate([view, np.ones((*view.shape[:2], 1))], axis=-1) @ inverse_view.T)[..., :3]
+    to_eye = np.array(scene.camera.position) - world
     eye = to_eye / np.linalg.norm(to_eye, axis=-1, keepdims=True)
     normal = np.array([0.0, 1.0, 0.0])
     sun_colour, water_colour = np.ones(3), np.full(3, WATER_GREY)

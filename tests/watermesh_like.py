@@ -14,8 +14,8 @@ measure the compiler and not a different effect:
   divided by the eye distance (the distortion);
 * Schlick's Fresnel with ``F0 = 0.02`` mixing the lit water colour and the reflection.
 
-Where the two differ, by design of watergraph's conventions: the world position is the view
-position taken back through ``inverse_view`` (WaterMesh reads a world-position varying), texture
+The world position is ``wg.world_position()``, which three.js feeds from its ``positionWorld``
+varying, as WaterMesh reads it. Where the two differ, by design of watergraph's conventions: texture
 rows are flipped once (``screen_uv`` and texture coordinates have their origin bottom-left here;
 the taps' v axis is negated to read the same texels), and divisions by constants are written as
 multiplications by their reciprocals.
@@ -52,7 +52,7 @@ def watermesh_like() -> wg.Value:
     distortion_scale = wg.uniform("distortion_scale", wg.float, 20.0, doc="reflection distortion",
                                   range=(0.0, 50.0))
 
-    world = (wg.inverse_view() @ wg.vec4(wg.view_position(), 1.0)).xyz.named("world_position")
+    world = wg.world_position()
     xz = world.xz * size
     t = wg.time()
     # v is negated (in the constants, so it costs nothing): watergraph flips texture rows once

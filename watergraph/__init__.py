@@ -88,6 +88,7 @@ from .dsl import (
     view_matrix,
     view_normal,
     view_position,
+    world_position,
 )
 from .errors import WatergraphError
 from .frame import Frame, frame
@@ -144,5 +145,6 @@ __all__ = [
     "sample", "saturate", "save", "screen_uv", "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture",
     "time", "to_float", "to_int", "trace_graph", "transpose", "uniform", "vec2", "vec3", "vec4", "vertex_normal",
     "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
+    "world_position",
 ]
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

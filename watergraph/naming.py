@@ -54,6 +54,7 @@ negate abs sign floor ceil fract min max clamp saturate mix step smoothstep sqrt
 log2 sin cos tan asin acos atan length distance dot cross normalize reflect refract transpose select lessThan
 lessThanEqual greaterThan greaterThanEqual equal notEqual and or not texture textureLoad textureSize
 viewportSharedTexture viewportDepthTexture screenUV screenCoordinate screenSize time positionView normalView
+positionWorld
 cameraNear cameraFar cameraProjectionMatrix cameraProjectionMatrixInverse cameraViewMatrix cameraWorldMatrix
 cameraPosition getViewPosition convertToTexture uniforms colorNode
 """
@@ -71,7 +72,7 @@ threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt 
 vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
-modelWorldMatrix positionNode normalNode
+modelWorldMatrix positionNode normalNode worldPosition positionWorld
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 

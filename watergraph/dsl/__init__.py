@@ -96,6 +96,7 @@ from .inputs import (
     view_matrix,
     view_normal,
     view_position,
+    world_position,
 )
 from .inputs import _check_input_name as _check_input_name  # the JSON loader checks names by the same rule
 from .materials import material, per_fragment, per_vertex, trace_material
@@ -112,4 +113,5 @@ __all__ = [
     "saturate", "screen_uv", "select", "sign", "sin", "smoothstep", "sqrt", "step", "t", "tan", "texture", "time",
     "to_float", "to_int", "trace_graph", "trace_material", "transpose", "uniform", "vec2", "vec3", "vec4",
     "vertex_normal", "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
+    "world_position",
 ]

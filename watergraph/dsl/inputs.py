@@ -23,6 +23,7 @@ BUILTINS: dict[str, Type] = {
     "time": t.FLOAT,
     "view_position": t.VEC3,
     "view_normal": t.VEC3,
+    "world_position": t.VEC3,
     "camera_near": t.FLOAT,
     "camera_far": t.FLOAT,
     "projection": t.MAT4,
@@ -43,15 +44,16 @@ BUILTIN_STAGES: dict[str, str] = {
     "frag_coord": "fragment",
     "view_position": "surface",
     "view_normal": "surface",
+    "world_position": "surface",
     "vertex_position": "vertex",
     "vertex_normal": "vertex",
     "vertex_uv": "vertex",
 }
 """The stage each builtin can be read in (absent: any stage, a per-draw value). ``vertex`` inputs
 are mesh attributes, read per vertex; ``fragment`` inputs exist per pixel. ``surface`` builtins
-(the view-space position and normal of the shaded surface) are G-buffer reads in a full-screen
-graph and, in a material, the view-space transform of its own ``position`` and ``normal`` (see
-:mod:`watergraph.passes.stages`)."""
+(the view-space position and normal, and the world-space position, of the shaded surface) are
+G-buffer reads in a full-screen graph and, in a material, the transforms of its own ``position``
+and ``normal`` (see :mod:`watergraph.passes.stages`)."""
 
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 _RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")
@@ -193,6 +195,18 @@ def view_position() -> Value:
 def view_normal() -> Value:
     """View-space unit normal of the shaded surface (before any wave perturbation)."""
     return builtin("view_normal")
+
+
+def world_position() -> Value:
+    """World-space position of the shaded surface point (three.js ``positionWorld``).
+
+    In a material it is ``(model_matrix * vec4(position, 1)).xyz`` of the material's own
+    ``position``, interpolated per fragment (a varying, like three.js's). In a full-screen graph
+    it is a per-pixel G-buffer input, like ``view_position``, that the renderer provides: the same
+    point in world space, ``(inverse_view * vec4(view_position, 1)).xyz``. Reading it instead of
+    reconstructing it from ``view_position`` saves a matrix product per fragment.
+    """
+    return builtin("world_position")
 
 
 def camera_near() -> Value:

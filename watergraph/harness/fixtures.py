@@ -172,6 +172,7 @@ class Scene:
     reflection: np.ndarray
     view_position: np.ndarray
     view_normal: np.ndarray
+    world_position: np.ndarray  # view_position taken back through the inverse view (the camera where uncovered)
     camera: Camera
 
 
@@ -194,6 +195,8 @@ def render_scene(width: int, height: int, camera: Camera = Camera()) -> Scene:
     water_point = origin + direction * np.where(covered, t_water, 0.0)[:, None]
     view_position = (water_point @ view[:3, :3].T + view[:3, 3]) * covered[:, None]
     view_normal = np.broadcast_to(view[:3, :3] @ [0.0, 1.0, 0.0], direction.shape) * covered[:, None]
+    inverse_view = np.linalg.inv(view)
+    world_position = view_position @ inverse_view[:3, :3].T + inverse_view[:3, 3]
 
     mirror_origin, mirror_dir = primary_rays(camera, width, height, mirror_x=True)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -215,6 +218,7 @@ def render_scene(width: int, height: int, camera: Camera = Camera()) -> Scene:
         reflection=_quantise(_rgba(image(reflection))),
         view_position=image(view_position).astype(np.float32),
         view_normal=image(view_normal).astype(np.float32),
+        world_position=image(world_position).astype(np.float32),
         camera=camera,
     )
     _scene_cache[key] = scene
@@ -285,6 +289,7 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "time": time,
         "view_position": scene.view_position,
         "view_normal": scene.view_normal,
+        "world_position": scene.world_position,
     }
     for name in program.builtins:
         if name in builtins:

@@ -20,7 +20,7 @@ from ..errors import ShaderCompileError
 from ..program import Program
 from ..types import Type
 
-PER_PIXEL = ("screen_uv", "frag_coord", "view_position", "view_normal")
+PER_PIXEL = ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)
 
 
 def uniform_values(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, np.ndarray]:

@@ -18,7 +18,7 @@ backend sees the very same numbers. The rules:
 * **Uniforms and uniform-like builtins**: real numbers (bool/complex/strings refused), finite. A
   scalar is one number; ``vecN``/``ivec2`` take N numbers or one number (splatted); ``matN`` an
   ``(N, N)`` array (row-major, numpy style). Integer uniforms must hold integers in the 32-bit range.
-* **Per-pixel builtins** (``view_position``, ``view_normal``): an ``(H, W, 3)`` array at the render
+* **Per-pixel builtins** (``view_position``, ``view_normal``, ``world_position``): an ``(H, W, 3)`` array at the render
   size, or one vec3 used for every pixel; finite.
 
 Cost: :func:`estimated_cost` counts the work of one frame (pixels x operations, loop bodies
@@ -44,7 +44,7 @@ MAX_TEXELS = 4096 * 4096  # per texture: 256 MiB as float32 RGBA, the most a ren
 # (6,350 operations a pixel) fits up to about 1600x1600. Measured by bench/evaluation_cost.py.
 EVALUATION_BUDGET = 1.6e10
 FLOAT_KINDS = "f"
-_PER_PIXEL = ("view_position", "view_normal")
+_PER_PIXEL = ("view_position", "view_normal", "world_position")
 _DERIVED = ("screen_uv", "frag_coord", "resolution")  # computed by every renderer, never given
 
 

@@ -22,7 +22,8 @@ The rule, implemented by :func:`split_stages` and nowhere else:
 6. **Outputs.** ``position`` and ``normal`` are vertex-stage outputs: needing the fragment stage is
    an error that names the fragment-only input they reach.
 
-In a material, ``view_position`` is ``(view * model * vec4(position, 1)).xyz`` and ``view_normal``
+In a material, ``view_position`` is ``(view * model * vec4(position, 1)).xyz``, ``world_position``
+is ``(model * vec4(position, 1)).xyz`` and ``view_normal``
 is ``normalize((view * model * vec4(normal, 0)).xyz)`` (``normal`` defaults to ``vertex_normal``;
 the model matrix is assumed to scale uniformly), built from the material's own outputs, so the
 water nodes written for full-screen graphs shade a displaced mesh unchanged. A full-screen graph
@@ -73,6 +74,15 @@ def _to_view(vector: Node, w: float, model: Node, view: Node, label: str) -> Nod
     return Node("swizzle", (eye,), ((0, 1, 2),), t.VEC3, label, vector.loc)
 
 
+def _to_world(position: Node, model: Node) -> Node:
+    """``(model * vec4(position, 1)).xyz``: the same nodes as :func:`_to_view` builds on its way, so
+    CSE computes the world point once where both are read."""
+    one = Node("const", (), ((1.0,),), t.FLOAT, None, position.loc)
+    homogeneous = Node("construct", (position, one), ("vec4",), t.VEC4, None, position.loc)
+    world = Node("matmul", (model, homogeneous), (), t.VEC4, None, position.loc)
+    return Node("swizzle", (world,), ((0, 1, 2),), t.VEC3, "world_position", position.loc)
+
+
 class _PinStripper:
     """Removes pins (recording them) and, in a material, replaces the surface builtins."""
 
@@ -92,7 +102,8 @@ class _PinStripper:
             if replacement is None:
                 raise StageError(f"the material's {self.context} reads {node.attrs[0]}, which is made from it",
                                  op=node.op, label=node.label, location=node.loc,
-                                 expected="position and normal computed without view_position / view_normal",
+                                 expected="position and normal computed without view_position, view_normal, "
+                                          "world_position",
                                  found=f"{node.attrs[0]} in {self.context}")
             return replacement
         return node
@@ -279,7 +290,9 @@ def split_stages(material: Material) -> StagedMaterial:
     homogeneous_view = Node("construct", (view_position, Node("const", (), ((1.0,),), t.FLOAT, None, position.loc)),
                             ("vec4",), t.VEC4, None, position.loc)
     clip = Node("matmul", (projection, homogeneous_view), (), t.VEC4, "clip_position", position.loc)
-    fragment_inputs = _PinStripper({"view_position": view_position, "view_normal": view_normal}, "color")
+    world_position = _to_world(position, model)
+    fragment_inputs = _PinStripper({"view_position": view_position, "view_normal": view_normal,
+                                    "world_position": world_position}, "color")
     fragment_inputs.rewriter.memo.update(vertex_outputs.rewriter.memo)
     fragment_inputs.rewriter.functions.update(vertex_outputs.rewriter.functions)
     color = fragment_inputs.rewriter.node(material.color)
