@@ -12,7 +12,8 @@ alternate between the two waters, one each per round (each followed by a 1-pixel
 GPU's work is inside the time); the frame-time ratio is the median over rounds of the ratio of a
 round's two frames, which a neighbour's load on a shared machine affects alike.
 
-Targets (issue 15): size <= 1.1x and frame time <= 1.0x. The shader three.js builds from the
+Targets (issue 15): size <= 1.1x and frame time <= 1.0x. ``--baseline`` adds an older build of the
+fixture's module as a third water in the same rounds, so a change is measured A/B in one page. The shader three.js builds from the
 ``mirror_lake`` example on the same plane (and from any ``--extra`` module) is measured too. ``--out`` also writes each
 backend's generated shaders and a screenshot of each water. Figures are printed, never asserted.
 """
@@ -48,7 +49,7 @@ BACKENDS = ("webgpu", "webgl2")
 
 
 def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
-            extra_files: list[Path] | None = None) -> None:
+            extra_files: list[Path] | None = None, baseline: Path | None = None) -> None:
     from playwright.sync_api import sync_playwright
 
     module = emit_tsl(wg.compile_graph(watermesh_like))
@@ -58,6 +59,8 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
         extras.update({path.name: path.read_text() for path in extra_files or []})
         for index, text in enumerate(extras.values()):
             (Path(scratch) / f"extra_{index}.tsl.js").write_text(text)
+        if baseline is not None:
+            (Path(scratch) / "baseline.tsl.js").write_text(baseline.read_text())
         three = node_root() / "node_modules" / "three"
         handler = type("Handler", (_Handler,), {"roots": {"/three": three, "/bench": PAGE, "/gen": Path(scratch)}})
         server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
@@ -77,6 +80,7 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
                     result = page.evaluate("(job) => window.wgCompare(job)", {
                         "backend": backend, "module": f"{origin}/gen/watermesh_like.tsl.js",
                         "rounds": rounds, "flat": flat,
+                        "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
                         "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}})
                 except Exception as error:
                     print(f"{backend}: failed: {str(error).splitlines()[0]} {errors[-3:]}")
@@ -105,7 +109,14 @@ def report(result: dict, out: Path | None, page: object) -> None:
           f"{vertex[ours] / vertex[mesh]:.2f}x")
     print(f"  frame time over {len(times[mesh])} rounds: median WaterMesh {median[mesh]:.1f} ms, watergraph "
           f"{median[ours]:.1f} ms; median ratio within a round {paired:.2f}x (target <= 1.0x)")
-    for name in shaders.keys() - {mesh, ours}:
+    if "baseline" in times:
+        before = [b / a for a, b in zip(times[mesh], times["baseline"], strict=True)]
+        after = [b / a for a, b in zip(times[mesh], times[ours], strict=True)]
+        print(f"  A/B in the same rounds: baseline {statistics.median(before):.3f}x WaterMesh, this build "
+              f"{statistics.median(after):.3f}x (quartiles of the round ratios: baseline "
+              f"{_quartiles(before)}, this build {_quartiles(after)}); baseline fragment shader "
+              f"{fragment['baseline']} chars")
+    for name in shaders.keys() - {mesh, ours, "baseline"}:
         ratio = fragment[name] / fragment[mesh]
         print(f"  fragment shader of {name}: {fragment[name]} chars, {ratio:.2f}x WaterMesh's")
     if out is not None:
@@ -125,6 +136,11 @@ def report(result: dict, out: Path | None, page: object) -> None:
               f"mean difference {difference.mean():.2f}/255 (same shading: only float rounding differs)")
 
 
+def _quartiles(values: list[float]) -> str:
+    low, _, high = statistics.quantiles(values, n=4)
+    return f"{low:.3f}..{high:.3f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--backend", choices=[*BACKENDS, "both"], default="both")
@@ -132,12 +148,14 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="write shaders and screenshots here")
     parser.add_argument("--extra", type=Path, action="append", default=[],
                         help="another emitted TSL module (e.g. an older mirror_lake.tsl.js): its shader size too")
+    parser.add_argument("--baseline", type=Path, default=None,
+                        help="an older watermesh_like.tsl.js, timed in the same rounds as a third water (A/B)")
     parser.add_argument("--flat", action="store_true",
                         help="a flat normal map: no distortion, so the two images must agree (a check)")
     args = parser.parse_args()
     if not Path(CHROMIUM).exists():
         raise SystemExit(f"Chromium is not installed ({CHROMIUM})")
-    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra)
+    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra, args.baseline)
 
 
 if __name__ == "__main__":

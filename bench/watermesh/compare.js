@@ -100,7 +100,8 @@ async function measure( renderer, scene, camera, target, waters, rounds ) {
 
 }
 
-window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5, flat = false, extras = {} } ) => {
+window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5, flat = false, extras = {},
+	baseline = null } ) => {
 
 	const canvas = document.getElementById( 'view' );
 	const renderer = new THREE.WebGPURenderer( { canvas, antialias: false, forceWebGL: backend === 'webgl2' } );
@@ -120,19 +121,25 @@ window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5
 	waterMesh.rotation.x = - Math.PI / 2;
 	scene.add( waterMesh );
 
-	const { createWatermeshLike } = await import( module );
-	const mirror = reflector( { resolutionScale } );
-	const built = createWatermeshLike( { waterNormals: texture( normals ), reflection: mirror } );
-	const material = new THREE.NodeMaterial();
-	material.colorNode = built.colorNode;
-	material.opacityNode = uniform( 1.0 );  // WaterMesh reads its alpha uniform: the same here
-	material.transparent = true;
-	const watergraph = new THREE.Mesh( new THREE.PlaneGeometry( 80, 80 ), material );
-	watergraph.rotation.x = - Math.PI / 2;
-	watergraph.add( mirror.target );
-	scene.add( watergraph );
+	const emittedWater = async ( url ) => {
 
-	const waters = { watermesh: waterMesh, watergraph };
+		const { createWatermeshLike } = await import( url );
+		const mirror = reflector( { resolutionScale } );
+		const built = createWatermeshLike( { waterNormals: texture( normals ), reflection: mirror } );
+		const material = new THREE.NodeMaterial();
+		material.colorNode = built.colorNode;
+		material.opacityNode = uniform( 1.0 );  // WaterMesh reads its alpha uniform: the same here
+		material.transparent = true;
+		const mesh = new THREE.Mesh( new THREE.PlaneGeometry( 80, 80 ), material );
+		mesh.rotation.x = - Math.PI / 2;
+		mesh.add( mirror.target );
+		scene.add( mesh );
+		return mesh;
+
+	};
+	const waters = { watermesh: waterMesh, watergraph: await emittedWater( module ) };
+	// An older build of the same fixture, timed in the same rounds (an A/B in one page).
+	if ( baseline ) waters.baseline = await emittedWater( baseline );
 	const shaders = {};
 	for ( const [ name, mesh ] of Object.entries( waters ) ) {
 
