@@ -197,10 +197,25 @@ class Graph:
     loc: SourceLocation | None = None
     traced_node_count: int = 0
     tolerance: dict[str, float] = field(default_factory=dict)
+    _walk: tuple[list[Node], list[Function], int] | None = field(default=None, init=False, repr=False)
 
     def nodes(self) -> list[Node]:
         """Every node reachable from the output, operands before users (deterministic order)."""
         return topological_order([self.output])
+
+    def reachable(self) -> tuple[list[Node], list[Node], list[Function]]:
+        """``nodes_and_functions([output])`` and its first part, the main body's own order.
+
+        Walked once per graph and kept: nodes never change after construction, and a pass that
+        edits nothing returns its input graph, so the passes after it (stages, typecheck, inline,
+        the rewrites, schedule) share one walk instead of each making its own. Read-only lists.
+        """
+        if self._walk is None:
+            main = topological_order([self.output])
+            nodes, functions = _add_function_bodies(main)
+            self._walk = (nodes, functions, len(main))
+        nodes, functions, main_count = self._walk
+        return nodes, nodes[:main_count], functions
 
     def functions(self) -> list[Function]:
         """Every function the graph calls, callees before callers, in first-use order."""
@@ -259,7 +274,10 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
 def nodes_and_functions(roots: list[Node]) -> tuple[list[Node], list[Function]]:
     """One traversal: every node reachable from ``roots`` and through the functions they call
     (main body first), and those functions, callees before callers."""
-    main = topological_order(roots)
+    return _add_function_bodies(topological_order(roots))
+
+
+def _add_function_bodies(main: list[Node]) -> tuple[list[Node], list[Function]]:
     functions: list[Function] = []
     seen: set[int] = set()
     nodes = list(main)

@@ -7,7 +7,7 @@ state (its init, its update and every node only it used) is removed.
 
 from __future__ import annotations
 
-from ..ir import Graph, LoopBody, Node, nodes_and_functions, topological_order
+from ..ir import Graph, LoopBody, Node, topological_order
 from .rewrite import PassResult, rewrite
 
 
@@ -33,7 +33,7 @@ def live_states(loop: Node, used_outside: set[int]) -> list[int]:
 
 def dce(graph: Graph) -> PassResult:
     """Remove dead loop state; reports removed states plus traced nodes that were unreachable."""
-    reachable, _ = nodes_and_functions([graph.output])
+    reachable, _, _ = graph.reachable()
     used: dict[int, set[int]] = {}
     for node in reachable:
         if node.op == "loop_out":
@@ -60,8 +60,13 @@ def dce(graph: Graph) -> PassResult:
         return Node("loop", tuple(node.args[p] for p in keep), (node.attrs[0], new_body), node.type, node.label,
                     node.loc)
 
-    result = rewrite(graph, visit)
     unreachable = max(0, graph.traced_node_count - len(reachable)) if graph.traced_node_count else 0
+    if not any(node.op == "loop" for node in reachable):
+        # no loop state to remove: the graph stays as it is, only its traced count changes
+        new_graph = Graph(graph.name, graph.output, graph.doc, graph.loc, len(reachable), graph.tolerance)
+        new_graph._walk = graph._walk
+        return PassResult(new_graph, unreachable)
+    result = rewrite(graph, visit)
     new_graph = result.graph
     new_graph.traced_node_count = len(reachable)  # what is traced from now on is what survived
     return PassResult(new_graph, removed_states + unreachable)

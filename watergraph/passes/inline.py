@@ -50,7 +50,7 @@ def should_inline(cost: int, call_sites: int, loop: bool) -> bool:
 
 def call_sites(graph: Graph) -> dict[int, int]:
     """How many call nodes refer to each function (by identity), in the main body and all bodies."""
-    nodes, _ = nodes_and_functions([graph.output])
+    nodes, _, _ = graph.reachable()
     counts: dict[int, int] = {}
     for node in nodes:
         if node.op == "call":
@@ -144,6 +144,6 @@ def inline(graph: Graph) -> PassResult:
     traced = graph.traced_node_count
     if traced and inliner.inlined_calls:
         # Copies are new nodes: count them as traced, so dce's "unreachable" figure stays honest.
-        traced += len(nodes_and_functions([output])[0]) - len(nodes_and_functions([graph.output])[0])
+        traced += len(nodes_and_functions([output])[0]) - len(graph.reachable()[0])
     new_graph = Graph(graph.name, output, graph.doc, graph.loc, traced, graph.tolerance)
     return PassResult(new_graph, inliner.inlined_calls)

@@ -41,9 +41,10 @@ class Rewriter:
         self.functions[id(function)] = rebuilt
         return rebuilt
 
-    def node(self, root: Node) -> Node:
+    def node(self, root: Node, order: list[Node] | None = None) -> Node:
+        """``root`` rewritten; ``order`` is ``root``'s topological order when the caller has it."""
         memo = self.memo
-        for node in topological_order([root]):
+        for node in topological_order([root]) if order is None else order:
             if id(node) in memo:
                 continue
             if node.op in ("loop_index", "loop_state", "param"):
@@ -75,6 +76,6 @@ class Rewriter:
 def rewrite(graph: Graph, visit: Visit) -> PassResult:
     """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls)."""
     rewriter = Rewriter(visit)
-    output = rewriter.node(graph.output)
+    output = rewriter.node(graph.output, graph.reachable()[1])
     new_graph = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
     return PassResult(new_graph, rewriter.changes)

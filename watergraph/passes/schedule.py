@@ -18,7 +18,7 @@ operands-first walk, so the same graph always gives the same program.
 from __future__ import annotations
 
 from ..errors import GraphStructureError
-from ..ir import Function, Graph, Node, nodes_and_functions, operands, topological_order
+from ..ir import Function, Graph, Node, operands, topological_order
 from ..program import (
     Expr,
     FunctionDef,
@@ -51,12 +51,13 @@ _FALLBACK_NAMES = {
 class _Scheduler:
     """Schedules one body (the graph's main or one function) into statements."""
 
-    def __init__(self, roots: list[Node], params: dict[int, Temp], functions: dict[int, FunctionDef]) -> None:
-        self.order = topological_order(roots)
+    def __init__(self, roots: list[Node], params: dict[int, Temp], functions: dict[int, FunctionDef],
+                 order: list[Node] | None = None) -> None:
+        self.order = topological_order(roots) if order is None else order
         self.params = params
         self.functions = functions
         self.loops: dict[int, Node] = {}
-        self.home: dict[int, int | None] = {}  # node id -> loop id of its block (None: top level)
+        self.home: dict[int, int | None] = {}  # node id -> loop id of its block (absent or None: top level)
         self.depth: dict[int | None, int] = {None: 0}
         self.uses: dict[int, int] = {}
         self.used_deeper: set[int] = set()
@@ -72,7 +73,11 @@ class _Scheduler:
 
         First the set of loops each node depends on (a loop node excludes itself), then each loop's
         depth is the number of loops it depends on, and a node's home is its deepest such loop.
+        Without a loop every node is at top level: nothing is recorded (most graphs, and the
+        per-node sets and dicts here were a fifth of the scheduling time on 100k-node graphs).
         """
+        if not any(node.op == "loop" for node in self.order):
+            return
         empty: frozenset[int] = frozenset()
         reached: dict[int, frozenset[int]] = {}
         for node in self.order:
@@ -92,11 +97,20 @@ class _Scheduler:
             reached[id(node)] = union
         for node in self.order:
             loops = reached[id(node)]
-            self.home[id(node)] = max(loops, key=lambda lid: self.depth[lid]) if loops else None
+            if loops:
+                self.home[id(node)] = max(loops, key=lambda lid: self.depth[lid])
 
     def count_uses(self) -> None:
+        uses = self.uses
+        if not self.loops:  # one block: nothing is used deeper than it is computed
+            for node in self.order:
+                for arg in node.args:
+                    key = id(arg)
+                    uses[key] = uses.get(key, 0) + 1
+            return
+        home = self.home
         for node in self.order:
-            user_home = self.home[id(node)]
+            user_home = home.get(id(node))
             if node.op == "loop":
                 loop_id = node.loop_body.loop_id
                 pairs = [(a, user_home) for a in node.args] + [(r, loop_id) for r in node.loop_body.roots()]
@@ -104,7 +118,7 @@ class _Scheduler:
                 pairs = [(a, user_home) for a in operands(node)]
             for arg, where in pairs:
                 self.uses[id(arg)] = self.uses.get(id(arg), 0) + 1
-                if self.depth[where] > self.depth[self.home[id(arg)]]:
+                if self.depth[where] > self.depth[home.get(id(arg))]:
                     self.used_deeper.add(id(arg))
 
     def choose_baked(self) -> None:
@@ -112,7 +126,7 @@ class _Scheduler:
         for loop in self.loops.values():
             loop_id = loop.loop_body.loop_id
             for root in loop.loop_body.roots():
-                if self.home[id(root)] == loop_id:
+                if self.home.get(id(root)) == loop_id:
                     loop_roots.add(id(root))
         self.loop_roles = {}
         for loop in self.loops.values():
@@ -122,25 +136,31 @@ class _Scheduler:
             if body.stop is not None:
                 self.loop_roles.setdefault(id(body.stop), "stop")
         inline_depth: dict[int, int] = {}
+        uses, used_deeper, baked = self.uses, self.used_deeper, self.baked
         for node in self.order:
             key = id(node)
-            if node.op in _NEVER_BAKED:
+            op = node.op
+            if op in _NEVER_BAKED:
                 inline_depth[key] = 0
                 continue
-            labelled = node.label is not None
             if (
-                self.uses.get(key, 0) > 1
-                or node.op in TEXTURE_READS
-                or labelled
-                or key in self.used_deeper
+                uses.get(key, 0) > 1
+                or op in TEXTURE_READS
+                or node.label is not None
+                or key in used_deeper
                 or key in loop_roots
             ):
-                self.baked.add(key)
+                baked.add(key)
                 inline_depth[key] = 0
                 continue
-            depth = 1 + max((inline_depth[id(a)] for a in node.args), default=0)
+            depth = 0
+            for arg in node.args:
+                arg_depth = inline_depth[id(arg)]
+                if arg_depth > depth:
+                    depth = arg_depth
+            depth += 1
             if depth > MAX_INLINE_DEPTH:
-                self.baked.add(key)
+                baked.add(key)
                 depth = 0
             inline_depth[key] = depth
 
@@ -152,6 +172,7 @@ class _Scheduler:
         self.count_uses()
         self.choose_baked()
         blocks: dict[int | None, list[Stmt]] = {None: []}
+        exprs, home, baked = self.exprs, self.home, self.baked
         for node in self.order:
             key = id(node)
             op = node.op
@@ -166,7 +187,7 @@ class _Scheduler:
                 )
                 self.exprs[key] = Expr.ref(temp)
             elif op == "loop":
-                blocks.setdefault(self.home[key], []).append(self.loop_stmt(node, blocks))
+                blocks.setdefault(home.get(key), []).append(self.loop_stmt(node, blocks))
             elif op == "loop_out":
                 loop = node.args[0]
                 temp = self.state_temps.setdefault(
@@ -177,14 +198,14 @@ class _Scheduler:
                 attrs = node.attrs
                 if op == "call":
                     attrs = (self.functions[id(node.function)],)
-                inline = Expr(op, tuple(self.expr(a) for a in node.args), attrs, node.type, None, node.label,
+                inline = Expr(op, tuple([exprs[id(a)] for a in node.args]), attrs, node.type, None, node.label,
                               node.loc)
-                if key in self.baked:
+                if key in baked:
                     temp = Temp(node.type, node.label, "let", self.fallback_name(node))
-                    blocks.setdefault(self.home[key], []).append(Let(temp, inline, node.loc))
-                    self.exprs[key] = Expr.ref(temp)
+                    blocks.setdefault(home.get(key), []).append(Let(temp, inline, node.loc))
+                    exprs[key] = Expr.ref(temp)
                 else:
-                    self.exprs[key] = inline
+                    exprs[key] = inline
         return blocks[None]
 
     def fallback_name(self, node: Node) -> str:
@@ -237,7 +258,7 @@ class _Scheduler:
 
 
 def _check_roots_on_top(scheduler: _Scheduler, root: Node) -> None:
-    if scheduler.home[id(root)] is not None:
+    if scheduler.home.get(id(root)) is not None:
         raise GraphStructureError(
             "a value computed inside a loop body escapes the loop",
             op=root.op,
@@ -269,12 +290,12 @@ def schedule(graph: Graph) -> Program:
     """Schedule a (checked, optimised) graph into a Program with unnamed temporaries."""
     function_defs: dict[int, FunctionDef] = {}
     ordered: list[FunctionDef] = []
-    all_nodes, functions = nodes_and_functions([graph.output])
+    all_nodes, main, functions = graph.reachable()
     for function in functions:
         definition = schedule_function(function, function_defs)
         function_defs[id(function)] = definition
         ordered.append(definition)
-    scheduler = _Scheduler([graph.output], {}, function_defs)
+    scheduler = _Scheduler([graph.output], {}, function_defs, main)
     body = scheduler.build()
     _check_roots_on_top(scheduler, graph.output)
 

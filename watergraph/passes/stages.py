@@ -313,7 +313,7 @@ def split_stages(material: Material) -> StagedMaterial:
 
 def check_fragment_graph(graph: Graph) -> PassResult:
     """A full-screen graph: remove pins (``per_fragment`` is a no-op) and reject vertex-stage inputs."""
-    nodes, _ = nodes_and_functions([graph.output])
+    nodes, _, _ = graph.reachable()
     if not any(n.op == STAGE_PIN or VERTEX in _leaf_needs(n) for n in nodes):
         return PassResult(graph, 0)
     for node in nodes:

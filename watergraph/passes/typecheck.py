@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ..dsl import BUILTINS
 from ..errors import ArityError, GraphStructureError, GraphTypeError, LoopError
-from ..ir import Graph, Node, nodes_and_functions
+from ..ir import Graph, Node
 from ..ops import OPS, Mismatch
 from ..types import BOOL
 from .rewrite import PassResult
@@ -80,7 +80,7 @@ def check_node(node: Node) -> None:
 
 def typecheck(graph: Graph) -> PassResult:
     """Check every node of the graph and of its functions; changes nothing (reports 0 edits)."""
-    nodes, _ = nodes_and_functions([graph.output])
+    nodes, _, _ = graph.reachable()
     for node in nodes:
         check_node(node)
     return PassResult(graph, 0)
