@@ -55,10 +55,13 @@ def located_at(location: SourceLocation) -> Iterator[None]:
 # Per code object: None for watergraph's own code (skip the frame), else the display path of its
 # file. Computing a display path (abspath + relpath) costs ~20 us, which at one node per traced
 # operation was most of the tracing time; a code object's file never changes, so it is done once.
-# The cache is dropped when the working directory changes, since display paths are relative to it.
-_code_paths: dict[Any, str | None] = {}
+# Only a relative file name (a module found through a relative sys.path entry) names a different
+# file after a change of working directory: its code objects are not kept, so no traced node asks
+# the system for the working directory (os.getcwd per node was a tenth of the tracing time).
+# Keyed by id(code), with the code object kept in the entry so that its id cannot be reused:
+# hashing a code object hashes its constants and names, every time.
+_code_paths: dict[int, tuple[Any, str | None]] = {}
 _locations: dict[tuple[str, int], SourceLocation] = {}
-_cache_cwd: list[str] = [""]
 
 
 def _display_path_of(code: Any) -> str | None:
@@ -67,7 +70,8 @@ def _display_path_of(code: Any) -> str | None:
         path = None
     else:
         path = display_path(filename)
-    _code_paths[code] = path
+    if os.path.isabs(filename) or path is None or path.startswith("<"):
+        _code_paths[id(code)] = (code, path)
     return path
 
 
@@ -75,20 +79,16 @@ def user_location(skip: int = 1) -> SourceLocation | None:
     """The first stack frame outside the watergraph package: the user's file and line.
 
     Called once per traced node, so it only walks frames and looks things up: each code object's
-    display path is computed once (per working directory), and equal locations share one object.
+    display path is computed once, and equal locations share one object.
     """
     if _location_override:
         return _location_override[-1]
-    cwd = os.getcwd()
-    if cwd != _cache_cwd[0]:
-        _code_paths.clear()
-        _locations.clear()
-        _cache_cwd[0] = cwd
     frame = sys._getframe(skip)
     code_paths = _code_paths
     while frame is not None:
         code = frame.f_code
-        path = code_paths[code] if code in code_paths else _display_path_of(code)
+        entry = code_paths.get(id(code))
+        path = entry[1] if entry is not None else _display_path_of(code)
         if path is not None:
             key = (path, frame.f_lineno)
             location = _locations.get(key)

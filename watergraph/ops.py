@@ -61,9 +61,12 @@ INTEGERS = (INT, UINT)
 
 
 def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
+    allowed_ids = frozenset(map(id, allowed))  # the type constants themselves: no comparison needed
+
     def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
         first = types[0]
-        if first not in allowed or any(t != first for t in types):
+        if (id(first) not in allowed_ids and first not in allowed) or any(
+                t is not first and t != first for t in types):
             raise Mismatch(f"{len(types)} operand(s) of one type among {what}", _types(types))
         return first
 

@@ -34,6 +34,15 @@ class Type:
     def __str__(self) -> str:
         return self.name
 
+    def __eq__(self, other: object) -> bool:
+        # Identity first: types are module constants, compared several times per traced and
+        # checked node, and the generated field-by-field comparison built two tuples each time.
+        if self is other:
+            return True
+        if other.__class__ is not Type:
+            return NotImplemented
+        return (self.name, self.kind, self.scalar, self.size) == (other.name, other.kind, other.scalar, other.size)
+
     @property
     def is_float_based(self) -> bool:
         return self.scalar == "float" and self.kind in ("scalar", "vector", "matrix")

@@ -24,9 +24,14 @@ class _Scope:
     parent: _Scope | None
     name: str
     inputs: dict[str, Node] = field(default_factory=dict)
+    _visible: list[_Scope] | None = field(default=None, init=False, repr=False)
 
     def visible(self) -> list[_Scope]:
-        """Scopes whose values this scope may use: up to and including the nearest function/graph."""
+        """Scopes whose values this scope may use: up to and including the nearest function/graph.
+
+        Asked once per traced node, and a scope's chain never changes: computed once."""
+        if self._visible is not None:
+            return self._visible
         chain: list[_Scope] = []
         scope: _Scope | None = self
         while scope is not None:
@@ -34,6 +39,7 @@ class _Scope:
             if scope.kind in ("function", "graph"):
                 break
             scope = scope.parent
+        self._visible = chain
         return chain
 
     def root(self) -> _Scope:

@@ -209,7 +209,7 @@ def _make(op: str, values: Sequence[Value], attrs: tuple[Any, ...] = ()) -> Valu
         )
     scope = _check_scope(values, op)
     try:
-        result_type = spec.infer(tuple(v.type for v in values), attrs)
+        result_type = spec.infer(tuple([v.node.type for v in values]), attrs)
     except Mismatch as mismatch:
         raise GraphTypeError(
             f"type mismatch in {op}",
@@ -218,7 +218,7 @@ def _make(op: str, values: Sequence[Value], attrs: tuple[Any, ...] = ()) -> Valu
             expected=mismatch.expected,
             found=_describe_operands(values),
         ) from None
-    return Value(_new_node(op, tuple(v.node for v in values), attrs, result_type), scope)
+    return Value(_new_node(op, tuple([v.node for v in values]), attrs, result_type), scope)
 
 
 def constant(value: Any, type_: Type | None = None) -> Value:
@@ -301,7 +301,7 @@ def _splat(value: Value, target: Type) -> Value:
 
 def _widest(values: Sequence[Any]) -> Type:
     """The type Python literals in an operand list adopt: the first non-scalar graph type, else the first."""
-    graph_types = [v.type for v in values if isinstance(v, Value)]
+    graph_types = [v.node.type for v in values if isinstance(v, Value)]
     for candidate in graph_types:
         if candidate.kind == "vector":
             return candidate
@@ -315,7 +315,7 @@ def _promoted(values: Sequence[Any], splat_floats: bool, op: str) -> list[Value]
         return converted
     result = []
     for v in converted:
-        if v.type != target and t.splat_result(v.type, target) == target:
+        if v.node.type != target and t.splat_result(v.node.type, target) == target:
             v = _splat(v, target)
         result.append(v)
     return result

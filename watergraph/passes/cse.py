@@ -14,6 +14,8 @@ from typing import Any
 from ..ir import Graph, Node
 from .rewrite import PassResult, rewrite
 
+_PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
+
 
 def _attr_key(value: Any) -> Any:
     if isinstance(value, float):
@@ -30,9 +32,13 @@ def cse(graph: Graph) -> PassResult:
     table: dict[tuple[Any, ...], Node] = {}
 
     def visit(node: Node) -> Node:
-        if node.op in ("loop_index", "loop_state", "param"):
+        op = node.op
+        if op in _PARAMETERS:
             return node
-        key = (node.op, tuple(id(a) for a in node.args), _attr_key(node.attrs), node.type)
+        # One flat tuple per node: the op, each operand's identity, the attributes, the type's name
+        # (types are identified by their name; hashing the Type dataclass runs Python code).
+        attrs = node.attrs
+        key = (op, *[id(a) for a in node.args], _attr_key(attrs) if attrs else (), node.type.name)
         existing = table.get(key)
         if existing is None:
             table[key] = node

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from ..ir import Function, Graph, LoopBody, Node, topological_order
 
 Visit = Callable[[Node], Node]
+_PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
 
 
 @dataclass
@@ -44,32 +45,36 @@ class Rewriter:
     def node(self, root: Node, order: list[Node] | None = None) -> Node:
         """``root`` rewritten; ``order`` is ``root``'s topological order when the caller has it."""
         memo = self.memo
+        visit = self.visit
         for node in topological_order([root]) if order is None else order:
-            if id(node) in memo:
+            key = id(node)
+            if key in memo:
                 continue
-            if node.op in ("loop_index", "loop_state", "param"):
-                memo[id(node)] = node
+            op = node.op
+            if op in _PARAMETERS:
+                memo[key] = node
                 continue
-            args = tuple(memo[id(a)] for a in node.args)
+            args = tuple([memo[id(a)] for a in node.args])
             attrs = node.attrs
-            if node.op == "loop":
+            if op == "loop":
                 body = node.loop_body
                 next_states = tuple(memo[id(n)] for n in body.next_states)
                 stop = memo[id(body.stop)] if body.stop is not None else None
                 if next_states != body.next_states or stop is not body.stop:
                     attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
                                                 body.state_labels))
-            elif node.op == "call":
+            elif op == "call":
                 function = self.function(node.function)
                 if function is not node.function:
                     attrs = (function,)
             rebuilt = node
-            if attrs is not node.attrs or any(a is not b for a, b in zip(args, node.args, strict=True)):
-                rebuilt = Node(node.op, args, attrs, node.type, node.label, node.loc)
-            replaced = self.visit(rebuilt)
+            # tuples compare their items by identity first, and nodes compare by identity only
+            if attrs is not node.attrs or args != node.args:
+                rebuilt = Node(op, args, attrs, node.type, node.label, node.loc)
+            replaced = visit(rebuilt)
             if replaced is not rebuilt:
                 self.changes += 1
-            memo[id(node)] = replaced
+            memo[key] = replaced
         return memo[id(root)]
 
 
