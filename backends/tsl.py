@@ -382,7 +382,7 @@ class TslEmitter:
         program = self.program
         params = []
         for texture in program.textures:
-            role = _texture_role(texture.name, texture.kind)
+            role = None if texture.required else _texture_role(texture.name, texture.kind)
             default = "null"
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
@@ -407,8 +407,17 @@ class TslEmitter:
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
-                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required")}
-                    for t in program.textures if _texture_role(t.name, t.kind) is None]
+                     "message": js_string(f"{factory}: the texture node `{camel_case(t.name)}` is required"),
+                     "strict": False}
+                    for t in program.textures if _texture_role(t.name, t.kind) is None and not t.required]
+        required += [{"name": self.locals()[("texture", t.name)], "key": camel_case(t.name), "strict": True,
+                      "message": js_string(f"{factory}: {kind} '{program.name}' requires the texture `"
+                                           f"{camel_case(t.name)}`" + (f" ({t.doc})" if t.doc else "") +
+                                           f": pass {camel_case(t.name)}: texture( yourTexture ) (three/tsl), "
+                                           "a texture node holding a THREE.Texture; found ")}
+                     for t in program.textures if t.required]
+        if any(t.required for t in program.textures):
+            self.helpers["required_texture"] = REQUIRED_TEXTURE_HELPER
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
         self.three_imports.add("REVISION")
         if repeat:
@@ -470,6 +479,14 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
+REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
+// a texture node holding a texture is refused, and the error says what was given (never its value).
+const wgHoldsTexture = ( node ) =>
+	node != null && node.isTextureNode === true && node.value != null && node.value.isTexture === true;
+const wgGivenInstead = ( node ) => node == null ? 'nothing'
+	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
+	: node.isTextureNode === true ? 'a texture node without a texture'
+	: typeof node === 'string' ? 'a string (a file name? load the texture first)' : typeof node;"""
 MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
 // takes x once, so its node is shared (three.js gives a node used twice one temporary).
 const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""

@@ -13,9 +13,9 @@ GPU's work is inside the time); the frame-time ratio is the median over rounds o
 round's two frames, which a neighbour's load on a shared machine affects alike.
 
 Targets (issue 15): size <= 1.1x and frame time <= 1.0x. ``--baseline`` adds an older build of the
-fixture's module as a third water in the same rounds, so a change is measured A/B in one page. The shader three.js builds from the
-``mirror_lake`` example on the same plane (and from any ``--extra`` module) is measured too. ``--out`` also writes each
-backend's generated shaders and a screenshot of each water. Figures are printed, never asserted.
+fixture's module as a third water in the same rounds, so a change is measured A/B in one page. The
+shader three.js builds from the ``mirror_lake`` example on the same plane (and from any ``--extra``
+module) is measured too. ``--out`` also writes each backend's generated shaders and a screenshot of each water. Figures are printed, never asserted.
 """
 
 from __future__ import annotations
@@ -155,7 +155,8 @@ def main() -> None:
     args = parser.parse_args()
     if not Path(CHROMIUM).exists():
         raise SystemExit(f"Chromium is not installed ({CHROMIUM})")
-    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra, args.baseline)
+    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra,
+            args.baseline)
 
 
 if __name__ == "__main__":
