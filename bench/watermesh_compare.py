@@ -15,7 +15,8 @@ round's two frames, which a neighbour's load on a shared machine affects alike.
 Targets (issue 15): size <= 1.1x and frame time <= 1.0x. ``--baseline`` adds an older build of the
 fixture's module as a third water in the same rounds, so a change is measured A/B in one page. The
 shader three.js builds from the ``mirror_lake`` example on the same plane (and from any ``--extra``
-module) is measured too. ``--out`` also writes each backend's generated shaders and a screenshot of each water. Figures are printed, never asserted.
+module) is measured too. ``--out`` also writes each backend's generated shaders and a screenshot
+of each water. Figures are printed, never asserted.
 """
 
 from __future__ import annotations
