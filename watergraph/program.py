@@ -15,7 +15,7 @@ from .errors import SourceLocation
 from .types import Type
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)  # one per scheduled value: no per-instance dict
 class Temp:
     """A named value: a ``let`` temporary, a function parameter, a loop state or loop index."""
 
@@ -29,7 +29,7 @@ class Temp:
         return f"<Temp {self.kind} {self.name or self.label}: {self.type}>"
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)  # one per scheduled value: no per-instance dict
 class Expr:
     """An inlined operation; ``op == "ref"`` reads a :class:`Temp`."""
 
@@ -46,7 +46,7 @@ class Expr:
         return Expr("ref", (), (), temp.type, temp)
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)  # one per scheduled value: no per-instance dict
 class Let:
     temp: Temp
     value: Expr

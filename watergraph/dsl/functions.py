@@ -12,7 +12,7 @@ from ..errors import ArityError, FunctionError, GraphTypeError, LoopError, Sourc
 from ..ir import Function, LoopBody, Node, display_path, user_location
 from ..types import Type
 from .constructors import TypeConstructor
-from .scopes import _check_scope, _counted, _current_scope, _Scope, _scopes
+from .scopes import _check_scope, _counted, _current_scope, _Scope, _scopes, collector_paused
 from .values import Value, _literal_like, _new_node, constant
 
 MAX_LOOP_COUNT = 4096
@@ -78,7 +78,8 @@ class ShaderFunction:
         _tracing_functions.append(self)
         _scopes.append(scope)
         try:
-            result = self.fn(*(Value(p, scope) for p in params))
+            with collector_paused():
+                result = self.fn(*(Value(p, scope) for p in params))
         finally:
             _scopes.pop()
             _tracing_functions.pop()

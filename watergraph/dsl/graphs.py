@@ -9,7 +9,7 @@ from typing import Any
 from .. import types as t
 from ..errors import GraphTypeError, SourceLocation, WatergraphError
 from ..ir import Graph, display_path
-from .scopes import _node_counter, _Scope, _scopes
+from .scopes import _node_counter, _Scope, _scopes, collector_paused
 from .values import Value, _make, constant
 
 # --- graphs ---------------------------------------------------------------------------------------
@@ -30,7 +30,8 @@ def trace_graph(
     start = _node_counter[0]
     _scopes.append(scope)
     try:
-        result = fn()
+        with collector_paused():
+            result = fn()
     finally:
         _scopes.pop()
     if not isinstance(result, Value):

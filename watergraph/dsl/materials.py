@@ -24,7 +24,7 @@ from typing import Any
 from .. import types as t
 from ..errors import GraphTypeError, SourceLocation, StageError, WatergraphError
 from ..ir import STAGE_PIN, Material, Node, display_path, user_location
-from .scopes import _check_scope, _counted, _node_counter, _Scope, _scopes
+from .scopes import _check_scope, _counted, _node_counter, _Scope, _scopes, collector_paused
 from .values import Value, _literal_like, _make, constant
 
 MATERIAL_OUTPUTS = ("position", "normal", "color")
@@ -77,7 +77,8 @@ def trace_material(fn: Callable[[], Any], name: str | None = None,
     start = _node_counter[0]
     _scopes.append(scope)
     try:
-        outputs = fn()
+        with collector_paused():
+            outputs = fn()
         if not isinstance(outputs, dict):
             raise WatergraphError(f"material '{material_name}' did not return its stage outputs", location=loc,
                                   expected='a dict {"position": vec3, "color": ..., "normal": vec3 (optional)}',

@@ -8,6 +8,7 @@ leaves the loop only as loop state.
 from __future__ import annotations
 
 import contextlib
+import gc
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -66,6 +67,25 @@ def global_values() -> Iterator[None]:
         yield
     finally:
         _scopes[:] = saved
+
+@contextlib.contextmanager
+def collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while user code is traced.
+
+    Tracing allocates a node, a value and operand tuples per operation and frees most values at
+    once by reference counting; it makes no reference cycles that need collecting meanwhile (one
+    it makes, such as an exception's traceback, is collected after). With the collector running,
+    each of its full passes scans every object the process holds, other graphs included: the fifth
+    100k-node graph traced in one process took 1.7 s of CPU against 0.5 s with it paused.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
 
 def _check_scope(values: Sequence[Value], op: str) -> _Scope | None:
     scope = _current_scope()
