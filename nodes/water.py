@@ -17,7 +17,7 @@ import watergraph as wg
 
 from .extinction import PURE_WATER_ABSORPTION, refraction
 from .fresnel import WATER_IOR, f0_from_ior, fresnel_schlick
-from .projection import project_to_uv, view_to_world_point, world_to_view_direction
+from .projection import project_to_uv, world_to_view_direction
 from .reflector import planar_reflection, planar_reflection_over_sky
 from .sky import reflected_sky
 from .ssr import screen_reflection
@@ -32,7 +32,7 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
 
     ``world_normal`` replaces the analytic sine waves' normal (a displaced mesh passes its own).
     ``sky="analytic"`` reflects :func:`watergraph.nodes.sky.reflected_sky` (its ``sky_*`` and
-    ``sun_direction`` uniforms) where SSR misses ("ssr", instead of ``sky_color``) and behind the
+    ``sun_direction`` uniforms, and the ``inverse_view`` builtin) where SSR misses ("ssr", instead of ``sky_color``) and behind the
     planar mirror ("planar", "ssr+planar": the mirror image over the sky by its alpha).
 
     Args:
@@ -63,13 +63,13 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     Builtins:
         camera_near: near plane distance (ssr modes).
         inverse_projection: clip space to view space.
-        inverse_view: view space to world space.
         projection: view space to clip space.
         resolution: the render target's size in pixels (ssr modes).
         time: seconds, for the waves.
         view: world space to view space.
         view_normal: the water mesh's normal; its length says whether there is water (ssr modes).
         view_position: the water surface point in view space.
+        world_position: the same point in world space (where the waves are evaluated).
     """
     if reflection not in REFLECTION_MODES:
         raise wg.WatergraphError("unknown reflection mode", expected=", ".join(REFLECTION_MODES), found=reflection)
@@ -86,7 +86,7 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     ior = wg.uniform("ior", wg.float, WATER_IOR, doc="index of refraction of the water", range=(1.0, 2.0))
 
     surface = wg.view_position()
-    world_point = view_to_world_point(surface).named("world_point")
+    world_point = wg.world_position()  # the renderer's own (a varying in three.js and in materials)
     if world_normal is None:
         world_normal = wave_normal(world_point.xz, wg.time(), wave_amplitude).named("world_normal")
     view_normal = world_to_view_direction(world_normal).named("normal")
@@ -152,7 +152,6 @@ def water_or_scene(reflection: str = "planar", sky: str = "color") -> wg.Value:
     Builtins:
         camera_near: near plane distance (ssr modes).
         inverse_projection: clip space to view space.
-        inverse_view: view space to world space.
         projection: view space to clip space.
         resolution: the render target's size in pixels (ssr modes).
         screen_uv: where to read the scene colour.
@@ -160,6 +159,7 @@ def water_or_scene(reflection: str = "planar", sky: str = "color") -> wg.Value:
         view: world space to view space.
         view_normal: the water mesh's normal; a zero normal means "no water here".
         view_position: the water surface point in view space.
+        world_position: the same point in world space (where the waves are evaluated).
     """
     water = water_surface(reflection, sky=sky)
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")

@@ -4,7 +4,7 @@
 // the camera and uniforms of the three.js view, so the two panels can be compared by eye.
 
 import * as THREE from 'three/webgpu';
-import { depth, normalView, positionView, vec4 } from 'three/tsl';
+import { depth, normalView, positionView, positionWorld, vec4 } from 'three/tsl';
 import { encode, renderWebGL2, renderWebGPU } from '/harness/harness.js';
 
 async function readTopFirst( renderer, target, backend, width, height ) {
@@ -126,9 +126,9 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 	const depthRGBA = await readTopFirst( renderer, floatTarget, backend, width, height );
 	const colors = await readTopFirst( renderer, colorTarget, backend, width, height );
 
-	// The water surface's view position and normal where the camera sees it (others write zero).
+	// The water surface's view position, normal and world position where the camera sees it (others write zero).
 	const gbuffer = {};
-	for ( const [ name, node ] of [ [ 'view_position', positionView ], [ 'view_normal', normalView ] ] ) {
+	for ( const [ name, node ] of [ [ 'view_position', positionView ], [ 'view_normal', normalView ], [ 'world_position', positionWorld ] ] ) {
 
 		const occluder = new THREE.MeshBasicNodeMaterial();
 		occluder.outputNode = vec4( 0, 0, 0, 0 );
@@ -173,7 +173,7 @@ export async function renderRawPanel( { renderer, scene, camera, water, waterKin
 
 	}
 
-	for ( const name of [ 'view_position', 'view_normal' ] ) {
+	for ( const name of [ 'view_position', 'view_normal', 'world_position' ] ) {
 
 		if ( manifest.builtins.includes( name ) ) textures[ `wg_${ name }_map` ] = { kind: 'gbuffer', width, height, data: gbuffer[ name ] };
 

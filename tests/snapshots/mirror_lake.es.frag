@@ -7,7 +7,6 @@ precision highp int;
 precision highp sampler2D;
 
 uniform mat4 wg_inverse_projection;
-uniform mat4 wg_inverse_view;
 uniform mat4 wg_projection;
 uniform vec2 wg_resolution;
 uniform float wg_time;
@@ -23,6 +22,7 @@ uniform sampler2D scene_color;  // color texture: the scene rendered without wat
 uniform sampler2D scene_depth;  // depth texture: window depth of the scene without water, in [0, 1]
 uniform sampler2D wg_view_position_map;  // G-buffer: view_position per pixel (RGBA32F, xyz)
 uniform sampler2D wg_view_normal_map;  // G-buffer: view_normal per pixel (RGBA32F, xyz)
+uniform sampler2D wg_world_position_map;  // G-buffer: world_position per pixel (RGBA32F, xyz)
 
 out vec4 wg_frag_color;
 
@@ -30,6 +30,7 @@ out vec4 wg_frag_color;
 vec2 wg_screen_uv;
 vec3 wg_view_normal;
 vec3 wg_view_position;
+vec3 wg_world_position;
 
 // Depth is read at the nearest texel, clamped to the edge (never filtered).
 float wg_depth_at(sampler2D depth_map, vec2 uv) {
@@ -50,38 +51,38 @@ void main() {
     wg_screen_uv = gl_FragCoord.xy / wg_resolution;
     wg_view_normal = texelFetch(wg_view_normal_map, wg_texel, 0).xyz;
     wg_view_position = texelFetch(wg_view_position_map, wg_texel, 0).xyz;
+    wg_world_position = texelFetch(wg_world_position_map, wg_texel, 0).xyz;
     // inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
-    vec4 tmp = vec4(wg_view_position, 1.0);
-    vec4 tmp_2 = wg_projection * tmp;
-    vec2 project_to_uv_out = tmp_2.xy / tmp_2.w * 0.5 + 0.5;
-    vec2 tmp_3 = (wg_inverse_view * tmp).xz;
+    vec4 tmp = wg_projection * vec4(wg_view_position, 1.0);
+    vec2 project_to_uv_out = tmp.xy / tmp.w * 0.5 + 0.5;
+    vec2 world_position_xz = wg_world_position.xz;
     // inlined wave_normal (defined at watergraph/nodes/waves.py:58)
-    vec2 tmp_4 = vec2(0.9393727, 0.3428978) * (wave_amplitude * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), tmp_3) - 4.459063 * wg_time, 6.2831855))) + vec2(0.62161, -0.7833269) * (wave_amplitude * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), tmp_3) - 6.021435 * wg_time + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (wave_amplitude * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), tmp_3) - 8.141098 * wg_time + 2.6, 6.2831855)));
-    vec2 tmp_5 = tmp_4 + vec2(-0.8568888, -0.5155014) * (wave_amplitude * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), tmp_3) - 10.3988905 * wg_time + 4.1, 6.2831855)));
-    vec3 world_normal = normalize(vec3(-tmp_5.x, 1.0, -tmp_5.y));
+    vec2 tmp_2 = vec2(0.9393727, 0.3428978) * (wave_amplitude * 0.02 * 2.026834 * cos(mod(2.026834 * dot(vec2(0.9393727, 0.3428978), world_position_xz) - 4.459063 * wg_time, 6.2831855))) + vec2(0.62161, -0.7833269) * (wave_amplitude * 0.012 * 3.6959913 * cos(mod(3.6959913 * dot(vec2(0.62161, -0.7833269), world_position_xz) - 6.021435 * wg_time + 1.3, 6.2831855))) + vec2(-0.5048461, 0.86320937) * (wave_amplitude * 0.008 * 6.756113 * cos(mod(6.756113 * dot(vec2(-0.5048461, 0.86320937), world_position_xz) - 8.141098 * wg_time + 2.6, 6.2831855)));
+    vec2 tmp_3 = tmp_2 + vec2(-0.8568888, -0.5155014) * (wave_amplitude * 0.005 * 11.023132 * cos(mod(11.023132 * dot(vec2(-0.8568888, -0.5155014), world_position_xz) - 10.3988905 * wg_time + 4.1, 6.2831855)));
+    vec3 world_normal = normalize(vec3(-tmp_3.x, 1.0, -tmp_3.y));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     vec2 world_normal_xz = world_normal.xz;
-    vec2 tmp_6 = project_to_uv_out + world_normal_xz * refraction_offset;
+    vec2 tmp_4 = project_to_uv_out + world_normal_xz * refraction_offset;
     // inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
-    float scene_depth_texel = wg_depth_at(scene_depth, tmp_6);
-    vec3 backdrop_position_out = wg_view_from_depth(tmp_6, scene_depth_texel, wg_inverse_projection);
+    float scene_depth_texel = wg_depth_at(scene_depth, tmp_4);
+    vec3 backdrop_position_out = wg_view_from_depth(tmp_4, scene_depth_texel, wg_inverse_projection);
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
-    vec2 choice = backdrop_position_out.z < wg_view_position.z ? tmp_6 : project_to_uv_out;
+    vec2 choice = backdrop_position_out.z < wg_view_position.z ? tmp_4 : project_to_uv_out;
     float scene_depth_texel_2 = wg_depth_at(scene_depth, choice);
     vec4 scene_color_texel = texture(scene_color, choice);
-    vec3 tmp_7 = scene_color_texel.xyz;
+    vec3 tmp_5 = scene_color_texel.xyz;
     // inlined transmittance (defined at watergraph/nodes/extinction.py:50)
     vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
-    vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_7 : tmp_7 * transmittance_out + fog_color * (1.0 - transmittance_out);
+    vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_5 : tmp_5 * transmittance_out + fog_color * (1.0 - transmittance_out);
     // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
     vec2 reflection_uv_out = vec2(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
     // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
     vec4 reflection_texel = texture(reflection, reflection_uv_out);
     vec3 reflected = reflection_texel.xyz;
     // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
-    float tmp_8 = (ior - 1.0) / (ior + 1.0);
-    float f0_from_ior_out = tmp_8 * tmp_8;
+    float tmp_6 = (ior - 1.0) / (ior + 1.0);
+    float f0_from_ior_out = tmp_6 * tmp_6;
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
     vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)

@@ -16,8 +16,6 @@ export interface Options {
 	sceneDepth?: TextureNode;
 	/** builtin inverse_projection; default: cameraProjectionMatrixInverse */
 	inverseProjection?: Node<'mat4'>;
-	/** builtin inverse_view; default: cameraWorldMatrix */
-	inverseView?: Node<'mat4'>;
 	/** builtin projection; default: cameraProjectionMatrix */
 	projection?: Node<'mat4'>;
 	/** builtin screen_uv; default: vec2( screenUV.x, oneMinus( screenUV.y ) ) */
@@ -30,6 +28,8 @@ export interface Options {
 	viewNormal?: Node<'vec3'>;
 	/** builtin view_position; default: positionView */
 	viewPosition?: Node<'vec3'>;
+	/** builtin world_position; default: positionWorld */
+	worldPosition?: Node<'vec3'>;
 }
 
 /** The uniforms of 'mirror_lake': set `.value` to drive them. */

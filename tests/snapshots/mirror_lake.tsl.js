@@ -3,7 +3,7 @@
 // Planar-mirror water over the standard scene.
 
 import { REVISION, WebGPUCoordinateSystem } from 'three';
-import { Const, Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
+import { Const, Fn, add, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, clamp, cos, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, ivec2, length, lessThan, mix, mul, negate, normalView, normalize, oneMinus, positionView, positionWorld, pow, saturate, screenUV, select, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -43,13 +43,13 @@ export function createMirrorLake( {
 	sceneColor = viewportSharedTexture(),  // color texture node: the scene rendered without water
 	sceneDepth = viewportDepthTexture(),  // depth texture node: window depth of the scene without water, in [0, 1]
 	inverseProjection = cameraProjectionMatrixInverse,  // builtin inverse_projection
-	inverseView = cameraWorldMatrix,  // builtin inverse_view
 	projection = cameraProjectionMatrix,  // builtin projection
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
 	time = threeTime,  // builtin time
 	viewMatrix = cameraViewMatrix,  // builtin view
 	viewNormal = normalView,  // builtin view_normal
 	viewPosition = positionView,  // builtin view_position
+	worldPosition = positionWorld,  // builtin world_position
 } = {} ) {
 
 	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createMirrorLake: generated for three r187 (0.187.0), running r' + REVISION );
@@ -74,37 +74,36 @@ export function createMirrorLake( {
 
 	const colorNode = Fn( () => {
 		// inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
-		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
-		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
-		const project_to_uv_out = Const( add( mul( div( tmp_2.xy, tmp_2.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
-		const tmp_3 = Const( mul( inverseView, tmp ).xz, 'tmp_3' );
+		const tmp = Const( mul( projection, vec4( viewPosition, float( 1.0 ) ) ), 'tmp' );
+		const project_to_uv_out = Const( add( mul( div( tmp.xy, tmp.w ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const world_position_xz = Const( worldPosition.xz, 'world_position_xz' );
 		// inlined wave_normal (defined at watergraph/nodes/waves.py:58)
-		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_3 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_3 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_3 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
-		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_3 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
-		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
+		const tmp_2 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), world_position_xz ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), world_position_xz ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), world_position_xz ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_2' );
+		const tmp_3 = Const( add( tmp_2, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), world_position_xz ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_3' );
+		const world_normal = Const( normalize( vec3( negate( tmp_3.x ), float( 1.0 ), negate( tmp_3.y ) ) ), 'world_normal' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const world_normal_xz = Const( world_normal.xz, 'world_normal_xz' );
-		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_6' );
+		const tmp_4 = Const( add( project_to_uv_out, mul( world_normal_xz, refraction_offset ) ), 'tmp_4' );
 		// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
-		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
-		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_4 );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_4, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_6, project_to_uv_out ), 'choice' );
+		const choice = Const( select( lessThan( backdrop_position_out.z, viewPosition.z ), tmp_4, project_to_uv_out ), 'choice' );
 		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
 		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
-		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
+		const tmp_5 = Const( scene_color_texel.xyz, 'tmp_5' );
 		// inlined transmittance (defined at watergraph/nodes/extinction.py:50)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_5, add( mul( tmp_5, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
 		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
 		const reflection_uv_out = Const( add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ), 'reflection_uv_out' );
 		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
 		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
 		const reflected = Const( reflection_texel.xyz, 'reflected' );
 		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
-		const tmp_8 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_8' );
-		const f0_from_ior_out = Const( mul( tmp_8, tmp_8 ), 'f0_from_ior_out' );
+		const tmp_6 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_6' );
+		const f0_from_ior_out = Const( mul( tmp_6, tmp_6 ), 'f0_from_ior_out' );
 		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
 		const normal = Const( normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ), 'normal' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)

@@ -3,7 +3,7 @@
 // Screen-space-reflection water over the standard scene.
 
 import { REVISION, WebGPUCoordinateSystem } from 'three';
-import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, cameraWorldMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
+import { Break, Const, Fn, If, Loop, Var, abs, add, and, bool, cameraNear as threeCameraNear, cameraProjectionMatrix, cameraProjectionMatrixInverse, cameraViewMatrix, clamp, cos, cross, distance, div, dot, exp, float, floor, greaterThan, greaterThanEqual, int, ivec2, length, lessThan, lessThanEqual, max, min, mix, mul, negate, normalView, normalize, not, oneMinus, or, positionView, positionWorld, pow, reflect, saturate, screenSize, screenUV, select, smoothstep, sub, textureSize, time as threeTime, uniform, vec2, vec3, vec4, viewportDepthTexture, viewportSharedTexture } from 'three/tsl';
 
 /** The three.js release this module was generated for and tested against. */
 export const THREE_VERSION = '0.187.0';
@@ -43,7 +43,6 @@ export function createSsrPond( {
 	sceneDepth = viewportDepthTexture(),  // depth texture node: window depth of the scene without water, in [0, 1]
 	cameraNear = threeCameraNear,  // builtin camera_near
 	inverseProjection = cameraProjectionMatrixInverse,  // builtin inverse_projection
-	inverseView = cameraWorldMatrix,  // builtin inverse_view
 	projection = cameraProjectionMatrix,  // builtin projection
 	resolution = screenSize,  // builtin resolution
 	screenUv = vec2( screenUV.x, oneMinus( screenUV.y ) ),  // builtin screen_uv
@@ -51,6 +50,7 @@ export function createSsrPond( {
 	viewMatrix = cameraViewMatrix,  // builtin view
 	viewNormal = normalView,  // builtin view_normal
 	viewPosition = positionView,  // builtin view_position
+	worldPosition = positionWorld,  // builtin world_position
 } = {} ) {
 
 	if ( ! wgRevisionCheck.done && REVISION !== '187' ) console.warn( 'createSsrPond: generated for three r187 (0.187.0), running r' + REVISION );
@@ -79,34 +79,33 @@ export function createSsrPond( {
 
 	const colorNode = Fn( () => {
 		// inlined project_to_uv (defined at watergraph/nodes/projection.py:9)
-		const tmp = Const( vec4( viewPosition, float( 1.0 ) ), 'tmp' );
-		const tmp_2 = Const( mul( projection, tmp ), 'tmp_2' );
-		const tmp_3 = Const( tmp_2.xy, 'tmp_3' );
-		const tmp_4 = Const( tmp_2.w, 'tmp_4' );
-		const project_to_uv_out = Const( add( mul( div( tmp_3, tmp_4 ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
-		const tmp_5 = Const( mul( inverseView, tmp ).xz, 'tmp_5' );
+		const tmp = Const( mul( projection, vec4( viewPosition, float( 1.0 ) ) ), 'tmp' );
+		const tmp_2 = Const( tmp.xy, 'tmp_2' );
+		const tmp_3 = Const( tmp.w, 'tmp_3' );
+		const project_to_uv_out = Const( add( mul( div( tmp_2, tmp_3 ), float( 0.5 ) ), float( 0.5 ) ), 'project_to_uv_out' );
+		const world_position_xz = Const( worldPosition.xz, 'world_position_xz' );
 		// inlined wave_normal (defined at watergraph/nodes/waves.py:58)
-		const tmp_6 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), tmp_5 ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), tmp_5 ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), tmp_5 ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_6' );
-		const tmp_7 = Const( add( tmp_6, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), tmp_5 ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_7' );
-		const world_normal = Const( normalize( vec3( negate( tmp_7.x ), float( 1.0 ), negate( tmp_7.y ) ) ), 'world_normal' );
+		const tmp_4 = Const( add( add( mul( vec2( 0.9393727, 0.3428978 ), mul( mul( mul( wave_amplitude, float( 0.02 ) ), float( 2.026834 ) ), cos( wgMod( sub( mul( float( 2.026834 ), dot( vec2( 0.9393727, 0.3428978 ), world_position_xz ) ), mul( float( 4.459063 ), time ) ), float( 6.2831855 ) ) ) ) ), mul( vec2( 0.62161, -0.7833269 ), mul( mul( mul( wave_amplitude, float( 0.012 ) ), float( 3.6959913 ) ), cos( wgMod( add( sub( mul( float( 3.6959913 ), dot( vec2( 0.62161, -0.7833269 ), world_position_xz ) ), mul( float( 6.021435 ), time ) ), float( 1.3 ) ), float( 6.2831855 ) ) ) ) ) ), mul( vec2( -0.5048461, 0.86320937 ), mul( mul( mul( wave_amplitude, float( 0.008 ) ), float( 6.756113 ) ), cos( wgMod( add( sub( mul( float( 6.756113 ), dot( vec2( -0.5048461, 0.86320937 ), world_position_xz ) ), mul( float( 8.141098 ), time ) ), float( 2.6 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_4' );
+		const tmp_5 = Const( add( tmp_4, mul( vec2( -0.8568888, -0.5155014 ), mul( mul( mul( wave_amplitude, float( 0.005 ) ), float( 11.023132 ) ), cos( wgMod( add( sub( mul( float( 11.023132 ), dot( vec2( -0.8568888, -0.5155014 ), world_position_xz ) ), mul( float( 10.3988905 ), time ) ), float( 4.1 ) ), float( 6.2831855 ) ) ) ) ) ), 'tmp_5' );
+		const world_normal = Const( normalize( vec3( negate( tmp_5.x ), float( 1.0 ), negate( tmp_5.y ) ) ), 'world_normal' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const tmp_8 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_8' );
+		const tmp_6 = Const( add( project_to_uv_out, mul( world_normal.xz, refraction_offset ) ), 'tmp_6' );
 		// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
-		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_8 );
-		const backdrop_position_out = Const( wgViewFromDepth( tmp_8, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
+		const scene_depth_texel = wgDepthAt( sceneDepth, tmp_6 );
+		const backdrop_position_out = Const( wgViewFromDepth( tmp_6, scene_depth_texel, inverseProjection ), 'backdrop_position_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const view_position_z = Const( viewPosition.z, 'view_position_z' );
-		const choice = Const( select( lessThan( backdrop_position_out.z, view_position_z ), tmp_8, project_to_uv_out ), 'choice' );
+		const choice = Const( select( lessThan( backdrop_position_out.z, view_position_z ), tmp_6, project_to_uv_out ), 'choice' );
 		const scene_depth_texel_2 = wgDepthAt( sceneDepth, choice );
 		const scene_color_texel = sceneColor.sample( wgTextureUv( choice ) );
-		const tmp_9 = Const( scene_color_texel.xyz, 'tmp_9' );
+		const tmp_7 = Const( scene_color_texel.xyz, 'tmp_7' );
 		// inlined transmittance (defined at watergraph/nodes/extinction.py:50)
 		const transmittance_out = Const( exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ), 'transmittance_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
-		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_9, add( mul( tmp_9, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
+		const refracted = Const( select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_7, add( mul( tmp_7, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ), 'refracted' );
 		// inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
-		const tmp_10 = Const( div( float( 1.0 ), tmp_4 ), 'tmp_10' );
-		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_3, tmp_10 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_10 ), 'start_pixel' );
+		const tmp_8 = Const( div( float( 1.0 ), tmp_3 ), 'tmp_8' );
+		const start_pixel = Const( vec3( mul( add( mul( mul( tmp_2, tmp_8 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_8 ), 'start_pixel' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		const start_pixel_xy = Const( start_pixel.xy, 'start_pixel_xy' );
 		const dir = Const( normalize( viewPosition ), 'dir' );
@@ -116,30 +115,30 @@ export function createSsrPond( {
 		const ray_direction = Const( normalize( reflect( dir, normal ) ), 'ray_direction' );
 		const ray_direction_z = Const( ray_direction.z, 'ray_direction_z' );
 		const ray_length = Const( select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ), 'ray_length' );
-		const tmp_11 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_11' );
+		const tmp_9 = Const( add( viewPosition, mul( ray_direction, ray_length ) ), 'tmp_9' );
 		// inlined project_to_pixel (defined at watergraph/nodes/ssr.py:57)
-		const tmp_12 = Const( mul( projection, vec4( tmp_11, float( 1.0 ) ) ), 'tmp_12' );
-		const tmp_13 = Const( div( float( 1.0 ), tmp_12.w ), 'tmp_13' );
-		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_12.xy, tmp_13 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_13 ), 'end_pixel' );
+		const tmp_10 = Const( mul( projection, vec4( tmp_9, float( 1.0 ) ) ), 'tmp_10' );
+		const tmp_11 = Const( div( float( 1.0 ), tmp_10.w ), 'tmp_11' );
+		const end_pixel = Const( vec3( mul( add( mul( mul( tmp_10.xy, tmp_11 ), float( 0.5 ) ), float( 0.5 ) ), resolution ), tmp_11 ), 'end_pixel' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-		const tmp_14 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_14' );
+		const tmp_12 = Const( sub( end_pixel.xy, start_pixel_xy ), 'tmp_12' );
 		// inlined screen_exit_fraction (defined at watergraph/nodes/ssr.py:246)
-		const tmp_15 = Const( tmp_14.x, 'tmp_15' );
+		const tmp_13 = Const( tmp_12.x, 'tmp_13' );
 		const start_pixel_x = Const( start_pixel.x, 'start_pixel_x' );
-		const tmp_16 = Const( tmp_14.y, 'tmp_16' );
+		const tmp_14 = Const( tmp_12.y, 'tmp_14' );
 		const resolution_y = Const( resolution.y, 'resolution_y' );
 		const start_pixel_y = Const( start_pixel.y, 'start_pixel_y' );
-		const screen_clip = Const( min( min( div( select( greaterThanEqual( tmp_15, float( 0.0 ) ), sub( resolution.x, start_pixel_x ), start_pixel_x ), max( abs( tmp_15 ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( tmp_16, float( 0.0 ) ), sub( resolution_y, start_pixel_y ), start_pixel_y ), max( abs( tmp_16 ), float( 1.0e-6 ) ) ) ), float( 1.0 ) ), 'screen_clip' );
+		const screen_clip = Const( min( min( div( select( greaterThanEqual( tmp_13, float( 0.0 ) ), sub( resolution.x, start_pixel_x ), start_pixel_x ), max( abs( tmp_13 ), float( 1.0e-6 ) ) ), div( select( greaterThanEqual( tmp_14, float( 0.0 ) ), sub( resolution_y, start_pixel_y ), start_pixel_y ), max( abs( tmp_14 ), float( 1.0e-6 ) ) ) ), float( 1.0 ) ), 'screen_clip' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-		const pixel_delta = Const( mul( tmp_14, screen_clip ), 'pixel_delta' );
+		const pixel_delta = Const( mul( tmp_12, screen_clip ), 'pixel_delta' );
 		const pixel_length = Const( max( max( abs( pixel_delta.x ), abs( pixel_delta.y ) ), float( 1.0 ) ), 'pixel_length' );
 		const step_fraction = Const( div( max( div( pixel_length, mul( float( 64.0 ), clamp( ssr_quality, float( 0.05 ), float( 1.0 ) ) ) ), float( 1.0 ) ), pixel_length ), 'step_fraction' );
 		const start_pixel_z = Const( start_pixel.z, 'start_pixel_z' );
-		const tmp_17 = Const( mul( view_position_z, start_pixel_z ), 'tmp_17' );
+		const tmp_15 = Const( mul( view_position_z, start_pixel_z ), 'tmp_15' );
 		const end_pixel_z = Const( end_pixel.z, 'end_pixel_z' );
-		const end_z_over_w = Const( mix( tmp_17, mul( tmp_11.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
+		const end_z_over_w = Const( mix( tmp_15, mul( tmp_9.z, end_pixel_z ), screen_clip ), 'end_z_over_w' );
 		const end_inverse_w = Const( mix( start_pixel_z, end_pixel_z, screen_clip ), 'end_inverse_w' );
-		const tmp_18 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution_y ), 'tmp_18' );
+		const tmp_16 = Const( mul( mul( projection, vec4( 0.0, 1.0, 0.0, 0.0 ) ).y, resolution_y ), 'tmp_16' );
 		const dir_2 = Const( normalize( viewNormal ), 'dir_2' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		// loop 'coarse_march' at watergraph/nodes/ssr.py:196: at most 64 iterations
@@ -151,31 +150,31 @@ export function createSsrPond( {
 		const crossed = Var( bool( false ), 'crossed' );
 		Loop( { start: int( 0 ), end: int( 64 ), type: 'int', condition: '<', name: 'i' }, ( { i } ) => {
 			const crossing_next = Const( min( mul( float( add( i, int( 1 ) ) ), step_fraction ), float( 1.0 ) ), 'crossing_next' );
-			const tmp_19 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_19' );
-			const tmp_20 = Const( tmp_19.x, 'tmp_20' );
-			const tmp_21 = Const( tmp_19.y, 'tmp_21' );
-			const tmp_22 = Const( and( and( and( greaterThanEqual( tmp_20, float( 0.0 ) ), lessThanEqual( tmp_20, float( 1.0 ) ) ), greaterThanEqual( tmp_21, float( 0.0 ) ) ), lessThanEqual( tmp_21, float( 1.0 ) ) ), 'tmp_22' );
+			const tmp_17 = Const( div( add( start_pixel_xy, mul( pixel_delta, crossing_next ) ), resolution ), 'tmp_17' );
+			const tmp_18 = Const( tmp_17.x, 'tmp_18' );
+			const tmp_19 = Const( tmp_17.y, 'tmp_19' );
+			const tmp_20 = Const( and( and( and( greaterThanEqual( tmp_18, float( 0.0 ) ), lessThanEqual( tmp_18, float( 1.0 ) ) ), greaterThanEqual( tmp_19, float( 0.0 ) ) ), lessThanEqual( tmp_19, float( 1.0 ) ) ), 'tmp_20' );
 			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
-			const ray_z = Const( div( mix( tmp_17, end_z_over_w, crossing_next ), mix( start_pixel_z, end_inverse_w, crossing_next ) ), 'ray_z' );
+			const ray_z = Const( div( mix( tmp_15, end_z_over_w, crossing_next ), mix( start_pixel_z, end_inverse_w, crossing_next ) ), 'ray_z' );
 			// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
-			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_19 );
-			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_19, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
+			const scene_depth_texel_3 = wgDepthAt( sceneDepth, tmp_17 );
+			const backdrop_position_out_2 = Const( wgViewFromDepth( tmp_17, scene_depth_texel_3, inverseProjection ), 'backdrop_position_out_2' );
 			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const backdrop_position_out_z = Const( backdrop_position_out_2.z, 'backdrop_position_out_z' );
-			const tmp_23 = Const( sub( crossing_next, step_fraction ), 'tmp_23' );
+			const tmp_21 = Const( sub( crossing_next, step_fraction ), 'tmp_21' );
 			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
-			const swept_from_z = Const( div( mix( tmp_17, end_z_over_w, tmp_23 ), mix( start_pixel_z, end_inverse_w, tmp_23 ) ), 'swept_from_z' );
+			const swept_from_z = Const( div( mix( tmp_15, end_z_over_w, tmp_21 ), mix( start_pixel_z, end_inverse_w, tmp_21 ) ), 'swept_from_z' );
 			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-			const tmp_24 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z ) ), tmp_18 ), 'tmp_24' );
+			const tmp_22 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z ) ), tmp_16 ), 'tmp_22' );
 			const miss_point_z = Const( miss_point.z, 'miss_point_z' );
 			const extended_surface = Const( vec3( miss_point.xy, sub( mul( float( 2.0 ), miss_point_z ), earlier_point.z ) ), 'extended_surface' );
 			const extended_surface_z = Const( extended_surface.z, 'extended_surface_z' );
-			const tmp_25 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_18 ), 'tmp_25' );
-			const crossed_next = Const( and( tmp_22, or( and( and( lessThanEqual( ray_z, backdrop_position_out_z ), lessThanEqual( backdrop_position_out_z, add( swept_from_z, mul( ssr_thickness, tmp_24 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_2, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_24 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( ssr_thickness, tmp_25 ) ) ) ), greaterThan( dot( sub( extended_surface, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_25 ) ) ) ) ) ), 'crossed_next' );
+			const tmp_23 = Const( div( mul( float( 2.0 ), abs( extended_surface_z ) ), tmp_16 ), 'tmp_23' );
+			const crossed_next = Const( and( tmp_20, or( and( and( lessThanEqual( ray_z, backdrop_position_out_z ), lessThanEqual( backdrop_position_out_z, add( swept_from_z, mul( ssr_thickness, tmp_22 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_2, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_22 ) ) ), and( and( greaterThanEqual( i, int( 2 ) ), greaterThan( swept_from_z, miss_point_z ) ), and( and( lessThanEqual( ray_z, extended_surface_z ), lessThanEqual( extended_surface_z, add( swept_from_z, mul( ssr_thickness, tmp_23 ) ) ) ), greaterThan( dot( sub( extended_surface, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_23 ) ) ) ) ) ), 'crossed_next' );
 			const last_miss_next = Const( select( crossed_next, last_miss, crossing_next ), 'last_miss_next' );
 			const miss_point_next = Const( select( crossed_next, miss_point, backdrop_position_out_2 ), 'miss_point_next' );
 			const earlier_point_next = Const( select( crossed_next, earlier_point, miss_point ), 'earlier_point_next' );
-			const stop = Const( or( or( crossed_next, not( tmp_22 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
+			const stop = Const( or( or( crossed_next, not( tmp_20 ) ), greaterThanEqual( crossing_next, float( 1.0 ) ) ), 'stop' );
 			last_miss.assign( last_miss_next );
 			crossing.assign( crossing_next );
 			miss_point.assign( miss_point_next );
@@ -187,7 +186,7 @@ export function createSsrPond( {
 			} );
 		} );
 		// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
-		const bracket_ray_z = Const( div( mix( tmp_17, end_z_over_w, last_miss ), mix( start_pixel_z, end_inverse_w, last_miss ) ), 'bracket_ray_z' );
+		const bracket_ray_z = Const( div( mix( tmp_15, end_z_over_w, last_miss ), mix( start_pixel_z, end_inverse_w, last_miss ) ), 'bracket_ray_z' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 		// loop 'bisection' at watergraph/nodes/ssr.py:215: at most 6 iterations
 		const miss = Var( last_miss, 'miss' );
@@ -195,41 +194,41 @@ export function createSsrPond( {
 		const miss_point_2 = Var( miss_point, 'miss_point_2' );
 		const hit_point = Var( cross_point, 'hit_point' );
 		Loop( { start: int( 0 ), end: int( 6 ), type: 'int', condition: '<', name: 'i_2' }, ( { i_2 } ) => {
-			const tmp_26 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_26' );
+			const tmp_24 = Const( mul( add( miss, hit ), float( 0.5 ) ), 'tmp_24' );
 			// inlined ray_depth_at (defined at watergraph/nodes/ssr.py:77)
-			const ray_depth_at_out = Const( div( mix( tmp_17, end_z_over_w, tmp_26 ), mix( start_pixel_z, end_inverse_w, tmp_26 ) ), 'ray_depth_at_out' );
+			const ray_depth_at_out = Const( div( mix( tmp_15, end_z_over_w, tmp_24 ), mix( start_pixel_z, end_inverse_w, tmp_24 ) ), 'ray_depth_at_out' );
 			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-			const tmp_27 = Const( div( add( start_pixel_xy, mul( pixel_delta, tmp_26 ) ), resolution ), 'tmp_27' );
+			const tmp_25 = Const( div( add( start_pixel_xy, mul( pixel_delta, tmp_24 ) ), resolution ), 'tmp_25' );
 			// inlined backdrop_position (defined at watergraph/nodes/extinction.py:30)
-			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_27 );
-			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_27, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
+			const scene_depth_texel_4 = wgDepthAt( sceneDepth, tmp_25 );
+			const backdrop_position_out_3 = Const( wgViewFromDepth( tmp_25, scene_depth_texel_4, inverseProjection ), 'backdrop_position_out_3' );
 			// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
 			const backdrop_position_out_z_2 = Const( backdrop_position_out_3.z, 'backdrop_position_out_z_2' );
-			const tmp_28 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z_2 ) ), tmp_18 ), 'tmp_28' );
-			const tmp_29 = Const( and( and( lessThanEqual( ray_depth_at_out, backdrop_position_out_z_2 ), lessThanEqual( backdrop_position_out_z_2, add( bracket_ray_z, mul( ssr_thickness, tmp_28 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_3, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_28 ) ) ), 'tmp_29' );
-			const miss_next = Const( select( tmp_29, miss, tmp_26 ), 'miss_next' );
-			const hit_next = Const( select( tmp_29, tmp_26, hit ), 'hit_next' );
-			const miss_point_next_2 = Const( select( tmp_29, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
-			const hit_point_next = Const( select( tmp_29, backdrop_position_out_3, hit_point ), 'hit_point_next' );
+			const tmp_26 = Const( div( mul( float( 2.0 ), abs( backdrop_position_out_z_2 ) ), tmp_16 ), 'tmp_26' );
+			const tmp_27 = Const( and( and( lessThanEqual( ray_depth_at_out, backdrop_position_out_z_2 ), lessThanEqual( backdrop_position_out_z_2, add( bracket_ray_z, mul( ssr_thickness, tmp_26 ) ) ) ), greaterThan( dot( sub( backdrop_position_out_3, viewPosition ), dir_2 ), mul( float( 0.5 ), tmp_26 ) ) ), 'tmp_27' );
+			const miss_next = Const( select( tmp_27, miss, tmp_24 ), 'miss_next' );
+			const hit_next = Const( select( tmp_27, tmp_24, hit ), 'hit_next' );
+			const miss_point_next_2 = Const( select( tmp_27, miss_point_2, backdrop_position_out_3 ), 'miss_point_next_2' );
+			const hit_point_next = Const( select( tmp_27, backdrop_position_out_3, hit_point ), 'hit_point_next' );
 			miss.assign( miss_next );
 			hit.assign( hit_next );
 			miss_point_2.assign( miss_point_next_2 );
 			hit_point.assign( hit_point_next );
 		} );
-		const tmp_30 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_30' );
-		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_30 ) );
-		const tmp_31 = Const( sub( hit_point, viewPosition ), 'tmp_31' );
-		const distance_to_ray = Const( length( cross( tmp_31, ray_direction ) ), 'distance_to_ray' );
-		const tmp_32 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_18 ), 'tmp_32' );
-		const tmp_33 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_33' );
-		const tmp_34 = Const( tmp_30.x, 'tmp_34' );
-		const tmp_35 = Const( tmp_30.y, 'tmp_35' );
-		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, viewPosition ), ray_direction ) ) ), mul( ssr_thickness, tmp_32 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_33, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_33 ), tmp_33 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_31, dir_2 ), mul( float( 0.5 ), tmp_32 ) ) ), greaterThan( dot( ray_direction, dir_2 ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_34, sub( float( 1.0 ), tmp_34 ) ), min( tmp_35, sub( float( 1.0 ), tmp_35 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
+		const tmp_28 = Const( div( add( start_pixel_xy, mul( pixel_delta, hit ) ), resolution ), 'tmp_28' );
+		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( tmp_28 ) );
+		const tmp_29 = Const( sub( hit_point, viewPosition ), 'tmp_29' );
+		const distance_to_ray = Const( length( cross( tmp_29, ray_direction ) ), 'distance_to_ray' );
+		const tmp_30 = Const( div( mul( float( 2.0 ), abs( hit_point.z ) ), tmp_16 ), 'tmp_30' );
+		const tmp_31 = Const( cross( cross( ray_direction, viewPosition ), sub( hit_point, miss_point_2 ) ), 'tmp_31' );
+		const tmp_32 = Const( tmp_28.x, 'tmp_32' );
+		const tmp_33 = Const( tmp_28.y, 'tmp_33' );
+		const confidence = Const( select( and( and( and( and( crossed, lessThanEqual( max( distance_to_ray, length( cross( sub( miss_point_2, viewPosition ), ray_direction ) ) ), mul( ssr_thickness, tmp_30 ) ) ), lessThanEqual( dot( select( lessThan( dot( tmp_31, negate( hit_point ) ), float( 0.0 ) ), negate( tmp_31 ), tmp_31 ), ray_direction ), float( 0.0 ) ) ), greaterThan( dot( tmp_29, dir_2 ), mul( float( 0.5 ), tmp_30 ) ) ), greaterThan( dot( ray_direction, dir_2 ), float( 0.0 ) ) ), mul( smoothstep( float( 0.0 ), float( 0.05 ), min( min( tmp_32, sub( float( 1.0 ), tmp_32 ) ), min( tmp_33, sub( float( 1.0 ), tmp_33 ) ) ) ), sub( float( 1.0 ), smoothstep( mul( float( 0.7 ), ssr_max_distance ), ssr_max_distance, distance( hit_point, viewPosition ) ) ) ), float( 0.0 ) ), 'confidence' );
 		const ssr = Const( vec4( scene_color_texel_2.xyz, confidence ), 'ssr' );
 		const reflected = Const( mix( sky_color, ssr.xyz, ssr.w ), 'reflected' );
 		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
-		const tmp_36 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_36' );
-		const f0_from_ior_out = Const( mul( tmp_36, tmp_36 ), 'f0_from_ior_out' );
+		const tmp_34 = Const( div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ), 'tmp_34' );
+		const f0_from_ior_out = Const( mul( tmp_34, tmp_34 ), 'f0_from_ior_out' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
 		const fresnel = Const( add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ), 'fresnel' );
 		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );
