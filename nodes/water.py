@@ -32,8 +32,9 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
 
     ``world_normal`` replaces the analytic sine waves' normal (a displaced mesh passes its own).
     ``sky="analytic"`` reflects :func:`watergraph.nodes.sky.reflected_sky` (its ``sky_*`` and
-    ``sun_direction`` uniforms, and the ``inverse_view`` builtin) where SSR misses ("ssr", instead of ``sky_color``) and behind the
-    planar mirror ("planar", "ssr+planar": the mirror image over the sky by its alpha).
+    ``sun_direction`` uniforms, and the ``inverse_view`` builtin) where SSR misses ("ssr", instead
+    of ``sky_color``) and behind the planar mirror ("planar", "ssr+planar": the mirror image over
+    the sky by its alpha).
 
     Args:
         reflection: "planar", "ssr" or "ssr+planar"; default 'planar' (mode, see the module docstring).
