@@ -22,8 +22,10 @@ the horizontal displacement (:func:`watergraph.nodes.waves.gerstner_jacobian`) s
 on still water, below 1 on a squeezed crest, below 0 where the surface folds over itself (a
 breaking crest). Foam covers the surface where J is below ``threshold``, ramping smoothly
 (smoothstep) from none at J = threshold to full at J = threshold - softness. The default waves
-stay above J = 0.6 (their sum Q k A is 0.23), so the default threshold 0.9 foams their steepest
-crests; steeper seas (``amplitude_scale`` above 1) foam more and fold below 0.
+have sum Q k A = 0.23, so J stays within (1 -+ 0.23)^2 (sampled: 0.79..1.24); the default
+threshold 0.9 lightly foams the steepest 12% of the surface at ``amplitude_scale`` 1, and the
+crests foam fully from ``amplitude_scale`` 2 (J down to 0.61; 0.31 at 4, where 25% is below 0.75).
+The surface folds (J < 0) only where sum Q k A exceeds 1.
 
 **Shoreline foam** comes from the water depth under the surface. It is measured **vertically**:
 the height of the water surface point above the scene point seen behind it (``scene_depth``,
@@ -216,6 +218,13 @@ def with_foam(color: wg.vec3, foam: wg.float, foam_color: wg.vec3) -> wg.vec3:
 @wg.function
 def surface_foam(rest_xz: wg.vec2, view_point: wg.vec3, world_xz: wg.vec2, amplitude_scale: wg.float) -> wg.float:
     """Crest and shore foam together (the larger of the two), set by four uniforms.
+
+    In a material, ``rest_xz`` is a varying and the Jacobian is evaluated per fragment at the
+    interpolated rest point, which is exact (the rest point is linear across a triangle), rather
+    than interpolated between vertices: a clipmap's outer rings space their vertices metres apart,
+    too coarse for a crest's foam. The cost is four ``sin_cos_turns`` per fragment (bench/foam_cost.py);
+    to pay it per vertex instead, call :func:`gerstner_jacobian` and :func:`crest_foam_coverage`
+    at the top level of the material, with vertex inputs.
 
     Args:
         rest_xz: the water particle's rest position, world space (m).
