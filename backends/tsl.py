@@ -102,6 +102,7 @@ BUILTIN_DEFAULTS = {
     "time": ("time", "threeTime", ["time as threeTime"]),
     "view_position": ("viewPosition", "positionView", ["positionView"]),
     "view_normal": ("viewNormal", "normalView", ["normalView"]),
+    "world_position": ("worldPosition", "positionWorld", ["positionWorld"]),
     "camera_near": ("cameraNear", "threeCameraNear", ["cameraNear as threeCameraNear"]),
     "camera_far": ("cameraFar", "threeCameraFar", ["cameraFar as threeCameraFar"]),
     "projection": ("projection", "cameraProjectionMatrix", ["cameraProjectionMatrix"]),
@@ -559,7 +560,7 @@ def uniform_storage(type_: Type) -> Type:
     return VEC4 if type_ == MAT2 else type_
 
 
-PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position")
 
 
 def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:

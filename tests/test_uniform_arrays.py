@@ -160,7 +160,8 @@ def test_targets_declare_and_clamp_the_same_way():
     glsl, wgsl, tsl = texts["glsl"], texts["wgsl"], texts["tsl"]
     assert "uniform vec4[5] points;" in glsl and "points[clamp(" in glsl and ", 0, 4)]" in glsl
     assert "points: array<vec4f, 5>," in wgsl and "u.weights[clamp(i, 0, 2)].x" in wgsl
-    assert "uniformArray( [ new Vector4(" in tsl and "wgElementFloat( weights, wgClampInt( i, int( 0 ), int( 2 ) ) )" in tsl
+    assert "uniformArray( [ new Vector4(" in tsl
+    assert "wgElementFloat( weights, wgClampInt( i, int( 0 ), int( 2 ) ) )" in tsl
     assert "array.element( index )" in tsl  # the one typed read per element type (tsc --checkJs)
     from backends.tsl_types import emit_tsl_types
 
