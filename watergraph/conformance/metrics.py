@@ -81,6 +81,16 @@ def compare(reference: np.ndarray, test: np.ndarray) -> Comparison:
     )
 
 
+def compare_reliable(reference: np.ndarray, test: np.ndarray, reliable: np.ndarray | None) -> Comparison:
+    """:func:`compare` on the pixels ``reliable`` marks (H, W; None: all). The others are blanked in
+    both images: a material's reference raster leaves out the pixels whose coverage or depth order a
+    GPU may decide differently (``backends/numpy_raster.py``); the tolerance itself is unchanged."""
+    if reliable is None:
+        return compare(reference, test)
+    keep = np.asarray(reliable, bool)[..., None]
+    return compare(np.where(keep, reference, 0.0), np.where(keep, test, 0.0))
+
+
 def flip_mean(reference: np.ndarray, test: np.ndarray) -> float | None:
     """Mean LDR FLIP error of the RGB channels (None if the flip-evaluator package is missing, or the image
     is smaller than :data:`FLIP_MIN_SIZE` on a side: FLIP's contrast-sensitivity and edge filters span

@@ -23,7 +23,7 @@ from ..errors import BackendUnavailable, WatergraphError
 from ..files import png_bytes, write_bytes_atomically, write_text_atomically
 from ..ir import Graph
 from ..passes import compile_graph
-from .metrics import compare, failures, heat_map, tolerance_for
+from .metrics import compare_reliable, failures, heat_map, tolerance_for
 
 
 @dataclass
@@ -53,18 +53,27 @@ class GraphResult:
 
 
 def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
-                  tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None
-                  ) -> tuple[GraphResult, dict[str, np.ndarray]]:
-    """Render one graph everywhere; returns its result and the images (reference under 'numpy')."""
-    from ..harness.render import DEPTH_CONVENTION, reference_image, render
+                  tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None,
+                  mesh: Any = None) -> tuple[GraphResult, dict[str, np.ndarray]]:
+    """Render one graph everywhere; returns its result and the images (reference under 'numpy').
+
+    A material draws ``mesh`` (default: the harness's plane mesh) and is compared only on the pixels
+    its reference raster marks reliable (``backends/numpy_raster.py``), at the same tolerance."""
+    from ..harness.render import DEPTH_CONVENTION, reference_image, reference_raster, render
 
     program = compile_graph(graph)
     applied = tolerance_for(graph.tolerance, tolerance)
     start = time.perf_counter()
-    references = {"gl": render(program, "numpy", inputs, size)}
-    if any(DEPTH_CONVENTION[b] == "zero_one" for b in backends if b in DEPTH_CONVENTION):
+    conventions = ["gl"] + (["zero_one"] if any(DEPTH_CONVENTION.get(b) == "zero_one" for b in backends) else [])
+    masks: dict[str, np.ndarray] = {}
+    references: dict[str, np.ndarray] = {}
+    for convention in conventions:
         # each backend is compared with the reference fed its own depth convention (see reference_image)
-        references["zero_one"] = reference_image(program, "zero_one", inputs, size)
+        if program.vertex is not None:
+            raster = reference_raster(program, convention, inputs, size, mesh)
+            references[convention], masks[convention] = raster.image, raster.reliable
+        else:
+            references[convention] = reference_image(program, convention, inputs, size)
     reference_seconds = time.perf_counter() - start
     images = {"numpy": references["gl"]}
     if "zero_one" in references:
@@ -78,17 +87,21 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
             progress.set_description(f"{graph.name} on {backend}")
         start = time.perf_counter()
         try:
-            image = render(program, backend, inputs, size)
+            image = render(program, backend, inputs, size, mesh=mesh if program.vertex is not None else None)
         except BackendUnavailable as error:
             results.append(BackendResult(backend, "unavailable", time.perf_counter() - start, note=str(error)))
         except WatergraphError as error:
             results.append(BackendResult(backend, "error", time.perf_counter() - start, note=str(error)))
         else:
             seconds = time.perf_counter() - start
-            comparison = compare(references[DEPTH_CONVENTION[backend]], image)
+            convention = DEPTH_CONVENTION[backend]
+            comparison = compare_reliable(references[convention], image, masks.get(convention))
             problems = failures(comparison, applied)
             images[backend] = image
-            result = BackendResult(backend, "fail" if problems else "pass", seconds, comparison.to_dict(), problems)
+            metrics = comparison.to_dict()
+            if convention in masks:
+                metrics["unreliable_fraction"] = float(1.0 - masks[convention].mean())
+            result = BackendResult(backend, "fail" if problems else "pass", seconds, metrics, problems)
             if folder:
                 result.image = f"{graph.name}/{backend}.png"
                 result.diff_image = f"{graph.name}/{backend}.diff.png"

@@ -13,12 +13,18 @@ chromium-webgpu     zero_one    WGSL in a raw WebGPU page in headless Chromium (
 three-webgl2        gl          the TSL module in three.js WebGPURenderer({ forceWebGL: true })
 three-webgpu        zero_one    the TSL module in three.js WebGPURenderer on WebGPU
 ==================  ==========  ===============================================================
+
+A material (``@wg.material``) needs geometry: ``render(..., mesh=...)`` draws the given
+:class:`~watergraph.harness.mesh.Mesh` (default :func:`~watergraph.harness.mesh.plane_mesh`, 128 x 128
+quads over [-16, 16]^2) through :data:`~watergraph.harness.mesh.MESH_CAMERA`; "numpy" is then the
+reference rasteriser (``backends/numpy_raster.py``) and :func:`reference_raster` also says which
+pixels every GPU must reproduce.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +33,10 @@ from ..ir import Graph
 from ..passes import compile_graph
 from ..program import Program
 from .inputs import check_render_inputs, check_size
+
+if TYPE_CHECKING:
+    from ..backends.numpy_raster import Raster
+    from .mesh import Mesh
 
 BACKENDS = ("numpy", "moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
 DEPTH_CONVENTION = {
@@ -56,6 +66,54 @@ def _renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[int, int
     raise InputError("unknown backend", expected=", ".join(BACKENDS), found=repr(backend))
 
 
+def _material_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[int, int], Mesh], np.ndarray]:
+    if backend == "numpy":
+        return lambda program, inputs, size, mesh: _raster(program, inputs, size, mesh, "gl").image
+    if backend == "moderngl":
+        from .mesh import render_material_moderngl
+
+        return render_material_moderngl
+    if backend == "wgpu":
+        from .mesh import render_material_wgpu
+
+        return render_material_wgpu
+    if backend in BACKENDS:
+        from .mesh_browser import render_material_browser
+
+        return lambda program, inputs, size, mesh: render_material_browser(backend, program, inputs, size, mesh)
+    raise InputError("unknown backend", expected=", ".join(BACKENDS), found=repr(backend))
+
+
+def _raster(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh, convention: str
+            ) -> Raster:
+    from ..backends.numpy_raster import rasterise_material
+
+    return rasterise_material(program, mesh.attributes, mesh.indices, inputs, size, convention)
+
+
+def material_scene_inputs(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
+    """A material's inputs when none are given: the fixture scene's textures and uniforms, seen
+    through :data:`~watergraph.harness.mesh.MESH_CAMERA` (its matrices in ``convention``)."""
+    from .fixtures import scene_inputs
+    from .mesh import mesh_inputs
+
+    given = scene_inputs(program, size, convention)
+    camera = mesh_inputs(size, convention, time=float(given.get("time", 1.25)))
+    given.update({name: value for name, value in camera.items() if name in program.builtins})
+    return given
+
+
+def reference_raster(program: Program, convention: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
+                     mesh: Mesh | None = None) -> Raster:
+    """A material's NumPy reference as a backend of ``convention`` must draw it: the image and the
+    mask of the pixels every GPU must reproduce (``backends/numpy_raster.py`` says which)."""
+    from .mesh import plane_mesh
+
+    size = check_size(size)
+    given = inputs_in_convention(program, convention, size, inputs)
+    return _raster(program, given, size, mesh if mesh is not None else plane_mesh(), convention)
+
+
 def inputs_for(program: Program, backend: str, size: tuple[int, int], inputs: Inputs = None) -> dict[str, Any]:
     """The inputs one backend receives: the standard fixture scene in its depth convention, unless given.
 
@@ -79,7 +137,9 @@ def reference_image(program: Program, convention: str, inputs: Inputs = None, si
 def inputs_in_convention(program: Program, convention: str, size: tuple[int, int], inputs: Inputs = None
                          ) -> dict[str, Any]:
     """:func:`inputs_for`, by depth convention rather than by backend."""
-    if inputs is None:
+    if inputs is None and program.vertex is not None:
+        given = material_scene_inputs(program, size, convention)
+    elif inputs is None:
         from .fixtures import scene_inputs
 
         given = scene_inputs(program, size, convention)
@@ -95,14 +155,24 @@ def inputs_in_convention(program: Program, convention: str, size: tuple[int, int
     return given
 
 
-def render(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256)
-           ) -> np.ndarray:
+def render(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
+           mesh: Mesh | None = None) -> np.ndarray:
     """Render ``graph`` on ``backend``: (H, W, 4) float32, top row first, whatever the API's habits.
 
     ``inputs`` may be a dict (given to the backend as is), a callable
-    ``(program, size, depth_convention) -> dict``, or None for the standard fixture scene.
+    ``(program, size, depth_convention) -> dict``, or None for the standard fixture scene (for a
+    material: :func:`material_scene_inputs`). A material draws ``mesh`` (default: the plane mesh);
+    a full-screen graph takes none.
     """
     program = graph if isinstance(graph, Program) else compile_graph(graph)
-    renderer = _renderer(backend)
     size = check_size(size)
-    return renderer(program, inputs_for(program, backend, size, inputs), size)
+    if program.vertex is None:
+        if mesh is not None:
+            raise InputError(f"'{program.name}' is a full-screen graph: it draws no mesh",
+                             expected="mesh=None", found="a mesh")
+        return _renderer(backend)(program, inputs_for(program, backend, size, inputs), size)
+    if mesh is None:
+        from .mesh import plane_mesh
+
+        mesh = plane_mesh()
+    return _material_renderer(backend)(program, inputs_for(program, backend, size, inputs), size, mesh)
