@@ -28,7 +28,14 @@ difference can show:
 * near the near or far clip plane (window depth within :data:`DEPTH_EPSILON` of 0 or 1);
 * where two covered fragments, or a covered and a maybe-covered one, lie within
   :data:`DEPTH_EPSILON` in depth;
+* where the colour changes by more than :data:`SNAP_STABLE` when the point the varyings are
+  interpolated at moves by the snapping distance (:data:`SNAP_DISTANCE`; measured: SwiftShader's
+  interpolated world position on the boat's far waves is 2 cm off the exact one): a texture edge
+  seen through an interpolated coordinate, a step of an interpolated value;
 * everywhere, when a clip position is not finite (a GPU drops or distorts such a triangle).
+
+:func:`reference_raster` computes the mask with all of these; :func:`rasterise_material` alone
+leaves out the snapping test (four more rasterisations).
 
 :attr:`Raster.reliable` is that mask (True = every GPU must give this pixel); conformance compares
 only those pixels, at the unchanged tolerance, and reports how many it left out.
@@ -58,6 +65,12 @@ not) on every GPU."""
 DEPTH_EPSILON = 2.0**-14
 """Window depth: 24-bit depth buffers store 6e-8 steps; float32 clip z/w and the snapping above move
 a fragment's depth by well under 6e-5 on the meshes drawn here (slopes below 1e-3 per pixel)."""
+SNAP_DISTANCE = 2.0**0.5 / 32.0
+"""Pixels: how far SwiftShader's 1/16-px vertex snapping moves the point a pixel's varyings are
+interpolated at (an affine map that moves each vertex by at most d moves every point by at most d)."""
+SNAP_STABLE = 1.0 / 255.0
+"""A pixel is compared only if its reference colour stays within this (the tolerance's per-pixel
+step) when its interpolation point moves by :data:`SNAP_DISTANCE` in any diagonal direction."""
 CHUNK = 1 << 21
 """Candidate (pixel, triangle) pairs handled at once, to bound memory."""
 
@@ -167,9 +180,10 @@ def _candidates(x: np.ndarray, y: np.ndarray, size: tuple[int, int]) -> list[tup
 
 def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], indices: np.ndarray,
                        inputs: Mapping[str, Any] | None, size: tuple[int, int], depth_range: str = "gl",
-                       perturb: Perturb | None = None) -> Raster:
+                       perturb: Perturb | None = None, offset: tuple[float, float] = (0.0, 0.0)) -> Raster:
     """The material's image of the mesh (``attributes`` per vertex, ``indices`` a triangle list) at
-    ``size = (width, height)``; see the module docstring for the rules."""
+    ``size = (width, height)``; see the module docstring for the rules. ``offset`` (pixels, x right,
+    y down) moves the point each pixel is covered and interpolated at, never its ``frag_coord``."""
     stage = program.vertex
     if stage is None:
         raise InputError(f"'{program.name}' is not a material", expected="a @wg.material", found="a @wg.graph")
@@ -189,7 +203,7 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
         x = (clip[:, 0] / w + 1.0) / 2.0 * width
         y = (1.0 - clip[:, 1] / w) / 2.0 * height
         z = window_depth(clip[:, 2] / w, depth_range)
-    fragments = _fragments(x, y, z, triangles, (width, height))
+    fragments = _fragments(x, y, z, triangles, (width, height), offset)
     covered, reliable, depth, winner, weights = _resolve(fragments, width * height)
     if not finite:
         reliable[:] = False
@@ -217,6 +231,21 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
     return Raster(image, covered.reshape(shape), reliable.reshape(shape), depth.reshape(shape))
 
 
+def reference_raster(program: Program, attributes: Mapping[str, np.ndarray], indices: np.ndarray,
+                     inputs: Mapping[str, Any] | None, size: tuple[int, int], depth_range: str = "gl") -> Raster:
+    """:func:`rasterise_material` with the snapping test in its mask (module docstring)."""
+    raster = rasterise_material(program, attributes, indices, inputs, size, depth_range)
+    for sign_x in (-1.0, 1.0):
+        for sign_y in (-1.0, 1.0):
+            moved = rasterise_material(program, attributes, indices, inputs, size, depth_range,
+                                       offset=(sign_x * SNAP_DISTANCE, sign_y * SNAP_DISTANCE))
+            change = np.abs(moved.image.astype(np.float64) - raster.image)
+            change[np.isnan(moved.image) & np.isnan(raster.image)] = 0.0
+            raster.reliable &= (np.nan_to_num(change, nan=np.inf).max(axis=-1) <= SNAP_STABLE)
+            raster.reliable &= moved.covered == raster.covered
+    return raster
+
+
 @dataclass
 class _Fragments:
     triangle: np.ndarray  # (F,) the triangle of each candidate fragment
@@ -227,8 +256,8 @@ class _Fragments:
     maybe: np.ndarray  # (F,) a GPU may decide this fragment's coverage the other way
 
 
-def _fragments(x: np.ndarray, y: np.ndarray, z: np.ndarray, triangles: np.ndarray, size: tuple[int, int]
-               ) -> _Fragments:
+def _fragments(x: np.ndarray, y: np.ndarray, z: np.ndarray, triangles: np.ndarray, size: tuple[int, int],
+               offset: tuple[float, float]) -> _Fragments:
     """Every candidate fragment with its barycentrics, depth and coverage (exact and uncertain)."""
     parts: list[_Fragments] = []
     if len(triangles):
@@ -245,8 +274,8 @@ def _fragments(x: np.ndarray, y: np.ndarray, z: np.ndarray, triangles: np.ndarra
         for triangle, pixel in _candidates(tx, ty, size):
             keep = live[triangle]
             triangle, pixel = triangle[keep], pixel[keep]
-            px = (pixel % size[0]).astype(np.float64)[:, None] + 0.5
-            py = (pixel // size[0]).astype(np.float64)[:, None] + 0.5
+            px = (pixel % size[0]).astype(np.float64)[:, None] + (0.5 + offset[0])
+            py = (pixel // size[0]).astype(np.float64)[:, None] + (0.5 + offset[1])
             edge = dx[triangle] * (py - ty[triangle][:, a]) - dy[triangle] * (px - tx[triangle][:, a])
             inside = (edge > 0) | ((edge == 0) & owned[triangle])
             weights = edge / np.abs(area[triangle])[:, None]

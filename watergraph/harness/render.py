@@ -84,11 +84,13 @@ def _material_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple
     raise InputError("unknown backend", expected=", ".join(BACKENDS), found=repr(backend))
 
 
-def _raster(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh, convention: str
-            ) -> Raster:
+def _raster(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh, convention: str,
+            with_mask: bool = False) -> Raster:
     from ..backends.numpy_raster import rasterise_material
+    from ..backends.numpy_raster import reference_raster as masked_raster
 
-    return rasterise_material(program, mesh.attributes, mesh.indices, inputs, size, convention)
+    draw = masked_raster if with_mask else rasterise_material
+    return draw(program, mesh.attributes, mesh.indices, inputs, size, convention)
 
 
 def material_scene_inputs(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
@@ -111,7 +113,7 @@ def reference_raster(program: Program, convention: str, inputs: Inputs = None, s
 
     size = check_size(size)
     given = inputs_in_convention(program, convention, size, inputs)
-    return _raster(program, given, size, mesh if mesh is not None else plane_mesh(), convention)
+    return _raster(program, given, size, mesh if mesh is not None else plane_mesh(), convention, with_mask=True)
 
 
 def inputs_for(program: Program, backend: str, size: tuple[int, int], inputs: Inputs = None) -> dict[str, Any]:
