@@ -25,14 +25,17 @@ difference can show:
 * near an edge that is not shared with a neighbour continuing the surface on the other side (the
   mesh border, a silhouette or fold, a T-junction, an edge made by clipping): an interior edge is
   covered by one neighbour or the other, and the varyings are continuous across it;
-* near the near or far clip plane (window depth within :data:`DEPTH_EPSILON` of 0 or 1);
+* near the near or far clip plane (window depth within :data:`DEPTH_EPSILON` of 0 or 1), in a
+  triangle that was clipped or has a vertex within that distance of the plane and not exactly on it
+  (a triangle lying exactly in the plane, as on an identity projection, is drawn everywhere);
 * where two covered fragments, or a covered and a maybe-covered one, lie within
   :data:`DEPTH_EPSILON` in depth;
 * where the colour changes by more than :data:`SNAP_STABLE` when the point the varyings are
   interpolated at moves by the snapping distance (:data:`SNAP_DISTANCE`; measured: SwiftShader's
   interpolated world position on the boat's far waves is 2 cm off the exact one): a texture edge
   seen through an interpolated coordinate, a step of an interpolated value;
-* everywhere, when a clip position is not finite (a GPU drops or distorts such a triangle).
+* around a triangle with a NaN clip position (a GPU may drop it or draw it degenerate): the box of its
+  finite vertices, one pixel wider; everywhere, when a clip position is infinite.
 
 :func:`reference_raster` computes the mask with all of these; :func:`rasterise_material` alone
 leaves out the snapping test (four more rasterisations).
@@ -136,6 +139,25 @@ def _clip_polygon(polygon: list[np.ndarray], distance: Any) -> list[np.ndarray]:
     return out
 
 
+def _broken_boxes(clip: np.ndarray, broken: np.ndarray, size: tuple[int, int]) -> list[tuple[int, int, int, int]]:
+    """(col0, col1, row0, row1) pixel boxes where triangles with a non-finite vertex may draw."""
+    width, height = size
+    boxes = []
+    for triangle in broken:
+        corners = clip[triangle]
+        if np.isinf(corners).any():
+            return [(0, width, 0, height)]
+        finite = corners[np.isfinite(corners).all(axis=1)]
+        with np.errstate(all="ignore"):
+            x = (finite[:, 0] / finite[:, 3] + 1.0) / 2.0 * width
+            y = (1.0 - finite[:, 1] / finite[:, 3]) / 2.0 * height
+        if len(finite) == 0 or not (np.isfinite(x).all() and np.isfinite(y).all()) or (finite[:, 3] <= 0).any():
+            return [(0, width, 0, height)]
+        boxes.append((int(np.clip(np.floor(x.min()) - 1, 0, width)), int(np.clip(np.ceil(x.max()) + 1, 0, width)),
+                      int(np.clip(np.floor(y.min()) - 1, 0, height)), int(np.clip(np.ceil(y.max()) + 1, 0, height))))
+    return boxes
+
+
 def _open_edges(x: np.ndarray, y: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(T, 3) bool: edge k (opposite vertex k) is *not* continued by exactly one neighbour on its
     other side in window space: the border, a silhouette or fold, a T-junction, a clipped edge."""
@@ -194,19 +216,25 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
     varyings = [outputs[v.name].astype(np.float64) for v in stage.varyings]
     widths = [v.shape[1] for v in varyings]
     extra = np.concatenate(varyings, axis=1) if varyings else np.zeros((len(clip), 0))
-    finite = bool(np.isfinite(clip[triangles]).all()) if len(triangles) else True
-    if not finite:
-        triangles = triangles[np.isfinite(clip[triangles]).all(axis=(1, 2))]
+    broken = ~np.isfinite(clip[triangles]).all(axis=(1, 2)) if len(triangles) else np.zeros(0, bool)
+    doubt_boxes = _broken_boxes(clip, triangles[broken], (width, height))
+    triangles = triangles[~broken]
+    original = len(clip)
     clip, extra, triangles = clip_triangles(clip, extra, triangles, depth_range)
     with np.errstate(all="ignore"):
         w = clip[:, 3]
         x = (clip[:, 0] / w + 1.0) / 2.0 * width
         y = (1.0 - clip[:, 1] / w) / 2.0 * height
         z = window_depth(clip[:, 2] / w, depth_range)
-    fragments = _fragments(x, y, z, triangles, (width, height), offset)
+    # a vertex within rounding of the near or far plane (and not exactly on it), or made by clipping:
+    # a GPU may clip its triangle a little differently
+    with np.errstate(invalid="ignore"):
+        doubtful = ((np.abs(z) < DEPTH_EPSILON) & (z != 0.0)) | ((np.abs(z - 1.0) < DEPTH_EPSILON) & (z != 1.0))
+    doubtful[original:] = True
+    fragments = _fragments(x, y, z, triangles, (width, height), offset, doubtful[triangles].any(axis=1))
     covered, reliable, depth, winner, weights = _resolve(fragments, width * height)
-    if not finite:
-        reliable[:] = False
+    for col0, col1, row0, row1 in doubt_boxes:
+        reliable.reshape(height, width)[row0:row1, col0:col1] = False
     fragment_program = dataclasses.replace(program, builtins=[b for b in program.builtins
                                                               if b not in VERTEX_ATTRIBUTES])
     frame = _Frame(fragment_program, dict(inputs or {}), width, height, depth_range, perturb)
@@ -257,7 +285,7 @@ class _Fragments:
 
 
 def _fragments(x: np.ndarray, y: np.ndarray, z: np.ndarray, triangles: np.ndarray, size: tuple[int, int],
-               offset: tuple[float, float]) -> _Fragments:
+               offset: tuple[float, float], clip_doubt: np.ndarray) -> _Fragments:
     """Every candidate fragment with its barycentrics, depth and coverage (exact and uncertain)."""
     parts: list[_Fragments] = []
     if len(triangles):
@@ -286,7 +314,7 @@ def _fragments(x: np.ndarray, y: np.ndarray, z: np.ndarray, triangles: np.ndarra
             expanded = (distance > -EDGE_EPSILON).all(axis=1)
             near_open = ((np.abs(distance) < EDGE_EPSILON) & open_edges[triangle]).any(axis=1)
             outside_only_open = (inside | open_edges[triangle]).all(axis=1)  # not across a continued edge
-            near_clip = (np.abs(depth) < DEPTH_EPSILON) | (np.abs(depth - 1.0) < DEPTH_EPSILON)
+            near_clip = clip_doubt[triangle] & ((np.abs(depth) < DEPTH_EPSILON) | (np.abs(depth - 1.0) < DEPTH_EPSILON))
             maybe = expanded & ((covered & near_open) | (~covered & near_open & outside_only_open) | near_clip)
             parts.append(_Fragments(triangle, pixel, weights, depth, covered, maybe))
     if not parts:

@@ -200,9 +200,10 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             m = b["metrics"]
             if b["status"] in ("pass", "fail"):
                 flip = "n/a" if m.get("flip_mean") is None else f"{m['flip_mean']:.4f}"
+                left_out = f" left out {m['unreliable_fraction']:.2%}" if "unreliable_fraction" in m else ""
                 lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} "
-                             f"max {m['max_abs'] * 255:6.2f}/255 over1 {m['fraction_over']:.4%} FLIP {flip} "
-                             f"{b['seconds']:.2f}s")
+                             f"max {m['max_abs'] * 255:6.2f}/255 over1 {m['fraction_over']:.4%} FLIP {flip}"
+                             f"{left_out} {b['seconds']:.2f}s")
                 lines.extend(f"        {problem}" for problem in b["problems"])
             else:
                 lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} {b['note'].splitlines()[0]}")

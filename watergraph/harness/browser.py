@@ -269,18 +269,8 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
             textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
                                "data": _b64(data[::-1] if flip_rows else data)}
                         for name, (kind, data) in arrays.items()}
-            parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
+            parameters = three_parameters(program, program.builtins, inputs, size)
             values = uniform_values(program, inputs, size)
-            for builtin in program.builtins:
-                parameter = BUILTIN_DEFAULTS[builtin][0]
-                if builtin in GBUFFER_BUILTINS:
-                    parameters[parameter] = {"gbuffer": f"wg_{builtin}_map"}
-                elif BUILTINS[builtin].kind == "matrix":
-                    parameters[parameter] = {"matrix": [float(v) for v in values[f"wg_{builtin}"].T.reshape(-1)]}
-                elif builtin in ("time", "camera_near", "camera_far"):
-                    parameters[parameter] = {"float": float(values[f"wg_{builtin}"].reshape(-1)[0])}
-                elif builtin == "camera_position":
-                    parameters[parameter] = {"vector": [float(v) for v in values["wg_camera_position"].reshape(-1)]}
             uniforms = {}
             keys = uniform_keys([u.name for u in program.uniforms])
             for u in program.uniforms:
@@ -296,6 +286,28 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
         return _pixels(_call_with_restart("wgRenderThree", job, backend), size)
 
     return render
+
+
+def three_parameters(program: Program, builtins: list[str], inputs: dict[str, Any], size: tuple[int, int]
+                     ) -> dict[str, Any]:
+    """The TSL factory's arguments the page builds (``threeParameters`` in ``web/common.js``): every
+    texture, and each of ``builtins`` that three.js would otherwise take from its own camera or
+    clock, as the value the other backends receive."""
+    parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
+    values = uniform_values(program, inputs, size)
+    for builtin in builtins:
+        if builtin not in BUILTIN_DEFAULTS or (f"wg_{builtin}" not in values and builtin not in GBUFFER_BUILTINS):
+            continue  # a mesh attribute, or a value three.js derives per pixel
+        parameter = BUILTIN_DEFAULTS[builtin][0]
+        if builtin in GBUFFER_BUILTINS:
+            parameters[parameter] = {"gbuffer": f"wg_{builtin}_map"}
+        elif BUILTINS[builtin].kind == "matrix":
+            parameters[parameter] = {"matrix": [float(v) for v in values[f"wg_{builtin}"].T.reshape(-1)]}
+        elif builtin in ("time", "camera_near", "camera_far"):
+            parameters[parameter] = {"float": float(values[f"wg_{builtin}"].reshape(-1)[0])}
+        elif builtin == "camera_position":
+            parameters[parameter] = {"vector": [float(v) for v in values["wg_camera_position"].reshape(-1)]}
+    return parameters
 
 
 def browser_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[int, int]], np.ndarray]:

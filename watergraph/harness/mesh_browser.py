@@ -21,10 +21,10 @@ from ..backends.glsl_stages import emit_glsl_es_vertex
 from ..backends.tsl import factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
-from ..backends.wgsl import bindings
+from ..backends.wgsl import BINDING_LAYOUT, bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session, three_parameters
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
@@ -65,23 +65,52 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
                "uniforms": base64.b64encode(pack_uniforms(program, inputs, size)).decode("ascii"),
                "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name,
                              "wrap": wraps.get(b.input_name, "clamp")} for b in bindings(program)],
-               "textures": textures}
+               "bindingLayout": BINDING_LAYOUT, "textures": textures}
         return _pixels(_call_with_restart("wgRenderMeshWebGPU", lambda _: job, backend), size)
     which = "webgl2" if backend == "three-webgl2" else "webgpu"
-    values = uniform_values(program, inputs, size)
-    keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
-    uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
-    view = np.asarray(inputs["view"], dtype=np.float64)
+    uniforms = _three_uniforms(program, inputs, size)
+    # the camera three.js draws with: the inputs' own (a material that reads no matrix gets the
+    # reference's defaults, identity)
+    view = np.asarray(inputs.get("view", np.eye(4)), dtype=np.float64)
+    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
+    wraps = texture_wraps(program)
+    textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
+                       "data": _b64(data[::-1] if flip_rows else data)}
+                for name, (kind, data) in texture_arrays(program, inputs).items()}
+    # the per-draw values as given, even where they do not match the camera (three.js would take
+    # cameraPosition and the matrices from its camera)
+    parameters = three_parameters(program, program.builtins, inputs, size)
 
     def job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
-                "factory": factory_name(program.name), "uniforms": uniforms,
+                "factory": factory_name(program.name), "uniforms": uniforms, "textures": textures,
+                "parameters": parameters,
                 "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                 "view": [float(v) for v in view.T.reshape(-1)],
                 "inverseView": [float(v) for v in np.linalg.inv(view).T.reshape(-1)],
-                "projection": [float(v) for v in np.asarray(inputs["projection"], dtype=np.float64).T.reshape(-1)]}
+                "projection": _column_major(inputs.get("projection", np.eye(4))),
+                "model": _column_major(inputs.get("model_matrix", np.eye(4)))}
 
     return _pixels(_call_with_restart("wgRenderMeshThree", job, backend), size)
+
+
+def _column_major(matrix: Any) -> list[float]:
+    return [float(v) for v in np.asarray(matrix, dtype=np.float64).T.reshape(-1)]
+
+
+def _three_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, list[float]]:
+    """The TSL module's uniforms by its API keys (camelCase): matrices column-major, a scalar given
+    for a vector repeated."""
+    values = uniform_values(program, inputs, size)
+    keys = uniform_keys([u.name for u in program.uniforms])
+    result = {}
+    for u in program.uniforms:
+        value = np.asarray(values[u.name], dtype=np.float64)
+        flat = value.T.reshape(-1) if u.type.kind == "matrix" else value.reshape(-1)
+        if flat.size == 1 and u.type.components > 1:
+            flat = np.repeat(flat, u.type.components)
+        result[keys[u.name]] = [float(v) for v in flat]
+    return result
 
 
 def _js_buffers() -> list[dict[str, Any]]:
@@ -102,15 +131,13 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 10)
         return {"position": data[:, 0:3].copy(), "normal": data[:, 3:6].copy(), "clip": data[:, 6:10].copy()}
     if backend.startswith("three-"):
-        values = uniform_values(program, inputs, (1, 1))
 
         def three_job(current: Any) -> dict[str, Any]:
             return {"backend": "webgl2" if backend == "three-webgl2" else "webgpu", "count": count,
                     "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
-                    "uniforms": {uniform_keys([w.name for w in program.uniforms])[u.name]:
-                                 [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}}
+                    "uniforms": _three_uniforms(program, inputs, (1, 1))}
 
         result = _call_with_restart("wgProbeMeshThree", three_job, backend)
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 4)

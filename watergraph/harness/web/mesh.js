@@ -1,79 +1,12 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
 
-import { decode, encode } from './harness.js';
+import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
 
 // --- raw WebGL2 ----------------------------------------------------------------------------------
-
-function glProgram( gl, vertex, fragment, captured = null ) {
-
-	const compile = ( type, source ) => {
-
-		const shader = gl.createShader( type );
-		gl.shaderSource( shader, source );
-		gl.compileShader( shader );
-		if ( ! gl.getShaderParameter( shader, gl.COMPILE_STATUS ) ) throw new Error( 'GLSL ES compile error: ' + gl.getShaderInfoLog( shader ) );
-		return shader;
-
-	};
-
-	const program = gl.createProgram();
-	gl.attachShader( program, compile( gl.VERTEX_SHADER, vertex ) );
-	gl.attachShader( program, compile( gl.FRAGMENT_SHADER, fragment ) );
-	if ( captured ) gl.transformFeedbackVaryings( program, captured, gl.INTERLEAVED_ATTRIBS );
-	gl.linkProgram( program );
-	if ( ! gl.getProgramParameter( program, gl.LINK_STATUS ) ) throw new Error( 'GLSL ES link error: ' + gl.getProgramInfoLog( program ) );
-	gl.useProgram( program );
-	return program;
-
-}
-
-function glUniforms( gl, program, uniforms ) {
-
-	for ( const u of uniforms ) {
-
-		const location = gl.getUniformLocation( program, u.name );
-		if ( location === null ) continue;
-		const v = u.value;
-		if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
-		else if ( u.type === 'int' ) gl.uniform1i( location, v[ 0 ] );
-		else if ( u.type === 'mat4' ) gl.uniformMatrix4fv( location, false, v );
-		else if ( u.type === 'mat3' ) gl.uniformMatrix3fv( location, false, v );
-		else gl[ `uniform${ v.length }fv` ]( location, v );
-
-	}
-
-}
-
-function glTextures( gl, program, textures ) {
-
-	let unit = 0;
-	gl.pixelStorei( gl.UNPACK_ALIGNMENT, 1 );
-	for ( const t of textures ) {
-
-		const texture = gl.createTexture();
-		gl.activeTexture( gl.TEXTURE0 + unit );
-		gl.bindTexture( gl.TEXTURE_2D, texture );
-		if ( t.kind === 'color' ) gl.texImage2D( gl.TEXTURE_2D, 0, gl.RGBA8, t.width, t.height, 0, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array( decode( t.data ) ) );
-		else gl.texImage2D( gl.TEXTURE_2D, 0, gl.R32F, t.width, t.height, 0, gl.RED, gl.FLOAT, floats( t.data ) );
-		const filter = t.kind === 'color' ? gl.LINEAR : gl.NEAREST;
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter );
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter );
-		const wrap = t.wrap === 'repeat' ? gl.REPEAT : gl.CLAMP_TO_EDGE;
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap );
-		gl.texParameteri( gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap );
-		const location = gl.getUniformLocation( program, t.name );
-		if ( location !== null ) gl.uniform1i( location, unit );
-		unit ++;
-
-	}
-
-	return unit;
-
-}
 
 function glMesh( gl, program, job ) {
 
@@ -130,8 +63,7 @@ export async function renderMeshWebGL2( job ) {
 	gl.drawElements( gl.TRIANGLES, indexData.length, gl.UNSIGNED_INT, 0 );
 	const pixels = new Float32Array( job.width * job.height * 4 );
 	gl.readPixels( 0, 0, job.width, job.height, gl.RGBA, gl.FLOAT, pixels );
-	const error = gl.getError();
-	if ( error !== gl.NO_ERROR ) throw new Error( 'WebGL error ' + error );
+	glCheck( gl );
 	gl.getExtension( 'WEBGL_lose_context' )?.loseContext();
 	return { pixels: encode( pixels ), rowOrder: 'bottom-first' };
 
@@ -160,37 +92,13 @@ export async function probeMeshWebGL2( job ) {
 	gl.bindTransformFeedback( gl.TRANSFORM_FEEDBACK, null );
 	const data = new Float32Array( count * 10 );
 	gl.getBufferSubData( gl.TRANSFORM_FEEDBACK_BUFFER, 0, data );
-	const error = gl.getError();
-	if ( error !== gl.NO_ERROR ) throw new Error( 'WebGL error ' + error );
+	glCheck( gl );
 	gl.getExtension( 'WEBGL_lose_context' )?.loseContext();
 	return { values: encode( data ) };
 
 }
 
 // --- raw WebGPU ----------------------------------------------------------------------------------
-
-let gpuDevice = null;
-
-async function device() {
-
-	if ( gpuDevice ) return gpuDevice;
-	if ( ! navigator.gpu ) throw new Error( 'WebGPU is not available (navigator.gpu is missing)' );
-	const adapter = await navigator.gpu.requestAdapter();
-	if ( ! adapter ) throw new Error( 'WebGPU: no adapter' );
-	gpuDevice = await adapter.requestDevice();
-	return gpuDevice;
-
-}
-
-async function shaderModule( gpu, code ) {
-
-	const module = gpu.createShaderModule( { code } );
-	const info = await module.getCompilationInfo();
-	const errors = info.messages.filter( ( m ) => m.type === 'error' );
-	if ( errors.length ) throw new Error( 'WGSL (Tint) error: ' + errors.map( ( m ) => `${ m.lineNum }:${ m.linePos } ${ m.message }` ).join( '\n' ) );
-	return module;
-
-}
 
 function gpuBuffer( gpu, data, usage ) {
 
@@ -218,35 +126,15 @@ export async function renderMeshWebGPU( job ) {
 	const gpu = await device();
 	gpu.pushErrorScope( 'validation' );
 	const module = await shaderModule( gpu, job.wgsl );
+	const layout = gpuBindGroupLayout( gpu, job.bindings, job.bindingLayout );
 	const pipeline = gpu.createRenderPipeline( {
-		layout: 'auto',
+		layout: gpu.createPipelineLayout( { bindGroupLayouts: [ layout ] } ),
 		vertex: { module, entryPoint: 'wg_vertex', buffers: job.buffers },
 		fragment: { module, entryPoint: 'wg_fragment', targets: [ { format: 'rgba32float' } ] },
 		primitive: { topology: 'triangle-list' },
 		depthStencil: { format: 'depth32float', depthWriteEnabled: true, depthCompare: 'less' },
 	} );
-	const uniforms = gpuBuffer( gpu, decode( job.uniforms ), GPUBufferUsage.UNIFORM );
-	const entries = [];
-	for ( const b of job.bindings ) {
-
-		if ( b.kind === 'uniforms' ) { entries.push( { binding: b.binding, resource: { buffer: uniforms } } ); continue; }
-		if ( b.kind === 'sampler' ) {
-
-			const address = b.wrap === 'repeat' ? 'repeat' : 'clamp-to-edge';
-			entries.push( { binding: b.binding, resource: gpu.createSampler( { magFilter: 'linear', minFilter: 'linear', addressModeU: address, addressModeV: address } ) } );
-			continue;
-
-		}
-
-		const t = job.textures[ b.name ];
-		const format = t.kind === 'color' ? 'rgba8unorm' : 'r32float';
-		const texture = gpu.createTexture( { size: [ t.width, t.height ], format, usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST } );
-		gpu.queue.writeTexture( { texture }, decode( t.data ), { bytesPerRow: t.width * 4, rowsPerImage: t.height }, [ t.width, t.height ] );
-		entries.push( { binding: b.binding, resource: texture.createView() } );
-
-	}
-
-	const bindGroup = gpu.createBindGroup( { layout: pipeline.getBindGroupLayout( 0 ), entries } );
+	const { bindGroup, disposables } = gpuBindGroup( gpu, layout, job );
 	const vertices = gpuBuffer( gpu, floats( job.vertices ), GPUBufferUsage.VERTEX );
 	const indexData = new Uint32Array( decode( job.indices ) );
 	const indices = gpuBuffer( gpu, indexData, GPUBufferUsage.INDEX );
@@ -274,7 +162,7 @@ export async function renderMeshWebGPU( job ) {
 	const pixels = new Uint8Array( job.width * job.height * 16 );
 	for ( let y = 0; y < job.height; y ++ ) pixels.set( padded.subarray( y * bytesPerRow, y * bytesPerRow + job.width * 16 ), y * job.width * 16 );
 	readback.unmap();
-	[ target, depth, readback, uniforms, vertices, indices ].forEach( ( r ) => r.destroy() );
+	[ target, depth, readback, vertices, indices, ...disposables ].forEach( ( r ) => r.destroy() );
 	return { pixels: encode( pixels ), rowOrder: 'top-first' };
 
 }
@@ -307,32 +195,18 @@ export async function probeMeshWebGPU( job ) {
 
 // --- three.js ----------------------------------------------------------------------------------------
 
-const threeRenderers = {};
-
 export async function renderMeshThree( job ) {
 
 	const THREE = await import( 'three/webgpu' );
 	const TSL = await import( 'three/tsl' );
-	if ( ! threeRenderers[ job.backend ] ) {
-
-		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
-		await renderer.init();
-		threeRenderers[ job.backend ] = renderer;
-
-	}
-
-	const renderer = threeRenderers[ job.backend ];
-	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
-	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
+	const renderer = await threeRenderer( THREE, job.backend );
 	const module = await import( job.module );
 	// time is a factory parameter (default: three's clock): the job's frozen time instead
-	const { positionNode, colorNode, uniforms } = module[ job.factory ]( job.usesTime ? { time: TSL.uniform( job.time ) } : {} );
-	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
-
-		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
-
-	}
+	const textures = threeTextures( THREE, job.textures );
+	const args = threeParameters( THREE, TSL, job.parameters, textures );
+	if ( job.usesTime && ! args.time ) args.time = TSL.uniform( job.time );
+	const { positionNode, colorNode, uniforms } = module[ job.factory ]( args );
+	setThreeUniforms( THREE, uniforms, job.uniforms );
 
 	const interleaved = new THREE.InterleavedBuffer( floats( job.vertices ), 8 );
 	const geometry = new THREE.BufferGeometry();
@@ -344,8 +218,11 @@ export async function renderMeshThree( job ) {
 	material.positionNode = positionNode;
 	material.colorNode = colorNode;
 	material.outputNode = TSL.vec4( colorNode );  // raw colour: no tone mapping, no colour-space conversion
+	material.side = THREE.DoubleSide;  // no culling, as the raw backends and the NumPy reference draw
 	const mesh = new THREE.Mesh( geometry, material );
 	mesh.frustumCulled = false;
+	mesh.matrixAutoUpdate = false;
+	mesh.matrixWorld.fromArray( job.model );
 	const scene = new THREE.Scene();
 	scene.add( mesh );
 	const camera = new THREE.PerspectiveCamera();
@@ -366,6 +243,7 @@ export async function renderMeshThree( job ) {
 	target.dispose();
 	material.dispose();
 	geometry.dispose();
+	Object.values( textures ).forEach( ( t ) => t.dispose() );
 	return { pixels: encode( new Float32Array( pixels ) ), rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
 
 }
@@ -377,15 +255,7 @@ export async function probeMeshThree( job ) {
 
 	const THREE = await import( 'three/webgpu' );
 	const TSL = await import( 'three/tsl' );
-	if ( ! threeRenderers[ job.backend ] ) {
-
-		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
-		await renderer.init();
-		threeRenderers[ job.backend ] = renderer;
-
-	}
-
-	const renderer = threeRenderers[ job.backend ];
+	const renderer = await threeRenderer( THREE, job.backend );
 	const module = await import( job.module );
 	const count = job.count;
 	// One storage attribute per vertex input, read at the invocation's own index (WebGL2 emulates
@@ -410,11 +280,7 @@ export async function probeMeshThree( job ) {
 	};
 	if ( job.usesTime ) args.time = TSL.uniform( job.time );
 	const { positionNode, uniforms } = module[ job.factory ]( args );
-	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
-
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
-
-	}
+	setThreeUniforms( THREE, uniforms, job.uniforms );
 
 	const kernel = TSL.Fn( () => {
 
