@@ -31,9 +31,10 @@ difference can show:
 * where two covered fragments, or a covered and a maybe-covered one, lie within
   :data:`DEPTH_EPSILON` in depth;
 * where the colour changes by more than :data:`SNAP_STABLE` when the point the varyings are
-  interpolated at moves by the snapping distance (:data:`SNAP_DISTANCE`; measured: SwiftShader's
-  interpolated world position on the boat's far waves is 2 cm off the exact one): a texture edge
-  seen through an interpolated coordinate, a step of an interpolated value;
+  interpolated at moves by the backend's snapping distance (:func:`snap_distance`; measured:
+  SwiftShader's interpolated world position on the boat's far waves is 2 cm off the exact one): a
+  texture edge seen through an interpolated coordinate, a step of an interpolated value, a fast
+  ripple;
 * around a triangle with a NaN clip position (a GPU may drop it or draw it degenerate): the box of its
   finite vertices, one pixel wider; everywhere, when a clip position is infinite.
 
@@ -68,12 +69,12 @@ not) on every GPU."""
 DEPTH_EPSILON = 2.0**-14
 """Window depth: 24-bit depth buffers store 6e-8 steps; float32 clip z/w and the snapping above move
 a fragment's depth by well under 6e-5 on the meshes drawn here (slopes below 1e-3 per pixel)."""
-SNAP_DISTANCE = 2.0**0.5 / 32.0
-"""Pixels: how far SwiftShader's 1/16-px vertex snapping moves the point a pixel's varyings are
-interpolated at (an affine map that moves each vertex by at most d moves every point by at most d)."""
+SUBPIXEL_BITS = 4
+"""The coarsest vertex snapping of the backends (SwiftShader, under the four browser backends: 4 bits;
+llvmpipe and lavapipe: 8). :func:`snap_distance` turns it into pixels."""
 SNAP_STABLE = 1.0 / 255.0
 """A pixel is compared only if its reference colour stays within this (the tolerance's per-pixel
-step) when its interpolation point moves by :data:`SNAP_DISTANCE` in any diagonal direction."""
+step) when its interpolation point moves by the snapping distance in any diagonal direction."""
 CHUNK = 1 << 21
 """Candidate (pixel, triangle) pairs handled at once, to bound memory."""
 
@@ -259,14 +260,24 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
     return Raster(image, covered.reshape(shape), reliable.reshape(shape), depth.reshape(shape))
 
 
+def snap_distance(subpixel_bits: int) -> float:
+    """How far (pixels, along each axis) snapping to a 2^-bits grid moves the point a pixel's
+    varyings are interpolated at: an affine map that moves each vertex by at most d moves every
+    point by at most d, and a vertex moves by at most half a step per axis."""
+    return 0.5 * 2.0**-subpixel_bits
+
+
 def reference_raster(program: Program, attributes: Mapping[str, np.ndarray], indices: np.ndarray,
-                     inputs: Mapping[str, Any] | None, size: tuple[int, int], depth_range: str = "gl") -> Raster:
-    """:func:`rasterise_material` with the snapping test in its mask (module docstring)."""
+                     inputs: Mapping[str, Any] | None, size: tuple[int, int], depth_range: str = "gl",
+                     subpixel_bits: int = SUBPIXEL_BITS) -> Raster:
+    """:func:`rasterise_material` with the snapping test in its mask (module docstring), for a
+    backend that snaps vertices to ``subpixel_bits`` bits."""
     raster = rasterise_material(program, attributes, indices, inputs, size, depth_range)
+    step = snap_distance(subpixel_bits)
     for sign_x in (-1.0, 1.0):
         for sign_y in (-1.0, 1.0):
             moved = rasterise_material(program, attributes, indices, inputs, size, depth_range,
-                                       offset=(sign_x * SNAP_DISTANCE, sign_y * SNAP_DISTANCE))
+                                       offset=(sign_x * step, sign_y * step))
             change = np.abs(moved.image.astype(np.float64) - raster.image)
             change[np.isnan(moved.image) & np.isnan(raster.image)] = 0.0
             raster.reliable &= (np.nan_to_num(change, nan=np.inf).max(axis=-1) <= SNAP_STABLE)

@@ -59,21 +59,25 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
 
     A material draws ``mesh`` (default: the harness's plane mesh) and is compared only on the pixels
     its reference raster marks reliable (``backends/numpy_raster.py``), at the same tolerance."""
-    from ..harness.render import DEPTH_CONVENTION, reference_image, reference_raster, render
+    from ..harness.render import DEPTH_CONVENTION, SUBPIXEL_BITS, reference_image, reference_raster, render
 
     program = compile_graph(graph)
     applied = tolerance_for(graph.tolerance, tolerance)
     start = time.perf_counter()
-    conventions = ["gl"] + (["zero_one"] if any(DEPTH_CONVENTION.get(b) == "zero_one" for b in backends) else [])
-    masks: dict[str, np.ndarray] = {}
     references: dict[str, np.ndarray] = {}
-    for convention in conventions:
-        # each backend is compared with the reference fed its own depth convention (see reference_image)
-        if program.vertex is not None:
-            raster = reference_raster(program, convention, inputs, size, mesh)
-            references[convention], masks[convention] = raster.image, raster.reliable
-        else:
+    masks: dict[str, np.ndarray] = {}  # a material's reliable pixels, by backend
+    if program.vertex is None:
+        for convention in {"gl"} | {DEPTH_CONVENTION[b] for b in backends if b in DEPTH_CONVENTION}:
+            # each backend is compared with the reference fed its own depth convention (see reference_image)
             references[convention] = reference_image(program, convention, inputs, size)
+    else:
+        rasters: dict[tuple[str, int], Any] = {}  # one per depth convention and vertex snapping
+        for backend in ["numpy", *backends]:
+            key = (DEPTH_CONVENTION[backend], SUBPIXEL_BITS[backend])
+            if key not in rasters:
+                rasters[key] = reference_raster(program, backend, inputs, size, mesh)
+            references[key[0]] = rasters[key].image
+            masks[backend] = rasters[key].reliable
     reference_seconds = time.perf_counter() - start
     images = {"numpy": references["gl"]}
     if "zero_one" in references:
@@ -95,12 +99,12 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
         else:
             seconds = time.perf_counter() - start
             convention = DEPTH_CONVENTION[backend]
-            comparison = compare_reliable(references[convention], image, masks.get(convention))
+            comparison = compare_reliable(references[convention], image, masks.get(backend))
             problems = failures(comparison, applied)
             images[backend] = image
             metrics = comparison.to_dict()
-            if convention in masks:
-                metrics["unreliable_fraction"] = float(1.0 - masks[convention].mean())
+            if backend in masks:
+                metrics["unreliable_fraction"] = float(1.0 - masks[backend].mean())
             result = BackendResult(backend, "fail" if problems else "pass", seconds, metrics, problems)
             if folder:
                 result.image = f"{graph.name}/{backend}.png"

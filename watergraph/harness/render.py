@@ -43,6 +43,12 @@ DEPTH_CONVENTION = {
     "numpy": "gl", "moderngl": "gl", "wgpu": "zero_one", "chromium-webgl2": "gl", "chromium-webgpu": "zero_one",
     "three-webgl2": "gl", "three-webgpu": "zero_one",
 }
+SUBPIXEL_BITS = {
+    "numpy": 8, "moderngl": 8, "wgpu": 8, "chromium-webgl2": 4, "chromium-webgpu": 4, "three-webgl2": 4,
+    "three-webgpu": 4,
+}
+"""The sub-pixel precision each backend snaps vertices to: llvmpipe and lavapipe 8 bits, SwiftShader
+(under Chromium) 4. A material's reference mask depends on it (``backends/numpy_raster.py``)."""
 Inputs = dict[str, Any] | Callable[[Program, tuple[int, int], str], dict[str, Any]] | None
 
 
@@ -85,12 +91,13 @@ def _material_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple
 
 
 def _raster(program: Program, inputs: dict[str, Any], size: tuple[int, int], mesh: Mesh, convention: str,
-            with_mask: bool = False) -> Raster:
+            subpixel_bits: int | None = None) -> Raster:
     from ..backends.numpy_raster import rasterise_material
     from ..backends.numpy_raster import reference_raster as masked_raster
 
-    draw = masked_raster if with_mask else rasterise_material
-    return draw(program, mesh.attributes, mesh.indices, inputs, size, convention)
+    if subpixel_bits is None:
+        return rasterise_material(program, mesh.attributes, mesh.indices, inputs, size, convention)
+    return masked_raster(program, mesh.attributes, mesh.indices, inputs, size, convention, subpixel_bits)
 
 
 def material_scene_inputs(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
@@ -105,15 +112,17 @@ def material_scene_inputs(program: Program, size: tuple[int, int], convention: s
     return given
 
 
-def reference_raster(program: Program, convention: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
+def reference_raster(program: Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
                      mesh: Mesh | None = None) -> Raster:
-    """A material's NumPy reference as a backend of ``convention`` must draw it: the image and the
-    mask of the pixels every GPU must reproduce (``backends/numpy_raster.py`` says which)."""
+    """A material's NumPy reference as ``backend`` must draw it (in its depth convention): the image
+    and the mask of the pixels it must reproduce, for its vertex snapping (``backends/numpy_raster.py``)."""
     from .mesh import plane_mesh
 
     size = check_size(size)
+    convention = DEPTH_CONVENTION[backend]
     given = inputs_in_convention(program, convention, size, inputs)
-    return _raster(program, given, size, mesh if mesh is not None else plane_mesh(), convention, with_mask=True)
+    return _raster(program, given, size, mesh if mesh is not None else plane_mesh(), convention,
+                   SUBPIXEL_BITS[backend])
 
 
 def inputs_for(program: Program, backend: str, size: tuple[int, int], inputs: Inputs = None) -> dict[str, Any]:
