@@ -80,3 +80,37 @@ def _unavailable(graph: dict) -> Exception:
 
     notes = "; ".join(f"{b['backend']}: {b['note']}" for b in graph["backends"] if b["status"] == "unavailable")
     return BackendUnavailable("a backend is unavailable", expected="all seven", found=notes)
+
+
+SMALL_PLANE_FILE = '''
+import watergraph as wg
+from watergraph.harness.mesh import plane_mesh
+
+CONFORMANCE_MESH = plane_mesh(4, 2.0)
+
+
+@wg.material
+def flat_uv():
+    """An undisplaced plane showing its uv."""
+    uv = wg.vertex_uv()
+    return {"position": wg.vertex_position(), "color": wg.vec4(uv.x, uv.y, 0.5, 1.0)}
+'''
+
+
+def test_a_graph_file_names_its_conformance_mesh(tmp_path):
+    from watergraph.conformance.run import conformance_meshes, run_conformance
+    from watergraph.loader import pick_graphs_and_hooks
+
+    path = tmp_path / "small_plane.py"
+    path.write_text(SMALL_PLANE_FILE)
+    graphs, hooks = pick_graphs_and_hooks(str(path), None)
+    meshes = conformance_meshes(graphs, hooks["CONFORMANCE_MESH"])
+    assert len(meshes["flat_uv"].indices) == 4 * 4 * 6
+    report = run_conformance(graphs, ["numpy", "moderngl"], SIZE, str(tmp_path / "out"), show_progress=False,
+                             meshes=meshes)
+    assert report["ok"], report["graphs"][0]["backends"]
+    # the 4 m plane under the mesh camera covers a few percent of the image; the default 32 m one most
+    small = reference_raster(graphs[0], "moderngl", size=SIZE, mesh=meshes["flat_uv"])
+    assert 0.005 < small.covered.mean() < 0.1 < reference_raster(graphs[0], "moderngl", size=SIZE).covered.mean()
+    with pytest.raises(InputError, match="CONFORMANCE_MESH for 'flat_uv' is not a mesh"):
+        conformance_meshes(graphs, {"flat_uv": "a plane"})

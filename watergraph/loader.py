@@ -10,18 +10,28 @@ import os
 import runpy
 import sys
 import traceback
+from typing import Any
 
 from .errors import InputError, WatergraphError
 from .ir import Graph, Material
 
+HOOKS = ("CONFORMANCE_MESH",)
+"""Module-level names a graph file may define for the tools: ``CONFORMANCE_MESH``, the geometry
+``watergraph conformance`` draws the file's materials on (see ``conformance/run.py``)."""
+
 
 def load_graphs(path: str) -> dict[str, Graph]:
     """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
+    return load_file(path)[0]
+
+
+def load_file(path: str) -> tuple[dict[str, Graph], dict[str, Any]]:
+    """:func:`load_graphs`, and the module-level :data:`HOOKS` the file defines (by name)."""
     if path.endswith(".json"):
         from .serialize import load
 
         graph = load(path)
-        return {graph.name: graph}
+        return {graph.name: graph}, {}
     if not os.path.exists(path):
         raise InputError(f"no such file: {path}", expected="a Python file defining graphs", found="nothing")
     directory = os.path.dirname(os.path.abspath(path))
@@ -42,16 +52,21 @@ def load_graphs(path: str) -> dict[str, Graph]:
     for value in namespace.values():
         if isinstance(value, Graph | Material) and value.name not in graphs:
             graphs[value.name] = value
-    return dict(sorted(graphs.items()))
+    return dict(sorted(graphs.items())), {name: namespace[name] for name in HOOKS if name in namespace}
 
 
 def pick_graphs(path: str, name: str | None) -> list[Graph]:
     """The graphs of ``path`` (all, or the one named ``name``); an error when there is none."""
-    graphs = load_graphs(path)
+    return pick_graphs_and_hooks(path, name)[0]
+
+
+def pick_graphs_and_hooks(path: str, name: str | None) -> tuple[list[Graph], dict[str, Any]]:
+    """:func:`pick_graphs`, and the file's :data:`HOOKS`."""
+    graphs, hooks = load_file(path)
     if not graphs:
         raise InputError(f"{path} defines no graph", expected="a module-level @wg.graph", found="none")
     if name is None:
-        return list(graphs.values())
+        return list(graphs.values()), hooks
     if name not in graphs:
         raise InputError(f"{path} has no graph named '{name}'", expected=", ".join(graphs), found=name)
-    return [graphs[name]]
+    return [graphs[name]], hooks

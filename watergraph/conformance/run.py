@@ -21,7 +21,7 @@ import numpy as np
 from .. import __version__
 from ..errors import BackendUnavailable, WatergraphError
 from ..files import png_bytes, write_bytes_atomically, write_text_atomically
-from ..ir import Graph
+from ..ir import Graph, Material
 from ..passes import compile_graph
 from .metrics import compare_reliable, failures, heat_map, tolerance_for
 
@@ -117,10 +117,35 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
     return graph_result, images
 
 
+def conformance_meshes(graphs: list[Graph], hook: Any) -> dict[str, Any]:
+    """The mesh each material draws, from a graph file's ``CONFORMANCE_MESH``: one mesh for every
+    material, or a dict from material name to mesh; a mesh is anything with ``vertices`` (N, 8:
+    position, normal, uv) and ``indices`` (a triangle list), such as ``harness.mesh.plane_mesh()``
+    or ``nodes.clipmap_geometry.clipmap_geometry()``. Materials it leaves out draw the plane mesh."""
+    from ..errors import InputError
+    from ..harness.mesh import Mesh
+
+    if hook is None:
+        return {}
+    by_name = hook if isinstance(hook, dict) else {g.name: hook for g in graphs if isinstance(g, Material)}
+    meshes = {}
+    for name, value in by_name.items():
+        vertices = np.asarray(getattr(value, "vertices", None), dtype=np.float32)
+        indices = np.asarray(getattr(value, "indices", None))
+        if vertices.ndim != 2 or vertices.shape[1] != 8 or indices.ndim != 1 or indices.size % 3 or \
+                not np.issubdtype(indices.dtype, np.integer) or (indices.size and indices.max() >= len(vertices)):
+            raise InputError(f"CONFORMANCE_MESH for '{name}' is not a mesh", expected="vertices (N, 8) and a "
+                             "triangle index list within them", found=type(value).__name__)
+        meshes[name] = Mesh(vertices, indices.astype(np.uint32))
+    return meshes
+
+
 def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
                     tolerance: dict[str, float] | None = None, show_progress: bool | None = None,
-                    inputs: Any = None, extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Render, compare and write the whole report; returns the report as a dict.
+                    inputs: Any = None, extra: dict[str, Any] | None = None,
+                    meshes: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Render, compare and write the whole report; returns the report as a dict. ``meshes``: what
+    each material draws, by name (:func:`conformance_meshes`; default the plane mesh).
 
     The progress bar is shown only on a terminal (``show_progress=None``), so logs and pipes get
     the results alone."""
@@ -138,7 +163,8 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
     files: dict[str, bytes] = {}
     try:
         for graph in graphs:
-            result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
+            result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs,
+                                           (meshes or {}).get(graph.name))
             results.append(result)
             files[f"{graph.name}/numpy.png"] = png_bytes(images["numpy"])
             for backend, image in images.items():
@@ -216,9 +242,10 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
 
 def run_conformance_cli(args: argparse.Namespace) -> int:
     from ..harness.render import BACKENDS
-    from ..loader import pick_graphs
+    from ..loader import pick_graphs_and_hooks
 
-    graphs = pick_graphs(args.file, args.graph)
+    graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
+    meshes = conformance_meshes(graphs, hooks.get("CONFORMANCE_MESH"))
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
     unknown = [b for b in backends if b not in BACKENDS]
     if unknown:
@@ -228,7 +255,7 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
         report = run_conformance(graphs, backends, args.size, args.out,
-                                 show_progress=False if quiet or as_json else None)
+                                 show_progress=False if quiet or as_json else None, meshes=meshes)
     finally:
         from ..harness.browser import shutdown_browser
 

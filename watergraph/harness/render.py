@@ -112,12 +112,13 @@ def material_scene_inputs(program: Program, size: tuple[int, int], convention: s
     return given
 
 
-def reference_raster(program: Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
+def reference_raster(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
                      mesh: Mesh | None = None) -> Raster:
     """A material's NumPy reference as ``backend`` must draw it (in its depth convention): the image
     and the mask of the pixels it must reproduce, for its vertex snapping (``backends/numpy_raster.py``)."""
     from .mesh import plane_mesh
 
+    program = graph if isinstance(graph, Program) else compile_graph(graph)
     size = check_size(size)
     convention = DEPTH_CONVENTION[backend]
     given = inputs_in_convention(program, convention, size, inputs)
