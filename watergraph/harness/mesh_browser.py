@@ -72,11 +72,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     # the camera three.js draws with: the inputs' own (a material that reads no matrix gets the
     # reference's defaults, identity)
     view = np.asarray(inputs.get("view", np.eye(4)), dtype=np.float64)
-    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
-    wraps = texture_wraps(program)
-    textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
-                       "data": _b64(data[::-1] if flip_rows else data)}
-                for name, (kind, data) in texture_arrays(program, inputs).items()}
+    textures = _three_textures(program, inputs, backend)
     # the per-draw values as given, even where they do not match the camera (three.js would take
     # cameraPosition and the matrices from its camera)
     parameters = three_parameters(program, program.builtins, inputs, size)
@@ -92,6 +88,14 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
                 "model": _column_major(inputs.get("model_matrix", np.eye(4)))}
 
     return _pixels(_call_with_restart("wgRenderMeshThree", job, backend), size)
+
+
+def _three_textures(program: Program, inputs: dict[str, Any], backend: str) -> dict[str, Any]:
+    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
+    wraps = texture_wraps(program)
+    return {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
+                   "data": _b64(data[::-1] if flip_rows else data)}
+            for name, (kind, data) in texture_arrays(program, inputs).items()}
 
 
 def _column_major(matrix: Any) -> list[float]:
@@ -136,6 +140,9 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
             return {"backend": "webgl2" if backend == "three-webgl2" else "webgpu", "count": count,
                     "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
+                    # the per-draw values as uniforms: a compute kernel has no camera to take them from
+                    "parameters": three_parameters(program, program.builtins, inputs, (1, 1)),
+                    "textures": _three_textures(program, inputs, backend),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                     "uniforms": _three_uniforms(program, inputs, (1, 1))}
 

@@ -272,13 +272,15 @@ export async function probeMeshThree( job ) {
 	const output = new THREE.StorageBufferAttribute( new Float32Array( count * 4 ), 4 );
 	const results = TSL.storage( output, 'vec4', count );
 	const i = TSL.instanceIndex;
+	const textures = threeTextures( THREE, job.textures );
 	const args = {
+		modelMatrix: TSL.uniform( new THREE.Matrix4() ),
+		...threeParameters( THREE, TSL, job.parameters, textures ),
 		vertexPosition: column( 0 ).element( i ).xyz,
 		vertexNormal: column( 1 ).element( i ).xyz,
 		vertexUv: column( 2 ).element( i ).xy,
-		modelMatrix: TSL.uniform( new THREE.Matrix4() ),
 	};
-	if ( job.usesTime ) args.time = TSL.uniform( job.time );
+	if ( job.usesTime && ! args.time ) args.time = TSL.uniform( job.time );
 	const { positionNode, uniforms } = module[ job.factory ]( args );
 	setThreeUniforms( THREE, uniforms, job.uniforms );
 
@@ -289,6 +291,7 @@ export async function probeMeshThree( job ) {
 	} )().compute( count );
 	await renderer.computeAsync( kernel );
 	const data = await renderer.getArrayBufferAsync( output );
+	Object.values( textures ).forEach( ( t ) => t.dispose() );
 	return { values: encode( new Float32Array( data ) ) };
 
 }
