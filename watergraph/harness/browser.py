@@ -269,7 +269,7 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
             textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
                                "data": _b64(data[::-1] if flip_rows else data)}
                         for name, (kind, data) in arrays.items()}
-            parameters = three_parameters(program, program.builtins, inputs, size)
+            parameters = three_parameters(program, inputs, size)
             values = uniform_values(program, inputs, size)
             uniforms = {}
             keys = uniform_keys([u.name for u in program.uniforms])
@@ -288,14 +288,13 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
     return render
 
 
-def three_parameters(program: Program, builtins: list[str], inputs: dict[str, Any], size: tuple[int, int]
-                     ) -> dict[str, Any]:
+def three_parameters(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, Any]:
     """The TSL factory's arguments the page builds (``threeParameters`` in ``web/common.js``): every
-    texture, and each of ``builtins`` that three.js would otherwise take from its own camera or
-    clock, as the value the other backends receive."""
+    texture, and each builtin that three.js would otherwise take from its own camera or clock, as
+    the value the other backends receive."""
     parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
     values = uniform_values(program, inputs, size)
-    for builtin in builtins:
+    for builtin in program.builtins:
         if builtin not in BUILTIN_DEFAULTS or (f"wg_{builtin}" not in values and builtin not in GBUFFER_BUILTINS):
             continue  # a mesh attribute, or a value three.js derives per pixel
         parameter = BUILTIN_DEFAULTS[builtin][0]

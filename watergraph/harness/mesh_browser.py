@@ -7,6 +7,11 @@ probe is transform feedback in WebGL2 and a compute pass over ``wg_vertex_stage`
 :mod:`.mesh`. In three.js (both backends) the probe evaluates the factory's ``positionNode`` in a
 compute kernel fed storage-buffer vertices through the factory's own attribute parameters; three
 makes its clip position and normal itself, so the position is what it reports.
+
+Any well-typed material takes any inputs here: three.js is given every texture and every per-draw
+value (matrices, camera position, near/far, time) as factory parameters with the values the other
+backends receive, even where they do not match its camera, and draws both faces of the mesh placed
+by the inputs' model matrix, as the raw backends and the NumPy reference do.
 """
 
 from __future__ import annotations
@@ -75,7 +80,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     textures = _three_textures(program, inputs, backend)
     # the per-draw values as given, even where they do not match the camera (three.js would take
     # cameraPosition and the matrices from its camera)
-    parameters = three_parameters(program, program.builtins, inputs, size)
+    parameters = three_parameters(program, inputs, size)
 
     def job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
@@ -141,7 +146,7 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
                     "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
                     # the per-draw values as uniforms: a compute kernel has no camera to take them from
-                    "parameters": three_parameters(program, program.builtins, inputs, (1, 1)),
+                    "parameters": three_parameters(program, inputs, (1, 1)),
                     "textures": _three_textures(program, inputs, backend),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                     "uniforms": _three_uniforms(program, inputs, (1, 1))}

@@ -1,5 +1,6 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
-// three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
+// three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser;
+// what it shares with the full-screen harness (harness.js) lives in common.js.
 
 import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
 
