@@ -18,7 +18,11 @@ from watergraph.errors import GlslImportError
 from watergraph.harness.render import BACKENDS, render
 
 from .conftest import ROOT, need
-from .glsl_corpus import ENTRIES, Entry
+from .glsl_corpus import ENTRIES as BASE_ENTRIES
+from .glsl_corpus import Entry
+from .glsl_corpus_types import TYPE_ENTRIES
+
+ENTRIES = [*BASE_ENTRIES, *TYPE_ENTRIES]
 
 SIZE = (48, 32)
 
@@ -33,7 +37,13 @@ def as_written(entry: Entry, ctx) -> np.ndarray:
     import moderngl
 
     main = f"void main() {{\n    vec2 uv = gl_FragCoord.xy / wg_resolution;\n    wg_frag_color = {entry.glsl};\n}}\n"
-    fragment = "#version 330 core\nuniform vec2 wg_resolution;\nout vec4 wg_frag_color;\n" + entry.source + "\n" + main
+    # an entry's #extension lines (GL_ARB_shading_language_packing: GLSL 330 has no packing builtins)
+    # go right after #version, where GLSL requires them; watergraph ignores them
+    lines = entry.source.splitlines()
+    extensions = "".join(f"{line}\n" for line in lines if line.startswith("#extension"))
+    body = "\n".join(line for line in lines if not line.startswith("#extension"))
+    fragment = ("#version 330 core\n" + extensions + "uniform vec2 wg_resolution;\nout vec4 wg_frag_color;\n" + body +
+                "\n" + main)
     width, height = SIZE
     with ctx:
         program = ctx.program(vertex_shader=FULLSCREEN_VERTEX_330, fragment_shader=fragment)
@@ -117,11 +127,11 @@ ERRORS = [
     ("float f(float x) {\n    return f(x - 1.0);\n}", 2, "recursion in function 'f'"),
     ("float f(float x) {\n    vec3 v = vec2(x, x);\n    return v.x;\n}", 2, "cannot use a vec2 as a vec3"),
     ("float f(vec2 uv) {\n    return texture(sceneColor, uv).r;\n}", 2, "unknown name 'sceneColor'"),
-    ("float f(float x) {\n    uvec2 n = uvec2(3u);\n    return x;\n}", 2, "type 'uvec2' is not supported"),
+    ("float f(float x) {\n    dvec2 n = dvec2(3.0);\n    return x;\n}", 2, "type 'dvec2' is not supported"),
     ("float f(float x) {\n    float y;\n    y.z = x;\n    return y;\n}", 3, "on something that is not a vector"),
     ("float f(float x) {\n    if (x > 0.5) discard;\n    return x;\n}", 2, "'discard' is not supported"),
     ("#ifndef SQUARE\n#error SQUARE is needed\n#endif\nfloat f(float x) { return x; }", 2, "#error SQUARE is needed"),
-    ("float f(float x) {\n    mat2x3 m = mat2x3(x);\n    return m[0].x;\n}", 2, "type 'mat2x3' is not supported"),
+    ("float f(float x) {\n    dmat2 m = dmat2(x);\n    return float(m[0].x);\n}", 2, "type 'dmat2' is not supported"),
 ]
 
 
