@@ -74,6 +74,8 @@ cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraP
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
 modelWorldMatrix positionNode normalNode wgVertexOutputs wgVertex struct Node NodeBuilder TextureNode
 UniformNode Options Result uniformArray Vector2 Vector3 Vector4 worldPosition positionWorld
+packUnorm2x16 unpackUnorm2x16 packSnorm2x16 unpackSnorm2x16 packUnorm4x8 unpackUnorm4x8 packSnorm4x8
+unpackSnorm4x8 packHalf2x16 unpackHalf2x16 inverse
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 
