@@ -467,3 +467,27 @@ def test_a_loop_in_the_vertex_stage_builds_in_three(backend, gl_context):
     found = probe_vertex_browser(backend, program, mesh_inputs(size, convention), mesh)
     expected = evaluate_vertex_stage(program, mesh.attributes, mesh_inputs(size, convention))
     assert np.abs(found["position"] - expected["position"]).max() < 5e-4
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu"])
+def test_a_function_that_reads_the_surface_is_inlined_in_a_material(backend, gl_context, wgpu_device):
+    """build: "function 'crest' reads a vertex-only input but is needed per fragment" (the fuzzer's
+    material tier, seed 1015): view_position read inside a @wg.function called by the colour. In a
+    material view_position is made from the interpolated surface, so such a function is inlined
+    (stage rule 7): the material compiles, keeps no function, and draws like the reference raster."""
+    from watergraph.conformance.metrics import compare_reliable
+    from watergraph.harness.render import reference_raster
+
+    @wg.function
+    def facing(tint: wg.float) -> wg.float:
+        return wg.normalize(wg.view_position()).z * -tint + wg.world_position().x * 0.01
+
+    material = wg.material(lambda: {"position": wg.vertex_position(),
+                                    "color": wg.vec4(wg.vec3(facing(0.8)), 1.0)}, name="facing_surface")
+    program = compile_graph(material)
+    assert program.functions == []
+    size = (48, 36)
+    raster = reference_raster(program, backend, size=size)
+    image = need(lambda: render(program, backend, size=size), backend)
+    assert raster.reliable.mean() > 0.9
+    assert failures(compare_reliable(raster.image, image, raster.reliable), DEFAULT_TOLERANCE) == []

@@ -27,6 +27,8 @@ type, and a call is replaced by its callee's result, whose type the typecheck pa
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from ..ir import Function, Graph, InlinedLocation, LoopBody, Node, nodes_and_functions, topological_order
 from .rewrite import PassResult
 
@@ -74,9 +76,12 @@ class _Inliner:
         expanded = function if result is function.result else Function(
             function.name, function.params, function.param_names, result, function.loc, function.doc)
         self.done[id(function)] = expanded
-        self.inline[id(function)] = should_inline(body_cost(expanded), self.sites.get(id(function), 0),
-                                                  has_loop(expanded))
+        self.inline[id(function)] = self.decide(expanded, function)
         return expanded
+
+    def decide(self, expanded: Function, original: Function) -> bool:
+        """Whether calls of ``original`` (its body now ``expanded``) are inlined: the cost rule."""
+        return should_inline(body_cost(expanded), self.sites.get(id(original), 0), has_loop(expanded))
 
     def rebuild(self, root: Node, bindings: dict[int, Node], origin: Function | None) -> Node:
         """Rebuild ``root`` with inlinable calls expanded. With ``origin`` set, this is a copy of
@@ -147,3 +152,19 @@ def inline(graph: Graph) -> PassResult:
         traced += len(nodes_and_functions([output])[0]) - len(graph.reachable()[0])
     new_graph = Graph(graph.name, output, graph.doc, graph.loc, traced, graph.tolerance)
     return PassResult(new_graph, inliner.inlined_calls)
+
+
+class _SelectedInliner(_Inliner):
+    def __init__(self, select: Callable[[Function], bool]) -> None:
+        super().__init__({})
+        self.select = select
+
+    def decide(self, expanded: Function, original: Function) -> bool:
+        return self.select(expanded)
+
+
+def inline_where(roots: list[Node], select: Callable[[Function], bool]) -> list[Node]:
+    """``roots`` with every call of a function ``select`` picks inlined (decided on the function's
+    body after its own selected callees were inlined into it), the rest rebuilt only where changed."""
+    inliner = _SelectedInliner(select)
+    return [inliner.rebuild(root, {}, None) for root in roots]

@@ -27,6 +27,11 @@ The rule, implemented by :func:`split_stages` and nowhere else:
 6. **Outputs.** ``position`` and ``normal`` are vertex-stage outputs: needing the fragment stage is
    an error that names the fragment-only input they reach.
 
+7. **Surface reads in functions.** A ``@wg.function`` whose body reads ``view_position``,
+   ``view_normal`` or ``world_position`` is inlined where it is called in a material: those are made
+   from the material's own interpolated surface, which a function called per fragment could not
+   otherwise see; its operations then follow rules 1 to 6 like any others.
+
 In a material, ``view_position`` is ``(view * model * vec4(position, 1)).xyz``, ``world_position``
 is ``(model * vec4(position, 1)).xyz`` and ``view_normal``
 is ``normalize((view * model * vec4(normal, 0)).xyz)`` (``normal`` defaults to ``vertex_normal``;
@@ -42,7 +47,8 @@ from dataclasses import dataclass
 from .. import types as t
 from ..dsl import BUILTIN_STAGES
 from ..errors import StageError
-from ..ir import STAGE_PIN, Graph, LoopBody, Material, Node, nodes_and_functions, operands, topological_order
+from ..ir import STAGE_PIN, Function, Graph, LoopBody, Material, Node, nodes_and_functions, operands, topological_order
+from .inline import inline_where
 from .rewrite import PassResult, Rewriter
 
 VERTEX = "vertex"
@@ -298,11 +304,21 @@ def _interpolatable(node: Node) -> bool:
     return node.type.scalar == "float" and node.type.kind in ("scalar", "vector")
 
 
+def _reads_the_surface(function: Function) -> bool:
+    """Whether ``function``'s body reads view_position, view_normal or world_position (rule 7)."""
+    return any(node.op == "builtin" and BUILTIN_STAGES.get(node.attrs[0]) == "surface"
+               for node in topological_order([function.result]))
+
+
 def split_stages(material: Material) -> StagedMaterial:
     """Apply the placement rule to a traced material (see the module docstring)."""
+    roots = inline_where([material.position, *([material.normal] if material.normal is not None else []),
+                          material.color], _reads_the_surface)  # rule 7
+    material_position, material_color = roots[0], roots[-1]
+    material_normal = roots[1] if material.normal is not None else None
     vertex_outputs = _PinStripper({}, "position or normal")
-    position = vertex_outputs.rewriter.node(material.position)
-    normal = vertex_outputs.rewriter.node(material.normal) if material.normal is not None else None
+    position = vertex_outputs.rewriter.node(material_position)
+    normal = vertex_outputs.rewriter.node(material_normal) if material_normal is not None else None
     model = _builtin("model_matrix", t.MAT4, position)
     view = _builtin("view", t.MAT4, position)
     projection = _builtin("projection", t.MAT4, position)
@@ -318,7 +334,7 @@ def split_stages(material: Material) -> StagedMaterial:
                                     "world_position": world_position}, "color")
     fragment_inputs.rewriter.memo.update(vertex_outputs.rewriter.memo)
     fragment_inputs.rewriter.functions.update(vertex_outputs.rewriter.functions)
-    color = fragment_inputs.rewriter.node(material.color)
+    color = fragment_inputs.rewriter.node(material_color)
     pins = {**vertex_outputs.pins, **fragment_inputs.pins}
 
     roots = [position, *([normal] if normal is not None else []), clip, color]
