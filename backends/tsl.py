@@ -44,7 +44,7 @@ from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import MAT2, VEC4, Type, vector_of
 
-from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
+from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
 from .packing_helpers import TSL_NAMES
 from .tsl_helpers import (
@@ -178,7 +178,7 @@ class TslEmitter:
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
-        self.function_builtins = per_pixel_builtins_by_function(program)
+        self.function_builtins = entry_point_builtins_by_function(program)
         self._locals: dict[tuple[str, str], str] | None = None
 
     @classmethod
@@ -560,23 +560,26 @@ def uniform_storage(type_: Type) -> Type:
     return VEC4 if type_ == MAT2 else type_
 
 
-PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position")
+ENTRY_POINT_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position",
+                        *VERTEX_ATTRIBUTES)
 
 
-def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:
-    """Per-pixel builtins each function reads, itself or through the functions it calls.
+def entry_point_builtins_by_function(program: Program) -> dict[str, list[str]]:
+    """Entry-point builtins each function reads, itself or through the functions it calls.
 
-    three.js turns a ``Fn`` with a layout into a real shader function, and on WebGPU a fragment
-    builtin or varying (``screenUV``, ``positionView``) exists only in the entry point: read inside
-    such a function it silently becomes zero. So these builtins are passed in as extra trailing
-    parameters, named like the factory's own parameters (which they shadow).
+    three.js turns a ``Fn`` with a layout into a real shader function, and its WGSL declares a
+    fragment builtin or varying (``screenUV``, ``positionView``) and a vertex attribute
+    (``positionGeometry``) as parameters of the entry point only: read inside such a function, the
+    former silently becomes zero and the latter leaves the vertex shader uncompiled (nothing is
+    drawn). So these builtins are passed in as extra trailing parameters, named like the factory's
+    own parameters (which they shadow).
     """
     needs: dict[str, list[str]] = {}
     for function in program.functions:  # callees come before their callers
         found: set[str] = set()
         for root in [*walk_exprs(function.body), function.result]:
             for node in expr_nodes(root):
-                if node.op == "builtin" and node.attrs[0] in PER_PIXEL_BUILTINS:
+                if node.op == "builtin" and node.attrs[0] in ENTRY_POINT_BUILTINS:
                     found.add(node.attrs[0])
                 elif node.op == "call":
                     found.update(needs.get(node.attrs[0].name, ()))

@@ -467,3 +467,32 @@ def test_a_loop_in_the_vertex_stage_builds_in_three(backend, gl_context):
     found = probe_vertex_browser(backend, program, mesh_inputs(size, convention), mesh)
     expected = evaluate_vertex_stage(program, mesh.attributes, mesh_inputs(size, convention))
     assert np.abs(found["position"] - expected["position"]).max() < 5e-4
+
+
+@wg.function
+def raised_by_uv(height: wg.float) -> wg.vec3:
+    return wg.vertex_position() + wg.vec3(0.0, height * wg.vertex_uv().x, 0.0)
+
+
+@wg.material(name="attribute_read_in_a_vertex_function")
+def attribute_read_in_a_vertex_function():
+    return {"position": raised_by_uv(2.0), "color": wg.vec4(wg.vertex_uv(), 0.5, 1.0)}
+
+
+@pytest.mark.parametrize("backend", ["three-webgpu", "three-webgl2"])
+def test_a_mesh_attribute_read_inside_a_function_on_three(backend):
+    """image:three-webgpu, the whole image empty (255/255 off): a @wg.function that reads a mesh
+    attribute (``positionGeometry``, ``uv()``) in the vertex stage. three.js makes a ``Fn`` with a
+    layout a WGSL function, and WGSL has the attributes only as its vertex entry point's parameters,
+    so the vertex shader did not compile and nothing was drawn (WebGL2's attributes are globals: it
+    drew). The attributes a function reads are now its extra trailing parameters, as the per-pixel
+    builtins of full-screen graphs are. Compared on the reference's reliable pixels, default tolerance."""
+    from watergraph.conformance.metrics import compare_reliable
+    from watergraph.harness.mesh import plane_mesh
+    from watergraph.harness.render import reference_raster
+
+    mesh, size = plane_mesh(8, 16.0), (32, 24)
+    raster = reference_raster(attribute_read_in_a_vertex_function, backend, size=size, mesh=mesh)
+    assert raster.covered.mean() > 0.3
+    image = need(lambda: render(attribute_read_in_a_vertex_function, backend, size=size, mesh=mesh), backend)
+    assert failures(compare_reliable(raster.image, image, raster.reliable), DEFAULT_TOLERANCE) == []
