@@ -29,6 +29,7 @@ from .conftest import ROOT, need
 from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
 from .stage_graphs import STAGE_MATERIALS
 from .test_foam import FOAM_PROBE
+from .test_fuzz_regressions import attribute_read_in_a_vertex_function
 from .test_typescript import tsc_available
 
 sys.path.insert(0, str(ROOT / "examples"))
@@ -50,7 +51,8 @@ LOOPED_VERTICES = wg.material(_looped_vertices, name="looped_vertices")
 CLASSES = {
     "examples": [mirror_lake.mirror_lake, ssr_pond.ssr_pond],
     "ops": [*OP_FAMILY_GRAPHS, convention_probe, FOAM_PROBE],  # a required texture (wgHoldsTexture)
-    "materials": [boat.boat_water, *STAGE_MATERIALS, LOOPED_VERTICES],
+    # a function reading mesh attributes takes them as trailing Fn parameters
+    "materials": [boat.boat_water, *STAGE_MATERIALS, LOOPED_VERTICES, attribute_read_in_a_vertex_function],
 }
 TSCONFIG = {"compilerOptions": {"strict": True, "noEmit": True, "allowJs": True, "checkJs": True,
                                 "module": "ESNext", "moduleResolution": "bundler", "target": "ES2022",
