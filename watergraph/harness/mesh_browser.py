@@ -18,13 +18,13 @@ import numpy as np
 
 from ..backends.glsl import emit_glsl_es
 from ..backends.glsl_stages import emit_glsl_es_vertex
-from ..backends.tsl import factory_name, uniform_keys
+from ..backends.tsl import camel_case, factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .mesh import Mesh, probe_entry_point, probe_vertices
 
@@ -46,8 +46,13 @@ def _gl_textures(program: Program, inputs: dict[str, Any]) -> list[dict[str, Any
 
 
 def render_material_browser(backend: str, program: Program, inputs: dict[str, Any], size: tuple[int, int],
-                            mesh: Mesh) -> np.ndarray:
-    """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first."""
+                            mesh: Mesh, page_depths: dict[str, Mesh] | None = None) -> np.ndarray:
+    """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first.
+
+    ``page_depths`` names depth textures that three.js renders itself in the page, from the draw's
+    camera, with the hull-mask helper users call (``web/hull_mask.js``): texture name to the closed
+    volume (world space) whose front-face depth it is. The raw backends read those textures from
+    ``inputs`` like any other (see :func:`.hull_mask.rasterise_depth`)."""
     _wait_for_mesh_page()
     width, height = size
     base = {"width": width, "height": height, **_mesh_job(mesh)}
@@ -66,6 +71,14 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
                "textures": textures}
         return _pixels(_call_with_restart("wgRenderMeshWebGPU", lambda _: job, backend), size)
     which = "webgl2" if backend == "three-webgl2" else "webgpu"
+    in_page = page_depths or {}
+    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
+    wraps = texture_wraps(program)
+    textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
+                       "data": _b64(data[::-1] if flip_rows else data)}
+                for name, (kind, data) in texture_arrays(program, inputs).items() if name not in in_page}
+    texture_parameters = {camel_case(name): name for name in textures}
+    hull_masks = {camel_case(name): _mesh_job(volume) for name, volume in in_page.items()}
     values = uniform_values(program, inputs, size)
     keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
     uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
@@ -73,7 +86,8 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
 
     def job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
-                "factory": factory_name(program.name), "uniforms": uniforms,
+                "factory": factory_name(program.name), "uniforms": uniforms, "textures": textures,
+                "textureParameters": texture_parameters, "hullMasks": hull_masks,
                 "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                 "view": [float(v) for v in view.T.reshape(-1)],
                 "inverseView": [float(v) for v in np.linalg.inv(view).T.reshape(-1)],

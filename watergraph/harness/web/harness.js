@@ -222,30 +222,13 @@ export async function renderWebGPU( job, useDevice = null ) {
 
 // --- three.js --------------------------------------------------------------------------------------
 
-const renderers = {};
-
-export async function renderThree( job ) {
-
-	const THREE = await import( 'three/webgpu' );
-	const TSL = await import( 'three/tsl' );
-	const key = job.backend;
-	if ( ! renderers[ key ] ) {
-
-		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
-		await renderer.init();
-		renderers[ key ] = renderer;
-
-	}
-
-	const renderer = renderers[ key ];
-	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
-	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
-	const module = await import( job.module );
-	const factory = module[ job.factory ];
+// The job's textures as three.js DataTextures (rows as given: the harness orders them, see
+// THREE_TEXTURE_ROWS in browser.py); shared with the mesh renders (mesh.js).
+export function dataTextures( THREE, jobTextures ) {
 
 	const textures = {};
 	const disposables = [];
-	for ( const [ name, t ] of Object.entries( job.textures ) ) {
+	for ( const [ name, t ] of Object.entries( jobTextures ) ) {
 
 		let texture;
 		if ( t.kind === 'color' ) {
@@ -273,6 +256,33 @@ export async function renderThree( job ) {
 		disposables.push( texture );
 
 	}
+
+	return { textures, disposables };
+
+}
+
+const renderers = {};
+
+export async function renderThree( job ) {
+
+	const THREE = await import( 'three/webgpu' );
+	const TSL = await import( 'three/tsl' );
+	const key = job.backend;
+	if ( ! renderers[ key ] ) {
+
+		const renderer = new THREE.WebGPURenderer( { forceWebGL: job.backend === 'webgl2', antialias: false } );
+		await renderer.init();
+		renderers[ key ] = renderer;
+
+	}
+
+	const renderer = renderers[ key ];
+	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
+	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
+	const module = await import( job.module );
+	const factory = module[ job.factory ];
+
+	const { textures, disposables } = dataTextures( THREE, job.textures );
 
 	const args = {};
 	for ( const [ parameter, source ] of Object.entries( job.parameters ) ) {

@@ -1,7 +1,8 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
 
-import { decode, encode } from './harness.js';
+import { dataTextures, decode, encode } from './harness.js';
+import { createHullMask, HULL_MASK_LAYER, renderHullMask } from './hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -325,8 +326,36 @@ export async function renderMeshThree( job ) {
 	const actual = renderer.backend.isWebGPUBackend ? 'webgpu' : 'webgl2';
 	if ( actual !== job.backend ) throw new Error( `three.js started its ${ actual } backend, not ${ job.backend }` );
 	const module = await import( job.module );
+	const camera = new THREE.PerspectiveCamera();
+	camera.matrixAutoUpdate = false;
+	camera.matrixWorld.fromArray( job.inverseView );
+	camera.matrixWorldInverse.fromArray( job.view );
+	camera.projectionMatrix.fromArray( job.projection );
+	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
+	camera.updateProjectionMatrix = () => {};
+	const scene = new THREE.Scene();
 	// time is a factory parameter (default: three's clock): the job's frozen time instead
-	const { positionNode, colorNode, uniforms } = module[ job.factory ]( job.usesTime ? { time: TSL.uniform( job.time ) } : {} );
+	const args = job.usesTime ? { time: TSL.uniform( job.time ) } : {};
+	const { textures, disposables } = dataTextures( THREE, job.textures ?? {} );
+	for ( const [ parameter, name ] of Object.entries( job.textureParameters ?? {} ) ) args[ parameter ] = TSL.texture( textures[ name ] );
+	// hull masks: the volume drawn in this page by the users' helper (hull_mask.js), from this camera
+	for ( const [ parameter, volume ] of Object.entries( job.hullMasks ?? {} ) ) {
+
+		const geometry = new THREE.BufferGeometry();
+		geometry.setAttribute( 'position', new THREE.InterleavedBufferAttribute( new THREE.InterleavedBuffer( floats( volume.vertices ), 8 ), 3, 0 ) );
+		geometry.setIndex( new THREE.BufferAttribute( new Uint32Array( decode( volume.indices ) ), 1 ) );
+		const hull = new THREE.Mesh( geometry );
+		hull.layers.set( HULL_MASK_LAYER );
+		hull.frustumCulled = false;
+		scene.add( hull );
+		const mask = createHullMask( job.width, job.height );
+		renderHullMask( renderer, scene, camera, mask );
+		args[ parameter ] = TSL.texture( mask.depthTexture );
+		disposables.push( mask, geometry );
+
+	}
+
+	const { positionNode, colorNode, uniforms } = module[ job.factory ]( args );
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
 		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
@@ -346,15 +375,7 @@ export async function renderMeshThree( job ) {
 	material.outputNode = TSL.vec4( colorNode );  // raw colour: no tone mapping, no colour-space conversion
 	const mesh = new THREE.Mesh( geometry, material );
 	mesh.frustumCulled = false;
-	const scene = new THREE.Scene();
 	scene.add( mesh );
-	const camera = new THREE.PerspectiveCamera();
-	camera.matrixAutoUpdate = false;
-	camera.matrixWorld.fromArray( job.inverseView );
-	camera.matrixWorldInverse.fromArray( job.view );
-	camera.projectionMatrix.fromArray( job.projection );
-	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
-	camera.updateProjectionMatrix = () => {};
 	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: true } );
 	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	renderer.setRenderTarget( target );
@@ -366,6 +387,7 @@ export async function renderMeshThree( job ) {
 	target.dispose();
 	material.dispose();
 	geometry.dispose();
+	disposables.forEach( ( d ) => d.dispose() );
 	return { pixels: encode( new Float32Array( pixels ) ), rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
 
 }

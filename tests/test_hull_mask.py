@@ -1,0 +1,182 @@
+"""The hull mask (nodes/hull.py): no water inside a hull whose deck a wave crest rises above, on every
+GPU backend, and water everywhere else.
+
+The scene: Gerstner water (nodes.waves, amplitudes up to 0.84 m) displaced on a plane mesh, shaded
+with the planar reflection, refraction and Fresnel of nodes.water, and masked by the hull volume of
+the boat example's hull points (keel at -1.0 m, gunwale lid at +1.0 m, at rest, yawed) at a time
+when the crest inside the hull stands above its deck (y = 0, checked with watergraph.sample). The
+mask is rasterised in NumPy (watergraph.harness.hull_mask) for moderngl, wgpu and the raw browser
+pages; three.js renders it in the page with the users' helper (web/hull_mask.js).
+
+A pixel is *water* where it differs from the backdrop (the scene without water, a flat deck colour)
+by more than 2/255 in a channel. Measured, a masked pixel equals the backdrop exactly (it is the
+backdrop's texel, read at its centre), and a water pixel differs by at least 0.25: the refraction
+through metres of water fogs the deck colour's red away (Beer-Lambert), so 2/255 separates the two
+with a wide margin on both sides. The hull opening is where the gunwale lid covers the image, less
+a one-pixel border (GPU rasterisers may place a silhouette pixel differently from NumPy's centre
+test; the three.js mask is rendered by the GPU itself).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import watergraph as wg
+from watergraph.harness.fixtures import Camera, primary_rays, window_depth
+from watergraph.harness.hull_mask import placed, prism_mesh, rasterise_depth
+from watergraph.harness.mesh import Mesh, mesh_inputs, plane_mesh, render_material_moderngl, render_material_wgpu
+from watergraph.nodes.buoyancy import HULL_POINTS
+from watergraph.nodes.hull import HULL_DEPTH_MARGIN, hull_masked, hull_water_visibility
+from watergraph.nodes.water import water_surface
+from watergraph.nodes.waves import gerstner_height, gerstner_normal, gerstner_offset
+
+from .conftest import need
+
+SIZE = (160, 120)
+CAMERA = Camera(position=(0.0, 6.5, 7.5), target=(0.0, 0.0, 0.0), fov_y_degrees=45.0, near=0.5, far=200.0)
+KEEL, DECK, GUNWALE = -1.0, 0.0, 1.0
+YAW = 0.45
+TIME = 3.25  # a crest over the hull: all the water inside stands 0.44 to 0.69 m above the deck (sampled)
+DECK_COLOR = (0.62, 0.42, 0.25)
+SKY = (0.60, 0.75, 0.90)
+SEABED = -6.0
+WATER_THRESHOLD = 2.0 / 255.0
+BACKENDS = ("moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
+
+
+@wg.material
+def masked_sea():
+    """Gerstner water with the planar reflection, refraction, Fresnel, and no water inside the hull."""
+    p = wg.vertex_position()
+    offset = gerstner_offset(p.xz, wg.time(), 1.0)
+    normal = gerstner_normal(p.xz, wg.time(), 1.0)
+    water = water_surface("planar", world_normal=wg.per_fragment(wg.normalize(normal)))
+    backdrop = wg.texture("scene_color", "color", doc="the scene without water").sample(wg.screen_uv()).rgb
+    return {"position": p + offset, "normal": normal, "color": hull_masked(water, backdrop, wg.view_position())}
+
+
+def hull_model() -> np.ndarray:
+    c, s = np.cos(YAW), np.sin(YAW)
+    return np.array([[c, 0.0, -s, 0.0], [0.0, 1.0, 0.0, 0.0], [s, 0.0, c, 0.0], [0.0, 0.0, 0.0, 1.0]])
+
+
+def hull_volume() -> Mesh:
+    return placed(prism_mesh(HULL_POINTS, KEEL, GUNWALE), hull_model())
+
+
+def lid_only(volume: Mesh) -> Mesh:
+    triangles = volume.indices.reshape(-1, 3)
+    top = np.all(np.isclose(volume.vertices[triangles, 1], GUNWALE), axis=1)
+    return Mesh(volume.vertices, triangles[top].reshape(-1).astype(np.uint32))
+
+
+def scene_inputs(convention: str, hull: bool = True) -> dict:
+    width, height = SIZE
+    inputs = mesh_inputs(SIZE, convention, time=TIME, camera=CAMERA)
+    _, direction = primary_rays(CAMERA, width, height)
+    forward = -CAMERA.view_matrix()[2, :3]
+    distance = (SEABED - CAMERA.position[1]) / direction[:, 1]
+    view_depth = (distance * (direction @ forward)).reshape(height, width)
+    inputs["scene_depth"] = window_depth(view_depth, inputs["projection"], convention)
+    inputs["scene_color"] = np.broadcast_to(np.array([*DECK_COLOR, 1.0], np.float32), (height, width, 4)).copy()
+    inputs["reflection"] = np.broadcast_to(np.array([*SKY, 1.0], np.float32), (height, width, 4)).copy()
+    inputs["hull_depth"] = (rasterise_depth(hull_volume(), inputs, SIZE, convention) if hull
+                            else np.ones((height, width), np.float32))
+    return inputs
+
+
+def render(backend: str, program: wg.Program, hull: bool = True) -> np.ndarray:
+    convention = "gl" if backend in ("moderngl", "chromium-webgl2", "three-webgl2") else "zero_one"
+    inputs = scene_inputs(convention, hull)
+    mesh = plane_mesh(160, 16.0)
+    if backend == "moderngl":
+        return need(lambda: render_material_moderngl(program, inputs, SIZE, mesh), backend)
+    if backend == "wgpu":
+        return need(lambda: render_material_wgpu(program, inputs, SIZE, mesh), backend)
+    from watergraph.harness.mesh_browser import render_material_browser
+
+    in_page = {"hull_depth": hull_volume()} if hull and backend.startswith("three-") else None
+    return need(lambda: render_material_browser(backend, program, inputs, SIZE, mesh, in_page), backend)
+
+
+def water_pixels(image: np.ndarray) -> np.ndarray:
+    deck = np.round(np.array(DECK_COLOR) * 255.0) / 255.0
+    return np.abs(image[..., :3] - deck).max(axis=2) > WATER_THRESHOLD
+
+
+def opening() -> np.ndarray:
+    """Pixels well inside the gunwale lid's image (one-pixel border removed)."""
+    lid = rasterise_depth(lid_only(hull_volume()), scene_inputs("gl"), SIZE, "gl") < 1.0
+    inner = lid.copy()
+    inner[1:, :] &= lid[:-1, :]
+    inner[:-1, :] &= lid[1:, :]
+    inner[:, 1:] &= lid[:, :-1]
+    inner[:, :-1] &= lid[:, 1:]
+    return inner
+
+
+def test_the_crest_rises_above_the_deck_inside_the_hull():
+    """The scene is the one the mask is for: the water inside the hull's outline stands above the deck."""
+    body = np.stack(np.meshgrid(np.linspace(-1.8, 1.8, 13), np.linspace(-0.5, 0.5, 5)), axis=-1).reshape(-1, 2)
+    model = hull_model()
+    world = body @ np.array([[model[0, 0], model[2, 0]], [model[0, 2], model[2, 2]]])
+    heights = wg.sample(gerstner_height, world_xz=world.astype(np.float32), time=TIME, amplitude_scale=1.0)
+    assert heights.min() > DECK + 0.2
+    assert heights.max() < GUNWALE - 0.1  # so the lid is in front of all of it
+
+
+@pytest.fixture(scope="module")
+def program() -> wg.Program:
+    return wg.compile_graph(masked_sea)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_no_water_inside_the_hull_and_water_outside(backend, program, gl_context, wgpu_device):
+    inside = opening()
+    assert inside.sum() > 300  # the opening is a real region of the image
+    unmasked = water_pixels(render(backend, program, hull=False))
+    # without the mask the crest does bleed through: water over the whole opening
+    assert unmasked[inside].mean() > 0.99
+    image = render(backend, program)
+    water = water_pixels(image)
+    print(f"{backend}: water pixels inside the hull opening {int(water[inside].sum())} of {int(inside.sum())}, "
+          f"outside {int(water[~inside].sum())} of {int((~inside).sum())}")
+    assert int(water[inside].sum()) == 0
+    # outside the hull's silhouette (a margin of two pixels) the water is all there
+    silhouette = rasterise_depth(hull_volume(), scene_inputs("gl"), SIZE, "gl") < 1.0
+    grown = silhouette.copy()
+    for _ in range(2):
+        grown[1:, :] |= grown[:-1, :].copy()
+        grown[:-1, :] |= grown[1:, :].copy()
+        grown[:, 1:] |= grown[:, :-1].copy()
+        grown[:, :-1] |= grown[:, 1:].copy()
+    covered = image[..., 3] > 0.5
+    assert water[~grown & covered].mean() > 0.999
+    assert (~grown & covered).mean() > 0.8
+
+
+@wg.graph
+def visibility_probe() -> wg.Value:
+    """hull_water_visibility at a water point 10 m ahead, under hull depths given per pixel."""
+    return wg.vec4(hull_water_visibility(wg.view_position(), wg.screen_uv()), 0.0, 0.0, 1.0)
+
+
+def test_visibility_by_the_depth_comparison():
+    """Hull 1 m in front of the water: masked; 1 m behind: drawn; no hull (depth 1): drawn; a hull
+    nearer by less than the margin (the waterline at the hull's wall): drawn. Depths from the formula."""
+    camera = Camera(position=(0.0, 0.0, 0.0), target=(0.0, 0.0, -1.0), near=0.5, far=200.0)
+    projection = camera.projection(1.0, "gl")
+    water_distance = 10.0
+    hull_distances = np.array([water_distance - 1.0, water_distance + 1.0, np.inf,
+                               water_distance - HULL_DEPTH_MARGIN / 2])
+    depth = window_depth(hull_distances.reshape(1, 4), projection, "gl")
+    view_position = np.zeros((1, 4, 3), np.float32)
+    # the point on each pixel's ray at 10 m along -z
+    u = (np.arange(4) + 0.5) / 4
+    view_position[0, :, 0] = (2 * u - 1) / projection[0, 0] * water_distance
+    view_position[0, :, 1] = (2 * 0.5 - 1) / projection[1, 1] * water_distance
+    view_position[0, :, 2] = -water_distance
+    image = wg.evaluate(visibility_probe, {"hull_depth": depth, "view_position": view_position,
+                                           "inverse_projection": np.linalg.inv(projection)}, (4, 1))
+    assert image[0, :, 0].tolist() == [0.0, 1.0, 1.0, 1.0]
