@@ -83,6 +83,9 @@ BOXES = (
     Box((-3.7, -1.0, -6.4), (-3.3, 2.2, -6.0), (0.45, 0.30, 0.18)),  # tree trunk
     Box((-5.2, 1.7, -7.6), (-1.8, 2.6, -4.4), (0.20, 0.50, 0.20), (0.90, 0.15, 0.75)),  # canopy, magenta below
 )
+HULL_VOLUME = Box((-1.6, -0.7, 0.2), (0.4, 0.6, 1.3), (0.0, 0.0, 0.0))
+"""A boat's closed hull volume floating in the water (not drawn in the scene): ``hull_depth`` is
+its front-face depth, the input of the hull mask (``watergraph.nodes.hull``)."""
 FLOOR_NORMAL = np.array([0.0, 1.0, -0.15]) / np.linalg.norm([0.0, 1.0, -0.15])
 FLOOR_POINT = np.array([0.0, -0.35, 6.0])
 
@@ -231,6 +234,19 @@ def window_depth(view_depth: np.ndarray, projection: np.ndarray, convention: str
     return np.where(np.isfinite(view_depth), depth, 1.0).astype(np.float32)
 
 
+def box_entry_depth(box: Box, camera: Camera, width: int, height: int) -> np.ndarray:
+    """View depth (positive along -z) where each pixel's ray enters ``box``; inf where it misses."""
+    origin, direction = primary_rays(camera, width, height)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = (np.array(box.low) - origin) / direction
+        t2 = (np.array(box.high) - origin) / direction
+    t_near = np.max(np.minimum(t1, t2), axis=1)
+    t_far = np.min(np.maximum(t1, t2), axis=1)
+    hit = (t_far >= t_near) & (t_near > 0.0)
+    forward = -camera.view_matrix()[2, :3]
+    return np.where(hit, t_near * (direction @ forward), np.inf).reshape(height, width)
+
+
 def normal_map(size: int = 64) -> np.ndarray:
     """A tileable tangent-space normal map (RGB = 0.5 + 0.5 n), from two periodic sine ripples."""
     s = (np.arange(size) + 0.5) / size * 2 * np.pi
@@ -269,6 +285,8 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "water_normals": normal_map,
         "gradient": gradient_texture,
         "tiles": lambda: gradient_texture(8, 4),
+        "hull_depth": lambda: window_depth(box_entry_depth(HULL_VOLUME, scene.camera, width, height), projection,
+                                           convention),
     }
     for texture in program.textures:
         # A texture the fixtures do not know gets the scene's image of its kind: something real to sample.

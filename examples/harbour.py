@@ -1,0 +1,68 @@
+"""Harbour: the open-sea water of the browser demo's ``?water=harbour``, with a boat that keeps it out.
+
+Two graphs share one shading function (:func:`harbour_color`):
+
+* ``harbour_water``, the material the demo draws: Gerstner waves displace the ocean mesh per vertex
+  (``nodes.waves``); the surface is shaded with the planar reflection, refraction (Beer-Lambert, the
+  sky left unfogged where the scene depth is the far plane) and Schlick Fresnel of
+  ``nodes.water.water_surface``, fed the analytic Gerstner normal; and the hull mask
+  (``nodes.hull``) drops the water inside the boat, however high the crest inside its hull rises.
+* ``harbour``, the same shading as a full-screen pass over the standard conformance scene (the
+  water surface from the G-buffer builtins, the Gerstner normal at the surface point through
+  ``gerstner_rest_point``): ``watergraph conformance examples/harbour.py --graph harbour`` renders it
+  on every backend at the default tolerance. (A material's image needs a mesh, which conformance's
+  NumPy reference does not rasterise; the material's own stages are checked on every GPU backend by
+  ``tests/test_hull_mask.py`` and ``tests/test_mesh_render.py``.)
+
+Inputs beyond the water nodes' (``watergraph list examples/harbour.py``): ``hull_depth``, the depth of
+the hulls' closed volumes seen from the camera, which the three.js helper
+``watergraph/harness/web/hull_mask.js`` renders (``createHullMask`` / ``renderHullMask``). The ocean
+mesh is placed by translation only (the waves are computed in world space, added in object space).
+"""
+
+import watergraph as wg
+from watergraph.nodes.buoyancy import damped_pose_velocity, hull_point_world, hull_water_plane
+from watergraph.nodes.hull import hull_masked
+from watergraph.nodes.projection import view_to_world_point
+from watergraph.nodes.water import water_surface
+from watergraph.nodes.waves import gerstner_height, gerstner_normal, gerstner_offset, gerstner_rest_point
+
+CPU_FUNCTIONS = [gerstner_offset, gerstner_rest_point, gerstner_height, hull_water_plane, hull_point_world,
+                 damped_pose_velocity]
+
+
+def wave_amplitude() -> wg.Value:
+    """The sea state: a factor on every Gerstner wave's amplitude."""
+    return wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the Gerstner waves", range=(0.0, 4.0))
+
+
+def harbour_color(world_normal: wg.Value) -> wg.Value:
+    """The harbour water's colour at this fragment (rgb): reflection, refraction, Fresnel, hull mask."""
+    water = water_surface("planar", world_normal=world_normal)
+    scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
+    backdrop = scene.sample(wg.screen_uv()).rgb.named("backdrop")
+    return hull_masked(water, backdrop, wg.view_position())
+
+
+@wg.material
+def harbour_water():
+    """Gerstner-displaced ocean: planar reflection + refraction + Fresnel, no water inside the hull."""
+    p = wg.vertex_position()
+    world = (wg.model_matrix() @ wg.vec4(p, 1.0)).xyz.named("world")
+    amplitude = wave_amplitude()
+    offset = gerstner_offset(world.xz, wg.time(), amplitude).named("offset")
+    normal = gerstner_normal(world.xz, wg.time(), amplitude).named("normal")
+    color = harbour_color(wg.per_fragment(wg.normalize(normal)))
+    return {"position": p + offset, "normal": normal, "color": color}
+
+
+@wg.graph
+def harbour() -> wg.Value:
+    """The harbour water as a full-screen pass over the standard scene (water where the G-buffer has it)."""
+    world_point = view_to_world_point(wg.view_position()).named("world_point")
+    rest = gerstner_rest_point(world_point.xz, wg.time(), wave_amplitude()).named("rest")
+    normal = gerstner_normal(rest, wg.time(), wave_amplitude()).named("world_normal")
+    water = harbour_color(normal)
+    scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
+    covered = wg.length(wg.view_normal()) > 0.5
+    return wg.vec4(wg.select(covered, water, scene.sample(wg.screen_uv()).rgb), 1.0)
