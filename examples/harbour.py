@@ -37,7 +37,9 @@ def wave_amplitude() -> wg.Value:
 
 
 def harbour_color(world_normal: wg.Value) -> wg.Value:
-    """The harbour water's colour at this fragment (rgb): reflection, refraction, Fresnel, hull mask."""
+    """The harbour water at this fragment (rgba): reflection, refraction, Fresnel, and the hull mask,
+    which shows the scene without water inside a hull and sets alpha 0 there, so that a blended
+    water mesh (three.js, ``transparent``) leaves the opaque boat's pixels exactly as they were."""
     water = water_surface("planar", world_normal=world_normal)
     scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
     backdrop = scene.sample(wg.screen_uv()).rgb.named("backdrop")
@@ -62,7 +64,7 @@ def harbour() -> wg.Value:
     world_point = view_to_world_point(wg.view_position()).named("world_point")
     rest = gerstner_rest_point(world_point.xz, wg.time(), wave_amplitude()).named("rest")
     normal = gerstner_normal(rest, wg.time(), wave_amplitude()).named("world_normal")
-    water = harbour_color(normal)
+    water = harbour_color(normal).rgb
     scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
     covered = wg.length(wg.view_normal()) > 0.5
     return wg.vec4(wg.select(covered, water, scene.sample(wg.screen_uv()).rgb), 1.0)

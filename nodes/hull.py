@@ -3,8 +3,8 @@
 Signature and usage::
 
     hull_water_visibility(view_point: vec3, uv: vec2) -> float         # 0 inside a hull, 1 elsewhere
-    hull_masked(water: vec3, backdrop: vec3, view_point: vec3) -> vec3  # reads the texture "hull_depth"
-    color = hull_masked(water, scene_color.sample(wg.screen_uv()).rgb, wg.view_position())
+    hull_masked(water: vec3, backdrop: vec3, view_point: vec3) -> vec4  # rgb masked, a = visibility
+    color = hull_masked(water, scene_color.sample(wg.screen_uv()).rgb, wg.view_position())  # reads "hull_depth"
     # three.js (watergraph/harness/web/hull_mask.js): mask = createHullMask(w, h); each frame
     #   renderHullMask(renderer, scene, camera, mask); factory option hullDepth: texture(mask.depthTexture)
 
@@ -80,8 +80,9 @@ def hull_water_visibility(view_point: wg.vec3, uv: wg.vec2) -> wg.float:
 
 
 @wg.function
-def hull_masked(water: wg.vec3, backdrop: wg.vec3, view_point: wg.vec3) -> wg.vec3:
-    """``water`` where no hull is in front of the surface, ``backdrop`` (the scene without water) inside one.
+def hull_masked(water: wg.vec3, backdrop: wg.vec3, view_point: wg.vec3) -> wg.vec4:
+    """``water`` where no hull is in front of the surface, ``backdrop`` (the scene without water) inside
+    one; alpha says which, so a blended water mesh can leave the boat's pixels exactly as they were.
 
     Args:
         water: the water's colour at this fragment (linear RGB).
@@ -89,7 +90,7 @@ def hull_masked(water: wg.vec3, backdrop: wg.vec3, view_point: wg.vec3) -> wg.ve
         view_point: the water surface point in view space, ``wg.view_position()`` in a material (m).
 
     Returns:
-        the masked colour (linear RGB).
+        rgb: the masked colour (linear RGB); a: 1 where the water shows, 0 inside a hull (unitless).
 
     Textures:
         hull_depth: window depth of the hull volumes' front faces, 1 where no hull (depth, [0, 1]).
@@ -99,7 +100,7 @@ def hull_masked(water: wg.vec3, backdrop: wg.vec3, view_point: wg.vec3) -> wg.ve
         screen_uv: where to read the mask.
     """
     visible = hull_water_visibility(view_point, wg.screen_uv()).named("hull_visibility")
-    return wg.select(visible > 0.5, water, backdrop)
+    return wg.vec4(wg.select(visible > 0.5, water, backdrop), visible)
 
 
 __all__ = ["HULL_DEPTH", "HULL_DEPTH_MARGIN", "hull_masked", "hull_water_visibility"]
