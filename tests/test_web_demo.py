@@ -45,6 +45,10 @@ def view(chromium, site: str, water: str, backend: str, raw: bool = False, post:
     return _views[key]
 
 
+def canvas(page) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB")).astype(int)
+
+
 def magenta_pixels(image: np.ndarray) -> int:
     """Pixels tinted by the canopy's magenta underside (0.9, 0.15, 0.75): red and blue above green.
 
@@ -89,15 +93,16 @@ def test_mirror_shows_the_canopy_underside_and_ssr_does_not(chromium, site, back
 
 
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
-def test_picture_is_stable_across_two_loads(chromium, site, backend):
-    _, first = view(chromium, site, "mirror", backend)
+@pytest.mark.parametrize("water", ["mirror", "harbour"])
+def test_picture_is_stable_across_two_loads(chromium, site, water, backend):
+    _, first = view(chromium, site, water, backend)
     page = chromium.new_page()
     try:
-        webdemo.load_view(page, site, "mirror", backend, raw=False)
-        second = np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB"))
+        webdemo.load_view(page, site, water, backend, raw=False)
+        second = canvas(page)
     finally:
         page.close()
-    assert np.array_equal(first, second.astype(int))
+    assert np.array_equal(first, second)
 
 
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
@@ -146,3 +151,62 @@ def test_the_lake_frame_runs_in_three_render_pipeline(chromium, site, backend, p
     assert image[FAR_BANK].mean() > plain[FAR_BANK].mean() + 20
     sky = (slice(5, 40), slice(5, 635))
     assert np.abs(image[sky] - plain[sky]).mean() < 1.0
+
+
+RERENDER = "async () => { window.wgDemo.rerender(); await new Promise((r) => requestAnimationFrame(r)); }"
+OPENING = """async () => {
+    const THREE = await import('three/webgpu');
+    const lid = new THREE.Mesh(new THREE.PlaneGeometry(4.04, 1.44),
+        new THREE.MeshBasicNodeMaterial({ color: 0xff00ff, depthTest: false }));
+    lid.rotation.x = -Math.PI / 2;
+    lid.position.y = 0.45;
+    lid.renderOrder = 10;  // after the boat: drawn over it
+    window.wgDemoView.harbour.boat.add(lid);
+}"""
+WATER_STEP = 6  # 8-bit steps: see test_no_water_inside_the_boat_and_water_around_it
+
+
+def shrunk(region: np.ndarray, pixels: int) -> np.ndarray:
+    inner = region.copy()
+    for _ in range(pixels):
+        inner[1:] &= inner[:-1].copy()
+        inner[:-1] &= inner[1:].copy()
+        inner[:, 1:] &= inner[:, :-1].copy()
+        inner[:, :-1] &= inner[:, 1:].copy()
+    return inner
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_no_water_inside_the_boat_and_water_around_it(chromium, site, backend):
+    """?water=harbour: the open boat's deck lies below the waterline, so without the hull mask the
+    water covers it. Four pictures of one page at the frozen time: as loaded; with the hull volume
+    hidden (an empty mask); with the water hidden (the dry scene); and the opening itself, the
+    gunwale's inner rectangle drawn in magenta over everything (less a 2-pixel border). A pixel is
+    water where it differs from the dry scene by more than 6/255 in a channel: the mask's pixels are
+    left exactly as the opaque pass drew them (alpha 0, blended), measured 0/255 apart, and the water
+    that bleeds in without the mask differs by far more (a tint of the sea over the deck)."""
+    page = chromium.new_page()
+    try:
+        state = webdemo.load_view(page, site, "harbour", backend, raw=False)
+        masked = canvas(page)
+        page.evaluate("() => { window.wgDemoView.harbour.volume.visible = false; }")
+        page.evaluate(RERENDER)
+        unmasked = canvas(page)
+        page.evaluate("() => { window.wgDemoView.water.visible = false; }")
+        page.evaluate(RERENDER)
+        dry = canvas(page)
+        page.evaluate(OPENING)
+        page.evaluate(RERENDER)
+        lid = canvas(page)
+    finally:
+        page.close()
+    assert state["errors"] == [] and state["console"] == [], state
+    opening = shrunk((lid[..., 0] > 240) & (lid[..., 1] < 20) & (lid[..., 2] > 240), 2)
+    water = np.abs(masked - dry).max(axis=2) > WATER_STEP
+    bleeding = np.abs(unmasked - dry).max(axis=2) > WATER_STEP
+    print(f"{backend}: opening {int(opening.sum())} px, water inside {int(water[opening].sum())} "
+          f"(without the mask {int(bleeding[opening].sum())}), water elsewhere {water[~opening].mean():.1%}")
+    assert opening.sum() > 500
+    assert bleeding[opening].sum() > 100  # the scene does need the mask
+    assert water[opening].sum() == 0
+    assert water[~opening].mean() > 0.5  # the sea is drawn everywhere else (below the horizon)

@@ -31,9 +31,9 @@ from .tools import find_three
 ROOT = Path(__file__).resolve().parent.parent
 HARNESS_WEB = Path(__file__).resolve().parent / "harness" / "web"
 DEMO_GRAPHS = ("mirror_lake.py", "ssr_pond.py")
-DEMO_MATERIALS = ("boat.py",)  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
+DEMO_MATERIALS = ("boat.py", "harbour.py")  # a material (vertex stage) and its CPU_FUNCTIONS for the js target
 DEMO_FRAMES = ("lake_frame.py",)
-WATERS = ("mirror", "ssr", "boat")
+WATERS = ("mirror", "ssr", "boat", "harbour")
 POSTS = ("msaa", "fxaa")
 """Post-processing toggles: MSAA on the scene pass, then fog; or a single-sampled scene, fog, FXAA."""
 THREE_BACKENDS = ("webgpu", "webgl2")

@@ -48,26 +48,41 @@ export async function addBoat( { scene, frozenTime, demo } ) {
 
 	const boat = hullMesh();
 	scene.add( boat );
-	const amplitude = () => built.uniforms.waveAmplitude.value;
-	let pose = cpu.hull_water_plane( CENTER, YAW, frozenTime ?? 0, amplitude() );
+	const float = floatBoat( { boat, cpu, center: CENTER, yaw: YAW, frozenTime, demo, amplitude: () => built.uniforms.waveAmplitude.value } );
+	const update = ( seconds ) => {
+
+		time.value = seconds;
+		float( seconds );
+
+	};
+
+	return { water, uniforms: built.uniforms, update };
+
+}
+
+// Floats `boat` (an Object3D) on the waves with the emitted js module `cpu`: the least-squares water plane
+// under the hull points, then a critically damped step towards it each frame. Returns update( seconds ).
+export function floatBoat( { boat, cpu, center, yaw, frozenTime, demo, amplitude } ) {
+
+	boat.rotation.order = 'YZX';
+	let pose = cpu.hull_water_plane( center, yaw, frozenTime ?? 0, amplitude() );
 	let velocity = [ 0, 0, 0 ];
 	const place = ( seconds ) => {
 
-		boat.position.set( CENTER[ 0 ], pose[ 0 ], CENTER[ 1 ] );
-		boat.rotation.set( - pose[ 2 ], - YAW, pose[ 1 ] );
-		demo.boat = { center: CENTER, yaw: YAW, time: seconds, pose: [ ...pose ], amplitude: amplitude() };
+		boat.position.set( center[ 0 ], pose[ 0 ], center[ 1 ] );
+		boat.rotation.set( - pose[ 2 ], - yaw, pose[ 1 ] );
+		demo.boat = { center, yaw, time: seconds, pose: [ ...pose ], amplitude: amplitude() };
 
 	};
 
 	place( frozenTime ?? 0 );
 	let last = null;
-	const update = ( seconds ) => {
+	return ( seconds ) => {
 
-		time.value = seconds;
 		if ( last !== null ) {
 
 			const dt = Math.min( seconds - last, 0.05 );
-			const target = cpu.hull_water_plane( CENTER, YAW, seconds, amplitude() );
+			const target = cpu.hull_water_plane( center, yaw, seconds, amplitude() );
 			velocity = cpu.damped_pose_velocity( pose, velocity, target, STIFFNESS, dt );
 			pose = pose.map( ( p, i ) => p + velocity[ i ] * dt );
 
@@ -77,7 +92,5 @@ export async function addBoat( { scene, frozenTime, demo } ) {
 		place( seconds );
 
 	};
-
-	return { water, uniforms: built.uniforms, update };
 
 }

@@ -1,5 +1,5 @@
 // The watergraph browser demo: a small scene whose water plane's material is the emitted TSL module.
-// URL parameters (a link reproduces a view): water=mirror|ssr|boat|none, backend=webgpu|webgl2,
+// URL parameters (a link reproduces a view): water=mirror|ssr|boat|harbour|none, backend=webgpu|webgl2,
 // time=<seconds> freezes the waves (for tests and screenshots), raw=0 hides the raw-shader panel,
 // post=msaa|fxaa runs the lake frame's post-processing in a RenderPipeline: a 4x MSAA scene pass then
 // fog (MSAA before fog), or a single-sampled scene pass, fog, then FXAA (FXAA after fog).
@@ -8,6 +8,7 @@ import * as THREE from 'three/webgpu';
 import { pass, reflector, uniform } from 'three/tsl';
 import { renderRawPanel } from './raw_panel.js';
 import { addBoat } from './boat.js';
+import { addHarbour } from './harbour.js';
 
 const started = performance.now();
 const params = new URLSearchParams( location.search );
@@ -81,7 +82,7 @@ async function main() {
 	demo.threeRevision = THREE.REVISION;
 	if ( demo.backend !== backendName ) throw new Error( `asked for ${ backendName }, three.js runs ${ demo.backend }` );
 
-	const scene = buildScene();
+	const scene = waterKind === 'harbour' ? new THREE.Scene() : buildScene();  // the harbour builds its own
 	const camera = new THREE.PerspectiveCamera( 50, canvas.width / canvas.height, 0.1, 100 );
 	camera.position.set( 0, 2.2, 7 );
 	camera.lookAt( 0, 0.2, - 4 );
@@ -89,7 +90,16 @@ async function main() {
 	let uniforms = {};
 	let water = null;
 	let boat = null;
-	if ( waterKind === 'boat' ) {
+	let harbour = null;
+	if ( waterKind === 'harbour' ) {
+
+		harbour = await addHarbour( { renderer, scene, camera, frozenTime, demo } );  // ocean, island, boat, hull mask
+		boat = harbour;
+		water = harbour.water;
+		uniforms = harbour.uniforms;
+		window.wgDemoUniforms = uniforms;
+
+	} else if ( waterKind === 'boat' ) {
 
 		boat = await addBoat( { scene, frozenTime, demo } );  // displaced Gerstner water, a floating boat
 		water = boat.water;
@@ -127,7 +137,7 @@ async function main() {
 
 	}
 
-	const draw = post === 'none' ? () => renderer.render( scene, camera ) : await postPipeline( renderer, scene, camera );
+	const draw = harbour ? harbour.draw : post === 'none' ? () => renderer.render( scene, camera ) : await postPipeline( renderer, scene, camera );
 	bindControls( uniforms );
 	demo.uniformNames = Object.keys( uniforms );
 	document.getElementById( 'three-caption' ).textContent =
@@ -149,9 +159,9 @@ async function main() {
 	}
 
 	demo.rerender = draw;
-	window.wgDemoView = { renderer, scene, camera, water };
+	window.wgDemoView = { renderer, scene, camera, water, harbour };
 
-	if ( params.get( 'raw' ) !== '0' && water !== null && post === 'none' && waterKind !== 'boat' ) {
+	if ( params.get( 'raw' ) !== '0' && water !== null && post === 'none' && boat === null ) {
 
 		try {
 
@@ -167,7 +177,7 @@ async function main() {
 
 	} else {
 
-		document.getElementById( 'raw-caption' ).textContent = waterKind === 'boat' ? 'raw panel: full-screen waters only' : 'raw panel off';
+		document.getElementById( 'raw-caption' ).textContent = boat !== null ? 'raw panel: full-screen waters only' : 'raw panel off';
 
 	}
 

@@ -1,0 +1,135 @@
+// The ?water=harbour view: the emitted harbour_water material (Gerstner ocean, planar reflection,
+// refraction, Fresnel, hull mask) on a tessellated sea inside a bowl of ground: an island in the bay and
+// a shore all round that rises above the water before the sea mesh ends, so the sea's outer edge lies
+// under the ground (as production ocean libraries recommend). An open boat floats on it with the
+// emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
+// the water out of the boat, whose deck lies below the waterline.
+
+import * as THREE from 'three/webgpu';
+import { reflector, texture, uniform } from 'three/tsl';
+import * as cpu from './generated/harbour.js';
+import { floatBoat } from './boat.js';
+import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from '/harness/hull_mask.js';
+
+export const BOAT_CENTER = [ 1.5, 11.0 ];  // world (x, z), m
+const BOAT_YAW = 0.45;  // rad about +y
+const HULL = { length: 4.2, beam: 1.6, keel: - 0.35, deck: - 0.15, gunwale: 0.45 };  // m, boat frame
+export const ISLAND = [ - 10, - 16 ];  // world (x, z) of the island's summit, m
+const SEABED = - 7;  // m
+const SEA_HALF_SIZE = 55;  // m: the sea mesh spans +-55 m; the shore is above water from r = 48 m on
+
+/** Ground height (m) at world (x, z): the seabed, the island and the shore ring, whichever is highest. */
+export function groundHeight( x, z ) {
+
+	const island = 4 - 0.0561 * ( ( x - ISLAND[ 0 ] ) ** 2 + ( z - ISLAND[ 1 ] ) ** 2 );  // 0 at 8.4 m, -7 at 14 m
+	const r = Math.hypot( x, z );
+	const t = Math.min( Math.max( ( r - 38 ) / 12, 0 ), 1 );
+	const shore = SEABED + ( 3 - SEABED ) * t * t * ( 3 - 2 * t );  // smoothstep from -7 m at 38 m to 3 m at 50 m
+	return Math.max( SEABED, island, shore );
+
+}
+
+function ground() {
+
+	const geometry = new THREE.PlaneGeometry( 240, 240, 240, 240 );
+	geometry.rotateX( - Math.PI / 2 );
+	const position = geometry.attributes.position;
+	const colors = [];
+	const grass = new THREE.Color( 0.30, 0.50, 0.22 ), sand = new THREE.Color( 0.86, 0.78, 0.58 ), bed = new THREE.Color( 0.55, 0.50, 0.38 );
+	for ( let i = 0; i < position.count; i ++ ) {
+
+		const h = groundHeight( position.getX( i ), position.getZ( i ) );
+		position.setY( i, h );
+		const c = h > 1.2 ? grass : h > - 0.8 ? sand : bed;
+		colors.push( c.r, c.g, c.b );
+
+	}
+
+	geometry.setAttribute( 'color', new THREE.Float32BufferAttribute( colors, 3 ) );
+	geometry.computeVertexNormals();
+	return new THREE.Mesh( geometry, new THREE.MeshLambertMaterial( { vertexColors: true } ) );
+
+}
+
+// An open boat: a floor (the deck, below the waterline) and four walls up to the gunwale.
+function openBoat() {
+
+	const boat = new THREE.Group();
+	const paint = new THREE.MeshLambertMaterial( { color: 0xf2efe6 } );
+	const wood = new THREE.MeshLambertMaterial( { color: 0x9a6a3a } );
+	const { length, beam, keel, deck, gunwale } = HULL;
+	const wall = 0.08;
+	const part = ( size, position, material ) => {
+
+		const mesh = new THREE.Mesh( new THREE.BoxGeometry( ...size ), material );
+		mesh.position.set( ...position );
+		boat.add( mesh );
+
+	};
+
+	part( [ length, deck - keel, beam ], [ 0, ( keel + deck ) / 2, 0 ], paint );  // the bottom, up to the deck
+	part( [ length - 2 * wall, 0.02, beam - 2 * wall ], [ 0, deck + 0.01, 0 ], wood );  // deck boards
+	const height = gunwale - deck;
+	part( [ length, height, wall ], [ 0, deck + height / 2, ( beam - wall ) / 2 ], paint );
+	part( [ length, height, wall ], [ 0, deck + height / 2, - ( beam - wall ) / 2 ], paint );
+	part( [ wall, height, beam ], [ ( length - wall ) / 2, deck + height / 2, 0 ], paint );
+	part( [ wall, height, beam ], [ - ( length - wall ) / 2, deck + height / 2, 0 ], paint );
+	const outline = [ [ length / 2, beam / 2 ], [ length / 2, - beam / 2 ], [ - length / 2, - beam / 2 ], [ - length / 2, beam / 2 ] ];
+	const volume = addHullVolume( boat, hullVolumeGeometry( outline, keel, gunwale ) );
+	return { boat, volume };
+
+}
+
+export async function addHarbour( { renderer, scene, camera, frozenTime, demo } ) {
+
+	scene.background = new THREE.Color( 0.55, 0.70, 0.90 );
+	scene.add( new THREE.AmbientLight( 0xffffff, 0.9 ) );
+	const sun = new THREE.DirectionalLight( 0xffffff, 1.6 );
+	sun.position.set( - 6, 10, 4 );
+	scene.add( sun );
+	scene.add( ground() );
+	camera.position.set( 7, 9, 26 );
+	camera.lookAt( - 2, 0, 2 );
+	camera.far = 400;
+	camera.updateProjectionMatrix();
+
+	const size = renderer.getDrawingBufferSize( new THREE.Vector2() );
+	const mask = createHullMask( size.x, size.y );
+	const module = await import( './generated/harbour_water.tsl.js' );
+	const time = uniform( frozenTime ?? 0 );
+	const mirror = reflector( { resolutionScale: 1 } );
+	mirror.target.rotateX( - Math.PI / 2 );
+	scene.add( mirror.target );
+	const built = module.createHarbourWater( { time, reflection: mirror, hullDepth: texture( mask.depthTexture ) } );
+	const geometry = new THREE.PlaneGeometry( 2 * SEA_HALF_SIZE, 2 * SEA_HALF_SIZE, 256, 256 );
+	geometry.rotateX( - Math.PI / 2 );  // in xz, normal +y, placed by translation only
+	const material = new THREE.MeshBasicNodeMaterial();
+	material.positionNode = built.positionNode;
+	material.normalNode = built.normalNode;
+	material.colorNode = built.colorNode;
+	material.transparent = true;  // after the opaque scene (the viewport textures); alpha 0 inside the hull
+	const water = new THREE.Mesh( geometry, material );
+	water.frustumCulled = false;
+	scene.add( water );
+
+	const { boat, volume } = openBoat();
+	scene.add( boat );
+	const float = floatBoat( { boat, cpu, center: BOAT_CENTER, yaw: BOAT_YAW, frozenTime, demo,
+		amplitude: () => built.uniforms.waveAmplitude.value } );
+	const update = ( seconds ) => {
+
+		time.value = seconds;
+		float( seconds );
+
+	};
+
+	const draw = () => {
+
+		renderHullMask( renderer, scene, camera, mask );  // the boat has moved: its mask first
+		renderer.render( scene, camera );
+
+	};
+
+	return { water, boat, volume, mask, uniforms: built.uniforms, update, draw };
+
+}
