@@ -26,6 +26,7 @@ from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
 from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
 
 MESH_BACKENDS = ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
@@ -53,6 +54,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     camera, with the hull-mask helper users call (``web/hull_mask.js``): texture name to the closed
     volume (world space) whose front-face depth it is. The raw backends read those textures from
     ``inputs`` like any other (see :func:`.hull_mask.rasterise_depth`)."""
+    require_textures(program, inputs)
     _wait_for_mesh_page()
     width, height = size
     base = {"width": width, "height": height, **_mesh_job(mesh)}
