@@ -3,25 +3,31 @@
 Two graphs share one shading function (:func:`harbour_color`):
 
 * ``harbour_water``, the material the demo draws: Gerstner waves displace the ocean mesh per vertex
-  (``nodes.waves``); the surface is shaded with the planar reflection, refraction (Beer-Lambert, the
-  sky left unfogged where the scene depth is the far plane) and Schlick Fresnel of
-  ``nodes.water.water_surface``, fed the analytic Gerstner normal; and the hull mask
-  (``nodes.hull``) drops the water inside the boat, however high the crest inside its hull rises.
+  (``nodes.waves``); the surface is shaded by ``nodes.water.water_surface``, fed the analytic
+  Gerstner normal: the planar reflection over the analytic sky (``nodes.sky``, SkyMesh's model,
+  where the mirror saw nothing), refraction (Beer-Lambert, the sky left unfogged where the scene
+  depth is the far plane) and Schlick Fresnel; crest foam from the Gerstner Jacobian and shore foam
+  from the vertical water depth (``nodes.foam``, textured by the required ``foam_texture``); and the
+  hull mask (``nodes.hull``) drops the water inside the boat, however high the crest inside it rises.
 * ``harbour``, the same shading as a full-screen pass over the standard conformance scene (the
-  water surface from the G-buffer builtins, the Gerstner normal at the surface point through
-  ``gerstner_rest_point``): ``watergraph conformance examples/harbour.py --graph harbour`` renders it
-  on every backend at the default tolerance. (A material's image needs a mesh, which conformance's
-  NumPy reference does not rasterise; the material's own stages are checked on every GPU backend by
-  ``tests/test_hull_mask.py`` and ``tests/test_mesh_render.py``.)
+  water surface from the G-buffer builtins, the Gerstner rest point and normal solved at the
+  surface point through ``gerstner_rest_point``): ``watergraph conformance examples/harbour.py
+  --graph harbour`` renders it on every backend at the default tolerance. (A material's image needs
+  a mesh, which conformance's NumPy reference does not rasterise; the material's own stages are
+  checked on every GPU backend by ``tests/test_hull_mask.py`` and ``tests/test_mesh_render.py``.)
 
 Inputs beyond the water nodes' (``watergraph list examples/harbour.py``): ``hull_depth``, the depth of
 the hulls' closed volumes seen from the camera, which the three.js helper
-``watergraph/harness/web/hull_mask.js`` renders (``createHullMask`` / ``renderHullMask``). The ocean
-mesh is placed by translation only (the waves are computed in world space, added in object space).
+``watergraph/harness/web/hull_mask.js`` renders (``createHullMask`` / ``renderHullMask``), and
+``foam_texture`` (``examples/web/foam.js`` loads the repository's procedural one). The mirror image
+must be rendered with a transparent clear and no scene background, so the analytic sky shows where
+it saw nothing (the demo keeps its sky dome off the reflector's layer). The ocean mesh is placed by
+translation only (the waves are computed in world space, added in object space).
 """
 
 import watergraph as wg
 from watergraph.nodes.buoyancy import damped_pose_velocity, hull_point_world, hull_water_plane
+from watergraph.nodes.foam import surface_foam, with_foam
 from watergraph.nodes.hull import hull_masked
 from watergraph.nodes.projection import view_to_world_point
 from watergraph.nodes.water import water_surface
@@ -36,25 +42,32 @@ def wave_amplitude() -> wg.Value:
     return wg.uniform("wave_amplitude", wg.float, 1.0, doc="scale of the Gerstner waves", range=(0.0, 4.0))
 
 
-def harbour_color(world_normal: wg.Value) -> wg.Value:
-    """The harbour water at this fragment (rgba): reflection, refraction, Fresnel, and the hull mask,
-    which shows the scene without water inside a hull and sets alpha 0 there, so that a blended
-    water mesh (three.js, ``transparent``) leaves the opaque boat's pixels exactly as they were."""
-    water = water_surface("planar", world_normal=world_normal)
+def harbour_color(world_normal: wg.Value, rest_xz: wg.Value, world_xz: wg.Value) -> wg.Value:
+    """The harbour water at this fragment (rgba): reflection over the analytic sky, refraction, Fresnel,
+    crest and shore foam, and the hull mask, which shows the scene without water inside a hull and
+    sets alpha 0 there, so that a blended water mesh (three.js, ``transparent``) leaves the opaque
+    boat's pixels exactly as they were. ``rest_xz`` / ``world_xz``: the water particle's rest and
+    displaced positions (the crest foam follows the Jacobian at rest, its texture the water)."""
+    water = water_surface("planar", world_normal=world_normal, sky="analytic")
+    foam_color = wg.uniform("foam_color", wg.vec3, (1.5, 1.55, 1.6),
+                            doc="colour of the foam, linear RGB in the analytic sky's (HDR) units")
+    foamed = with_foam(water, surface_foam(rest_xz, wg.view_position(), world_xz, wave_amplitude()), foam_color)
     scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
     backdrop = scene.sample(wg.screen_uv()).rgb.named("backdrop")
-    return hull_masked(water, backdrop, wg.view_position())
+    return hull_masked(foamed, backdrop, wg.view_position())
 
 
 @wg.material
 def harbour_water():
-    """Gerstner-displaced ocean: planar reflection + refraction + Fresnel, no water inside the hull."""
+    """Gerstner-displaced ocean: planar reflection over the analytic sky, refraction, Fresnel, crest
+    and shore foam, no water inside the hull."""
     p = wg.vertex_position()
     world = (wg.model_matrix() @ wg.vec4(p, 1.0)).xyz.named("world")
     amplitude = wave_amplitude()
     offset = gerstner_offset(world.xz, wg.time(), amplitude).named("offset")
     normal = gerstner_normal(world.xz, wg.time(), amplitude).named("normal")
-    color = harbour_color(wg.per_fragment(wg.normalize(normal)))
+    displaced = (world.xz + offset.xz).named("displaced_xz")
+    color = harbour_color(wg.per_fragment(wg.normalize(normal)), world.xz, displaced)
     return {"position": p + offset, "normal": normal, "color": color}
 
 
@@ -64,7 +77,7 @@ def harbour() -> wg.Value:
     world_point = view_to_world_point(wg.view_position()).named("world_point")
     rest = gerstner_rest_point(world_point.xz, wg.time(), wave_amplitude()).named("rest")
     normal = gerstner_normal(rest, wg.time(), wave_amplitude()).named("world_normal")
-    water = harbour_color(normal).rgb
+    water = harbour_color(normal, rest, world_point.xz).rgb
     scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
     covered = wg.length(wg.view_normal()) > 0.5
     return wg.vec4(wg.select(covered, water, scene.sample(wg.screen_uv()).rgb), 1.0)

@@ -201,7 +201,8 @@ def test_no_water_inside_the_boat_and_water_around_it(chromium, site, backend):
     finally:
         page.close()
     assert state["errors"] == [] and state["console"] == [], state
-    opening = shrunk((lid[..., 0] > 240) & (lid[..., 1] < 20) & (lid[..., 2] > 240), 2)
+    # magenta after the output transform (216, 0, 205 measured); nothing else in the harbour is near it
+    opening = shrunk((lid[..., 0] > 150) & (lid[..., 1] < 60) & (lid[..., 2] > 150), 2)
     water = np.abs(masked - dry).max(axis=2) > WATER_STEP
     bleeding = np.abs(unmasked - dry).max(axis=2) > WATER_STEP
     print(f"{backend}: opening {int(opening.sum())} px, water inside {int(water[opening].sum())} "
@@ -210,3 +211,34 @@ def test_no_water_inside_the_boat_and_water_around_it(chromium, site, backend):
     assert bleeding[opening].sum() > 100  # the scene does need the mask
     assert water[opening].sum() == 0
     assert water[~opening].mean() > 0.5  # the sea is drawn everywhere else (below the horizon)
+
+
+FOAM_STEP = 12  # 8-bit steps of brightening: see test_shore_foam_in_the_harbour
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_shore_foam_in_the_harbour(chromium, site, backend):
+    """?water=harbour: foam along the island's and the bay's shores. Two pictures of one page: as
+    loaded, and with the shore foam band narrowed to 1 mm of depth (none at this resolution). A pixel
+    is shore foam where the first is brighter than the second by more than 12/255 in every channel:
+    the foam (HDR white, opaque at the waterline) brightens the water it covers by far more (measured
+    up to ~100/255 at the waterline), while nothing else differs between the two (0/255: the same
+    frozen frame). Shores lie beyond the boat, in the upper half of the picture; the few below it are the
+    boat's own waterline, where its hull lies just under the surface. Measured: about 5,900 pixels
+    on both backends, 96% in the upper half; required: 300 and 90%."""
+    page = chromium.new_page()
+    try:
+        state = webdemo.load_view(page, site, "harbour", backend, raw=False)
+        foamed = canvas(page)
+        page.evaluate("() => { window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }")
+        page.evaluate(RERENDER)
+        plain = canvas(page)
+    finally:
+        page.close()
+    assert state["errors"] == [] and state["console"] == [], state
+    foam = (foamed - plain).min(axis=2) > FOAM_STEP
+    rows = np.nonzero(foam)[0]
+    print(f"{backend}: shore foam pixels {int(foam.sum())}, largest brightening {int((foamed - plain).max())}/255, "
+          f"{np.mean(rows < foam.shape[0] // 2):.1%} in the upper half")
+    assert foam.sum() > 300
+    assert np.mean(rows < foam.shape[0] // 2) > 0.9

@@ -1,5 +1,5 @@
-// The ?water=harbour view: the emitted harbour_water material (Gerstner ocean, planar reflection,
-// refraction, Fresnel, hull mask) on a tessellated sea inside a bowl of ground: an island in the bay and
+// The ?water=harbour view: the emitted harbour_water material (Gerstner ocean, planar reflection over
+// the analytic sky, refraction, Fresnel, crest and shore foam, hull mask) on a tessellated sea inside a bowl of ground: an island in the bay and
 // a shore all round that rises above the water before the sea mesh ends, so the sea's outer edge lies
 // under the ground (as production ocean libraries recommend). An open boat floats on it with the
 // emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
@@ -8,7 +8,9 @@
 import * as THREE from 'three/webgpu';
 import { reflector, texture, uniform } from 'three/tsl';
 import * as cpu from './generated/harbour.js';
+import { SkyMesh } from 'three/addons/objects/SkyMesh.js';
 import { floatBoat } from './boat.js';
+import { loadFoamTexture } from './foam.js';
 import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from '/harness/hull_mask.js';
 
 export const BOAT_CENTER = [ 1.5, 11.0 ];  // world (x, z), m
@@ -16,7 +18,8 @@ const BOAT_YAW = 0.45;  // rad about +y
 const HULL = { length: 4.2, beam: 1.6, keel: - 0.35, deck: - 0.15, gunwale: 0.45 };  // m, boat frame
 export const ISLAND = [ - 10, - 16 ];  // world (x, z) of the island's summit, m
 const SEABED = - 7;  // m
-const SEA_HALF_SIZE = 55;  // m: the sea mesh spans +-55 m; the shore is above water from r = 48 m on
+const SEA_HALF_SIZE = 55;
+const SKY_LAYER = 30;  // m: the sea mesh spans +-55 m; the shore is above water from r = 48 m on
 
 /** Ground height (m) at world (x, z): the seabed, the island and the shore ring, whichever is highest. */
 export function groundHeight( x, z ) {
@@ -82,10 +85,25 @@ function openBoat() {
 
 export async function addHarbour( { renderer, scene, camera, frozenTime, demo } ) {
 
-	scene.background = new THREE.Color( 0.55, 0.70, 0.90 );
+	// The sky: three.js's SkyMesh, on a layer of its own that the main camera sees and the reflector's
+	// camera (layer 0 only) does not, so the mirror image is transparent where it saw only sky and the
+	// material's analytic sky (the same model) shows there. No scene background; clear to alpha 0.
+	const module = await import( './generated/harbour_water.tsl.js' );
+	const sunDirection = new THREE.Vector3( - 0.35, 0.42, - 0.84 ).normalize();
+	const sky = new SkyMesh();
+	sky.scale.setScalar( 1000 );
+	sky.cloudCoverage.value = 0;  // the analytic sky has no clouds
+	sky.sunPosition.value.copy( sunDirection );
+	sky.layers.set( SKY_LAYER );
+	camera.layers.enable( SKY_LAYER );
+	scene.add( sky );
+	scene.background = null;
+	renderer.setClearColor( 0x000000, 0 );
+	renderer.toneMapping = THREE.ACESFilmicToneMapping;  // the sky and its reflection are HDR (SkyMesh's units)
+	renderer.toneMappingExposure = 0.6;
 	scene.add( new THREE.AmbientLight( 0xffffff, 0.9 ) );
 	const sun = new THREE.DirectionalLight( 0xffffff, 1.6 );
-	sun.position.set( - 6, 10, 4 );
+	sun.position.copy( sunDirection ).multiplyScalar( 20 );
 	scene.add( sun );
 	scene.add( ground() );
 	camera.position.set( 7, 9, 26 );
@@ -95,12 +113,14 @@ export async function addHarbour( { renderer, scene, camera, frozenTime, demo } 
 
 	const size = renderer.getDrawingBufferSize( new THREE.Vector2() );
 	const mask = createHullMask( size.x, size.y );
-	const module = await import( './generated/harbour_water.tsl.js' );
 	const time = uniform( frozenTime ?? 0 );
 	const mirror = reflector( { resolutionScale: 1 } );
 	mirror.target.rotateX( - Math.PI / 2 );
 	scene.add( mirror.target );
-	const built = module.createHarbourWater( { time, reflection: mirror, hullDepth: texture( mask.depthTexture ) } );
+	const foamTexture = await loadFoamTexture();
+	const built = module.createHarbourWater( { time, reflection: mirror, foamTexture, hullDepth: texture( mask.depthTexture ) } );
+	built.uniforms.sunDirection.value.copy( sunDirection );
+	built.uniforms.shoreFoamWidth.value = 1.2;  // m of depth: a band about a metre wide on these slopes
 	const geometry = new THREE.PlaneGeometry( 2 * SEA_HALF_SIZE, 2 * SEA_HALF_SIZE, 256, 256 );
 	geometry.rotateX( - Math.PI / 2 );  // in xz, normal +y, placed by translation only
 	const material = new THREE.MeshBasicNodeMaterial();
