@@ -48,7 +48,8 @@ export async function addBoat( { scene, frozenTime, demo } ) {
 
 	const boat = hullMesh();
 	scene.add( boat );
-	const float = floatBoat( { boat, cpu, center: CENTER, yaw: YAW, frozenTime, demo, amplitude: () => built.uniforms.waveAmplitude.value } );
+	const float = floatBoat( { boat, cpu, course: () => ( { center: CENTER, yaw: YAW } ), frozenTime, demo,
+		amplitude: () => built.uniforms.waveAmplitude.value } );
 	const update = ( seconds ) => {
 
 		time.value = seconds;
@@ -61,14 +62,18 @@ export async function addBoat( { scene, frozenTime, demo } ) {
 }
 
 // Floats `boat` (an Object3D) on the waves with the emitted js module `cpu`: the least-squares water plane
-// under the hull points, then a critically damped step towards it each frame. Returns update( seconds ).
-export function floatBoat( { boat, cpu, center, yaw, frozenTime, demo, amplitude } ) {
+// under the hull points, then a critically damped step towards it each frame. `course( seconds )` gives
+// where the boat is, { center: [ x, z ], yaw } (a function of time only, so a frozen time is one picture).
+// Returns update( seconds ).
+export function floatBoat( { boat, cpu, course, frozenTime, demo, amplitude } ) {
 
 	boat.rotation.order = 'YZX';
-	let pose = cpu.hull_water_plane( center, yaw, frozenTime ?? 0, amplitude() );
+	const start = course( frozenTime ?? 0 );
+	let pose = cpu.hull_water_plane( start.center, start.yaw, frozenTime ?? 0, amplitude() );
 	let velocity = [ 0, 0, 0 ];
 	const place = ( seconds ) => {
 
+		const { center, yaw } = course( seconds );
 		boat.position.set( center[ 0 ], pose[ 0 ], center[ 1 ] );
 		boat.rotation.set( - pose[ 2 ], - yaw, pose[ 1 ] );
 		demo.boat = { center, yaw, time: seconds, pose: [ ...pose ], amplitude: amplitude() };
@@ -82,6 +87,7 @@ export function floatBoat( { boat, cpu, center, yaw, frozenTime, demo, amplitude
 		if ( last !== null ) {
 
 			const dt = Math.min( seconds - last, 0.05 );
+			const { center, yaw } = course( seconds );
 			const target = cpu.hull_water_plane( center, yaw, seconds, amplitude() );
 			velocity = cpu.damped_pose_velocity( pose, velocity, target, STIFFNESS, dt );
 			pose = pose.map( ( p, i ) => p + velocity[ i ] * dt );

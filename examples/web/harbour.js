@@ -13,8 +13,18 @@ import { floatBoat } from './boat.js';
 import { loadFoamTexture } from './foam.js';
 import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from '/harness/hull_mask.js';
 
-export const BOAT_CENTER = [ 1.5, 11.0 ];  // world (x, z), m
-const BOAT_YAW = 0.45;  // rad about +y
+// The boat's course: counter-clockwise round a circle in the bay, a function of time only (a frozen
+// time is one picture). At the demo's t = 1.25 s it is in front of the camera, heading left.
+const COURSE = { center: [ 0, 2 ], radius: 9, speed: 2.5, startAngle: 1.1 };  // m, m, m/s, rad
+
+/** Where the boat is at `seconds`: { center: [ x, z ] m, yaw rad about +y (forward = (cos, sin) in x, z) }. */
+export function boatCourse( seconds ) {
+
+	const angle = COURSE.startAngle + COURSE.speed * seconds / COURSE.radius;
+	const center = [ COURSE.center[ 0 ] + COURSE.radius * Math.cos( angle ), COURSE.center[ 1 ] + COURSE.radius * Math.sin( angle ) ];
+	return { center, yaw: angle + Math.PI / 2 };
+
+}
 const HULL = { length: 4.2, beam: 1.6, keel: - 0.35, deck: - 0.15, gunwale: 0.45 };  // m, boat frame
 export const ISLAND = [ - 10, - 16 ];  // world (x, z) of the island's summit, m
 const SEABED = - 7;  // m
@@ -134,8 +144,7 @@ export async function addHarbour( { renderer, scene, camera, frozenTime, demo } 
 
 	const { boat, volume } = openBoat();
 	scene.add( boat );
-	const float = floatBoat( { boat, cpu, center: BOAT_CENTER, yaw: BOAT_YAW, frozenTime, demo,
-		amplitude: () => built.uniforms.waveAmplitude.value } );
+	const float = floatBoat( { boat, cpu, course: boatCourse, frozenTime, demo, amplitude: () => built.uniforms.waveAmplitude.value } );
 	const update = ( seconds ) => {
 
 		time.value = seconds;
