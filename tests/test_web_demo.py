@@ -163,6 +163,35 @@ OPENING = """async () => {
     lid.renderOrder = 10;  // after the boat: drawn over it
     window.wgDemoView.harbour.boat.add(lid);
 }"""
+HARBOUR_STEPS = {  # picture name -> what to change in the page before it (in this order, cumulative)
+    "loaded": None,
+    "no_shore_foam": "() => { window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }",
+    "no_hull_mask": "() => { window.wgDemoUniforms.shoreFoamWidth.value = 1.2; "
+                    "window.wgDemoView.harbour.volume.visible = false; }",
+    "dry": "() => { window.wgDemoView.water.visible = false; }",
+    "opening": OPENING,
+}
+_harbour: dict[str, tuple[dict, dict[str, np.ndarray]]] = {}
+
+
+def harbour_pictures(chromium, site: str, backend: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """One page of ?water=harbour at the frozen time, pictured after each of HARBOUR_STEPS."""
+    if backend not in _harbour:
+        page = chromium.new_page()
+        try:
+            state = webdemo.load_view(page, site, "harbour", backend, raw=False)
+            pictures = {}
+            for name, change in HARBOUR_STEPS.items():
+                if change is not None:
+                    page.evaluate(change)
+                    page.evaluate(RERENDER)
+                pictures[name] = canvas(page)
+        finally:
+            page.close()
+        _harbour[backend] = (state, pictures)
+    return _harbour[backend]
+
+
 WATER_STEP = 6  # 8-bit steps: see test_no_water_inside_the_boat_and_water_around_it
 
 
@@ -179,32 +208,19 @@ def shrunk(region: np.ndarray, pixels: int) -> np.ndarray:
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
 def test_no_water_inside_the_boat_and_water_around_it(chromium, site, backend):
     """?water=harbour: the open boat's deck lies below the waterline, so without the hull mask the
-    water covers it. Four pictures of one page at the frozen time: as loaded; with the hull volume
-    hidden (an empty mask); with the water hidden (the dry scene); and the opening itself, the
-    gunwale's inner rectangle drawn in magenta over everything (less a 2-pixel border). A pixel is
+    water covers it. Pictures of one page at the frozen time (harbour_pictures): as loaded; with the
+    hull volume hidden (an empty mask); with the water hidden (the dry scene); and the opening itself,
+    the gunwale's inner rectangle drawn in magenta over everything (less a 2-pixel border). A pixel is
     water where it differs from the dry scene by more than 6/255 in a channel: the mask's pixels are
     left exactly as the opaque pass drew them (alpha 0, blended), measured 0/255 apart, and the water
     that bleeds in without the mask differs by far more (a tint of the sea over the deck)."""
-    page = chromium.new_page()
-    try:
-        state = webdemo.load_view(page, site, "harbour", backend, raw=False)
-        masked = canvas(page)
-        page.evaluate("() => { window.wgDemoView.harbour.volume.visible = false; }")
-        page.evaluate(RERENDER)
-        unmasked = canvas(page)
-        page.evaluate("() => { window.wgDemoView.water.visible = false; }")
-        page.evaluate(RERENDER)
-        dry = canvas(page)
-        page.evaluate(OPENING)
-        page.evaluate(RERENDER)
-        lid = canvas(page)
-    finally:
-        page.close()
+    state, pictures = harbour_pictures(chromium, site, backend)
     assert state["errors"] == [] and state["console"] == [], state
+    lid, dry = pictures["opening"], pictures["dry"]
     # magenta after the output transform (216, 0, 205 measured); nothing else in the harbour is near it
     opening = shrunk((lid[..., 0] > 150) & (lid[..., 1] < 60) & (lid[..., 2] > 150), 2)
-    water = np.abs(masked - dry).max(axis=2) > WATER_STEP
-    bleeding = np.abs(unmasked - dry).max(axis=2) > WATER_STEP
+    water = np.abs(pictures["loaded"] - dry).max(axis=2) > WATER_STEP
+    bleeding = np.abs(pictures["no_hull_mask"] - dry).max(axis=2) > WATER_STEP
     print(f"{backend}: opening {int(opening.sum())} px, water inside {int(water[opening].sum())} "
           f"(without the mask {int(bleeding[opening].sum())}), water elsewhere {water[~opening].mean():.1%}")
     assert opening.sum() > 500
@@ -218,27 +234,20 @@ FOAM_STEP = 12  # 8-bit steps of brightening: see test_shore_foam_in_the_harbour
 
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
 def test_shore_foam_in_the_harbour(chromium, site, backend):
-    """?water=harbour: foam along the island's and the bay's shores. Two pictures of one page: as
-    loaded, and with the shore foam band narrowed to 1 mm of depth (none at this resolution). A pixel
-    is shore foam where the first is brighter than the second by more than 12/255 in every channel:
-    the foam (HDR white, opaque at the waterline) brightens the water it covers by far more (measured
-    up to ~100/255 at the waterline), while nothing else differs between the two (0/255: the same
-    frozen frame). Shores lie beyond the boat, in the upper half of the picture; the few below it are the
-    boat's own waterline, where its hull lies just under the surface. Measured: about 5,900 pixels
-    on both backends, 96% in the upper half; required: 300 and 90%."""
-    page = chromium.new_page()
-    try:
-        state = webdemo.load_view(page, site, "harbour", backend, raw=False)
-        foamed = canvas(page)
-        page.evaluate("() => { window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }")
-        page.evaluate(RERENDER)
-        plain = canvas(page)
-    finally:
-        page.close()
+    """?water=harbour: foam along the island's and the bay's shores. Two pictures of one page
+    (harbour_pictures): as loaded, and with the shore foam band narrowed to 1 mm of depth (none at
+    this resolution). A pixel is shore foam where the first is brighter than the second by more than
+    12/255 in every channel: the foam (HDR white, opaque at the waterline) brightens the water it
+    covers by far more (measured up to ~100/255 at the waterline), while nothing else differs between
+    the two (0/255: the same frozen frame). Shores lie beyond the boat, in the upper half of the
+    picture; the few below it are the boat's own waterline, where its hull lies just under the
+    surface. Measured: about 5,900 pixels on both backends, 95% in the upper half; required: 300 and 90%."""
+    state, pictures = harbour_pictures(chromium, site, backend)
     assert state["errors"] == [] and state["console"] == [], state
-    foam = (foamed - plain).min(axis=2) > FOAM_STEP
+    brightening = pictures["loaded"] - pictures["no_shore_foam"]
+    foam = brightening.min(axis=2) > FOAM_STEP
     rows = np.nonzero(foam)[0]
-    print(f"{backend}: shore foam pixels {int(foam.sum())}, largest brightening {int((foamed - plain).max())}/255, "
+    print(f"{backend}: shore foam pixels {int(foam.sum())}, largest brightening {int(brightening.max())}/255, "
           f"{np.mean(rows < foam.shape[0] // 2):.1%} in the upper half")
     assert foam.sum() > 300
     assert np.mean(rows < foam.shape[0] // 2) > 0.9
