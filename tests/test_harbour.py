@@ -63,3 +63,17 @@ def test_the_material_compiles_to_every_target(tmp_path):
         assert f"harbour_water{suffix}" in written
     program = wg.compile_graph(harbour.harbour_water)
     assert {t.name for t in program.textures} >= {"hull_depth", "reflection", "scene_color", "scene_depth"}
+
+
+@pytest.mark.parametrize("graph", [harbour.harbour, harbour.harbour_water], ids=lambda g: g.name)
+def test_no_subexpression_is_printed_twice(graph):
+    from watergraph.backends.registry import TARGETS, emit_all
+
+    from .duplication import duplicated, function_bodies, ir_copies
+
+    program = wg.compile_graph(graph)
+    for target, source in emit_all(program, sorted(TARGETS)).items():
+        emitter = TARGETS[target].emitter(program)
+        allowed = {emitter.expr(e) for group in ir_copies(program) for e in group}
+        assert function_bodies(source), target
+        assert duplicated(source, 8, allowed) == [], target
