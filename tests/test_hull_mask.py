@@ -19,6 +19,9 @@ test; the three.js mask is rendered by the GPU itself).
 
 from __future__ import annotations
 
+import json
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -180,3 +183,27 @@ def test_visibility_by_the_depth_comparison():
     image = wg.evaluate(visibility_probe, {"hull_depth": depth, "view_position": view_position,
                                            "inverse_projection": np.linalg.inv(projection)}, (4, 1))
     assert image[0, :, 0].tolist() == [0.0, 1.0, 1.0, 1.0]
+
+
+def test_the_three_js_helper_builds_a_closed_outward_volume():
+    """hull_mask.js's hullVolumeGeometry (the demo's mask volume), run in Node with the pinned three:
+    every edge is shared by exactly two triangles in opposite directions (closed, consistently
+    wound), and the signed volume is +length * beam * height (wound counter-clockwise from outside)."""
+    from .conftest import ROOT
+    from .test_js_target import _node
+
+    script = ("import { hullVolumeGeometry } from './watergraph/harness/web/hull_mask.js';\n"
+              "const g = hullVolumeGeometry([[2.1, 0.8], [2.1, -0.8], [-2.1, -0.8], [-2.1, 0.8]], -0.35, 0.45);\n"
+              "console.log(JSON.stringify(Array.from(g.attributes.position.array)));\n")
+    run = subprocess.run([_node(), "--input-type=module", "-e", script], capture_output=True, text=True, cwd=ROOT,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr
+    triangles = np.array(json.loads(run.stdout), np.float64).reshape(-1, 3, 3)
+    edges: dict[tuple, int] = {}
+    for triangle in np.round(triangles, 6):
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            key = (tuple(triangle[a]), tuple(triangle[b]))
+            edges[key] = edges.get(key, 0) + 1
+    assert all(count == 1 and edges.get((b, a)) == 1 for (a, b), count in edges.items())
+    volume = np.einsum("ij,ij->i", triangles[:, 0], np.cross(triangles[:, 1], triangles[:, 2])).sum() / 6
+    assert volume == pytest.approx(4.2 * 1.6 * 0.8, rel=1e-6)
