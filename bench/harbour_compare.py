@@ -2,14 +2,15 @@
 
 The page (``bench/harbour/``) builds the browser demo's harbour (``examples/web/harbour.js``: the
 ground, the island, the floating open boat, three.js's SkyMesh as the sky) at 1024x768 and puts two
-waters on the same 110 m sea: the emitted ``harbour_water`` material (Gerstner displacement on a
-256 x 256 grid, planar reflection over the analytic sky, refraction, Fresnel, crest and shore foam,
-the hull mask and its depth pass) and three.js's ``WaterMesh`` (one quad, normal-map ripples, its
-own reflector at the same resolution). Each frame draws the whole scene with one of the two, then
-reads one pixel back, so the GPU's work is inside the time; frames alternate, one of each per round,
-and the ratio is the median over rounds of a round's harbour / WaterMesh, which a neighbour's load
-on a shared machine affects alike. Printed for both of three.js's backends (WebGPU and WebGL2; on
-this machine SwiftShader in headless Chromium), never asserted.
+waters on the same sea: the emitted ``harbour_water`` material (Gerstner displacement on a 5-level
+clipmap reaching 128 m around the camera, 20k vertices, planar reflection over the analytic sky,
+refraction, Fresnel, crest and shore foam, the hull mask and its depth pass) and three.js's
+``WaterMesh`` (one 256 m quad, normal-map ripples, its own reflector at the same resolution). Each
+frame draws the whole scene with one of the two, then reads one pixel back, so the GPU's work is
+inside the time; frames alternate, one of each per round, and the ratio is the median over rounds of
+a round's harbour / WaterMesh, which a neighbour's load on a shared machine affects alike. Printed
+for both of three.js's backends (WebGPU and WebGL2; on this machine SwiftShader in headless
+Chromium), never asserted.
 """
 
 from __future__ import annotations

@@ -2,31 +2,36 @@
 
 Two graphs share one shading function (:func:`harbour_color`):
 
-* ``harbour_water``, the material the demo draws: Gerstner waves displace the ocean mesh per vertex
+* ``harbour_water``, the material the demo draws: a geometry clipmap that follows the camera
+  (``nodes.clipmap``, drawn on ``clipmap_geometry.js``'s mesh with an identity model matrix: the
+  node places every vertex in world space), displaced per vertex by Gerstner waves
   (``nodes.waves``); the surface is shaded by ``nodes.water.water_surface``, fed the analytic
   Gerstner normal: the planar reflection over the analytic sky (``nodes.sky``, SkyMesh's model,
   where the mirror saw nothing), refraction (Beer-Lambert, the sky left unfogged where the scene
   depth is the far plane) and Schlick Fresnel; crest foam from the Gerstner Jacobian and shore foam
   from the vertical water depth (``nodes.foam``, textured by the required ``foam_texture``); and the
-  hull mask (``nodes.hull``) drops the water inside the boat, however high the crest inside it rises.
+  hull mask (``nodes.hull``) drops the water inside the boat, however high the crest inside it
+  rises.
 * ``harbour``, the same shading as a full-screen pass over the standard conformance scene (the
   water surface from the G-buffer builtins, the Gerstner rest point and normal solved at the
   surface point through ``gerstner_rest_point``): ``watergraph conformance examples/harbour.py
   --graph harbour`` renders it on every backend at the default tolerance. (A material's image needs
-  a mesh, which conformance's NumPy reference does not rasterise; the material's own stages are
-  checked on every GPU backend by ``tests/test_hull_mask.py`` and ``tests/test_mesh_render.py``.)
+  a mesh, which conformance's NumPy reference does not rasterise; the material's parts are checked
+  on meshes on every GPU backend: the hull mask by ``tests/test_hull_mask.py``, the Gerstner
+  displacement by ``tests/test_mesh_render.py``, the clipmap by ``tests/test_clipmap.py``.)
 
 Inputs beyond the water nodes' (``watergraph list examples/harbour.py``): ``hull_depth``, the depth of
 the hulls' closed volumes seen from the camera, which the three.js helper
 ``watergraph/harness/web/hull_mask.js`` renders (``createHullMask`` / ``renderHullMask``), and
 ``foam_texture`` (``examples/web/foam.js`` loads the repository's procedural one). The mirror image
 must be rendered with a transparent clear and no scene background, so the analytic sky shows where
-it saw nothing (the demo keeps its sky dome off the reflector's layer). The ocean mesh is placed by
-translation only (the waves are computed in world space, added in object space).
+it saw nothing (the demo keeps its sky dome off the reflector's layer). The clipmap reaches
+``half_cells * spacing * 2**(levels - 1)`` around the camera: the ground must hide its outer edge.
 """
 
 import watergraph as wg
 from watergraph.nodes.buoyancy import damped_pose_velocity, hull_point_world, hull_water_plane
+from watergraph.nodes.clipmap import clipmap_world_xz
 from watergraph.nodes.foam import surface_foam, with_foam
 from watergraph.nodes.hull import hull_masked
 from watergraph.nodes.projection import view_to_world_point
@@ -59,16 +64,16 @@ def harbour_color(world_normal: wg.Value, rest_xz: wg.Value, world_xz: wg.Value)
 
 @wg.material
 def harbour_water():
-    """Gerstner-displaced ocean: planar reflection over the analytic sky, refraction, Fresnel, crest
-    and shore foam, no water inside the hull."""
-    p = wg.vertex_position()
-    world = (wg.model_matrix() @ wg.vec4(p, 1.0)).xyz.named("world")
+    """Gerstner ocean on a clipmap that follows the camera: planar reflection over the analytic sky,
+    refraction, Fresnel, crest and shore foam, no water inside the hull."""
+    surface = clipmap_world_xz(wg.vertex_position(), wg.vertex_uv(), wg.camera_position().xz)
+    rest = surface.xy.named("rest_xz")  # the water particle's world (x, z) at rest
     amplitude = wave_amplitude()
-    offset = gerstner_offset(world.xz, wg.time(), amplitude).named("offset")
-    normal = gerstner_normal(world.xz, wg.time(), amplitude).named("normal")
-    displaced = (world.xz + offset.xz).named("displaced_xz")
-    color = harbour_color(wg.per_fragment(wg.normalize(normal)), world.xz, displaced)
-    return {"position": p + offset, "normal": normal, "color": color}
+    offset = gerstner_offset(rest, wg.time(), amplitude).named("offset")
+    normal = gerstner_normal(rest, wg.time(), amplitude).named("normal")
+    displaced = (rest + offset.xz).named("displaced_xz")
+    color = harbour_color(wg.per_fragment(wg.normalize(normal)), rest, displaced)
+    return {"position": wg.vec3(rest.x, 0.0, rest.y) + offset, "normal": normal, "color": color}
 
 
 @wg.graph

@@ -51,8 +51,9 @@ window.wgCompareHarbour = async ( { backend, rounds = 20 } ) => {
 	const scene = new THREE.Scene();
 	const camera = new THREE.PerspectiveCamera( 50, canvas.width / canvas.height, 0.1, 100 );
 	const harbour = await addHarbour( { renderer, scene, camera, frozenTime: 1.25, demo: {} } );
-	// WaterMesh on the same sea, its reflector at the same resolution, the sun where the harbour's is
-	const waterMesh = new WaterMesh( new THREE.PlaneGeometry( 110, 110 ), { waterNormals: normalTexture( 256 ), resolutionScale: 1 } );
+	// WaterMesh on a plane as large as the clipmap's reach, its reflector at the same resolution, the sun
+	// where the harbour's is
+	const waterMesh = new WaterMesh( new THREE.PlaneGeometry( 256, 256 ), { waterNormals: normalTexture( 256 ), resolutionScale: 1 } );
 	waterMesh.rotation.x = - Math.PI / 2;
 	waterMesh.sunDirection.value.copy( harbour.uniforms.sunDirection.value );
 	scene.add( waterMesh );

@@ -1,8 +1,8 @@
-// The ?water=harbour view: the emitted harbour_water material (Gerstner ocean, planar reflection over
-// the analytic sky, refraction, Fresnel, crest and shore foam, hull mask) on a tessellated sea inside a bowl of ground: an island in the bay and
-// a shore all round that rises above the water before the sea mesh ends, so the sea's outer edge lies
-// under the ground (as production ocean libraries recommend). An open boat floats on it with the
-// emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
+// The ?water=harbour view: the emitted harbour_water material (a clipmap Gerstner ocean, planar
+// reflection over the analytic sky, refraction, Fresnel, crest and shore foam, hull mask) inside a bowl
+// of ground: an island in the bay and a shore all round that rises above the water well before the
+// clipmap ends, so the sea's outer edge lies under the ground (as production ocean libraries
+// recommend). An open boat floats on it with the emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
 // the water out of the boat, whose deck lies below the waterline.
 
 import * as THREE from 'three/webgpu';
@@ -11,6 +11,7 @@ import * as cpu from './generated/harbour.js';
 import { SkyMesh } from 'three/addons/objects/SkyMesh.js';
 import { floatBoat } from './boat.js';
 import { loadFoamTexture } from './foam.js';
+import { clipmapGeometry } from './generated/clipmap_geometry.js';
 import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from '/harness/hull_mask.js';
 
 // The boat's course: counter-clockwise round a circle in the bay, a function of time only (a frozen
@@ -25,11 +26,13 @@ export function boatCourse( seconds ) {
 	return { center, yaw: angle + Math.PI / 2 };
 
 }
+
 const HULL = { length: 4.2, beam: 1.6, keel: - 0.35, deck: - 0.15, gunwale: 0.45 };  // m, boat frame
 export const ISLAND = [ - 10, - 16 ];  // world (x, z) of the island's summit, m
 const SEABED = - 7;  // m
-const SEA_HALF_SIZE = 55;
-const SKY_LAYER = 30;  // m: the sea mesh spans +-55 m; the shore is above water from r = 48 m on
+const CLIPMAP = { levels: 5, halfCells: 32, spacing: 0.25 };  // reaches 32 * 0.25 * 2^4 = 128 m around the camera
+const GROUND_HALF_SIZE = 200;  // m: the land beyond the shore (above water from r = 48 m on) covers the clipmap's edge
+const SKY_LAYER = 30;  // the sky dome's layer: the main camera sees it, the reflector's camera does not
 
 /** Ground height (m) at world (x, z): the seabed, the island and the shore ring, whichever is highest. */
 export function groundHeight( x, z ) {
@@ -43,6 +46,20 @@ export function groundHeight( x, z ) {
 }
 
 function ground() {
+
+	// the shaped part (the bay, the island) on a 1 m grid; flat land at the shore's height all round it
+	const group = new THREE.Group();
+	const flat = new THREE.MeshLambertMaterial( { color: new THREE.Color( 0.30, 0.50, 0.22 ) } );
+	const outer = GROUND_HALF_SIZE, inner = 116, width = outer - inner;  // overlaps the shaped part by 4 m: no seam
+	for ( const [ x, z, w, d ] of [ [ 0, - ( inner + width / 2 ), 2 * outer, width ], [ 0, inner + width / 2, 2 * outer, width ],
+		[ - ( inner + width / 2 ), 0, width, 2 * inner ], [ inner + width / 2, 0, width, 2 * inner ] ] ) {
+
+		const land = new THREE.Mesh( new THREE.PlaneGeometry( w, d ), flat );
+		land.rotation.x = - Math.PI / 2;
+		land.position.set( x, groundHeight( inner, inner ), z );
+		group.add( land );
+
+	}
 
 	const geometry = new THREE.PlaneGeometry( 240, 240, 240, 240 );
 	geometry.rotateX( - Math.PI / 2 );
@@ -60,7 +77,8 @@ function ground() {
 
 	geometry.setAttribute( 'color', new THREE.Float32BufferAttribute( colors, 3 ) );
 	geometry.computeVertexNormals();
-	return new THREE.Mesh( geometry, new THREE.MeshLambertMaterial( { vertexColors: true } ) );
+	group.add( new THREE.Mesh( geometry, new THREE.MeshLambertMaterial( { vertexColors: true } ) ) );
+	return group;
 
 }
 
@@ -131,8 +149,7 @@ export async function addHarbour( { renderer, scene, camera, frozenTime, demo } 
 	const built = module.createHarbourWater( { time, reflection: mirror, foamTexture, hullDepth: texture( mask.depthTexture ) } );
 	built.uniforms.sunDirection.value.copy( sunDirection );
 	built.uniforms.shoreFoamWidth.value = 1.2;  // m of depth: a band about a metre wide on these slopes
-	const geometry = new THREE.PlaneGeometry( 2 * SEA_HALF_SIZE, 2 * SEA_HALF_SIZE, 256, 256 );
-	geometry.rotateX( - Math.PI / 2 );  // in xz, normal +y, placed by translation only
+	const geometry = clipmapGeometry( CLIPMAP );  // identity transform: the clipmap node places every vertex
 	const material = new THREE.MeshBasicNodeMaterial();
 	material.positionNode = built.positionNode;
 	material.normalNode = built.normalNode;
