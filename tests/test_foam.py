@@ -494,9 +494,6 @@ def foam_sea():
     return {"position": p + offset, "color": with_foam(wg.vec3(0.02, 0.12, 0.2), foam, wg.vec3(0.9, 0.95, 1.0))}
 
 
-# The mesh harness gives textures to the raw backends; its three.js draws get them with the hull-mask
-# work (sharbour), after which this list is test_mesh_render.RENDERERS itself.
-TEXTURED_MESH_BACKENDS = ("moderngl", "wgpu", "chromium-webgl2", "chromium-webgpu")
 
 
 def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
@@ -513,7 +510,7 @@ def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
     size, mesh = (160, 120), plane_mesh(128, 16.0)
     images = {backend: need(lambda r=render_material, c=convention: r(
         program, mesh_inputs(size, c, extra={"foam_texture": foam_texture(16)}), size, mesh), backend)
-        for backend, (render_material, convention) in RENDERERS.items() if backend in TEXTURED_MESH_BACKENDS}
+        for backend, (render_material, convention) in RENDERERS.items()}
     reference = images["moderngl"]
     assert (reference[..., 0] > 0.1).mean() > 0.003  # foam on the crests (the water itself has red 0.02)
     for backend, image in images.items():
