@@ -15,16 +15,14 @@ from watergraph.naming import js_string
 from watergraph.program import Expr, Let, Program, expr_nodes, walk_exprs
 
 from .glsl import _environment
-from .tsl import (
-    TslEmitter,
-)
+from .tsl import TslEmitter, node_type
 
 
 class TslMaterialEmitter(TslEmitter):
     """Prints a Program with a vertex stage as a TSL factory of material nodes."""
 
-    def __init__(self, program: Program) -> None:
-        super().__init__(program)
+    def __init__(self, program: Program, module_stem: str | None = None) -> None:
+        super().__init__(program, module_stem)
         if program.vertex is None:
             raise ValueError("material nodes need a material (a Program with a vertex stage)")
 
@@ -53,6 +51,17 @@ class TslMaterialEmitter(TslEmitter):
         kept = [s for s in stage.body if not isinstance(s, Let) or id(s.temp) in needed]
         return kept, builtins
 
+    def factory_builtins(self) -> list[str]:
+        """The builtins the factory takes as options: those the fragment stage, the functions and the
+        vertex statements three.js needs read (the ``.tsl.d.ts`` declares the same list)."""
+        program = self.program
+        builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
+                    for n in expr_nodes(root) if n.op == "builtin"}
+        for function in program.functions:
+            builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
+                         for n in expr_nodes(root) if n.op == "builtin"}
+        return sorted(builtins | self.vertex_statements()[1])
+
     def vertex_lines(self) -> list[str]:
         """Straight-line vertex statements as plain node constants; a stage with a loop as a
         ``Fn`` (TSL's ``Loop`` needs one) returning every vertex output in one ``struct``, whose
@@ -70,10 +79,14 @@ class TslMaterialEmitter(TslEmitter):
         body = self.block(statements, "\t\t")
         values = ", ".join(self.expr(value) for _, value in members)
         return [f"\tconst wgVertexOutputs = struct( {{ {layout} }} );", "\tconst wgVertex = Fn( () => {", *body,
-                f"\t\treturn wgVertexOutputs( {values} );", "\t} )();"]
+                f"\t\treturn wgVertexOutputs( {values} );", "\t} )();",
+                "\t// @types/three 0.187 types a struct member (StructNode.get) as a Node of no type: each read",
+                "\t// below states its member's type, as the struct's layout declares it (one cast per output)."]
 
     def vertex_output(self, name: str, value: Expr) -> str:
-        return f"wgVertex.get( {js_string(name)} )" if self.vertex_struct else self.expr(value)
+        if not self.vertex_struct:
+            return self.expr(value)
+        return f"/** @type {{{node_type(value.type)}}} */ ( wgVertex.get( {js_string(name)} ) )"
 
     def emit(self) -> str:
         program = self.program
@@ -90,12 +103,7 @@ class TslMaterialEmitter(TslEmitter):
             self.use("normalize", "transformNormalToView")
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
-        fragment_builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
-                             for n in expr_nodes(root) if n.op == "builtin"}
-        for function in program.functions:
-            fragment_builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
-                                  for n in expr_nodes(root) if n.op == "builtin"}
-        used_builtins = sorted(fragment_builtins | self.vertex_statements()[1])
+        used_builtins = self.factory_builtins()
         return _environment.get_template("tsl.material.js.j2").render(
             functions=functions,
             vertex_body=vertex_body,
@@ -106,7 +114,7 @@ class TslMaterialEmitter(TslEmitter):
             normal_name=js_string("v_wg_normal"),
             main_body=main_body,
             result=result,
-            **self.factory_parts("material", used_builtins),
+            **self.factory_parts("material", used_builtins, functions),
         )
 
 

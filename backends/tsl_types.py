@@ -6,7 +6,10 @@ options as ``@types/three`` node types (a texture input is a ``TextureNode``, so
 ``UniformNode<type, value>`` (``.value`` is a ``number``, ``Vector3``, ``Matrix4``, ...), and the
 exact ``colorNode`` type. Texture inputs without a three.js default are required properties, so a
 missing one is a compile error, not only the factory's run-time error. The interfaces are
-``Options``, ``Uniforms`` and ``Result`` in every module.
+``Options``, ``Uniforms`` and ``Result`` in every module; a material's ``Result`` adds its
+``positionNode`` (and ``normalNode``), and its options are the builtins its factory takes
+(:meth:`.TslMaterialEmitter.factory_builtins`). The module's own JSDoc imports ``Options`` and
+``Result`` from here, so ``tsc --checkJs`` holds the module to these declarations.
 """
 
 from __future__ import annotations
@@ -16,11 +19,21 @@ from watergraph.dsl import BUILTINS
 from watergraph.naming import comment_text
 from watergraph.program import Program
 
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, _texture_role, camel_case, factory_name, uniform_keys
+from .tsl import (
+    BUILTIN_DEFAULTS,
+    THREE_VERSION,
+    _texture_role,
+    camel_case,
+    factory_name,
+    uniform_keys,
+    uniform_storage,
+)
+from .tsl_stages import TslMaterialEmitter
 
 # The value a UniformNode of each watergraph type holds in three.js (UniformNode.d.ts: UniformValue).
-UNIFORM_VALUES = {"float": "number", "int": "number", "bool": "boolean", "vec2": "Vector2", "vec3": "Vector3",
-                  "vec4": "Vector4", "ivec2": "Vector2", "mat3": "Matrix3", "mat4": "Matrix4"}
+UNIFORM_VALUES = {"float": "number", "int": "number", "uint": "number", "bool": "boolean", "vec2": "Vector2",
+                  "vec3": "Vector3", "vec4": "Vector4", "ivec2": "Vector2", "ivec3": "Vector3", "ivec4": "Vector4",
+                  "uvec2": "Vector2", "uvec3": "Vector3", "uvec4": "Vector4", "mat3": "Matrix3", "mat4": "Matrix4"}
 VALUE_IMPORTS = ("Matrix3", "Matrix4", "Vector2", "Vector3", "Vector4")
 
 
@@ -46,7 +59,10 @@ def emit_tsl_types(program: Program) -> str:
         options += _doc(f"{texture.kind} texture node" + (f": {texture.doc}." if texture.doc else ".") + default,
                         "\t")
         options.append(f"\t{camel_case(texture.name)}{'' if not has_default else '?'}: TextureNode;")
-    for builtin in program.builtins:
+    material = program.vertex is not None
+    kind = "material" if material else "graph"
+    builtins = TslMaterialEmitter(program).factory_builtins() if material else program.builtins
+    for builtin in builtins:
         name, default, imports = BUILTIN_DEFAULTS[builtin]
         for spelled in imports:  # name the three.js node, not the module's import alias
             if " as " in spelled:
@@ -57,16 +73,25 @@ def emit_tsl_types(program: Program) -> str:
     uniforms: list[str] = []
     keys = uniform_keys([u.name for u in program.uniforms])
     for u in program.uniforms:
-        value = UNIFORM_VALUES[u.type.name]
+        stored = uniform_storage(u.type)  # a mat2 is a vec4 of its columns (see uniform_storage)
+        value = UNIFORM_VALUES[stored.name]
         if value != "number" and value != "boolean":
             used.add(value)
         used.add("UniformNode")
         doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
         uniforms += _doc(doc, "\t")
-        uniforms.append(f"\t{keys[u.name]}: UniformNode<'{u.type.name}', {value}>;")
+        uniforms.append(f"\t{keys[u.name]}: UniformNode<'{stored.name}', {value}>;")
     result_type = program.result.type.name
+    stage_nodes = []
+    if material:
+        assert program.vertex is not None
+        stage_nodes = ["\t/** The displaced vertex position in object space, for a NodeMaterial's positionNode. */",
+                       "\tpositionNode: Node<'vec3'>;"]
+        if program.vertex.normal is not None:
+            stage_nodes += ["\t/** The normal in view space, for a NodeMaterial's normalNode. */",
+                            "\tnormalNode: Node<'vec3'>;"]
     header = [comment_text(line) for line in (
-        f"watergraph {__version__}: types of graph '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
+        f"watergraph {__version__}: types of {kind} '{program.name}'" + (f" from {program.loc}" if program.loc else ""),
         f"three {THREE_VERSION}, @types/three {THREE_VERSION}. Generated: edit the Python graph, not this file.",
     )]
     lines = [f"// {line}" for line in header]
@@ -77,8 +102,8 @@ def emit_tsl_types(program: Program) -> str:
               f"export interface {prefix}Options {{", *options, "}", "",
               f"/** The uniforms of '{comment_text(program.name)}': set `.value` to drive them. */",
               f"export interface {prefix}Uniforms {{", *uniforms, "}", "",
-              f"export interface {prefix}Result {{",
-              "\t/** The graph's colour, for a NodeMaterial's colorNode. */",
+              f"export interface {prefix}Result {{", *stage_nodes,
+              f"\t/** The {kind}'s colour, for a NodeMaterial's colorNode. */",
               f"\tcolorNode: Node<'{result_type}'>;",
               f"\tuniforms: {prefix}Uniforms;",
               "}", ""]

@@ -25,6 +25,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .type_rules import _integer_vectors, _packing  # s13: integer vector and packing rules
+
 FLOATS = ("float", "vec2", "vec3", "vec4")
 VALUE_TYPES = (*FLOATS, "int", "ivec2", "bool", "mat3", "mat4")
 SIZE = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4, "int": 1, "ivec2": 2, "bool": 1, "mat3": 3, "mat4": 4}
@@ -460,8 +462,10 @@ def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
     """The bit operations (watergraph.bits) on values that stay well-conditioned: int bit logic and
     shifts by 0..7, and uint through a float's mantissa and back (exact on every target)."""
     a = g.value("int", scope, depth)
-    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts"))
-    if kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
+    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts", "vectors"))
+    if kind == "vectors":
+        text, kind = _integer_vectors(a, g, scope, depth)
+    elif kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
         mantissa = f"bits.shift_left(bits.bit_and(bits.uint({a}), 127), 16)"
         as_float = f"bits.uint_bits_to_float(bits.bit_or({mantissa}, 0x3F800000))"
         text = f"wg.int(bits.shift_right(bits.float_bits_to_uint({as_float}), 16))"
@@ -493,7 +497,11 @@ def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str
 
 def _matrix_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
     n = SIZE[type_]
-    op = g.c.pick(("matrix", "transpose", "matmul"))
+    op = g.c.pick(("matrix", "transpose", "matmul", "inverse"))
+    if op == "inverse":  # of a diagonally dominant matrix (4 + [0, 1] on the diagonal, [0, 1] off it): s13
+        columns = ", ".join(f"wg.saturate({g.value(f'vec{n}', scope, depth)}) + wg.vec{n}("
+                            f"{', '.join('4.0' if r == c else '0.0' for r in range(n))})" for c in range(n))
+        return f"wg.inverse(wg.{type_}({columns}))", op
     if op == "matrix":
         columns = ", ".join(g.value(f"vec{n}", scope, depth) for _ in range(n))
         return f"wg.{type_}({columns})", op
@@ -583,7 +591,8 @@ def _loop(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str
 Rule = Callable[[str, Generator, _Scope, int], tuple[str, str]]
 RULES: dict[str, list[Rule]] = {
     "float": [_binary, _float_unary, _float_binary_call, _geometry, _from_matrix, _texture_read, _to_float],
-    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float],
+    "vec2": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _texture_read, _to_float,
+             _packing],
     "vec3": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,
              _view_from_depth],
     "vec4": [_binary, _float_unary, _float_binary_call, _geometry, _swizzle_or_construct, _from_matrix,

@@ -34,6 +34,7 @@ from .builtin_functions import (
     exp2,
     floor,
     fract,
+    inverse,
     inversesqrt,
     length,
     log,
@@ -65,8 +66,15 @@ from .constructors import (
     float_,
     int_,
     ivec2,
+    ivec3,
+    ivec4,
+    mat2,
     mat3,
     mat4,
+    uint,
+    uvec2,
+    uvec3,
+    uvec4,
     vec2,
     vec3,
     vec4,
@@ -97,7 +105,6 @@ from .inputs import (
     view_normal,
     view_position,
 )
-from .inputs import _check_input_name as _check_input_name  # the JSON loader checks names by the same rule
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
 from .values import TextureValue, Value, constant, matmul, mod, pow
@@ -106,10 +113,11 @@ __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
     "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp",
     "color2d", "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
-    "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view", "inversesqrt",
-    "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "material", "matmul", "max", "min", "mix", "mod",
-    "model_matrix", "normalize", "per_fragment", "per_vertex", "pow", "projection", "reflect", "refract", "resolution",
-    "saturate", "screen_uv", "select", "sign", "sin", "smoothstep", "sqrt", "step", "t", "tan", "texture", "time",
-    "to_float", "to_int", "trace_graph", "trace_material", "transpose", "uniform", "vec2", "vec3", "vec4",
-    "vertex_normal", "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
+    "frag_coord", "function", "global_values", "graph", "int_", "inverse", "inverse_projection", "inverse_view",
+    "inversesqrt", "ivec2", "ivec3", "ivec4", "length", "log", "log2", "loop", "mat2", "mat3", "mat4", "material",
+    "matmul", "max", "min", "mix", "mod", "model_matrix", "normalize", "per_fragment", "per_vertex", "pow",
+    "projection", "reflect", "refract", "resolution", "saturate", "screen_uv", "select", "sign", "sin", "smoothstep",
+    "sqrt", "step", "t", "tan", "texture", "time", "to_float", "to_int", "trace_graph", "trace_material", "transpose",
+    "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position",
+    "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position"
 ]

@@ -4,6 +4,7 @@ uniforms, samplers, inputs), overload resolution, and its functions as graph fun
 from __future__ import annotations
 
 import inspect
+import re
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -11,14 +12,36 @@ from lark import Token, Tree
 
 from .. import dsl as wg
 from ..errors import GlslImportError, SourceLocation
-from ..types import FLOAT, MAT2, UINT
+from ..types import FLOAT, float_vector
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
-from .values import SAMPLER, VALUE_TYPES, VOID, ArrayValue, BoolVector, FunctionAst, Lit, StructValue, TypeRef, Variable
+from .values import (
+    SAMPLER,
+    VALUE_TYPES,
+    VOID,
+    ArrayValue,
+    BoolVector,
+    FunctionAst,
+    Lit,
+    MatrixColumns,
+    StructValue,
+    TypeRef,
+    Variable,
+)
 
 SAMPLER_TYPES = {"sampler2D"}
 BVEC_TYPES = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
+_NO_SUCH_TEXTURES = ("watergraph's graphs, targets and harness have 2D colour and depth textures only (no cube, 3D, "
+                     "array, integer or comparison texture to bind or to check against)")
+UNSUPPORTED_TYPES = {
+    **{name: _NO_SUCH_TEXTURES for name in (
+        "samplerCube", "sampler3D", "sampler2DShadow", "samplerCubeShadow", "sampler2DArray", "sampler2DArrayShadow",
+        "isampler2D", "usampler2D", "isampler3D", "usampler3D", "isamplerCube", "usamplerCube")},
+    **{name: "no double precision on the targets (WGSL and WebGL have none)" for name in (
+        "double", "dvec2", "dvec3", "dvec4", "dmat2", "dmat3", "dmat4")},
+}
+"""GLSL types that stay unsupported, with why (the error names the type and gives the reason)."""
 INPUT_QUALIFIERS = {"in", "varying", "attribute"}
 
 
@@ -52,6 +75,7 @@ class GlslModule:
         self._lowered: dict[str, wg.ShaderFunction] = {}
         self._stack: list[str] = []
         self._pending_constants: dict[str, tuple[Tree, TypeRef, Any]] = {}
+        self.mutables: dict[str, tuple[Tree, TypeRef]] = {}  # non-const globals: (declarator, type)
         for item in tree.children:
             self._declare(item)
         self._name_overloads()
@@ -106,12 +130,11 @@ class GlslModule:
             storage = next((q for q in qualifiers if q in ("const", "uniform", *INPUT_QUALIFIERS, "out",
                                                            "buffer", "shared")), "")
             for declarator in item.children[1:]:
-                name, size, value = self.declarator(declarator)
+                name, size, _ = self.declarator(declarator)
                 declared = self.with_array(type_ref, size)
-                if storage in ("const", ""):
-                    if storage == "" and value is None:
-                        raise self.fail(declarator, f"global variable '{name}' without a value is not supported",
-                                        "const globals, uniforms, or a local variable")
+                if storage == "":  # a variable: threaded through the functions that use it (lowering.py)
+                    self.mutables[name] = (declarator, declared)
+                elif storage == "const":
                     self._pending_constants[name] = (declarator, declared, item)
                 elif storage in ("out", "buffer", "shared"):
                     continue  # shader outputs and storage: no function reads them as inputs
@@ -187,8 +210,11 @@ class GlslModule:
             if not allow_void:
                 raise self.fail(node, "void is not a value type", "a value type")
             return VOID
-        if name in VALUE_TYPES:
-            type_ref = TypeRef("value", VALUE_TYPES[name])
+        shape = re.fullmatch(r"mat([234])x([234])", name)
+        if shape and shape.group(1) != shape.group(2):  # non-square: its columns (matrices.py)
+            type_ref = TypeRef("columns", value=float_vector(int(shape.group(2))), length=int(shape.group(1)))
+        elif shape or name in VALUE_TYPES:
+            type_ref = TypeRef("value", VALUE_TYPES[f"mat{shape.group(1)}" if shape else name])
         elif name in self.structs:
             type_ref = TypeRef("struct", struct=name)
         elif name in BVEC_TYPES:
@@ -196,7 +222,8 @@ class GlslModule:
         elif name in SAMPLER_TYPES:
             type_ref = SAMPLER
         else:
-            raise self.fail(node, f"type '{name}' is not supported", ", ".join([*VALUE_TYPES, *BVEC_TYPES]) +
+            reason = f": {UNSUPPORTED_TYPES[name]}" if name in UNSUPPORTED_TYPES else ""
+            raise self.fail(node, f"type '{name}' is not supported{reason}", ", ".join([*VALUE_TYPES, *BVEC_TYPES]) +
                             ", sampler2D, structs, arrays")
         size = node.children[1] if len(node.children) > 1 else None
         return self.with_array(type_ref, size)
@@ -221,25 +248,35 @@ class GlslModule:
                     function.emitted_name = f"{name}_{suffix}"
 
     def _mark_global_readers(self) -> None:
-        """Functions that read uniforms or samplers (directly or through calls) are inlined."""
+        """Functions that read uniforms, samplers or global variables (directly or through calls) are
+        inlined; each also learns which global variables it may write (for loops around its calls)."""
         direct: dict[int, bool] = {}
+        writes: dict[int, set[str]] = {}
         calls: dict[int, set[str]] = {}
         all_functions = [f for overloads in self.functions.values() for f in overloads]
         for function in all_functions:
             names = {str(n.children[0]) for n in function.body.find_data("variable")}
-            locals_ = {p for _, p, _ in function.params}
-            direct[id(function)] = any(n in self.globals and n not in locals_ for n in names)
+            locals_ = {p for _, p, _ in function.params} | {
+                str(d.children[0]) for decl in function.body.find_data("declaration")
+                for d in decl.children if isinstance(d, Tree) and d.data == "init_declarator"}
+            direct[id(function)] = any((n in self.globals or n in self.mutables) and n not in locals_ for n in names)
+            writes[id(function)] = {n for n in _assigned_bases(function.body) if n in self.mutables and
+                                    n not in locals_}
             calls[id(function)] = {str(n.children[0]) for n in function.body.find_data("call")}
         changed = True
         while changed:
             changed = False
             for function in all_functions:
-                if direct[id(function)]:
-                    continue
-                if any(direct[id(o)] for name in calls[id(function)] for o in self.functions.get(name, [])):
+                callees = [o for name in calls[id(function)] for o in self.functions.get(name, [])]
+                reached = set().union(writes[id(function)], *(writes[id(o)] for o in callees))
+                if reached != writes[id(function)]:
+                    writes[id(function)] = reached
+                    changed = True
+                if not direct[id(function)] and any(direct[id(o)] for o in callees):
                     direct[id(function)] = changed = True
         for function in all_functions:
             function.reads_globals = direct[id(function)]
+            function.writes_globals = frozenset(writes[id(function)])
 
     def loop_limit(self, line: int) -> int | None:
         """The iteration cap for a loop at this line of the main file: the last
@@ -270,6 +307,20 @@ class GlslModule:
             self.constants[name] = Variable(type_ref, value, const=True)
             return self.constants[name]
 
+    def initial_value(self, name: str) -> tuple[TypeRef, Any]:
+        """A global variable's type and initial value (its initializer, else zero), made outside any
+        loop: each call from Python starts from it, as each shader invocation does."""
+        from .lowering import Lowering
+
+        declarator, type_ref = self.mutables[name]
+        _, _, value_node = self.declarator(declarator)
+        with wg.global_values():
+            lowering = Lowering(self, None)
+            if value_node is None:
+                return type_ref, lowering.zero(type_ref)
+            with lowering.at(declarator):
+                return type_ref, lowering.convert(lowering.expression(value_node), type_ref, declarator)
+
     def global_input(self, name: str) -> Variable:
         storage, type_ref, declarator = self.globals[name]
         if name in self.input_values:  # the caller says what this global is in the graph
@@ -290,16 +341,15 @@ class GlslModule:
         try:
             if type_ref.kind == "sampler":
                 return wg.texture(name, "color", wrap=default if default in ("clamp", "repeat") else "clamp")
-            if type_ref.kind == "value" and type_ref.value == UINT:
-                raise self.fail(node, f"uniform '{name}': uint uniforms are not supported", "an int uniform",
-                                "uniform uint")
-            if type_ref.kind == "value" and type_ref.value == MAT2:
-                raise self.fail(node, f"uniform '{name}': mat2 uniforms are not supported",
-                                "a vec4 uniform (three.js has no 2x2 matrix uniform), built into a mat2 in code",
-                                "uniform mat2")
             if type_ref.kind == "value" and type_ref.value is not None and type_ref.value.scalar != "bool":
                 return wg.uniform(name, wg.TypeConstructor(type_ref.value), 0.0 if default is None else default,
                                   doc="GLSL uniform")
+            if type_ref.kind == "columns" and type_ref.value is not None:  # a non-square matrix: one per column
+                defaults = list(default) if isinstance(default, list | tuple) else []
+                column = wg.TypeConstructor(type_ref.value)
+                return MatrixColumns([wg.uniform(f"{name}_{k}", column, defaults[k] if k < len(defaults) else 0.0,
+                                                 doc=f"GLSL uniform: column {k} of {name}")
+                                      for k in range(type_ref.length)])
             if type_ref.kind == "struct":
                 defaults = default if isinstance(default, Mapping) else {}
                 return StructValue(str(type_ref.struct), {
@@ -315,7 +365,7 @@ class GlslModule:
         except wg.WatergraphError as error:
             raise self.fail(node, f"uniform '{name}': {error.summary}", error.expected, error.found) from None
         raise self.fail(node, f"uniform '{name}' of type {type_ref} is not supported",
-                        "int, float, vecN, matN, structs and arrays of them, sampler2D")
+                        "int, uint, float, vecN, ivecN, uvecN, matN, structs and arrays of them, sampler2D")
 
     # -- overloads -----------------------------------------------------------------------------------
 
@@ -395,6 +445,19 @@ class GlslModule:
         shader_function.doc = "imported from GLSL"
         self._lowered[key] = shader_function
         return shader_function
+
+
+def _assigned_bases(body: Tree) -> set[str]:
+    """The variables a body assigns (the base name of each lvalue: ``v`` of ``v.x += 1``)."""
+    names = set()
+    for node in body.iter_subtrees():
+        target = node.children[1] if node.data == "pre_increment" else node.children[0] if node.data in (
+            "assign", "post_increment") else None
+        while isinstance(target, Tree) and target.data in ("field", "index"):
+            target = target.children[0]
+        if isinstance(target, Tree) and target.data == "variable":
+            names.add(str(target.children[0]))
+    return names
 
 
 class Overloads:
