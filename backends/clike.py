@@ -54,6 +54,9 @@ BIT_OPERATORS = frozenset({"bit_and", "bit_or", "bit_xor", "shl", "shr"})
 ARITHMETIC = frozenset({"add", "sub", "mul", "div"})
 VERTEX_ATTRIBUTES = ("vertex_position", "vertex_normal", "vertex_uv")
 """Builtins that are mesh attributes (vertex shader inputs), never uniforms."""
+GBUFFER_BUILTINS = ("view_position", "view_normal", "world_position")
+"""The surface builtins (``BUILTIN_STAGES`` "surface"): a full-screen pass reads each per pixel from
+an RGBA32F G-buffer texture ``wg_<name>_map`` (xyz) that the renderer provides."""
 SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
     "length distance dot cross normalize reflect refract transpose"
@@ -173,6 +176,7 @@ class CLikeEmitter:
             "texture_size": self.print_texture_size,
             "view_from_depth": self.print_view_from_depth,
             "varying": lambda e: (self.varying_ref(e.attrs[0]), PRIMARY),
+            "index": self.print_index,
         }
 
     # --- the coverage contract (tests/test_backend_coverage.py) -----------------------------------
@@ -187,11 +191,32 @@ class CLikeEmitter:
     # --- dialect hooks -----------------------------------------------------------------------------
 
     def type_name(self, type_: Type) -> str:
+        if type_.kind == "array":
+            return self.array_type_name(type_)
         try:
             return self.type_names[type_.name]
         except KeyError:
             raise TargetError(f"type {type_} has no {self.target} spelling", expected="a value type",
                               found=str(type_)) from None
+
+    def array_type_name(self, type_: Type) -> str:
+        """A uniform array's declared type (GLSL ``vec4[16]``)."""
+        assert type_.element is not None
+        return f"{self.type_name(type_.element)}[{type_.size}]"
+
+    def array_element_suffix(self, type_: Type) -> str:
+        """What follows ``array[i]`` to read the element (WGSL reads padded vec4 slots)."""
+        return ""
+
+    def print_index(self, e: Expr) -> tuple[str, int]:
+        """``array[i]`` with i clamped to the array: a constant is clamped here, a value by ``clamp``."""
+        array, index = e.args
+        last = array.type.size - 1
+        if index.op == "const":
+            position = self.int_literal(min(max(int(index.attrs[0][0]), 0), last))
+        else:
+            position = f"clamp({self.expr(index)}, 0, {last})"
+        return f"{self.expr(array, PRIMARY)}[{position}]{self.array_element_suffix(array.type)}", PRIMARY
 
     def float_literal(self, value: float) -> str:
         return format_float(value)
@@ -401,11 +426,11 @@ class CLikeEmitter:
         return False
 
     def per_pixel_builtins(self) -> list[str]:
-        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", "view_position", "view_normal")]
+        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)]
 
     def uniform_builtins(self) -> list[str]:
         """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
-        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", "view_position",
-                                                               "view_normal") and b not in VERTEX_ATTRIBUTES}
+        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)
+                 and b not in VERTEX_ATTRIBUTES}
         names.add("resolution")
         return sorted(names)

@@ -24,7 +24,7 @@ from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt
 from watergraph.types import Type
 
 F32 = np.float32
-PER_PIXEL_BUILTINS = ("view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("view_position", "view_normal", "world_position")
 BUILTIN_DEFAULTS: dict[str, Any] = {
     "time": 0.0,
     "camera_near": 0.1,
@@ -37,6 +37,7 @@ BUILTIN_DEFAULTS: dict[str, Any] = {
     "camera_position": (0.0, 0.0, 0.0),
     "view_position": (0.0, 0.0, -1.0),
     "view_normal": (0.0, 0.0, 1.0),
+    "world_position": (0.0, 0.0, -1.0),  # view_position's default seen through the identity inverse_view
 }
 Perturb = Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]
 """``(op, result, operands) -> result``: a hook that may disturb every op's result (the fuzzer's
@@ -47,6 +48,12 @@ CONVENTIONS = {"depth_range": "gl"}
 
 def _uniform_array(type_: Type, value: Any, name: str) -> np.ndarray:
     array = np.asarray(value, dtype=np.float64)
+    if type_.kind == "array":  # one row per element: (length, C), or (length,) for float elements
+        assert type_.element is not None
+        shape = (type_.size, type_.element.components)
+        if array.shape not in (shape, shape[:1] if shape[1] == 1 else shape):
+            raise InputError(f"uniform array '{name}' has the wrong shape", expected=str(shape), found=str(array.shape))
+        return array.reshape(1, *shape).astype(np.float32)
     if type_.kind == "matrix":
         if array.shape != (type_.size, type_.size):
             raise InputError(f"uniform '{name}' has the wrong shape", expected=f"({type_.size}, {type_.size})",
@@ -245,7 +252,8 @@ class _Frame:
     def output(self) -> np.ndarray:
         self.run(self.program.body)
         color = np.broadcast_to(self.expr(self.program.result), (self.width * self.height, 4))
-        return np.ascontiguousarray(color.reshape(self.height, self.width, 4), dtype=np.float32)
+        # a copy, always: a per-pixel result is a read-only broadcast view that ascontiguousarray would return as is
+        return np.array(color.reshape(self.height, self.width, 4), dtype=np.float32)
 
 
 def evaluate_program(

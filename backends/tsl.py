@@ -17,7 +17,8 @@ flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 
 and ``view_from_depth`` reads the renderer's clip-space depth convention
 (``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function
 calls (``mix(a, b, t)``); only ``.toConst(name)`` / ``.toVar(name)`` (named temporaries and loop
-state), ``.assign``, ``.sample``/``.load`` (texture nodes) and swizzles are member accesses.
+state), ``.assign``, ``.sample``/``.load`` (texture nodes), ``.element`` (a ``uniformArray``, the only
+way to read it padded) and swizzles are member accesses.
 
 Types: the module passes ``tsc --strict --checkJs`` against ``@types/three`` (tests/test_checkjs.py).
 Its JSDoc imports ``Options`` and ``Result`` from the ``.tsl.d.ts`` beside it (so the check also
@@ -48,6 +49,7 @@ from .glsl import _environment
 from .packing_helpers import TSL_NAMES
 from .tsl_helpers import (
     DEPTH_HELPER,
+    ELEMENT_COMMENT,
     INT_IVEC2,
     INTEGER_COMMENT,
     INTEGER_UNTYPED,
@@ -100,6 +102,7 @@ BUILTIN_DEFAULTS = {
     "time": ("time", "threeTime", ["time as threeTime"]),
     "view_position": ("viewPosition", "positionView", ["positionView"]),
     "view_normal": ("viewNormal", "normalView", ["normalView"]),
+    "world_position": ("worldPosition", "positionWorld", ["positionWorld"]),
     "camera_near": ("cameraNear", "threeCameraNear", ["cameraNear as threeCameraNear"]),
     "camera_far": ("cameraFar", "threeCameraFar", ["cameraFar as threeCameraFar"]),
     "projection": ("projection", "cameraProjectionMatrix", ["cameraProjectionMatrix"]),
@@ -183,7 +186,7 @@ class TslEmitter:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
             "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "to_uint", "mod", "sample",
-            "sample_level", "load", "texture_size", "view_from_depth", "varying",
+            "sample_level", "load", "texture_size", "view_from_depth", "varying", "index",
         }
 
     def use(self, *names: str) -> None:
@@ -247,6 +250,22 @@ class TslEmitter:
             parts = parts[:1]
         return f"{self.type_ctor(type_)}( {', '.join(parts)} )"
 
+    def array_literal(self, type_: Type, values: tuple[Any, ...]) -> str:
+        """A ``uniformArray``'s initial elements: numbers for float elements, else three.js vectors
+        (``node.array[k]`` is what a user updates), and the element type."""
+        element = type_.element
+        assert element is not None
+        if element.size == 1:
+            items = [format_float(v) for v in values]
+        else:
+            vector = f"Vector{element.size}"
+            self.three_imports.add(vector)
+            items = [f"new {vector}( {', '.join(format_float(v) for v in values[k:k + element.size])} )"
+                     for k in range(0, len(values), element.size)]
+        if len(set(items)) == 1:  # one value repeated (a zero default): say it once
+            return f"Array.from( {{ length: {type_.size} }}, () => {items[0]} ), {js_string(element.name)}"
+        return f"[ {', '.join(items)} ], {js_string(element.name)}"
+
     def call(self, name: str, args: list[str]) -> str:
         self.use(name)
         return f"{name}( {', '.join(args)} )"
@@ -277,6 +296,16 @@ class TslEmitter:
         if op == "call":
             extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
             return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
+        if op == "index":  # the element read clamped, as every target does (uniformArray pads to vec4)
+            last = e.args[0].type.size - 1
+            index_type = e.args[1].type
+            if e.args[1].op == "const":
+                position = self.literal(index_type, (min(max(int(e.args[1].attrs[0][0]), 0), last),))
+            else:
+                clamp = self.integer_call("clamp", index_type, index_type, index_type, index_type)
+                position = (f"{clamp}( {args[1]}, {self.literal(index_type, (0,))}, "
+                            f"{self.literal(index_type, (last,))} )")
+            return f"{self.element_helper(e.type)}( {args[0]}, {position} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
@@ -315,6 +344,17 @@ class TslEmitter:
             raise TargetError(f"op '{op}' cannot be expressed in tsl", op=op, label=e.label, location=e.loc,
                               expected="an op the TSL emitter implements", found=OPS[op].doc if op in OPS else op)
         return self.call(name, args)
+
+    def element_helper(self, element: Type) -> str:
+        """The typed read of a ``uniformArray`` element (see :data:`.tsl_helpers.ELEMENT_COMMENT`)."""
+        type_name = TYPE_NAMES[element.name]
+        name = f"wgElement{type_name[:1].upper()}{type_name[1:]}"
+        self.helpers.setdefault("element", ELEMENT_COMMENT)
+        self.helpers[f"element {name}"] = (
+            f"/** @type {{( array: UniformArrayNode<'{type_name}'>, index: Node<'int'> ) => {node_type(element)}}} */\n"
+            f"const {name} = ( array, index ) => /** @type {{{node_type(element)}}} */ "
+            f"( /** @type {{unknown}} */ ( array.element( index ) ) );")
+        return name
 
     def integer_call(self, op: str, result: Type, *operands: Type) -> str:
         """The typed alias of ``min``/``max``/``clamp`` over integer operands (see :data:`INTEGER_COMMENT`)."""
@@ -443,16 +483,20 @@ class TslEmitter:
         uniforms = []
         keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
-            self.use("uniform")
+            call = "uniformArray" if u.type.kind == "array" else "uniform"
+            self.use(call)
             stored = uniform_storage(u.type)
-            value = self.literal(stored, u.default)
+            value = self.array_literal(u.type, u.default) if u.type.kind == "array" else self.literal(stored, u.default)
             name = self.locals()[("uniform", u.name)]
             read = f"uniforms.{keys[u.name]}"
             if stored != u.type:  # a mat2 kept as a vec4 of its columns, rebuilt where it is read
                 read = f"{self.call('mat2', [read + '.xy', read + '.zw'])}"
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"key": keys[u.name], "name": name, "read": read,
+            # @types/three declares uniformArray's node as UniformArrayNode<string>: the cast names its element
+            cast = f"UniformArrayNode<'{TYPE_NAMES[u.type.element.name]}'>" if u.type.kind == "array" else ""
+            uniforms.append({"key": keys[u.name], "name": name, "read": read, "call": call,
+                             "open": f"/** @type {{{cast}}} */ ( " if cast else "", "close": " )" if cast else "",
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
@@ -494,7 +538,7 @@ class TslEmitter:
             "repeat": repeat,
             "uniforms": uniforms,
             "helpers": helpers,
-            "type_imports": [name for name in ("Node", "NodeBuilder", "TextureNode")
+            "type_imports": [name for name in ("Node", "NodeBuilder", "TextureNode", "UniformArrayNode")
                              if re.search(rf"\b{name}\b", typed)],
             "types_module": js_string(f"./{self.module_stem}.tsl.js"),
             "options_type": "{Partial<Options>}" if required else "{Options}",
@@ -516,7 +560,7 @@ def uniform_storage(type_: Type) -> Type:
     return VEC4 if type_ == MAT2 else type_
 
 
-PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position")
 
 
 def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:

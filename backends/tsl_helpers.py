@@ -19,6 +19,9 @@ TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "v
 
 INTEGER_UNTYPED = frozenset({"min", "max", "clamp"})
 INT_IVEC2 = Type("ivec2", "vector", "int", 2)
+ELEMENT_COMMENT = """// An element of a uniformArray: three.js's UniformArrayElementNode has the array's element type;
+// @types/three 0.187 declares it as Node<string>, so each element type the module reads has one
+// typed read (a cast through unknown, stating the type three.js gives it)."""
 INTEGER_COMMENT = """// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
 // for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
 // is declared on an alias of three's function (a cast through unknown: the two types are unrelated)."""

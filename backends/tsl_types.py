@@ -73,12 +73,18 @@ def emit_tsl_types(program: Program) -> str:
     uniforms: list[str] = []
     keys = uniform_keys([u.name for u in program.uniforms])
     for u in program.uniforms:
+        doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
+        if u.type.kind == "array":  # a uniformArray: update its elements in `.array` (numbers or vectors)
+            used.add("UniformArrayNode")
+            uniforms += _doc(f"{doc}{'; ' if doc else ''}{u.type}: set the elements of `.array`", "\t")
+            assert u.type.element is not None
+            uniforms.append(f"\t{keys[u.name]}: UniformArrayNode<'{u.type.element.name}'>;")
+            continue
         stored = uniform_storage(u.type)  # a mat2 is a vec4 of its columns (see uniform_storage)
         value = UNIFORM_VALUES[stored.name]
         if value != "number" and value != "boolean":
             used.add(value)
         used.add("UniformNode")
-        doc = "; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}" if u.range else "") if x)
         uniforms += _doc(doc, "\t")
         uniforms.append(f"\t{keys[u.name]}: UniformNode<'{stored.name}', {value}>;")
     result_type = program.result.type.name

@@ -123,5 +123,6 @@ def test_no_module_silences_the_checker_and_the_casts_are_the_named_ones(modules
         assert "@ts-" not in text and not re.search(r"\{\s*any\s*\}|\bany\b\s*[,>)\]]", text), path
         casts = len(CAST.findall(text))
         named = text.count("const wgTextureSize") + text.count("( /** @type {unknown} */ ( clamp ) )") \
-            + text.count("( /** @type {unknown} */ ( min ) )") + text.count("( /** @type {unknown} */ ( max ) )")
+            + text.count("( /** @type {unknown} */ ( min ) )") + text.count("( /** @type {unknown} */ ( max ) )") \
+            + text.count("( /** @type {unknown} */ ( array.element( index ) ) )")  # the typed uniformArray read
         assert casts == named, path

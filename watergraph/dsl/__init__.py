@@ -60,6 +60,7 @@ from .builtin_functions import (
 )
 from .constructors import (
     TypeConstructor,
+    array,
     bool_,
     color2d,
     depth2d,
@@ -104,10 +105,11 @@ from .inputs import (
     view_matrix,
     view_normal,
     view_position,
+    world_position,
 )
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
-from .values import TextureValue, Value, constant, matmul, mod, pow
+from .values import ArrayValue, TextureValue, Value, constant, matmul, mod, pow
 
 __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
@@ -119,5 +121,6 @@ __all__ = [
     "projection", "reflect", "refract", "resolution", "saturate", "screen_uv", "select", "sign", "sin", "smoothstep",
     "sqrt", "step", "t", "tan", "texture", "time", "to_float", "to_int", "trace_graph", "trace_material", "transpose",
     "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position",
-    "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position"
+    "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position", "world_position"
 ]
+__all__ += ["ArrayValue", "array"]  # uniform arrays

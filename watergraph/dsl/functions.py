@@ -12,7 +12,7 @@ from ..errors import ArityError, FunctionError, GraphTypeError, LoopError, Sourc
 from ..ir import Function, LoopBody, Node, display_path, user_location
 from ..types import Type
 from .constructors import TypeConstructor
-from .scopes import _check_scope, _counted, _current_scope, _Scope, _scopes
+from .scopes import _check_scope, _counted, _current_scope, _Scope, _scopes, collector_paused
 from .values import Value, _literal_like, _new_node, constant
 
 MAX_LOOP_COUNT = 4096
@@ -78,7 +78,8 @@ class ShaderFunction:
         _tracing_functions.append(self)
         _scopes.append(scope)
         try:
-            result = self.fn(*(Value(p, scope) for p in params))
+            with collector_paused():
+                result = self.fn(*(Value(p, scope) for p in params))
         finally:
             _scopes.pop()
             _tracing_functions.pop()
@@ -125,9 +126,10 @@ class ShaderFunction:
 def _annotation_type(annotation: Any, what: str, fn: ShaderFunction) -> Type:
     if isinstance(annotation, TypeConstructor):
         return annotation.type
-    if isinstance(annotation, Type) and annotation.kind != "texture":
+    if isinstance(annotation, Type) and annotation.kind not in ("texture", "array"):
         return annotation
-    raise FunctionError(f"{what} of function '{fn.name}' is not a watergraph value type", location=fn.loc,
+    hint = " (a function reads a uniform array directly, as a global input)" if isinstance(annotation, Type) else ""
+    raise FunctionError(f"{what} of function '{fn.name}' is not a watergraph value type{hint}", location=fn.loc,
                         expected="wg.bool, wg.int, wg.uint, wg.float, wg.vecN, wg.ivecN, wg.uvecN, wg.mat2/3/4",
                         found=repr(annotation))
 
@@ -179,6 +181,10 @@ def loop(
     for v in init_values:
         if isinstance(v, bool):
             initial.append(constant(v, t.BOOL))
+        elif isinstance(v, Value) and v.type.kind == "array":
+            raise LoopError("a uniform array cannot be loop state", op="loop", label=name, location=location,
+                            expected="a scalar, vector or matrix (read the array by index inside the body)",
+                            found=str(v.type))
         elif isinstance(v, Value):
             initial.append(v)
         else:

@@ -1,7 +1,7 @@
 // Materials on a tessellated plane in the browser: raw WebGL2 and WebGPU draws and vertex probes, and
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser.
 
-import { dataTextures, decode, encode } from './harness.js';
+import { dataTextures, decode, encode, setUniformArray } from './harness.js';
 import { createHullMask, HULL_MASK_LAYER, renderHullMask } from './hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
@@ -39,7 +39,8 @@ function glUniforms( gl, program, uniforms ) {
 		const location = gl.getUniformLocation( program, u.name );
 		if ( location === null ) continue;
 		const v = u.value;
-		if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
+		if ( u.length ) gl[ `uniform${ v.length / u.length }fv` ]( location, v );  // a uniform array, tightly packed
+		else if ( u.type === 'float' ) gl.uniform1f( location, v[ 0 ] );
 		else if ( u.type === 'int' ) gl.uniform1i( location, v[ 0 ] );
 		else if ( u.type === 'mat4' ) gl.uniformMatrix4fv( location, false, v );
 		else if ( u.type === 'mat3' ) gl.uniformMatrix3fv( location, false, v );
@@ -359,7 +360,8 @@ export async function renderMeshThree( job ) {
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
 		if ( ! uniforms[ name ] ) throw new Error( `the module has no uniform ${ name }` );
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+		if ( Array.isArray( value[ 0 ] ) ) setUniformArray( uniforms[ name ], value );
+		else uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
 
 	}
 
@@ -434,7 +436,8 @@ export async function probeMeshThree( job ) {
 	const { positionNode, uniforms } = module[ job.factory ]( args );
 	for ( const [ name, value ] of Object.entries( job.uniforms ) ) {
 
-		uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
+		if ( Array.isArray( value[ 0 ] ) ) setUniformArray( uniforms[ name ], value );
+		else uniforms[ name ].value = value.length === 1 ? value[ 0 ] : new ( [ null, null, THREE.Vector2, THREE.Vector3, THREE.Vector4 ][ value.length ] )( ...value );
 
 	}
 
