@@ -24,11 +24,7 @@ from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-<<<<<<< HEAD
-from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session
-=======
-from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session, three_uniform_value
->>>>>>> main
+from .browser import THREE_TEXTURE_ROWS, _b64, _call_with_restart, _gl_uniforms, _pixels, session, three_uniform_value
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
