@@ -14,11 +14,11 @@ Two graphs share one shading function (:func:`harbour_color`):
   rises.
 * ``harbour``, the same shading as a full-screen pass over the standard conformance scene (the
   water surface from the G-buffer builtins, the Gerstner rest point and normal solved at the
-  surface point through ``gerstner_rest_point``): ``watergraph conformance examples/harbour.py
-  --graph harbour`` renders it on every backend at the default tolerance. (A material's image needs
-  a mesh, which conformance's NumPy reference does not rasterise; the material's parts are checked
-  on meshes on every GPU backend: the hull mask by ``tests/test_hull_mask.py``, the Gerstner
-  displacement by ``tests/test_mesh_render.py``, the clipmap by ``tests/test_clipmap.py``.)
+  surface point through ``gerstner_rest_point``).
+
+``watergraph conformance examples/harbour.py`` renders both on every backend at the default
+tolerance: ``harbour_water`` on the clipmap of :data:`CONFORMANCE_MESH` (the NumPy reference
+rasterises it; the pixels its raster marks unreliable for a backend's vertex snapping are left out).
 
 Inputs beyond the water nodes' (``watergraph list examples/harbour.py``): ``hull_depth``, the depth of
 the hulls' closed volumes seen from the camera, which the three.js helper
@@ -32,12 +32,15 @@ it saw nothing (the demo keeps its sky dome off the reflector's layer). The clip
 import watergraph as wg
 from watergraph.nodes.buoyancy import damped_pose_velocity, hull_point_world, hull_water_plane
 from watergraph.nodes.clipmap import clipmap_world_xz
+from watergraph.nodes.clipmap_geometry import clipmap_geometry
 from watergraph.nodes.foam import surface_foam, with_foam
 from watergraph.nodes.hull import hull_masked
 from watergraph.nodes.projection import view_to_world_point
 from watergraph.nodes.water import water_surface
 from watergraph.nodes.waves import gerstner_height, gerstner_normal, gerstner_offset, gerstner_rest_point
 
+CONFORMANCE_MESH = {"harbour_water": clipmap_geometry(levels=5, half_cells=32, spacing=0.25)}
+"""What ``watergraph conformance`` draws harbour_water on: the demo's clipmap (128 m around the camera)."""
 CPU_FUNCTIONS = [gerstner_offset, gerstner_rest_point, gerstner_height, hull_water_plane, hull_point_world,
                  damped_pose_velocity]
 

@@ -41,6 +41,21 @@ def test_harbour_agrees_on_every_backend(backend):
     assert failures(compare(reference(), image), tolerance_for(harbour.harbour.tolerance)) == []
 
 
+def test_the_harbour_material_agrees_on_every_backend_on_its_clipmap():
+    """harbour_water through conformance as ``watergraph conformance examples/harbour.py`` runs it: on
+    the clipmap of CONFORMANCE_MESH, seen by the mesh camera, compared on the pixels its reference
+    raster marks reliable, at the default tolerance."""
+    from watergraph.conformance.run import conform_graph, conformance_meshes
+
+    meshes = conformance_meshes([harbour.harbour_water], harbour.CONFORMANCE_MESH)
+    result, images = conform_graph(harbour.harbour_water, list(BACKENDS), SIZE, None, mesh=meshes["harbour_water"])
+    assert (images["numpy"][..., 3] > 0.5).mean() > 0.5  # the sea covers most of the view: not vacuous
+    for backend in result.backends:
+        if backend.status == "unavailable":
+            need(lambda b=backend: (_ for _ in ()).throw(wg.errors.BackendUnavailable(b.note)), backend.backend)
+        assert backend.status == "pass", (backend.backend, backend.problems, backend.note)
+
+
 def test_the_conformance_scene_masks_water_inside_the_hull():
     def without_hull(program, size, convention):
         inputs = scene_inputs(program, size, convention)
