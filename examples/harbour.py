@@ -6,12 +6,13 @@ Two graphs share one shading function (:func:`harbour_color`):
   (``nodes.clipmap``, drawn on ``clipmap_geometry.js``'s mesh with an identity model matrix: the
   node places every vertex in world space), displaced per vertex by Gerstner waves
   (``nodes.waves``); the surface is shaded by ``nodes.water.water_surface``, fed the analytic
-  Gerstner normal: the planar reflection over the analytic sky (``nodes.sky``, SkyMesh's model,
-  where the mirror saw nothing), refraction (Beer-Lambert, the sky left unfogged where the scene
-  depth is the far plane) and Schlick Fresnel; crest foam from the Gerstner Jacobian and shore foam
-  from the vertical water depth (``nodes.foam``, textured by the required ``foam_texture``); and the
-  hull mask (``nodes.hull``) drops the water inside the boat, however high the crest inside it
-  rises.
+  Gerstner normal plus the boat's Kelvin wake (``nodes.wake``, from the path the application writes
+  into the ``boat_path`` uniform array; all zeros, no wake): the planar reflection over the analytic
+  sky (``nodes.sky``, SkyMesh's model, where the mirror saw nothing), refraction (Beer-Lambert, the
+  sky left unfogged where the scene depth is the far plane) and Schlick Fresnel; crest foam from the
+  Gerstner Jacobian and shore foam from the vertical water depth (``nodes.foam``, textured by the
+  required ``foam_texture``), the wake's foam trail; and the hull mask (``nodes.hull``) drops the
+  water inside the boat, however high the crest inside it rises.
 * ``harbour``, the same shading as a full-screen pass over the standard conformance scene (the
   water surface from the G-buffer builtins, the Gerstner rest point and normal solved at the
   surface point through ``gerstner_rest_point``).
@@ -36,6 +37,7 @@ from watergraph.nodes.clipmap_geometry import clipmap_geometry
 from watergraph.nodes.foam import surface_foam, with_foam
 from watergraph.nodes.hull import hull_masked
 from watergraph.nodes.projection import view_to_world_point
+from watergraph.nodes.wake import boat_path, kelvin_wake
 from watergraph.nodes.water import water_surface
 from watergraph.nodes.waves import gerstner_height, gerstner_normal, gerstner_offset, gerstner_rest_point
 
@@ -51,15 +53,21 @@ def wave_amplitude() -> wg.Value:
 
 
 def harbour_color(world_normal: wg.Value, rest_xz: wg.Value, world_xz: wg.Value) -> wg.Value:
-    """The harbour water at this fragment (rgba): reflection over the analytic sky, refraction, Fresnel,
-    crest and shore foam, and the hull mask, which shows the scene without water inside a hull and
-    sets alpha 0 there, so that a blended water mesh (three.js, ``transparent``) leaves the opaque
-    boat's pixels exactly as they were. ``rest_xz`` / ``world_xz``: the water particle's rest and
-    displaced positions (the crest foam follows the Jacobian at rest, its texture the water)."""
-    water = water_surface("planar", world_normal=world_normal, sky="analytic")
+    """The harbour water at this fragment (rgba): the boat's Kelvin wake on the waves, reflection over
+    the analytic sky, refraction, Fresnel, crest, shore and wake foam, and the hull mask, which shows
+    the scene without water inside a hull and sets alpha 0 there, so that a blended water mesh
+    (three.js, ``transparent``) leaves the opaque boat's pixels exactly as they were. ``rest_xz`` /
+    ``world_xz``: the water particle's rest and displaced positions (the crest foam follows the
+    Jacobian at rest, its texture and the wake the water)."""
+    wake = kelvin_wake(world_xz, wg.time(), boat_path()).named("wake")  # per fragment: a 16-sample loop
+    # the wake's slopes added to the waves' (the normal as a height-field gradient, -dh/dx, 1, -dh/dz)
+    gradient = world_normal / world_normal.y
+    normal = wg.normalize(wg.vec3(gradient.x - wake.y, 1.0, gradient.z - wake.z)).named("wake_normal")
+    water = water_surface("planar", world_normal=normal, sky="analytic")
     foam_color = wg.uniform("foam_color", wg.vec3, (1.5, 1.55, 1.6),
                             doc="colour of the foam, linear RGB in the analytic sky's (HDR) units")
-    foamed = with_foam(water, surface_foam(rest_xz, wg.view_position(), world_xz, wave_amplitude()), foam_color)
+    foam = wg.max(surface_foam(rest_xz, wg.view_position(), world_xz, wave_amplitude()), wake.w)
+    foamed = with_foam(water, foam, foam_color)
     scene = wg.texture("scene_color", "color", doc="the scene rendered without water")
     backdrop = scene.sample(wg.screen_uv()).rgb.named("backdrop")
     return hull_masked(foamed, backdrop, wg.view_position())
@@ -76,7 +84,8 @@ def harbour_water():
     normal = gerstner_normal(rest, wg.time(), amplitude).named("normal")
     displaced = (rest + offset.xz).named("displaced_xz")
     color = harbour_color(wg.per_fragment(wg.normalize(normal)), rest, displaced)
-    return {"position": wg.vec3(rest.x, 0.0, rest.y) + offset, "normal": normal, "color": color}
+    surface_point = (wg.vec3(rest.x, 0.0, rest.y) + offset).named("surface_point")  # world = object space
+    return {"position": surface_point, "normal": normal, "color": color}
 
 
 @wg.graph

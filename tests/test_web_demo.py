@@ -165,7 +165,9 @@ OPENING = """async () => {
 }"""
 HARBOUR_STEPS = {  # picture name -> what to change in the page before it (in this order, cumulative)
     "loaded": None,
-    "no_shore_foam": "() => { window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }",
+    "no_wake": "() => { for (const sample of window.wgDemoUniforms.boatPath.array) sample.w = 0; }",
+    "no_shore_foam": "() => { for (const sample of window.wgDemoUniforms.boatPath.array) sample.w = 1; "
+                     "window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }",
     "no_hull_mask": "() => { window.wgDemoUniforms.shoreFoamWidth.value = 1.2; "
                     "window.wgDemoView.harbour.volume.visible = false; }",
     "dry": "() => { window.wgDemoView.water.visible = false; }",
@@ -180,6 +182,15 @@ def harbour_pictures(chromium, site: str, backend: str) -> tuple[dict, dict[str,
         page = chromium.new_page()
         try:
             state = webdemo.load_view(page, site, "harbour", backend, raw=False)
+            # where the boat's path (the wake's samples, newest first) is on the canvas, in pixels
+            state["trail"] = page.evaluate("""() => {
+                const { camera } = window.wgDemoView;
+                const canvas = document.getElementById('three-view');
+                return window.wgDemoUniforms.boatPath.array.map((sample) => {
+                    const p = camera.position.clone().set(sample.x, 0, sample.y).project(camera);
+                    return [(p.x + 1) / 2 * canvas.width, (1 - p.y) / 2 * canvas.height];
+                });
+            }""")
             pictures = {}
             for name, change in HARBOUR_STEPS.items():
                 if change is not None:
@@ -251,3 +262,29 @@ def test_shore_foam_in_the_harbour(chromium, site, backend):
           f"{np.mean(rows < foam.shape[0] // 2):.1%} in the upper half")
     assert foam.sum() > 300
     assert np.mean(rows < foam.shape[0] // 2) > 0.9
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_wake_foam_behind_the_boat(chromium, site, backend):
+    """?water=harbour: the boat's wake (nodes/wake.py, fed its course through the boat_path uniform
+    array) leaves foam behind it. Two pictures of one page (harbour_pictures): as loaded, and with
+    every path sample's strength set to 0 (no wake). A pixel is wake foam where the first is brighter
+    by more than 12/255 in every channel, as for the shore foam: the trail's foam (HDR white) covers
+    the water, while the wake's small waves alone (6 cm) change its shading by less. Behind the boat:
+    within 40 pixels of the projected path from its second sample on (the trail is ~2 m wide and
+    widens with age, about 15 to 40 pixels here). Measured: 6,079 pixels on both backends, 99.2% of
+    them there; required: 500 pixels and 90%."""
+    state, pictures = harbour_pictures(chromium, site, backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    brightening = pictures["loaded"] - pictures["no_wake"]
+    foam = brightening.min(axis=2) > FOAM_STEP
+    rows, columns = np.nonzero(foam)
+    trail = np.array(state["trail"][1:])  # from the first older sample: behind the boat
+    segments = np.linspace(0.0, 1.0, 20)[:, None, None]
+    points = (trail[:-1][None] * (1 - segments) + trail[1:][None] * segments).reshape(-1, 2)
+    distance = np.hypot(columns[:, None] - points[None, :, 0], rows[:, None] - points[None, :, 1]).min(axis=1)
+    near = float(np.mean(distance < 40)) if len(distance) else 0.0
+    print(f"{backend}: wake foam pixels {int(foam.sum())}, largest brightening {int(brightening.max())}/255, "
+          f"{near:.1%} within 40 px of the path behind the boat")
+    assert foam.sum() > 500
+    assert near > 0.9

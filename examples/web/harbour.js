@@ -1,5 +1,6 @@
 // The ?water=harbour view: the emitted harbour_water material (a clipmap Gerstner ocean, planar
-// reflection over the analytic sky, refraction, Fresnel, crest and shore foam, hull mask) inside a bowl
+// reflection over the analytic sky, refraction, Fresnel, crest and shore foam, the boat's Kelvin wake
+// and foam trail, hull mask) inside a bowl
 // of ground: an island in the bay and a shore all round that rises above the water well before the
 // clipmap ends, so the sea's outer edge lies under the ground (as production ocean libraries
 // recommend). An open boat floats on it with the emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
@@ -32,7 +33,8 @@ export const ISLAND = [ - 10, - 16 ];  // world (x, z) of the island's summit, m
 const SEABED = - 7;  // m
 const CLIPMAP = { levels: 5, halfCells: 32, spacing: 0.25 };  // reaches 32 * 0.25 * 2^4 = 128 m around the camera
 const GROUND_HALF_SIZE = 200;  // m: the land beyond the shore (above water from r = 48 m on) covers the clipmap's edge
-const SKY_LAYER = 30;  // the sky dome's layer: the main camera sees it, the reflector's camera does not
+const SKY_LAYER = 30;
+const PATH_STEP = 0.5;  // s between the wake's path samples (16 of them: 8 s, 20 m of wake)  // the sky dome's layer: the main camera sees it, the reflector's camera does not
 
 /** Ground height (m) at world (x, z): the seabed, the island and the shore ring, whichever is highest. */
 export function groundHeight( x, z ) {
@@ -162,10 +164,27 @@ export async function addHarbour( { renderer, scene, camera, frozenTime, demo } 
 	const { boat, volume } = openBoat();
 	scene.add( boat );
 	const float = floatBoat( { boat, cpu, course: boatCourse, frozenTime, demo, amplitude: () => built.uniforms.waveAmplitude.value } );
+	// The wake: the boat's last PATH_SAMPLES positions, one every PATH_STEP seconds, newest first, from
+	// its course (a function of time: a frozen time gives one picture). Strength 1: a full-size wake.
+	const path = built.uniforms.boatPath.array;
+	const writePath = ( seconds ) => {
+
+		for ( let k = 0; k < path.length; k ++ ) {
+
+			const emitted = seconds - k * PATH_STEP;
+			const { center } = boatCourse( emitted );
+			path[ k ].set( center[ 0 ], center[ 1 ], emitted, 1 );
+
+		}
+
+	};
+
+	writePath( frozenTime ?? 0 );
 	const update = ( seconds ) => {
 
 		time.value = seconds;
 		float( seconds );
+		writePath( seconds );
 
 	};
 
