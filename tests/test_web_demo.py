@@ -252,7 +252,7 @@ def test_shore_foam_in_the_harbour(chromium, site, backend):
     covers by far more (measured up to ~100/255 at the waterline), while nothing else differs between
     the two (0/255: the same frozen frame). Shores lie beyond the boat, in the upper half of the
     picture; the few below it are the boat's own waterline, where its hull lies just under the
-    surface. Measured: about 5,900 pixels on both backends, 95% in the upper half; required: 300 and 90%."""
+    surface. Measured: about 5,800 pixels on both backends, 98% in the upper half; required: 300 and 90%."""
     state, pictures = harbour_pictures(chromium, site, backend)
     assert state["errors"] == [] and state["console"] == [], state
     brightening = pictures["loaded"] - pictures["no_shore_foam"]
