@@ -59,7 +59,8 @@ def harbour_color(world_normal: wg.Value, rest_xz: wg.Value, world_xz: wg.Value)
     (three.js, ``transparent``) leaves the opaque boat's pixels exactly as they were. ``rest_xz`` /
     ``world_xz``: the water particle's rest and displaced positions (the crest foam follows the
     Jacobian at rest, its texture and the wake the water)."""
-    wake = kelvin_wake(world_xz, wg.time(), boat_path()).named("wake")  # per fragment: a 16-sample loop
+    # a 16-sample loop; in the material per vertex (all its inputs are), interpolated
+    wake = kelvin_wake(world_xz, wg.time(), boat_path()).named("wake")
     # the wake's slopes added to the waves' (the normal as a height-field gradient, -dh/dx, 1, -dh/dz)
     gradient = world_normal / world_normal.y
     normal = wg.normalize(wg.vec3(gradient.x - wake.y, 1.0, gradient.z - wake.z)).named("wake_normal")
