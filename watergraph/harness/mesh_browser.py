@@ -23,7 +23,7 @@ import numpy as np
 
 from ..backends.glsl import emit_glsl_es
 from ..backends.glsl_stages import emit_glsl_es_vertex
-from ..backends.tsl import factory_name, uniform_keys
+from ..backends.tsl import camel_case, factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
 from ..backends.wgsl import BINDING_LAYOUT, bindings
@@ -61,8 +61,13 @@ def _gl_textures(program: Program, inputs: dict[str, Any]) -> list[dict[str, Any
 
 
 def render_material_browser(backend: str, program: Program, inputs: dict[str, Any], size: tuple[int, int],
-                            mesh: Mesh) -> np.ndarray:
-    """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first."""
+                            mesh: Mesh, page_depths: dict[str, Mesh] | None = None) -> np.ndarray:
+    """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first.
+
+    ``page_depths`` names depth textures that three.js renders itself in the page, from the draw's
+    camera, with the hull-mask helper users call (``web/hull_mask.js``): texture name to the closed
+    volume (world space) whose front-face depth it is. The raw backends read those textures from
+    ``inputs`` like any other (see :func:`.hull_mask.rasterise_depth`)."""
     require_textures(program, inputs)
     _wait_for_mesh_page()
     width, height = size
@@ -90,11 +95,15 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     # the per-draw values as given, even where they do not match the camera (three.js would take
     # cameraPosition and the matrices from its camera)
     parameters = three_parameters(program, inputs, size)
+    in_page = page_depths or {}
+    hull_masks = {camel_case(name): _mesh_job(volume) for name, volume in in_page.items()}
+    textures = {name: texture for name, texture in textures.items() if name not in in_page}
+    parameters = {key: value for key, value in parameters.items() if key not in hull_masks}
 
     def job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                 "factory": factory_name(program.name), "uniforms": uniforms, "textures": textures,
-                "parameters": parameters,
+                "parameters": parameters, "hullMasks": hull_masks,
                 "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                 "view": [float(v) for v in view.T.reshape(-1)],
                 "inverseView": [float(v) for v in np.linalg.inv(view).T.reshape(-1)],
