@@ -475,6 +475,7 @@ def test_a_function_that_reads_the_surface_is_inlined_in_a_material(backend, gl_
     material tier, seed 1015): view_position read inside a @wg.function called by the colour. In a
     material view_position is made from the interpolated surface, so such a function is inlined
     (stage rule 7): the material compiles, keeps no function, and draws like the reference raster."""
+    from watergraph.conformance.metrics import compare_reliable
     from watergraph.harness.render import reference_raster
 
     @wg.function
@@ -489,6 +490,7 @@ def test_a_function_that_reads_the_surface_is_inlined_in_a_material(backend, gl_
     raster = reference_raster(program, backend, size=size)
     image = need(lambda: render(program, backend, size=size), backend)
     assert raster.reliable.mean() > 0.9
+    assert failures(compare_reliable(raster.image, image, raster.reliable), DEFAULT_TOLERANCE) == []
 
 
 @wg.function
