@@ -174,10 +174,18 @@ class _Frame:
         return np.mod(index, size) if mode == "repeat" else np.clip(index, 0, size - 1)
 
     def sample(self, texture: Expr, uv: np.ndarray) -> np.ndarray:
+        """The filtered (colour) or nearest (depth) read at ``uv``. A NaN coordinate reads an
+        undefined texel on a GPU, so its result is NaN here: an undefined value stays undefined
+        (the fuzzer's conditioning rule leaves such pixels out) instead of passing as texel 0."""
+        read = self._sample(texture, np.nan_to_num(uv, nan=0.0, posinf=2.0, neginf=-1.0))
+        undefined = np.isnan(uv).any(axis=-1)
+        if undefined.any():
+            read = np.where(np.broadcast_to(undefined, read.shape[:1])[:, None], np.float32(np.nan), read)
+        return read
+
+    def _sample(self, texture: Expr, uv: np.ndarray) -> np.ndarray:
         data, kind = self._texture(texture)
         h, w = data.shape[:2]
-        # A NaN coordinate reads an undefined texel on a GPU; read texel 0 rather than crash.
-        uv = np.nan_to_num(uv, nan=0.0, posinf=2.0, neginf=-1.0)
         u = uv[:, 0]
         v = uv[:, 1]
         if kind == "depth":

@@ -25,6 +25,7 @@ from typing import ClassVar
 
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
+from watergraph.ops import constant_array, evaluate_op
 from watergraph.program import Expr, Program
 from watergraph.types import Type, vector_of
 
@@ -41,6 +42,10 @@ CONVENTIONS = {
     "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
     "precedence": "comparisons take no comparison operand unparenthesised; && and || do not mix; "
                   "`name < x` is parenthesised (WGSL's template-list discovery)",
+    "constant_conversion": "a conversion of a constant is printed as the converted literal (u32(-5) is "
+                           "an error: a constant expression must represent its abstract value exactly)",
+    "literal_calls": "a builtin call whose every operand is a float literal spells them f32 (1.5f): naga "
+                     "leaves such a call abstract and then refuses the abstract value in runtime code",
 }
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
@@ -136,6 +141,26 @@ class WgslEmitter(CLikeEmitter):
     def __init__(self, program: Program) -> None:
         super().__init__(program)
         self.special["inverse"] = self.print_inverse
+
+    def print_conversion(self, e: Expr) -> tuple[str, int]:
+        """A constant is converted here, by the op table's own NumPy semantics (see CONVENTIONS)."""
+        source = e.args[0]
+        if source.op != "const":
+            return super().print_conversion(e)
+        value = evaluate_op(e.op, [constant_array(source.type, source.attrs[0])], e.attrs, (source.type,))
+        converted = Expr("const", (), (tuple(v.item() for v in value.reshape(-1)),), e.type, None, e.label, e.loc)
+        return self.print_const(converted)
+
+    def print_expr(self, e: Expr) -> tuple[str, int]:
+        name = self.calls.get(e.op)
+        if name is not None and e.args and all(a.op == "const" and a.type.scalar == "float" for a in e.args):
+            return f"{name}({', '.join(self.concrete_literal(a) for a in e.args)})", PRIMARY  # see CONVENTIONS
+        return super().print_expr(e)
+
+    def concrete_literal(self, constant: Expr) -> str:
+        """A float constant as an f32 (a scalar literal gets the ``f`` suffix; a vector is typed already)."""
+        text = self.expr(constant)
+        return f"{text}f" if constant.type.kind == "scalar" and not text.endswith(")") else text
 
     def print_inverse(self, e: Expr) -> tuple[str, int]:
         size = e.type.size

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import watergraph as wg
+from watergraph import bits
 from watergraph.backends.registry import emit_all
 from watergraph.backends.validate import validate_sources
 from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures, flip_mean
@@ -520,3 +521,60 @@ def test_a_mesh_attribute_read_inside_a_function_on_three(backend):
     assert raster.covered.mean() > 0.3
     image = need(lambda: render(attribute_read_in_a_vertex_function, backend, size=size, mesh=mesh), backend)
     assert failures(compare_reliable(raster.image, image, raster.reliable), DEFAULT_TOLERANCE) == []
+
+
+def test_a_read_at_an_undefined_coordinate_is_undefined_in_the_reference():
+    """mismatch:moderngl, 21/255 on every pixel (seed 52208 of the long run): normalize of a vector
+    that is zero at run time gave a NaN texture coordinate; the reference read texel 0 there, which
+    no GPU promises, so the pixel was compared. The read is NaN now and the conditioning rule leaves
+    such pixels out; a finite coordinate reads as before."""
+
+    @wg.graph
+    def read_at_an_undefined_point() -> wg.Value:
+        direction = wg.uniform("direction", wg.vec2, (0.0, 0.0))  # zero at run time: normalize is undefined
+        uv = wg.select(wg.screen_uv().x < 0.5, wg.normalize(direction), wg.screen_uv())
+        return wg.vec4(wg.texture("albedo", "color").sample(uv).rgb, 1.0)
+
+    image = render(read_at_an_undefined_point, "numpy", size=(4, 2))
+    assert np.isnan(image[:, :2, :3]).all() and np.isfinite(image[:, 2:]).all()
+
+
+def _wgsl_with_passes_off(graph: wg.Graph) -> wg.Program:
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(graph, disable=OPTIONAL_PASSES)  # nothing folded: the literals reach WGSL
+    results = need(lambda: validate_sources({"wgsl": emit_all(program)["wgsl"]}), "naga")
+    assert [r.message for r in results if not r.ok] == []
+    return program
+
+
+def test_a_negative_int_constant_converted_to_uint_is_valid_wgsl(wgpu_device):
+    """validate:naga "the concrete type `u32` cannot represent the abstract value `-5`" (seeds 50030
+    and 50235, also Tint in Chromium): `u32(-5)` of a literal is a constant expression, which must be
+    exact. A conversion of a constant is printed as its converted literal (4294967291u)."""
+
+    @wg.graph
+    def wrapped_uint() -> wg.Value:
+        high_bits = bits.shift_right(bits.uint(wg.int(-5)), 28)  # 0xFFFFFFFB >> 28 = 15
+        return wg.vec4(wg.vec3(wg.to_float(wg.int(high_bits)) / 15.0 * wg.screen_uv().x), 1.0)
+
+    program = _wgsl_with_passes_off(wrapped_uint)
+    assert "4294967291u" in emit_all(program)["wgsl"]
+    assert agrees(wrapped_uint, "wgpu") == []
+    assert np.allclose(render(program, "numpy", size=(4, 1))[0, :, 0], (np.arange(4) + 0.5) / 4)
+
+
+def test_a_builtin_of_float_literals_is_valid_wgsl(wgpu_device):
+    """validate:naga "Abstract types may only appear in constant expressions" (seed 50069):
+    naga leaves smoothstep(-0.3125, 0.6875, 1.5) unevaluated as an abstract value inside runtime
+    code; a builtin call whose every operand is a float literal spells them f32."""
+
+    @wg.graph
+    def literal_call() -> wg.Value:
+        edge = wg.select(wg.screen_uv().x < 0.5, wg.vec2(1.5, wg.smoothstep(-0.3125, 0.6875, wg.float(1.5))),
+                         wg.screen_uv())
+        return wg.vec4(edge * 0.5, 0.0, 1.0)
+
+    program = _wgsl_with_passes_off(literal_call)
+    assert "smoothstep(-0.3125f, 0.6875f, 1.5f)" in emit_all(program)["wgsl"]
+    assert agrees(literal_call, "wgpu") == []
