@@ -37,14 +37,23 @@ from watergraph.backends.clike import VERTEX_ATTRIBUTES
 from watergraph.backends.numpy_reference import _Frame
 from watergraph.backends.numpy_stages import evaluate_vertex_stage
 from watergraph.backends.registry import material_files
-from watergraph.conformance.metrics import DEFAULT_TOLERANCE
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, StageError, WatergraphError
 from watergraph.harness.mesh import Mesh, mesh_inputs, plane_mesh
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
 from .generator import FLOATS, RULES, Chooser, Generator, GraphSource, _Scope, _texture_read
-from .oracles import DIRECTION_PAIRS, STABLE, Failure, Verdict, compare_images, disturbance, guarded, texture_data
+from .oracles import (
+    DIRECTION_PAIRS,
+    STABLE,
+    Failure,
+    Verdict,
+    compare_images,
+    disturbance,
+    guarded,
+    texture_data,
+    tolerance_for_driver_error,
+)
 
 MATERIAL_BACKENDS = ("moderngl", "wgpu")
 GRID = 6
@@ -302,7 +311,8 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         verdict.stable_fraction = min(verdict.stable_fraction, float(mask.mean()))
         if verdict.ill_conditioned:
             continue
-        compare_images(f"image:{backend}", image, reference, mask, DEFAULT_TOLERANCE, fail)
+        tolerance = tolerance_for_driver_error(reference, disturbed[0], mask)  # as for graphs (FLIP's floor)
+        compare_images(f"image:{backend}", image, reference, mask, tolerance, fail)
     return verdict
 
 
