@@ -80,6 +80,7 @@ from .inputs import (
     camera_far,
     camera_near,
     camera_position,
+    check_input_name,
     frag_coord,
     inverse_projection,
     inverse_view,
@@ -97,14 +98,14 @@ from .inputs import (
     view_normal,
     view_position,
 )
-from .inputs import _check_input_name as _check_input_name  # the JSON loader checks names by the same rule
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
 from .values import TextureValue, Value, constant, matmul, mod, pow
 
 __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
-    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp",
+    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil",
+    "check_input_name", "clamp",
     "color2d", "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
     "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view", "inversesqrt",
     "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "material", "matmul", "max", "min", "mix", "mod",

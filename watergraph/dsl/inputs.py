@@ -59,7 +59,16 @@ _RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")
 # --- inputs ---------------------------------------------------------------------------------------
 
 
-def _check_input_name(name: Any, what: str) -> None:
+def check_input_name(name: Any, what: str) -> None:
+    """Raise an :class:`~watergraph.errors.InputError` unless ``name`` may name a graph input.
+
+    Renderers bind uniforms and textures by their names, and every target prints them as they are,
+    so a name must be an ASCII identifier, start with none of the prefixes the targets and the
+    emitters keep (``gl_``, ``wg_``, ``__``), be no builtin input's name and no target's reserved
+    word. ``what`` ("uniform", "texture") says which kind of input the message is about. The DSL
+    checks each name it is given; the JSON loader (:mod:`watergraph.graph_records`) applies the same
+    rule to the names a graph file declares.
+    """
     if not isinstance(name, str) or not _IDENTIFIER.match(name) or keyword.iskeyword(name) or name.startswith(
         _RESERVED_INPUT_PREFIXES
     ):
@@ -118,7 +127,7 @@ def uniform(
     range: tuple[float, float] | None = None,
 ) -> Value:
     """A named uniform. Its default is used when a renderer is given no value for it."""
-    _check_input_name(name, "uniform")
+    check_input_name(name, "uniform")
     value_type = _as_type(type)
     if value_type.kind not in ("scalar", "vector", "matrix") or value_type.scalar == "bool":
         raise InputError("unsupported uniform type", location=user_location(),
@@ -149,7 +158,7 @@ def texture(name: str, kind: Any = "color", *, doc: str = "", wrap: str = "clamp
     Use it for an image that only its author can give (a foam pattern): without it the graph
     renders something plausible and wrong.
     """
-    _check_input_name(name, "texture")
+    check_input_name(name, "texture")
     if wrap not in ("clamp", "repeat") or (wrap == "repeat" and kind in ("depth", t.DEPTH_TEXTURE)):
         raise InputError("unsupported texture wrap mode", location=user_location(),
                          expected="'clamp', or 'repeat' for a colour texture", found=f"{wrap!r} on a {kind} texture")
