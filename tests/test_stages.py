@@ -256,3 +256,28 @@ def test_the_readme_material_example_runs_as_written(tmp_path):
     # the normal is interpolated (named after the function that made it) and normalised per fragment
     assert [v.name for v in program.vertex.varyings] == ["v_gerstner_normal"]
     assert namespace["heights"].shape == (4,) and namespace["heights"].dtype == np.float32
+
+
+@wg.function(name="u")
+def function_named_u(x: wg.float) -> wg.float:
+    return x * 0.5
+
+
+@wg.material
+def material_texture_named_u():
+    """A texture called ``u`` (the name of WGSL's uniform struct) gets the variable ``u_2``; a function
+    labelled ``u`` was named ``u_2`` too, because the material namer did not reserve the texture
+    variables the full-screen namer reserves."""
+    p = wg.vertex_position()
+    uv = wg.per_fragment(p.xz)
+    return {"position": p, "color": wg.texture("u").sample(uv) * function_named_u(uv.x)}
+
+
+def test_a_material_names_no_function_like_a_wgsl_texture_variable(tmp_path, wgpu_device):
+    from watergraph.backends.wgsl import texture_identifiers
+
+    program = wg.compile_graph(material_texture_named_u)
+    assert {f.name for f in program.functions}.isdisjoint(texture_identifiers(program)["u"])
+    paths = compile_to_files(material_texture_named_u, "wgsl", str(tmp_path))
+    results = need(lambda: validate_files(paths), "naga")
+    assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []

@@ -9,12 +9,10 @@ bundle is opened again before scheduling and never reaches a Program.
 
 from __future__ import annotations
 
-from ..errors import InputError
 from ..ir import Function, Graph, Material, Node, functions_in_order, nodes_and_functions
-from ..naming import RESERVED_WORDS, Namer, is_identifier
 from ..program import FunctionDef, Program, TextureInput, UniformInput, Varying, VertexStage
 from ..types import FLOAT
-from .name import _name_block, _name_refs, _name_temp
+from .name import name_bodies, name_globals, name_scope
 from .schedule import _NEVER_BAKED, _check_roots_on_top, _Scheduler, schedule_function
 from .stages import split_stages
 
@@ -130,35 +128,12 @@ def name_material(program: Program) -> int:
     """As :func:`~.name.name_program` (the same input checks and reserved names), plus the varyings
     (global names) and the vertex body (a scope of its own)."""
     assert program.vertex is not None
-    globals_ = Namer()
-    for what, name in [*(("uniform", u.name) for u in program.uniforms), *(("texture", t.name) for t in
-                                                                          program.textures)]:
-        if not isinstance(name, str) or not is_identifier(name) or name in RESERVED_WORDS:
-            raise InputError(f"bad {what} name", expected="an ASCII identifier free in every target",
-                             found=repr(name))
-        globals_.reserve(name)
-    for texture in program.textures:
-        globals_.reserve(f"{texture.name}_sampler")  # WGSL's sampler binding beside the texture
-    count = 0
-    for function in program.functions:
-        function.name = globals_.fresh(function.label, "fn")
-        count += 1
+    globals_, count = name_globals(program)
     for varying in program.vertex.varyings:
         varying.name = globals_.fresh(f"v_{varying.label or 'interpolated'}")
         count += 1
-    for function in program.functions:
-        local = globals_.child()
-        for param in function.params:
-            count += _name_temp(param, local)
-        count += _name_block(function.body, local)
-        count += _name_refs([function.result], local)
-    local = globals_.child()
-    count += _name_block(program.body, local)
-    count += _name_refs([program.result], local)
-    local = globals_.child()
-    count += _name_block(program.vertex.body, local)
-    count += _name_refs(program.vertex.results(), local)
-    return count
+    count += name_bodies(program, globals_)
+    return count + name_scope(program.vertex.body, program.vertex.results(), globals_)
 
 
 __all__ = ["compile_material_stages", "name_material"]

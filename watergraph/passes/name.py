@@ -42,8 +42,9 @@ def _name_refs(exprs: list[Expr], namer: Namer) -> int:
     return count
 
 
-def name_program(program: Program) -> int:
-    """Fill in every name; returns how many identifiers were assigned."""
+def name_globals(program: Program) -> tuple[Namer, int]:
+    """Check and reserve the input names and the variables targets declare for them, then name the
+    functions; returns the global scope (a material names its varyings there too) and the count."""
     globals_ = Namer()
     for what, name in [*(("uniform", u.name) for u in program.uniforms), *(("texture", t.name) for t in
                                                                           program.textures)]:
@@ -60,13 +61,28 @@ def name_program(program: Program) -> int:
     for function in program.functions:
         function.name = globals_.fresh(function.label, "fn")
         count += 1
+    return globals_, count
+
+
+def name_scope(stmts: list[Stmt], results: list[Expr], globals_: Namer) -> int:
+    """Name a body and what it returns in a scope of its own below ``globals_``; returns the count."""
+    local = globals_.child()
+    return _name_block(stmts, local) + _name_refs(results, local)
+
+
+def name_bodies(program: Program, globals_: Namer) -> int:
+    """Name every function's parameters and body, then the fragment body; returns the count."""
+    count = 0
     for function in program.functions:
         local = globals_.child()
         for param in function.params:
             count += _name_temp(param, local)
         count += _name_block(function.body, local)
         count += _name_refs([function.result], local)
-    local = globals_.child()
-    count += _name_block(program.body, local)
-    count += _name_refs([program.result], local)
-    return count
+    return count + name_scope(program.body, [program.result], globals_)
+
+
+def name_program(program: Program) -> int:
+    """Fill in every name; returns how many identifiers were assigned."""
+    globals_, count = name_globals(program)
+    return count + name_bodies(program, globals_)
