@@ -243,28 +243,36 @@ class WgslEmitter(CLikeEmitter):
         return f"wg_view_from_depth({', '.join(self.expr(a) for a in e.args)})", PRIMARY
 
     def emit(self) -> str:
-        program = self.program
-        functions = [
+        return _environment.get_template("wgsl.j2").render(**self.module_fields(self.function_rows()))
+
+    def function_rows(self) -> list[dict[str, object]]:
+        """The program's functions as template rows (comment, signature, body), printed in order."""
+        return [
             {"comment": self.function_comment(f),
              "signature": f"fn {f.name}(" + ", ".join(f"{p.name}: {self.type_name(p.type)}" for p in f.params)
                           + f") -> {self.type_name(f.return_type)}",
              "body": self.function_lines(f)}
-            for f in program.functions
+            for f in self.program.functions
         ]
-        main_body = self.render_lines(self.block(program.body, 1))
-        result = self.expr(program.result)
+
+    def module_fields(self, functions: list[dict[str, object]]) -> dict[str, object]:
+        """The template fields every WGSL module has: the fragment body and result (printed here, after
+        whatever the caller printed first), the uniform struct, the bindings, and the helpers that all
+        the printing so far asked for (so this comes last)."""
+        main_body = self.render_lines(self.block(self.program.body, 1))
+        result = self.expr(self.program.result)
         members, struct_size, binding_rows = self.resource_declarations()
-        return _environment.get_template("wgsl.j2").render(
-            header=self.header_lines(),
-            members=members,
-            struct_size=struct_size,
-            bindings=binding_rows,
-            per_pixel=[(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
-            helpers=[self.helpers[k] for k in sorted(self.helpers)],
-            functions=functions,
-            main_body=main_body,
-            result=result,
-        )
+        return {
+            "header": self.header_lines(),
+            "members": members,
+            "struct_size": struct_size,
+            "bindings": binding_rows,
+            "per_pixel": [(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
+            "helpers": [self.helpers[k] for k in sorted(self.helpers)],
+            "functions": functions,
+            "main_body": main_body,
+            "result": result,
+        }
 
     def resource_declarations(self) -> tuple[list[dict[str, object]], int, list[dict[str, object]]]:
         """The uniform struct's members, its size, and the texture/sampler binding rows, for templates."""

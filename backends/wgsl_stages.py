@@ -46,13 +46,7 @@ class WgslMaterialEmitter(WgslEmitter):
         program = self.program
         stage = program.vertex
         assert stage is not None
-        functions = [
-            {"comment": self.function_comment(f),
-             "signature": f"fn {f.name}(" + ", ".join(f"{p.name}: {self.type_name(p.type)}" for p in f.params)
-                          + f") -> {self.type_name(f.return_type)}",
-             "body": self.function_lines(f)}
-            for f in program.functions
-        ]
+        functions = self.function_rows()
         vertex_body = self.render_lines(self.block(stage.body, 1))
         normal = self.expr(stage.normal) if stage.normal is not None else (
             "wg_vertex_normal" if "vertex_normal" in stage.builtins else "vec3f(0.0)")
@@ -63,24 +57,13 @@ class WgslMaterialEmitter(WgslEmitter):
         used = [name for name in VERTEX_ATTRIBUTES if name in stage.builtins] or ["vertex_position"]
         attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "name": ATTRIBUTE_FIELDS[name], "builtin": name,
                        "type": self.type_name(BUILTINS[name])} for name in used]
-        main_body = self.render_lines(self.block(program.body, 1))
-        result = self.expr(program.result)
-        members, struct_size, binding_rows = self.resource_declarations()
         return _environment.get_template("wgsl.material.j2").render(
-            header=self.header_lines(),
-            members=members,
-            struct_size=struct_size,
-            bindings=binding_rows,
             attributes=attributes,
             varyings=varyings,
-            per_pixel=[(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
-            helpers=[self.helpers[k] for k in sorted(self.helpers)],
-            functions=functions,
             vertex_body=vertex_body,
             outputs=outputs,
             interface=interface,
-            main_body=main_body,
-            result=result,
+            **self.module_fields(functions),  # the fragment stage, printed after the vertex stage
         )
 
 
