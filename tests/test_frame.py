@@ -16,8 +16,9 @@ from watergraph.backends.frame_emit import emit_frame
 from watergraph.backends.validate import NODE_TOOLS, node_root
 from watergraph.nodes.antialias import fxaa
 from watergraph.nodes.fog import depth_fog
+from watergraph.tools import find_command
 
-from .conftest import IN_CI
+from .conftest import need
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))
 import ssr_pond
@@ -61,11 +62,8 @@ def test_the_chain_emitter_writes_one_shader_per_pass_and_target_and_the_descrip
 
 
 def test_the_three_module_builds_the_chain_with_the_pinned_three(tmp_path):
-    node = shutil.which("node")
-    if node is None or not (node_root() / "node_modules" / "three").exists():
-        if IN_CI:
-            pytest.fail("node and the pinned three.js are required under CI")
-        pytest.skip("node / three.js not installed")
+    node = need(lambda: find_command("node"), "node")
+    need(node_root, "the pinned three.js")
     for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
         (tmp_path / name).write_text(text)
     shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", tmp_path)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -26,20 +25,16 @@ from watergraph.nodes.waves import (
     rest_point_error_bound,
     wave_height,
 )
+from watergraph.tools import find_command
 
-from .conftest import IN_CI
+from .conftest import need
 
 WAVE_FUNCTIONS = [gerstner_offset, gerstner_normal, gerstner_rest_point, gerstner_height, wave_height,
                   hull_water_plane, hull_point_world, damped_pose_velocity]
 
 
 def _node() -> str:
-    node = shutil.which("node")
-    if node is None:
-        if IN_CI:
-            pytest.fail("node is required under CI=true")
-        pytest.skip("node is not installed")
-    return node
+    return need(lambda: find_command("node"), "node")
 
 
 def call_in_node(module: Path, calls: list[tuple[str, list]]) -> list:
