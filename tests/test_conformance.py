@@ -3,9 +3,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +15,7 @@ import pytest
 import watergraph as wg
 from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures, tolerance_for
 from watergraph.harness import browser
+from watergraph.harness.processes import still_running
 from watergraph.harness.render import BACKENDS, render
 
 from .conftest import ROOT, need
@@ -144,20 +147,31 @@ def pytester_like_tmp(tmp_path):
     return tmp_path
 
 
-def _harness_browser_pids() -> set[str]:
-    run = subprocess.run(["pgrep", "-f", "enable-unsafe-swiftshader"], capture_output=True, text=True)
-    return set(run.stdout.split())
+def _command_lines(processes: set[tuple[int, int]]) -> list[str]:
+    lines = []
+    for pid, _ in processes:
+        with contextlib.suppress(OSError):
+            lines.append(Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace"))
+    return lines
 
 
 def test_browser_restarts_after_a_crash_and_leaves_no_process():
+    # Only the processes the harness launched count: each session marks its Chromium with a token of
+    # its own (BrowserSession.processes: the marked browser and its descendants), so that the
+    # browsers of other runs on this machine never do.
     browser.shutdown_browser()
-    others = _harness_browser_pids()  # browsers of other runs on this machine are not ours to judge
     need(browser.session, "headless Chromium")
-    ours = _harness_browser_pids() - others
-    browser.session().browser.close()  # as if it had crashed
+    crashed = browser.session()
+    ours = crashed.processes()
+    lines = _command_lines(ours)
+    assert any("--enable-unsafe-swiftshader" in line and "--type=" not in line for line in lines)  # the browser
+    assert any("--type=gpu-process" in line for line in lines)  # and what it started
+    crashed.browser.close()  # as if it had crashed
     image = rendered(convention_probe, "chromium-webgpu")
     assert np.max(np.abs(image - reference(convention_probe))) <= 1.2e-7
-    ours |= _harness_browser_pids() - others
-    assert ours
+    restarted = browser.session()
+    assert restarted is not crashed
+    again = restarted.processes()
+    assert again and again.isdisjoint(ours)  # a browser of its own
     browser.shutdown_browser()
-    assert _harness_browser_pids() & ours == set()
+    assert still_running(ours | again) == set()

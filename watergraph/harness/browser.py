@@ -22,6 +22,7 @@ import functools
 import hashlib
 import http.server
 import os
+import secrets
 import shutil
 import sys
 import tempfile
@@ -41,6 +42,7 @@ from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
 from ..tools import find_chromium, find_three
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
+from .processes import Process, marked_process_tree
 
 CHROMIUM = os.environ.get("WATERGRAPH_CHROMIUM", "/usr/bin/chromium")
 """For scripts that launch Chromium themselves (bench/); the harness uses tools.find_chromium()."""
@@ -52,6 +54,9 @@ CHROMIUM_FLAGS = [
     # in the page ("A valid external Instance reference no longer exists"): the browser demo needs both.
     "--enable-features=Vulkan", "--use-vulkan=swiftshader",
 ]
+SESSION_MARKER = "WATERGRAPH_BROWSER_SESSION"
+"""The environment variable a session's Chromium is launched with, set to the session's own token, by
+which :meth:`BrowserSession.processes` finds that Chromium's processes and no other browser's."""
 WEB_DIR = Path(__file__).parent / "web"
 RENDER_TIMEOUT_MS = 120_000
 THREE_TEXTURE_ROWS = {"three-webgl2": "top-first", "three-webgpu": "top-first"}
@@ -108,10 +113,12 @@ class BrowserSession:
         self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
         self.thread.start()
         self.console: list[str] = []
+        self.token = secrets.token_hex(16)
         self.playwright = sync_playwright().start()
         try:
             self.browser = self.playwright.chromium.launch(executable_path=chromium, args=CHROMIUM_FLAGS,
-                                                           headless=True)
+                                                           headless=True,
+                                                           env={**os.environ, SESSION_MARKER: self.token})
             self.page = self.browser.new_page()
             self.page.on("console", lambda m: self.console.append(f"{m.type}: {m.text}"))
             self.page.on("pageerror", lambda e: self.console.append(f"pageerror: {e}"))
@@ -120,6 +127,10 @@ class BrowserSession:
         except Exception:
             self.close()
             raise
+
+    def processes(self) -> set[Process]:
+        """The live processes of this session's Chromium (the browser and all it started)."""
+        return marked_process_tree(SESSION_MARKER, self.token)
 
     @property
     def origin(self) -> str:
