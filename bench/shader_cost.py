@@ -1,5 +1,13 @@
-"""Per-fragment cost of the example shaders: texture reads and loop iterations (from the program),
-SPIR-V instruction counts before and after spirv-opt, and render time at 1024x1024.
+"""Per-fragment cost of the shaders: texture reads and loop iterations (from the program), the emitted
+size on every target, SPIR-V instruction counts before and after spirv-opt, and render time at 1024x1024.
+
+Which graphs: every graph and material each file in ``examples/`` defines (found by
+:func:`watergraph.loader.load_graphs`, as ``watergraph compile`` finds them), every module-level graph
+of ``tests/op_graphs.py`` (the op families), and every module-level graph of the node library's tests
+(``tests/test_NODE.py`` and ``tests/test_NODE_*.py`` for each ``nodes/NODE.py``, and any test module
+that defines a ``*family*`` graph), so that a node gets its figures here as soon as its test lands.
+The table (texture reads and loop iterations per stage, emitted bytes / lines per target) covers all
+of them; the SPIR-V and render figures below it cover the full-screen examples.
 
 Targets (issue 5): the SSR march does at most 64 + 6 depth reads plus a constant number of colour
 reads; the emitted code is close to optimal. glslang's own SPIR-V keeps every local in memory, so
@@ -21,6 +29,8 @@ Figures are printed, never asserted.
 from __future__ import annotations
 
 import argparse
+import importlib
+import re
 import subprocess
 import sys
 import tempfile
@@ -28,15 +38,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import watergraph as wg
+from watergraph.backends.glsl import emit_glsl
+from watergraph.backends.registry import TARGETS, emit_all, material_files
+from watergraph.ir import Graph, Material
+from watergraph.loader import load_graphs
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes
+
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "examples"))
-
-import mirror_lake  # noqa: E402
-import ssr_pond  # noqa: E402
-
-import watergraph as wg  # noqa: E402
-from watergraph.backends.glsl import emit_glsl  # noqa: E402
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes  # noqa: E402
+FAMILY_GRAPH = re.compile(r"^def \w*family\w*\(", re.MULTILINE)
 
 CANONICAL_ISSUE5 = ["--inline-entry-points-exhaustive", "--eliminate-dead-functions",
                     "--eliminate-local-single-block", "--eliminate-local-single-store",
@@ -85,13 +95,97 @@ def function_cost(function: FunctionDef, functions: dict[int, Cost]) -> Cost:
     return add(block_cost(function.body, functions), expr_cost(function.result, functions))
 
 
+def function_costs(program: Program) -> dict[int, Cost]:
+    """Each function's cost, keyed by the id of its FunctionDef."""
+    functions: dict[int, Cost] = {}
+    for function in program.functions:  # callees come first
+        functions[id(function)] = function_cost(function, functions)
+    return functions
+
+
 def costs(program: Program) -> tuple[Cost, dict[str, Cost]]:
     """The whole fragment's cost, and each function's."""
-    functions: dict[int, Cost] = {}
-    by_name: dict[str, Cost] = {}
-    for function in program.functions:  # callees come first
-        functions[id(function)] = by_name[function.name] = function_cost(function, functions)
+    functions = function_costs(program)
+    by_name = {function.name: functions[id(function)] for function in program.functions}
     return add(block_cost(program.body, functions), expr_cost(program.result, functions)), by_name
+
+
+def stage_costs(program: Program) -> dict[str, Cost]:
+    """The cost of each stage: ``fragment``, and ``vertex`` for a material (per vertex)."""
+    result = {"fragment": costs(program)[0]}
+    if program.vertex is not None:
+        functions = function_costs(program)
+        vertex = block_cost(program.vertex.body, functions)
+        for expr in program.vertex.results():
+            vertex = add(vertex, expr_cost(expr, functions))
+        result = {"vertex": vertex, **result}
+    return result
+
+
+def emitted_sizes(program: Program) -> dict[str, tuple[int, int]]:
+    """Target -> (bytes, lines) of what it emits (a material's target: its stages' files together)."""
+    if program.vertex is None:
+        texts = {target: [text] for target, text in emit_all(program).items()}
+    else:
+        texts = {target: list(material_files(program, [target]).values()) for target in TARGETS}
+    return {target: (sum(len(t.encode()) for t in parts), sum(t.count("\n") for t in parts))
+            for target, parts in texts.items()}
+
+
+def _module_graphs(module: object) -> list[Graph | Material]:
+    return [value for value in vars(module).values() if isinstance(value, Graph | Material)]
+
+
+def graph_test_modules() -> list[str]:
+    """The test modules whose graphs are measured: tests/op_graphs.py, the node library's tests, and
+    any test module that defines a ``*family*`` graph (module names, sorted, op_graphs first)."""
+    nodes = sorted(p.stem for p in (ROOT / "nodes").glob("*.py") if p.stem != "__init__")
+    found = set()
+    for path in (ROOT / "tests").glob("test_*.py"):
+        of_a_node = any(path.stem == f"test_{node}" or path.stem.startswith(f"test_{node}_") for node in nodes)
+        if of_a_node or FAMILY_GRAPH.search(path.read_text()):
+            found.add(f"tests.{path.stem}")
+    return ["tests.op_graphs", *sorted(found)]
+
+
+def measured_graphs() -> dict[str, tuple[str, Graph | Material]]:
+    """Graph name -> (where it was found, the graph), examples first; a name already taken is skipped."""
+    graphs: dict[str, tuple[str, Graph | Material]] = {}
+    for path in sorted((ROOT / "examples").glob("*.py")):
+        for name, graph in load_graphs(str(path)).items():
+            graphs.setdefault(name, (f"examples/{path.name}", graph))
+    sys.path.insert(0, str(ROOT))
+    for module_name in graph_test_modules():
+        try:
+            module = importlib.import_module(module_name)
+        except Exception as error:  # a test module that needs what this machine lacks: say so, go on
+            print(f"(skipped {module_name}: {type(error).__name__}: {error})")
+            continue
+        for graph in _module_graphs(module):
+            graphs.setdefault(graph.name, (module_name.replace(".", "/") + ".py", graph))
+    return graphs
+
+
+def print_table(graphs: dict[str, tuple[str, Graph | Material]]) -> dict[str, Program]:
+    """One row per graph and stage: texture reads and loop iterations (at most, per fragment or per
+    vertex), then the emitted bytes / lines per target; returns the compiled programs."""
+    programs = {}
+    header = f"{'graph':<28} {'from':<30} {'stage':<8} {'depth':>5} {'colour':>6} {'loops':>6}"
+    print(header + "".join(f" {target:>13}" for target in TARGETS) + "   (emitted bytes/lines)")
+    for name, (source, graph) in graphs.items():
+        try:
+            program = programs[name] = wg.compile_graph(graph)
+            sizes = emitted_sizes(program)
+        except wg.WatergraphError as error:
+            print(f"{name:<28} {source:<30} does not compile: {error.summary}")
+            continue
+        for k, (stage, (depth, colour, iterations)) in enumerate(stage_costs(program).items()):
+            row = f"{name if k == 0 else '':<28} {source if k == 0 else '':<30} {stage:<8} {depth:>5} {colour:>6} " \
+                  f"{iterations:>6}"
+            if k == 0:
+                row += "".join(f" {f'{sizes[t][0]}/{sizes[t][1]}':>13}" for t in TARGETS)
+            print(row)
+    return programs
 
 
 @dataclass(frozen=True)
@@ -146,18 +240,25 @@ def render_seconds(graph: wg.Graph, backend: str, size: tuple[int, int], repeats
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--size", type=int, default=1024)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-render", action="store_true", help="print the static figures only")
+    parser.add_argument("--table-only", action="store_true", help="print the table only (no SPIR-V, no render)")
     args = parser.parse_args()
-    for graph in (mirror_lake.mirror_lake, ssr_pond.ssr_pond):
-        program = wg.compile_graph(graph)
+    graphs = measured_graphs()
+    programs = print_table(graphs)
+    if args.table_only:
+        return
+    for name, (source, graph) in graphs.items():
+        program = programs.get(name)
+        if not source.startswith("examples/") or program is None or program.vertex is not None:
+            continue
         (depth, colour, iterations), by_function = costs(program)
         counts = spirv_counts(emit_glsl(program))
         raw, canonical, optimised = counts.glslang, counts.canonical, counts.optimised
         removed = canonical - optimised
-        print(f"{graph.name}:")
+        print(f"{graph.name} ({source}):")
         print(f"  per fragment at most: {depth} depth reads, {colour} colour reads, {iterations} loop iterations")
         if "screen_reflection" in by_function:
             d, c, n = by_function["screen_reflection"]
