@@ -349,25 +349,12 @@ def test_the_committed_png_is_the_scripts_output(tmp_path):
 def test_the_tsl_factory_throws_naming_the_texture_and_the_graph(tmp_path):
     """In Node, with the pinned three.js: missing, a file name, a bare THREE.Texture are refused with the
     message; a texture node holding a texture is accepted and builds a colour node."""
-    import json
-    import os
-    import shutil
-
     from watergraph.backends.tsl import emit_tsl
-    from watergraph.backends.validate import NODE_TOOLS, node_root
 
-    from .conftest import IN_CI
+    from .three_in_node import run_with_three
 
-    node = shutil.which("node")
-    if node is None or not (node_root() / "node_modules" / "three").exists():
-        if IN_CI:
-            pytest.fail("node and the pinned three.js are required under CI")
-        pytest.skip("node / three.js not installed")
     (tmp_path / "foam_probe.tsl.js").write_text(emit_tsl(wg.compile_graph(FOAM_PROBE)))
-    shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", tmp_path)
-    (tmp_path / "check.mjs").write_text("""
-import { register } from 'node:module';
-register( './three_resolve_hook.mjs', import.meta.url );
+    result = run_with_three(tmp_path, """
 const THREE = await import( 'three/webgpu' );
 const { texture } = await import( 'three/tsl' );
 const m = await import( new URL( './foam_probe.tsl.js', import.meta.url ).href );
@@ -377,10 +364,6 @@ console.log( JSON.stringify( { missing: attempt( {} ), undefined: attempt( { foa
 	file: attempt( { foamTexture: 'foam.png' } ), bare: attempt( { foamTexture: map } ),
 	given: attempt( { foamTexture: texture( map ) } ), wrap: map.wrapS === THREE.RepeatWrapping } ) );
 """)
-    run = subprocess.run([node, str(tmp_path / "check.mjs")], capture_output=True, text=True, timeout=120,
-                         env=dict(os.environ, WATERGRAPH_NODE_ROOT=node_root().as_uri() + "/"))
-    assert run.returncode == 0, run.stderr
-    result = json.loads(run.stdout.strip().splitlines()[-1])
     prefix = ("createFoamProbe: graph 'foam_probe' requires the texture `foamTexture` (tiling foam pattern, foam "
               "cover in red): pass foamTexture: texture( yourTexture ) (three/tsl), a texture node holding a "
               "THREE.Texture; found ")

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -13,12 +10,10 @@ import pytest
 
 import watergraph as wg
 from watergraph.backends.frame_emit import emit_frame
-from watergraph.backends.validate import NODE_TOOLS, node_root
 from watergraph.nodes.antialias import fxaa
 from watergraph.nodes.fog import depth_fog
-from watergraph.tools import find_command
 
-from .conftest import need
+from .three_in_node import run_with_three
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "examples"))
 import ssr_pond
@@ -62,14 +57,9 @@ def test_the_chain_emitter_writes_one_shader_per_pass_and_target_and_the_descrip
 
 
 def test_the_three_module_builds_the_chain_with_the_pinned_three(tmp_path):
-    node = need(lambda: find_command("node"), "node")
-    need(node_root, "the pinned three.js")
     for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
         (tmp_path / name).write_text(text)
-    shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", tmp_path)
-    (tmp_path / "check.mjs").write_text("""
-import { register } from 'node:module';
-register( './three_resolve_hook.mjs', import.meta.url );
+    result = run_with_three(tmp_path, """
 const THREE = await import( 'three/webgpu' );
 const { texture } = await import( 'three/tsl' );
 const m = await import( new URL( './lake.frame.tsl.js', import.meta.url ).href );
@@ -84,9 +74,5 @@ try { m.createLakeFrame( { start: 'depth_fog', input: texture( data ) } ); } cat
 console.log( JSON.stringify( { post: Object.keys( post.passes ), all: Object.keys( all.passes ),
 	node: post.outputNode.isNode, missing, passes: m.FRAME.passes.length } ) );
 """)
-    run = subprocess.run([node, str(tmp_path / "check.mjs")], capture_output=True, text=True, timeout=120,
-                         env=dict(os.environ, WATERGRAPH_NODE_ROOT=node_root().as_uri() + "/"))
-    assert run.returncode == 0, run.stderr
-    result = json.loads(run.stdout.strip().splitlines()[-1])
     assert result == {"post": ["depth_fog", "fxaa"], "all": ["ssr_pond", "depth_fog", "fxaa"], "node": True,
                       "missing": "frame: the target 'scene_depth' is required", "passes": 3}
