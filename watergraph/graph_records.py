@@ -2,7 +2,7 @@
 
 :mod:`watergraph.serialize` reads a file in two steps: these checks, then construction. Every
 field of every record is checked here for its JSON type and its range, with the rules the DSL
-applies to the same values (input names by :func:`watergraph.dsl.check_input_name`, loop counts
+applies to the same values (input names by :func:`watergraph.dsl.inputs.check_input_name`, loop counts
 by :data:`watergraph.dsl.MAX_LOOP_COUNT`, wrap modes, builtin names), so that nothing past this
 module meets a value of the wrong type. An error names the node (``node #12 'label'``), the field
 (``attrs[1]``), the file, and what was expected and found. Every check is linear in the file.
@@ -155,7 +155,7 @@ class RecordChecker:
         self.integer(value[1], index, f"{field}[1]", 0, INT32_MAX)
 
     def input_name(self, value: Any, index: int, what: str) -> str:
-        from .dsl import check_input_name
+        from .dsl.inputs import check_input_name
 
         try:
             check_input_name(value, what)

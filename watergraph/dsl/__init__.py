@@ -80,7 +80,6 @@ from .inputs import (
     camera_far,
     camera_near,
     camera_position,
-    check_input_name,
     frag_coord,
     inverse_projection,
     inverse_view,
@@ -104,8 +103,7 @@ from .values import TextureValue, Value, constant, matmul, mod, pow
 
 __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
-    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil",
-    "check_input_name", "clamp",
+    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp",
     "color2d", "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
     "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view", "inversesqrt",
     "ivec2", "length", "log", "log2", "loop", "mat3", "mat4", "material", "matmul", "max", "min", "mix", "mod",

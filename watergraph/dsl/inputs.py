@@ -60,15 +60,9 @@ _RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")
 
 
 def check_input_name(name: Any, what: str) -> None:
-    """Raise an :class:`~watergraph.errors.InputError` unless ``name`` may name a graph input.
+    """Refuse an input name that is not an identifier, is a Python keyword or takes a reserved prefix.
 
-    Renderers bind uniforms and textures by their names, and every target prints them as they are,
-    so a name must be an ASCII identifier, start with none of the prefixes the targets and the
-    emitters keep (``gl_``, ``wg_``, ``__``), be no builtin input's name and no target's reserved
-    word. ``what`` ("uniform", "texture") says which kind of input the message is about. The DSL
-    checks each name it is given; the JSON loader (:mod:`watergraph.graph_records`) applies the same
-    rule to the names a graph file declares.
-    """
+    Public: the JSON graph loader (``watergraph.graph_records``) checks names by this same rule."""
     if not isinstance(name, str) or not _IDENTIFIER.match(name) or keyword.iskeyword(name) or name.startswith(
         _RESERVED_INPUT_PREFIXES
     ):
