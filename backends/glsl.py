@@ -16,7 +16,7 @@ from typing import ClassVar
 import jinja2
 
 from watergraph.naming import comment_text
-from watergraph.program import Expr, Program, expr_nodes, fragment_functions, walk_exprs
+from watergraph.program import Expr, FunctionDef, Program, UniformInput, expr_nodes, fragment_functions, walk_exprs
 from watergraph.types import Type
 
 from .clike import CONDITIONAL, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
@@ -105,21 +105,28 @@ class GlslEmitter(CLikeEmitter):
     def builtin_ref(self, name: str) -> str:
         return f"wg_{name}"
 
-    def emit(self) -> str:
-        program = self.program
-        functions = [
+    def function_rows(self, functions: list[FunctionDef]) -> list[dict[str, object]]:
+        """``functions`` as template rows (comment, signature, body), printed in order."""
+        return [
             {"comment": self.function_comment(f),
              "signature": f"{self.type_name(f.return_type)} {f.name}("
                           + ", ".join(f"{self.type_name(p.type)} {p.name}" for p in f.params) + ")",
              "body": self.function_lines(f)}
-            for f in fragment_functions(program)
+            for f in functions
         ]
+
+    def uniform_rows(self, uniforms: list[UniformInput]) -> list[dict[str, str]]:
+        """``uniforms`` as template rows (type, name, the comment from their doc and range)."""
+        return [{"type": self.type_name(u.type), "name": u.name, "comment": self.uniform_comment(u)} for u in uniforms]
+
+    def emit(self) -> str:
+        program = self.program
+        functions = self.function_rows(fragment_functions(program))
         main_body = self.render_lines(self.block(program.body, 1))
         result = self.expr(program.result)
         varyings = [{"type": self.type_name(v.type), "name": v.name, "comment": comment_text(v.label or "")}
                     for v in (program.vertex.varyings if program.vertex is not None else [])]
-        uniforms = [{"type": self.type_name(u.type), "name": u.name, "comment": self.uniform_comment(u)}
-                    for u in program.uniforms]
+        uniforms = self.uniform_rows(program.uniforms)
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
                             for b in self.uniform_builtins() if b in self.fragment_builtins()]
         textures = [{"name": t.name, "comment": f"{t.kind} texture" + (", wrap REPEAT" if t.wrap == "repeat" else "")

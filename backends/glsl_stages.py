@@ -34,19 +34,12 @@ class GlslVertexEmitter(GlslEmitter):
     def emit(self) -> str:
         stage = self.program.vertex
         assert stage is not None
-        functions = [
-            {"comment": self.function_comment(f),
-             "signature": f"{self.type_name(f.return_type)} {f.name}("
-                          + ", ".join(f"{self.type_name(p.type)} {p.name}" for p in f.params) + ")",
-             "body": self.function_lines(f)}
-            for f in stage.functions
-        ]
+        functions = self.function_rows(stage.functions)
         main_body = self.render_lines(self.block(stage.body, 1))
         attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "type": self.type_name(_builtin_type(name)),
                        "name": f"wg_{name}"} for name in VERTEX_ATTRIBUTES if name in stage.builtins]
         used_uniforms = self.uniforms_used(stage)
-        uniforms = [{"type": self.type_name(u.type), "name": u.name, "comment": self.uniform_comment(u)}
-                    for u in self.program.uniforms if u.name in used_uniforms]
+        uniforms = self.uniform_rows([u for u in self.program.uniforms if u.name in used_uniforms])
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
                             for b in stage.builtins if b not in VERTEX_ATTRIBUTES]
         varyings = [{"type": self.type_name(v.type), "name": v.name, "value": self.expr(v.value),
