@@ -12,9 +12,9 @@ from lark import Token, Tree
 from .. import bits
 from .. import dsl as wg
 from ..errors import GlslImportError
-from ..types import BOOL, INT, UINT
+from ..types import BOOL, INT, INTEGER_TYPES
 from .calls import CallLowering
-from .values import ArrayValue, BoolVector, Lit, StructValue, TypeRef
+from .values import ArrayValue, BoolVector, Lit, MatrixColumns, StructValue, TypeRef
 
 if TYPE_CHECKING:
     from .lowering import Lowering
@@ -74,21 +74,27 @@ class ExpressionLowering(CallLowering, _Base):
             return self.fold(a, op, b, node)
         for side in (a, b):
             if (isinstance(side, Lit) and side.kind not in ("int", "uint")) or (isinstance(side, wg.Value) and \
-                    side.type not in (INT, UINT)):
-                raise self.module.fail(node, f"'{op}' needs ints or uints", "int or uint operands",
+                    side.type not in INTEGER_TYPES):
+                raise self.module.fail(node, f"'{op}' needs ints or uints", "int, uint, ivecN or uvecN operands",
                                        str(self.type_of_value(side)))
-        a, b = (self.as_integer(a, b), self.as_integer(b, a)) if op not in ("<<", ">>") else (
-            self.as_integer(a, b), self.as_integer(b, None))
-        if op not in ("<<", ">>") and a.type != b.type:
-            raise self.module.fail(node, f"'{op}' between an {a.type} and a {b.type}", "two ints or two uints",
-                                   f"{a.type}, {b.type}")
+        shift = op in ("<<", ">>")
+        a = self.as_integer(a, None if shift else b)  # a shifted literal keeps its own kind, as in GLSL
+        b = self.as_integer(b, a)
+        if shift:  # any integer amount: a scalar one shifts every component
+            same_kind = b.type.kind == "scalar" or a.type.size == b.type.size
+        else:
+            same_kind = a.type.scalar == b.type.scalar and (a.type.kind == "scalar" or b.type.kind == "scalar" or
+                                                            a.type == b.type)
+        if not same_kind:
+            raise self.module.fail(node, f"'{op}' between an {a.type} and a {b.type}", "two operands of one "
+                                   "integer kind (a scalar beside a vector is splatted)", f"{a.type}, {b.type}")
         return {"&": bits.bit_and, "|": bits.bit_or, "^": bits.bit_xor, "<<": bits.shift_left,
                 ">>": bits.shift_right}[op](a, b)
 
     def as_integer(self, value: Any, other: Any) -> Any:
         if not isinstance(value, Lit):
             return value
-        if value.kind == "uint" or (isinstance(other, wg.Value) and other.type == UINT and value.value >= 0):
+        if value.kind == "uint" or (isinstance(other, wg.Value) and other.type.scalar == "uint" and value.value >= 0):
             return bits.uint(int(value.value) % 2**32)
         return wg.constant(int(value.value), INT)
 
@@ -98,7 +104,7 @@ class ExpressionLowering(CallLowering, _Base):
         b = self.expression(node.children[2])
         if isinstance(condition, Lit):
             return a if condition.value else b
-        if isinstance(a, StructValue | ArrayValue | BoolVector):
+        if isinstance(a, StructValue | ArrayValue | BoolVector | MatrixColumns):
             return self.merge(b, a, condition)
         if isinstance(a, Lit) and isinstance(b, Lit) and a.kind != b.kind:
             raise self.module.fail(node, "the two sides of '?:' have different types", a.kind, b.kind)
@@ -144,6 +150,9 @@ class ExpressionLowering(CallLowering, _Base):
             return self.bitwise(a, op, b, node)
         if isinstance(a, Lit) and isinstance(b, Lit):
             return self.fold(a, op, b, node)
+        if isinstance(a, MatrixColumns) or isinstance(b, MatrixColumns) or (op in ("+", "-", "/") and all(
+                isinstance(v, wg.Value) and v.type.kind == "matrix" for v in (a, b))):  # columnwise
+            return self.matrix_operate(a, op, b, node)
         if op == "%":
             return self.integer_remainder(a, b, node)
         a, b = self.plain(a), self.plain(b)
@@ -225,7 +234,7 @@ class ExpressionLowering(CallLowering, _Base):
             if isinstance(operand, Lit) and operand.kind in ("int", "uint"):
                 inverted = ~int(operand.value) % 2**32
                 return Lit(inverted if operand.kind == "uint" else inverted - 2**32 * (inverted >= 2**31), operand.kind)
-            if not (isinstance(operand, wg.Value) and operand.type in (INT, UINT)):
+            if not (isinstance(operand, wg.Value) and operand.type in INTEGER_TYPES):
                 raise self.module.fail(node, "'~' needs an int or a uint", "int or uint",
                                        str(self.type_of_value(operand)))
             return bits.bit_not(operand)
@@ -237,6 +246,8 @@ class ExpressionLowering(CallLowering, _Base):
                 return Lit(not operand.value, "bool")
             return operand
         if op == "-":
+            if isinstance(operand, MatrixColumns):
+                return MatrixColumns([-column for column in operand.columns])
             if isinstance(operand, wg.Value) and operand.type.kind == "matrix":
                 return self.matrix_columns(operand, lambda column: -column)
             return -operand
@@ -316,6 +327,8 @@ class ExpressionLowering(CallLowering, _Base):
         return wg.TypeConstructor(base.type)(*components)
 
     def index_write(self, base: Any, index: Any, value: Any, node: Tree) -> Any:
+        if isinstance(base, MatrixColumns):
+            return self.matrix_index_write(base, index, value, node)
         if isinstance(base, ArrayValue):
             items = list(base.items)
             value = self.convert(value, base.element, node)
@@ -358,6 +371,8 @@ class ExpressionLowering(CallLowering, _Base):
         base = self.expression(node.children[0])
         if str(node.children[1]) == "length" and isinstance(base, ArrayValue):
             return Lit(len(base.items), "int")
+        if str(node.children[1]) == "length" and isinstance(base, MatrixColumns):
+            return Lit(len(base.columns), "int")
         if str(node.children[1]) == "length" and isinstance(base, wg.Value) and base.type.kind in ("vector", "matrix"):
             return Lit(base.type.size, "int")
         raise self.module.fail(node, f"method '.{node.children[1]}()' is not supported", ".length() of an array")
@@ -367,6 +382,8 @@ class ExpressionLowering(CallLowering, _Base):
         index = self.expression(node.children[1])
         if (isinstance(index, wg.Value) and index.type != INT) or (isinstance(index, Lit) and index.kind != "int"):
             raise self.module.fail(node, "an index must be an int", "int", str(self.type_of_value(index)))
+        if isinstance(base, MatrixColumns):
+            return self.matrix_index(base, index)
         if isinstance(base, ArrayValue | BoolVector):
             items = base.items
             if isinstance(index, Lit):

@@ -10,10 +10,11 @@ from typing import Any
 from lark import Tree
 
 from ..errors import SourceLocation
-from ..types import BOOL, FLOAT, INT, IVEC2, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
+from ..types import BOOL, FLOAT, INT, INTEGER_TYPES, MAT2, MAT3, MAT4, UINT, VEC2, VEC3, VEC4, Type
 
 VALUE_TYPES: dict[str, Type] = {"bool": BOOL, "int": INT, "uint": UINT, "float": FLOAT, "vec2": VEC2, "vec3": VEC3,
-                                "vec4": VEC4, "ivec2": IVEC2, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4}
+                                "vec4": VEC4, "mat2": MAT2, "mat3": MAT3, "mat4": MAT4,
+                                **{t.name: t for t in INTEGER_TYPES if t.kind == "vector"}}
 """GLSL value type names and their watergraph types (here, below every room that needs them)."""
 
 
@@ -46,11 +47,24 @@ class BoolVector:
     items: list[Any]
 
 
+@dataclass
+class MatrixColumns:
+    """A ``matCxR`` with C != R (``mat2x3`` ...): its C column vectors (vecR graph values). The IR has
+    square matrices only; these are lowered column by column (``matrices.py``), which is what their
+    products, transposes and column reads mean, so they reach every target as vector code."""
+
+    columns: list[Any]
+
+    @property
+    def rows(self) -> int:
+        return int(self.columns[0].type.size)
+
+
 @dataclass(frozen=True)
 class TypeRef:
     """A GLSL type: a value type, a struct (by name), an array of a TypeRef, a bvec, a sampler."""
 
-    kind: str  # "value", "struct", "array", "bvec", "sampler", "void"
+    kind: str  # "value", "struct", "array", "bvec", "columns" (matCxR: value = the column type), "sampler", "void"
     value: Type | None = None
     struct: str | None = None
     element: TypeRef | None = None
@@ -65,6 +79,8 @@ class TypeRef:
             return f"{self.element}[{self.length}]"
         if self.kind == "bvec":
             return f"bvec{self.length}"
+        if self.kind == "columns":
+            return f"mat{self.length}x{self.value.size if self.value else 0}"
         if self.kind == "sampler":
             return "sampler2D"
         return "void"
@@ -90,6 +106,7 @@ class Variable:
 class LoopContext:
     broken: Any = None  # bool Value, or None: not broken
     continued: Any = None
+    switch: bool = False  # a switch's context: break ends it, continue belongs to the loop around it
 
 
 @dataclass
@@ -124,7 +141,8 @@ class FunctionAst:
     body: Tree
     location: SourceLocation
     emitted_name: str = ""  # distinct per overload
-    reads_globals: bool = False  # uniforms or samplers: inlined, so the inputs belong to the graph
+    reads_globals: bool = False  # uniforms, samplers or global variables: inlined, so they belong to the graph
+    writes_globals: frozenset[str] = frozenset()  # the global variables it (or a callee) may assign
 
     @property
     def signature(self) -> tuple[TypeRef, ...]:
