@@ -16,8 +16,18 @@ Conventions (see :data:`CONVENTIONS`): three.js normalises both of its backends 
 flipped once (``wgTextureUv``) before sampling, ``screen_uv`` is ``(screenUV.x, 1 - screenUV.y)``,
 and ``view_from_depth`` reads the renderer's clip-space depth convention
 (``renderer.coordinateSystem``) when three.js builds the shader. Math is always free-function
-calls (``mix(a, b, t)``); only ``.assign`` (loop state), ``.sample``/``.load`` (texture nodes)
-and swizzles are member accesses.
+calls (``mix(a, b, t)``); only ``.toConst(name)`` / ``.toVar(name)`` (named temporaries and loop
+state), ``.assign``, ``.sample``/``.load`` (texture nodes), ``.element`` (a ``uniformArray``, the only
+way to read it padded) and swizzles are member accesses.
+
+Types: the module passes ``tsc --strict --checkJs`` against ``@types/three`` (tests/test_checkjs.py).
+Its JSDoc imports ``Options`` and ``Result`` from the ``.tsl.d.ts`` beside it (so the check also
+proves the module implements its declarations), types each helper and each ``Fn``'s parameters
+from the graph's types (:func:`.tsl_helpers.node_type`), and uses what the typings accept: ``x.toConst(name)``
+(typed by its node; ``Const(x, name)`` is not), one floored-mod helper per operand types. Where
+@types/three 0.187 lacks a declaration, one commented helper states it: ``wgTextureSize`` (the
+uvec2 of ``textureSize``), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s
+``name`` option).
 """
 
 from __future__ import annotations
@@ -29,7 +39,7 @@ from typing import Any, ClassVar
 from watergraph import __version__
 from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
-from watergraph.naming import Namer, comment_text, js_string
+from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import MAT2, VEC4, Type, vector_of
@@ -37,6 +47,23 @@ from watergraph.types import MAT2, VEC4, Type, vector_of
 from .clike import ARITHMETIC, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
 from .packing_helpers import TSL_NAMES
+from .tsl_helpers import (
+    DEPTH_HELPER,
+    ELEMENT_COMMENT,
+    INT_IVEC2,
+    INTEGER_COMMENT,
+    INTEGER_UNTYPED,
+    LOAD_HELPER,
+    LOOP_HELPER,
+    MOD_COMMENT,
+    REQUIRED_TEXTURE_HELPER,
+    SIZE_HELPER,
+    TYPE_NAMES,
+    UV_HELPER,
+    VIEW_FROM_DEPTH_HELPER,
+    mod_helper,
+    node_type,
+)
 
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 
@@ -54,10 +81,6 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
 }
-TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
-              "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3",
-              "mat4": "mat4", "uint": "uint", "ivec3": "ivec3", "ivec4": "ivec4", "uvec2": "uvec2", "uvec3": "uvec3",
-              "uvec4": "uvec4"}
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
     "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
@@ -79,6 +102,7 @@ BUILTIN_DEFAULTS = {
     "time": ("time", "threeTime", ["time as threeTime"]),
     "view_position": ("viewPosition", "positionView", ["positionView"]),
     "view_normal": ("viewNormal", "normalView", ["normalView"]),
+    "world_position": ("worldPosition", "positionWorld", ["positionWorld"]),
     "camera_near": ("cameraNear", "threeCameraNear", ["cameraNear as threeCameraNear"]),
     "camera_far": ("cameraFar", "threeCameraFar", ["cameraFar as threeCameraFar"]),
     "projection": ("projection", "cameraProjectionMatrix", ["cameraProjectionMatrix"]),
@@ -147,8 +171,9 @@ class TslEmitter:
     file_suffix: ClassVar[str] = ".tsl.js"
     conventions: ClassVar[dict[str, str]] = CONVENTIONS
 
-    def __init__(self, program: Program) -> None:
+    def __init__(self, program: Program, module_stem: str | None = None) -> None:
         self.program = program
+        self.module_stem = module_stem or file_stem(program.name)
         self.imports: set[str] = set()
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
@@ -161,7 +186,7 @@ class TslEmitter:
         return set(FREE_CALLS) | {
             "const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop", "loop_out",
             "call", "swizzle", "splat", "construct", "matrix", "to_float", "to_int", "to_uint", "mod", "sample",
-            "sample_level", "load", "texture_size", "view_from_depth", "varying",
+            "sample_level", "load", "texture_size", "view_from_depth", "varying", "index",
         }
 
     def use(self, *names: str) -> None:
@@ -225,6 +250,22 @@ class TslEmitter:
             parts = parts[:1]
         return f"{self.type_ctor(type_)}( {', '.join(parts)} )"
 
+    def array_literal(self, type_: Type, values: tuple[Any, ...]) -> str:
+        """A ``uniformArray``'s initial elements: numbers for float elements, else three.js vectors
+        (``node.array[k]`` is what a user updates), and the element type."""
+        element = type_.element
+        assert element is not None
+        if element.size == 1:
+            items = [format_float(v) for v in values]
+        else:
+            vector = f"Vector{element.size}"
+            self.three_imports.add(vector)
+            items = [f"new {vector}( {', '.join(format_float(v) for v in values[k:k + element.size])} )"
+                     for k in range(0, len(values), element.size)]
+        if len(set(items)) == 1:  # one value repeated (a zero default): say it once
+            return f"Array.from( {{ length: {type_.size} }}, () => {items[0]} ), {js_string(element.name)}"
+        return f"[ {', '.join(items)} ], {js_string(element.name)}"
+
     def call(self, name: str, args: list[str]) -> str:
         self.use(name)
         return f"{name}( {', '.join(args)} )"
@@ -255,6 +296,16 @@ class TslEmitter:
         if op == "call":
             extra = [BUILTIN_DEFAULTS[b][0] for b in self.function_builtins.get(e.attrs[0].name, ())]
             return f"{e.attrs[0].name}( {', '.join(args + extra)} )"
+        if op == "index":  # the element read clamped, as every target does (uniformArray pads to vec4)
+            last = e.args[0].type.size - 1
+            index_type = e.args[1].type
+            if e.args[1].op == "const":
+                position = self.literal(index_type, (min(max(int(e.args[1].attrs[0][0]), 0), last),))
+            else:
+                clamp = self.integer_call("clamp", index_type, index_type, index_type, index_type)
+                position = (f"{clamp}( {args[1]}, {self.literal(index_type, (0,))}, "
+                            f"{self.literal(index_type, (last,))} )")
+            return f"{self.element_helper(e.type)}( {args[0]}, {position} )"
         if op == "swizzle":
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
@@ -263,33 +314,65 @@ class TslEmitter:
         if op == "mod":
             # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
             # would duplicate its text (and nested mods would grow exponentially).
-            self.helpers["mod"] = MOD_HELPER
+            name, text = mod_helper(e.args[0].type, e.args[1].type)
+            self.helpers.setdefault("mod", MOD_COMMENT)
+            self.helpers[f"mod {name}"] = text
             self.use("sub", "mul", "floor", "div")
-            return f"wgMod( {args[0]}, {args[1]} )"
+            return f"{name}( {args[0]}, {args[1]} )"
         if op in ("sample", "sample_level"):
             return self.print_sample(e, args)
         if op == "load":
             self.helpers["load"] = LOAD_HELPER
-            self.use("ivec2", "clamp", "textureSize", "sub")
+            self.helpers["size"] = SIZE_HELPER
+            self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
+            self.use("ivec2", "textureSize", "sub")
             value = f"wgTexelAt( {args[0]}, {args[1]} )"
             return f"{value}.x" if e.args[0].type.name == "depth2d" else value
         if op == "texture_size":
-            return self.call("vec2", [self.call("textureSize", [args[0]])])
+            self.helpers["size"] = SIZE_HELPER
+            self.use("textureSize")
+            return self.call("vec2", [f"wgTextureSize( {args[0]} )"])
         if op == "view_from_depth":
             self.helpers["view_from_depth"] = VIEW_FROM_DEPTH_HELPER
             self.use("Fn", "vec4", "sub", "mul", "div")
             self.three_imports.add("WebGPUCoordinateSystem")
             return f"wgViewFromDepth( {args[0]}, {args[1]}, {args[2]} )"
         name = FREE_CALLS.get(op)
+        if op in INTEGER_UNTYPED and e.type.scalar in ("int", "uint"):
+            return f"{self.integer_call(op, e.type, *(a.type for a in e.args))}( {', '.join(args)} )"
         if name is None:
             raise TargetError(f"op '{op}' cannot be expressed in tsl", op=op, label=e.label, location=e.loc,
                               expected="an op the TSL emitter implements", found=OPS[op].doc if op in OPS else op)
         return self.call(name, args)
 
+    def element_helper(self, element: Type) -> str:
+        """The typed read of a ``uniformArray`` element (see :data:`.tsl_helpers.ELEMENT_COMMENT`)."""
+        type_name = TYPE_NAMES[element.name]
+        name = f"wgElement{type_name[:1].upper()}{type_name[1:]}"
+        self.helpers.setdefault("element", ELEMENT_COMMENT)
+        self.helpers[f"element {name}"] = (
+            f"/** @type {{( array: UniformArrayNode<'{type_name}'>, index: Node<'int'> ) => {node_type(element)}}} */\n"
+            f"const {name} = ( array, index ) => /** @type {{{node_type(element)}}} */ "
+            f"( /** @type {{unknown}} */ ( array.element( index ) ) );")
+        return name
+
+    def integer_call(self, op: str, result: Type, *operands: Type) -> str:
+        """The typed alias of ``min``/``max``/``clamp`` over integer operands (see :data:`INTEGER_COMMENT`)."""
+        words = [TYPE_NAMES[t.name][:1].upper() + TYPE_NAMES[t.name][1:] for t in dict.fromkeys(operands)]
+        name = f"wg{op[:1].upper()}{op[1:]}{''.join(words)}"
+        params = ", ".join(f"{'abc'[i]}: {node_type(t)}" for i, t in enumerate(operands))
+        self.helpers.setdefault("integer", INTEGER_COMMENT)
+        self.helpers[f"integer {name}"] = (f"const {name} = /** @type {{( {params} ) => {node_type(result)}}} */ "
+                                           f"( /** @type {{unknown}} */ ( {op} ) );")
+        self.use(op)
+        return name
+
     def print_sample(self, e: Expr, args: list[str]) -> str:
         if e.args[0].type.name == "depth2d":
             self.helpers["depth"] = DEPTH_HELPER
-            self.use("ivec2", "vec2", "floor", "clamp", "textureSize", "sub", "mul")
+            self.helpers["size"] = SIZE_HELPER
+            self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
+            self.use("ivec2", "vec2", "floor", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
         self.helpers["uv"] = UV_HELPER
         self.use("vec2", "add", "mul")
@@ -311,23 +394,22 @@ class TslEmitter:
                 # would only add a copy of it, so the node is held in a plain JS constant.
                 lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
             elif isinstance(stmt, Let):
-                self.use("Const")
-                lines.append(f"{indent}const {stmt.temp.name} = Const( {self.expr(stmt.value)}, "
+                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)}.toConst( "
                              f"{js_string(stmt.temp.name)} );")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
 
     def loop(self, stmt: LoopStmt, indent: str) -> list[str]:
-        self.use("Var", "Loop", "int")
+        self.use("Loop", "int")
+        self.helpers["loop"] = LOOP_HELPER
         where = f"at {stmt.loc}" if stmt.loc else ""
         lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = Var( {self.expr(init)}, {js_string(state.name)} );")
+            lines.append(f"{indent}const {state.name} = {self.expr(init)}.toVar( {js_string(state.name)} );")
         index = stmt.index.name
-        lines.append(f"{indent}Loop( {{ start: int( 0 ), end: int( {stmt.count} ), type: 'int', condition: '<', "
-                     f"name: {js_string(index)} }}, ( {{ {index} }} ) => {{")
+        lines.append(f"{indent}wgLoop( {stmt.count}, {js_string(index)}, ( {{ {index} }} ) => {{")
         inner = indent + "\t"
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, inner))
@@ -360,6 +442,7 @@ class TslEmitter:
             "comment": comment_text(f"{function.label}{origin}{doc}"),
             "name": function.name,
             "params": ", ".join(name for name, _ in params),
+            "param_types": ", ".join(node_type(type_) for _, type_ in params),
             "body": body,
             "result": result,
             "layout": layout,
@@ -372,9 +455,10 @@ class TslEmitter:
         main_body = self.block(program.body, "\t\t")
         result = self.expr(program.result)
         return _environment.get_template("tsl.js.j2").render(
-            functions=functions, main_body=main_body, result=result, **self.factory_parts("graph", program.builtins))
+            functions=functions, main_body=main_body, result=result,
+            **self.factory_parts("graph", program.builtins, functions))
 
-    def factory_parts(self, kind: str, builtins: list[str]) -> dict[str, Any]:
+    def factory_parts(self, kind: str, builtins: list[str], functions: list[dict[str, Any]]) -> dict[str, Any]:
         """What every TSL module's factory is made of, for a graph and a material alike: its parameters
         (texture nodes, then the builtins it reads), its uniforms (camelCase keys, named in three.js),
         the textures it requires, the header and the revision check. Call it after the bodies are
@@ -383,7 +467,7 @@ class TslEmitter:
         params = []
         for texture in program.textures:
             role = None if texture.required else _texture_role(texture.name, texture.kind)
-            default = "null"
+            default = None
             if role is not None:
                 default, needed = TEXTURE_ROLE_DEFAULTS[role]
                 self.use(*needed)
@@ -399,16 +483,20 @@ class TslEmitter:
         uniforms = []
         keys = uniform_keys([u.name for u in program.uniforms])
         for u in program.uniforms:
-            self.use("uniform")
+            call = "uniformArray" if u.type.kind == "array" else "uniform"
+            self.use(call)
             stored = uniform_storage(u.type)
-            value = self.literal(stored, u.default)
+            value = self.array_literal(u.type, u.default) if u.type.kind == "array" else self.literal(stored, u.default)
             name = self.locals()[("uniform", u.name)]
             read = f"uniforms.{keys[u.name]}"
             if stored != u.type:  # a mat2 kept as a vec4 of its columns, rebuilt where it is read
                 read = f"{self.call('mat2', [read + '.xy', read + '.zw'])}"
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
-            uniforms.append({"key": keys[u.name], "name": name, "read": read,
+            # @types/three declares uniformArray's node as UniformArrayNode<string>: the cast names its element
+            cast = f"UniformArrayNode<'{TYPE_NAMES[u.type.element.name]}'>" if u.type.kind == "array" else ""
+            uniforms.append({"key": keys[u.name], "name": name, "read": read, "call": call,
+                             "open": f"/** @type {{{cast}}} */ ( " if cast else "", "close": " )" if cast else "",
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})
         factory = factory_name(program.name)
         required = [{"name": self.locals()[("texture", t.name)],
@@ -424,6 +512,8 @@ class TslEmitter:
         if any(t.required for t in program.textures):
             self.helpers["required_texture"] = REQUIRED_TEXTURE_HELPER
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
+        helpers = self.helper_texts()
+        typed = "\n".join([*helpers, *(f["param_types"] for f in functions)])
         self.three_imports.add("REVISION")
         if repeat:
             self.three_imports.add("RepeatWrapping")
@@ -447,8 +537,20 @@ class TslEmitter:
             "required": required,
             "repeat": repeat,
             "uniforms": uniforms,
-            "helpers": [self.helpers[k] for k in sorted(self.helpers)],
+            "helpers": helpers,
+            "type_imports": [name for name in ("Node", "NodeBuilder", "TextureNode", "UniformArrayNode")
+                             if re.search(rf"\b{name}\b", typed)],
+            "types_module": js_string(f"./{self.module_stem}.tsl.js"),
+            "options_type": "{Partial<Options>}" if required else "{Options}",
         }
+
+
+    def helper_texts(self) -> list[str]:
+        """The module's helpers in a stable order; each group (``mod``, ``integer``) under its one comment."""
+        groups: dict[str, list[str]] = {}
+        for key in sorted(self.helpers):
+            groups.setdefault(key.split(" ")[0], []).append(self.helpers[key])
+        return ["\n".join(texts) for _, texts in sorted(groups.items())]
 
 
 def uniform_storage(type_: Type) -> Type:
@@ -458,7 +560,7 @@ def uniform_storage(type_: Type) -> Type:
     return VEC4 if type_ == MAT2 else type_
 
 
-PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal")
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position")
 
 
 def per_pixel_builtins_by_function(program: Program) -> dict[str, list[str]]:
@@ -491,44 +593,7 @@ def _texture_role(name: str, kind: str) -> str | None:
     return None
 
 
-REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
-// a texture node holding a texture is refused, and the error says what was given (never its value).
-const wgHoldsTexture = ( node ) =>
-	node != null && node.isTextureNode === true && node.value != null && node.value.isTexture === true;
-const wgGivenInstead = ( node ) => node == null ? 'nothing'
-	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
-	: node.isTextureNode === true ? 'a texture node without a texture'
-	: typeof node === 'string' ? 'a string (a file name? load the texture first)' : typeof node;"""
-MOD_HELPER = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
-// takes x once, so its node is shared (three.js gives a node used twice one temporary).
-const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );"""
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
-// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
-const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
-// the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
-const wgDepthAt = ( depthMap, uv ) => {
-	const size = ivec2( textureSize( depthMap ) );
-	const texel = clamp( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
-	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
-};"""
-LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
-const wgTexelAt = ( map, texel ) => {
-	const size = ivec2( textureSize( map ) );
-	const clamped = clamp( texel, ivec2( 0 ), sub( size, 1 ) );
-	return map.load( ivec2( clamped.x, sub( sub( size.y, 1 ), clamped.y ) ) );
-};"""
-
-
-VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
-// on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-// Pure: a bundler drops it with the factory when the factory is unused.
-const wgViewFromDepth = /*#__PURE__*/ Fn( ( [ uv, depth, inverseProjection ], builder ) => {
-	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
-	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
-	return div( view.xyz, view.w );
-} );"""
-
-
-def emit_tsl(program: Program) -> str:
-    return TslEmitter(program).emit()
+def emit_tsl(program: Program, module_stem: str | None = None) -> str:
+    """The module's text; ``module_stem`` is its file name without ``.tsl.js`` (default: from the graph's
+    name), which its JSDoc names to import its types from the ``.tsl.d.ts`` beside it."""
+    return TslEmitter(program, module_stem).emit()

@@ -16,7 +16,7 @@ from watergraph.backends.validate import validate_files
 from watergraph.ops import OPS
 
 from .conftest import ROOT, need
-from .op_graphs import OP_FAMILY_GRAPHS, convention_probe
+from .op_graphs import OP_FAMILY_GRAPHS, convention_probe, family_array
 
 sys.path.insert(0, str(ROOT / "examples"))
 import mirror_lake
@@ -24,7 +24,7 @@ import ssr_pond
 
 SNAPSHOTS = ROOT / "tests" / "snapshots"
 EXAMPLES = [mirror_lake.mirror_lake, ssr_pond.ssr_pond]
-SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe]
+SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe, family_array]
 
 
 @pytest.mark.parametrize("target", sorted(TARGETS))
@@ -143,7 +143,7 @@ def test_compile_writes_every_target_atomically(tmp_path):
 def test_every_emitted_file_names_its_origin():
     for graph in EXAMPLES:
         for target, text in emit_all(wg.compile_graph(graph)).items():
-            assert f"graph '{graph.name}' from examples/{graph.name}.py:" in text, target
+            assert f"graph '{graph.name}' from watergraph/examples/{graph.name}.py:" in text, target
             assert "watergraph 0.1.0" in text
             assert "(defined at watergraph/nodes/fresnel.py:" in text, target
         assert "three 0.187.0" in emit_all(wg.compile_graph(graph), ["tsl"])["tsl"]

@@ -10,11 +10,13 @@ from typing import Any
 from . import dsl as _dsl
 from .dsl import (
     BUILTINS,
+    ArrayValue,
     TextureValue,
     TypeConstructor,
     Value,
     abs,
     acos,
+    array,
     asin,
     atan2,
     builtin,
@@ -96,6 +98,7 @@ from .dsl import (
     view_matrix,
     view_normal,
     view_position,
+    world_position,
 )
 from .errors import WatergraphError
 from .frame import Frame, frame
@@ -146,12 +149,14 @@ __all__ = [
     "BUILTINS", "Graph", "Material", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs",
     "acos", "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
     "compile_graph", "constant", "cos", "cross", "depth2d", "distance", "dot", "evaluate", "exp", "exp2", "floor",
-    "fract", "frag_coord", "function", "glsl", "graph", "inverse", "inverse_projection", "inverse_view", "inversesqrt",
-    "ivec2", "ivec3", "ivec4", "length", "load", "loads", "log", "log2", "loop", "mat2", "mat3", "mat4", "material",
-    "matmul", "max", "min", "mix", "mod", "model_matrix", "normalize", "per_fragment", "per_vertex", "pow",
-    "projection", "reflect", "refract", "resolution", "sample", "saturate", "save", "screen_uv", "select", "sign",
-    "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int", "trace_graph", "transpose",
-    "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position",
-    "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position"
+    "fract", "frag_coord", "function", "glsl", "graph", "inverse", "inverse_projection", "inverse_view",
+    "inversesqrt", "ivec2", "ivec3", "ivec4", "length", "load", "loads", "log", "log2", "loop", "mat2", "mat3",
+    "mat4", "material", "matmul", "max", "min", "mix", "mod", "model_matrix", "normalize", "per_fragment",
+    "per_vertex", "pow", "projection", "reflect", "refract", "resolution", "sample", "saturate", "save", "screen_uv",
+    "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int",
+    "trace_graph", "transpose", "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal",
+    "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
+    "world_position"
 ]
+__all__ += ["ArrayValue", "array"]  # uniform arrays: wg.uniform(name, wg.array(wg.vec4, 16), ...)
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

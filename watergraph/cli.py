@@ -7,6 +7,7 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -15,7 +16,7 @@ import numpy as np
 
 from .errors import WatergraphError
 from .files import png_bytes, write_bytes_atomically
-from .loader import pick_graphs
+from .loader import load_cpu_functions, pick_graphs
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -81,7 +82,11 @@ def cmd_eval(args: argparse.Namespace) -> int:
         from .arguments import load_npz_inputs
 
         inputs.update(load_npz_inputs(args.inputs))
-    inputs.update(dict(args.set or []))
+    arrays = {u.name: u.type for u in program.uniforms if u.type.kind == "array"}
+    for name, value in args.set or []:  # a uniform array's components come flat, element after element
+        flat = np.asarray(value, dtype=np.float64).reshape(-1)
+        fits = name in arrays and flat.size == arrays[name].components and arrays[name].components > arrays[name].size
+        inputs[name] = flat.reshape(arrays[name].size, -1) if fits else value
     image = evaluate(program, inputs, args.size)
     write_bytes_atomically(args.out, png_bytes(image))
     print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, graph {graph.name})")
@@ -103,7 +108,9 @@ def cmd_package(args: argparse.Namespace) -> int:
     from .npm_package import write_package
 
     graphs = [graph for path in args.files for graph in pick_graphs(path, None)]
-    for path in write_package(graphs, args.out, args.name, args.version):
+    cpu_modules = {os.path.splitext(os.path.basename(path))[0]: functions for path in args.files
+                   if (functions := load_cpu_functions(path))}
+    for path in write_package(graphs, args.out, args.name, args.version, cpu_modules):
         print(f"wrote {path}")
     return 0
 
@@ -185,13 +192,13 @@ def cmd_transpile(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from .webdemo import serve
 
-    return serve(args.dir, args.port)
+    return serve(args.dir, args.port, args.site)
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
-    return run_demo(args.out)
+    return run_demo(args.out, args.size)
 
 
 def add_output_flags(parser: argparse.ArgumentParser) -> None:
@@ -267,12 +274,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_transpile)
 
     p = commands.add_parser("serve", help="compile the examples into the browser demo and serve it on 127.0.0.1")
-    p.add_argument("dir", nargs="?", default="examples")
+    p.add_argument("dir", nargs="?", default=None,
+                   help="a folder of examples with the page in web/ (default: the examples watergraph ships)")
+    p.add_argument("--site", help="where the page and its generated shaders go (default: DIR/web; for the "
+                   "shipped examples ./watergraph-web)")
     p.add_argument("--port", type=int, default=8000)
     p.set_defaults(run=cmd_serve)
 
     p = commands.add_parser("demo", help="compile, render and check the examples (what `make demo` runs)")
     p.add_argument("--out", default="build/demo")
+    p.add_argument("--size", type=parse_size, default=(256, 256), help="conformance image size, WxH (default 256x256)")
     p.set_defaults(run=cmd_demo)
     return parser
 

@@ -54,6 +54,7 @@ negate abs sign floor ceil fract min max clamp saturate mix step smoothstep sqrt
 log2 sin cos tan asin acos atan length distance dot cross normalize reflect refract transpose select lessThan
 lessThanEqual greaterThan greaterThanEqual equal notEqual and or not texture textureLoad textureSize
 viewportSharedTexture viewportDepthTexture screenUV screenCoordinate screenSize time positionView normalView
+positionWorld
 cameraNear cameraFar cameraProjectionMatrix cameraProjectionMatrixInverse cameraViewMatrix cameraWorldMatrix
 cameraPosition getViewPosition convertToTexture uniforms colorNode
 """
@@ -71,7 +72,10 @@ threeCameraPosition WebGPUCoordinateSystem RepeatWrapping wgTextureUv wgDepthAt 
 vec2f vec3f vec4f vec2i mat3x3f mat4x4f inverseSqrt screenUv fragCoord resolution time viewPosition viewNormal
 cameraNear cameraFar projection inverseProjection viewMatrix inverseView cameraPosition texelFetch
 wgMod wgRevisionCheck vertexPosition vertexNormal vertexUv modelMatrix positionGeometry normalGeometry threeUv
-modelWorldMatrix positionNode normalNode wgVertexOutputs wgVertex struct
+modelWorldMatrix positionNode normalNode wgVertexOutputs wgVertex struct Node NodeBuilder TextureNode
+UniformNode Options Result uniformArray Vector2 Vector3 Vector4 worldPosition positionWorld
+packUnorm2x16 unpackUnorm2x16 packSnorm2x16 unpackSnorm2x16 packUnorm4x8 unpackUnorm4x8 packSnorm4x8
+unpackSnorm4x8 packHalf2x16 unpackHalf2x16 inverse
 """
 GENERATED_NAMES: frozenset[str] = frozenset(_GENERATED.split())
 
@@ -187,3 +191,8 @@ def texture_binding_names(texture_names: list[str]) -> dict[str, tuple[str, str]
     textures = {name: namer.claim(name) for name in texture_names}
     return {name: (ident, namer.claim(f"{ident}_sampler")) for name, ident in textures.items()}
 
+
+def file_stem(graph_name: str) -> str:
+    """A graph name as a file name: letters, digits, '_' and '-' only (no path tricks)."""
+    stem = re.sub(r"[^A-Za-z0-9_-]+", "_", graph_name).strip("_-")
+    return stem or "graph"

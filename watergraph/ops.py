@@ -5,8 +5,8 @@ semantics that every backend is diffed against, and constant folding calls the s
 so a folded constant can never disagree with the evaluator.
 
 NumPy value layout (shared with the evaluator): a scalar or vector value is an array of shape
-``(N, C)`` (``C = 1`` for scalars), a matrix ``(N, cols, rows)`` (GLSL's ``m[col][row]``),
-where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
+``(N, C)`` (``C = 1`` for scalars), a matrix ``(N, cols, rows)`` (GLSL's ``m[col][row]``), a
+uniform array ``(1, length, C)``, where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
 
 Adding an op: one :class:`OpSpec` here, one line in each backend's implementation table. The test
 ``tests/test_backend_coverage.py`` fails while any backend lacks it.
@@ -80,9 +80,12 @@ VECTORS = {t.name: t for t in (VEC2, VEC3, VEC4, *INTEGER_TYPES) if t.kind == "v
 
 
 def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
+    allowed_ids = frozenset(map(id, allowed))  # the type constants themselves: no comparison needed
+
     def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
         first = types[0]
-        if first not in allowed or any(t != first for t in types):
+        if (id(first) not in allowed_ids and first not in allowed) or any(
+                t is not first and t != first for t in types):
             raise Mismatch(f"{len(types)} operand(s) of one type among {what}", _types(types))
         return first
 
@@ -282,6 +285,14 @@ def _sig_view_from_depth(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Typ
     return VEC3
 
 
+def _sig_index(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
+    array, index = types
+    if array.kind != "array" or index != INT:
+        raise Mismatch("(a uniform array, an int index)", _types(types))
+    assert array.element is not None
+    return array.element
+
+
 def _sig_leaf(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:  # pragma: no cover - never called
     raise AssertionError("leaves carry their own type")
 
@@ -390,6 +401,14 @@ def _to_int(x: np.ndarray) -> np.ndarray:
     if x.dtype.kind in "iub":  # a uint keeps its bits (GLSL int(uint)): 4294967295u is -1
         return x.astype(np.int64).astype(np.int32)
     return np.trunc(x).astype(np.int32)
+
+
+def _index(array: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Element ``clamp(index, 0, length - 1)`` of an array laid out as (1 or N, length, C)."""
+    clamped = np.clip(index[:, 0].astype(np.int64), 0, array.shape[1] - 1)
+    if array.shape[0] == 1:
+        return array[0, clamped]
+    return array[np.arange(array.shape[0]), clamped]
 
 
 def _view_from_depth(uv: np.ndarray, depth: np.ndarray, inverse_projection: np.ndarray, depth_range: str) -> np.ndarray:
@@ -524,6 +543,8 @@ _op("pack_half2x16", "packing", 1, _sig_exact(VEC2, UINT), packing.pack_half2x16
     "vec2 to two IEEE binary16 halves of a uint (x lowest), rounded to nearest even")
 _op("unpack_half2x16", "packing", 1, _sig_exact(UINT, VEC2), packing.unpack_half2x16,
     "two IEEE binary16 halves of a uint to a vec2")
+_op("index", "array", 2, _sig_index, _index,
+    "element i of a uniform array, i clamped to 0..length-1 (the same on every target)")
 
 _op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
 _op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
@@ -550,6 +571,9 @@ def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
     """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
     dtype = {"float": np.float32, "int": np.int32, "uint": np.uint32, "bool": np.bool_}[type_.scalar]
     flat = np.asarray(components, dtype=dtype)
+    if type_.kind == "array":
+        assert type_.element is not None
+        return flat.reshape(1, type_.size, type_.element.components)
     if type_.kind == "matrix":
         return flat.reshape(1, type_.size, type_.size)
     return flat.reshape(1, type_.components)

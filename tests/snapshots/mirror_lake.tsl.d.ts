@@ -1,4 +1,4 @@
-// watergraph 0.1.0: types of graph 'mirror_lake' from examples/mirror_lake.py:17
+// watergraph 0.1.0: types of graph 'mirror_lake' from watergraph/examples/mirror_lake.py:17
 // three 0.187.0, @types/three 0.187.0. Generated: edit the Python graph, not this file.
 
 import type { Node, TextureNode, UniformNode, Vector3 } from 'three/webgpu';
@@ -16,8 +16,6 @@ export interface Options {
 	sceneDepth?: TextureNode;
 	/** builtin inverse_projection; default: cameraProjectionMatrixInverse */
 	inverseProjection?: Node<'mat4'>;
-	/** builtin inverse_view; default: cameraWorldMatrix */
-	inverseView?: Node<'mat4'>;
 	/** builtin projection; default: cameraProjectionMatrix */
 	projection?: Node<'mat4'>;
 	/** builtin screen_uv; default: vec2( screenUV.x, oneMinus( screenUV.y ) ) */
@@ -30,6 +28,8 @@ export interface Options {
 	viewNormal?: Node<'vec3'>;
 	/** builtin view_position; default: positionView */
 	viewPosition?: Node<'vec3'>;
+	/** builtin world_position; default: positionWorld */
+	worldPosition?: Node<'vec3'>;
 }
 
 /** The uniforms of 'mirror_lake': set `.value` to drive them. */

@@ -21,9 +21,9 @@ import numpy as np
 from .. import __version__
 from ..errors import BackendUnavailable, WatergraphError
 from ..files import png_bytes, write_bytes_atomically, write_text_atomically
-from ..ir import Graph
+from ..ir import Graph, Material
 from ..passes import compile_graph
-from .metrics import compare, failures, heat_map, tolerance_for
+from .metrics import compare_reliable, failures, heat_map, tolerance_for
 
 
 @dataclass
@@ -53,18 +53,31 @@ class GraphResult:
 
 
 def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
-                  tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None
-                  ) -> tuple[GraphResult, dict[str, np.ndarray]]:
-    """Render one graph everywhere; returns its result and the images (reference under 'numpy')."""
-    from ..harness.render import DEPTH_CONVENTION, reference_image, render
+                  tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None,
+                  mesh: Any = None) -> tuple[GraphResult, dict[str, np.ndarray]]:
+    """Render one graph everywhere; returns its result and the images (reference under 'numpy').
+
+    A material draws ``mesh`` (default: the harness's plane mesh) and is compared only on the pixels
+    its reference raster marks reliable (``backends/numpy_raster.py``), at the same tolerance."""
+    from ..harness.render import DEPTH_CONVENTION, SUBPIXEL_BITS, reference_image, reference_raster, render
 
     program = compile_graph(graph)
     applied = tolerance_for(graph.tolerance, tolerance)
     start = time.perf_counter()
-    references = {"gl": render(program, "numpy", inputs, size)}
-    if any(DEPTH_CONVENTION[b] == "zero_one" for b in backends if b in DEPTH_CONVENTION):
-        # each backend is compared with the reference fed its own depth convention (see reference_image)
-        references["zero_one"] = reference_image(program, "zero_one", inputs, size)
+    references: dict[str, np.ndarray] = {}
+    masks: dict[str, np.ndarray] = {}  # a material's reliable pixels, by backend
+    if program.vertex is None:
+        for convention in {"gl"} | {DEPTH_CONVENTION[b] for b in backends if b in DEPTH_CONVENTION}:
+            # each backend is compared with the reference fed its own depth convention (see reference_image)
+            references[convention] = reference_image(program, convention, inputs, size)
+    else:
+        rasters: dict[tuple[str, int], Any] = {}  # one per depth convention and vertex snapping
+        for backend in ["numpy", *backends]:
+            key = (DEPTH_CONVENTION[backend], SUBPIXEL_BITS[backend])
+            if key not in rasters:
+                rasters[key] = reference_raster(program, backend, inputs, size, mesh)
+            references[key[0]] = rasters[key].image
+            masks[backend] = rasters[key].reliable
     reference_seconds = time.perf_counter() - start
     images = {"numpy": references["gl"]}
     if "zero_one" in references:
@@ -78,17 +91,21 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
             progress.set_description(f"{graph.name} on {backend}")
         start = time.perf_counter()
         try:
-            image = render(program, backend, inputs, size)
+            image = render(program, backend, inputs, size, mesh=mesh if program.vertex is not None else None)
         except BackendUnavailable as error:
             results.append(BackendResult(backend, "unavailable", time.perf_counter() - start, note=str(error)))
         except WatergraphError as error:
             results.append(BackendResult(backend, "error", time.perf_counter() - start, note=str(error)))
         else:
             seconds = time.perf_counter() - start
-            comparison = compare(references[DEPTH_CONVENTION[backend]], image)
+            convention = DEPTH_CONVENTION[backend]
+            comparison = compare_reliable(references[convention], image, masks.get(backend))
             problems = failures(comparison, applied)
             images[backend] = image
-            result = BackendResult(backend, "fail" if problems else "pass", seconds, comparison.to_dict(), problems)
+            metrics = comparison.to_dict()
+            if backend in masks:
+                metrics["unreliable_fraction"] = float(1.0 - masks[backend].mean())
+            result = BackendResult(backend, "fail" if problems else "pass", seconds, metrics, problems)
             if folder:
                 result.image = f"{graph.name}/{backend}.png"
                 result.diff_image = f"{graph.name}/{backend}.diff.png"
@@ -100,10 +117,35 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
     return graph_result, images
 
 
+def conformance_meshes(graphs: list[Graph], hook: Any) -> dict[str, Any]:
+    """The mesh each material draws, from a graph file's ``CONFORMANCE_MESH``: one mesh for every
+    material, or a dict from material name to mesh; a mesh is anything with ``vertices`` (N, 8:
+    position, normal, uv) and ``indices`` (a triangle list), such as ``harness.mesh.plane_mesh()``
+    or ``nodes.clipmap_geometry.clipmap_geometry()``. Materials it leaves out draw the plane mesh."""
+    from ..errors import InputError
+    from ..harness.mesh import Mesh
+
+    if hook is None:
+        return {}
+    by_name = hook if isinstance(hook, dict) else {g.name: hook for g in graphs if isinstance(g, Material)}
+    meshes = {}
+    for name, value in by_name.items():
+        vertices = np.asarray(getattr(value, "vertices", None), dtype=np.float32)
+        indices = np.asarray(getattr(value, "indices", None))
+        if vertices.ndim != 2 or vertices.shape[1] != 8 or indices.ndim != 1 or indices.size % 3 or \
+                not np.issubdtype(indices.dtype, np.integer) or (indices.size and indices.max() >= len(vertices)):
+            raise InputError(f"CONFORMANCE_MESH for '{name}' is not a mesh", expected="vertices (N, 8) and a "
+                             "triangle index list within them", found=type(value).__name__)
+        meshes[name] = Mesh(vertices, indices.astype(np.uint32))
+    return meshes
+
+
 def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
                     tolerance: dict[str, float] | None = None, show_progress: bool | None = None,
-                    inputs: Any = None, extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Render, compare and write the whole report; returns the report as a dict.
+                    inputs: Any = None, extra: dict[str, Any] | None = None,
+                    meshes: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Render, compare and write the whole report; returns the report as a dict. ``meshes``: what
+    each material draws, by name (:func:`conformance_meshes`; default the plane mesh).
 
     The progress bar is shown only on a terminal (``show_progress=None``), so logs and pipes get
     the results alone."""
@@ -121,7 +163,8 @@ def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, i
     files: dict[str, bytes] = {}
     try:
         for graph in graphs:
-            result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs)
+            result, images = conform_graph(graph, backends, size, out_dir, tolerance, progress, inputs,
+                                           (meshes or {}).get(graph.name))
             results.append(result)
             files[f"{graph.name}/numpy.png"] = png_bytes(images["numpy"])
             for backend, image in images.items():
@@ -187,9 +230,10 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             m = b["metrics"]
             if b["status"] in ("pass", "fail"):
                 flip = "n/a" if m.get("flip_mean") is None else f"{m['flip_mean']:.4f}"
+                left_out = f" left out {m['unreliable_fraction']:.2%}" if "unreliable_fraction" in m else ""
                 lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} "
-                             f"max {m['max_abs'] * 255:6.2f}/255 over1 {m['fraction_over']:.4%} FLIP {flip} "
-                             f"{b['seconds']:.2f}s")
+                             f"max {m['max_abs'] * 255:6.2f}/255 over1 {m['fraction_over']:.4%} FLIP {flip}"
+                             f"{left_out} {b['seconds']:.2f}s")
                 lines.extend(f"        {problem}" for problem in b["problems"])
             else:
                 lines.append(f"{b['status']:<5} {graph['graph']:<22} {b['backend']:<16} {b['note'].splitlines()[0]}")
@@ -198,9 +242,10 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
 
 def run_conformance_cli(args: argparse.Namespace) -> int:
     from ..harness.render import BACKENDS
-    from ..loader import pick_graphs
+    from ..loader import pick_graphs_and_hooks
 
-    graphs = pick_graphs(args.file, args.graph)
+    graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
+    meshes = conformance_meshes(graphs, hooks.get("CONFORMANCE_MESH"))
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
     unknown = [b for b in backends if b not in BACKENDS]
     if unknown:
@@ -210,7 +255,7 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
         report = run_conformance(graphs, backends, args.size, args.out,
-                                 show_progress=False if quiet or as_json else None)
+                                 show_progress=False if quiet or as_json else None, meshes=meshes)
     finally:
         from ..harness.browser import shutdown_browser
 

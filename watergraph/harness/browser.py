@@ -41,6 +41,7 @@ from ..dsl import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
 from ..tools import find_chromium, find_three
+from ..types import Type
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .processes import Process, marked_process_tree
 
@@ -238,8 +239,23 @@ def _gl_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]
         flat = flat.T.reshape(-1) if type_.kind == "matrix" else flat.reshape(-1)
         if flat.size == 1 and type_.components > 1:
             flat = np.repeat(flat, type_.components)
-        result.append({"name": name, "type": type_.name, "value": [float(v) for v in flat]})
+        entry: dict[str, Any] = {"name": name, "type": type_.name, "value": [float(v) for v in flat]}
+        if type_.kind == "array":
+            entry["length"] = type_.size  # set with uniform{N}fv, N = len(value) / length
+        result.append(entry)
     return result
+
+
+def three_uniform_value(type_: Type, value: Any) -> list[Any]:
+    """A uniform's value as the three.js pages set it: flat components (matrices column-major), or
+    for a uniform array one list of components per element (``node.array[k]``)."""
+    array = np.asarray(value, dtype=np.float64)
+    if type_.kind == "array":
+        return [[float(v) for v in row] for row in array.reshape(type_.size, -1)]
+    flat = array.T.reshape(-1) if type_.kind == "matrix" else array.reshape(-1)
+    if flat.size == 1 and type_.components > 1:
+        flat = np.repeat(flat, type_.components)
+    return [float(v) for v in flat]
 
 
 def render_webgl2(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> np.ndarray:
@@ -280,26 +296,12 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
             textures = {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
                                "data": _b64(data[::-1] if flip_rows else data)}
                         for name, (kind, data) in arrays.items()}
-            parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
+            parameters = three_parameters(program, inputs, size)
             values = uniform_values(program, inputs, size)
-            for builtin in program.builtins:
-                parameter = BUILTIN_DEFAULTS[builtin][0]
-                if builtin in GBUFFER_BUILTINS:
-                    parameters[parameter] = {"gbuffer": f"wg_{builtin}_map"}
-                elif BUILTINS[builtin].kind == "matrix":
-                    parameters[parameter] = {"matrix": [float(v) for v in values[f"wg_{builtin}"].T.reshape(-1)]}
-                elif builtin in ("time", "camera_near", "camera_far"):
-                    parameters[parameter] = {"float": float(values[f"wg_{builtin}"].reshape(-1)[0])}
-                elif builtin == "camera_position":
-                    parameters[parameter] = {"vector": [float(v) for v in values["wg_camera_position"].reshape(-1)]}
             uniforms = {}
             keys = uniform_keys([u.name for u in program.uniforms])
             for u in program.uniforms:
-                value = values[u.name]
-                flat = value.T.reshape(-1) if u.type.kind == "matrix" else np.asarray(value).reshape(-1)
-                if flat.size == 1 and u.type.components > 1:
-                    flat = np.repeat(flat, u.type.components)
-                uniforms[keys[u.name]] = [float(v) for v in flat]
+                uniforms[keys[u.name]] = three_uniform_value(u.type, values[u.name])
             return {"backend": which, "module": current.publish(emit_tsl(program), ".tsl.js"),
                     "factory": factory_name(program.name), "width": size[0], "height": size[1],
                     "textures": textures, "parameters": parameters, "uniforms": uniforms}
@@ -307,6 +309,27 @@ def _three_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[in
         return _pixels(_call_with_restart("wgRenderThree", job, backend), size)
 
     return render
+
+
+def three_parameters(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, Any]:
+    """The TSL factory's arguments the page builds (``threeParameters`` in ``web/common.js``): every
+    texture, and each builtin that three.js would otherwise take from its own camera or clock, as
+    the value the other backends receive."""
+    parameters: dict[str, Any] = {camel_case(t.name): {"texture": t.name} for t in program.textures}
+    values = uniform_values(program, inputs, size)
+    for builtin in program.builtins:
+        if builtin not in BUILTIN_DEFAULTS or (f"wg_{builtin}" not in values and builtin not in GBUFFER_BUILTINS):
+            continue  # a mesh attribute, or a value three.js derives per pixel
+        parameter = BUILTIN_DEFAULTS[builtin][0]
+        if builtin in GBUFFER_BUILTINS:
+            parameters[parameter] = {"gbuffer": f"wg_{builtin}_map"}
+        elif BUILTINS[builtin].kind == "matrix":
+            parameters[parameter] = {"matrix": [float(v) for v in values[f"wg_{builtin}"].T.reshape(-1)]}
+        elif builtin in ("time", "camera_near", "camera_far"):
+            parameters[parameter] = {"float": float(values[f"wg_{builtin}"].reshape(-1)[0])}
+        elif builtin == "camera_position":
+            parameters[parameter] = {"vector": [float(v) for v in values["wg_camera_position"].reshape(-1)]}
+    return parameters
 
 
 def browser_renderer(backend: str) -> Callable[[Program, dict[str, Any], tuple[int, int]], np.ndarray]:

@@ -7,6 +7,11 @@ probe is transform feedback in WebGL2 and a compute pass over ``wg_vertex_stage`
 :mod:`.mesh`. In three.js (both backends) the probe evaluates the factory's ``positionNode`` in a
 compute kernel fed storage-buffer vertices through the factory's own attribute parameters; three
 makes its clip position and normal itself, so the position is what it reports.
+
+Any well-typed material takes any inputs here: three.js is given every texture and every per-draw
+value (matrices, camera position, near/far, time) as factory parameters with the values the other
+backends receive, even where they do not match its camera, and draws both faces of the mesh placed
+by the inputs' model matrix, as the raw backends and the NumPy reference do.
 """
 
 from __future__ import annotations
@@ -21,10 +26,19 @@ from ..backends.glsl_stages import emit_glsl_es_vertex
 from ..backends.tsl import factory_name, uniform_keys
 from ..backends.tsl_stages import emit_tsl_material
 from ..backends.validate import MESH_BUFFER_LAYOUT
-from ..backends.wgsl import bindings
+from ..backends.wgsl import BINDING_LAYOUT, bindings
 from ..backends.wgsl_stages import emit_wgsl_material
 from ..program import Program
-from .browser import _b64, _call_with_restart, _gl_uniforms, _pixels, session
+from .browser import (
+    THREE_TEXTURE_ROWS,
+    _b64,
+    _call_with_restart,
+    _gl_uniforms,
+    _pixels,
+    session,
+    three_parameters,
+    three_uniform_value,
+)
 from .gpu import pack_uniforms, texture_arrays, texture_wraps, uniform_values
 from .inputs import require_textures
 from .mesh import Mesh, probe_entry_point, probe_vertices
@@ -65,23 +79,49 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
                "uniforms": base64.b64encode(pack_uniforms(program, inputs, size)).decode("ascii"),
                "bindings": [{"binding": b.binding, "kind": b.kind, "name": b.name,
                              "wrap": wraps.get(b.input_name, "clamp")} for b in bindings(program)],
-               "textures": textures}
+               "bindingLayout": BINDING_LAYOUT, "textures": textures}
         return _pixels(_call_with_restart("wgRenderMeshWebGPU", lambda _: job, backend), size)
     which = "webgl2" if backend == "three-webgl2" else "webgpu"
-    values = uniform_values(program, inputs, size)
-    keys = uniform_keys([u.name for u in program.uniforms])  # the TSL module's API keys (camelCase)
-    uniforms = {keys[u.name]: [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}
-    view = np.asarray(inputs["view"], dtype=np.float64)
+    uniforms = _three_uniforms(program, inputs, size)
+    # the camera three.js draws with: the inputs' own (a material that reads no matrix gets the
+    # reference's defaults, identity)
+    view = np.asarray(inputs.get("view", np.eye(4)), dtype=np.float64)
+    textures = _three_textures(program, inputs, backend)
+    # the per-draw values as given, even where they do not match the camera (three.js would take
+    # cameraPosition and the matrices from its camera)
+    parameters = three_parameters(program, inputs, size)
 
     def job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
-                "factory": factory_name(program.name), "uniforms": uniforms,
+                "factory": factory_name(program.name), "uniforms": uniforms, "textures": textures,
+                "parameters": parameters,
                 "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
                 "view": [float(v) for v in view.T.reshape(-1)],
                 "inverseView": [float(v) for v in np.linalg.inv(view).T.reshape(-1)],
-                "projection": [float(v) for v in np.asarray(inputs["projection"], dtype=np.float64).T.reshape(-1)]}
+                "projection": _column_major(inputs.get("projection", np.eye(4))),
+                "model": _column_major(inputs.get("model_matrix", np.eye(4)))}
 
     return _pixels(_call_with_restart("wgRenderMeshThree", job, backend), size)
+
+
+def _three_textures(program: Program, inputs: dict[str, Any], backend: str) -> dict[str, Any]:
+    flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
+    wraps = texture_wraps(program)
+    return {name: {"kind": kind, "width": data.shape[1], "height": data.shape[0], "wrap": wraps[name],
+                   "data": _b64(data[::-1] if flip_rows else data)}
+            for name, (kind, data) in texture_arrays(program, inputs).items()}
+
+
+def _column_major(matrix: Any) -> list[float]:
+    return [float(v) for v in np.asarray(matrix, dtype=np.float64).T.reshape(-1)]
+
+
+def _three_uniforms(program: Program, inputs: dict[str, Any], size: tuple[int, int]) -> dict[str, list[Any]]:
+    """The TSL module's uniforms by its API keys (camelCase), as :func:`.browser.three_uniform_value`
+    gives them (matrices column-major, a scalar given for a vector repeated, arrays per element)."""
+    values = uniform_values(program, inputs, size)
+    keys = uniform_keys([u.name for u in program.uniforms])
+    return {keys[u.name]: three_uniform_value(u.type, values[u.name]) for u in program.uniforms}
 
 
 def _js_buffers() -> list[dict[str, Any]]:
@@ -102,15 +142,16 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 10)
         return {"position": data[:, 0:3].copy(), "normal": data[:, 3:6].copy(), "clip": data[:, 6:10].copy()}
     if backend.startswith("three-"):
-        values = uniform_values(program, inputs, (1, 1))
 
         def three_job(current: Any) -> dict[str, Any]:
             return {"backend": "webgl2" if backend == "three-webgl2" else "webgpu", "count": count,
                     "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                     "factory": factory_name(program.name), "probeVertices": _b64(probe_vertices(mesh)),
+                    # the per-draw values as uniforms: a compute kernel has no camera to take them from
+                    "parameters": three_parameters(program, inputs, (1, 1)),
+                    "textures": _three_textures(program, inputs, backend),
                     "time": float(inputs.get("time", 0.0)), "usesTime": "time" in program.builtins,
-                    "uniforms": {uniform_keys([w.name for w in program.uniforms])[u.name]:
-                                 [float(v) for v in np.asarray(values[u.name]).reshape(-1)] for u in program.uniforms}}
+                    "uniforms": _three_uniforms(program, inputs, (1, 1))}
 
         result = _call_with_restart("wgProbeMeshThree", three_job, backend)
         data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 4)
