@@ -45,6 +45,10 @@ def view(chromium, site: str, water: str, backend: str, raw: bool = False, post:
     return _views[key]
 
 
+def canvas(page) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB")).astype(int)
+
+
 def magenta_pixels(image: np.ndarray) -> int:
     """Pixels tinted by the canopy's magenta underside (0.9, 0.15, 0.75): red and blue above green.
 
@@ -89,15 +93,16 @@ def test_mirror_shows_the_canopy_underside_and_ssr_does_not(chromium, site, back
 
 
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
-def test_picture_is_stable_across_two_loads(chromium, site, backend):
-    _, first = view(chromium, site, "mirror", backend)
+@pytest.mark.parametrize("water", ["mirror", "harbour"])
+def test_picture_is_stable_across_two_loads(chromium, site, water, backend):
+    _, first = view(chromium, site, water, backend)
     page = chromium.new_page()
     try:
-        webdemo.load_view(page, site, "mirror", backend, raw=False)
-        second = np.asarray(Image.open(io.BytesIO(page.locator("#three-view").screenshot())).convert("RGB"))
+        webdemo.load_view(page, site, water, backend, raw=False)
+        second = canvas(page)
     finally:
         page.close()
-    assert np.array_equal(first, second.astype(int))
+    assert np.array_equal(first, second)
 
 
 @pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
@@ -146,3 +151,140 @@ def test_the_lake_frame_runs_in_three_render_pipeline(chromium, site, backend, p
     assert image[FAR_BANK].mean() > plain[FAR_BANK].mean() + 20
     sky = (slice(5, 40), slice(5, 635))
     assert np.abs(image[sky] - plain[sky]).mean() < 1.0
+
+
+RERENDER = "async () => { window.wgDemo.rerender(); await new Promise((r) => requestAnimationFrame(r)); }"
+OPENING = """async () => {
+    const THREE = await import('three/webgpu');
+    const lid = new THREE.Mesh(new THREE.PlaneGeometry(4.04, 1.44),
+        new THREE.MeshBasicNodeMaterial({ color: 0xff00ff, depthTest: false }));
+    lid.rotation.x = -Math.PI / 2;
+    lid.position.y = 0.45;
+    lid.renderOrder = 10;  // after the boat: drawn over it
+    window.wgDemoView.harbour.boat.add(lid);
+}"""
+HARBOUR_STEPS = {  # picture name -> what to change in the page before it (in this order, cumulative)
+    "loaded": None,
+    "no_wake": "() => { for (const sample of window.wgDemoUniforms.boatPath.array) sample.w = 0; }",
+    "no_shore_foam": "() => { for (const sample of window.wgDemoUniforms.boatPath.array) sample.w = 1; "
+                     "window.wgDemoUniforms.shoreFoamWidth.value = 0.001; }",
+    "no_hull_mask": "() => { window.wgDemoUniforms.shoreFoamWidth.value = 1.2; "
+                    "window.wgDemoView.harbour.volume.visible = false; }",
+    "dry": "() => { window.wgDemoView.water.visible = false; }",
+    "opening": OPENING,
+}
+_harbour: dict[str, tuple[dict, dict[str, np.ndarray]]] = {}
+
+
+def harbour_pictures(chromium, site: str, backend: str) -> tuple[dict, dict[str, np.ndarray]]:
+    """One page of ?water=harbour at the frozen time, pictured after each of HARBOUR_STEPS."""
+    if backend not in _harbour:
+        page = chromium.new_page()
+        try:
+            state = webdemo.load_view(page, site, "harbour", backend, raw=False)
+            # where the boat's path (the wake's samples, newest first) is on the canvas, in pixels
+            state["trail"] = page.evaluate("""() => {
+                const { camera } = window.wgDemoView;
+                const canvas = document.getElementById('three-view');
+                return window.wgDemoUniforms.boatPath.array.map((sample) => {
+                    const p = camera.position.clone().set(sample.x, 0, sample.y).project(camera);
+                    return [(p.x + 1) / 2 * canvas.width, (1 - p.y) / 2 * canvas.height];
+                });
+            }""")
+            pictures = {}
+            for name, change in HARBOUR_STEPS.items():
+                if change is not None:
+                    page.evaluate(change)
+                    page.evaluate(RERENDER)
+                pictures[name] = canvas(page)
+        finally:
+            page.close()
+        _harbour[backend] = (state, pictures)
+    return _harbour[backend]
+
+
+WATER_STEP = 6  # 8-bit steps: see test_no_water_inside_the_boat_and_water_around_it
+
+
+def shrunk(region: np.ndarray, pixels: int) -> np.ndarray:
+    inner = region.copy()
+    for _ in range(pixels):
+        inner[1:] &= inner[:-1].copy()
+        inner[:-1] &= inner[1:].copy()
+        inner[:, 1:] &= inner[:, :-1].copy()
+        inner[:, :-1] &= inner[:, 1:].copy()
+    return inner
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_no_water_inside_the_boat_and_water_around_it(chromium, site, backend):
+    """?water=harbour: the open boat's deck lies below the waterline, so without the hull mask the
+    water covers it. Pictures of one page at the frozen time (harbour_pictures): as loaded; with the
+    hull volume hidden (an empty mask); with the water hidden (the dry scene); and the opening itself,
+    the gunwale's inner rectangle drawn in magenta over everything (less a 2-pixel border). A pixel is
+    water where it differs from the dry scene by more than 6/255 in a channel: the mask's pixels are
+    left exactly as the opaque pass drew them (alpha 0, blended), measured 0/255 apart, and the water
+    that bleeds in without the mask differs by far more (a tint of the sea over the deck)."""
+    state, pictures = harbour_pictures(chromium, site, backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    lid, dry = pictures["opening"], pictures["dry"]
+    # magenta after the output transform (216, 0, 205 measured); nothing else in the harbour is near it
+    opening = shrunk((lid[..., 0] > 150) & (lid[..., 1] < 60) & (lid[..., 2] > 150), 2)
+    water = np.abs(pictures["loaded"] - dry).max(axis=2) > WATER_STEP
+    bleeding = np.abs(pictures["no_hull_mask"] - dry).max(axis=2) > WATER_STEP
+    print(f"{backend}: opening {int(opening.sum())} px, water inside {int(water[opening].sum())} "
+          f"(without the mask {int(bleeding[opening].sum())}), water elsewhere {water[~opening].mean():.1%}")
+    assert opening.sum() > 500
+    assert bleeding[opening].sum() > 100  # the scene does need the mask
+    assert water[opening].sum() == 0
+    assert water[~opening].mean() > 0.5  # the sea is drawn everywhere else (below the horizon)
+
+
+FOAM_STEP = 12  # 8-bit steps of brightening: see test_shore_foam_in_the_harbour
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_shore_foam_in_the_harbour(chromium, site, backend):
+    """?water=harbour: foam along the island's and the bay's shores. Two pictures of one page
+    (harbour_pictures): as loaded, and with the shore foam band narrowed to 1 mm of depth (none at
+    this resolution). A pixel is shore foam where the first is brighter than the second by more than
+    12/255 in every channel: the foam (HDR white, opaque at the waterline) brightens the water it
+    covers by far more (measured up to ~100/255 at the waterline), while nothing else differs between
+    the two (0/255: the same frozen frame). Shores lie beyond the boat, in the upper half of the
+    picture; the few below it are the boat's own waterline, where its hull lies just under the
+    surface. Measured: about 5,800 pixels on both backends, 98% in the upper half; required: 300 and 90%."""
+    state, pictures = harbour_pictures(chromium, site, backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    brightening = pictures["loaded"] - pictures["no_shore_foam"]
+    foam = brightening.min(axis=2) > FOAM_STEP
+    rows = np.nonzero(foam)[0]
+    print(f"{backend}: shore foam pixels {int(foam.sum())}, largest brightening {int(brightening.max())}/255, "
+          f"{np.mean(rows < foam.shape[0] // 2):.1%} in the upper half")
+    assert foam.sum() > 300
+    assert np.mean(rows < foam.shape[0] // 2) > 0.9
+
+
+@pytest.mark.parametrize("backend", webdemo.THREE_BACKENDS)
+def test_wake_foam_behind_the_boat(chromium, site, backend):
+    """?water=harbour: the boat's wake (nodes/wake.py, fed its course through the boat_path uniform
+    array) leaves foam behind it. Two pictures of one page (harbour_pictures): as loaded, and with
+    every path sample's strength set to 0 (no wake). A pixel is wake foam where the first is brighter
+    by more than 12/255 in every channel, as for the shore foam: the trail's foam (HDR white) covers
+    the water, while the wake's small waves alone (6 cm) change its shading by less. Behind the boat:
+    within 40 pixels of the projected path from its second sample on (the trail is ~2 m wide and
+    widens with age, about 15 to 40 pixels here). Measured: 6,079 pixels on both backends, 99.2% of
+    them there; required: 500 pixels and 90%."""
+    state, pictures = harbour_pictures(chromium, site, backend)
+    assert state["errors"] == [] and state["console"] == [], state
+    brightening = pictures["loaded"] - pictures["no_wake"]
+    foam = brightening.min(axis=2) > FOAM_STEP
+    rows, columns = np.nonzero(foam)
+    trail = np.array(state["trail"][1:])  # from the first older sample: behind the boat
+    segments = np.linspace(0.0, 1.0, 20)[:, None, None]
+    points = (trail[:-1][None] * (1 - segments) + trail[1:][None] * segments).reshape(-1, 2)
+    distance = np.hypot(columns[:, None] - points[None, :, 0], rows[:, None] - points[None, :, 1]).min(axis=1)
+    near = float(np.mean(distance < 40)) if len(distance) else 0.0
+    print(f"{backend}: wake foam pixels {int(foam.sum())}, largest brightening {int(brightening.max())}/255, "
+          f"{near:.1%} within 40 px of the path behind the boat")
+    assert foam.sum() > 500
+    assert near > 0.9

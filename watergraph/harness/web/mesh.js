@@ -3,6 +3,7 @@
 // what it shares with the full-screen harness (harness.js) lives in common.js.
 
 import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
+import { createHullMask, HULL_MASK_LAYER, renderHullMask } from './hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -206,6 +207,32 @@ export async function renderMeshThree( job ) {
 	const textures = threeTextures( THREE, job.textures );
 	const args = threeParameters( THREE, TSL, job.parameters, textures );
 	if ( job.usesTime && ! args.time ) args.time = TSL.uniform( job.time );
+	const camera = new THREE.PerspectiveCamera();
+	camera.matrixAutoUpdate = false;
+	camera.matrixWorld.fromArray( job.inverseView );
+	camera.matrixWorldInverse.fromArray( job.view );
+	camera.projectionMatrix.fromArray( job.projection );
+	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
+	camera.updateProjectionMatrix = () => {};
+	const scene = new THREE.Scene();
+	// hull masks: each volume drawn in this page by the users' helper (hull_mask.js), from this camera
+	const masks = [];
+	for ( const [ parameter, volume ] of Object.entries( job.hullMasks ?? {} ) ) {
+
+		const hullGeometry = new THREE.BufferGeometry();
+		hullGeometry.setAttribute( 'position', new THREE.InterleavedBufferAttribute( new THREE.InterleavedBuffer( floats( volume.vertices ), 8 ), 3, 0 ) );
+		hullGeometry.setIndex( new THREE.BufferAttribute( new Uint32Array( decode( volume.indices ) ), 1 ) );
+		const hull = new THREE.Mesh( hullGeometry );
+		hull.layers.set( HULL_MASK_LAYER );
+		hull.frustumCulled = false;
+		scene.add( hull );
+		const mask = createHullMask( job.width, job.height );
+		renderHullMask( renderer, scene, camera, mask );
+		args[ parameter ] = TSL.texture( mask.depthTexture );
+		masks.push( mask, hullGeometry );
+
+	}
+
 	const { positionNode, colorNode, uniforms } = module[ job.factory ]( args );
 	setThreeUniforms( THREE, uniforms, job.uniforms );
 
@@ -224,15 +251,7 @@ export async function renderMeshThree( job ) {
 	mesh.frustumCulled = false;
 	mesh.matrixAutoUpdate = false;
 	mesh.matrixWorld.fromArray( job.model );
-	const scene = new THREE.Scene();
 	scene.add( mesh );
-	const camera = new THREE.PerspectiveCamera();
-	camera.matrixAutoUpdate = false;
-	camera.matrixWorld.fromArray( job.inverseView );
-	camera.matrixWorldInverse.fromArray( job.view );
-	camera.projectionMatrix.fromArray( job.projection );
-	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
-	camera.updateProjectionMatrix = () => {};
 	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: true } );
 	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	renderer.setRenderTarget( target );
@@ -245,6 +264,7 @@ export async function renderMeshThree( job ) {
 	material.dispose();
 	geometry.dispose();
 	Object.values( textures ).forEach( ( t ) => t.dispose() );
+	masks.forEach( ( m ) => m.dispose() );
 	return { pixels: encode( new Float32Array( pixels ) ), rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
 
 }
