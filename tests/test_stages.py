@@ -277,3 +277,28 @@ def test_a_per_vertex_int_from_a_call_is_recomputed_unless_the_function_reads_an
     assert "call" in _ops(program.body, [program.result])
     with pytest.raises(StageError, match=r"per-vertex int value is read per fragment(.|\n)*from a call"):
         wg.compile_graph(wg.material(lambda: body(quantised_height)))
+
+
+@wg.function(name="u")
+def function_named_u(x: wg.float) -> wg.float:
+    return x * 0.5
+
+
+@wg.material
+def material_texture_named_u():
+    """A texture called ``u`` (the name of WGSL's uniform struct) gets the variable ``u_2``; a function
+    labelled ``u`` was named ``u_2`` too, because the material namer did not reserve the texture
+    variables the full-screen namer reserves."""
+    p = wg.vertex_position()
+    uv = wg.per_fragment(p.xz)
+    return {"position": p, "color": wg.texture("u").sample(uv) * function_named_u(uv.x)}
+
+
+def test_a_material_names_no_function_like_a_wgsl_texture_variable(tmp_path, wgpu_device):
+    from watergraph.backends.wgsl import texture_identifiers
+
+    program = wg.compile_graph(material_texture_named_u)
+    assert {f.name for f in program.functions}.isdisjoint(texture_identifiers(program)["u"])
+    paths = compile_to_files(material_texture_named_u, "wgsl", str(tmp_path))
+    results = need(lambda: validate_files(paths), "naga")
+    assert [f"{r.validator}: {r.message}" for r in results if not r.ok] == []
