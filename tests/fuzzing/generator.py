@@ -25,7 +25,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from .type_rules import _integer_vectors, _packing  # s13: integer vector and packing rules
+from .type_rules import _array_read, _bits, _packing  # rules for bits, integer vectors, packing, arrays
 
 FLOATS = ("float", "vec2", "vec3", "vec4")
 VALUE_TYPES = (*FLOATS, "int", "ivec2", "bool", "mat3", "mat4")
@@ -420,23 +420,6 @@ def _texture_read(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[
     return text, how
 
 
-def _array_read(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
-    """An element of a uniform array (one per element type, ``table_<type>``) at an int value, which
-    may be out of range (the index clamps on every target), or at a constant index in range."""
-    length = {"float": 3, "vec2": 4, "vec3": 2, "vec4": 5}[type_]
-    name = f"table_{type_}"
-    defaults = g.uniforms.get(name, ("", ""))[1]
-    if not defaults:  # one row per element; a float array is a flat list
-        rows = [[g.c.number(-1, 1) for _ in range(SIZE[type_])] for _ in range(length)]
-        defaults = repr([row[0] for row in rows] if type_ == "float" else rows)
-    g.uniforms[name] = (f"array_{type_}", defaults)
-    g.ops.add("uniform")
-    table = f"wg.uniform({name!r}, wg.array(wg.{type_}, {length}), {defaults})"
-    if g.c.chance(0.3):
-        return f"{table}[{g.c.integer(0, length - 1)}]", "index"
-    return f"{table}[{g.value('int', scope, depth)}]", "index"
-
-
 def _view_from_depth(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
     uv = g.value("vec2", scope, depth)
     d = g.value("float", scope, depth)
@@ -473,28 +456,6 @@ def _int_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str,
             return f"{a} / wg.select({b} == 0, 1, {b})", op
         return f"{a} / wg.ivec2(wg.select({b}.x == 0, 1, {b}.x), wg.select({b}.y == 0, 1, {b}.y))", op
     return f"{a} {'+' if op == 'add' else '-'} {b}", op
-
-
-def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
-    """The bit operations (watergraph.bits) on values that stay well-conditioned: int bit logic and
-    shifts by 0..7, and uint through a float's mantissa and back (exact on every target)."""
-    a = g.value("int", scope, depth)
-    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts", "vectors"))
-    if kind == "vectors":
-        text, kind = _integer_vectors(a, g, scope, depth)
-    elif kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
-        mantissa = f"bits.shift_left(bits.bit_and(bits.uint({a}), 127), 16)"
-        as_float = f"bits.uint_bits_to_float(bits.bit_or({mantissa}, 0x3F800000))"
-        text = f"wg.int(bits.shift_right(bits.float_bits_to_uint({as_float}), 16))"
-    elif kind == "not":
-        text = f"bits.bit_not({a})"
-    else:
-        b = g.value("int", scope, depth)
-        text = f"bits.shift_right(bits.shift_left({a}, bits.bit_and({b}, 7)), 2)" if kind == "shifts" else \
-            f"bits.bit_{kind}({a}, {b})"
-    if type_ == "ivec2":
-        return f"wg.ivec2({text}, {g.value('int', scope, depth)})", "construct"
-    return text, {"casts": "to_int", "shifts": "shr"}.get(kind, f"bit_{kind}")
 
 
 def _bool_rule(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:

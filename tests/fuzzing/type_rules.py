@@ -1,5 +1,6 @@
-"""Generator rules for the integer vector types and the packing builtins (s13), kept apart from
-generator.py so that file stays the lead's: each returns (expression, op) like the rules there."""
+"""Generator rules for the bit operations, the integer vector types, the packing builtins and uniform
+arrays, kept apart from generator.py so each stays a readable size: each returns (expression, op)
+like the rules there."""
 
 from __future__ import annotations
 
@@ -41,3 +42,44 @@ def _packing(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, 
         word = f"bits.bit_and({word}, 0x3BFF3BFF)"
     unpacked = f"bits.unpack_{layout}({word})"
     return (f"{unpacked}.{g.c.pick(('xy', 'zw', 'yx'))}" if wide else unpacked), f"unpack_{layout}"
+
+
+def _bits(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
+    """The bit operations (watergraph.bits) on values that stay well-conditioned: int bit logic and
+    shifts by 0..7, and uint through a float's mantissa and back (exact on every target)."""
+    a = g.value("int", scope, depth)
+    kind = g.c.pick(("and", "or", "xor", "not", "shifts", "casts", "vectors"))
+    if kind == "vectors":
+        text, kind = _integer_vectors(a, g, scope, depth)
+    elif kind == "casts":  # 7 bits of a into a float's mantissa and back, via uint
+        mantissa = f"bits.shift_left(bits.bit_and(bits.uint({a}), 127), 16)"
+        as_float = f"bits.uint_bits_to_float(bits.bit_or({mantissa}, 0x3F800000))"
+        text = f"wg.int(bits.shift_right(bits.float_bits_to_uint({as_float}), 16))"
+    elif kind == "not":
+        text = f"bits.bit_not({a})"
+    else:
+        b = g.value("int", scope, depth)
+        text = f"bits.shift_right(bits.shift_left({a}, bits.bit_and({b}, 7)), 2)" if kind == "shifts" else \
+            f"bits.bit_{kind}({a}, {b})"
+    if type_ == "ivec2":
+        return f"wg.ivec2({text}, {g.value('int', scope, depth)})", "construct"
+    return text, {"casts": "to_int", "shifts": "shr"}.get(kind, f"bit_{kind}")
+
+
+def _array_read(type_: str, g: Generator, scope: _Scope, depth: int) -> tuple[str, str]:
+    """An element of a uniform array (one per element type, ``table_<type>``) at an int value, which
+    may be out of range (the index clamps on every target), or at a constant index in range."""
+    length = {"float": 3, "vec2": 4, "vec3": 2, "vec4": 5}[type_]
+    name = f"table_{type_}"
+    defaults = g.uniforms.get(name, ("", ""))[1]
+    if not defaults:  # one row per element; a float array is a flat list
+        from .generator import SIZE  # (generator imports this module)
+
+        rows = [[g.c.number(-1, 1) for _ in range(SIZE[type_])] for _ in range(length)]
+        defaults = repr([row[0] for row in rows] if type_ == "float" else rows)
+    g.uniforms[name] = (f"array_{type_}", defaults)
+    g.ops.add("uniform")
+    table = f"wg.uniform({name!r}, wg.array(wg.{type_}, {length}), {defaults})"
+    if g.c.chance(0.3):
+        return f"{table}[{g.c.integer(0, length - 1)}]", "index"
+    return f"{table}[{g.value('int', scope, depth)}]", "index"
