@@ -26,7 +26,7 @@ from typing import ClassVar
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import constant_array, evaluate_op
-from watergraph.program import Expr, Program
+from watergraph.program import Expr, Program, expr_nodes
 from watergraph.types import Type, vector_of
 
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
@@ -42,10 +42,11 @@ CONVENTIONS = {
     "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
     "precedence": "comparisons take no comparison operand unparenthesised; && and || do not mix; "
                   "`name < x` is parenthesised (WGSL's template-list discovery)",
-    "constant_conversion": "a conversion of a constant is printed as the converted literal (u32(-5) is "
-                           "an error: a constant expression must represent its abstract value exactly)",
-    "literal_calls": "a builtin call whose every operand is a float literal spells them f32 (1.5f): naga "
-                     "leaves such a call abstract and then refuses the abstract value in runtime code",
+    "constant_conversion": "a conversion of a constant is printed as the converted literal, of another "
+                           "expression of literals as a conversion of its concrete type first (u32(i32(...))): "
+                           "u32(-5) is an error, a constant expression must represent its abstract value",
+    "literal_calls": "a builtin call whose every operand is a scalar expression of float literals spells them "
+                     "f32 (1.5f, f32(...)): naga leaves such a call abstract and refuses it in runtime code",
 }
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
@@ -126,6 +127,12 @@ def bindings(program: Program) -> list[Binding]:
     return result
 
 
+def _abstract(e: Expr) -> bool:
+    """Whether ``e`` is made of literals only: WGSL evaluates it as a constant expression, of an
+    abstract type when it is a scalar, which its conversions and naga's builtins refuse (CONVENTIONS)."""
+    return all(node.op == "const" for node in expr_nodes(e) if not node.args) and e.type.kind == "scalar"
+
+
 class WgslEmitter(CLikeEmitter):
     target: ClassVar[str] = "wgsl"
     file_suffix: ClassVar[str] = ".wgsl"
@@ -146,6 +153,8 @@ class WgslEmitter(CLikeEmitter):
         """A constant is converted here, by the op table's own NumPy semantics (see CONVENTIONS)."""
         source = e.args[0]
         if source.op != "const":
+            if _abstract(source) and source.type.scalar != e.type.scalar:  # concrete first, then convert
+                return f"{self.type_name(e.type)}({self.type_name(source.type)}({self.expr(source)}))", PRIMARY
             return super().print_conversion(e)
         value = evaluate_op(e.op, [constant_array(source.type, source.attrs[0])], e.attrs, (source.type,))
         converted = Expr("const", (), (tuple(v.item() for v in value.reshape(-1)),), e.type, None, e.label, e.loc)
@@ -153,14 +162,17 @@ class WgslEmitter(CLikeEmitter):
 
     def print_expr(self, e: Expr) -> tuple[str, int]:
         name = self.calls.get(e.op)
-        if name is not None and e.args and all(a.op == "const" and a.type.scalar == "float" for a in e.args):
-            return f"{name}({', '.join(self.concrete_literal(a) for a in e.args)})", PRIMARY  # see CONVENTIONS
+        if name is not None and e.args and all(_abstract(a) and a.type.scalar == "float" for a in e.args):
+            return f"{name}({', '.join(self.concrete(a) for a in e.args)})", PRIMARY  # see CONVENTIONS
         return super().print_expr(e)
 
-    def concrete_literal(self, constant: Expr) -> str:
-        """A float constant as an f32 (a scalar literal gets the ``f`` suffix; a vector is typed already)."""
-        text = self.expr(constant)
-        return f"{text}f" if constant.type.kind == "scalar" and not text.endswith(")") else text
+    def concrete(self, operand: Expr) -> str:
+        """A float scalar constant expression as an f32: a literal with the ``f`` suffix, anything
+        else through ``f32(...)``; a vector is typed by its constructor already."""
+        text = self.expr(operand)
+        if operand.type.kind != "scalar":
+            return text
+        return f"{text}f" if operand.op == "const" and not text.endswith(")") else f"f32({text})"
 
     def print_inverse(self, e: Expr) -> tuple[str, int]:
         size = e.type.size

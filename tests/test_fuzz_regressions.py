@@ -549,9 +549,10 @@ def _wgsl_with_passes_off(graph: wg.Graph) -> wg.Program:
 
 
 def test_a_negative_int_constant_converted_to_uint_is_valid_wgsl(wgpu_device):
-    """validate:naga "the concrete type `u32` cannot represent the abstract value `-5`" (seeds 50030
-    and 50235, also Tint in Chromium): `u32(-5)` of a literal is a constant expression, which must be
-    exact. A conversion of a constant is printed as its converted literal (4294967291u)."""
+    """validate:naga "the concrete type `u32` cannot represent the abstract value `-5`" (seeds 50030,
+    50235 and 70105, also Tint in Chromium): `u32(-5)` of a literal is a constant expression, which
+    must be exact. A conversion of a constant is printed as its converted literal (4294967291u), of
+    another expression of literals through its concrete type first (`u32(i32(select(...)))`)."""
 
     @wg.graph
     def wrapped_uint() -> wg.Value:
@@ -562,6 +563,15 @@ def test_a_negative_int_constant_converted_to_uint_is_valid_wgsl(wgpu_device):
     assert "4294967291u" in emit_all(program)["wgsl"]
     assert agrees(wrapped_uint, "wgpu") == []
     assert np.allclose(render(program, "numpy", size=(4, 1))[0, :, 0], (np.arange(4) + 0.5) / 4)
+
+    @wg.graph
+    def wrapped_selection() -> wg.Value:  # seed 70105: the constant expression is a select of literals
+        negative = wg.select(wg.bool(True), wg.int(-7), wg.int(-1))
+        high_bits = bits.shift_right(bits.uint(negative), 28)
+        return wg.vec4(wg.vec3(wg.to_float(wg.int(high_bits)) / 15.0 * wg.screen_uv().x), 1.0)
+
+    assert "u32(i32(" in emit_all(_wgsl_with_passes_off(wrapped_selection))["wgsl"]
+    assert agrees(wrapped_selection, "wgpu") == []
 
 
 def test_a_builtin_of_float_literals_is_valid_wgsl(wgpu_device):
