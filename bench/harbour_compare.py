@@ -16,18 +16,15 @@ Chromium), never asserted.
 from __future__ import annotations
 
 import argparse
-import functools
-import http.server
 import statistics
 import sys
-import threading
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from bench.browser_pages import run_pages, served  # noqa: E402
 from watergraph.backends.validate import node_root  # noqa: E402
-from watergraph.harness.browser import CHROMIUM, CHROMIUM_FLAGS, _Handler  # noqa: E402
 from watergraph.webdemo import HARNESS_WEB, build_site  # noqa: E402
 
 PAGE = Path(__file__).resolve().parent / "harbour"
@@ -35,41 +32,21 @@ BACKENDS = ("webgpu", "webgl2")
 
 
 def compare(backends: tuple[str, ...], rounds: int) -> None:
-    from playwright.sync_api import sync_playwright
-
     site = build_site(ROOT / "examples")
     three = node_root() / "node_modules" / "three"
-    roots = {"/three": three, "/bench": PAGE, "/site": site, "/harness": HARNESS_WEB}
-    handler = type("Handler", (_Handler,), {"roots": roots})
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
-    threading.Thread(target=server.serve_forever, daemon=True).start()
-    origin = f"http://127.0.0.1:{server.server_port}"
-    playwright = sync_playwright().start()
-    try:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS, headless=True)
-        for backend in backends:
-            page = browser.new_page(viewport={"width": 1024, "height": 768})
-            errors: list[str] = []
-            page.on("pageerror", lambda e, errors=errors: errors.append(str(e)))
-            page.goto(f"{origin}/bench/index.html")
-            page.wait_for_function("window.wgCompareReady === true", timeout=60_000)
-            try:
-                result = page.evaluate("(job) => window.wgCompareHarbour(job)", {"backend": backend, "rounds": rounds})
-            except Exception as error:
-                print(f"{backend}: failed: {str(error).splitlines()[0]} {errors[-3:]}")
-                page.close()
-                continue
-            times = result["times"]
-            ratio = statistics.median(h / w for h, w in zip(times["harbour"], times["watermesh"], strict=True))
-            print(f"three.js r{result['revision']} on {result['backend']}, 1024x768, {rounds} rounds: median frame "
-                  f"harbour {statistics.median(times['harbour']):.1f} ms, WaterMesh + SkyMesh "
-                  f"{statistics.median(times['watermesh']):.1f} ms; median ratio within a round {ratio:.2f}x")
-            page.close()
-        browser.close()
-    finally:
-        playwright.stop()
-        server.shutdown()
-        server.server_close()
+    with served({"/three": three, "/bench": PAGE, "/site": site, "/harness": HARNESS_WEB}) as origin:
+        run_pages(f"{origin}/bench/index.html", "wgCompareReady",
+                  lambda page, backend: page.evaluate("(job) => window.wgCompareHarbour(job)",
+                                                      {"backend": backend, "rounds": rounds}),
+                  backends, lambda result, page: report(result, rounds))
+
+
+def report(result: dict, rounds: int) -> None:
+    times = result["times"]
+    ratio = statistics.median(h / w for h, w in zip(times["harbour"], times["watermesh"], strict=True))
+    print(f"three.js r{result['revision']} on {result['backend']}, 1024x768, {rounds} rounds: median frame "
+          f"harbour {statistics.median(times['harbour']):.1f} ms, WaterMesh + SkyMesh "
+          f"{statistics.median(times['watermesh']):.1f} ms; median ratio within a round {ratio:.2f}x")
 
 
 def main() -> None:
@@ -77,8 +54,6 @@ def main() -> None:
     parser.add_argument("--backend", choices=[*BACKENDS, "both"], default="both")
     parser.add_argument("--rounds", type=int, default=20)
     args = parser.parse_args()
-    if not Path(CHROMIUM).exists():
-        raise SystemExit(f"Chromium is not installed ({CHROMIUM})")
     compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds)
 
 

@@ -22,12 +22,9 @@ of each water. Figures are printed, never asserted.
 from __future__ import annotations
 
 import argparse
-import functools
-import http.server
 import statistics
 import sys
 import tempfile
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -40,10 +37,10 @@ sys.path.insert(0, str(ROOT / "examples"))
 import mirror_lake  # noqa: E402
 
 import watergraph as wg  # noqa: E402
+from bench.browser_pages import run_pages, served  # noqa: E402
 from tests.watermesh_like import watermesh_like  # noqa: E402
 from watergraph.backends.tsl import emit_tsl  # noqa: E402
 from watergraph.backends.validate import node_root  # noqa: E402
-from watergraph.harness.browser import CHROMIUM, CHROMIUM_FLAGS, _Handler  # noqa: E402
 
 PAGE = Path(__file__).resolve().parent / "watermesh"
 BACKENDS = ("webgpu", "webgl2")
@@ -51,8 +48,6 @@ BACKENDS = ("webgpu", "webgl2")
 
 def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
             extra_files: list[Path] | None = None, baseline: Path | None = None) -> None:
-    from playwright.sync_api import sync_playwright
-
     module = emit_tsl(wg.compile_graph(watermesh_like))
     with tempfile.TemporaryDirectory(prefix="wg-watermesh-") as scratch:
         (Path(scratch) / "watermesh_like.tsl.js").write_text(module)
@@ -63,37 +58,14 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
         if baseline is not None:
             (Path(scratch) / "baseline.tsl.js").write_text(baseline.read_text())
         three = node_root() / "node_modules" / "three"
-        handler = type("Handler", (_Handler,), {"roots": {"/three": three, "/bench": PAGE, "/gen": Path(scratch)}})
-        server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
-        thread = threading.Thread(target=server.serve_forever, daemon=True)
-        thread.start()
-        origin = f"http://127.0.0.1:{server.server_port}"
-        playwright = sync_playwright().start()
-        try:
-            browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS, headless=True)
-            for backend in backends:
-                page = browser.new_page(viewport={"width": 1024, "height": 768})
-                errors: list[str] = []
-                page.on("pageerror", lambda e, errors=errors: errors.append(str(e)))
-                page.goto(f"{origin}/bench/index.html")
-                page.wait_for_function("window.wgCompareReady === true", timeout=30_000)
-                try:
-                    result = page.evaluate("(job) => window.wgCompare(job)", {
-                        "backend": backend, "module": f"{origin}/gen/watermesh_like.tsl.js",
-                        "rounds": rounds, "flat": flat,
-                        "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
-                        "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}})
-                except Exception as error:
-                    print(f"{backend}: failed: {str(error).splitlines()[0]} {errors[-3:]}")
-                    page.close()
-                    continue
-                report(result, out, page)
-                page.close()
-            browser.close()
-        finally:
-            playwright.stop()
-            server.shutdown()
-            server.server_close()
+        with served({"/three": three, "/bench": PAGE, "/gen": Path(scratch)}) as origin:
+            job = {"module": f"{origin}/gen/watermesh_like.tsl.js", "rounds": rounds, "flat": flat,
+                   "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
+                   "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}}
+            run_pages(f"{origin}/bench/index.html", "wgCompareReady",
+                      lambda page, backend: page.evaluate("(job) => window.wgCompare(job)",
+                                                          {**job, "backend": backend}),
+                      backends, lambda result, page: report(result, out, page), timeout_ms=30_000)
 
 
 def report(result: dict, out: Path | None, page: object) -> None:
@@ -154,8 +126,6 @@ def main() -> None:
     parser.add_argument("--flat", action="store_true",
                         help="a flat normal map: no distortion, so the two images must agree (a check)")
     args = parser.parse_args()
-    if not Path(CHROMIUM).exists():
-        raise SystemExit(f"Chromium is not installed ({CHROMIUM})")
     compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra,
             args.baseline)
 
