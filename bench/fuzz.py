@@ -28,7 +28,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from tests.fuzzing.generator import RandomChooser, generate
-from tests.fuzzing.materials import check_material, generate_material
+from tests.fuzzing.materials import MATERIAL_BACKENDS, check_material, generate_material
 from tests.fuzzing.minimize import minimize
 from tests.fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, check, validate_tsl_batch
 from watergraph.passes import OPTIONAL_PASSES
@@ -43,7 +43,8 @@ def main() -> int:
     parser.add_argument("--no-minimize", action="store_true", help="write the failing graphs as generated")
     parser.add_argument("--batch", type=int, default=100, help="graphs per Node (three.js) batch")
     parser.add_argument("--materials", action="store_true",
-                        help="generate materials (both stages; tests/fuzzing/materials.py) on moderngl and wgpu")
+                        help="generate materials (both stages; tests/fuzzing/materials.py): moderngl and wgpu, and "
+                             "the browsers for the first --browsers of them")
     args = parser.parse_args()
     out = Path(args.out)
     (out / "reproducers").mkdir(parents=True, exist_ok=True)
@@ -78,7 +79,8 @@ def main() -> int:
             # graphs with an odd seed keep their functions in the browsers (inlining removes most of them)
             disable = OPTIONAL_PASSES if seed % 2 and k < args.browsers else frozenset()
             if args.materials:
-                verdict = check_material(generate_material(RandomChooser(seed)))
+                verdict = check_material(generate_material(RandomChooser(seed)),
+                                         backends=MATERIAL_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ()))
             else:
                 verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
             verdict.seed = seed

@@ -24,6 +24,7 @@ from .fuzzing.oracles import BROWSER_BACKENDS, CPU_BACKENDS, build, check, stabl
 
 CPU_EXAMPLES = 120
 MATERIAL_EXAMPLES = 12
+MATERIAL_BROWSER_EXAMPLES = 8
 BROWSER_EXAMPLES = 16
 TSL_SEEDS = 60
 _settings = dict(deadline=None, derandomize=True, database=None,
@@ -79,6 +80,17 @@ def test_random_materials_agree_on_the_cpu_backends(cpu_backends, data):
     from .fuzzing.materials import check_material, generate_material
 
     verdict = check_material(generate_material(HypothesisChooser(data)), backends=cpu_backends)
+    assert verdict.failures == [], _report(verdict)
+
+
+@settings(max_examples=MATERIAL_BROWSER_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_materials_agree_in_the_browsers(browser, data):
+    """Materials drawn and probed on raw WebGL2 / WebGPU and three.js on both backends, against the
+    same NumPy references as on the CPU backends (the compilers ran in the CPU tier)."""
+    from .fuzzing.materials import check_material, generate_material
+
+    verdict = check_material(generate_material(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False)
     assert verdict.failures == [], _report(verdict)
 
 

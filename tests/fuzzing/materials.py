@@ -14,9 +14,9 @@ Oracles, in order:
 1. **build / compile / emit**: the material traces, compiles and emits its six files;
 2. **validate**: glslang on the four GLSL stages, moderngl linking them, naga, three.js in Node
    (batched with the graphs' TSL, see ``oracles.validate_tsl_batch``);
-3. **vertex**: the vertex probes of moderngl and wgpu (transform feedback, a compute pass) agree
-   with the NumPy vertex stage on a displaced grid under the standard camera, on the
-   well-conditioned vertices;
+3. **vertex**: the vertex probes (moderngl, wgpu and the four browser backends: transform feedback,
+   a compute pass, three.js's positionNode in a compute kernel) agree with the NumPy vertex stage on a
+   displaced grid under the standard camera, on the well-conditioned vertices;
 4. **image**: the material drawn on a grid that covers clip space exactly (identity matrices,
    ``fuzz_displacement = 0``, so ``w = 1`` and the interpolation is affine) agrees with a NumPy
    rasterisation of the same grid: the vertex stage evaluated at the vertices, varyings interpolated
@@ -29,6 +29,7 @@ the interpolation and the fragment stage are disturbed in one random direction a
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any
 
 import numpy as np
@@ -39,11 +40,13 @@ from watergraph.backends.numpy_stages import evaluate_vertex_stage
 from watergraph.backends.registry import material_files
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, StageError, WatergraphError
 from watergraph.harness.mesh import Mesh, mesh_inputs, plane_mesh
+from watergraph.harness.render import DEPTH_CONVENTION
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
 from .generator import FLOATS, RULES, Chooser, Generator, GraphSource, _Scope, _texture_read
 from .oracles import (
+    BROWSER_BACKENDS,
     DIRECTION_PAIRS,
     STABLE,
     Failure,
@@ -239,6 +242,7 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         render_material_moderngl,
         render_material_wgpu,
     )
+    from watergraph.harness.mesh_browser import probe_vertex_browser, render_material_browser
 
     verdict = Verdict(source)
     fail = verdict.failures
@@ -272,6 +276,9 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         _validate_material(files, fail)
     probes = {"moderngl": (probe_vertex_moderngl, "gl"), "wgpu": (probe_vertex_wgpu, "zero_one")}
     draws = {"moderngl": (render_material_moderngl, "gl"), "wgpu": (render_material_wgpu, "zero_one")}
+    for name in BROWSER_BACKENDS:  # the same draws and probes through the browser pages
+        probes[name] = (functools.partial(probe_vertex_browser, name), DEPTH_CONVENTION[name])
+        draws[name] = (functools.partial(render_material_browser, name), DEPTH_CONVENTION[name])
     surface = plane_mesh(5, 4.0)
     for backend in backends:
         probe, convention = probes[backend]
