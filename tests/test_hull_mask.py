@@ -207,3 +207,36 @@ def test_the_three_js_helper_builds_a_closed_outward_volume():
     assert all(count == 1 and edges.get((b, a)) == 1 for (a, b), count in edges.items())
     volume = np.einsum("ij,ij->i", triangles[:, 0], np.cross(triangles[:, 1], triangles[:, 2])).sum() / 6
     assert volume == pytest.approx(4.2 * 1.6 * 0.8, rel=1e-6)
+
+
+@wg.graph
+def hull_family() -> wg.Value:
+    """The hull mask over the test scene's water and its hull volume: the masked water (blue) where
+    no hull is in front of it, the scene (its own colour, alpha 0) inside the hull."""
+    covered = wg.length(wg.view_normal()) > 0.5
+    scene = wg.texture("scene_color", "color", doc="the scene without water").sample(wg.screen_uv()).rgb
+    masked = hull_masked(wg.vec3(0.05, 0.25, 0.6), scene, wg.view_position())
+    return wg.select(covered, wg.vec4(masked.rgb, 0.25 + 0.75 * masked.a), wg.vec4(scene, 1.0))
+
+
+HULL_FAMILY_SIZE = (64, 48)
+
+
+@pytest.fixture(scope="module")
+def hull_family_reference() -> np.ndarray:
+    from watergraph.harness.render import render
+
+    image = render(hull_family, "numpy", size=HULL_FAMILY_SIZE)
+    alpha = image[..., 3]
+    assert (alpha < 0.3).mean() > 0.01 and (alpha > 0.99).mean() > 0.2  # both the hull and open water in view
+    return image
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_hull_mask_agrees_on_every_backend(backend, hull_family_reference):
+    """hull_family on the six GPU backends against the NumPy reference, at the default tolerance."""
+    from watergraph.conformance.metrics import DEFAULT_TOLERANCE, compare, failures
+    from watergraph.harness.render import render
+
+    image = need(lambda: render(hull_family, backend, size=HULL_FAMILY_SIZE), backend)
+    assert failures(compare(hull_family_reference, image), DEFAULT_TOLERANCE) == []
