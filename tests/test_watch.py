@@ -52,9 +52,11 @@ def test_watch_reemits_on_save_and_survives_a_broken_save(tmp_path):
     graph_file.write_text(GRAPH.format(level="0.25"))
     out = tmp_path / "generated"
     module = out / "glow.tsl.js"
+    # Ctrl-C must reach the watcher even when the suite runs as a background job: a non-interactive
+    # shell starts those with SIGINT ignored, which the child would inherit (and never stop on Ctrl-C)
     process = subprocess.Popen([sys.executable, "-m", "watergraph", "watch", str(graph_file), "--target", "tsl",
                                 "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               cwd=tmp_path)
+                               cwd=tmp_path, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         output = Output(process)
         output.wait_for(": ok", 1)
