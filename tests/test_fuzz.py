@@ -212,3 +212,21 @@ def test_the_material_tier_compares_most_materials(gl_context, wgpu_device):
     verdicts = [check_material(generate_material(RandomChooser(seed)), validate=False) for seed in range(6)]
     assert sum(not v.ill_conditioned for v in verdicts) >= 4
     assert max(v.stable_fraction for v in verdicts) == 1.0
+
+
+def test_the_conditioning_rule_leaves_out_what_was_made_from_a_nan():
+    """Seed 71480 of the final long run: step(x, x) of an x that is NaN at some pixels is 1 in NumPy
+    and 0 on llvmpipe (NaN semantics are unspecified in GLSL and WGSL), yet finite, so the pixel was
+    compared. A value an op makes from a NaN operand is undefined wherever it ends up."""
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    @wg.graph
+    def step_of_a_nan() -> wg.Value:
+        x = wg.sqrt(wg.screen_uv().x - 0.5)  # NaN on the left half
+        return wg.vec4(wg.vec3(wg.step(x, x)), 1.0)
+
+    program = compile_graph(step_of_a_nan)
+    reference = evaluate_program(program, {}, (8, 2))
+    assert np.isfinite(reference).all()  # the NaN does not reach the image
+    mask, _ = stable_pixels(program, {}, (8, 2), reference)
+    assert not mask[:, :4].any() and mask[:, 4:].all()

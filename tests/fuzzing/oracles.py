@@ -25,7 +25,9 @@ of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 abso
 transcendental functions and 1.5/255 on filtered colour reads; disturbing the inputs too finds the
 undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with ``y`` zero up to rounding
 is left out as well, since the sign of a zero is not portable and SwiftShader returns pi for
-``atan2(-0.0, x > 0)``. The pixel counts only if all six
+``atan2(-0.0, x > 0)``; and a pixel where any op (but ``select``, which only passes a value on)
+took a NaN operand is left out, since NaN semantics are unspecified on GPUs and a NaN can come out
+finite (``step(x, x)``, a comparison, ``min``). The pixel counts only if all six
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
 an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
 it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
@@ -142,7 +144,15 @@ def disturbance(rng: np.random.Generator, sign: float = 1.0
         flat = flat.reshape(flat.shape[0], -1).max(axis=1)
         return np.broadcast_to(flat, (rows,)) if flat.shape[0] in (1, rows) else np.full(rows, flat.max())
 
+    poisoned: list[np.ndarray] = []  # per-row masks of the values an op computed from a NaN operand
+
     def perturb(op: str, result: np.ndarray, args: list[np.ndarray]) -> np.ndarray:
+        if op != "select":  # select only passes a NaN on (a chosen NaN stays NaN); other ops may hide it
+            for arg in args:
+                if arg.dtype.kind == "f" and arg.size:
+                    undefined = np.isnan(arg.reshape(arg.shape[0], -1)).any(axis=1)
+                    if undefined.any():
+                        poisoned.append(undefined)
         if result.dtype != np.float32:
             return result
         rows = result.shape[0]
@@ -163,7 +173,17 @@ def disturbance(rng: np.random.Generator, sign: float = 1.0
             disturbed = np.where(np.broadcast_to(near_zero, disturbed.shape), np.float32(np.nan), disturbed)
         return disturbed
 
+    perturb.poisoned = poisoned  # type: ignore[attr-defined]
     return perturb
+
+
+def undefined_rows(poisoned: list[np.ndarray], rows: int) -> np.ndarray:
+    """(rows,) bool: the pixels whose value was computed from a NaN somewhere (a uniform's NaN, one
+    row, reaches every pixel; a mask of another length is taken as reaching every pixel too)."""
+    found = np.zeros(rows, bool)
+    for mask in poisoned:
+        found |= mask if mask.shape == (rows,) else np.full(rows, bool(mask.any()))
+    return found
 
 
 def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int], reference: np.ndarray,
@@ -175,11 +195,14 @@ def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int
     for pair in range(DIRECTION_PAIRS):
         for sign in (1.0, -1.0):
             rng = np.random.default_rng([seed, pair])
-            disturbed = evaluate_program(program, inputs, size, depth_range=depth_range,
-                                         perturb=disturbance(rng, sign))
+            hook = disturbance(rng, sign)
+            disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=hook)
             images.append(disturbed)
             with np.errstate(invalid="ignore"):
                 mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
+            # NaN semantics are unspecified on GPUs (GLSL, WGSL): whatever an op made of a NaN is undefined,
+            # even where it comes out finite (step, a comparison, min, a texture read's coordinate)
+            mask &= ~undefined_rows(hook.poisoned, mask.size).reshape(mask.shape)
     return mask, images[0]
 
 
