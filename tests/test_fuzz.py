@@ -151,14 +151,13 @@ def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
     assert not mask[:, :8].any() and mask[:, 8:].all()
 
 
-def test_the_conditioning_rule_tries_each_error_direction_and_its_opposite():
+def test_the_conditioning_rule_tries_enough_error_directions():
     """Seed 21304, shrunk: ``step(edge, uv.x)`` with ``edge`` a component of ``refract`` of a
     normalised repeat-wrapped colour read. At two pixels the reference's edge lies 7e-5 from ``uv.x``
     and llvmpipe's filtered read (0.7/255 off) moves it across; the error a read can make along
-    itself is removed by ``normalize``, and two independent random directions both missed the
-    crossing (one chance in four). Each direction with its opposite tries the crossing both ways; for
-    each of 12 seeds of the directions, the pixels within the read's error of the edge are left out and
-    those far from it are kept (see ``DIRECTION_PAIRS`` for the rate at which it still misses)."""
+    itself is removed by ``normalize``, and the two random directions the rule tried both missed the
+    crossing. For each of 12 seeds of the directions, the pixels within the read's error of the edge
+    are left out and those far from it are kept (see ``DIRECTIONS`` for the measured miss rates)."""
     from watergraph.backends.numpy_reference import evaluate_program
     from watergraph.harness.render import inputs_for
 

@@ -23,7 +23,7 @@ Oracles, in order:
    barycentrically at the pixel centres, the fragment stage evaluated per pixel.
 
 The conditioning rule is the graphs' (``oracles.py``), applied through both stages: the vertex stage,
-the interpolation and the fragment stage are disturbed in one random direction and its opposite.
+the interpolation and the fragment stage are disturbed together, in each of the rule's directions.
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ from watergraph.program import Program
 from .generator import FLOATS, RULES, Chooser, Generator, GraphSource, _Scope, _texture_read
 from .oracles import (
     BROWSER_BACKENDS,
-    DIRECTION_PAIRS,
+    DIRECTIONS,
     STABLE,
     Failure,
     Verdict,
@@ -226,8 +226,7 @@ def _stable(values: list[np.ndarray], reference: np.ndarray, limit: float, relat
 
 
 def _disturbed(evaluate: Any, seed: int = 0) -> list[Any]:
-    return [evaluate(disturbance(np.random.default_rng([seed, pair]), sign))
-            for pair in range(DIRECTION_PAIRS) for sign in (1.0, -1.0)]
+    return [evaluate(disturbance(np.random.default_rng([seed, direction]))) for direction in range(DIRECTIONS)]
 
 
 # --- the oracles -------------------------------------------------------------------------------------

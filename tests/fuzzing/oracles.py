@@ -20,14 +20,14 @@ driver errors stated in ``watergraph/conformance/metrics.py`` (SwiftShader's sin
 about 2e-4, llvmpipe's 8-bit rounding of bilinearly filtered RGBA8 texels, under 1/255). A pixel
 is compared only if its reference value is stable under exactly that much error: the reference is
 evaluated six more times with every op's result, uniform and builtin disturbed by an error of that
-size, in three random directions and in their opposites (:data:`DIRECTION_PAIRS`): relative ``2**-20``
-of the larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on
-transcendental functions and 1.5/255 on filtered colour reads; disturbing the inputs too finds the
-undefined points such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with ``y`` zero up to rounding
-is left out as well, since the sign of a zero is not portable and SwiftShader returns pi for
-``atan2(-0.0, x > 0)``; and a pixel where any op (but ``select``, which only passes a value on)
-took a NaN operand is left out, since NaN semantics are unspecified on GPUs and a NaN can come out
-finite (``step(x, x)``, a comparison, ``min``). The pixel counts only if all six
+size, each time in another random direction (:data:`DIRECTIONS`): relative ``2**-20`` of the
+larger of the result and its operands, i.e. 8 float32 ulp; plus 2e-4 absolute on transcendental
+functions and 1.5/255 on filtered colour reads; disturbing the inputs too finds the undefined points
+such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with ``y`` zero up to rounding is left out as
+well, since the sign of a zero is not portable and SwiftShader returns pi for ``atan2(-0.0, x > 0)``;
+and a pixel where any op (but ``select``, which only passes a value on) took a NaN operand is left
+out, since NaN semantics are unspecified on GPUs and a NaN can come out finite (``step(x, x)``, a
+comparison, ``min``). The pixel counts only if all six
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
 an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
 it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
@@ -64,13 +64,13 @@ TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2"
                       "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
 FILTERED_READ_ABS = 1.5 / 255.0  # llvmpipe: 1.00/255 on bench/driver_error.py, 1.14/255 seen by the fuzzer
 MIN_STABLE_FRACTION = 0.5
-DIRECTION_PAIRS = 3
-"""Random error directions tried per pixel, each with its opposite: a discontinuity (``step``, a
-comparison, ``atan2``'s branch cut) that a direction's first-order error crosses one way is crossed by
-its opposite the other way. A direction can still miss it where the error cancels along the way (seed
-21304: ``normalize`` of a filtered read removes the part of the read's error along the read). On that
-seed's edge pixel, 6.4e-5 from the edge, the rule kept the pixel for 14.5%, 2.5%, 0.5% and 0% of 200
-direction seeds with 1, 2, 3 and 4 pairs (two independent directions, the rule before: 25%)."""
+DIRECTIONS = 6
+"""Random error directions tried per pixel (one disturbed evaluation each). One direction can miss a
+discontinuity (``step``, a comparison, ``atan2``'s branch cut) where the error cancels on the way:
+seed 21304, ``normalize`` of a filtered read, removes the part of the read's error along the read.
+Measured on that seed's edge pixel (6.4e-5 from the edge) over 200 direction seeds, the share that
+kept it as stable: 6% with 2 independent directions (the rule before), 0% with 4 and with 6; pairs
+of a direction and its opposite did worse for the same evaluations (14.5% with 1 pair, 0.5% with 3)."""
 
 
 @dataclass
@@ -132,12 +132,9 @@ def fuzz_inputs(program: Program, size: tuple[int, int], convention: str) -> dic
 # --- the conditioning rule ------------------------------------------------------------------------
 
 
-def disturbance(rng: np.random.Generator, sign: float = 1.0
-                ) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
-    """The evaluator hook that adds an error of the size a GPU may make to every op's result.
-
-    The directions come from ``rng`` in evaluation order, so two evaluations with equal generators
-    and opposite ``sign`` disturb every op by exactly opposite errors (an antithetic pair)."""
+def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
+    """The evaluator hook that adds an error of the size a GPU may make to every op's result, in a
+    random direction drawn from ``rng`` in evaluation order (so a seed gives the same directions)."""
 
     def per_pixel_magnitude(array: np.ndarray, rows: int) -> np.ndarray:
         flat = np.abs(np.nan_to_num(array.astype(np.float64), nan=0.0, posinf=1e30, neginf=1e30))
@@ -163,7 +160,7 @@ def disturbance(rng: np.random.Generator, sign: float = 1.0
         relative = TRANSCENDENTAL_REL.get(op, 0.0) + ULP_BUDGET
         absolute = TRANSCENDENTAL_ABS.get(op, 0.0) + (FILTERED_READ_ABS if op in ("sample", "sample_level") else 0.0)
         bound = (relative * scale + absolute + 1e-30).reshape((rows,) + (1,) * (result.ndim - 1))
-        noise = sign * rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
+        noise = rng.choice((-1.0, 1.0), result.shape) * bound  # the full bound, in a random direction
         disturbed = (result + noise).astype(np.float32)
         if op == "atan2" and len(args) == 2:
             # the sign of a zero is not portable, and SwiftShader returns pi for atan2(-0.0, x > 0): a
@@ -192,17 +189,15 @@ def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int
     and one disturbed image, whose FLIP against the reference is what that error alone costs."""
     mask = np.isfinite(reference).all(axis=-1)
     images = []
-    for pair in range(DIRECTION_PAIRS):
-        for sign in (1.0, -1.0):
-            rng = np.random.default_rng([seed, pair])
-            hook = disturbance(rng, sign)
-            disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=hook)
-            images.append(disturbed)
-            with np.errstate(invalid="ignore"):
-                mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
-            # NaN semantics are unspecified on GPUs (GLSL, WGSL): whatever an op made of a NaN is undefined,
-            # even where it comes out finite (step, a comparison, min, a texture read's coordinate)
-            mask &= ~undefined_rows(hook.poisoned, mask.size).reshape(mask.shape)
+    for direction in range(DIRECTIONS):
+        hook = disturbance(np.random.default_rng([seed, direction]))
+        disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=hook)
+        images.append(disturbed)
+        with np.errstate(invalid="ignore"):
+            mask &= (np.abs(disturbed.astype(np.float64) - reference) <= STABLE).all(axis=-1)
+        # NaN semantics are unspecified on GPUs (GLSL, WGSL): whatever an op made of a NaN is undefined,
+        # even where it comes out finite (step, a comparison, min, a texture read's coordinate)
+        mask &= ~undefined_rows(hook.poisoned, mask.size).reshape(mask.shape)
     return mask, images[0]
 
 
