@@ -23,6 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import constant_array, evaluate_op
@@ -45,6 +47,9 @@ CONVENTIONS = {
     "constant_conversion": "a conversion of a constant is printed as the converted literal, of another "
                            "expression of literals as a conversion of its concrete type first (u32(i32(...))): "
                            "u32(-5) is an error, a constant expression must represent its abstract value",
+    "packing_constants": "a packing builtin of literals only is printed as its value (by the reference's "
+                         "semantics): lavapipe folds such constants wrongly (unpack2x16float(pack2x16float(c) & m)"
+                         ".y gave 0, unpack4x8snorm(pack4x8snorm(c)) 0.496 for 0.556)",
     "literal_calls": "a builtin call whose every operand is a scalar expression of float literals spells them "
                      "f32 (1.5f, f32(...)): naga leaves such a call abstract and refuses it in runtime code",
 }
@@ -127,10 +132,22 @@ def bindings(program: Program) -> list[Binding]:
     return result
 
 
+def _literals_only(e: Expr) -> bool:
+    """Whether ``e`` is made of literals only, so WGSL (and the driver after it) evaluates it early."""
+    return all(node.op == "const" for node in expr_nodes(e) if not node.args)
+
+
+def _constant_value(e: Expr) -> np.ndarray:
+    """The value of an expression of literals, by the op table's NumPy semantics (the reference's)."""
+    if e.op == "const":
+        return constant_array(e.type, e.attrs[0])
+    return evaluate_op(e.op, [_constant_value(a) for a in e.args], e.attrs, tuple(a.type for a in e.args))
+
+
 def _abstract(e: Expr) -> bool:
     """Whether ``e`` is made of literals only: WGSL evaluates it as a constant expression, of an
     abstract type when it is a scalar, which its conversions and naga's builtins refuse (CONVENTIONS)."""
-    return all(node.op == "const" for node in expr_nodes(e) if not node.args) and e.type.kind == "scalar"
+    return _literals_only(e) and e.type.kind == "scalar"
 
 
 class WgslEmitter(CLikeEmitter):
@@ -161,6 +178,10 @@ class WgslEmitter(CLikeEmitter):
         return self.print_const(converted)
 
     def print_expr(self, e: Expr) -> tuple[str, int]:
+        if e.op in WGSL_NATIVE and _literals_only(e.args[0]):  # see CONVENTIONS: packing_constants
+            value = _constant_value(e)
+            return self.print_const(Expr("const", (), (tuple(v.item() for v in value.reshape(-1)),), e.type, None,
+                                         e.label, e.loc))
         name = self.calls.get(e.op)
         if name is not None and e.args and all(_abstract(a) and a.type.scalar == "float" for a in e.args):
             return f"{name}({', '.join(self.concrete(a) for a in e.args)})", PRIMARY  # see CONVENTIONS

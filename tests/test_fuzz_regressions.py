@@ -588,3 +588,23 @@ def test_a_builtin_of_float_literals_is_valid_wgsl(wgpu_device):
     program = _wgsl_with_passes_off(literal_call)
     assert "smoothstep(-0.3125f, 0.6875f, 1.5f)" in emit_all(program)["wgsl"]
     assert agrees(literal_call, "wgpu") == []
+
+
+def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
+    """mismatch:wgpu (passes off), seeds 71285 and 100080: with the optional passes off, a pack or
+    unpack of literals reaches the driver, and lavapipe folds it wrongly (unpack4x8snorm(pack4x8snorm(c))
+    gave 0.496 for 0.556; unpack2x16float(pack2x16float(c) & m).y gave 0 for 0.5). WGSL prints such a
+    builtin as its value, by the reference's own semantics."""
+
+    @wg.graph
+    def packed_literals() -> wg.Value:
+        snorm = bits.unpack_snorm4x8(bits.pack_snorm4x8(wg.clamp(wg.vec4(-1.4375, 0.125, -1.625, -1.5), -1.0, 1.0)))
+        half = bits.unpack_half2x16(bits.bit_and(bits.pack_half2x16(wg.vec2(-1.0, -1.0)), 0x3BFF3BFF))
+        return wg.vec4(snorm.yx * 0.5 + 0.5, half.y, wg.screen_uv().x)
+
+    program = _wgsl_with_passes_off(packed_literals)
+    assert "pack" not in emit_all(program)["wgsl"].split("fn wg_fragment")[1]
+    reference = render(program, "numpy", size=(4, 1))
+    assert np.allclose(reference[0, 0, :3], (0.5 + 0.5 * 0.125, 0.5 - 0.5, 0.5), atol=1 / 127)
+    image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
+    assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
