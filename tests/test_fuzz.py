@@ -229,3 +229,12 @@ def test_the_conditioning_rule_leaves_out_what_was_made_from_a_nan():
     assert np.isfinite(reference).all()  # the NaN does not reach the image
     mask, _ = stable_pixels(program, {}, (8, 2), reference)
     assert not mask[:, :4].any() and mask[:, 4:].all()
+
+
+def test_the_material_tier_leaves_out_vertices_made_from_a_nan(gl_context, wgpu_device):
+    """Material seed 110147: normalize of a vector that is zero at some vertices fed step(), whose
+    NaN-made result is 1 in NumPy and 0 on llvmpipe; those vertices are left out (as pixels are)."""
+    from .fuzzing.materials import check_material, generate_material
+
+    verdict = check_material(generate_material(RandomChooser(110147)), validate=False)
+    assert verdict.failures == [], _report(verdict)

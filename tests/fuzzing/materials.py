@@ -56,6 +56,7 @@ from .oracles import (
     guarded,
     texture_data,
     tolerance_for_driver_error,
+    undefined_rows,
 )
 
 MATERIAL_BACKENDS = ("moderngl", "wgpu")
@@ -225,8 +226,15 @@ def _stable(values: list[np.ndarray], reference: np.ndarray, limit: float, relat
     return mask
 
 
-def _disturbed(evaluate: Any, seed: int = 0) -> list[Any]:
-    return [evaluate(disturbance(np.random.default_rng([seed, direction]))) for direction in range(DIRECTIONS)]
+def _disturbed(evaluate: Any, seed: int = 0) -> tuple[list[Any], list[np.ndarray]]:
+    """The evaluations in each of the rule's directions, and the rows (vertices or pixels) where an
+    op took a NaN operand (see ``oracles.disturbance``)."""
+    results, poisoned = [], []
+    for direction in range(DIRECTIONS):
+        hook = disturbance(np.random.default_rng([seed, direction]))
+        results.append(evaluate(hook))
+        poisoned += hook.poisoned
+    return results, poisoned
 
 
 # --- the oracles -------------------------------------------------------------------------------------
@@ -289,12 +297,13 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
             p(program, i, surface)))
         if probed is None:
             continue
-        reference, disturbed, found = probed
+        reference, (disturbed, poisoned), found = probed
+        undefined = undefined_rows(poisoned, len(surface.vertices))  # made from a NaN: GPUs may differ
         for output in ("position", "normal", "clip"):
             if output not in found or (output == "normal" and program.vertex.normal is None):
                 # without a normal output the probes report none (zeros): the draw uses three's own
                 continue
-            mask = _stable([d[output] for d in disturbed], reference[output], VERTEX_STABLE, True)
+            mask = _stable([d[output] for d in disturbed], reference[output], VERTEX_STABLE, True) & ~undefined
             scale = np.maximum(1.0, np.abs(reference[output]))
             error = np.where(mask[:, None], np.abs(found[output] - reference[output]) / scale, 0.0)
             if np.nan_to_num(error, nan=1.0).max() > VERTEX_RELATIVE:
@@ -313,7 +322,10 @@ def check_material(source: GraphSource, backends: tuple[str, ...] = MATERIAL_BAC
         if drawn is None:
             continue
         reference, disturbed, image = drawn
-        mask = _stable(disturbed, reference, STABLE, False)
+        disturbed, poisoned = disturbed
+        pixels = IMAGE_SIZE[0] * IMAGE_SIZE[1]  # (vertex rows are left to the moved-vertex rule)
+        undefined = undefined_rows([m for m in poisoned if m.shape in ((pixels,), (1,))], pixels)
+        mask = _stable(disturbed, reference, STABLE, False) & ~undefined.reshape(IMAGE_SIZE[1], IMAGE_SIZE[0])
         verdict.stable_fraction = min(verdict.stable_fraction, float(mask.mean()))
         if verdict.ill_conditioned:
             continue
