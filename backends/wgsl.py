@@ -28,7 +28,7 @@ import numpy as np
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import constant_array, evaluate_op
-from watergraph.program import Expr, Program, expr_nodes
+from watergraph.program import Expr, Let, Program, expr_nodes
 from watergraph.types import Type, vector_of
 
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
@@ -178,14 +178,41 @@ class WgslEmitter(CLikeEmitter):
         return self.print_const(converted)
 
     def print_expr(self, e: Expr) -> tuple[str, int]:
-        if e.op in WGSL_NATIVE and _literals_only(e.args[0]):  # see CONVENTIONS: packing_constants
-            value = _constant_value(e)
+        constant = self.constant_through_lets(e) if e.op in WGSL_NATIVE else None
+        if constant is not None:  # see CONVENTIONS: packing_constants
+            value = _constant_value(constant)
             return self.print_const(Expr("const", (), (tuple(v.item() for v in value.reshape(-1)),), e.type, None,
                                          e.label, e.loc))
         name = self.calls.get(e.op)
         if name is not None and e.args and all(_abstract(a) and a.type.scalar == "float" for a in e.args):
             return f"{name}({', '.join(self.concrete(a) for a in e.args)})", PRIMARY  # see CONVENTIONS
         return super().print_expr(e)
+
+    def constant_through_lets(self, e: Expr) -> Expr | None:
+        """``e`` with every temporary it reads replaced by its value, if all of that is literals (the
+        driver sees through ``let``s as well); None when anything in it varies."""
+        if e.op == "const":
+            return e
+        if e.op == "ref":
+            if not hasattr(self, "_let_values"):
+                self._let_values: dict[int, Expr] = {}
+                stages = [self.program.body, *(f.body for f in self.program.functions)]
+                stages += [self.program.vertex.body] if self.program.vertex is not None else []
+                pending = [stmt for body in stages for stmt in body]
+                while pending:
+                    stmt = pending.pop()
+                    if isinstance(stmt, Let):
+                        self._let_values[id(stmt.temp)] = stmt.value
+                    else:
+                        pending.extend(stmt.body)
+            value = self._let_values.get(id(e.temp))
+            return None if value is None else self.constant_through_lets(value)
+        if not e.args:
+            return None
+        args = [self.constant_through_lets(a) for a in e.args]
+        if any(a is None for a in args):
+            return None
+        return Expr(e.op, tuple(args), e.attrs, e.type, None, e.label, e.loc)  # type: ignore[arg-type]
 
     def concrete(self, operand: Expr) -> str:
         """A float scalar constant expression as an f32: a literal with the ``f`` suffix, anything

@@ -592,9 +592,9 @@ def test_a_builtin_of_float_literals_is_valid_wgsl(wgpu_device):
 
 def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
     """mismatch:wgpu (passes off), seeds 71285 and 100080: with the optional passes off, a pack or
-    unpack of literals reaches the driver, and lavapipe folds it wrongly (unpack4x8snorm(pack4x8snorm(c))
-    gave 0.496 for 0.556; unpack2x16float(pack2x16float(c) & m).y gave 0 for 0.5). WGSL prints such a
-    builtin as its value, by the reference's own semantics."""
+    unpack of literals (directly or through a ``let``) reaches the driver, and lavapipe folds it
+    wrongly (unpack4x8snorm(pack4x8snorm(c)) gave 0.496 for 0.556; unpack2x16float(pack2x16float(c)
+    & m).y gave 0 for 0.5). WGSL prints such a builtin as its value, by the reference's semantics."""
 
     @wg.graph
     def packed_literals() -> wg.Value:
@@ -608,3 +608,14 @@ def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
     assert np.allclose(reference[0, 0, :3], (0.5 + 0.5 * 0.125, 0.5 - 0.5, 0.5), atol=1 / 127)
     image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
     assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
+
+    @wg.graph
+    def packed_through_a_let() -> wg.Value:  # seed 71285: the literal is a temporary the driver sees through
+        shared = -wg.vec2(-2.0, -2.0)  # read twice, so it is a `let`
+        half = bits.unpack_half2x16(bits.bit_and(bits.pack_half2x16(wg.clamp(shared, -1.0, 1.0)), 0x3BFF3BFF))
+        return wg.vec4(half, shared.x * wg.screen_uv().x * 0.25, 1.0)
+
+    program = _wgsl_with_passes_off(packed_through_a_let)
+    assert "pack" not in emit_all(program)["wgsl"].split("fn wg_fragment")[1]
+    image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
+    assert failures(compare(render(program, "numpy", size=(4, 1)), image), DEFAULT_TOLERANCE) == []
