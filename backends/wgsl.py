@@ -27,7 +27,7 @@ import numpy as np
 
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
-from watergraph.ops import constant_array, evaluate_op
+from watergraph.ops import OPS, constant_array, evaluate_op
 from watergraph.program import Expr, Let, Program, expr_nodes
 from watergraph.types import Type, vector_of
 
@@ -133,8 +133,16 @@ def bindings(program: Program) -> list[Binding]:
 
 
 def _literals_only(e: Expr) -> bool:
-    """Whether ``e`` is made of literals only, so WGSL (and the driver after it) evaluates it early."""
-    return all(node.op == "const" for node in expr_nodes(e) if not node.args)
+    """Whether ``e`` is made of literals and value ops only (no call, read or input), so WGSL (and the
+    driver after it) evaluates it early, and :func:`_constant_value` can too."""
+    return all(_evaluable(node) for node in expr_nodes(e))
+
+
+def _evaluable(node: Expr) -> bool:
+    if not node.args:
+        return node.op == "const"
+    spec = OPS.get(node.op)
+    return node.op != "call" and spec is not None and spec.numpy is not None
 
 
 def _constant_value(e: Expr) -> np.ndarray:
@@ -207,7 +215,7 @@ class WgslEmitter(CLikeEmitter):
                         pending.extend(stmt.body)
             value = self._let_values.get(id(e.temp))
             return None if value is None else self.constant_through_lets(value)
-        if not e.args:
+        if not e.args or not _evaluable(e):
             return None
         args = [self.constant_through_lets(a) for a in e.args]
         if any(a is None for a in args):

@@ -619,3 +619,19 @@ def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
     assert "pack" not in emit_all(program)["wgsl"].split("fn wg_fragment")[1]
     image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
     assert failures(compare(render(program, "numpy", size=(4, 1)), image), DEFAULT_TOLERANCE) == []
+
+
+def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
+    """emit: AssertionError 'call' (material seed 130000 + 70): the packing-constants rule took a call
+    of literals for a constant and tried to evaluate it; only value ops are evaluated at emit time."""
+
+    @wg.function
+    def corner(scale: wg.float) -> wg.vec2:
+        return wg.vec2(scale, -scale)
+
+    @wg.graph
+    def packed_call() -> wg.Value:
+        return wg.vec4(bits.unpack_unorm2x16(bits.pack_unorm2x16(corner(0.25))), wg.screen_uv())
+
+    program = _wgsl_with_passes_off(packed_call)
+    assert "pack2x16unorm(corner(0.25))" in emit_all(program)["wgsl"]
