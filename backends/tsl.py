@@ -42,7 +42,7 @@ from watergraph.errors import TargetError
 from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
-from watergraph.types import MAT2, VEC4, Type, vector_of
+from watergraph.types import Type, vector_of
 
 from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
@@ -63,6 +63,7 @@ from .tsl_helpers import (
     VIEW_FROM_DEPTH_HELPER,
     mod_helper,
     node_type,
+    uniform_storage,
 )
 
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
@@ -551,13 +552,6 @@ class TslEmitter:
         for key in sorted(self.helpers):
             groups.setdefault(key.split(" ")[0], []).append(self.helpers[key])
         return ["\n".join(texts) for _, texts in sorted(groups.items())]
-
-
-def uniform_storage(type_: Type) -> Type:
-    """The type a uniform of ``type_`` has in three.js: its own, but a mat2 is a vec4 of its two columns
-    (x, y = column 0; z, w = column 1). three r187 declares a ``mat2`` uniform but never uploads it
-    (its ``UniformsGroup`` has no Matrix2 update, so the shader reads zeros)."""
-    return VEC4 if type_ == MAT2 else type_
 
 
 ENTRY_POINT_BUILTINS = ("screen_uv", "frag_coord", "view_position", "view_normal", "world_position",

@@ -10,7 +10,7 @@ uvec2), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s ``
 
 from __future__ import annotations
 
-from watergraph.types import Type
+from watergraph.types import MAT2, VEC4, Type
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3", "mat4": "mat4", "uint": "uint", "ivec3": "ivec3",
@@ -103,3 +103,10 @@ def mod_helper(x: Type, y: Type) -> tuple[str, str]:
     result = x if x.kind != "scalar" else y
     return name, (f"/** @type {{( x: {node_type(x)}, y: {node_type(y)} ) => {node_type(result)}}} */\n"
                   f"const {name} = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );")
+
+
+def uniform_storage(type_: Type) -> Type:
+    """The type a uniform of ``type_`` has in three.js: its own, but a mat2 is a vec4 of its two columns
+    (x, y = column 0; z, w = column 1). three r187 declares a ``mat2`` uniform but never uploads it
+    (its ``UniformsGroup`` has no Matrix2 update, so the shader reads zeros)."""
+    return VEC4 if type_ == MAT2 else type_

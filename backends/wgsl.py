@@ -25,9 +25,10 @@ from typing import ClassVar
 
 import numpy as np
 
+from watergraph.constants import constant_array
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
-from watergraph.ops import OPS, constant_array, evaluate_op
+from watergraph.ops import OPS, evaluate_op
 from watergraph.program import Expr, Let, Program, expr_nodes
 from watergraph.types import Type, vector_of
 

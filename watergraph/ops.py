@@ -567,28 +567,6 @@ TYPE_NUMPY_OPS = {"matmul"}  # NumPy functions that take the operand types
 VIEW_FROM_DEPTH = _view_from_depth
 
 
-def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
-    """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
-    dtype = {"float": np.float32, "int": np.int32, "uint": np.uint32, "bool": np.bool_}[type_.scalar]
-    flat = np.asarray(components, dtype=dtype)
-    if type_.kind == "array":
-        assert type_.element is not None
-        return flat.reshape(1, type_.size, type_.element.components)
-    if type_.kind == "matrix":
-        return flat.reshape(1, type_.size, type_.size)
-    return flat.reshape(1, type_.components)
-
-
-def array_components(type_: Type, array: np.ndarray) -> tuple[Any, ...]:
-    """The inverse of :func:`constant_array` for a (1, ...) array."""
-    flat = np.asarray(array).reshape(-1)
-    if type_.scalar == "bool":
-        return tuple(bool(x) for x in flat)
-    if type_.scalar in ("int", "uint"):
-        return tuple(int(x) for x in flat)
-    return tuple(float(np.float32(x)) for x in flat)
-
-
 def evaluate_op(name: str, arrays: list[np.ndarray], attrs: tuple[Any, ...], types: tuple[Type, ...]) -> np.ndarray:
     """Run one op's NumPy semantics (float32 throughout), as the evaluator and the folder both do."""
     spec = OPS[name]

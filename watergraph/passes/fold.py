@@ -12,9 +12,10 @@ import math
 
 import numpy as np
 
+from ..constants import array_components, constant_array
 from ..errors import NonFiniteConstantError
 from ..ir import Graph, Node
-from ..ops import OPS, array_components, constant_array, evaluate_op
+from ..ops import OPS, evaluate_op
 from .rewrite import PassResult, rewrite
 
 
