@@ -257,8 +257,12 @@ class Generator:
             scope = scope.parent  # type: ignore[assignment]
         return scope.pool["__index__"][0]
 
+    def rules(self, type_: str) -> list[Rule]:
+        """The rules that make a value of ``type_`` (a subclass may leave some out)."""
+        return RULES[type_]
+
     def operation(self, type_: str, scope: _Scope, depth: int) -> str:
-        rules = RULES[type_]
+        rules = self.rules(type_)
         extra: list[Rule] = [_select]
         if self.function_count < 4 and depth <= 4:
             extra.append(_call)

@@ -97,15 +97,10 @@ class MaterialGenerator(Generator):
             options.append(lambda: self.loop_index(scope))
         return self.c.pick(options)()
 
-    def operation(self, type_: str, scope: _Scope, depth: int) -> str:
-        if self.stage == "vertex" and _texture_read in RULES[type_]:
-            saved = RULES[type_]
-            RULES[type_] = [rule for rule in saved if rule is not _texture_read]  # no texture per vertex
-            try:
-                return super().operation(type_, scope, depth)
-            finally:
-                RULES[type_] = saved
-        return super().operation(type_, scope, depth)
+    def rules(self, type_: str) -> list[Any]:
+        if self.stage == "vertex":  # no texture per vertex
+            return [rule for rule in RULES[type_] if rule is not _texture_read]
+        return RULES[type_]
 
     def material(self) -> GraphSource:
         vertex = _Scope("graph", 1, [], {})
