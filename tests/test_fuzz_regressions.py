@@ -635,3 +635,42 @@ def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
 
     program = _wgsl_with_passes_off(packed_call)
     assert "pack2x16unorm(corner(0.25))" in emit_all(program)["wgsl"]
+
+
+# --- frames ---
+
+
+def test_a_pass_named_like_an_application_target_does_not_take_its_place():
+    """description (frame seeds 130, 168, 263, 290, 291, 296 of the first 300, shrunk): a pass ``scene``
+    wrote the target ``scene_color``, and a later pass's read of the application's ``scene_color`` was
+    wired to it; the description listed no application target. A generated target name now yields."""
+
+    @wg.graph(name="scene")
+    def scene() -> wg.Value:
+        return wg.vec4(wg.screen_uv(), 0.0, 1.0)
+
+    @wg.graph(name="post")
+    def post() -> wg.Value:
+        uv = wg.screen_uv()
+        return wg.texture("scene_color").sample(uv) * 0.5 + wg.texture("frame_color").sample(uv) * 0.5
+
+    description = wg.frame("x", scene, post).description()
+    targets = {t["name"]: t.get("provided_by", t.get("written_by")) for t in description["targets"]}
+    assert targets == {"scene_color": "application", "scene_color_2": "scene", "output": "post"}
+    assert description["passes"][1]["reads"] == {"frame_color": "scene_color_2", "scene_color": "scene_color"}
+
+
+def test_a_frame_refuses_a_target_read_as_two_kinds():
+    """(found while fixing the above) a target read as a colour by one pass and as depth by another
+    got the format of the last reader in the description, silently."""
+
+    @wg.graph(name="first")
+    def first() -> wg.Value:
+        return wg.texture("gbuffer").sample(wg.screen_uv())
+
+    @wg.graph(name="second")
+    def second() -> wg.Value:
+        return wg.vec4(wg.texture("gbuffer", "depth").sample(wg.screen_uv()))
+
+    with pytest.raises(InputError, match="read the target 'gbuffer' as a color and as a depth texture"):
+        wg.frame("x", first, second)

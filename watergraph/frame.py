@@ -8,7 +8,10 @@ it declares are wired by name:
   application provides, the same one for every pass that names it.
 
 Each pass writes one colour target, ``<pass>_color``; the last one writes ``output`` (what the
-application presents). Intermediate targets are RGBA8 (``rgba8unorm``), the format every backend
+application presents). A generated target name never takes the place of a target the application
+provides: where a pass reads the application's ``scene_color``, a pass named ``scene`` writes
+``scene_color_2``; and a target has one kind.
+Intermediate targets are RGBA8 (``rgba8unorm``), the format every backend
 samples colour inputs in, so that each pass reads exactly what the previous one wrote on every
 backend; application depth targets are window depth in [0, 1] (``depth32float``).
 
@@ -79,6 +82,31 @@ def _textures(graph: Graph) -> dict[str, str]:
     return {texture.name: texture.kind for texture in compile_graph(graph).textures}
 
 
+def _application_targets(graphs: tuple[Graph, ...], declared: list[dict[str, str]]) -> set[str]:
+    """The names a pass's target may not take: the application targets the passes read (each of one
+    kind), ``frame_color`` and ``output`` (which no texture may be named: a reserved word). A pass
+    ``scene`` then writes ``scene_color_2`` where a pass reads the application's ``scene_color``,
+    rather than silently taking that target's place."""
+    kinds: dict[str, tuple[str, str]] = {}
+    for graph, textures in zip(graphs, declared, strict=True):
+        for texture, kind in textures.items():
+            first = kinds.setdefault(texture, (kind, graph.name))
+            if first[0] != kind:
+                raise InputError(f"passes '{first[1]}' and '{graph.name}' read the target '{texture}' as a {first[0]} "
+                                 f"and as a {kind} texture", location=graph.loc, expected=f"a {first[0]} texture",
+                                 found=kind)
+    return set(kinds) | {PREVIOUS_COLOR, OUTPUT}
+
+
+def _free_name(name: str, taken: set[str]) -> str:
+    """``name``, or ``name_2``, ``name_3``, ... whichever is not taken."""
+    candidate, count = name, 1
+    while candidate in taken:
+        count += 1
+        candidate = f"{name}_{count}"
+    return candidate
+
+
 def frame(name: str, *graphs: Graph) -> Frame:
     """Chain ``graphs`` into one frame, in order: each reads the previous one's colour as ``frame_color``."""
     if not graphs:
@@ -91,9 +119,10 @@ def frame(name: str, *graphs: Graph) -> Frame:
     if duplicates:
         raise InputError("two passes of one frame share a name", expected="distinct graph names",
                          found=", ".join(duplicates))
+    declared = [_textures(graph) for graph in graphs]
+    taken = _application_targets(graphs, declared)
     passes = []
-    for index, graph in enumerate(graphs):
-        textures = _textures(graph)
+    for index, (graph, textures) in enumerate(zip(graphs, declared, strict=True)):
         if index == 0 and PREVIOUS_COLOR in textures:
             raise InputError(f"the first pass '{graph.name}' reads '{PREVIOUS_COLOR}', but no pass comes before it",
                              location=graph.loc, expected="a first pass that reads application targets only",
@@ -103,7 +132,8 @@ def frame(name: str, *graphs: Graph) -> Frame:
                              location=graph.loc, expected="a colour texture", found="depth")
         previous = passes[-1].writes if passes else None
         reads = {texture: (previous if texture == PREVIOUS_COLOR else texture) for texture in textures}
-        writes = OUTPUT if index == len(graphs) - 1 else f"{graph.name}_color"
+        writes = OUTPUT if index == len(graphs) - 1 else _free_name(f"{graph.name}_color", taken)
+        taken.add(writes)
         passes.append(FramePass(graph, reads, writes))
     return Frame(name, tuple(passes))
 

@@ -20,6 +20,7 @@ decided per pixel by the perturbation rule in ``oracles.py``, never by loosening
 
 from __future__ import annotations
 
+import json
 import random
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -150,6 +151,9 @@ class GraphSource:
 
 class Generator:
     """Writes one random graph module from a :class:`Chooser`."""
+
+    graph_name = "fuzz"
+    """The name the module's ``@wg.graph`` gets (a frame's passes have names of their own)."""
 
     def __init__(self, chooser: Chooser, budget: int = 60, label: Callable[[str], str] | None = None) -> None:
         self.c = chooser
@@ -292,7 +296,7 @@ class Generator:
             "",
             *self.functions,
             "",
-            '@wg.graph(name="fuzz")',
+            f"@wg.graph(name={json.dumps(self.graph_name)})",  # "fuzz" written as before: same text per seed
             "def fuzz():",
             *scope.lines,
             f"    return {squashed}",

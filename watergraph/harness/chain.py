@@ -21,7 +21,10 @@ from ..program import Program
 from .render import Inputs, reference_image, render
 
 
-def _pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
+def pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
+    """The inputs of one pass as :func:`render` takes them: the application's (each pass keeps the
+    ones it declares), with ``previous`` as its ``frame_color`` -- what a backend and a reference
+    fed the same previous image both receive."""
     def provide(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
         if inputs is None:
             from .fixtures import scene_inputs
@@ -62,8 +65,8 @@ def render_pass(program: Program, backend: str, previous: np.ndarray | None, inp
     ``backend`` may also be ``"numpy@gl"`` or ``"numpy@zero_one"``: the reference as a backend of that
     depth convention renders it (:func:`~watergraph.harness.render.reference_image`)."""
     if backend.startswith("numpy@"):
-        return reference_image(program, backend.split("@", 1)[1], _pass_inputs(inputs, previous), size)
-    return render(program, backend, _pass_inputs(inputs, previous), size)
+        return reference_image(program, backend.split("@", 1)[1], pass_inputs(inputs, previous), size)
+    return render(program, backend, pass_inputs(inputs, previous), size)
 
 
-__all__ = ["render_frame", "render_pass"]
+__all__ = ["pass_inputs", "render_frame", "render_pass"]
