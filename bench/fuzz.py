@@ -2,6 +2,7 @@
 
     python bench/fuzz.py --graphs 5000 --seed 0 --browsers 500 --out build/fuzz
     python bench/fuzz.py --materials --graphs 500 --seed 0 --out build/fuzz-materials
+    python bench/fuzz.py --frames --graphs 300 --seed 0 --browsers 30 --out build/fuzz-frames
 
 Graph ``seed + k`` is generated from ``random.Random(seed + k)``, so a run is reproducible and a
 failing graph is named by its seed. Every graph goes through the CPU tier (real compilers, NumPy,
@@ -10,7 +11,8 @@ the first ``--browsers`` graphs also render on the four browser backends. The re
 after every batch, and SIGTERM or Ctrl-C ends the run after the current graph with a report of what
 was done (``"complete": false``). For each failure class the
 first failing graph is shrunk (``tests/fuzzing/minimize.py``) and written as a runnable Python file:
-``python -m watergraph compile REPRO.py --target all`` shows the problem.
+``python -m watergraph compile REPRO.py --target all`` shows the problem (a frame's reproducer also
+defines ``fuzz_frame``: ``watergraph.backends.frame_emit.emit_frame(fuzz_frame)`` gives its chain files).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from tests.fuzzing.frames import check_frame, generate_frame, validate_frame_tsl_batch
 from tests.fuzzing.generator import RandomChooser, generate
 from tests.fuzzing.materials import MATERIAL_BACKENDS, check_material, generate_material
 from tests.fuzzing.minimize import minimize
@@ -45,6 +48,9 @@ def main() -> int:
     parser.add_argument("--materials", action="store_true",
                         help="generate materials (both stages; tests/fuzzing/materials.py): moderngl and wgpu, and "
                              "the browsers for the first --browsers of them")
+    parser.add_argument("--frames", action="store_true",
+                        help="generate frames (2-4 passes; tests/fuzzing/frames.py): each pass of the chain on "
+                             "moderngl and wgpu, and the browsers for the first --browsers of them")
     args = parser.parse_args()
     out = Path(args.out)
     (out / "reproducers").mkdir(parents=True, exist_ok=True)
@@ -60,7 +66,7 @@ def main() -> int:
     def write_report(complete: bool, reproducers: dict[str, str]) -> dict:
         report = {
             "graphs": counts["graphs"], "requested": args.graphs, "complete": complete, "seed": args.seed,
-            "materials": args.materials, "browser_graphs": min(args.browsers, counts["graphs"]),
+            "materials": args.materials, "frames": args.frames, "browser_graphs": min(args.browsers, counts["graphs"]),
             "failing_graphs": counts["failing"], "ill_conditioned": counts["ill_conditioned"],
             "seconds": round(time.perf_counter() - start, 1),
             "classes": [{"class": key, "count": count, "first_seed": first[key][0], "seeds": seeds[key][:50],
@@ -81,6 +87,9 @@ def main() -> int:
             if args.materials:
                 verdict = check_material(generate_material(RandomChooser(seed)),
                                          backends=MATERIAL_BACKENDS + (BROWSER_BACKENDS if k < args.browsers else ()))
+            elif args.frames:
+                verdict = check_frame(generate_frame(RandomChooser(seed)), backends=CPU_BACKENDS + (
+                    BROWSER_BACKENDS if k < args.browsers else ()))
             else:
                 verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
             verdict.seed = seed
@@ -98,7 +107,8 @@ def main() -> int:
 
     reproducers = {}
     for key, (seed, verdict, failure) in first.items():
-        source = verdict.source if args.no_minimize else minimize(verdict.source, failure, material=args.materials)
+        source = verdict.source if args.no_minimize else minimize(verdict.source, failure, material=args.materials,
+                                                                   frame=args.frames)
         name = re.sub(r"[^a-z0-9]+", "_", key.lower()).strip("_")[:60] + f"_seed{seed}.py"
         text = f"# {key}\n# seed {seed}; {failure.message.strip().splitlines()[0][:200]}\n" + source.text
         (out / "reproducers" / name).write_text(text)
@@ -120,6 +130,7 @@ def _finish_batch(pending: list, counts: dict[str, int], classes: collections.Co
                   seeds: dict[str, list[int]]) -> None:
     """Build the batch's TSL modules in Node (one process for the batch), then count its verdicts."""
     validate_tsl_batch(pending)
+    validate_frame_tsl_batch(pending)  # (only frames have a .frame.tsl.js: a no-op for the other tiers)
     for done in pending:
         counts["graphs"] += 1
         counts["ill_conditioned"] += done.ill_conditioned

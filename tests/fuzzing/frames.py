@@ -2,7 +2,8 @@
 
 A frame is written as one Python module, as a user would write it: each pass is an ordinary random
 graph from :class:`~.generator.Generator` (its ``@wg.function`` s and loops included), defined in a
-function of its own so that the passes' Python names never meet, then ``wg.frame(...)`` chains them.
+function of its own so that the passes' Python names never meet, then ``wg.frame(...)`` chains them
+as ``fuzz_frame`` (``emit_frame(fuzz_frame)`` writes its files; ``watergraph compile`` finds the passes).
 What the graphs cannot show and the frames add:
 
 * naming across passes: pass names (and the frame's) that are reserved words, the frame module's own
@@ -163,12 +164,13 @@ def generate_frame(chooser: Chooser, budget: int = PASS_BUDGET) -> GraphSource:
         graph = generator.module()
         body = graph.text.split("\n")
         assert body[:len(HEADER)] == HEADER, body[:3]
-        lines += [f"def pass_{index}():", *[f"    {line}" if line else "" for line in body[len(HEADER):]],
+        lines += [f"def define_pass_{index}():", *[f"    {line}" if line else "" for line in body[len(HEADER):]],
                   "    return fuzz", "", ""]
         ops |= graph.ops
         textures.update(graph.textures)
-    calls = ", ".join(f"pass_{index}()" for index in range(count))
-    lines.append(f"fuzz_frame = wg.frame({json.dumps(frame_name)}, {calls})")
+    # the passes at module level too: `watergraph compile` finds them there
+    lines += [f"pass_{index} = define_pass_{index}()" for index in range(count)]
+    lines.append(f"fuzz_frame = wg.frame({json.dumps(frame_name)}, {', '.join(f'pass_{k}' for k in range(count))})")
     lines.append("")
     return GraphSource("\n".join(lines), ops, size, textures, list(chooser.record), budget)
 

@@ -28,21 +28,39 @@ def _oracle_for(stage: str) -> Callable[[GraphSource], list[Failure]]:
     return run
 
 
+def _frame_oracle(stage: str) -> Callable[[GraphSource], list[Failure]]:
+    """Only the frame oracle that failed (``frames.py``): its backend, its validators."""
+    from .frames import check_frame, validate_frame_tsl_batch
+
+    backend = stage.split(":", 1)[1] if stage.startswith(("render:", "mismatch:")) else None
+    backends = (backend,) if backend and backend != "numpy" else ()
+
+    def run(source: GraphSource) -> list[Failure]:
+        verdict = check_frame(source, backends=backends, validate=stage.startswith("validate:"))
+        if stage.startswith("validate:node-three"):
+            validate_frame_tsl_batch([verdict])
+        return verdict.failures
+
+    return run
+
+
 def _material_oracle(source: GraphSource) -> list[Failure]:
     from .materials import check_material
 
     return check_material(source).failures
 
 
-def minimize(source: GraphSource, failure: Failure, budget_checks: int = 400, material: bool = False
-             ) -> GraphSource:
+def minimize(source: GraphSource, failure: Failure, budget_checks: int = 400, material: bool = False,
+             frame: bool = False) -> GraphSource:
     """The smallest source found (by choice count, then text length) that still fails with ``failure.key()``;
-    ``material``: the source came from :func:`.materials.generate_material` (all its oracles rerun)."""
+    ``material``: the source came from :func:`.materials.generate_material` (all its oracles rerun);
+    ``frame``: from :func:`.frames.generate_frame`."""
+    from .frames import generate_frame
     from .materials import generate_material
 
     target = failure.key()
-    oracle = _material_oracle if material else _oracle_for(failure.stage)
-    regenerate = generate_material if material else generate
+    oracle = _material_oracle if material else _frame_oracle(failure.stage) if frame else _oracle_for(failure.stage)
+    regenerate = generate_material if material else generate_frame if frame else generate
     checks = 0
 
     def still_fails(choices: list[int]) -> GraphSource | None:
