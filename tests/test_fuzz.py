@@ -238,3 +238,115 @@ def test_the_material_tier_leaves_out_vertices_made_from_a_nan(gl_context, wgpu_
 
     verdict = check_material(generate_material(RandomChooser(110147)), validate=False)
     assert verdict.failures == [], _report(verdict)
+
+
+# --- the frame tier (tests/fuzzing/frames.py) -------------------------------------------------------
+
+FRAME_EXAMPLES = 10
+FRAME_BROWSER_EXAMPLES = 2
+FRAME_TSL_SEEDS = 12
+
+
+@settings(max_examples=FRAME_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_frames_agree_on_the_cpu_backends(cpu_backends, data):
+    """Random 2-4 pass frames: the description, the real compilers on every pass's shaders, and each
+    pass of the moderngl and wgpu chains against the reference fed that backend's previous image."""
+    from .fuzzing.frames import check_frame, generate_frame
+
+    verdict = check_frame(generate_frame(HypothesisChooser(data)), backends=cpu_backends)
+    assert verdict.failures == [], _report(verdict)
+
+
+@settings(max_examples=FRAME_BROWSER_EXAMPLES, **_settings)
+@given(st.data())
+def test_random_frames_agree_in_the_browsers(browser, data):
+    """The same chains on raw WebGL2 / WebGPU and three.js on both (the compilers ran in the CPU tier)."""
+    from .fuzzing.frames import check_frame, generate_frame
+
+    verdict = check_frame(generate_frame(HypothesisChooser(data)), backends=BROWSER_BACKENDS, validate=False)
+    assert verdict.failures == [], _report(verdict)
+
+
+def test_random_frames_build_in_three_js():
+    """Every pass's TSL module, and the .frame.tsl.js from every start, with the pinned three.js in Node."""
+    from .fuzzing.frames import check_frame, generate_frame, validate_frame_tsl_batch
+
+    verdicts = [check_frame(generate_frame(RandomChooser(seed)), backends=(), validate=False)
+                for seed in range(FRAME_TSL_SEEDS)]
+    need(lambda: validate_frame_tsl_batch(verdicts), "Node with three.js")
+    failed = [v for v in verdicts if v.failures]
+    assert failed == [], _report(failed[0])
+
+
+def test_the_frame_generator_reads_the_previous_pass_every_way():
+    """Later passes read frame_color by every read and both wraps, the first pass never; application
+    targets and uniforms are shared between passes; some pass is named like a generated target."""
+    from watergraph.ir import nodes_and_functions
+
+    from .fuzzing.frames import build_frame, generate_frame
+
+    reads: set[tuple[str, str]] = set()
+    shared_targets = shared_uniforms = 0
+    for seed in range(80):
+        frame = build_frame(generate_frame(RandomChooser(seed)))
+        declared: list[set[str]] = []
+        for index, frame_pass in enumerate(frame.passes):
+            nodes, _ = nodes_and_functions([frame_pass.graph.output])
+            for node in nodes:
+                if node.op in ("sample", "sample_level", "load", "texture_size") and \
+                        node.args[0].attrs[0] == "frame_color":
+                    assert index > 0
+                    reads.add((node.op, node.args[0].attrs[2]))
+            declared.append({(n.op, n.attrs[0]) for n in nodes if n.op in ("texture", "uniform")})
+        inputs = [name for names in declared for name in names]
+        shared_targets += any(inputs.count(("texture", t)) > 1 for t in ("scene_color", "scene_depth"))
+        shared_uniforms += any(op == "uniform" and inputs.count((op, name)) > 1 for op, name in inputs)
+    assert reads == {(op, wrap) for op in ("sample", "sample_level", "load", "texture_size")
+                     for wrap in ("clamp", "repeat")}
+    assert shared_targets >= 5 and shared_uniforms >= 5
+
+
+def test_the_frame_tier_compares_most_frames(gl_context):
+    """The frame oracles must not pass by leaving everything out: most frames have most of their
+    passes' pixels compared (on moderngl here; the rule is the same on every backend)."""
+    from .fuzzing.frames import check_frame, generate_frame
+
+    verdicts = [check_frame(generate_frame(RandomChooser(seed)), backends=("moderngl",), validate=False)
+                for seed in range(8)]
+    assert [v.failures for v in verdicts] == [[]] * len(verdicts)
+    assert sum(v.stable_fraction >= 0.5 for v in verdicts) >= 6
+    assert max(v.stable_fraction for v in verdicts) == 1.0
+
+
+def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
+    """The rule across passes: pass 2 is compared with the reference fed moderngl's own pass-1 image.
+    Fed another image (the same one, one texel brighter by 4/255, 2/255 after the pass halves it: what
+    a pass that read the reference's chain, or a stale target, could see), that pixel fails."""
+    from watergraph.harness.chain import render_frame
+
+    from .fuzzing.frames import _reference
+    from .fuzzing.oracles import compare_images, fuzz_inputs
+
+    @wg.graph(name="first")
+    def first() -> wg.Value:
+        return wg.vec4(wg.fract(wg.screen_uv() * 3.0), 0.25, 1.0)
+
+    @wg.graph(name="second")
+    def second() -> wg.Value:
+        return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + 0.25
+
+    size = (8, 4)
+    frame = wg.frame("judged", first, second)
+    programs = [compile_graph(p.graph) for p in frame.passes]
+    chain = render_frame(frame, "moderngl", fuzz_inputs, size, programs)
+    own = _reference(programs[1], chain[0], size, "gl")
+    assert own[1].all()  # a load is exact: every pixel compared
+    found: list = []
+    compare_images("mismatch:moderngl", chain[1], own[0], own[1], own[2], found)
+    assert found == []
+    other = chain[0].copy()
+    other[1, 2, 0] += 4.0 / 255.0
+    wrong = _reference(programs[1], other, size, "gl")
+    compare_images("mismatch:moderngl", chain[1], wrong[0], wrong[1], wrong[2], found)
+    assert len(found) == 1 and "row 1 col 2" in found[0].message

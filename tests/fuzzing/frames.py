@@ -99,6 +99,8 @@ PREVIOUS_CHANCE = 0.5
 PREVIOUS_LEAF_CHANCE = 0.5
 """How often a float or vec4 leaf of a later pass is a read of ``frame_color`` (texture reads are one
 rule among many: without these leaves 47 of the first 200 frames read the previous pass, with them 128)."""
+PREVIOUS_SIZE_CHANCE = 0.1
+"""How often a vec2 leaf of a later pass is ``frame_color.size()`` (vec2 leaves are mostly coordinates)."""
 LEAF_DEPTH = 7
 """The depth at which a leaf's read picks its coordinates: ``Generator.value`` makes leaves there."""
 HEADER = ["import watergraph as wg", "from watergraph import bits", ""]
@@ -123,7 +125,8 @@ class PassGenerator(Generator):
         self.previous_next = False
 
     def leaf(self, type_: str, scope: _Scope) -> str:
-        if self.index > 0 and type_ in ("float", "vec4") and self.c.chance(PREVIOUS_LEAF_CHANCE):
+        chance = {"float": PREVIOUS_LEAF_CHANCE, "vec4": PREVIOUS_LEAF_CHANCE, "vec2": PREVIOUS_SIZE_CHANCE}
+        if self.index > 0 and type_ in chance and self.c.chance(chance[type_]):
             self.previous_next = True  # what a post-process pass is made of: a read of the previous colour
             return _texture_read(type_, self, scope, LEAF_DEPTH)[0]
         return super().leaf(type_, scope)
@@ -190,6 +193,9 @@ def check_frame(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, v
     fail = verdict.failures
     try:
         frame = build_frame(source)
+    except NonFiniteConstantError:  # wg.frame compiles its passes: normalize(vec3(0)), rightly refused
+        verdict.stable_fraction = 0.0
+        return verdict
     except WatergraphError as error:
         fail.append(Failure("build", str(error)))
         return verdict
