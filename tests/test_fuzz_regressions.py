@@ -675,3 +675,28 @@ def test_a_frame_refuses_a_target_read_as_two_kinds():
 
     with pytest.raises(InputError, match="read the target 'gbuffer' as a color and as a depth texture"):
         wg.frame("x", first, second)
+
+
+def test_a_chain_stores_a_pass_that_made_a_nan_as_its_rgba8_target_would(gl_context):
+    """render:numpy (found writing the frame tier: a 1x1 frame, the one pixel centre where a pass
+    normalises a zero vector): the harness passed the raw image on, and the next pass's input check
+    refused its NaN (``frame_color`` holds a non-finite value), crashing ``conform_frame``. The image
+    goes through an RGBA8 target: clamped, 8 bits, NaN stored as 0 -- for every backend alike."""
+    from watergraph.conformance.chain import conform_frame
+    from watergraph.harness.chain import render_frame
+
+    @wg.graph(name="first")
+    def first() -> wg.Value:
+        return wg.vec4(wg.normalize(wg.vec3(wg.screen_uv().x - 0.5, 0.0, 0.0)), 1.0)  # NaN at x = 0.5
+
+    @wg.graph(name="second")
+    def second() -> wg.Value:
+        return wg.texture("frame_color").sample(wg.screen_uv()) * 0.5 + 0.25
+
+    frame = wg.frame("nan_chain", first, second)
+    for backend in ("numpy", "moderngl"):
+        images = render_frame(frame, backend, size=(1, 1))
+        assert np.isnan(images[0][0, 0, 0]) or backend != "numpy"
+        assert images[1][0, 0].tolist() == [0.25, 0.25, 0.25, 0.75]  # 0 stored for NaN and 0, 1 kept
+    results, _ = conform_frame(frame, ["moderngl"], (1, 1))
+    assert results[0].status in ("pass", "fail")  # compared, not an error

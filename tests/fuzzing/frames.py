@@ -62,7 +62,7 @@ from watergraph.backends.numpy_reference import evaluate_program
 from watergraph.backends.validate import NODE_TOOLS, node_tsl, validate_files
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, WatergraphError
 from watergraph.frame import COLOR_FORMAT, DEPTH_FORMAT, OUTPUT, PREVIOUS_COLOR
-from watergraph.harness.chain import pass_inputs
+from watergraph.harness.chain import pass_inputs, stored_rgba8
 from watergraph.harness.render import DEPTH_CONVENTION, inputs_for
 from watergraph.naming import file_stem
 from watergraph.passes import compile_graph
@@ -349,7 +349,7 @@ def _render_and_compare(frame: wg.Frame, programs: list[Program], size: tuple[in
         compared = 0
         for index, program in enumerate(programs):
             previous = chain[index - 1] if index else None
-            key = (index, convention, b"" if previous is None else _stored(previous).tobytes())
+            key = (index, convention, b"" if previous is None else stored_rgba8(previous).tobytes())
             if key not in references:
                 try:
                     references[key] = _reference(program, previous, size, convention)
@@ -367,11 +367,6 @@ def _render_and_compare(frame: wg.Frame, programs: list[Program], size: tuple[in
         fractions.append(compared / (len(programs) * size[0] * size[1]))
     if fractions:
         verdict.stable_fraction = min(fractions)
-
-
-def _stored(image: np.ndarray) -> np.ndarray:
-    """The bytes an RGBA8 target holds of ``image`` (the cache key of a pass's reference)."""
-    return np.clip(np.rint(np.nan_to_num(image, nan=0.0) * 255.0), 0, 255).astype(np.uint8)
 
 
 def _reference(program: Program, previous: np.ndarray | None, size: tuple[int, int], convention: str

@@ -2,7 +2,8 @@
 
 Every pass is rendered by :func:`~watergraph.harness.render.render` like any graph; what this adds is
 the wiring the frame's description states: a pass's ``frame_color`` input is the image the previous
-pass returned on the *same* backend (so a backend is judged on its own chain, errors and all), and
+pass returned on the *same* backend (so a backend is judged on its own chain, errors and all), as
+its RGBA8 target stores it (:func:`stored_rgba8`: a NaN is 0), and
 the application targets (``scene_color``, ``scene_depth``, G-buffer builtins, ...) come from the
 inputs given, or the standard fixture scene. The image travels through 8 bits, as the description's
 ``rgba8unorm`` intermediate targets say (:func:`~watergraph.harness.render.inputs_for` quantises
@@ -35,10 +36,18 @@ def pass_inputs(inputs: Inputs, previous: np.ndarray | None) -> Any:
             known = {t.name for t in program.textures} | set(program.builtins) | {u.name for u in program.uniforms}
             given = {name: value for name, value in offered.items() if name in known}
         if previous is not None and any(t.name == PREVIOUS_COLOR for t in program.textures):
-            given[PREVIOUS_COLOR] = previous
+            given[PREVIOUS_COLOR] = stored_rgba8(previous)
         return given
 
     return provide
+
+
+def stored_rgba8(image: np.ndarray) -> np.ndarray:
+    """What an ``rgba8unorm`` target holds of a pass's image, as floats: clamped to [0, 1] and rounded
+    to 8 bits, a NaN stored as 0 (D3D's and Vulkan's rule; GL leaves it undefined, and the harness
+    stores every backend's image, the reference's included, the same way)."""
+    finite = np.nan_to_num(np.asarray(image, dtype=np.float64), nan=0.0, posinf=1.0, neginf=0.0)
+    return (np.clip(np.rint(finite * 255.0), 0, 255) / 255.0).astype(np.float32)
 
 
 def render_frame(frame: Frame, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
@@ -69,4 +78,4 @@ def render_pass(program: Program, backend: str, previous: np.ndarray | None, inp
     return render(program, backend, pass_inputs(inputs, previous), size)
 
 
-__all__ = ["pass_inputs", "render_frame", "render_pass"]
+__all__ = ["pass_inputs", "render_frame", "render_pass", "stored_rgba8"]
