@@ -7,7 +7,8 @@ What this adds is the frame around them:
 * ``<frame>.frame.json``: :meth:`Frame.description` plus, per pass, the file each target's shader is in;
 * ``<frame>.frame.tsl.js``: an ES module for three.js r187 whose ``create<Frame>Frame()`` wires the
   passes' TSL factories together (each later pass reads the previous one through
-  ``convertToTexture``), to be set as a ``RenderPipeline``'s ``outputNode``::
+  ``convertToTexture`` into an RGBA8 target, as the description's ``rgba8unorm`` says), to be set as
+  a ``RenderPipeline``'s ``outputNode``::
 
       const pipeline = new THREE.RenderPipeline( renderer );
       const scenePass = pass( scene, camera );
@@ -91,6 +92,7 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
         f"// target: three.js TSL, three {THREE_VERSION}, for RenderPipeline. Generated code: edit the Python "
         "graphs, not this file.",
         "",
+        "import { UnsignedByteType } from 'three';",
         "import { convertToTexture, reference, uniform } from 'three/tsl';",
     ]
     factories = []
@@ -172,8 +174,9 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
             "",
             f"\t\tconst result = {call};",
             f"\t\tpasses[ {key} ] = result;",
-            "\t\t// the next pass samples this one at arbitrary uvs: render it to a texture first",
-            "\t\tprevious = convertToTexture( result.colorNode );",
+            "\t\t// the next pass samples this one at arbitrary uvs: render it to a texture first, an RGBA8",
+            "\t\t// one as the description says (three's default, half float, keeps what RGBA8 would clamp)",
+            "\t\tprevious = convertToTexture( result.colorNode, null, null, { type: UnsignedByteType } );",
             "",
             "\t}",
         ]

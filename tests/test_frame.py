@@ -76,3 +76,24 @@ console.log( JSON.stringify( { post: Object.keys( post.passes ), all: Object.key
 """)
     assert result == {"post": ["depth_fog", "fxaa"], "all": ["ssr_pond", "depth_fog", "fxaa"], "node": True,
                       "missing": "frame: the target 'scene_depth' is required", "passes": 3}
+
+
+def test_the_three_module_renders_intermediate_targets_in_the_described_format(tmp_path):
+    """The description says intermediate targets are rgba8unorm; three's convertToTexture makes a
+    half-float target unless told otherwise, which keeps what RGBA8 clamps (a pass writing 1.5 or -0.5)
+    and rounds to 11 bits instead of 8: the next pass would read another image than on every other
+    backend. The module asks for RGBA8, and with the pinned three.js that call makes an RGBA8 target."""
+    files = emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA))
+    assert {t["format"] for t in json.loads(files["lake.frame.json"])["targets"] if "written_by" in t} == {
+        "rgba8unorm"}
+    call = "convertToTexture( result.colorNode, null, null, { type: UnsignedByteType } )"
+    assert files["lake.frame.tsl.js"].count(call) == 2  # after each pass but the last
+    result = run_with_three(tmp_path, """
+const { UnsignedByteType, RGBAFormat } = await import( 'three/webgpu' );
+const { convertToTexture, vec4 } = await import( 'three/tsl' );
+const made = convertToTexture( vec4( 1 ), null, null, { type: UnsignedByteType } ).renderTarget.texture;
+const plain = convertToTexture( vec4( 1 ) ).renderTarget.texture;
+console.log( JSON.stringify( { rgba8: made.type === UnsignedByteType && made.format === RGBAFormat,
+	plain: plain.type === UnsignedByteType } ) );
+""")
+    assert result == {"rgba8": True, "plain": False}
