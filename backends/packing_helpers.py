@@ -3,7 +3,12 @@ functions per target, written once here (semantics: :mod:`watergraph.packing`).
 
 * GLSL 330 has none of the packing builtins (they are GLSL 4.00 / 4.10); GLSL ES 3.00 has the
   2x16 ones but not the 4x8 ones (ES 3.10). Both have ``inverse``.
-* WGSL has every packing builtin (``pack2x16unorm`` ...) but no matrix inverse.
+* WGSL has every packing builtin (``pack2x16unorm`` ...) but no matrix inverse. It gets the helpers
+  all the same: lavapipe's constant folder (Mesa NIR, which RADV and ANV share) drops the mask of a
+  negative ``pack4x8snorm`` field, reads the high half of ``unpack2x16float`` as 0, and rounds the
+  ``pack4x8unorm``/``pack2x16unorm`` tie 76.5 to even where WGSL says ``floor(x + 0.5)`` (measured),
+  and a constant reaches a builtin through any call the driver inlines. Integer and float
+  arithmetic folds exactly.
 * TSL has all of them (three's ``packUnorm2x16`` ... ``inverse``); the ``js`` target has none.
 
 The helpers round half up (``floor(x + 0.5)``) as WGSL defines it, and convert to binary16 with
@@ -18,11 +23,6 @@ PACKING_OPS = ("pack_unorm2x16", "unpack_unorm2x16", "pack_snorm2x16", "unpack_s
 GLSL_ES_NATIVE = {"pack_unorm2x16": "packUnorm2x16", "unpack_unorm2x16": "unpackUnorm2x16",
                   "pack_snorm2x16": "packSnorm2x16", "unpack_snorm2x16": "unpackSnorm2x16",
                   "pack_half2x16": "packHalf2x16", "unpack_half2x16": "unpackHalf2x16"}
-WGSL_NATIVE = {"pack_unorm2x16": "pack2x16unorm", "unpack_unorm2x16": "unpack2x16unorm",
-               "pack_snorm2x16": "pack2x16snorm", "unpack_snorm2x16": "unpack2x16snorm",
-               "pack_half2x16": "pack2x16float", "unpack_half2x16": "unpack2x16float",
-               "pack_unorm4x8": "pack4x8unorm", "unpack_unorm4x8": "unpack4x8unorm",
-               "pack_snorm4x8": "pack4x8snorm", "unpack_snorm4x8": "unpack4x8snorm"}
 TSL_NAMES = {op: op.split("_")[0] + op.split("_")[1].capitalize() for op in PACKING_OPS}
 """pack_unorm2x16 -> packUnorm2x16 ... (three's TSL names are GLSL's)."""
 
@@ -95,6 +95,70 @@ def glsl_helper(op: str) -> str:
         fields = f"uvec{n} fields = uvec{n}({parts}) & 0x{(1 << bits) - 1:x}u;"
         result = f"vec{n}(fields) / {(1 << bits) - 1}.0"
     return _GLSL_UNPACK.format(op=op, n=n, fields=fields, result=result)
+
+
+_WGSL_HALF = {
+    "pack_half2x16": """\
+// f32 -> binary16, round to nearest even (F. Giesen, float_to_half_fast3_rtne, public domain)
+fn wg_half_bits(value: f32) -> u32 {
+    var bits = bitcast<u32>(value);
+    let signBit = (bits >> 16u) & 0x8000u;
+    bits &= 0x7fffffffu;
+    if (bits >= 0x47800000u) {
+        return signBit | select(0x7c00u, 0x7e00u, bits > 0x7f800000u);
+    }
+    if (bits < 0x38800000u) {
+        return signBit | (bitcast<u32>(bitcast<f32>(bits) + 0.5) - 0x3f000000u);
+    }
+    return signBit | ((bits + 0xc8000fffu + ((bits >> 13u) & 1u)) >> 13u);
+}
+fn wg_pack_half2x16(v: vec2f) -> u32 {
+    return wg_half_bits(v.x) | (wg_half_bits(v.y) << 16u);
+}""",
+    "unpack_half2x16": """\
+// binary16 -> f32 (F. Giesen, half_to_float, public domain)
+fn wg_half_value(h: u32) -> f32 {
+    var magnitude = (h & 0x7fffu) << 13u;
+    let exponent = magnitude & 0x0f800000u;
+    magnitude += 0x38000000u;
+    if (exponent == 0x0f800000u) {
+        magnitude += 0x38000000u;
+    } else if (exponent == 0u) {
+        magnitude = bitcast<u32>(bitcast<f32>(magnitude + 0x00800000u) - bitcast<f32>(0x38800000u));
+    }
+    return bitcast<f32>(magnitude | ((h & 0x8000u) << 16u));
+}
+fn wg_unpack_half2x16(p: u32) -> vec2f {
+    return vec2f(wg_half_value(p & 0xffffu), wg_half_value(p >> 16u));
+}""",
+}
+
+
+def wgsl_helper(op: str) -> str:
+    """The WGSL helper ``wg_<op>``: :func:`glsl_helper`'s arithmetic in WGSL's spelling (why WGSL does
+    not call its own builtins: the module docstring)."""
+    if op in _WGSL_HALF:
+        return _WGSL_HALF[op]
+    signed = "snorm" in op
+    n, bits = (2, 16) if op.endswith("2x16") else (4, 8)
+    shifts, mask = [bits * k for k in range(n)], f"vec{n}u(0x{(1 << bits) - 1:x}u)"
+    scale = (1 << (bits - 1)) - 1 if signed else (1 << bits) - 1
+    if op.startswith("pack"):
+        low = "-1.0" if signed else "0.0"
+        rounded = f"floor(clamp(v, vec{n}f({low}), vec{n}f(1.0)) * {scale}.0 + 0.5)"
+        fields = f"vec{n}u(vec{n}i({rounded}))" if signed else f"vec{n}u({rounded})"  # i32 -> u32 keeps the bits
+        combine = " | ".join(f"(fields.{c} << {s}u)" if s else f"fields.{c}" for c, s in zip("xyzw", shifts,
+                                                                                              strict=False))
+        return (f"fn wg_{op}(v: vec{n}f) -> u32 {{\n    let fields = {fields} & {mask};\n"
+                f"    return {combine};\n}}")
+    if signed:  # each field shifted to the top, then arithmetic-shifted back down: sign extension
+        tops = ", ".join(f"p << {32 - bits - s}u" if 32 - bits - s else "p" for s in shifts)
+        body = (f"    let fields = bitcast<vec{n}i>(vec{n}u({tops})) >> vec{n}u({32 - bits}u);\n"
+                f"    return clamp(vec{n}f(fields) / {scale}.0, vec{n}f(-1.0), vec{n}f(1.0));")
+    else:
+        parts = ", ".join(f"p >> {s}u" if s else "p" for s in shifts)
+        body = f"    return vec{n}f(vec{n}u({parts}) & {mask}) / {scale}.0;"
+    return f"fn wg_{op}(p: u32) -> vec{n}f {{\n{body}\n}}"
 
 
 def wgsl_inverse(size: int) -> str:

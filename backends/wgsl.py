@@ -23,18 +23,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-import numpy as np
-
 from watergraph.constants import constant_array
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import OPS, evaluate_op
-from watergraph.program import Expr, Let, Program, expr_nodes
+from watergraph.program import Expr, Program, expr_nodes
 from watergraph.types import Type, vector_of
 
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
-from .packing_helpers import WGSL_NATIVE, wgsl_inverse
+from .packing_helpers import PACKING_OPS, wgsl_helper, wgsl_inverse
 
 CONVENTIONS = {
     "depth_range": "zero_one",  # NDC z in [0, 1]
@@ -48,9 +46,10 @@ CONVENTIONS = {
     "constant_conversion": "a conversion of a constant is printed as the converted literal, of another "
                            "expression of literals as a conversion of its concrete type first (u32(i32(...))): "
                            "u32(-5) is an error, a constant expression must represent its abstract value",
-    "packing_constants": "a packing builtin of literals only is printed as its value (by the reference's "
-                         "semantics): lavapipe folds such constants wrongly (unpack2x16float(pack2x16float(c) & m)"
-                         ".y gave 0, unpack4x8snorm(pack4x8snorm(c)) 0.496 for 0.556)",
+    "packing": "the packing builtins are helpers of integer and float operations (wg_pack_snorm4x8 ...), "
+               "as in GLSL 330: lavapipe's constant folder drops the mask of a negative pack4x8snorm field, "
+               "reads unpack2x16float's high half as 0 and rounds pack4x8unorm's ties to even, and a constant "
+               "reaches a builtin through any call it inlines",
     "literal_calls": "a builtin call whose every operand is a scalar expression of float literals spells them "
                      "f32 (1.5f, f32(...)): naga leaves such a call abstract and refuses it in runtime code",
 }
@@ -135,7 +134,7 @@ def bindings(program: Program) -> list[Binding]:
 
 def _literals_only(e: Expr) -> bool:
     """Whether ``e`` is made of literals and value ops only (no call, read or input), so WGSL (and the
-    driver after it) evaluates it early, and :func:`_constant_value` can too."""
+    driver after it) evaluates it early."""
     return all(_evaluable(node) for node in expr_nodes(e))
 
 
@@ -144,13 +143,6 @@ def _evaluable(node: Expr) -> bool:
         return node.op == "const"
     spec = OPS.get(node.op)
     return node.op != "call" and spec is not None and spec.numpy is not None
-
-
-def _constant_value(e: Expr) -> np.ndarray:
-    """The value of an expression of literals, by the op table's NumPy semantics (the reference's)."""
-    if e.op == "const":
-        return constant_array(e.type, e.attrs[0])
-    return evaluate_op(e.op, [_constant_value(a) for a in e.args], e.attrs, tuple(a.type for a in e.args))
 
 
 def _abstract(e: Expr) -> bool:
@@ -169,11 +161,13 @@ class WgslEmitter(CLikeEmitter):
         "depth2d": "texture_2d<f32>", "uint": "u32", "ivec3": "vec3i", "ivec4": "vec4i", "uvec2": "vec2u",
         "uvec3": "vec3u", "uvec4": "vec4u",
     }
-    calls: ClassVar[dict[str, str]] = {**{name: name for name in SAME_NAME_CALLS}, **WGSL_NATIVE}
+    calls: ClassVar[dict[str, str]] = {**{name: name for name in SAME_NAME_CALLS}}
 
     def __init__(self, program: Program) -> None:
         super().__init__(program)
         self.special["inverse"] = self.print_inverse
+        for op in PACKING_OPS:
+            self.special[op] = self.print_packing
 
     def print_conversion(self, e: Expr) -> tuple[str, int]:
         """A constant is converted here, by the op table's own NumPy semantics (see CONVENTIONS)."""
@@ -187,41 +181,10 @@ class WgslEmitter(CLikeEmitter):
         return self.print_const(converted)
 
     def print_expr(self, e: Expr) -> tuple[str, int]:
-        constant = self.constant_through_lets(e) if e.op in WGSL_NATIVE else None
-        if constant is not None:  # see CONVENTIONS: packing_constants
-            value = _constant_value(constant)
-            return self.print_const(Expr("const", (), (tuple(v.item() for v in value.reshape(-1)),), e.type, None,
-                                         e.label, e.loc))
         name = self.calls.get(e.op)
         if name is not None and e.args and all(_abstract(a) and a.type.scalar == "float" for a in e.args):
             return f"{name}({', '.join(self.concrete(a) for a in e.args)})", PRIMARY  # see CONVENTIONS
         return super().print_expr(e)
-
-    def constant_through_lets(self, e: Expr) -> Expr | None:
-        """``e`` with every temporary it reads replaced by its value, if all of that is literals (the
-        driver sees through ``let``s as well); None when anything in it varies."""
-        if e.op == "const":
-            return e
-        if e.op == "ref":
-            if not hasattr(self, "_let_values"):
-                self._let_values: dict[int, Expr] = {}
-                stages = [self.program.body, *(f.body for f in self.program.functions)]
-                stages += [self.program.vertex.body] if self.program.vertex is not None else []
-                pending = [stmt for body in stages for stmt in body]
-                while pending:
-                    stmt = pending.pop()
-                    if isinstance(stmt, Let):
-                        self._let_values[id(stmt.temp)] = stmt.value
-                    else:
-                        pending.extend(stmt.body)
-            value = self._let_values.get(id(e.temp))
-            return None if value is None else self.constant_through_lets(value)
-        if not e.args or not _evaluable(e):
-            return None
-        args = [self.constant_through_lets(a) for a in e.args]
-        if any(a is None for a in args):
-            return None
-        return Expr(e.op, tuple(args), e.attrs, e.type, None, e.label, e.loc)  # type: ignore[arg-type]
 
     def concrete(self, operand: Expr) -> str:
         """A float scalar constant expression as an f32: a literal with the ``f`` suffix, anything
@@ -230,6 +193,11 @@ class WgslEmitter(CLikeEmitter):
         if operand.type.kind != "scalar":
             return text
         return f"{text}f" if operand.op == "const" and not text.endswith(")") else f"f32({text})"
+
+    def print_packing(self, e: Expr) -> tuple[str, int]:
+        """A pack or unpack through its helper, not the builtin (see CONVENTIONS: packing)."""
+        self.helpers[e.op] = wgsl_helper(e.op)
+        return f"wg_{e.op}({self.expr(e.args[0])})", PRIMARY
 
     def print_inverse(self, e: Expr) -> tuple[str, int]:
         size = e.type.size

@@ -590,24 +590,31 @@ def test_a_builtin_of_float_literals_is_valid_wgsl(wgpu_device):
     assert agrees(literal_call, "wgpu") == []
 
 
-def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
-    """mismatch:wgpu (passes off), seeds 71285 and 100080: with the optional passes off, a pack or
-    unpack of literals (directly or through a ``let``) reaches the driver, and lavapipe folds it
-    wrongly (unpack4x8snorm(pack4x8snorm(c)) gave 0.496 for 0.556; unpack2x16float(pack2x16float(c)
-    & m).y gave 0 for 0.5). WGSL prints such a builtin as its value, by the reference's semantics."""
+def test_packing_builtins_of_constants_agree_on_wgpu(wgpu_device):
+    """mismatch:wgpu (passes off), seeds 71285, 100080 and 120014: with the optional passes off, a pack
+    or unpack of a constant (direct, through a ``let``, or returned by a function the driver inlines)
+    reached lavapipe's constant folder, which gets several wrong: unpack2x16float's high half read 0,
+    pack4x8snorm's negative fields were not masked (unpack4x8snorm(pack4x8snorm(c)) gave -1/127 for
+    0.1 and 0.9), pack4x8unorm rounded the tie 0.3 * 255 = 76.5 to even. WGSL now computes every
+    packing builtin with helpers of integer and float operations (CONVENTIONS: packing). The
+    expected values are WGSL's definitions worked by hand."""
+
+    @wg.function
+    def constant_pair(x: wg.float) -> wg.vec2:  # seed 120014: the constant comes back from a call
+        return wg.vec2(-2.0, -2.0)
+
+    @wg.function
+    def constant_quad(x: wg.float) -> wg.vec4:
+        return wg.vec4(0.556, -0.3, 0.1, 0.9)
 
     @wg.graph
-    def packed_literals() -> wg.Value:
-        snorm = bits.unpack_snorm4x8(bits.pack_snorm4x8(wg.clamp(wg.vec4(-1.4375, 0.125, -1.625, -1.5), -1.0, 1.0)))
-        half = bits.unpack_half2x16(bits.bit_and(bits.pack_half2x16(wg.vec2(-1.0, -1.0)), 0x3BFF3BFF))
-        return wg.vec4(snorm.yx * 0.5 + 0.5, half.y, wg.screen_uv().x)
-
-    program = _wgsl_with_passes_off(packed_literals)
-    assert "pack" not in emit_all(program)["wgsl"].split("fn wg_fragment")[1]
-    reference = render(program, "numpy", size=(4, 1))
-    assert np.allclose(reference[0, 0, :3], (0.5 + 0.5 * 0.125, 0.5 - 0.5, 0.5), atol=1 / 127)
-    image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
-    assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
+    def packed_constants() -> wg.Value:
+        half = bits.unpack_half2x16(bits.bit_and(bits.pack_half2x16(wg.clamp(constant_pair(1.0), -1.0, 1.0)),
+                                                 0x3BFF3BFF))  # -1 is 0xBC00, masked to 0x3800: 0.5
+        snorm = bits.unpack_snorm4x8(bits.pack_snorm4x8(constant_quad(1.0)))  # round(v * 127) / 127
+        unorm = bits.pack_unorm4x8(wg.vec4(0.0, 0.3, 0.0, 0.0) + constant_quad(1.0).x * 0.0)  # 76.5 -> 77
+        return wg.vec4(half.y, snorm.z * 0.5 + 0.5, snorm.w * 0.5 + 0.5,
+                       wg.float(bits.shift_right(unorm, 8)) / 255.0)
 
     @wg.graph
     def packed_through_a_let() -> wg.Value:  # seed 71285: the literal is a temporary the driver sees through
@@ -615,15 +622,22 @@ def test_a_packing_builtin_of_literals_is_printed_as_its_value(wgpu_device):
         half = bits.unpack_half2x16(bits.bit_and(bits.pack_half2x16(wg.clamp(shared, -1.0, 1.0)), 0x3BFF3BFF))
         return wg.vec4(half, shared.x * wg.screen_uv().x * 0.25, 1.0)
 
+    program = _wgsl_with_passes_off(packed_constants)
+    wgsl = emit_all(program)["wgsl"]
+    assert "pack4x8snorm(" not in wgsl and "unpack2x16float(" not in wgsl  # no builtin for the driver to fold
+    expected = (0.5, 0.5 + 0.5 * 13 / 127, 0.5 + 0.5 * 114 / 127, 77 / 255)
+    assert np.allclose(render(program, "numpy", size=(1, 1))[0, 0], expected, atol=1e-6)
+    image = need(lambda: render(program, "wgpu", size=(1, 1)), "wgpu")
+    assert np.allclose(image[0, 0], expected, atol=0.5 / 255 + 1e-6)  # the framebuffer's 8-bit rounding
+
     program = _wgsl_with_passes_off(packed_through_a_let)
-    assert "pack" not in emit_all(program)["wgsl"].split("fn wg_fragment")[1]
     image = need(lambda: render(program, "wgpu", size=(4, 1)), "wgpu")
     assert failures(compare(render(program, "numpy", size=(4, 1)), image), DEFAULT_TOLERANCE) == []
 
 
 def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
-    """emit: AssertionError 'call' (material seed 130000 + 70): the packing-constants rule took a call
-    of literals for a constant and tried to evaluate it; only value ops are evaluated at emit time."""
+    """emit: AssertionError 'call' (material seed 130000 + 70): a rule since replaced (packing builtins
+    of literals printed as their value) took a call of literals for a constant and tried to evaluate it."""
 
     @wg.function
     def corner(scale: wg.float) -> wg.vec2:
@@ -634,4 +648,4 @@ def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
         return wg.vec4(bits.unpack_unorm2x16(bits.pack_unorm2x16(corner(0.25))), wg.screen_uv())
 
     program = _wgsl_with_passes_off(packed_call)
-    assert "pack2x16unorm(corner(0.25))" in emit_all(program)["wgsl"]
+    assert "wg_pack_unorm2x16(corner(0.25))" in emit_all(program)["wgsl"]

@@ -158,6 +158,55 @@ def test_singular_inverse_is_nan_in_the_reference():
     assert np.isnan(wg.sample(inverse2, m=np.zeros((2, 2), np.float32))).all()
 
 
+PACKS = ("pack_unorm2x16", "pack_snorm2x16", "pack_half2x16", "pack_unorm4x8", "pack_snorm4x8")
+UNPACKS = ("unpack_unorm2x16", "unpack_snorm2x16", "unpack_half2x16", "unpack_unorm4x8", "unpack_snorm4x8")
+
+
+def _bytes_of_a_pack(op: str) -> wg.Graph:
+    """The four bytes of ``op`` as the colour, of values across [-1.2, 1.2] (x) and of binary16 ties
+    (y: a multiple of 2**-6 plus 1 or 3 times 2**-12, which in [0.5, 1), where binary16's spacing is
+    2**-11, lies halfway between an even and an odd neighbour: the round-to-even case both ways)."""
+    def body() -> wg.Value:
+        uv = wg.screen_uv()
+        tie = wg.floor(uv.y * 64.0) / 64.0 + (wg.floor(uv.x * 2.0) * 2.0 + 1.0) / 4096.0
+        pair = wg.vec2(uv.x * 2.4 - 1.2, tie)
+        word = getattr(bits, op)(wg.vec4(pair, pair.yx * 0.7) if op.endswith("4x8") else pair)
+        return wg.vec4(*(wg.float(bits.bit_and(bits.shift_right(word, shift), 0xFF)) / 255.0
+                         for shift in (0, 8, 16, 24)))
+    return wg.trace_graph(body, name=op)
+
+
+def _an_unpack(op: str) -> wg.Graph:
+    """``op`` of a different hashed word per pixel, mapped into [0, 1] (half: both signs, magnitudes
+    below 1)."""
+    def body() -> wg.Value:
+        cell = wg.uvec2(wg.screen_uv() * wg.resolution())
+        word = bits.bit_xor(cell.x * 0x9E3779B9, cell.y * 0x85EBCA6B)
+        if op == "unpack_half2x16":
+            word = bits.bit_and(word, 0xBBFFBBFF)
+        value = getattr(bits, op)(word)
+        value = value if "unorm" in op else value * 0.5 + 0.5
+        return wg.vec4(value, 0.0, 1.0) if op.endswith("2x16") else value
+    return wg.trace_graph(body, name=op)
+
+
+def test_wgsl_packing_helpers_compute_the_reference_on_wgpu(wgpu_device):
+    """WGSL computes the packing builtins with helpers (CONVENTIONS: packing); on values that vary per
+    pixel they give the reference's bits (checked against Python above): packed bytes exactly, unpacked
+    values within the framebuffer's 8-bit rounding."""
+    from watergraph.harness.render import render
+
+    size = (48, 16)
+    for op in PACKS:
+        program = wg.compile_graph(_bytes_of_a_pack(op))
+        expected = np.round(render(program, "numpy", size=size) * 255)
+        assert np.array_equal(np.round(render(program, "wgpu", size=size) * 255), expected), op
+    for op in UNPACKS:
+        program = wg.compile_graph(_an_unpack(op))
+        reference, image = render(program, "numpy", size=size), render(program, "wgpu", size=size)
+        assert np.abs(image - reference).max() <= 0.5 / 255 + 1e-6, op
+
+
 def test_each_target_spells_the_builtins_as_documented():
     graph = wg.trace_graph(lambda: wg.vec4(bits.unpack_unorm4x8(bits.pack_half2x16(wg.screen_uv())) + wg.vec4(
         wg.inverse(wg.mat2(wg.screen_uv(), wg.vec2(0.0, 1.0))) * wg.screen_uv(), 0.0, 0.0)), name="spelled")
@@ -165,7 +214,8 @@ def test_each_target_spells_the_builtins_as_documented():
     assert "wg_pack_half2x16(" in texts["glsl"] and "uint wg_half_bits(float value)" in texts["glsl"]
     assert "packHalf2x16(" in texts["glsl-es"] and "wg_pack_half2x16" not in texts["glsl-es"]
     assert "wg_unpack_unorm4x8(" in texts["glsl-es"] and "inverse(" in texts["glsl"]
-    assert "unpack4x8unorm(pack2x16float(" in texts["wgsl"] and "fn wg_inverse_2(m: mat2x2f)" in texts["wgsl"]
+    assert "wg_unpack_unorm4x8(wg_pack_half2x16(" in texts["wgsl"] and "fn wg_inverse_2(m: mat2x2f)" in texts["wgsl"]
+    assert "fn wg_half_bits(value: f32) -> u32" in texts["wgsl"] and "pack2x16float(" not in texts["wgsl"]
     assert "unpackUnorm4x8( packHalf2x16(" in texts["tsl"] and "inverse( mat2(" in texts["tsl"]
 
 
