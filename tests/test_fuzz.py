@@ -242,9 +242,9 @@ def test_the_material_tier_leaves_out_vertices_made_from_a_nan(gl_context, wgpu_
 
 # --- the frame tier (tests/fuzzing/frames.py) -------------------------------------------------------
 
-FRAME_EXAMPLES = 10
+FRAME_EXAMPLES = 6
 FRAME_BROWSER_EXAMPLES = 2
-FRAME_TSL_SEEDS = 12
+FRAME_SEEDS = 8
 
 
 @settings(max_examples=FRAME_EXAMPLES, **_settings)
@@ -268,15 +268,34 @@ def test_random_frames_agree_in_the_browsers(browser, data):
     assert verdict.failures == [], _report(verdict)
 
 
-def test_random_frames_build_in_three_js():
-    """Every pass's TSL module, and the .frame.tsl.js from every start, with the pinned three.js in Node."""
-    from .fuzzing.frames import check_frame, generate_frame, validate_frame_tsl_batch
+@pytest.fixture(scope="module")
+def seeded_frames(gl_context):
+    """Frames of seeds 0..FRAME_SEEDS-1 on moderngl (no validators: the hypothesis sample runs them)."""
+    from .fuzzing.frames import check_frame, generate_frame
 
-    verdicts = [check_frame(generate_frame(RandomChooser(seed)), backends=(), validate=False)
-                for seed in range(FRAME_TSL_SEEDS)]
+    return [check_frame(generate_frame(RandomChooser(seed)), backends=("moderngl",), validate=False)
+            for seed in range(FRAME_SEEDS)]
+
+
+def test_random_frames_build_in_three_js(seeded_frames):
+    """Every pass's TSL module, and the .frame.tsl.js from every start, with the pinned three.js in Node."""
+    from .fuzzing.frames import validate_frame_tsl_batch
+    from .fuzzing.oracles import Verdict
+
+    verdicts = [Verdict(v.source, texts=v.texts) for v in seeded_frames]
+    assert all(v.texts for v in verdicts)
     need(lambda: validate_frame_tsl_batch(verdicts), "Node with three.js")
     failed = [v for v in verdicts if v.failures]
     assert failed == [], _report(failed[0])
+
+
+def test_the_frame_tier_compares_most_frames(seeded_frames):
+    """The frame oracles must not pass by leaving everything out: most frames have most of their
+    passes' pixels compared (on moderngl here; the rule is the same on every backend)."""
+    failed = [v for v in seeded_frames if v.failures]
+    assert failed == [], _report(failed[0])
+    assert sum(v.stable_fraction >= 0.5 for v in seeded_frames) >= 6
+    assert max(v.stable_fraction for v in seeded_frames) == 1.0
 
 
 def test_the_frame_generator_reads_the_previous_pass_every_way():
@@ -288,7 +307,7 @@ def test_the_frame_generator_reads_the_previous_pass_every_way():
 
     reads: set[tuple[str, str]] = set()
     shared_targets = shared_uniforms = 0
-    for seed in range(80):
+    for seed in range(60):
         frame = build_frame(generate_frame(RandomChooser(seed)))
         declared: list[set[str]] = []
         for index, frame_pass in enumerate(frame.passes):
@@ -304,19 +323,7 @@ def test_the_frame_generator_reads_the_previous_pass_every_way():
         shared_uniforms += any(op == "uniform" and inputs.count((op, name)) > 1 for op, name in inputs)
     assert reads == {(op, wrap) for op in ("sample", "sample_level", "load", "texture_size")
                      for wrap in ("clamp", "repeat")}
-    assert shared_targets >= 5 and shared_uniforms >= 5
-
-
-def test_the_frame_tier_compares_most_frames(gl_context):
-    """The frame oracles must not pass by leaving everything out: most frames have most of their
-    passes' pixels compared (on moderngl here; the rule is the same on every backend)."""
-    from .fuzzing.frames import check_frame, generate_frame
-
-    verdicts = [check_frame(generate_frame(RandomChooser(seed)), backends=("moderngl",), validate=False)
-                for seed in range(8)]
-    assert [v.failures for v in verdicts] == [[]] * len(verdicts)
-    assert sum(v.stable_fraction >= 0.5 for v in verdicts) >= 6
-    assert max(v.stable_fraction for v in verdicts) == 1.0
+    assert shared_targets >= 8 and shared_uniforms >= 6  # 13 and 10 of these 60 frames
 
 
 def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):

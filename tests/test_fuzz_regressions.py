@@ -655,9 +655,9 @@ def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
 
 
 def test_a_pass_named_like_an_application_target_does_not_take_its_place():
-    """description (frame seeds 34, 80, 119, 233, 291 of the first 300, shrunk): a pass ``scene`` wrote
-    the target ``scene_color``, and a later pass's read of the application's ``scene_color`` was wired
-    to it (at seed 119 the pass ``scene`` itself read it: its own output); the description listed no
+    """description (frame seeds 188, 219 and 263 of the first 300, shrunk): a pass ``scene`` wrote the
+    target ``scene_color``, and a later pass's read of the application's ``scene_color`` was wired to
+    it (a pass ``scene`` reading it would have read its own output); the description listed no
     application target. A generated target name now yields."""
 
     @wg.graph(name="scene")

@@ -90,10 +90,10 @@ FRAME_PASS_NAMES = ("scene", "fog", "sky", "frame", "frame_color", "scene_color"
 """Pass names of the frame's own: the frame module's JavaScript names, and names whose target
 (``<name>_color``) is also a texture name below; half the passes get one."""
 PASS_NAMES = (*TRICKY_NAMES, *PLAIN_NAMES)
-FRAME_TEXTURES = ("scene_color", "scene_depth", "scene_color", "scene_depth", "reflection", "albedo", "fog_color",
-                  "sky_color", "u")
-"""Texture names (not ``frameColor`` beside ``frame_color``: TSL refuses two textures of one camelCase
-key with a clear TargetError, by design)."""
+FRAME_TEXTURES = {"color": ("scene_color", "scene_color", "reflection", "albedo", "fog_color", "sky_color", "u"),
+                  "depth": ("scene_depth", "scene_depth", "u")}
+"""Texture names by kind (not ``frameColor`` beside ``frame_color``: TSL refuses two textures of one
+camelCase key with a clear TargetError, by design)."""
 PREVIOUS_CHANCE = 0.5
 """How often a later pass's colour read is ``frame_color``."""
 PREVIOUS_LEAF_CHANCE = 0.5
@@ -101,6 +101,9 @@ PREVIOUS_LEAF_CHANCE = 0.5
 rule among many: without these leaves 47 of the first 200 frames read the previous pass, with them 128)."""
 PREVIOUS_SIZE_CHANCE = 0.1
 """How often a vec2 leaf of a later pass is ``frame_color.size()`` (vec2 leaves are mostly coordinates)."""
+SCENE_LEAF_CHANCE = 0.2
+"""How often a float or vec4 leaf of any pass reads the application's ``scene_color`` or
+``scene_depth`` (so that several passes of a frame read the same targets)."""
 LEAF_DEPTH = 7
 """The depth at which a leaf's read picks its coordinates: ``Generator.value`` makes leaves there."""
 HEADER = ["import watergraph as wg", "from watergraph import bits", ""]
@@ -122,21 +125,26 @@ class PassGenerator(Generator):
         self.index = index
         self.shared = shared
         self.uniforms = shared.uniforms  # one table for the frame: a name keeps its type and default
-        self.previous_next = False
+        self.next_read: str | None = None  # the kind of read a leaf asked texture() for
 
     def leaf(self, type_: str, scope: _Scope) -> str:
         chance = {"float": PREVIOUS_LEAF_CHANCE, "vec4": PREVIOUS_LEAF_CHANCE, "vec2": PREVIOUS_SIZE_CHANCE}
         if self.index > 0 and type_ in chance and self.c.chance(chance[type_]):
-            self.previous_next = True  # what a post-process pass is made of: a read of the previous colour
+            self.next_read = "previous"  # what a post-process pass is made of: a read of the previous colour
+            return _texture_read(type_, self, scope, LEAF_DEPTH)[0]
+        if type_ in ("float", "vec4") and self.c.chance(SCENE_LEAF_CHANCE):
+            self.next_read = "scene"
             return _texture_read(type_, self, scope, LEAF_DEPTH)[0]
         return super().leaf(type_, scope)
 
     def texture(self, kind: str) -> str:
-        previous, self.previous_next = self.previous_next, False
-        if kind == "color" and self.index > 0 and (previous or self.c.chance(PREVIOUS_CHANCE)):
+        read, self.next_read = self.next_read, None
+        if kind == "color" and self.index > 0 and (read == "previous" or self.c.chance(PREVIOUS_CHANCE)):
             name = PREVIOUS_COLOR
+        elif read == "scene":
+            name = "scene_depth" if kind == "depth" else "scene_color"
         else:
-            name = self.c.pick(FRAME_TEXTURES)
+            name = self.c.pick(FRAME_TEXTURES[kind])
         wrap = "repeat" if kind == "color" and self.c.chance(0.4) else "clamp"
         taken = self.textures.get(name, (kind, wrap)) != (kind, wrap) or self.shared.kinds.get(name, kind) != kind
         if taken or (name == PREVIOUS_COLOR and kind != "color"):
