@@ -93,6 +93,8 @@ def main() -> int:
             else:
                 verdict = check(generate(RandomChooser(seed)), backends=backends, disable=disable)
             verdict.seed = seed
+            if stop:  # a SIGTERM from `timeout` reached this graph's validators and browser too (one process
+                break  # group): their failures are the signal's, so the graph in flight is not counted
             pending.append(verdict)
             if len(pending) >= args.batch or k == args.graphs - 1:
                 _finish_batch(pending, counts, classes, first, seeds)
