@@ -98,7 +98,7 @@ PREVIOUS_CHANCE = 0.5
 """How often a later pass's colour read is ``frame_color``."""
 PREVIOUS_LEAF_CHANCE = 0.5
 """How often a float or vec4 leaf of a later pass is a read of ``frame_color`` (texture reads are one
-rule among many: without these leaves 47 of the first 200 frames read the previous pass, with them 128)."""
+rule among many: without these leaves 47 of the first 200 frames read the previous pass, with them 136)."""
 PREVIOUS_SIZE_CHANCE = 0.1
 """How often a vec2 leaf of a later pass is ``frame_color.size()`` (vec2 leaves are mostly coordinates)."""
 SCENE_LEAF_CHANCE = 0.2
