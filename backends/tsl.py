@@ -61,6 +61,7 @@ from .tsl_helpers import (
     TYPE_NAMES,
     UV_HELPER,
     VIEW_FROM_DEPTH_HELPER,
+    converted_constant,
     mod_helper,
     node_type,
     uniform_storage,
@@ -81,6 +82,7 @@ CONVENTIONS = {
     "mod": "wgMod(x, y) = x - y * floor(x / y); TSL mod follows the backend's %",
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
+    "constant_conversion": "a conversion of a constant is printed as the converted literal (three: uint(-5) is 0u)",
 }
 FREE_CALLS = {
     "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
@@ -311,7 +313,8 @@ class TslEmitter:
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
         if op in ("splat", "construct", "matrix", "to_float", "to_int", "to_uint"):
-            return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
+            converted = converted_constant(e)  # see CONVENTIONS: constant_conversion
+            return self.literal(e.type, converted) if converted else f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
             # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
             # would duplicate its text (and nested mods would grow exponentially).

@@ -10,6 +10,11 @@ uvec2), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s ``
 
 from __future__ import annotations
 
+from typing import Any
+
+from watergraph.constants import constant_array
+from watergraph.ops import evaluate_op
+from watergraph.program import Expr
 from watergraph.types import MAT2, VEC4, Type
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
@@ -110,3 +115,17 @@ def uniform_storage(type_: Type) -> Type:
     (x, y = column 0; z, w = column 1). three r187 declares a ``mat2`` uniform but never uploads it
     (its ``UniformsGroup`` has no Matrix2 update, so the shader reads zeros)."""
     return VEC4 if type_ == MAT2 else type_
+
+
+CONVERSIONS = frozenset({"to_float", "to_int", "to_uint"})
+
+
+def converted_constant(e: Expr) -> tuple[Any, ...] | None:
+    """The values of a conversion of a constant, converted here by the op table's semantics (None for
+    anything else): three builds a constant at the type it is converted to, and writes a negative
+    one as ``0u`` (``NodeBuilder.generateConst``), so ``uint( int( -5 ) )`` would be 0, not 4294967291."""
+    if e.op not in CONVERSIONS or e.args[0].op != "const":
+        return None
+    source = e.args[0]
+    value = evaluate_op(e.op, [constant_array(source.type, source.attrs[0])], e.attrs, (source.type,))
+    return tuple(v.item() for v in value.reshape(-1))

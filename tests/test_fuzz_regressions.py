@@ -649,3 +649,25 @@ def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
 
     program = _wgsl_with_passes_off(packed_call)
     assert "wg_pack_unorm2x16(corner(0.25))" in emit_all(program)["wgsl"]
+
+
+@wg.graph
+def negative_int_as_uint() -> wg.Value:
+    """mismatch:three-webgl2 and three-webgpu (passes off), seed 200074: ``uint(int(-5))`` printed as
+    ``uint( int( -5 ) )`` is ``0u`` in three (it builds the constant at the converted type and writes a
+    negative uint as 0), so the XOR below did nothing. TSL now prints a conversion of a constant as
+    the converted literal (CONVENTIONS: constant_conversion)."""
+    word = bits.bit_xor(bits.pack_snorm2x16(wg.vec2(1.0, 0.25)), bits.uint(wg.int(-5)))
+    return wg.vec4(bits.unpack_snorm2x16(word) * 0.5 + 0.5, wg.screen_uv())
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_negative_int_constant_converts_to_uint_on_three(backend):
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(negative_int_as_uint, disable=OPTIONAL_PASSES)
+    # (1, 0.25) packs to 0x20007FFF; XOR 0xFFFFFFFB gives 0xDFFF8004: fields -8193 and -32764
+    expected = (0.5 - 0.5 * 32764 / 32767, 0.5 - 0.5 * 8193 / 32767)
+    assert np.allclose(render(program, "numpy", size=(1, 1))[0, 0, :2], expected, atol=1e-6)
+    assert agrees(program, backend) == []
+    assert "uint( 4294967291 )" in emit_all(program)["tsl"]
