@@ -120,11 +120,30 @@ def node_tsl(paths: list[str]) -> list[ValidationResult]:
 
     The modules are loaded as ES modules whatever the nearest ``package.json`` says (``npm init -y``
     writes ``"type": "commonjs"``), and ``three`` resolves to the one :func:`find_three` found."""
+    return _run_node_check("check_tsl.mjs", "node-three", paths)
+
+
+def node_frame_tsl(paths: list[str]) -> list[ValidationResult]:
+    """Import each frame module (``<frame>.frame.tsl.js``, its pass modules beside it) with the pinned
+    three in Node and build the frame from every start with the targets its description names
+    (``check_frame.mjs``); a frame module has no single pass's factory for :func:`node_tsl` to call."""
+    return _run_node_check("check_frame.mjs", "node-three-frame", paths, timeout=300)
+
+
+def is_frame_module(path: str) -> bool:
+    """Whether ``path`` is a frame's three.js module: ``<frame>.frame.tsl.js`` beside its
+    ``<frame>.frame.json`` (a pass named "frame" has the module ``<frame>.<index>.frame.tsl.js``)."""
+    return path.endswith(".frame.tsl.js") and Path(path.removesuffix(".tsl.js") + ".json").exists()
+
+
+def _run_node_check(script: str, validator: str, paths: list[str], timeout: int = 120) -> list[ValidationResult]:
+    """One Node process running ``node_tools/<script>`` on ``paths``: one JSON line per file (a frame
+    builds each of its passes several times: its batches get more time)."""
     node = find_command("node")
     root = node_root()
     env = dict(os.environ, WATERGRAPH_NODE_ROOT=root.as_uri() + "/")
-    run = subprocess.run([node, str(NODE_TOOLS / "check_tsl.mjs"), *[os.path.abspath(p) for p in paths]],
-                         capture_output=True, text=True, timeout=120, env=env)
+    run = subprocess.run([node, str(NODE_TOOLS / script), *[os.path.abspath(p) for p in paths]],
+                         capture_output=True, text=True, timeout=timeout, env=env)
     results = []
     by_file = {}
     for line in run.stdout.splitlines():
@@ -134,9 +153,9 @@ def node_tsl(paths: list[str]) -> list[ValidationResult]:
     for path in paths:
         entry = by_file.get(os.path.abspath(path))
         if entry is None:
-            results.append(ValidationResult(path, "node-three", False, run.stderr.strip() or "no result"))
+            results.append(ValidationResult(path, validator, False, run.stderr.strip() or "no result"))
         else:
-            results.append(ValidationResult(path, "node-three", bool(entry["ok"]), entry.get("message", "")))
+            results.append(ValidationResult(path, validator, bool(entry["ok"]), entry.get("message", "")))
     return results
 
 
@@ -147,6 +166,7 @@ def validate_files(paths: list[str], report_missing: bool = False) -> list[Valid
     result per file it would have checked while the other validators still run."""
     results: list[ValidationResult] = []
     tsl_files = []
+    frame_files = []
 
     def run(validator: str, check: Any, path: Any) -> None:
         try:
@@ -168,9 +188,11 @@ def validate_files(paths: list[str], report_missing: bool = False) -> list[Valid
         elif path.endswith(".wgsl"):
             run("naga", naga_pipeline, path)
         elif path.endswith(".tsl.js"):
-            tsl_files.append(path)
+            (frame_files if is_frame_module(path) else tsl_files).append(path)
     if tsl_files:
         run("node-three", node_tsl, tsl_files)
+    if frame_files:
+        run("node-three-frame", node_frame_tsl, frame_files)
     return results
 
 

@@ -97,3 +97,21 @@ console.log( JSON.stringify( { rgba8: made.type === UnsignedByteType && made.for
 	plain: plain.type === UnsignedByteType } ) );
 """)
     assert result == {"rgba8": True, "plain": False}
+
+
+def test_validate_builds_a_frame_module_as_a_frame(tmp_path):
+    """``watergraph validate`` on a frame's folder called the frame module like a pass's factory, with
+    no targets, and failed it ("frame: the target 'scene_color' is required"); it is now built as a
+    frame (``node_tools/check_frame.mjs``). A pass named "frame" keeps its pass module's check."""
+    from watergraph.backends.validate import validate_directory
+
+    from .conftest import need
+
+    passes = (ssr_pond.ssr_pond, wg.graph(depth_fog, name="frame"), FXAA)
+    for name, text in emit_frame(wg.frame("lake", *passes)).items():
+        (tmp_path / name).write_text(text)
+    results = need(lambda: validate_directory(str(tmp_path)), "the validators")
+    assert [(Path(r.path).name, r.message) for r in results if not r.ok] == []
+    by_file = {Path(r.path).name: r.validator for r in results if r.path.endswith(".tsl.js")}
+    assert by_file["lake.frame.tsl.js"] == "node-three-frame"
+    assert by_file["lake.1.frame.tsl.js"] == "node-three"

@@ -23,8 +23,9 @@ Oracles, in order (a failure's stage names its class, as in ``oracles.py``):
    every target has one name and the format of its kind, every shader file it names was written;
 3. **validate**: every pass's shaders through their real compilers (glslang, moderngl, naga); the
    TSL pass modules and the ``.frame.tsl.js`` through three.js in Node, batched
-   (:func:`validate_frame_tsl_batch`): the frame factory builds with the targets its description
-   names, from every ``start``, and refuses each missing target by name;
+   (:func:`validate_frame_tsl_batch`, the validators ``watergraph validate`` runs on a frame's
+   folder): the frame factory builds with the targets its description names, from every ``start``,
+   and refuses each missing target by name;
 4. **render / mismatch**: ``conformance.chain.conform_frame`` renders the chain on each backend (a
    status of ``error`` or ``unavailable`` is a failure; its own pass/fail verdict is at the default
    tolerance without conditioning, so it is not an oracle here), and each pass of each backend's
@@ -46,9 +47,6 @@ the share of all its passes' pixels compared on its worst backend.
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import subprocess
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -59,7 +57,7 @@ import numpy as np
 import watergraph as wg
 from watergraph.backends.frame_emit import emit_frame
 from watergraph.backends.numpy_reference import evaluate_program
-from watergraph.backends.validate import NODE_TOOLS, node_tsl, validate_files
+from watergraph.backends.validate import is_frame_module, node_frame_tsl, node_tsl, validate_files
 from watergraph.errors import BackendUnavailable, NonFiniteConstantError, WatergraphError
 from watergraph.frame import COLOR_FORMAT, DEPTH_FORMAT, OUTPUT, PREVIOUS_COLOR
 from watergraph.harness.chain import pass_inputs, stored_rgba8
@@ -67,7 +65,6 @@ from watergraph.harness.render import DEPTH_CONVENTION, inputs_for
 from watergraph.naming import file_stem
 from watergraph.passes import compile_graph
 from watergraph.program import Program
-from watergraph.tools import find_command, node_root
 
 from .generator import PLAIN_NAMES, TRICKY_NAMES, Chooser, Generator, GraphSource, _Scope, _texture_read
 from .oracles import (
@@ -288,50 +285,31 @@ def _validate_shaders(files: dict[str, str], fail: list[Failure]) -> None:
 
 
 def validate_frame_tsl_batch(verdicts: list[Verdict]) -> None:
-    """three.js in Node on every frame's TSL: the pass modules as the graph tier checks them (one
-    process for the batch), then each ``.frame.tsl.js`` built from every start (``check_frame.mjs``)."""
+    """three.js in Node on every frame's TSL, as ``watergraph validate`` checks a frame's folder: the
+    pass modules as the graph tier checks them (one process for the batch), then each
+    ``.frame.tsl.js`` built from every start (``backends/node_tools/check_frame.mjs``)."""
     with tempfile.TemporaryDirectory(prefix="wg-fuzz-frame-tsl-") as scratch:
         modules: dict[str, Verdict] = {}
         frames: dict[str, Verdict] = {}
         for k, verdict in enumerate(verdicts):
-            # the frame module is <frame>.frame.tsl.js beside <frame>.frame.json (a pass named "frame"
-            # has a module <frame>.<index>.frame.tsl.js, so the suffix alone does not tell)
-            stems = [name.removesuffix(".frame.json") for name in verdict.texts if name.endswith(".frame.json")]
-            if not stems:
+            if not any(name.endswith(".frame.json") for name in verdict.texts):
                 continue
             folder = Path(scratch, f"case{k}")
             folder.mkdir()
             for name, text in verdict.texts.items():
                 (folder / name).write_text(text)
-                if name == f"{stems[0]}.frame.tsl.js":
-                    frames[str(folder / name)] = verdict
+            for name in verdict.texts:
+                path = str(folder / name)
+                if is_frame_module(path):
+                    frames[path] = verdict
                 elif name.endswith(".tsl.js"):
-                    modules[str(folder / name)] = verdict
+                    modules[path] = verdict
         if not frames:
             return
-        for result in node_tsl(list(modules)):
+        for result in [*node_tsl(list(modules)), *node_frame_tsl(list(frames))]:
             if not result.ok:
-                modules[result.path].failures.append(Failure("validate:node-three",
-                                                             f"{Path(result.path).name}: {result.message}"))
-        for path, ok, message in _node_frames(Path(scratch), list(frames)):
-            if not ok:
-                frames[path].failures.append(Failure("validate:node-three-frame", message))
-
-
-def _node_frames(scratch: Path, paths: list[str]) -> list[tuple[str, bool, str]]:
-    """Run ``check_frame.mjs`` on the frame modules in one Node process: (path, ok, message) each."""
-    node = find_command("node")
-    root = node_root()
-    shutil.copy(NODE_TOOLS / "three_resolve_hook.mjs", scratch)
-    shutil.copy(Path(__file__).with_name("check_frame.mjs"), scratch)
-    run = subprocess.run([node, str(scratch / "check_frame.mjs"), *paths], capture_output=True, text=True,
-                         timeout=300, env=dict(os.environ, WATERGRAPH_NODE_ROOT=root.as_uri() + "/"))
-    found = {}
-    for line in run.stdout.splitlines():
-        if line.startswith("{"):
-            entry = json.loads(line)
-            found[entry["file"]] = (bool(entry["ok"]), entry.get("message", ""))
-    return [(path, *found.get(path, (False, run.stderr.strip() or "no result"))) for path in paths]
+                (modules | frames)[result.path].failures.append(
+                    Failure(f"validate:{result.validator}", f"{Path(result.path).name}: {result.message}"))
 
 
 def _render_and_compare(frame: wg.Frame, programs: list[Program], size: tuple[int, int], backends: tuple[str, ...],

@@ -1,7 +1,7 @@
-// Builds each emitted .frame.tsl.js with the pinned three.js (the frame tier of the fuzzer,
-// tests/fuzzing/frames.py): the frame factory with every application target its FRAME description
-// names, with and without a camera, from every `start`; each missing target refused by name.
-// Prints one JSON line per file.
+// Builds each emitted <frame>.frame.tsl.js (beside its pass modules) with the pinned three.js: the
+// frame factory with every application target its FRAME description names, with and without a
+// camera, from every `start`; each missing target refused by name; the output node in a
+// MeshBasicNodeMaterial. Prints one JSON line per file.
 import { register } from 'node:module';
 import { pathToFileURL } from 'node:url';
 
