@@ -21,6 +21,7 @@ Oracles, in order (a failure's stage names its class, as in ``oracles.py``):
 2. **description**: the ``.frame.json`` says what the frame does: each texture a pass declares reads
    the target of that name from the application, ``frame_color`` reads the previous pass's target,
    every target has one name and the format of its kind, every shader file it names was written;
+   and the frame chained again from its passes' JSON round trips emits the same bytes;
 3. **validate**: every pass's shaders through their real compilers (glslang, moderngl, naga); the
    TSL pass modules and the ``.frame.tsl.js`` through three.js in Node, batched
    (:func:`validate_frame_tsl_batch`, the validators ``watergraph validate`` runs on a frame's
@@ -222,6 +223,7 @@ def check_frame(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, v
         fail.append(Failure("emit", f"{type(error).__name__}: {error}"))
         return verdict
     fail += [Failure("description", problem) for problem in description_problems(frame, programs, verdict.texts)]
+    _json_round_trip(frame, verdict.texts, fail)
     if validate:
         _validate_shaders(verdict.texts, fail)
     if backends:
@@ -264,6 +266,21 @@ def description_problems(frame: wg.Frame, programs: list[Program], files: dict[s
     if previous != OUTPUT:
         problems.append(f"the last pass writes {previous!r}, not {OUTPUT!r}")
     return problems
+
+
+def _json_round_trip(frame: wg.Frame, files: dict[str, str], fail: list[Failure]) -> None:
+    """The frame chained again from its passes' JSON round trips emits the same bytes, every file."""
+    from watergraph import serialize
+
+    try:
+        again = emit_frame(wg.frame(frame.name, *[serialize.loads(serialize.dumps(p.graph)) for p in frame.passes]))
+    except Exception as error:
+        fail.append(Failure("metamorphic:json", f"{type(error).__name__}: {error}"))
+        return
+    changed = sorted(name for name in set(files) | set(again) if files.get(name) != again.get(name))
+    if changed:
+        fail.append(Failure("metamorphic:json", f"{len(changed)} files differ after a JSON round trip: "
+                            f"{', '.join(changed[:4])}"))
 
 
 def _validate_shaders(files: dict[str, str], fail: list[Failure]) -> None:
