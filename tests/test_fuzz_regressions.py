@@ -697,9 +697,11 @@ def test_a_pass_named_like_an_application_target_does_not_take_its_place():
     assert description["passes"][1]["reads"] == {"frame_color": "scene_color_2", "scene_color": "scene_color"}
 
 
-def test_a_frame_refuses_a_target_read_as_two_kinds():
+def test_a_frame_refuses_a_target_read_as_two_kinds_or_two_wraps():
     """(found while fixing the above) a target read as a colour by one pass and as depth by another
-    got the format of the last reader in the description, silently."""
+    got the format of the last reader in the description, silently; one read clamped by a pass and
+    repeated by another was repeated for both in three.js (the frame module builds every pass, and a
+    pass module sets RepeatWrapping on the texture it is given: the same THREE.Texture for both)."""
 
     @wg.graph(name="first")
     def first() -> wg.Value:
@@ -709,8 +711,14 @@ def test_a_frame_refuses_a_target_read_as_two_kinds():
     def second() -> wg.Value:
         return wg.vec4(wg.texture("gbuffer", "depth").sample(wg.screen_uv()))
 
+    @wg.graph(name="tiled")
+    def tiled() -> wg.Value:
+        return wg.texture("gbuffer", wrap="repeat").sample(wg.screen_uv() * 2.0)
+
     with pytest.raises(InputError, match="read the target 'gbuffer' as a color and as a depth texture"):
         wg.frame("x", first, second)
+    with pytest.raises(InputError, match="read the target 'gbuffer' with wrap 'clamp' and 'repeat'"):
+        wg.frame("x", first, tiled)
 
 
 def test_a_chain_stores_a_pass_that_made_a_nan_as_its_rgba8_target_would(gl_context):

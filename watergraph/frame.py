@@ -10,7 +10,7 @@ it declares are wired by name:
 Each pass writes one colour target, ``<pass>_color``; the last one writes ``output`` (what the
 application presents). A generated target name never takes the place of a target the application
 provides: where a pass reads the application's ``scene_color``, a pass named ``scene`` writes
-``scene_color_2``; and a target has one kind.
+``scene_color_2``; and every pass reads a target alike (one kind, one wrap mode).
 Intermediate targets are RGBA8 (``rgba8unorm``), the format every backend
 samples colour inputs in, so that each pass reads exactly what the previous one wrote on every
 backend; application depth targets are window depth in [0, 1] (``depth32float``).
@@ -77,25 +77,38 @@ class Frame:
 
 def _textures(graph: Graph) -> dict[str, str]:
     """The texture inputs a graph declares (its functions' included): name -> "color" | "depth"."""
+    return {name: kind for name, (kind, _) in _texture_inputs(graph).items()}
+
+
+def _texture_inputs(graph: Graph) -> dict[str, tuple[str, str]]:
+    """The texture inputs a graph declares: name -> (kind, wrap)."""
     from .passes import compile_graph
 
-    return {texture.name: texture.kind for texture in compile_graph(graph).textures}
+    return {texture.name: (texture.kind, texture.wrap) for texture in compile_graph(graph).textures}
 
 
-def _application_targets(graphs: tuple[Graph, ...], declared: list[dict[str, str]]) -> set[str]:
-    """The names a pass's target may not take: the application targets the passes read (each of one
-    kind), ``frame_color`` and ``output`` (which no texture may be named: a reserved word). A pass
-    ``scene`` then writes ``scene_color_2`` where a pass reads the application's ``scene_color``,
-    rather than silently taking that target's place."""
-    kinds: dict[str, tuple[str, str]] = {}
+def _application_targets(graphs: tuple[Graph, ...], declared: list[dict[str, tuple[str, str]]]) -> set[str]:
+    """The names a pass's target may not take: the application targets the passes read, ``frame_color``
+    and ``output`` (which no texture may be named: a reserved word). A pass ``scene`` then writes
+    ``scene_color_2`` where a pass reads the application's ``scene_color``, rather than silently
+    taking that target's place.
+
+    An application target is one texture for every pass that reads it, so the passes must declare it
+    alike, as the declarations of one graph must: of one kind, and with one wrap mode (three.js keeps
+    the wrap mode on the texture, so the frame module cannot give two passes two)."""
+    first: dict[str, tuple[str, str, str]] = {}
     for graph, textures in zip(graphs, declared, strict=True):
-        for texture, kind in textures.items():
-            first = kinds.setdefault(texture, (kind, graph.name))
-            if first[0] != kind:
-                raise InputError(f"passes '{first[1]}' and '{graph.name}' read the target '{texture}' as a {first[0]} "
-                                 f"and as a {kind} texture", location=graph.loc, expected=f"a {first[0]} texture",
+        for texture, (kind, wrap) in textures.items():
+            kind_0, wrap_0, pass_0 = first.setdefault(texture, (kind, wrap, graph.name))
+            if kind_0 != kind:
+                raise InputError(f"passes '{pass_0}' and '{graph.name}' read the target '{texture}' as a {kind_0} "
+                                 f"and as a {kind} texture", location=graph.loc, expected=f"a {kind_0} texture",
                                  found=kind)
-    return set(kinds) | {PREVIOUS_COLOR, OUTPUT}
+            if wrap_0 != wrap and texture != PREVIOUS_COLOR:  # (each pass's frame_color is another target)
+                raise InputError(f"passes '{pass_0}' and '{graph.name}' read the target '{texture}' with wrap "
+                                 f"'{wrap_0}' and '{wrap}'", location=graph.loc, expected=f"wrap={wrap_0!r}",
+                                 found=f"wrap={wrap!r}")
+    return set(first) | {PREVIOUS_COLOR, OUTPUT}
 
 
 def _free_name(name: str, taken: set[str]) -> str:
@@ -119,10 +132,11 @@ def frame(name: str, *graphs: Graph) -> Frame:
     if duplicates:
         raise InputError("two passes of one frame share a name", expected="distinct graph names",
                          found=", ".join(duplicates))
-    declared = [_textures(graph) for graph in graphs]
+    declared = [_texture_inputs(graph) for graph in graphs]
     taken = _application_targets(graphs, declared)
     passes = []
-    for index, (graph, textures) in enumerate(zip(graphs, declared, strict=True)):
+    for index, (graph, inputs) in enumerate(zip(graphs, declared, strict=True)):
+        textures = {name: kind for name, (kind, _) in inputs.items()}
         if index == 0 and PREVIOUS_COLOR in textures:
             raise InputError(f"the first pass '{graph.name}' reads '{PREVIOUS_COLOR}', but no pass comes before it",
                              location=graph.loc, expected="a first pass that reads application targets only",

@@ -112,7 +112,7 @@ class FrameInputs:
     """What the passes of one frame share while they are generated."""
 
     uniforms: dict[str, tuple[str, str]] = field(default_factory=dict)
-    kinds: dict[str, str] = field(default_factory=dict)  # texture name -> its kind, the same in every pass
+    targets: dict[str, tuple[str, str]] = field(default_factory=dict)  # texture -> (kind, wrap), in every pass
 
 
 class PassGenerator(Generator):
@@ -144,11 +144,15 @@ class PassGenerator(Generator):
         else:
             name = self.c.pick(FRAME_TEXTURES[kind])
         wrap = "repeat" if kind == "color" and self.c.chance(0.4) else "clamp"
-        taken = self.textures.get(name, (kind, wrap)) != (kind, wrap) or self.shared.kinds.get(name, kind) != kind
+        if name == PREVIOUS_COLOR and kind == "color":
+            taken = self.textures.get(name, (kind, wrap)) != (kind, wrap)  # each pass's own previous target
+        else:  # an application target is declared alike in every pass, as in one graph (wg.frame checks)
+            taken = self.shared.targets.get(name, (kind, wrap)) != (kind, wrap)
         if taken or (name == PREVIOUS_COLOR and kind != "color"):
-            name = f"{name}_{kind}_{wrap}"  # another input (one graph declares a name once; kinds agree)
+            name = f"{name}_{kind}_{wrap}"  # another input
         self.textures[name] = (kind, wrap)
-        self.shared.kinds[name] = kind
+        if name != PREVIOUS_COLOR:
+            self.shared.targets[name] = (kind, wrap)
         self.ops.add("texture")
         return f"wg.texture({name!r}, {kind!r}, wrap={wrap!r})"
 
