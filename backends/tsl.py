@@ -47,6 +47,7 @@ from watergraph.types import Type, vector_of
 from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
 from .packing_helpers import TSL_NAMES
+from .texture_rows import row_flipped
 from .tsl_helpers import (
     DEPTH_HELPER,
     ELEMENT_COMMENT,
@@ -57,6 +58,7 @@ from .tsl_helpers import (
     LOOP_HELPER,
     MOD_COMMENT,
     REQUIRED_TEXTURE_HELPER,
+    ROWS_COMMENT,
     SIZE_HELPER,
     TYPE_NAMES,
     UV_HELPER,
@@ -77,7 +79,7 @@ which three does not rename. Graph input names cannot start with ``wg_``."""
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
-    "texture_row0": "top",
+    "texture_row0": "top: a colour read's flip (u, 1 - v) is folded into its uv where exact (texture_rows)",
     "mod": "wgMod(x, y) = x - y * floor(x / y); TSL mod follows the backend's %",
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
@@ -375,12 +377,14 @@ class TslEmitter:
             self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
             self.use("ivec2", "vec2", "floor", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
-        self.helpers["uv"] = UV_HELPER
-        self.use("vec2", "add", "mul")
-        sampled = f"{args[0]}.sample( wgTextureUv( {args[1]} ) )"
-        if e.op == "sample_level":
-            return f"{sampled}.level( {args[2]} )"
-        return sampled
+        flipped = row_flipped(e.args[1], e.args[0].attrs[2])  # see CONVENTIONS: texture_row0
+        if flipped is None:
+            self.helpers["uv"] = UV_HELPER
+            self.use("vec2", "add", "mul")
+        else:
+            self.helpers["rows"] = ROWS_COMMENT
+        sampled = f"{args[0]}.sample( {f'wgTextureUv( {args[1]} )' if flipped is None else self.expr(flipped)} )"
+        return f"{sampled}.level( {args[2]} )" if e.op == "sample_level" else sampled
 
     # --- statements --------------------------------------------------------------------------------
 

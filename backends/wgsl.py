@@ -3,7 +3,8 @@
 What differs from GLSL, all decided here (see :data:`CONVENTIONS`):
 
 * framebuffer origin top-left, y down: ``screen_uv = (x / w, 1 - y / h)`` from ``@builtin(position)``;
-  textures have row 0 at the top, so a screen-oriented uv is flipped once, in ``wg_texture_uv``;
+  textures have row 0 at the top, so a screen-oriented uv is flipped once, in its own expression where
+  that is exact (:mod:`.texture_rows`), else in ``wg_texture_uv``;
 * clip-space depth in [0, 1]: ``view_from_depth`` uses the depth as NDC z directly;
 * no implicit conversions; ``select(if_false, if_true, cond)``; ``%`` truncates, so GLSL ``mod`` is a
   helper ``x - y * floor(x / y)``; ``atan2(y, x)``;
@@ -35,11 +36,12 @@ from watergraph.types import Type, vector_of
 from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
 from .glsl import GBUFFER_BUILTINS, _environment
 from .packing_helpers import WGSL_NATIVE, wgsl_inverse
+from .texture_rows import row_flipped
 
 CONVENTIONS = {
     "depth_range": "zero_one",  # NDC z in [0, 1]
     "framebuffer_origin": "top-left",
-    "texture_row0": "top",
+    "texture_row0": "top: a colour read's flip (u, 1 - v) is folded into its uv where exact (texture_rows)",
     "mod": "wg_mod(x, y) = x - y * floor(x / y); WGSL % truncates",
     "atan2": "atan2(y, x)",
     "select": "select(if_false, if_true, cond); on matrices wg_select_matNxNf, column by column",
@@ -334,12 +336,12 @@ class WgslEmitter(CLikeEmitter):
 
     def print_sample(self, e: Expr) -> tuple[str, int]:
         texture = self.texture_ref(e.args[0])
-        uv = self.expr(e.args[1])
         if e.args[0].type.name == "depth2d":
             self.helpers["depth"] = DEPTH_HELPER
-            return f"wg_depth_at({texture}, {uv})", PRIMARY
-        self.helpers["uv"] = UV_HELPER
-        flipped = f"wg_texture_uv({uv})"
+            return f"wg_depth_at({texture}, {self.expr(e.args[1])})", PRIMARY
+        folded = row_flipped(e.args[1], e.args[0].attrs[2])  # see CONVENTIONS: texture_row0
+        self.helpers["uv" if folded is None else "rows"] = UV_HELPER if folded is None else ROWS_COMMENT
+        flipped = f"wg_texture_uv({self.expr(e.args[1])})" if folded is None else self.expr(folded)
         sampler = self.sampler_ref(e.args[0])
         if e.op == "sample_level":
             return f"textureSampleLevel({texture}, {sampler}, {flipped}, {self.expr(e.args[2])})", PRIMARY
@@ -419,6 +421,9 @@ class WgslEmitter(CLikeEmitter):
         return GlslEmitter.uniform_comment(u)
 
 
+ROWS_COMMENT = """// Texture reads: watergraph's v runs bottom-up, WebGPU's top-down. Where it is exact, the row flip
+// (u, 1 - v) is written into the coordinate itself: a REPEAT texture is read at -v (the same texel),
+// so its coordinates' constants carry the sign; a clamped one at vec2f(u, 1.0 - v)."""
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
 fn wg_texture_uv(uv: vec2f) -> vec2f {
     return vec2f(uv.x, 1.0 - uv.y);
