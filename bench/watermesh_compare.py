@@ -12,6 +12,13 @@ alternate between the two waters, one each per round (each followed by a 1-pixel
 GPU's work is inside the time); the frame-time ratio is the median over rounds of the ratio of a
 round's two frames, which a neighbour's load on a shared machine affects alike.
 
+Each ratio is given as the median of the per-round ratios, a 95% confidence interval of that median
+(distribution-free: the order statistics n/2 -+ 0.98 sqrt(n), the normal approximation of the sign
+test) and their quartiles, with the machine's load average before and after the rounds: on a shared
+machine a neighbour's burst widens the interval, and an interval that contains 1.0 says "no
+difference measured", whatever the median. ``--runs`` repeats the whole measurement in fresh pages
+and prints the median of the runs' medians per backend.
+
 Targets (issue 15): size <= 1.1x and frame time <= 1.0x. ``--baseline`` adds an older build of the
 fixture's module as a third water in the same rounds, so a change is measured A/B in one page. The
 shader three.js builds from the ``mirror_lake`` example on the same plane (and from any ``--extra``
@@ -22,6 +29,8 @@ of each water. Figures are printed, never asserted.
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import statistics
 import sys
 import tempfile
@@ -47,7 +56,9 @@ BACKENDS = ("webgpu", "webgl2")
 
 
 def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
-            extra_files: list[Path] | None = None, baseline: Path | None = None) -> None:
+            extra_files: list[Path] | None = None, baseline: Path | None = None) -> list[dict]:
+    """Runs the page on each backend, prints its figures, and returns them (one dict per backend)."""
+    figures: list[dict] = []
     module = emit_tsl(wg.compile_graph(watermesh_like))
     with tempfile.TemporaryDirectory(prefix="wg-watermesh-") as scratch:
         (Path(scratch) / "watermesh_like.tsl.js").write_text(module)
@@ -63,12 +74,14 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
                    "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
                    "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}}
             run_pages(f"{origin}/bench/index.html", "wgCompareReady",
-                      lambda page, backend: page.evaluate("(job) => window.wgCompare(job)",
-                                                          {**job, "backend": backend}),
-                      backends, lambda result, page: report(result, out, page), timeout_ms=30_000)
+                      lambda page, backend: {"load_before": os.getloadavg(),  # evaluated first, then the rounds
+                                             **page.evaluate("(job) => window.wgCompare(job)",
+                                                             {**job, "backend": backend}), "load": os.getloadavg()},
+                      backends, lambda result, page: figures.append(report(result, out, page)), timeout_ms=30_000)
+    return figures
 
 
-def report(result: dict, out: Path | None, page: object) -> None:
+def report(result: dict, out: Path | None, page: object) -> dict:
     shaders, times = result["shaders"], result["times"]
     mesh, ours = "watermesh", "watergraph"
     fragment = {name: len(s["fragment"]) for name, s in shaders.items()}
@@ -80,15 +93,18 @@ def report(result: dict, out: Path | None, page: object) -> None:
           f"{fragment[ours] / fragment[mesh]:.2f}x (target <= 1.1x)")
     print(f"  vertex shader:   WaterMesh {vertex[mesh]} chars, watergraph {vertex[ours]} chars: "
           f"{vertex[ours] / vertex[mesh]:.2f}x")
+    print(f"  load average (1, 5, 15 min): before the rounds {_load(result['load_before'])}, after "
+          f"{_load(result['load'])}")
     print(f"  frame time over {len(times[mesh])} rounds: median WaterMesh {median[mesh]:.1f} ms, watergraph "
-          f"{median[ours]:.1f} ms; median ratio within a round {paired:.2f}x (target <= 1.0x)")
+          f"{median[ours]:.1f} ms; ratio within a round: {_ratios(times[mesh], times[ours])} (target <= 1.0x)")
+    figures = {"backend": result["backend"], "size": fragment[ours] / fragment[mesh], "time": paired}
     if "baseline" in times:
-        before = [b / a for a, b in zip(times[mesh], times["baseline"], strict=True)]
-        after = [b / a for a, b in zip(times[mesh], times[ours], strict=True)]
-        print(f"  A/B in the same rounds: baseline {statistics.median(before):.3f}x WaterMesh, this build "
-              f"{statistics.median(after):.3f}x (quartiles of the round ratios: baseline "
-              f"{_quartiles(before)}, this build {_quartiles(after)}); baseline fragment shader "
-              f"{fragment['baseline']} chars")
+        print(f"  A/B in the same rounds: baseline {_ratios(times[mesh], times['baseline'])}; "
+              f"this build against the baseline {_ratios(times['baseline'], times[ours])}; baseline fragment "
+              f"shader {fragment['baseline']} chars ({fragment['baseline'] / fragment[mesh]:.2f}x)")
+        figures["baseline_time"] = statistics.median(b / a for a, b in zip(times[mesh], times["baseline"],
+                                                                           strict=True))
+        figures["baseline_size"] = fragment["baseline"] / fragment[mesh]
     for name in shaders.keys() - {mesh, ours, "baseline"}:
         ratio = fragment[name] / fragment[mesh]
         print(f"  fragment shader of {name}: {fragment[name]} chars, {ratio:.2f}x WaterMesh's")
@@ -107,17 +123,29 @@ def report(result: dict, out: Path | None, page: object) -> None:
         difference = np.abs(images[mesh] - images[ours]).max(axis=-1)
         print(f"  the two images: {np.mean(difference > 2):.2%} of pixels differ by more than 2/255, "
               f"mean difference {difference.mean():.2f}/255 (same shading: only float rounding differs)")
+    return figures
 
 
-def _quartiles(values: list[float]) -> str:
-    low, _, high = statistics.quantiles(values, n=4)
-    return f"{low:.3f}..{high:.3f}"
+def _ratios(reference: list[float], measured: list[float]) -> str:
+    """The per-round ratios measured / reference: median, its 95% interval, quartiles."""
+    ratios = sorted(b / a for a, b in zip(reference, measured, strict=True))
+    n = len(ratios)
+    half_width = 0.98 * math.sqrt(n)  # 1.96 sqrt(n / 4): the sign test's ranks around n / 2
+    low, high = ratios[max(0, math.floor(n / 2 - half_width))], ratios[min(n - 1, math.ceil(n / 2 + half_width))]
+    first, _, third = statistics.quantiles(ratios, n=4)
+    return (f"median {statistics.median(ratios):.3f}x (95% interval {low:.3f}..{high:.3f}, quartiles "
+            f"{first:.3f}..{third:.3f})")
+
+
+def _load(load: list[float] | tuple[float, ...]) -> str:
+    return ", ".join(f"{x:.2f}" for x in load)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--backend", choices=[*BACKENDS, "both"], default="both")
-    parser.add_argument("--rounds", type=int, default=40)
+    parser.add_argument("--rounds", type=int, default=120)
+    parser.add_argument("--runs", type=int, default=1, help="repeat the measurement in fresh pages")
     parser.add_argument("--out", type=Path, default=None, help="write shaders and screenshots here")
     parser.add_argument("--extra", type=Path, action="append", default=[],
                         help="another emitted TSL module (e.g. an older mirror_lake.tsl.js): its shader size too")
@@ -126,8 +154,22 @@ def main() -> None:
     parser.add_argument("--flat", action="store_true",
                         help="a flat normal map: no distortion, so the two images must agree (a check)")
     args = parser.parse_args()
-    compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out, args.flat, args.extra,
-            args.baseline)
+    figures = [figure for _ in range(args.runs)
+               for figure in compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out,
+                                     args.flat, args.extra, args.baseline)]
+    if args.runs > 1:
+        summarise_runs(figures)
+
+
+def summarise_runs(figures: list[dict]) -> None:
+    """Per backend: each run's median frame-time ratio and the median of the runs (and the baseline's)."""
+    for backend in dict.fromkeys(f["backend"] for f in figures):
+        mine = [f for f in figures if f["backend"] == backend]
+        for key, name in (("time", "this build"), ("baseline_time", "baseline")):
+            if key in mine[0]:
+                runs = ", ".join(f"{f[key]:.3f}" for f in mine)
+                print(f"{backend}, {name}: frame-time ratio per run {runs}; median of {len(mine)} runs "
+                      f"{statistics.median(f[key] for f in mine):.3f}x")
 
 
 if __name__ == "__main__":
