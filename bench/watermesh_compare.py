@@ -8,9 +8,11 @@ three.js's backends (WebGPU and its WebGL2 fallback, SwiftShader in headless Chr
 
 Printed per backend: the size of the fragment (and vertex) shader three.js generated for each
 material, as characters, and the frame time, and both as watergraph / WaterMesh ratios. Frames
-alternate between the two waters, one each per round (each followed by a 1-pixel read-back, so the
-GPU's work is inside the time); the frame-time ratio is the median over rounds of the ratio of a
-round's two frames, which a neighbour's load on a shared machine affects alike.
+alternate between the two waters (each followed by a 1-pixel read-back, so the GPU's work is inside
+the time; on WebGL2 a synchronous one, as three.js's asynchronous read-back rounds frames to 16.7 ms
+ticks); a round times ``--frames-per-round`` frames of each and keeps each one's fastest (load from a
+neighbour only adds time), and the frame-time ratio is the median over rounds of the ratio of a
+round's two fastest frames.
 
 Each ratio is given as the median of the per-round ratios, a 95% confidence interval of that median
 (distribution-free: the order statistics n/2 -+ 0.98 sqrt(n), the normal approximation of the sign
@@ -56,7 +58,8 @@ BACKENDS = ("webgpu", "webgl2")
 
 
 def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
-            extra_files: list[Path] | None = None, baseline: Path | None = None) -> list[dict]:
+            extra_files: list[Path] | None = None, baseline: Path | None = None,
+            frames_per_round: int = 3) -> list[dict]:
     """Runs the page on each backend, prints its figures, and returns them (one dict per backend)."""
     figures: list[dict] = []
     module = emit_tsl(wg.compile_graph(watermesh_like))
@@ -71,12 +74,14 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
         three = node_root() / "node_modules" / "three"
         with served({"/three": three, "/bench": PAGE, "/gen": Path(scratch)}) as origin:
             job = {"module": f"{origin}/gen/watermesh_like.tsl.js", "rounds": rounds, "flat": flat,
+                   "framesPerRound": frames_per_round,
                    "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
                    "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}}
             run_pages(f"{origin}/bench/index.html", "wgCompareReady",
                       lambda page, backend: {"load_before": os.getloadavg(),  # evaluated first, then the rounds
                                              **page.evaluate("(job) => window.wgCompare(job)",
-                                                             {**job, "backend": backend}), "load": os.getloadavg()},
+                                                             {**job, "backend": backend}), "load": os.getloadavg(),
+                                             "frames_per_round": frames_per_round},
                       backends, lambda result, page: figures.append(report(result, out, page)), timeout_ms=30_000)
     return figures
 
@@ -95,7 +100,8 @@ def report(result: dict, out: Path | None, page: object) -> dict:
           f"{vertex[ours] / vertex[mesh]:.2f}x")
     print(f"  load average (1, 5, 15 min): before the rounds {_load(result['load_before'])}, after "
           f"{_load(result['load'])}")
-    print(f"  frame time over {len(times[mesh])} rounds: median WaterMesh {median[mesh]:.1f} ms, watergraph "
+    print(f"  frame time over {len(times[mesh])} rounds (fastest of {result['frames_per_round']} frames each): "
+          f"median WaterMesh {median[mesh]:.1f} ms, watergraph "
           f"{median[ours]:.1f} ms; ratio within a round: {_ratios(times[mesh], times[ours])} (target <= 1.0x)")
     figures = {"backend": result["backend"], "size": fragment[ours] / fragment[mesh], "time": paired}
     if "baseline" in times:
@@ -144,7 +150,9 @@ def _load(load: list[float] | tuple[float, ...]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--backend", choices=[*BACKENDS, "both"], default="both")
-    parser.add_argument("--rounds", type=int, default=120)
+    parser.add_argument("--rounds", type=int, default=60)
+    parser.add_argument("--frames-per-round", type=int, default=3,
+                        help="frames of each water per round, of which the fastest counts")
     parser.add_argument("--runs", type=int, default=1, help="repeat the measurement in fresh pages")
     parser.add_argument("--out", type=Path, default=None, help="write shaders and screenshots here")
     parser.add_argument("--extra", type=Path, action="append", default=[],
@@ -156,7 +164,7 @@ def main() -> None:
     args = parser.parse_args()
     figures = [figure for _ in range(args.runs)
                for figure in compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out,
-                                     args.flat, args.extra, args.baseline)]
+                                     args.flat, args.extra, args.baseline, args.frames_per_round)]
     if args.runs > 1:
         summarise_runs(figures)
 

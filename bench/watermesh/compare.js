@@ -2,7 +2,7 @@
 // what it does (tests/watermesh_like.py), on whichever three.js backend the caller asks for.
 // window.wgCompare( options ) returns the fragment and vertex shaders three.js built for each, and
 // frame times measured alternately, one frame of each per round (each frame is followed by a 1-pixel
-// read-back, so the time is the GPU's too, not only the submission).
+// read-back, so the time is the GPU's too, not only the submission; see measure()).
 
 import * as THREE from 'three/webgpu';
 import { reflector, texture, uniform } from 'three/tsl';
@@ -60,18 +60,35 @@ function buildScene() {
 
 }
 
-async function measure( renderer, scene, camera, target, waters, rounds ) {
+async function measure( renderer, scene, camera, target, waters, rounds, framesPerRound ) {
 
-	// One frame of each water per round, the order alternating, so that both see the same load on
-	// a shared machine; each pair of neighbouring frames gives one ratio.
+	// Frames of each water alternate, the order alternating too, so that both see the same load on a
+	// shared machine. A round times framesPerRound frames of each and keeps each water's fastest: a
+	// neighbour's burst only ever adds time, so the minimum is the frame's own cost; the two minima of
+	// a round give one ratio.
 	const names = Object.keys( waters );
 	const times = Object.fromEntries( names.map( ( name ) => [ name, [] ] ) );
 	const show = ( name ) => { for ( const other of names ) waters[ other ].visible = other === name; };
+	// The frame ends when the GPU has drawn it. On WebGPU a 1-pixel read-back (mapAsync) says so. On
+	// WebGL2, three.js's asynchronous read-back polls its fence once per requestAnimationFrame, which
+	// rounds every frame up to a multiple of 16.7 ms (two waters in the same tick gave a ratio of
+	// exactly 1): a synchronous 1-pixel readPixels waits for the same work without that rounding.
+	const gl = renderer.backend.isWebGLBackend ? renderer.backend.gl : null;
+	const pixel = new Uint8Array( 4 );
 	const frame = async () => {
 
 		const start = performance.now();
 		renderer.render( scene, camera );
-		await renderer.readRenderTargetPixelsAsync( target, 0, 0, 1, 1 );
+		if ( gl ) {
+
+			gl.readPixels( 0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel );
+
+		} else {
+
+			await renderer.readRenderTargetPixelsAsync( target, 0, 0, 1, 1 );
+
+		}
+
 		return performance.now() - start;
 
 	};
@@ -84,14 +101,24 @@ async function measure( renderer, scene, camera, target, waters, rounds ) {
 
 	}
 
+	const error = gl ? gl.getError() : 0;  // a refused readPixels would not have waited for anything
+	if ( error !== 0 ) throw new Error( `the WebGL2 read-back that ends a frame failed: GL error ${ error }` );
+
 	for ( let round = 0; round < rounds; round ++ ) {
 
-		for ( const name of round % 2 === 0 ? names : [ ...names ].reverse() ) {
+		const fastest = Object.fromEntries( names.map( ( name ) => [ name, Infinity ] ) );
+		for ( let pass = 0; pass < framesPerRound; pass ++ ) {
 
-			show( name );
-			times[ name ].push( await frame() );
+			for ( const name of ( round * framesPerRound + pass ) % 2 === 0 ? names : [ ...names ].reverse() ) {
+
+				show( name );
+				fastest[ name ] = Math.min( fastest[ name ], await frame() );
+
+			}
 
 		}
+
+		for ( const name of names ) times[ name ].push( fastest[ name ] );
 
 	}
 
@@ -100,7 +127,7 @@ async function measure( renderer, scene, camera, target, waters, rounds ) {
 
 }
 
-window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5, flat = false, extras = {},
+window.wgCompare = async ( { backend, module, rounds = 30, framesPerRound = 1, resolutionScale = 0.5, flat = false, extras = {},
 	baseline = null } ) => {
 
 	const canvas = document.getElementById( 'view' );
@@ -169,7 +196,7 @@ window.wgCompare = async ( { backend, module, rounds = 30, resolutionScale = 0.5
 	}
 
 	const target = new THREE.RenderTarget( canvas.width, canvas.height );
-	const times = await measure( renderer, scene, camera, target, waters, rounds );
+	const times = await measure( renderer, scene, camera, target, waters, rounds, framesPerRound );
 	window.wgShow = async ( name ) => {
 
 		for ( const [ other, mesh ] of Object.entries( waters ) ) mesh.visible = other === name;
