@@ -59,7 +59,7 @@ BACKENDS = ("webgpu", "webgl2")
 
 def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool = False,
             extra_files: list[Path] | None = None, baseline: Path | None = None,
-            frames_per_round: int = 3) -> list[dict]:
+            frames_per_round: int = 3, plain: bool = False) -> list[dict]:
     """Runs the page on each backend, prints its figures, and returns them (one dict per backend)."""
     figures: list[dict] = []
     module = emit_tsl(wg.compile_graph(watermesh_like))
@@ -74,7 +74,7 @@ def compare(backends: tuple[str, ...], rounds: int, out: Path | None, flat: bool
         three = node_root() / "node_modules" / "three"
         with served({"/three": three, "/bench": PAGE, "/gen": Path(scratch)}) as origin:
             job = {"module": f"{origin}/gen/watermesh_like.tsl.js", "rounds": rounds, "flat": flat,
-                   "framesPerRound": frames_per_round,
+                   "framesPerRound": frames_per_round, "plain": plain,
                    "baseline": f"{origin}/gen/baseline.tsl.js" if baseline is not None else None,
                    "extras": {name: f"{origin}/gen/extra_{i}.tsl.js" for i, name in enumerate(extras)}}
             run_pages(f"{origin}/bench/index.html", "wgCompareReady",
@@ -111,7 +111,14 @@ def report(result: dict, out: Path | None, page: object) -> dict:
         figures["baseline_time"] = statistics.median(b / a for a, b in zip(times[mesh], times["baseline"],
                                                                            strict=True))
         figures["baseline_size"] = fragment["baseline"] / fragment[mesh]
-    for name in shaders.keys() - {mesh, ours, "baseline"}:
+    if "plain" in times:
+        mesh_own = [a - p for a, p in zip(times[mesh], times["plain"], strict=True)]
+        ours_own = [b - p for b, p in zip(times[ours], times["plain"], strict=True)]
+        share = statistics.median((a - p) / a for a, p in zip(times[mesh], times["plain"], strict=True))
+        print(f"  the plain plane (one colour, no mirror): median {statistics.median(times['plain']):.1f} ms; "
+              f"WaterMesh's shading and mirror pass are {share:.0%} of its frame; their own ratio, frame minus "
+              f"the plain frame of the same round: {_ratios(mesh_own, ours_own)}")
+    for name in shaders.keys() - {mesh, ours, "baseline", "plain"}:
         ratio = fragment[name] / fragment[mesh]
         print(f"  fragment shader of {name}: {fragment[name]} chars, {ratio:.2f}x WaterMesh's")
     if out is not None:
@@ -159,12 +166,14 @@ def main() -> None:
                         help="another emitted TSL module (e.g. an older mirror_lake.tsl.js): its shader size too")
     parser.add_argument("--baseline", type=Path, default=None,
                         help="an older watermesh_like.tsl.js, timed in the same rounds as a third water (A/B)")
+    parser.add_argument("--plain", action="store_true",
+                        help="time a one-colour plane too: the water's own share of the frame, and its own ratio")
     parser.add_argument("--flat", action="store_true",
                         help="a flat normal map: no distortion, so the two images must agree (a check)")
     args = parser.parse_args()
     figures = [figure for _ in range(args.runs)
                for figure in compare(BACKENDS if args.backend == "both" else (args.backend,), args.rounds, args.out,
-                                     args.flat, args.extra, args.baseline, args.frames_per_round)]
+                                     args.flat, args.extra, args.baseline, args.frames_per_round, args.plain)]
     if args.runs > 1:
         summarise_runs(figures)
 

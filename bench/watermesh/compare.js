@@ -5,7 +5,7 @@
 // read-back, so the time is the GPU's too, not only the submission; see measure()).
 
 import * as THREE from 'three/webgpu';
-import { reflector, texture, uniform } from 'three/tsl';
+import { reflector, texture, uniform, vec3 } from 'three/tsl';
 import { WaterMesh } from 'three/addons/objects/WaterMesh.js';
 
 function normalTexture( size, flat ) {
@@ -127,8 +127,8 @@ async function measure( renderer, scene, camera, target, waters, rounds, framesP
 
 }
 
-window.wgCompare = async ( { backend, module, rounds = 30, framesPerRound = 1, resolutionScale = 0.5, flat = false, extras = {},
-	baseline = null } ) => {
+window.wgCompare = async ( { backend, module, rounds = 30, framesPerRound = 1, resolutionScale = 0.5, flat = false,
+	extras = {}, baseline = null, plain = false } ) => {
 
 	const canvas = document.getElementById( 'view' );
 	const renderer = new THREE.WebGPURenderer( { canvas, antialias: false, forceWebGL: backend === 'webgl2' } );
@@ -167,6 +167,20 @@ window.wgCompare = async ( { backend, module, rounds = 30, framesPerRound = 1, r
 	const waters = { watermesh: waterMesh, watergraph: await emittedWater( module ) };
 	// An older build of the same fixture, timed in the same rounds (an A/B in one page).
 	if ( baseline ) waters.baseline = await emittedWater( baseline );
+	if ( plain ) {
+
+		// The same plane in one flat colour, no reflector: what a frame costs without the water's shading
+		// and its mirror pass, so that a ratio of whole frames can be read as a ratio of the water's part.
+		const material = new THREE.NodeMaterial();
+		material.colorNode = vec3( 0.2, 0.3, 0.4 );
+		material.transparent = true;
+		const mesh = new THREE.Mesh( new THREE.PlaneGeometry( 80, 80 ), material );
+		mesh.rotation.x = - Math.PI / 2;
+		scene.add( mesh );
+		waters.plain = mesh;
+
+	}
+
 	const shaders = {};
 	for ( const [ name, mesh ] of Object.entries( waters ) ) {
 
