@@ -17,8 +17,8 @@ measure the compiler and not a different effect:
 The world position is ``wg.world_position()``, which three.js feeds from its ``positionWorld``
 varying, as WaterMesh reads it. Where the two differ, by design of watergraph's conventions: texture
 rows are flipped once (``screen_uv`` and texture coordinates have their origin bottom-left here;
-the taps' v axis is negated to read the same texels), and divisions by constants are written as
-multiplications by their reciprocals.
+the taps' v axis is negated to read the same texels, and the emitters fold the flip back into those
+constants), and divisions by constants are written as multiplications by their reciprocals.
 """
 
 from __future__ import annotations
@@ -55,8 +55,9 @@ def watermesh_like() -> wg.Value:
     world = wg.world_position()
     xz = world.xz * size
     t = wg.time()
-    # v is negated (in the constants, so it costs nothing): watergraph flips texture rows once
-    # (v -> 1 - v), and with REPEAT wrapping 1 + v reads the texel WaterMesh reads at v.
+    # v is negated (in the constants, so it costs nothing): watergraph's texture rows run bottom-up and
+    # three.js's top-down. On this REPEAT texture the TSL and WGSL emitters flip v to -v inside these
+    # same constants (backends/texture_rows.py), so the emitted taps read at WaterMesh's own coordinates.
     taps = [normals.sample(xz * wg.vec2(su, -sv) + wg.vec2(vu, -vv) * t) for (su, sv), (vu, vv) in NORMAL_TAPS]
     noise = ((taps[0] + taps[1] + taps[2] + taps[3]).xyz * 0.5 - 1.0).named("noise")
     normal = wg.normalize(noise.xzy).named("surface_normal")
