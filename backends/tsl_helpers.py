@@ -43,9 +43,8 @@ UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture co
 // (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
 /** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
 const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
-ROWS_COMMENT = """// Texture reads: watergraph's v runs bottom-up, three.js's top-down. Where it is exact, the row flip
-// (u, 1 - v) is written into the coordinate itself: a REPEAT texture is read at -v (the same texel),
-// so its coordinates' constants carry the sign; a clamped one at vec2( u, 1 - v )."""
+ROWS_COMMENT = """// Texture rows: watergraph's v runs bottom-up, three.js's top-down. The flip is folded into each
+// read's coordinate where exact: -v on a REPEAT texture (the texel 1 - v reads), 1 - v on a clamped one."""
 SIZE_HELPER = """// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
 // @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
 // asks for unrelated types) states the type three.js gives it.

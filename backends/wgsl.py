@@ -389,9 +389,8 @@ class WgslEmitter(CLikeEmitter):
         return GlslEmitter.uniform_comment(u)
 
 
-ROWS_COMMENT = """// Texture reads: watergraph's v runs bottom-up, WebGPU's top-down. Where it is exact, the row flip
-// (u, 1 - v) is written into the coordinate itself: a REPEAT texture is read at -v (the same texel),
-// so its coordinates' constants carry the sign; a clamped one at vec2f(u, 1.0 - v)."""
+ROWS_COMMENT = """// Texture rows: watergraph's v runs bottom-up, WebGPU's top-down. The flip is folded into each
+// read's coordinate where exact: -v on a REPEAT texture (the texel 1 - v reads), 1 - v on a clamped one."""
 UV_HELPER = """// screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
 fn wg_texture_uv(uv: vec2f) -> vec2f {
     return vec2f(uv.x, 1.0 - uv.y);
