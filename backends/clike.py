@@ -13,9 +13,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from watergraph import __version__
+from watergraph.constants import constant_array
 from watergraph.errors import TargetError
 from watergraph.naming import comment_text
-from watergraph.ops import OPS
+from watergraph.ops import OPS, evaluate_op
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
 from watergraph.types import FLOAT, Type, vector_of
 
@@ -124,6 +125,27 @@ def arithmetic_operands(left: Expr, right: Expr) -> tuple[Expr, Expr]:
     new_left = arithmetic_operand(left, right)
     return new_left, arithmetic_operand(right, new_left)
 
+
+
+def literals_only(e: Expr) -> bool:
+    """Whether ``e`` is made of literals and value ops only (no call, read or input): what WGSL (and
+    a driver after it, or three) evaluates early, and :func:`literal_value` can."""
+    return all(_evaluable(node) for node in expr_nodes(e))
+
+
+def _evaluable(node: Expr) -> bool:
+    if not node.args:
+        return node.op == "const"
+    spec = OPS.get(node.op)
+    return node.op != "call" and spec is not None and spec.numpy is not None
+
+
+def literal_value(e: Expr) -> np.ndarray:
+    """The value of an expression of :func:`literals_only`, by the op table's NumPy semantics (the
+    reference's), in the evaluator's layout."""
+    if e.op == "const":
+        return constant_array(e.type, e.attrs[0])
+    return evaluate_op(e.op, [literal_value(a) for a in e.args], e.attrs, tuple(a.type for a in e.args))
 
 @dataclass
 class Line:

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from watergraph.constants import constant_array
-from watergraph.ops import evaluate_op
 from watergraph.program import Expr
 from watergraph.types import MAT2, VEC4, Type
+
+from .clike import literal_value, literals_only
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3", "mat4": "mat4", "uint": "uint", "ivec3": "ivec3",
@@ -121,11 +121,11 @@ CONVERSIONS = frozenset({"to_float", "to_int", "to_uint"})
 
 
 def converted_constant(e: Expr) -> tuple[Any, ...] | None:
-    """The values of a conversion of a constant, converted here by the op table's semantics (None for
-    anything else): three builds a constant at the type it is converted to, and writes a negative
-    one as ``0u`` (``NodeBuilder.generateConst``), so ``uint( int( -5 ) )`` would be 0, not 4294967291."""
-    if e.op not in CONVERSIONS or e.args[0].op != "const":
+    """The values of a conversion of literals, converted here by the op table's semantics (None for
+    anything else): three builds a constant at the type it is converted to and writes a negative one
+    as ``0u`` (``NodeBuilder.generateConst``), so ``uint( int( -5 ) )`` would be 0, not 4294967291;
+    and three's WGSL spells ``uint( negate( int( 8 ) ) )`` as a conversion of an abstract -8, which
+    WGSL refuses (a constant expression must represent its value), so the pipeline is never built."""
+    if e.op not in CONVERSIONS or not literals_only(e.args[0]):
         return None
-    source = e.args[0]
-    value = evaluate_op(e.op, [constant_array(source.type, source.attrs[0])], e.attrs, (source.type,))
-    return tuple(v.item() for v in value.reshape(-1))
+    return tuple(v.item() for v in literal_value(e).reshape(-1))

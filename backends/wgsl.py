@@ -26,11 +26,11 @@ from typing import ClassVar
 from watergraph.constants import constant_array
 from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
-from watergraph.ops import OPS, evaluate_op
-from watergraph.program import Expr, Program, expr_nodes
+from watergraph.ops import evaluate_op
+from watergraph.program import Expr, Program
 from watergraph.types import Type, vector_of
 
-from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter
+from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter, literals_only
 from .glsl import GBUFFER_BUILTINS, _environment
 from .packing_helpers import PACKING_OPS, wgsl_helper, wgsl_inverse
 
@@ -132,23 +132,10 @@ def bindings(program: Program) -> list[Binding]:
     return result
 
 
-def _literals_only(e: Expr) -> bool:
-    """Whether ``e`` is made of literals and value ops only (no call, read or input), so WGSL (and the
-    driver after it) evaluates it early."""
-    return all(_evaluable(node) for node in expr_nodes(e))
-
-
-def _evaluable(node: Expr) -> bool:
-    if not node.args:
-        return node.op == "const"
-    spec = OPS.get(node.op)
-    return node.op != "call" and spec is not None and spec.numpy is not None
-
-
 def _abstract(e: Expr) -> bool:
     """Whether ``e`` is made of literals only: WGSL evaluates it as a constant expression, of an
     abstract type when it is a scalar, which its conversions and naga's builtins refuse (CONVENTIONS)."""
-    return _literals_only(e) and e.type.kind == "scalar"
+    return literals_only(e) and e.type.kind == "scalar"
 
 
 class WgslEmitter(CLikeEmitter):

@@ -661,6 +661,15 @@ def negative_int_as_uint() -> wg.Value:
     return wg.vec4(bits.unpack_snorm2x16(word) * 0.5 + 0.5, wg.screen_uv())
 
 
+@wg.graph
+def negated_int_as_uint() -> wg.Value:
+    """mismatch:three-webgpu (passes on and off), seed 200329: three's WGSL for ``uint( negate( int( 8 )
+    ) )`` converts an abstract -8 to u32, which WGSL refuses, so three never built the pipeline (a
+    black image; WebGL2 was right). A conversion of any expression of literals is printed as its value."""
+    word = bits.bit_xor(bits.pack_unorm2x16(wg.screen_uv()), bits.uint(-wg.int(8)))
+    return wg.vec4(bits.unpack_unorm2x16(word), 0.25, 1.0)
+
+
 @pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
 def test_a_negative_int_constant_converts_to_uint_on_three(backend):
     from watergraph.passes import OPTIONAL_PASSES
@@ -671,3 +680,12 @@ def test_a_negative_int_constant_converts_to_uint_on_three(backend):
     assert np.allclose(render(program, "numpy", size=(1, 1))[0, 0, :2], expected, atol=1e-6)
     assert agrees(program, backend) == []
     assert "uint( 4294967291 )" in emit_all(program)["tsl"]
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_negated_int_constant_converts_to_uint_on_three(backend):
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(negated_int_as_uint, disable=OPTIONAL_PASSES)
+    assert agrees(program, backend) == []
+    assert "uint( 4294967288 )" in emit_all(program)["tsl"]
