@@ -95,3 +95,18 @@ def test_python_dash_m_and_console_script_agree():
     script = subprocess.run([str(Path(sys.executable).parent / "watergraph"), "list", "examples/ssr_pond.py"],
                             capture_output=True, text=True, cwd=ROOT)
     assert module.stdout == script.stdout and module.returncode == script.returncode == 0
+
+
+def test_target_choices_are_the_backend_registry():
+    """Every command that takes --target offers exactly the registry's targets (plus "all" where it emits
+    several), so a target added to ``backends/registry.py`` cannot be missing from the command line."""
+    import argparse
+
+    from watergraph.backends.registry import TARGETS
+    from watergraph.cli import build_parser
+
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    choices = {name: next(a.choices for a in sub._actions if "--target" in a.option_strings)
+               for name, sub in commands.choices.items()
+               if any("--target" in a.option_strings for a in sub._actions)}
+    assert choices == {"compile": [*TARGETS, "all"], "watch": [*TARGETS, "all"], "transpile": list(TARGETS)}

@@ -209,6 +209,10 @@ def add_output_flags(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .backends.registry import TARGETS
+
+    # The targets are the registry's: a target added there is a choice here, in the registry's order.
+    targets = list(TARGETS)
     parser = argparse.ArgumentParser(prog="watergraph", description=__doc__.splitlines()[0] if __doc__ else None)
     commands = parser.add_subparsers(dest="command", required=True)
 
@@ -229,14 +233,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("compile", help="emit shader code for one or all targets")
     p.add_argument("file")
     p.add_argument("--graph")
-    p.add_argument("--target", default="all", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
+    p.add_argument("--target", default="all", choices=[*targets, "all"])
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_compile)
 
     p = commands.add_parser("watch", help="compile FILE again on every save (errors are printed, the watch goes on)")
     p.add_argument("file")
     p.add_argument("--graph")
-    p.add_argument("--target", default="tsl", choices=["glsl", "glsl-es", "wgsl", "tsl", "all"])
+    p.add_argument("--target", default="tsl", choices=[*targets, "all"])
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_watch)
 
@@ -267,7 +271,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("transpile", help="GLSL functions to WGSL, TSL or GLSL ES (a shader calling each)")
     p.add_argument("file")
-    p.add_argument("--target", required=True, choices=["wgsl", "tsl", "glsl-es", "glsl"])
+    p.add_argument("--target", required=True, choices=targets)
     p.add_argument("--out", help="output file (default: standard output)")
     p.add_argument("--skip-unsupported", action="store_true",
                    help="emit the functions that import, list the others (default: report them all, emit nothing)")
