@@ -46,14 +46,34 @@ def pytest_addoption(parser: Any) -> None:
                      help="rewrite tests/snapshots from the current emitters (review the git diff!)")
 
 
-@pytest.fixture(scope="session")
-def watergraph_wheel(tmp_path_factory: Any) -> Any:
-    """The wheel of this checkout, built once per test session (pip wheel, no dependencies)."""
+def build_wheel(out_dir: Any) -> Any:
+    """The wheel of this checkout's tracked files (their working-tree contents), built in ``out_dir``.
+
+    pip builds a source folder in place, through setuptools' ``build/lib``: whatever an earlier build
+    left there (a module since deleted or renamed) is packed too, as is an untracked file matching a
+    package-data glob. So the tracked files are copied into a fresh folder first and the wheel is
+    built from that copy: it holds what a release built from a clean clone holds, whatever the
+    checkout has lying around."""
+    import shutil
     import subprocess
     import sys
+    from pathlib import Path
 
-    folder = tmp_path_factory.mktemp("wheel")
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(folder), str(ROOT)],
+    out_dir = Path(out_dir)
+    source = out_dir / "source"
+    listed = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, check=True, capture_output=True).stdout
+    for name in filter(None, listed.decode().split("\0")):
+        path = ROOT / name
+        if path.is_file():  # a tracked file deleted in the working tree is left out, as a commit would
+            (source / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(path, source / name)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(out_dir), str(source)],
                    check=True, capture_output=True, text=True)
-    (wheel,) = folder.glob("watergraph-*.whl")
+    (wheel,) = out_dir.glob("watergraph-*.whl")
     return wheel
+
+
+@pytest.fixture(scope="session")
+def watergraph_wheel(tmp_path_factory: Any) -> Any:
+    """The wheel of this checkout (tracked files only, see :func:`build_wheel`), built once per session."""
+    return build_wheel(tmp_path_factory.mktemp("wheel"))

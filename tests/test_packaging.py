@@ -20,3 +20,28 @@ def test_wheel_has_only_the_watergraph_package(watergraph_wheel):
     assert not [name for name in names if "/generated/" in name]  # the demo's build output is never shipped
     entry_points = zipfile.ZipFile(wheel).read("watergraph-0.1.0.dist-info/entry_points.txt").decode()
     assert "watergraph = watergraph.cli:main" in entry_points and "[pytest11]" in entry_points
+
+
+def test_a_file_left_in_build_lib_stays_out_of_the_wheel(tmp_path):
+    """setuptools packs whatever ``build/lib`` holds; the wheel the tests install is built from a copy of
+    the tracked files, so a module an earlier build left there (since deleted or renamed) is not in it."""
+    import shutil
+
+    from .conftest import ROOT, build_wheel
+
+    made_build = not (ROOT / "build").exists()  # then all of build/ is this test's and goes afterwards
+    stale = [ROOT / "build" / "lib" / "watergraph" / "stale_leftover_module.py",
+             ROOT / "build" / "lib" / "watergraph" / "nodes" / "stale_leftover_helper.js"]
+    planted = [path for path in stale if not path.exists()]
+    try:
+        for path in planted:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text("raise RuntimeError('a stale build file was packed')\n")
+        names = zipfile.ZipFile(build_wheel(tmp_path)).namelist()
+    finally:
+        for path in planted:
+            path.unlink()
+        if made_build:
+            shutil.rmtree(ROOT / "build")
+    assert "watergraph/nodes/ssr.py" in names  # the wheel was built, from the checkout's files
+    assert not [name for name in names if "stale_leftover" in name], names
