@@ -23,7 +23,7 @@ rasterises it; the pixels its raster marks unreliable for a backend's vertex sna
 
 Inputs beyond the water nodes' (``watergraph list examples/harbour.py``): ``hull_depth``, the depth of
 the hulls' closed volumes seen from the camera, which the three.js helper
-``watergraph/harness/web/hull_mask.js`` renders (``createHullMask`` / ``renderHullMask``), and
+``hull_mask.js`` beside ``nodes/hull.py`` renders (``createHullMask`` / ``renderHullMask``), and
 ``foam_texture`` (``examples/web/foam.js`` loads the repository's procedural one). The mirror image
 must be rendered with a transparent clear and no scene background, so the analytic sky shows where
 it saw nothing (the demo keeps its sky dome off the reflector's layer). The clipmap reaches

@@ -5,7 +5,7 @@ Signature and usage::
     hull_water_visibility(view_point: vec3, uv: vec2) -> float         # 0 inside a hull, 1 elsewhere
     hull_masked(water: vec3, backdrop: vec3, view_point: vec3) -> vec4  # rgb masked, a = visibility
     color = hull_masked(water, scene_color.sample(wg.screen_uv()).rgb, wg.view_position())  # reads "hull_depth"
-    # three.js (watergraph/harness/web/hull_mask.js): mask = createHullMask(w, h); each frame
+    # three.js (hull_mask.js beside this module): mask = createHullMask(w, h); each frame
     #   renderHullMask(renderer, scene, camera, mask); factory option hullDepth: texture(mask.depthTexture)
 
 The water plane runs straight through a floating hull: the depth test alone lets a crest that

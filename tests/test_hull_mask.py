@@ -6,7 +6,7 @@ with the planar reflection, refraction and Fresnel of nodes.water, and masked by
 the boat example's hull points (keel at -1.0 m, gunwale lid at +1.0 m, at rest, yawed) at a time
 when the crest inside the hull stands above its deck (y = 0, checked with watergraph.sample). The
 mask is rasterised in NumPy (watergraph.harness.hull_mask) for moderngl, wgpu and the raw browser
-pages; three.js renders it in the page with the users' helper (web/hull_mask.js).
+pages; three.js renders it in the page with the users' helper (nodes/hull_mask.js).
 
 A pixel is *water* where it differs from the backdrop (the scene without water, a flat deck colour)
 by more than 2/255 in a channel. Measured, a masked pixel equals the backdrop exactly (it is the
@@ -192,7 +192,7 @@ def test_the_three_js_helper_builds_a_closed_outward_volume():
     from .conftest import ROOT
     from .test_js_target import _node
 
-    script = ("import { hullVolumeGeometry } from './watergraph/harness/web/hull_mask.js';\n"
+    script = ("import { hullVolumeGeometry } from './nodes/hull_mask.js';\n"
               "const g = hullVolumeGeometry([[2.1, 0.8], [2.1, -0.8], [-2.1, -0.8], [-2.1, 0.8]], -0.35, 0.45);\n"
               "console.log(JSON.stringify(Array.from(g.attributes.position.array)));\n")
     run = subprocess.run([_node(), "--input-type=module", "-e", script], capture_output=True, text=True, cwd=ROOT,

@@ -15,7 +15,8 @@ def test_wheel_has_only_the_watergraph_package(watergraph_wheel):
                      "watergraph/examples/mirror_lake.py", "watergraph/examples/boat.py",
                      "watergraph/examples/web/index.html", "watergraph/examples/web/main.js",
                      "watergraph/examples/web/boat.js", "watergraph/examples/web/raw_panel.js",
-                     "watergraph/examples/web/foam.js", "watergraph/examples/web/foam.png"):
+                     "watergraph/examples/web/foam.js", "watergraph/examples/web/foam.png",
+                     "watergraph/nodes/hull_mask.js"):  # a user-facing three.js helper, beside its node
         assert required in names, required
     assert not [name for name in names if "/generated/" in name]  # the demo's build output is never shipped
     entry_points = zipfile.ZipFile(wheel).read("watergraph-0.1.0.dist-info/entry_points.txt").decode()

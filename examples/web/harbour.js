@@ -3,8 +3,9 @@
 // and foam trail, hull mask) inside a bowl
 // of ground: an island in the bay and a shore all round that rises above the water well before the
 // clipmap ends, so the sea's outer edge lies under the ground (as production ocean libraries
-// recommend). An open boat floats on it with the emitted js module (generated/harbour.js); its hull mask (watergraph/harness/web/hull_mask.js) keeps
-// the water out of the boat, whose deck lies below the waterline.
+// recommend). An open boat floats on it with the emitted js module (generated/harbour.js); its hull
+// mask (the helper watergraph/nodes/hull_mask.js, copied to generated/) keeps the water out of the
+// boat, whose deck lies below the waterline.
 
 import * as THREE from 'three/webgpu';
 import { reflector, texture, uniform } from 'three/tsl';
@@ -13,7 +14,7 @@ import { SkyMesh } from 'three/addons/objects/SkyMesh.js';
 import { floatBoat } from './boat.js';
 import { loadFoamTexture } from './foam.js';
 import { clipmapGeometry } from './generated/clipmap_geometry.js';
-import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from '/harness/hull_mask.js';
+import { addHullVolume, createHullMask, hullVolumeGeometry, renderHullMask } from './generated/hull_mask.js';
 
 // The boat's course: counter-clockwise round a circle in the bay, a function of time only (a frozen
 // time is one picture). At the demo's t = 1.25 s it is in front of the camera, heading left.

@@ -28,6 +28,7 @@ import sys
 import tempfile
 import threading
 from collections.abc import Callable
+from importlib.resources import files
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -69,7 +70,7 @@ def _b64(array: np.ndarray) -> str:
 
 
 class _Handler(http.server.SimpleHTTPRequestHandler):
-    """Static files from three roots: /harness, /three (node_modules/three) and /jobs."""
+    """Static files from four roots: /harness, /nodes (the node library), /three (node_modules/three), /jobs."""
 
     roots: ClassVar[dict[str, Path]] = {}
 
@@ -108,7 +109,10 @@ class BrowserSession:
         except BackendUnavailable as missing:
             self.three, self.three_missing = None, missing
         self.jobs = Path(tempfile.mkdtemp(prefix="wg-jobs-"))
-        roots = {"/harness": WEB_DIR, "/jobs": self.jobs, **({"/three": self.three} if self.three else {})}
+        # /nodes: the node library's folder, so the pages import its three.js helpers (hull_mask.js) from
+        # where users get them and the harness tests the shipped helper, not a copy.
+        roots = {"/harness": WEB_DIR, "/nodes": Path(str(files("watergraph.nodes"))), "/jobs": self.jobs,
+                 **({"/three": self.three} if self.three else {})}
         handler = type("Handler", (_Handler,), {"roots": roots})
         self.server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler))
         self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)

@@ -9,7 +9,7 @@ hull volumes' front faces, rendered from its own camera. The harness makes that 
 * :func:`rasterise_depth`: its window depth in one clip-space convention, rasterised in NumPy at
   pixel centres (the nearest face wins; 1.0 where it covers nothing): the texture moderngl, wgpu and
   the raw WebGL2 / WebGPU pages are given. The three.js backends instead render the same mesh in
-  the page with the helper users call (``web/hull_mask.js``), so that helper is what they test.
+  the page with the helper users call (``nodes/hull_mask.js``), so that helper is what they test.
 
 The harness knows no water node: the outline is the caller's (the boat example's hull points).
 """

@@ -65,7 +65,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     """The material drawing ``mesh`` on one browser backend: (H, W, 4) float32, top row first.
 
     ``page_depths`` names depth textures that three.js renders itself in the page, from the draw's
-    camera, with the hull-mask helper users call (``web/hull_mask.js``): texture name to the closed
+    camera, with the hull-mask helper users call (``nodes/hull_mask.js``): texture name to the closed
     volume (world space) whose front-face depth it is. The raw backends read those textures from
     ``inputs`` like any other (see :func:`.hull_mask.rasterise_depth`)."""
     require_textures(program, inputs)

@@ -3,7 +3,7 @@
 // what it shares with the full-screen harness (harness.js) lives in common.js.
 
 import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
-import { createHullMask, HULL_MASK_LAYER, renderHullMask } from './hull_mask.js';
+import { createHullMask, HULL_MASK_LAYER, renderHullMask } from '/nodes/hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -215,7 +215,7 @@ export async function renderMeshThree( job ) {
 	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
 	camera.updateProjectionMatrix = () => {};
 	const scene = new THREE.Scene();
-	// hull masks: each volume drawn in this page by the users' helper (hull_mask.js), from this camera
+	// hull masks: each volume drawn in this page by the users' helper (nodes/hull_mask.js), from this camera
 	const masks = [];
 	for ( const [ parameter, volume ] of Object.entries( job.hullMasks ?? {} ) ) {
 
