@@ -2,7 +2,7 @@
 
 Labels are free text (they may hold quotes, newlines, ``*/``, ``</script>``, backticks, non-ASCII
 or a reserved word); :func:`sanitize` maps any of them to ``[a-z_][a-z0-9_]*`` that no target
-reserves. Emitted code therefore never contains a label verbatim outside a sanitized identifier.
+reserves and three.js does not declare in the shaders it builds of a TSL module. Emitted code therefore never contains a label verbatim outside a sanitized identifier.
 """
 
 from __future__ import annotations
@@ -62,6 +62,26 @@ _WATERGRAPH = "wg"
 
 RESERVED_WORDS: frozenset[str] = frozenset((_GLSL + _WGSL + _JAVASCRIPT + _TSL + _WATERGRAPH).split())
 
+# What three.js r187's node builders declare themselves in the shaders they make of a TSL module, in
+# the namespace of the module's named temporaries (``.toConst(name)``, ``.toVar(name)``) and functions.
+# Only the names ``sanitize`` can return matter (lower case, digits, '_'):
+# - geometry attributes, declared in the vertex stage when a node reads them (``positionGeometry``,
+#   ``normalGeometry``, ``uv(index)``, ``vertexColor``, ``tangentGeometry``): a temporary of the same
+#   name is renamed (``NodeBuilder.registerDeclaration``, with a console warning);
+# - the WGSL module-scope variables of ``WGSLNodeBuilder``: the vertex stage's ``varyings``, the
+#   fragment stage's ``output`` and one per uniform group (``object``, ``render``, ``frame``). These
+#   are not renamed: a temporary shadows them and the WebGPU pipeline fails to build;
+# - the variables three's own nodes name (lighting, physical shading, clipping, shadow filtering),
+#   renamed with a warning when a lit, clipped or shadowed material also holds a temporary so named.
+# Inputs may still be called so (three names them ``wg_<name>``); ``tsl_`` is three's helper
+# functions' prefix, kept out like ``gl_`` and ``wg_`` (see :func:`sanitize`).
+_THREE_DECLARED = """
+position normal uv uv1 uv2 uv3 color tangent
+varyings output object render frame
+radiance irradiance dfg clipped t_basic
+"""
+THREE_DECLARED_NAMES: frozenset[str] = frozenset(_THREE_DECLARED.split())
+
 # Names the emitters write themselves (beside the wg_-prefixed ones, which sanitize never returns):
 # WGSL's uniform struct and its binding, WGSL's predeclared types and the builtins it calls, the TSL
 # module's helpers, imports, exports and factory parameters. A user's name is free text and may
@@ -94,11 +114,16 @@ def sanitize(label: str | None, fallback: str = "value") -> str:
         text = sanitize(fallback, "value") if fallback != "value" else "value"
     if text[0].isdigit():
         text = "v" + text
-    if text.startswith(("gl_", "wg_")):
+    if text.startswith(("gl_", "wg_", "tsl_")):
         text = "v_" + text
-    if text in RESERVED_WORDS:
+    if _reserved(text):
         text = text + "_"
     return text
+
+
+def _reserved(name: str) -> bool:
+    """A target's reserved word, or a name three.js declares in the shaders it builds."""
+    return name in RESERVED_WORDS or name in THREE_DECLARED_NAMES
 
 
 class Namer:
@@ -117,7 +142,7 @@ class Namer:
         while True:
             count += 1
             candidate = f"{base.rstrip('_')}_{count}"
-            if candidate not in self._taken and candidate not in RESERVED_WORDS:
+            if candidate not in self._taken and not _reserved(candidate):
                 self._counters[base] = count
                 self._taken.add(candidate)
                 return candidate

@@ -81,9 +81,9 @@ void main() {
     float tmp_6 = (ior - 1.0) / (ior + 1.0);
     float f0_from_ior_out = tmp_6 * tmp_6;
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
+    vec3 normal_ = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-normalize(wg_view_position), normal), 0.0, 1.0), 5.0);
+    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-normalize(wg_view_position), normal_), 0.0, 1.0), 5.0);
     vec4 scene_color_texel_2 = texture(scene_color, wg_screen_uv);
     wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_2.xyz, 1.0);
 }

@@ -127,9 +127,9 @@ export function createMirrorLake( {
 		const tmp_6 = div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ).toConst( 'tmp_6' );
 		const f0_from_ior_out = mul( tmp_6, tmp_6 ).toConst( 'f0_from_ior_out' );
 		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-		const normal = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal' );
+		const normal_ = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal_' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
+		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal_ ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
 		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();

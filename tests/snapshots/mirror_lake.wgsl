@@ -102,9 +102,9 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let tmp_6: f32 = (u.ior - 1.0) / (u.ior + 1.0);
     let f0_from_ior_out: f32 = tmp_6 * tmp_6;
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
+    let normal_: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal_)), 5.0);
     let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
     return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }

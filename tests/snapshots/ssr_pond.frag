@@ -84,9 +84,9 @@ void main() {
     vec2 start_pixel_xy = start_pixel.xy;
     vec3 dir = normalize(wg_view_position);
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
+    vec3 normal_ = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
     // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-    vec3 ray_direction = normalize(reflect(dir, normal));
+    vec3 ray_direction = normalize(reflect(dir, normal_));
     float ray_direction_z = ray_direction.z;
     float ray_length = ray_direction_z > 0.0 ? min(ssr_max_distance, (-wg_camera_near * 1.01 - view_position_z) / ray_direction_z) : ssr_max_distance;
     vec3 tmp_9 = wg_view_position + ray_direction * ray_length;
@@ -204,7 +204,7 @@ void main() {
     float tmp_34 = (ior - 1.0) / (ior + 1.0);
     float f0_from_ior_out = tmp_34 * tmp_34;
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-dir, normal), 0.0, 1.0), 5.0);
+    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-dir, normal_), 0.0, 1.0), 5.0);
     vec4 scene_color_texel_3 = texture(scene_color, wg_screen_uv);
     wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_3.xyz, 1.0);
 }

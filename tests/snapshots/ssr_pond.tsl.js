@@ -141,9 +141,9 @@ export function createSsrPond( {
 		const start_pixel_xy = start_pixel.xy.toConst( 'start_pixel_xy' );
 		const dir = normalize( viewPosition ).toConst( 'dir' );
 		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-		const normal = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal' );
+		const normal_ = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal_' );
 		// inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-		const ray_direction = normalize( reflect( dir, normal ) ).toConst( 'ray_direction' );
+		const ray_direction = normalize( reflect( dir, normal_ ) ).toConst( 'ray_direction' );
 		const ray_direction_z = ray_direction.z.toConst( 'ray_direction_z' );
 		const ray_length = select( greaterThan( ray_direction_z, float( 0.0 ) ), min( ssr_max_distance, div( sub( mul( negate( cameraNear ), float( 1.01 ) ), view_position_z ), ray_direction_z ) ), ssr_max_distance ).toConst( 'ray_length' );
 		const tmp_9 = add( viewPosition, mul( ray_direction, ray_length ) ).toConst( 'tmp_9' );
@@ -261,7 +261,7 @@ export function createSsrPond( {
 		const tmp_34 = div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ).toConst( 'tmp_34' );
 		const f0_from_ior_out = mul( tmp_34, tmp_34 ).toConst( 'f0_from_ior_out' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
+		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( dir ), normal_ ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
 		const scene_color_texel_3 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_3.xyz ), float( 1.0 ) );
 	} )();

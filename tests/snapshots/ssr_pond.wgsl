@@ -104,9 +104,9 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let start_pixel_xy: vec2f = start_pixel.xy;
     let dir: vec3f = normalize(wg_view_position);
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
+    let normal_: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
     // inlined screen_reflection (defined at watergraph/nodes/ssr.py:97)
-    let ray_direction: vec3f = normalize(reflect(dir, normal));
+    let ray_direction: vec3f = normalize(reflect(dir, normal_));
     let ray_direction_z: f32 = ray_direction.z;
     let ray_length: f32 = select(u.ssr_max_distance, min(u.ssr_max_distance, (-u.wg_camera_near * 1.01 - view_position_z) / ray_direction_z), ray_direction_z > 0.0);
     let tmp_9: vec3f = wg_view_position + ray_direction * ray_length;
@@ -224,7 +224,7 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let tmp_34: f32 = (u.ior - 1.0) / (u.ior + 1.0);
     let f0_from_ior_out: f32 = tmp_34 * tmp_34;
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-dir, normal)), 5.0);
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-dir, normal_)), 5.0);
     let scene_color_texel_3: vec4f = textureSampleLevel(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv), 0.0);
     return vec4f(select(scene_color_texel_3.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }

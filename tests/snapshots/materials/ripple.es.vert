@@ -25,11 +25,11 @@ float ripple_height(float x, float time_) {
 void main() {
     float vertex_position_x = wg_vertex_position.x;
     float height = ripple_height(vertex_position_x, wg_time);
-    vec3 position = vec3(vertex_position_x, wg_vertex_position.y + height, wg_vertex_position.z);
-    vec3 normal = normalize(vec3(-(0.2 * cos(2.0 * vertex_position_x + wg_time)), 1.0, 0.0));
-    vec3 view_position = (wg_view * (wg_model_matrix * vec4(position, 1.0))).xyz;
+    vec3 position_ = vec3(vertex_position_x, wg_vertex_position.y + height, wg_vertex_position.z);
+    vec3 normal_ = normalize(vec3(-(0.2 * cos(2.0 * vertex_position_x + wg_time)), 1.0, 0.0));
+    vec3 view_position = (wg_view * (wg_model_matrix * vec4(position_, 1.0))).xyz;
     vec4 clip_position = wg_projection * vec4(view_position, 1.0);
-    vec3 view_normal = normalize((wg_view * (wg_model_matrix * vec4(normal, 0.0))).xyz);
+    vec3 view_normal = normalize((wg_view * (wg_model_matrix * vec4(normal_, 0.0))).xyz);
     v_view_normal = view_normal;
     v_interpolated = vec3(height * 2.0);
     gl_Position = clip_position;

@@ -43,13 +43,13 @@ export function createRipple( {
 	// The vertex stage: three.js builds these nodes into its vertex shader (positionNode, varying()).
 	const vertex_position_x = vertexPosition.x;
 	const height = ripple_height( vertex_position_x, time );
-	const position = vec3( vertex_position_x, add( vertexPosition.y, height ), vertexPosition.z );
-	const normal = normalize( vec3( negate( mul( float( 0.2 ), cos( add( mul( float( 2.0 ), vertex_position_x ), time ) ) ) ), float( 1.0 ), float( 0.0 ) ) );
-	const view_normal = normalize( mul( viewMatrix, mul( modelMatrix, vec4( normal, float( 0.0 ) ) ) ).xyz );
-	const positionNode = position;
+	const position_ = vec3( vertex_position_x, add( vertexPosition.y, height ), vertexPosition.z );
+	const normal_ = normalize( vec3( negate( mul( float( 0.2 ), cos( add( mul( float( 2.0 ), vertex_position_x ), time ) ) ) ), float( 1.0 ), float( 0.0 ) ) );
+	const view_normal = normalize( mul( viewMatrix, mul( modelMatrix, vec4( normal_, float( 0.0 ) ) ) ).xyz );
+	const positionNode = position_;
 	const v_view_normal = varying( view_normal, 'v_view_normal' );
 	const v_interpolated = varying( vec3( mul( height, float( 2.0 ) ) ), 'v_interpolated' );
-	const normalNode = normalize( transformNormalToView( varying( normal, 'v_wg_normal' ) ) );
+	const normalNode = normalize( transformNormalToView( varying( normal_, 'v_wg_normal' ) ) );
 
 	// The fragment stage.
 	const colorNode = Fn( () => {

@@ -47,12 +47,12 @@ fn wg_vertex_stage(wg_attributes: wg_Attributes) -> wg_VertexOutputs {
     wg_vertex_position = wg_attributes.position;
     let vertex_position_x: f32 = wg_vertex_position.x;
     let height: f32 = ripple_height(vertex_position_x, u.wg_time);
-    let position: vec3f = vec3f(vertex_position_x, wg_vertex_position.y + height, wg_vertex_position.z);
-    let normal: vec3f = normalize(vec3f(-(0.2 * cos(2.0 * vertex_position_x + u.wg_time)), 1.0, 0.0));
-    let view_position: vec3f = (u.wg_view * (u.wg_model_matrix * vec4f(position, 1.0))).xyz;
+    let position_: vec3f = vec3f(vertex_position_x, wg_vertex_position.y + height, wg_vertex_position.z);
+    let normal_: vec3f = normalize(vec3f(-(0.2 * cos(2.0 * vertex_position_x + u.wg_time)), 1.0, 0.0));
+    let view_position: vec3f = (u.wg_view * (u.wg_model_matrix * vec4f(position_, 1.0))).xyz;
     let clip_position: vec4f = u.wg_projection * vec4f(view_position, 1.0);
-    let view_normal: vec3f = normalize((u.wg_view * (u.wg_model_matrix * vec4f(normal, 0.0))).xyz);
-    return wg_VertexOutputs(position, normal, clip_position, view_normal, vec3f(height * 2.0));
+    let view_normal: vec3f = normalize((u.wg_view * (u.wg_model_matrix * vec4f(normal_, 0.0))).xyz);
+    return wg_VertexOutputs(position_, normal_, clip_position, view_normal, vec3f(height * 2.0));
 }
 
 @vertex
