@@ -2,7 +2,8 @@
 
 Labels are free text (they may hold quotes, newlines, ``*/``, ``</script>``, backticks, non-ASCII
 or a reserved word); :func:`sanitize` maps any of them to ``[a-z_][a-z0-9_]*`` that no target
-reserves and three.js does not declare in the shaders it builds of a TSL module. Emitted code therefore never contains a label verbatim outside a sanitized identifier.
+reserves and three.js does not declare in the shaders it builds of a TSL module. Emitted code
+therefore never contains a label verbatim outside a sanitized identifier.
 """
 
 from __future__ import annotations
