@@ -43,6 +43,8 @@ from __future__ import annotations
 
 import watergraph as wg
 
+from ._glossary import documented
+
 
 def _snapped(centre_xz: wg.Value, step: wg.Value) -> wg.Value:
     """The multiple of ``step`` nearest to ``centre_xz`` (per axis)."""
@@ -58,14 +60,18 @@ def _grid_index_and_lattice(grid_position: wg.Value, spacing: wg.Value, centre_x
     return index, _snapped(centre_xz, spacing * 2.0) + index * spacing
 
 
+# The parameters of both nodes (the clipmap mesh's attributes and the followed point), for their docstrings.
+_ARGS = {
+    "grid_position": "the mesh's vertex position, (i s, 0, j s) for the vertex's grid index (i, j) (m).",
+    "level": "the mesh's vertex uv, (level spacing s, signed half-size of the level's square) (m).",
+    "centre_xz": "the world (x, z) the clipmap follows, usually the camera's (m).",
+}
+
+
 @wg.function
+@documented(args=_ARGS)
 def clipmap_lattice_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec2) -> wg.vec2:
     """World (x, z) of a clipmap vertex on its level's snapped lattice, before the morph and clamp.
-
-    Args:
-        grid_position: the mesh's vertex position, (i s, 0, j s) for the vertex's grid index (i, j) (m).
-        level: the mesh's vertex uv, (level spacing s, signed half-size of the level's square) (m).
-        centre_xz: the world (x, z) the clipmap follows, usually the camera's (m).
 
     Returns:
         the lattice point (i, j) s + the level's snapped centre, a multiple of s (m).
@@ -74,13 +80,9 @@ def clipmap_lattice_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec
 
 
 @wg.function
+@documented(args=_ARGS)
 def clipmap_world_xz(grid_position: wg.vec3, level: wg.vec2, centre_xz: wg.vec2) -> wg.vec3:
     """World (x, z) of a clipmap vertex after snapping, geomorphing and clamping, and its morph factor.
-
-    Args:
-        grid_position: the mesh's vertex position, (i s, 0, j s) for the vertex's grid index (i, j) (m).
-        level: the mesh's vertex uv, (level spacing s, signed half-size of the level's square) (m).
-        centre_xz: the world (x, z) the clipmap follows, usually the camera's (m).
 
     Returns:
         (x, z, morph): the vertex's world position on the rest plane (m) and how far it has morphed

@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import watergraph as wg
 
+from ._glossary import ARGS, BUILTINS, TEXTURES, documented, pick
 from .extinction import backdrop_position
 from .projection import project_to_uv, view_to_world_point
 from .waves import gerstner_jacobian
@@ -61,20 +62,33 @@ SKY_DEPTH = 1.0e4
 """The water depth (m) reported where the sky is behind the water: deeper than any foam band."""
 
 
+# What water_depth_below reads (shore_foam and surface_foam through it), those textures with the foam
+# texture, and the parameters several foam nodes take: for their docstrings.
+_DEPTH_INPUTS = {"textures": pick(TEXTURES, "scene_depth"),
+                 "builtins": pick(BUILTINS, "inverse_projection", "inverse_view", "projection")}
+_FOAM_AND_DEPTH = pick(TEXTURES, FOAM_TEXTURE, "scene_depth")
+_ARGS = {
+    "rest_xz": "the water particle's rest position, world space (m).",
+    "amplitude_scale": "factor on every wave's amplitude, as given to the waves (unitless).",
+    "threshold": "the J below which foam starts (unitless).",
+    "tile_size": "the world size of one repeat of the foam texture (m).",
+    **pick(ARGS, "time", "view_point"),
+}
+
+
+@documented(textures=pick(TEXTURES, FOAM_TEXTURE))
 def _foam_texture() -> wg.TextureValue:
     """The user's tiling foam texture: foam cover in the red channel, sampled with wrap repeat.
 
     Returns:
         the ``foam_texture`` texture input (texture, required: no stand-in).
-
-    Textures:
-        foam_texture: tiling foam pattern, foam cover in red, in [0, 1] (wrap repeat, required).
     """
     return wg.texture(FOAM_TEXTURE, "color", doc="tiling foam pattern, foam cover in red", wrap="repeat",
                       required=True)
 
 
 @wg.function
+@documented(textures=pick(TEXTURES, FOAM_TEXTURE))
 def foam_pattern(world_xz: wg.vec2, tile_size: wg.float) -> wg.float:
     """The foam texture's cover at world ``world_xz``, one tile every ``tile_size`` metres.
 
@@ -84,21 +98,18 @@ def foam_pattern(world_xz: wg.vec2, tile_size: wg.float) -> wg.float:
 
     Returns:
         the texture's foam cover there (fraction, [0, 1]).
-
-    Textures:
-        foam_texture: tiling foam pattern, foam cover in red, in [0, 1] (wrap repeat, required).
     """
     return _foam_texture().sample(world_xz / tile_size).r
 
 
 @wg.function
+@documented(args=_ARGS)
 def crest_foam_coverage(jacobian: wg.float, threshold: wg.float, softness: wg.float) -> wg.float:
     """How much of the surface foams for a Jacobian ``jacobian``: 0 above ``threshold``, 1 below
     ``threshold - softness``, smoothstep between.
 
     Args:
         jacobian: the Jacobian determinant of the horizontal displacement (unitless, 1 = undistorted).
-        threshold: the J below which foam starts (unitless).
         softness: width of the ramp below the threshold, > 0 (unitless).
 
     Returns:
@@ -108,23 +119,15 @@ def crest_foam_coverage(jacobian: wg.float, threshold: wg.float, softness: wg.fl
 
 
 @wg.function
+@documented(args=ARGS, **_DEPTH_INPUTS)
 def water_depth_below(view_point: wg.vec3) -> wg.float:
     """Vertical water depth (m) under the surface point ``view_point``: its world height above the
     opaque scene point seen behind it (why vertical: the module docstring). Sky behind: SKY_DEPTH.
 
     Args:
-        view_point: the water surface point in view space (m).
 
     Returns:
         the depth of water below the surface point, negative where the scene is above it (m).
-
-    Textures:
-        scene_depth: window depth of the scene without water (depth, [0, 1]).
-
-    Builtins:
-        inverse_projection: clip space to view space.
-        inverse_view: view space to world space.
-        projection: view space to clip space.
     """
     depth = wg.texture("scene_depth", "depth", doc="window depth of the scene without water, in [0, 1]")
     uv = project_to_uv(view_point)
@@ -150,31 +153,25 @@ def shore_foam_coverage(water_depth: wg.float, band_width: wg.float) -> wg.float
 
 
 @wg.function
+@documented(args=_ARGS, textures=pick(TEXTURES, FOAM_TEXTURE))
 def crest_foam(rest_xz: wg.vec2, world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float,
                threshold: wg.float, softness: wg.float, tile_size: wg.float) -> wg.float:
     """Foam on the squeezed and folding crests: :func:`crest_foam_coverage` of the Gerstner Jacobian
     at the rest point, times the foam texture at the displaced point.
 
     Args:
-        rest_xz: the water particle's rest position, world space (m).
         world_xz: where it is displaced to, world space (m): the texture follows the water.
-        time: time since the start (s).
-        amplitude_scale: factor on every wave's amplitude, as given to the waves (unitless).
-        threshold: the J below which foam starts (unitless).
         softness: width of the ramp below the threshold (unitless).
-        tile_size: the world size of one repeat of the foam texture (m).
 
     Returns:
         the crest foam (fraction, [0, 1]).
-
-    Textures:
-        foam_texture: tiling foam pattern, foam cover in red, in [0, 1] (wrap repeat, required).
     """
     coverage = crest_foam_coverage(gerstner_jacobian(rest_xz, time, amplitude_scale), threshold, softness)
     return coverage * foam_pattern(world_xz, tile_size)
 
 
 @wg.function
+@documented(args=_ARGS, textures=_FOAM_AND_DEPTH, builtins=_DEPTH_INPUTS["builtins"])
 def shore_foam(view_point: wg.vec3, world_xz: wg.vec2, band_width: wg.float, tile_size: wg.float) -> wg.float:
     """Foam in a band along the shore: :func:`shore_foam_coverage` of :func:`water_depth_below`,
     times the foam texture.
@@ -183,19 +180,9 @@ def shore_foam(view_point: wg.vec3, world_xz: wg.vec2, band_width: wg.float, til
         view_point: the water surface point in view space (m).
         world_xz: the same point in world space, xz (m).
         band_width: depth at which the shore foam ends (m).
-        tile_size: the world size of one repeat of the foam texture (m).
 
     Returns:
         the shore foam (fraction, [0, 1]).
-
-    Textures:
-        foam_texture: tiling foam pattern, foam cover in red, in [0, 1] (wrap repeat, required).
-        scene_depth: window depth of the scene without water (depth, [0, 1]).
-
-    Builtins:
-        inverse_projection: clip space to view space.
-        inverse_view: view space to world space.
-        projection: view space to clip space.
     """
     return shore_foam_coverage(water_depth_below(view_point), band_width) * foam_pattern(world_xz, tile_size)
 
@@ -216,6 +203,8 @@ def with_foam(color: wg.vec3, foam: wg.float, foam_color: wg.vec3) -> wg.vec3:
 
 
 @wg.function
+@documented(args=_ARGS, textures=_FOAM_AND_DEPTH,
+            builtins={**_DEPTH_INPUTS["builtins"], "time": "seconds, for the waves."})
 def surface_foam(rest_xz: wg.vec2, view_point: wg.vec3, world_xz: wg.vec2, amplitude_scale: wg.float) -> wg.float:
     """Crest and shore foam together (the larger of the two), set by four uniforms.
 
@@ -227,10 +216,8 @@ def surface_foam(rest_xz: wg.vec2, view_point: wg.vec3, world_xz: wg.vec2, ampli
     at the top level of the material, with vertex inputs.
 
     Args:
-        rest_xz: the water particle's rest position, world space (m).
         view_point: the displaced surface point in view space (m).
         world_xz: the displaced surface point in world space, xz (m).
-        amplitude_scale: factor on every wave's amplitude, as given to the waves (unitless).
 
     Returns:
         the foam cover (fraction, [0, 1]).
@@ -240,16 +227,6 @@ def surface_foam(rest_xz: wg.vec2, view_point: wg.vec3, world_xz: wg.vec2, ampli
         crest_foam_softness: width of the crest foam ramp (unitless, 0.01..1), default 0.15.
         shore_foam_width: water depth where the shore foam ends (m, 0.01..10), default 0.6.
         foam_tile_size: world size of one repeat of the foam texture (m, 0.1..100), default 4.
-
-    Textures:
-        foam_texture: tiling foam pattern, foam cover in red, in [0, 1] (wrap repeat, required).
-        scene_depth: window depth of the scene without water (depth, [0, 1]).
-
-    Builtins:
-        inverse_projection: clip space to view space.
-        inverse_view: view space to world space.
-        projection: view space to clip space.
-        time: seconds, for the waves.
     """
     threshold = wg.uniform("crest_foam_threshold", wg.float, CREST_THRESHOLD,
                            doc="Jacobian below which crests foam", range=(0.0, 1.5))

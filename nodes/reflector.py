@@ -13,23 +13,26 @@ from __future__ import annotations
 
 import watergraph as wg
 
+from ._glossary import ARGS, BUILTINS, TEXTURES, documented, pick
 from .projection import project_to_uv
+
+# The parameters the reflector's nodes share and what they read, for their docstrings.
+_ARGS = {**pick(ARGS, "view_point", "world_normal"),
+         "strength": "distortion, as in :func:`reflection_uv` (uv per unit normal)."}
+_PROJECTION = pick(BUILTINS, "projection")
+_REFLECTION = pick(TEXTURES, "reflection")
 
 
 @wg.function
+@documented(args=_ARGS, builtins=_PROJECTION)
 def reflection_uv(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec2:
     """Where to read the mirror image for the surface point ``view_point`` (view space, m).
 
     Args:
-        view_point: the water surface point in view space (m).
-        world_normal: the wave normal in world space (unit vector).
         strength: distortion, scaled by 0.001 + 1 / distance (uv per unit normal).
 
     Returns:
         the mirrored, distorted screen position (uv, origin bottom-left).
-
-    Builtins:
-        projection: view space to clip space.
     """
     screen = project_to_uv(view_point)
     mirrored = wg.vec2(1.0 - screen.x, screen.y)
@@ -38,28 +41,19 @@ def reflection_uv(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float
 
 
 @wg.function
+@documented(args=_ARGS, textures=_REFLECTION, builtins=_PROJECTION)
 def planar_reflection(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float) -> wg.vec3:
     """The mirror image's colour at the distorted, mirrored screen position.
 
-    Args:
-        view_point: the water surface point in view space (m).
-        world_normal: the wave normal in world space (unit vector).
-        strength: distortion, as in :func:`reflection_uv` (uv per unit normal).
-
     Returns:
         the reflected colour (linear RGB).
-
-    Textures:
-        reflection: mirrored-camera render of the world above the water (linear RGB).
-
-    Builtins:
-        projection: view space to clip space.
     """
     reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
     return reflection.sample(reflection_uv(view_point, world_normal, strength)).rgb
 
 
 @wg.function
+@documented(args=_ARGS, textures=_REFLECTION, builtins=_PROJECTION)
 def planar_reflection_over_sky(view_point: wg.vec3, world_normal: wg.vec3, strength: wg.float,
                                sky: wg.vec3) -> wg.vec3:
     """The mirror image composited over ``sky`` by its alpha: the planar mirror with a sky behind it.
@@ -71,19 +65,10 @@ def planar_reflection_over_sky(view_point: wg.vec3, world_normal: wg.vec3, stren
     coverage: the composite is ``rgb + sky (1 - a)``, not a mix, or the edge would darken.
 
     Args:
-        view_point: the water surface point in view space (m).
-        world_normal: the wave normal in world space (unit vector).
-        strength: distortion, as in :func:`reflection_uv` (uv per unit normal).
         sky: the sky along the reflected ray, e.g. :func:`watergraph.nodes.sky.reflected_sky` (linear RGB).
 
     Returns:
         the reflected colour (linear RGB).
-
-    Textures:
-        reflection: mirrored-camera render of the world above the water (linear RGB).
-
-    Builtins:
-        projection: view space to clip space.
     """
     reflection = wg.texture("reflection", "color", doc="mirrored-camera render of the world above the water")
     mirrored = reflection.sample(reflection_uv(view_point, world_normal, strength))

@@ -54,6 +54,8 @@ import math
 
 import watergraph as wg
 
+from ._glossary import BUILTINS, documented, pick
+
 PRIMARY_WAVELENGTHS = (680e-9, 550e-9, 450e-9)
 """Red, green and blue primaries of the model (m)."""
 _AIR_IOR, _MOLECULES_PER_M3, _DEPOLARISATION = 1.0003, 2.545e25, 0.035
@@ -194,6 +196,18 @@ def sky_radiance(direction: wg.vec3, sun_direction: wg.vec3, turbidity: wg.float
     return (inscattered + night) * EXPOSURE + disc + wg.vec3(*SKY_FLOOR)
 
 
+# The uniforms analytic_sky declares (and reflected_sky through it), for their docstrings.
+_UNIFORMS = {
+    "sun_direction": "towards the sun (world space, unit vector), default (0, 0.422618, -0.906308).",
+    "sky_turbidity": "haze (unitless, 1..20), default 2.",
+    "sky_rayleigh": "molecular scattering factor (unitless, 0..4), default 1.",
+    "sky_mie_coefficient": "aerosol scattering factor (unitless, 0..0.1), default 0.005.",
+    "sky_mie_directional_g": "aerosol glow asymmetry (unitless, 0..0.999), default 0.8.",
+    "sky_sun_disc": "1 draws the solar disc, 0 hides it (fraction, 0..1), default 1.",
+}
+
+
+@documented(uniforms=_UNIFORMS)
 def analytic_sky(direction: wg.Value) -> wg.Value:
     """:func:`sky_radiance` along ``direction`` with its parameters as uniforms (SkyMesh's defaults).
 
@@ -202,14 +216,6 @@ def analytic_sky(direction: wg.Value) -> wg.Value:
 
     Returns:
         the sky's radiance (linear RGB, SkyMesh's units, unclamped HDR).
-
-    Uniforms:
-        sun_direction: towards the sun (world space, unit vector), default (0, 0.422618, -0.906308).
-        sky_turbidity: haze (unitless, 1..20), default 2.
-        sky_rayleigh: molecular scattering factor (unitless, 0..4), default 1.
-        sky_mie_coefficient: aerosol scattering factor (unitless, 0..0.1), default 0.005.
-        sky_mie_directional_g: aerosol glow asymmetry (unitless, 0..0.999), default 0.8.
-        sky_sun_disc: 1 draws the solar disc, 0 hides it (fraction, 0..1), default 1.
     """
     sun = wg.uniform("sun_direction", wg.vec3, DEFAULT_SUN_DIRECTION, doc="towards the sun, world space")
     turbidity = wg.uniform("sky_turbidity", wg.float, 2.0, doc="haze of the analytic sky", range=(1.0, 20.0))
@@ -221,6 +227,7 @@ def analytic_sky(direction: wg.Value) -> wg.Value:
 
 
 @wg.function
+@documented(uniforms=_UNIFORMS, builtins=pick(BUILTINS, "inverse_view"))
 def reflected_sky(view_point: wg.vec3, world_normal: wg.vec3) -> wg.vec3:
     """:func:`analytic_sky` along the view ray through ``view_point`` reflected off ``world_normal``.
 
@@ -233,17 +240,6 @@ def reflected_sky(view_point: wg.vec3, world_normal: wg.vec3) -> wg.vec3:
 
     Returns:
         the sky's radiance along the reflected ray (linear RGB, SkyMesh's units, unclamped HDR).
-
-    Uniforms:
-        sun_direction: towards the sun (world space, unit vector), default (0, 0.422618, -0.906308).
-        sky_turbidity: haze (unitless, 1..20), default 2.
-        sky_rayleigh: molecular scattering factor (unitless, 0..4), default 1.
-        sky_mie_coefficient: aerosol scattering factor (unitless, 0..0.1), default 0.005.
-        sky_mie_directional_g: aerosol glow asymmetry (unitless, 0..0.999), default 0.8.
-        sky_sun_disc: 1 draws the solar disc, 0 hides it (fraction, 0..1), default 1.
-
-    Builtins:
-        inverse_view: view space to world space.
     """
     world_ray = (wg.inverse_view() * wg.vec4(view_point, 0.0)).xyz  # eye to surface, in world space
     return analytic_sky(wg.reflect(wg.normalize(world_ray), world_normal)).named("reflected_sky")

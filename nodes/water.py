@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import watergraph as wg
 
+from ._glossary import BUILTINS, TEXTURES, documented, pick
 from .extinction import PURE_WATER_ABSORPTION, refraction
 from .fresnel import WATER_IOR, f0_from_ior, fresnel_schlick
 from .projection import project_to_uv, world_to_view_direction
@@ -26,7 +27,35 @@ from .waves import wave_normal
 REFLECTION_MODES = ("planar", "ssr", "ssr+planar")
 SKY_MODES = ("color", "analytic")
 
+# What water_surface reads (water_or_scene too, besides the scene), for their docstrings.
+_UNIFORMS = {
+    "wave_amplitude": "scale of the analytic wave train (unitless, 0..4), default 1.",
+    "distortion_strength": "reflection uv offset per unit normal.xz (uv, 0..2), default 0.35.",
+    "refraction_offset": "refraction uv offset per normal.xz (uv, 0..0.2), default 0.03.",
+    "extinction": "absorption per channel (1/m), default (0.34, 0.0565, 0.00922).",
+    "fog_color": "in-scattered water colour (linear RGB), default (0.02, 0.09, 0.11).",
+    "ior": "index of refraction of the water (unitless, 1..2), default 1.333.",
+    "ssr_quality": "SSR stride control inside the 64-step cap (unitless, 0.1..1; ssr modes), default 1.",
+    "ssr_max_distance": "longest reflected ray (m, 1..100; ssr modes), default 30.",
+    "ssr_thickness": "hit tolerance (pixels, 0.5..16; ssr modes), default 1.5.",
+    "sky_color": 'fallback where SSR misses (linear RGB; "ssr" only), default (0.52, 0.68, 0.86).',
+}
+_TEXTURES = {
+    **pick(TEXTURES, "scene_color", "scene_depth"),
+    "reflection": 'mirrored-camera render of the world above the water ("planar", "ssr+planar").',
+}
+_BUILTINS = {
+    **pick(BUILTINS, "inverse_projection", "projection", "view"),
+    "camera_near": "near plane distance (ssr modes).",
+    "resolution": "the render target's size in pixels (ssr modes).",
+    "time": "seconds, for the waves.",
+    "view_normal": "the water mesh's normal; its length says whether there is water (ssr modes).",
+    "view_position": "the water surface point in view space.",
+    "world_position": "the same point in world space (where the waves are evaluated).",
+}
 
+
+@documented(uniforms=_UNIFORMS, textures=_TEXTURES, builtins=_BUILTINS)
 def water_surface(reflection: str = "planar", world_normal: wg.Value | None = None, sky: str = "color") -> wg.Value:
     """The colour (rgb) of the water at this fragment, with its uniforms declared on first use.
 
@@ -43,34 +72,6 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
 
     Returns:
         the water's colour (linear RGB).
-
-    Uniforms:
-        wave_amplitude: scale of the analytic wave train (unitless, 0..4), default 1.
-        distortion_strength: reflection uv offset per unit normal.xz (uv, 0..2), default 0.35.
-        refraction_offset: refraction uv offset per normal.xz (uv, 0..0.2), default 0.03.
-        extinction: absorption per channel (1/m), default (0.34, 0.0565, 0.00922).
-        fog_color: in-scattered water colour (linear RGB), default (0.02, 0.09, 0.11).
-        ior: index of refraction of the water (unitless, 1..2), default 1.333.
-        ssr_quality: SSR stride control inside the 64-step cap (unitless, 0.1..1; ssr modes), default 1.
-        ssr_max_distance: longest reflected ray (m, 1..100; ssr modes), default 30.
-        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 1.5.
-        sky_color: fallback where SSR misses (linear RGB; "ssr" only), default (0.52, 0.68, 0.86).
-
-    Textures:
-        reflection: mirrored-camera render of the world above the water ("planar", "ssr+planar").
-        scene_color: the scene rendered without water (linear RGB).
-        scene_depth: window depth of the scene without water (depth, [0, 1]).
-
-    Builtins:
-        camera_near: near plane distance (ssr modes).
-        inverse_projection: clip space to view space.
-        projection: view space to clip space.
-        resolution: the render target's size in pixels (ssr modes).
-        time: seconds, for the waves.
-        view: world space to view space.
-        view_normal: the water mesh's normal; its length says whether there is water (ssr modes).
-        view_position: the water surface point in view space.
-        world_position: the same point in world space (where the waves are evaluated).
     """
     if reflection not in REFLECTION_MODES:
         raise wg.WatergraphError("unknown reflection mode", expected=", ".join(REFLECTION_MODES), found=reflection)
@@ -123,6 +124,9 @@ def water_surface(reflection: str = "planar", world_normal: wg.Value | None = No
     return wg.mix(refracted, reflected, fresnel)
 
 
+@documented(uniforms=_UNIFORMS, textures=_TEXTURES, builtins={
+    **_BUILTINS, "screen_uv": "where to read the scene colour.",
+    "view_normal": 'the water mesh\'s normal; a zero normal means "no water here".'})
 def water_or_scene(reflection: str = "planar", sky: str = "color") -> wg.Value:
     """The water where the surface builtins say there is water, else the scene itself.
 
@@ -132,35 +136,6 @@ def water_or_scene(reflection: str = "planar", sky: str = "color") -> wg.Value:
 
     Returns:
         the water where the surface builtins say there is water, else the scene (linear RGB, alpha 1).
-
-    Uniforms:
-        wave_amplitude: scale of the analytic wave train (unitless, 0..4), default 1.
-        distortion_strength: reflection uv offset per unit normal.xz (uv, 0..2), default 0.35.
-        refraction_offset: refraction uv offset per normal.xz (uv, 0..0.2), default 0.03.
-        extinction: absorption per channel (1/m), default (0.34, 0.0565, 0.00922).
-        fog_color: in-scattered water colour (linear RGB), default (0.02, 0.09, 0.11).
-        ior: index of refraction of the water (unitless, 1..2), default 1.333.
-        ssr_quality: SSR stride control inside the 64-step cap (unitless, 0.1..1; ssr modes), default 1.
-        ssr_max_distance: longest reflected ray (m, 1..100; ssr modes), default 30.
-        ssr_thickness: hit tolerance (pixels, 0.5..16; ssr modes), default 1.5.
-        sky_color: fallback where SSR misses (linear RGB; "ssr" only), default (0.52, 0.68, 0.86).
-
-    Textures:
-        reflection: mirrored-camera render of the world above the water ("planar", "ssr+planar").
-        scene_color: the scene rendered without water (linear RGB).
-        scene_depth: window depth of the scene without water (depth, [0, 1]).
-
-    Builtins:
-        camera_near: near plane distance (ssr modes).
-        inverse_projection: clip space to view space.
-        projection: view space to clip space.
-        resolution: the render target's size in pixels (ssr modes).
-        screen_uv: where to read the scene colour.
-        time: seconds, for the waves.
-        view: world space to view space.
-        view_normal: the water mesh's normal; a zero normal means "no water here".
-        view_position: the water surface point in view space.
-        world_position: the same point in world space (where the waves are evaluated).
     """
     water = water_surface(reflection, sky=sky)
     scene_color = wg.texture("scene_color", "color", doc="the scene rendered without water")

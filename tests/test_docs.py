@@ -168,3 +168,86 @@ def test_the_reference_builds_without_warnings(tmp_path):
         assert (tmp_path / page).is_file(), page
     waves = (tmp_path / "watergraph" / "nodes" / "waves.html").read_text()
     assert "amplitude_scale" in waves and "Returns" in waves
+
+
+def test_shared_entries_fill_the_docstring_in_signature_order():
+    """``nodes._glossary.documented``: Args in signature order (the docstring's own entry wins over the
+    shared one), Returns as written, then the input sections (textures and builtins alphabetical)."""
+    from watergraph.nodes._glossary import documented
+
+    @documented(args={"b": "shared b (m).", "a": "shared a (s)."}, uniforms={"z_gain": "gain (unitless), default 1."},
+                textures={"scene_depth": "depth (depth, [0, 1])."},
+                builtins={"view": "world to view.", "projection": "view to clip."})
+    def node(a, b, c):
+        """Summary.
+
+        More prose.
+
+        Args:
+            c: its own entry,
+                over two lines (unitless).
+            b: its own b (m).
+
+        Returns:
+            something (m).
+        """
+
+    assert inspect.getdoc(node) == "\n".join([
+        "Summary.", "", "More prose.", "",
+        "Args:", "    a: shared a (s).", "    b: its own b (m).",
+        "    c: its own entry,", "        over two lines (unitless).",
+        "", "Returns:", "    something (m).",
+        "", "Uniforms:", "    z_gain: gain (unitless), default 1.",
+        "", "Textures:", "    scene_depth: depth (depth, [0, 1]).",
+        "", "Builtins:", "    projection: view to clip.", "    view: world to view."])
+
+
+def test_a_parameter_described_nowhere_or_a_section_written_twice_is_refused():
+    from watergraph.nodes._glossary import documented
+
+    def undocumented(a, b):
+        """Summary.
+
+        Args:
+            a: an entry (m).
+
+        Returns:
+            something (m).
+        """
+
+    with pytest.raises(ValueError, match="no Args entry for b"):
+        documented(args={})(undocumented)
+
+    def listed(a):
+        """Summary.
+
+        Returns:
+            something (m).
+
+        Builtins:
+            view: world to view.
+        """
+
+    with pytest.raises(ValueError, match="writes Builtins"):
+        documented(args={"a": "x (m)."}, builtins={"view": "world to view."})(listed)
+
+
+def test_a_shader_function_gets_the_filled_docstring_too():
+    """``@wg.function`` over ``@documented`` and the other way round: the node's doc (what pdoc and the
+    graph records read) is the completed one either way."""
+    from watergraph.nodes._glossary import documented
+
+    def twice() -> Callable[[wg.float], wg.float]:
+        def body(x: wg.float) -> wg.float:
+            """Twice x.
+
+            Returns:
+                2 x (m).
+            """
+            return x * 2.0
+        return body
+
+    for node in (wg.function(documented(args={"x": "a length (m)."})(twice())),
+                 documented(args={"x": "a length (m)."})(wg.function(twice()))):
+        assert "Args:\n    x: a length (m)." in inspect.getdoc(node) and "Args:" in node.doc
+        assert node.traced().doc == node.doc  # what the graph records serialise

@@ -75,9 +75,9 @@ void main() {
     vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_5 : tmp_5 * transmittance_out + fog_color * (1.0 - transmittance_out);
-    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
     vec2 reflection_uv_out = vec2(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
-    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
     vec4 reflection_texel = texture(reflection, reflection_uv_out);
     vec3 reflected = reflection_texel.xyz;
     // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)

@@ -118,9 +118,9 @@ export function createMirrorLake( {
 		const transmittance_out = exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ).toConst( 'transmittance_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const refracted = select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_5, add( mul( tmp_5, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ).toConst( 'refracted' );
-		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
 		const reflection_uv_out = add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ).toConst( 'reflection_uv_out' );
-		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
 		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
 		const reflected = reflection_texel.xyz.toConst( 'reflected' );
 		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)

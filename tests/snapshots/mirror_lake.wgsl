@@ -93,9 +93,9 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let refracted: vec3f = select(tmp_5 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_5, scene_depth_texel_2 >= 1.0);
-    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
     let reflection_uv_out: vec2f = vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (u.distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
-    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
     let reflection_texel: vec4f = textureSample(reflection, reflection_sampler, wg_texture_uv(reflection_uv_out));
     let reflected: vec3f = reflection_texel.xyz;
     // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
