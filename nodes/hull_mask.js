@@ -1,6 +1,7 @@
 // The hull mask for three.js: the depth of each hull's closed volume, rendered from the main camera,
 // that a watergraph water material with a `hullDepth` input (watergraph.nodes.hull) reads to draw no
-// water inside a boat. Use:
+// water inside a boat (types: hull_mask.d.ts beside this file; both ship in the watergraph wheel,
+// watergraph/nodes/). Use:
 //
 //   import { createHullMask, hullVolumeGeometry, addHullVolume, renderHullMask } from './hull_mask.js';
 //   const mask = createHullMask( width, height );                 // a render target with a depth texture

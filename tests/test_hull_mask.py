@@ -209,6 +209,43 @@ def test_the_three_js_helper_builds_a_closed_outward_volume():
     assert volume == pytest.approx(4.2 * 1.6 * 0.8, rel=1e-6)
 
 
+HULL_TS_CONSUMER = """
+import { texture } from 'three/tsl';
+import { Group, PerspectiveCamera, Scene, WebGPURenderer, type Mesh } from 'three/webgpu';
+import { addHullVolume, createHullMask, HULL_MASK_LAYER, hullVolumeGeometry, renderHullMask } from './hull_mask.js';
+
+const mask = createHullMask( 640, 480 );
+const boat = new Group();
+const outline: [ number, number ][] = [ [ 2.1, 0.8 ], [ -2.1, 0.8 ], [ 0, -1 ] ];
+const volume: Mesh = addHullVolume( boat, hullVolumeGeometry( outline, -0.35, 0.45 ) );
+const hullDepth = texture( mask.depthTexture );
+renderHullMask( new WebGPURenderer(), new Scene(), new PerspectiveCamera(), mask );
+mask.setSize( 320, 240 );
+const layer: 31 = HULL_MASK_LAYER;
+// @ts-expect-error an outline is [x, z] pairs
+hullVolumeGeometry( [ 2.1, 0.8 ], -0.35, 0.45 );
+export { volume, hullDepth, layer };
+"""
+
+
+def test_the_three_js_helper_declarations_satisfy_a_strict_typescript_consumer(tmp_path):
+    """hull_mask.d.ts types hull_mask.js for a strict TypeScript app (one tsc run): were the
+    declarations ``any``, the ``@ts-expect-error`` line would be unused, an error."""
+    import shutil
+
+    from .conftest import ROOT
+    from .test_typescript import TSCONFIG, tsc_available
+
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    for name in ("hull_mask.js", "hull_mask.d.ts"):
+        shutil.copy(ROOT / "nodes" / name, tmp_path)
+    (tmp_path / "node_modules").symlink_to(ROOT / "node_modules")
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(HULL_TS_CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
+
+
 @wg.graph
 def hull_family() -> wg.Value:
     """The hull mask over the test scene's water and its hull volume: the masked water (blue) where

@@ -16,7 +16,7 @@ def test_wheel_has_only_the_watergraph_package(watergraph_wheel):
                      "watergraph/examples/web/index.html", "watergraph/examples/web/main.js",
                      "watergraph/examples/web/boat.js", "watergraph/examples/web/raw_panel.js",
                      "watergraph/examples/web/foam.js", "watergraph/examples/web/foam.png",
-                     "watergraph/nodes/hull_mask.js"):  # a user-facing three.js helper, beside its node
+                     "watergraph/nodes/hull_mask.js", "watergraph/nodes/hull_mask.d.ts"):  # beside hull.py
         assert required in names, required
     assert not [name for name in names if "/generated/" in name]  # the demo's build output is never shipped
     entry_points = zipfile.ZipFile(wheel).read("watergraph-0.1.0.dist-info/entry_points.txt").decode()
@@ -25,7 +25,7 @@ def test_wheel_has_only_the_watergraph_package(watergraph_wheel):
 
 def test_a_file_left_in_build_lib_stays_out_of_the_wheel(tmp_path):
     """setuptools packs whatever ``build/lib`` holds; the wheel the tests install is built from a copy of
-    the tracked files, so a module an earlier build left there (since deleted or renamed) is not in it."""
+    the source files (build/ is ignored), so a module an earlier build left there is not in it."""
     import shutil
 
     from .conftest import ROOT, build_wheel
