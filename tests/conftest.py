@@ -47,13 +47,12 @@ def pytest_addoption(parser: Any) -> None:
 
 
 def build_wheel(out_dir: Any) -> Any:
-    """The wheel of this checkout's tracked files (their working-tree contents), built in ``out_dir``.
+    """The wheel of this checkout's source files as they are in the working tree, built in ``out_dir``.
 
     pip builds a source folder in place, through setuptools' ``build/lib``: whatever an earlier build
-    left there (a module since deleted or renamed) is packed too, as is an untracked file matching a
-    package-data glob. So the tracked files are copied into a fresh folder first and the wheel is
-    built from that copy: it holds what a release built from a clean clone holds, whatever the
-    checkout has lying around."""
+    left there (a module since deleted or renamed) is packed too. So the files git would commit (the
+    tracked ones, and new ones it does not ignore, so a file not yet added is tested too) are copied
+    into a fresh folder and the wheel is built from that copy: ignored build output never enters it."""
     import shutil
     import subprocess
     import sys
@@ -61,7 +60,8 @@ def build_wheel(out_dir: Any) -> Any:
 
     out_dir = Path(out_dir)
     source = out_dir / "source"
-    listed = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, check=True, capture_output=True).stdout
+    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
+                            check=True, capture_output=True).stdout
     for name in filter(None, listed.decode().split("\0")):
         path = ROOT / name
         if path.is_file():  # a tracked file deleted in the working tree is left out, as a commit would
@@ -75,5 +75,5 @@ def build_wheel(out_dir: Any) -> Any:
 
 @pytest.fixture(scope="session")
 def watergraph_wheel(tmp_path_factory: Any) -> Any:
-    """The wheel of this checkout (tracked files only, see :func:`build_wheel`), built once per session."""
+    """The wheel of this checkout (its source files, no build output: :func:`build_wheel`), built once per session."""
     return build_wheel(tmp_path_factory.mktemp("wheel"))
