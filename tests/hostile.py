@@ -42,6 +42,8 @@ HOSTILE_LABELS = [
     "resolution",
     "fn",
     "let",
+    "atomic_uint",  # reserved in GLSL ES 3.00 alone
+    "dmat4x3",
 ]
 JSON_ONLY_LABELS = [""]  # the DSL refuses an empty label; a file may still hold one
 

@@ -100,6 +100,26 @@ def test_no_name_three_declares_reaches_its_shaders():
     assert not given & THREE_DECLARED_NAMES and not [name for name in given if name.startswith("tsl_")], given
 
 
+def test_no_word_of_three_keyword_lists_is_handed_out():
+    """The words three.js's WGSL and GLSL builders treat as reserved (renamed, with a warning, where
+    ``renderer.debug.diagnostics.keywords`` is on), read from the pinned three.js itself: the namer
+    never returns one of those it could spell (lower case, digits, '_')."""
+    from watergraph.naming import sanitize
+    from watergraph.tools import find_three
+
+    three = need(find_three, "the pinned three.js")
+    words = set()
+    for builder, name in (("webgpu/nodes/WGSLNodeBuilder.js", "wgslReservedKeywords"),
+                          ("webgl-fallback/nodes/GLSLNodeBuilder.js", "glslReservedKeywords")):
+        source = (three / "src" / "renderers" / builder).read_text()
+        listed = re.search(rf"const {name} = new Set\( \[(.*?)\] \);", source, re.DOTALL)
+        assert listed, f"{builder} no longer declares {name}"
+        words |= set(re.findall(r"'(\w+)'", listed.group(1)))
+    spellable = {word for word in words if re.fullmatch(r"[a-z_][a-z0-9_]*", word)}
+    assert len(spellable) > 150  # both lists were read (174 and 144 words in r187, most lower case)
+    assert not {word for word in spellable if sanitize(word) == word}
+
+
 @pytest.mark.parametrize("backend", THREE_BACKENDS)
 @pytest.mark.parametrize("material", [three_named_values, three_named_uniforms_material], ids=lambda m: m.name)
 def test_values_named_like_three_declarations_render_without_a_warning(material, backend):

@@ -24,6 +24,7 @@ radians degrees sin cos tan asin acos atan sinh cosh tanh pow exp log exp2 log2 
 trunc round ceil fract mod modf min max clamp mix step smoothstep isnan isinf length distance dot cross
 normalize reflect refract transpose determinant inverse lessThan greaterThan equal notEqual any all not
 dFdx dFdy fwidth
+atomic_uint dmat2x2 dmat2x3 dmat2x4 dmat3x2 dmat3x3 dmat3x4 dmat4x2 dmat4x3 dmat4x4
 """
 _WGSL = """
 alias break case const const_assert continue continuing default diagnostic discard else enable false fn for if
@@ -73,13 +74,17 @@ RESERVED_WORDS: frozenset[str] = frozenset((_GLSL + _WGSL + _JAVASCRIPT + _TSL +
 #   fragment stage's ``output`` and one per uniform group (``object``, ``render``, ``frame``). These
 #   are not renamed: a temporary shadows them and the WebGPU pipeline fails to build;
 # - the variables three's own nodes name (lighting, physical shading, clipping, shadow filtering),
-#   renamed with a warning when a lit, clipped or shadowed material also holds a temporary so named.
+#   renamed with a warning when a lit, clipped or shadowed material also holds a temporary so named;
+# - the words of the builders' keyword lists that no target of ours reserves (GLSL ES 3.10's
+#   ``buffer``, WGSL's newer ``non_coherent``): renamed with a warning where the app turns on
+#   ``renderer.debug.diagnostics.keywords``.
 # Inputs may still be called so (three names them ``wg_<name>``); ``tsl_`` is three's helper
 # functions' prefix, kept out like ``gl_`` and ``wg_`` (see :func:`sanitize`).
 _THREE_DECLARED = """
 position normal uv uv1 uv2 uv3 color tangent
 varyings output object render frame
 radiance irradiance dfg clipped t_basic
+buffer non_coherent noncoherent
 """
 THREE_DECLARED_NAMES: frozenset[str] = frozenset(_THREE_DECLARED.split())
 
