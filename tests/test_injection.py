@@ -8,6 +8,7 @@ the marker ``EVIL`` must not appear outside comments and string literals.
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -80,3 +81,29 @@ def test_js_string_round_trips_through_json_semantics():
         body = literal[1:-1].replace("\\'", "'")
         decoded = json.loads('"' + body + '"')
         assert decoded == text
+
+
+def test_every_glsl_type_name_the_compiler_rejects_is_refused_as_an_input_name(tmp_path):
+    """Input names reach GLSL as they are (``uniform float <name>;``), so each sampler and image type
+    name of GLSL 330 / GLSL ES 3.00 that glslang rejects as an identifier must be a reserved word (the
+    DSL then refuses it with an InputError, not a shader that does not compile). The names are made
+    from the types' grammar, and glslang, not this list, says which are rejected."""
+    from watergraph.naming import RESERVED_WORDS
+    from watergraph.tools import find_command
+
+    tool = need(lambda: find_command("glslangValidator"), "glslang")
+    shapes = ["1D", "2D", "3D", "Cube", "2DRect", "Buffer", "2DMS", "1DArray", "2DArray", "2DMSArray", "CubeArray"]
+    names = [f"{prefix}{kind}{shape}" for prefix in ("", "i", "u") for kind in ("sampler", "image") for shape in shapes]
+    names += [f"sampler{shape}Shadow" for shape in ("1D", "2D", "Cube", "2DRect", "1DArray", "2DArray", "CubeArray")]
+    rejected = []
+    for name in names:
+        for version in ("300 es", "330 core"):
+            shader = tmp_path / f"{name}_{version[:3]}.frag"
+            precision = "precision highp float;\n" if "es" in version else ""
+            shader.write_text(f"#version {version}\n{precision}uniform float {name};\nout vec4 c;\n"
+                              f"void main() {{ c = vec4({name}); }}\n")
+            if subprocess.run([tool, str(shader)], capture_output=True, text=True, timeout=60).returncode != 0:
+                rejected.append(name)
+                break
+    assert len(rejected) > 40  # the check ran: glslang rejects most of these 73 names
+    assert not [name for name in rejected if name not in RESERVED_WORDS]

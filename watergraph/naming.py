@@ -25,6 +25,13 @@ trunc round ceil fract mod modf min max clamp mix step smoothstep isnan isinf le
 normalize reflect refract transpose determinant inverse lessThan greaterThan equal notEqual any all not
 dFdx dFdy fwidth
 atomic_uint dmat2x2 dmat2x3 dmat2x4 dmat3x2 dmat3x3 dmat3x4 dmat4x2 dmat4x3 dmat4x4
+sampler1DShadow sampler1DArray sampler1DArrayShadow sampler2DArray sampler2DArrayShadow samplerCubeShadow
+sampler2DRect sampler2DRectShadow samplerBuffer sampler2DMS sampler2DMSArray samplerCubeArray samplerCubeArrayShadow
+isampler1D isampler1DArray isampler2DArray isampler3D isamplerCube isampler2DRect isamplerBuffer isampler2DMS
+isampler2DMSArray isamplerCubeArray usampler1D usampler1DArray usampler2DArray usampler3D usamplerCube usampler2DRect
+usamplerBuffer usampler2DMS usampler2DMSArray usamplerCubeArray image1D image2D image3D imageCube image1DArray
+image2DArray imageBuffer iimage1D iimage2D iimage3D iimageCube iimage1DArray iimage2DArray iimageBuffer uimage1D
+uimage2D uimage3D uimageCube uimage1DArray uimage2DArray uimageBuffer image2DRect iimage2DRect uimage2DRect
 """
 _WGSL = """
 alias break case const const_assert continue continuing default diagnostic discard else enable false fn for if
