@@ -6,7 +6,7 @@ with the planar reflection, refraction and Fresnel of nodes.water, and masked by
 the boat example's hull points (keel at -1.0 m, gunwale lid at +1.0 m, at rest, yawed) at a time
 when the crest inside the hull stands above its deck (y = 0, checked with watergraph.sample). The
 mask is rasterised in NumPy (watergraph.harness.hull_mask) for moderngl, wgpu and the raw browser
-pages; three.js renders it in the page with the users' helper (web/hull_mask.js).
+pages; three.js renders it in the page with the users' helper (nodes/hull_mask.js).
 
 A pixel is *water* where it differs from the backdrop (the scene without water, a flat deck colour)
 by more than 2/255 in a channel. Measured, a masked pixel equals the backdrop exactly (it is the
@@ -192,7 +192,7 @@ def test_the_three_js_helper_builds_a_closed_outward_volume():
     from .conftest import ROOT
     from .test_js_target import _node
 
-    script = ("import { hullVolumeGeometry } from './watergraph/harness/web/hull_mask.js';\n"
+    script = ("import { hullVolumeGeometry } from './nodes/hull_mask.js';\n"
               "const g = hullVolumeGeometry([[2.1, 0.8], [2.1, -0.8], [-2.1, -0.8], [-2.1, 0.8]], -0.35, 0.45);\n"
               "console.log(JSON.stringify(Array.from(g.attributes.position.array)));\n")
     run = subprocess.run([_node(), "--input-type=module", "-e", script], capture_output=True, text=True, cwd=ROOT,
@@ -207,6 +207,43 @@ def test_the_three_js_helper_builds_a_closed_outward_volume():
     assert all(count == 1 and edges.get((b, a)) == 1 for (a, b), count in edges.items())
     volume = np.einsum("ij,ij->i", triangles[:, 0], np.cross(triangles[:, 1], triangles[:, 2])).sum() / 6
     assert volume == pytest.approx(4.2 * 1.6 * 0.8, rel=1e-6)
+
+
+HULL_TS_CONSUMER = """
+import { texture } from 'three/tsl';
+import { Group, PerspectiveCamera, Scene, WebGPURenderer, type Mesh } from 'three/webgpu';
+import { addHullVolume, createHullMask, HULL_MASK_LAYER, hullVolumeGeometry, renderHullMask } from './hull_mask.js';
+
+const mask = createHullMask( 640, 480 );
+const boat = new Group();
+const outline: [ number, number ][] = [ [ 2.1, 0.8 ], [ -2.1, 0.8 ], [ 0, -1 ] ];
+const volume: Mesh = addHullVolume( boat, hullVolumeGeometry( outline, -0.35, 0.45 ) );
+const hullDepth = texture( mask.depthTexture );
+renderHullMask( new WebGPURenderer(), new Scene(), new PerspectiveCamera(), mask );
+mask.setSize( 320, 240 );
+const layer: 31 = HULL_MASK_LAYER;
+// @ts-expect-error an outline is [x, z] pairs
+hullVolumeGeometry( [ 2.1, 0.8 ], -0.35, 0.45 );
+export { volume, hullDepth, layer };
+"""
+
+
+def test_the_three_js_helper_declarations_satisfy_a_strict_typescript_consumer(tmp_path):
+    """hull_mask.d.ts types hull_mask.js for a strict TypeScript app (one tsc run): were the
+    declarations ``any``, the ``@ts-expect-error`` line would be unused, an error."""
+    import shutil
+
+    from .conftest import ROOT
+    from .test_typescript import TSCONFIG, tsc_available
+
+    tsc = need(tsc_available, "TypeScript (npm ci)")
+    for name in ("hull_mask.js", "hull_mask.d.ts"):
+        shutil.copy(ROOT / "nodes" / name, tmp_path)
+    (tmp_path / "node_modules").symlink_to(ROOT / "node_modules")
+    (tmp_path / "tsconfig.json").write_text(TSCONFIG)
+    (tmp_path / "app.ts").write_text(HULL_TS_CONSUMER)
+    run = subprocess.run([str(tsc), "-p", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
 
 
 @wg.graph

@@ -118,18 +118,18 @@ export function createMirrorLake( {
 		const transmittance_out = exp( mul( negate( extinction ), distance( wgViewFromDepth( choice, scene_depth_texel_2, inverseProjection ), viewPosition ) ) ).toConst( 'transmittance_out' );
 		// inlined refraction (defined at watergraph/nodes/extinction.py:64)
 		const refracted = select( greaterThanEqual( scene_depth_texel_2, float( 1.0 ) ), tmp_5, add( mul( tmp_5, transmittance_out ), mul( fog_color, sub( float( 1.0 ), transmittance_out ) ) ) ).toConst( 'refracted' );
-		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+		// inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
 		const reflection_uv_out = add( vec2( sub( float( 1.0 ), project_to_uv_out.x ), project_to_uv_out.y ), mul( world_normal_xz, mul( distortion_strength, add( float( 0.001 ), div( float( 1.0 ), length( viewPosition ) ) ) ) ) ).toConst( 'reflection_uv_out' );
-		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+		// inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
 		const reflection_texel = reflection.sample( wgTextureUv( reflection_uv_out ) );
 		const reflected = reflection_texel.xyz.toConst( 'reflected' );
 		// inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
 		const tmp_6 = div( sub( ior, float( 1.0 ) ), add( ior, float( 1.0 ) ) ).toConst( 'tmp_6' );
 		const f0_from_ior_out = mul( tmp_6, tmp_6 ).toConst( 'f0_from_ior_out' );
 		// inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-		const normal = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal' );
+		const normal_ = normalize( mul( viewMatrix, vec4( world_normal, float( 0.0 ) ) ).xyz ).toConst( 'normal_' );
 		// inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
+		const fresnel = add( f0_from_ior_out, mul( sub( float( 1.0 ), f0_from_ior_out ), pow( sub( float( 1.0 ), saturate( dot( negate( normalize( viewPosition ) ), normal_ ) ) ), float( 5.0 ) ) ) ).toConst( 'fresnel' );
 		const scene_color_texel_2 = sceneColor.sample( wgTextureUv( screenUv ) );
 		return vec4( select( greaterThan( length( viewNormal ), float( 0.5 ) ), mix( refracted, reflected, fresnel ), scene_color_texel_2.xyz ), float( 1.0 ) );
 	} )();

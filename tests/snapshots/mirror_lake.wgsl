@@ -93,18 +93,18 @@ fn wg_fragment(@builtin(position) wg_position: vec4f) -> @location(0) vec4f {
     let transmittance_out: vec3f = exp(-u.extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, u.wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     let refracted: vec3f = select(tmp_5 * transmittance_out + u.fog_color * (1.0 - transmittance_out), tmp_5, scene_depth_texel_2 >= 1.0);
-    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
     let reflection_uv_out: vec2f = vec2f(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (u.distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
-    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
     let reflection_texel: vec4f = textureSample(reflection, reflection_sampler, wg_texture_uv(reflection_uv_out));
     let reflected: vec3f = reflection_texel.xyz;
     // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
     let tmp_6: f32 = (u.ior - 1.0) / (u.ior + 1.0);
     let f0_from_ior_out: f32 = tmp_6 * tmp_6;
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    let normal: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
+    let normal_: vec3f = normalize((u.wg_view * vec4f(world_normal, 0.0)).xyz);
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal)), 5.0);
+    let fresnel: f32 = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - saturate(dot(-normalize(wg_view_position), normal_)), 5.0);
     let scene_color_texel_2: vec4f = textureSample(scene_color, scene_color_sampler, wg_texture_uv(wg_screen_uv));
     return vec4f(select(scene_color_texel_2.xyz, mix(refracted, reflected, fresnel), length(wg_view_normal) > 0.5), 1.0);
 }
