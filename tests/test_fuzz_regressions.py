@@ -689,3 +689,28 @@ def test_a_negated_int_constant_converts_to_uint_on_three(backend):
     program = compile_graph(negated_int_as_uint, disable=OPTIONAL_PASSES)
     assert agrees(program, backend) == []
     assert "uint( 4294967288 )" in emit_all(program)["tsl"]
+
+
+@wg.graph
+def shared_value() -> wg.Value:
+    shared = (wg.screen_uv() * 0.5).named('halved')  # read twice: a named temporary in the TSL module
+    return wg.vec4(shared, shared.x + shared.y, 1.0)
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_module_three_cannot_build_is_a_render_error(backend, monkeypatch):
+    """seed 200329: three.js drew nothing (a black image) when it could not build the pipeline, and
+    said so only on the console, so the harness returned the black image as the render. The harness
+    now raises a RenderError with three's message. Broken on purpose: a temporary named by a GLSL ES
+    reserved word (three does not rename it) and a u32 of an abstract negative (WGSL refuses it)."""
+    from watergraph.harness import browser as harness_browser
+    from watergraph.harness.browser import RenderError
+
+    emit = harness_browser.emit_tsl
+    assert "toConst( 'halved' )" in emit(compile_graph(shared_value))
+    broken = {"three-webgl2": ("toConst( 'halved' )", "toConst( 'atomic_uint' )"),
+              "three-webgpu": ("float( 0.5 )", "float( uint( negate( int( 8 ) ) ) )")}[backend]
+    monkeypatch.setattr(harness_browser, "emit_tsl", lambda program: emit(program).replace(*broken))
+    need(harness_browser.session, "headless Chromium")
+    with pytest.raises(RenderError, match=r"three\.js(: WebGPU validation error| reported an error)"):
+        render(compile_graph(shared_value), backend, size=(4, 2))

@@ -215,6 +215,40 @@ export async function threeRenderer( THREE, backend ) {
 
 }
 
+// Runs ``work`` (a three.js render or compute, with its read-back) and throws what three.js reported
+// meanwhile: a shader or pipeline it could not build is a WebGPU validation error and a console.error,
+// and three then draws nothing (a black image) instead of failing. A render that failed is an error.
+export async function threeChecked( renderer, work ) {
+
+	const errors = [];
+	const original = console.error;
+	console.error = ( ...args ) => {
+
+		errors.push( args.map( String ).join( ' ' ) );
+		original.apply( console, args );
+
+	};
+	const gpu = renderer.backend.device;  // undefined on three's WebGL2 backend
+	gpu?.pushErrorScope( 'validation' );
+	let result, failure;
+	try {
+
+		result = await work();
+
+	} catch ( error ) {
+
+		failure = error;
+
+	}
+	const validation = await gpu?.popErrorScope();
+	console.error = original;
+	if ( validation ) throw new Error( 'three.js: WebGPU validation error: ' + validation.message );
+	if ( errors.length ) throw new Error( 'three.js reported an error: ' + errors[ 0 ] );
+	if ( failure ) throw failure;
+	return result;
+
+}
+
 // DataTextures for a job's textures (rows as the job gives them; three uploads them unflipped).
 export function threeTextures( THREE, textures ) {
 

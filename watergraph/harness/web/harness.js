@@ -2,7 +2,7 @@
 // functions with a job: shader source, uniforms and textures (base64). Each returns the rendered
 // RGBA float pixels as base64, in the API's own row order; Python normalises the orientation.
 
-import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
+import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeChecked, threeParameters, threeRenderer, threeTextures } from './common.js';
 
 // --- raw WebGL2 ----------------------------------------------------------------------------------
 
@@ -114,8 +114,12 @@ export async function renderThree( job ) {
 	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	renderer.setRenderTarget( target );
 	const started = performance.now();
-	quad.render( renderer );
-	const pixels = await renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+	const pixels = await threeChecked( renderer, () => {
+
+		quad.render( renderer );
+		return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+
+	} );
 	const milliseconds = performance.now() - started;
 	renderer.setRenderTarget( null );
 	target.dispose();

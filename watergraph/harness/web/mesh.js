@@ -2,7 +2,7 @@
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser;
 // what it shares with the full-screen harness (harness.js) lives in common.js.
 
-import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
+import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeChecked, threeParameters, threeRenderer, threeTextures } from './common.js';
 import { createHullMask, HULL_MASK_LAYER, renderHullMask } from '/nodes/hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
@@ -257,8 +257,12 @@ export async function renderMeshThree( job ) {
 	renderer.setRenderTarget( target );
 	renderer.setClearColor( 0x000000, 0 );
 	renderer.clear();
-	renderer.render( scene, camera );
-	const pixels = await renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+	const pixels = await threeChecked( renderer, () => {
+
+		renderer.render( scene, camera );
+		return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+
+	} );
 	renderer.setRenderTarget( null );
 	target.dispose();
 	material.dispose();
@@ -310,8 +314,12 @@ export async function probeMeshThree( job ) {
 		results.element( i ).assign( TSL.vec4( positionNode, 1.0 ) );
 
 	} )().compute( count );
-	await renderer.computeAsync( kernel );
-	const data = await renderer.getArrayBufferAsync( output );
+	const data = await threeChecked( renderer, async () => {
+
+		await renderer.computeAsync( kernel );
+		return renderer.getArrayBufferAsync( output );
+
+	} );
 	Object.values( textures ).forEach( ( t ) => t.dispose() );
 	return { values: encode( new Float32Array( data ) ) };
 
