@@ -29,8 +29,12 @@ def test_package_json_declares_module_exports_types_peer_three_and_no_side_effec
         ".": {"types": "./index.d.ts", "default": "./index.js"},
         "./mirror_lake": {"types": "./mirror_lake.tsl.d.ts", "default": "./mirror_lake.tsl.js"},
         "./ssr_pond": {"types": "./ssr_pond.tsl.d.ts", "default": "./ssr_pond.tsl.js"},
+        **{f"./nodes/{helper}": {"types": f"./nodes/{helper}.d.ts", "default": f"./nodes/{helper}.js"}
+           for helper in ("clipmap_geometry", "hull_mask")},
     }
-    assert sorted(manifest["files"]) == sorted(p.name for p in folder.iterdir() if p.name != "package.json")
+    written = sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+    assert sorted(manifest["files"]) == [p for p in written if p != "package.json"]
+    assert (folder / "nodes" / "hull_mask.js").read_text() == (ROOT / "nodes" / "hull_mask.js").read_text()
     index = (folder / "index.js").read_text()
     assert "export { createMirrorLake } from './mirror_lake.tsl.js';" in index
     assert "export { createSsrPond } from './ssr_pond.tsl.js';" in index

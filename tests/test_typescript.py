@@ -116,6 +116,8 @@ import { reflector } from 'three/tsl';
 import { MeshStandardNodeMaterial, type Node } from 'three/webgpu';
 import { createBoatWater, type Result } from 'water/boat_water';
 import { damped_pose_velocity, gerstner_height, gerstner_offset, type Vec3 } from 'water/boat.cpu';
+import { clipmapGeometry } from 'water/nodes/clipmap_geometry';
+import { HULL_MASK_LAYER } from 'water/nodes/hull_mask';
 
 const water: Result = createBoatWater( { reflection: reflector() } );
 const material = new MeshStandardNodeMaterial();
@@ -126,6 +128,8 @@ water.uniforms.waveAmplitude.value = 0.5;
 const height: number = gerstner_height( [ 1, 2 ], 0.5, 1 );
 const offset: Vec3 = gerstner_offset( [ 1, 2 ], 0.5, 1 );
 const velocity: Vec3 = damped_pose_velocity( offset, [ 0, 0, 0 ], [ 0, height, 0 ], 4, 1 / 60 );
+const ocean = clipmapGeometry( { levels: 2 } );  // the node library's helpers ship in the package too
+const layer: 31 = HULL_MASK_LAYER;
 
 // @ts-expect-error the reflection texture has no three.js default: it is required
 createBoatWater( {} );
@@ -137,8 +141,10 @@ gerstner_height( [ 1, 2, 3 ], 0.5, 1 );
 const notVector: Vec3 = gerstner_height( [ 1, 2 ], 0, 1 );
 // @ts-expect-error damped_pose_velocity takes five arguments
 damped_pose_velocity( offset, offset, offset, 4 );
+// @ts-expect-error levels is a number
+clipmapGeometry( { levels: 'two' } );
 
-export { position, notVector, velocity };
+export { position, notVector, velocity, ocean, layer };
 """
 
 

@@ -3,7 +3,9 @@
 The package holds each graph's and material's ``.tsl.js`` and ``.tsl.d.ts``, an ``index.js`` /
 ``index.d.ts`` re-exporting every factory, the CPU functions a file lists in ``CPU_FUNCTIONS`` (the
 ``js`` target: ``<file>.cpu.js`` and its ``.d.ts``, exported as the subpath ``./<file>.cpu``, not
-from the index, since two files may name a function alike), and a ``package.json`` with
+from the index, since two files may name a function alike), the node library's three.js helpers
+(``nodes/clipmap_geometry.js``, ``nodes/hull_mask.js`` and their ``.d.ts``, subpaths ``./nodes/NAME``:
+the harbour page needs both beside its graphs), and a ``package.json`` with
 ``"type": "module"``, an ``exports`` map (``.`` and one subpath per graph), ``types``,
 ``sideEffects: false`` (an unused factory leaves no bytes in a bundle) and a ``peerDependencies``
 entry on the exact three release the modules were tested with: the app provides three, so there
@@ -71,6 +73,9 @@ def package_files(graphs: list[Graph | Material], name: str, version: str,
                              found=module)
         files[f"{stem}.js"], files[f"{stem}.d.ts"] = emit_js_module(functions, file_stem(module))
         exports[f"./{stem}"] = {"types": f"./{stem}.d.ts", "default": f"./{stem}.js"}
+    for helper, (script, declarations) in node_helpers().items():  # under nodes/: no graph stem has a '/'
+        files[f"nodes/{helper}.js"], files[f"nodes/{helper}.d.ts"] = script, declarations
+        exports[f"./nodes/{helper}"] = {"types": f"./nodes/{helper}.d.ts", "default": f"./nodes/{helper}.js"}
     first = file_stem(graphs[0].name)
     header = f"// watergraph {__version__}: the package's entry; every graph's factory. Generated code."
     files["index.js"] = "\n".join([header, *index_js, f"export {{ THREE_VERSION }} from './{first}.tsl.js';"]) + "\n"
@@ -90,6 +95,16 @@ def package_files(graphs: list[Graph | Material], name: str, version: str,
     }
     files["package.json"] = json.dumps(manifest, indent=2) + "\n"
     return files
+
+
+def node_helpers() -> dict[str, tuple[str, str]]:
+    """The node library's three.js helpers (``clipmap_geometry``, ``hull_mask``: what a page needs beside
+    the graphs that use them) by name: (script, declarations), as installed with watergraph."""
+    from importlib.resources import files
+
+    folder = files("watergraph.nodes")
+    return {entry.name[:-3]: (entry.read_text(), folder.joinpath(entry.name[:-3] + ".d.ts").read_text())
+            for entry in sorted(folder.iterdir(), key=lambda e: e.name) if entry.name.endswith(".js")}
 
 
 def write_package(graphs: list[Graph | Material], out_dir: str, name: str | None = None, version: str = "0.1.0",
