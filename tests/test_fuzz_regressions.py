@@ -649,3 +649,68 @@ def test_a_packing_builtin_of_a_call_of_literals_emits(wgpu_device):
 
     program = _wgsl_with_passes_off(packed_call)
     assert "wg_pack_unorm2x16(corner(0.25))" in emit_all(program)["wgsl"]
+
+
+@wg.graph
+def negative_int_as_uint() -> wg.Value:
+    """mismatch:three-webgl2 and three-webgpu (passes off), seed 200074: ``uint(int(-5))`` printed as
+    ``uint( int( -5 ) )`` is ``0u`` in three (it builds the constant at the converted type and writes a
+    negative uint as 0), so the XOR below did nothing. TSL now prints a conversion of a constant as
+    the converted literal (CONVENTIONS: constant_conversion)."""
+    word = bits.bit_xor(bits.pack_snorm2x16(wg.vec2(1.0, 0.25)), bits.uint(wg.int(-5)))
+    return wg.vec4(bits.unpack_snorm2x16(word) * 0.5 + 0.5, wg.screen_uv())
+
+
+@wg.graph
+def negated_int_as_uint() -> wg.Value:
+    """mismatch:three-webgpu (passes on and off), seed 200329: three's WGSL for ``uint( negate( int( 8 )
+    ) )`` converts an abstract -8 to u32, which WGSL refuses, so three never built the pipeline (a
+    black image; WebGL2 was right). A conversion of any expression of literals is printed as its value."""
+    word = bits.bit_xor(bits.pack_unorm2x16(wg.screen_uv()), bits.uint(-wg.int(8)))
+    return wg.vec4(bits.unpack_unorm2x16(word), 0.25, 1.0)
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_negative_int_constant_converts_to_uint_on_three(backend):
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(negative_int_as_uint, disable=OPTIONAL_PASSES)
+    # (1, 0.25) packs to 0x20007FFF; XOR 0xFFFFFFFB gives 0xDFFF8004: fields -8193 and -32764
+    expected = (0.5 - 0.5 * 32764 / 32767, 0.5 - 0.5 * 8193 / 32767)
+    assert np.allclose(render(program, "numpy", size=(1, 1))[0, 0, :2], expected, atol=1e-6)
+    assert agrees(program, backend) == []
+    assert "uint( 4294967291 )" in emit_all(program)["tsl"]
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_negated_int_constant_converts_to_uint_on_three(backend):
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(negated_int_as_uint, disable=OPTIONAL_PASSES)
+    assert agrees(program, backend) == []
+    assert "uint( 4294967288 )" in emit_all(program)["tsl"]
+
+
+@wg.graph
+def shared_value() -> wg.Value:
+    shared = (wg.screen_uv() * 0.5).named('halved')  # read twice: a named temporary in the TSL module
+    return wg.vec4(shared, shared.x + shared.y, 1.0)
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_module_three_cannot_build_is_a_render_error(backend, monkeypatch):
+    """seed 200329: three.js drew nothing (a black image) when it could not build the pipeline, and
+    said so only on the console, so the harness returned the black image as the render. The harness
+    now raises a RenderError with three's message. Broken on purpose: a temporary named by a GLSL ES
+    reserved word (three does not rename it) and a u32 of an abstract negative (WGSL refuses it)."""
+    from watergraph.harness import browser as harness_browser
+    from watergraph.harness.browser import RenderError
+
+    emit = harness_browser.emit_tsl
+    assert "toConst( 'halved' )" in emit(compile_graph(shared_value))
+    broken = {"three-webgl2": ("toConst( 'halved' )", "toConst( 'atomic_uint' )"),
+              "three-webgpu": ("float( 0.5 )", "float( uint( negate( int( 8 ) ) ) )")}[backend]
+    monkeypatch.setattr(harness_browser, "emit_tsl", lambda program: emit(program).replace(*broken))
+    need(harness_browser.session, "headless Chromium")
+    with pytest.raises(RenderError, match=r"three\.js(: WebGPU validation error| reported an error)"):
+        render(compile_graph(shared_value), backend, size=(4, 2))
