@@ -2,8 +2,8 @@
 // three.js (both backends) drawing the emitted TSL material nodes. Driven by watergraph.harness.mesh_browser;
 // what it shares with the full-screen harness (harness.js) lives in common.js.
 
-import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeParameters, threeRenderer, threeTextures } from './common.js';
-import { createHullMask, HULL_MASK_LAYER, renderHullMask } from './hull_mask.js';
+import { decode, device, encode, glCheck, glProgram, glTextures, glUniforms, gpuBindGroup, gpuBindGroupLayout, setThreeUniforms, shaderModule, threeChecked, threeParameters, threeRenderer, threeTextures } from './common.js';
+import { createHullMask, HULL_MASK_LAYER, renderHullMask } from '/nodes/hull_mask.js';
 
 const floats = ( base64 ) => new Float32Array( decode( base64 ) );
 const ATTRIBUTES = [ [ 'wg_vertex_position', 3, 0 ], [ 'wg_vertex_normal', 3, 12 ], [ 'wg_vertex_uv', 2, 24 ] ];
@@ -215,7 +215,7 @@ export async function renderMeshThree( job ) {
 	camera.projectionMatrixInverse.copy( camera.projectionMatrix ).invert();
 	camera.updateProjectionMatrix = () => {};
 	const scene = new THREE.Scene();
-	// hull masks: each volume drawn in this page by the users' helper (hull_mask.js), from this camera
+	// hull masks: each volume drawn in this page by the users' helper (nodes/hull_mask.js), from this camera
 	const masks = [];
 	for ( const [ parameter, volume ] of Object.entries( job.hullMasks ?? {} ) ) {
 
@@ -257,8 +257,12 @@ export async function renderMeshThree( job ) {
 	renderer.setRenderTarget( target );
 	renderer.setClearColor( 0x000000, 0 );
 	renderer.clear();
-	renderer.render( scene, camera );
-	const pixels = await renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+	const pixels = await threeChecked( renderer, () => {
+
+		renderer.render( scene, camera );
+		return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+
+	} );
 	renderer.setRenderTarget( null );
 	target.dispose();
 	material.dispose();
@@ -310,8 +314,12 @@ export async function probeMeshThree( job ) {
 		results.element( i ).assign( TSL.vec4( positionNode, 1.0 ) );
 
 	} )().compute( count );
-	await renderer.computeAsync( kernel );
-	const data = await renderer.getArrayBufferAsync( output );
+	const data = await threeChecked( renderer, async () => {
+
+		await renderer.computeAsync( kernel );
+		return renderer.getArrayBufferAsync( output );
+
+	} );
 	Object.values( textures ).forEach( ( t ) => t.dispose() );
 	return { values: encode( new Float32Array( data ) ) };
 
