@@ -11,7 +11,8 @@ What the graphs cannot show and the frames add:
   writes ``scene_color``; ``output``); two passes with the same labels and function names;
 * uniforms shared between passes (one table for the frame: a name has one type and default, as a
   user reusing an input would write it), application targets read by several passes (``scene_color``,
-  ``scene_depth``, with either wrap mode in each), and ``frame_color`` (the previous pass's RGBA8
+  ``scene_depth``; declared alike in every pass, as ``wg.frame`` requires), and ``frame_color`` (the
+  previous pass's RGBA8
   colour) read by later passes -- never by the first -- with ``sample``, ``sample_level``, ``load``
   and ``size``, clamped or repeated.
 
@@ -42,7 +43,12 @@ it needs no tolerance of its own: the reference of pass k+1 is conditioned by th
 (``oracles.stable_pixels``), which treats a ``frame_color`` read like any colour texture read
 (filtered reads disturbed by the measured 8-bit filtering error, loads exact, NaN-made values left
 out). A pass whose pixels are mostly unstable is not compared; the frame's ``stable_fraction`` is
-the share of all its passes' pixels compared on its worst backend.
+the share of all its passes' pixels compared on its worst backend. Measured on frames 0-59: 83% of
+the pixels compared on average, 59 of 60 frames over half; by pass, 80% of first passes compared,
+91% of later passes that do not read ``frame_color`` and 70% of those that do (the rule's 1.5/255 on
+every filtered read leaves out a pixel that follows a read closely, even where the read is exact:
+``sample(screen_uv())`` of a same-size ``frame_color`` hits texel centres, exact on llvmpipe and
+lavapipe to 1.5e-5/255).
 """
 
 from __future__ import annotations
