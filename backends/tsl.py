@@ -46,11 +46,11 @@ from watergraph.types import Type, vector_of
 
 from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
-from .packing_helpers import TSL_NAMES
 from .texture_rows import row_flipped
 from .tsl_helpers import (
     DEPTH_HELPER,
     ELEMENT_COMMENT,
+    FREE_CALLS,
     INT_IVEC2,
     INTEGER_COMMENT,
     INTEGER_UNTYPED,
@@ -85,19 +85,6 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
     "constant_conversion": "a conversion of a constant is printed as the converted literal (three: uint(-5) is 0u)",
-}
-FREE_CALLS = {
-    "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
-    "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
-    "clamp": "clamp", "saturate": "saturate", "mix": "mix", "step": "step", "smoothstep": "smoothstep",
-    "sqrt": "sqrt", "inversesqrt": "inverseSqrt", "pow": "pow", "exp": "exp", "exp2": "exp2", "log": "log",
-    "log2": "log2", "sin": "sin", "cos": "cos", "tan": "tan", "asin": "asin", "acos": "acos", "atan2": "atan",
-    "length": "length", "distance": "distance", "dot": "dot", "cross": "cross", "normalize": "normalize",
-    "reflect": "reflect", "refract": "refract", "transpose": "transpose", "lt": "lessThan", "le": "lessThanEqual",
-    "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
-    "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
-    "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
-    "uint_bits_to_float": "uintBitsToFloat", "inverse": "inverse", **TSL_NAMES,
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),

@@ -16,6 +16,7 @@ from watergraph.program import Expr
 from watergraph.types import MAT2, VEC4, Type
 
 from .clike import literal_value, literals_only
+from .packing_helpers import TSL_NAMES
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3", "mat4": "mat4", "uint": "uint", "ivec3": "ivec3",
@@ -91,6 +92,22 @@ const wgViewFromDepth = /*#__PURE__*/ Fn( (
 	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
 	return div( view.xyz, view.w );
 } );"""
+
+
+FREE_CALLS = {
+    "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
+    "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
+    "clamp": "clamp", "saturate": "saturate", "mix": "mix", "step": "step", "smoothstep": "smoothstep",
+    "sqrt": "sqrt", "inversesqrt": "inverseSqrt", "pow": "pow", "exp": "exp", "exp2": "exp2", "log": "log",
+    "log2": "log2", "sin": "sin", "cos": "cos", "tan": "tan", "asin": "asin", "acos": "acos", "atan2": "atan",
+    "length": "length", "distance": "distance", "dot": "dot", "cross": "cross", "normalize": "normalize",
+    "reflect": "reflect", "refract": "refract", "transpose": "transpose", "lt": "lessThan", "le": "lessThanEqual",
+    "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
+    "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
+    "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
+    "uint_bits_to_float": "uintBitsToFloat", "inverse": "inverse", **TSL_NAMES,
+}
+"""Ops TSL writes as one call of a three.js function of this name (the rest: ``TslEmitter.print_expr``)."""
 
 
 def node_type(type_: Type) -> str:
