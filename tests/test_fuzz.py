@@ -133,6 +133,65 @@ def test_the_conditioning_rule_excludes_exactly_the_ill_conditioned_pixels():
     assert np.isfinite(reference).all()
 
 
+def test_the_conditioning_rule_leaves_out_a_comparison_of_values_equal_up_to_rounding():
+    """Seed 210036, shrunk: ``uv.y < uv.x`` on a square image. Where the two are equal in exact
+    arithmetic (the pixel centres with column + row = size - 1, rows counted from the top), the
+    float32 values decide by their last bit, and lavapipe's ``uv`` rounds another way than NumPy's
+    at 3 of them; all six random directions had kept them as stable. Those pixels are left out for
+    every seed of the directions, and every other pixel (at least 1/12 from a tie) is kept."""
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    @wg.graph
+    def diagonal() -> wg.Value:
+        uv = wg.screen_uv()
+        return wg.vec4(wg.select(uv.y < uv.x, 1.0, 0.0), 0.0, 0.0, 1.0)
+
+    program, size = compile_graph(diagonal), (12, 12)
+    rows, columns = np.indices((12, 12))
+    on_the_tie = rows + columns == 11  # (c + 1/2) / 12 == 1 - (r + 1/2) / 12, exactly
+    reference = evaluate_program(program, {}, size)
+    for seed in range(8):
+        mask, _ = stable_pixels(program, {}, size, reference, seed=seed)
+        assert not mask[on_the_tie].any() and mask[~on_the_tie].all(), seed
+
+
+def test_the_other_side_of_a_tie_is_the_op_just_across_it():
+    """What the rule takes at a tie equals the op evaluated a few ulp across the jump (float64, away
+    from the reference's side), for floor/ceil/fract/to_int at integers and mod at multiples."""
+    from watergraph.ops import evaluate_op
+    from watergraph.types import FLOAT
+
+    from .fuzzing.oracles import other_side_of_a_tie
+
+    x = np.array([[-3.0], [-1.0], [0.0], [2.0], [5.0], [np.nextafter(np.float32(4.0), 0)], [7.25]], np.float32)
+    for op in ("floor", "ceil", "fract", "to_int"):
+        result = evaluate_op(op, [x], (), (FLOAT,))
+        other = other_side_of_a_tie(op, result, [x])
+        nearest = np.round(x.astype(np.float64))
+        below, above = nearest - 1e-3, nearest + 1e-3  # either side of the integer
+        if op == "ceil":  # the side where the value differs from the reference's
+            across = np.where(x <= nearest, above, below)
+        elif op == "to_int":  # toward zero
+            across = np.where(x >= 0, np.where(x >= nearest, below, above), np.where(x <= nearest, above, below))
+        else:
+            across = np.where(x >= nearest, below, above)
+        expected = evaluate_op(op, [across.astype(np.float32)], (), (FLOAT,))
+        expected[-1] = result[-1]  # 7.25 is no tie
+        if op == "to_int":
+            expected[2] = result[2]  # truncation has no jump at 0
+        if op == "fract":  # the other side's fract is 1e-3 from the jump's end: compare the ends
+            expected = np.where(np.abs(x - nearest) < 1e-3, np.round(expected), expected)
+        assert np.allclose(other, expected, atol=1e-6), (op, other.ravel(), expected.ravel())  # fract: an ulp
+    y = np.array([[2.0]], np.float32).repeat(len(x), 0)
+    result = evaluate_op("mod", [x, y], (), (FLOAT, FLOAT))
+    other = other_side_of_a_tie("mod", result, [x, y])
+    at_multiple = np.abs(x / 2 - np.round(x / 2)) < 1e-6
+    from_above = (x / 2 >= np.round(x / 2))[at_multiple]  # mod near 0: the other side is near y, and back
+    assert np.allclose(other[at_multiple], np.where(from_above, result[at_multiple] + 2.0,
+                                                    result[at_multiple] - 2.0), atol=1e-6)
+    assert np.array_equal(other[~at_multiple], result[~at_multiple])
+
+
 def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
     """SwiftShader returns pi for atan2(-0.0, x > 0) (the fuzzer's seed 10296, all four browser backends),
     where IEEE and the other backends give -0.0: such pixels are not compared, the others are."""

@@ -27,7 +27,9 @@ such as ``atan2(0, 0)`` of a zero normal; ``atan2`` with ``y`` zero up to roundi
 well, since the sign of a zero is not portable and SwiftShader returns pi for ``atan2(-0.0, x > 0)``;
 and a pixel where any op (but ``select``, which only passes a value on) took a NaN operand is left
 out, since NaN semantics are unspecified on GPUs and a NaN can come out finite (``step(x, x)``, a
-comparison, ``min``). The pixel counts only if all six
+comparison, ``min``). And at a jump the reference sits on (a comparison of values equal up to
+rounding, ``floor`` of an integer up to rounding), which a random direction crosses only half the
+time, every direction but the first takes the other side (:func:`other_side_of_a_tie`). The pixel counts only if all six
 disturbed images stay within :data:`STABLE` of the undisturbed one on every channel. A ``floor`` at
 an integer, a comparison of near-equal values or an ``atan2`` at the origin is thereby excluded where
 it happens, and nowhere else; graphs whose pixels are mostly unstable are counted as such, not
@@ -132,9 +134,11 @@ def fuzz_inputs(program: Program, size: tuple[int, int], convention: str) -> dic
 # --- the conditioning rule ------------------------------------------------------------------------
 
 
-def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
+def disturbance(rng: np.random.Generator, across_ties: bool = False
+                ) -> Callable[[str, np.ndarray, list[np.ndarray]], np.ndarray]:
     """The evaluator hook that adds an error of the size a GPU may make to every op's result, in a
-    random direction drawn from ``rng`` in evaluation order (so a seed gives the same directions)."""
+    random direction drawn from ``rng`` in evaluation order (so a seed gives the same directions);
+    ``across_ties``: and takes the other side of every jump an op sits on (:func:`other_side_of_a_tie`)."""
 
     def per_pixel_magnitude(array: np.ndarray, rows: int) -> np.ndarray:
         flat = np.abs(np.nan_to_num(array.astype(np.float64), nan=0.0, posinf=1e30, neginf=1e30))
@@ -150,6 +154,8 @@ def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.
                     undefined = np.isnan(arg.reshape(arg.shape[0], -1)).any(axis=1)
                     if undefined.any():
                         poisoned.append(undefined)
+        if across_ties:
+            result = other_side_of_a_tie(op, result, args)
         if result.dtype != np.float32:
             return result
         rows = result.shape[0]
@@ -174,6 +180,57 @@ def disturbance(rng: np.random.Generator) -> Callable[[str, np.ndarray, list[np.
     return perturb
 
 
+COMPARING = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "step"})
+AT_INTEGERS = frozenset({"floor", "ceil", "fract", "to_int"})
+TIE = 4 * ULP_BUDGET
+"""How near a jump counts as on it: two operands each off by :data:`ULP_BUDGET`, doubled."""
+
+
+def other_side_of_a_tie(op: str, result: np.ndarray, args: list[np.ndarray]) -> np.ndarray:
+    """``result`` with the value from the other side of the jump where an op that jumps (a comparison,
+    ``step``, ``floor``/``ceil``/``fract``/``to_int`` at an integer, ``mod`` at a multiple) takes
+    operands within :data:`TIE` of it; ``result`` itself for any other op.
+
+    The random directions find a jump the error crosses, but not reliably one the reference sits
+    on: at an exact tie each direction crosses it only half the time, and the errors of an operand
+    and of the op reading it can cancel (seed 210036: ``uv.y < uv.x`` on the diagonal of a square
+    image, equal at pixel centres, kept as stable by all six directions, and lavapipe's ``uv``
+    rounds the other way). So every direction but the first takes the other side of every tie: the
+    pixel is left out where, and only where, the tie decides its colour (through ``select`` or not).
+    Operands that are one and the same value (``step(x, x)``) are no tie: every backend gets them
+    equal; operands the same at every pixel (uniforms, constants) are computed alike everywhere."""
+    floats = [a.astype(np.float64) for a in args if a.dtype == np.float32]
+    if (len(floats) != len(args) or not floats or max(a.shape[0] for a in floats) == 1
+            or (len(args) == 2 and args[0] is args[1])):
+        return result
+    with np.errstate(all="ignore"):
+        if op in COMPARING and len(floats) == 2:
+            a, b = np.broadcast_arrays(*floats)
+            near = np.abs(a - b) <= TIE * np.maximum(np.abs(a), np.abs(b)) + 1e-30
+            other = ~result if result.dtype == np.bool_ else 1 - result  # step is 0 or 1
+        elif op in AT_INTEGERS or (op == "mod" and len(floats) == 2):
+            x = floats[0] / floats[1] if op == "mod" else floats[0]
+            nearest = np.round(x)
+            near = np.abs(x - nearest) <= TIE * np.abs(x) + 1e-30
+            above = x >= nearest  # the reference is on the integer's upper side: the other side is below
+            if op == "ceil":
+                step = np.where(x <= nearest, 1, -1)
+            elif op == "to_int":  # toward zero: below a positive integer one less, above a negative one more
+                step = np.where(x >= 0, np.where(above, -1, 1), np.where(x <= nearest, 1, -1))
+                near &= nearest != 0  # no jump at 0
+            elif op == "mod":  # x - y * floor(x / y): one y more or less
+                step = np.where(above, 1, -1) * floats[1]
+            else:  # floor one less, fract one more (0 -> 1)
+                step = np.where(above, -1, 1) * (1 if op == "floor" else -1)
+            other = result + np.broadcast_to(step, np.broadcast_shapes(np.shape(step), result.shape)).astype(
+                result.dtype)
+        else:
+            return result
+        if not near.any():
+            return result
+    return np.where(np.broadcast_to(near, result.shape), other, result).astype(result.dtype)
+
+
 def undefined_rows(poisoned: list[np.ndarray], rows: int) -> np.ndarray:
     """(rows,) bool: the pixels whose value was computed from a NaN somewhere (a uniform's NaN, one
     row, reaches every pixel; a mask of another length is taken as reaching every pixel too)."""
@@ -190,7 +247,7 @@ def stable_pixels(program: Program, inputs: dict[str, Any], size: tuple[int, int
     mask = np.isfinite(reference).all(axis=-1)
     images = []
     for direction in range(DIRECTIONS):
-        hook = disturbance(np.random.default_rng([seed, direction]))
+        hook = disturbance(np.random.default_rng([seed, direction]), across_ties=direction > 0)
         disturbed = evaluate_program(program, inputs, size, depth_range=depth_range, perturb=hook)
         images.append(disturbed)
         with np.errstate(invalid="ignore"):
