@@ -226,7 +226,7 @@ def _disturbed(evaluate: Any, seed: int = 0) -> tuple[list[Any], list[np.ndarray
     op took a NaN operand (see ``oracles.disturbance``)."""
     results, poisoned = [], []
     for direction in range(DIRECTIONS):
-        hook = disturbance(np.random.default_rng([seed, direction]))
+        hook = disturbance(np.random.default_rng([seed, direction]), across_ties=direction > 0)
         results.append(evaluate(hook))
         poisoned += hook.poisoned
     return results, poisoned
