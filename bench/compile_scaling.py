@@ -4,6 +4,15 @@ Targets: 10,000 nodes through all passes in under 1 s on a 2-core machine (issue
 traced in under 1 s, and time(100k) / time(10k) through all passes <= 11, the median of 5 runs in
 one process (issue 15). Tracing is timed apart from drawing the random recipe (the random module's
 own cost is not the compiler's). Figures are printed, never asserted.
+
+Every traced value of a graph is reachable from its output, so a graph "of 100,000 nodes" gives the
+passes 100,000 nodes (plus the ~70 additions that fold the unread values into the result); the
+reachable count is printed beside each size. Until issue 15 the recipe let each value read any
+earlier value, which left most values dead: the 10k and 100k graphs held only 3,778 and 41,081
+reachable nodes (38% and 41%, a ratio of 10.87 rather than 10; no pass visits a dead node), and
+the ratio measured on them was 15.0-16.3. The recipe now picks, three times in four, a value
+nothing reads yet as a binary op's second operand: a value still reads one of the 64 before it and
+a quarter of binary ops still read any earlier value, but nothing is left dead.
 """
 
 from __future__ import annotations
@@ -20,27 +29,62 @@ from watergraph.backends.registry import emit_all
 UNARY = [wg.sin, wg.cos, wg.fract, wg.abs, wg.sqrt, wg.exp2]
 BINARY = [lambda a, b: a + b, lambda a, b: a * b, lambda a, b: a - b, wg.min, wg.max, wg.mod]
 RUNS = 5
+UNREAD_SHARE = 0.75
 
 
 def random_recipe(size: int, seed: int) -> list[tuple[int, int, int]]:
     """What each new value does: (op index or -1 - unary index, first operand, second operand).
 
-    Each value reads one of the 64 values before it and, for a binary op, any earlier value.
+    Each value reads one of the 64 values before it and, for a binary op, a value nothing reads yet
+    (three times in four, while there is one) or any earlier value: so nearly every value is read,
+    and the few left unread at the end are folded into the result (see ``random_graph``).
     """
     rng = random.Random(seed)
+    unread = [0, 1, 2]  # values nothing reads yet, in no particular order
+    where = {0: 0, 1: 1, 2: 2}  # value -> its position in ``unread``
+
+    def read(value: int) -> None:
+        position = where.pop(value, None)
+        if position is not None:
+            last = unread.pop()
+            if last != value:
+                unread[position] = last
+                where[last] = position
+
     recipe = []
     for count in range(3, size):
         recent = rng.randrange(max(0, count - 64), count)
+        read(recent)
         if rng.random() < 0.4:
             recipe.append((-1 - rng.randrange(len(UNARY)), recent, recent))
         else:
-            recipe.append((rng.randrange(len(BINARY)), recent, rng.randrange(count)))
+            if unread and rng.random() < UNREAD_SHARE:
+                second = unread[rng.randrange(len(unread))]
+            else:
+                second = rng.randrange(count)
+            read(second)
+            recipe.append((rng.randrange(len(BINARY)), recent, second))
+        where[count] = len(unread)
+        unread.append(count)
     return recipe
 
 
+def unread_values(size: int, recipe: list[tuple[int, int, int]]) -> list[int]:
+    """The values of ``recipe`` that no later value reads, in order (the graph's sinks)."""
+    read = [False] * size
+    for op, first, second in recipe:
+        read[first] = True
+        if op >= 0:
+            read[second] = True
+    return [value for value in range(size) if not read[value]]
+
+
 def random_graph(size: int, seed: int, recipe: list[tuple[int, int, int]] | None = None) -> wg.Graph:
-    """A DAG of about ``size`` float ops over screen_uv and time, traced from ``random_recipe``."""
+    """A DAG of about ``size`` float ops over screen_uv and time, traced from ``random_recipe``,
+    in which every traced value is reachable from the output: the values no other value reads
+    (about a hundred, whatever the size) are summed into the result's first component."""
     steps = recipe if recipe is not None else random_recipe(size, seed)
+    sinks = unread_values(len(steps) + 3, steps)
 
     def body() -> wg.Value:
         uv = wg.screen_uv()
@@ -50,9 +94,17 @@ def random_graph(size: int, seed: int, recipe: list[tuple[int, int, int]] | None
                 values.append(UNARY[-1 - op](values[first]))
             else:
                 values.append(BINARY[op](values[first], values[second]))
-        return wg.vec3(values[-1], values[-2], values[-3])
+        total = values[sinks[0]]
+        for sink in sinks[1:]:
+            total = total + values[sink]
+        return wg.vec3(total, values[-2], values[-3])
 
     return wg.trace_graph(body, name=f"random_{size}")
+
+
+def reachable_nodes(graph: wg.Graph) -> int:
+    """Nodes the output depends on, before any pass (what the passes are given to work on)."""
+    return len(graph.reachable()[0])
 
 
 def _timed(run: object) -> tuple[object, float, float]:
@@ -64,10 +116,12 @@ def _timed(run: object) -> tuple[object, float, float]:
 
 
 def measure(size: int, seed: int) -> dict[str, float]:
-    """Medians of trace and passes times (wall and CPU), GLSL emission time, peak pass memory."""
+    """Medians of trace and passes times (wall and CPU), GLSL emission time, peak pass memory, and
+    the graph's reachable node count."""
     recipe = random_recipe(size, seed)
     traces = [_timed(lambda: random_graph(size, seed, recipe)) for _ in range(RUNS)]
     graph = traces[-1][0]
+    reachable = reachable_nodes(graph)
     passes = [_timed(lambda: wg.compile_graph(graph)) for _ in range(RUNS)]
     program = passes[-1][0]
     tracemalloc.start()  # a further, traced run for memory (tracing slows Python down, so not timed)
@@ -78,7 +132,7 @@ def measure(size: int, seed: int) -> dict[str, float]:
     return {
         "trace": statistics.median(t[1] for t in traces), "trace_cpu": statistics.median(t[2] for t in traces),
         "passes": statistics.median(p[1] for p in passes), "passes_cpu": statistics.median(p[2] for p in passes),
-        "glsl": emitted, "peak": peak,
+        "glsl": emitted, "peak": peak, "reachable": reachable,
     }
 
 
@@ -89,11 +143,12 @@ def main() -> None:
     args = parser.parse_args()
     results: dict[int, dict[str, float]] = {}
     print(f"median of {RUNS} runs in one process; wall clock and (cpu) this process's CPU time")
-    print(f"{'nodes':>8} {'trace s':>9} {'(cpu)':>7} {'passes s':>9} {'(cpu)':>7} {'glsl s':>8} {'peak MiB':>9}")
+    print(f"{'nodes':>8} {'reachable':>9} {'trace s':>9} {'(cpu)':>7} {'passes s':>9} {'(cpu)':>7} {'glsl s':>8} "
+          f"{'peak MiB':>9}")
     for size in (int(s) for s in args.sizes.split(",")):
         r = results[size] = measure(size, args.seed)
-        print(f"{size:>8} {r['trace']:>9.3f} {r['trace_cpu']:>7.3f} {r['passes']:>9.3f} {r['passes_cpu']:>7.3f} "
-              f"{r['glsl']:>8.3f} {r['peak'] / 2**20:>9.1f}")
+        print(f"{size:>8} {r['reachable']:>9} {r['trace']:>9.3f} {r['trace_cpu']:>7.3f} {r['passes']:>9.3f} "
+              f"{r['passes_cpu']:>7.3f} {r['glsl']:>8.3f} {r['peak'] / 2**20:>9.1f}")
     if 10000 in results and 100000 in results:
         big, small = results[100000], results[10000]
         print(f"passes time(100k) / time(10k) = {big['passes'] / small['passes']:.1f} wall, "
