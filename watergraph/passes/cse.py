@@ -35,10 +35,11 @@ def cse(graph: Graph) -> PassResult:
         op = node.op
         if op in _PARAMETERS:
             return node
-        # One flat tuple per node: the op, each operand's identity, the attributes, the type's name
-        # (types are identified by their name; hashing the Type dataclass runs Python code).
+        # One flat tuple per node: the op, the operands (nodes hash and compare by identity, in C), the
+        # attributes, the type's name (types are identified by their name; hashing the Type dataclass
+        # runs Python code).
         attrs = node.attrs
-        key = (op, *[id(a) for a in node.args], _attr_key(attrs) if attrs else (), node.type.name)
+        key = (op, *node.args, _attr_key(attrs) if attrs else (), node.type.name)
         existing = table.get(key)
         if existing is None:
             table[key] = node

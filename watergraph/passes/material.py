@@ -24,8 +24,8 @@ class _StageScheduler(_Scheduler):
     def choose_baked(self) -> None:
         super().choose_baked()
         for root in self.roots:
-            if self.uses.get(id(root), 0) >= 1 and root.op not in _NEVER_BAKED:
-                self.baked.add(id(root))
+            if self.uses.get(root, 0) >= 1 and root.op not in _NEVER_BAKED:
+                self.baked.add(root)
 
     def __init__(self, roots: list[Node], params: dict, functions: dict[int, FunctionDef],
                  root_names: dict[int, str] | None = None) -> None:

@@ -27,7 +27,10 @@ class PassResult:
 class Rewriter:
     def __init__(self, visit: Visit) -> None:
         self.visit = visit
-        self.memo: dict[int, Node] = {}
+        # Keyed by the node itself, not id(node): nodes hash by identity in C and compare by ``is``,
+        # so a lookup reads no separately allocated int key (on 100k-node graphs those scattered
+        # int objects made every lookup a further cache miss).
+        self.memo: dict[Node, Node] = {}
         self.functions: dict[int, Function] = {}
         self.changes = 0
 
@@ -47,19 +50,18 @@ class Rewriter:
         memo = self.memo
         visit = self.visit
         for node in topological_order([root]) if order is None else order:
-            key = id(node)
-            if key in memo:
+            if node in memo:
                 continue
             op = node.op
             if op in _PARAMETERS:
-                memo[key] = node
+                memo[node] = node
                 continue
-            args = tuple([memo[id(a)] for a in node.args])
+            args = tuple([memo[a] for a in node.args])
             attrs = node.attrs
             if op == "loop":
                 body = node.loop_body
-                next_states = tuple(memo[id(n)] for n in body.next_states)
-                stop = memo[id(body.stop)] if body.stop is not None else None
+                next_states = tuple(memo[n] for n in body.next_states)
+                stop = memo[body.stop] if body.stop is not None else None
                 if next_states != body.next_states or stop is not body.stop:
                     attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
                                                 body.state_labels))
@@ -74,13 +76,17 @@ class Rewriter:
             replaced = visit(rebuilt)
             if replaced is not rebuilt:
                 self.changes += 1
-            memo[key] = replaced
-        return memo[id(root)]
+            memo[node] = replaced
+        return memo[root]
 
 
 def rewrite(graph: Graph, visit: Visit) -> PassResult:
     """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls)."""
     rewriter = Rewriter(visit)
     output = rewriter.node(graph.output, graph.reachable()[1])
+    if output is graph.output:
+        # nothing changed (a changed operand or function body rebuilds every user up to the output):
+        # the input graph is the result, and the passes after this one keep its walk
+        return PassResult(graph, rewriter.changes)
     new_graph = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
     return PassResult(new_graph, rewriter.changes)

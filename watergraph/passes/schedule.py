@@ -57,16 +57,19 @@ class _Scheduler:
         self.params = params
         self.functions = functions
         self.loops: dict[int, Node] = {}
-        self.home: dict[int, int | None] = {}  # node id -> loop id of its block (absent or None: top level)
+        # Per-node facts are keyed by the node itself, not id(node): nodes hash by identity in C and
+        # compare by ``is``, so a lookup reads no separately allocated int key (on 100k-node graphs
+        # those scattered ints made each lookup one more cache miss).
+        self.home: dict[Node, int | None] = {}  # node -> loop id of its block (absent or None: top level)
         self.depth: dict[int | None, int] = {None: 0}
-        self.uses: dict[int, int] = {}
-        self.used_deeper: set[int] = set()
-        self.baked: set[int] = set()
+        self.uses: dict[Node, int] = {}
+        self.used_deeper: set[Node] = set()
+        self.baked: set[Node] = set()
         self.temps: dict[int, Temp] = {}
         self.state_temps: dict[tuple[int, int], Temp] = {}
         self.index_temps: dict[int, Temp] = {}
-        self.exprs: dict[int, Expr] = {}
-        self.loop_roles: dict[int, str] = {}
+        self.exprs: dict[Node, Expr] = {}
+        self.loop_roles: dict[Node, str] = {}
 
     def place(self) -> None:
         """Home of each node: the innermost loop whose parameters it reaches (None: top level).
@@ -79,12 +82,12 @@ class _Scheduler:
         if not any(node.op == "loop" for node in self.order):
             return
         empty: frozenset[int] = frozenset()
-        reached: dict[int, frozenset[int]] = {}
+        reached: dict[Node, frozenset[int]] = {}
         for node in self.order:
             if node.op in ("loop_index", "loop_state"):
-                reached[id(node)] = frozenset((node.attrs[0],))
+                reached[node] = frozenset((node.attrs[0],))
                 continue
-            sets = [reached[id(a)] for a in operands(node)]
+            sets = [reached[a] for a in operands(node)]
             union = empty
             for item in sets:
                 if item:
@@ -94,51 +97,50 @@ class _Scheduler:
                 self.loops[loop_id] = node
                 union = union - {loop_id}
                 self.depth[loop_id] = len(union) + 1
-            reached[id(node)] = union
+            reached[node] = union
         for node in self.order:
-            loops = reached[id(node)]
+            loops = reached[node]
             if loops:
-                self.home[id(node)] = max(loops, key=lambda lid: self.depth[lid])
+                self.home[node] = max(loops, key=lambda lid: self.depth[lid])
 
     def count_uses(self) -> None:
         uses = self.uses
         if not self.loops:  # one block: nothing is used deeper than it is computed
             for node in self.order:
                 for arg in node.args:
-                    key = id(arg)
-                    uses[key] = uses.get(key, 0) + 1
+                    uses[arg] = uses.get(arg, 0) + 1
             return
         home = self.home
         for node in self.order:
-            user_home = home.get(id(node))
+            user_home = home.get(node)
             if node.op == "loop":
                 loop_id = node.loop_body.loop_id
                 pairs = [(a, user_home) for a in node.args] + [(r, loop_id) for r in node.loop_body.roots()]
             else:
                 pairs = [(a, user_home) for a in operands(node)]
             for arg, where in pairs:
-                self.uses[id(arg)] = self.uses.get(id(arg), 0) + 1
-                if self.depth[where] > self.depth[home.get(id(arg))]:
-                    self.used_deeper.add(id(arg))
+                self.uses[arg] = self.uses.get(arg, 0) + 1
+                if self.depth[where] > self.depth[home.get(arg)]:
+                    self.used_deeper.add(arg)
 
     def choose_baked(self) -> None:
-        loop_roots: set[int] = set()
+        loop_roots: set[Node] = set()
         for loop in self.loops.values():
             loop_id = loop.loop_body.loop_id
             for root in loop.loop_body.roots():
-                if self.home.get(id(root)) == loop_id:
-                    loop_roots.add(id(root))
+                if self.home.get(root) == loop_id:
+                    loop_roots.add(root)
         self.loop_roles = {}
         for loop in self.loops.values():
             body = loop.loop_body
             for nxt, label in zip(body.next_states, body.state_labels, strict=True):
-                self.loop_roles.setdefault(id(nxt), f"{label}_next")
+                self.loop_roles.setdefault(nxt, f"{label}_next")
             if body.stop is not None:
-                self.loop_roles.setdefault(id(body.stop), "stop")
-        inline_depth: dict[int, int] = {}
+                self.loop_roles.setdefault(body.stop, "stop")
+        inline_depth: dict[Node, int] = {}
         uses, used_deeper, baked = self.uses, self.used_deeper, self.baked
         for node in self.order:
-            key = id(node)
+            key = node
             op = node.op
             if op in _NEVER_BAKED:
                 inline_depth[key] = 0
@@ -155,7 +157,7 @@ class _Scheduler:
                 continue
             depth = 0
             for arg in node.args:
-                arg_depth = inline_depth[id(arg)]
+                arg_depth = inline_depth[arg]
                 if arg_depth > depth:
                     depth = arg_depth
             depth += 1
@@ -165,7 +167,7 @@ class _Scheduler:
             inline_depth[key] = depth
 
     def expr(self, node: Node) -> Expr:
-        return self.exprs[id(node)]
+        return self.exprs[node]
 
     def build(self) -> list[Stmt]:
         self.place()
@@ -174,10 +176,10 @@ class _Scheduler:
         blocks: dict[int | None, list[Stmt]] = {None: []}
         exprs, home, baked = self.exprs, self.home, self.baked
         for node in self.order:
-            key = id(node)
+            key = node
             op = node.op
             if op == "param":
-                self.exprs[key] = Expr.ref(self.params[key])
+                self.exprs[key] = Expr.ref(self.params[id(node)])
             elif op == "loop_index":
                 temp = self.index_temps.setdefault(node.attrs[0], Temp(node.type, "i", "index", "i"))
                 self.exprs[key] = Expr.ref(temp)
@@ -198,7 +200,7 @@ class _Scheduler:
                 attrs = node.attrs
                 if op == "call":
                     attrs = (self.functions[id(node.function)],)
-                inline = Expr(op, tuple([exprs[id(a)] for a in node.args]), attrs, node.type, None, node.label,
+                inline = Expr(op, tuple([exprs[a] for a in node.args]), attrs, node.type, None, node.label,
                               node.loc)
                 if key in baked:
                     temp = Temp(node.type, node.label, "let", self.fallback_name(node))
@@ -210,7 +212,7 @@ class _Scheduler:
 
     def fallback_name(self, node: Node) -> str:
         """A readable name for an unlabelled temporary, from what computes it or what it feeds."""
-        role = self.loop_roles.get(id(node))
+        role = self.loop_roles.get(node)
         if role is not None:
             return role
         if node.op == "call":
@@ -258,7 +260,7 @@ class _Scheduler:
 
 
 def _check_roots_on_top(scheduler: _Scheduler, root: Node) -> None:
-    if scheduler.home.get(id(root)) is not None:
+    if scheduler.home.get(root) is not None:
         raise GraphStructureError(
             "a value computed inside a loop body escapes the loop",
             op=root.op,
