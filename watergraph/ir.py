@@ -114,7 +114,9 @@ class InlinedLocation(SourceLocation):
 class Node:
     """One operation in the graph. ``attrs`` holds the op's compile-time parameters (hashable)."""
 
-    __slots__ = ("_visit", "args", "attrs", "label", "loc", "op", "type")
+    # ``_visit`` and ``_note`` are scratch space for the compiler's walks (see :func:`new_mark`); a
+    # ninth slot would not fit the object in its allocator size class, an eighth does.
+    __slots__ = ("_note", "_visit", "args", "attrs", "label", "loc", "op", "type")
 
     def __init__(
         self,
@@ -132,6 +134,7 @@ class Node:
         self.label = label
         self.loc = loc
         self._visit = 0
+        self._note: Any = None
 
     def __repr__(self) -> str:
         label = f" '{self.label}'" if self.label else ""
@@ -231,6 +234,20 @@ def operands(node: Node) -> tuple[Node, ...]:
 
 
 _walks = [0]
+
+
+def new_mark() -> int:
+    """A mark no node carries yet, for a pass that keeps a per-node note on the nodes themselves.
+
+    The pass sets ``node._visit = mark`` and ``node._note = value``; a note counts only while
+    ``node._visit == mark``, so any later walk over the node (which rewrites ``_visit``) voids it:
+    notes live from their writing until the next walk, and a pass using them must finish before any
+    other pass or walk sees the same nodes. Reading a note is one attribute of a node the pass reads
+    anyway, where a dict keyed by node is one more scattered probe per lookup (on 100k-node graphs,
+    the difference between a table that fits the cache and one that does not).
+    """
+    _walks[0] += 1
+    return _walks[0]
 
 
 def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None = None) -> list[Node]:

@@ -22,15 +22,14 @@ class _StageScheduler(_Scheduler):
     it is printed once (the scheduler alone counts only uses as an operand)."""
 
     def choose_baked(self) -> None:
+        read = [root for root in self.roots if self.uses(root) >= 1 and root.op not in _NEVER_BAKED]
         super().choose_baked()
-        for root in self.roots:
-            if self.uses.get(root, 0) >= 1 and root.op not in _NEVER_BAKED:
-                self.baked.add(root)
+        for root in read:
+            self.bake(root)
 
     def __init__(self, roots: list[Node], params: dict, functions: dict[int, FunctionDef],
                  root_names: dict[int, str] | None = None) -> None:
         super().__init__(roots, params, functions)
-        self.roots = roots
         self.root_names = root_names or {}
 
     def fallback_name(self, node: Node) -> str:

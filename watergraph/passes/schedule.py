@@ -18,7 +18,7 @@ operands-first walk, so the same graph always gives the same program.
 from __future__ import annotations
 
 from ..errors import GraphStructureError
-from ..ir import Function, Graph, Node, operands, topological_order
+from ..ir import Function, Graph, Node, new_mark, operands, topological_order
 from ..program import (
     Expr,
     FunctionDef,
@@ -32,6 +32,7 @@ from ..program import (
 )
 
 MAX_INLINE_DEPTH = 10
+_BAKED = -1  # a node's note while it is being scheduled: its use count, then its inline depth or this
 TEXTURE_READS = frozenset({"sample", "sample_level", "load"})
 _NEVER_BAKED = frozenset({"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state",
                           "loop_out", "loop", "varying"})
@@ -53,22 +54,23 @@ class _Scheduler:
 
     def __init__(self, roots: list[Node], params: dict[int, Temp], functions: dict[int, FunctionDef],
                  order: list[Node] | None = None) -> None:
+        self.roots = roots
         self.order = topological_order(roots) if order is None else order
         self.params = params
         self.functions = functions
         self.loops: dict[int, Node] = {}
-        # Per-node facts are keyed by the node itself, not id(node): nodes hash by identity in C and
-        # compare by ``is``, so a lookup reads no separately allocated int key (on 100k-node graphs
-        # those scattered ints made each lookup one more cache miss).
+        # What every node needs while its body is scheduled (its use count, then its inline depth or
+        # _BAKED, then its Expr) is its note (ir.new_mark): count_uses, choose_baked and build run
+        # back to back with no walk between them. The other facts are keyed by the node itself, not
+        # id(node): nodes hash by identity in C and compare by ``is`` (no separately allocated int key).
+        self.mark = 0
         self.home: dict[Node, int | None] = {}  # node -> loop id of its block (absent or None: top level)
         self.depth: dict[int | None, int] = {None: 0}
-        self.uses: dict[Node, int] = {}
         self.used_deeper: set[Node] = set()
-        self.baked: set[Node] = set()
         self.temps: dict[int, Temp] = {}
         self.state_temps: dict[tuple[int, int], Temp] = {}
         self.index_temps: dict[int, Temp] = {}
-        self.exprs: dict[Node, Expr] = {}
+        self.exprs: dict[Node, Expr] | None = None  # the roots' expressions, once built
         self.loop_roles: dict[Node, str] = {}
 
     def place(self) -> None:
@@ -104,11 +106,16 @@ class _Scheduler:
                 self.home[node] = max(loops, key=lambda lid: self.depth[lid])
 
     def count_uses(self) -> None:
-        uses = self.uses
+        """Each node's note: how many times this body reads it as an operand (unmarked: none)."""
+        mark = self.mark = new_mark()
         if not self.loops:  # one block: nothing is used deeper than it is computed
             for node in self.order:
                 for arg in node.args:
-                    uses[arg] = uses.get(arg, 0) + 1
+                    if arg._visit == mark:
+                        arg._note += 1
+                    else:
+                        arg._visit = mark
+                        arg._note = 1
             return
         home = self.home
         for node in self.order:
@@ -119,11 +126,24 @@ class _Scheduler:
             else:
                 pairs = [(a, user_home) for a in operands(node)]
             for arg, where in pairs:
-                self.uses[arg] = self.uses.get(arg, 0) + 1
+                if arg._visit == mark:
+                    arg._note += 1
+                else:
+                    arg._visit = mark
+                    arg._note = 1
                 if self.depth[where] > self.depth[home.get(arg)]:
                     self.used_deeper.add(arg)
 
+    def uses(self, node: Node) -> int:
+        """How many times this body reads ``node``: valid between count_uses and choose_baked."""
+        return node._note if node._visit == self.mark else 0
+
+    def bake(self, node: Node) -> None:
+        """Make ``node`` a named temporary: valid after choose_baked, before build."""
+        node._note = _BAKED
+
     def choose_baked(self) -> None:
+        """Each node's note becomes its inline depth, or _BAKED for a named temporary."""
         loop_roots: set[Node] = set()
         for loop in self.loops.values():
             loop_id = loop.loop_body.loop_id
@@ -137,77 +157,79 @@ class _Scheduler:
                 self.loop_roles.setdefault(nxt, f"{label}_next")
             if body.stop is not None:
                 self.loop_roles.setdefault(body.stop, "stop")
-        inline_depth: dict[Node, int] = {}
-        uses, used_deeper, baked = self.uses, self.used_deeper, self.baked
+        mark, used_deeper = self.mark, self.used_deeper
         for node in self.order:
-            key = node
             op = node.op
+            if node._visit != mark:  # read by nothing in this body: a root
+                node._visit = mark
+                node._note = 0
             if op in _NEVER_BAKED:
-                inline_depth[key] = 0
+                node._note = 0
                 continue
             if (
-                uses.get(key, 0) > 1
+                node._note > 1
                 or op in TEXTURE_READS
                 or node.label is not None
-                or key in used_deeper
-                or key in loop_roots
+                or node in used_deeper
+                or node in loop_roots
             ):
-                baked.add(key)
-                inline_depth[key] = 0
+                node._note = _BAKED
                 continue
             depth = 0
             for arg in node.args:
-                arg_depth = inline_depth[arg]
+                arg_depth = arg._note  # an operand is scheduled first: its note is its depth
                 if arg_depth > depth:
                     depth = arg_depth
             depth += 1
-            if depth > MAX_INLINE_DEPTH:
-                baked.add(key)
-                depth = 0
-            inline_depth[key] = depth
+            node._note = _BAKED if depth > MAX_INLINE_DEPTH else depth
 
     def expr(self, node: Node) -> Expr:
-        return self.exprs[node]
+        """``node``'s expression: any node's while build runs, a root's after."""
+        return node._note if self.exprs is None else self.exprs[node]
 
     def build(self) -> list[Stmt]:
         self.place()
         self.count_uses()
         self.choose_baked()
         blocks: dict[int | None, list[Stmt]] = {None: []}
-        exprs, home, baked = self.exprs, self.home, self.baked
+        home = self.home
+        # each node's note becomes its Expr (its operands' notes already are theirs)
         for node in self.order:
-            key = node
             op = node.op
             if op == "param":
-                self.exprs[key] = Expr.ref(self.params[id(node)])
+                node._note = Expr.ref(self.params[id(node)])
             elif op == "loop_index":
                 temp = self.index_temps.setdefault(node.attrs[0], Temp(node.type, "i", "index", "i"))
-                self.exprs[key] = Expr.ref(temp)
+                node._note = Expr.ref(temp)
             elif op == "loop_state":
                 temp = self.state_temps.setdefault(
                     (node.attrs[0], node.attrs[1]), Temp(node.type, node.label, "state", "state")
                 )
-                self.exprs[key] = Expr.ref(temp)
+                node._note = Expr.ref(temp)
             elif op == "loop":
-                blocks.setdefault(home.get(key), []).append(self.loop_stmt(node, blocks))
+                blocks.setdefault(home.get(node), []).append(self.loop_stmt(node, blocks))
             elif op == "loop_out":
                 loop = node.args[0]
                 temp = self.state_temps.setdefault(
                     (loop.loop_body.loop_id, node.attrs[0]), Temp(node.type, node.label, "state", "state")
                 )
-                self.exprs[key] = Expr.ref(temp)
+                node._note = Expr.ref(temp)
             else:
                 attrs = node.attrs
                 if op == "call":
                     attrs = (self.functions[id(node.function)],)
-                inline = Expr(op, tuple([exprs[a] for a in node.args]), attrs, node.type, None, node.label,
+                inline = Expr(op, tuple([a._note for a in node.args]), attrs, node.type, None, node.label,
                               node.loc)
-                if key in baked:
+                if node._note == _BAKED:
                     temp = Temp(node.type, node.label, "let", self.fallback_name(node))
-                    blocks.setdefault(home.get(key), []).append(Let(temp, inline, node.loc))
-                    exprs[key] = Expr.ref(temp)
+                    blocks.setdefault(home.get(node), []).append(Let(temp, inline, node.loc))
+                    node._note = Expr.ref(temp)
                 else:
-                    exprs[key] = inline
+                    node._note = inline
+        # The notes are void after the next walk, so the roots' expressions are kept here. The notes
+        # are left as they are (clearing them is one more write to every node, 2% of the passes on
+        # 100k nodes): a graph kept after compiling keeps its last program's expressions alive.
+        self.exprs = {root: root._note for root in self.roots}
         return blocks[None]
 
     def fallback_name(self, node: Node) -> str:
