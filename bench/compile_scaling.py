@@ -18,6 +18,7 @@ a quarter of binary ops still read any earlier value, but nothing is left dead.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import random
 import statistics
 import time
@@ -122,7 +123,10 @@ def measure(size: int, seed: int) -> dict[str, float]:
     traces = [_timed(lambda: random_graph(size, seed, recipe)) for _ in range(RUNS)]
     graph = traces[-1][0]
     reachable = reachable_nodes(graph)
-    passes = [_timed(lambda: wg.compile_graph(graph)) for _ in range(RUNS)]
+    # Each run gets a Graph object of its own: a graph keeps the walk of its nodes once made, and
+    # compiling one graph five times would time its first walk once, not five times.
+    fresh = [dataclasses.replace(graph) for _ in range(RUNS)]
+    passes = [_timed(lambda: wg.compile_graph(fresh.pop())) for _ in range(RUNS)]
     program = passes[-1][0]
     tracemalloc.start()  # a further, traced run for memory (tracing slows Python down, so not timed)
     wg.compile_graph(graph)

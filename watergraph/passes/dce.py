@@ -66,7 +66,7 @@ def dce(graph: Graph) -> PassResult:
         new_graph = Graph(graph.name, graph.output, graph.doc, graph.loc, len(reachable), graph.tolerance)
         new_graph._walk = graph._walk
         return PassResult(new_graph, unreachable)
-    result = rewrite(graph, visit)
+    result = rewrite(graph, visit, visit_walks=True)  # live_states walks each loop's body
     new_graph = result.graph
     new_graph.traced_node_count = len(reachable)  # what is traced from now on is what survived
     return PassResult(new_graph, removed_states + unreachable)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..ir import Function, Graph, LoopBody, Node, topological_order
+from ..ir import Function, Graph, LoopBody, Node, new_mark, topological_order
 
 Visit = Callable[[Node], Node]
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
@@ -25,6 +25,9 @@ class PassResult:
 
 
 class Rewriter:
+    """The walk, with its memo in a dict: calls of :meth:`node` may come in any order, with walks (or
+    other passes) between them, and ``visit`` may walk the graph itself."""
+
     def __init__(self, visit: Visit) -> None:
         self.visit = visit
         # Keyed by the node itself, not id(node): nodes hash by identity in C and compare by ``is``,
@@ -38,12 +41,36 @@ class Rewriter:
         done = self.functions.get(id(function))
         if done is not None:
             return done
-        result = self.node(function.result)
+        result = self.node(function.result, self.body_order(function))
         rebuilt = function if result is function.result else Function(
             function.name, function.params, function.param_names, result, function.loc, function.doc
         )
         self.functions[id(function)] = rebuilt
         return rebuilt
+
+    def body_order(self, function: Function) -> list[Node] | None:
+        """``function``'s body in topological order, if known (None: :meth:`node` walks it)."""
+        return None
+
+    def rebuilt(self, node: Node, args: tuple[Node, ...], rewritten: Callable[[Node], Node]) -> Node:
+        """``node`` with operands ``args`` (for a loop, its body roots ``rewritten``; for a call, its
+        function rewritten): ``node`` itself if nothing changed."""
+        attrs = node.attrs
+        if node.op == "loop":
+            body = node.loop_body
+            next_states = tuple(rewritten(n) for n in body.next_states)
+            stop = rewritten(body.stop) if body.stop is not None else None
+            if next_states != body.next_states or stop is not body.stop:
+                attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
+                                            body.state_labels))
+        elif node.op == "call":
+            function = self.function(node.function)
+            if function is not node.function:
+                attrs = (function,)
+        # tuples compare their items by identity first, and nodes compare by identity only
+        if attrs is not node.attrs or args != node.args:
+            return Node(node.op, args, attrs, node.type, node.label, node.loc)
+        return node
 
     def node(self, root: Node, order: list[Node] | None = None) -> Node:
         """``root`` rewritten; ``order`` is ``root``'s topological order when the caller has it."""
@@ -57,22 +84,12 @@ class Rewriter:
                 memo[node] = node
                 continue
             args = tuple([memo[a] for a in node.args])
-            attrs = node.attrs
-            if op == "loop":
-                body = node.loop_body
-                next_states = tuple(memo[n] for n in body.next_states)
-                stop = memo[body.stop] if body.stop is not None else None
-                if next_states != body.next_states or stop is not body.stop:
-                    attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
-                                                body.state_labels))
-            elif op == "call":
-                function = self.function(node.function)
-                if function is not node.function:
-                    attrs = (function,)
-            rebuilt = node
-            # tuples compare their items by identity first, and nodes compare by identity only
-            if attrs is not node.attrs or args != node.args:
-                rebuilt = Node(op, args, attrs, node.type, node.label, node.loc)
+            if op == "loop" or op == "call":
+                rebuilt = self.rebuilt(node, args, memo.__getitem__)
+            elif args != node.args:
+                rebuilt = Node(op, args, node.attrs, node.type, node.label, node.loc)
+            else:
+                rebuilt = node
             replaced = visit(rebuilt)
             if replaced is not rebuilt:
                 self.changes += 1
@@ -80,10 +97,59 @@ class Rewriter:
         return memo[root]
 
 
-def rewrite(graph: Graph, visit: Visit) -> PassResult:
-    """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls)."""
-    rewriter = Rewriter(visit)
-    output = rewriter.node(graph.output, graph.reachable()[1])
+class _NotedRewriter(Rewriter):
+    """:func:`rewrite`'s walk: the memo is each node's note (``ir.new_mark``), which on 100k-node
+    graphs costs a third less than the dict. Notes are void after any walk, so every body's order
+    is walked before the first note is written, and ``visit`` must not walk."""
+
+    def __init__(self, visit: Visit, functions: list[Function]) -> None:
+        super().__init__(visit)
+        self.bodies = {id(f): topological_order([f.result]) for f in functions}
+        self.mark = new_mark()
+
+    def body_order(self, function: Function) -> list[Node] | None:
+        return self.bodies[id(function)]
+
+    def noted(self, node: Node) -> Node:
+        assert node._visit == self.mark, "a node's operand is rewritten before it"
+        return node._note
+
+    def node(self, root: Node, order: list[Node] | None = None) -> Node:
+        assert order is not None, "a walk here would void the notes already written"
+        mark = self.mark
+        visit = self.visit
+        for node in order:
+            if node._visit == mark:
+                continue
+            op = node.op
+            if op in _PARAMETERS:
+                node._visit = mark
+                node._note = node
+                continue
+            args = tuple([a._note for a in node.args])
+            if op == "loop" or op == "call":
+                rebuilt = self.rebuilt(node, args, self.noted)
+            elif args != node.args:
+                rebuilt = Node(op, args, node.attrs, node.type, node.label, node.loc)
+            else:
+                rebuilt = node
+            replaced = visit(rebuilt)
+            if replaced is not rebuilt:
+                self.changes += 1
+            node._visit = mark
+            node._note = replaced
+        return root._note
+
+
+def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False) -> PassResult:
+    """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls).
+
+    ``visit_walks``: ``visit`` walks the graph (topological_order) itself, so the walk keeps its memo
+    in a dict rather than in the nodes' notes, which a walk would void.
+    """
+    _, main, functions = graph.reachable()
+    rewriter = Rewriter(visit) if visit_walks else _NotedRewriter(visit, functions)
+    output = rewriter.node(graph.output, main)
     if output is graph.output:
         # nothing changed (a changed operand or function body rebuilds every user up to the output):
         # the input graph is the result, and the passes after this one keep its walk
