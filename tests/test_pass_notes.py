@@ -1,0 +1,68 @@
+"""Per-node notes (``ir.new_mark``): the rewrite walk and the scheduler keep their per-node facts on
+the nodes themselves; these check that a note never outlives a walk and that the results are those
+of the dict-keyed walk, however many times a graph is compiled."""
+
+from __future__ import annotations
+
+import watergraph as wg
+from watergraph.backends.glsl import emit_glsl
+from watergraph.ir import Node, new_mark, topological_order
+from watergraph.passes.cse import cse
+from watergraph.passes.fold import fold_node
+from watergraph.passes.rewrite import rewrite
+from watergraph.serialize import dumps
+
+
+@wg.function
+def ripple(x: wg.float) -> wg.float:
+    """A loop in the body: called from two sites, it stays a function (the cost rule)."""
+    pulse = wg.sin(wg.time() * 2.0)  # also in the main body: one node there and here after CSE
+    return wg.loop(3, [x], lambda i, s: [wg.sin(s * 2.0) + pulse * (0.5 * 2.0)])[0]
+
+
+def body() -> wg.Value:
+    uv = wg.screen_uv()
+    pulse = wg.sin(wg.time() * 2.0)
+    doubled = ripple(uv.y) * 1.0
+    return wg.vec3(ripple(pulse) + doubled, pulse * (3.0 - 1.0), wg.cos(uv.x) + pulse)
+
+
+def test_a_walk_voids_the_notes_on_every_node_it_visits() -> None:
+    graph = wg.trace_graph(body, name="notes")
+    nodes = topological_order([graph.output])
+    mark = new_mark()
+    for node in nodes:
+        node._visit = mark
+        node._note = "stale"
+    topological_order([graph.output])
+    assert all(node._visit != mark for node in nodes)
+    assert new_mark() > mark
+
+
+def _sin_to_cos(node: Node) -> Node:
+    if node.op == "sin":
+        return Node("cos", node.args, node.attrs, node.type, node.label, node.loc)
+    return fold_node(node)
+
+
+def test_the_noted_rewrite_gives_the_graph_the_dict_memo_gives() -> None:
+    graph = cse(wg.trace_graph(body, name="notes")).graph  # fold's input: nodes shared across bodies
+    main = topological_order([graph.output])
+    function = next(n.function for n in main if n.op == "call")
+    assert {id(n) for n in main if n.op == "sin"} & {id(n) for n in topological_order([function.result])}
+    for visit in (fold_node, _sin_to_cos):
+        noted = rewrite(graph, visit)
+        with_dict = rewrite(graph, visit, visit_walks=True)
+        assert noted.changes == with_dict.changes > 0
+        assert dumps(noted.graph) == dumps(with_dict.graph)
+        # and again, over nodes that carry the first rewrite's notes
+        assert dumps(rewrite(graph, visit).graph) == dumps(with_dict.graph)
+
+
+def test_compiling_again_gives_the_same_program() -> None:
+    graph = wg.trace_graph(body, name="notes")
+    first = emit_glsl(wg.compile_graph(graph))
+    assert "ripple" in first  # the function survived, so its body and the main one shared nodes
+    again = emit_glsl(wg.compile_graph(graph))  # every node still carries the first compile's notes
+    fresh = emit_glsl(wg.compile_graph(wg.trace_graph(body, name="notes")))
+    assert first == again == fresh
