@@ -4,6 +4,8 @@ of the dict-keyed walk, however many times a graph is compiled."""
 
 from __future__ import annotations
 
+import sys
+
 import watergraph as wg
 from watergraph.backends.glsl import emit_glsl
 from watergraph.ir import Node, new_mark, topological_order
@@ -11,6 +13,13 @@ from watergraph.passes.cse import cse
 from watergraph.passes.fold import fold_node
 from watergraph.passes.rewrite import rewrite
 from watergraph.serialize import dumps
+
+from .conftest import ROOT
+from .op_graphs import OP_FAMILY_GRAPHS
+
+sys.path.insert(0, str(ROOT / "examples"))
+import mirror_lake
+import ssr_pond
 
 
 @wg.function
@@ -66,3 +75,29 @@ def test_compiling_again_gives_the_same_program() -> None:
     again = emit_glsl(wg.compile_graph(graph))  # every node still carries the first compile's notes
     fresh = emit_glsl(wg.compile_graph(wg.trace_graph(body, name="notes")))
     assert first == again == fresh
+
+
+def _loop_and_duplicates() -> wg.Value:
+    uv = wg.screen_uv()
+    a = wg.sin(uv.x * 3.0) + wg.sin(uv.x * 3.0)  # merged by CSE: the second copy's subtree goes
+    total = wg.loop(4, [a], lambda i, s: [s * 0.5 + wg.sin(uv.x * 3.0)])[0]
+    return wg.vec3(total + a, wg.cos(uv.y) * wg.cos(uv.y), wg.fract(total))
+
+
+def test_cse_output_order_is_the_walk_of_its_output() -> None:
+    """CSE hands the next pass its output's topological order instead of a walk: it must be the
+    walk's order exactly (the statement order of every program follows it)."""
+    graphs = [wg.trace_graph(_loop_and_duplicates, name="dups"), *OP_FAMILY_GRAPHS, mirror_lake.mirror_lake,
+              ssr_pond.ssr_pond]
+    adopted = 0
+    for graph in graphs:
+        result = cse(graph).graph
+        if result._walk is None:  # a graph with calls, or one CSE did not change, is walked as before
+            assert result is graph or result.functions()
+            continue
+        adopted += 1
+        nodes, main, functions = result.reachable()
+        assert main == topological_order([result.output])
+        result._walk = None
+        assert result.reachable() == (nodes, main, functions)
+    assert adopted >= 2

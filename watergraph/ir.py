@@ -220,6 +220,12 @@ class Graph:
         nodes, functions, main_count = self._walk
         return nodes, nodes[:main_count], functions
 
+    def adopt_main_order(self, main: list[Node]) -> None:
+        """Take ``main`` as ``topological_order([output])`` without walking the main body again (a
+        pass that rebuilt the graph in that order already holds it); function bodies are walked."""
+        nodes, functions = _add_function_bodies(main)
+        self._walk = (nodes, functions, len(main))
+
     def functions(self) -> list[Function]:
         """Every function the graph calls, callees before callers, in first-use order."""
         return functions_in_order([self.output])

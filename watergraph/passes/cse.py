@@ -48,4 +48,4 @@ def cse(graph: Graph) -> PassResult:
             existing.label = node.label
         return existing
 
-    return rewrite(graph, visit)
+    return rewrite(graph, visit, merges_only=True)

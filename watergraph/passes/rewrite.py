@@ -114,7 +114,9 @@ class _NotedRewriter(Rewriter):
         assert node._visit == self.mark, "a node's operand is rewritten before it"
         return node._note
 
-    def node(self, root: Node, order: list[Node] | None = None) -> Node:
+    def node(self, root: Node, order: list[Node] | None = None, kept: list[Node] | None = None) -> Node:
+        """As :meth:`Rewriter.node`; ``kept`` (for a ``visit`` that only merges) collects the nodes
+        ``visit`` kept, in order: then the output's own topological order (see :func:`rewrite`)."""
         assert order is not None, "a walk here would void the notes already written"
         mark = self.mark
         visit = self.visit
@@ -125,6 +127,8 @@ class _NotedRewriter(Rewriter):
             if op in _PARAMETERS:
                 node._visit = mark
                 node._note = node
+                if kept is not None:
+                    kept.append(node)
                 continue
             args = tuple([a._note for a in node.args])
             if op == "loop" or op == "call":
@@ -136,23 +140,41 @@ class _NotedRewriter(Rewriter):
             replaced = visit(rebuilt)
             if replaced is not rebuilt:
                 self.changes += 1
+            elif kept is not None:
+                kept.append(rebuilt)
             node._visit = mark
             node._note = replaced
         return root._note
 
 
-def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False) -> PassResult:
+def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False, merges_only: bool = False) -> PassResult:
     """Apply ``visit`` bottom-up to every node of ``graph`` (and of the functions it calls).
 
     ``visit_walks``: ``visit`` walks the graph (topological_order) itself, so the walk keeps its memo
     in a dict rather than in the nodes' notes, which a walk would void.
+
+    ``merges_only``: ``visit`` returns the node it is given or a node it returned earlier with the
+    same operands (CSE). Then, in a graph without calls, the nodes it kept, in the input's order,
+    are the output's topological order, and the output graph takes it instead of being walked again
+    (on 100k nodes that walk was a twentieth of the passes, and grew faster than they do). Why it is
+    that order: an input node's operands come first in the input, so each kept node follows what
+    its operands became; and a node merged away adds nothing, since everything under it became
+    what is under its earlier twin.
     """
     _, main, functions = graph.reachable()
     rewriter = Rewriter(visit) if visit_walks else _NotedRewriter(visit, functions)
-    output = rewriter.node(graph.output, main)
+    # (a function body is rewritten where its first call is met, so a node it shares with the main
+    # body would be missing from the main body's kept nodes: with calls, the output is walked)
+    kept: list[Node] | None = [] if merges_only and not visit_walks and not functions else None
+    if kept is not None:
+        output = rewriter.node(graph.output, main, kept)
+    else:
+        output = rewriter.node(graph.output, main)
     if output is graph.output:
         # nothing changed (a changed operand or function body rebuilds every user up to the output):
         # the input graph is the result, and the passes after this one keep its walk
         return PassResult(graph, rewriter.changes)
     new_graph = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
+    if kept is not None:
+        new_graph.adopt_main_order(kept)
     return PassResult(new_graph, rewriter.changes)
