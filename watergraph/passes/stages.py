@@ -353,7 +353,9 @@ def split_stages(material: Material) -> StagedMaterial:
 def check_fragment_graph(graph: Graph) -> PassResult:
     """A full-screen graph: remove pins (``per_fragment`` is a no-op) and reject vertex-stage inputs."""
     nodes, _, _ = graph.reachable()
-    if not any(n.op == STAGE_PIN or VERTEX in _leaf_needs(n) for n in nodes):
+    # only a builtin can need the vertex stage (_leaf_needs), so the others are not asked (it makes
+    # a frozenset per call)
+    if not any(n.op == STAGE_PIN or (n.op == "builtin" and VERTEX in _leaf_needs(n)) for n in nodes):
         return PassResult(graph, 0)
     for node in nodes:
         if VERTEX in _leaf_needs(node):
