@@ -136,6 +136,7 @@ def measure(size: int, seed: int) -> dict[str, float]:
     return {
         "trace": statistics.median(t[1] for t in traces), "trace_cpu": statistics.median(t[2] for t in traces),
         "passes": statistics.median(p[1] for p in passes), "passes_cpu": statistics.median(p[2] for p in passes),
+        "passes_cpu_min": min(p[2] for p in passes),
         "glsl": emitted, "peak": peak, "reachable": reachable,
     }
 
@@ -157,6 +158,9 @@ def main() -> None:
         big, small = results[100000], results[10000]
         print(f"passes time(100k) / time(10k) = {big['passes'] / small['passes']:.1f} wall, "
               f"{big['passes_cpu'] / small['passes_cpu']:.1f} cpu (target <= 11)")
+        # Other processes evict this one's caches, which costs a 1 s run more than a 0.1 s one: on a
+        # busy machine the fastest runs are the least disturbed (a figure beside the target's, not it).
+        print(f"  fastest of {RUNS}: {big['passes_cpu_min'] / small['passes_cpu_min']:.1f} cpu")
     if 100000 in results:
         print(f"100k nodes traced: {results[100000]['trace']:.3f} s wall, {results[100000]['trace_cpu']:.3f} s cpu "
               "(target < 1 s)")
