@@ -75,18 +75,18 @@ void main() {
     vec3 transmittance_out = exp(-extinction * distance(wg_view_from_depth(choice, scene_depth_texel_2, wg_inverse_projection), wg_view_position));
     // inlined refraction (defined at watergraph/nodes/extinction.py:64)
     vec3 refracted = scene_depth_texel_2 >= 1.0 ? tmp_5 : tmp_5 * transmittance_out + fog_color * (1.0 - transmittance_out);
-    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:19)
+    // inlined reflection_uv (defined at watergraph/nodes/reflector.py:26)
     vec2 reflection_uv_out = vec2(1.0 - project_to_uv_out.x, project_to_uv_out.y) + world_normal_xz * (distortion_strength * (0.001 + 1.0 / length(wg_view_position)));
-    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:40)
+    // inlined planar_reflection (defined at watergraph/nodes/reflector.py:43)
     vec4 reflection_texel = texture(reflection, reflection_uv_out);
     vec3 reflected = reflection_texel.xyz;
     // inlined f0_from_ior (defined at watergraph/nodes/fresnel.py:15)
     float tmp_6 = (ior - 1.0) / (ior + 1.0);
     float f0_from_ior_out = tmp_6 * tmp_6;
     // inlined world_to_view_direction (defined at watergraph/nodes/projection.py:26)
-    vec3 normal = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
+    vec3 normal_ = normalize((wg_view * vec4(world_normal, 0.0)).xyz);
     // inlined fresnel_schlick (defined at watergraph/nodes/fresnel.py:29)
-    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-normalize(wg_view_position), normal), 0.0, 1.0), 5.0);
+    float fresnel = f0_from_ior_out + (1.0 - f0_from_ior_out) * pow(1.0 - clamp(dot(-normalize(wg_view_position), normal_), 0.0, 1.0), 5.0);
     vec4 scene_color_texel_2 = texture(scene_color, wg_screen_uv);
     wg_frag_color = vec4(length(wg_view_normal) > 0.5 ? mix(refracted, reflected, fresnel) : scene_color_texel_2.xyz, 1.0);
 }
