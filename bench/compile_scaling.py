@@ -124,10 +124,15 @@ def measure(size: int, seed: int) -> dict[str, float]:
     graph = traces[-1][0]
     reachable = reachable_nodes(graph)
     # Each run gets a Graph object of its own: a graph keeps the walk of its nodes once made, and
-    # compiling one graph five times would time its first walk once, not five times.
+    # compiling one graph five times would time its first walk once, not five times. Each run's
+    # program is dropped before the next run starts, so that every run starts from the same heap
+    # (kept programs made each later 100k run fault in 30 MB of fresh pages, the 10k runs hardly any).
     fresh = [dataclasses.replace(graph) for _ in range(RUNS)]
-    passes = [_timed(lambda: wg.compile_graph(fresh.pop())) for _ in range(RUNS)]
-    program = passes[-1][0]
+    passes: list[tuple[float, float]] = []
+    for _ in range(RUNS):
+        program = None  # the previous run's, freed before this run
+        program, wall, cpu = _timed(lambda: wg.compile_graph(fresh.pop()))
+        passes.append((wall, cpu))
     tracemalloc.start()  # a further, traced run for memory (tracing slows Python down, so not timed)
     wg.compile_graph(graph)
     _, peak = tracemalloc.get_traced_memory()
@@ -135,8 +140,8 @@ def measure(size: int, seed: int) -> dict[str, float]:
     _, emitted, _ = _timed(lambda: emit_all(program, ["glsl"]))
     return {
         "trace": statistics.median(t[1] for t in traces), "trace_cpu": statistics.median(t[2] for t in traces),
-        "passes": statistics.median(p[1] for p in passes), "passes_cpu": statistics.median(p[2] for p in passes),
-        "passes_cpu_min": min(p[2] for p in passes),
+        "passes": statistics.median(p[0] for p in passes), "passes_cpu": statistics.median(p[1] for p in passes),
+        "passes_cpu_min": min(p[1] for p in passes),
         "glsl": emitted, "peak": peak, "reachable": reachable,
     }
 
