@@ -46,10 +46,11 @@ from watergraph.types import Type, vector_of
 
 from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
 from .glsl import _environment
-from .packing_helpers import TSL_NAMES
+from .texture_rows import row_flipped
 from .tsl_helpers import (
     DEPTH_HELPER,
     ELEMENT_COMMENT,
+    FREE_CALLS,
     INT_IVEC2,
     INTEGER_COMMENT,
     INTEGER_UNTYPED,
@@ -57,6 +58,7 @@ from .tsl_helpers import (
     LOOP_HELPER,
     MOD_COMMENT,
     REQUIRED_TEXTURE_HELPER,
+    ROWS_COMMENT,
     SIZE_HELPER,
     TYPE_NAMES,
     UV_HELPER,
@@ -78,24 +80,11 @@ which three does not rename. Graph input names cannot start with ``wg_``."""
 CONVENTIONS = {
     "depth_range": "renderer",  # wgViewFromDepth reads renderer.coordinateSystem at build time
     "framebuffer_origin": "top-left",
-    "texture_row0": "top",
+    "texture_row0": "top: a colour read's flip (u, 1 - v) is folded into its uv where exact (texture_rows)",
     "mod": "wgMod(x, y) = x - y * floor(x / y); TSL mod follows the backend's %",
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
     "constant_conversion": "a conversion of a constant is printed as the converted literal (three: uint(-5) is 0u)",
-}
-FREE_CALLS = {
-    "add": "add", "sub": "sub", "mul": "mul", "div": "div", "matmul": "mul", "neg": "negate",
-    "abs": "abs", "sign": "sign", "floor": "floor", "ceil": "ceil", "fract": "fract", "min": "min", "max": "max",
-    "clamp": "clamp", "saturate": "saturate", "mix": "mix", "step": "step", "smoothstep": "smoothstep",
-    "sqrt": "sqrt", "inversesqrt": "inverseSqrt", "pow": "pow", "exp": "exp", "exp2": "exp2", "log": "log",
-    "log2": "log2", "sin": "sin", "cos": "cos", "tan": "tan", "asin": "asin", "acos": "acos", "atan2": "atan",
-    "length": "length", "distance": "distance", "dot": "dot", "cross": "cross", "normalize": "normalize",
-    "reflect": "reflect", "refract": "refract", "transpose": "transpose", "lt": "lessThan", "le": "lessThanEqual",
-    "gt": "greaterThan", "ge": "greaterThanEqual", "eq": "equal", "ne": "notEqual", "and": "and", "or": "or",
-    "not": "not", "select": "select", "bit_and": "bitAnd", "bit_or": "bitOr", "bit_xor": "bitXor",
-    "bit_not": "bitNot", "shl": "shiftLeft", "shr": "shiftRight", "float_bits_to_uint": "floatBitsToUint",
-    "uint_bits_to_float": "uintBitsToFloat", "inverse": "inverse", **TSL_NAMES,
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),
@@ -378,12 +367,14 @@ class TslEmitter:
             self.integer_call("clamp", INT_IVEC2, INT_IVEC2, INT_IVEC2, INT_IVEC2)
             self.use("ivec2", "vec2", "floor", "textureSize", "sub", "mul")
             return f"wgDepthAt( {args[0]}, {args[1]} )"
-        self.helpers["uv"] = UV_HELPER
-        self.use("vec2", "add", "mul")
-        sampled = f"{args[0]}.sample( wgTextureUv( {args[1]} ) )"
-        if e.op == "sample_level":
-            return f"{sampled}.level( {args[2]} )"
-        return sampled
+        flipped = row_flipped(e.args[1], e.args[0].attrs[2])  # see CONVENTIONS: texture_row0
+        if flipped is None:
+            self.helpers["uv"] = UV_HELPER
+            self.use("vec2", "add", "mul")
+        else:
+            self.helpers["rows"] = ROWS_COMMENT
+        sampled = f"{args[0]}.sample( {f'wgTextureUv( {args[1]} )' if flipped is None else self.expr(flipped)} )"
+        return f"{sampled}.level( {args[2]} )" if e.op == "sample_level" else sampled
 
     # --- statements --------------------------------------------------------------------------------
 
