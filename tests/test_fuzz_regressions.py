@@ -787,3 +787,30 @@ def test_a_chain_stores_a_pass_that_made_a_nan_as_its_rgba8_target_would(gl_cont
         assert images[1][0, 0].tolist() == [0.25, 0.25, 0.25, 0.75]  # 0 stored for NaN and 0, 1 kept
     results, _ = conform_frame(frame, ["moderngl"], (1, 1))
     assert results[0].status in ("pass", "fail")  # compared, not an error
+
+
+@wg.function
+def ignores_its_first(unused: wg.vec3, x: wg.float) -> wg.float:
+    return x * 0.5
+
+
+@wg.graph
+def dead_nan_constant() -> wg.Value:
+    """validate:naga and render:wgpu (passes off), seed 202709: ``normalize(c - c)`` of constants is
+    NaN; with the passes on DCE removes it (the callee ignores that argument) and the graph compiles,
+    but with fold off the literal expression reached WGSL, whose shader creation refuses a constant
+    expression that is NaN ("Float literal is NaN"). With fold off the compiler now refuses what fold
+    would refuse (NonFiniteConstantError, with the node's line)."""
+    c = wg.vec3(1.0625, -0.875, -0.6875)
+    return wg.vec4(wg.vec3(ignores_its_first(wg.normalize(c - c), wg.screen_uv().x)), 1.0)
+
+
+def test_a_constant_nan_is_refused_with_fold_off_as_with_it_on():
+    from watergraph.errors import NonFiniteConstantError
+    from watergraph.passes import OPTIONAL_PASSES
+
+    all_valid(dead_nan_constant)  # passes on: the NaN is dead code, removed
+    with pytest.raises(NonFiniteConstantError, match="'normalize' of constant operands"):
+        compile_graph(dead_nan_constant, disable=OPTIONAL_PASSES)
+    program = compile_graph(dead_nan_constant, disable=frozenset({"fold"}))  # inlined, then dead: removed
+    assert "normalize(vec3f" not in emit_all(program)["wgsl"]

@@ -366,6 +366,8 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
         # the same graph with every optional pass off (so its functions stay functions) on the same backends
         try:
             plain = compile_graph(graph, disable=OPTIONAL_PASSES)
+        except NonFiniteConstantError:  # a NaN constant DCE had removed as dead code, refused without it
+            pass
         except Exception as error:
             fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
         else:
@@ -461,6 +463,8 @@ def _metamorphic(source: GraphSource, graph: wg.Graph, texts: dict[str, str], in
             diff = np.nanmax(np.abs(unoptimised - reference)[mask])
             fail.append(Failure("metamorphic:passes", f"fold/cse/inline off changes values by up to {diff:.3g}"))
         _validate(emit_all(plain, ["glsl", "glsl-es", "wgsl"]), fail)
+    except NonFiniteConstantError:  # as above: dead with the passes on, refused with them off
+        pass
     except Exception as error:
         fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
     # 2. a JSON round trip emits the same bytes

@@ -12,7 +12,7 @@ from ..ir import Graph, Material
 from ..program import Program
 from .cse import cse
 from .dce import dce
-from .fold import fold
+from .fold import check_constants, fold
 from .inline import inline
 from .name import name_program
 from .schedule import schedule
@@ -51,6 +51,8 @@ def optimize(graph: Graph, disable: frozenset[str] = frozenset()) -> tuple[Graph
         result = run(graph)
         graph = result.graph
         report[name] = result.changes
+    if "fold" in disable:
+        check_constants(graph)  # what fold would refuse is refused all the same
     return graph, report
 
 

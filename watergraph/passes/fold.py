@@ -28,19 +28,28 @@ def _is_all(node: Node, value: float) -> bool:
     return values is not None and all(v == value and math.copysign(1, v) == math.copysign(1, value) for v in values)
 
 
-def fold_node(node: Node) -> Node:
+def _constant_result(node: Node, arrays: list[np.ndarray]) -> np.ndarray:
+    """``node``'s op of constant operands, by the reference's semantics; refused if not finite:
+    normalize(vec3(0)) or exp(100.0). No target can spell the literal, and leaving the op in does not
+    help (WGSL evaluates constant expressions when the shader is created and refuses this one; GLSL
+    leaves it undefined), so the graph is refused, with its line."""
+    result = evaluate_op(node.op, arrays, node.attrs, tuple(a.type for a in node.args))
+    if result.dtype.kind == "f" and not np.isfinite(result).all():
+        raise NonFiniteConstantError(
+            f"'{node.op}' of constant operands is not finite for any pixel", op=node.op, label=node.label,
+            location=node.loc, expected="a finite value (every target refuses or leaves undefined a NaN/inf)",
+            found=", ".join(str(v) for v in np.asarray(result).reshape(-1)[:4]))
+    return result
+
+
+def _foldable(node: Node) -> bool:
     spec = OPS[node.op]
-    if spec.foldable and node.args and all(a.op == "const" for a in node.args) and spec.numpy is not None:
-        arrays = [constant_array(a.type, a.attrs[0]) for a in node.args]
-        result = evaluate_op(node.op, arrays, node.attrs, tuple(a.type for a in node.args))
-        if result.dtype.kind == "f" and not np.isfinite(result).all():
-            # normalize(vec3(0)) or exp(100.0): no target can spell the literal, and leaving the op in
-            # does not help (WGSL evaluates constant expressions when the shader is created and refuses
-            # this one; GLSL leaves it undefined), so the graph is refused here, with its line
-            raise NonFiniteConstantError(
-                f"'{node.op}' of constant operands is not finite for any pixel", op=node.op, label=node.label,
-                location=node.loc, expected="a finite value (every target refuses or leaves undefined a NaN/inf)",
-                found=", ".join(str(v) for v in np.asarray(result).reshape(-1)[:4]))
+    return spec.foldable and bool(node.args) and spec.numpy is not None
+
+
+def fold_node(node: Node) -> Node:
+    if _foldable(node) and all(a.op == "const" for a in node.args):
+        result = _constant_result(node, [constant_array(a.type, a.attrs[0]) for a in node.args])
         return Node("const", (), (array_components(node.type, result),), node.type, node.label, node.loc)
     op, args = node.op, node.args
     if op == "swizzle":
@@ -82,3 +91,17 @@ def fold_node(node: Node) -> Node:
 def fold(graph: Graph) -> PassResult:
     """Fold constants everywhere; reports the number of nodes replaced."""
     return rewrite(graph, fold_node)
+
+
+def check_constants(graph: Graph) -> None:
+    """What :func:`fold` refuses, without folding: an expression of constants only that is not finite,
+    anywhere in the graph (its functions too). With fold switched off such an expression would reach
+    WGSL as a constant expression, which the shader's creation refuses ("Float literal is NaN": seed
+    202709, a dead ``normalize(c - c)`` argument that DCE removes with the passes on)."""
+    nodes, _, _ = graph.reachable()  # main body and function bodies, each in topological order
+    values: dict[Node, np.ndarray] = {}
+    for node in nodes:
+        if node.op == "const":
+            values[node] = constant_array(node.type, node.attrs[0])
+        elif _foldable(node) and all(a in values for a in node.args):
+            values[node] = _constant_result(node, [values[a] for a in node.args])
