@@ -212,7 +212,7 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
         raise InputError(f"'{program.name}' is not a material", expected="a @wg.material", found="a @wg.graph")
     triangles = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
     width, height = int(size[0]), int(size[1])
-    outputs = evaluate_vertex_stage(program, attributes, inputs, perturb, depth_range)
+    outputs = evaluate_vertex_stage(program, attributes, inputs, perturb, depth_range, (width, height))
     clip = outputs["clip"].astype(np.float64)
     varyings = [outputs[v.name].astype(np.float64) for v in stage.varyings]
     widths = [v.shape[1] for v in varyings]

@@ -24,11 +24,15 @@ ATTRIBUTE_WIDTHS = {"vertex_position": 3, "vertex_normal": 3, "vertex_uv": 2}
 
 
 def evaluate_vertex_stage(program: Program, attributes: Mapping[str, Any], inputs: Mapping[str, Any] | None = None,
-                          perturb: Perturb | None = None, depth_range: str = "gl") -> dict[str, np.ndarray]:
+                          perturb: Perturb | None = None, depth_range: str = "gl",
+                          resolution: tuple[int, int] = (1, 1)) -> dict[str, np.ndarray]:
     """``position``, ``normal`` (object space), ``clip`` and each varying by name, ``(N, C)`` float32.
     ``perturb`` is the evaluator hook of :func:`~.numpy_reference.evaluate_program` (the fuzzer's
     conditioning rule disturbs every op with it). ``depth_range`` is the clip-space convention of the
-    backend being matched ("gl" or "zero_one"), which ``view_from_depth`` reads, as for the fragments."""
+    backend being matched ("gl" or "zero_one"), which ``view_from_depth`` reads, as for the fragments.
+    ``resolution`` is what the stage's ``resolution`` builtin reads: a draw's size in pixels; (1, 1) for
+    the harness's vertex probes, which draw nothing (material seed 230201: the stage read the
+    evaluator's row count instead)."""
     stage = program.vertex
     if stage is None:
         raise InputError(f"'{program.name}' has no vertex stage", expected="a @wg.material", found="a @wg.graph")
@@ -52,6 +56,7 @@ def evaluate_vertex_stage(program: Program, attributes: Mapping[str, Any], input
     uniform_only = dataclasses.replace(program, builtins=[b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
     frame = _Frame(uniform_only, dict(inputs or {}), count, 1, depth_range, perturb)
     frame.builtins.update(given)
+    frame.builtins["resolution"] = np.array([resolution], dtype=np.float32)
     with np.errstate(all="ignore"):
         frame.run(stage.body)
         normal = stage.normal if stage.normal is not None else None

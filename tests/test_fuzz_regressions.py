@@ -814,3 +814,27 @@ def test_a_constant_nan_is_refused_with_fold_off_as_with_it_on():
         compile_graph(dead_nan_constant, disable=OPTIONAL_PASSES)
     program = compile_graph(dead_nan_constant, disable=frozenset({"fold"}))  # inlined, then dead: removed
     assert "normalize(vec3f" not in emit_all(program)["wgsl"]
+
+
+@wg.material
+def reads_the_resolution() -> dict:
+    """image:moderngl and image:wgpu, material seed 230201: a value of the draw's ``resolution`` only
+    (no fragment input) is computed in the vertex stage and interpolated, and the NumPy vertex stage
+    read the evaluator's row count (the vertex count, 1) as the resolution. It now reads the draw's
+    size; the harness's vertex probes, which draw nothing, set (1, 1) on every backend and in NumPy."""
+    size = wg.resolution() / 64.0  # with a vertex attribute (the plane's normal.y is 1): a vertex value
+    return {"position": wg.vertex_position(), "color": wg.vec4(size, wg.length(size) * 0.5 * wg.vertex_normal().y,
+                                                              1.0)}
+
+
+@pytest.mark.parametrize("backend", ["numpy", "moderngl"])
+def test_a_material_reads_the_draws_resolution_in_its_vertex_stage(backend, gl_context):
+    from watergraph.harness.mesh import plane_mesh
+
+    program = compile_graph(reads_the_resolution)
+    assert program.vertex is not None and program.vertex.varyings  # the value travels as a varying
+    image = need(lambda: render(program, backend, size=(48, 32), mesh=plane_mesh(8)), backend)
+    covered = image[..., 3] > 0.5
+    assert covered.mean() > 0.1
+    expected = (48 / 64, 32 / 64, 0.5 * np.hypot(48, 32) / 64)
+    assert np.allclose(image[covered][:, :3], expected, atol=0.5 / 255 + 1e-6)

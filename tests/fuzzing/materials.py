@@ -179,7 +179,7 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
     """The material's image on :func:`clip_space_grid` by NumPy: top row first, (H, W, 4)."""
     stage = program.vertex
     assert stage is not None
-    outputs = evaluate_vertex_stage(program, mesh.attributes, inputs, perturb, depth_range)
+    outputs = evaluate_vertex_stage(program, mesh.attributes, inputs, perturb, depth_range, size)
     width, height = size
     cols, rows = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
     x = (cols / width * 2.0 - 1.0).reshape(-1)
@@ -205,7 +205,8 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
         image = np.array(frame.output())  # writable
     # A vertex whose position is not exactly its grid point (offset * 0 is NaN where the offset is
     # not finite) is dropped or moved by a GPU: the pixels of its triangles are left out (NaN).
-    exact = outputs if perturb is None else evaluate_vertex_stage(program, mesh.attributes, inputs, None, depth_range)
+    exact = outputs if perturb is None else evaluate_vertex_stage(program, mesh.attributes, inputs, None,
+                                                                  depth_range, size)
     moved = ~(exact["position"] == mesh.vertices[:, :3]).all(axis=1)
     corners = np.where(lower[:, None], np.stack([a, b, c], 1), np.stack([b, d, c], 1))
     image.reshape(-1, 4)[moved[corners].any(axis=1)] = np.nan
