@@ -149,7 +149,8 @@ def test_function_parameters_label_their_nodes_and_function_is_emitted_once():
     from watergraph.backends.glsl import emit_glsl
 
     text = emit_glsl(wg.compile_graph(graph))
-    assert text.count("vec3 brighten(vec3 color, float amount)") == 1
+    # `color` is a name three.js declares itself (a geometry attribute), so every target prints `color_`
+    assert text.count("vec3 brighten(vec3 color_, float amount)") == 1
     assert text.count("brighten(") == 3  # the definition and two calls
 
 
