@@ -210,6 +210,27 @@ def test_the_conditioning_rule_leaves_out_atan2_of_a_signed_zero():
     assert not mask[:, :8].any() and mask[:, 8:].all()
 
 
+def test_the_conditioning_rule_leaves_out_atan2_at_the_origin_up_to_rounding():
+    """Material seed 250052: atan2(d, d) of a dot product that cancels to 0 (the reference's atan2 is
+    0 there, a GPU's is undefined); the disturbed d is noise of the unit-scale operands, in both of
+    atan2's operands at once, so the test "y zero up to rounding relative to x" never fired, and a
+    colour that did not tell the disturbed angles apart kept the pixel. Where d cancels (the left
+    half) the pixels are left out; where it does not, they are kept."""
+    from watergraph.backends.numpy_reference import evaluate_program
+
+    @wg.graph
+    def angle_of_a_cancelled_dot() -> wg.Value:
+        uv = wg.screen_uv()
+        p = wg.vec3(uv, 1.0)
+        d = wg.select(uv.x < 0.5, wg.dot(p, wg.vec3(uv.y, -uv.x, 0.0)), uv.y)  # 0 exactly on the left
+        return wg.vec4(wg.step(10.0, wg.atan2(d, d)), 0.0, 0.0, 1.0)  # 0 for every angle
+
+    program = compile_graph(angle_of_a_cancelled_dot)
+    reference = evaluate_program(program, {}, (16, 4))
+    mask, _ = stable_pixels(program, {}, (16, 4), reference)
+    assert not mask[:, :8].any() and mask[:, 8:].all()
+
+
 def test_the_conditioning_rule_tries_enough_error_directions():
     """Seed 21304, shrunk: ``step(edge, uv.x)`` with ``edge`` a component of ``refract`` of a
     normalised repeat-wrapped colour read. At two pixels the reference's edge lies 7e-5 from ``uv.x``

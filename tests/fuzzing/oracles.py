@@ -64,6 +64,9 @@ ULP_BUDGET = 2.0**-20
 TRANSCENDENTAL_ABS = {"sin": 2e-4, "cos": 2e-4, "tan": 2e-4, "asin": 2e-4, "acos": 2e-4, "atan2": 2e-4}
 TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2": 2.0**-17, "pow": 2.0**-15,
                       "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
+ATAN2_ORIGIN = 4 * 2.0**-20
+"""How near 0 both of atan2's operands count as its (undefined) origin: the error of arithmetic on
+operands of unit scale, which the fuzzer's values have, four times over."""
 FILTERED_READ_ABS = 1.5 / 255.0  # llvmpipe: 1.00/255 on bench/driver_error.py, 1.14/255 seen by the fuzzer
 MIN_STABLE_FRACTION = 0.5
 DIRECTIONS = 6
@@ -170,9 +173,12 @@ def disturbance(rng: np.random.Generator, across_ties: bool = False
         disturbed = (result + noise).astype(np.float32)
         if op == "atan2" and len(args) == 2:
             # the sign of a zero is not portable, and SwiftShader returns pi for atan2(-0.0, x > 0): a
-            # pixel whose y is zero up to rounding (here already disturbed) is left out (NaN: unstable)
+            # pixel whose y is zero up to rounding (here already disturbed) is left out (NaN: unstable);
+            # so is the origin up to rounding, both operands within ATAN2_ORIGIN of 0 (GLSL leaves
+            # atan(0, 0) undefined; material seed 250052: a dot product that cancels to 0, whose
+            # disturbed value is noise of unit-scale operands in both of atan2's operands at once)
             y, x = (np.abs(a.astype(np.float64)) for a in args)
-            near_zero = y <= 2.0**-16 * x + 1e-28
+            near_zero = (y <= 2.0**-16 * x + 1e-28) | ((y <= ATAN2_ORIGIN) & (x <= ATAN2_ORIGIN))
             disturbed = np.where(np.broadcast_to(near_zero, disturbed.shape), np.float32(np.nan), disturbed)
         return disturbed
 
