@@ -66,6 +66,7 @@ from .tsl_helpers import (
     converted_constant,
     mod_helper,
     node_type,
+    reading_uniform_arrays,
     uniform_storage,
 )
 
@@ -422,6 +423,8 @@ class TslEmitter:
         return lines
 
     def function_block(self, function: FunctionDef) -> dict[str, Any]:
+        if not hasattr(self, "inlined_functions"):
+            self.inlined_functions = reading_uniform_arrays(self.program)  # no layout: see there
         self.use("Fn")
         body = self.block(function.body, "\t\t\t")
         result = self.expr(function.result)
@@ -430,7 +433,7 @@ class TslEmitter:
         inputs = ", ".join(f"{{ name: {js_string(name)}, type: {js_string(TYPE_NAMES[type_.name])} }}"
                            for name, type_ in params)
         layout = (f"{{ name: {js_string(function.name)}, type: {js_string(TYPE_NAMES[function.return_type.name])}, "
-                  f"inputs: [ {inputs} ] }}")
+                  f"inputs: [ {inputs} ] }}") if function.name not in self.inlined_functions else None
         origin = f" (defined at {function.loc})" if function.loc else ""
         doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return {

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from watergraph.program import Expr
+from watergraph.program import Expr, Program, expr_nodes, walk_exprs
 from watergraph.types import MAT2, VEC4, Type
 
 from .clike import literal_value, literals_only
@@ -148,3 +148,20 @@ def converted_constant(e: Expr) -> tuple[Any, ...] | None:
     if e.op not in CONVERSIONS or not literals_only(e.args[0]):
         return None
     return tuple(v.item() for v in literal_value(e).reshape(-1))
+
+
+def reading_uniform_arrays(program: Program) -> set[str]:
+    """The functions that read a uniform array, themselves or through the functions they call.
+
+    three.js r187 turns a ``Fn`` with a layout into a real shader function, and a uniform array read
+    inside one that runs in the vertex stage is left undeclared there when the fragment stage reads
+    the same array and a texture ("unresolved value 'wg_table'" on WebGPU, "undeclared identifier"
+    on WebGL2: material seed 250005). Such a function gets no layout, so three inlines its body."""
+    found: set[str] = set()
+    for function in program.functions:  # callees come before their callers
+        for root in [*walk_exprs(function.body), function.result]:
+            if any((node.op == "uniform" and node.type.kind == "array")
+                   or (node.op == "call" and node.attrs[0].name in found) for node in expr_nodes(root)):
+                found.add(function.name)
+                break
+    return found

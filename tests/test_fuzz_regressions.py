@@ -838,3 +838,36 @@ def test_a_material_reads_the_draws_resolution_in_its_vertex_stage(backend, gl_c
     assert covered.mean() > 0.1
     expected = (48 / 64, 32 / 64, 0.5 * np.hypot(48, 32) / 64)
     assert np.allclose(image[covered][:, :3], expected, atol=0.5 / 255 + 1e-6)
+
+
+def _table() -> wg.Value:
+    return wg.uniform("table", wg.array(wg.vec2, 4), [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6], [0.7, 0.8]])
+
+
+@wg.function
+def looked_up(u: wg.vec2) -> wg.float:
+    return _table()[wg.uniform("pick", wg.int, 1)].x + u.x * 0.0
+
+
+@wg.material
+def array_in_both_stages() -> dict:
+    """image:three-webgl2 and three-webgpu, material seed 250005 of the final confirmation run,
+    shrunk: a uniform array read in a function that runs in the vertex stage, the same array and a
+    texture read in the fragment stage. three.js r187 left the array undeclared in its vertex shader
+    ("unresolved value 'wg_table'"; "'nodeUniform0' : undeclared identifier"). A function that reads
+    a uniform array now gets no layout in the TSL module, so three inlines it (tsl_helpers)."""
+    per_vertex = looked_up(wg.vertex_uv())
+    texel = wg.texture("ripples", "color", wrap="repeat").sample_level(wg.vec2(0.25, 0.5), 0.0)
+    return {"position": wg.vertex_position(),
+            "color": wg.vec4(per_vertex, _table()[wg.uniform("pick2", wg.int, 2)].y, texel.x, 1.0)}
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_a_uniform_array_read_in_both_stages_builds_on_three(backend):
+    from watergraph.harness.mesh import plane_mesh
+
+    program = compile_graph(array_in_both_stages)
+    reference = render(program, "numpy", size=(16, 16), mesh=plane_mesh(4))
+    assert np.allclose(reference[8, 8, :2], (0.3, 0.6), atol=1e-6)  # table[1].x, table[2].y
+    image = need(lambda: render(program, backend, size=(16, 16), mesh=plane_mesh(4)), backend)
+    assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
