@@ -172,6 +172,7 @@ class TslEmitter:
         self.helpers: dict[str, str] = {}
         self.loop_depth = 0
         self.function_builtins = entry_point_builtins_by_function(program)
+        self.inlined_functions = reading_uniform_arrays(program)  # no layout: see reading_uniform_arrays
         self._locals: dict[tuple[str, str], str] | None = None
 
     @classmethod
@@ -423,8 +424,6 @@ class TslEmitter:
         return lines
 
     def function_block(self, function: FunctionDef) -> dict[str, Any]:
-        if not hasattr(self, "inlined_functions"):
-            self.inlined_functions = reading_uniform_arrays(self.program)  # no layout: see there
         self.use("Fn")
         body = self.block(function.body, "\t\t\t")
         result = self.expr(function.result)
