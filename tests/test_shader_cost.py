@@ -10,7 +10,9 @@ import sys
 
 import pytest
 
-from .conftest import IN_CI, ROOT
+from watergraph.errors import BackendUnavailable
+
+from .conftest import ROOT, need
 
 sys.path.insert(0, str(ROOT / "bench"))
 import shader_cost
@@ -30,12 +32,15 @@ REDUNDANT = SOURCE.replace("color = vec4(c * scale, a + b);",
                            "color = vec4(c * scale, a + b) + vec4(c * scale, a + b);")
 
 
+def _spirv_tools() -> None:
+    missing = [tool for tool in ("glslangValidator", "spirv-opt", "spirv-dis") if shutil.which(tool) is None]
+    if missing:
+        raise BackendUnavailable("SPIR-V tools missing", expected="glslang-tools and spirv-tools", found=str(missing))
+
+
 @pytest.fixture(scope="module")
 def tools() -> None:
-    if not (shutil.which("glslangValidator") and shutil.which("spirv-opt")):
-        if IN_CI:
-            pytest.fail("glslangValidator and spirv-opt are required under CI=true")
-        pytest.skip("glslangValidator / spirv-opt missing")
+    need(_spirv_tools, "glslangValidator, spirv-opt and spirv-dis")
 
 
 def test_the_encoding_is_counted_apart_from_redundancy(tools):
