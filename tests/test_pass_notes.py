@@ -101,3 +101,17 @@ def test_cse_output_order_is_the_walk_of_its_output() -> None:
         result._walk = None
         assert result.reachable() == (nodes, main, functions)
     assert adopted >= 2
+
+
+def test_a_compiled_graph_keeps_no_note_of_its_compile() -> None:
+    """After compiling, no node of the input graph (main body and function bodies) holds a note: the
+    rewrites' memos and the scheduler's expressions are dropped when each pass ends, so a graph kept
+    by its user does not keep its last program alive (nor scatter it through the heap, where the
+    next compile of the same graph allocated into the gaps: measured on 100k nodes, 15% slower)."""
+    for make in (lambda: wg.trace_graph(body, name="notes"), lambda: wg.trace_graph(_loop_and_duplicates, name="dups")):
+        graph = make()
+        wg.compile_graph(graph)
+        nodes, _, functions = graph.reachable()
+        assert all(node._note is None for node in nodes)
+        for function in functions:
+            assert all(node._note is None for node in topological_order([function.result]))

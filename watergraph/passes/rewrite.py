@@ -110,6 +110,14 @@ class _NotedRewriter(Rewriter):
     def body_order(self, function: Function) -> list[Node] | None:
         return self.bodies[id(function)]
 
+    def clear_notes(self, main: list[Node]) -> None:
+        """Drop every note written (the memo): left on the input's nodes, they kept the rewritten graph
+        alive as long as the input was kept, and a later compile of the same input filled its
+        allocations into the gaps between those scattered survivors (see schedule's notes)."""
+        for order in (main, *self.bodies.values()):
+            for node in order:
+                node._note = None
+
     def noted(self, node: Node) -> Node:
         assert node._visit == self.mark, "a node's operand is rewritten before it"
         return node._note
@@ -170,6 +178,8 @@ def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False, merges_only: 
         output = rewriter.node(graph.output, main, kept)
     else:
         output = rewriter.node(graph.output, main)
+    if isinstance(rewriter, _NotedRewriter):
+        rewriter.clear_notes(main)
     if output is graph.output:
         # nothing changed (a changed operand or function body rebuilds every user up to the output):
         # the input graph is the result, and the passes after this one keep its walk

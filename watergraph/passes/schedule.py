@@ -226,10 +226,13 @@ class _Scheduler:
                     node._note = Expr.ref(temp)
                 else:
                     node._note = inline
-        # The notes are void after the next walk, so the roots' expressions are kept here. The notes
-        # are left as they are (clearing them is one more write to every node, 2% of the passes on
-        # 100k nodes): a graph kept after compiling keeps its last program's expressions alive.
+        # The notes are void after the next walk, so the roots' expressions are kept here, and the
+        # notes are cleared: left in place, a graph kept after compiling kept its program's
+        # expressions alive, scattered through the heap, and the next compile's objects filled the
+        # gaps between them (the fifth 100k-node compile in one process ran 15% slower than the first).
         self.exprs = {root: root._note for root in self.roots}
+        for node in self.order:
+            node._note = None
         return blocks[None]
 
     def fallback_name(self, node: Node) -> str:
