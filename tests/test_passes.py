@@ -68,6 +68,55 @@ def test_cse_keeps_zero_and_negative_zero_apart():
     assert "(0.0,)" in zeros and "(-0.0,)" in zeros
 
 
+def test_cse_tells_apart_nodes_of_the_same_operands_by_op_attributes_and_type():
+    """CSE finds candidates by their operand tuple, then compares op, attributes and type: every
+    pair here shares its operands, and only the repeated expressions merge."""
+
+    def body():
+        uv = wg.screen_uv()
+        a, b = uv.x, uv.y
+        v = wg.vec4(a, b, a * 2.0, 1.0)
+        distinct = [a + b, a * b, a - b, wg.min(a, b), wg.max(a, b), wg.mod(a, b), v.x, v.y, v.z, v.w]
+        swizzles = [v.xy, v.yx, v.xx]  # one operand, attributes differ
+        repeats = [a + b, v.y, v.yx, wg.max(a, b)]  # each merges with its earlier twin
+        total = distinct[0]
+        for value in distinct[1:] + repeats[:2] + [repeats[3]]:
+            total = total + value
+        two = swizzles[0] + swizzles[1] + swizzles[2] + repeats[2]
+        return wg.vec4(total, two.x, two.y, 0.5)  # a vec4 is not padded: no further constant
+
+    result = cse(trace(body))
+    remaining = ops(result.graph)
+    assert result.changes == 4
+    assert remaining.count("min") == remaining.count("max") == remaining.count("mod") == 1
+    swizzles = [(id(n.args[0]), n.attrs[0]) for n in topological_order([result.graph.output]) if n.op == "swizzle"]
+    assert len(swizzles) == len(set(swizzles))  # no two swizzles of one operand alike survive
+    of_v = {attrs for operand, attrs in swizzles if operand == id(v_node(result.graph))}
+    assert of_v == {(0,), (1,), (2,), (3,), (0, 1), (1, 0), (0, 0)}
+
+
+def v_node(graph):
+    """The one vec4 construct the test above swizzles (the output is another construct, last)."""
+    return next(n for n in topological_order([graph.output]) if n.op == "construct" and n is not graph.output)
+
+
+def test_cse_with_many_users_of_one_operand_stays_linear_and_exact():
+    """A value read by hundreds of different nodes (the candidate list of one operand grows): each
+    distinct user survives once, each repeat merges."""
+
+    def body():
+        x = wg.screen_uv().x
+        total = wg.sin(x)
+        for k in range(300):
+            total = total + x * float(k + 2) + x * float(k + 2)  # the repeat merges (no 1.0: padding has it)
+        return wg.vec3(total)
+
+    result = cse(trace(body))
+    products = [n for n in topological_order([result.graph.output]) if n.op == "mul"]
+    assert len(products) == 300
+    assert result.changes == 300 * 2  # each repeat's constant and its product
+
+
 def test_dce_removes_unused_loop_state_and_counts_unreachable_nodes():
     def body():
         uv = wg.screen_uv()

@@ -27,25 +27,56 @@ def _attr_key(value: Any) -> Any:
     return ("id", id(value))  # LoopBody, Function: identity
 
 
+def _same_apart_from_operands(first: Node, second: Node) -> bool:
+    """Whether two nodes of the same operands are one value: op, type (by name: hashing or comparing
+    the Type dataclass runs Python code) and attributes (floats by their bits, see _attr_key)."""
+    if first.op != second.op or first.type.name != second.type.name:
+        return False
+    a, b = first.attrs, second.attrs
+    return a is b or _attr_key(a) == _attr_key(b)
+
+
 def cse(graph: Graph) -> PassResult:
     """Merge structurally identical nodes; reports how many were merged away."""
-    table: dict[tuple[Any, ...], Node] = {}
+    leaves: dict[tuple[Any, ...], Node] = {}
+    # Nodes with operands are found by their operand tuple, the one the node already holds (tuples of
+    # nodes hash and compare by the nodes' identity, in C), and then compared with the few nodes of
+    # the same operands. A key tuple made per node (op, operands, attributes, type) cost a further
+    # object per node, kept for the whole pass: on 100k-node graphs those 8 MB of keys were most of
+    # what made the pass grow faster than the graph.
+    by_operands: dict[tuple[Node, ...], Node | list[Node]] = {}
+
+    def merged(existing: Node, node: Node) -> Node:
+        if existing.label is None and node.label is not None:
+            existing.label = node.label
+        return existing
 
     def visit(node: Node) -> Node:
         op = node.op
         if op in _PARAMETERS:
             return node
-        # One flat tuple per node: the op, the operands (nodes hash and compare by identity, in C), the
-        # attributes, the type's name (types are identified by their name; hashing the Type dataclass
-        # runs Python code).
-        attrs = node.attrs
-        key = (op, *node.args, _attr_key(attrs) if attrs else (), node.type.name)
-        existing = table.get(key)
-        if existing is None:
-            table[key] = node
+        args = node.args
+        if not args:
+            attrs = node.attrs
+            key = (op, _attr_key(attrs) if attrs else (), node.type.name)
+            existing = leaves.get(key)
+            if existing is None:
+                leaves[key] = node
+                return node
+            return merged(existing, node)
+        entry = by_operands.get(args)
+        if entry is None:
+            by_operands[args] = node
             return node
-        if existing.label is None and node.label is not None:
-            existing.label = node.label
-        return existing
+        if entry.__class__ is Node:
+            if _same_apart_from_operands(entry, node):  # type: ignore[arg-type]
+                return merged(entry, node)  # type: ignore[arg-type]
+            by_operands[args] = [entry, node]  # type: ignore[list-item]
+            return node
+        for candidate in entry:  # type: ignore[union-attr]
+            if _same_apart_from_operands(candidate, node):
+                return merged(candidate, node)
+        entry.append(node)  # type: ignore[union-attr]
+        return node
 
     return rewrite(graph, visit, merges_only=True)
