@@ -200,7 +200,7 @@ class Graph:
     loc: SourceLocation | None = None
     traced_node_count: int = 0
     tolerance: dict[str, float] = field(default_factory=dict)
-    _walk: tuple[list[Node], list[Function], int] | None = field(default=None, init=False, repr=False)
+    _walk: tuple[list[Node], list[Node], list[Function]] | None = field(default=None, init=False, repr=False)
 
     def nodes(self) -> list[Node]:
         """Every node reachable from the output, operands before users (deterministic order)."""
@@ -216,15 +216,16 @@ class Graph:
         if self._walk is None:
             main = topological_order([self.output])
             nodes, functions = _add_function_bodies(main)
-            self._walk = (nodes, functions, len(main))
-        nodes, functions, main_count = self._walk
-        return nodes, nodes[:main_count], functions
+            self._walk = (nodes, main, functions)
+        # Both lists are kept, not sliced per call: a slice of 100k nodes touches every node's
+        # reference count twice (made, then dropped), a further sweep of the heap per pass.
+        return self._walk
 
     def adopt_main_order(self, main: list[Node]) -> None:
         """Take ``main`` as ``topological_order([output])`` without walking the main body again (a
         pass that rebuilt the graph in that order already holds it); function bodies are walked."""
         nodes, functions = _add_function_bodies(main)
-        self._walk = (nodes, functions, len(main))
+        self._walk = (nodes, main, functions)
 
     def functions(self) -> list[Function]:
         """Every function the graph calls, callees before callers, in first-use order."""
@@ -301,9 +302,10 @@ def nodes_and_functions(roots: list[Node]) -> tuple[list[Node], list[Function]]:
 
 
 def _add_function_bodies(main: list[Node]) -> tuple[list[Node], list[Function]]:
+    """``main`` and the bodies of the functions it calls (``main`` itself, not a copy, if none)."""
     functions: list[Function] = []
     seen: set[int] = set()
-    nodes = list(main)
+    bodies: list[Node] = []
 
     def visit(order: list[Node]) -> None:
         for node in order:
@@ -311,12 +313,12 @@ def _add_function_bodies(main: list[Node]) -> tuple[list[Node], list[Function]]:
                 function = node.function
                 seen.add(id(function))
                 body = topological_order([function.result])
-                nodes.extend(body)
+                bodies.extend(body)
                 visit(body)
                 functions.append(function)
 
     visit(main)
-    return nodes, functions
+    return (main + bodies if bodies else main), functions
 
 
 def functions_in_order(roots: list[Node]) -> list[Function]:
