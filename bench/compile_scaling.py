@@ -120,8 +120,17 @@ def measure(size: int, seed: int) -> dict[str, float]:
     """Medians of trace and passes times (wall and CPU), GLSL emission time, peak pass memory, and
     the graph's reachable node count."""
     recipe = random_recipe(size, seed)
-    traces = [_timed(lambda: random_graph(size, seed, recipe)) for _ in range(RUNS)]
-    graph = traces[-1][0]
+    # Each traced copy is dropped when the next is traced; one graph is kept, as a program keeps the
+    # graph it compiles. Keeping all five (as this bench did until issue 15's last change) left four
+    # more 100k-node graphs in the heap, and the compiles' allocations went into the gaps tracing had
+    # left between their nodes: time(100k)/time(10k) read 11.1-11.4 with them, 10.7 without.
+    traces: list[tuple[float, float]] = []
+    graph: wg.Graph | None = None
+    for _ in range(RUNS):
+        graph = None
+        graph, wall, cpu = _timed(lambda: random_graph(size, seed, recipe))  # type: ignore[assignment]
+        traces.append((wall, cpu))
+    assert graph is not None
     reachable = reachable_nodes(graph)
     # Each run gets a Graph object of its own: a graph keeps the walk of its nodes once made, and
     # compiling one graph five times would time its first walk once, not five times. Each run's
@@ -139,7 +148,7 @@ def measure(size: int, seed: int) -> dict[str, float]:
     tracemalloc.stop()
     _, emitted, _ = _timed(lambda: emit_all(program, ["glsl"]))
     return {
-        "trace": statistics.median(t[1] for t in traces), "trace_cpu": statistics.median(t[2] for t in traces),
+        "trace": statistics.median(t[0] for t in traces), "trace_cpu": statistics.median(t[1] for t in traces),
         "passes": statistics.median(p[0] for p in passes), "passes_cpu": statistics.median(p[1] for p in passes),
         "passes_cpu_min": min(p[1] for p in passes),
         "glsl": emitted, "peak": peak, "reachable": reachable,
