@@ -123,7 +123,8 @@ def measure(size: int, seed: int) -> dict[str, float]:
     # Each traced copy is dropped when the next is traced; one graph is kept, as a program keeps the
     # graph it compiles. Keeping all five (as this bench did until issue 15's last change) left four
     # more 100k-node graphs in the heap, and the compiles' allocations went into the gaps tracing had
-    # left between their nodes: time(100k)/time(10k) read 11.1-11.4 with them, 10.7 without.
+    # left between their nodes (six invocations each, alternated: time(100k)/time(10k) 10.3-11.7,
+    # median 11.2, with them; 10.7-11.5, median 10.9, without, leaving out one disturbed 8.2).
     traces: list[tuple[float, float]] = []
     graph: wg.Graph | None = None
     for _ in range(RUNS):
