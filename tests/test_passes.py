@@ -117,6 +117,36 @@ def test_cse_with_many_users_of_one_operand_stays_linear_and_exact():
     assert result.changes == 300 * 2  # each repeat's constant and its product
 
 
+def test_cse_lends_a_twins_label_without_writing_into_the_traced_graph():
+    """An unlabelled value and its labelled twin: the survivor is named by the twin's label, and the
+    graph passed in is as it was (serialised before and after alike), also when the survivor's own
+    operand is lent a label in the same pass (two user nodes relabelled, one rebuilt)."""
+    from watergraph.serialize import dumps
+
+    def body():
+        x = wg.screen_uv().x
+        first = wg.sin(x * 2.0)  # unlabelled, met first
+        scaled = (x * 2.0).named("scaled")
+        wave = wg.sin(scaled).named("wave")
+        return wg.vec3(first + wave, first * wave, scaled)
+
+    graph = trace(body)
+    before = dumps(graph)
+    labels_before = [n.label for n in topological_order([graph.output])]
+    result = cse(graph)
+    assert [n.label for n in topological_order([graph.output])] == labels_before
+    assert dumps(graph) == before
+    merged = {n.op: n.label for n in topological_order([result.graph.output]) if n.op in ("sin", "mul")
+              and n.type.name == "float" and n.args[0].op != "sin"}
+    assert merged == {"sin": "wave", "mul": "scaled"}
+    assert ops(result.graph).count("sin") == 1
+    from watergraph.backends.glsl import emit_glsl
+
+    source = emit_glsl(wg.compile_graph(graph))
+    assert "float scaled = " in source and "float wave = " in source
+    assert dumps(graph) == before  # compiling (both CSE runs, the other passes) wrote nothing either
+
+
 def test_dce_removes_unused_loop_state_and_counts_unreachable_nodes():
     def body():
         uv = wg.screen_uv()

@@ -4,6 +4,10 @@ Two nodes with the same op, the same (already merged) operands, the same attribu
 type become one. The first node met keeps its label and source line; a later duplicate lends its
 label only if the first had none. Constants compare by their exact bits (``0.0`` and ``-0.0`` stay
 apart). Loop parameters are unique by construction and never merge.
+
+A label is lent without writing into the graph the user passed in: a node this pass made takes it
+at once, and a node of the input is replaced by a labelled copy after the merge (a rewrite that only
+runs when a label was lent to such a node).
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ import struct
 from typing import Any
 
 from ..ir import Graph, Node
-from .rewrite import PassResult, rewrite
+from .rewrite import PassResult, Rewriter, rewrite
 
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
 
@@ -45,10 +49,11 @@ def cse(graph: Graph) -> PassResult:
     # object per node, kept for the whole pass: on 100k-node graphs those 8 MB of keys were most of
     # what made the pass grow faster than the graph.
     by_operands: dict[tuple[Node, ...], Node | list[Node]] = {}
+    lent: dict[Node, str] = {}  # survivor -> the label its first labelled twin lends it
 
     def merged(existing: Node, node: Node) -> Node:
-        if existing.label is None and node.label is not None:
-            existing.label = node.label
+        if existing.label is None and node.label is not None and existing not in lent:
+            lent[existing] = node.label
         return existing
 
     def visit(node: Node) -> Node:
@@ -79,4 +84,33 @@ def cse(graph: Graph) -> PassResult:
         entry.append(node)  # type: ignore[union-attr]
         return node
 
-    return rewrite(graph, visit, merges_only=True)
+    result = rewrite(graph, visit, merges_only=True)
+    if lent:
+        result.graph = _lend_labels(graph, result.graph, lent)
+    return result
+
+
+def _lend_labels(original: Graph, merged: Graph, lent: dict[Node, str]) -> Graph:
+    """``merged`` with each survivor in ``lent`` labelled. A survivor this pass made is labelled in
+    place (nothing else holds it yet); one from ``original``, the user's, gets a labelled copy, and
+    its users are rebuilt to read the copy."""
+    inputs = {id(node) for node in original.reachable()[0]}
+    theirs = {node: label for node, label in lent.items() if id(node) in inputs}
+    for node, label in lent.items():
+        if node not in theirs:
+            node.label = label
+    if not theirs:
+        return merged
+
+    def relabel(node: Node) -> Node:
+        label = theirs.get(node)
+        return node if label is None else Node(node.op, node.args, node.attrs, node.type, label, node.loc)
+
+    rewriter = Rewriter(relabel)  # keeps its memo in a dict: the walk below is its own
+    output = rewriter.node(merged.output)
+    for node, label in theirs.items():
+        # a survivor whose operand was relabelled came out rebuilt, a node this rewrite made: label it
+        copy = rewriter.memo.get(node)
+        if copy is not None and copy is not node and copy.label is None:
+            copy.label = label
+    return Graph(merged.name, output, merged.doc, merged.loc, merged.traced_node_count, merged.tolerance)
