@@ -65,6 +65,25 @@ def test_generated_graphs_are_reproducible_from_their_choices():
     assert again.text == first.text
 
 
+def test_compiling_writes_nothing_into_the_graph_passed_in():
+    """Random graphs (labels, functions, loops, duplicates) serialise the same before and after
+    compiling: no pass writes into the user's nodes (CSE lends labels to copies)."""
+    from watergraph.serialize import dumps
+
+    lent = 0
+    for seed in range(200):
+        graph = build(generate(RandomChooser(seed)))
+        before = dumps(graph)
+        labelled = sum(1 for n in nodes_and_functions([graph.output])[0] if n.label is not None)
+        try:
+            program = compile_graph(graph)
+        except wg.WatergraphError:  # refused (a constant that is not finite): still nothing written
+            program = None
+        assert dumps(graph) == before, f"seed {seed}"
+        lent += program is not None and program.pass_report["cse"] > 0 and labelled > 0
+    assert lent >= 20  # enough graphs where CSE merged something and labels were there to lend
+
+
 @settings(max_examples=CPU_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_graphs_agree_on_the_cpu_backends(cpu_backends, data):
