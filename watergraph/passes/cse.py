@@ -64,14 +64,10 @@ def cse(graph: Graph) -> PassResult:
         if not args:
             attrs = node.attrs
             key = (op, _attr_key(attrs) if attrs else (), node.type.name)
-            existing = leaves.get(key)
-            if existing is None:
-                leaves[key] = node
-                return node
-            return merged(existing, node)
-        entry = by_operands.get(args)
-        if entry is None:
-            by_operands[args] = node
+            existing = leaves.setdefault(key, node)
+            return node if existing is node else merged(existing, node)
+        entry = by_operands.setdefault(args, node)  # one hash of the operands, one probe
+        if entry is node:
             return node
         if entry.__class__ is Node:
             if _same_apart_from_operands(entry, node):  # type: ignore[arg-type]
