@@ -41,7 +41,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
 from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, Temp, expr_nodes, walk_exprs
 from watergraph.types import Type, vector_of
 
 from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
@@ -173,6 +173,7 @@ class TslEmitter:
         self.loop_depth = 0
         self.function_builtins = entry_point_builtins_by_function(program)
         self.inlined_functions = reading_uniform_arrays(program)  # no layout: see reading_uniform_arrays
+        self.unnamed = False  # emitting the body of one of those (see declared)
         self._locals: dict[tuple[str, str], str] | None = None
 
     @classmethod
@@ -391,8 +392,8 @@ class TslEmitter:
                 # would only add a copy of it, so the node is held in a plain JS constant.
                 lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
             elif isinstance(stmt, Let):
-                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)}.toConst( "
-                             f"{js_string(stmt.temp.name)} );")
+                value = self.expr(stmt.value)
+                lines.append(f"{indent}const {stmt.temp.name} = {value}.toConst({self.declared(stmt.temp)});")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
@@ -404,7 +405,7 @@ class TslEmitter:
         lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
                  f"{stmt.count} iterations"]
         for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = {self.expr(init)}.toVar( {js_string(state.name)} );")
+            lines.append(f"{indent}const {state.name} = {self.expr(init)}.toVar({self.declared(state)});")
         index = stmt.index.name
         lines.append(f"{indent}wgLoop( {stmt.count}, {js_string(index)}, ( {{ {index} }} ) => {{")
         inner = indent + "\t"
@@ -423,9 +424,16 @@ class TslEmitter:
         lines.append(f"{indent}}} );")
         return lines
 
+    def declared(self, temp: Temp) -> str:
+        """``toConst``/``toVar``'s name: none in a function three inlines, whose locals land in the caller's
+        scope once per call, where three renames a clash: ``export_`` became ``export__1`` (GLSL ES refuses)."""
+        return "" if self.unnamed else f" {js_string(temp.name)} "
+
     def function_block(self, function: FunctionDef) -> dict[str, Any]:
         self.use("Fn")
+        self.unnamed = function.name in self.inlined_functions
         body = self.block(function.body, "\t\t\t")
+        self.unnamed = False
         result = self.expr(function.result)
         extra = [(BUILTIN_DEFAULTS[b][0], BUILTINS[b]) for b in self.function_builtins.get(function.name, ())]
         params = [(p.name, p.type) for p in function.params] + extra

@@ -871,3 +871,35 @@ def test_a_uniform_array_read_in_both_stages_builds_on_three(backend):
     assert np.allclose(reference[8, 8, :2], (0.3, 0.6), atol=1e-6)  # table[1].x, table[2].y
     image = need(lambda: render(program, backend, size=(16, 16), mesh=plane_mesh(4)), backend)
     assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
+
+
+@wg.function
+def exported(u: wg.vec2) -> wg.float:
+    looked = (_table()[wg.uniform("pick", wg.int, 1)].x + u.x).named("export")
+    return looked * 0.5
+
+
+@wg.graph
+def clashing_declarations() -> wg.Value:
+    """render:three-webgl2 (passes off), fuzz seed 400020, rewritten: a function that reads a uniform
+    array (no layout, so three inlines it) with a local named ``export_`` (``export`` is reserved),
+    called twice, beside a main-body ``export_``. Each inlined copy declared ``export_`` in one scope
+    and three renamed the clash ``export__1``, which GLSL ES refuses (two consecutive underscores).
+    The TSL module now leaves the locals of such a function for three to name."""
+    uv = wg.screen_uv()
+    mine = (uv.x * 2.0).named("export")
+    return wg.vec3(exported(uv) + mine, exported(uv.yx), 0.0)
+
+
+@pytest.mark.parametrize("backend", ["three-webgl2", "three-webgpu"])
+def test_locals_of_a_function_three_inlines_never_clash(backend):
+    from watergraph.backends.tsl import emit_tsl
+    from watergraph.passes import OPTIONAL_PASSES
+
+    program = compile_graph(clashing_declarations, disable=OPTIONAL_PASSES)
+    assert [f.label for f in program.functions] == ["exported"]
+    module = emit_tsl(program)
+    assert ".toConst( 'export_' )" in module and module.count(".toConst()") >= 1  # main named, function not
+    reference = render(program, "numpy", size=SIZE)
+    image = need(lambda: render(program, backend, size=SIZE), backend)
+    assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
