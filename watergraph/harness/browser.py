@@ -158,6 +158,20 @@ class BrowserSession:
             path.write_text(text)
         return f"{self.origin}/jobs/{name}"
 
+    def publish_folder(self, texts: dict[str, str]) -> str:
+        """Serve several files side by side under /jobs (a module and the modules it imports by
+        relative path); returns the folder's URL, ending in ``/``. Content-addressed like :meth:`publish`."""
+        digest = hashlib.sha256()
+        for name in sorted(texts):
+            digest.update(name.encode() + b"\0" + texts[name].encode() + b"\0")
+        folder = self.jobs / digest.hexdigest()[:16]
+        if not folder.exists():
+            partial = Path(tempfile.mkdtemp(dir=self.jobs))  # renamed when whole: no half-written folder
+            for name, text in texts.items():
+                (partial / name).write_text(text)
+            partial.rename(folder)
+        return f"{self.origin}/jobs/{folder.name}/"
+
     def close(self) -> None:
         for closer in (lambda: self.browser.close(), lambda: self.playwright.stop(), self.server.shutdown,
                        self.server.server_close):

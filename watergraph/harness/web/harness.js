@@ -129,9 +129,73 @@ export async function renderThree( job ) {
 
 }
 
+// --- three.js, a frame's chain module ------------------------------------------------------------
+
+// Renders a frame through its generated .frame.tsl.js, as an application does: the module wires the
+// passes (convertToTexture between them) and three.js renders the intermediate targets itself. The
+// canvas is sized to the job for the render (those targets follow the drawing buffer's size), and
+// the camera's matrices are the job's, fixed (not recomputed from a position and a rotation).
+export async function renderThreeFrame( job ) {
+
+	const THREE = await import( 'three/webgpu' );
+	const TSL = await import( 'three/tsl' );
+	const renderer = await threeRenderer( THREE, job.backend );
+	const module = await import( job.module );
+	const textures = threeTextures( THREE, job.textures );
+	const targets = Object.fromEntries( Object.entries( job.targets ).map( ( [ target, name ] ) => [ target, TSL.texture( textures[ name ] ) ] ) );
+	const camera = new THREE.PerspectiveCamera();
+	camera.matrixAutoUpdate = camera.matrixWorldAutoUpdate = false;
+	camera.projectionMatrix.fromArray( job.camera.projection );
+	camera.projectionMatrixInverse.fromArray( job.camera.inverseProjection );
+	camera.matrixWorldInverse.fromArray( job.camera.view );
+	camera.matrixWorld.fromArray( job.camera.inverseView );
+	camera.position.fromArray( job.camera.position );
+	camera.near = job.camera.near;
+	camera.far = job.camera.far;
+	const input = job.input === null ? null : TSL.texture( textures[ job.input ] );
+	const frame = module[ job.factory ]( { targets, camera, start: job.start, input } );
+	for ( const [ pass, values ] of Object.entries( job.uniforms ) ) setThreeUniforms( THREE, frame.passes[ pass ].uniforms, values );
+
+	const material = new THREE.MeshBasicNodeMaterial();
+	material.colorNode = frame.outputNode;
+	material.outputNode = TSL.vec4( frame.outputNode );  // raw colour, as renderThree
+	const quad = new THREE.QuadMesh( material );
+	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: false } );
+	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
+	const ratio = renderer.getPixelRatio();
+	const size = renderer.getSize( new THREE.Vector2() );
+	renderer.setPixelRatio( 1 );
+	renderer.setSize( job.width, job.height, false );
+	renderer.setRenderTarget( target );
+	let pixels;
+	try {
+
+		pixels = await threeChecked( renderer, () => {
+
+			quad.render( renderer );
+			return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+
+		} );
+
+	} finally {
+
+		renderer.setRenderTarget( null );
+		renderer.setPixelRatio( ratio );
+		renderer.setSize( size.x, size.y, false );
+		target.dispose();
+		material.dispose();
+		Object.values( textures ).forEach( ( d ) => d.dispose() );
+
+	}
+
+	return { pixels: encode( new Float32Array( pixels ) ), floatTarget: true, rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
+
+}
+
 export { decode, encode };
 
 window.wgRenderWebGL2 = renderWebGL2;
 window.wgRenderWebGPU = renderWebGPU;
 window.wgRenderThree = renderThree;
+window.wgRenderThreeFrame = renderThreeFrame;
 window.wgReady = true;
