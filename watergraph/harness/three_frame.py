@@ -27,7 +27,7 @@ from ..passes import compile_graph
 from .browser import THREE_TEXTURE_ROWS, BrowserSession, _b64, _call_with_restart, _pixels, three_uniform_value
 from .chain import pass_inputs
 from .gpu import texture_arrays, texture_wraps, uniform_values
-from .render import DEPTH_CONVENTION, Inputs
+from .render import DEPTH_CONVENTION, Inputs, inputs_in_convention
 
 THREE_FRAME_BACKENDS = ("three-webgl2", "three-webgpu")
 INPUT_KEY = "(input)"
@@ -68,7 +68,9 @@ def render_frame_module(frame: Frame, backend: str, inputs: Inputs = None, size:
             raise InputError(f"pass '{frame_pass.graph.name}' reads {', '.join(unsupported)}, which the frame "
                              "module takes from three.js", expected="a pass reading targets, uniforms and the camera",
                              found=", ".join(unsupported), hint="start the frame after it")
-        given = pass_inputs(inputs, previous if index == first else None)(program, size, convention)
+        # what render() hands a backend: checked, colour textures quantised to 8 bits
+        offered = pass_inputs(inputs, previous if index == first else None)
+        given = inputs_in_convention(program, convention, size, offered)
         arrays = texture_arrays(program, given)
         wraps = texture_wraps(program)
         for texture in program.textures:
