@@ -456,3 +456,42 @@ def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
     wrong = _reference(programs[1], other, size, "gl")
     compare_images("mismatch:moderngl", chain[1], wrong[0], wrong[1], wrong[2], found)
     assert len(found) == 1 and "row 1 col 2" in found[0].message
+
+
+def test_the_chain_module_oracle_catches_a_module_that_hands_on_another_image(browser, monkeypatch):
+    """Oracle 5 on three.js WebGPU: the .frame.tsl.js renders the chain, and a module whose intermediate
+    target holds anything but what the pass wrote (here its colour halved, as a wrong target or a
+    stale one could) fails at the pixels the next pass reads exactly."""
+    from watergraph.harness import three_frame
+
+    from .fuzzing.frames import _render_and_compare
+    from .fuzzing.oracles import Verdict
+
+    @wg.graph(name="first")
+    def first() -> wg.Value:
+        return wg.vec4(wg.fract(wg.screen_uv() * 3.0), 0.25, 1.0)
+
+    @wg.graph(name="second")
+    def second() -> wg.Value:
+        return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + 0.25
+
+    frame = wg.frame("wired", first, second)
+    programs = [compile_graph(p.graph) for p in frame.passes]
+    verdict = Verdict(source=None)  # type: ignore[arg-type]
+    _render_and_compare(frame, programs, (8, 4), ("three-webgpu",), verdict)
+    assert verdict.failures == [] and verdict.stable_fraction == 1.0
+    emit = three_frame.emit_frame
+
+    def halved(frame):
+        files = emit(frame)
+        name = next(n for n in files if n.endswith(".frame.tsl.js"))
+        wired = "convertToTexture( result.colorNode,"
+        files[name] = files[name].replace(wired, "convertToTexture( result.colorNode.mul( 0.5 ),")
+        assert "mul( 0.5 )" in files[name]
+        return files
+
+    monkeypatch.setattr(three_frame, "emit_frame", halved)
+    verdict = Verdict(source=None)  # type: ignore[arg-type]
+    _render_and_compare(frame, programs, (8, 4), ("three-webgpu",), verdict)
+    assert [f.stage for f in verdict.failures] == ["module:three-webgpu"]
+    assert "chain module from pass 0" in verdict.failures[0].message

@@ -31,7 +31,12 @@ Oracles, in order (a failure's stage names its class, as in ``oracles.py``):
 4. **render / mismatch**: ``conformance.chain.conform_frame`` renders the chain on each backend (a
    status of ``error`` or ``unavailable`` is a failure; its own pass/fail verdict is at the default
    tolerance without conditioning, so it is not an oracle here), and each pass of each backend's
-   chain is compared with the NumPy reference at the default tolerance on its well-conditioned pixels.
+   chain is compared with the NumPy reference at the default tolerance on its well-conditioned pixels;
+5. **module**: on each three.js backend the ``.frame.tsl.js`` itself renders the chain
+   (:func:`watergraph.harness.three_frame.render_frame_module`: three wires the passes and renders
+   the RGBA8 targets), started after the last pass that reads what the module takes from three
+   (``time``, G-buffer builtins) on that backend's own image of it; its final image is judged like
+   the chain's last pass, against the reference fed that backend's previous image.
 
 The rule across passes. Pass k+1 reads pass k's image rounded to 8 bits, so a last-bit difference in
 pass k can move a texel by 1/255, and a chaotic pass k+1 amplifies it. Errors therefore never
@@ -69,6 +74,7 @@ from watergraph.errors import BackendUnavailable, NonFiniteConstantError, Waterg
 from watergraph.frame import COLOR_FORMAT, DEPTH_FORMAT, OUTPUT, PREVIOUS_COLOR
 from watergraph.harness.chain import pass_inputs, stored_rgba8
 from watergraph.harness.render import DEPTH_CONVENTION, inputs_for
+from watergraph.harness.three_frame import THREE_FRAME_BACKENDS, render_frame_module
 from watergraph.naming import file_stem
 from watergraph.passes import compile_graph
 from watergraph.program import Program
@@ -378,8 +384,37 @@ def _render_and_compare(frame: wg.Frame, programs: list[Program], size: tuple[in
             for failure in fail[before:]:
                 failure.message = f"pass {index} {program.name!r}: {failure.message}"
         fractions.append(compared / (len(programs) * size[0] * size[1]))
+        if result.backend in THREE_FRAME_BACKENDS:
+            _module_oracle(frame, programs, size, result.backend, chain, references, fail)
     if fractions:
         verdict.stable_fraction = min(fractions)
+
+
+def _module_oracle(frame: wg.Frame, programs: list[Program], size: tuple[int, int], backend: str,
+                   chain: list[np.ndarray], references: dict[tuple[int, str, bytes], Any], fail: list[Failure]) -> None:
+    """Oracle 5: the chain module's final image on ``backend``, started after the last pass reading
+    ``time`` or a G-buffer builtin, judged like the chain's last pass (the reference fed ``chain[-2]``)."""
+    from watergraph.backends.glsl import GBUFFER_BUILTINS
+
+    from_three = [i for i, p in enumerate(programs) if any(b == "time" or b in GBUFFER_BUILTINS for b in p.builtins)]
+    start = from_three[-1] + 1 if from_three else 0
+    last = len(programs) - 1
+    key = (last, DEPTH_CONVENTION[backend], b"" if last == 0 else stored_rgba8(chain[-2]).tobytes())
+    if start > last or key not in references:
+        return  # the last pass reads three's clock or G-buffer; or its reference failed (reported)
+    reference, mask, tolerance = references[key]
+    if mask.mean() < MIN_STABLE_FRACTION:
+        return
+    try:
+        image = render_frame_module(frame, backend, fuzz_inputs, size, start=frame.passes[start].graph.name
+                                    if start else None, previous=chain[start - 1] if start else None)
+    except Exception as error:
+        fail.append(Failure(f"module:{backend}", f"{type(error).__name__}: {error}"))
+        return
+    before = len(fail)
+    compare_images(f"module:{backend}", image, reference, mask, tolerance, fail)
+    for failure in fail[before:]:
+        failure.message = f"chain module from pass {start}: {failure.message}"
 
 
 def _reference(program: Program, previous: np.ndarray | None, size: tuple[int, int], convention: str
