@@ -425,14 +425,8 @@ def test_the_frame_generator_reads_the_previous_pass_every_way():
     assert shared_targets >= 8 and shared_uniforms >= 6  # 13 and 10 of these 60 frames
 
 
-def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
-    """The rule across passes: pass 2 is compared with the reference fed moderngl's own pass-1 image.
-    Fed another image (the same one, one texel brighter by 4/255, 2/255 after the pass halves it: what
-    a pass that read the reference's chain, or a stale target, could see), that pixel fails."""
-    from watergraph.harness.chain import render_frame
-
-    from .fuzzing.frames import _reference
-    from .fuzzing.oracles import compare_images, fuzz_inputs
+def _loading_frame(name: str) -> wg.Frame:
+    """Two passes: a pattern, then a pass that loads it exactly (every pixel compared) and halves it."""
 
     @wg.graph(name="first")
     def first() -> wg.Value:
@@ -442,8 +436,20 @@ def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
     def second() -> wg.Value:
         return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + 0.25
 
+    return wg.frame(name, first, second)
+
+
+def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
+    """The rule across passes: pass 2 is compared with the reference fed moderngl's own pass-1 image.
+    Fed another image (the same one, one texel brighter by 4/255, 2/255 after the pass halves it: what
+    a pass that read the reference's chain, or a stale target, could see), that pixel fails."""
+    from watergraph.harness.chain import render_frame
+
+    from .fuzzing.frames import _reference
+    from .fuzzing.oracles import compare_images, fuzz_inputs
+
     size = (8, 4)
-    frame = wg.frame("judged", first, second)
+    frame = _loading_frame("judged")
     programs = [compile_graph(p.graph) for p in frame.passes]
     chain = render_frame(frame, "moderngl", fuzz_inputs, size, programs)
     own = _reference(programs[1], chain[0], size, "gl")
@@ -467,15 +473,7 @@ def test_the_chain_module_oracle_catches_a_module_that_hands_on_another_image(br
     from .fuzzing.frames import _render_and_compare
     from .fuzzing.oracles import Verdict
 
-    @wg.graph(name="first")
-    def first() -> wg.Value:
-        return wg.vec4(wg.fract(wg.screen_uv() * 3.0), 0.25, 1.0)
-
-    @wg.graph(name="second")
-    def second() -> wg.Value:
-        return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + 0.25
-
-    frame = wg.frame("wired", first, second)
+    frame = _loading_frame("wired")
     programs = [compile_graph(p.graph) for p in frame.passes]
     verdict = Verdict(source=None)  # type: ignore[arg-type]
     _render_and_compare(frame, programs, (8, 4), ("three-webgpu",), verdict)

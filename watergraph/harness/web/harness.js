@@ -106,26 +106,48 @@ export async function renderThree( job ) {
 	const { colorNode, uniforms } = factory( threeParameters( THREE, TSL, job.parameters, textures ) );
 	setThreeUniforms( THREE, uniforms, job.uniforms );
 
+	const started = performance.now();
+	try {
+
+		const pixels = await renderFullScreen( THREE, TSL, renderer, colorNode, job );
+		return { ...pixels, milliseconds: performance.now() - started };
+
+	} finally {
+
+		Object.values( textures ).forEach( ( d ) => d.dispose() );
+
+	}
+
+}
+
+// ``colorNode`` drawn over a float target of the job's size and read back (raw colour: no tone
+// mapping, no colour-space conversion), as the job's result.
+async function renderFullScreen( THREE, TSL, renderer, colorNode, job ) {
+
 	const material = new THREE.MeshBasicNodeMaterial();
 	material.colorNode = colorNode;
-	material.outputNode = TSL.vec4( colorNode );  // raw colour: no tone mapping, no colour-space conversion
+	material.outputNode = TSL.vec4( colorNode );
 	const quad = new THREE.QuadMesh( material );
 	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: false } );
 	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	renderer.setRenderTarget( target );
-	const started = performance.now();
-	const pixels = await threeChecked( renderer, () => {
+	try {
 
-		quad.render( renderer );
-		return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+		const pixels = await threeChecked( renderer, () => {
 
-	} );
-	const milliseconds = performance.now() - started;
-	renderer.setRenderTarget( null );
-	target.dispose();
-	material.dispose();
-	Object.values( textures ).forEach( ( d ) => d.dispose() );
-	return { pixels: encode( new Float32Array( pixels ) ), floatTarget: true, rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first', milliseconds };
+			quad.render( renderer );
+			return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
+
+		} );
+		return { pixels: encode( new Float32Array( pixels ) ), floatTarget: true, rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
+
+	} finally {
+
+		renderer.setRenderTarget( null );
+		target.dispose();
+		material.dispose();
+
+	}
 
 }
 
@@ -156,39 +178,21 @@ export async function renderThreeFrame( job ) {
 	const frame = module[ job.factory ]( { targets, camera, start: job.start, input } );
 	for ( const [ pass, values ] of Object.entries( job.uniforms ) ) setThreeUniforms( THREE, frame.passes[ pass ].uniforms, values );
 
-	const material = new THREE.MeshBasicNodeMaterial();
-	material.colorNode = frame.outputNode;
-	material.outputNode = TSL.vec4( frame.outputNode );  // raw colour, as renderThree
-	const quad = new THREE.QuadMesh( material );
-	const target = new THREE.RenderTarget( job.width, job.height, { type: THREE.FloatType, format: THREE.RGBAFormat, depthBuffer: false } );
-	target.texture.minFilter = target.texture.magFilter = THREE.NearestFilter;
 	const ratio = renderer.getPixelRatio();
 	const size = renderer.getSize( new THREE.Vector2() );
 	renderer.setPixelRatio( 1 );
 	renderer.setSize( job.width, job.height, false );
-	renderer.setRenderTarget( target );
-	let pixels;
 	try {
 
-		pixels = await threeChecked( renderer, () => {
-
-			quad.render( renderer );
-			return renderer.readRenderTargetPixelsAsync( target, 0, 0, job.width, job.height );
-
-		} );
+		return await renderFullScreen( THREE, TSL, renderer, frame.outputNode, job );
 
 	} finally {
 
-		renderer.setRenderTarget( null );
 		renderer.setPixelRatio( ratio );
 		renderer.setSize( size.x, size.y, false );
-		target.dispose();
-		material.dispose();
 		Object.values( textures ).forEach( ( d ) => d.dispose() );
 
 	}
-
-	return { pixels: encode( new Float32Array( pixels ) ), floatTarget: true, rowOrder: job.backend === 'webgpu' ? 'top-first' : 'bottom-first' };
 
 }
 
