@@ -115,3 +115,20 @@ def test_a_compiled_graph_keeps_no_note_of_its_compile() -> None:
         assert all(node._note is None for node in nodes)
         for function in functions:
             assert all(node._note is None for node in topological_order([function.result]))
+
+
+def test_a_refused_compile_keeps_no_note_either() -> None:
+    """fold refuses a constant that is not finite midway through its walk: the notes it wrote until
+    then are dropped all the same."""
+    def refused() -> wg.Value:
+        uv = wg.screen_uv()
+        return wg.vec3(wg.sin(uv.x) + 1.0, uv.y, 0.0) + wg.normalize(wg.vec3(0.0, 0.0, 0.0))
+
+    graph = wg.trace_graph(refused, name="refused")
+    try:
+        wg.compile_graph(graph)
+    except wg.WatergraphError as error:
+        assert "not finite" in str(error)
+    else:
+        raise AssertionError("normalize(vec3(0)) was not refused")
+    assert all(node._note is None for node in topological_order([graph.output]))

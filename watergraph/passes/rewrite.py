@@ -174,12 +174,14 @@ def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False, merges_only: 
     # (a function body is rewritten where its first call is met, so a node it shares with the main
     # body would be missing from the main body's kept nodes: with calls, the output is walked)
     kept: list[Node] | None = [] if merges_only and not visit_walks and not functions else None
-    if kept is not None:
-        output = rewriter.node(graph.output, main, kept)
-    else:
-        output = rewriter.node(graph.output, main)
-    if isinstance(rewriter, _NotedRewriter):
-        rewriter.clear_notes(main)
+    try:
+        if kept is not None:
+            output = rewriter.node(graph.output, main, kept)
+        else:
+            output = rewriter.node(graph.output, main)
+    finally:  # a pass that refuses the graph (fold: a constant that is not finite) leaves none either
+        if isinstance(rewriter, _NotedRewriter):
+            rewriter.clear_notes(main)
     if output is graph.output:
         # nothing changed (a changed operand or function body rebuilds every user up to the output):
         # the input graph is the result, and the passes after this one keep its walk
