@@ -18,7 +18,9 @@ What this adds is the frame around them:
 
   ``start`` names the first pass to run (the water pass is usually the scene's own material);
   ``input`` is then the colour that pass reads as ``frame_color``. Camera builtins are bound to
-  ``camera`` (a post-process quad is drawn with a camera of its own).
+  ``camera`` (a post-process quad is drawn with a camera of its own). A uniform is one value of the
+  frame however many passes declare it (the description has one table): ``frame.uniforms`` holds
+  the node of the first pass that runs, and the later passes' nodes follow it at every render.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ from watergraph.passes import compile_graph
 from watergraph.program import Program
 
 from .registry import TARGETS, file_stem
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, emit_tsl, factory_name
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, emit_tsl, factory_name, uniform_keys
 from .tsl_types import emit_tsl_types
 
 TAB = "\t"
@@ -104,6 +106,10 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
     names = [p.graph.name for p in frame.passes]
     pass_types = "; ".join(f"{json.dumps(name)}?: ReturnType<typeof {alias}>"
                            for name, alias in zip(names, factories, strict=True))
+    sharing = frame_uniforms(frame, programs)
+    uniform_types = "; ".join(
+        f"{json.dumps(key)}?: ReturnType<typeof {factories[owners[0][0]]}>['uniforms'][{json.dumps(owners[0][1])}]"
+        for key, owners in sharing.items())
     lines += [
         "/** @import { Camera } from 'three' */",
         "/** @import { Node, TextureNode } from 'three/webgpu' */",
@@ -115,14 +121,15 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
         f" * Builds the frame '{comment_text(frame.name)}'. `targets` maps application target names to texture",
         " * nodes; `start` (a pass name) skips the passes before it, `input` being the colour it reads as",
         " * frame_color; `camera` binds the camera builtins. Returns the last pass's colour node",
-        " * (`outputNode`, for RenderPipeline.outputNode) and each pass's { colorNode, uniforms }.",
+        " * (`outputNode`, for RenderPipeline.outputNode), each pass's { colorNode, uniforms }, and the",
+        " * frame's uniforms: one node per name, which every running pass that declares it follows.",
         " *",
         " * @param {object} [options]",
         " * @param {Record<string, TextureNode>} [options.targets] the application's render targets, by name",
         " * @param {Camera | null} [options.camera] the camera whose matrices the passes read",
         " * @param {string | null} [options.start] the first pass to run",
         " * @param {TextureNode | null} [options.input] the colour that pass reads as frame_color",
-        f" * @returns {{{{ outputNode: Node<'vec4'>, passes: {{ {pass_types} }} }}}}",
+        f" * @returns {{{{ outputNode: Node<'vec4'>, passes: {{ {pass_types} }}, uniforms: {{ {uniform_types} }} }}}}",
         " */",
         f"export function {frame_factory_name(frame.name)}( {{ targets = {{}}, camera = null, start = null, "
         "input = null } = {} ) {",
@@ -180,13 +187,75 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
             "",
             "\t}",
         ]
+    arrays = {u.name for program in programs for u in program.uniforms if u.type.kind == "array"}
+    keys = frame_uniform_keys(programs)
+    helpers = {"sharedArray" if name in arrays else "sharedValue" for name in keys}
+    lines.append("\tconst uniforms = {")
+    for name, key in sorted(keys.items(), key=lambda item: item[1]):
+        helper = "sharedArray" if name in arrays else "sharedValue"
+        nodes = ", ".join(f"passes[ {json.dumps(names[i])} ]?.uniforms[ {json.dumps(k)} ]" for i, k in sharing[key])
+        lines.append(f"\t\t{json.dumps(key)}: {helper}( [ {nodes} ] ),")
     lines += [
-        "\treturn { outputNode: output.colorNode, passes };",
+        "\t};",
+        "\treturn { outputNode: output.colorNode, passes, uniforms };",
         "",
         "}",
-        "",
+        *(SHARED_HELPERS[name] for name in sorted(helpers)),
     ]
     return "\n".join(lines)
 
 
-__all__ = ["emit_frame", "emit_frame_tsl", "frame_factory_name", "pass_stem"]
+_SHARED_COMMENT = """
+// A uniform several passes declare: the node of the first pass that runs, which each later pass's
+// node follows at every render"""
+SHARED_HELPERS = {
+    "sharedValue": _SHARED_COMMENT + """ (its value).
+/**
+ * @template {{ value: unknown; onRenderUpdate( callback: () => unknown ): unknown }} T
+ * @param {( T | undefined )[]} nodes
+ * @returns {T | undefined}
+ */
+function sharedValue( nodes ) {
+
+	const [ first, ...others ] = nodes.filter( ( node ) => node !== undefined );
+	for ( const node of others ) node.onRenderUpdate( () => first.value );
+	return first;
+
+}
+""",
+    "sharedArray": _SHARED_COMMENT + """ (its array of elements).
+/**
+ * @template {{ array: unknown; onRenderUpdate( callback: () => unknown ): unknown }} T
+ * @param {( T | undefined )[]} nodes
+ * @returns {T | undefined}
+ */
+function sharedArray( nodes ) {
+
+	const [ first, ...others ] = nodes.filter( ( node ) => node !== undefined );
+	for ( const node of others ) node.onRenderUpdate( () => { node.array = first.array; } );
+	return first;
+
+}
+""",
+}
+
+
+def frame_uniform_keys(programs: list[Program]) -> dict[str, str]:
+    """Each uniform name of the frame's passes -> its key in ``frame.uniforms`` (as a pass's keys)."""
+    return uniform_keys(sorted({u.name for program in programs for u in program.uniforms}))
+
+
+def frame_uniforms(frame: Frame, programs: list[Program]) -> dict[str, list[tuple[int, str]]]:
+    """The frame's uniforms by their key in ``frame.uniforms``: each with the passes that declare it,
+    in order, and its key in each pass's own ``uniforms``."""
+    frame_keys = frame_uniform_keys(programs)
+    owners: dict[str, list[tuple[int, str]]] = {key: [] for key in frame_keys.values()}
+    for index, program in enumerate(programs):
+        keys = uniform_keys([u.name for u in program.uniforms])
+        for u in program.uniforms:
+            owners[frame_keys[u.name]].append((index, keys[u.name]))
+    return owners
+
+
+__all__ = ["emit_frame", "emit_frame_tsl", "frame_factory_name", "frame_uniform_keys", "frame_uniforms",
+           "pass_stem"]

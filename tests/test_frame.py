@@ -115,3 +115,32 @@ def test_validate_builds_a_frame_module_as_a_frame(tmp_path):
     by_file = {Path(r.path).name: r.validator for r in results if r.path.endswith(".tsl.js")}
     assert by_file["lake.frame.tsl.js"] == "node-three-frame"
     assert by_file["lake.1.frame.tsl.js"] == "node-three"
+
+
+def test_a_uniform_two_passes_declare_is_one_value_of_the_frame(tmp_path):
+    """fog_color is declared by the water pass and the fog pass: the module's ``uniforms.fogColor`` is
+    the first running pass's node, and the fog pass's node takes its value at every render; started
+    at the fog pass, it is the fog pass's own. A uniform only one pass declares is that pass's node."""
+    for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
+        (tmp_path / name).write_text(text)
+    result = run_with_three(tmp_path, """
+const THREE = await import( 'three/webgpu' );
+const { texture } = await import( 'three/tsl' );
+const m = await import( new URL( './lake.frame.tsl.js', import.meta.url ).href );
+const data = new THREE.DataTexture( new Float32Array( 16 ), 2, 2, THREE.RGBAFormat, THREE.FloatType );
+const camera = new THREE.PerspectiveCamera();
+const all = m.createLakeFrame( { camera, targets: { scene_color: texture( data ), scene_depth: texture( data ),
+	reflection: texture( data ) } } );
+const water = all.passes.ssr_pond.uniforms, fog = all.passes.depth_fog.uniforms;
+all.uniforms.fogColor.value = new THREE.Vector3( 0.9, 0.1, 0.5 );
+const before = fog.fogColor.value.toArray();
+fog.fogColor.update( {} );  // what three does before each render of the fog pass
+const post = m.createLakeFrame( { camera, start: 'depth_fog', input: texture( data ),
+	targets: { scene_depth: texture( data ) } } );
+console.log( JSON.stringify( { first: all.uniforms.fogColor === water.fogColor, after: fog.fogColor.value.toArray(),
+	moved: before[ 0 ] !== 0.9, own: all.uniforms.fogDensity === fog.fogDensity,
+	started: post.uniforms.fogColor === post.passes.depth_fog.uniforms.fogColor,
+	skipped: post.uniforms.ior === undefined } ) );
+""")
+    assert result == {"first": True, "after": [0.9, 0.1, 0.5], "moved": True, "own": True, "started": True,
+                      "skipped": True}

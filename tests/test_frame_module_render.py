@@ -90,3 +90,32 @@ def test_a_pass_reading_what_the_module_takes_from_three_is_refused():
         three_frame.render_frame_module(lake_frame.lake_frame, "three-webgpu", None, SIZE)
     with pytest.raises(wg.WatergraphError, match="needs the image its frame_color reads"):
         three_frame.render_frame_module(lake_frame.lake_frame, "three-webgpu", None, SIZE, start="lake_fog")
+
+
+def _tinted(name: str) -> wg.Graph:
+    """A pass reading the uniform ``tint`` (both passes of the frame below declare it, alike)."""
+    def body() -> wg.Value:
+        tint = wg.uniform("tint", wg.vec3, (0.2, 0.3, 0.4), doc="shared by both passes")
+        if name == "first":
+            return wg.vec4(tint * wg.screen_uv().x, 1.0)
+        return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + wg.vec4(tint, 1.0) * 0.5
+
+    return wg.trace_graph(body, name=name)
+
+
+@pytest.mark.parametrize("backend", three_frame.THREE_FRAME_BACKENDS)
+def test_a_uniform_both_passes_declare_is_set_once_for_the_frame(backend):
+    """The harness sets ``tint`` once, through the module's ``frame.uniforms`` (the first pass's node):
+    the second pass must follow it, or it draws its default (0.2, 0.3, 0.4) where the reference, which
+    gives every pass the one value, draws (0.9, 0.1, 0.5)."""
+    frame = wg.frame("tinted", _tinted("first"), _tinted("second"))
+    inputs = {"tint": np.array([0.9, 0.1, 0.5], np.float32)}
+    size = (8, 4)
+    programs = [compile_graph(p.graph) for p in frame.passes]
+    first = render_pass(programs[0], "numpy@gl", None, inputs, size)
+    final = render_pass(programs[1], "numpy@gl", first, inputs, size)
+    image = need(lambda: three_frame.render_frame_module(frame, backend, inputs, size), backend)
+    assert compare(final, image).max_abs <= MAX_ABS, compare(final, image).to_dict()
+    tint, u = np.array([0.9, 0.1, 0.5]), 0.5 / size[0]  # column 0's centre
+    expected = np.rint(tint * u * 255) / 255 * 0.5 + tint * 0.5  # the first pass stored in RGBA8, then halved
+    assert np.allclose(final[0, 0, :3], expected, atol=1e-6) and np.allclose(image[0, 0, :3], expected, atol=1e-5)

@@ -17,10 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from ..backends.frame_emit import emit_frame, frame_factory_name
+from ..backends.frame_emit import emit_frame, frame_factory_name, frame_uniform_keys
 from ..backends.glsl import GBUFFER_BUILTINS
 from ..backends.registry import file_stem
-from ..backends.tsl import uniform_keys
 from ..errors import InputError
 from ..frame import PREVIOUS_COLOR, Frame
 from ..passes import compile_graph
@@ -54,11 +53,12 @@ def render_frame_module(frame: Frame, backend: str, inputs: Inputs = None, size:
         raise InputError(f"frame '{frame.name}' started at '{start}' needs the image its frame_color reads",
                          expected="previous=an image", found="None")
     programs = [compile_graph(p.graph) for p in frame.passes]
+    frame_keys = frame_uniform_keys(programs)
     convention = DEPTH_CONVENTION[backend]
     flip_rows = THREE_TEXTURE_ROWS[backend] == "bottom-first"
     textures: dict[str, dict[str, Any]] = {}
     targets: dict[str, str] = {}
-    uniforms: dict[str, dict[str, list[Any]]] = {}
+    uniforms: dict[str, list[Any]] = {}
     camera: dict[str, Any] = {key: list(_IDENTITY) for key in _CAMERA} | {"position": [0.0, 0.0, 0.0],
                                                                            "near": 0.1, "far": 100.0}
     for index in range(first, len(programs)):
@@ -69,7 +69,9 @@ def render_frame_module(frame: Frame, backend: str, inputs: Inputs = None, size:
                              "module takes from three.js", expected="a pass reading targets, uniforms and the camera",
                              found=", ".join(unsupported), hint="start the frame after it")
         # what render() hands a backend: checked, colour textures quantised to 8 bits
-        offered = pass_inputs(inputs, previous if index == first else None)
+        # a later pass's frame_color is the module's own render: a stand-in passes the input checks
+        stand_in = np.zeros((size[1], size[0], 4), np.float32)
+        offered = pass_inputs(inputs, previous if index == first else stand_in)
         given = inputs_in_convention(program, convention, size, offered)
         arrays = texture_arrays(program, given)
         wraps = texture_wraps(program)
@@ -83,9 +85,8 @@ def render_frame_module(frame: Frame, backend: str, inputs: Inputs = None, size:
             if key != INPUT_KEY:
                 targets[key] = key
         values = uniform_values(program, given, size)
-        keys = uniform_keys([u.name for u in program.uniforms])
-        uniforms[frame_pass.graph.name] = {keys[u.name]: three_uniform_value(u.type, values[u.name])
-                                           for u in program.uniforms}
+        for u in program.uniforms:  # set once for the frame (frame.uniforms): every pass's node follows
+            uniforms.setdefault(frame_keys[u.name], three_uniform_value(u.type, values[u.name]))
         for key, name in _CAMERA.items():
             if name in values:
                 camera[key] = [float(v) for v in values[name].T.reshape(-1)]  # column-major, as three

@@ -176,7 +176,7 @@ export async function renderThreeFrame( job ) {
 	camera.far = job.camera.far;
 	const input = job.input === null ? null : TSL.texture( textures[ job.input ] );
 	const frame = module[ job.factory ]( { targets, camera, start: job.start, input } );
-	for ( const [ pass, values ] of Object.entries( job.uniforms ) ) setThreeUniforms( THREE, frame.passes[ pass ].uniforms, values );
+	setThreeUniforms( THREE, frame.uniforms, job.uniforms );  // once for the frame: every pass's node follows
 
 	const ratio = renderer.getPixelRatio();
 	const size = renderer.getSize( new THREE.Vector2() );
