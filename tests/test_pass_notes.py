@@ -132,3 +132,46 @@ def test_a_refused_compile_keeps_no_note_either() -> None:
     else:
         raise AssertionError("normalize(vec3(0)) was not refused")
     assert all(node._note is None for node in topological_order([graph.output]))
+
+
+def test_threads_compiling_one_graph_at_once_get_the_sequential_program() -> None:
+    """Walk marks and notes live on the nodes, so compiles that share nodes are serialised
+    (``ir.WALKS``): four threads compiling one graph, switching every 10 us, each get the program a
+    lone compile gives (without the lock 11 of 12 compiles raised AttributeError mid-walk). A JSON
+    dump walks the same nodes meanwhile."""
+    import threading
+
+    from watergraph.serialize import dumps
+
+    def wide() -> wg.Value:
+        uv = wg.screen_uv()
+        values = [uv.x, uv.y]
+        for k in range(600):
+            values.append(wg.sin(values[-1] * float(k % 7 + 1)) + values[-2 - k % 2])
+        return wg.vec3(values[-1], values[-2], ripple(values[-3]))
+
+    graph = wg.trace_graph(wide, name="wide")
+    expected, expected_json = emit_glsl(wg.compile_graph(graph)), dumps(graph)
+    results: list[tuple[str, bool]] = []  # (what, equal to the lone run's)
+    failures: list[str] = []
+
+    def work() -> None:
+        for _ in range(3):
+            try:
+                results.append(("glsl", emit_glsl(wg.compile_graph(graph)) == expected))
+                results.append(("json", dumps(graph) == expected_json))
+            except Exception as error:  # any raise is the failure this test is about
+                failures.append(f"{type(error).__name__}: {error}")
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-5)
+    try:
+        threads = [threading.Thread(target=work) for _ in range(4)]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert failures == []
+    assert sorted(results) == [("glsl", True)] * 12 + [("json", True)] * 12

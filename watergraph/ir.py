@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -242,6 +243,14 @@ def operands(node: Node) -> tuple[Node, ...]:
 
 _walks = [0]
 
+WALKS = threading.RLock()
+"""Held by every walk (:func:`topological_order`) and by every pass that keeps notes on the nodes
+(the rewrites, the scheduler, :func:`~watergraph.passes.compile_graph` as a whole). Marks and notes
+live on the nodes, which two graphs, or two threads compiling one graph, may share: two walks over
+the same nodes at once corrupted each other (four threads compiling one 3,000-node graph: 11 of 12
+compiles raised AttributeError). Python runs one thread's passes at a time anyway, so holding it
+costs no parallelism; it is re-entrant, so a pass may walk."""
+
 
 def new_mark() -> int:
     """A mark no node carries yet, for a pass that keeps a per-node note on the nodes themselves.
@@ -263,6 +272,11 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
     Graphs built by tracing cannot contain cycles; graphs loaded from JSON are checked on load, so
     a cycle found here is a compiler bug unless ``on_cycle`` handles it.
     """
+    with WALKS:
+        return _topological_order(roots, on_cycle)
+
+
+def _topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None) -> list[Node]:
     order: list[Node] = []
     # Marks live on the nodes (this walk's number: on the stack; its negation: done) rather than in
     # a dict keyed by id: the node is read anyway, and on 100k-node graphs the dict's scattered

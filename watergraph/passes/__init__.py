@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import gc
 
-from ..ir import Graph, Material
+from ..ir import WALKS, Graph, Material
 from ..program import Program
 from .cse import cse
 from .dce import dce
@@ -63,6 +63,11 @@ def compile_graph(graph: Graph | Material, disable: frozenset[str] = frozenset()
     collector is paused while they run: on 100k-node graphs its repeated full scans made the cost
     grow faster than linearly.
     """
+    with WALKS:  # one compile at a time: the passes' marks and notes live on shared nodes
+        return _compile(graph, disable)
+
+
+def _compile(graph: Graph | Material, disable: frozenset[str]) -> Program:
     was_enabled = gc.isenabled()
     gc.disable()
     try:

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..ir import Function, Graph, LoopBody, Node, new_mark, topological_order
+from ..ir import WALKS, Function, Graph, LoopBody, Node, new_mark, topological_order
 
 Visit = Callable[[Node], Node]
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
@@ -169,6 +169,11 @@ def rewrite(graph: Graph, visit: Visit, visit_walks: bool = False, merges_only: 
     its operands became; and a node merged away adds nothing, since everything under it became
     what is under its earlier twin.
     """
+    with WALKS:  # the walks and the notes below must not interleave with another thread's
+        return _rewrite(graph, visit, visit_walks, merges_only)
+
+
+def _rewrite(graph: Graph, visit: Visit, visit_walks: bool, merges_only: bool) -> PassResult:
     _, main, functions = graph.reachable()
     rewriter = Rewriter(visit) if visit_walks else _NotedRewriter(visit, functions)
     # (a function body is rewritten where its first call is met, so a node it shares with the main

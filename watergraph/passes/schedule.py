@@ -18,7 +18,7 @@ operands-first walk, so the same graph always gives the same program.
 from __future__ import annotations
 
 from ..errors import GraphStructureError
-from ..ir import Function, Graph, Node, new_mark, operands, topological_order
+from ..ir import WALKS, Function, Graph, Node, new_mark, operands, topological_order
 from ..program import (
     Expr,
     FunctionDef,
@@ -315,6 +315,11 @@ def schedule_function(function: Function, functions: dict[int, FunctionDef]) -> 
 
 def schedule(graph: Graph) -> Program:
     """Schedule a (checked, optimised) graph into a Program with unnamed temporaries."""
+    with WALKS:  # the scheduler's notes live on the nodes (see ir.WALKS)
+        return _schedule(graph)
+
+
+def _schedule(graph: Graph) -> Program:
     function_defs: dict[int, FunctionDef] = {}
     ordered: list[FunctionDef] = []
     all_nodes, main, functions = graph.reachable()
