@@ -39,18 +39,25 @@ def display_path(path: str) -> str:
     return source_name(path)
 
 
-_location_override: list[SourceLocation] = []
+class _Overrides(threading.local):
+    """The locations :func:`located_at` imposes, per thread (like the tracing scopes)."""
+
+    def __init__(self) -> None:
+        self.stack: list[SourceLocation] = []
+
+
+_location_override = _Overrides()
 
 
 @contextlib.contextmanager
 def located_at(location: SourceLocation) -> Iterator[None]:
     """Attribute every node built inside the block to ``location`` (the GLSL importer uses this so
     nodes point at the GLSL line that made them, not at the Python that imported it)."""
-    _location_override.append(location)
+    _location_override.stack.append(location)
     try:
         yield
     finally:
-        _location_override.pop()
+        _location_override.stack.pop()
 
 
 # Per code object: None for watergraph's own code (skip the frame), else the display path of its
@@ -82,8 +89,9 @@ def user_location(skip: int = 1) -> SourceLocation | None:
     Called once per traced node, so it only walks frames and looks things up: each code object's
     display path is computed once, and equal locations share one object.
     """
-    if _location_override:
-        return _location_override[-1]
+    overrides = _location_override.stack
+    if overrides:
+        return overrides[-1]
     frame = sys._getframe(skip)
     code_paths = _code_paths
     while frame is not None:

@@ -12,7 +12,7 @@ from ..errors import ArityError, FunctionError, GraphTypeError, LoopError, Sourc
 from ..ir import Function, LoopBody, Node, display_path, user_location
 from ..types import Type
 from .constructors import TypeConstructor
-from .scopes import _check_scope, _counted, _current_scope, _Scope, _scopes, collector_paused
+from .scopes import _check_scope, _counted, _current_scope, _Scope, _tracing, collector_paused
 from .values import Value, _literal_like, _new_node, constant
 
 MAX_LOOP_COUNT = 4096
@@ -76,12 +76,12 @@ class ShaderFunction:
             for index, (pname, ptype) in enumerate(zip(names, param_types, strict=True))
         )
         _tracing_functions.append(self)
-        _scopes.append(scope)
+        _tracing.scopes.append(scope)
         try:
             with collector_paused():
                 result = self.fn(*(Value(p, scope) for p in params))
         finally:
-            _scopes.pop()
+            _tracing.scopes.pop()
             _tracing_functions.pop()
         if not isinstance(result, Value):
             try:
@@ -201,7 +201,7 @@ def loop(
     states = tuple(
         _counted(Node("loop_state", (), (loop_id, k), v.type, labels[k], location)) for k, v in enumerate(initial)
     )
-    _scopes.append(scope)
+    _tracing.scopes.append(scope)
     try:
         result = body(Value(index, scope), *(Value(s, scope) for s in states))
         next_values = [result] if single and not isinstance(result, tuple | list) else list(result)
@@ -225,7 +225,7 @@ def loop(
             _check_scope([stop], "loop")
             stop_node = stop.node
     finally:
-        _scopes.pop()
+        _tracing.scopes.pop()
     loop_body = LoopBody(loop_id, index, states, tuple(v.node for v in next_nodes), stop_node, tuple(labels))
     loop_node = _counted(Node("loop", tuple(v.node for v in initial), (count, loop_body), t.LOOP, name, location))
     outputs = tuple(

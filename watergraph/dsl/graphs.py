@@ -9,7 +9,7 @@ from typing import Any
 from .. import types as t
 from ..errors import GraphTypeError, SourceLocation, WatergraphError
 from ..ir import Graph, display_path
-from .scopes import _node_counter, _Scope, _scopes, collector_paused
+from .scopes import _Scope, _tracing, collector_paused
 from .values import Value, _make, constant
 
 # --- graphs ---------------------------------------------------------------------------------------
@@ -27,13 +27,13 @@ def trace_graph(
                               expected="a function of no arguments (inputs come from wg.uniform/texture/builtins)",
                               found=f"{code.co_argcount} parameter(s)")
     scope = _Scope("graph", None, graph_name)
-    start = _node_counter[0]
-    _scopes.append(scope)
+    start = _tracing.count
+    _tracing.scopes.append(scope)
     try:
         with collector_paused():
             result = fn()
     finally:
-        _scopes.pop()
+        _tracing.scopes.pop()
     if not isinstance(result, Value):
         raise WatergraphError(f"graph '{graph_name}' did not return a graph value", location=loc,
                               expected="a float, vec2, vec3 or vec4 value", found=type(result).__name__)
@@ -42,7 +42,7 @@ def trace_graph(
         raise GraphTypeError(f"graph '{graph_name}' returns a {out}", op=result.node.op, label=result.node.label,
                              location=result.node.loc, expected="float, vec2, vec3 or vec4 (padded to RGBA)",
                              found=str(out))
-    _scopes.append(scope)
+    _tracing.scopes.append(scope)
     try:
         if out == t.FLOAT:
             result = _make("construct", [result, result, result, constant(1.0)], ("vec4",))
@@ -51,8 +51,8 @@ def trace_graph(
         elif out == t.VEC3:
             result = _make("construct", [result, constant(1.0)], ("vec4",))
     finally:
-        _scopes.pop()
-    return Graph(graph_name, result.node, inspect.getdoc(fn), loc, _node_counter[0] - start, dict(tolerance or {}))
+        _tracing.scopes.pop()
+    return Graph(graph_name, result.node, inspect.getdoc(fn), loc, _tracing.count - start, dict(tolerance or {}))
 
 
 def graph(fn: Callable[[], Any] | None = None, *, name: str | None = None,

@@ -24,7 +24,7 @@ from typing import Any
 from .. import types as t
 from ..errors import GraphTypeError, SourceLocation, StageError, WatergraphError
 from ..ir import STAGE_PIN, Material, Node, display_path, user_location
-from .scopes import _check_scope, _counted, _node_counter, _Scope, _scopes, collector_paused
+from .scopes import _check_scope, _counted, _Scope, _tracing, collector_paused
 from .values import Value, _literal_like, _make, constant
 
 MATERIAL_OUTPUTS = ("position", "normal", "color")
@@ -74,8 +74,8 @@ def trace_material(fn: Callable[[], Any], name: str | None = None,
         raise WatergraphError(f"material '{material_name}' takes parameters", location=loc,
                               expected="a function of no arguments", found=f"{code.co_argcount} parameter(s)")
     scope = _Scope("graph", None, material_name)
-    start = _node_counter[0]
-    _scopes.append(scope)
+    start = _tracing.count
+    _tracing.scopes.append(scope)
     try:
         with collector_paused():
             outputs = fn()
@@ -96,9 +96,9 @@ def trace_material(fn: Callable[[], Any], name: str | None = None,
             else None
         color = _padded_color(outputs["color"], material_name, loc)
     finally:
-        _scopes.pop()
+        _tracing.scopes.pop()
     return Material(material_name, position.node, normal.node if normal is not None else None, color.node,
-                    inspect.getdoc(fn), loc, _node_counter[0] - start, dict(tolerance or {}))
+                    inspect.getdoc(fn), loc, _tracing.count - start, dict(tolerance or {}))
 
 
 def _padded_color(value: Any, name: str, loc: SourceLocation) -> Value:

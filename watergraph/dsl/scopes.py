@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import threading
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -50,23 +51,35 @@ class _Scope:
         return scope
 
 
-_scopes: list[_Scope] = []
-_node_counter = [0]
+class _TracingState(threading.local):
+    """What tracing keeps while it runs, one per thread: the stack of open scopes and the count of
+    nodes traced (a graph's traced_node_count is its difference). Two threads tracing at once shared
+    one stack before, and each saw the other's scopes: 11 of 12 graphs traced by four threads at
+    once failed with "uses a value traced outside it"."""
+
+    def __init__(self) -> None:
+        self.scopes: list[_Scope] = []
+        self.count = 0
+
+
+_tracing = _TracingState()
 
 
 def _current_scope() -> _Scope | None:
-    return _scopes[-1] if _scopes else None
+    scopes = _tracing.scopes
+    return scopes[-1] if scopes else None
 
 
 @contextlib.contextmanager
 def global_values() -> Iterator[None]:
     """Trace values that belong to no graph or function (shared constants, e.g. GLSL consts)."""
-    saved = _scopes[:]
-    _scopes.clear()
+    scopes = _tracing.scopes
+    saved = scopes[:]
+    scopes.clear()
     try:
         yield
     finally:
-        _scopes[:] = saved
+        scopes[:] = saved
 
 @contextlib.contextmanager
 def collector_paused() -> Iterator[None]:
@@ -122,5 +135,5 @@ def _check_scope(values: Sequence[Value], op: str) -> _Scope | None:
 
 def _counted(node: Node) -> Node:
     """Every traced node passes here, so dead-code elimination can report what it dropped."""
-    _node_counter[0] += 1
+    _tracing.count += 1
     return node
