@@ -80,7 +80,7 @@ def _trace(k: int) -> wg.Graph:
 def test_threads_tracing_at_once_each_get_their_own_graph() -> None:
     """The tracing state (open scopes, the traced-node count, located_at's override) is per thread:
     four threads tracing four graphs at once, switching every 10 us, get the graphs a lone trace
-    gives. With one shared scope stack, 12 of 12 failed ("uses a value traced outside it")."""
+    gives. With one shared scope stack, 11 or 12 of 12 failed ("uses a value traced outside it")."""
     import threading
 
     from watergraph.serialize import dumps

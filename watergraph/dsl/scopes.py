@@ -55,7 +55,7 @@ class _TracingState(threading.local):
     """What tracing keeps while it runs, one per thread: the stack of open scopes and the count of
     nodes traced (a graph's traced_node_count is its difference). Two threads tracing at once shared
     one stack before, and each saw the other's scopes: 11 of 12 graphs traced by four threads at
-    once failed with "uses a value traced outside it"."""
+    once failed with "uses a value traced outside it" (or came out wrong)."""
 
     def __init__(self) -> None:
         self.scopes: list[_Scope] = []
