@@ -106,7 +106,7 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
     names = [p.graph.name for p in frame.passes]
     pass_types = "; ".join(f"{json.dumps(name)}?: ReturnType<typeof {alias}>"
                            for name, alias in zip(names, factories, strict=True))
-    sharing = frame_uniforms(frame, programs)
+    sharing = frame_uniforms(programs)
     uniform_types = "; ".join(
         f"{json.dumps(key)}?: ReturnType<typeof {factories[owners[0][0]]}>['uniforms'][{json.dumps(owners[0][1])}]"
         for key, owners in sharing.items())
@@ -190,17 +190,18 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
     arrays = {u.name for program in programs for u in program.uniforms if u.type.kind == "array"}
     keys = frame_uniform_keys(programs)
     helpers = {"sharedArray" if name in arrays else "sharedValue" for name in keys}
-    lines.append("\tconst uniforms = {")
+    lines.append("\tconst uniforms = {" if keys else "\tconst uniforms = {};")
     for name, key in sorted(keys.items(), key=lambda item: item[1]):
         helper = "sharedArray" if name in arrays else "sharedValue"
         nodes = ", ".join(f"passes[ {json.dumps(names[i])} ]?.uniforms[ {json.dumps(k)} ]" for i, k in sharing[key])
         lines.append(f"\t\t{json.dumps(key)}: {helper}( [ {nodes} ] ),")
     lines += [
-        "\t};",
+        *(["\t};"] if keys else []),
         "\treturn { outputNode: output.colorNode, passes, uniforms };",
         "",
         "}",
-        *(SHARED_HELPERS[name] for name in sorted(helpers)),
+        *(SHARED_HELPERS[name].rstrip("\n") for name in sorted(helpers)),
+        "",
     ]
     return "\n".join(lines)
 
@@ -245,7 +246,7 @@ def frame_uniform_keys(programs: list[Program]) -> dict[str, str]:
     return uniform_keys(sorted({u.name for program in programs for u in program.uniforms}))
 
 
-def frame_uniforms(frame: Frame, programs: list[Program]) -> dict[str, list[tuple[int, str]]]:
+def frame_uniforms(programs: list[Program]) -> dict[str, list[tuple[int, str]]]:
     """The frame's uniforms by their key in ``frame.uniforms``: each with the passes that declare it,
     in order, and its key in each pass's own ``uniforms``."""
     frame_keys = frame_uniform_keys(programs)

@@ -68,10 +68,10 @@ def render_frame_module(frame: Frame, backend: str, inputs: Inputs = None, size:
             raise InputError(f"pass '{frame_pass.graph.name}' reads {', '.join(unsupported)}, which the frame "
                              "module takes from three.js", expected="a pass reading targets, uniforms and the camera",
                              found=", ".join(unsupported), hint="start the frame after it")
-        # what render() hands a backend: checked, colour textures quantised to 8 bits
         # a later pass's frame_color is the module's own render: a stand-in passes the input checks
         stand_in = np.zeros((size[1], size[0], 4), np.float32)
         offered = pass_inputs(inputs, previous if index == first else stand_in)
+        # what render() hands a backend: checked, colour textures quantised to 8 bits
         given = inputs_in_convention(program, convention, size, offered)
         arrays = texture_arrays(program, given)
         wraps = texture_wraps(program)
