@@ -119,3 +119,30 @@ def test_a_uniform_both_passes_declare_is_set_once_for_the_frame(backend):
     tint, u = np.array([0.9, 0.1, 0.5]), 0.5 / size[0]  # column 0's centre
     expected = np.rint(tint * u * 255) / 255 * 0.5 + tint * 0.5  # the first pass stored in RGBA8, then halved
     assert np.allclose(final[0, 0, :3], expected, atol=1e-6) and np.allclose(image[0, 0, :3], expected, atol=1e-5)
+
+
+def _table_reading(name: str) -> wg.Graph:
+    """A pass reading the uniform array ``table`` (both passes of the frame below declare it)."""
+    def body() -> wg.Value:
+        table = wg.uniform("table", wg.array(wg.vec3, 2), [[0.1, 0.2, 0.3], [0.4, 0.5, 0.6]])
+        if name == "first":
+            return wg.vec4(table[0] * 0.5, 1.0)
+        return wg.texture("frame_color").load(wg.ivec2(wg.frag_coord())) * 0.5 + wg.vec4(table[1], 1.0) * 0.5
+
+    return wg.trace_graph(body, name=name)
+
+
+@pytest.mark.parametrize("backend", three_frame.THREE_FRAME_BACKENDS)
+def test_a_uniform_array_both_passes_declare_is_set_once_for_the_frame(backend):
+    """As the tint above, for a uniform array (``sharedArray``: the later pass takes the first node's
+    array of elements at every render)."""
+    frame = wg.frame("tabled", _table_reading("first"), _table_reading("second"))
+    table = np.array([[0.9, 0.8, 0.7], [0.2, 0.6, 1.0]], np.float32)
+    size = (4, 2)
+    programs = [compile_graph(p.graph) for p in frame.passes]
+    first = render_pass(programs[0], "numpy@gl", None, {"table": table}, size)
+    final = render_pass(programs[1], "numpy@gl", first, {"table": table}, size)
+    expected = np.rint(table[0] * 0.5 * 255) / 255 * 0.5 + table[1] * 0.5
+    assert np.allclose(final[..., :3], expected, atol=1e-6)
+    image = need(lambda: three_frame.render_frame_module(frame, backend, {"table": table}, size), backend)
+    assert compare(final, image).max_abs <= MAX_ABS, compare(final, image).to_dict()
