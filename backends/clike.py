@@ -147,6 +147,20 @@ def literal_value(e: Expr) -> np.ndarray:
         return constant_array(e.type, e.attrs[0])
     return evaluate_op(e.op, [literal_value(a) for a in e.args], e.attrs, tuple(a.type for a in e.args))
 
+WRAPPING_INTEGER_OPS = frozenset({"add", "sub", "mul", "neg", "shl", "shr"})
+
+
+def wrapped_integer_literal(e: Expr) -> tuple[Any, ...] | None:
+    """The value of an integer add, sub, mul, negation or shift of literals only, by the reference's
+    semantics (two's complement, as every GPU computes at run time); None for anything else. WGSL
+    evaluates such an expression when the shader is created and refuses one that overflows, where a
+    run-time value would wrap: ``vec3u(vec3i(-5, -4, 7)) << vec3u(3u)`` shifts out set bits ("<<
+    operation overflowed", fuzz seed 601556 with the passes off); three's WGSL for TSL spells it alike."""
+    if e.op not in WRAPPING_INTEGER_OPS or e.type.scalar not in ("int", "uint") or not literals_only(e):
+        return None
+    return tuple(v.item() for v in literal_value(e).reshape(-1))
+
+
 @dataclass
 class Line:
     indent: int

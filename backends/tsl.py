@@ -33,7 +33,6 @@ uvec2 of ``textureSize``), the integer ``min``/``max``/``clamp`` aliases, ``wgLo
 from __future__ import annotations
 
 import re
-from collections import Counter
 from typing import Any, ClassVar
 
 from watergraph import __version__
@@ -44,7 +43,15 @@ from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, Temp, expr_nodes, walk_exprs
 from watergraph.types import Type, vector_of
 
-from .clike import ARITHMETIC, VERTEX_ATTRIBUTES, arithmetic_operands, format_float, inlined_comment, int_literal_text
+from .clike import (
+    ARITHMETIC,
+    VERTEX_ATTRIBUTES,
+    arithmetic_operands,
+    format_float,
+    inlined_comment,
+    int_literal_text,
+    literals_only,
+)
 from .glsl import _environment
 from .texture_rows import row_flipped
 from .tsl_helpers import (
@@ -63,10 +70,13 @@ from .tsl_helpers import (
     TYPE_NAMES,
     UV_HELPER,
     VIEW_FROM_DEPTH_HELPER,
+    camel_case,
     converted_constant,
+    factory_name,
     mod_helper,
     node_type,
     reading_uniform_arrays,
+    uniform_keys,
     uniform_storage,
 )
 
@@ -86,6 +96,8 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "select(cond, a, b)",
     "constant_conversion": "a conversion of a constant is printed as the converted literal (three: uint(-5) is 0u)",
+    "constant_integers": "an integer op of literals only is printed as its wrapped value (WGSL refuses an overflow); "
+                         "a temporary of literals only is a Var, not a Const, which three's WGSL would fold onward",
 }
 BUILTIN_DEFAULTS = {
     "screen_uv": ("screenUv", "vec2( screenUV.x, oneMinus( screenUV.y ) )", ["vec2", "screenUV", "oneMinus"]),
@@ -112,28 +124,6 @@ TEXTURE_ROLE_DEFAULTS = {
     "scene_color": ("viewportSharedTexture()", ["viewportSharedTexture"]),
     "scene_depth": ("viewportDepthTexture()", ["viewportDepthTexture"]),
 }
-
-
-def camel_case(name: str) -> str:
-    head, *rest = name.split("_")
-    return head + "".join(part[:1].upper() + part[1:] for part in rest)
-
-
-def uniform_keys(names: list[str]) -> dict[str, str]:
-    """The key of each uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``).
-
-    camelCase, as JavaScript APIs spell keys (the Python side keeps the graph's own names); where
-    two uniforms would share a key (``fog_color`` and ``fogColor``), each of them keeps its graph
-    name, which are distinct, and which no camelCase key of another uniform can equal (a name with
-    an underscore is never a camelCase key; one without is its own camelCase form)."""
-    camel = {name: camel_case(name) for name in names}
-    shared = Counter(camel.values())
-    return {name: key if shared[key] == 1 else name for name, key in camel.items()}
-
-
-def factory_name(graph_name: str) -> str:
-    words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
-    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)[:64]
 
 
 def _temp_names(program: Program) -> set[str]:
@@ -281,6 +271,9 @@ class TslEmitter:
         if op == "varying":  # a material's: the const holding three's varying( ... ) node
             assert self.program.vertex is not None
             return self.program.vertex.varyings[e.attrs[0]].name
+        folded = converted_constant(e)  # see CONVENTIONS: constant_conversion, constant_integers
+        if folded is not None:
+            return self.literal(e.type, folded)
         if op in ARITHMETIC:
             left, right = e.args
             args = [self.expr(operand) for operand in arithmetic_operands(left, right)]
@@ -305,8 +298,7 @@ class TslEmitter:
             letters = "".join("xyzw"[i] for i in e.attrs[0])
             return f"{args[0]}.{letters}"
         if op in ("splat", "construct", "matrix", "to_float", "to_int", "to_uint"):
-            converted = converted_constant(e)  # see CONVENTIONS: constant_conversion
-            return self.literal(e.type, converted) if converted else f"{self.type_ctor(e.type)}( {', '.join(args)} )"
+            return f"{self.type_ctor(e.type)}( {', '.join(args)} )"
         if op == "mod":
             # A helper, not the expansion spelled out: ``x`` is needed twice, and printing it twice
             # would duplicate its text (and nested mods would grow exponentially).
@@ -391,9 +383,10 @@ class TslEmitter:
                 # three.js stores every texture read in a variable of its own already: a named Const
                 # would only add a copy of it, so the node is held in a plain JS constant.
                 lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
-            elif isinstance(stmt, Let):
+            elif isinstance(stmt, Let):  # a Var if of literals only: see CONVENTIONS: constant_integers
+                held = "toVar" if literals_only(stmt.value) else "toConst"
                 value = self.expr(stmt.value)
-                lines.append(f"{indent}const {stmt.temp.name} = {value}.toConst({self.declared(stmt.temp)});")
+                lines.append(f"{indent}const {stmt.temp.name} = {value}.{held}({self.declared(stmt.temp)});")
             else:
                 lines.extend(self.loop(stmt, indent))
         return lines
@@ -425,8 +418,8 @@ class TslEmitter:
         return lines
 
     def declared(self, temp: Temp) -> str:
-        """``toConst``/``toVar``'s name: none in a function three inlines, whose locals land in the caller's
-        scope once per call, where three renames a clash: ``export_`` became ``export__1`` (GLSL ES refuses)."""
+        """No name in a function three inlines: its locals land in the caller's scope once per call, and
+        three renamed the clash, export_ to export__1 (which GLSL ES refuses)."""
         return "" if self.unnamed else f" {js_string(temp.name)} "
 
     def function_block(self, function: FunctionDef) -> dict[str, Any]:

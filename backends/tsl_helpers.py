@@ -10,12 +10,14 @@ uvec2), the integer ``min``/``max``/``clamp`` aliases, ``wgLoop`` (``Loop``'s ``
 
 from __future__ import annotations
 
+import re
+from collections import Counter
 from typing import Any
 
 from watergraph.program import Expr, Program, expr_nodes, walk_exprs
 from watergraph.types import MAT2, VEC4, Type
 
-from .clike import literal_value, literals_only
+from .clike import literal_value, literals_only, wrapped_integer_literal
 from .packing_helpers import TSL_NAMES
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
@@ -140,13 +142,14 @@ CONVERSIONS = frozenset({"to_float", "to_int", "to_uint"})
 
 
 def converted_constant(e: Expr) -> tuple[Any, ...] | None:
-    """The values of a conversion of literals, converted here by the op table's semantics (None for
-    anything else): three builds a constant at the type it is converted to and writes a negative one
+    """The values of a conversion of literals, converted here by the op table's semantics, or of an
+    integer op of literals (``clike.wrapped_integer_literal``); None for anything else. For the
+    first: three builds a constant at the type it is converted to and writes a negative one
     as ``0u`` (``NodeBuilder.generateConst``), so ``uint( int( -5 ) )`` would be 0, not 4294967291;
     and three's WGSL spells ``uint( negate( int( 8 ) ) )`` as a conversion of an abstract -8, which
     WGSL refuses (a constant expression must represent its value), so the pipeline is never built."""
     if e.op not in CONVERSIONS or not literals_only(e.args[0]):
-        return None
+        return wrapped_integer_literal(e)  # an integer op of literals: printed as its value too (wgsl.py)
     return tuple(v.item() for v in literal_value(e).reshape(-1))
 
 
@@ -165,3 +168,28 @@ def reading_uniform_arrays(program: Program) -> set[str]:
                 found.add(function.name)
                 break
     return found
+
+
+# --- the module's JavaScript names -----------------------------------------------------------------
+
+
+def camel_case(name: str) -> str:
+    head, *rest = name.split("_")
+    return head + "".join(part[:1].upper() + part[1:] for part in rest)
+
+
+def uniform_keys(names: list[str]) -> dict[str, str]:
+    """The key of each uniform in the factory's returned ``uniforms`` (and in the ``.d.ts``).
+
+    camelCase, as JavaScript APIs spell keys (the Python side keeps the graph's own names); where
+    two uniforms would share a key (``fog_color`` and ``fogColor``), each of them keeps its graph
+    name, which are distinct, and which no camelCase key of another uniform can equal (a name with
+    an underscore is never a camelCase key; one without is its own camelCase form)."""
+    camel = {name: camel_case(name) for name in names}
+    shared = Counter(camel.values())
+    return {name: key if shared[key] == 1 else name for name, key in camel.items()}
+
+
+def factory_name(graph_name: str) -> str:
+    words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
+    return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)[:64]

@@ -31,7 +31,16 @@ from watergraph.ops import evaluate_op
 from watergraph.program import Expr, Program
 from watergraph.types import Type, vector_of
 
-from .clike import BINARY_OPERATORS, PRIMARY, RELATIONAL, SAME_NAME_CALLS, UNARY, CLikeEmitter, literals_only
+from .clike import (
+    BINARY_OPERATORS,
+    PRIMARY,
+    RELATIONAL,
+    SAME_NAME_CALLS,
+    UNARY,
+    CLikeEmitter,
+    literals_only,
+    wrapped_integer_literal,
+)
 from .glsl import GBUFFER_BUILTINS, _environment
 from .packing_helpers import PACKING_OPS, wgsl_helper, wgsl_inverse
 from .texture_rows import row_flipped
@@ -54,6 +63,8 @@ CONVENTIONS = {
                "reaches a builtin through any call it inlines",
     "literal_calls": "a builtin call whose every operand is a scalar expression of float literals spells them "
                      "f32 (1.5f, f32(...)): naga leaves such a call abstract and refuses it in runtime code",
+    "constant_integers": "an integer add, sub, mul, negation or shift of literals only is printed as its value, "
+                         "wrapped: WGSL evaluates it when the shader is created and refuses an overflow",
 }
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
@@ -170,6 +181,9 @@ class WgslEmitter(CLikeEmitter):
         return self.print_const(converted)
 
     def print_expr(self, e: Expr) -> tuple[str, int]:
+        wrapped = wrapped_integer_literal(e)  # see CONVENTIONS: constant_integers
+        if wrapped is not None:
+            return self.print_const(Expr("const", (), (wrapped,), e.type, None, e.label, e.loc))
         name = self.calls.get(e.op)
         if name is not None and e.args and all(_abstract(a) and a.type.scalar == "float" for a in e.args):
             return f"{name}({', '.join(self.concrete(a) for a in e.args)})", PRIMARY  # see CONVENTIONS

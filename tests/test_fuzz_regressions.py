@@ -556,19 +556,23 @@ def test_a_negative_int_constant_converted_to_uint_is_valid_wgsl(wgpu_device):
 
     @wg.graph
     def wrapped_uint() -> wg.Value:
+        wide = wg.to_float(bits.uint(wg.int(-5)))  # 4294967291, 4294967296 in float32
         high_bits = bits.shift_right(bits.uint(wg.int(-5)), 28)  # 0xFFFFFFFB >> 28 = 15
-        return wg.vec4(wg.vec3(wg.to_float(wg.int(high_bits)) / 15.0 * wg.screen_uv().x), 1.0)
+        return wg.vec4(wg.vec3(wg.to_float(wg.int(high_bits)) / 15.0 * wg.screen_uv().x * (wide / 4294967291.0)),
+                       1.0)
 
     program = _wgsl_with_passes_off(wrapped_uint)
-    assert "4294967291u" in emit_all(program)["wgsl"]
+    wgsl = emit_all(program)["wgsl"]
+    assert "4294967291u" in wgsl and "u32(-5)" not in wgsl
+    assert "15u" in wgsl  # the shift of literals is printed as its value (CONVENTIONS: constant_integers)
     assert agrees(wrapped_uint, "wgpu") == []
     assert np.allclose(render(program, "numpy", size=(4, 1))[0, :, 0], (np.arange(4) + 0.5) / 4)
 
     @wg.graph
     def wrapped_selection() -> wg.Value:  # seed 70105: the constant expression is a select of literals
         negative = wg.select(wg.bool(True), wg.int(-7), wg.int(-1))
-        high_bits = bits.shift_right(bits.uint(negative), 28)
-        return wg.vec4(wg.vec3(wg.to_float(wg.int(high_bits)) / 15.0 * wg.screen_uv().x), 1.0)
+        wide = wg.to_float(bits.uint(negative))  # 4294967289, 4294967296 in float32
+        return wg.vec4(wg.vec3(wide / 4294967289.0 * wg.screen_uv().x), 1.0)
 
     assert "u32(i32(" in emit_all(_wgsl_with_passes_off(wrapped_selection))["wgsl"]
     assert agrees(wrapped_selection, "wgpu") == []
@@ -901,5 +905,28 @@ def test_locals_of_a_function_three_inlines_never_clash(backend):
     module = emit_tsl(program)
     assert ".toConst( 'export_' )" in module and module.count(".toConst()") >= 1  # main named, function not
     reference = render(program, "numpy", size=SIZE)
+    image = need(lambda: render(program, backend, size=SIZE), backend)
+    assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
+
+
+@wg.graph
+def shifted_out() -> wg.Value:
+    """render:wgpu and validate:naga with the passes off, fuzz seed 601556, shrunk: a shift of
+    literals that shifts set bits out, ``vec3u(vec3i(-5, -4, 7)) << vec3u(3u)``, is a constant
+    expression WGSL evaluates when the shader is created, and refuses ("<< operation overflowed")
+    where a run-time shift wraps. An integer add, sub, mul, negation or shift of literals only is
+    printed as its wrapped value (CONVENTIONS: constant_integers), in WGSL and in TSL."""
+    wide = wg.uvec3(wg.ivec3(-5, -4, 7))
+    mixed = bits.bit_xor(wide, bits.shift_left(wide, 3))
+    low = [wg.to_float(bits.bit_and(wg.int(mixed.x), 255)), wg.to_float(bits.bit_and(wg.int(mixed.z), 255))]
+    return wg.vec4(low[0] / 255.0, low[1] / 255.0, wg.screen_uv().x, 1.0)
+
+
+@pytest.mark.parametrize("backend", ["wgpu", "three-webgpu", "moderngl"])
+def test_a_shift_of_literals_that_overflows_builds_on_every_target(backend, gl_context, wgpu_device):
+    program = _wgsl_with_passes_off(shifted_out)
+    reference = render(program, "numpy", size=SIZE)
+    # 0xFFFFFFFB ^ (0xFFFFFFFB << 3 = 0xFFFFFFD8) = 0x23, and 7 ^ 56 = 63: wrapped, as at run time
+    assert np.allclose(reference[0, 0, :2], (0x23 / 255, 63 / 255), atol=1e-7)
     image = need(lambda: render(program, backend, size=SIZE), backend)
     assert failures(compare(reference, image), DEFAULT_TOLERANCE) == []
