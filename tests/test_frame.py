@@ -56,15 +56,25 @@ def test_the_chain_emitter_writes_one_shader_per_pass_and_target_and_the_descrip
     assert files["lake.1.depth_fog.frag"] == wg.backends.glsl.emit_glsl(wg.compile_graph(FOG))  # the ordinary emitter
 
 
-def test_the_three_module_builds_the_chain_with_the_pinned_three(tmp_path):
-    for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
-        (tmp_path / name).write_text(text)
-    result = run_with_three(tmp_path, """
+LAKE_PRELUDE = """
 const THREE = await import( 'three/webgpu' );
 const { texture } = await import( 'three/tsl' );
 const m = await import( new URL( './lake.frame.tsl.js', import.meta.url ).href );
 const data = new THREE.DataTexture( new Float32Array( 16 ), 2, 2, THREE.RGBAFormat, THREE.FloatType );
 const camera = new THREE.PerspectiveCamera();
+"""
+"""What the Node checks of the lake module start with: three, the module, a texture and a camera."""
+
+
+def _lake_module(folder: Path) -> Path:
+    """The lake frame's files (water, fog, FXAA) written into ``folder``."""
+    for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
+        (folder / name).write_text(text)
+    return folder
+
+
+def test_the_three_module_builds_the_chain_with_the_pinned_three(tmp_path):
+    result = run_with_three(_lake_module(tmp_path), LAKE_PRELUDE + """
 const post = m.createLakeFrame( { camera, start: 'depth_fog', input: texture( data ),
 	targets: { scene_depth: texture( data ) } } );
 const all = m.createLakeFrame( { camera, targets: { scene_color: texture( data ), scene_depth: texture( data ),
@@ -121,14 +131,7 @@ def test_a_uniform_two_passes_declare_is_one_value_of_the_frame(tmp_path):
     """fog_color is declared by the water pass and the fog pass: the module's ``uniforms.fogColor`` is
     the first running pass's node, and the fog pass's node takes its value at every render; started
     at the fog pass, it is the fog pass's own. A uniform only one pass declares is that pass's node."""
-    for name, text in emit_frame(wg.frame("lake", ssr_pond.ssr_pond, FOG, FXAA)).items():
-        (tmp_path / name).write_text(text)
-    result = run_with_three(tmp_path, """
-const THREE = await import( 'three/webgpu' );
-const { texture } = await import( 'three/tsl' );
-const m = await import( new URL( './lake.frame.tsl.js', import.meta.url ).href );
-const data = new THREE.DataTexture( new Float32Array( 16 ), 2, 2, THREE.RGBAFormat, THREE.FloatType );
-const camera = new THREE.PerspectiveCamera();
+    result = run_with_three(_lake_module(tmp_path), LAKE_PRELUDE + """
 const all = m.createLakeFrame( { camera, targets: { scene_color: texture( data ), scene_depth: texture( data ),
 	reflection: texture( data ) } } );
 const water = all.passes.ssr_pond.uniforms, fog = all.passes.depth_fog.uniforms;

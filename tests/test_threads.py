@@ -8,6 +8,7 @@ switches threads every 10 us, so that a walk or a trace is interrupted many time
 from __future__ import annotations
 
 import sys
+import threading
 
 import watergraph as wg
 from watergraph.backends.glsl import emit_glsl
@@ -19,13 +20,25 @@ def ripple(x: wg.float) -> wg.float:
     return wg.loop(3, [x], lambda i, s: [wg.sin(s * 2.0) + 0.5])[0]
 
 
+def _run_at_once(jobs: list) -> None:
+    """Each job in a thread of its own, all at once, Python switching threads every 10 us."""
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-5)
+    try:
+        threads = [threading.Thread(target=job) for job in jobs]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+
+
 def test_threads_compiling_one_graph_at_once_get_the_sequential_program() -> None:
     """Walk marks and notes live on the nodes, so compiles that share nodes are serialised
     (``ir.WALKS``): four threads compiling one graph, switching every 10 us, each get the program a
     lone compile gives (without the lock 11 of 12 compiles raised AttributeError mid-walk). A JSON
     dump walks the same nodes meanwhile."""
-    import threading
-
     from watergraph.serialize import dumps
 
     def wide() -> wg.Value:
@@ -48,16 +61,7 @@ def test_threads_compiling_one_graph_at_once_get_the_sequential_program() -> Non
             except Exception as error:  # any raise is the failure this test is about
                 failures.append(f"{type(error).__name__}: {error}")
 
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(1e-5)
-    try:
-        threads = [threading.Thread(target=work) for _ in range(4)]
-        for thread in threads:
-            thread.start()
-        for thread in threads:
-            thread.join()
-    finally:
-        sys.setswitchinterval(interval)
+    _run_at_once([work] * 4)
     assert failures == []
     assert sorted(results) == [("glsl", True)] * 12 + [("json", True)] * 12
 
@@ -81,8 +85,6 @@ def test_threads_tracing_at_once_each_get_their_own_graph() -> None:
     """The tracing state (open scopes, the traced-node count, located_at's override) is per thread:
     four threads tracing four graphs at once, switching every 10 us, get the graphs a lone trace
     gives. With one shared scope stack, 11 or 12 of 12 failed ("uses a value traced outside it")."""
-    import threading
-
     from watergraph.serialize import dumps
 
     expected = {k: (dumps(g), g.traced_node_count) for k in range(4) for g in [_trace(k)]}
@@ -97,15 +99,6 @@ def test_threads_tracing_at_once_each_get_their_own_graph() -> None:
             except Exception as error:  # any raise is the failure this test is about
                 failures.append(f"{type(error).__name__}: {error}")
 
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(1e-5)
-    try:
-        threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
-        for thread in threads:
-            thread.start()
-        for thread in threads:
-            thread.join()
-    finally:
-        sys.setswitchinterval(interval)
+    _run_at_once([lambda k=k: work(k) for k in range(4)])
     assert failures == []
     assert sorted(found) == [(k, True) for k in range(4) for _ in range(3)]
