@@ -191,6 +191,8 @@ export async function renderThreeFrame( job ) {
 		renderer.setPixelRatio( ratio );
 		renderer.setSize( size.x, size.y, false );
 		Object.values( textures ).forEach( ( d ) => d.dispose() );
+		// The module's intermediate targets stay: its RTT nodes are built inside its passes' Fn calls,
+		// out of reach of a traversal of outputNode (small: the jobs' sizes).
 
 	}
 
