@@ -288,3 +288,16 @@ def test_27_evaluate_with_unknown_or_missing_inputs():
     with pytest.raises(errors.InputError) as info:
         wg.evaluate(graph, {"scene_colour": 1.0}, (4, 4))
     check(info.value, "unknown input(s)", "scene_colour")
+
+
+
+def test_28_a_hand_built_swizzle_whose_attributes_cannot_be_read():
+    """Nodes built with ``Node(...)`` are checked by nothing before the passes: a swizzle whose
+    attributes the op table's rule cannot even read gets a watergraph error naming the node."""
+    from watergraph import types as t
+    from watergraph.ir import Graph, Node
+
+    uv = Node("builtin", (), ("screen_uv",), t.VEC2, "uv")
+    garbled = Node("swizzle", (uv,), (object(),), t.VEC4, "garbled")
+    with pytest.raises(errors.GraphStructureError, match=r"malformed attributes for swizzle.*'garbled'"):
+        wg.compile_graph(Graph("garbled", garbled))

@@ -80,6 +80,12 @@ def check_node(node: Node) -> None:
     except Mismatch as mismatch:
         _fail(node, f"type mismatch in {node.op}", mismatch.expected, ", ".join(str(a.type) for a in node.args))
         return
+    except (TypeError, ValueError, IndexError, KeyError, AttributeError):
+        # the op table's rules read the attributes the DSL and the loader always give; a node built
+        # by hand may carry anything there (a swizzle of an object), which the rule cannot even read
+        _fail(node, f"malformed attributes for {node.op}", "the attributes the op table gives the op",
+              repr(node.attrs), GraphStructureError)
+        return
     if inferred != node.type:
         _fail(node, f"{node.op} node has the wrong recorded type", str(inferred), str(node.type))
 
