@@ -301,3 +301,14 @@ def test_28_a_hand_built_swizzle_whose_attributes_cannot_be_read():
     garbled = Node("swizzle", (uv,), (object(),), t.VEC4, "garbled")
     with pytest.raises(errors.GraphStructureError, match=r"malformed attributes for swizzle.*'garbled'"):
         wg.compile_graph(Graph("garbled", garbled))
+
+
+def test_29_a_hand_built_leaf_without_a_type():
+    """The first CSE runs before typecheck (``passes.optimize``): a leaf built by hand with no type is
+    left for typecheck to name, not an AttributeError in CSE."""
+    from watergraph import types as t
+    from watergraph.ir import Graph, Node
+
+    untyped = Node("builtin", (), ("screen_uv",), None, "uv")  # type: ignore[arg-type]
+    with pytest.raises(errors.GraphTypeError, match=r"unknown builtin.*'uv'"):
+        wg.compile_graph(Graph("untyped", Node("construct", (untyped, untyped), ("vec4",), t.VEC4)))

@@ -4,17 +4,23 @@ of the dict-keyed walk, however many times a graph is compiled."""
 
 from __future__ import annotations
 
+import dataclasses
 import sys
+
+import pytest
 
 import watergraph as wg
 from watergraph.backends.glsl import emit_glsl
-from watergraph.ir import Node, new_mark, topological_order
-from watergraph.passes.cse import cse
+from watergraph.errors import GraphStructureError
+from watergraph.ir import Graph, Node, new_mark, nodes_and_functions, topological_order
+from watergraph.passes.cse import cse, cse_while_walking
 from watergraph.passes.fold import fold_node
 from watergraph.passes.rewrite import rewrite
 from watergraph.serialize import dumps
 
 from .conftest import ROOT
+from .fuzzing.generator import RandomChooser, generate
+from .fuzzing.oracles import build
 from .op_graphs import OP_FAMILY_GRAPHS
 
 sys.path.insert(0, str(ROOT / "examples"))
@@ -133,3 +139,84 @@ def test_a_refused_compile_keeps_no_note_either() -> None:
         raise AssertionError("normalize(vec3(0)) was not refused")
     assert all(node._note is None for node in topological_order([graph.output]))
 
+
+
+def _call_free_graphs() -> list[Graph]:
+    """Graphs of every op family, loops, labels and twins, and random ones, that call no function."""
+    graphs = [wg.trace_graph(_loop_and_duplicates, name="dups"), *OP_FAMILY_GRAPHS]
+    for seed in range(120):
+        try:
+            graphs.append(build(generate(RandomChooser(seed))))
+        except wg.WatergraphError:
+            continue
+    return [g for g in graphs if not nodes_and_functions([g.output])[1]]
+
+
+def test_merging_in_the_walk_gives_the_graph_cse_gives() -> None:
+    """``cse_while_walking`` (the first pass of a graph that calls no function) against ``cse`` run
+    on the walked graph: the same merges, survivors, labels lent and order, and the walks it leaves
+    on its input and output are the walks a fresh traversal makes."""
+    graphs = _call_free_graphs()
+    assert len(graphs) >= 60
+    merged = 0
+    for graph in graphs:
+        walking, walked = dataclasses.replace(graph), dataclasses.replace(graph)  # fresh: not yet walked
+        expected = cse(walked)
+        result = cse_while_walking(walking)
+        assert result is not None
+        assert result.changes == expected.changes
+        assert dumps(result.graph) == dumps(expected.graph)
+        assert (result.graph is walking) == (expected.graph is walked)
+        assert walking.reachable()[1] == topological_order([graph.output])
+        assert result.graph.reachable()[1] == topological_order([result.graph.output])
+        assert all(node._note is None for node in walking.reachable()[1])
+        merged += result.changes > 0
+    assert merged >= 20
+
+
+def test_a_graph_that_calls_a_function_is_walked_and_left_to_cse_after_inlining() -> None:
+    graph = wg.trace_graph(body, name="notes")
+    assert cse_while_walking(graph) is None
+    nodes, main, functions = graph.reachable()  # the walk made there, kept
+    assert main == topological_order([graph.output])
+    assert [f.name for f in functions] == ["ripple"] and len(nodes) > len(main)
+    assert all(node._note is None for node in main)
+    assert cse_while_walking(graph) is None  # walked already: nothing is gained by walking again
+
+
+def test_merging_in_the_walk_refuses_a_cycle_and_keeps_no_note() -> None:
+    """A cycle can only come from nodes built by hand (the JSON loader refuses one on load)."""
+    def cyclic() -> wg.Value:
+        uv = wg.screen_uv()
+        return wg.vec3(wg.sin(uv.x) + wg.sin(uv.x), uv.y, 0.0)
+
+    graph = wg.trace_graph(cyclic, name="cyclic")
+    add = next(n for n in topological_order([graph.output]) if n.op == "add")
+    fract = Node("fract", (add,), (), add.type)
+    first_sin = add.args[0]
+    first_sin.args = (fract,)  # sin(fract(sin(...) + sin(...))): a cycle through the first sin
+    with pytest.raises(GraphStructureError, match="cycle in graph"):
+        cse_while_walking(dataclasses.replace(graph))
+    assert all(node._note is None for node in (add, fract, first_sin, *add.args))
+
+
+def test_twins_that_stripping_pins_makes_are_merged() -> None:
+    """A full-screen graph's ``per_fragment`` pins are stripped after the merge in the walk: two values
+    that differ only by a pin become twins then, and CSE runs again to merge them."""
+    def pinned() -> wg.Value:
+        uv = wg.screen_uv()
+        return wg.vec3(wg.per_fragment(uv.x) * 3.0, uv.x * 3.0, 0.0)
+
+    program = wg.compile_graph(wg.trace_graph(pinned, name="pinned"))
+    products = [e for e in walk_all(program) if e.op == "mul"]
+    assert len(products) == 1, products
+    assert program.pass_report["cse"] >= 1
+
+
+def walk_all(program: object) -> list:
+    from watergraph.program import expr_nodes, walk_exprs
+
+    found = []
+    for expr in [*walk_exprs(program.body), program.result]:  # type: ignore[attr-defined]
+        found.extend(expr_nodes(expr))
+    return found

@@ -230,9 +230,14 @@ class Graph:
         # reference count twice (made, then dropped), a further sweep of the heap per pass.
         return self._walk
 
-    def adopt_main_order(self, main: list[Node]) -> None:
+    def adopt_main_order(self, main: list[Node], calls: bool = True) -> None:
         """Take ``main`` as ``topological_order([output])`` without walking the main body again (a
-        pass that rebuilt the graph in that order already holds it); function bodies are walked."""
+        pass that rebuilt the graph in that order already holds it); function bodies are walked.
+        ``calls=False``: the caller saw every node of ``main`` and no call among them, so no body is
+        looked for (a further sweep of the nodes)."""
+        if not calls:
+            self._walk = (main, main, [])
+            return
         nodes, functions = _add_function_bodies(main)
         self._walk = (nodes, main, functions)
 

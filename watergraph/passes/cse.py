@@ -13,10 +13,12 @@ runs when a label was lent to such a node).
 from __future__ import annotations
 
 import struct
+from collections.abc import Callable
 from typing import Any
 
 from ..ir import Graph, Node
-from .rewrite import PassResult, Rewriter, rewrite
+from ..types import Type
+from .rewrite import PassResult, Rewriter, merge_while_walking, rewrite
 
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
 
@@ -31,10 +33,17 @@ def _attr_key(value: Any) -> Any:
     return ("id", id(value))  # LoopBody, Function: identity
 
 
+def _type_key(type_: Any) -> Any:
+    """A node's type as CSE compares it: by name (hashing or comparing the Type dataclass runs Python
+    code). CSE may run before typecheck (see ``cse_while_walking``), so a hand-built node's type may be
+    anything: such a node is its own class, and typecheck names the problem."""
+    return type_.name if type_.__class__ is Type else ("unchecked", id(type_))
+
+
 def _same_apart_from_operands(first: Node, second: Node) -> bool:
-    """Whether two nodes of the same operands are one value: op, type (by name: hashing or comparing
-    the Type dataclass runs Python code) and attributes (floats by their bits, see _attr_key)."""
-    if first.op != second.op or first.type.name != second.type.name:
+    """Whether two nodes of the same operands are one value: op, type (see _type_key) and attributes
+    (floats by their bits, see _attr_key)."""
+    if first.op != second.op or _type_key(first.type) != _type_key(second.type):
         return False
     a, b = first.attrs, second.attrs
     return a is b or _attr_key(a) == _attr_key(b)
@@ -42,6 +51,28 @@ def _same_apart_from_operands(first: Node, second: Node) -> bool:
 
 def cse(graph: Graph) -> PassResult:
     """Merge structurally identical nodes; reports how many were merged away."""
+    visit, lent = _merger()
+    result = rewrite(graph, visit, merges_only=True)
+    return _with_labels_lent(graph, result, lent)
+
+
+def cse_while_walking(graph: Graph) -> PassResult | None:
+    """:func:`cse` done in the walk that first finds the graph's nodes (``rewrite.merge_while_walking``),
+    for a graph not walked yet; the same merges, survivors and labels. None, with the graph walked,
+    if it calls a function: then :func:`cse` runs where it always did, after inlining."""
+    visit, lent = _merger()
+    result = merge_while_walking(graph, visit)
+    return None if result is None else _with_labels_lent(graph, result, lent)
+
+
+def _with_labels_lent(graph: Graph, result: PassResult, lent: dict[Node, str]) -> PassResult:
+    if lent:
+        result.graph = _lend_labels(graph, result.graph, lent)
+    return result
+
+
+def _merger() -> tuple[Callable[[Node], Node], dict[Node, str]]:
+    """The rewrite's ``visit`` that merges, and what it records: survivor -> the label lent to it."""
     leaves: dict[tuple[Any, ...], Node] = {}
     # Nodes with operands are found by their operand tuple, the one the node already holds (tuples of
     # nodes hash and compare by the nodes' identity, in C), and then compared with the few nodes of
@@ -63,7 +94,7 @@ def cse(graph: Graph) -> PassResult:
         args = node.args
         if not args:
             attrs = node.attrs
-            key = (op, _attr_key(attrs) if attrs else (), node.type.name)
+            key = (op, _attr_key(attrs) if attrs else (), _type_key(node.type))
             existing = leaves.setdefault(key, node)
             return node if existing is node else merged(existing, node)
         entry = by_operands.setdefault(args, node)  # one hash of the operands, one probe
@@ -80,10 +111,7 @@ def cse(graph: Graph) -> PassResult:
         entry.append(node)  # type: ignore[union-attr]
         return node
 
-    result = rewrite(graph, visit, merges_only=True)
-    if lent:
-        result.graph = _lend_labels(graph, result.graph, lent)
-    return result
+    return visit, lent
 
 
 def _lend_labels(original: Graph, merged: Graph, lent: dict[Node, str]) -> Graph:

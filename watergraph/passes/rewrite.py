@@ -10,7 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..ir import WALKS, Function, Graph, LoopBody, Node, new_mark, topological_order
+from ..errors import GraphStructureError
+from ..ir import WALKS, Function, Graph, LoopBody, Node, new_mark, operands, topological_order
 
 Visit = Callable[[Node], Node]
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
@@ -55,15 +56,10 @@ class Rewriter:
     def rebuilt(self, node: Node, args: tuple[Node, ...], rewritten: Callable[[Node], Node]) -> Node:
         """``node`` with operands ``args`` (for a loop, its body roots ``rewritten``; for a call, its
         function rewritten): ``node`` itself if nothing changed."""
-        attrs = node.attrs
         if node.op == "loop":
-            body = node.loop_body
-            next_states = tuple(rewritten(n) for n in body.next_states)
-            stop = rewritten(body.stop) if body.stop is not None else None
-            if next_states != body.next_states or stop is not body.stop:
-                attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
-                                            body.state_labels))
-        elif node.op == "call":
+            return rebuilt_loop(node, args, rewritten)
+        attrs = node.attrs
+        if node.op == "call":
             function = self.function(node.function)
             if function is not node.function:
                 attrs = (function,)
@@ -95,6 +91,20 @@ class Rewriter:
                 self.changes += 1
             memo[node] = replaced
         return memo[root]
+
+
+def rebuilt_loop(node: Node, args: tuple[Node, ...], rewritten: Callable[[Node], Node]) -> Node:
+    """A loop node with init operands ``args`` and its body roots ``rewritten``: ``node`` itself if
+    nothing changed."""
+    attrs = node.attrs
+    body = node.loop_body
+    next_states = tuple(rewritten(n) for n in body.next_states)
+    stop = rewritten(body.stop) if body.stop is not None else None
+    if next_states != body.next_states or stop is not body.stop:
+        attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop, body.state_labels))
+    if attrs is not node.attrs or args != node.args:
+        return Node(node.op, args, attrs, node.type, node.label, node.loc)
+    return node
 
 
 class _NotedRewriter(Rewriter):
@@ -195,3 +205,88 @@ def _rewrite(graph: Graph, visit: Visit, visit_walks: bool, merges_only: bool) -
     if kept is not None:
         new_graph.adopt_main_order(kept)
     return PassResult(new_graph, rewriter.changes)
+
+
+def merge_while_walking(graph: Graph, visit: Visit) -> PassResult | None:
+    """:func:`rewrite` with ``merges_only``, done in the walk that finds the graph's nodes: each node is
+    rewritten as the walk finishes it, while it and its operands are still in the cache. None if the
+    graph calls a function (a body is rewritten where its first call is met, and walking it then
+    would void the notes already written): the walk is finished without rewriting and kept on
+    ``graph`` for the passes that follow, so it is not made twice.
+
+    Why: the traced graph's nodes lie in the heap in the order they were traced, which the walk's
+    order (operands first) does not follow; each pass that swept them in the walk's order read the
+    heap at random, and on 100k-node graphs that grew faster than the graph. Merging in the walk
+    leaves one such sweep: the passes after it read the merged graph, made in the walk's order.
+    The walk is :func:`ir.topological_order`'s (same order, same cycle error).
+    """
+    if graph._walk is not None:
+        return None  # already walked: a second walk here would cost what merging in it saves
+    with WALKS:
+        return _merge_while_walking(graph, visit)
+
+
+def _merge_while_walking(graph: Graph, visit: Visit) -> PassResult | None:
+    order: list[Node] = []
+    kept: list[Node] = []
+    merging = True
+    changes = 0
+    walk = new_mark()
+    done = -walk  # a finished node: its note is what it became (while merging)
+    root = graph.output
+    stack = [(root, iter(operands(root)))]
+    root._visit = walk
+    try:
+        while stack:
+            node, children = stack[-1]
+            for child in children:
+                mark = child._visit
+                if mark != walk and mark != done:
+                    child._visit = walk
+                    stack.append((child, iter(operands(child))))
+                    break
+                if mark == walk:
+                    raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
+            else:
+                stack.pop()
+                node._visit = done
+                order.append(node)
+                if not merging:
+                    continue
+                op = node.op
+                if op == "call":
+                    merging = False  # see the docstring: walk on, rewrite nothing
+                    continue
+                if op in _PARAMETERS:
+                    node._note = node
+                    kept.append(node)
+                    continue
+                args = tuple([a._note for a in node.args])
+                if op == "loop":
+                    rebuilt = rebuilt_loop(node, args, _note_of)
+                elif args != node.args:
+                    rebuilt = Node(op, args, node.attrs, node.type, node.label, node.loc)
+                else:
+                    rebuilt = node
+                replaced = visit(rebuilt)
+                if replaced is not rebuilt:
+                    changes += 1
+                else:
+                    kept.append(rebuilt)
+                node._note = replaced
+        output = root._note
+    finally:  # as rewrite: no note outlives the pass, refused or not
+        for finished in order:
+            finished._note = None
+    graph.adopt_main_order(order, calls=not merging)
+    if not merging:
+        return None
+    if output is root:
+        return PassResult(graph, changes)
+    merged = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
+    merged.adopt_main_order(kept, calls=False)
+    return PassResult(merged, changes)
+
+
+def _note_of(node: Node) -> Node:
+    return node._note
