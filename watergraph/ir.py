@@ -290,12 +290,25 @@ def topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] 
 
 
 def _topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None) -> list[Node]:
-    order: list[Node] = []
+    return list(post_order(roots, on_cycle))
+
+
+def post_order(roots: list[Node], on_cycle: Callable[[list[Node]], None] | None = None,
+               walk: int | None = None) -> Iterator[Node]:
+    """:func:`topological_order`'s walk, yielding each node as it finishes (after its operands), for
+    a pass that works on a node while the walk still has it in the cache
+    (``passes.rewrite.merge_while_walking``). The caller holds :data:`WALKS`.
+
+    ``walk``: the mark to walk with (default: a new one). A node is marked ``walk`` while on the
+    stack and ``-walk`` once finished, which the walk writes after the node's turn: so the caller may
+    mark a yielded node ``-walk`` itself, and keep a note on it (see :func:`new_mark`), never another
+    mark."""
     # Marks live on the nodes (this walk's number: on the stack; its negation: done) rather than in
     # a dict keyed by id: the node is read anyway, and on 100k-node graphs the dict's scattered
     # lookups were the walk's main cost (it grew ~28x from 10k to 100k nodes, not 10x).
-    _walks[0] += 1
-    walk = _walks[0]
+    if walk is None:
+        _walks[0] += 1
+        walk = _walks[0]
     done = -walk
     for root in roots:
         if root._visit == done:
@@ -317,9 +330,8 @@ def _topological_order(roots: list[Node], on_cycle: Callable[[list[Node]], None]
                     raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
             else:
                 stack.pop()
+                yield node
                 node._visit = done
-                order.append(node)
-    return order
 
 
 def nodes_and_functions(roots: list[Node]) -> tuple[list[Node], list[Function]]:

@@ -7,11 +7,10 @@ node when an operand changed, then lets the pass replace it. Loop parameters are
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 
-from ..errors import GraphStructureError
-from ..ir import WALKS, Function, Graph, LoopBody, Node, new_mark, operands, topological_order
+from ..ir import WALKS, Function, Graph, LoopBody, Node, new_mark, post_order, topological_order
 
 Visit = Callable[[Node], Node]
 _PARAMETERS = frozenset({"loop_index", "loop_state", "param"})
@@ -56,10 +55,15 @@ class Rewriter:
     def rebuilt(self, node: Node, args: tuple[Node, ...], rewritten: Callable[[Node], Node]) -> Node:
         """``node`` with operands ``args`` (for a loop, its body roots ``rewritten``; for a call, its
         function rewritten): ``node`` itself if nothing changed."""
-        if node.op == "loop":
-            return rebuilt_loop(node, args, rewritten)
         attrs = node.attrs
-        if node.op == "call":
+        if node.op == "loop":
+            body = node.loop_body
+            next_states = tuple(rewritten(n) for n in body.next_states)
+            stop = rewritten(body.stop) if body.stop is not None else None
+            if next_states != body.next_states or stop is not body.stop:
+                attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop,
+                                            body.state_labels))
+        elif node.op == "call":
             function = self.function(node.function)
             if function is not node.function:
                 attrs = (function,)
@@ -93,29 +97,15 @@ class Rewriter:
         return memo[root]
 
 
-def rebuilt_loop(node: Node, args: tuple[Node, ...], rewritten: Callable[[Node], Node]) -> Node:
-    """A loop node with init operands ``args`` and its body roots ``rewritten``: ``node`` itself if
-    nothing changed."""
-    attrs = node.attrs
-    body = node.loop_body
-    next_states = tuple(rewritten(n) for n in body.next_states)
-    stop = rewritten(body.stop) if body.stop is not None else None
-    if next_states != body.next_states or stop is not body.stop:
-        attrs = (attrs[0], LoopBody(body.loop_id, body.index, body.states, next_states, stop, body.state_labels))
-    if attrs is not node.attrs or args != node.args:
-        return Node(node.op, args, attrs, node.type, node.label, node.loc)
-    return node
-
-
 class _NotedRewriter(Rewriter):
     """:func:`rewrite`'s walk: the memo is each node's note (``ir.new_mark``), which on 100k-node
     graphs costs a third less than the dict. Notes are void after any walk, so every body's order
     is walked before the first note is written, and ``visit`` must not walk."""
 
-    def __init__(self, visit: Visit, functions: list[Function]) -> None:
+    def __init__(self, visit: Visit, functions: list[Function], mark: int | None = None) -> None:
         super().__init__(visit)
         self.bodies = {id(f): topological_order([f.result]) for f in functions}
-        self.mark = new_mark()
+        self.mark = new_mark() if mark is None else mark
 
     def body_order(self, function: Function) -> list[Node] | None:
         return self.bodies[id(function)]
@@ -132,10 +122,11 @@ class _NotedRewriter(Rewriter):
         assert node._visit == self.mark, "a node's operand is rewritten before it"
         return node._note
 
-    def node(self, root: Node, order: list[Node] | None = None, kept: list[Node] | None = None) -> Node:
+    def node(self, root: Node, order: Iterable[Node] | None = None, kept: list[Node] | None = None) -> Node:
         """As :meth:`Rewriter.node`; ``kept`` (for a ``visit`` that only merges) collects the nodes
         ``visit`` kept, in order: then the output's own topological order (see :func:`rewrite`)."""
         assert order is not None, "a walk here would void the notes already written"
+        # ``order`` may be a walk still under way (ir.post_order, whose finished mark is this one)
         mark = self.mark
         visit = self.visit
         for node in order:
@@ -218,7 +209,8 @@ def merge_while_walking(graph: Graph, visit: Visit) -> PassResult | None:
     order (operands first) does not follow; each pass that swept them in the walk's order read the
     heap at random, and on 100k-node graphs that grew faster than the graph. Merging in the walk
     leaves one such sweep: the passes after it read the merged graph, made in the walk's order.
-    The walk is :func:`ir.topological_order`'s (same order, same cycle error).
+    The walk is :func:`ir.topological_order`'s (``ir.post_order``: same order, same cycle error), and
+    the rewrite is :func:`rewrite`'s, fed each node as the walk finishes it.
     """
     if graph._walk is not None:
         return None  # already walked: a second walk here would cost what merging in it saves
@@ -228,65 +220,31 @@ def merge_while_walking(graph: Graph, visit: Visit) -> PassResult | None:
 
 def _merge_while_walking(graph: Graph, visit: Visit) -> PassResult | None:
     order: list[Node] = []
-    kept: list[Node] = []
-    merging = True
-    changes = 0
+    calls: list[Node] = []
     walk = new_mark()
-    done = -walk  # a finished node: its note is what it became (while merging)
-    root = graph.output
-    stack = [(root, iter(operands(root)))]
-    root._visit = walk
+    rewriter = _NotedRewriter(visit, [], mark=-walk)  # a finished node's mark: notes count from then
+    kept: list[Node] = []
     try:
-        while stack:
-            node, children = stack[-1]
-            for child in children:
-                mark = child._visit
-                if mark != walk and mark != done:
-                    child._visit = walk
-                    stack.append((child, iter(operands(child))))
-                    break
-                if mark == walk:
-                    raise GraphStructureError("cycle in graph", op=child.op, label=child.label, location=child.loc)
-            else:
-                stack.pop()
-                node._visit = done
-                order.append(node)
-                if not merging:
-                    continue
-                op = node.op
-                if op == "call":
-                    merging = False  # see the docstring: walk on, rewrite nothing
-                    continue
-                if op in _PARAMETERS:
-                    node._note = node
-                    kept.append(node)
-                    continue
-                args = tuple([a._note for a in node.args])
-                if op == "loop":
-                    rebuilt = rebuilt_loop(node, args, _note_of)
-                elif args != node.args:
-                    rebuilt = Node(op, args, node.attrs, node.type, node.label, node.loc)
-                else:
-                    rebuilt = node
-                replaced = visit(rebuilt)
-                if replaced is not rebuilt:
-                    changes += 1
-                else:
-                    kept.append(rebuilt)
-                node._note = replaced
-        output = root._note
+        output = rewriter.node(graph.output, _until_a_call(post_order([graph.output], walk=walk), order, calls), kept)
     finally:  # as rewrite: no note outlives the pass, refused or not
-        for finished in order:
-            finished._note = None
-    graph.adopt_main_order(order, calls=not merging)
-    if not merging:
+        rewriter.clear_notes(order)
+    graph.adopt_main_order(order, calls=bool(calls))
+    if calls:
         return None
-    if output is root:
-        return PassResult(graph, changes)
+    if output is graph.output:
+        return PassResult(graph, rewriter.changes)
     merged = Graph(graph.name, output, graph.doc, graph.loc, graph.traced_node_count, graph.tolerance)
     merged.adopt_main_order(kept, calls=False)
-    return PassResult(merged, changes)
+    return PassResult(merged, rewriter.changes)
 
 
-def _note_of(node: Node) -> Node:
-    return node._note
+def _until_a_call(walk: Iterator[Node], order: list[Node], calls: list[Node]) -> Iterator[Node]:
+    """The nodes of ``walk``, each also added to ``order``, until the first call, which goes to
+    ``calls``: then the rest of the walk is added to ``order`` and nothing more is yielded."""
+    for node in walk:
+        order.append(node)
+        if node.op == "call":
+            calls.append(node)
+            order.extend(walk)
+            return
+        yield node
