@@ -2,8 +2,9 @@
 
     python bench/driver_error.py [--size 256]
 
-Three probes, rendered into float targets, compared with float64 NumPy:
+Four probes, rendered into float targets, compared with float64 NumPy:
 * ``sin``/``cos``/``tan`` over |x| <= 100 (the GPU's transcendental approximations);
+* ``asin``/``acos`` over [-1, 1] and ``atan2`` around the unit circle (their inverses);
 * ``exp2``/``log2``/``pow``/``sqrt`` over their usual shading ranges;
 * bilinear filtering of an RGBA8 texture between two texels (exact value: the linear blend).
 """
@@ -29,6 +30,13 @@ def trigonometry_probe() -> wg.Value:
 
 
 @wg.graph
+def inverse_trigonometry_probe() -> wg.Value:
+    x = wg.screen_uv().x * 2.0 - 1.0  # the open interval (-1, 1), at texel centres
+    angle = wg.screen_uv().x * 6.25 - 3.125  # around the circle, short of the branch cut at +-pi
+    return wg.vec4(wg.asin(x), wg.acos(x), wg.atan2(wg.sin(angle), wg.cos(angle)), 1.0)
+
+
+@wg.graph
 def exponential_probe() -> wg.Value:
     x = wg.screen_uv().x * 16.0 - 8.0
     y = wg.screen_uv().y * 4.0 + 0.25
@@ -50,6 +58,11 @@ def exact(name: str, size: tuple[int, int]) -> np.ndarray:
     if name == "trigonometry_probe":
         x = uu * 200.0 - 100.0
         return np.stack([np.sin(x), np.cos(x), np.tan(np.clip(x * 0.0125, -1.25, 1.25)), np.ones_like(x)], -1)
+    if name == "inverse_trigonometry_probe":
+        x, angle = uu * 2.0 - 1.0, uu * 6.25 - 3.125
+        # atan2 of the backend's own sin and cos would fold their error in: compare with the angle,
+        # the exact value of atan2(sin, cos), and read the sin/cos error off the first probe
+        return np.stack([np.arcsin(x), np.arccos(x), angle, np.ones_like(x)], -1)
     if name == "exponential_probe":
         x, y = uu * 16.0 - 8.0, vv * 4.0 + 0.25
         return np.stack([np.exp2(x) / 256.0, np.log2(y), y**2.2 / 25.0, np.sqrt(y)], -1)
@@ -63,20 +76,25 @@ def main() -> int:
     parser.add_argument("--size", type=int, default=256)
     args = parser.parse_args()
     size = (args.size, 8)
-    print(f"{'backend':<16} {'sin/cos/tan':>12} {'exp/log/pow':>12} {'RGBA8 filter':>13}   (max abs error)")
+    print(f"{'backend':<16} {'sin/cos/tan':>12} {'asin/acos':>12} {'atan2':>12} {'exp/log/pow':>12} "
+          f"{'RGBA8 filter':>13}   (max abs error)")
     for backend in BACKENDS:
         row = []
-        for graph in (trigonometry_probe, exponential_probe, filtering_probe):
+        for graph in (trigonometry_probe, inverse_trigonometry_probe, exponential_probe, filtering_probe):
             inputs = {"steps": STEPS} if graph is filtering_probe else {}
             try:
                 image = render(graph, backend, inputs, size).astype(np.float64)
             except BackendUnavailable as error:
-                row.append(f"n/a ({error.summary})")
+                row += [f"n/a ({error.summary})"] * (2 if graph is inverse_trigonometry_probe else 1)
                 continue
-            exact_image = exact(graph.name, size)
-            error = np.nanmax(np.abs(image - exact_image))
-            row.append(f"{error:.2e}" if graph is not filtering_probe else f"{error * 255:.2f}/255")
-        print(f"{backend:<16} {row[0]:>12} {row[1]:>12} {row[2]:>13}")
+            error = np.abs(image - exact(graph.name, size))
+            if graph is inverse_trigonometry_probe:
+                row += [f"{np.nanmax(error[..., :2]):.2e}", f"{np.nanmax(error[..., 2]):.2e}"]
+            elif graph is filtering_probe:
+                row.append(f"{np.nanmax(error) * 255:.2f}/255")
+            else:
+                row.append(f"{np.nanmax(error):.2e}")
+        print(f"{backend:<16} {row[0]:>12} {row[1]:>12} {row[2]:>12} {row[3]:>12} {row[4]:>13}")
     from watergraph.harness.browser import shutdown_browser
 
     shutdown_browser()

@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import watergraph as wg
+from watergraph.harness.render import render
 from watergraph.ir import nodes_and_functions
 from watergraph.ops import MATERIAL_ONLY_OPS, OPS
 from watergraph.passes import OPTIONAL_PASSES, compile_graph
@@ -300,6 +301,24 @@ def test_the_conditioning_rule_tries_enough_error_directions():
     for mask in masks:  # whatever the random directions
         assert not mask[margin < 1e-4].any()
         assert mask[margin > 0.02].all()
+
+
+def test_the_asin_and_acos_budgets_cover_the_cpu_drivers(gl_context, wgpu_device):
+    """``TRANSCENDENTAL_ABS`` states what a GPU's asin and acos may be off by: Mesa's approximation
+    (llvmpipe, lavapipe) is 3.9e-4 off near |x| = 1 (``bench/driver_error.py``), which the first
+    budget, 2e-4, did not cover. Measured here against float64 over (-1, 1), 2048 texel centres."""
+    from .fuzzing.oracles import TRANSCENDENTAL_ABS
+
+    @wg.graph
+    def inverse_sines() -> wg.Value:
+        x = wg.screen_uv().x * 2.0 - 1.0
+        return wg.vec4(wg.asin(x), wg.acos(x), 0.0, 1.0)
+
+    x = (np.arange(2048) + 0.5) / 2048 * 2.0 - 1.0
+    for backend in CPU_BACKENDS:
+        image = render(inverse_sines, backend, size=(2048, 1)).astype(np.float64)[0]
+        assert np.abs(image[:, 0] - np.arcsin(x)).max() <= TRANSCENDENTAL_ABS["asin"], backend
+        assert np.abs(image[:, 1] - np.arccos(x)).max() <= TRANSCENDENTAL_ABS["acos"], backend
 
 
 def test_the_material_tier_compares_most_materials(gl_context, wgpu_device):

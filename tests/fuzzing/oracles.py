@@ -61,7 +61,10 @@ CPU_BACKENDS = ("moderngl", "wgpu")
 BROWSER_BACKENDS = ("chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu")
 STABLE = 0.25 / 255.0
 ULP_BUDGET = 2.0**-20
-TRANSCENDENTAL_ABS = {"sin": 2e-4, "cos": 2e-4, "tan": 2e-4, "asin": 2e-4, "acos": 2e-4, "atan2": 2e-4}
+TRANSCENDENTAL_ABS = {"sin": 2e-4, "cos": 2e-4, "tan": 2e-4, "asin": 5e-4, "acos": 5e-4, "atan2": 2e-4}
+"""Absolute error budgets per op, from ``bench/driver_error.py`` (max over its probe, 4096 samples):
+sin/cos/tan 1.90e-4 on SwiftShader; asin/acos 3.90e-4 on Mesa (llvmpipe and lavapipe, whose
+approximation is coarsest near |x| = 1; SwiftShader 6.7e-5); atan2 1.8e-5 on SwiftShader."""
 TRANSCENDENTAL_REL = {"exp": 2.0**-17, "exp2": 2.0**-17, "log": 2.0**-17, "log2": 2.0**-17, "pow": 2.0**-15,
                       "sqrt": 2.0**-20, "inversesqrt": 2.0**-18}
 ATAN2_ORIGIN = 4 * 2.0**-20
