@@ -321,6 +321,30 @@ def test_the_asin_and_acos_budgets_cover_the_cpu_drivers(gl_context, wgpu_device
         assert np.abs(image[:, 1] - np.arccos(x)).max() <= TRANSCENDENTAL_ABS["acos"], backend
 
 
+def test_the_program_with_the_passes_off_is_compared_where_its_own_error_leaves_it_stable(cpu_backends):
+    """Seed 700006, by hand: with the passes off, the backend computes the asin of a constant that
+    fold computed exactly, and six rounds of reflect and refract take Mesa's 3.9e-4 to 58/255 at a
+    few pixels. The optimised program has no asin left to disturb, so the pixels that program's
+    error leaves stable were not those the program without the passes can be compared on."""
+    from .fuzzing.generator import GraphSource
+
+    text = """import watergraph as wg
+
+@wg.graph(name="fuzz")
+def fuzz():
+    uv = wg.screen_uv().xyxy
+    def body(i, s):
+        bent = wg.reflect(wg.asin(wg.clamp(wg.vec4(-0.9375, 1.8125, 1.5, 1.25), -1.0, 1.0)), s)
+        return (wg.refract(wg.normalize(bent), wg.normalize(uv), 1.375),)
+    (out,) = wg.loop(6, (uv,), body)
+    return out * 0.5 / (wg.abs(out) + 1.0) + 0.5
+"""
+    verdict = check(GraphSource(text, set(), (24, 16), {}, [], 0), backends=cpu_backends)
+    assert verdict.stable_fraction > 0.95  # almost every pixel is still compared
+    # (the labels check regenerates a graph from the generator's choices, which this one has none of)
+    assert [f for f in verdict.failures if f.stage != "metamorphic:labels"] == []
+
+
 def test_the_material_tier_compares_most_materials(gl_context, wgpu_device):
     """The material oracles must not pass by leaving everything out: most generated materials are
     well-conditioned (their images compared), and a clean one is compared on all its pixels."""

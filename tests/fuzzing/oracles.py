@@ -380,8 +380,19 @@ def check(source: GraphSource, backends: tuple[str, ...] = CPU_BACKENDS, validat
         except Exception as error:
             fail.append(Failure("metamorphic:passes", f"{type(error).__name__}: {error}"))
         else:
+            # Without the passes, a backend computes at run time what fold computed exactly (an asin of
+            # a constant, seed 700006: Mesa's asin is 3.9e-4 off, and a loop of reflect and refract
+            # took that to 9/255), so the error of this program's own ops is modelled as well.
+            plain_masks: dict[str, tuple[np.ndarray, dict[str, float]]] = {}
+            for convention, (reference, mask, _, _) in references.items():
+                like = "numpy" if convention == "gl" else "wgpu"
+                plain_mask, disturbed = stable_pixels(plain, inputs_for(plain, like, size, fuzz_inputs), size,
+                                                      reference, convention)
+                both = mask & plain_mask
+                plain_masks[convention] = (both, tolerance_for_driver_error(reference, disturbed, both))
             for backend in backends:
-                reference, mask, tolerance, _ = references[DEPTH_CONVENTION[backend]]
+                reference = references[DEPTH_CONVENTION[backend]][0]
+                mask, tolerance = plain_masks[DEPTH_CONVENTION[backend]]
                 before = len(fail)
                 _render_and_compare(plain, backend, size, reference, mask, tolerance, fail)
                 for failure in fail[before:]:
