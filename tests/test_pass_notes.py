@@ -16,6 +16,7 @@ from watergraph.ir import Graph, Node, new_mark, nodes_and_functions, topologica
 from watergraph.passes.cse import cse, cse_while_walking
 from watergraph.passes.fold import fold_node
 from watergraph.passes.rewrite import rewrite
+from watergraph.program import expr_nodes, walk_exprs
 from watergraph.serialize import dumps
 
 from .conftest import ROOT
@@ -208,15 +209,6 @@ def test_twins_that_stripping_pins_makes_are_merged() -> None:
         return wg.vec3(wg.per_fragment(uv.x) * 3.0, uv.x * 3.0, 0.0)
 
     program = wg.compile_graph(wg.trace_graph(pinned, name="pinned"))
-    products = [e for e in walk_all(program) if e.op == "mul"]
+    products = [e for root in [*walk_exprs(program.body), program.result] for e in expr_nodes(root) if e.op == "mul"]
     assert len(products) == 1, products
     assert program.pass_report["cse"] >= 1
-
-
-def walk_all(program: object) -> list:
-    from watergraph.program import expr_nodes, walk_exprs
-
-    found = []
-    for expr in [*walk_exprs(program.body), program.result]:  # type: ignore[attr-defined]
-        found.extend(expr_nodes(expr))
-    return found
