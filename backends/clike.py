@@ -17,7 +17,7 @@ from watergraph.constants import constant_array
 from watergraph.errors import TargetError
 from watergraph.naming import comment_text
 from watergraph.ops import OPS, evaluate_op
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, walk_exprs
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, make_stage
 from watergraph.types import FLOAT, Type, vector_of
 
 PRIMARY = 16
@@ -62,6 +62,21 @@ SAME_NAME_CALLS = (
     "abs sign floor ceil fract min max clamp mix step smoothstep sqrt pow exp exp2 log log2 sin cos tan asin acos "
     "length distance dot cross normalize reflect refract transpose"
 ).split()
+
+
+PER_PIXEL_BUILTINS = ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)
+"""Builtins a fragment shader computes per pixel (from its position, or a G-buffer), never uniforms."""
+
+
+def per_pixel_builtins(program: Program) -> list[str]:
+    return [b for b in program.builtins if b in PER_PIXEL_BUILTINS]
+
+
+def uniform_builtins(program: Program) -> list[str]:
+    """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
+    names = {b for b in program.builtins if b not in PER_PIXEL_BUILTINS and b not in VERTEX_ATTRIBUTES}
+    names.add("resolution")
+    return sorted(names)
 
 
 def format_float(value: float) -> str:
@@ -220,7 +235,8 @@ class CLikeEmitter:
     @classmethod
     def implemented_ops(cls) -> set[str]:
         """Every op this emitter can print (the coverage test compares it with the op table)."""
-        probe = cls(Program("probe", [], [], Expr("const", (), ((1.0,),), FLOAT), [], [], [], None, None))
+        color = Expr("const", (), ((1.0,),), FLOAT)
+        probe = cls(Program("probe", [make_stage("fragment", [], {"color": color}, [])], [], [], [], None, None))
         return set(BINARY_OPERATORS) | set(cls.calls) | set(probe.special) | {
             "param", "loop_index", "loop_state", "loop", "loop_out"}
 
@@ -407,8 +423,6 @@ class CLikeEmitter:
         for state, init in zip(stmt.states, stmt.inits, strict=True):
             lines.append(Line(indent, self.var_statement(state.name, state.type, self.expr(init))))
         lines.append(Line(indent, self.loop_header(stmt.index.name, stmt.count)))
-        if not self.in_function:
-            self.entry_loop_seen = True  # a loop's early exit: what follows may not be uniform control flow
         self.loop_depth += 1
         lines.extend(self.block(stmt.body, indent + 1))
         for state, update in zip(stmt.states, stmt.updates, strict=True):
@@ -450,23 +464,3 @@ class CLikeEmitter:
         origin = f" (defined at {function.loc})" if function.loc else ""
         doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return comment_text(f"{function.label}{origin}{doc}")
-
-    def uses(self, op: str, predicate: Callable[[Expr], bool] | None = None) -> bool:
-        exprs = [*walk_exprs(self.program.body), self.program.result]
-        for function in self.program.functions:
-            exprs += [*walk_exprs(function.body), function.result]
-        for root in exprs:
-            for node in expr_nodes(root):
-                if node.op == op and (predicate is None or predicate(node)):
-                    return True
-        return False
-
-    def per_pixel_builtins(self) -> list[str]:
-        return [b for b in self.program.builtins if b in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)]
-
-    def uniform_builtins(self) -> list[str]:
-        """Builtins passed as uniforms; resolution is always present (screen_uv needs it)."""
-        names = {b for b in self.program.builtins if b not in ("screen_uv", "frag_coord", *GBUFFER_BUILTINS)
-                 and b not in VERTEX_ATTRIBUTES}
-        names.add("resolution")
-        return sorted(names)

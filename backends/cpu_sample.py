@@ -43,7 +43,7 @@ def cpu_program(function: Any, target: str) -> tuple[Program, FunctionDef]:
                  for i, p in enumerate(traced.params))
     call = Node("call", args, (traced,), traced.return_type, None, traced.loc)
     program = compile_graph(Graph(function.name, call, traced.doc, traced.loc), CPU_KEEPS_FUNCTIONS)
-    definition = program.result.attrs[0] if program.result.op == "call" else None
+    definition = program.fragment.result.attrs[0] if program.fragment.result.op == "call" else None
     if definition is None:  # the call was folded away: the result does not depend on anything
         raise TargetError(f"function '{function.name}' folded to a constant", location=traced.loc,
                           expected="a function of its parameters", found="a constant")

@@ -14,14 +14,21 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-import jinja2
-
 from watergraph.naming import comment_text
-from watergraph.program import Expr, FunctionDef, Program, UniformInput, expr_nodes, fragment_functions, walk_exprs
+from watergraph.program import Expr, FunctionDef, Program, UniformInput
 from watergraph.types import Type
 
-from .clike import CONDITIONAL, GBUFFER_BUILTINS, PRIMARY, SAME_NAME_CALLS, CLikeEmitter
+from .clike import (
+    CONDITIONAL,
+    GBUFFER_BUILTINS,
+    PRIMARY,
+    SAME_NAME_CALLS,
+    CLikeEmitter,
+    per_pixel_builtins,
+    uniform_builtins,
+)
 from .packing_helpers import GLSL_ES_NATIVE, PACKING_OPS, glsl_helper
+from .templating import render
 
 CONVENTIONS = {
     "depth_range": "gl",  # NDC z in [-1, 1]
@@ -31,16 +38,6 @@ CONVENTIONS = {
     "atan2": "atan(y, x)",
     "select": "cond ? a : b",
 }
-
-_environment = jinja2.Environment(
-    loader=jinja2.PackageLoader("watergraph.backends", "templates"),
-    undefined=jinja2.StrictUndefined,
-    keep_trailing_newline=True,
-    trim_blocks=True,
-    lstrip_blocks=True,
-    autoescape=False,
-)
-
 
 class GlslEmitter(CLikeEmitter):
     target: ClassVar[str] = "glsl"
@@ -137,18 +134,21 @@ class GlslEmitter(CLikeEmitter):
 
     def emit(self) -> str:
         program = self.program
-        functions = self.function_rows(fragment_functions(program))
-        main_body = self.render_lines(self.block(program.body, 1))
-        result = self.expr(program.result)
+        stage = program.fragment
+        functions = self.function_rows(stage.functions)
+        main_body = self.render_lines(self.block(stage.body, 1))
+        result = self.expr(stage.result)
         varyings = [{"type": self.type_name(v.type), "name": v.name, "comment": comment_text(v.label or "")}
                     for v in (program.vertex.varyings if program.vertex is not None else [])]
         uniforms = self.uniform_rows(program.uniforms)
+        read = {*stage.reads.builtins, "resolution"}
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
-                            for b in self.uniform_builtins() if b in self.fragment_builtins()]
+                            for b in uniform_builtins(program) if b in read]
         textures = [{"name": t.name, "comment": f"{t.kind} texture" + (", wrap REPEAT" if t.wrap == "repeat" else "")
                      + (f": {comment_text(t.doc)}" if t.doc else "")} for t in program.textures]
         gbuffer = [b for b in GBUFFER_BUILTINS if b in program.builtins]
-        return _environment.get_template("glsl.frag.j2").render(
+        return render(
+            "glsl.frag.j2",
             version_line=self.version_line,
             es=self.target == "glsl-es",
             header=self.header_lines(),
@@ -157,22 +157,12 @@ class GlslEmitter(CLikeEmitter):
             textures=textures,
             gbuffer=gbuffer,
             varyings=varyings,
-            per_pixel=self.per_pixel_builtins(),
+            per_pixel=per_pixel_builtins(program),
             helpers=[self.helpers[k] for k in sorted(self.helpers)],
             functions=functions,
             main_body=main_body,
             result=result,
         )
-
-    def fragment_builtins(self) -> set[str]:
-        """The builtins the fragment shader reads (a material's vertex-only ones are left out)."""
-        program = self.program
-        if program.vertex is None:
-            return set(program.builtins) | {"resolution"}
-        roots = [*walk_exprs(program.body), program.result]
-        for function in fragment_functions(program):
-            roots += [*walk_exprs(function.body), function.result]
-        return {n.attrs[0] for root in roots for n in expr_nodes(root) if n.op == "builtin"} | {"resolution"}
 
     @staticmethod
     def uniform_comment(u: object) -> str:

@@ -14,7 +14,8 @@ from watergraph.naming import comment_text
 from watergraph.program import Program
 
 from .clike import VERTEX_ATTRIBUTES
-from .glsl import GlslEmitter, _builtin_type, _environment
+from .glsl import GlslEmitter, _builtin_type
+from .templating import render
 
 ATTRIBUTE_LOCATIONS = {name: location for location, name in enumerate(VERTEX_ATTRIBUTES)}
 """vertex_position at 0 (vec3), vertex_normal at 1 (vec3), vertex_uv at 2 (vec2), on every target."""
@@ -38,15 +39,15 @@ class GlslVertexEmitter(GlslEmitter):
         main_body = self.render_lines(self.block(stage.body, 1))
         attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "type": self.type_name(_builtin_type(name)),
                        "name": f"wg_{name}"} for name in VERTEX_ATTRIBUTES if name in stage.builtins]
-        used_uniforms = self.uniforms_used(stage)
-        uniforms = self.uniform_rows([u for u in self.program.uniforms if u.name in used_uniforms])
+        uniforms = self.uniform_rows([u for u in self.program.uniforms if u.name in stage.reads.uniforms])
         builtin_uniforms = [{"type": self.type_name(_builtin_type(b)), "name": f"wg_{b}"}
                             for b in stage.builtins if b not in VERTEX_ATTRIBUTES]
         varyings = [{"type": self.type_name(v.type), "name": v.name, "value": self.expr(v.value),
                      "comment": comment_text(v.label or "")} for v in stage.varyings]
         normal = self.expr(stage.normal) if stage.normal is not None else (
             "wg_vertex_normal" if "vertex_normal" in stage.builtins else "vec3(0.0)")
-        return _environment.get_template("glsl.vert.j2").render(
+        return render(
+            "glsl.vert.j2",
             version_line=self.version_line,
             es=self.target == "glsl-es",
             header=self.header_lines(),
@@ -57,21 +58,11 @@ class GlslVertexEmitter(GlslEmitter):
             capture=self.capture,
             functions=functions,
             main_body=main_body,
-            clip=self.expr(stage.clip),
-            position=self.expr(stage.position),
+            clip=self.expr(stage.outputs["clip"]),
+            position=self.expr(stage.outputs["position"]),
             normal=normal,
             helpers=[self.helpers[k] for k in sorted(self.helpers)],  # filled by the printing above
         )
-
-    def uniforms_used(self, stage: object) -> set[str]:
-        from watergraph.program import expr_nodes, walk_exprs
-
-        assert self.program.vertex is not None
-        vertex = self.program.vertex
-        roots = [*walk_exprs(vertex.body), *vertex.results()]
-        for function in vertex.functions:
-            roots += [*walk_exprs(function.body), function.result]
-        return {n.attrs[0] for root in roots for n in expr_nodes(root) if n.op == "uniform"}
 
 
 class GlslEsVertexEmitter(GlslVertexEmitter):

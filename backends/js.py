@@ -418,11 +418,11 @@ def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list
                      for i, p in enumerate(traced.params))
         calls.append(Node("call", args, (traced,), traced.return_type, None, traced.loc))
     program = compile_graph(Graph(module, _bundle(calls), None, None), CPU_KEEPS_FUNCTIONS)
-    exported_calls = program.result.args
+    exported_calls = program.fragment.result.args
     if len(exported_calls) != len(functions) or any(c.op != "call" for c in exported_calls):
         raise TargetError("an exported function folded to a constant", expected="functions of their parameters",
                           found=", ".join(f.name for f in functions))
-    carrier = program.result.attrs[0]
+    carrier = program.fragment.result.attrs[0]
     program.functions = [f for f in program.functions if f is not carrier]
     refuse_non_cpu(program, "js")
     return program, [c.attrs[0] for c in exported_calls]

@@ -236,9 +236,8 @@ def rasterise_material(program: Program, attributes: Mapping[str, np.ndarray], i
     covered, reliable, depth, winner, weights = _resolve(fragments, width * height)
     for col0, col1, row0, row1 in doubt_boxes:
         reliable.reshape(height, width)[row0:row1, col0:col1] = False
-    fragment_program = dataclasses.replace(program, builtins=[b for b in program.builtins
-                                                              if b not in VERTEX_ATTRIBUTES])
-    frame = _Frame(fragment_program, dict(inputs or {}), width, height, depth_range, perturb)
+    frame = _Frame(program, dict(inputs or {}), width, height, depth_range, perturb,
+                   [b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
     if len(triangles):
         corners = triangles[winner]
         perspective = weights / w[corners]

@@ -73,7 +73,8 @@ class _Frame:
     """The per-pixel environment of one evaluation."""
 
     def __init__(self, program: Program, inputs: Mapping[str, Any], width: int, height: int, depth_range: str,
-                 perturb: Perturb | None = None) -> None:
+                 perturb: Perturb | None = None, builtins: list[str] | None = None) -> None:
+        """``builtins`` are those to compute (default: every builtin the program reads)."""
         self.program = program
         self.perturb = perturb
         self.width = width
@@ -108,15 +109,15 @@ class _Frame:
             if texture.kind == "depth":
                 data = data[:, :, :1]
             self.textures[texture.name] = np.ascontiguousarray(data)
-        self.builtins = self._builtins(inputs)
+        self.builtins = self._builtins(inputs, program.builtins if builtins is None else builtins)
 
-    def _builtins(self, inputs: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    def _builtins(self, inputs: Mapping[str, Any], names: list[str]) -> dict[str, np.ndarray]:
         w, h = self.width, self.height
         cols, rows = np.meshgrid(np.arange(w, dtype=np.float32), np.arange(h, dtype=np.float32))
         frag = np.stack([cols + F32(0.5), (F32(h) - rows) - F32(0.5)], axis=-1).reshape(-1, 2)
         resolution = np.array([[w, h]], dtype=np.float32)
         values = {"frag_coord": frag, "resolution": resolution, "screen_uv": frag / resolution}
-        for name in self.program.builtins:
+        for name in names:
             if name in values:
                 continue
             raw = inputs.get(name, BUILTIN_DEFAULTS[name])
@@ -259,8 +260,8 @@ class _Frame:
                     break
 
     def output(self) -> np.ndarray:
-        self.run(self.program.body)
-        color = np.broadcast_to(self.expr(self.program.result), (self.width * self.height, 4))
+        self.run(self.program.fragment.body)
+        color = np.broadcast_to(self.expr(self.program.fragment.result), (self.width * self.height, 4))
         # a copy, always: a per-pixel result is a read-only broadcast view that ascontiguousarray would return as is
         return np.array(color.reshape(self.height, self.width, 4), dtype=np.float32)
 

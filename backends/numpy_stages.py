@@ -8,7 +8,6 @@ and normals and ``(N, 2)`` uvs in object space; the other inputs are the rendere
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
@@ -53,18 +52,18 @@ def evaluate_vertex_stage(program: Program, attributes: Mapping[str, Any], input
         given[name] = array
     if count is None:
         raise InputError("no mesh attributes given", expected="vertex_position (N, 3) at least", found="nothing")
-    uniform_only = dataclasses.replace(program, builtins=[b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
-    frame = _Frame(uniform_only, dict(inputs or {}), count, 1, depth_range, perturb)
+    frame = _Frame(program, dict(inputs or {}), count, 1, depth_range, perturb,
+                   [b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
     frame.builtins.update(given)
     frame.builtins["resolution"] = np.array([resolution], dtype=np.float32)
     with np.errstate(all="ignore"):
         frame.run(stage.body)
         normal = stage.normal if stage.normal is not None else None
         outputs = {
-            "position": frame.expr(stage.position),
+            "position": frame.expr(stage.outputs["position"]),
             "normal": frame.expr(normal) if normal is not None else given.get("vertex_normal",
                                                                               np.zeros((count, 3), np.float32)),
-            "clip": frame.expr(stage.clip),
+            "clip": frame.expr(stage.outputs["clip"]),
         }
         for varying in stage.varyings:
             outputs[varying.name] = frame.expr(varying.value)

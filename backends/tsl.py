@@ -40,7 +40,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.errors import TargetError
 from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, Temp, expr_nodes, walk_exprs
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, Temp
 from watergraph.types import Type, vector_of
 
 from .clike import (
@@ -52,7 +52,7 @@ from .clike import (
     int_literal_text,
     literals_only,
 )
-from .glsl import _environment
+from .templating import render
 from .texture_rows import row_flipped
 from .tsl_helpers import (
     DEPTH_HELPER,
@@ -139,13 +139,12 @@ def _temp_names(program: Program) -> set[str]:
                 names.add(stmt.index.name)
                 visit(stmt.body)
 
-    visit(program.body)
     for function in program.functions:
         names.update(p.name for p in function.params)
         visit(function.body)
-    if program.vertex is not None:  # a material's vertex stage and varyings are factory locals too
-        visit(program.vertex.body)
-        names.update(v.name for v in program.vertex.varyings)
+    for stage in program.stages:  # a material's vertex stage and varyings are factory locals too
+        visit(stage.body)
+        names.update(v.name for v in stage.varyings)
     return names
 
 
@@ -450,9 +449,10 @@ class TslEmitter:
         program = self.program
         self.use("Fn")
         functions = [self.function_block(f) for f in program.functions]
-        main_body = self.block(program.body, "\t\t")
-        result = self.expr(program.result)
-        return _environment.get_template("tsl.js.j2").render(
+        main_body = self.block(program.fragment.body, "\t\t")
+        result = self.expr(program.fragment.result)
+        return render(
+            "tsl.js.j2",
             functions=functions, main_body=main_body, result=result,
             **self.factory_parts("graph", program.builtins, functions))
 
@@ -565,17 +565,8 @@ def entry_point_builtins_by_function(program: Program) -> dict[str, list[str]]:
     drawn). So these builtins are passed in as extra trailing parameters, named like the factory's
     own parameters (which they shadow).
     """
-    needs: dict[str, list[str]] = {}
-    for function in program.functions:  # callees come before their callers
-        found: set[str] = set()
-        for root in [*walk_exprs(function.body), function.result]:
-            for node in expr_nodes(root):
-                if node.op == "builtin" and node.attrs[0] in ENTRY_POINT_BUILTINS:
-                    found.add(node.attrs[0])
-                elif node.op == "call":
-                    found.update(needs.get(node.attrs[0].name, ()))
-        needs[function.name] = sorted(found)
-    return needs
+    return {function.name: sorted(function.reads.builtins.intersection(ENTRY_POINT_BUILTINS))
+            for function in program.functions}
 
 
 def _texture_role(name: str, kind: str) -> str | None:

@@ -14,7 +14,7 @@ import re
 from collections import Counter
 from typing import Any
 
-from watergraph.program import Expr, Program, expr_nodes, walk_exprs
+from watergraph.program import Expr, Program
 from watergraph.types import MAT2, VEC4, Type
 
 from .clike import literal_value, literals_only, wrapped_integer_literal
@@ -160,14 +160,8 @@ def reading_uniform_arrays(program: Program) -> set[str]:
     inside one that runs in the vertex stage is left undeclared there when the fragment stage reads
     the same array and a texture ("unresolved value 'wg_table'" on WebGPU, "undeclared identifier"
     on WebGL2: material seed 250005). Such a function gets no layout, so three inlines its body."""
-    found: set[str] = set()
-    for function in program.functions:  # callees come before their callers
-        for root in [*walk_exprs(function.body), function.result]:
-            if any((node.op == "uniform" and node.type.kind == "array")
-                   or (node.op == "call" and node.attrs[0].name in found) for node in expr_nodes(root)):
-                found.add(function.name)
-                break
-    return found
+    arrays = {u.name for u in program.uniforms if u.type.kind == "array"}
+    return {function.name for function in program.functions if function.reads.uniforms & arrays}
 
 
 # --- the module's JavaScript names -----------------------------------------------------------------

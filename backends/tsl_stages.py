@@ -12,9 +12,9 @@ on a stock ``Mesh`` with either three.js backend.
 from __future__ import annotations
 
 from watergraph.naming import js_string
-from watergraph.program import Expr, Let, Program, expr_nodes, walk_exprs
+from watergraph.program import Expr, Let, Program, expr_nodes, read_facts, walk_exprs
 
-from .glsl import _environment
+from .templating import render
 from .tsl import TslEmitter, node_type
 
 
@@ -31,10 +31,9 @@ class TslMaterialEmitter(TslEmitter):
         builtins that they and the stage outputs read."""
         stage = self.program.vertex
         assert stage is not None
-        roots = [stage.position, *([stage.normal] if stage.normal is not None else []),
+        roots = [stage.outputs["position"], *([stage.normal] if stage.normal is not None else []),
                  *(v.value for v in stage.varyings)]
         needed: set[int] = set()
-        builtins: set[str] = set()
         pending = list(roots)
         for stmt in reversed(stage.body):
             if isinstance(stmt, Let):
@@ -43,23 +42,17 @@ class TslMaterialEmitter(TslEmitter):
         lets = {id(stmt.temp): stmt for stmt in stage.body if isinstance(stmt, Let)}
         while pending:
             for node in expr_nodes(pending.pop()):
-                if node.op == "builtin":
-                    builtins.add(node.attrs[0])
                 if node.op == "ref" and node.temp is not None and id(node.temp) in lets and id(node.temp) not in needed:
                     needed.add(id(node.temp))
                     pending.append(lets[id(node.temp)].value)
         kept = [s for s in stage.body if not isinstance(s, Let) or id(s.temp) in needed]
-        return kept, builtins
+        return kept, set(read_facts(kept, roots).builtins)
 
     def factory_builtins(self) -> list[str]:
         """The builtins the factory takes as options: those the fragment stage, the functions and the
         vertex statements three.js needs read (the ``.tsl.d.ts`` declares the same list)."""
         program = self.program
-        builtins = {n.attrs[0] for root in [*walk_exprs(program.body), program.result]
-                    for n in expr_nodes(root) if n.op == "builtin"}
-        for function in program.functions:
-            builtins |= {n.attrs[0] for root in [*walk_exprs(function.body), function.result]
-                         for n in expr_nodes(root) if n.op == "builtin"}
+        builtins = set(program.fragment.reads.builtins).union(*(f.reads.builtins for f in program.functions))
         return sorted(builtins | self.vertex_statements()[1])
 
     def vertex_lines(self) -> list[str]:
@@ -73,7 +66,7 @@ class TslMaterialEmitter(TslEmitter):
         stage = self.program.vertex
         assert stage is not None
         self.use("Fn", "struct")
-        members = [("position", stage.position), *(("normal", n) for n in [stage.normal] if n is not None),
+        members = [("position", stage.outputs["position"]), *(("normal", n) for n in [stage.normal] if n is not None),
                    *((v.name, v.value) for v in stage.varyings)]
         layout = ", ".join(f"{name}: {js_string(value.type.name)}" for name, value in members)
         body = self.block(statements, "\t\t")
@@ -95,16 +88,17 @@ class TslMaterialEmitter(TslEmitter):
         self.use("Fn", "varying")
         functions = [self.function_block(f) for f in program.functions]
         vertex_body = self.vertex_lines()
-        position = self.vertex_output("position", stage.position)
+        position = self.vertex_output("position", stage.outputs["position"])
         varyings = [{"name": v.name, "value": self.vertex_output(v.name, v.value), "quoted": js_string(v.name)}
                     for v in stage.varyings]
         normal = self.vertex_output("normal", stage.normal) if stage.normal is not None else None
         if normal is not None:
             self.use("normalize", "transformNormalToView")
-        main_body = self.block(program.body, "\t\t")
-        result = self.expr(program.result)
+        main_body = self.block(program.fragment.body, "\t\t")
+        result = self.expr(program.fragment.result)
         used_builtins = self.factory_builtins()
-        return _environment.get_template("tsl.material.js.j2").render(
+        return render(
+            "tsl.material.js.j2",
             functions=functions,
             vertex_body=vertex_body,
             position=position,

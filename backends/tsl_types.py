@@ -87,7 +87,7 @@ def emit_tsl_types(program: Program) -> str:
         used.add("UniformNode")
         uniforms += _doc(doc, "\t")
         uniforms.append(f"\t{keys[u.name]}: UniformNode<'{stored.name}', {value}>;")
-    result_type = program.result.type.name
+    result_type = program.fragment.result.type.name
     stage_nodes = []
     if material:
         assert program.vertex is not None

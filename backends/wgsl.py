@@ -8,9 +8,10 @@ What differs from GLSL, all decided here (see :data:`CONVENTIONS`):
 * clip-space depth in [0, 1]: ``view_from_depth`` uses the depth as NDC z directly;
 * no implicit conversions; ``select(if_false, if_true, cond)``; ``%`` truncates, so GLSL ``mod`` is a
   helper ``x - y * floor(x / y)``; ``atan2(y, x)``;
-* ``textureSample`` needs uniform control flow: it is used only at the top level of the entry point
-  before any loop (a loop may exit early per pixel); inside and after loops and in functions colour
-  reads use ``textureSampleLevel(..., 0.0)``.
+* ``textureSample`` needs uniform control flow: it is used only at the top level of the fragment
+  entry point before any loop (a loop may exit early per pixel); inside and after loops and in
+  functions a colour read is rewritten to ``sample_level(..., 0.0)`` before printing
+  (:func:`derivative_free_reads`, CONVENTIONS ``uniform_control_flow``).
 
 Bindings (group 0): binding 0 is the uniform struct (layout in :func:`uniform_layout`), then each
 texture in name order (a colour texture takes two bindings: the texture, then its sampler), then
@@ -29,7 +30,7 @@ from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import evaluate_op
 from watergraph.program import Expr, Program
-from watergraph.types import Type, vector_of
+from watergraph.types import FLOAT, Type, vector_of
 
 from .clike import (
     BINARY_OPERATORS,
@@ -39,10 +40,14 @@ from .clike import (
     UNARY,
     CLikeEmitter,
     literals_only,
+    per_pixel_builtins,
+    uniform_builtins,
     wrapped_integer_literal,
 )
-from .glsl import GBUFFER_BUILTINS, _environment
+from .glsl import GBUFFER_BUILTINS
+from .legalize import map_program
 from .packing_helpers import PACKING_OPS, wgsl_helper, wgsl_inverse
+from .templating import render
 from .texture_rows import row_flipped
 
 CONVENTIONS = {
@@ -65,6 +70,9 @@ CONVENTIONS = {
                      "f32 (1.5f, f32(...)): naga leaves such a call abstract and refuses it in runtime code",
     "constant_integers": "an integer add, sub, mul, negation or shift of literals only is printed as its value, "
                          "wrapped: WGSL evaluates it when the shader is created and refuses an overflow",
+    "uniform_control_flow": "a colour sample outside the fragment stage's uniform prefix (in a function, in or "
+                            "after a loop, in the vertex stage) is rewritten to sample_level(..., 0.0) before "
+                            "printing: textureSample needs uniform control flow for its derivatives",
 }
 WGSL_NON_ASSOCIATIVE = frozenset({"lt", "le", "gt", "ge", "eq", "ne", "and", "or"})
 """Binary operators whose operands WGSL's grammar restricts (see :meth:`WgslEmitter.print_binary`)."""
@@ -101,7 +109,7 @@ def texture_identifiers(program: Program) -> dict[str, tuple[str, str]]:
 
 def uniform_layout(program: Program) -> tuple[list[UniformField], int]:
     """Members of the uniform struct with WGSL's alignment rules; returns (fields, struct size)."""
-    entries = [(f"wg_{b}", BUILTINS[b], "builtin", b) for b in CLikeEmitter(program).uniform_builtins()]
+    entries = [(f"wg_{b}", BUILTINS[b], "builtin", b) for b in uniform_builtins(program)]
     entries += [(u.name, u.type, "uniform", u.name) for u in program.uniforms]
     fields = []
     offset = 0
@@ -151,6 +159,20 @@ def _abstract(e: Expr) -> bool:
     return literals_only(e) and e.type.kind == "scalar"
 
 
+def derivative_free_reads(e: Expr, uniform: bool) -> Expr | None:
+    """A colour ``sample`` outside uniform control flow as ``sample_level(..., 0.0)`` (a :data:`.legalize.Rule`)."""
+    if e.op != "sample" or uniform or e.args[0].type.name == "depth2d":
+        return None
+    return Expr("sample_level", (*e.args, Expr("const", (), ((0.0,),), FLOAT)), e.attrs, e.type, None, e.label, e.loc)
+
+
+def legalize(program: Program) -> Program:
+    """The Program as WGSL can print it: see CONVENTIONS ``uniform_control_flow``."""
+    if not any(stage.reads.textures for stage in program.stages):
+        return program
+    return map_program(program, derivative_free_reads)
+
+
 class WgslEmitter(CLikeEmitter):
     target: ClassVar[str] = "wgsl"
     file_suffix: ClassVar[str] = ".wgsl"
@@ -164,7 +186,7 @@ class WgslEmitter(CLikeEmitter):
     calls: ClassVar[dict[str, str]] = {**{name: name for name in SAME_NAME_CALLS}}
 
     def __init__(self, program: Program) -> None:
-        super().__init__(program)
+        super().__init__(legalize(program))
         self.special["inverse"] = self.print_inverse
         for op in PACKING_OPS:
             self.special[op] = self.print_packing
@@ -314,9 +336,7 @@ class WgslEmitter(CLikeEmitter):
         sampler = self.sampler_ref(e.args[0])
         if e.op == "sample_level":
             return f"textureSampleLevel({texture}, {sampler}, {flipped}, {self.expr(e.args[2])})", PRIMARY
-        if self.loop_depth == 0 and not self.in_function and not getattr(self, "entry_loop_seen", False):
-            return f"textureSample({texture}, {sampler}, {flipped})", PRIMARY
-        return f"textureSampleLevel({texture}, {sampler}, {flipped}, 0.0)", PRIMARY
+        return f"textureSample({texture}, {sampler}, {flipped})", PRIMARY
 
     def print_load(self, e: Expr) -> tuple[str, int]:
         self.helpers["load"] = LOAD_HELPER
@@ -331,7 +351,7 @@ class WgslEmitter(CLikeEmitter):
         return f"wg_view_from_depth({', '.join(self.expr(a) for a in e.args)})", PRIMARY
 
     def emit(self) -> str:
-        return _environment.get_template("wgsl.j2").render(**self.module_fields(self.function_rows()))
+        return render("wgsl.j2", **self.module_fields(self.function_rows()))
 
     def function_rows(self) -> list[dict[str, object]]:
         """The program's functions as template rows (comment, signature, body), printed in order."""
@@ -347,15 +367,15 @@ class WgslEmitter(CLikeEmitter):
         """The template fields every WGSL module has: the fragment body and result (printed here, after
         whatever the caller printed first), the uniform struct, the bindings, and the helpers that all
         the printing so far asked for (so this comes last)."""
-        main_body = self.render_lines(self.block(self.program.body, 1))
-        result = self.expr(self.program.result)
+        main_body = self.render_lines(self.block(self.program.fragment.body, 1))
+        result = self.expr(self.program.fragment.result)
         members, struct_size, binding_rows = self.resource_declarations()
         return {
             "header": self.header_lines(),
             "members": members,
             "struct_size": struct_size,
             "bindings": binding_rows,
-            "per_pixel": [(b, self.type_name(BUILTINS[b])) for b in self.per_pixel_builtins()],
+            "per_pixel": [(b, self.type_name(BUILTINS[b])) for b in per_pixel_builtins(self.program)],
             "helpers": [self.helpers[k] for k in sorted(self.helpers)],
             "functions": functions,
             "main_body": main_body,

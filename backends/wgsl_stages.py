@@ -16,8 +16,8 @@ from watergraph.naming import comment_text
 from watergraph.program import Program
 
 from .clike import VERTEX_ATTRIBUTES
-from .glsl import _environment
 from .glsl_stages import ATTRIBUTE_LOCATIONS
+from .templating import render
 from .wgsl import WgslEmitter
 
 ATTRIBUTE_FIELDS = {"vertex_position": "position", "vertex_normal": "normal", "vertex_uv": "uv"}
@@ -52,12 +52,14 @@ class WgslMaterialEmitter(WgslEmitter):
             "wg_vertex_normal" if "vertex_normal" in stage.builtins else "vec3f(0.0)")
         varyings = [{"name": v.name, "type": self.type_name(v.type), "value": self.expr(v.value),
                      "comment": comment_text(v.label or "")} for v in stage.varyings]
-        outputs = [self.expr(stage.position), normal, self.expr(stage.clip), *(v["value"] for v in varyings)]
+        outputs = [self.expr(stage.outputs["position"]), normal, self.expr(stage.outputs["clip"]),
+                   *(v["value"] for v in varyings)]
         interface = ["outputs.clip", *(f"outputs.{v['name']}" for v in varyings)]
         used = [name for name in VERTEX_ATTRIBUTES if name in stage.builtins] or ["vertex_position"]
         attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "name": ATTRIBUTE_FIELDS[name], "builtin": name,
                        "type": self.type_name(BUILTINS[name])} for name in used]
-        return _environment.get_template("wgsl.material.j2").render(
+        return render(
+            "wgsl.material.j2",
             attributes=attributes,
             varyings=varyings,
             vertex_body=vertex_body,

@@ -49,7 +49,7 @@ def vertex_cost(program: Program) -> tuple[int, int, int]:
     for function in stage.functions:  # callees come first
         functions[id(function)] = function_cost(function, functions)
     total = block_cost(stage.body, functions)
-    for result in stage.results():
+    for result in stage.roots():
         total = add(total, expr_cost(result, functions))
     return total
 

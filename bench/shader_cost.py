@@ -109,7 +109,7 @@ def costs(program: Program) -> tuple[Cost, dict[str, Cost]]:
     """The whole fragment's cost, and each function's."""
     functions = function_costs(program)
     by_name = {function.name: functions[id(function)] for function in program.functions}
-    return add(block_cost(program.body, functions), expr_cost(program.result, functions)), by_name
+    return add(block_cost(program.fragment.body, functions), expr_cost(program.fragment.result, functions)), by_name
 
 
 def stage_costs(program: Program) -> dict[str, Cost]:
@@ -118,7 +118,7 @@ def stage_costs(program: Program) -> dict[str, Cost]:
     if program.vertex is not None:
         functions = function_costs(program)
         vertex = block_cost(program.vertex.body, functions)
-        for expr in program.vertex.results():
+        for expr in program.vertex.roots():
             vertex = add(vertex, expr_cost(expr, functions))
         result = {"vertex": vertex, **result}
     return result

@@ -105,7 +105,7 @@ def ir_copies(program: Program) -> list[list[Expr]]:
     """Non-constant expressions the Program itself holds twice (structurally equal, both inlined)
     within one body: the duplicates a printer is allowed to print twice."""
     bodies = [[*walk_exprs(f.body), f.result] for f in program.functions]
-    bodies.append([*walk_exprs(program.body), program.result])
+    bodies.append([*walk_exprs(program.fragment.body), program.fragment.result])
     copies: list[list[Expr]] = []
     for roots in bodies:
         memo: dict[int, object] = {}

@@ -40,7 +40,7 @@ def compile_without_inlining(graph: wg.Graph) -> wg.Program:
 
 
 def program_ops(program: wg.Program) -> list[str]:
-    roots = [*walk_exprs(program.body), program.result]
+    roots = [*walk_exprs(program.fragment.body), program.fragment.result]
     for function in program.functions:
         roots += [*walk_exprs(function.body), function.result]
     return [e.op for root in roots for e in expr_nodes(root)]

@@ -209,6 +209,7 @@ def test_twins_that_stripping_pins_makes_are_merged() -> None:
         return wg.vec3(wg.per_fragment(uv.x) * 3.0, uv.x * 3.0, 0.0)
 
     program = wg.compile_graph(wg.trace_graph(pinned, name="pinned"))
-    products = [e for root in [*walk_exprs(program.body), program.result] for e in expr_nodes(root) if e.op == "mul"]
+    stage = program.fragment
+    products = [e for root in [*walk_exprs(stage.body), stage.result] for e in expr_nodes(root) if e.op == "mul"]
     assert len(products) == 1, products
     assert program.pass_report["cse"] >= 1

@@ -187,7 +187,7 @@ def test_schedule_bakes_shared_values_and_texture_reads_and_inlines_the_rest():
         return wg.vec3(shared, shared * once, color.r)
 
     program = schedule(cse(trace(body)).graph)
-    lets = [s for s in program.body if isinstance(s, Let)]
+    lets = [s for s in program.fragment.body if isinstance(s, Let)]
     baked_ops = sorted(s.value.op for s in lets)
     assert "sin" in baked_ops and "sample" in baked_ops
     assert "cos" not in baked_ops  # used once: inlined
@@ -200,8 +200,8 @@ def test_schedule_hoists_loop_invariant_values_out_of_the_loop():
         return wg.vec3(wg.loop(5, 0.0, lambda i, s: s + invariant))
 
     program = schedule(trace(body))
-    loop = next(s for s in program.body if isinstance(s, LoopStmt))
-    before = program.body[: program.body.index(loop)]
+    loop = next(s for s in program.fragment.body if isinstance(s, LoopStmt))
+    before = program.fragment.body[: program.fragment.body.index(loop)]
     assert any(isinstance(s, Let) and s.value.op == "mul" for s in before)
     assert all(not (isinstance(s, Let) and s.value.op == "mul") for s in loop.body)
 
@@ -214,7 +214,7 @@ def test_naming_uses_labels_and_avoids_reserved_words():
         return wg.vec3(a, b, c)
 
     program = wg.compile_graph(trace(body))
-    names = [s.temp.name for s in program.body if isinstance(s, Let)]
+    names = [s.temp.name for s in program.fragment.body if isinstance(s, Let)]
     assert names == ["texture_", "my_value", "my_value_2"]
 
 

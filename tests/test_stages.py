@@ -32,11 +32,11 @@ def test_a_per_vertex_value_read_per_fragment_becomes_one_varying():
     # vec3(height * 2.0) is per vertex (all its inputs allow it), so it is interpolated whole
     assert sorted(varyings) == ["v_interpolated", "v_view_normal"]
     assert varyings["v_interpolated"].value.op == "splat"
-    fragment = _ops(program.body, [program.result])
+    fragment = _ops(program.fragment.body, [program.fragment.result])
     # the uniform tint is read per fragment directly, never interpolated
     assert "uniform" in fragment and fragment.count("varying") == 2
     # the mesh attribute stays in the vertex stage
-    vertex = _ops(program.vertex.body, program.vertex.results())
+    vertex = _ops(program.vertex.body, program.vertex.roots())
     assert "cos" in vertex and "call" in vertex and "cos" not in fragment and "call" not in fragment
 
 
@@ -48,7 +48,7 @@ def test_per_fragment_computes_the_operation_per_fragment_and_interpolates_its_o
 
     program = wg.compile_graph(pinned)
     assert [v.value.op for v in program.vertex.varyings] == ["builtin"]  # n itself
-    assert "normalize" in _ops(program.body, [program.result])
+    assert "normalize" in _ops(program.fragment.body, [program.fragment.result])
 
 
 def test_per_vertex_moves_even_a_uniform_value_into_the_vertex_stage():
@@ -64,7 +64,7 @@ def test_per_vertex_moves_even_a_uniform_value_into_the_vertex_stage():
     # everything computed from a per-vertex value is per vertex too: here the whole colour (Gouraud)
     program = wg.compile_graph(moved)
     assert [v.value.op for v in program.vertex.varyings] == ["construct"]
-    assert program.result.op == "varying" and "sqrt" in _ops(program.vertex.body, program.vertex.results())
+    assert program.fragment.result.op == "varying" and "sqrt" in _ops(program.vertex.body, program.vertex.roots())
     assert wg.compile_graph(wg.material(unpinned)).vertex.varyings == []
 
 
@@ -82,7 +82,7 @@ def test_a_loop_body_value_follows_its_loops_stage():
     from watergraph.program import Let, LoopStmt
 
     assert all(isinstance(s, Let) for s in program.vertex.body)
-    assert any(isinstance(s, LoopStmt) for s in program.body)
+    assert any(isinstance(s, LoopStmt) for s in program.fragment.body)
 
 
 def test_view_position_in_a_material_is_the_displaced_position_in_view_space():
@@ -152,7 +152,7 @@ def test_a_per_vertex_int_read_per_fragment_is_computed_again_from_its_interpola
 
     program = wg.compile_graph(wg.material(body))
     assert [v.type.name for v in program.vertex.varyings] == ["float"]  # the position's x, not the int
-    assert "to_int" in _ops(program.body, [program.result])  # the conversion runs per fragment
+    assert "to_int" in _ops(program.fragment.body, [program.fragment.result])  # the conversion runs per fragment
 
 
 def test_a_per_vertex_loop_result_of_another_type_read_per_fragment_is_an_error():
@@ -274,7 +274,7 @@ def test_a_per_vertex_int_from_a_call_is_recomputed_unless_the_function_reads_an
 
     program = wg.compile_graph(wg.material(lambda: body(quantised)))
     assert [v.type.name for v in program.vertex.varyings] == ["float"]
-    assert "call" in _ops(program.body, [program.result])
+    assert "call" in _ops(program.fragment.body, [program.fragment.result])
     with pytest.raises(StageError, match=r"per-vertex int value is read per fragment(.|\n)*from a call"):
         wg.compile_graph(wg.material(lambda: body(quantised_height)))
 

@@ -47,7 +47,7 @@ def evaluate(e: Expr, rng: np.random.Generator, leaves: dict) -> np.ndarray:
 
 
 def color_reads(program: wg.Program) -> list[Expr]:
-    return [node for root in [*walk_exprs(program.body), program.result] for node in expr_nodes(root)
+    return [node for root in [*walk_exprs(program.fragment.body), program.fragment.result] for node in expr_nodes(root)
             if node.op in ("sample", "sample_level") and node.args[0].type.name != "depth2d"]
 
 

@@ -20,7 +20,7 @@ from .watermesh_like import F0, WATER_GREY, watermesh_like
 
 def _texture_reads(program: wg.Program) -> dict[str, int]:
     reads: dict[str, int] = {}
-    for root in [*walk_exprs(program.body), program.result]:
+    for root in [*walk_exprs(program.fragment.body), program.fragment.result]:
         for node in expr_nodes(root):
             if node.op == "sample":
                 name = node.args[0].attrs[0]

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .backends.clike import CLikeEmitter
+from .backends.clike import uniform_builtins
 from .backends.registry import compile_to_files
 from .backends.validate import FULLSCREEN_VERTEX_300ES
 from .backends.wgsl import BINDING_LAYOUT, bindings, uniform_layout
@@ -55,7 +55,7 @@ def manifest(graph: Graph) -> dict[str, Any]:
         "factory": factory_name(graph.name),
         "textures": [{"name": t.name, "kind": t.kind} for t in program.textures],
         "builtins": program.builtins,
-        "uniformBuiltins": CLikeEmitter(program).uniform_builtins(),
+        "uniformBuiltins": uniform_builtins(program),
         "uniforms": [{"name": u.name, "key": keys[u.name], "type": u.type.name, "default": list(u.default)}
                      for u in program.uniforms],
         # uniform arrays: element count (values are flat components; WGSL gives each element 16 bytes)

@@ -216,7 +216,7 @@ def estimated_cost(program: Program, size: tuple[int, int]) -> float:
 
     for function in program.functions:  # callees come before callers
         function_cost[id(function)] = block_cost(function.body) + expr_cost(function.result)
-    return (block_cost(program.body) + expr_cost(program.result)) * size[0] * size[1]
+    return (block_cost(program.fragment.body) + expr_cost(program.fragment.result)) * size[0] * size[1]
 
 
 def require_textures(program: Program, inputs: Mapping[str, Any]) -> None:

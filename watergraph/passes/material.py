@@ -10,10 +10,10 @@ bundle is opened again before scheduling and never reaches a Program.
 from __future__ import annotations
 
 from ..ir import Function, Graph, Material, Node, functions_in_order, nodes_and_functions
-from ..program import FunctionDef, Program, TextureInput, UniformInput, Varying, VertexStage
+from ..program import FunctionDef, Program, Varying, make_stage
 from ..types import FLOAT
 from .name import name_bodies, name_globals, name_scope
-from .schedule import _NEVER_BAKED, _check_roots_on_top, _Scheduler, schedule_function
+from .schedule import _NEVER_BAKED, _check_roots_on_top, _Scheduler, program_inputs, schedule_function
 from .stages import split_stages
 
 
@@ -81,41 +81,23 @@ def compile_material_stages(material: Material, optimize) -> Program:
     for root in vertex_roots:
         _check_roots_on_top(vertex, root)
 
-    uniforms: dict[str, UniformInput] = {}
-    textures: dict[str, TextureInput] = {}
-    for node in all_nodes:
-        if node.op == "uniform":
-            name, default, doc, value_range = node.attrs
-            uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
-        elif node.op == "texture":
-            textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, *node.attrs[1:4]))
-    fragment_nodes, _ = nodes_and_functions([color])
-    vertex_nodes, _ = nodes_and_functions(vertex_roots)
-    fragment_builtins = sorted({n.attrs[0] for n in fragment_nodes if n.op == "builtin"})
-    vertex_builtins = sorted({n.attrs[0] for n in vertex_nodes if n.op == "builtin"})
+    uniforms, textures = program_inputs(all_nodes)
     varyings = [Varying(source.type, source.label or (source.function.name if source.op == "call" else None),
                         vertex.expr(source)) for source in varying_sources]
-    stage = VertexStage(
-        functions=_stage_functions(vertex_roots, definitions),
-        body=vertex_body,
-        position=vertex.expr(position),
-        normal=vertex.expr(normal) if normal is not None else None,
-        clip=vertex.expr(clip),
-        varyings=varyings,
-        builtins=vertex_builtins,
-    )
+    outputs = {"clip": vertex.expr(clip), "position": vertex.expr(position)}
+    if normal is not None:
+        outputs["normal"] = vertex.expr(normal)
+    vertex_stage = make_stage("vertex", vertex_body, outputs, _stage_functions(vertex_roots, definitions), varyings)
+    fragment_stage = make_stage("fragment", fragment_body, {"color": fragment.expr(color)}, ordered)
     program = Program(
         name=material.name,
+        stages=[vertex_stage, fragment_stage],
         functions=ordered,
-        body=fragment_body,
-        result=fragment.expr(color),
-        uniforms=sorted(uniforms.values(), key=lambda u: u.name),
-        textures=sorted(textures.values(), key=lambda x: x.name),
-        builtins=sorted(set(fragment_builtins) | set(vertex_builtins)),
+        uniforms=uniforms,
+        textures=textures,
         loc=material.loc,
         doc=material.doc,
         tolerance=dict(material.tolerance),
-        vertex=stage,
     )
     report["stages_varyings"] = len(varyings)
     report["named"] = name_material(program)
@@ -132,7 +114,7 @@ def name_material(program: Program) -> int:
         varying.name = globals_.fresh(f"v_{varying.label or 'interpolated'}")
         count += 1
     count += name_bodies(program, globals_)
-    return count + name_scope(program.vertex.body, program.vertex.results(), globals_)
+    return count + name_scope(program.vertex.body, program.vertex.roots(), globals_)
 
 
 __all__ = ["compile_material_stages", "name_material"]

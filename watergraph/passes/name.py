@@ -79,7 +79,7 @@ def name_bodies(program: Program, globals_: Namer) -> int:
             count += _name_temp(param, local)
         count += _name_block(function.body, local)
         count += _name_refs([function.result], local)
-    return count + name_scope(program.body, [program.result], globals_)
+    return count + name_scope(program.fragment.body, [program.fragment.result], globals_)
 
 
 def name_program(program: Program) -> int:

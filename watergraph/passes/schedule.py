@@ -29,6 +29,8 @@ from ..program import (
     Temp,
     TextureInput,
     UniformInput,
+    make_stage,
+    read_facts,
 )
 
 MAX_INLINE_DEPTH = 10
@@ -302,14 +304,16 @@ def schedule_function(function: Function, functions: dict[int, FunctionDef]) -> 
     scheduler = _Scheduler([function.result], params, functions)
     body = scheduler.build()
     _check_roots_on_top(scheduler, function.result)
+    result = scheduler.expr(function.result)
     return FunctionDef(
         label=function.name,
         params=[params[id(p)] for p in function.params],
         body=body,
-        result=scheduler.expr(function.result),
+        result=result,
         return_type=function.return_type,
         loc=function.loc,
         doc=function.doc,
+        reads=read_facts(body, [result]),
     )
 
 
@@ -331,26 +335,27 @@ def _schedule(graph: Graph) -> Program:
     body = scheduler.build()
     _check_roots_on_top(scheduler, graph.output)
 
+    uniforms, textures = program_inputs(all_nodes)
+    return Program(
+        name=graph.name,
+        stages=[make_stage("fragment", body, {"color": scheduler.expr(graph.output)}, ordered)],
+        functions=ordered,
+        uniforms=uniforms,
+        textures=textures,
+        loc=graph.loc,
+        doc=graph.doc,
+        tolerance=dict(graph.tolerance),
+    )
+
+
+def program_inputs(nodes: list[Node]) -> tuple[list[UniformInput], list[TextureInput]]:
+    """The uniform and texture inputs among ``nodes``, each once, sorted by name."""
     uniforms: dict[str, UniformInput] = {}
     textures: dict[str, TextureInput] = {}
-    builtins: list[str] = []
-    for node in all_nodes:
+    for node in nodes:
         if node.op == "uniform":
             name, default, doc, value_range = node.attrs
             uniforms.setdefault(name, UniformInput(name, node.type, default, doc, value_range))
         elif node.op == "texture":
             textures.setdefault(node.attrs[0], TextureInput(node.attrs[0], node.type, *node.attrs[1:4]))
-        elif node.op == "builtin" and node.attrs[0] not in builtins:
-            builtins.append(node.attrs[0])
-    return Program(
-        name=graph.name,
-        functions=ordered,
-        body=body,
-        result=scheduler.expr(graph.output),
-        uniforms=sorted(uniforms.values(), key=lambda u: u.name),
-        textures=sorted(textures.values(), key=lambda x: x.name),
-        builtins=sorted(builtins),
-        loc=graph.loc,
-        doc=graph.doc,
-        tolerance=dict(graph.tolerance),
-    )
+    return sorted(uniforms.values(), key=lambda u: u.name), sorted(textures.values(), key=lambda x: x.name)
