@@ -28,7 +28,7 @@ from .clike import (
     uniform_builtins,
 )
 from .packing_helpers import GLSL_ES_NATIVE, PACKING_OPS, glsl_helper
-from .templating import render
+from .templating import helper_text, render
 
 CONVENTIONS = {
     "depth_range": "gl",  # NDC z in [-1, 1]
@@ -189,22 +189,9 @@ def _builtin_type(name: str) -> Type:
     return BUILTINS[name]
 
 
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered).
-float wg_depth_at(sampler2D depth_map, vec2 uv) {
-    ivec2 size = textureSize(depth_map, 0);
-    ivec2 texel = clamp(ivec2(floor(uv * vec2(size))), ivec2(0), size - 1);
-    return texelFetch(depth_map, texel, 0).x;
-}"""
-LOAD_HELPER = """// texelFetch clamped to the edge, so an out-of-range texel is defined on every target.
-vec4 wg_texel_at(sampler2D map, ivec2 texel) {
-    return texelFetch(map, clamp(texel, ivec2(0), textureSize(map, 0) - 1), 0);
-}"""
-VIEW_FROM_DEPTH_HELPER = """// OpenGL clip space: NDC z = depth * 2 - 1 (the depth range convention lives here).
-vec3 wg_view_from_depth(vec2 uv, float depth, mat4 inverse_projection) {
-    vec4 clip = vec4(uv * 2.0 - 1.0, depth * 2.0 - 1.0, 1.0);
-    vec4 view = inverse_projection * clip;
-    return view.xyz / view.w;
-}"""
+DEPTH_HELPER = helper_text("glsl/depth_at.glsl")
+LOAD_HELPER = helper_text("glsl/texel_at.glsl")
+VIEW_FROM_DEPTH_HELPER = helper_text("glsl/view_from_depth.glsl")
 
 
 def emit_glsl(program: Program) -> str:

@@ -18,6 +18,8 @@ target computes the reference's bits.
 
 from __future__ import annotations
 
+from .templating import helper_text
+
 PACKING_OPS = ("pack_unorm2x16", "unpack_unorm2x16", "pack_snorm2x16", "unpack_snorm2x16", "pack_half2x16",
                "unpack_half2x16", "pack_unorm4x8", "unpack_unorm4x8", "pack_snorm4x8", "unpack_snorm4x8")
 GLSL_ES_NATIVE = {"pack_unorm2x16": "packUnorm2x16", "unpack_unorm2x16": "unpackUnorm2x16",
@@ -36,41 +38,7 @@ vec{n} wg_{op}(uint p) {{
     {fields}
     return {result};
 }}"""
-GLSL_HALF = {
-    "pack_half2x16": """\
-// float -> binary16, round to nearest even (F. Giesen, float_to_half_fast3_rtne, public domain)
-uint wg_half_bits(float value) {
-    uint bits = floatBitsToUint(value);
-    uint signBit = (bits >> 16u) & 0x8000u;
-    bits &= 0x7fffffffu;
-    if (bits >= 0x47800000u) {
-        return signBit | (bits > 0x7f800000u ? 0x7e00u : 0x7c00u);
-    }
-    if (bits < 0x38800000u) {
-        return signBit | (floatBitsToUint(uintBitsToFloat(bits) + 0.5) - 0x3f000000u);
-    }
-    return signBit | ((bits + 0xc8000fffu + ((bits >> 13u) & 1u)) >> 13u);
-}
-uint wg_pack_half2x16(vec2 v) {
-    return wg_half_bits(v.x) | (wg_half_bits(v.y) << 16u);
-}""",
-    "unpack_half2x16": """\
-// binary16 -> float (F. Giesen, half_to_float, public domain)
-float wg_half_value(uint h) {
-    uint magnitude = (h & 0x7fffu) << 13u;
-    uint exponent = magnitude & 0x0f800000u;
-    magnitude += 0x38000000u;
-    if (exponent == 0x0f800000u) {
-        magnitude += 0x38000000u;
-    } else if (exponent == 0u) {
-        magnitude = floatBitsToUint(uintBitsToFloat(magnitude + 0x00800000u) - uintBitsToFloat(0x38800000u));
-    }
-    return uintBitsToFloat(magnitude | ((h & 0x8000u) << 16u));
-}
-vec2 wg_unpack_half2x16(uint p) {
-    return vec2(wg_half_value(p & 0xffffu), wg_half_value(p >> 16u));
-}""",
-}
+GLSL_HALF = {op: helper_text(f"glsl/{op}.glsl") for op in ("pack_half2x16", "unpack_half2x16")}
 
 
 def glsl_helper(op: str) -> str:
@@ -97,41 +65,7 @@ def glsl_helper(op: str) -> str:
     return _GLSL_UNPACK.format(op=op, n=n, fields=fields, result=result)
 
 
-_WGSL_HALF = {
-    "pack_half2x16": """\
-// f32 -> binary16, round to nearest even (F. Giesen, float_to_half_fast3_rtne, public domain)
-fn wg_half_bits(value: f32) -> u32 {
-    var bits = bitcast<u32>(value);
-    let signBit = (bits >> 16u) & 0x8000u;
-    bits &= 0x7fffffffu;
-    if (bits >= 0x47800000u) {
-        return signBit | select(0x7c00u, 0x7e00u, bits > 0x7f800000u);
-    }
-    if (bits < 0x38800000u) {
-        return signBit | (bitcast<u32>(bitcast<f32>(bits) + 0.5) - 0x3f000000u);
-    }
-    return signBit | ((bits + 0xc8000fffu + ((bits >> 13u) & 1u)) >> 13u);
-}
-fn wg_pack_half2x16(v: vec2f) -> u32 {
-    return wg_half_bits(v.x) | (wg_half_bits(v.y) << 16u);
-}""",
-    "unpack_half2x16": """\
-// binary16 -> f32 (F. Giesen, half_to_float, public domain)
-fn wg_half_value(h: u32) -> f32 {
-    var magnitude = (h & 0x7fffu) << 13u;
-    let exponent = magnitude & 0x0f800000u;
-    magnitude += 0x38000000u;
-    if (exponent == 0x0f800000u) {
-        magnitude += 0x38000000u;
-    } else if (exponent == 0u) {
-        magnitude = bitcast<u32>(bitcast<f32>(magnitude + 0x00800000u) - bitcast<f32>(0x38800000u));
-    }
-    return bitcast<f32>(magnitude | ((h & 0x8000u) << 16u));
-}
-fn wg_unpack_half2x16(p: u32) -> vec2f {
-    return vec2f(wg_half_value(p & 0xffffu), wg_half_value(p >> 16u));
-}""",
-}
+_WGSL_HALF = {op: helper_text(f"wgsl/{op}.wgsl") for op in ("pack_half2x16", "unpack_half2x16")}
 
 
 def wgsl_helper(op: str) -> str:
@@ -177,22 +111,7 @@ def wgsl_inverse(size: int) -> str:
             f"fn wg_inverse_{size}(m: {name}) -> {name} {{\n{body}\n}}")
 
 
-_WGSL_INVERSE_4 = """\
-    let a = m[0]; let b = m[1]; let c = m[2]; let e = m[3];
-    let s0 = a.x * b.y - b.x * a.y; let s1 = a.x * b.z - b.x * a.z; let s2 = a.x * b.w - b.x * a.w;
-    let s3 = a.y * b.z - b.y * a.z; let s4 = a.y * b.w - b.y * a.w; let s5 = a.z * b.w - b.z * a.w;
-    let c5 = c.z * e.w - e.z * c.w; let c4 = c.y * e.w - e.y * c.w; let c3 = c.y * e.z - e.y * c.z;
-    let c2 = c.x * e.w - e.x * c.w; let c1 = c.x * e.z - e.x * c.z; let c0 = c.x * e.y - e.x * c.y;
-    let d = 1.0 / (s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0);
-    return mat4x4f(
-        vec4f(b.y * c5 - b.z * c4 + b.w * c3, -a.y * c5 + a.z * c4 - a.w * c3,
-              e.y * s5 - e.z * s4 + e.w * s3, -c.y * s5 + c.z * s4 - c.w * s3) * d,
-        vec4f(-b.x * c5 + b.z * c2 - b.w * c1, a.x * c5 - a.z * c2 + a.w * c1,
-              -e.x * s5 + e.z * s2 - e.w * s1, c.x * s5 - c.z * s2 + c.w * s1) * d,
-        vec4f(b.x * c4 - b.y * c2 + b.w * c0, -a.x * c4 + a.y * c2 - a.w * c0,
-              e.x * s4 - e.y * s2 + e.w * s0, -c.x * s4 + c.y * s2 - c.w * s0) * d,
-        vec4f(-b.x * c3 + b.y * c1 - b.z * c0, a.x * c3 - a.y * c1 + a.z * c0,
-              -e.x * s3 + e.y * s1 - e.z * s0, c.x * s3 - c.y * s1 + c.z * s0) * d);"""
+_WGSL_INVERSE_4 = helper_text("wgsl/inverse_4.wgsl")
 
 
 JS_HALF = {

@@ -19,6 +19,7 @@ from watergraph.types import MAT2, VEC4, Type
 
 from .clike import literal_value, literals_only, wrapped_integer_literal
 from .packing_helpers import TSL_NAMES
+from .templating import helper_text
 
 TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "vec3": "vec3", "vec4": "vec4",
               "ivec2": "ivec2", "mat2": "mat2", "mat3": "mat3", "mat4": "mat4", "uint": "uint", "ivec3": "ivec3",
@@ -27,73 +28,19 @@ TYPE_NAMES = {"bool": "bool", "int": "int", "float": "float", "vec2": "vec2", "v
 
 INTEGER_UNTYPED = frozenset({"min", "max", "clamp"})
 INT_IVEC2 = Type("ivec2", "vector", "int", 2)
-ELEMENT_COMMENT = """// An element of a uniformArray: three.js's UniformArrayElementNode has the array's element type;
-// @types/three 0.187 declares it as Node<string>, so each element type the module reads has one
-// typed read (a cast through unknown, stating the type three.js gives it)."""
-INTEGER_COMMENT = """// min, max and clamp of integers: three.js's MathNode takes them; @types/three 0.187 types them
-// for float operands only (its own "TODO Allow int/uint"), so each integer signature the module uses
-// is declared on an alias of three's function (a cast through unknown: the two types are unrelated)."""
-REQUIRED_TEXTURE_HELPER = """// A required texture input (wg.texture(..., required=True)) has no stand-in: anything but
-// a texture node holding a texture is refused, and the error says what was given (never its value).
-// Typed for what a JavaScript caller may pass instead; a texture node passes the check as itself.
-/** @typedef {{ isTextureNode?: boolean, isTexture?: boolean, value?: { isTexture?: boolean } | null }} WgGiven */
-/** @type {( node: WgGiven | string | null | undefined ) => node is TextureNode} */
-const wgHoldsTexture = ( node ) => node != null && typeof node === 'object' && node.isTextureNode === true &&
-	node.value != null && node.value.isTexture === true;
-/** @type {( node: WgGiven | string | null | undefined ) => string} */
-const wgGivenInstead = ( node ) => node == null ? 'nothing'
-	: typeof node === 'string' ? 'a string (a file name? load the texture first)'
-	: node.isTexture === true ? 'a THREE.Texture, not a node: wrap it in texture( ... )'
-	: node.isTextureNode === true ? 'a texture node without a texture' : typeof node;"""
-MOD_COMMENT = """// GLSL mod (floored): TSL's mod follows the backend's %, which truncates on WebGPU. A JS helper
-// takes x once, so its node is shared (three.js gives a node used twice one temporary)."""
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to three.js texture coordinates (origin top-left):
-// (u, 1 - v), exactly, written so that uv is read once (three.js gives a node read twice a temporary).
-/** @type {( uv: Node<'vec2'> ) => Node<'vec2'>} */
-const wgTextureUv = ( uv ) => add( mul( uv, vec2( 1.0, - 1.0 ) ), vec2( 0.0, 1.0 ) );"""
-ROWS_COMMENT = """// Texture rows: watergraph's v runs bottom-up, three.js's top-down. The flip is folded into each
-// read's coordinate where exact: -v on a REPEAT texture (the texel 1 - v reads), 1 - v on a clamped one."""
-SIZE_HELPER = """// A texture's size in texels: three.js's textureSize() node is a uvec2 (TextureSizeNode.js), which
-// @types/three 0.187 declares without a node type, so this one cast (through unknown, as TypeScript
-// asks for unrelated types) states the type three.js gives it.
-/** @type {( map: TextureNode ) => Node<'uvec2'>} */
-const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );"""
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered). The texel is found from
-// the bottom-left-origin uv and its row then flipped, exactly as the GLSL and WGSL output do.
-/** @type {( depthMap: TextureNode, uv: Node<'vec2'> ) => Node<'float'>} */
-const wgDepthAt = ( depthMap, uv ) => {
-	const size = ivec2( wgTextureSize( depthMap ) );
-	const texel = wgClampIvec2( ivec2( floor( mul( uv, vec2( size ) ) ) ), ivec2( 0 ), sub( size, 1 ) );
-	return depthMap.load( ivec2( texel.x, sub( sub( size.y, 1 ), texel.y ) ) ).x;
-};"""
-LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
-/** @type {( map: TextureNode, texel: Node<'ivec2'> ) => TextureNode} */
-const wgTexelAt = ( map, texel ) => {
-	const size = ivec2( wgTextureSize( map ) );
-	const clamped = wgClampIvec2( texel, ivec2( 0 ), sub( size, 1 ) );
-	return map.load( ivec2( clamped.x, sub( sub( size.y, 1 ), clamped.y ) ) );
-};"""
-LOOP_HELPER = """// Loop from 0 to count - 1, its index named `name` in the shader and in the body's argument (three's
-// LoopNode.js reads `name`; @types/three 0.187 does not declare it, so the range is passed as the
-// type it declares: an upcast, not a cast to something it is not).
-/** @type {( count: number, name: string, body: ( index: Record<string, Node<'int'>> ) => void ) => void} */
-const wgLoop = ( count, name, body ) => {
-	const range = { start: int( 0 ), end: int( count ), type: 'int', condition: '<', name };
-	Loop( /** @type {{ start: Node<'int'>, end: Node<'int'> }} */ ( range ), body );
-};"""
+ELEMENT_COMMENT = helper_text("tsl/array_element.js")
+INTEGER_COMMENT = helper_text("tsl/integer_min_max.js")
+REQUIRED_TEXTURE_HELPER = helper_text("tsl/required_texture.js")
+MOD_COMMENT = helper_text("tsl/mod.js")
+UV_HELPER = helper_text("tsl/texture_uv.js")
+ROWS_COMMENT = helper_text("tsl/texture_rows.js")
+SIZE_HELPER = helper_text("tsl/texture_size.js")
+DEPTH_HELPER = helper_text("tsl/depth_at.js")
+LOAD_HELPER = helper_text("tsl/texel_at.js")
+LOOP_HELPER = helper_text("tsl/loop.js")
 
 
-VIEW_FROM_DEPTH_HELPER = """// The renderer's clip-space depth convention, read when three.js builds the shader:
-// on WebGPU the NDC z is the depth itself, on WebGL it is depth * 2 - 1 (as in the GLSL and WGSL).
-// Pure: a bundler drops it with the factory when the factory is unused.
-const wgViewFromDepth = /*#__PURE__*/ Fn( (
-	/** @type {[ Node<'vec2'>, Node<'float'>, Node<'mat4'> ]} */ [ uv, depth, inverseProjection ],
-	/** @type {NodeBuilder} */ builder,
-) => {
-	const ndcZ = builder.renderer.coordinateSystem === WebGPUCoordinateSystem ? depth : sub( mul( depth, 2.0 ), 1.0 );
-	const view = mul( inverseProjection, vec4( sub( mul( uv, 2.0 ), 1.0 ), ndcZ, 1.0 ) );
-	return div( view.xyz, view.w );
-} );"""
+VIEW_FROM_DEPTH_HELPER = helper_text("tsl/view_from_depth.js")
 
 
 FREE_CALLS = {

@@ -47,7 +47,7 @@ from .clike import (
 from .glsl import GBUFFER_BUILTINS
 from .legalize import map_program
 from .packing_helpers import PACKING_OPS, wgsl_helper, wgsl_inverse
-from .templating import render
+from .templating import helper_text, render
 from .texture_rows import row_flipped
 
 CONVENTIONS = {
@@ -410,30 +410,11 @@ class WgslEmitter(CLikeEmitter):
         return GlslEmitter.uniform_comment(u)
 
 
-ROWS_COMMENT = """// Texture rows: watergraph's v runs bottom-up, WebGPU's top-down. The flip is folded into each
-// read's coordinate where exact: -v on a REPEAT texture (the texel 1 - v reads), 1 - v on a clamped one."""
-UV_HELPER = """// screen-oriented uv (origin bottom-left) to WebGPU texture coordinates (row 0 at the top).
-fn wg_texture_uv(uv: vec2f) -> vec2f {
-    return vec2f(uv.x, 1.0 - uv.y);
-}"""
-DEPTH_HELPER = """// Depth is read at the nearest texel, clamped to the edge (never filtered).
-fn wg_depth_at(depth_map: texture_2d<f32>, uv: vec2f) -> f32 {
-    let size = vec2i(textureDimensions(depth_map));
-    let texel = clamp(vec2i(floor(uv * vec2f(size))), vec2i(0), size - 1);
-    return textureLoad(depth_map, vec2i(texel.x, size.y - 1 - texel.y), 0).x;
-}"""
-LOAD_HELPER = """// Texel fetch at bottom-left-origin coordinates, clamped to the edge.
-fn wg_texel_at(map: texture_2d<f32>, texel: vec2i) -> vec4f {
-    let size = vec2i(textureDimensions(map));
-    let clamped = clamp(texel, vec2i(0), size - 1);
-    return textureLoad(map, vec2i(clamped.x, size.y - 1 - clamped.y), 0);
-}"""
-VIEW_FROM_DEPTH_HELPER = """// WebGPU clip space: NDC z = depth (the depth range convention lives here).
-fn wg_view_from_depth(uv: vec2f, depth: f32, inverse_projection: mat4x4f) -> vec3f {
-    let clip = vec4f(uv * 2.0 - 1.0, depth, 1.0);
-    let view = inverse_projection * clip;
-    return view.xyz / view.w;
-}"""
+ROWS_COMMENT = helper_text("wgsl/texture_rows.wgsl")
+UV_HELPER = helper_text("wgsl/texture_uv.wgsl")
+DEPTH_HELPER = helper_text("wgsl/depth_at.wgsl")
+LOAD_HELPER = helper_text("wgsl/texel_at.wgsl")
+VIEW_FROM_DEPTH_HELPER = helper_text("wgsl/view_from_depth.wgsl")
 
 
 def emit_wgsl(program: Program) -> str:
