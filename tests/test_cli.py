@@ -110,3 +110,36 @@ def test_target_choices_are_the_backend_registry():
                for name, sub in commands.choices.items()
                if any("--target" in a.option_strings for a in sub._actions)}
     assert choices == {"compile": [*TARGETS, "all"], "watch": [*TARGETS, "all"], "transpile": list(TARGETS)}
+
+
+def test_written_files_get_the_umasks_mode(tmp_path):
+    """Emitted files (and an eval PNG) are 0666 less the umask, as any tool's, not mkstemp's 0600: an
+    ``npm pack`` of them or a web server running as another user can read them."""
+    for umask in (0o022, 0o027, 0o002):
+        out = tmp_path / f"u{umask:o}"
+        compiled = subprocess.run([sys.executable, "-m", "watergraph", "compile", "examples/boat.py", "--out",
+                                   str(out)], capture_output=True, text=True, cwd=ROOT, umask=umask)
+        assert compiled.returncode == 0, compiled.stderr
+        image = subprocess.run([sys.executable, "-m", "watergraph", "eval", "examples/mirror_lake.py", "--size", "8x8",
+                                "--out", str(out / "lake.png")], capture_output=True, text=True, cwd=ROOT, umask=umask)
+        assert image.returncode == 0, image.stderr
+        modes = {p.name: p.stat().st_mode & 0o777 for p in out.iterdir()}
+        assert len(modes) == 8 and set(modes.values()) == {0o666 & ~umask}, modes  # 7 shader files and the png
+
+
+def test_an_unwritable_out_is_an_error_not_a_traceback(tmp_path):
+    """/proc refuses new files even to root (who passes every permission check before the write)."""
+    from watergraph.errors import InputError
+    from watergraph.files import write_bytes_atomically
+
+    for command in (["compile", "examples/mirror_lake.py", "--out", "/proc/watergraph-out"],
+                    ["eval", "examples/mirror_lake.py", "--size", "8x8", "--out", "/proc/lake.png"]):
+        result = run(*command)
+        assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
+        assert "watergraph: cannot write /proc/" in result.stderr and "found:    " in result.stderr, result.stderr
+    try:
+        write_bytes_atomically("/proc/watergraph-out/a.frag", b"x")
+    except InputError as error:
+        assert "No such file or directory: /proc/watergraph-out" in str(error)
+    else:
+        raise AssertionError("a write under /proc succeeded")
