@@ -62,3 +62,22 @@ def test_same_bytes_from_two_install_locations_and_the_checkout(tmp_path):
         assert str(tmp_path) not in text and str(ROOT) not in text and "site-packages" not in text, name
     header = first["ssr_pond.tsl.js"].decode()
     assert "from shaders/ssr_pond.py:" in header and "defined at watergraph/nodes/projection.py:" in header
+
+
+def test_the_header_is_the_same_however_the_path_is_spelled(tmp_path):
+    """The same file, spelled from the checkout, from its folder, from above the checkout and through a
+    symbolic link to it, gives the same bytes: the name is of the resolved file, inside the package."""
+    link = tmp_path / "linked-checkout"
+    link.symlink_to(ROOT, target_is_directory=True)
+    spellings = [(ROOT, "examples/mirror_lake.py"), (ROOT / "examples", "mirror_lake.py"),
+                 (ROOT.parent, f"{ROOT.name}/examples/mirror_lake.py"), (link, "examples/mirror_lake.py"),
+                 (tmp_path, str(link / "examples" / "mirror_lake.py"))]
+    outputs = []
+    for index, (cwd, spelled) in enumerate(spellings):
+        out = tmp_path / f"out{index}"
+        run = subprocess.run([sys.executable, "-m", "watergraph", "compile", spelled, "--out", str(out)], cwd=cwd,
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        outputs.append({p.name: p.read_bytes() for p in sorted(out.iterdir())})
+    assert all(output == outputs[0] for output in outputs), [sorted(o) for o in outputs]
+    assert b"graph 'mirror_lake' from watergraph/examples/mirror_lake.py:" in outputs[0]["mirror_lake.frag"]

@@ -12,6 +12,12 @@ rule:
   of :data:`PROJECT_MARKERS` (``pyproject.toml``, ``package.json``, ``.git``, ...);
 * a file with no project around it is named by its base name alone.
 
+The name is of the file where it really is: symbolic links are resolved first (in the path given,
+the working directory and the package's own folder), so ``examples/mirror_lake.py`` from the
+checkout, ``mirror_lake.py`` from ``examples/`` and ``watergraph/examples/mirror_lake.py`` from the
+checkout's parent, through a linked folder or not, all name ``watergraph/examples/mirror_lake.py``.
+How the path was spelled on the command line never shows.
+
 Paths use ``/`` on every system. A name that is not a real file (``<stdin>``, a GLSL source's
 own label) is kept as it is.
 """
@@ -22,7 +28,7 @@ import functools
 import os
 
 PROJECT_MARKERS = ("pyproject.toml", "setup.py", "setup.cfg", "package.json", ".git", ".hg")
-_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+_PACKAGE_DIR = os.path.dirname(os.path.realpath(__file__))
 
 
 def _package_roots() -> list[tuple[str, str]]:
@@ -31,7 +37,7 @@ def _package_roots() -> list[tuple[str, str]]:
     for sub in ("nodes", "backends", "examples"):
         for folder in (os.path.join(_PACKAGE_DIR, sub), os.path.join(os.path.dirname(_PACKAGE_DIR), sub)):
             if os.path.isfile(os.path.join(folder, "__init__.py")):
-                roots.append((folder, f"watergraph/{sub}"))
+                roots.append((os.path.realpath(folder), f"watergraph/{sub}"))
                 break
     return sorted(roots, key=lambda root: len(root[0]), reverse=True)
 
@@ -53,6 +59,7 @@ def project_root(path: str) -> str | None:
 
 @functools.lru_cache(maxsize=4096)
 def _source_name(absolute: str) -> str:
+    """The name of a resolved absolute path (no symbolic link in it)."""
     for folder, name in _PACKAGE_ROOTS:
         if absolute.startswith(folder + os.sep):
             return name + "/" + os.path.relpath(absolute, folder).replace(os.sep, "/")
@@ -66,4 +73,4 @@ def source_name(path: str) -> str:
     """The relative, machine-independent name of a source file (see the module docstring)."""
     if not path or path.startswith("<"):
         return path
-    return _source_name(os.path.abspath(path))
+    return _source_name(os.path.realpath(path))
