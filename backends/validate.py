@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from watergraph.errors import BackendUnavailable
+from watergraph.errors import BackendUnavailable, InputError
 from watergraph.tools import find_command, node_root, private_runtime_dir
 
 NODE_TOOLS = Path(__file__).parent / "node_tools"
@@ -35,6 +35,8 @@ MESH_BUFFER_LAYOUT = [{"array_stride": 32, "step_mode": "vertex", "attributes": 
     {"format": "float32x2", "offset": 24, "shader_location": 2},
 ]}]
 """A material's mesh: one interleaved buffer, position (0), normal (1), uv (2), 32 bytes a vertex."""
+VALIDATORS = ("glslang", "moderngl", "naga", "node-three", "node-three-frame")
+"""Every validator by the name its results carry (``--only`` / ``--skip`` choose among them)."""
 
 
 @dataclass(frozen=True)
@@ -159,8 +161,10 @@ def _run_node_check(script: str, validator: str, paths: list[str], timeout: int 
     return results
 
 
-def validate_files(paths: list[str], report_missing: bool = False) -> list[ValidationResult]:
-    """Every validator that applies to each file, by suffix.
+def validate_files(paths: list[str], report_missing: bool = False,
+                   validators: frozenset[str] | None = None) -> list[ValidationResult]:
+    """Every validator that applies to each file, by suffix (only those in ``validators``, when given:
+    a validator left out is not run, so its missing tool is no result at all).
 
     A missing tool raises BackendUnavailable, or with ``report_missing`` gives one unavailable
     result per file it would have checked while the other validators still run."""
@@ -169,6 +173,8 @@ def validate_files(paths: list[str], report_missing: bool = False) -> list[Valid
     frame_files = []
 
     def run(validator: str, check: Any, path: Any) -> None:
+        if validators is not None and validator not in validators:
+            return
         try:
             outcome = check(path)
         except BackendUnavailable as error:
@@ -196,12 +202,21 @@ def validate_files(paths: list[str], report_missing: bool = False) -> list[Valid
     return results
 
 
-def validate_directory(directory: str, report_missing: bool = False) -> list[ValidationResult]:
+def validate_directory(directory: str, report_missing: bool = False,
+                       validators: frozenset[str] | None = None) -> list[ValidationResult]:
+    """:func:`validate_files` on the emitted files of ``directory``; a choice of ``validators`` that
+    checks none of them is an error, not a pass of nothing."""
     paths = [str(p) for p in Path(directory).iterdir() if p.name.endswith((".frag", ".vert", ".wgsl", ".tsl.js"))]
     if not paths:
         raise BackendUnavailable(f"no emitted files in {directory}", expected="*.frag, *.es.frag, *.wgsl, *.tsl.js",
                                  found="none")
-    return validate_files(paths, report_missing)
+    results = validate_files(paths, report_missing, validators)
+    if not results:
+        raise InputError(f"no emitted file in {directory} is checked by {', '.join(sorted(validators or ()))}",
+                         expected="a validator for one of its files (*.frag: glslang, moderngl; *.es.frag, *.vert: "
+                         "glslang; *.wgsl: naga; *.tsl.js: node-three, node-three-frame)",
+                         found=", ".join(sorted({Path(p).name for p in paths})[:8]))
+    return results
 
 
 def validate_sources(sources: dict[str, str], stem: str = "shader") -> list[ValidationResult]:

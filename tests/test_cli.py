@@ -143,3 +143,38 @@ def test_an_unwritable_out_is_an_error_not_a_traceback(tmp_path):
         assert "No such file or directory: /proc/watergraph-out" in str(error)
     else:
         raise AssertionError("a write under /proc succeeded")
+
+
+def test_validate_only_and_skip_choose_the_validators(tmp_path):
+    """A GLSL-only job passes with the three.js check skipped where three.js is not installed; without
+    the choice that missing check fails the run."""
+    import os
+
+    from watergraph.tools import NODE_ROOT_ENV, find_command
+
+    from .conftest import need
+
+    need(lambda: find_command("glslangValidator"), "glslang")
+    assert run("compile", "examples/mirror_lake.py", "--out", str(tmp_path / "o")).returncode == 0
+    empty = tmp_path / "no-three"
+    empty.mkdir()
+
+    def validate(*extra: str) -> subprocess.CompletedProcess:
+        env = dict(os.environ, **{NODE_ROOT_ENV: str(empty)})
+        return subprocess.run([sys.executable, "-m", "watergraph", "validate", str(tmp_path / "o"), *extra],
+                              capture_output=True, text=True, cwd=ROOT, env=env)
+
+    everything = validate()
+    assert everything.returncode == 1 and "n/a  node-three" in everything.stdout, everything.stdout
+    only = validate("--only", "glslang")
+    assert only.returncode == 0, only.stdout + only.stderr
+    assert only.stdout.splitlines()[-1] == "2 passed, 0 failed"  # the .frag and the .es.frag, nothing else
+    assert {line.split()[1] for line in only.stdout.splitlines()[:-1]} == {"glslang"}
+    skipped = validate("--skip", "node-three,node-three-frame", "--json")
+    report = __import__("json").loads(skipped.stdout)
+    assert skipped.returncode == 0 and report["unavailable"] == 0 and report["ok"], skipped.stdout
+    assert "node-three" not in {r["validator"] for r in report["results"]}
+    unknown = validate("--only", "glslang,tsc")
+    assert unknown.returncode == 2 and "unknown validator tsc" in unknown.stderr
+    nothing = validate("--only", "node-three-frame")  # no frame module here: checking nothing is no pass
+    assert nothing.returncode == 2 and "is checked by node-three-frame" in nothing.stderr, nothing.stderr

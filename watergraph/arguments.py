@@ -165,7 +165,7 @@ def check_arguments(command: str, args: object, argv: Sequence[str]) -> None:
     """Every path and repeated option of a parsed command line, checked before the command runs."""
     if command in ("compile", "transpile"):
         single_option(argv, "--target")
-    for option in ("--out", "--graph", "--inputs", "--size"):
+    for option in ("--out", "--graph", "--inputs", "--size", "--only", "--skip"):
         single_option(argv, option)
     file = getattr(args, "file", None)
     if command in _INPUT_FILES and file is not None:

@@ -124,7 +124,7 @@ def cmd_watch(args: argparse.Namespace) -> int:
 def cmd_validate(args: argparse.Namespace) -> int:
     from .backends.validate import validate_directory
 
-    results = validate_directory(args.dir, report_missing=True)
+    results = validate_directory(args.dir, report_missing=True, validators=chosen_validators(args.only, args.skip))
     failed = sum(1 for r in results if r.available and not r.ok)
     missing = sum(1 for r in results if not r.available)
     if args.json:
@@ -153,6 +153,27 @@ def cmd_validate(args: argparse.Namespace) -> int:
         print(f"{len(results) - failed - missing} passed, {failed} failed" + (f", {missing} unavailable" if missing
                                                                                  else ""))
     return 1 if failed or missing else 0
+
+
+def validator_names(text: str) -> frozenset[str]:
+    """``--only`` / ``--skip``: validator names separated by commas, each one of VALIDATORS."""
+    from .backends.validate import VALIDATORS
+
+    names = frozenset(name.strip() for name in text.split(",") if name.strip())
+    unknown = sorted(names - set(VALIDATORS))
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"unknown validator {', '.join(unknown) or repr(text)}: "
+                                         f"choose from {', '.join(VALIDATORS)} (comma-separated)")
+    return names
+
+
+def chosen_validators(only: frozenset[str] | None, skip: frozenset[str] | None) -> frozenset[str] | None:
+    """The validators ``validate`` runs: ``--only``'s, all but ``--skip``'s, or every one (None)."""
+    from .backends.validate import VALIDATORS
+
+    if only is not None:
+        return only
+    return None if skip is None else frozenset(VALIDATORS) - skip
 
 
 def cmd_doctor(args: argparse.Namespace) -> int:
@@ -253,6 +274,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
     p.add_argument("dir")
+    chosen = p.add_mutually_exclusive_group()
+    chosen.add_argument("--only", type=validator_names, metavar="NAMES",
+                        help="run only these validators (comma-separated: glslang, moderngl, naga, node-three, "
+                        "node-three-frame); the others are not run and do not count")
+    chosen.add_argument("--skip", type=validator_names, metavar="NAMES",
+                        help="run every validator but these (a GLSL-only job: --skip node-three,node-three-frame)")
     add_output_flags(p)
     p.set_defaults(run=cmd_validate)
 
