@@ -98,8 +98,9 @@ def test_python_dash_m_and_console_script_agree():
 
 
 def test_target_choices_are_the_backend_registry():
-    """Every command that takes --target offers exactly the registry's targets (plus "all" where it emits
-    several), so a target added to ``backends/registry.py`` cannot be missing from the command line."""
+    """Every command that takes --target offers exactly the registry's targets (plus "js", a file's
+    CPU_FUNCTIONS, and "all" where it emits several), so a target added to ``backends/registry.py``
+    cannot be missing from the command line."""
     import argparse
 
     from watergraph.backends.registry import TARGETS
@@ -109,7 +110,8 @@ def test_target_choices_are_the_backend_registry():
     choices = {name: next(a.choices for a in sub._actions if "--target" in a.option_strings)
                for name, sub in commands.choices.items()
                if any("--target" in a.option_strings for a in sub._actions)}
-    assert choices == {"compile": [*TARGETS, "all"], "watch": [*TARGETS, "all"], "transpile": list(TARGETS)}
+    assert choices == {"compile": [*TARGETS, "js", "all"], "watch": [*TARGETS, "js", "all"],
+                       "transpile": list(TARGETS)}
 
 
 def test_written_files_get_the_umasks_mode(tmp_path):
@@ -124,7 +126,7 @@ def test_written_files_get_the_umasks_mode(tmp_path):
                                 "--out", str(out / "lake.png")], capture_output=True, text=True, cwd=ROOT, umask=umask)
         assert image.returncode == 0, image.stderr
         modes = {p.name: p.stat().st_mode & 0o777 for p in out.iterdir()}
-        assert len(modes) == 8 and set(modes.values()) == {0o666 & ~umask}, modes  # 7 shader files and the png
+        assert len(modes) == 10 and set(modes.values()) == {0o666 & ~umask}, modes  # 7 shader files, js, d.ts, png
 
 
 def test_an_unwritable_out_is_an_error_not_a_traceback(tmp_path):

@@ -172,3 +172,36 @@ def test_sample_keeps_the_points_shape():
     assert wg.sample(wave_height, xz=grid, time=0.0, amplitude_scale=1.0).shape == (4, 5)
     assert wg.sample(gerstner_offset, rest_xz=grid, time=0.0, amplitude_scale=1.0).shape == (4, 5, 3)
     assert wg.sample(wave_height, xz=[0.0, 0.0], time=0.0, amplitude_scale=1.0).shape == ()
+
+
+def test_compile_emits_the_files_cpu_functions_for_js_and_for_all(tmp_path):
+    """``watergraph compile --target js`` (and ``all``, for a file listing CPU_FUNCTIONS) writes
+    ``<file>.js`` + ``.d.ts``; the module it wrote computes boat.py's heights as watergraph.sample does."""
+    import sys
+
+    from .conftest import ROOT
+
+    def compile_boat(target: str, out: Path) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "watergraph", "compile", "examples/boat.py", "--target", target,
+                               "--out", str(out)], capture_output=True, text=True, cwd=ROOT, timeout=300)
+
+    assert compile_boat("js", tmp_path / "js").returncode == 0
+    assert sorted(p.name for p in (tmp_path / "js").iterdir()) == ["boat.d.ts", "boat.js"]
+    assert compile_boat("all", tmp_path / "all").returncode == 0
+    every = sorted(p.name for p in (tmp_path / "all").iterdir())
+    assert "boat.js" in every and "boat.d.ts" in every and "boat_water.tsl.js" in every, every
+    for name in ("boat.js", "boat.d.ts"):
+        assert (tmp_path / "js" / name).read_bytes() == (tmp_path / "all" / name).read_bytes()
+    assert "export declare function gerstner_height(world_xz: Vec2, " in (tmp_path / "js" / "boat.d.ts").read_text()
+    world = _largest_phase_points(20)
+    js = np.array(call_in_node(tmp_path / "js" / "boat.js", [("gerstner_height", [w.tolist(), 3599.0, 1.0])
+                                                             for w in world]))
+    sampled = wg.sample(gerstner_height, world_xz=world, time=3599.0, amplitude_scale=1.0)
+    assert np.abs(js - sampled).max() < 1e-4  # float64 vs float32 arithmetic, as in the tests above
+
+    refused = compile_boat("glsl", tmp_path / "glsl")  # a shader target alone: no js module
+    assert refused.returncode == 0 and not any(p.suffix == ".js" for p in (tmp_path / "glsl").iterdir())
+    none = subprocess.run([sys.executable, "-m", "watergraph", "compile", "examples/mirror_lake.py", "--target", "js",
+                           "--out", str(tmp_path / "none")], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert none.returncode == 2 and "lists no CPU_FUNCTIONS for the js target" in none.stderr, none.stderr
+    assert "Traceback" not in none.stderr and not (tmp_path / "none").exists()

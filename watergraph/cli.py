@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import WatergraphError
-from .files import png_bytes, write_bytes_atomically
-from .loader import load_cpu_functions, pick_graphs
+from .errors import InputError, WatergraphError
+from .files import png_bytes, write_bytes_atomically, write_text_atomically
+from .loader import cpu_functions, load_cpu_functions, load_file, pick_graphs, pick_graphs_and_hooks
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -93,15 +93,48 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+CPU_TARGET = "js"
+"""The target of a file's ``CPU_FUNCTIONS`` (not of its graphs): ``<file>.js`` and ``<file>.d.ts``,
+one module per file, named after the file's stem as ``write_js_module`` names it."""
+
+
 def cmd_compile(args: argparse.Namespace) -> int:
     from .backends.registry import compile_to_files
 
+    graphs, functions = compile_inputs(args.file, args.graph, args.target)
+    cpu_files = {}
+    if functions:  # made before any write: a function the js target refuses leaves nothing written
+        from .backends.js import emit_js_module
+        from .naming import file_stem
+
+        stem = file_stem(os.path.splitext(os.path.basename(args.file))[0])
+        js, dts = emit_js_module(functions, stem)
+        cpu_files = {os.path.join(args.out, stem + ".js"): js, os.path.join(args.out, stem + ".d.ts"): dts}
     written = []
-    for graph in pick_graphs(args.file, args.graph):
+    for graph in graphs:
         written += compile_to_files(graph, args.target, args.out)
+    for path, text in cpu_files.items():
+        write_text_atomically(path, text)
+        written.append(path)
     for path in written:
         print(f"wrote {path}")
     return 0
+
+
+def compile_inputs(path: str, graph: str | None, target: str) -> tuple[list[Any], list[Any]]:
+    """What ``compile`` emits from ``path``: the graphs (none for the js target) and the
+    ``CPU_FUNCTIONS`` (for js, and for ``all`` when the file lists them); the file runs once."""
+    if target != CPU_TARGET:
+        graphs, hooks = pick_graphs_and_hooks(path, graph)
+        return graphs, cpu_functions(hooks, path) if target == "all" else []
+    if graph is not None:
+        raise InputError("--graph picks a graph, but the js target emits the file's CPU_FUNCTIONS",
+                         expected="--target js without --graph (or a shader target with it)", found=f"--graph {graph}")
+    functions = cpu_functions(load_file(path)[1], path)
+    if not functions:
+        raise InputError(f"{path} lists no CPU_FUNCTIONS for the js target",
+                         expected="a module-level CPU_FUNCTIONS = [...] of @wg.function s", found="none")
+    return [], functions
 
 
 def cmd_package(args: argparse.Namespace) -> int:
@@ -193,7 +226,6 @@ def cmd_conformance(args: argparse.Namespace) -> int:
 
 def cmd_transpile(args: argparse.Namespace) -> int:
     from .backends.registry import TARGETS
-    from .files import write_text_atomically
     from .glsl_import.transpile import transpile_graph
     from .passes import compile_graph
 
@@ -254,14 +286,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("compile", help="emit shader code for one or all targets")
     p.add_argument("file")
     p.add_argument("--graph")
-    p.add_argument("--target", default="all", choices=[*targets, "all"])
+    p.add_argument("--target", default="all", choices=[*targets, CPU_TARGET, "all"],
+                   help="a shader target, js (the file's CPU_FUNCTIONS), or all (js too when the file lists them)")
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_compile)
 
     p = commands.add_parser("watch", help="compile FILE again on every save (errors are printed, the watch goes on)")
     p.add_argument("file")
     p.add_argument("--graph")
-    p.add_argument("--target", default="tsl", choices=[*targets, "all"])
+    p.add_argument("--target", default="tsl", choices=[*targets, CPU_TARGET, "all"])
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_watch)
 

@@ -16,9 +16,11 @@ from typing import Any
 from .errors import InputError, WatergraphError
 from .ir import Graph, Material
 
-HOOKS = ("CONFORMANCE_MESH",)
+HOOKS = ("CONFORMANCE_MESH", "CPU_FUNCTIONS")
 """Module-level names a graph file may define for the tools: ``CONFORMANCE_MESH``, the geometry
-``watergraph conformance`` draws the file's materials on (see ``conformance/run.py``)."""
+``watergraph conformance`` draws the file's materials on (see ``conformance/run.py``), and
+``CPU_FUNCTIONS``, the ``@wg.function`` s it exports on the ``js`` target (read through
+:func:`cpu_functions`, which checks them)."""
 
 
 def _run(path: str) -> dict[str, Any]:
@@ -64,11 +66,19 @@ def load_file(path: str) -> tuple[dict[str, Graph], dict[str, Any]]:
 def load_cpu_functions(path: str) -> list[Any]:
     """The ``@wg.function`` s a Python graph file lists in ``CPU_FUNCTIONS`` for the ``js`` target
     (empty when it has none; a .json graph has none)."""
-    if path.endswith(".json"):
-        return []
+    return cpu_functions(load_file(path)[1], path)
+
+
+def cpu_functions(hooks: dict[str, Any], path: str) -> list[Any]:
+    """The ``CPU_FUNCTIONS`` of a file's :data:`HOOKS` (from :func:`load_file`), each checked to be a
+    ``@wg.function``; empty when the file lists none."""
     from .dsl import ShaderFunction
 
-    functions = list(_run(path).get("CPU_FUNCTIONS", []))
+    listed = hooks.get("CPU_FUNCTIONS", [])
+    if not isinstance(listed, list | tuple):
+        raise InputError(f"{path}: CPU_FUNCTIONS is not a list", expected="a list of @wg.function s",
+                         found=type(listed).__name__)
+    functions = list(listed)
     for function in functions:
         if not isinstance(function, ShaderFunction):
             raise InputError(f"{path}: CPU_FUNCTIONS lists something that is not a @wg.function",
