@@ -155,6 +155,55 @@ def test_14_function_returning_the_wrong_type():
     check(info.value, "function 'lies' returns the wrong type", "expected: vec3", "found:    float")
 
 
+def test_14b_a_wrong_return_is_reported_at_the_return_not_the_decorator():
+    @wg.function
+    def passes_through(x: wg.vec3) -> wg.float:
+        doubled = x * 2.0  # noqa: F841  (a statement between the def and the return)
+        return x  # MARK-14b-param
+
+    @wg.function
+    def made_earlier(x: wg.vec3) -> wg.float:
+        scaled = x * 2.0  # MARK-14b-made
+        return scaled  # MARK-14b-named
+
+    @wg.function
+    def two_ways(x: wg.vec3) -> wg.float:
+        if x is None:
+            return x.x
+        return x * 3.0  # MARK-14b-second
+
+    @wg.function
+    def tuple_back(x: wg.vec3) -> wg.float:
+        return (  # MARK-14b-tuple
+            1.0, 2.0)
+
+    @wg.function
+    def tuple_either_way(x: wg.vec3) -> wg.float:  # MARK-14b-def
+        if x is None:
+            return 0.0  # MARK-14b-first-of-two
+        return 1.0, 2.0  # MARK-14b-second-of-two
+
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: wg.vec3(passes_through(wg.vec3(1.0, 2.0, 3.0))))
+    check(info.value, "function 'passes_through' returns the wrong type", "'param' node labelled 'x'",
+          f"at {THIS_FILE}:{line_of('MARK-14b-param')})", "found:    vec3")
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: wg.vec3(made_earlier(wg.vec3(1.0, 2.0, 3.0))))
+    check(info.value, f"('mul' node at {THIS_FILE}:{line_of('MARK-14b-named')})",
+          f"hint:     the value was made at {THIS_FILE}:{line_of('MARK-14b-made')}")
+    with pytest.raises(errors.FunctionError) as info:  # two returns: the one whose expression made it
+        trace(lambda: wg.vec3(two_ways(wg.vec3(1.0, 2.0, 3.0))))
+    check(info.value, f"('mul' node at {THIS_FILE}:{line_of('MARK-14b-second')})")
+    with pytest.raises(errors.FunctionError) as info:
+        trace(lambda: wg.vec3(tuple_back(wg.vec3(1.0, 2.0, 3.0))))
+    check(info.value, "function 'tuple_back' returned something that is not a graph value",
+          f"at {THIS_FILE}:{line_of('MARK-14b-tuple')})", "found:    tuple")
+    with pytest.raises(errors.FunctionError) as info:  # a literal from one of two returns: both are named
+        trace(lambda: wg.vec3(tuple_either_way(wg.vec3(1.0, 2.0, 3.0))))
+    check(info.value, f"at {THIS_FILE}:{line_of('MARK-14b-def') - 1})",
+          f"one of its returns, at lines {line_of('MARK-14b-first-of-two')}, {line_of('MARK-14b-second-of-two')}")
+
+
 def test_15_python_truth_value_of_a_graph_value():
     def body():
         if wg.screen_uv().x > 0.5:  # MARK-15

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import ast
 import inspect
 import itertools
+import textwrap
 from collections.abc import Callable, Sequence
 from typing import Any, overload
 
@@ -87,18 +89,39 @@ class ShaderFunction:
             try:
                 result = _literal_like(result, return_type)
             except WatergraphError:
+                returns = _return_lines(self.fn)
+                lines = ", ".join(str(first) for first, _ in returns)
                 raise FunctionError(f"function '{self.name}' returned something that is not a graph value",
-                                    location=self.loc, expected=str(return_type),
-                                    found=type(result).__name__) from None
+                                    location=self._return_location(None), expected=str(return_type),
+                                    found=type(result).__name__,
+                                    hint=f"one of its returns, at lines {lines}" if len(returns) > 1 else None
+                                    ) from None
         if result.type != return_type:
+            where = self._return_location(result.node.loc)
+            made = result.node.loc if result.node.op != "param" else None  # a parameter: the def line
             raise FunctionError(f"function '{self.name}' returns the wrong type", op=result.node.op,
-                                label=result.node.label, location=result.node.loc, expected=str(return_type),
-                                found=str(result.type))
+                                label=result.node.label, location=where, expected=str(return_type),
+                                found=str(result.type),
+                                hint=f"the value was made at {made}" if made is not None and made != where else None)
         if result.scope is not None and result.scope is not scope:
-            raise FunctionError(f"function '{self.name}' returns a value traced outside it", location=self.loc,
+            raise FunctionError(f"function '{self.name}' returns a value traced outside it",
+                                location=self._return_location(result.node.loc),
                                 expected="a value computed from its parameters", found=result.node.op)
         self._traced = Function(self.name, params, tuple(names), result.node, self.loc, self.doc)
         return self._traced
+
+    def _return_location(self, made: SourceLocation | None) -> SourceLocation:
+        """The ``return`` a wrong result came from: the one whose expression made it (``made``, the
+        result node's location), else the only one; with several and no match, where the value was
+        made (the ``def`` line for a parameter returned as it is)."""
+        returns = _return_lines(self.fn)
+        line = made.line if made is not None and made.file == self.loc.file else None
+        for first, last in returns:
+            if line is not None and first <= line <= last:
+                return SourceLocation(self.loc.file, first)
+        if len(returns) == 1:
+            return SourceLocation(self.loc.file, returns[0][0])
+        return made if line is not None and made is not None else self.loc
 
     def __call__(self, *args: Any) -> Value:
         function = self.traced()
@@ -121,6 +144,29 @@ class ShaderFunction:
         scope = _check_scope(values, "call")
         node = _new_node("call", tuple(v.node for v in values), (function,), function.return_type)
         return Value(node, scope)
+
+
+def _return_lines(fn: Callable[..., Any]) -> list[tuple[int, int]]:
+    """(first line, last line) of each ``return`` in ``fn``'s own body (not a nested function's),
+    read from its source; empty when the source cannot be read (a function made by ``exec``)."""
+    try:
+        lines, start = inspect.getsourcelines(fn)
+        tree = ast.parse(textwrap.dedent("".join(lines)))
+    except (OSError, TypeError, SyntaxError):
+        return []
+    definition = tree.body[0] if tree.body else None
+    if not isinstance(definition, ast.FunctionDef | ast.AsyncFunctionDef):
+        return []
+    found = []
+    pending: list[ast.AST] = list(definition.body)
+    while pending:
+        statement = pending.pop()
+        if isinstance(statement, ast.Return):
+            last = statement.end_lineno or statement.lineno
+            found.append((statement.lineno + start - 1, last + start - 1))
+        elif not isinstance(statement, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda | ast.ClassDef):
+            pending.extend(ast.iter_child_nodes(statement))
+    return sorted(found)
 
 
 def _annotation_type(annotation: Any, what: str, fn: ShaderFunction) -> Type:
