@@ -314,6 +314,23 @@ def test_24_json_loop_without_bound_and_wrong_type():
     check(info.value, "mul node has the wrong recorded type", "expected: float", "found:    vec2")
 
 
+def test_24b_json_a_function_results_edited_type_is_reported_at_its_record():
+    """The mul is the function's result, so the call's result type is derived from it: checked in
+    the main body's order the call came first and was blamed, naming neither the mul nor its field."""
+
+    @wg.function
+    def doubled(c: wg.vec3) -> wg.vec3:
+        return c * 2.0
+
+    data = json.loads(dumps(trace(lambda: doubled(wg.vec3(wg.screen_uv(), 0.5)))))
+    mul = next(n for n in data["nodes"] if n["op"] == "mul")
+    mul["type"], mul["label"] = "vec2", "twice"
+    with pytest.raises(errors.GraphTypeError) as info:
+        loads(json.dumps(data), "edited.json")
+    check(info.value, f"mul node has the wrong recorded type (node #{mul['id']} mul 'twice', field 'type', "
+          "in edited.json)", "expected: vec3", "found:    vec2")
+
+
 def test_25_json_too_deep_is_refused_quickly():
     with pytest.raises(errors.SerializationError) as info:
         loads("[" * 100_000 + "]" * 100_000)

@@ -15,8 +15,8 @@ checks, in time linear in the file and before any pass runs, that it is UTF-8, a
 :data:`MAX_NODES` nodes (counted before parsing), then every field of every record for its JSON
 type and range with the DSL's own rules (:mod:`watergraph.graph_records`: input names, the loop
 limit, wrap modes, builtins, 32-bit ints, finite float32 constants, loop and function scopes),
-then cycles (printed) and types (the typecheck pass). Every error names the node (id, op, label),
-the field and the file.
+then cycles (printed) and types (the typecheck pass's rule, record by record, operands first). Every
+error names the node (id, op, label), the field and the file.
 """
 
 from __future__ import annotations
@@ -29,10 +29,11 @@ from typing import Any
 
 import numpy as np
 
-from .errors import GraphStructureError, SerializationError, SourceLocation
+from .errors import GraphStructureError, SerializationError, SourceLocation, WatergraphError
 from .graph_records import RecordChecker, check_scopes, json_type, shown
 from .ir import Function, Graph, LoopBody, Node, functions_in_order, topological_order
-from .passes.typecheck import typecheck
+from .ops import OPS
+from .passes.typecheck import check_node
 from .types import type_by_name
 
 FORMAT = "watergraph-graph"
@@ -278,8 +279,41 @@ def _from_dict(data: Any, source: str) -> Graph:
     assert output is not None
     graph = Graph(name, output, meta.get("doc"), _as_loc(meta.get("loc")), 0,
                   {str(k): float(v) for k, v in meta.get("tolerance", {}).items()})
-    typecheck(graph)  # types of every node against the op table; the placement rules were checked above
+    _typecheck_records(nodes, order, checker)  # the placement rules were checked above
     return graph
+
+
+def _typecheck_records(nodes: list[Node | None], order: list[int], checker: RecordChecker) -> None:
+    """Every record's type against the op table (the typecheck pass's rule), operands first: a record
+    whose type was edited is reported itself, by id, op, label and field, not at the record that
+    consumes it (a call of a function whose result it is, say)."""
+    for index in order:
+        node = nodes[index]
+        assert node is not None
+        try:
+            check_node(node)
+        except WatergraphError as error:
+            checker.fail(index, _faulty_field(node), error.summary, error.expected or "", error.found or "",
+                         type(error))
+
+
+def _faulty_field(node: Node) -> str:
+    """The field to blame in a record that :func:`check_node` refused while its operands passed:
+    ``type`` when the op table gives a type from the operands and it is not the recorded one, else
+    ``args`` (the operands do not fit the op) or, for a loop, its ``attrs``."""
+    if node.op == "loop":
+        return "attrs"
+    if OPS[node.op].family == "leaf" or node.op == "loop_out":
+        return "type"
+    operand_types = tuple(a.type for a in node.args)
+    if node.op == "call":
+        function = node.function
+        return "args" if operand_types != function.param_types else "type"
+    try:
+        inferred = OPS[node.op].infer(operand_types, node.attrs)
+    except Exception:  # a Mismatch, or attributes the rule cannot read: the operands are what is wrong
+        return "args"
+    return "type" if inferred != node.type else "args"
 
 
 def _attrs_from_json(raw: list[Any]) -> tuple[Any, ...]:
