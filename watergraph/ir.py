@@ -21,16 +21,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import GraphStructureError, SourceLocation
-from .provenance import source_name
+from .provenance import internal_code_prefixes, source_name
 from .types import Type
 
-_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
-_BACKENDS_DIR = os.path.join(os.path.dirname(_PACKAGE_DIR), "backends")
-# Frames in these files are watergraph's own, skipped when looking for the user's line. The node
-# library (watergraph/nodes) is written like user code and keeps its own lines: it is installed
-# inside the package folder but lives beside it in a checkout, so it is left out by name.
-_INTERNAL_PREFIXES = (*(os.path.join(_PACKAGE_DIR, entry) for entry in sorted(os.listdir(_PACKAGE_DIR))
-                        if entry != "nodes"), _BACKENDS_DIR + os.sep)
+_INTERNAL_PREFIXES = internal_code_prefixes()  # frames there are skipped when looking for the user's line
 
 
 def display_path(path: str) -> str:

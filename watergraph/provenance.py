@@ -74,3 +74,14 @@ def source_name(path: str) -> str:
     if not path or path.startswith("<"):
         return path
     return _source_name(os.path.realpath(path))
+
+
+def internal_code_prefixes() -> tuple[str, ...]:
+    """Path prefixes of watergraph's own code, whose frames are skipped when a traced node looks for
+    the user's line: the package's entries and the ``backends/`` folder beside it in a checkout.
+    The node library (``watergraph/nodes``) is written like user code and keeps its own lines: it
+    is installed inside the package folder but lives beside it in a checkout, so it is left out by
+    name. Unresolved (``abspath``) paths, as code objects name their files."""
+    package = os.path.dirname(os.path.abspath(__file__))
+    entries = (os.path.join(package, entry) for entry in sorted(os.listdir(package)) if entry != "nodes")
+    return (*entries, os.path.join(os.path.dirname(package), "backends") + os.sep)
