@@ -30,13 +30,12 @@ from typing import Any
 
 from watergraph import __version__
 from watergraph.frame import PREVIOUS_COLOR, Frame
-from watergraph.naming import comment_text
+from watergraph.naming import comment_text, file_stem
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 
-from .registry import TARGETS, file_stem
-from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, emit_tsl, factory_name, uniform_keys
-from .tsl_types import emit_tsl_types
+from .registry import TARGETS, program_files
+from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, factory_name, uniform_keys
 
 TAB = "\t"
 CAMERA_BINDINGS = {
@@ -63,12 +62,9 @@ def emit_frame(frame: Frame, programs: list[Program] | None = None) -> dict[str,
     shaders: list[dict[str, str]] = []
     for index, program in enumerate(programs):
         stem = pass_stem(frame, index)
-        by_target = {}
-        for name, target in TARGETS.items():
-            files[stem + target.suffix] = emit_tsl(program, stem) if name == "tsl" else target.emit(program)
-            by_target[name] = stem + target.suffix
-        files[stem + ".tsl.d.ts"] = emit_tsl_types(program)  # the pass module's JSDoc imports its types
-        shaders.append(by_target)
+        # every target's shader, and the declarations the pass module's JSDoc imports its types from
+        files.update({stem + suffix: text for suffix, text in program_files(program, stem=stem).items()})
+        shaders.append({name: stem + target.suffix for name, target in TARGETS.items()})
     description = frame.description()
     for entry, by_target in zip(description["passes"], shaders, strict=True):
         entry["shaders"] = by_target

@@ -1,80 +1,107 @@
-"""The backends by name: which emitter makes which file, and emitting all of them at once."""
+"""The targets by name, and the files each makes for each kind of program: the one table the CLI,
+packaging, frames, validation and the harness look targets up in.
+
+A target lists, per kind of program (``"graph"``: a full-screen graph, one fragment stage;
+``"material"``: a vertex and a fragment stage), the files it writes as ``(suffix, maker)`` pairs in
+the order they are written, and the declarations it writes beside them for both kinds (TSL's
+``.tsl.d.ts``). A maker takes the compiled Program and the file stem (TSL's module names its
+``.d.ts`` by it). Nothing here compiles a graph: callers hand in Programs (:mod:`watergraph.emit`
+compiles and writes).
+"""
 
 from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from watergraph.errors import InputError
-from watergraph.files import write_text_atomically
-from watergraph.ir import Graph, Material
 from watergraph.naming import file_stem
-from watergraph.passes import compile_graph
 from watergraph.program import Program
 
-from . import glsl, tsl, wgsl
+from . import glsl, glsl_stages, tsl, tsl_stages, tsl_types, wgsl, wgsl_stages
+
+Maker = Callable[[Program, str], str]
+"""``maker(program, stem)``: one file's text."""
+
+PROGRAM_KINDS = ("graph", "material")
 
 
 @dataclass(frozen=True)
 class Target:
     name: str
-    suffix: str
-    emit: Callable[[Program], str]
     emitter: type
     conventions: dict[str, str]
+    files: dict[str, tuple[tuple[str, Maker], ...]]  # program kind -> (suffix, maker), in writing order
+    declarations: tuple[tuple[str, Maker], ...] = field(default=())  # beside the files, for every kind
+
+    @property
+    def suffix(self) -> str:
+        """The suffix of a full-screen graph's one file (a frame pass's shader)."""
+        (suffix, _), = self.files["graph"]
+        return suffix
+
+    def emit(self, program: Program, stem: str | None = None) -> str:
+        """A full-screen graph's one file."""
+        (_, make), = self.files["graph"]
+        return make(program, stem or file_stem(program.name))
+
+
+def _program_only(emit: Callable[[Program], str]) -> Maker:
+    return lambda program, stem: emit(program)
 
 
 TARGETS: dict[str, Target] = {
-    "glsl": Target("glsl", ".frag", glsl.emit_glsl, glsl.GlslEmitter, glsl.CONVENTIONS),
-    "glsl-es": Target("glsl-es", ".es.frag", glsl.emit_glsl_es, glsl.GlslEsEmitter, glsl.CONVENTIONS),
-    "wgsl": Target("wgsl", ".wgsl", wgsl.emit_wgsl, wgsl.WgslEmitter, wgsl.CONVENTIONS),
-    "tsl": Target("tsl", ".tsl.js", tsl.emit_tsl, tsl.TslEmitter, tsl.CONVENTIONS),
+    "glsl": Target("glsl", glsl.GlslEmitter, glsl.CONVENTIONS, {
+        "graph": ((".frag", _program_only(glsl.emit_glsl)),),
+        "material": ((".vert", _program_only(glsl_stages.emit_glsl_vertex)), (".frag", _program_only(glsl.emit_glsl))),
+    }),
+    "glsl-es": Target("glsl-es", glsl.GlslEsEmitter, glsl.CONVENTIONS, {
+        "graph": ((".es.frag", _program_only(glsl.emit_glsl_es)),),
+        "material": ((".es.vert", _program_only(glsl_stages.emit_glsl_es_vertex)),
+                     (".es.frag", _program_only(glsl.emit_glsl_es))),
+    }),
+    "wgsl": Target("wgsl", wgsl.WgslEmitter, wgsl.CONVENTIONS, {
+        "graph": ((".wgsl", _program_only(wgsl.emit_wgsl)),),
+        "material": ((".wgsl", _program_only(wgsl_stages.emit_wgsl_material)),),
+    }),
+    "tsl": Target("tsl", tsl.TslEmitter, tsl.CONVENTIONS, {
+        "graph": ((".tsl.js", tsl.emit_tsl),),
+        "material": ((".tsl.js", tsl_stages.emit_tsl_material),),
+    }, declarations=((".tsl.d.ts", _program_only(tsl_types.emit_tsl_types)),)),
 }
 
 
+def program_kind(program: Program) -> str:
+    return "material" if program.vertex is not None else "graph"
+
+
+def program_files(program: Program, targets: list[str] | None = None, stem: str | None = None,
+                  declarations: bool = True) -> dict[str, str]:
+    """Every file the ``targets`` (default: all) make for ``program``, by suffix, in writing order;
+    each target's declarations follow its files unless ``declarations`` is False. Nothing is written."""
+    stem = stem or file_stem(program.name)
+    kind = program_kind(program)
+    files: dict[str, str] = {}
+    for name in targets or list(TARGETS):
+        target = TARGETS[name]
+        for suffix, make in (*target.files[kind], *(target.declarations if declarations else ())):
+            files[suffix] = make(program, stem)
+    return files
+
+
 def emit_all(program: Program, targets: list[str] | None = None) -> dict[str, str]:
-    """Every requested target's source text (nothing is written); a full-screen graph's only."""
+    """Every requested target's source text by target name (nothing is written); a full-screen graph's only."""
     return {name: TARGETS[name].emit(program) for name in (targets or list(TARGETS))}
 
 
 def material_files(program: Program, targets: list[str] | None = None) -> dict[str, str]:
     """A material's files by suffix: ``.vert`` + ``.frag`` (GLSL 330), ``.es.vert`` + ``.es.frag``,
-    one two-stage ``.wgsl``, one ``.tsl.js`` factory of material nodes."""
-    from . import glsl_stages, tsl_stages, wgsl_stages
-
-    makers: dict[str, list[tuple[str, Callable[[Program], str]]]] = {
-        "glsl": [(".vert", glsl_stages.emit_glsl_vertex), (".frag", glsl.emit_glsl)],
-        "glsl-es": [(".es.vert", glsl_stages.emit_glsl_es_vertex), (".es.frag", glsl.emit_glsl_es)],
-        "wgsl": [(".wgsl", wgsl_stages.emit_wgsl_material)],
-        "tsl": [(".tsl.js", tsl_stages.emit_tsl_material)],
-    }
-    return {suffix: make(program) for name in (targets or list(makers)) for suffix, make in makers[name]}
+    one two-stage ``.wgsl``, one ``.tsl.js`` factory of material nodes (no declarations)."""
+    return program_files(program, targets, declarations=False)
 
 
 def output_path(out_dir: str, graph_name: str, target: str) -> str:
     return os.path.join(out_dir, file_stem(graph_name) + TARGETS[target].suffix)
-
-
-def compile_to_files(graph: Graph | Material, target: str, out_dir: str) -> list[str]:
-    """Emit ``graph`` for ``target`` (or ``"all"``) into ``out_dir``; all text is made before any write."""
-    names = list(TARGETS) if target == "all" else [target]
-    for name in names:
-        if name not in TARGETS:
-            raise InputError("unknown target", expected=", ".join([*TARGETS, "all"]), found=name)
-    program = compile_graph(graph)
-    if program.vertex is not None:
-        files = {os.path.join(out_dir, file_stem(graph.name) + suffix): text
-                 for suffix, text in material_files(program, names).items()}
-    else:
-        files = {output_path(out_dir, graph.name, name): text for name, text in emit_all(program, names).items()}
-    if "tsl" in names:  # the module's TypeScript declarations beside it (its JSDoc imports them too)
-        from .tsl_types import emit_tsl_types
-
-        files[types_path(out_dir, graph.name)] = emit_tsl_types(program)
-    for path, text in files.items():
-        write_text_atomically(path, text)
-    return list(files)
 
 
 def types_path(out_dir: str, graph_name: str) -> str:

@@ -112,5 +112,6 @@ class TslMaterialEmitter(TslEmitter):
         )
 
 
-def emit_tsl_material(program: Program) -> str:
-    return TslMaterialEmitter(program).emit()
+def emit_tsl_material(program: Program, module_stem: str | None = None) -> str:
+    """The material's module; ``module_stem`` as for :func:`.tsl.emit_tsl`."""
+    return TslMaterialEmitter(program, module_stem).emit()

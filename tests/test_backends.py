@@ -132,7 +132,7 @@ def test_labels_are_sanitised_for_every_target(tmp_path, gl_context, wgpu_device
 
 
 def test_compile_writes_every_target_atomically(tmp_path):
-    from watergraph.backends.registry import compile_to_files
+    from watergraph.emit import compile_to_files
 
     paths = compile_to_files(mirror_lake.mirror_lake, "all", str(tmp_path))
     assert sorted(Path(p).name for p in paths) == sorted(

@@ -23,7 +23,7 @@ import pytest
 
 import watergraph as wg
 from watergraph.backends.frame_emit import emit_frame
-from watergraph.backends.registry import compile_to_files
+from watergraph.emit import compile_to_files
 
 from .conftest import ROOT, need
 from .op_graphs import OP_FAMILY_GRAPHS, convention_probe

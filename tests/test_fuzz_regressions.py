@@ -359,8 +359,8 @@ def test_no_input_name_can_shadow_a_name_the_tsl_module_uses():
 def _material_compiles_everywhere(material) -> wg.Program:
     import tempfile
 
-    from watergraph.backends.registry import compile_to_files
     from watergraph.backends.validate import validate_files
+    from watergraph.emit import compile_to_files
 
     with tempfile.TemporaryDirectory() as scratch:
         paths = compile_to_files(material, "all", scratch)

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 import watergraph as wg
-from watergraph.backends.registry import compile_to_files
 from watergraph.conformance.metrics import compare, failures, tolerance_for
+from watergraph.emit import compile_to_files
 from watergraph.harness.fixtures import scene_inputs
 from watergraph.harness.render import BACKENDS, render
 

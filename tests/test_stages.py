@@ -10,8 +10,9 @@ import pytest
 
 import watergraph as wg
 from watergraph.backends.numpy_stages import evaluate_vertex_stage
-from watergraph.backends.registry import compile_to_files, material_files
+from watergraph.backends.registry import material_files
 from watergraph.backends.validate import validate_files
+from watergraph.emit import compile_to_files
 from watergraph.errors import GraphTypeError, StageError
 from watergraph.program import expr_nodes, walk_exprs
 

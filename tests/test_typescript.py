@@ -16,8 +16,9 @@ from pathlib import Path
 import pytest
 
 import watergraph as wg
-from watergraph.backends.registry import compile_to_files, emit_all, types_path
+from watergraph.backends.registry import emit_all, types_path
 from watergraph.backends.tsl_types import emit_tsl_types
+from watergraph.emit import compile_to_files
 from watergraph.errors import BackendUnavailable
 
 from .conftest import ROOT, need

@@ -205,7 +205,7 @@ def test_a_typescript_consumer_sees_a_typed_uniform_array(tmp_path):
     # declaration file that skipLibCheck skips), both expected errors would vanish and tsc would fail.
     import subprocess
 
-    from watergraph.backends.registry import compile_to_files
+    from watergraph.emit import compile_to_files
 
     from .test_typescript import TSCONFIG, tsc_available
 

@@ -99,7 +99,7 @@ one module per file, named after the file's stem as ``write_js_module`` names it
 
 
 def cmd_compile(args: argparse.Namespace) -> int:
-    from .backends.registry import compile_to_files
+    from .emit import compile_to_files
 
     graphs, functions = compile_inputs(args.file, args.graph, args.target)
     cpu_files = {}

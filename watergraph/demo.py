@@ -14,9 +14,9 @@ DEMO_SIZE = (256, 256)
 
 
 def run_demo(out: str, size: tuple[int, int] = DEMO_SIZE) -> int:
-    from .backends.registry import compile_to_files
     from .backends.validate import validate_files
     from .conformance.run import run_conformance, summary_lines
+    from .emit import compile_to_files
     from .harness.browser import shutdown_browser
     from .harness.render import BACKENDS
     from .loader import pick_graphs, shipped_examples

@@ -20,10 +20,10 @@ from pathlib import Path
 from typing import Any
 
 from .backends.clike import uniform_builtins
-from .backends.registry import compile_to_files
 from .backends.validate import FULLSCREEN_VERTEX_300ES
 from .backends.wgsl import BINDING_LAYOUT, bindings, uniform_layout
 from .dsl import BUILTINS
+from .emit import compile_to_files
 from .errors import InputError
 from .files import write_text_atomically
 from .ir import Graph

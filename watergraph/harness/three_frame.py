@@ -19,9 +19,9 @@ import numpy as np
 
 from ..backends.frame_emit import emit_frame, frame_factory_name, frame_uniform_keys
 from ..backends.glsl import GBUFFER_BUILTINS
-from ..backends.registry import file_stem
 from ..errors import InputError
 from ..frame import PREVIOUS_COLOR, Frame
+from ..naming import file_stem
 from ..passes import compile_graph
 from .browser import THREE_TEXTURE_ROWS, BrowserSession, _b64, _call_with_restart, _pixels, three_uniform_value
 from .chain import pass_inputs
