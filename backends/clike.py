@@ -12,13 +12,13 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from watergraph import __version__
 from watergraph.constants import constant_array
 from watergraph.errors import TargetError
 from watergraph.naming import comment_text
 from watergraph.ops import OPS, evaluate_op
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, make_stage
 from watergraph.types import FLOAT, Type, vector_of
+from watergraph.version import __version__
 
 PRIMARY = 16
 UNARY = 15

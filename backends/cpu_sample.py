@@ -11,12 +11,12 @@ evaluator on many points at once, in float32, exactly as the evaluator shades pi
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from watergraph.errors import InputError, TargetError
-from watergraph.ir import Graph, Node, user_location
+from watergraph.ir import Function, Graph, Node, user_location
 from watergraph.passes import compile_graph
 from watergraph.program import FunctionDef, Program, expr_nodes, walk_exprs
 
@@ -31,11 +31,19 @@ NOT_ON_CPU = {
 }
 
 
+@runtime_checkable
+class TracedFunction(Protocol):
+    """What a CPU target needs of a ``@wg.function`` (:class:`watergraph.dsl.ShaderFunction`): its name
+    and its traced body. A protocol, so that backends stay below the DSL that makes the functions."""
+
+    name: str
+
+    def traced(self) -> Function: ...
+
+
 def cpu_program(function: Any, target: str) -> tuple[Program, FunctionDef]:
     """Compile one ``@wg.function`` for a CPU target; returns the Program and the function's definition."""
-    from watergraph.dsl import ShaderFunction
-
-    if not isinstance(function, ShaderFunction):
+    if not isinstance(function, TracedFunction):
         raise TargetError(f"only a @wg.function can be compiled for {target}", location=user_location(),
                           expected="a function decorated with @wg.function", found=type(function).__name__)
     traced = function.traced()

@@ -28,11 +28,11 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from watergraph import __version__
 from watergraph.frame import PREVIOUS_COLOR, Frame
 from watergraph.naming import comment_text, file_stem
 from watergraph.passes import compile_graph
 from watergraph.program import Program
+from watergraph.version import __version__
 
 from .registry import TARGETS, program_files
 from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, factory_name, uniform_keys

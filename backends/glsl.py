@@ -184,7 +184,7 @@ class GlslEsEmitter(GlslEmitter):
 
 
 def _builtin_type(name: str) -> Type:
-    from watergraph.dsl import BUILTINS
+    from watergraph.builtins import BUILTINS
 
     return BUILTINS[name]
 

@@ -28,16 +28,16 @@ from __future__ import annotations
 import re
 from typing import Any, ClassVar
 
-from watergraph import __version__
 from watergraph.errors import TargetError
 from watergraph.ir import Function, Graph, Node
 from watergraph.naming import comment_text
 from watergraph.passes import compile_graph
 from watergraph.program import Expr, FunctionDef, Program
 from watergraph.types import FLOAT, Type
+from watergraph.version import __version__
 
 from .clike import BINARY_OPERATORS, CONDITIONAL, PRIMARY, UNARY, CLikeEmitter
-from .cpu_sample import CPU_KEEPS_FUNCTIONS, NOT_ON_CPU, refuse_non_cpu
+from .cpu_sample import CPU_KEEPS_FUNCTIONS, NOT_ON_CPU, TracedFunction, refuse_non_cpu
 from .packing_helpers import JS_HALF, JS_HALF_SUPPORT, JS_INVERSE, PACKING_OPS, js_helper
 
 CONVENTIONS = {
@@ -406,11 +406,9 @@ def _bundle(calls: list[Node]) -> Node:
 
 def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list[FunctionDef]]:
     """One Program holding every exported function (a shared callee is emitted once)."""
-    from watergraph.dsl import ShaderFunction
-
     calls = []
     for function in functions:
-        if not isinstance(function, ShaderFunction):
+        if not isinstance(function, TracedFunction):
             raise TargetError("only @wg.function s can be exported to js", expected="a @wg.function",
                               found=type(function).__name__)
         traced = function.traced()

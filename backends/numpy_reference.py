@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from watergraph.builtins import BUILTINS
 from watergraph.constants import constant_array
-from watergraph.dsl import BUILTINS
 from watergraph.errors import InputError
 from watergraph.ops import VIEW_FROM_DEPTH, evaluate_op
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt

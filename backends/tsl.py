@@ -35,13 +35,13 @@ from __future__ import annotations
 import re
 from typing import Any, ClassVar
 
-from watergraph import __version__
-from watergraph.dsl import BUILTINS
+from watergraph.builtins import BUILTINS
 from watergraph.errors import TargetError
 from watergraph.naming import Namer, comment_text, file_stem, js_string
 from watergraph.ops import OPS
 from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, Temp
 from watergraph.types import Type, vector_of
+from watergraph.version import __version__
 
 from .clike import (
     ARITHMETIC,

@@ -14,10 +14,10 @@ missing one is a compile error, not only the factory's run-time error. The inter
 
 from __future__ import annotations
 
-from watergraph import __version__
-from watergraph.dsl import BUILTINS
+from watergraph.builtins import BUILTINS
 from watergraph.naming import comment_text
 from watergraph.program import Program
+from watergraph.version import __version__
 
 from .tsl import (
     BUILTIN_DEFAULTS,

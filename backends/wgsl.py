@@ -25,8 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+from watergraph.builtins import BUILTINS
 from watergraph.constants import constant_array
-from watergraph.dsl import BUILTINS
 from watergraph.naming import texture_binding_names
 from watergraph.ops import evaluate_op
 from watergraph.program import Expr, Program

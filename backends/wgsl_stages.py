@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from watergraph.dsl import BUILTINS
+from watergraph.builtins import BUILTINS
 from watergraph.naming import comment_text
 from watergraph.program import Program
 

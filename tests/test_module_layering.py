@@ -1,4 +1,7 @@
-"""The module layering: the CLI sits on top (nothing imports it) and no modules import each other in a circle.
+"""The module layering: the CLI sits on top (nothing imports it), no modules import each other in a circle,
+and the passes and backends stand below the DSL and the package face (they read the op table, the
+builtin table, the types and the version from the modules beneath, never ``watergraph.dsl`` or
+``watergraph/__init__.py``, directly or through another module).
 
 Imports are read from the source with ``ast`` (function-level imports included, since a lazy import
 is still a dependency), so the test sees what the code says, not what one run happened to load.
@@ -7,6 +10,7 @@ is still a dependency), so the test sees what the code says, not what one run ha
 from __future__ import annotations
 
 import ast
+from collections.abc import Callable
 from pathlib import Path
 
 from .conftest import ROOT
@@ -96,3 +100,46 @@ def test_find_cycle_sees_a_circle():
 def test_no_import_circle():
     graph = import_graph()
     assert find_cycle(graph) is None, " -> ".join(find_cycle(graph) or [])
+
+
+BELOW_THE_DSL = ("watergraph.passes", "watergraph.backends")
+"""The passes and the backends: what compiles and emits a graph, whoever built it."""
+
+
+def is_dsl_or_face(module: str) -> bool:
+    return module in ("watergraph", "watergraph.dsl") or module.startswith("watergraph.dsl.")
+
+
+def reaching(graph: dict[str, set[str]], start: str, wanted: Callable[[str], bool]) -> list[str] | None:
+    """The shortest import chain from ``start`` to a module ``wanted`` accepts, or None (breadth first)."""
+    came_from: dict[str, str] = {}
+    frontier = [start]
+    while frontier:
+        following = []
+        for module in frontier:
+            for target in sorted(graph[module]):
+                if target in came_from or target == start:
+                    continue
+                came_from[target] = module
+                if wanted(target):
+                    chain = [target]
+                    while chain[-1] != start:
+                        chain.append(came_from[chain[-1]])
+                    return chain[::-1]
+                following.append(target)
+        frontier = following
+    return None
+
+
+def test_reaching_follows_a_chain():
+    graph = {"a": {"b"}, "b": {"c"}, "c": set(), "d": {"a"}}
+    assert reaching(graph, "a", lambda m: m == "c") == ["a", "b", "c"]
+    assert reaching(graph, "c", lambda m: m == "a") is None
+
+
+def test_passes_and_backends_import_neither_the_dsl_nor_the_package_face():
+    graph = import_graph()
+    floor = sorted(m for m in graph if m.startswith(BELOW_THE_DSL))
+    assert "watergraph.passes.typecheck" in floor and "watergraph.backends.glsl" in floor
+    chains = [chain for m in floor if (chain := reaching(graph, m, is_dsl_or_face))]
+    assert chains == [], "\n".join(" -> ".join(chain) for chain in chains)

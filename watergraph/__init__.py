@@ -106,8 +106,7 @@ from .ir import Graph, Material
 from .passes import compile_graph
 from .program import Program
 from .serialize import load, loads, save
-
-__version__ = "0.1.0"
+from .version import __version__ as __version__
 
 # The shading-language type names; ``float``, ``int`` and ``bool`` shadow Python's only as attributes.
 globals()["float"] = _dsl.float_

@@ -253,7 +253,7 @@ class RecordChecker:
         self.same_input(index, attrs[0], f"texture {type_.name} wrap {wrap} required {attrs[3]}")
 
     def attrs_builtin(self, index: int, attrs: list[Any], type_: Type) -> None:
-        from .dsl import BUILTINS
+        from .builtins import BUILTINS
 
         name = attrs[0]
         if not isinstance(name, str) or name not in BUILTINS:

@@ -37,12 +37,12 @@ def package_files(graphs: list[Graph | Material], name: str, version: str,
                   cpu_modules: dict[str, list[Any]] | None = None) -> dict[str, str]:
     """Every file of the package by its path inside it (nothing is written). ``cpu_modules`` maps a
     module name (a file's stem) to the ``@wg.function`` s it exports on the ``js`` target."""
-    from . import __version__
     from .backends.js import emit_js_module
     from .backends.tsl import THREE_VERSION, emit_tsl, factory_name
     from .backends.tsl_stages import emit_tsl_material
     from .backends.tsl_types import emit_tsl_types
     from .naming import file_stem
+    from .version import __version__
 
     if not NPM_NAME.match(name) or len(name) > 214:
         raise InputError("not a valid npm package name", expected="lower-case letters, digits, '-', '.', '_', "

@@ -92,6 +92,12 @@ INT_VECTORS = {2: IVEC2, 3: IVEC3, 4: IVEC4}
 UINT_VECTORS = {2: UVEC2, 3: UVEC3, 4: UVEC4}
 INTEGER_TYPES = (INT, UINT, IVEC2, IVEC3, IVEC4, UVEC2, UVEC3, UVEC4)
 """The int and uint scalars and vectors: what the bit operations and integer arithmetic take."""
+INTEGER_RANGES: dict[str, tuple[int, int]] = {"int": (-(2**31), 2**31 - 1), "uint": (0, 2**32 - 1)}
+"""The values of each integer scalar kind, inclusive: every target's int and uint are 32 bits."""
+FLOAT_MAGNITUDE_BITS = 0x7FFFFFFF
+"""The bits of a float32 other than its sign: ``bits & FLOAT_MAGNITUDE_BITS`` is the bits of ``abs(x)``."""
+FLOAT_INFINITY_BITS = 0x7F800000
+"""The bits of float32 +inf (exponent all ones, mantissa zero); a magnitude above it is a NaN."""
 
 
 def float_vector(size: int) -> Type:

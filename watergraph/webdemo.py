@@ -22,7 +22,7 @@ from typing import Any
 from .backends.clike import uniform_builtins
 from .backends.validate import FULLSCREEN_VERTEX_300ES
 from .backends.wgsl import BINDING_LAYOUT, bindings, uniform_layout
-from .dsl import BUILTINS
+from .builtins import BUILTINS
 from .emit import compile_to_files
 from .errors import InputError
 from .files import write_text_atomically

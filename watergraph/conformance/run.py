@@ -18,11 +18,11 @@ from typing import Any
 import jinja2
 import numpy as np
 
-from .. import __version__
 from ..errors import BackendUnavailable, WatergraphError
 from ..files import png_bytes, write_bytes_atomically, write_text_atomically
 from ..ir import Graph, Material
 from ..passes import compile_graph
+from ..version import __version__
 from .metrics import compare_reliable, failures, heat_map, tolerance_for
 
 

@@ -19,6 +19,7 @@ what the rest of watergraph (the GLSL importer, the CLI) builds graphs with.
 from __future__ import annotations
 
 from .. import types as t
+from ..builtins import BUILTIN_STAGES, BUILTINS
 from .builtin_functions import (
     abs,
     acos,
@@ -83,8 +84,6 @@ from .constructors import (
 from .functions import MAX_LOOP_COUNT, ShaderFunction, function, loop
 from .graphs import graph, trace_graph
 from .inputs import (
-    BUILTIN_STAGES,
-    BUILTINS,
     builtin,
     camera_far,
     camera_near,

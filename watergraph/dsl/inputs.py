@@ -9,51 +9,13 @@ from typing import Any
 import numpy as np
 
 from .. import types as t
+from ..builtins import BUILTINS
 from ..errors import InputError
 from ..ir import Node, user_location
 from ..types import Type
 from .constructors import _as_type
 from .scopes import _counted, _current_scope
 from .values import ArrayValue, TextureValue, Value, _components_for
-
-BUILTINS: dict[str, Type] = {
-    "screen_uv": t.VEC2,
-    "frag_coord": t.VEC2,
-    "resolution": t.VEC2,
-    "time": t.FLOAT,
-    "view_position": t.VEC3,
-    "view_normal": t.VEC3,
-    "world_position": t.VEC3,
-    "camera_near": t.FLOAT,
-    "camera_far": t.FLOAT,
-    "projection": t.MAT4,
-    "inverse_projection": t.MAT4,
-    "view": t.MAT4,
-    "inverse_view": t.MAT4,
-    "camera_position": t.VEC3,
-    "vertex_position": t.VEC3,
-    "vertex_normal": t.VEC3,
-    "vertex_uv": t.VEC2,
-    "model_matrix": t.MAT4,
-}
-"""The renderer-provided inputs. ``screen_uv`` has its origin at the bottom-left with y up, in
-[0, 1]; ``frag_coord`` is in pixels with the same origin, pixel centres at +0.5."""
-
-BUILTIN_STAGES: dict[str, str] = {
-    "screen_uv": "fragment",
-    "frag_coord": "fragment",
-    "view_position": "surface",
-    "view_normal": "surface",
-    "world_position": "surface",
-    "vertex_position": "vertex",
-    "vertex_normal": "vertex",
-    "vertex_uv": "vertex",
-}
-"""The stage each builtin can be read in (absent: any stage, a per-draw value). ``vertex`` inputs
-are mesh attributes, read per vertex; ``fragment`` inputs exist per pixel. ``surface`` builtins
-(the view-space position and normal, and the world-space position, of the shaded surface) are
-G-buffer reads in a full-screen graph and, in a material, the transforms of its own ``position``
-and ``normal`` (see :mod:`watergraph.passes.stages`)."""
 
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 _RESERVED_INPUT_PREFIXES = ("gl_", "wg_", "__")

@@ -287,15 +287,12 @@ def _components_for(value: Any, type_: Type) -> tuple[Any, ...]:
         )
     if type_.scalar == "bool":
         return tuple(bool(x) for x in raw)
-    if type_.scalar == "int":
-        if not all(-(2**31) <= x <= 2**31 - 1 for x in raw):  # every target's int is 32 bits
-            raise GraphTypeError("integer literal out of range", location=user_location(),
-                                 expected="-2147483648..2147483647 (32-bit int)", found=str(value))
-        return tuple(int(x) for x in raw)
-    if type_.scalar == "uint":
-        if not all(0 <= x <= 2**32 - 1 for x in raw):
-            raise GraphTypeError("uint literal out of range", location=user_location(),
-                                 expected="0..4294967295 (32-bit uint)", found=str(value))
+    if type_.scalar in t.INTEGER_RANGES:
+        low, high = t.INTEGER_RANGES[type_.scalar]
+        if not all(low <= x <= high for x in raw):
+            what = "integer" if type_.scalar == "int" else "uint"
+            raise GraphTypeError(f"{what} literal out of range", location=user_location(),
+                                 expected=f"{low}..{high} (32-bit {type_.scalar})", found=str(value))
         return tuple(int(x) for x in raw)
     return tuple(float(np.float32(x)) for x in raw)
 

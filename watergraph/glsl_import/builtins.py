@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from .. import bits
 from .. import dsl as wg
+from ..dsl import bits
 
 
 def _atan(*args: Any) -> Any:

@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from lark import Tree
 
-from .. import bits
 from .. import dsl as wg
+from ..dsl import bits
 from ..types import BOOL, FLOAT, INT, MAT2, MAT3, MAT4, UINT, vector_of
 from .builtins import (
     BUILTIN_ARITY,

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from lark import Token, Tree
 
-from .. import bits
 from .. import dsl as wg
+from ..dsl import bits
 from ..errors import GlslImportError
 from ..types import BOOL, INT, INTEGER_TYPES
 from .calls import CallLowering

@@ -38,7 +38,7 @@ from ..backends.glsl import GBUFFER_BUILTINS, emit_glsl_es
 from ..backends.tsl import BUILTIN_DEFAULTS, camel_case, emit_tsl, factory_name, uniform_keys
 from ..backends.validate import FULLSCREEN_VERTEX_300ES
 from ..backends.wgsl import BINDING_LAYOUT, bindings, emit_wgsl
-from ..dsl import BUILTINS
+from ..builtins import BUILTINS
 from ..errors import BackendUnavailable, WatergraphError
 from ..program import Program
 from ..tools import find_chromium, find_three

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..program import Expr, Let, Program, Stmt, expr_nodes
-from ..types import Type
+from ..types import INTEGER_RANGES, Type
 
 MAX_TEXTURE_SIDE = 8192  # the smallest maximum texture size among the GPU backends (WebGL2's common limit)
 MAX_TEXELS = 4096 * 4096  # per texture: 256 MiB as float32 RGBA, the most a renderer is asked to upload
@@ -152,7 +152,7 @@ def _uniform(name: str, type_: Type, value: Any, what: str = "uniform") -> np.nd
     if flat.size != type_.components:
         raise InputError(f"{label} has the wrong number of components", expected=expected, found=_describe(array))
     if type_.scalar in ("int", "uint"):
-        low, high = (-(2**31), 2**31 - 1) if type_.scalar == "int" else (0, 2**32 - 1)
+        low, high = INTEGER_RANGES[type_.scalar]
         if not np.array_equal(flat, np.trunc(flat)) or flat.min() < low or flat.max() > high:
             raise InputError(f"{label} needs integers", expected=f"integers in {low}..{high}",
                              found=_describe(array))
@@ -240,7 +240,7 @@ def require_textures(program: Program, inputs: Mapping[str, Any]) -> None:
 
 def check_render_inputs(program: Program, inputs: Mapping[str, Any] | None, size: Any) -> dict[str, Any]:
     """Validate ``inputs`` for ``program`` at ``size`` and return them in canonical form (module doc)."""
-    from ..dsl import BUILTINS
+    from ..builtins import BUILTINS
 
     width, height = check_size(size)
     cost = estimated_cost(program, (width, height))

@@ -45,7 +45,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .. import types as t
-from ..dsl import BUILTIN_STAGES
+from ..builtins import BUILTIN_STAGES
 from ..errors import StageError
 from ..ir import STAGE_PIN, Function, Graph, LoopBody, Material, Node, nodes_and_functions, operands, topological_order
 from .inline import inline_where

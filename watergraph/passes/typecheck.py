@@ -6,7 +6,7 @@ data (JSON) or are produced by other passes, so it checks every structural rule 
 
 from __future__ import annotations
 
-from ..dsl import BUILTINS
+from ..builtins import BUILTINS
 from ..errors import ArityError, GraphStructureError, GraphTypeError, LoopError
 from ..ir import Graph, Node
 from ..ops import OPS, Mismatch
