@@ -1,4 +1,4 @@
-"""Emitters: op coverage, snapshots, real compilers, sanitised identifiers, target errors."""
+"""Emitters: snapshots, real compilers, sanitised identifiers, target errors."""
 
 from __future__ import annotations
 
@@ -10,10 +10,8 @@ from pathlib import Path
 import pytest
 
 import watergraph as wg
-from watergraph.backends.numpy_reference import _Frame
-from watergraph.backends.registry import TARGETS, emit_all, output_path
+from watergraph.backends.registry import emit_all, output_path
 from watergraph.backends.validate import validate_files
-from watergraph.ops import OPS
 
 from .conftest import ROOT, need
 from .op_graphs import OP_FAMILY_GRAPHS, convention_probe, family_array
@@ -25,21 +23,6 @@ import ssr_pond
 SNAPSHOTS = ROOT / "tests" / "snapshots"
 EXAMPLES = [mirror_lake.mirror_lake, ssr_pond.ssr_pond]
 SNAPSHOT_GRAPHS = [*EXAMPLES, convention_probe, family_array]
-
-
-@pytest.mark.parametrize("target", sorted(TARGETS))
-def test_every_op_has_an_implementation_in_every_backend(target):
-    missing = sorted(set(OPS) - TARGETS[target].emitter.implemented_ops())
-    assert missing == [], f"{target} lacks {missing}"
-
-
-def test_every_op_has_numpy_semantics():
-    handled_by_evaluator = {"const", "uniform", "texture", "builtin", "param", "loop_index", "loop_state", "loop",
-                            "loop_out", "call", "sample", "sample_level", "load", "texture_size", "view_from_depth",
-                            "varying"}
-    assert all(hasattr(_Frame, name) for name in ("sample", "load", "loop", "call"))
-    missing = sorted(name for name, spec in OPS.items() if spec.numpy is None and name not in handled_by_evaluator)
-    assert missing == []
 
 
 @pytest.mark.parametrize("graph", SNAPSHOT_GRAPHS, ids=lambda g: g.name)

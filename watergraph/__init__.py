@@ -14,75 +14,36 @@ from .dsl import (
     TextureValue,
     TypeConstructor,
     Value,
-    abs,
-    acos,
     array,
-    asin,
-    atan2,
     builtin,
     camera_far,
     camera_near,
     camera_position,
-    ceil,
-    clamp,
     color2d,
     constant,
-    cos,
-    cross,
     depth2d,
-    distance,
-    dot,
-    exp,
-    exp2,
-    floor,
-    fract,
     frag_coord,
     function,
     graph,
-    inverse,
     inverse_projection,
     inverse_view,
-    inversesqrt,
     ivec2,
     ivec3,
     ivec4,
-    length,
-    log,
-    log2,
     loop,
     mat2,
     mat3,
     mat4,
     material,
-    matmul,
-    max,
-    min,
-    mix,
-    mod,
     model_matrix,
-    normalize,
     per_fragment,
     per_vertex,
-    pow,
     projection,
-    reflect,
-    refract,
     resolution,
-    saturate,
     screen_uv,
-    select,
-    sign,
-    sin,
-    smoothstep,
-    sqrt,
-    step,
-    tan,
     texture,
     time,
-    to_float,
-    to_int,
     trace_graph,
-    transpose,
     uint,
     uniform,
     uvec2,
@@ -94,12 +55,12 @@ from .dsl import (
     vertex_normal,
     vertex_position,
     vertex_uv,
-    view_from_depth,
     view_matrix,
     view_normal,
     view_position,
     world_position,
 )
+from .dsl import OP_FUNCTIONS as _OP_FUNCTIONS
 from .errors import WatergraphError
 from .frame import Frame, frame
 from .ir import Graph, Material
@@ -112,6 +73,7 @@ from .version import __version__ as __version__
 globals()["float"] = _dsl.float_
 globals()["int"] = _dsl.int_
 globals()["bool"] = _dsl.bool_
+globals().update(_OP_FUNCTIONS)  # the op table's DSL functions (watergraph.ops.DslFunction)
 
 
 def glsl(source: str, filename: str = "<glsl>", **options: Any) -> Any:
@@ -145,17 +107,14 @@ def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size:
 
 
 __all__ = [
-    "BUILTINS", "Graph", "Material", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError", "abs",
-    "acos", "asin", "atan2", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp", "color2d",
-    "compile_graph", "constant", "cos", "cross", "depth2d", "distance", "dot", "evaluate", "exp", "exp2", "floor",
-    "fract", "frag_coord", "function", "glsl", "graph", "inverse", "inverse_projection", "inverse_view",
-    "inversesqrt", "ivec2", "ivec3", "ivec4", "length", "load", "loads", "log", "log2", "loop", "mat2", "mat3",
-    "mat4", "material", "matmul", "max", "min", "mix", "mod", "model_matrix", "normalize", "per_fragment",
-    "per_vertex", "pow", "projection", "reflect", "refract", "resolution", "sample", "saturate", "save", "screen_uv",
-    "select", "sign", "sin", "smoothstep", "sqrt", "step", "tan", "texture", "time", "to_float", "to_int",
-    "trace_graph", "transpose", "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal",
-    "vertex_position", "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position",
-    "world_position"
+    "BUILTINS", "Graph", "Material", "Program", "TextureValue", "TypeConstructor", "Value", "WatergraphError",
+    "builtin", "camera_far", "camera_near", "camera_position", "color2d", "compile_graph", "constant", "depth2d",
+    "evaluate", "frag_coord", "function", "glsl", "graph", "inverse_projection", "inverse_view", "ivec2", "ivec3",
+    "ivec4", "load", "loads", "loop", "mat2", "mat3", "mat4", "material", "model_matrix", "per_fragment", "per_vertex",
+    "projection", "resolution", "sample", "save", "screen_uv", "texture", "time", "trace_graph", "uint", "uniform",
+    "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position", "vertex_uv", "view_matrix",
+    "view_normal", "view_position", "world_position"
 ]
+__all__ += _OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays: wg.uniform(name, wg.array(wg.vec4, 16), ...)
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)

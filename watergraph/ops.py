@@ -9,7 +9,9 @@ NumPy value layout (shared with the evaluator): a scalar or vector value is an a
 uniform array ``(1, length, C)``, where N is the pixel count or 1 for a uniform. Floats are float32, ints int32.
 
 Adding an op: one :class:`OpSpec` here, one line in each backend's implementation table. The test
-``tests/test_backend_coverage.py`` fails while any backend lacks it.
+``tests/test_backend_coverage.py`` fails while any backend lacks it. An elementwise op's row also
+makes its DSL function ``wg.<name>`` (its :class:`DslFunction`), the export lists and, where GLSL has
+the builtin, the GLSL importer's entry.
 """
 
 from __future__ import annotations
@@ -58,6 +60,30 @@ Evaluate = Callable[..., np.ndarray]
 
 
 @dataclass(frozen=True, slots=True)
+class DslFunction:
+    """The op's public DSL function, ``wg.<op name>``.
+
+    With ``params``, :mod:`watergraph.dsl.builtin_functions` makes it from the row: it takes these
+    parameters, promotes its operands to one type (``splat``: a float operand beside a vector is
+    repeated to the vector's size) and its docstring is the op's ``doc``. Without, it is written by
+    hand in the DSL (a promotion rule of its own, a docstring users read) and the row only exports it.
+    ``glsl``: GLSL has a builtin of this name and meaning, which the GLSL importer calls it for.
+    """
+
+    params: tuple[str, ...] = ()
+    splat: bool = False
+    glsl: bool = True
+
+
+def _wg(*params: str, splat: bool = False, glsl: bool = True) -> DslFunction:
+    return DslFunction(params, splat, glsl)
+
+
+WRITTEN = DslFunction()  # wg.<name> written by hand, a GLSL builtin too
+WRITTEN_NOT_GLSL = DslFunction(glsl=False)
+
+
+@dataclass(frozen=True, slots=True)
 class OpSpec:
     name: str
     family: str
@@ -66,6 +92,7 @@ class OpSpec:
     numpy: Evaluate | None  # None for structural ops the evaluator handles itself
     foldable: bool
     doc: str
+    dsl: DslFunction | None = None  # None: no wg.<name> (an operator, a structural op, a watergraph.bits function)
 
 
 def _types(types: tuple[Type, ...]) -> str:
@@ -427,9 +454,12 @@ _TABLE: list[OpSpec] = []
 
 
 def _op(
-    name: str, family: str, arity: int | None, infer: Infer, numpy: Evaluate | None, doc: str, foldable: bool = True
+    name: str, family: str, arity: int | None, infer: Infer, numpy: Evaluate | None, doc: str, foldable: bool = True,
+    dsl: DslFunction | None = None,
 ) -> None:
-    _TABLE.append(OpSpec(name, family, arity, infer, numpy, foldable, doc))
+    if dsl is not None and dsl.params and len(dsl.params) != arity:
+        raise AssertionError(f"op {name}: {len(dsl.params)} DSL parameters for arity {arity}")
+    _TABLE.append(OpSpec(name, family, arity, infer, numpy, foldable, doc, dsl))
 
 
 # Leaves and structure (the evaluator and the emitters treat these specially).
@@ -454,49 +484,56 @@ _op("sub", "arithmetic", 2, _arith, lambda a, b: a - b, "a - b, componentwise")
 _op("mul", "arithmetic", 2, _arith, lambda a, b: a * b, "a * b, componentwise")
 _op("div", "arithmetic", 2, _arith, _div, "a / b, componentwise; int division truncates toward zero")
 _op("neg", "arithmetic", 1, _arith, lambda a: -a, "-a")
-_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)")
-_op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose")
+_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)",
+    dsl=WRITTEN_NOT_GLSL)
+_op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose", dsl=WRITTEN)
 _op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
-_op("inverse", "matrix", 1, _sig_transpose, packing.inverse, "matrix inverse (NaN where singular)")
+_op("inverse", "matrix", 1, _sig_transpose, packing.inverse, "matrix inverse (NaN where singular)", dsl=WRITTEN)
 
 _float1 = _sig_same(FLOATY, "float, vecN")
 _signed = _sig_same((INT, IVEC2, IVEC3, IVEC4, *FLOATY), "int, ivecN, float, vecN")
-_op("abs", "common", 1, _signed, np.abs, "absolute value")
-_op("sign", "common", 1, _signed, lambda x: np.sign(x).astype(x.dtype), "-1, 0 or 1")
-_op("floor", "common", 1, _float1, np.floor, "round toward -inf")
-_op("ceil", "common", 1, _float1, np.ceil, "round toward +inf")
-_op("fract", "common", 1, _float1, _fract, "x - floor(x)")
-_op("mod", "common", 2, _float1, _mod, "GLSL mod: x - y*floor(x/y); WGSL's % differs on negatives")
-_op("min", "common", 2, _float1, np.minimum, "componentwise minimum")
-_op("max", "common", 2, _float1, np.maximum, "componentwise maximum")
-_op("clamp", "common", 3, _float1, lambda x, lo, hi: np.minimum(np.maximum(x, lo), hi), "min(max(x, lo), hi)")
-_op("saturate", "common", 1, _float1, lambda x: np.clip(x, F32(0), F32(1)), "clamp(x, 0, 1)")
-_op("mix", "common", 3, _sig_mix, _mix, "a*(1-t) + b*t")
-_op("step", "common", 2, _float1, _step, "0 where x < edge, else 1; step(edge, x)")
-_op("smoothstep", "common", 3, _float1, _smoothstep, "Hermite 0..1 between edge0 and edge1")
+_op("abs", "common", 1, _signed, np.abs, "absolute value", dsl=_wg("x"))
+_op("sign", "common", 1, _signed, lambda x: np.sign(x).astype(x.dtype), "-1, 0 or 1", dsl=_wg("x"))
+_op("floor", "common", 1, _float1, np.floor, "round toward -inf", dsl=_wg("x"))
+_op("ceil", "common", 1, _float1, np.ceil, "round toward +inf", dsl=_wg("x"))
+_op("fract", "common", 1, _float1, _fract, "x - floor(x)", dsl=_wg("x"))
+_op("mod", "common", 2, _float1, _mod, "GLSL mod: x - y*floor(x/y); WGSL's % differs on negatives", dsl=WRITTEN)
+_op("min", "common", 2, _float1, np.minimum, "componentwise minimum", dsl=_wg("a", "b", splat=True))
+_op("max", "common", 2, _float1, np.maximum, "componentwise maximum", dsl=_wg("a", "b", splat=True))
+_op("clamp", "common", 3, _float1, lambda x, lo, hi: np.minimum(np.maximum(x, lo), hi), "min(max(x, lo), hi)",
+    dsl=_wg("x", "lo", "hi", splat=True))
+_op("saturate", "common", 1, _float1, lambda x: np.clip(x, F32(0), F32(1)), "clamp(x, 0, 1)", dsl=_wg("x", glsl=False))
+_op("mix", "common", 3, _sig_mix, _mix, "a*(1-t) + b*t", dsl=WRITTEN)
+_op("step", "common", 2, _float1, _step, "0 where x < edge, else 1; step(edge, x)", dsl=_wg("edge", "x", splat=True))
+_op("smoothstep", "common", 3, _float1, _smoothstep, "Hermite 0..1 between edge0 and edge1",
+    dsl=_wg("edge0", "edge1", "x", splat=True))
 
-_op("sqrt", "exponential", 1, _float1, np.sqrt, "square root")
-_op("inversesqrt", "exponential", 1, _float1, lambda x: F32(1) / np.sqrt(x), "1 / sqrt(x)")
-_op("pow", "exponential", 2, _float1, np.power, "x^y (undefined for x < 0 on GPUs)")
-_op("exp", "exponential", 1, _float1, np.exp, "e^x")
-_op("exp2", "exponential", 1, _float1, np.exp2, "2^x")
-_op("log", "exponential", 1, _float1, np.log, "natural logarithm")
-_op("log2", "exponential", 1, _float1, np.log2, "base-2 logarithm")
+_op("sqrt", "exponential", 1, _float1, np.sqrt, "square root", dsl=_wg("x"))
+_op("inversesqrt", "exponential", 1, _float1, lambda x: F32(1) / np.sqrt(x), "1 / sqrt(x)", dsl=_wg("x"))
+_op("pow", "exponential", 2, _float1, np.power, "x^y (undefined for x < 0 on GPUs)", dsl=WRITTEN)
+_op("exp", "exponential", 1, _float1, np.exp, "e^x", dsl=_wg("x"))
+_op("exp2", "exponential", 1, _float1, np.exp2, "2^x", dsl=_wg("x"))
+_op("log", "exponential", 1, _float1, np.log, "natural logarithm", dsl=_wg("x"))
+_op("log2", "exponential", 1, _float1, np.log2, "base-2 logarithm", dsl=_wg("x"))
 
-_op("sin", "trigonometry", 1, _float1, np.sin, "sine (radians)")
-_op("cos", "trigonometry", 1, _float1, np.cos, "cosine (radians)")
-_op("tan", "trigonometry", 1, _float1, np.tan, "tangent (radians)")
-_op("asin", "trigonometry", 1, _float1, np.arcsin, "arc sine")
-_op("acos", "trigonometry", 1, _float1, np.arccos, "arc cosine")
-_op("atan2", "trigonometry", 2, _float1, np.arctan2, "atan2(y, x): angle of (x, y); argument order differs per target")
+_op("sin", "trigonometry", 1, _float1, np.sin, "sine (radians)", dsl=_wg("x"))
+_op("cos", "trigonometry", 1, _float1, np.cos, "cosine (radians)", dsl=_wg("x"))
+_op("tan", "trigonometry", 1, _float1, np.tan, "tangent (radians)", dsl=_wg("x"))
+_op("asin", "trigonometry", 1, _float1, np.arcsin, "arc sine", dsl=_wg("x"))
+_op("acos", "trigonometry", 1, _float1, np.arccos, "arc cosine", dsl=_wg("x"))
+_op("atan2", "trigonometry", 2, _float1, np.arctan2, "atan2(y, x): angle of (x, y); argument order differs per target",
+    dsl=WRITTEN_NOT_GLSL)
 
-_op("length", "geometry", 1, _sig_float_scalar_result, _length, "Euclidean length")
-_op("distance", "geometry", 2, _sig_float_scalar_result, lambda a, b: _length(a - b), "length(a - b)")
-_op("dot", "geometry", 2, _sig_float_scalar_result, _dot, "dot product")
-_op("cross", "geometry", 2, _sig_cross, lambda a, b: np.cross(a, b).astype(np.float32), "cross product of vec3")
-_op("normalize", "geometry", 1, _float1, _normalize, "v / length(v)")
-_op("reflect", "geometry", 2, _sig_reflect, _reflect, "I - 2 dot(N, I) N")
-_op("refract", "geometry", 3, _sig_refract, _refract, "refraction of I through N with ratio eta; 0 on total reflection")
+_op("length", "geometry", 1, _sig_float_scalar_result, _length, "Euclidean length", dsl=_wg("v"))
+_op("distance", "geometry", 2, _sig_float_scalar_result, lambda a, b: _length(a - b), "length(a - b)",
+    dsl=_wg("a", "b"))
+_op("dot", "geometry", 2, _sig_float_scalar_result, _dot, "dot product", dsl=_wg("a", "b"))
+_op("cross", "geometry", 2, _sig_cross, lambda a, b: np.cross(a, b).astype(np.float32), "cross product of vec3",
+    dsl=_wg("a", "b"))
+_op("normalize", "geometry", 1, _float1, _normalize, "v / length(v)", dsl=_wg("v"))
+_op("reflect", "geometry", 2, _sig_reflect, _reflect, "I - 2 dot(N, I) N", dsl=_wg("incident", "normal"))
+_op("refract", "geometry", 3, _sig_refract, _refract, "refraction of I through N with ratio eta; 0 on total reflection",
+    dsl=WRITTEN)
 
 _op("lt", "comparison", 2, _sig_compare, lambda a, b: a < b, "a < b")
 _op("le", "comparison", 2, _sig_compare, lambda a, b: a <= b, "a <= b")
@@ -507,13 +544,16 @@ _op("ne", "comparison", 2, _sig_equality, lambda a, b: a != b, "a != b")
 _op("and", "logic", 2, _sig_logic, np.logical_and, "a and b")
 _op("or", "logic", 2, _sig_logic, np.logical_or, "a or b")
 _op("not", "logic", 1, _sig_logic, np.logical_not, "not a")
-_op("select", "logic", 3, _sig_select, _select, "select(cond, a, b): a where cond is true, else b")
+_op("select", "logic", 3, _sig_select, _select, "select(cond, a, b): a where cond is true, else b",
+    dsl=WRITTEN_NOT_GLSL)
 
 _op("splat", "construct", 1, _sig_splat, lambda x, size: np.repeat(x, size, axis=1), "a float repeated into vecN")
 _op("construct", "construct", None, _sig_construct, _construct, "a vector from scalars and vectors")
 _op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indices)], "components of a vector")
-_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/uint/bool (vectors) to float")
-_op("to_int", "construct", 1, _sig_to_int, _to_int, "float/uint (vectors) to int: floats toward 0, uints keep bits")
+_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/uint/bool (vectors) to float",
+    dsl=WRITTEN_NOT_GLSL)
+_op("to_int", "construct", 1, _sig_to_int, _to_int, "float/uint (vectors) to int: floats toward 0, uints keep bits",
+    dsl=WRITTEN_NOT_GLSL)
 
 _op("to_uint", "construct", 1, _sig_to_uint, _to_uint, "int/float/bool (vectors) to uint (ints keep their bits)")
 _op("bit_and", "bits", 2, _sig_bitwise, np.bitwise_and, "a & b on int or uint")
@@ -557,6 +597,7 @@ _op(
     _sig_view_from_depth,
     None,
     "view-space position from screen uv and window depth, in the target's clip-space depth convention",
+    dsl=WRITTEN_NOT_GLSL,
 )
 
 OPS: dict[str, OpSpec] = {spec.name: spec for spec in _TABLE}

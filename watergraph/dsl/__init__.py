@@ -20,45 +20,7 @@ from __future__ import annotations
 
 from .. import types as t
 from ..builtins import BUILTIN_STAGES, BUILTINS
-from .builtin_functions import (
-    abs,
-    acos,
-    asin,
-    atan2,
-    ceil,
-    clamp,
-    cos,
-    cross,
-    distance,
-    dot,
-    exp,
-    exp2,
-    floor,
-    fract,
-    inverse,
-    inversesqrt,
-    length,
-    log,
-    log2,
-    max,
-    min,
-    mix,
-    normalize,
-    reflect,
-    refract,
-    saturate,
-    select,
-    sign,
-    sin,
-    smoothstep,
-    sqrt,
-    step,
-    tan,
-    to_float,
-    to_int,
-    transpose,
-    view_from_depth,
-)
+from .builtin_functions import OP_FUNCTIONS
 from .constructors import (
     TypeConstructor,
     array,
@@ -108,18 +70,18 @@ from .inputs import (
 )
 from .materials import material, per_fragment, per_vertex, trace_material
 from .scopes import global_values
-from .values import ArrayValue, TextureValue, Value, constant, matmul, mod, pow
+from .values import ArrayValue, TextureValue, Value, constant
+
+globals().update(OP_FUNCTIONS)  # the op table's DSL functions (watergraph.ops.DslFunction)
 
 __all__ = [
-    "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value", "abs",
-    "acos", "asin", "atan2", "bool_", "builtin", "camera_far", "camera_near", "camera_position", "ceil", "clamp",
-    "color2d", "constant", "cos", "cross", "depth2d", "distance", "dot", "exp", "exp2", "float_", "floor", "fract",
-    "frag_coord", "function", "global_values", "graph", "int_", "inverse", "inverse_projection", "inverse_view",
-    "inversesqrt", "ivec2", "ivec3", "ivec4", "length", "log", "log2", "loop", "mat2", "mat3", "mat4", "material",
-    "matmul", "max", "min", "mix", "mod", "model_matrix", "normalize", "per_fragment", "per_vertex", "pow",
-    "projection", "reflect", "refract", "resolution", "saturate", "screen_uv", "select", "sign", "sin", "smoothstep",
-    "sqrt", "step", "t", "tan", "texture", "time", "to_float", "to_int", "trace_graph", "trace_material", "transpose",
-    "uint", "uniform", "uvec2", "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position",
-    "vertex_uv", "view_from_depth", "view_matrix", "view_normal", "view_position", "world_position"
+    "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value",
+    "bool_", "builtin", "camera_far", "camera_near", "camera_position", "color2d", "constant", "depth2d", "float_",
+    "frag_coord", "function", "global_values", "graph", "int_", "inverse_projection", "inverse_view", "ivec2", "ivec3",
+    "ivec4", "loop", "mat2", "mat3", "mat4", "material", "model_matrix", "per_fragment", "per_vertex", "projection",
+    "resolution", "screen_uv", "t", "texture", "time", "trace_graph", "trace_material", "uint", "uniform", "uvec2",
+    "uvec3", "uvec4", "vec2", "vec3", "vec4", "vertex_normal", "vertex_position", "vertex_uv", "view_matrix",
+    "view_normal", "view_position", "world_position"
 ]
+__all__ += OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays

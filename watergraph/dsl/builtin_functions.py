@@ -1,49 +1,25 @@
-"""The built-in math functions (``wg.sin``, ``wg.mix``, ``wg.reflect``, ...), one op each."""
+"""The built-in math functions (``wg.sin``, ``wg.mix``, ``wg.reflect``, ...), one op each.
+
+An elementwise op's function is made from its row of the op table (its :class:`~watergraph.ops.DslFunction`
+names the parameters), so adding such an op to :mod:`watergraph.ops` adds ``wg.<name>``; the ones
+below are written by hand because they promote their operands by a rule of their own or carry a
+docstring users need. :data:`OP_FUNCTIONS` is every op's function by name: the export lists of
+``watergraph`` and ``watergraph.dsl`` and the GLSL importer's builtin table read it.
+"""
 
 from __future__ import annotations
 
+import inspect
+from collections.abc import Callable
 from typing import Any
 
 from .. import types as t
-from .values import Value, _elementwise, _literal_like, _make, _promoted, _splat
+from ..ops import OPS, OpSpec
+from .values import Value, _elementwise, _literal_like, _make, _promoted, _splat, matmul, mod, pow
 
-# --- builtin functions ----------------------------------------------------------------------------
+# --- written by hand ------------------------------------------------------------------------------
 
-
-def abs(x: Any) -> Value:
-    return _elementwise("abs", x)
-
-
-def sign(x: Any) -> Value:
-    return _elementwise("sign", x)
-
-
-def floor(x: Any) -> Value:
-    return _elementwise("floor", x)
-
-
-def ceil(x: Any) -> Value:
-    return _elementwise("ceil", x)
-
-
-def fract(x: Any) -> Value:
-    return _elementwise("fract", x)
-
-
-def min(a: Any, b: Any) -> Value:
-    return _elementwise("min", a, b, splat=True)
-
-
-def max(a: Any, b: Any) -> Value:
-    return _elementwise("max", a, b, splat=True)
-
-
-def clamp(x: Any, lo: Any, hi: Any) -> Value:
-    return _elementwise("clamp", x, lo, hi, splat=True)
-
-
-def saturate(x: Any) -> Value:
-    return _elementwise("saturate", x)
+_IN_VALUES = (matmul, mod, pow)  # written beside Value, whose @, % and ** call them
 
 
 def mix(a: Any, b: Any, factor: Any) -> Value:
@@ -56,88 +32,14 @@ def mix(a: Any, b: Any, factor: Any) -> Value:
     return _make("mix", (ends[0], ends[1], factor_value))
 
 
-def step(edge: Any, x: Any) -> Value:
-    return _elementwise("step", edge, x, splat=True)
-
-
-def smoothstep(edge0: Any, edge1: Any, x: Any) -> Value:
-    return _elementwise("smoothstep", edge0, edge1, x, splat=True)
-
-
-def sqrt(x: Any) -> Value:
-    return _elementwise("sqrt", x)
-
-
-def inversesqrt(x: Any) -> Value:
-    return _elementwise("inversesqrt", x)
-
-
-def exp(x: Any) -> Value:
-    return _elementwise("exp", x)
-
-
-def exp2(x: Any) -> Value:
-    return _elementwise("exp2", x)
-
-
-def log(x: Any) -> Value:
-    return _elementwise("log", x)
-
-
-def log2(x: Any) -> Value:
-    return _elementwise("log2", x)
-
-
-def sin(x: Any) -> Value:
-    return _elementwise("sin", x)
-
-
-def cos(x: Any) -> Value:
-    return _elementwise("cos", x)
-
-
-def tan(x: Any) -> Value:
-    return _elementwise("tan", x)
-
-
-def asin(x: Any) -> Value:
-    return _elementwise("asin", x)
-
-
-def acos(x: Any) -> Value:
-    return _elementwise("acos", x)
-
-
 def atan2(y: Any, x: Any) -> Value:
     """The angle of (x, y), in (-pi, pi]. Note the order: y first, as GLSL's atan(y, x)."""
     return _elementwise("atan2", y, x)
 
 
-def length(v: Any) -> Value:
-    return _elementwise("length", v)
-
-
-def distance(a: Any, b: Any) -> Value:
-    return _elementwise("distance", a, b)
-
-
-def dot(a: Any, b: Any) -> Value:
-    return _elementwise("dot", a, b)
-
-
-def cross(a: Any, b: Any) -> Value:
-    return _elementwise("cross", a, b)
-
-
-def normalize(v: Any) -> Value:
-    return _elementwise("normalize", v)
-
-
-def reflect(incident: Any, normal: Any) -> Value:
-    return _elementwise("reflect", incident, normal)
-
-
 def refract(incident: Any, normal: Any, eta: Any) -> Value:
+    """The refraction of ``incident`` through ``normal`` with index ratio ``eta`` (a float); 0 on total
+    internal reflection. Both vectors are unit length, as GLSL's refract expects."""
     i, n = _promoted([incident, normal], False, "refract")
     return _make("refract", (i, n, _literal_like(eta, t.FLOAT)))
 
@@ -149,6 +51,7 @@ def select(condition: Any, if_true: Any, if_false: Any) -> Value:
 
 
 def transpose(m: Any) -> Value:
+    """The transpose of a mat2, mat3 or mat4."""
     return _make("transpose", (m,))
 
 
@@ -178,3 +81,47 @@ def view_from_depth(uv: Any, depth: Any, inverse_projection_matrix: Any) -> Valu
         (_literal_like(uv, t.VEC2), _literal_like(depth, t.FLOAT), inverse_projection_matrix),
     )
 
+
+
+# --- made from the op table -----------------------------------------------------------------------
+
+
+def _made(spec: OpSpec) -> Callable[..., Value]:
+    """``wg.<spec.name>``: its operands promoted to one type (a float beside a vector splatted where
+    the row says ``splat``), then the op. Positional calls take the fast path; keywords and a wrong
+    count go through the signature, so they bind or fail as a written function's would."""
+    assert spec.dsl is not None and spec.dsl.params
+    op, splat, count = spec.name, spec.dsl.splat, len(spec.dsl.params)
+    signature = inspect.Signature(
+        [inspect.Parameter(p, inspect.Parameter.POSITIONAL_OR_KEYWORD, annotation=Any) for p in spec.dsl.params],
+        return_annotation=Value,
+    )
+
+    def function(*args: Any, **kwargs: Any) -> Value:
+        if kwargs or len(args) != count:
+            args = tuple(signature.bind(*args, **kwargs).arguments.values())
+        return _elementwise(op, *args, splat=splat)
+
+    function.__name__ = function.__qualname__ = op
+    function.__module__ = __name__
+    function.__doc__ = f"{spec.doc}.{' A float operand beside vectors is repeated to their size.' if splat else ''}"
+    function.__signature__ = signature  # type: ignore[attr-defined]
+    function.__annotations__ = {**{p: Any for p in spec.dsl.params}, "return": Value}
+    return function
+
+
+def _op_functions() -> dict[str, Callable[..., Value]]:
+    written = globals()
+    functions = {}
+    for name, spec in OPS.items():
+        if spec.dsl is None:
+            continue
+        if not spec.dsl.params and name not in written:
+            raise AssertionError(f"op {name!r}: its row says wg.{name} is written by hand; it is not in {__name__}")
+        functions[name] = _made(spec) if spec.dsl.params else written[name]
+    return functions
+
+
+OP_FUNCTIONS: dict[str, Callable[..., Value]] = _op_functions()
+"""Every op's DSL function by op name (``"sin"``: ``wg.sin``), in op-table order."""
+globals().update(OP_FUNCTIONS)

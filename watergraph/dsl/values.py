@@ -412,10 +412,12 @@ def mod(x: Any, y: Any) -> Value:
 
 
 def pow(x: Any, y: Any) -> Value:
+    """x to the power y, componentwise (``x ** y``); GPUs leave it undefined for x < 0."""
     return _elementwise("pow", x, y)
 
 
 def matmul(a: Any, b: Any) -> Value:
+    """The matrix product ``a @ b``: matN by matN, matN by vecN (a column) or vecN by matN (a row)."""
     if not isinstance(a, Value) or not isinstance(b, Value):
         raise GraphTypeError("a matrix product needs two graph values", op="matmul", location=user_location(),
                              expected="matN and vecN/matN values", found=f"{type(a).__name__}, {type(b).__name__}")

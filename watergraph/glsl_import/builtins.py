@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import dsl as wg
 from ..dsl import bits
+from ..ops import OPS
 
 
 def _atan(*args: Any) -> Any:
@@ -38,17 +39,15 @@ def _faceforward(n: Any, i: Any, reference: Any) -> Any:
     return wg.select(wg.dot(reference, i) < 0.0, n, -n)
 
 
-# One DSL call each, on floats (the integer forms of min/max/clamp are lowered in expressions.py).
+# One DSL call each, on floats (the integer forms of min/max/clamp are lowered in expressions.py): every
+# op whose DSL function is a GLSL builtin of its name (the op table says which), then the rest.
+OP_BUILTINS: dict[str, Callable[..., Any]] = {
+    name: function for name, function in wg.OP_FUNCTIONS.items() if (dsl := OPS[name].dsl) is not None and dsl.glsl}
 BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
-    "abs": wg.abs, "sign": wg.sign, "floor": wg.floor, "ceil": wg.ceil, "fract": wg.fract, "mod": wg.mod,
-    "min": wg.min, "max": wg.max, "clamp": wg.clamp, "mix": wg.mix, "step": wg.step, "smoothstep": wg.smoothstep,
-    "sqrt": wg.sqrt, "inversesqrt": wg.inversesqrt, "pow": wg.pow, "exp": wg.exp, "exp2": wg.exp2, "log": wg.log,
-    "log2": wg.log2, "sin": wg.sin, "cos": wg.cos, "tan": wg.tan, "asin": wg.asin, "acos": wg.acos, "atan": _atan,
-    "length": wg.length, "distance": wg.distance, "dot": wg.dot, "cross": wg.cross, "normalize": wg.normalize,
-    "reflect": wg.reflect, "refract": wg.refract, "transpose": wg.transpose,
+    **OP_BUILTINS, "atan": _atan,
     "radians": lambda x: x * (np.pi / 180.0), "degrees": lambda x: x * (180.0 / np.pi), "trunc": _trunc,
     "round": lambda x: wg.floor(x + 0.5), "sinh": _sinh, "cosh": _cosh, "tanh": _tanh,
-    "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward, "inverse": wg.inverse,
+    "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward,
 }
 PACKING_BUILTINS: dict[str, Callable[..., Any]] = {
     "packUnorm2x16": bits.pack_unorm2x16, "unpackUnorm2x16": bits.unpack_unorm2x16,
@@ -60,8 +59,7 @@ PACKING_BUILTINS: dict[str, Callable[..., Any]] = {
 """GLSL ES 3.00's packing builtins (and ES 3.10's 4x8 ones): the op table's "packing" family."""
 BUILTIN_FUNCTIONS.update(PACKING_BUILTINS)
 FOLDABLE_BUILTINS = set(BUILTIN_FUNCTIONS) - {"radians", "degrees", "fma", "faceforward", *PACKING_BUILTINS}
-BUILTIN_ARITY = {"mix": "3", "clamp": "3", "smoothstep": "3", "refract": "3", "step": "2", "pow": "2", "mod": "2",
-                 "faceforward": "3", "fma": "3"}
+BUILTIN_ARITY = {**{name: str(OPS[name].arity) for name in OP_BUILTINS}, "faceforward": "3", "fma": "3"}
 # Lowered by expressions.py: bool vectors, out parameters and samplers.
 COMPARISONS = {"lessThan": "<", "lessThanEqual": "<=", "greaterThan": ">", "greaterThanEqual": ">=", "equal": "==",
                "notEqual": "!="}
