@@ -18,6 +18,7 @@ import pytest
 
 import watergraph as wg
 import watergraph.dsl
+from watergraph import bits
 from watergraph.backends.cpu_sample import NOT_ON_CPU
 from watergraph.backends.js import JsEmitter, emit_js_module
 from watergraph.backends.numpy_reference import _Frame
@@ -110,7 +111,8 @@ def test_every_made_function_emits_on_every_target(op):
 
 
 def _program_exprs(program: wg.Program) -> list[Expr]:
-    return [node for expr in [*walk_exprs(program.body), program.result] for node in expr_nodes(expr)]
+    stage = program.fragment
+    return [node for expr in [*walk_exprs(stage.body), stage.result] for node in expr_nodes(expr)]
 
 
 # --- an op is one row: the DSL function, the export lists and the GLSL import read the table ------
@@ -142,3 +144,13 @@ def test_the_glsl_import_calls_every_glsl_builtin_row():
     for name, spec in OPS.items():
         if spec.dsl is not None:
             assert (BUILTIN_FUNCTIONS.get(name) is OP_FUNCTIONS[name]) == spec.dsl.glsl, name
+
+
+def test_every_packing_row_is_a_bits_function_and_a_glsl_builtin():
+    rows = sorted(name for name, spec in OPS.items() if spec.family == "packing")
+    assert len(rows) == 10  # {pack, unpack} x {unorm2x16, snorm2x16, unorm4x8, snorm4x8, half2x16}
+    for name in rows:
+        function = getattr(bits, name)
+        assert name in bits.__all__ and function.__doc__, name
+        camel = name.split("_")[0] + "".join(part.capitalize() for part in name.split("_")[1:])
+        assert BUILTIN_FUNCTIONS[camel] is function, camel

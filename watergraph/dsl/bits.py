@@ -8,11 +8,13 @@ operand's type. Shifts take any int or uint amount below 32.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from .. import types as t
 from ..errors import GraphTypeError
 from ..ir import user_location
+from ..ops import OPS, OpSpec
 from .values import Value, _make, constant
 
 
@@ -110,54 +112,35 @@ def is_inf(x: Any) -> Value:
     return bit_and(float_bits_to_uint(x), t.FLOAT_MAGNITUDE_BITS) == uint(t.FLOAT_INFINITY_BITS)
 
 
-def pack_unorm2x16(v: Any) -> Value:
-    """A vec2 in [0, 1] as two 16-bit unorm fields of a uint, x in the low half (GLSL packUnorm2x16)."""
-    return _make("pack_unorm2x16", (v,))
+def _glsl_name(op: str) -> str:
+    """``pack_unorm2x16`` -> ``packUnorm2x16``: the GLSL builtin each packing op is."""
+    first, *rest = op.split("_")
+    return first + "".join(part.capitalize() for part in rest)
 
 
-def unpack_unorm2x16(p: Any) -> Value:
-    """The inverse of :func:`pack_unorm2x16`: a vec2 in [0, 1]."""
-    return _make("unpack_unorm2x16", (uint(p),))
+def _packing(spec: OpSpec) -> Callable[[Any], Value]:
+    """``bits.<op>`` for a packing row: a pack takes its vector as it is, an unpack a uint (a Python
+    int is made one)."""
+    op = spec.name
+
+    def pack(v: Any) -> Value:
+        return _make(op, (v,))
+
+    def unpack(p: Any) -> Value:
+        return _make(op, (uint(p),))
+
+    function = unpack if op.startswith("unpack_") else pack
+    function.__name__ = function.__qualname__ = op
+    function.__doc__ = f"{spec.doc} (GLSL {_glsl_name(op)})."
+    return function
 
 
-def pack_snorm2x16(v: Any) -> Value:
-    """A vec2 in [-1, 1] as two 16-bit snorm fields of a uint (GLSL packSnorm2x16)."""
-    return _make("pack_snorm2x16", (v,))
-
-
-def unpack_snorm2x16(p: Any) -> Value:
-    """The inverse of :func:`pack_snorm2x16`: a vec2 in [-1, 1]."""
-    return _make("unpack_snorm2x16", (uint(p),))
-
-
-def pack_half2x16(v: Any) -> Value:
-    """A vec2 as two IEEE binary16 halves of a uint, rounded to nearest even (GLSL packHalf2x16)."""
-    return _make("pack_half2x16", (v,))
-
-
-def unpack_half2x16(p: Any) -> Value:
-    """The inverse of :func:`pack_half2x16`: a vec2."""
-    return _make("unpack_half2x16", (uint(p),))
-
-
-def pack_unorm4x8(v: Any) -> Value:
-    """A vec4 in [0, 1] as four 8-bit unorm fields of a uint, x in the low byte (GLSL packUnorm4x8)."""
-    return _make("pack_unorm4x8", (v,))
-
-
-def unpack_unorm4x8(p: Any) -> Value:
-    """The inverse of :func:`pack_unorm4x8`: a vec4 in [0, 1]."""
-    return _make("unpack_unorm4x8", (uint(p),))
-
-
-def pack_snorm4x8(v: Any) -> Value:
-    """A vec4 in [-1, 1] as four 8-bit snorm fields of a uint (GLSL packSnorm4x8)."""
-    return _make("pack_snorm4x8", (v,))
-
-
-def unpack_snorm4x8(p: Any) -> Value:
-    """The inverse of :func:`pack_snorm4x8`: a vec4 in [-1, 1]."""
-    return _make("unpack_snorm4x8", (uint(p),))
+PACKING: dict[str, Callable[[Any], Value]] = {
+    name: _packing(spec) for name, spec in OPS.items() if spec.family == "packing"}
+"""The packing functions by op name, one per row of the op table's "packing" family."""
+PACKING_BY_GLSL_NAME = {_glsl_name(name): function for name, function in PACKING.items()}
+"""The same by GLSL builtin name (``packUnorm2x16``), for the GLSL importer."""
+globals().update(PACKING)
 
 
 __all__ = sorted(name for name, value in list(globals().items())

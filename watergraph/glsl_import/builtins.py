@@ -49,13 +49,7 @@ BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "round": lambda x: wg.floor(x + 0.5), "sinh": _sinh, "cosh": _cosh, "tanh": _tanh,
     "fma": lambda a, b, c: a * b + c, "faceforward": _faceforward,
 }
-PACKING_BUILTINS: dict[str, Callable[..., Any]] = {
-    "packUnorm2x16": bits.pack_unorm2x16, "unpackUnorm2x16": bits.unpack_unorm2x16,
-    "packSnorm2x16": bits.pack_snorm2x16, "unpackSnorm2x16": bits.unpack_snorm2x16,
-    "packHalf2x16": bits.pack_half2x16, "unpackHalf2x16": bits.unpack_half2x16,
-    "packUnorm4x8": bits.pack_unorm4x8, "unpackUnorm4x8": bits.unpack_unorm4x8,
-    "packSnorm4x8": bits.pack_snorm4x8, "unpackSnorm4x8": bits.unpack_snorm4x8,
-}
+PACKING_BUILTINS: dict[str, Callable[..., Any]] = bits.PACKING_BY_GLSL_NAME
 """GLSL ES 3.00's packing builtins (and ES 3.10's 4x8 ones): the op table's "packing" family."""
 BUILTIN_FUNCTIONS.update(PACKING_BUILTINS)
 FOLDABLE_BUILTINS = set(BUILTIN_FUNCTIONS) - {"radians", "degrees", "fma", "faceforward", *PACKING_BUILTINS}
