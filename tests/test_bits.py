@@ -1,4 +1,4 @@
-"""uint and the integer bit operations (watergraph/bits.py, the op table's "bits" family): NumPy
+"""uint and the integer bit operations (watergraph/dsl/bits.py, the op table's "bits" family): NumPy
 semantics against independent Python computations, and every target through the GLSL corpus
 (tests/glsl_corpus.py, entry uint_pcg_hash_and_bits)."""
 
