@@ -6,7 +6,8 @@ typed node that records the user's file and line. The modules:
 - :mod:`.scopes`: which graph, function or loop body a value belongs to, and who may use it;
 - :mod:`.values`: :class:`Value`, its operators, literals, the promotion rule, swizzles;
 - :mod:`.constructors`: ``wg.vec3`` and friends, types and constructors at once;
-- :mod:`.builtin_functions`: ``wg.sin``, ``wg.mix``, ... (one op each);
+- :mod:`.builtin_functions`: ``wg.sin``, ``wg.mix``, ... (one op each, the elementwise ones made from the op table);
+- :mod:`.bits`: ``uint``, the bit operations and the packing builtins (public as ``watergraph.bits``);
 - :mod:`.inputs`: uniforms, textures, renderer-provided builtins;
 - :mod:`.functions`: ``@wg.function`` and ``wg.loop``;
 - :mod:`.graphs`: ``@wg.graph``;
