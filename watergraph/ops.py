@@ -23,39 +23,54 @@ from typing import Any
 import numpy as np
 
 from . import packing
+from .op_signatures import (
+    FLOATY,
+    NUMERIC,
+    Infer,
+    sig_bits,
+    sig_bitwise,
+    sig_compare,
+    sig_construct,
+    sig_cross,
+    sig_equality,
+    sig_exact,
+    sig_float_scalar_result,
+    sig_index,
+    sig_leaf,
+    sig_logic,
+    sig_matmul,
+    sig_matrix,
+    sig_mix,
+    sig_reflect,
+    sig_refract,
+    sig_same,
+    sig_select,
+    sig_shift,
+    sig_splat,
+    sig_swizzle,
+    sig_texture_read,
+    sig_texture_size,
+    sig_to_float,
+    sig_to_int,
+    sig_to_uint,
+    sig_transpose,
+    sig_view_from_depth,
+)
 from .types import (
-    BOOL,
     FLOAT,
     INT,
-    INTEGER_TYPES,
     IVEC2,
     IVEC3,
     IVEC4,
-    MAT2,
-    MAT3,
-    MAT4,
     UINT,
     VEC2,
-    VEC3,
     VEC4,
     Type,
-    float_vector,
-    vector_of,
 )
 
 F32 = np.float32
 
 
-class Mismatch(Exception):
-    """Raised by a signature rule; the caller adds the node's label and location."""
-
-    def __init__(self, expected: str, found: str) -> None:
-        super().__init__(expected, found)
-        self.expected = expected
-        self.found = found
-
-
-Infer = Callable[[tuple[Type, ...], tuple[Any, ...]], Type]
 Evaluate = Callable[..., np.ndarray]
 
 
@@ -93,235 +108,6 @@ class OpSpec:
     foldable: bool
     doc: str
     dsl: DslFunction | None = None  # None: no wg.<name> (an operator, a structural op, a watergraph.bits function)
-
-
-def _types(types: tuple[Type, ...]) -> str:
-    return ", ".join(t.name for t in types)
-
-
-# --- signature rules -----------------------------------------------------------------------------
-
-FLOATY = (FLOAT, VEC2, VEC3, VEC4)
-NUMERIC = (*INTEGER_TYPES, FLOAT, VEC2, VEC3, VEC4)
-VECTORS = {t.name: t for t in (VEC2, VEC3, VEC4, *INTEGER_TYPES) if t.kind == "vector"}
-
-
-def _sig_same(allowed: tuple[Type, ...], what: str) -> Infer:
-    allowed_ids = frozenset(map(id, allowed))  # the type constants themselves: no comparison needed
-
-    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        first = types[0]
-        if (id(first) not in allowed_ids and first not in allowed) or any(
-                t is not first and t != first for t in types):
-            raise Mismatch(f"{len(types)} operand(s) of one type among {what}", _types(types))
-        return first
-
-    return infer
-
-
-def _sig_float_scalar_result(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in FLOATY or any(t != types[0] for t in types):
-        raise Mismatch("float or vecN operands of one type", _types(types))
-    return FLOAT
-
-
-def _sig_compare(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    a, b = types
-    if a != b or a not in (FLOAT, INT, UINT):
-        raise Mismatch("two scalars of one type (float, int or uint); compare vectors with step()", _types(types))
-    return BOOL
-
-
-def _sig_equality(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    a, b = types
-    if a != b or a not in (FLOAT, INT, UINT, BOOL):
-        raise Mismatch("two scalars of one type (float, int, uint or bool)", _types(types))
-    return BOOL
-
-
-def _sig_logic(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if any(t != BOOL for t in types):
-        raise Mismatch("bool operands", _types(types))
-    return BOOL
-
-
-def _sig_mix(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    a, b, t = types
-    if a not in FLOATY or b != a or t not in (a, FLOAT):
-        raise Mismatch("mix(T, T, T or float) with T float or vecN", _types(types))
-    return a
-
-
-def _sig_refract(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    i, n, eta = types
-    if i not in (VEC2, VEC3, VEC4) or n != i or eta != FLOAT:
-        raise Mismatch("refract(vecN, vecN, float)", _types(types))
-    return i
-
-
-def _sig_cross(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types != (VEC3, VEC3):
-        raise Mismatch("cross(vec3, vec3)", _types(types))
-    return VEC3
-
-
-def _sig_reflect(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    i, n = types
-    if i not in (VEC2, VEC3, VEC4) or n != i:
-        raise Mismatch("reflect(vecN, vecN)", _types(types))
-    return i
-
-
-def _sig_select(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    c, a, b = types
-    if c != BOOL or a != b or a.kind not in ("scalar", "vector", "matrix"):
-        raise Mismatch("select(bool, T, T)", _types(types))
-    return a
-
-
-def _sig_matmul(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    a, b = types
-    if a.kind == "matrix" and b == a:
-        return a
-    if a.kind == "matrix" and b == float_vector(a.size):
-        return b
-    if b.kind == "matrix" and a == float_vector(b.size):
-        return a
-    raise Mismatch("matN * matN, matN * vecN or vecN * matN", _types(types))
-
-
-def _sig_transpose(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in (MAT2, MAT3, MAT4):
-        raise Mismatch("mat2, mat3 or mat4", _types(types))
-    return types[0]
-
-
-def _sig_splat(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (size,) = attrs
-    if types[0] not in (FLOAT, INT, UINT) or size not in (2, 3, 4):
-        raise Mismatch("a float, int or uint splatted to 2, 3 or 4 components", _types(types))
-    return vector_of(types[0].scalar, size)
-
-
-def _sig_construct(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (result_name,) = attrs
-    result = VECTORS.get(result_name)
-    if result is None:
-        raise Mismatch("vecN, ivecN or uvecN", result_name)
-    if any(t.kind not in ("scalar", "vector") or t.scalar != result.scalar for t in types):
-        raise Mismatch(f"{result.scalar} scalars or vectors to build a {result}", _types(types))
-    if sum(t.size for t in types) != result.size:
-        raise Mismatch(f"{result.size} components in total", f"{sum(t.size for t in types)} ({_types(types)})")
-    return result
-
-
-def _sig_matrix(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (size,) = attrs
-    if size not in (2, 3, 4):
-        raise Mismatch("a 2x2, 3x3 or 4x4 matrix", f"size {size}")
-    column = float_vector(size)
-    if len(types) != size or any(t != column for t in types):
-        raise Mismatch(f"{size} {column} columns", _types(types))
-    return {2: MAT2, 3: MAT3, 4: MAT4}[size]
-
-
-def _sig_swizzle(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    (indices,) = attrs
-    (source,) = types
-    if source.kind not in ("vector", "scalar") or any(i >= source.size for i in indices) or not 1 <= len(indices) <= 4:
-        raise Mismatch(f"components of a {source}", str(indices))
-    if source.scalar not in ("float", "int", "uint"):
-        raise Mismatch("components of a float, int or uint vector", source.name)
-    return vector_of(source.scalar, len(indices))
-
-
-def _sig_conversion(result_scalar: str, sources: tuple[str, ...]) -> Infer:
-    """A componentwise conversion to ``result_scalar``: a scalar or vector of one of ``sources`` kinds
-    (a bool converts as a scalar only: the IR has no bool vectors)."""
-
-    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        (t,) = types
-        if (t.kind == "scalar" and t.scalar in (*sources, "bool")) or (t.kind == "vector" and t.scalar in sources):
-            return vector_of(result_scalar, t.size)
-        names = " / ".join(f"{s} or its vectors" for s in sources)
-        raise Mismatch(f"{names} (or a bool)", t.name)
-
-    return infer
-
-
-_sig_to_float = _sig_conversion("float", ("int", "uint"))
-_sig_to_int = _sig_conversion("int", ("float", "uint"))
-_sig_to_uint = _sig_conversion("uint", ("int", "float"))
-
-
-def _sig_bitwise(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types[0] not in INTEGER_TYPES or any(t != types[0] for t in types):
-        raise Mismatch(f"{len(types)} operand(s) of one type among int, uint, ivecN, uvecN", _types(types))
-    return types[0]
-
-
-def _sig_shift(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    value, amount = types
-    if value not in INTEGER_TYPES or amount not in INTEGER_TYPES or amount.size != value.size:
-        raise Mismatch("(int, uint, ivecN or uvecN) shifted by an int or uint amount of as many components",
-                       _types(types))
-    return value
-
-
-def _sig_bits(source: str, result: str) -> Infer:
-    """A bit cast, componentwise: ``source`` scalar or vector to the ``result`` one of the same width."""
-
-    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        (t,) = types
-        if t.scalar != source or t.kind not in ("scalar", "vector"):
-            raise Mismatch(f"{source} or a {source} vector", _types(types))
-        return vector_of(result, t.size)
-
-    return infer
-
-
-def _sig_exact(source: Type, result: Type) -> Infer:
-    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        if types != (source,):
-            raise Mismatch(source.name, _types(types))
-        return result
-
-    return infer
-
-
-def _sig_texture_read(coordinate: Type, extra: tuple[Type, ...] = ()) -> Infer:
-    def infer(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-        texture = types[0]
-        if texture.kind != "texture" or types[1:] != (coordinate, *extra):
-            expected = ", ".join(["texture", coordinate.name, *[e.name for e in extra]])
-            raise Mismatch(f"({expected})", _types(types))
-        return VEC4 if texture.name == "texture2d" else FLOAT
-
-    return infer
-
-
-def _sig_texture_size(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if len(types) != 1 or types[0].kind != "texture":
-        raise Mismatch("a texture", _types(types))
-    return VEC2
-
-
-def _sig_view_from_depth(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    if types != (VEC2, FLOAT, MAT4):
-        raise Mismatch("(vec2 screen uv, float depth in [0, 1], mat4 inverse projection)", _types(types))
-    return VEC3
-
-
-def _sig_index(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:
-    array, index = types
-    if array.kind != "array" or index != INT:
-        raise Mismatch("(a uniform array, an int index)", _types(types))
-    assert array.element is not None
-    return array.element
-
-
-def _sig_leaf(types: tuple[Type, ...], attrs: tuple[Any, ...]) -> Type:  # pragma: no cover - never called
-    raise AssertionError("leaves carry their own type")
 
 
 # --- NumPy semantics -----------------------------------------------------------------------------
@@ -473,25 +259,25 @@ for _name, _doc in (
     ("loop_state", "a loop-carried value inside the loop body"),
     ("varying", "a per-vertex value read per fragment, interpolated (made by the stage pass)"),
 ):
-    _op(_name, "leaf", 0, _sig_leaf, None, _doc, foldable=False)
-_op("call", "structure", None, _sig_leaf, None, "a call of a @function", foldable=False)
-_op("loop", "structure", None, _sig_leaf, None, "a bounded loop with carried state and early exit", foldable=False)
-_op("loop_out", "structure", 1, _sig_leaf, None, "the final value of one loop-carried state", foldable=False)
+    _op(_name, "leaf", 0, sig_leaf, None, _doc, foldable=False)
+_op("call", "structure", None, sig_leaf, None, "a call of a @function", foldable=False)
+_op("loop", "structure", None, sig_leaf, None, "a bounded loop with carried state and early exit", foldable=False)
+_op("loop_out", "structure", 1, sig_leaf, None, "the final value of one loop-carried state", foldable=False)
 
-_arith = _sig_same(NUMERIC, "int, uint, ivecN, uvecN, float, vecN")
+_arith = sig_same(NUMERIC, "int, uint, ivecN, uvecN, float, vecN")
 _op("add", "arithmetic", 2, _arith, lambda a, b: a + b, "a + b, componentwise")
 _op("sub", "arithmetic", 2, _arith, lambda a, b: a - b, "a - b, componentwise")
 _op("mul", "arithmetic", 2, _arith, lambda a, b: a * b, "a * b, componentwise")
 _op("div", "arithmetic", 2, _arith, _div, "a / b, componentwise; int division truncates toward zero")
 _op("neg", "arithmetic", 1, _arith, lambda a: -a, "-a")
-_op("matmul", "matrix", 2, _sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)",
+_op("matmul", "matrix", 2, sig_matmul, _matmul, "matrix product: mat*mat, mat*vec, vec*mat (row vector)",
     dsl=WRITTEN_NOT_GLSL)
-_op("transpose", "matrix", 1, _sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose", dsl=WRITTEN)
-_op("matrix", "matrix", None, _sig_matrix, _matrix, "a square matrix from its columns")
-_op("inverse", "matrix", 1, _sig_transpose, packing.inverse, "matrix inverse (NaN where singular)", dsl=WRITTEN)
+_op("transpose", "matrix", 1, sig_transpose, lambda m: np.swapaxes(m, 1, 2), "matrix transpose", dsl=WRITTEN)
+_op("matrix", "matrix", None, sig_matrix, _matrix, "a square matrix from its columns")
+_op("inverse", "matrix", 1, sig_transpose, packing.inverse, "matrix inverse (NaN where singular)", dsl=WRITTEN)
 
-_float1 = _sig_same(FLOATY, "float, vecN")
-_signed = _sig_same((INT, IVEC2, IVEC3, IVEC4, *FLOATY), "int, ivecN, float, vecN")
+_float1 = sig_same(FLOATY, "float, vecN")
+_signed = sig_same((INT, IVEC2, IVEC3, IVEC4, *FLOATY), "int, ivecN, float, vecN")
 _op("abs", "common", 1, _signed, np.abs, "absolute value", dsl=_wg("x"))
 _op("sign", "common", 1, _signed, lambda x: np.sign(x).astype(x.dtype), "-1, 0 or 1", dsl=_wg("x"))
 _op("floor", "common", 1, _float1, np.floor, "round toward -inf", dsl=_wg("x"))
@@ -503,7 +289,7 @@ _op("max", "common", 2, _float1, np.maximum, "componentwise maximum", dsl=_wg("a
 _op("clamp", "common", 3, _float1, lambda x, lo, hi: np.minimum(np.maximum(x, lo), hi), "min(max(x, lo), hi)",
     dsl=_wg("x", "lo", "hi", splat=True))
 _op("saturate", "common", 1, _float1, lambda x: np.clip(x, F32(0), F32(1)), "clamp(x, 0, 1)", dsl=_wg("x", glsl=False))
-_op("mix", "common", 3, _sig_mix, _mix, "a*(1-t) + b*t", dsl=WRITTEN)
+_op("mix", "common", 3, sig_mix, _mix, "a*(1-t) + b*t", dsl=WRITTEN)
 _op("step", "common", 2, _float1, _step, "0 where x < edge, else 1; step(edge, x)", dsl=_wg("edge", "x", splat=True))
 _op("smoothstep", "common", 3, _float1, _smoothstep, "Hermite 0..1 between edge0 and edge1",
     dsl=_wg("edge0", "edge1", "x", splat=True))
@@ -524,77 +310,77 @@ _op("acos", "trigonometry", 1, _float1, np.arccos, "arc cosine", dsl=_wg("x"))
 _op("atan2", "trigonometry", 2, _float1, np.arctan2, "atan2(y, x): angle of (x, y); argument order differs per target",
     dsl=WRITTEN_NOT_GLSL)
 
-_op("length", "geometry", 1, _sig_float_scalar_result, _length, "Euclidean length", dsl=_wg("v"))
-_op("distance", "geometry", 2, _sig_float_scalar_result, lambda a, b: _length(a - b), "length(a - b)",
+_op("length", "geometry", 1, sig_float_scalar_result, _length, "Euclidean length", dsl=_wg("v"))
+_op("distance", "geometry", 2, sig_float_scalar_result, lambda a, b: _length(a - b), "length(a - b)",
     dsl=_wg("a", "b"))
-_op("dot", "geometry", 2, _sig_float_scalar_result, _dot, "dot product", dsl=_wg("a", "b"))
-_op("cross", "geometry", 2, _sig_cross, lambda a, b: np.cross(a, b).astype(np.float32), "cross product of vec3",
+_op("dot", "geometry", 2, sig_float_scalar_result, _dot, "dot product", dsl=_wg("a", "b"))
+_op("cross", "geometry", 2, sig_cross, lambda a, b: np.cross(a, b).astype(np.float32), "cross product of vec3",
     dsl=_wg("a", "b"))
 _op("normalize", "geometry", 1, _float1, _normalize, "v / length(v)", dsl=_wg("v"))
-_op("reflect", "geometry", 2, _sig_reflect, _reflect, "I - 2 dot(N, I) N", dsl=_wg("incident", "normal"))
-_op("refract", "geometry", 3, _sig_refract, _refract, "refraction of I through N with ratio eta; 0 on total reflection",
+_op("reflect", "geometry", 2, sig_reflect, _reflect, "I - 2 dot(N, I) N", dsl=_wg("incident", "normal"))
+_op("refract", "geometry", 3, sig_refract, _refract, "refraction of I through N with ratio eta; 0 on total reflection",
     dsl=WRITTEN)
 
-_op("lt", "comparison", 2, _sig_compare, lambda a, b: a < b, "a < b")
-_op("le", "comparison", 2, _sig_compare, lambda a, b: a <= b, "a <= b")
-_op("gt", "comparison", 2, _sig_compare, lambda a, b: a > b, "a > b")
-_op("ge", "comparison", 2, _sig_compare, lambda a, b: a >= b, "a >= b")
-_op("eq", "comparison", 2, _sig_equality, lambda a, b: a == b, "a == b")
-_op("ne", "comparison", 2, _sig_equality, lambda a, b: a != b, "a != b")
-_op("and", "logic", 2, _sig_logic, np.logical_and, "a and b")
-_op("or", "logic", 2, _sig_logic, np.logical_or, "a or b")
-_op("not", "logic", 1, _sig_logic, np.logical_not, "not a")
-_op("select", "logic", 3, _sig_select, _select, "select(cond, a, b): a where cond is true, else b",
+_op("lt", "comparison", 2, sig_compare, lambda a, b: a < b, "a < b")
+_op("le", "comparison", 2, sig_compare, lambda a, b: a <= b, "a <= b")
+_op("gt", "comparison", 2, sig_compare, lambda a, b: a > b, "a > b")
+_op("ge", "comparison", 2, sig_compare, lambda a, b: a >= b, "a >= b")
+_op("eq", "comparison", 2, sig_equality, lambda a, b: a == b, "a == b")
+_op("ne", "comparison", 2, sig_equality, lambda a, b: a != b, "a != b")
+_op("and", "logic", 2, sig_logic, np.logical_and, "a and b")
+_op("or", "logic", 2, sig_logic, np.logical_or, "a or b")
+_op("not", "logic", 1, sig_logic, np.logical_not, "not a")
+_op("select", "logic", 3, sig_select, _select, "select(cond, a, b): a where cond is true, else b",
     dsl=WRITTEN_NOT_GLSL)
 
-_op("splat", "construct", 1, _sig_splat, lambda x, size: np.repeat(x, size, axis=1), "a float repeated into vecN")
-_op("construct", "construct", None, _sig_construct, _construct, "a vector from scalars and vectors")
-_op("swizzle", "construct", 1, _sig_swizzle, lambda x, indices: x[:, list(indices)], "components of a vector")
-_op("to_float", "construct", 1, _sig_to_float, lambda x: x.astype(np.float32), "int/uint/bool (vectors) to float",
+_op("splat", "construct", 1, sig_splat, lambda x, size: np.repeat(x, size, axis=1), "a float repeated into vecN")
+_op("construct", "construct", None, sig_construct, _construct, "a vector from scalars and vectors")
+_op("swizzle", "construct", 1, sig_swizzle, lambda x, indices: x[:, list(indices)], "components of a vector")
+_op("to_float", "construct", 1, sig_to_float, lambda x: x.astype(np.float32), "int/uint/bool (vectors) to float",
     dsl=WRITTEN_NOT_GLSL)
-_op("to_int", "construct", 1, _sig_to_int, _to_int, "float/uint (vectors) to int: floats toward 0, uints keep bits",
+_op("to_int", "construct", 1, sig_to_int, _to_int, "float/uint (vectors) to int: floats toward 0, uints keep bits",
     dsl=WRITTEN_NOT_GLSL)
 
-_op("to_uint", "construct", 1, _sig_to_uint, _to_uint, "int/float/bool (vectors) to uint (ints keep their bits)")
-_op("bit_and", "bits", 2, _sig_bitwise, np.bitwise_and, "a & b on int or uint")
-_op("bit_or", "bits", 2, _sig_bitwise, np.bitwise_or, "a | b on int or uint")
-_op("bit_xor", "bits", 2, _sig_bitwise, np.bitwise_xor, "a ^ b on int or uint")
-_op("bit_not", "bits", 1, _sig_bitwise, np.invert, "~a on int or uint")
-_op("shl", "bits", 2, _sig_shift, lambda a, b: np.left_shift(a, b.astype(a.dtype)).astype(a.dtype),
+_op("to_uint", "construct", 1, sig_to_uint, _to_uint, "int/float/bool (vectors) to uint (ints keep their bits)")
+_op("bit_and", "bits", 2, sig_bitwise, np.bitwise_and, "a & b on int or uint")
+_op("bit_or", "bits", 2, sig_bitwise, np.bitwise_or, "a | b on int or uint")
+_op("bit_xor", "bits", 2, sig_bitwise, np.bitwise_xor, "a ^ b on int or uint")
+_op("bit_not", "bits", 1, sig_bitwise, np.invert, "~a on int or uint")
+_op("shl", "bits", 2, sig_shift, lambda a, b: np.left_shift(a, b.astype(a.dtype)).astype(a.dtype),
     "a << b (b below 32; int or uint)")
-_op("shr", "bits", 2, _sig_shift, lambda a, b: np.right_shift(a, b.astype(a.dtype)).astype(a.dtype),
+_op("shr", "bits", 2, sig_shift, lambda a, b: np.right_shift(a, b.astype(a.dtype)).astype(a.dtype),
     "a >> b (b below 32): arithmetic on int, logical on uint")
-_op("float_bits_to_uint", "bits", 1, _sig_bits("float", "uint"),
+_op("float_bits_to_uint", "bits", 1, sig_bits("float", "uint"),
     lambda x: np.ascontiguousarray(x, np.float32).view(np.uint32), "the IEEE-754 bits of a float")
-_op("uint_bits_to_float", "bits", 1, _sig_bits("uint", "float"),
+_op("uint_bits_to_float", "bits", 1, sig_bits("uint", "float"),
     lambda x: np.ascontiguousarray(x, np.uint32).view(np.float32), "the float with these IEEE-754 bits")
 
 for _bits, _count, _vector in ((16, 2, VEC2), (8, 4, VEC4)):
     _layout = f"{_count}x{_bits}"
-    _op(f"pack_unorm{_layout}", "packing", 1, _sig_exact(_vector, UINT), packing.pack_unorm(_bits),
+    _op(f"pack_unorm{_layout}", "packing", 1, sig_exact(_vector, UINT), packing.pack_unorm(_bits),
         f"{_vector} in [0, 1] to {_count} {_bits}-bit unorm fields of a uint (x lowest), rounding half up")
-    _op(f"unpack_unorm{_layout}", "packing", 1, _sig_exact(UINT, _vector), packing.unpack_unorm(_bits, _count),
+    _op(f"unpack_unorm{_layout}", "packing", 1, sig_exact(UINT, _vector), packing.unpack_unorm(_bits, _count),
         f"{_count} {_bits}-bit unorm fields of a uint to a {_vector} in [0, 1]")
-    _op(f"pack_snorm{_layout}", "packing", 1, _sig_exact(_vector, UINT), packing.pack_snorm(_bits),
+    _op(f"pack_snorm{_layout}", "packing", 1, sig_exact(_vector, UINT), packing.pack_snorm(_bits),
         f"{_vector} in [-1, 1] to {_count} {_bits}-bit snorm fields of a uint, rounding half up")
-    _op(f"unpack_snorm{_layout}", "packing", 1, _sig_exact(UINT, _vector), packing.unpack_snorm(_bits, _count),
+    _op(f"unpack_snorm{_layout}", "packing", 1, sig_exact(UINT, _vector), packing.unpack_snorm(_bits, _count),
         f"{_count} {_bits}-bit snorm fields of a uint to a {_vector} in [-1, 1]")
-_op("pack_half2x16", "packing", 1, _sig_exact(VEC2, UINT), packing.pack_half2x16,
+_op("pack_half2x16", "packing", 1, sig_exact(VEC2, UINT), packing.pack_half2x16,
     "vec2 to two IEEE binary16 halves of a uint (x lowest), rounded to nearest even")
-_op("unpack_half2x16", "packing", 1, _sig_exact(UINT, VEC2), packing.unpack_half2x16,
+_op("unpack_half2x16", "packing", 1, sig_exact(UINT, VEC2), packing.unpack_half2x16,
     "two IEEE binary16 halves of a uint to a vec2")
-_op("index", "array", 2, _sig_index, _index,
+_op("index", "array", 2, sig_index, _index,
     "element i of a uniform array, i clamped to 0..length-1 (the same on every target)")
 
-_op("sample", "texture", 2, _sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
-_op("sample_level", "texture", 3, _sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
-_op("load", "texture", 2, _sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
-_op("texture_size", "texture", 1, _sig_texture_size, None, "texture size in texels, as vec2")
+_op("sample", "texture", 2, sig_texture_read(VEC2), None, "bilinear sample at a screen uv (clamp or repeat)")
+_op("sample_level", "texture", 3, sig_texture_read(VEC2, (FLOAT,)), None, "sample at an explicit mip level")
+_op("load", "texture", 2, sig_texture_read(IVEC2), None, "texel fetch at integer coordinates (origin bottom-left)")
+_op("texture_size", "texture", 1, sig_texture_size, None, "texture size in texels, as vec2")
 _op(
     "view_from_depth",
     "depth",
     3,
-    _sig_view_from_depth,
+    sig_view_from_depth,
     None,
     "view-space position from screen uv and window depth, in the target's clip-space depth convention",
     dsl=WRITTEN_NOT_GLSL,

@@ -16,7 +16,8 @@ import numpy as np
 from .. import types as t
 from ..errors import ArityError, GraphTypeError, SwizzleError, WatergraphError
 from ..ir import Node, user_location
-from ..ops import OPS, Mismatch
+from ..op_signatures import Mismatch
+from ..ops import OPS
 from ..types import Type
 from .scopes import _check_scope, _counted, _Scope
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 from ..builtins import BUILTINS
 from ..errors import ArityError, GraphStructureError, GraphTypeError, LoopError
 from ..ir import Graph, Node
-from ..ops import OPS, Mismatch
+from ..op_signatures import Mismatch
+from ..ops import OPS
 from ..types import BOOL
 from .rewrite import PassResult
 
