@@ -135,3 +135,8 @@ class GlslImportError(WatergraphError):
 
 class StageError(WatergraphError):
     """A material value placed in a stage that cannot compute it (see watergraph.passes.stages)."""
+
+
+class DerivativeError(WatergraphError):
+    """A derivative asked of something without one: a texture read, an integer conversion or bit
+    operation on the differentiated path, or a result that no watergraph type can hold."""

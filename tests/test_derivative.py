@@ -1,0 +1,457 @@
+"""Forward-mode derivatives (watergraph.passes.derivative): every op's rule against float64 central
+differences of the op's own formula written here in NumPy, closed forms, the conventions table at
+kinks and jumps, refusals, and a derived graph rendered on the GPU backends.
+
+Tolerance of the op checks (``rtol=1e-4, atol=1e-5``): the derived expression is evaluated in float32
+(a few ops, each within 6e-8 relative, on domains chosen away from every singularity, where the
+ops' condition numbers stay below ~30: about 2e-5 relative at worst); the central difference runs in
+float64 with h = 1e-5, so its truncation error is h^2 |f'''| / 6 < 1e-9 and its rounding 1e-16 / h =
+1e-11 on these domains: the reference is exact to far below the tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import watergraph as wg
+from watergraph import bits
+from watergraph.errors import DerivativeError
+from watergraph.harness.render import render
+from watergraph.nodes import waves
+
+from .conftest import need
+
+RNG = np.random.default_rng(28)
+POINTS = RNG.uniform(0.2, 0.8, size=(64, 3))
+STEP = 1e-5
+RTOL, ATOL = 1e-4, 1e-5
+
+
+class NP:
+    """The ops' formulas in float64 NumPy (GLSL's definitions), independent of watergraph's code."""
+
+    sin, cos, tan, exp, exp2, log, log2, sqrt = np.sin, np.cos, np.tan, np.exp, np.exp2, np.log, np.log2, np.sqrt
+    asin, acos, atan2, abs, sign, floor, ceil = np.arcsin, np.arccos, np.arctan2, np.abs, np.sign, np.floor, np.ceil
+    pow, min, max = np.power, np.minimum, np.maximum
+    cross = staticmethod(lambda a, b: np.cross(a, b))
+
+    @staticmethod
+    def inversesqrt(x):
+        return 1.0 / np.sqrt(x)
+
+    @staticmethod
+    def fract(x):
+        return x - np.floor(x)
+
+    @staticmethod
+    def mod(x, y):
+        return x - y * np.floor(x / y)
+
+    @staticmethod
+    def clamp(x, lo, hi):
+        return np.minimum(np.maximum(x, lo), hi)
+
+    @staticmethod
+    def saturate(x):
+        return np.clip(x, 0.0, 1.0)
+
+    @staticmethod
+    def mix(a, b, t):
+        return a * (1 - t) + b * t
+
+    @staticmethod
+    def step(edge, x):
+        return np.where(x < edge, 0.0, 1.0)
+
+    @staticmethod
+    def smoothstep(e0, e1, x):
+        t = np.clip((x - e0) / (e1 - e0), 0.0, 1.0)
+        return t * t * (3 - 2 * t)
+
+    @staticmethod
+    def vec3(a, b, c):
+        return np.stack(np.broadcast_arrays(a, b, c), -1)
+
+    @staticmethod
+    def dot(a, b):
+        return np.sum(a * b, -1)
+
+    @staticmethod
+    def length(a):
+        return np.sqrt(NP.dot(a, a))
+
+    @staticmethod
+    def distance(a, b):
+        return NP.length(a - b)
+
+    @staticmethod
+    def normalize(a):
+        return a / NP.length(a)[..., None]
+
+    @staticmethod
+    def reflect(i, n):
+        return i - 2 * NP.dot(n, i)[..., None] * n
+
+    @staticmethod
+    def refract(i, n, eta):
+        c = NP.dot(n, i)
+        k = 1 - eta * eta * (1 - c * c)
+        r = eta[..., None] * i - (eta * c + np.sqrt(np.maximum(k, 0)))[..., None] * n
+        return np.where((k < 0)[..., None], 0.0, r)
+
+    @staticmethod
+    def scale(v, s):
+        return v * np.asarray(s)[..., None]
+
+    @staticmethod
+    def select(c, a, b):
+        return np.where(c, a, b)
+
+    @staticmethod
+    def matrix(*columns):  # m[..., row, column]
+        return np.stack(np.broadcast_arrays(*columns), -1)
+
+    @staticmethod
+    def matvec(m, v):
+        return np.einsum("...rc,...c->...r", m, v)
+
+    @staticmethod
+    def matmat(a, b):
+        return a @ b
+
+    @staticmethod
+    def transpose(m):
+        return np.swapaxes(m, -1, -2)
+
+    @staticmethod
+    def inverse(m):
+        return np.linalg.inv(m)
+
+    @staticmethod
+    def column(m, c):
+        return m[..., c]
+
+
+class WG:
+    """The same vocabulary on traced values."""
+
+    def __getattr__(self, name):
+        return getattr(wg, name)
+
+    vec3 = staticmethod(wg.vec3)
+    scale = staticmethod(lambda v, s: v * s)
+    select = staticmethod(wg.select)
+    matrix = staticmethod(wg.mat3)
+    matvec = staticmethod(lambda m, v: m * v)
+    matmat = staticmethod(lambda a, b: a * b)
+    column = staticmethod(lambda m, c: m * wg.vec3(*(1.0 if r == c else 0.0 for r in range(3))))
+
+
+W = (0.7, -0.4, 0.9)  # weights that fold a vector result into one float
+
+# name -> f(m, x, y, z): a float of three coordinates in (0.2, 0.8), through the op (and a chain)
+PROBES = {
+    "add": lambda m, x, y, z: x + y * z, "sub": lambda m, x, y, z: x - y, "neg": lambda m, x, y, z: -(x * y),
+    "mul": lambda m, x, y, z: x * y * z, "div": lambda m, x, y, z: x / (y + z),
+    "sin": lambda m, x, y, z: m.sin(3 * x + y), "cos": lambda m, x, y, z: m.cos(x * y),
+    "tan": lambda m, x, y, z: m.tan(x * y + z), "asin": lambda m, x, y, z: m.asin(x * y),
+    "acos": lambda m, x, y, z: m.acos(x - y), "atan2": lambda m, x, y, z: m.atan2(y - 0.5, x - 0.1),
+    "exp": lambda m, x, y, z: m.exp(x * y), "exp2": lambda m, x, y, z: m.exp2(x + z),
+    "log": lambda m, x, y, z: m.log(x * y),
+    "log2": lambda m, x, y, z: m.log2(x + z), "pow": lambda m, x, y, z: m.pow(x + y, z * 2),
+    "sqrt": lambda m, x, y, z: m.sqrt(x + y * z), "inversesqrt": lambda m, x, y, z: m.inversesqrt(x * z),
+    "abs": lambda m, x, y, z: m.abs(x - y) * z, "sign": lambda m, x, y, z: m.sign(x - y) * z,
+    "floor": lambda m, x, y, z: m.floor(3 * x) * y + z, "ceil": lambda m, x, y, z: m.ceil(3 * x) * y + z,
+    "fract": lambda m, x, y, z: m.fract(3 * x + y), "mod": lambda m, x, y, z: m.mod(3 * x, y),
+    "min": lambda m, x, y, z: m.min(x, y) * z, "max": lambda m, x, y, z: m.max(x * z, y),
+    "clamp": lambda m, x, y, z: m.clamp(x * 2 - 0.5, y - 0.3, z + 0.2),
+    "saturate": lambda m, x, y, z: m.saturate(x * 2 - 0.5) * y,
+    "mix": lambda m, x, y, z: m.mix(x, y * y, z), "step": lambda m, x, y, z: m.step(x, y) * z + x,
+    "smoothstep": lambda m, x, y, z: m.smoothstep(x - 0.5, y + 0.5, z),
+    "length": lambda m, x, y, z: m.length(m.vec3(x, y, z * x)),
+    "distance": lambda m, x, y, z: m.distance(m.vec3(x, y, z), m.vec3(z, 0.1, x * y)),
+    "dot": lambda m, x, y, z: m.dot(m.vec3(x, y, z), m.vec3(y, z * z, 0.5)),
+    "cross": lambda m, x, y, z: m.dot(m.cross(m.vec3(x, y, z), m.vec3(z, x * y, 1.0)), m.vec3(*W)),
+    "normalize": lambda m, x, y, z: m.dot(m.normalize(m.vec3(x, y * z, 0.3)), m.vec3(*W)),
+    "reflect": lambda m, x, y, z: m.dot(m.reflect(m.vec3(x, -y, z), m.normalize(m.vec3(z, 1.0, x))), m.vec3(*W)),
+    "refract": lambda m, x, y, z: m.dot(m.refract(m.normalize(m.vec3(x, -1.0, z)), m.vec3(0.0, 1.0, 0.0), y),
+                                       m.vec3(*W)),
+    "select": lambda m, x, y, z: m.select(x < y, x * z, y * y),
+    "swizzle_construct": lambda m, x, y, z: m.dot(m.vec3(x * y, z, x), m.vec3(*W)),
+    "matrix_matmul": lambda m, x, y, z: m.dot(m.matvec(m.matrix(m.vec3(x, y, 1.0), m.vec3(z, 2.0, x),
+                                                                m.vec3(y * z, 0.5, 1.0)), m.vec3(z, x, y)), m.vec3(*W)),
+    "transpose_matmat": lambda m, x, y, z: m.dot(m.column(m.matmat(m.transpose(m.matrix(
+        m.vec3(x, y, 1.0), m.vec3(z, 2.0, x), m.vec3(0.2, 0.5, 1.0))), m.matrix(m.vec3(1.0, y, z), m.vec3(x, 1.0, 0.0),
+                                                                           m.vec3(z, z, 1.0))), 1), m.vec3(*W)),
+    "inverse": lambda m, x, y, z: m.dot(m.column(m.inverse(m.matrix(m.vec3(2.0 + x, y, 0.1), m.vec3(z, 2.0, x),
+                                                                   m.vec3(0.3, y * z, 2.0))), 2), m.vec3(*W)),
+}
+
+
+def probe_function(name):
+    probe = PROBES[name]
+
+    def body(p: wg.vec3) -> wg.float:
+        return probe(WG(), p.x, p.y, p.z)
+
+    return wg.function(body, name=f"probe_{name}")
+
+
+def central_differences(name, points):
+    probe = PROBES[name]
+    columns = []
+    for axis in range(3):
+        offset = np.zeros(3)
+        offset[axis] = STEP
+        plus, minus = points + offset, points - offset
+        columns.append((probe(NP, *plus.T) - probe(NP, *minus.T)) / (2 * STEP))
+    return np.stack(columns, -1)
+
+
+def away_from_jumps(points):
+    """Points where no probe's jump (3x or 3x + y at an integer, x = y, 3x = y k) lies within 1e-3."""
+    x, y, z = points.T
+    near = lambda v: np.abs(v - np.round(v)) < 1e-3  # noqa: E731
+    bad = near(3 * x) | near(3 * x + y) | near(3 * x / y) | (np.abs(x - y) < 1e-3) | (np.abs(x * z - y) < 1e-3)
+    return points[~bad]
+
+
+@pytest.mark.parametrize("name", sorted(PROBES))
+def test_each_ops_derivative_matches_central_differences(name):
+    points = away_from_jumps(POINTS)
+    derived = wg.sample(wg.derivative(probe_function(name), "p"), p=points.astype(np.float32))
+    expected_value = PROBES[name](NP, *points.T)
+    np.testing.assert_allclose(derived[:, 0], expected_value, rtol=RTOL, atol=ATOL)
+    np.testing.assert_allclose(derived[:, 1:], central_differences(name, points), rtol=RTOL, atol=ATOL)
+
+
+# --- closed forms ---------------------------------------------------------------------------------
+
+
+@wg.function
+def sine(x: wg.float) -> wg.float:
+    return wg.sin(x)
+
+
+@wg.function
+def product(x: wg.float, y: wg.float) -> wg.float:
+    return wg.exp(x) * wg.sin(y) * x
+
+
+@wg.function
+def chained(x: wg.float) -> wg.float:
+    return sine(x * x)  # a call: the callee is differentiated once, as its directional derivative
+
+
+def test_closed_forms_of_sine_the_product_and_the_chain_rule():
+    x = np.linspace(-3, 3, 41).astype(np.float32)
+    np.testing.assert_allclose(wg.sample(wg.derivative(sine, "x"), x=x)[:, 1], np.cos(x.astype(np.float64)),
+                               atol=2e-7)
+    y = np.linspace(-1, 2, 41).astype(np.float32)
+    got = wg.sample(wg.derivative(product, ("x", "y")), x=x, y=y)
+    x64, y64 = x.astype(np.float64), y.astype(np.float64)
+    np.testing.assert_allclose(got[:, 1], np.exp(x64) * np.sin(y64) * (1 + x64), rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(got[:, 2], np.exp(x64) * np.cos(y64) * x64, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(wg.sample(wg.derivative(chained, "x"), x=x)[:, 1], 2 * x64 * np.cos(x64 * x64),
+                               rtol=1e-5, atol=2e-5)
+
+
+@wg.function
+def unit(v: wg.vec3) -> wg.vec3:
+    return wg.normalize(v)
+
+
+def test_normalize_jacobian_is_identity_minus_n_n_over_length():
+    v = RNG.normal(size=(16, 3))
+    directions = np.eye(3)
+    along = wg.derivative(unit, "v", directional=True)
+    for column in range(3):
+        got = wg.sample(along, v=v.astype(np.float32), d_v=directions[column])
+        n = v / np.linalg.norm(v, axis=1, keepdims=True)
+        expected = (directions[column] - n * n[:, column:column + 1]) / np.linalg.norm(v, axis=1, keepdims=True)
+        np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("n", [1, 5, 12])
+def test_a_loop_computing_x_to_the_n_gives_n_x_to_the_n_minus_1(n):
+    @wg.function
+    def power(x: wg.float) -> wg.float:
+        return wg.loop(n, 1.0, lambda i, acc: acc * x)
+
+    x = np.linspace(0.5, 1.5, 11).astype(np.float32)
+    got = wg.sample(wg.derivative(power, "x"), x=x)
+    np.testing.assert_allclose(got[:, 1], n * x.astype(np.float64) ** (n - 1), rtol=1e-5)
+
+
+def test_gradient_inside_a_graph_is_the_partials():
+    @wg.function
+    def field(p: wg.vec2) -> wg.vec2:
+        h = wg.sin(p.x * 2.0) * p.y * p.y
+        return wg.gradient(h, p)
+
+    p = RNG.uniform(-1, 1, size=(16, 2))
+    got = wg.sample(field, p=p.astype(np.float32))
+    np.testing.assert_allclose(got[:, 0], 2 * np.cos(2 * p[:, 0]) * p[:, 1] ** 2, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(got[:, 1], 2 * np.sin(2 * p[:, 0]) * p[:, 1], rtol=1e-5, atol=1e-6)
+
+
+# --- Gerstner ---------------------------------------------------------------------------------------
+
+
+def gerstner_closed_form(rest, time):
+    """The exact surface point's partials in float64 from the wave table: P = (x + sum Q A dx cos, sum A sin,
+    z + sum Q A dz cos), theta = 2 pi (x / px + z / pz - t / pt + phase)."""
+    dpdx, dpdz = np.zeros((*rest.shape[:-1], 3)), np.zeros((*rest.shape[:-1], 3))
+    dpdx[..., 0], dpdz[..., 2] = 1.0, 1.0
+    for amplitude, px, pz, pt, phase, q, _k, dx, dz in waves.gerstner_constants():
+        theta = 2 * math.pi * (rest[..., 0] / px + rest[..., 1] / pz - time / pt + phase)
+        ktx, ktz = 2 * math.pi / px, 2 * math.pi / pz  # d theta / dx, dz (= k dx, k dz)
+        s, c = np.sin(theta), np.cos(theta)
+        for grad, kt in ((dpdx, ktx), (dpdz, ktz)):
+            grad[..., 0] += -q * amplitude * dx * s * kt
+            grad[..., 1] += amplitude * c * kt
+            grad[..., 2] += -q * amplitude * dz * s * kt
+    return dpdx, dpdz
+
+
+def test_gerstner_jacobian_and_normal_from_the_derived_offset():
+    rest = RNG.uniform(-20, 20, size=(256, 2))
+    time = 3.7
+    derived = wg.sample(wg.derivative(waves.gerstner_offset, "rest_xz"), rest_xz=rest.astype(np.float32), time=time,
+                        amplitude_scale=1.0)
+    dpdx, dpdz = derived[..., 1] + [1.0, 0.0, 0.0], derived[..., 2] + [0.0, 0.0, 1.0]
+    exact_x, exact_z = gerstner_closed_form(rest, time)
+    np.testing.assert_allclose(dpdx, exact_x, atol=2e-5)  # float32 phases of |x| < 20 m: ~1e-6 cycles
+    np.testing.assert_allclose(dpdz, exact_z, atol=2e-5)
+    # The hand-written Jacobian determinant is the derived one's horizontal 2x2 determinant.
+    determinant = dpdx[:, 0] * dpdz[:, 2] - dpdz[:, 0] * dpdx[:, 2]
+    hand = wg.sample(waves.gerstner_jacobian, rest_xz=rest.astype(np.float32), time=time, amplitude_scale=1.0)
+    np.testing.assert_allclose(determinant, hand, atol=2e-5)
+    # The hand-written normal drops the second-order terms of cross(dP/dz, dP/dx) (GPU Gems' form):
+    # it is within (sum Q k A)^2 of the exact normal, which the derived one is within float32 of.
+    exact = np.cross(exact_z, exact_x)
+    exact /= np.linalg.norm(exact, axis=1, keepdims=True)
+    normal = np.cross(dpdz, dpdx)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    np.testing.assert_allclose(normal, exact, atol=2e-5)
+    hand_normal = wg.sample(waves.gerstner_normal, rest_xz=rest.astype(np.float32), time=time, amplitude_scale=1.0)
+    assert np.abs(hand_normal - exact).max() <= waves.gerstner_lipschitz() ** 2
+
+
+# --- conventions at kinks and jumps (the table in watergraph/passes/derivative_rules.py) -----------
+
+
+def partials(body, x, y=0.0):
+    def two(x: wg.float, y: wg.float) -> wg.float:
+        return body(x, y)
+
+    with np.errstate(all="ignore"):
+        return wg.sample(wg.derivative(wg.function(two, name="convention"), ("x", "y")), x=x, y=y)[..., 1:]
+
+
+CONVENTIONS = [  # (name, f(x, y), x, y, (df/dx, df/dy))
+    ("abs at 0", lambda x, y: wg.abs(x), 0.0, 0.0, (0.0, 0.0)),
+    ("sign at 0", lambda x, y: wg.sign(x) + x * 0.0, 0.0, 0.0, (0.0, 0.0)),
+    ("floor at a jump", lambda x, y: wg.floor(x), 1.0, 0.0, (0.0, 0.0)),
+    ("ceil at a jump", lambda x, y: wg.ceil(x), 1.0, 0.0, (0.0, 0.0)),
+    ("step at its edge", lambda x, y: wg.step(y, x), 0.5, 0.5, (0.0, 0.0)),
+    ("fract at a jump", lambda x, y: wg.fract(x), 1.0, 0.0, (1.0, 0.0)),
+    ("mod at a jump", lambda x, y: wg.mod(x, y), 3.0, 1.5, (1.0, -2.0)),
+    ("min at a tie", lambda x, y: wg.min(x, y), 0.5, 0.5, (1.0, 0.0)),
+    ("max at a tie", lambda x, y: wg.max(x, y), 0.5, 0.5, (1.0, 0.0)),
+    ("clamp at its lower bound", lambda x, y: wg.clamp(x, y, 1.0), 0.25, 0.25, (1.0, 0.0)),
+    ("clamp at its upper bound", lambda x, y: wg.clamp(x, 0.0, y), 0.75, 0.75, (1.0, 0.0)),
+    ("saturate at 0", lambda x, y: wg.saturate(x), 0.0, 0.0, (1.0, 0.0)),
+    ("saturate at 1", lambda x, y: wg.saturate(x), 1.0, 0.0, (1.0, 0.0)),
+    ("select at its switch", lambda x, y: wg.select(x < y, x * 2.0, y * 3.0), 0.5, 0.5, (0.0, 3.0)),
+    ("sqrt at 0", lambda x, y: wg.sqrt(x), 0.0, 0.0, (math.inf, 0.0)),
+    ("log at 0", lambda x, y: wg.log(x), 0.0, 0.0, (math.inf, 0.0)),
+    ("asin at 1", lambda x, y: wg.asin(x), 1.0, 0.0, (math.inf, 0.0)),
+    ("pow at x = 0", lambda x, y: wg.pow(x, 2.0 + y), 0.0, 0.0, (0.0, math.nan)),
+    ("length of the zero vector", lambda x, y: wg.length(wg.vec2(x, y)), 0.0, 0.0, (math.nan, math.nan)),
+    ("atan2 at the origin", lambda x, y: wg.atan2(y, x), 0.0, 0.0, (math.nan, math.nan)),
+]
+
+
+@pytest.mark.parametrize(("name", "body", "x", "y", "expected"), CONVENTIONS, ids=[c[0] for c in CONVENTIONS])
+def test_conventions_at_kinks_and_jumps(name, body, x, y, expected):
+    np.testing.assert_array_equal(partials(body, np.float32([x]), np.float32([y]))[0], np.float64(expected))
+
+
+# --- refusals ----------------------------------------------------------------------------------------
+
+
+@wg.function
+def truncated(x: wg.float) -> wg.float:
+    doubled = (x * 2.0).named("doubled")
+    return wg.to_float(wg.to_int(doubled))
+
+
+@wg.function
+def bitwise(x: wg.float) -> wg.float:
+    return bits.uint_bits_to_float(bits.bit_and(bits.float_bits_to_uint(x), bits.uint(0xFFFFFF00)))
+
+
+@wg.function
+def textured(x: wg.float) -> wg.float:
+    return wg.texture("ripples").sample(wg.vec2(x, 0.5)).x
+
+
+def test_an_integer_conversion_is_refused_naming_the_op_and_the_path():
+    with pytest.raises(DerivativeError) as error:
+        wg.derivative(truncated, "x")
+    text = str(error.value)
+    assert "'to_int' has no derivative ('to_int' node at tests/test_derivative.py:" in text
+    assert "the path from the parameter: param 'x'" in text and "-> mul 'doubled' at tests/test_derivative.py:" in text
+
+
+def test_a_bit_operation_is_refused():
+    with pytest.raises(DerivativeError, match=r"'float_bits_to_uint' has no derivative"):
+        wg.derivative(bitwise, "x")
+
+
+def test_a_texture_read_is_refused_naming_it():
+    with pytest.raises(DerivativeError) as error:
+        wg.derivative(textured, "x")
+    assert "a texture read has no derivative here ('sample' node at tests/test_derivative.py:" in str(error.value)
+    assert "-> construct at" in str(error.value)
+
+
+def test_a_result_that_does_not_pack_is_refused_naming_the_directional_form():
+    with pytest.raises(DerivativeError, match=r"directional=True"):
+        wg.derivative(unit, "v")
+
+
+# --- on the GPU backends --------------------------------------------------------------------------
+
+
+@wg.function
+def ripple_height(xz: wg.vec2, time: wg.float) -> wg.float:
+    return 0.1 * wg.sin(xz.x * 6.0 + time) * wg.cos(xz.y * 4.0) + 0.05 * wg.length(xz)
+
+
+@wg.graph
+def derived_normals() -> wg.vec4:
+    uv = wg.screen_uv()
+    packed = wg.derivative(ripple_height, "xz")(uv * 2.0 - 1.0, 0.7)
+    normal = wg.normalize(wg.vec3(-packed.y, 1.0, -packed.z))
+    return wg.vec4(normal * 0.5 + 0.5, packed.x + 0.5)
+
+
+@pytest.mark.parametrize("backend", ["moderngl", "wgpu"])
+def test_a_derived_graph_renders_on_the_gpu_as_in_numpy(backend, gl_context, wgpu_device):
+    reference = render(derived_normals, "numpy", size=(32, 32))
+    image = need(lambda: render(derived_normals, backend, size=(32, 32)), backend)
+    # llvmpipe's and lavapipe's sin/cos are within ~1e-6 on |argument| < 8; the normals' magnitudes ~1
+    np.testing.assert_allclose(image, reference, atol=2e-5)
+    # and the reference is the closed form
+    y, x = np.mgrid[0:32, 0:32]
+    u, v = (x + 0.5) / 32 * 2 - 1, ((31 - y) + 0.5) / 32 * 2 - 1
+    dx = 0.6 * np.cos(u * 6 + 0.7) * np.cos(v * 4) + 0.05 * u / np.hypot(u, v)
+    dz = -0.4 * np.sin(u * 6 + 0.7) * np.sin(v * 4) + 0.05 * v / np.hypot(u, v)
+    n = np.stack([-dx, np.ones_like(dx), -dz], -1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    np.testing.assert_allclose(reference[..., :3], n * 0.5 + 0.5, atol=2e-6)

@@ -1,0 +1,71 @@
+"""Exact derivatives in the DSL: ``wg.derivative`` (of a function) and ``wg.gradient`` (in a graph).
+
+Both run the forward-mode pass :mod:`watergraph.passes.derivative` on the traced IR; the packing
+rule of what a derived function returns is argued there.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from ..errors import DerivativeError
+from ..ir import Function, user_location
+from ..passes import derivative as forward
+from .functions import ShaderFunction, _loop_ids
+from .scopes import _check_scope
+from .values import Value
+
+
+def _new_loop_id() -> int:
+    return next(_loop_ids)
+
+
+class DerivedFunction(ShaderFunction):
+    """A ``@wg.function`` made by differentiating another: called, sampled and emitted like one."""
+
+    def __init__(self, source: ShaderFunction, wrt: tuple[str, ...], directional: bool) -> None:
+        super().__init__(source.fn, source.name)
+        self.source = source
+        self.wrt = wrt
+        self.directional = directional
+        self.name = ""
+        self.name = self.traced().name
+
+    def traced(self) -> Function:
+        if self._traced is None:
+            function = self.source.traced()
+            make = forward.directional if self.directional else forward.derive
+            self._traced = make(function, self.wrt, _new_loop_id)
+        return self._traced
+
+
+def derivative(function: Any, wrt: str | Sequence[str], *, directional: bool = False) -> DerivedFunction:
+    """The derivative of a ``@wg.function`` with respect to the parameters named in ``wrt``.
+
+    By default the new function returns the value and the partials packed as columns: a float
+    ``f`` gives ``vec(k+1)`` = (f, df/dw1, ...) for k parameter components (a vecN parameter gives
+    N columns, one per component), a vecC ``f`` with C - 1 components gives ``matC`` with f in column
+    0. ``directional=True``: the new function takes ``d_<name>`` after the parameters (a direction
+    per differentiated parameter) and returns the derivative along it, of ``f``'s own type.
+    """
+    if not isinstance(function, ShaderFunction):
+        raise DerivativeError("wg.derivative differentiates a @wg.function", location=user_location(),
+                              expected="a function decorated with @wg.function", found=type(function).__name__)
+    names = (wrt,) if isinstance(wrt, str) else tuple(wrt)
+    return DerivedFunction(function, names, directional)
+
+
+def gradient(value: Any, wrt: Any) -> Value:
+    """The partial derivatives of the float ``value`` with respect to ``wrt`` (a float or vecN value
+    ``value`` was computed from), as ``wrt``'s type: ``wg.gradient(h, xz)`` is (dh/dx, dh/dz)."""
+    location = user_location()
+    if not isinstance(value, Value) or value.type.name != "float":
+        raise DerivativeError("wg.gradient differentiates a float value", location=location, expected="a float",
+                              found=str(value.type) if isinstance(value, Value) else type(value).__name__)
+    if not isinstance(wrt, Value) or wrt.type.scalar != "float" or wrt.type.kind not in ("scalar", "vector"):
+        raise DerivativeError("wg.gradient is taken with respect to a float or vecN value", location=location,
+                              expected="a float or vecN graph value",
+                              found=str(wrt.type) if isinstance(wrt, Value) else type(wrt).__name__)
+    scope = _check_scope([value, wrt], "gradient")
+    return Value(forward.gradient(value.node, wrt.node, _new_loop_id), scope)
