@@ -298,6 +298,63 @@ def test_gradient_inside_a_graph_is_the_partials():
     np.testing.assert_allclose(got[:, 1], 2 * np.sin(2 * p[:, 0]) * p[:, 1], rtol=1e-5, atol=1e-6)
 
 
+@wg.function
+def bumps(p: wg.vec2, scale: wg.float) -> wg.float:
+    """A callee with a loop: sum over n < 4 of sin((n + 1) p.x) cos(p.y) scale."""
+    return wg.loop(4, 0.0, lambda i, total: total + wg.sin((wg.to_float(i) + 1.0) * p.x) * wg.cos(p.y) * scale)
+
+
+def bumps_partials(p, scale):
+    n = np.arange(1, 5)[:, None]
+    dx = np.sum(n * np.cos(n * p[:, 0]), 0) * np.cos(p[:, 1]) * scale
+    dy = -np.sum(np.sin(n * p[:, 0]), 0) * np.sin(p[:, 1]) * scale
+    ds = np.sum(np.sin(n * p[:, 0]), 0) * np.cos(p[:, 1])
+    return dx, dy, ds
+
+
+@wg.function
+def calls_through_the_body(p: wg.vec2) -> wg.float:  # two columns, two argument components
+    return bumps(p * 2.0, 1.5)
+
+
+@wg.function
+def calls_by_partials(p: wg.vec2) -> wg.float:  # two columns, one argument component
+    return bumps(wg.vec2(0.3, 0.2), p.x * p.y)
+
+
+@wg.function
+def calls_by_directions(x: wg.float) -> wg.float:  # one column
+    return bumps(wg.vec2(x, x * x), 1.5)
+
+
+def test_calls_are_differentiated_by_each_of_the_three_routes():
+    p = RNG.uniform(-1, 1, size=(16, 2))
+    got = wg.sample(wg.derivative(calls_through_the_body, "p"), p=p.astype(np.float32))
+    dx, dy, _ = bumps_partials(2 * p, 1.5)
+    np.testing.assert_allclose(got[:, 1:], np.stack([2 * dx, 2 * dy], -1), rtol=1e-5, atol=1e-5)
+    got = wg.sample(wg.derivative(calls_by_partials, "p"), p=p.astype(np.float32))
+    _, _, ds = bumps_partials(np.tile([0.3, 0.2], (16, 1)), 0.0)
+    np.testing.assert_allclose(got[:, 1:], np.stack([ds * p[:, 1], ds * p[:, 0]], -1), rtol=1e-5, atol=1e-5)
+    x = p[:, 0]
+    got = wg.sample(wg.derivative(calls_by_directions, "x"), x=x.astype(np.float32))
+    dx, dy, _ = bumps_partials(np.stack([x, x * x], -1), 1.5)
+    np.testing.assert_allclose(got[:, 1], dx + dy * 2 * x, rtol=1e-5, atol=1e-5)
+
+
+def test_partials_are_columns_of_the_jacobian():
+    @wg.function
+    def columns(p: wg.vec2) -> wg.vec3:
+        value = wg.vec3(p.x * p.y, wg.sin(p.x), p.y * p.y)
+        by_x, by_y = wg.partials(value, p)
+        return by_x + by_y * 10.0
+
+    p = RNG.uniform(-1, 1, size=(16, 2))
+    got = wg.sample(columns, p=p.astype(np.float32))
+    by_x = np.stack([p[:, 1], np.cos(p[:, 0]), 0 * p[:, 0]], -1)
+    by_y = np.stack([p[:, 0], 0 * p[:, 0], 2 * p[:, 1]], -1)
+    np.testing.assert_allclose(got, by_x + by_y * 10, rtol=1e-6, atol=1e-6)
+
+
 # --- Gerstner ---------------------------------------------------------------------------------------
 
 

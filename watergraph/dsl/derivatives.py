@@ -56,6 +56,27 @@ def derivative(function: Any, wrt: str | Sequence[str], *, directional: bool = F
     return DerivedFunction(function, names, directional)
 
 
+def _checked_wrt(wrt: Any, what: str, location: Any) -> None:
+    if not isinstance(wrt, Value) or wrt.type.scalar != "float" or wrt.type.kind not in ("scalar", "vector"):
+        raise DerivativeError(f"{what} is taken with respect to a float or vecN value", location=location,
+                              expected="a float or vecN graph value",
+                              found=str(wrt.type) if isinstance(wrt, Value) else type(wrt).__name__)
+
+
+def partials(value: Any, wrt: Any) -> tuple[Value, ...]:
+    """The partial derivatives of ``value`` (a float or vecN) by each component of ``wrt`` (a float or
+    vecN value ``value`` was computed from), each of ``value``'s type: the Jacobian's columns. They
+    are built in the current graph, so a column nobody reads costs nothing."""
+    location = user_location()
+    if not isinstance(value, Value) or value.type.scalar != "float" or value.type.kind not in ("scalar", "vector"):
+        raise DerivativeError("wg.partials differentiates a float or vecN value", location=location,
+                              expected="a float or vecN graph value",
+                              found=str(value.type) if isinstance(value, Value) else type(value).__name__)
+    _checked_wrt(wrt, "wg.partials", location)
+    scope = _check_scope([value, wrt], "partials")
+    return tuple(Value(node, scope) for node in forward.partials(value.node, wrt.node, _new_loop_id))
+
+
 def gradient(value: Any, wrt: Any) -> Value:
     """The partial derivatives of the float ``value`` with respect to ``wrt`` (a float or vecN value
     ``value`` was computed from), as ``wrt``'s type: ``wg.gradient(h, xz)`` is (dh/dx, dh/dz)."""
@@ -63,9 +84,6 @@ def gradient(value: Any, wrt: Any) -> Value:
     if not isinstance(value, Value) or value.type.name != "float":
         raise DerivativeError("wg.gradient differentiates a float value", location=location, expected="a float",
                               found=str(value.type) if isinstance(value, Value) else type(value).__name__)
-    if not isinstance(wrt, Value) or wrt.type.scalar != "float" or wrt.type.kind not in ("scalar", "vector"):
-        raise DerivativeError("wg.gradient is taken with respect to a float or vecN value", location=location,
-                              expected="a float or vecN graph value",
-                              found=str(wrt.type) if isinstance(wrt, Value) else type(wrt).__name__)
+    _checked_wrt(wrt, "wg.gradient", location)
     scope = _check_scope([value, wrt], "gradient")
     return Value(forward.gradient(value.node, wrt.node, _new_loop_id), scope)

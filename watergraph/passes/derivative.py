@@ -23,9 +23,13 @@ What a derivative returns. The IR has no tuples, so a derived function returns o
 * :func:`gradient` (``wg.gradient``): inside a graph, the partials of a float value with respect to
   a float or vecN value it was computed from, as that value's type.
 
-Calls: the callee is differentiated once per set of parameters that carry a tangent (memoised),
-as its directional derivative, and called once per column; the inline pass later merges the
-callee's value computation with the caller's where it inlines. Loops: the tangents are more carried
+Calls, by the cheapest of three routes (the derivative is linear in the direction, so all three
+agree): with one column, the callee's directional derivative, made once per set of parameters that
+carry a tangent (memoised) and called with the column's direction; with more columns than the
+arguments have components (a scalar argument, two columns: ``sin_cos_turns(phase)`` under a vec2
+gradient), the callee's partial by each component (memoised, one call each) and each column their
+combination; otherwise the body's tangents are built at the call, its value once for all the
+columns (a derived callee would compute it once per column). Loops: the tangents are more carried
 state (one per float state and column) in a rebuilt loop, updated by the body's tangent rules.
 """
 
@@ -47,6 +51,7 @@ class _Shared:
     def __init__(self, new_loop_id: Callable[[], int]) -> None:
         self.new_loop_id = new_loop_id
         self.directional: dict[tuple[int, tuple[bool, ...]], Function] = {}
+        self.partials: dict[tuple[int, tuple[int, int]], Function] = {}
 
 
 def _describe(node: Node) -> str:
@@ -162,6 +167,31 @@ class _Deriver:
             self.seed(node, primal, self.none)
             return
         self.via[id(node)] = node.args[mask.index(True)]
+        inputs = [(i, c) for i, m in enumerate(mask) if m for c in range(node.args[i].type.size)]
+        if len(inputs) < self.columns:
+            tangents = self._call_by_partials(node, primal, args, arg_tangents, inputs)
+        elif self.columns > 1:
+            tangents = self._call_through_body(node, args, arg_tangents)
+        else:
+            tangents = self._call_by_directions(node, args, arg_tangents, mask)
+        self.seed(node, primal, tuple(tangents))
+
+    def _call_through_body(self, node: Node, args: tuple[Node, ...],
+                           arg_tangents: list[tuple[Tangent, ...]]) -> list[Tangent]:
+        """Several columns and as many argument components: the body's tangents at this call, built
+        here (its value once for all the columns, where a derived callee would compute it per
+        column); the body's value nodes are a copy the CSE after inlining merges with the call's."""
+        function = node.function
+        inner = _Deriver(self.columns, self.shared)
+        inner.builder, inner.alg = self.builder, self.alg
+        for param, arg, tangents in zip(function.params, args, arg_tangents, strict=True):
+            inner.seed(param, arg, tangents)
+        return list(inner.tangent(function.result))
+
+    def _call_by_directions(self, node: Node, args: tuple[Node, ...], arg_tangents: list[tuple[Tangent, ...]],
+                            mask: tuple[bool, ...]) -> list[Tangent]:
+        """One call of the callee's directional derivative per column."""
+        function = node.function
         callee = directional_of(function, mask, self.shared)
         tangents: list[Tangent] = []
         for j in range(self.columns):
@@ -172,7 +202,27 @@ class _Deriver:
             directions = [self.alg.materialise(t, a.type) for t, a in
                           zip(column, [a for a, m in zip(args, mask, strict=True) if m], strict=True)]
             tangents.append(Node("call", (*args, *directions), (callee,), function.return_type, None, node.loc))
-        self.seed(node, primal, tuple(tangents))
+        return tangents
+
+    def _call_by_partials(self, node: Node, primal: Node, args: tuple[Node, ...],
+                          arg_tangents: list[tuple[Tangent, ...]], inputs: list[tuple[int, int]]) -> list[Tangent]:
+        """Fewer argument components than columns (a scalar argument, two columns): one call per
+        component of the callee's partial, and each column a combination of them (the derivative is
+        linear in the direction), instead of one call per column."""
+        calls = [Node("call", args, (partial_of(node.function, i, c, self.shared),), node.type, None, node.loc)
+                 for i, c in inputs]
+        tangents: list[Tangent] = []
+        for j in range(self.columns):
+            total: Tangent = None
+            for call, (i, c) in zip(calls, inputs, strict=True):
+                direction = arg_tangents[i][j]
+                if direction is not None and direction.type.kind == "vector":
+                    direction = self.builder.op("swizzle", direction, attrs=((c,),), like=node)
+                if not is_zero(direction):
+                    assert direction is not None
+                    total = self.alg.add(total, self.alg.scale(call, direction, primal), primal)
+            tangents.append(total)
+        return tangents
 
     # --- loops --------------------------------------------------------------------------------
 
@@ -259,6 +309,26 @@ def directional_of(function: Function, mask: Sequence[bool], shared: _Shared) ->
     return result
 
 
+def partial_of(function: Function, index: int, component: int, shared: _Shared) -> Function:
+    """``function``'s partial derivative by component ``component`` of parameter ``index`` (memoised):
+    its own parameters, its own type."""
+    key = (id(function), (index, component))
+    found = shared.partials.get(key)
+    if found is not None:
+        return found
+    deriver = _Deriver(1, shared)
+    params = _copied_params(function)
+    for i, (old, new) in enumerate(zip(function.params, params, strict=True)):
+        unit = _unit_columns(deriver.builder, old.type)[component] if i == index else None
+        deriver.seed(old, new, (unit,))
+    partial = deriver.alg.materialise(deriver.tangent(function.result)[0], function.return_type)
+    name = function.param_names[index] + ("" if function.params[index].type.size == 1 else "xyzw"[component])
+    result = Function(f"{function.name}_d_{name}", tuple(params), function.param_names, partial, function.loc,
+                      f"The partial derivative of {function.name} by {name}.")
+    shared.partials[key] = result
+    return result
+
+
 def _wrt_params(function: Function, wrt: Sequence[str], location: object) -> list[int]:
     indices = []
     for name in wrt:
@@ -332,13 +402,19 @@ def derive(function: Function, wrt: Sequence[str], new_loop_id: Callable[[], int
                     function.loc, f"{function.name} and its partials by {', '.join(wrt)}, as columns.")
 
 
-def gradient(value: Node, wrt: Node, new_loop_id: Callable[[], int]) -> Node:
-    """The partials of the float ``value`` with respect to the float or vecN ``wrt`` below it, as
-    ``wrt``'s type (a node of the same trace)."""
+def partials(value: Node, wrt: Node, new_loop_id: Callable[[], int]) -> list[Node]:
+    """The partials of ``value`` by each component of the float or vecN ``wrt`` it was computed from,
+    each of ``value``'s type (nodes of the same trace: what no one reads, DCE drops)."""
     deriver = _Deriver(wrt.type.size, _Shared(new_loop_id))
     units = _unit_columns(deriver.builder, wrt.type)
     deriver.seed(wrt, wrt, tuple(units))  # column c: the unit vector e_c
-    tangents = [deriver.alg.materialise(t, FLOAT) for t in deriver.tangent(value)]
+    return [deriver.alg.materialise(t, value.type) for t in deriver.tangent(value)]
+
+
+def gradient(value: Node, wrt: Node, new_loop_id: Callable[[], int]) -> Node:
+    """The partials of the float ``value`` with respect to the float or vecN ``wrt`` below it, as
+    ``wrt``'s type (a node of the same trace)."""
+    tangents = partials(value, wrt, new_loop_id)
     if len(tangents) == 1:
         return tangents[0]
     return Node("construct", tuple(tangents), (wrt.type.name,), wrt.type, None, value.loc)
