@@ -414,6 +414,9 @@ def partials(value: Node, wrt: Node, new_loop_id: Callable[[], int]) -> list[Nod
 def gradient(value: Node, wrt: Node, new_loop_id: Callable[[], int]) -> Node:
     """The partials of the float ``value`` with respect to the float or vecN ``wrt`` below it, as
     ``wrt``'s type (a node of the same trace)."""
+    if value.type != FLOAT:
+        raise DerivativeError("a gradient is taken of a float value", op=value.op, label=value.label,
+                              location=value.loc, expected="float", found=str(value.type))
     tangents = partials(value, wrt, new_loop_id)
     if len(tangents) == 1:
         return tangents[0]

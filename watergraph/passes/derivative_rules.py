@@ -54,6 +54,9 @@ from ..ops import OPS, Mismatch
 from ..types import FLOAT, Type, float_vector
 from .fold import fold_node
 
+_FOLD_OPERANDS = frozenset({"const", "swizzle", "construct", "not"})
+"""The operand ops :func:`~watergraph.passes.fold.fold_node` looks at: a node with none of them is its own fold."""
+
 Tangent = Node | None
 """A tangent, or None for the structural zero."""
 
@@ -78,8 +81,9 @@ class Builder:
                                       location=like.loc if like is not None else None,
                                       expected=mismatch.expected, found=mismatch.found) from None
         node = Node(name, args, attrs, type_, None, like.loc if like is not None else None)
-        with contextlib.suppress(NonFiniteConstantError):  # left to the compile's fold, which names the line
-            node = fold_node(node)
+        if name == "swizzle" or any(a.op in _FOLD_OPERANDS for a in args):  # else fold_node returns node
+            with contextlib.suppress(NonFiniteConstantError):  # left to the compile's fold, which names the line
+                node = fold_node(node)
         self._made[key] = node
         return node
 
@@ -139,7 +143,10 @@ class Algebra:
         return self.b.op("neg", x, like=at)
 
     def sub(self, x: Tangent, y: Tangent, at: Node) -> Tangent:
-        return self.add(x, self.neg(y, at), at)
+        if is_zero(x) or is_zero(y) or x.type.kind == "matrix":  # type: ignore[union-attr]
+            return self.add(x, self.neg(y, at), at)
+        assert x is not None and y is not None
+        return self.b.op("sub", x, y, like=at)
 
     def scale(self, x: Tangent, factor: Node, at: Node) -> Tangent:
         """``x * factor``, a float side splatted to the other's vector type."""
