@@ -185,6 +185,16 @@ def sin_cos_turns(turns: wg.float) -> wg.vec2:
     return wg.select(quadrant < 1.5, first, second)
 
 
+@wg.tangent_of(sin_cos_turns)
+@wg.function
+def _sin_cos_turns_tangent(turns: wg.float, d_turns: wg.float) -> wg.vec2:
+    """What ``wg.derivative`` and ``wg.gradient`` use for a call of :func:`sin_cos_turns`: d(sin, cos)
+    = 2 pi d_turns (cos, -sin), from the (sin, cos) the call computes anyway (the derivatives of its
+    polynomials would be two more polynomials, equal to these within their truncation error)."""
+    turn = sin_cos_turns(turns)
+    return (2.0 * math.pi * d_turns) * wg.vec2(turn.y, -turn.x)
+
+
 def _gerstner_cycles(rest_xz: wg.Value, time: wg.Value, period_x: float, period_z: float, period_t: float,
                      phase: float) -> wg.Value:
     """One wave's phase theta / (2 pi) at ``rest_xz``: exact reductions first (see GERSTNER_WAVES),

@@ -355,6 +355,59 @@ def test_partials_are_columns_of_the_jacobian():
     np.testing.assert_allclose(got, by_x + by_y * 10, rtol=1e-6, atol=1e-6)
 
 
+@wg.function
+def square(x: wg.float) -> wg.float:
+    return x * x
+
+
+@wg.tangent_of(square)
+@wg.function
+def _square_tangent(x: wg.float, d_x: wg.float) -> wg.float:
+    return 7.0 * d_x  # deliberately not 2 x d_x: the results show which derivative was used
+
+
+@wg.function
+def dot_self(p: wg.vec2) -> wg.float:
+    return wg.dot(p, p)
+
+
+@wg.tangent_of(dot_self)
+@wg.function
+def _dot_self_tangent(p: wg.vec2, d_p: wg.vec2) -> wg.float:
+    return 7.0 * (d_p.x + d_p.y)
+
+
+def test_a_hand_given_derivative_replaces_the_body_on_every_route():
+    @wg.function
+    def one_column(x: wg.float) -> wg.float:
+        return square(x * 3.0)
+
+    @wg.function
+    def by_partials(p: wg.vec2) -> wg.float:
+        return square(p.x * p.y)
+
+    @wg.function
+    def through_the_body(p: wg.vec2) -> wg.float:
+        return dot_self(p)
+
+    p = np.float32([[0.5, 2.0], [-1.0, 3.0]])
+    np.testing.assert_array_equal(wg.sample(wg.derivative(one_column, "x"), x=p[:, 0])[:, 1], [21.0, 21.0])
+    np.testing.assert_allclose(wg.sample(wg.derivative(by_partials, "p"), p=p)[:, 1:], 7.0 * p[:, ::-1])
+    np.testing.assert_array_equal(wg.sample(wg.derivative(through_the_body, "p"), p=p)[:, 1:], 7.0)
+
+
+def test_a_hand_given_derivative_of_the_wrong_signature_is_refused():
+    @wg.function
+    def wrong(x: wg.float) -> wg.vec2:
+        return wg.vec2(x, x)
+
+    wg.tangent_of(square)(wrong)
+    with pytest.raises(DerivativeError) as error:
+        wg.derivative(calls_by_directions, "x")  # any derivative registers what is pending
+    assert "'wrong' cannot be the derivative of 'square'" in str(error.value)
+    assert "expected: (float, float) -> float" in str(error.value) and "found:    (float) -> vec2" in str(error.value)
+
+
 # --- Gerstner ---------------------------------------------------------------------------------------
 
 

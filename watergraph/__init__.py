@@ -119,6 +119,6 @@ __all__ += _OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays: wg.uniform(name, wg.array(wg.vec4, 16), ...)
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)
 
-from .dsl import DerivedFunction, derivative, gradient, partials  # noqa: E402  (exact derivatives: watergraph.passes.derivative)
+from .dsl import DerivedFunction, derivative, gradient, partials, tangent_of  # noqa: E402  (exact derivatives: watergraph.passes.derivative)
 
-__all__ += ["DerivedFunction", "derivative", "gradient", "partials"]
+__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]

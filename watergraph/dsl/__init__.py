@@ -87,6 +87,6 @@ __all__ = [
 __all__ += OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays
 
-from .derivatives import DerivedFunction, derivative, gradient, partials  # noqa: E402  (exact derivatives)
+from .derivatives import DerivedFunction, derivative, gradient, partials, tangent_of  # noqa: E402  (exact derivatives)
 
-__all__ += ["DerivedFunction", "derivative", "gradient", "partials"]
+__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]

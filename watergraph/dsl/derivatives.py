@@ -6,7 +6,7 @@ rule of what a derived function returns is argued there.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import DerivativeError
@@ -19,6 +19,37 @@ from .values import Value
 
 def _new_loop_id() -> int:
     return next(_loop_ids)
+
+
+_pending: list[tuple[ShaderFunction, ShaderFunction]] = []
+
+
+def _register_pending() -> None:
+    """Trace and register the hand-given derivatives (:func:`tangent_of`) before a derivative is taken:
+    decorating traces nothing, like ``@wg.function`` itself."""
+    while _pending:
+        function, tangent = _pending.pop(0)
+        forward.register_tangent(function.traced(), tangent.traced())
+
+
+def tangent_of(function: Any) -> Callable[[ShaderFunction], ShaderFunction]:
+    """Decorate a ``@wg.function`` as ``function``'s derivative along a direction, used wherever a
+    derivative reaches a call of ``function`` instead of the derivative of its body: it takes
+    ``function``'s parameters, then a direction ``d_<name>`` for each float-based one, and returns
+    ``function``'s type. For a function approximating one whose derivative it already computes (a
+    polynomial sine and cosine), where the derivative of the body would be a second approximation."""
+    if not isinstance(function, ShaderFunction):
+        raise DerivativeError("wg.tangent_of names a @wg.function", location=user_location(),
+                              expected="a function decorated with @wg.function", found=type(function).__name__)
+
+    def register(tangent: ShaderFunction) -> ShaderFunction:
+        if not isinstance(tangent, ShaderFunction):
+            raise DerivativeError("wg.tangent_of decorates a @wg.function", location=user_location(),
+                                  expected="@wg.tangent_of(f) above @wg.function", found=type(tangent).__name__)
+        _pending.append((function, tangent))
+        return tangent
+
+    return register
 
 
 class DerivedFunction(ShaderFunction):
@@ -35,6 +66,7 @@ class DerivedFunction(ShaderFunction):
     def traced(self) -> Function:
         if self._traced is None:
             function = self.source.traced()
+            _register_pending()
             make = forward.directional if self.directional else forward.derive
             self._traced = make(function, self.wrt, _new_loop_id)
         return self._traced
@@ -74,6 +106,7 @@ def partials(value: Any, wrt: Any) -> tuple[Value, ...]:
                               found=str(value.type) if isinstance(value, Value) else type(value).__name__)
     _checked_wrt(wrt, "wg.partials", location)
     scope = _check_scope([value, wrt], "partials")
+    _register_pending()
     return tuple(Value(node, scope) for node in forward.partials(value.node, wrt.node, _new_loop_id))
 
 
@@ -86,4 +119,5 @@ def gradient(value: Any, wrt: Any) -> Value:
                               found=str(value.type) if isinstance(value, Value) else type(value).__name__)
     _checked_wrt(wrt, "wg.gradient", location)
     scope = _check_scope([value, wrt], "gradient")
+    _register_pending()
     return Value(forward.gradient(value.node, wrt.node, _new_loop_id), scope)

@@ -35,6 +35,7 @@ state (one per float state and column) in a rebuilt loop, updated by the body's 
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable, Sequence
 
 from ..errors import DerivativeError
@@ -170,7 +171,7 @@ class _Deriver:
         inputs = [(i, c) for i, m in enumerate(mask) if m for c in range(node.args[i].type.size)]
         if len(inputs) < self.columns:
             tangents = self._call_by_partials(node, primal, args, arg_tangents, inputs)
-        elif self.columns > 1:
+        elif self.columns > 1 and node.function not in TANGENTS:
             tangents = self._call_through_body(node, args, arg_tangents)
         else:
             tangents = self._call_by_directions(node, args, arg_tangents, mask)
@@ -279,6 +280,37 @@ class _Deriver:
         self.via[id(node)] = source
 
 
+TANGENTS: weakref.WeakKeyDictionary[Function, Function] = weakref.WeakKeyDictionary()
+"""Directional derivatives given by hand (:func:`register_tangent`), used in place of the body's."""
+
+
+def register_tangent(function: Function, tangent: Function) -> None:
+    """Use ``tangent`` as ``function``'s directional derivative: its parameters are ``function``'s,
+    then a direction for each float, vecN or matN parameter (same types, in order), and it returns
+    ``function``'s type. For a function that approximates one with a known derivative (a polynomial
+    sine whose derivative is the cosine it computes anyway), where the body's own derivative would
+    be a second polynomial."""
+    floats = [p.type for p in function.params if p.type.is_float_based]
+    expected = [*function.param_types, *floats]
+    if list(tangent.param_types) != expected or tangent.return_type != function.return_type:
+        raise DerivativeError(f"'{tangent.name}' cannot be the derivative of '{function.name}'", location=tangent.loc,
+                              expected=f"({', '.join(map(str, expected))}) -> {function.return_type}",
+                              found=f"({', '.join(map(str, tangent.param_types))}) -> {tangent.return_type}")
+    TANGENTS[function] = tangent
+
+
+def _body_tangent(deriver: _Deriver, function: Function, params: list[Node], seeds: list[Tangent]) -> Node:
+    """The tangent of ``function``'s result, its parameters seeded (and replaced by ``params``)."""
+    custom = TANGENTS.get(function)
+    if custom is not None:
+        directions = [deriver.alg.materialise(seed, p.type) for p, seed in zip(params, seeds, strict=True)
+                      if p.type.is_float_based]
+        return Node("call", (*params, *directions), (custom,), function.return_type, None, function.result.loc)
+    for old, new, seed in zip(function.params, params, seeds, strict=True):
+        deriver.seed(old, new, (seed,))
+    return deriver.alg.materialise(deriver.tangent(function.result)[0], function.return_type)
+
+
 def _copied_params(function: Function) -> list[Node]:
     return [Node("param", (), (i, name), p.type, name, p.loc)
             for i, (p, name) in enumerate(zip(function.params, function.param_names, strict=True))]
@@ -294,14 +326,15 @@ def directional_of(function: Function, mask: Sequence[bool], shared: _Shared) ->
     params = _copied_params(function)
     names = list(function.param_names)
     directions: list[Node] = []
-    for old, new, name, marked in zip(function.params, params, function.param_names, mask, strict=True):
+    seeds: list[Tangent] = []
+    for old, name, marked in zip(function.params, function.param_names, mask, strict=True):
         direction = None
         if marked:
             direction = Node("param", (), (len(params) + len(directions), f"d_{name}"), old.type, f"d_{name}", old.loc)
             directions.append(direction)
             names.append(f"d_{name}")
-        deriver.seed(old, new, (direction,))
-    tangent = deriver.alg.materialise(deriver.tangent(function.result)[0], function.return_type)
+        seeds.append(direction)
+    tangent = _body_tangent(deriver, function, params, seeds)
     marked_names = [n for n, m in zip(function.param_names, mask, strict=True) if m]
     result = Function(f"{function.name}_d_{'_'.join(marked_names)}", (*params, *directions), tuple(names), tangent,
                       function.loc, f"The derivative of {function.name} along d_{', d_'.join(marked_names)}.")
@@ -318,10 +351,9 @@ def partial_of(function: Function, index: int, component: int, shared: _Shared) 
         return found
     deriver = _Deriver(1, shared)
     params = _copied_params(function)
-    for i, (old, new) in enumerate(zip(function.params, params, strict=True)):
-        unit = _unit_columns(deriver.builder, old.type)[component] if i == index else None
-        deriver.seed(old, new, (unit,))
-    partial = deriver.alg.materialise(deriver.tangent(function.result)[0], function.return_type)
+    seeds = [_unit_columns(deriver.builder, old.type)[component] if i == index else None
+             for i, old in enumerate(function.params)]
+    partial = _body_tangent(deriver, function, params, seeds)
     name = function.param_names[index] + ("" if function.params[index].type.size == 1 else "xyzw"[component])
     result = Function(f"{function.name}_d_{name}", tuple(params), function.param_names, partial, function.loc,
                       f"The partial derivative of {function.name} by {name}.")
