@@ -565,3 +565,68 @@ def test_a_derived_graph_renders_on_the_gpu_as_in_numpy(backend, gl_context, wgp
     n = np.stack([-dx, np.ones_like(dx), -dz], -1)
     n /= np.linalg.norm(n, axis=-1, keepdims=True)
     np.testing.assert_allclose(reference[..., :3], n * 0.5 + 0.5, atol=2e-6)
+
+
+# --- random differentiable graphs -----------------------------------------------------------------
+
+SMOOTH_UNARY = {
+    "sin": lambda m, a: m.sin(a), "cos": lambda m, a: m.cos(a * 1.7), "exp_sin": lambda m, a: m.exp(m.sin(a)),
+    "soft": lambda m, a: m.sqrt(a * a + 1.0), "atan2": lambda m, a: m.atan2(a, 1.5), "normalize": lambda m, a: m.dot(
+        m.normalize(m.vec3(a, 1.0, a * a)), m.vec3(*W)), "smoothstep": lambda m, a: m.smoothstep(-2.0, 2.0, a),
+}
+SMOOTH_BINARY = {
+    "add": lambda m, a, b: a + b, "sub": lambda m, a, b: a - b, "mul": lambda m, a, b: a * b * 0.5,
+    "mix": lambda m, a, b: m.mix(a, b, 0.3), "length": lambda m, a, b: m.length(m.vec3(a, b, 0.5)),
+    "div": lambda m, a, b: a / (b * b + 1.0), "pow": lambda m, a, b: m.pow(a * a + 0.5, m.sin(b)),
+}
+
+
+def random_recipe(seed, size=24):
+    rng = np.random.default_rng(seed)
+    steps = []
+    for count in range(3, size):
+        if rng.random() < 0.4:
+            steps.append((str(rng.choice(sorted(SMOOTH_UNARY))), int(rng.integers(count)), 0))
+        else:
+            steps.append((str(rng.choice(sorted(SMOOTH_BINARY))), int(rng.integers(count)), int(rng.integers(count))))
+    return steps
+
+
+def run_recipe(m, steps, x, y, z):
+    values = [x, y, z]
+    for name, first, second in steps:
+        if name in SMOOTH_UNARY:
+            values.append(SMOOTH_UNARY[name](m, values[first]))
+        else:
+            values.append(SMOOTH_BINARY[name](m, values[first], values[second]))
+    return values[-1] + values[-2]
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_random_differentiable_graphs_against_central_differences(seed):
+    steps = random_recipe(seed)
+
+    def body(p: wg.vec3) -> wg.float:
+        return run_recipe(WG(), steps, p.x, p.y, p.z)
+
+    points = RNG.uniform(-1, 1, size=(32, 3))
+    derived = wg.sample(wg.derivative(wg.function(body, name=f"random_{seed}"), "p"), p=points.astype(np.float32))
+
+    def differences(h):
+        columns = []
+        for axis in range(3):
+            offset = np.zeros(3)
+            offset[axis] = h
+            columns.append((run_recipe(NP, steps, *(points + offset).T) - run_recipe(NP, steps, *(points - offset).T))
+                           / (2 * h))
+        return np.stack(columns, -1)
+
+    # The reference: central differences at h = 1e-4 in float64; their truncation error h^2 f''' / 6
+    # is estimated from the curvature itself, by the change from h = 2e-4 (4x the error at 1e-4).
+    # The tolerance adds the float32 evaluation of the derived graph: 24 ops of ~6e-8 relative error
+    # each, amplified by the chain's condition, bounded by 1e-4 of the largest partial.
+    fine, coarse = differences(1e-4), differences(2e-4)
+    truncation = np.abs(coarse - fine) / 3
+    scale = max(1.0, np.abs(fine).max())
+    assert np.all(np.abs(derived[:, 1:] - fine) <= 1e-4 * scale + 2 * truncation), (
+        steps, np.abs(derived[:, 1:] - fine).max())
