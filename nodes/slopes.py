@@ -12,6 +12,14 @@ from typing import Any
 
 import watergraph as wg
 
+from ._glossary import documented
+
+_DISPLACEMENT_ARGS = {
+    "offset": "a ``@wg.function`` giving the vec3 displacement (m) of the point at rest at a world\nposition (m).",
+    "rest_xz": "the point's rest position on the plane, world space (m).",
+    "arguments": "the offset function's further arguments, e.g. time (s), in its own units (any).",
+}
+
 
 def normal_from_height(height: Callable[..., wg.Value], xz: wg.Value, *arguments: Any) -> wg.Value:
     """The exact unit normal of the surface y = h(x, z): normalize(-dh/dx, 1, -dh/dz).
@@ -35,15 +43,10 @@ def _rest_tangents(offset: Callable[..., wg.Value], rest_xz: wg.Value, arguments
     return by_x + wg.vec3(1.0, 0.0, 0.0), by_z + wg.vec3(0.0, 0.0, 1.0)
 
 
+@documented(args=_DISPLACEMENT_ARGS)
 def normal_from_displacement(offset: Callable[..., wg.Value], rest_xz: wg.Value, *arguments: Any) -> wg.Value:
     """The exact unit normal of a displaced surface (Gerstner waves, say) at the point displaced from
     ``rest_xz``: normalize(dP/dz x dP/dx), P = (x, 0, z) + offset(rest_xz, ...).
-
-    Args:
-        offset: a ``@wg.function`` giving the vec3 displacement (m) of the point at rest at a world
-            position (m).
-        rest_xz: the point's rest position on the plane, world space (m).
-        arguments: the offset function's further arguments, e.g. time (s), in its own units (any).
 
     Returns:
         the surface normal in world space, y up (unit vector).
@@ -52,15 +55,10 @@ def normal_from_displacement(offset: Callable[..., wg.Value], rest_xz: wg.Value,
     return wg.normalize(wg.cross(along_z, along_x))
 
 
+@documented(args=_DISPLACEMENT_ARGS)
 def displacement_jacobian(offset: Callable[..., wg.Value], rest_xz: wg.Value, *arguments: Any) -> wg.Value:
     """J = det d(x + Dx, z + Dz) / d(x, z) of a displacement: how its horizontal motion squeezes
     (J < 1), stretches (J > 1) or folds (J < 0) the surface.
-
-    Args:
-        offset: a ``@wg.function`` giving the vec3 displacement (m) of the point at rest at a world
-            position (m).
-        rest_xz: the point's rest position on the plane, world space (m).
-        arguments: the offset function's further arguments, e.g. time (s), in its own units (any).
 
     Returns:
         the Jacobian determinant of the horizontal displacement (unitless, 1 = undistorted).

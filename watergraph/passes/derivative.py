@@ -43,6 +43,8 @@ from ..ir import Function, LoopBody, Node
 from ..types import FLOAT, INT, Type, float_vector
 from .derivative_rules import NOT_DIFFERENTIABLE, RULES, Algebra, Builder, Tangent, is_zero
 
+_STRUCTURE = {"loop": "_loop", "loop_out": "_loop_out", "call": "_call"}
+"""The ops with their own handler in :class:`_Deriver`; every other op goes through its rule."""
 _LEAVES = frozenset({"const", "uniform", "texture", "builtin", "varying", "param", "loop_index", "loop_state"})
 
 
@@ -104,17 +106,10 @@ class _Deriver:
                     self._visit(node)
 
     def _visit(self, node: Node) -> None:
-        op = node.op
-        if op in _LEAVES:  # a leaf not seeded: constant along every direction
+        if node.op in _LEAVES:  # a leaf not seeded: constant along every direction
             self.seed(node, node, self.none)
-        elif op == "loop":
-            self._loop(node)
-        elif op == "loop_out":
-            self._loop_out(node)
-        elif op == "call":
-            self._call(node)
         else:
-            self._op(node)
+            getattr(self, _STRUCTURE.get(node.op, "_op"))(node)
 
     def _rebuilt(self, node: Node, args: tuple[Node, ...], attrs: tuple = ()) -> Node:
         if all(a is b for a, b in zip(args, node.args, strict=True)) and not attrs:

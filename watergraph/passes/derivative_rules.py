@@ -240,11 +240,16 @@ def _div(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -> 
     return alg.divide(alg.sub(d[0], alg.scale(d[1], u, u), u), x[1], u)
 
 
-@_rule("matmul")
-def _matmul(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -> Tangent:
-    left = None if is_zero(d[0]) else alg.b.op("matmul", d[0], x[1], like=u)  # type: ignore[arg-type]
-    right = None if is_zero(d[1]) else alg.b.op("matmul", x[0], d[1], like=u)  # type: ignore[arg-type]
+def _product(op: str, alg: Algebra, u: Node, a: Node, b: Node, da: Tangent, db: Tangent) -> Tangent:
+    """A bilinear product's rule, d(a . b) = da . b + a . db (dot, cross, matmul)."""
+    left = None if is_zero(da) else alg.b.op(op, da, b, like=u)  # type: ignore[arg-type]
+    right = None if is_zero(db) else alg.b.op(op, a, db, like=u)  # type: ignore[arg-type]
     return alg.add(left, right, u)
+
+
+@_rule("matmul", "cross", "dot")
+def _bilinear(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -> Tangent:
+    return _product(u.op, alg, u, x[0], x[1], d[0], d[1])
 
 
 @_rule("transpose")
@@ -395,21 +400,7 @@ def _atan2(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -
 
 
 def _dot(alg: Algebra, u: Node, a: Node, b: Node, da: Tangent, db: Tangent) -> Tangent:
-    left = None if is_zero(da) else alg.b.op("dot", da, b, like=u)  # type: ignore[arg-type]
-    right = None if is_zero(db) else alg.b.op("dot", a, db, like=u)  # type: ignore[arg-type]
-    return alg.add(left, right, u)
-
-
-@_rule("dot")
-def _dot_rule(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -> Tangent:
-    return _dot(alg, u, x[0], x[1], d[0], d[1])
-
-
-@_rule("cross")
-def _cross(alg: Algebra, u: Node, x: tuple[Node, ...], d: tuple[Tangent, ...]) -> Tangent:
-    left = None if is_zero(d[0]) else alg.b.op("cross", d[0], x[1], like=u)  # type: ignore[arg-type]
-    right = None if is_zero(d[1]) else alg.b.op("cross", x[0], d[1], like=u)  # type: ignore[arg-type]
-    return alg.add(left, right, u)
+    return _product("dot", alg, u, a, b, da, db)
 
 
 @_rule("length")
