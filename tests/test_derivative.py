@@ -126,6 +126,18 @@ def test_a_loop_computing_x_to_the_n_gives_n_x_to_the_n_minus_1(n):
     np.testing.assert_allclose(got[:, 1], n * x.astype(np.float64) ** (n - 1), rtol=1e-5)
 
 
+def test_a_loop_with_an_early_exit_carries_the_tangent_to_its_exit():
+    @wg.function
+    def newton_sqrt(a: wg.float) -> wg.float:  # x <- (x + a / x) / 2 until x^2 is a to 1e-6
+        return wg.loop(40, 1.0, lambda i, x: (x + a / x) * 0.5, until=lambda i, x: wg.abs(x * x - a) < 1e-6 * a)
+
+    a = np.linspace(0.5, 50.0, 25).astype(np.float32)
+    got = wg.sample(wg.derivative(newton_sqrt, "a"), a=a)
+    np.testing.assert_allclose(got[:, 0], np.sqrt(a.astype(np.float64)), rtol=1e-6)
+    # at convergence the iteration's tangent is its fixed point's, d sqrt(a) = 1 / (2 sqrt(a))
+    np.testing.assert_allclose(got[:, 1], 0.5 / np.sqrt(a.astype(np.float64)), rtol=1e-5)
+
+
 def test_gradient_inside_a_graph_is_the_partials():
     @wg.function
     def field(p: wg.vec2) -> wg.vec2:
@@ -323,6 +335,11 @@ CONVENTIONS = [  # (name, f(x, y), x, y, (df/dx, df/dy))
     ("pow at x = 0", lambda x, y: wg.pow(x, 2.0 + y), 0.0, 0.0, (0.0, math.nan)),
     ("length of the zero vector", lambda x, y: wg.length(wg.vec2(x, y)), 0.0, 0.0, (math.nan, math.nan)),
     ("atan2 at the origin", lambda x, y: wg.atan2(y, x), 0.0, 0.0, (math.nan, math.nan)),
+    ("distance of equal points", lambda x, y: wg.distance(wg.vec2(x, y), wg.vec2(y, x)), 0.5, 0.5,
+     (math.nan, math.nan)),
+    ("normalize of the zero vector", lambda x, y: wg.normalize(wg.vec2(x, y)).x, 0.0, 0.0, (math.nan, math.nan)),
+    ("refract on total reflection", lambda x, y: wg.refract(wg.normalize(wg.vec2(x, -1.0)), wg.vec2(0.0, 1.0),
+                                                            1.5 + y).x, 1.0, 0.0, (0.0, 0.0)),
 ]
 
 
