@@ -21,7 +21,11 @@ What a derivative returns. The IR has no tuples, so a derived function returns o
   parameter (same type) and returns ``f``'s own type: the derivative along that direction. Any
   shape fits; a column of the Jacobian is the call with a unit direction, which folds.
 * :func:`gradient` (``wg.gradient``): inside a graph, the partials of a float value with respect to
-  a float or vecN value it was computed from, as that value's type.
+  a float or vecN value it was computed from, as that value's type; :func:`partials`
+  (``wg.partials``) the Jacobian's columns of a float or vecN value, each of its type, as a
+  Python tuple. Both build in the caller's graph, so DCE drops what is not read (the packed
+  form keeps the value column, and reading a matrix's column is a product with a unit vector):
+  the derived normals in ``nodes/slopes.py`` use these.
 
 Calls, by the cheapest of three routes (the derivative is linear in the direction, so all three
 agree): with one column, the callee's directional derivative, made once per set of parameters that
@@ -29,7 +33,9 @@ carry a tangent (memoised) and called with the column's direction; with more col
 arguments have components (a scalar argument, two columns: ``sin_cos_turns(phase)`` under a vec2
 gradient), the callee's partial by each component (memoised, one call each) and each column their
 combination; otherwise the body's tangents are built at the call, its value once for all the
-columns (a derived callee would compute it once per column). Loops: the tangents are more carried
+columns (a derived callee would compute it once per column). A function given its derivative by
+hand (:func:`register_tangent`, ``wg.tangent_of``) is called through that instead of its body's on
+every route. Loops: the tangents are more carried
 state (one per float state and column) in a rebuilt loop, updated by the body's tangent rules.
 """
 
