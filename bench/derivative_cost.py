@@ -26,6 +26,7 @@ import numpy as np
 import watergraph as wg
 from watergraph.backends.glsl import emit_glsl
 from watergraph.dsl.derivatives import _new_loop_id
+from watergraph.dsl.scopes import collector_paused
 from watergraph.nodes import slopes, waves
 from watergraph.nodes.wake import PATH_SAMPLES, kelvin_wake
 from watergraph.passes import derivative as forward
@@ -117,7 +118,8 @@ def print_times() -> None:
     seconds = []
     for _ in range(RUNS):
         start = time.perf_counter()
-        forward.gradient(value, uv, _new_loop_id)
+        with collector_paused():  # as wg.gradient runs it
+            forward.gradient(value, uv, _new_loop_id)
         seconds.append(time.perf_counter() - start)
     print(f"derivative pass on the 10k-node bench graph ({len(graph.nodes())} nodes): "
           f"{statistics.median(seconds) * 1000:.0f} ms (median of {RUNS})")

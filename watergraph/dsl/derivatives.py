@@ -13,7 +13,7 @@ from ..errors import DerivativeError
 from ..ir import Function, user_location
 from ..passes import derivative as forward
 from .functions import ShaderFunction, _loop_ids
-from .scopes import _check_scope
+from .scopes import _check_scope, collector_paused
 from .values import Value
 
 
@@ -68,7 +68,8 @@ class DerivedFunction(ShaderFunction):
             function = self.source.traced()
             _register_pending()
             make = forward.directional if self.directional else forward.derive
-            self._traced = make(function, self.wrt, _new_loop_id)
+            with collector_paused():  # the pass allocates like tracing does (see collector_paused)
+                self._traced = make(function, self.wrt, _new_loop_id)
         return self._traced
 
 
@@ -107,7 +108,9 @@ def partials(value: Any, wrt: Any) -> tuple[Value, ...]:
     _checked_wrt(wrt, "wg.partials", location)
     scope = _check_scope([value, wrt], "partials")
     _register_pending()
-    return tuple(Value(node, scope) for node in forward.partials(value.node, wrt.node, _new_loop_id))
+    with collector_paused():
+        nodes = forward.partials(value.node, wrt.node, _new_loop_id)
+    return tuple(Value(node, scope) for node in nodes)
 
 
 def gradient(value: Any, wrt: Any) -> Value:
@@ -120,4 +123,6 @@ def gradient(value: Any, wrt: Any) -> Value:
     _checked_wrt(wrt, "wg.gradient", location)
     scope = _check_scope([value, wrt], "gradient")
     _register_pending()
-    return Value(forward.gradient(value.node, wrt.node, _new_loop_id), scope)
+    with collector_paused():
+        node = forward.gradient(value.node, wrt.node, _new_loop_id)
+    return Value(node, scope)

@@ -50,10 +50,14 @@ from typing import Any
 
 from ..errors import GraphStructureError, NonFiniteConstantError
 from ..ir import Node
-from ..ops import OPS, Mismatch
+from ..ops import FLOATY, OPS, Mismatch
 from ..types import FLOAT, Type, float_vector
 from .fold import fold_node
 
+_COMPONENTWISE = frozenset({"add", "sub", "mul", "div", "neg", "abs", "sign", "floor", "fract", "mod", "min", "max",
+                            "step", "mix", "sqrt", "inversesqrt", "pow", "exp", "log", "sin", "cos", "normalize"})
+"""Ops whose result has their operands' type when all are one float type (the op table's rule
+for them, ``_sig_same`` over float and vecN, or mix of three equal types)."""
 _FOLD_OPERANDS = frozenset({"const", "swizzle", "construct", "not"})
 """The operand ops :func:`~watergraph.passes.fold.fold_node` looks at: a node with none of them is its own fold."""
 
@@ -70,17 +74,21 @@ class Builder:
         self._made: dict[tuple[Any, ...], Node] = {}
 
     def op(self, name: str, *args: Node, attrs: tuple[Any, ...] = (), like: Node | None = None) -> Node:
-        key = (name, tuple(map(id, args)), attrs)
+        key = (name, attrs, *map(id, args))
         made = self._made.get(key)
         if made is not None:
             return made
-        try:
-            type_ = OPS[name].infer(tuple(a.type for a in args), attrs)
-        except Mismatch as mismatch:  # a rule's own mistake, never the user's: say which
-            raise GraphStructureError(f"derivative rule built an ill-typed '{name}'", op=name,
-                                      location=like.loc if like is not None else None,
-                                      expected=mismatch.expected, found=mismatch.found) from None
-        node = Node(name, args, attrs, type_, None, like.loc if like is not None else None)
+        loc = like.loc if like is not None else None
+        first = args[0].type
+        if name in _COMPONENTWISE and first in FLOATY and all(a.type is first for a in args):
+            type_ = first  # what the op table's rule gives operands of one float type, without asking it
+        else:
+            try:
+                type_ = OPS[name].infer(tuple(a.type for a in args), attrs)
+            except Mismatch as mismatch:  # a rule's own mistake, never the user's: say which
+                raise GraphStructureError(f"derivative rule built an ill-typed '{name}'", op=name, location=loc,
+                                          expected=mismatch.expected, found=mismatch.found) from None
+        node = Node(name, args, attrs, type_, None, loc)
         if name == "swizzle" or any(a.op in _FOLD_OPERANDS for a in args):  # else fold_node returns node
             with contextlib.suppress(NonFiniteConstantError):  # left to the compile's fold, which names the line
                 node = fold_node(node)
