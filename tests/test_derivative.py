@@ -387,6 +387,20 @@ def test_a_texture_read_is_refused_naming_it():
     assert "-> construct at" in str(error.value)
 
 
+def test_a_parameter_that_is_not_there_or_not_float_is_refused():
+    @wg.function
+    def counted(x: wg.float, n: wg.int) -> wg.float:
+        return x * wg.to_float(n)
+
+    with pytest.raises(DerivativeError, match=r"function 'counted' has no parameter 'y'(.|\n)*expected: x, n"):
+        wg.derivative(counted, "y")
+    with pytest.raises(DerivativeError, match=r"parameter 'n' of function 'counted' is not differentiable"
+                                              r"(.|\n)*expected: a float or vecN parameter\n  found:    int"):
+        wg.derivative(counted, ("x", "n"))
+    with pytest.raises(DerivativeError, match=r"wg.gradient differentiates a float value"):
+        wg.trace_graph(lambda: wg.vec4(wg.gradient(wg.screen_uv(), wg.screen_uv()), 0.0, 1.0))
+
+
 def test_a_result_that_does_not_pack_is_refused_naming_the_directional_form():
     with pytest.raises(DerivativeError, match=r"directional=True"):
         wg.derivative(unit, "v")
