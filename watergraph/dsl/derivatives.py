@@ -89,26 +89,33 @@ def derivative(function: Any, wrt: str | Sequence[str], *, directional: bool = F
     return DerivedFunction(function, names, directional)
 
 
-def _checked_wrt(wrt: Any, what: str, location: Any) -> None:
+def _found(x: Any) -> str:
+    return str(x.type) if isinstance(x, Value) else type(x).__name__
+
+
+def _in_graph(what: str, value: Any, wrt: Any, vectors: bool) -> tuple[Any, Any]:
+    """Check ``value`` (a float, or with ``vectors`` a float or vecN) and ``wrt`` (a float or vecN)
+    of ``wg.<what>``; returns their scope and the hand-given derivatives registered."""
+    location = user_location()
+    kinds = ("scalar", "vector") if vectors else ("scalar",)
+    if not isinstance(value, Value) or value.type.scalar != "float" or value.type.kind not in kinds:
+        expected = "a float or vecN graph value" if vectors else "a float"
+        raise DerivativeError(f"wg.{what} differentiates {'a float or vecN' if vectors else 'a float'} value",
+                              location=location, expected=expected, found=_found(value))
     if not isinstance(wrt, Value) or wrt.type.scalar != "float" or wrt.type.kind not in ("scalar", "vector"):
-        raise DerivativeError(f"{what} is taken with respect to a float or vecN value", location=location,
-                              expected="a float or vecN graph value",
-                              found=str(wrt.type) if isinstance(wrt, Value) else type(wrt).__name__)
+        raise DerivativeError(f"wg.{what} is taken with respect to a float or vecN value", location=location,
+                              expected="a float or vecN graph value", found=_found(wrt))
+    scope = _check_scope([value, wrt], what)
+    _register_pending()
+    return scope, collector_paused()
 
 
 def partials(value: Any, wrt: Any) -> tuple[Value, ...]:
     """The partial derivatives of ``value`` (a float or vecN) by each component of ``wrt`` (a float or
     vecN value ``value`` was computed from), each of ``value``'s type: the Jacobian's columns. They
     are built in the current graph, so a column nobody reads costs nothing."""
-    location = user_location()
-    if not isinstance(value, Value) or value.type.scalar != "float" or value.type.kind not in ("scalar", "vector"):
-        raise DerivativeError("wg.partials differentiates a float or vecN value", location=location,
-                              expected="a float or vecN graph value",
-                              found=str(value.type) if isinstance(value, Value) else type(value).__name__)
-    _checked_wrt(wrt, "wg.partials", location)
-    scope = _check_scope([value, wrt], "partials")
-    _register_pending()
-    with collector_paused():
+    scope, paused = _in_graph("partials", value, wrt, vectors=True)
+    with paused:  # the pass allocates like tracing does (see collector_paused)
         nodes = forward.partials(value.node, wrt.node, _new_loop_id)
     return tuple(Value(node, scope) for node in nodes)
 
@@ -116,13 +123,7 @@ def partials(value: Any, wrt: Any) -> tuple[Value, ...]:
 def gradient(value: Any, wrt: Any) -> Value:
     """The partial derivatives of the float ``value`` with respect to ``wrt`` (a float or vecN value
     ``value`` was computed from), as ``wrt``'s type: ``wg.gradient(h, xz)`` is (dh/dx, dh/dz)."""
-    location = user_location()
-    if not isinstance(value, Value) or value.type.name != "float":
-        raise DerivativeError("wg.gradient differentiates a float value", location=location, expected="a float",
-                              found=str(value.type) if isinstance(value, Value) else type(value).__name__)
-    _checked_wrt(wrt, "wg.gradient", location)
-    scope = _check_scope([value, wrt], "gradient")
-    _register_pending()
-    with collector_paused():
+    scope, paused = _in_graph("gradient", value, wrt, vectors=False)
+    with paused:
         node = forward.gradient(value.node, wrt.node, _new_loop_id)
     return Value(node, scope)
