@@ -11,6 +11,7 @@ from . import dsl as _dsl
 from .dsl import (
     BUILTINS,
     ArrayValue,
+    DerivedFunction,
     TextureValue,
     TypeConstructor,
     Value,
@@ -22,8 +23,10 @@ from .dsl import (
     color2d,
     constant,
     depth2d,
+    derivative,
     frag_coord,
     function,
+    gradient,
     graph,
     inverse_projection,
     inverse_view,
@@ -36,11 +39,13 @@ from .dsl import (
     mat4,
     material,
     model_matrix,
+    partials,
     per_fragment,
     per_vertex,
     projection,
     resolution,
     screen_uv,
+    tangent_of,
     texture,
     time,
     trace_graph,
@@ -118,7 +123,4 @@ __all__ = [
 __all__ += _OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays: wg.uniform(name, wg.array(wg.vec4, 16), ...)
 __all__ += ["Frame", "frame"]  # frames: chains of full-frame passes (watergraph.frame)
-
-from .dsl import DerivedFunction, derivative, gradient, partials, tangent_of  # noqa: E402  (exact derivatives: watergraph.passes.derivative)
-
-__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]
+__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]  # exact derivatives

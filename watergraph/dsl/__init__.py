@@ -44,6 +44,7 @@ from .constructors import (
     vec3,
     vec4,
 )
+from .derivatives import DerivedFunction, derivative, gradient, partials, tangent_of
 from .functions import MAX_LOOP_COUNT, ShaderFunction, function, loop
 from .graphs import graph, trace_graph
 from .inputs import (
@@ -86,7 +87,4 @@ __all__ = [
 ]
 __all__ += OP_FUNCTIONS  # wg.sin, wg.mix, ...: the op table's DSL functions
 __all__ += ["ArrayValue", "array"]  # uniform arrays
-
-from .derivatives import DerivedFunction, derivative, gradient, partials, tangent_of  # noqa: E402  (exact derivatives)
-
-__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]
+__all__ += ["DerivedFunction", "derivative", "gradient", "partials", "tangent_of"]  # exact derivatives

@@ -50,7 +50,8 @@ from typing import Any
 
 from ..errors import GraphStructureError, NonFiniteConstantError
 from ..ir import Node
-from ..ops import FLOATY, OPS, Mismatch
+from ..op_signatures import FLOATY, Mismatch
+from ..ops import OPS
 from ..types import FLOAT, Type, float_vector
 from .fold import fold_node
 
