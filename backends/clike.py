@@ -7,7 +7,6 @@ order exactly as the graph says (floating-point ``a + (b + c)`` is never re-asso
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
@@ -16,9 +15,11 @@ from watergraph.constants import constant_array
 from watergraph.errors import TargetError
 from watergraph.naming import comment_text
 from watergraph.ops import OPS, evaluate_op
-from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Stmt, expr_nodes, make_stage
+from watergraph.program import Expr, FunctionDef, Let, LoopStmt, Program, Temp, expr_nodes, make_stage
 from watergraph.types import FLOAT, Type, vector_of
 from watergraph.version import __version__
+
+from .printer import StatementPrinter
 
 PRIMARY = 16
 UNARY = 15
@@ -107,19 +108,6 @@ def arithmetic_operand(operand: Expr, other: Expr) -> Expr:
     return operand
 
 
-def inlined_comment(loc: object, current: tuple[str, object] | None) -> tuple[str | None, tuple[str, object] | None]:
-    """The provenance comment text for a statement copied out of an inlined function, when it is
-    the first of that function's statements in a row, and the new "current function"."""
-    function = getattr(loc, "function", "")
-    if not function:
-        return None, None
-    origin = (function, getattr(loc, "function_loc", None))
-    if origin == current:
-        return None, current
-    where = f" (defined at {origin[1]})" if origin[1] else ""
-    return comment_text(f"inlined {function}{where}"), origin
-
-
 def int_literal_text(value: int, target: str) -> str:
     """A 32-bit int literal; a larger constant is refused here rather than by the target's compiler."""
     number = int(value)
@@ -176,13 +164,7 @@ def wrapped_integer_literal(e: Expr) -> tuple[Any, ...] | None:
     return tuple(v.item() for v in literal_value(e).reshape(-1))
 
 
-@dataclass
-class Line:
-    indent: int
-    text: str
-
-
-class CLikeEmitter:
+class CLikeEmitter(StatementPrinter):
     """Prints one Program as a C-like shading language. Subclasses set the dialect tables."""
 
     target: ClassVar[str] = ""
@@ -190,12 +172,9 @@ class CLikeEmitter:
     conventions: ClassVar[dict[str, str]] = {}
     type_names: ClassVar[dict[str, str]] = {}
     calls: ClassVar[dict[str, str]] = {}
-    indent_unit = "    "
 
     def __init__(self, program: Program) -> None:
         self.program = program
-        self.loop_depth = 0
-        self.in_function = False
         self.helpers: dict[str, str] = {}
         self.special: dict[str, Callable[[Expr], tuple[str, int]]] = {
             "const": self.print_const,
@@ -403,49 +382,27 @@ class CLikeEmitter:
 
     # --- statements --------------------------------------------------------------------------------
 
-    def block(self, stmts: list[Stmt], indent: int) -> list[Line]:
-        lines: list[Line] = []
-        for stmt in stmts:
-            comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
-            if comment:
-                lines.append(Line(indent, f"// {comment}"))
-            if isinstance(stmt, Let):
-                value = self.expr(stmt.value)
-                lines.append(Line(indent, self.let_statement(stmt.temp.name, stmt.temp.type, value)))
-            else:
-                lines.extend(self.loop(stmt, indent))
-        return lines
+    def let_line(self, stmt: Let) -> str:
+        return self.let_statement(stmt.temp.name, stmt.temp.type, self.expr(stmt.value))
 
-    def loop(self, stmt: LoopStmt, indent: int) -> list[Line]:
-        where = f"at {stmt.loc}" if stmt.loc else ""
-        lines = [Line(indent, f"// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
-                              f"{stmt.count} iterations")]
-        for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(Line(indent, self.var_statement(state.name, state.type, self.expr(init))))
-        lines.append(Line(indent, self.loop_header(stmt.index.name, stmt.count)))
-        self.loop_depth += 1
-        lines.extend(self.block(stmt.body, indent + 1))
-        for state, update in zip(stmt.states, stmt.updates, strict=True):
-            if update.op == "ref" and update.temp is state:
-                continue
-            lines.append(Line(indent + 1, f"{state.name} = {self.expr(update)};"))
-        if stmt.stop is not None:
-            lines.append(Line(indent + 1, f"if ({self.expr(stmt.stop)}) {{"))
-            lines.append(Line(indent + 2, "break;"))
-            lines.append(Line(indent + 1, "}"))
-        self.loop_depth -= 1
-        lines.append(Line(indent, "}"))
-        return lines
+    def state_declaration(self, state: Temp, init: Expr) -> str:
+        return self.var_statement(state.name, state.type, self.expr(init))
 
-    def render_lines(self, lines: list[Line]) -> list[str]:
-        return [self.indent_unit * line.indent + line.text for line in lines]
+    def loop_open(self, stmt: LoopStmt) -> str:
+        return self.loop_header(stmt.index.name, stmt.count)
+
+    def state_update(self, state: Temp, update: Expr) -> str:
+        return f"{state.name} = {self.expr(update)};"
+
+    def loop_exit(self, stop: Expr) -> list[tuple[int, str]]:
+        return [(0, f"if ({self.expr(stop)}) {{"), (1, "break;"), (0, "}")]
+
+    def loop_close(self) -> str:
+        return "}"
 
     def function_lines(self, function: FunctionDef) -> list[str]:
-        self.in_function = True
-        body = self.render_lines(self.block(function.body, 1))
-        result = self.expr(function.result)
-        self.in_function = False
-        return [*body, f"{self.indent_unit}return {result};"]
+        body = self.block(function.body, 1)
+        return [*body, f"{self.indent_unit}return {self.expr(function.result)};"]
 
     # --- shared facts for templates ----------------------------------------------------------------
 
@@ -459,8 +416,3 @@ class CLikeEmitter:
         if program.doc:
             lines.append(program.doc.strip().splitlines()[0])
         return [comment_text(line) for line in lines]
-
-    def function_comment(self, function: FunctionDef) -> str:
-        origin = f" (defined at {function.loc})" if function.loc else ""
-        doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
-        return comment_text(f"{function.label}{origin}{doc}")

@@ -136,7 +136,7 @@ class GlslEmitter(CLikeEmitter):
         program = self.program
         stage = program.fragment
         functions = self.function_rows(stage.functions)
-        main_body = self.render_lines(self.block(stage.body, 1))
+        main_body = self.block(stage.body, 1)
         result = self.expr(stage.result)
         varyings = [{"type": self.type_name(v.type), "name": v.name, "comment": comment_text(v.label or "")}
                     for v in (program.vertex.varyings if program.vertex is not None else [])]

@@ -36,7 +36,7 @@ class GlslVertexEmitter(GlslEmitter):
         stage = self.program.vertex
         assert stage is not None
         functions = self.function_rows(stage.functions)
-        main_body = self.render_lines(self.block(stage.body, 1))
+        main_body = self.block(stage.body, 1)
         attributes = [{"location": ATTRIBUTE_LOCATIONS[name], "type": self.type_name(_builtin_type(name)),
                        "name": f"wg_{name}"} for name in VERTEX_ATTRIBUTES if name in stage.builtins]
         uniforms = self.uniform_rows([u for u in self.program.uniforms if u.name in stage.reads.uniforms])

@@ -48,10 +48,10 @@ from .clike import (
     VERTEX_ATTRIBUTES,
     arithmetic_operands,
     format_float,
-    inlined_comment,
     int_literal_text,
     literals_only,
 )
+from .printer import StatementPrinter
 from .templating import render
 from .texture_rows import row_flipped
 from .tsl_helpers import (
@@ -148,10 +148,11 @@ def _temp_names(program: Program) -> set[str]:
     return names
 
 
-class TslEmitter:
+class TslEmitter(StatementPrinter):
     target: ClassVar[str] = "tsl"
     file_suffix: ClassVar[str] = ".tsl.js"
     conventions: ClassVar[dict[str, str]] = CONVENTIONS
+    indent_unit: ClassVar[str] = "\t"
 
     def __init__(self, program: Program, module_stem: str | None = None) -> None:
         self.program = program
@@ -159,7 +160,6 @@ class TslEmitter:
         self.imports: set[str] = set()
         self.three_imports: set[str] = set()
         self.helpers: dict[str, str] = {}
-        self.loop_depth = 0
         self.function_builtins = entry_point_builtins_by_function(program)
         self.inlined_functions = reading_uniform_arrays(program)  # no layout: see reading_uniform_arrays
         self.unnamed = False  # emitting the body of one of those (see declared)
@@ -372,49 +372,32 @@ class TslEmitter:
 
     # --- statements --------------------------------------------------------------------------------
 
-    def block(self, stmts: list[Stmt], indent: str) -> list[str]:
-        lines: list[str] = []
-        for stmt in stmts:
-            comment, self.inlined_from = inlined_comment(stmt.loc, getattr(self, "inlined_from", None))
-            if comment:
-                lines.append(f"{indent}// {comment}")
-            if isinstance(stmt, Let) and stmt.value.op in TEXTURE_READS:
-                # three.js stores every texture read in a variable of its own already: a named Const
-                # would only add a copy of it, so the node is held in a plain JS constant.
-                lines.append(f"{indent}const {stmt.temp.name} = {self.expr(stmt.value)};")
-            elif isinstance(stmt, Let):  # a Var if of literals only: see CONVENTIONS: constant_integers
-                held = "toVar" if literals_only(stmt.value) else "toConst"
-                value = self.expr(stmt.value)
-                lines.append(f"{indent}const {stmt.temp.name} = {value}.{held}({self.declared(stmt.temp)});")
-            else:
-                lines.extend(self.loop(stmt, indent))
-        return lines
+    def let_line(self, stmt: Let) -> str:
+        if stmt.value.op in TEXTURE_READS:
+            # three.js stores every texture read in a variable of its own already: a named Const
+            # would only add a copy of it, so the node is held in a plain JS constant.
+            return f"const {stmt.temp.name} = {self.expr(stmt.value)};"
+        held = "toVar" if literals_only(stmt.value) else "toConst"  # a Var of literals only: CONVENTIONS
+        return f"const {stmt.temp.name} = {self.expr(stmt.value)}.{held}({self.declared(stmt.temp)});"
 
-    def loop(self, stmt: LoopStmt, indent: str) -> list[str]:
+    def state_declaration(self, state: Temp, init: Expr) -> str:
+        return f"const {state.name} = {self.expr(init)}.toVar({self.declared(state)});"
+
+    def loop_open(self, stmt: LoopStmt) -> str:
         self.use("Loop", "int")
         self.helpers["loop"] = LOOP_HELPER
-        where = f"at {stmt.loc}" if stmt.loc else ""
-        lines = [f"{indent}// loop '{comment_text(stmt.label or 'loop')}' {comment_text(where)}: at most "
-                 f"{stmt.count} iterations"]
-        for state, init in zip(stmt.states, stmt.inits, strict=True):
-            lines.append(f"{indent}const {state.name} = {self.expr(init)}.toVar({self.declared(state)});")
         index = stmt.index.name
-        lines.append(f"{indent}wgLoop( {stmt.count}, {js_string(index)}, ( {{ {index} }} ) => {{")
-        inner = indent + "\t"
-        self.loop_depth += 1
-        lines.extend(self.block(stmt.body, inner))
-        for state, update in zip(stmt.states, stmt.updates, strict=True):
-            if update.op == "ref" and update.temp is state:
-                continue
-            lines.append(f"{inner}{state.name}.assign( {self.expr(update)} );")
-        if stmt.stop is not None:
-            self.use("If", "Break")
-            lines.append(f"{inner}If( {self.expr(stmt.stop)}, () => {{")
-            lines.append(f"{inner}\tBreak();")
-            lines.append(f"{inner}}} );")
-        self.loop_depth -= 1
-        lines.append(f"{indent}}} );")
-        return lines
+        return f"wgLoop( {stmt.count}, {js_string(index)}, ( {{ {index} }} ) => {{"
+
+    def state_update(self, state: Temp, update: Expr) -> str:
+        return f"{state.name}.assign( {self.expr(update)} );"
+
+    def loop_exit(self, stop: Expr) -> list[tuple[int, str]]:
+        self.use("If", "Break")
+        return [(0, f"If( {self.expr(stop)}, () => {{"), (1, "Break();"), (0, "} );")]
+
+    def loop_close(self) -> str:
+        return "} );"
 
     def declared(self, temp: Temp) -> str:
         """No name in a function three inlines: its locals land in the caller's scope once per call, and
@@ -424,7 +407,7 @@ class TslEmitter:
     def function_block(self, function: FunctionDef) -> dict[str, Any]:
         self.use("Fn")
         self.unnamed = function.name in self.inlined_functions
-        body = self.block(function.body, "\t\t\t")
+        body = self.block(function.body, 3)
         self.unnamed = False
         result = self.expr(function.result)
         extra = [(BUILTIN_DEFAULTS[b][0], BUILTINS[b]) for b in self.function_builtins.get(function.name, ())]
@@ -433,10 +416,8 @@ class TslEmitter:
                            for name, type_ in params)
         layout = (f"{{ name: {js_string(function.name)}, type: {js_string(TYPE_NAMES[function.return_type.name])}, "
                   f"inputs: [ {inputs} ] }}") if function.name not in self.inlined_functions else None
-        origin = f" (defined at {function.loc})" if function.loc else ""
-        doc = f": {function.doc.strip().splitlines()[0]}" if function.doc else ""
         return {
-            "comment": comment_text(f"{function.label}{origin}{doc}"),
+            "comment": self.function_comment(function),
             "name": function.name,
             "params": ", ".join(name for name, _ in params),
             "param_types": ", ".join(node_type(type_) for _, type_ in params),
@@ -449,7 +430,7 @@ class TslEmitter:
         program = self.program
         self.use("Fn")
         functions = [self.function_block(f) for f in program.functions]
-        main_body = self.block(program.fragment.body, "\t\t")
+        main_body = self.block(program.fragment.body, 2)
         result = self.expr(program.fragment.result)
         return render(
             "tsl.js.j2",

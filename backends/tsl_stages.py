@@ -69,7 +69,7 @@ class TslMaterialEmitter(TslEmitter):
         members = [("position", stage.outputs["position"]), *(("normal", n) for n in [stage.normal] if n is not None),
                    *((v.name, v.value) for v in stage.varyings)]
         layout = ", ".join(f"{name}: {js_string(value.type.name)}" for name, value in members)
-        body = self.block(statements, "\t\t")
+        body = self.block(statements, 2)
         values = ", ".join(self.expr(value) for _, value in members)
         return [f"\tconst wgVertexOutputs = struct( {{ {layout} }} );", "\tconst wgVertex = Fn( () => {", *body,
                 f"\t\treturn wgVertexOutputs( {values} );", "\t} )();",
@@ -94,7 +94,7 @@ class TslMaterialEmitter(TslEmitter):
         normal = self.vertex_output("normal", stage.normal) if stage.normal is not None else None
         if normal is not None:
             self.use("normalize", "transformNormalToView")
-        main_body = self.block(program.fragment.body, "\t\t")
+        main_body = self.block(program.fragment.body, 2)
         result = self.expr(program.fragment.result)
         used_builtins = self.factory_builtins()
         return render(

@@ -367,7 +367,7 @@ class WgslEmitter(CLikeEmitter):
         """The template fields every WGSL module has: the fragment body and result (printed here, after
         whatever the caller printed first), the uniform struct, the bindings, and the helpers that all
         the printing so far asked for (so this comes last)."""
-        main_body = self.render_lines(self.block(self.program.fragment.body, 1))
+        main_body = self.block(self.program.fragment.body, 1)
         result = self.expr(self.program.fragment.result)
         members, struct_size, binding_rows = self.resource_declarations()
         return {

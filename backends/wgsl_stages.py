@@ -47,7 +47,7 @@ class WgslMaterialEmitter(WgslEmitter):
         stage = program.vertex
         assert stage is not None
         functions = self.function_rows()
-        vertex_body = self.render_lines(self.block(stage.body, 1))
+        vertex_body = self.block(stage.body, 1)
         normal = self.expr(stage.normal) if stage.normal is not None else (
             "wg_vertex_normal" if "vertex_normal" in stage.builtins else "vec3f(0.0)")
         varyings = [{"name": v.name, "type": self.type_name(v.type), "value": self.expr(v.value),
