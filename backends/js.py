@@ -29,11 +29,11 @@ import re
 from typing import Any, ClassVar
 
 from watergraph.errors import TargetError
-from watergraph.ir import Function, Graph, Node
+from watergraph.ir import Graph, Node, bundle_roots
 from watergraph.naming import comment_text
 from watergraph.passes import compile_graph
 from watergraph.program import Expr, FunctionDef, Program
-from watergraph.types import FLOAT, Type
+from watergraph.types import Type
 from watergraph.version import __version__
 
 from .clike import BINARY_OPERATORS, CONDITIONAL, PRIMARY, UNARY, CLikeEmitter
@@ -397,13 +397,6 @@ def _substitute(formula: str, operands: list[str]) -> str:
     return re.sub(r"(?<![\w.])[abc](?![\w(])", lambda m: operands["abc".index(m.group(0))], formula)
 
 
-def _bundle(calls: list[Node]) -> Node:
-    params = tuple(Node("param", (), (i, f"r{i}"), c.type, f"r{i}", None) for i, c in enumerate(calls))
-    carrier = Function("wg_exports", params, tuple(p.label or "" for p in params),
-                       Node("const", (), ((0.0,),), FLOAT, None, None), None)
-    return Node("call", tuple(calls), (carrier,), FLOAT, None, None)
-
-
 def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list[FunctionDef]]:
     """One Program holding every exported function (a shared callee is emitted once)."""
     calls = []
@@ -415,7 +408,7 @@ def cpu_module_program(functions: list[Any], module: str) -> tuple[Program, list
         args = tuple(Node("uniform", (), (f"cpu_argument_{i}", (0,) * p.type.components, "", None), p.type, None, None)
                      for i, p in enumerate(traced.params))
         calls.append(Node("call", args, (traced,), traced.return_type, None, traced.loc))
-    program = compile_graph(Graph(module, _bundle(calls), None, None), CPU_KEEPS_FUNCTIONS)
+    program = compile_graph(Graph(module, bundle_roots(calls, "wg_exports", "r"), None, None), CPU_KEEPS_FUNCTIONS)
     exported_calls = program.fragment.result.args
     if len(exported_calls) != len(functions) or any(c.op != "call" for c in exported_calls):
         raise TargetError("an exported function folded to a constant", expected="functions of their parameters",

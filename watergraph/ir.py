@@ -22,7 +22,7 @@ from typing import Any
 
 from .errors import GraphStructureError, SourceLocation
 from .provenance import internal_code_prefixes, source_name
-from .types import Type
+from .types import FLOAT, Type
 
 _INTERNAL_PREFIXES = internal_code_prefixes()  # frames there are skipped when looking for the user's line
 
@@ -370,6 +370,18 @@ def functions_in_order(roots: list[Node]) -> list[Function]:
 
     visit(roots)
     return result
+
+
+def bundle_roots(roots: list[Node], carrier: str, prefix: str) -> Node:
+    """One node standing for several roots, for the passes, which take one: a ``call`` whose
+    arguments are ``roots`` of a function ``carrier`` (parameters ``<prefix>0``, ...) that returns a
+    constant nobody reads. Every pass already rewrites call arguments, so the roots come out of the
+    passes as the call's arguments, optimised together (a value two roots share is merged once);
+    the caller takes them out again and the carrier never reaches a Program's code."""
+    params = tuple(Node("param", (), (i, f"{prefix}{i}"), r.type, f"{prefix}{i}", None) for i, r in enumerate(roots))
+    function = Function(carrier, params, tuple(p.label or "" for p in params),
+                        Node("const", (), ((0.0,),), FLOAT, None, None), None)
+    return Node("call", tuple(roots), (function,), FLOAT, None, None)
 
 
 STAGE_PIN = "stage_pin"

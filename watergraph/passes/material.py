@@ -3,15 +3,14 @@
 The stage pass (:mod:`.stages`) splits the traced material; the ordinary graph passes then run once
 over both stages together, so a function or an expression both stages use is merged and optimised
 once. They take one root, so the roots travel as the arguments of one ``call`` of a function that
-returns nothing anyone reads (:func:`_bundle`): every pass already rewrites call arguments. The
+returns nothing anyone reads (:func:`~watergraph.ir.bundle_roots`): every pass already rewrites call arguments. The
 bundle is opened again before scheduling and never reaches a Program.
 """
 
 from __future__ import annotations
 
-from ..ir import Function, Graph, Material, Node, functions_in_order, nodes_and_functions
+from ..ir import Graph, Material, Node, bundle_roots, functions_in_order, nodes_and_functions
 from ..program import FunctionDef, Program, Varying, make_stage
-from ..types import FLOAT
 from .name import name_bodies, name_globals, name_scope
 from .schedule import _NEVER_BAKED, _check_roots_on_top, _Scheduler, program_inputs, schedule_function
 from .stages import split_stages
@@ -36,13 +35,6 @@ class _StageScheduler(_Scheduler):
         return self.root_names.get(id(node)) or super().fallback_name(node)
 
 
-def _bundle(roots: list[Node]) -> Node:
-    params = tuple(Node("param", (), (i, f"root{i}"), r.type, f"root{i}", None) for i, r in enumerate(roots))
-    carrier = Function("wg_stage_roots", params, tuple(p.label or "" for p in params),
-                       Node("const", (), ((0.0,),), FLOAT, None, None), None)
-    return Node("call", tuple(roots), (carrier,), FLOAT, None, None)
-
-
 def _stage_functions(roots: list[Node], definitions: dict[int, FunctionDef]) -> list[FunctionDef]:
     return [definitions[id(f)] for f in functions_in_order(roots)]
 
@@ -53,8 +45,9 @@ def compile_material_stages(material: Material, optimize) -> Program:
     vertex_roots = [staged.position, *([staged.normal] if staged.normal is not None else []), staged.clip,
                     *staged.varyings]
     roots = [staged.color, *vertex_roots]
-    optimized, report = optimize(Graph(material.name, _bundle(roots), material.doc, material.loc,
-                                       material.traced_node_count, material.tolerance))
+    carrier = bundle_roots(roots, "wg_stage_roots", "root")
+    optimized, report = optimize(Graph(material.name, carrier, material.doc, material.loc, material.traced_node_count,
+                                       material.tolerance))
     roots = list(optimized.output.args)
     color, vertex_roots = roots[0], roots[1:]
     has_normal = staged.normal is not None
