@@ -277,3 +277,46 @@ def test_the_hull_mask_agrees_on_every_backend(backend, hull_family_reference):
 
     image = need(lambda: render(hull_family, backend, size=HULL_FAMILY_SIZE), backend)
     assert failures(compare(hull_family_reference, image), DEFAULT_TOLERANCE) == []
+
+
+# Hull offsets in front of the water (m; negative: behind it), one per column, and whether each is masked.
+# The first three straddle the margin closely: a comparison biased by 0.3 m either way (beyond
+# HULL_DEPTH_MARGIN) masks the margin/2 and the behind-by-2-margins hulls, or draws the twice-the-margin one.
+MARGIN_OFFSETS = (2.0 * HULL_DEPTH_MARGIN, 0.5 * HULL_DEPTH_MARGIN, -2.0 * HULL_DEPTH_MARGIN, 0.25, -0.25, np.inf)
+MARGIN_MASKED = (True, False, False, True, False, False)
+WATER_DISTANCES = (3.0, 10.0, 30.0)  # one row each: the scene above sees its water 7 to 14 m away
+
+
+def margin_inputs(program: wg.Program, size: tuple[int, int], convention: str) -> dict:
+    """Water at WATER_DISTANCES (rows, top first) on each pixel's ray; the hull MARGIN_OFFSETS nearer (columns).
+    The window depths come from the projection formula (fixtures.window_depth), not from the node."""
+    width, height = size
+    camera = Camera(position=(0.0, 0.0, 0.0), target=(0.0, 0.0, -1.0), near=0.5, far=200.0)
+    projection = camera.projection(width / height, convention)
+    water = np.repeat(np.array(WATER_DISTANCES)[:, None], width, axis=1)
+    hull = water - np.array(MARGIN_OFFSETS)[None, :]
+    u = (np.arange(width) + 0.5) / width
+    v = 1.0 - (np.arange(height) + 0.5) / height  # row 0 is the top
+    view_position = np.stack([np.broadcast_to((2 * u - 1)[None, :] / projection[0, 0], water.shape) * water,
+                              np.broadcast_to((2 * v - 1)[:, None] / projection[1, 1], water.shape) * water,
+                              -water], axis=-1)
+    return {"hull_depth": window_depth(hull, projection, convention), "view_position": view_position.astype(np.float32),
+            "inverse_projection": np.linalg.inv(projection)}
+
+
+@pytest.mark.parametrize("backend", ("numpy", *BACKENDS))
+def test_the_margin_decides_within_a_centimetre(backend):
+    """A hull in front of the water by twice HULL_DEPTH_MARGIN (2 cm) masks it, one in front by half the margin
+    (the waterline at the hull's wall) or behind it by twice the margin does not, at 3, 10 and 30 m.
+
+    The test scene above cannot tell: its water lies about 0.47 m behind the lid, so a comparison biased
+    by 0.3 m still masks all of it. A float32 window depth holds the view depth to 1.6e-5 m at 30 m (its
+    rounding taken back through the inverse projection in float64), far inside the 5 mm between each
+    verdict and the margin."""
+    from watergraph.harness.render import render as render_graph
+
+    size = (len(MARGIN_OFFSETS), len(WATER_DISTANCES))
+    image = need(lambda: render_graph(visibility_probe, backend, margin_inputs, size), backend)
+    expected = np.where(np.array(MARGIN_MASKED), 0.0, 1.0)
+    for row, distance in enumerate(WATER_DISTANCES):
+        assert image[row, :, 0].tolist() == expected.tolist(), (distance, image[row, :, 0])
