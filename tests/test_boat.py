@@ -19,7 +19,9 @@ import pytest
 import watergraph as wg
 from watergraph.backends.js import write_js_module
 from watergraph.harness.mesh import plane_mesh, render_material_moderngl, surface_height_material, top_down_inputs
+from watergraph.nodes import buoyancy
 from watergraph.nodes.buoyancy import HULL_POINTS, hull_water_plane
+from watergraph.nodes.waves import gerstner_height
 
 from .conftest import ROOT, need
 from .test_js_target import call_in_node
@@ -70,3 +72,75 @@ def test_the_boat_pose_is_the_same_in_node_and_in_sample(js_module):
     sampled = wg.sample(hull_water_plane, center_xz=np.array(CENTER, np.float32), yaw=YAW, time=TIME,
                         amplitude_scale=1.0)
     assert np.abs(js - sampled).max() < 1e-4
+
+
+def least_squares_pose(center: tuple[float, float], yaw: float, heights: np.ndarray) -> np.ndarray:
+    """(heave, pitch, roll) of the float64 least-squares plane h = heave + x tan(pitch) + z tan(roll)
+    through ``heights`` at the body-space HULL_POINTS (numpy.linalg.lstsq, not the node's weights)."""
+    design = np.array([[1.0, x, z] for x, z in HULL_POINTS])
+    (heave, slope_x, slope_z), *_ = np.linalg.lstsq(design, heights, rcond=None)
+    return np.array([heave, np.arctan(slope_x), np.arctan(slope_z)])
+
+
+def hull_world_points(center: tuple[float, float], yaw: float) -> np.ndarray:
+    """World (x, z) of each hull point, in float64: x along (cos yaw, sin yaw), z along (-sin yaw, cos yaw)."""
+    forward, starboard = np.array([np.cos(yaw), np.sin(yaw)]), np.array([-np.sin(yaw), np.cos(yaw)])
+    return np.array([np.array(center) + forward * x + starboard * z for x, z in HULL_POINTS])
+
+
+@pytest.mark.parametrize("center, yaw, time", [(CENTER, YAW, TIME), ((3.0, -2.0), -2.3, 17.25)])
+def test_the_pose_is_the_least_squares_plane_of_the_hull_heights(js_module, center, yaw, time):
+    """hull_water_plane, through wg.sample and the emitted js, against a float64 lstsq fit of the
+    Gerstner heights sampled at the hull points (world points placed here, in float64).
+
+    Tolerance 1e-4 (m, rad): the node places its points in float32, rounded by up to 6.1e-5 m at 1234 m,
+    where the surface's slope (at most sum k A = 0.30) moves a height by up to 1.8e-5 m; the fit's
+    weights (at most 0.27 /m in magnitude, 8 points) carry that to under 4e-5. Measured: 1.2e-6 (sample)
+    and 4.2e-6 (js). Fitting the first point only moves the pose by 0.48 and 0.15 m here."""
+    world = hull_world_points(center, yaw)
+    heights = wg.sample(gerstner_height, world_xz=world.astype(np.float32), time=time,
+                        amplitude_scale=1.0).astype(np.float64)
+    assert np.ptp(heights) > 0.02  # the hull spans real waves
+    expected = least_squares_pose(center, yaw, heights)
+    sampled = wg.sample(hull_water_plane, center_xz=np.array(center, np.float32), yaw=yaw, time=time,
+                        amplitude_scale=1.0)
+    js = np.array(call_in_node(js_module, [("hull_water_plane", [list(center), yaw, time, 1.0])])[0])
+    off = np.abs(sampled - expected).max(), np.abs(js - expected).max()
+    print(f"pose {expected}: wg.sample off by {off[0]:.1e}, js by {off[1]:.1e}")
+    assert np.abs(sampled - expected).max() < 1e-4
+    assert np.abs(js - expected).max() < 1e-4
+
+
+WAVE_AMPLITUDE, WAVE_LENGTH, WAVE_ANGLE = 0.5, 200.0, 0.4  # m, m, rad: a long swell, crests 200 m apart
+
+
+@wg.function
+def planar_wave_height(world_xz: wg.vec2, time: wg.float, amplitude_scale: wg.float) -> wg.float:
+    """One straight-crested wave A sin(k d.x - omega t), at rest phase 0 at the origin at t = 0."""
+    k = 2.0 * np.pi / WAVE_LENGTH
+    direction = wg.vec2(float(np.cos(WAVE_ANGLE)), float(np.sin(WAVE_ANGLE)))
+    return amplitude_scale * WAVE_AMPLITUDE * wg.sin(k * wg.dot(direction, world_xz) - np.sqrt(9.81 * k) * time)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.9, -2.2])
+def test_one_planar_wave_gives_its_closed_form_pitch_and_roll(monkeypatch, yaw):
+    """hull_water_plane's own body, traced afresh over one planar wave (instead of the Gerstner sea): at a
+    node of the wave (h = 0 at the hull's centre) the surface is h = A sin(k d.r), r the offset from the
+    centre, whose tangent plane gives heave 0, tan(pitch) = A k d.forward, tan(roll) = A k d.starboard.
+
+    Tolerance: the plane through A sin(k d.r) departs from its tangent by at most A (k R)^3 / 6 at the
+    hull points (no quadratic term at a node), R = 2.2 m the farthest point; the least-squares fit carries
+    that through each row of its weights (sum of magnitudes, computed here), plus 1e-6 for float32."""
+    monkeypatch.setattr(buoyancy, "gerstner_height", planar_wave_height)
+    plane = wg.function(hull_water_plane.fn)  # a fresh trace that calls the wave above
+    k = 2.0 * np.pi / WAVE_LENGTH
+    direction = np.array([np.cos(WAVE_ANGLE), np.sin(WAVE_ANGLE)])
+    forward, starboard = np.array([np.cos(yaw), np.sin(yaw)]), np.array([-np.sin(yaw), np.cos(yaw)])
+    found = wg.sample(plane, center_xz=np.zeros(2, np.float32), yaw=yaw, time=0.0, amplitude_scale=1.0)
+    expected = np.array([0.0, np.arctan(WAVE_AMPLITUDE * k * direction @ forward),
+                         np.arctan(WAVE_AMPLITUDE * k * direction @ starboard)])
+    radius = max(np.hypot(x, z) for x, z in HULL_POINTS)
+    weights = np.linalg.pinv(np.array([[1.0, x, z] for x, z in HULL_POINTS]))
+    bound = np.abs(weights).sum(axis=1) * WAVE_AMPLITUDE * (k * radius) ** 3 / 6.0 + 1e-6
+    assert abs(expected[1]) + abs(expected[2]) > 0.01  # the wave tilts the hull both ways
+    assert np.all(np.abs(found - expected) <= bound), (found, expected, bound)
