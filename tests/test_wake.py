@@ -219,3 +219,85 @@ def test_the_uniform_array_reaches_the_vertex_stage_on_every_backend(backend, gl
     # may be off by 2e-4 (SwiftShader's sin/cos; exp and sqrt are closer): at most 16 * 0.06 * 2e-4.
     assert np.abs(found[:, 1] - expected[:, 1]).max() < 16 * 0.06 * 2e-4, backend
 
+
+
+TRACK = (1.0, 30.0, 2901)  # distances behind the boat along its track (m): from, to, samples (1 cm apart)
+
+
+@wg.graph
+def wake_along_the_track() -> wg.Value:
+    """The wake's height along the track of a straight run in +x, the boat at the origin (screen x: distance)."""
+    behind = TRACK[0] + (TRACK[1] - TRACK[0]) * (wg.screen_uv().x * TRACK[2] - 0.5) / (TRACK[2] - 1)
+    wake = kelvin_wake(wg.vec2(-behind, 0.0), wg.time(), boat_path())
+    return wg.vec4(wake.x, 0.0, 0.0, 1.0)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_transverse_wavelength_is_two_pi_u_squared_over_g(backend):
+    """Along the track the transverse waves are 2 pi U^2 / g long (16.01 m at 5 m/s): the deep-water
+    waves that keep pace with the boat (c = U, k = g / U^2).
+
+    On the track every ring's wave runs along the heading (cos theta = 1), and a ring emitted tau ago
+    meets the point s behind the boat at d = U tau - s from its origin, with phase k d - omega tau = -g s / U^2
+    for every tau: the height is cos(k s) times a positive envelope, so its zeros are those of
+    cos(k s), whatever the envelope. Tolerance 0.05 m on the wavelength from 3 zero spacings: the node's
+    c = U + 1e-3 m/s (its guard against c = 0) lengthens it by 0.04% (6e-3 m) and leaves a phase drift
+    of 4e-4 rad per second of age (2e-2 m over the 24 m measured); float32 phases and GPU cosines (2e-4)
+    move a zero by under 1e-3 m; linear interpolation between 1 cm samples, by less."""
+    from watergraph.harness.render import render as render_graph
+
+    inputs = {"boat_path": _straight_path(), "time": NOW}
+    height = need(lambda: render_graph(wake_along_the_track, backend, inputs, (TRACK[2], 1)), backend)[0, :, 0]
+    behind = np.linspace(*TRACK)
+    sign = np.signbit(height)
+    cross = np.flatnonzero(sign[1:] != sign[:-1])
+    zeros = behind[cross] - height[cross] * (behind[cross + 1] - behind[cross]) / (height[cross + 1] - height[cross])
+    expected = 2.0 * math.pi * SPEED**2 / 9.81
+    print(f"{backend}: zeros at {np.round(zeros, 3)} m, expected every {expected / 2:.3f} m from {expected / 4:.3f}")
+    assert np.abs(height).max() > 0.02  # a real wake on the track
+    assert len(zeros) == 4, zeros  # at k s = pi/2 + n pi, n = 0..3, within 1..30 m
+    wavelength = 2.0 * (zeros[-1] - zeros[0]) / (len(zeros) - 1)
+    assert abs(wavelength - expected) < 0.05, wavelength
+    assert abs(zeros[0] - expected / 4) < 0.05, zeros[0]
+
+
+@pytest.mark.parametrize("age", [2.0, 5.0])
+def test_a_live_ring_carries_its_deep_water_wave(age):
+    """One live sample's height and slopes on its own ring against a cos(k d - omega tau) and
+    -a sin(k d - omega tau) k n, worked out here in float64 from the path: the velocity from the
+    neighbours, c = max(U cos theta, 0.35 U) + 1e-3, k = g / c^2, omega = g / c, the closed-form fade and
+    the hull filter smoothstep(0.25, 0.5, cos theta). On its ring the band is 1.
+
+    Tolerance: float32 phase (k d and omega tau up to 12 rad, each rounded to ~1e-6 rad, and the mod
+    by 2 pi) leaves the height within a * 1e-5; 2e-6 m absolute covers the float32 products of a 0.06 m wave."""
+    k_sample = 4
+    strengths = np.zeros(PATH_SAMPLES)
+    strengths[k_sample] = 1.0
+    path = _straight_path(strengths)
+    origin = path[k_sample, :2]
+    velocity = (path[k_sample - 1, :2] - path[k_sample + 1, :2]) / (path[k_sample - 1, 2] - path[k_sample + 1, 2])
+    speed = float(np.linalg.norm(velocity))
+    heading = velocity / speed
+    radius = speed * age / 4.0
+
+    @wg.graph
+    def wake_at_point() -> wg.Value:
+        return kelvin_wake(wg.uniform("point", wg.vec2, 0.0), wg.time(), boat_path())
+
+    for angle in (0.3, 1.2, 2.0):  # on the ring, seen from the origin at theta = angle / 2
+        turn = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+        point = origin + radius * heading + radius * (turn @ heading)
+        offset = point - origin
+        distance = float(np.linalg.norm(offset))
+        direction = offset / distance
+        cos_theta = float(direction @ heading)
+        c = max(speed * cos_theta, 0.35 * speed) + 1e-3
+        wavenumber, omega = 9.81 / c**2, 9.81 / c
+        phase = wavenumber * distance - omega * age
+        edge = min(max((cos_theta - 0.25) / 0.25, 0.0), 1.0)
+        amplitude = 0.06 * math.exp(-age / 8.0) * math.sqrt(0.8 / (0.8 + radius)) * edge * edge * (3 - 2 * edge)
+        expected = np.array([amplitude * math.cos(phase), *(-amplitude * math.sin(phase) * wavenumber * direction)])
+        found = wg.evaluate(wake_at_point, {"boat_path": path, "time": path[k_sample, 2] + age, "point": point},
+                            (1, 1))[0, 0, :3]
+        tolerance = amplitude * 1e-5 * np.array([1.0, wavenumber, wavenumber]) + 2e-6
+        assert np.all(np.abs(found - expected) <= tolerance), (angle, found, expected)
