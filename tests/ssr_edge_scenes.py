@@ -44,6 +44,12 @@ SCENES = {
     "low_wall": EdgeScene("low_wall", (((-1.5, -1.0, -6.0), (1.5, -0.4, -5.0)),), (0.0, 1.0, 0.0)),
 }
 
+NEAR_EXIT = EdgeScene("near_exit", (((-1.5, 2.1, -4.4), (1.5, 2.12, -4.0)),), (0.0, 1.0, 0.5))
+"""A thin target near where the reflected rays leave the screen: water facets tilted 27 degrees towards
+the camera send the rays up steeply (their 40 m segments end far above the screen), and a plank 2 cm
+thick, 2.1 m up and 4.0 to 4.4 m away, seen from below at a grazing angle, catches those from about 3 m
+away in a band a few pixels high just under the top edge."""
+
 
 def projection() -> np.ndarray:
     return Camera(fov_y_degrees=60.0, near=0.1, far=100.0).projection(1.0, "gl")

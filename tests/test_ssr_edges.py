@@ -14,7 +14,7 @@ import pytest
 import watergraph as wg
 from watergraph.nodes.ssr import screen_reflection
 
-from .ssr_edge_scenes import SCENES, near_edges, render, tally
+from .ssr_edge_scenes import NEAR_EXIT, SCENES, near_edges, projection, render, tally
 
 SIZE = 256
 
@@ -52,3 +52,35 @@ def test_the_truth_sees_both_directions_of_silhouette():
     _, low_wall = render(SCENES["low_wall"], 64)
     assert np.sum(board["water"] & ~np.all(board["visible"], axis=0)) > 0
     assert np.sum(low_wall["water"] & ~np.any(low_wall["visible"], axis=0)) == 0
+
+
+def test_a_thin_target_near_the_screen_exit_is_hit():
+    """NEAR_EXIT at 128 x 128: the reflected segments run 40 m, mostly off screen, so the stride comes from
+    the part that stays on it. Each target pixel's segment is computed here in float64 (reflect, project,
+    the slab rule): only about a third lies on screen, so 64 taps along all of it would be 4.3 to 4.6
+    pixels apart, against 1.5 to 1.6 along the clipped part; the plank's image is 6 pixels high, and
+    the ray crosses the plank inside it, leaving a window of a few pixels between the crossing and the
+    image's top edge where a tap must land. With the clip every ray the truth sees hit the plank is a hit
+    (measured 156 of 156); without it, 0 of 156."""
+    size = 128
+    inputs, truth = render(NEAR_EXIT, size)
+    on_plank = truth["water"] & np.all(truth["visible"], axis=0) & (truth["label"] == 1)
+    start = inputs["view_position"].astype(np.float64)[on_plank]
+    normal = np.array(NEAR_EXIT.water_normal) / np.linalg.norm(NEAR_EXIT.water_normal)
+    view = start / np.linalg.norm(start, axis=-1, keepdims=True)
+    ray = view - 2.0 * (view @ normal)[:, None] * normal
+
+    def pixel(point: np.ndarray) -> np.ndarray:
+        clip = np.c_[point, np.ones(len(point))] @ projection().T
+        return (clip[:, :2] / clip[:, 3:] * 0.5 + 0.5) * size
+
+    begin, delta = pixel(start), pixel(start + 40.0 * ray) - pixel(start)
+    room = np.where(delta >= 0, size - begin, begin)
+    on_screen = np.minimum((room / np.abs(delta)).min(axis=1), 1.0)
+    assert on_plank.sum() > 100 and on_screen.max() < 0.4  # the segments run far off the top of the screen
+
+    out = wg.evaluate(wg.compile_graph(ssr_graph()), inputs, (size, size))
+    target, frame = tally(truth, out, on_plank), tally(truth, out, truth["water"])
+    print(f"plank: {target}; whole frame: {frame}")
+    assert target.hits >= 0.95 * on_plank.sum(), str(target)
+    assert frame.false_hits == 0, str(frame)
