@@ -52,6 +52,35 @@ def test_exact_fresnel_matches_the_fresnel_equations():
     assert np.allclose(out, fresnel_equations(cos_theta, N), atol=2e-6)
 
 
+def test_water_ior_is_that_of_visible_light():
+    """1.333: water at 20 degrees C, from 1.331 (red, 700 nm) to 1.337 (blue, 450 nm) across the visible."""
+    assert 1.331 <= WATER_IOR <= 1.337
+
+
+@pytest.mark.parametrize("ior", [1.5, 2.42])  # crown glass, diamond: F0 0.040 and 0.172
+def test_f0_and_exact_fresnel_of_other_dielectrics(ior):
+    """Beyond water's 1.333: the formulas hold for every medium denser than air, not just near n = 1.3
+    (where ior - 1 and ior mod 1 agree, and so do n^2 - 1 and n^2 mod 1)."""
+    f0 = evaluate(lambda: wg.vec3(f0_from_ior(ior + wg.screen_uv().x * 0.0)), size=(1, 1))[0, 0, 0]
+    assert f0 == pytest.approx(((ior - 1) / (ior + 1)) ** 2, rel=1e-6)
+    cos_theta = (np.arange(64) + 0.5) / 64
+    out = evaluate(lambda: wg.vec3(fresnel_dielectric(wg.screen_uv().x, ior)))[0, :, 0]
+    assert np.allclose(out, fresnel_equations(cos_theta, ior), atol=2e-6)
+
+
+def test_exact_fresnel_seen_from_under_water_reflects_all_beyond_the_critical_angle():
+    """Relative index 1 / 1.333 (looking up at the surface from below): total internal reflection (F = 1)
+    beyond the critical angle, sin = 1 / 1.333, and the Fresnel equations inside it. A band of 0.01 in
+    cos theta about the critical angle is left out: there the reflectance falls with infinite slope."""
+    n = 1.0 / N
+    cos_critical = math.sqrt(1.0 - n * n)
+    cos_theta = (np.arange(256) + 0.5) / 256
+    out = evaluate(lambda: wg.vec3(fresnel_dielectric(wg.screen_uv().x, n)), size=(256, 1))[0, :, 0]
+    beyond, inside = cos_theta < cos_critical - 0.01, cos_theta > cos_critical + 0.01
+    assert np.all(out[beyond] == 1.0), out[beyond]
+    assert np.allclose(out[inside], fresnel_equations(cos_theta[inside], n), atol=2e-6)
+
+
 def gl_projection(aspect: float = 1.0) -> np.ndarray:
     return Camera(fov_y_degrees=60.0, near=0.1, far=100.0).projection(aspect, "gl")
 
