@@ -121,7 +121,7 @@ ERRORS = [
      "a 'for' loop without a constant trip count needs an iteration cap"),
     ("float f(float x) {\n    float a = 3.0;\n    return a & x;\n}", 3, "'&' needs ints or uints"),
     ("float f(float x) {\n    return noise(x);\n}", 2, "unknown function 'noise'"),
-    ("float f(float x) {\n    float y = x * 2.0\n    return y;\n}", 3, "GLSL syntax error"),
+    ("float f(float x) {\n    float y = x * 2.0\n    return y;\n}", 2, "a ';' is missing at the end of line 2"),
     ("#include \"common.glsl\"\nfloat f(float x) { return x; }", 1, "#include file 'common.glsl' not found"),
     ("varying float fade;\nfloat f(float x) { return x * fade; }", 1, "'varying' global 'fade' has no value"),
     ("float f(float x) {\n    return f(x - 1.0);\n}", 2, "recursion in function 'f'"),

@@ -51,6 +51,11 @@ class Comparison:
     psnr: float
     flip_mean: float | None
     nan_mismatch: int
+    # the pixel with the largest channel error (the first such in row order), x and y from the top left
+    # of the PNGs the report writes; both images' RGBA there (None for NaN), for where_to_look
+    worst_pixel: tuple[int, int] = (0, 0)
+    worst_reference: tuple[float | None, ...] = ()
+    worst_test: tuple[float | None, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -71,6 +76,7 @@ def compare(reference: np.ndarray, test: np.ndarray) -> Comparison:
     finite = np.where(np.isfinite(diff), diff, 1.0)
     mse = float(np.mean(finite**2))
     psnr = float("inf") if mse == 0 else float(10 * np.log10(1.0 / mse))
+    row, column = np.unravel_index(int(np.argmax(per_pixel)), per_pixel.shape) if per_pixel.size else (0, 0)
     return Comparison(
         max_abs=float(per_pixel.max()),
         mean_abs=float(finite.mean()),
@@ -78,7 +84,16 @@ def compare(reference: np.ndarray, test: np.ndarray) -> Comparison:
         psnr=psnr,
         flip_mean=flip_mean(reference, test),
         nan_mismatch=int(one_nan.any(axis=-1).sum()),
+        worst_pixel=(int(column), int(row)),
+        worst_reference=_pixel(reference, int(row), int(column)),
+        worst_test=_pixel(test, int(row), int(column)),
     )
+
+
+def _pixel(image: np.ndarray, row: int, column: int) -> tuple[float | None, ...]:
+    if not image.size:
+        return ()
+    return tuple(None if np.isnan(v) else float(v) for v in image[row, column].reshape(-1))
 
 
 def compare_reliable(reference: np.ndarray, test: np.ndarray, reliable: np.ndarray | None) -> Comparison:
@@ -121,12 +136,31 @@ def failures(comparison: Comparison, tolerance: dict[str, float]) -> list[str]:
     broken = []
     if comparison.fraction_over > tolerance["max_fraction_over"]:
         limit = tolerance["max_fraction_over"]
-        broken.append(f"{comparison.fraction_over:.4%} of pixels over 1/255 (limit {limit:.2%})")
+        broken.append(f"{comparison.fraction_over:.4%} of pixels over 1/255 (limit {limit:.2%}, which leaves room "
+                      "only for rare edge pixels: a wider difference is a real disagreement)")
     if comparison.max_abs > tolerance["max_abs"]:
         broken.append(f"max error {comparison.max_abs * 255:.2f}/255 (limit {tolerance['max_abs'] * 255:.1f}/255)")
     if comparison.flip_mean is not None and comparison.flip_mean > tolerance["flip_mean"]:
         broken.append(f"FLIP mean {comparison.flip_mean:.4f} (limit {tolerance['flip_mean']})")
     return broken
+
+
+def _rgba(values: tuple[float | None, ...]) -> str:
+    return "(" + ", ".join("NaN" if v is None else f"{v:.4f}" for v in values) + ")"
+
+
+def where_to_look(comparison: Comparison, backend: str, diff_image: str | None = None) -> str:
+    """The line a failed comparison adds to its problems: the worst pixel, where it is and both
+    values there, and the difference image that shows the rest."""
+    x, y = comparison.worst_pixel
+    pairs = zip(comparison.worst_reference, comparison.worst_test, strict=True)
+    errors = [float("inf") if a is None or b is None else abs(a - b) for a, b in pairs]
+    channel = "rgba"[int(np.argmax(errors))] if errors else "?"
+    worst = errors[int(np.argmax(errors))] if errors else 0.0
+    off = "NaN in one image" if worst == float("inf") else f"off by {worst * 255:.2f}/255 in {channel}"
+    look = f"; the rest is bright in {diff_image}" if diff_image else ""
+    return (f"worst pixel x={x}, y={y} (from the top left): numpy {_rgba(comparison.worst_reference)}, "
+            f"{backend} {_rgba(comparison.worst_test)}, {off}{look}")
 
 
 def heat_map(reference: np.ndarray, test: np.ndarray, gain: float = 32.0) -> np.ndarray:

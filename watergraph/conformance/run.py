@@ -23,7 +23,7 @@ from ..files import png_bytes, write_bytes_atomically, write_text_atomically
 from ..ir import Graph, Material
 from ..passes import compile_graph
 from ..version import __version__
-from .metrics import compare_reliable, failures, heat_map, tolerance_for
+from .metrics import compare_reliable, failures, heat_map, tolerance_for, where_to_look
 
 
 @dataclass
@@ -101,6 +101,8 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
             convention = DEPTH_CONVENTION[backend]
             comparison = compare_reliable(references[convention], image, masks.get(backend))
             problems = failures(comparison, applied)
+            if problems:  # where to look: the worst pixel and the difference image
+                problems.append(where_to_look(comparison, backend, f"{folder}/{backend}.diff.png" if folder else None))
             images[backend] = image
             metrics = comparison.to_dict()
             if backend in masks:

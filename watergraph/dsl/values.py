@@ -14,11 +14,13 @@ from typing import Any
 import numpy as np
 
 from .. import types as t
+from ..conversion_hints import mixed_numbers_hint, mixed_numbers_summary
 from ..errors import ArityError, GraphTypeError, SwizzleError, WatergraphError
 from ..ir import Node, user_location
 from ..op_signatures import Mismatch
 from ..ops import OPS
 from ..types import Type
+from .python_numbers import python_number_error
 from .scopes import _check_scope, _counted, _Scope
 
 Number = int | float | bool
@@ -64,6 +66,22 @@ class Value:
         )
 
     __hash__ = object.__hash__
+
+    # a Python number: math.sin(v), float(v), int(v), round(v) would need the value while tracing
+    def __float__(self) -> float:
+        raise python_number_error(self, "float")
+
+    def __int__(self) -> int:
+        raise python_number_error(self, "int")
+
+    def __index__(self) -> int:
+        raise python_number_error(self, "int")
+
+    def __complex__(self) -> complex:
+        raise python_number_error(self, "complex")
+
+    def __round__(self, digits: Any = None) -> Value:
+        raise python_number_error(self, "round")
 
     # arithmetic
     def __add__(self, other: Any) -> Value:
@@ -248,12 +266,14 @@ def _make(op: str, values: Sequence[Value], attrs: tuple[Any, ...] = ()) -> Valu
     try:
         result_type = spec.infer(tuple([v.node.type for v in values]), attrs)
     except Mismatch as mismatch:
+        types, labels = [v.node.type for v in values], [v.node.label for v in values]
         raise GraphTypeError(
-            f"type mismatch in {op}",
+            mixed_numbers_summary(op, types, labels),
             op=op,
             location=user_location(),
             expected=mismatch.expected,
             found=_describe_operands(values),
+            hint=mixed_numbers_hint(op, types, labels),
         ) from None
     return Value(_new_node(op, tuple([v.node for v in values]), attrs, result_type), scope)
 

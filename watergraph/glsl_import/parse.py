@@ -64,6 +64,67 @@ def parse(source: Preprocessed) -> Tree:
         _CURRENT.names = BUILTIN_TYPE_NAMES
 
 
+PUNCTUATION = {"SEMICOLON": ";", "RPAR": ")", "COMMA": ",", "RSQB": "]", "RBRACE": "}", "COLON": ":",
+               "LPAR": "(", "LBRACE": "{", "LSQB": "[", "QMARK": "?", "DOT": "."}
+"""The characters a user types for the grammar's punctuation, in the order they are offered: the
+closers a statement or call most often lacks come first."""
+OPERATORS = {"ASSIGN_OP": "=", "ADDITIVE_OP": "+ -", "MULTIPLICATIVE_OP": "* / %", "RELATIONAL_OP": "< >",
+             "EQUALITY_OP": "==", "SHIFT_OP": "<< >>", "BIT_AND": "&", "BIT_OR": "|", "BIT_XOR": "^",
+             "INCREMENT": "++ --", "UNARY_OP": "! ~", "__ANON_0": "||", "__ANON_1": "^^", "__ANON_2": "&&"}
+VALUES = {"NAME": "a name", "TYPE_NAME": "a type", "FLOAT": "a number", "INT": "a number", "TRUE": "true",
+          "FALSE": "false"}
+"""Terminals that start an expression (with LPAR, ADDITIVE_OP and UNARY_OP): offered as "an expression"."""
+
+
+def _quoted(items: list[str]) -> str:
+    quoted = [f"'{item}'" for item in items]
+    return quoted[0] if len(quoted) == 1 else f"{', '.join(quoted[:-1])} or {quoted[-1]}"
+
+
+def expected_in_words(terminals: list[str]) -> str:
+    """What the parser would accept, as the user writes it: "a ',' or ')'", "a ';' or an operator
+    (+ - * / ...)", "an expression", never lark's terminal names (``RPAR``, ``__ANON_0``)."""
+    names = set(terminals)
+    parts = []
+    expression = "NAME" in names and ("FLOAT" in names or "INT" in names)
+    if expression:
+        names -= {*VALUES, "LPAR", "ADDITIVE_OP", "UNARY_OP", "INCREMENT"}
+    statement = {"RETURN", "IF", "FOR"} <= names
+    if statement:
+        names -= {name for name in names if name.isupper() and name.isalpha() and name not in PUNCTUATION}
+    marks = [PUNCTUATION[name] for name in PUNCTUATION if name in names]
+    if marks:
+        parts.append("a " + _quoted(marks))
+    operators = [OPERATORS[name] for name in OPERATORS if name in names]
+    if len(operators) > 3:
+        parts.append("an operator (" + " ".join(" ".join(operators).split()[:8]) + " ...)")
+    elif operators:
+        parts.append("the operator " + _quoted(" ".join(operators).split()))
+    if expression:
+        parts.append("an expression (a name, a number, a call, ...)")
+    if statement:
+        parts.append("a statement or declaration")
+    words = [f"'{name.lower()}'" for name in sorted(names) if name.isupper() and name.isalpha()
+             and name not in PUNCTUATION and name not in OPERATORS and name not in VALUES]
+    parts += words[:4] + (["..."] if len(words) > 4 else [])
+    shown = [VALUES[name] for name in VALUES if name in names and not expression]
+    parts += list(dict.fromkeys(shown))
+    return ", or ".join(parts) if len(parts) < 3 else ", ".join(parts[:-1]) + ", or " + parts[-1]
+
+
+def _missing_semicolon(terminals: list[str], lines: list[str], line: int, column: int) -> int | None:
+    """The line that lacks a ';' when the parser wanted one and the unexpected token starts a line
+    of its own after a line not ending a statement (``float y = x * 2.0`` then ``return y;``)."""
+    if "SEMICOLON" not in terminals or not 0 < line <= len(lines) or lines[line - 1][: column - 1].strip():
+        return None
+    previous = line - 1
+    while previous > 0 and not lines[previous - 1].strip():
+        previous -= 1
+    if previous == 0 or lines[previous - 1].rstrip().endswith((";", "{", "}")):
+        return None
+    return previous
+
+
 def syntax_error(error: UnexpectedInput, source: Preprocessed) -> GlslImportError:
     line = getattr(error, "line", 0) or 0
     column = getattr(error, "column", 0) or 0
@@ -78,7 +139,13 @@ def syntax_error(error: UnexpectedInput, source: Preprocessed) -> GlslImportErro
         found, expected = "the end of the source", sorted(error.expected)
     else:
         found, expected = str(error), []
-    shown = ", ".join(expected[:8]) + (" ..." if len(expected) > 8 else "")
     context = lines[line - 1].strip() if 0 < line <= len(lines) else ""
+    lacking = _missing_semicolon(expected, lines, line, column)
+    if lacking is not None:
+        where = source.location(lacking, len(lines[lacking - 1].rstrip()) + 1)  # just after its last character
+        return GlslImportError(f"GLSL syntax error: a ';' is missing at the end of line {where.line}, "
+                               f"`{lines[lacking - 1].strip()}`", location=where,
+                               expected="';' after the statement", found=f"{found} on the next line, `{context}`")
     return GlslImportError(f"GLSL syntax error near `{context}`", location=source.location(line, column),
-                           expected=shown or "a GLSL construct of the supported subset", found=found)
+                           expected=expected_in_words(expected) or "a GLSL construct of the supported subset",
+                           found=found)

@@ -7,6 +7,7 @@ data (JSON) or are produced by other passes, so it checks every structural rule 
 from __future__ import annotations
 
 from ..builtins import BUILTINS
+from ..conversion_hints import mixed_numbers_hint, mixed_numbers_summary
 from ..errors import ArityError, GraphStructureError, GraphTypeError, LoopError
 from ..ir import Graph, Node
 from ..op_signatures import Mismatch
@@ -79,8 +80,10 @@ def check_node(node: Node) -> None:
     try:
         inferred = spec.infer(tuple(a.type for a in node.args), node.attrs)
     except Mismatch as mismatch:
-        _fail(node, f"type mismatch in {node.op}", mismatch.expected, ", ".join(str(a.type) for a in node.args))
-        return
+        types, labels = [a.type for a in node.args], [a.label for a in node.args]
+        raise GraphTypeError(mixed_numbers_summary(node.op, types, labels), op=node.op, label=node.label,
+                             location=node.loc, expected=mismatch.expected, found=", ".join(map(str, types)),
+                             hint=mixed_numbers_hint(node.op, types, labels)) from None
     except (TypeError, ValueError, IndexError, KeyError, AttributeError):
         # the op table's rules read the attributes the DSL and the loader always give; a node built
         # by hand may carry anything there (a swizzle of an object), which the rule cannot even read
