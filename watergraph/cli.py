@@ -1,4 +1,4 @@
-"""The ``watergraph`` command line: list, eval, compile, validate, doctor, conformance, demo.
+"""The ``watergraph`` command line: each command is one function here, its options in ``build_parser``.
 
 Every WatergraphError is printed as its message (no traceback) with exit status 2; outputs are
 written atomically, so a failed command never leaves a half-written file.
@@ -44,10 +44,14 @@ def parse_assignment(text: str) -> tuple[str, Any]:
 
 
 def cmd_list(args: argparse.Namespace) -> int:
+    """Each graph's inputs by their Python name, with the JavaScript key the TSL factory gives each:
+    ``uniforms.waveAmplitude`` for ``wave_amplitude``, ``sceneDepth`` among its options for a texture."""
+    from .backends.tsl_helpers import camel_case, uniform_keys
     from .passes import compile_graph
 
     for graph in pick_graphs(args.file, None):
         program = compile_graph(graph)
+        keys = uniform_keys([u.name for u in program.uniforms])
         print(f"{graph.name}  ({graph.loc})")
         if graph.doc:
             print(f"  {graph.doc.splitlines()[0]}")
@@ -56,9 +60,11 @@ def cmd_list(args: argparse.Namespace) -> int:
             default = values[0] if len(values) == 1 else f"({', '.join(values)})"
             extra = f"  range {uniform.range}" if uniform.range else ""
             doc = f"  {uniform.doc}" if uniform.doc else ""
-            print(f"  uniform  {uniform.name}: {uniform.type} = {default}{extra}{doc}")
+            js = f"  (JS uniforms.{keys[uniform.name]})"
+            print(f"  uniform  {uniform.name}: {uniform.type} = {default}{js}{extra}{doc}")
         for texture in program.textures:
-            print(f"  texture  {texture.name}: {texture.kind}{'  ' + texture.doc if texture.doc else ''}")
+            js = f"  (JS option {camel_case(texture.name)})"
+            print(f"  texture  {texture.name}: {texture.kind}{js}{'  ' + texture.doc if texture.doc else ''}")
         if program.builtins:
             print(f"  builtins {', '.join(program.builtins)}")
     return 0
@@ -261,52 +267,66 @@ def add_output_flags(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--json", action="store_true", help="print one JSON document on stdout, nothing else")
 
 
+GRAPH_FILE = "a Python file defining graphs with @wg.graph (or @wg.material)"
+ONE_GRAPH = "only this graph, by name (default: every graph of the file)"
+OUT_FOLDER = "the folder to write into (created if missing)"
+SIZE_HELP = "the image size, WIDTHxHEIGHT (default: 256x256)"
+DESCRIPTION = ("watergraph compiles shader graphs written in Python to GLSL, WGSL and three.js TSL, renders them "
+               "on every backend and compares each with the NumPy reference.")
+
+
 def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
     from .backends.registry import TARGETS
+    from .harness.render import BACKENDS
 
     # The targets are the registry's: a target added there is a choice here, in the registry's order.
     targets = list(TARGETS)
-    parser = argparse.ArgumentParser(prog="watergraph", description=__doc__.splitlines()[0] if __doc__ else None)
-    commands = parser.add_subparsers(dest="command", required=True)
+    parser = argparse.ArgumentParser(prog="watergraph", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=f"watergraph {__version__}",
+                        help="print watergraph's version and exit")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = commands.add_parser("list", help="the graphs a Python file defines, with their inputs")
-    p.add_argument("file")
+    p.add_argument("file", help=GRAPH_FILE)
     p.set_defaults(run=cmd_list)
 
     p = commands.add_parser("eval", help="render a graph with the NumPy reference evaluator to a PNG")
-    p.add_argument("file")
-    p.add_argument("--graph")
-    p.add_argument("--out", required=True)
-    p.add_argument("--size", type=parse_size, default=(256, 256))
+    p.add_argument("file", help=GRAPH_FILE)
+    p.add_argument("--graph", help="the graph to render, by name (default: the file's first)")
+    p.add_argument("--out", required=True, help="the PNG file to write")
+    p.add_argument("--size", type=parse_size, default=(256, 256), help=SIZE_HELP)
     p.add_argument("--set", type=parse_assignment, action="append", metavar="NAME=VALUE",
-                   help="override a uniform (comma-separated components)")
+                   help="override a uniform by its Python name, as `watergraph list` prints it; a vector's or "
+                   "array's components separated by commas (--set extinction=0.3,0.05,0.01); repeatable")
     p.add_argument("--inputs", help="an .npz file of textures / uniforms by input name")
     p.set_defaults(run=cmd_eval)
 
     p = commands.add_parser("compile", help="emit shader code for one or all targets")
-    p.add_argument("file")
-    p.add_argument("--graph")
+    p.add_argument("file", help=GRAPH_FILE)
+    p.add_argument("--graph", help=ONE_GRAPH)
     p.add_argument("--target", default="all", choices=[*targets, CPU_TARGET, "all"],
                    help="a shader target, js (the file's CPU_FUNCTIONS), or all (js too when the file lists them)")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help=OUT_FOLDER)
     p.set_defaults(run=cmd_compile)
 
     p = commands.add_parser("watch", help="compile FILE again on every save (errors are printed, the watch goes on)")
-    p.add_argument("file")
-    p.add_argument("--graph")
-    p.add_argument("--target", default="tsl", choices=[*targets, CPU_TARGET, "all"])
-    p.add_argument("--out", required=True)
+    p.add_argument("file", help=GRAPH_FILE)
+    p.add_argument("--graph", help=ONE_GRAPH)
+    p.add_argument("--target", default="tsl", choices=[*targets, CPU_TARGET, "all"],
+                   help="what to emit on each save, as for compile (default: tsl)")
+    p.add_argument("--out", required=True, help=OUT_FOLDER)
     p.set_defaults(run=cmd_watch)
 
     p = commands.add_parser("package", help="the graphs of FILES as an npm package (TSL modules, types, exports)")
-    p.add_argument("files", nargs="+", metavar="FILE")
-    p.add_argument("--out", required=True)
+    p.add_argument("files", nargs="+", metavar="FILE", help="Python files whose graphs the package exports")
+    p.add_argument("--out", required=True, help="the package's folder (created if missing)")
     p.add_argument("--name", help="npm package name (default: the output folder's name)")
     p.add_argument("--version", default="0.1.0", help="package version (default: 0.1.0)")
     p.set_defaults(run=cmd_package)
 
     p = commands.add_parser("validate", help="run every emitted file in DIR through its real compiler")
-    p.add_argument("dir")
+    p.add_argument("dir", help="a folder of emitted files (what compile --out wrote)")
     chosen = p.add_mutually_exclusive_group()
     chosen.add_argument("--only", type=validator_names, metavar="NAMES",
                         help="run only these validators (comma-separated: glslang, moderngl, naga, node-three, "
@@ -321,17 +341,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_doctor)
 
     p = commands.add_parser("conformance", help="render graphs on every backend and diff against NumPy")
-    p.add_argument("file")
-    p.add_argument("--graph")
-    p.add_argument("--backends", help="comma-separated backend names (default: all)")
-    p.add_argument("--size", type=parse_size, default=(256, 256))
-    p.add_argument("--out", required=True)
+    p.add_argument("file", help=GRAPH_FILE)
+    p.add_argument("--graph", help="one graph to check, by name (default: every graph of the file)")
+    p.add_argument("--backends", metavar="NAMES",
+                   help=f"comma-separated, from {', '.join(BACKENDS)} (default: all of them)")
+    p.add_argument("--size", type=parse_size, default=(256, 256), help=SIZE_HELP)
+    p.add_argument("--out", required=True, help="the report's folder: report.json, index.html and the images")
     add_output_flags(p)
     p.set_defaults(run=cmd_conformance)
 
     p = commands.add_parser("transpile", help="GLSL functions to WGSL, TSL or GLSL ES (a shader calling each)")
-    p.add_argument("file")
-    p.add_argument("--target", required=True, choices=targets)
+    p.add_argument("file", help="a GLSL file of functions")
+    p.add_argument("--target", required=True, choices=targets, help="the language to write the functions in")
     p.add_argument("--out", help="output file (default: standard output)")
     p.add_argument("--skip-unsupported", action="store_true",
                    help="emit the functions that import, list the others (default: report them all, emit nothing)")
@@ -342,13 +363,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a folder of examples with the page in web/ (default: the examples watergraph ships)")
     p.add_argument("--site", help="where the page and its generated shaders go (default: DIR/web; for the "
                    "shipped examples ./watergraph-web)")
-    p.add_argument("--port", type=int, default=8000)
+    p.add_argument("--port", type=int, default=8000, help="the port on 127.0.0.1 (default: 8000)")
     p.set_defaults(run=cmd_serve)
 
-    p = commands.add_parser("demo", help="compile, render and check the examples (what `make demo` runs)")
-    p.add_argument("--out", default="build/demo")
+    p = commands.add_parser("demo", help="compile, render and check the examples (what make demo runs)")
+    p.add_argument("--out", default="build/demo", help="where the demo writes its files (default: build/demo)")
     p.add_argument("--size", type=parse_size, default=(256, 256), help="conformance image size, WxH (default 256x256)")
     p.set_defaults(run=cmd_demo)
+    parser.epilog = "commands: " + ", ".join(commands.choices) + ". Run watergraph COMMAND --help for its options."
     return parser
 
 
