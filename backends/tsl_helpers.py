@@ -131,6 +131,15 @@ def uniform_keys(names: list[str]) -> dict[str, str]:
     return {name: key if shared[key] == 1 else name for name, key in camel.items()}
 
 
+def javascript_names(program: Program) -> dict[str, str]:
+    """Each input's spelling in JavaScript, by its Python (graph) name, as the TSL factory has it:
+    ``uniforms.waveAmplitude`` for a uniform, the option key ``sceneDepth`` for a texture. What
+    ``watergraph list`` and the conformance report print beside the Python name."""
+    keys = uniform_keys([u.name for u in program.uniforms])
+    return {**{u.name: f"uniforms.{keys[u.name]}" for u in program.uniforms},
+            **{t.name: camel_case(t.name) for t in program.textures}}
+
+
 def factory_name(graph_name: str) -> str:
     words = re.sub(r"[^A-Za-z0-9]+", "_", graph_name).strip("_").split("_")
     return "create" + "".join(w[:1].upper() + w[1:] for w in words if w)[:64]

@@ -83,3 +83,15 @@ def test_list_keeps_both_names_where_camel_case_collides(tmp_path):
     # fog_color and fogColor would share the key fogColor: each keeps its own name (tsl_helpers.uniform_keys)
     assert "uniform  fog_color: vec3 = (0.1, 0.2, 0.3)  (JS uniforms.fog_color)" in result.stdout, result.stdout
     assert "uniform  fogColor: vec3 = (0.3, 0.2, 0.1)  (JS uniforms.fogColor)" in result.stdout, result.stdout
+
+
+def test_the_conformance_report_names_each_input_both_ways(tmp_path):
+    from watergraph.conformance.run import run_conformance
+    from watergraph.examples import mirror_lake
+
+    report = run_conformance([mirror_lake.mirror_lake], ["numpy"], (16, 8), str(tmp_path), show_progress=False)
+    inputs = {entry["python"]: entry["javascript"] for entry in report["graphs"][0]["inputs"]}
+    assert inputs["wave_amplitude"] == "uniforms.waveAmplitude" and inputs["ior"] == "uniforms.ior"
+    assert inputs["scene_depth"] == "sceneDepth"  # a texture is an option of the factory
+    page = (tmp_path / "index.html").read_text()
+    assert "<code>wave_amplitude</code> &rarr; <code>uniforms.waveAmplitude</code>" in page

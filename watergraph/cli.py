@@ -46,12 +46,12 @@ def parse_assignment(text: str) -> tuple[str, Any]:
 def cmd_list(args: argparse.Namespace) -> int:
     """Each graph's inputs by their Python name, with the JavaScript key the TSL factory gives each:
     ``uniforms.waveAmplitude`` for ``wave_amplitude``, ``sceneDepth`` among its options for a texture."""
-    from .backends.tsl_helpers import camel_case, uniform_keys
+    from .backends.tsl_helpers import javascript_names
     from .passes import compile_graph
 
     for graph in pick_graphs(args.file, None):
         program = compile_graph(graph)
-        keys = uniform_keys([u.name for u in program.uniforms])
+        js = javascript_names(program)
         print(f"{graph.name}  ({graph.loc})")
         if graph.doc:
             print(f"  {graph.doc.splitlines()[0]}")
@@ -60,11 +60,10 @@ def cmd_list(args: argparse.Namespace) -> int:
             default = values[0] if len(values) == 1 else f"({', '.join(values)})"
             extra = f"  range {uniform.range}" if uniform.range else ""
             doc = f"  {uniform.doc}" if uniform.doc else ""
-            js = f"  (JS uniforms.{keys[uniform.name]})"
-            print(f"  uniform  {uniform.name}: {uniform.type} = {default}{js}{extra}{doc}")
+            print(f"  uniform  {uniform.name}: {uniform.type} = {default}  (JS {js[uniform.name]}){extra}{doc}")
         for texture in program.textures:
-            js = f"  (JS option {camel_case(texture.name)})"
-            print(f"  texture  {texture.name}: {texture.kind}{js}{'  ' + texture.doc if texture.doc else ''}")
+            doc = f"  {texture.doc}" if texture.doc else ""
+            print(f"  texture  {texture.name}: {texture.kind}  (JS option {js[texture.name]}){doc}")
         if program.builtins:
             print(f"  builtins {', '.join(program.builtins)}")
     return 0

@@ -46,6 +46,7 @@ class GraphResult:
     reference_image: str
     reference_seconds: float
     backends: list[BackendResult]
+    inputs: dict[str, str] = field(default_factory=dict)  # Python name -> JavaScript spelling
 
     @property
     def ok(self) -> bool:
@@ -114,8 +115,11 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
             results.append(result)
         if progress is not None:
             progress.update(1)
+    from ..backends.tsl_helpers import javascript_names
+
     graph_result = GraphResult(graph.name, str(graph.loc), applied,
-                               f"{graph.name}/numpy.png" if folder else "", reference_seconds, results)
+                               f"{graph.name}/numpy.png" if folder else "", reference_seconds, results,
+                               javascript_names(program))
     return graph_result, images
 
 
@@ -207,6 +211,7 @@ def _graph_dict(result: GraphResult) -> dict[str, Any]:
         "tolerance": result.tolerance,
         "reference_image": result.reference_image,
         "reference_seconds": round(result.reference_seconds, 4),
+        "inputs": [{"python": name, "javascript": js} for name, js in result.inputs.items()],
         "backends": [
             {"backend": b.backend, "status": b.status, "seconds": round(b.seconds, 4),
              "metrics": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v))
