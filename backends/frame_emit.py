@@ -29,13 +29,14 @@ import json
 from typing import Any
 
 from watergraph.frame import PREVIOUS_COLOR, Frame
-from watergraph.naming import comment_text, file_stem
+from watergraph.naming import comment_text, file_stem, js_string
 from watergraph.passes import compile_graph
 from watergraph.program import Program
 from watergraph.version import __version__
 
 from .registry import TARGETS, program_files
 from .tsl import BUILTIN_DEFAULTS, THREE_VERSION, camel_case, factory_name, uniform_keys
+from .tsl_helpers import STRICT_UNIFORMS_HELPER
 
 TAB = "\t"
 CAMERA_BINDINGS = {
@@ -193,10 +194,13 @@ def emit_frame_tsl(frame: Frame, programs: list[Program], description: dict[str,
         lines.append(f"\t\t{json.dumps(key)}: {helper}( [ {nodes} ] ),")
     lines += [
         *(["\t};"] if keys else []),
-        "\treturn { outputNode: output.colorNode, passes, uniforms };",
+        f"\treturn {{ outputNode: output.colorNode, passes, uniforms: wgStrictUniforms( uniforms, "
+        f"{js_string(frame_factory_name(frame.name))} ) }};",
         "",
         "}",
         *(SHARED_HELPERS[name].rstrip("\n") for name in sorted(helpers)),
+        "",
+        STRICT_UNIFORMS_HELPER,  # frame.uniforms refuses unknown keys, as each pass's uniforms do
         "",
     ]
     return "\n".join(lines)

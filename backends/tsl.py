@@ -67,6 +67,7 @@ from .tsl_helpers import (
     REQUIRED_TEXTURE_HELPER,
     ROWS_COMMENT,
     SIZE_HELPER,
+    STRICT_UNIFORMS_HELPER,
     TYPE_NAMES,
     UV_HELPER,
     VIEW_FROM_DEPTH_HELPER,
@@ -491,6 +492,7 @@ class TslEmitter(StatementPrinter):
         if any(t.required for t in program.textures):
             self.helpers["required_texture"] = REQUIRED_TEXTURE_HELPER
         repeat = [self.locals()[("texture", t.name)] for t in program.textures if t.wrap == "repeat"]
+        self.helpers["strict_uniforms"] = STRICT_UNIFORMS_HELPER  # the returned uniforms refuse unknown keys
         helpers = self.helper_texts()
         typed = "\n".join([*helpers, *(f["param_types"] for f in functions)])
         self.three_imports.add("REVISION")
@@ -511,6 +513,7 @@ class TslEmitter(StatementPrinter):
             "revision_warning": js_string(f"{factory}: generated for three r{THREE_REVISION} ({THREE_VERSION}), "
                                           "running r"),
             "factory": factory,
+            "factory_quoted": js_string(factory),
             "graph_name": comment_text(program.name),
             "params": params,
             "required": required,

@@ -38,6 +38,7 @@ SIZE_HELPER = helper_text("tsl/texture_size.js")
 DEPTH_HELPER = helper_text("tsl/depth_at.js")
 LOAD_HELPER = helper_text("tsl/texel_at.js")
 LOOP_HELPER = helper_text("tsl/loop.js")
+STRICT_UNIFORMS_HELPER = helper_text("tsl/strict_uniforms.js")
 
 
 VIEW_FROM_DEPTH_HELPER = helper_text("tsl/view_from_depth.js")

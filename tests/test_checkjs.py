@@ -110,8 +110,9 @@ def test_every_emitted_module_passes_tsc_strict_check_js(modules):
     for path in (out / "examples").glob("mirror_lake.*"):
         (control / path.name).write_text(path.read_text())
     broken = control / "mirror_lake.tsl.js"
-    broken.write_text(broken.read_text().replace("return { colorNode, uniforms };",
-                                                 "return { colorNode: 1, uniforms };"))
+    text = broken.read_text()
+    assert text.count("return { colorNode, uniforms: ") == 1
+    broken.write_text(text.replace("return { colorNode, uniforms: ", "return { colorNode: 1, uniforms: "))
     run = check(out, [*files, broken])
     errors = [line for line in run.stdout.splitlines() if ": error TS" in line]
     assert errors and all(line.startswith("control/mirror_lake.tsl.js") for line in errors), run.stdout[-6000:]

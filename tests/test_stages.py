@@ -241,7 +241,8 @@ def test_the_wgsl_module_has_both_entry_points_and_one_interface_struct():
 
 def test_the_tsl_factory_returns_stage_nodes_with_three_defaults():
     text = material_files(wg.compile_graph(ripple), ["tsl"])[".tsl.js"]
-    assert "return { positionNode, normalNode, colorNode, uniforms };" in text
+    assert "return { positionNode, normalNode, colorNode, uniforms: wgStrictUniforms( uniforms, 'createRipple' ) };" \
+        in text
     for default in ("vertexPosition = positionGeometry", "modelMatrix = modelWorldMatrix", "varying( "):
         assert default in text
 
