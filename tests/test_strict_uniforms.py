@@ -1,7 +1,8 @@
-"""The TSL factory's ``uniforms`` (and a frame's) refuse a key they lack with an Error naming the key to
-use: ``uniforms.wave_amplitude`` (the Python name, as ``watergraph list`` prints it) names
-``waveAmplitude``, where plain JavaScript failed with "Cannot set properties of undefined". Run in
-Node against the pinned three.js; the right key reads and writes ``.value`` as before."""
+"""The TSL factory's ``uniforms`` (and a frame's) refuse a key spelled the Python way with an Error naming
+the key to use: ``uniforms.wave_amplitude`` (as ``watergraph list`` prints it) names ``waveAmplitude``,
+where plain JavaScript failed with "Cannot set properties of undefined". Run in Node against the
+pinned three.js; the right key reads and writes ``.value`` as before, and an absent key still reads
+undefined (``uniforms.ssrQuality?.value``)."""
 
 from __future__ import annotations
 
@@ -43,10 +44,13 @@ const python = thrown( () => { uniforms.wave_amplitude.value = 2; } );
 const assigned = thrown( () => { uniforms.wave_amplitude = 2; } );
 const replaced = thrown( () => { uniforms.waveAmplitude = 2; } );
 const typo = thrown( () => uniforms.amplitude );
+const absent = uniforms.ssrQuality?.value ?? null;
+const added = thrown( () => { uniforms.amplitude = 2; } );
 uniforms.waveAmplitude.value = 2.5;
 const awaited = ( await Promise.resolve( uniforms ) ) === uniforms;
-console.log( JSON.stringify( { python, assigned, replaced, typo, value: uniforms.waveAmplitude.value, awaited,
-	keys: Object.keys( uniforms ), json: JSON.stringify( uniforms ).length > 2 } ) );
+console.log( JSON.stringify( { python, assigned, replaced, typo, absent, added,
+	value: uniforms.waveAmplitude.value, awaited, keys: Object.keys( uniforms ),
+	json: JSON.stringify( uniforms ).length > 2 } ) );
 """)
     hint = ("createMirrorLake(): uniforms has no key 'wave_amplitude': use uniforms.waveAmplitude "
             "(JavaScript keys are camelCase; wave_amplitude is the graph's Python name)")
@@ -55,8 +59,11 @@ console.log( JSON.stringify( { python, assigned, replaced, typo, value: uniforms
     assert result["replaced"] == ("Error: createMirrorLake(): uniforms.waveAmplitude is a uniform node: "
                                   "set uniforms.waveAmplitude.value instead")
     keys = ["distortionStrength", "extinction", "fogColor", "ior", "refractionOffset", "waveAmplitude"]
-    assert result["typo"] == ("Error: createMirrorLake(): uniforms has no key 'amplitude'; its keys are "
-                              + ", ".join(keys))
+    # a key no uniform has but for underscores and case reads undefined: `uniforms.ssrQuality?.value` asks
+    # whether the graph has one (the web demo does); setting it throws, listing the keys
+    assert result["typo"] == "no error" and result["absent"] is None
+    assert result["added"] == ("Error: createMirrorLake(): uniforms has no key 'amplitude'; its keys are "
+                               + ", ".join(keys))
     assert result["value"] == 2.5 and result["awaited"] and result["json"]
     assert result["keys"] == keys  # mirror_lake's uniforms, camelCase (watergraph list prints the same)
 

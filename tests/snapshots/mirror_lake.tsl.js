@@ -36,21 +36,19 @@ const wgMod = ( x, y ) => sub( x, mul( y, floor( div( x, y ) ) ) );
 /** @type {( map: TextureNode ) => Node<'uvec2'>} */
 const wgTextureSize = ( map ) => /** @type {Node<'uvec2'>} */ ( /** @type {unknown} */ ( textureSize( map ) ) );
 
-// The factory's `uniforms`, refusing a key it does not have: a Python name (`wave_amplitude` for
-// `waveAmplitude`) or a typo would read undefined, and `.value = ...` on it fail with a TypeError
-// that names neither key. Reading or setting such a key throws an Error naming the key to use (the one
-// equal to it but for underscores and case); assigning a key itself, not its `.value`, throws too.
-// Keys that tools probe on any object (`then`, `toJSON`, names starting with `_`, `$` or `@`) and
-// symbols read as usual, so awaiting, printing or wrapping the object still works.
-/** @type {( factory: string, uniforms: object, key: string ) => string} */
-const wgUnknownUniform = ( factory, uniforms, key ) => {
+// The factory's `uniforms`, refusing a key spelled the Python way: `uniforms.wave_amplitude` (the
+// graph's name, as `watergraph list` prints it) would read undefined, and `.value = ...` on it fail with
+// a TypeError that names neither key. Reading a key that is one of the keys but for underscores and
+// case throws an Error naming that key; any other absent key reads undefined, so `uniforms.ssrQuality?.value`
+// still asks whether the graph has the uniform. Setting an absent key, or a key itself rather than its
+// `.value`, throws (naming the key to use, or listing them).
+/** @type {( factory: string, uniforms: object, key: string ) => string | undefined} */
+const wgRightUniformKey = ( factory, uniforms, key ) => {
 
-	const keys = Object.keys( uniforms );
 	const plain = ( /** @type {string} */ k ) => k.replace( /_/g, '' ).toLowerCase();
-	const right = keys.find( ( k ) => plain( k ) === plain( key ) );
-	return factory + '(): uniforms has no key \'' + key + '\'' + ( right === undefined
-		? '; its keys are ' + ( keys.join( ', ' ) || '(none)' )
-		: ': use uniforms.' + right + ' (JavaScript keys are camelCase; ' + key + ' is the graph\'s Python name)' );
+	const right = Object.keys( uniforms ).find( ( k ) => plain( k ) === plain( key ) );
+	return right === undefined ? undefined : factory + '(): uniforms has no key \'' + key + '\': use uniforms.' +
+		right + ' (JavaScript keys are camelCase; ' + key + ' is the graph\'s Python name)';
 
 };
 /**
@@ -62,11 +60,9 @@ const wgUnknownUniform = ( factory, uniforms, key ) => {
 const wgStrictUniforms = ( uniforms, factory ) => new Proxy( uniforms, {
 	get( target, key, receiver ) {
 
-		if ( typeof key === 'string' && ! ( key in target ) && ! /^[_$@]|^(then|toJSON)$/.test( key ) ) {
-
-			throw new Error( wgUnknownUniform( factory, target, key ) );
-
-		}
+		const wrong = typeof key === 'string' && ! ( key in target ) ?
+			wgRightUniformKey( factory, target, key ) : undefined;
+		if ( wrong !== undefined ) throw new Error( wrong );
 		return Reflect.get( target, key, receiver );
 
 	},
@@ -74,7 +70,8 @@ const wgStrictUniforms = ( uniforms, factory ) => new Proxy( uniforms, {
 
 		const name = String( key );
 		throw new Error( name in target ? factory + '(): uniforms.' + name + ' is a uniform node: set uniforms.' +
-			name + '.value instead' : wgUnknownUniform( factory, target, name ) );
+			name + '.value instead' : wgRightUniformKey( factory, target, name ) ??
+			factory + '(): uniforms has no key \'' + name + '\'; its keys are ' + Object.keys( target ).join( ', ' ) );
 
 	},
 } );
