@@ -76,6 +76,13 @@ vec3 shade(vec2 uv) {
     assert image[0, 0, :3] == pytest.approx([0.2 + 0.5, 0.4 + 0.5, 0.6 + 1.0 + 0.75])
 
 
+def test_a_uniform_default_the_dsl_refuses_is_one_import_error_naming_the_uniform():
+    module = wg.glsl("uniform float k;\nfloat scaled(float x) { return x * k; }\n", uniforms={"k": [1.0, 2.0]})
+    with pytest.raises(GlslImportError) as caught:
+        wg.trace_graph(lambda: wg.vec4(module.scaled(wg.float(1.0))), name="bad_default")
+    assert caught.value.summary.startswith("uniform 'k': ") and caught.value.found == "2"
+
+
 def test_sampler_functions_are_the_texture_reads():
     module = wg.glsl("""
 uniform sampler2D tiles;

@@ -11,8 +11,8 @@ from typing import Any
 from lark import Token, Tree
 
 from .. import dsl as wg
-from ..errors import GlslImportError, SourceLocation
-from ..types import FLOAT, float_vector
+from ..errors import GlslImportError, SourceLocation, WatergraphError
+from ..types import FLOAT, Type, float_vector
 from .builtins import BUILTIN_FUNCTIONS
 from .parse import parse
 from .preprocess import Preprocessed, preprocess
@@ -102,7 +102,8 @@ class GlslModule:
             return self.lines[meta.line - 1][meta.column - 1 : meta.end_column - 1].strip()
         return self.lines[meta.line - 1][meta.column - 1 :].strip() + " ..."
 
-    def fail(self, node: Tree | Token | None, summary: str, expected: str, found: str | None = None) -> GlslImportError:
+    def fail(self, node: Tree | Token | None, summary: str, expected: str | None,
+             found: str | None = None) -> GlslImportError:
         return GlslImportError(summary, location=self.location(node), expected=expected,
                                found=found if found is not None else repr(self.text(node)))
 
@@ -351,9 +352,9 @@ class GlslModule:
                                                  doc=f"GLSL uniform: column {k} of {name}")
                                       for k in range(type_ref.length)])
             if type_ref.kind == "struct":
-                defaults = default if isinstance(default, Mapping) else {}
+                members = default if isinstance(default, Mapping) else {}
                 return StructValue(str(type_ref.struct), {
-                    member: self.uniform_value(f"{name}_{member}", member_type, defaults.get(member), node)
+                    member: self.uniform_value(f"{name}_{member}", member_type, members.get(member), node)
                     for member, member_type in self.structs[str(type_ref.struct)]})
             if type_ref.kind == "array" and type_ref.element is not None:
                 defaults = list(default) if isinstance(default, list | tuple) else []
@@ -362,7 +363,7 @@ class GlslModule:
                                        node) for k in range(type_ref.length)])
         except GlslImportError:
             raise
-        except wg.WatergraphError as error:
+        except WatergraphError as error:
             raise self.fail(node, f"uniform '{name}': {error.summary}", error.expected, error.found) from None
         raise self.fail(node, f"uniform '{name}' of type {type_ref} is not supported",
                         "int, uint, float, vecN, ivecN, uvecN, matN, structs and arrays of them, sampler2D")
@@ -436,9 +437,9 @@ class GlslModule:
 
         parameters = [inspect.Parameter(name, inspect.Parameter.POSITIONAL_OR_KEYWORD) for _, name, _ in
                       function.params]
-        body.__signature__ = inspect.Signature(parameters)  # type: ignore[attr-defined]
-        body.__annotations__ = {name: wg.TypeConstructor(t.value) for _, name, t in function.params}
-        body.__annotations__["return"] = wg.TypeConstructor(function.return_type.value)
+        body.__signature__ = inspect.Signature(parameters)  # type: ignore[attr-defined]  # inspect reads it; typeshed lacks it
+        body.__annotations__ = {name: wg.TypeConstructor(_value_type(t)) for _, name, t in function.params}
+        body.__annotations__["return"] = wg.TypeConstructor(_value_type(function.return_type))
         body.__name__ = key
         shader_function = wg.ShaderFunction(body, key)
         shader_function.loc = function.location
@@ -479,6 +480,12 @@ class Overloads:
                                                            zip(values, function.params, strict=True)])
         return Lowering(self.module, function).run([Lowering(self.module, None).convert(v, t, None) for v, (_, _, t)
                                                     in zip(values, function.params, strict=True)])
+
+
+def _value_type(type_ref: TypeRef) -> Type:
+    """The Type of a parameter or result of a simple function (callers check ``simple``: all are values)."""
+    assert type_ref.value is not None, type_ref
+    return type_ref.value
 
 
 def import_glsl(source: str, filename: str = "<glsl>", **options: Any) -> GlslModule:
