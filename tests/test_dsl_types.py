@@ -163,3 +163,9 @@ def test_loop_returns_final_state_with_early_exit():
     image = wg.evaluate(trace(body), {}, (10, 1))
     # pixel k has uv.x = (k + 0.5) / 10; it stops at the first n >= k + 0.5, i.e. n = k + 1
     assert [round(float(v) * 10) for v in image[0, :, 0]] == list(range(1, 11))
+
+
+def test_is_type_name_answers_for_any_value_a_graph_file_may_hold():
+    assert t.is_type_name("vec3") and t.is_type_name("vec4[16]")
+    for value in (["vec3"], {"vec3": 1}, 3, None, "vec5", "vec4[0]"):
+        assert t.is_type_name(value) is False, value

@@ -150,8 +150,10 @@ def type_by_name(name: str) -> Type:
 
 def is_type_name(name: object) -> bool:
     """Whether ``name`` is the name of a watergraph type (what a graph file may write)."""
+    if not isinstance(name, str):  # (a list or dict from a graph file: not a name, not a TypeError)
+        return False
     try:
-        type_by_name(name)  # type: ignore[arg-type]
+        type_by_name(name)
     except KeyError:
         return False
     return True
