@@ -227,9 +227,9 @@ class _Frame:
             self.values[id(param)] = value
         self.run(function.body)
         result = self.expr(function.result)
-        for key, value in saved.items():
-            if value is not None:
-                self.values[key] = value
+        for key, previous in saved.items():
+            if previous is not None:
+                self.values[key] = previous
         return result
 
     def run(self, stmts: list[Stmt]) -> None:

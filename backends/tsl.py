@@ -325,13 +325,13 @@ class TslEmitter(StatementPrinter):
             self.use("Fn", "vec4", "sub", "mul", "div")
             self.three_imports.add("WebGPUCoordinateSystem")
             return f"wgViewFromDepth( {args[0]}, {args[1]}, {args[2]} )"
-        name = FREE_CALLS.get(op)
+        free = FREE_CALLS.get(op)
         if op in INTEGER_UNTYPED and e.type.scalar in ("int", "uint"):
             return f"{self.integer_call(op, e.type, *(a.type for a in e.args))}( {', '.join(args)} )"
-        if name is None:
+        if free is None:
             raise TargetError(f"op '{op}' cannot be expressed in tsl", op=op, label=e.label, location=e.loc,
                               expected="an op the TSL emitter implements", found=OPS[op].doc if op in OPS else op)
-        return self.call(name, args)
+        return self.call(free, args)
 
     def element_helper(self, element: Type) -> str:
         """The typed read of a ``uniformArray`` element (see :data:`.tsl_helpers.ELEMENT_COMMENT`)."""
@@ -474,7 +474,8 @@ class TslEmitter(StatementPrinter):
             doc = comment_text("; ".join(x for x in (u.doc, f"range {u.range[0]:g}..{u.range[1]:g}"
                                                       if u.range else "") if x))
             # @types/three declares uniformArray's node as UniformArrayNode<string>: the cast names its element
-            cast = f"UniformArrayNode<'{TYPE_NAMES[u.type.element.name]}'>" if u.type.kind == "array" else ""
+            element = u.type.element if u.type.kind == "array" else None
+            cast = f"UniformArrayNode<'{TYPE_NAMES[element.name]}'>" if element is not None else ""
             uniforms.append({"key": keys[u.name], "name": name, "read": read, "call": call,
                              "open": f"/** @type {{{cast}}} */ ( " if cast else "", "close": " )" if cast else "",
                              "three_name": js_string(THREE_UNIFORM_PREFIX + u.name), "value": value, "comment": doc})

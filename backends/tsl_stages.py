@@ -12,7 +12,7 @@ on a stock ``Mesh`` with either three.js backend.
 from __future__ import annotations
 
 from watergraph.naming import js_string
-from watergraph.program import Expr, Let, Program, expr_nodes, read_facts, walk_exprs
+from watergraph.program import Expr, Let, Program, Stmt, expr_nodes, read_facts, walk_exprs
 
 from .templating import render
 from .tsl import TslEmitter, node_type
@@ -26,7 +26,7 @@ class TslMaterialEmitter(TslEmitter):
         if program.vertex is None:
             raise ValueError("material nodes need a material (a Program with a vertex stage)")
 
-    def vertex_statements(self) -> tuple[list[Let], set[str]]:
+    def vertex_statements(self) -> tuple[list[Stmt], set[str]]:
         """The vertex statements three.js needs (its own clip position replaces ours), and the
         builtins that they and the stage outputs read."""
         stage = self.program.vertex
@@ -62,7 +62,8 @@ class TslMaterialEmitter(TslEmitter):
         statements = self.vertex_statements()[0]
         self.vertex_struct = any(not isinstance(stmt, Let) for stmt in statements)
         if not self.vertex_struct:
-            return [f"\tconst {stmt.temp.name} = {self.expr(stmt.value)};" for stmt in statements]
+            return [f"\tconst {stmt.temp.name} = {self.expr(stmt.value)};" for stmt in statements
+                    if isinstance(stmt, Let)]
         stage = self.program.vertex
         assert stage is not None
         self.use("Fn", "struct")

@@ -29,7 +29,7 @@ void main() {
 }
 """
 FULLSCREEN_VERTEX_300ES = FULLSCREEN_VERTEX_330.replace("#version 330 core", "#version 300 es")
-MESH_BUFFER_LAYOUT = [{"array_stride": 32, "step_mode": "vertex", "attributes": [
+MESH_BUFFER_LAYOUT: list[dict[str, Any]] = [{"array_stride": 32, "step_mode": "vertex", "attributes": [
     {"format": "float32x3", "offset": 0, "shader_location": 0},
     {"format": "float32x3", "offset": 12, "shader_location": 1},
     {"format": "float32x2", "offset": 24, "shader_location": 2},
@@ -62,7 +62,7 @@ def gl_context() -> Any:
     try:
         import moderngl
 
-        return moderngl.create_standalone_context(require=330, backend="egl")
+        return moderngl.create_standalone_context(require=330, backend="egl")  # type: ignore[arg-type]  # stub types each setting as a dict
     except Exception as error:
         raise BackendUnavailable("no OpenGL 3.3 context through EGL", expected="Mesa EGL (libegl1, "
                                  "libgl1-mesa-dri) or a GPU driver", found=f"{type(error).__name__}: {error}") from None
@@ -169,8 +169,8 @@ def validate_files(paths: list[str], report_missing: bool = False,
     A missing tool raises BackendUnavailable, or with ``report_missing`` gives one unavailable
     result per file it would have checked while the other validators still run."""
     results: list[ValidationResult] = []
-    tsl_files = []
-    frame_files = []
+    tsl_files: list[str] = []
+    frame_files: list[str] = []
 
     def run(validator: str, check: Any, path: Any) -> None:
         if validators is not None and validator not in validators:

@@ -24,7 +24,7 @@ CPU_FUNCTIONS = [gerstner_offset, gerstner_rest_point, gerstner_height, hull_wat
 
 
 @wg.material
-def boat_water():
+def boat_water() -> dict[str, wg.Value]:
     """Gerstner waves on a mesh, planar reflection + refraction + Fresnel."""
     p = wg.vertex_position()
     world = (wg.model_matrix() @ wg.vec4(p, 1.0)).xyz.named("world")

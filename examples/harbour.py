@@ -75,7 +75,7 @@ def harbour_color(world_normal: wg.Value, rest_xz: wg.Value, world_xz: wg.Value)
 
 
 @wg.material
-def harbour_water():
+def harbour_water() -> dict[str, wg.Value]:
     """Gerstner ocean on a clipmap that follows the camera: planar reflection over the analytic sky,
     refraction, Fresnel, crest and shore foam, no water inside the hull."""
     surface = clipmap_world_xz(wg.vertex_position(), wg.vertex_uv(), wg.camera_position().xz)

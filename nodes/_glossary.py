@@ -78,7 +78,7 @@ def documented(*, args: Entries | None = None, uniforms: Entries | None = None, 
         doc = "\n\n".join(section for section in sections if section)
         fn.__doc__ = doc
         if fn is not node:  # the ShaderFunction copied the docstring when it was made
-            node.__doc__, node.doc = doc, doc  # type: ignore[attr-defined]
+            node.__doc__, node.doc = doc, doc  # type: ignore[attr-defined]  # a ShaderFunction; _F is any callable
         return node
 
     return decorate

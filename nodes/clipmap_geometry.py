@@ -87,8 +87,8 @@ def clipmap_geometry(levels: int = 7, half_cells: int = 32, spacing: float = 0.5
     extent = half_cells + SLACK_CELLS
     hole = half_cells // 2
     steps = np.arange(-extent, extent + 1)
-    i, j = np.meshgrid(steps, steps)  # rows of constant j
-    i, j = i.reshape(-1), j.reshape(-1)
+    grid_i, grid_j = np.meshgrid(steps, steps)  # rows of constant j
+    i, j = grid_i.reshape(-1), grid_j.reshape(-1)
     in_hole = (np.abs(i) < hole) & (np.abs(j) < hole)
     # Quads by their lower corner; a quad is in the hole when all four corners are on or inside its edge.
     qi, qj = i[(i < extent) & (j < extent)], j[(i < extent) & (j < extent)]

@@ -42,7 +42,7 @@ reconstruct view depth to about 5e-5 m at 20 m (24-bit depth, near 0.5 m); the m
 waterline at the hull's outer wall, where water and volume meet, from flickering between the two."""
 
 
-def _hull_depth_texture() -> wg.Value:
+def _hull_depth_texture() -> wg.TextureValue:
     """The mask input, declared on first use.
 
     Returns:

@@ -170,7 +170,7 @@ def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, surface_normal:
     #    depth-buffer points), the depth-buffer point one tap before the last miss, whether there is a
     #    candidate, whether it is finished.
     def march(i: wg.Value, last_miss: wg.Value, crossing: wg.Value, miss_point: wg.Value, cross_point: wg.Value,
-              earlier_point: wg.Value, crossed: wg.Value, finished: wg.Value):
+              earlier_point: wg.Value, crossed: wg.Value, finished: wg.Value) -> tuple[wg.Value, ...]:
         fraction = wg.min(wg.to_float(i + 1) * step_fraction, 1.0)
         ray_z, scene_point, inside = sample_at(fraction)
         ray_z = ray_z.named("ray_z")
@@ -201,7 +201,7 @@ def screen_reflection(view_point: wg.vec3, view_normal: wg.vec3, surface_normal:
     # 4. bisection between the last non-crossing tap and the crossing, by the same rule.
     swept_from = ray_z_at(last_miss).named("bracket_ray_z")
 
-    def refine(i: wg.Value, miss: wg.Value, hit: wg.Value, miss_point: wg.Value, hit_point: wg.Value):
+    def refine(i: wg.Value, miss: wg.Value, hit: wg.Value, miss_point: wg.Value, hit_point: wg.Value) -> tuple:
         middle = (miss + hit) * 0.5
         ray_z, scene_point, _ = sample_at(middle)
         behind = within_sweep(ray_z, swept_from, scene_point)

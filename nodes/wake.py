@@ -64,8 +64,10 @@ def boat_path(name: str = "boat_path", samples: int = PATH_SAMPLES) -> wg.ArrayV
     Uniforms:
         boat_path: path samples (x m, z m, emission time s, strength 0..1), newest first; default 0.
     """
-    return wg.uniform(name, wg.array(wg.vec4, samples), 0.0,
+    path = wg.uniform(name, wg.array(wg.vec4, samples), 0.0,
                       doc="boat path samples (x m, z m, emission time s, strength 0..1), newest first")
+    assert isinstance(path, wg.ArrayValue)  # wg.uniform of an array type is an array
+    return path
 
 
 def _sample_terms(xz: wg.Value, time: wg.Value, newer: wg.Value, sample: wg.Value, older: wg.Value,

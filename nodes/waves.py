@@ -128,9 +128,9 @@ GERSTNER_WAVES = (
 REST_POINT_ITERATIONS = 8
 
 
-def gerstner_constants() -> list[tuple[float, float, float, float, float, float, float, float, float]]:
+def gerstner_constants() -> list[tuple[float, ...]]:
     """Per wave: amplitude, period x, period z, period t, phase, steepness, wave number k, direction x, z."""
-    table = []
+    table: list[tuple[float, ...]] = []
     for amplitude, period_x, period_z, period_t, phase, steepness in GERSTNER_WAVES:
         kx, kz = 2.0 * math.pi / period_x, 2.0 * math.pi / period_z
         k = math.hypot(kx, kz)

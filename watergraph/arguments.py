@@ -8,6 +8,7 @@ The CLI calls these at its argument boundary; nothing here imports the CLI.
 
 from __future__ import annotations
 
+import argparse
 import os
 from collections.abc import Sequence
 
@@ -161,7 +162,7 @@ _OUTPUT_DIRECTORIES = ("compile", "conformance", "demo")
 _OUTPUT_FILES = ("eval", "transpile")
 
 
-def check_arguments(command: str, args: object, argv: Sequence[str]) -> None:
+def check_arguments(command: str, args: argparse.Namespace, argv: Sequence[str]) -> None:
     """Every path and repeated option of a parsed command line, checked before the command runs."""
     if command in ("compile", "transpile"):
         single_option(argv, "--target")
@@ -171,11 +172,11 @@ def check_arguments(command: str, args: object, argv: Sequence[str]) -> None:
     if command in _INPUT_FILES and file is not None:
         existing_file(file, _INPUT_FILES[command])
     if command == "validate":
-        existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
-    if command == "serve" and args.dir is not None:  # type: ignore[attr-defined]  (None: the shipped examples)
-        existing_directory(args.dir, "directory")  # type: ignore[attr-defined]
-    if command == "serve" and args.site is not None:  # type: ignore[attr-defined]
-        output_directory(args.site, "--site")  # type: ignore[attr-defined]
+        existing_directory(args.dir, "directory")
+    if command == "serve" and args.dir is not None:  # (None: the shipped examples)
+        existing_directory(args.dir, "directory")
+    if command == "serve" and args.site is not None:
+        output_directory(args.site, "--site")
     inputs = getattr(args, "inputs", None)
     if inputs:
         existing_file(inputs, "--inputs")

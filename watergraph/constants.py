@@ -14,7 +14,7 @@ from .types import Type
 def constant_array(type_: Type, components: tuple[Any, ...]) -> np.ndarray:
     """A constant in the evaluator's layout: (1, C), or (1, cols, rows) for a matrix."""
     dtype = {"float": np.float32, "int": np.int32, "uint": np.uint32, "bool": np.bool_}[type_.scalar]
-    flat = np.asarray(components, dtype=dtype)
+    flat: np.ndarray = np.asarray(components, dtype=dtype)
     if type_.kind == "array":
         assert type_.element is not None
         return flat.reshape(1, type_.size, type_.element.components)

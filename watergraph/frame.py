@@ -134,7 +134,7 @@ def frame(name: str, *graphs: Graph) -> Frame:
                          found=", ".join(duplicates))
     declared = [_texture_inputs(graph) for graph in graphs]
     taken = _application_targets(graphs, declared)
-    passes = []
+    passes: list[FramePass] = []
     for index, (graph, inputs) in enumerate(zip(graphs, declared, strict=True)):
         textures = {name: kind for name, (kind, _) in inputs.items()}
         if index == 0 and PREVIOUS_COLOR in textures:
@@ -144,8 +144,7 @@ def frame(name: str, *graphs: Graph) -> Frame:
         if textures.get(PREVIOUS_COLOR) == "depth":
             raise InputError(f"pass '{graph.name}' reads '{PREVIOUS_COLOR}' as a depth texture",
                              location=graph.loc, expected="a colour texture", found="depth")
-        previous = passes[-1].writes if passes else None
-        reads = {texture: (previous if texture == PREVIOUS_COLOR else texture) for texture in textures}
+        reads = {texture: (passes[-1].writes if texture == PREVIOUS_COLOR else texture) for texture in textures}
         writes = OUTPUT if index == len(graphs) - 1 else _free_name(f"{graph.name}_color", taken)
         taken.add(writes)
         passes.append(FramePass(graph, reads, writes))

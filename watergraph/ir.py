@@ -18,6 +18,7 @@ import sys
 import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from types import FrameType
 from typing import Any
 
 from .errors import GraphStructureError, SourceLocation
@@ -86,7 +87,7 @@ def user_location(skip: int = 1) -> SourceLocation | None:
     overrides = _location_override.stack
     if overrides:
         return overrides[-1]
-    frame = sys._getframe(skip)
+    frame: FrameType | None = sys._getframe(skip)
     code_paths = _code_paths
     while frame is not None:
         code = frame.f_code

@@ -43,12 +43,12 @@ def _run(path: str) -> dict[str, Any]:
         sys.path.remove(directory)
 
 
-def load_graphs(path: str) -> dict[str, Graph]:
+def load_graphs(path: str) -> dict[str, Graph | Material]:
     """Run a user's Python file (or load a .json graph) and collect the graphs it defines."""
     return load_file(path)[0]
 
 
-def load_file(path: str) -> tuple[dict[str, Graph], dict[str, Any]]:
+def load_file(path: str) -> tuple[dict[str, Graph | Material], dict[str, Any]]:
     """:func:`load_graphs`, and the module-level :data:`HOOKS` the file defines (by name)."""
     if path.endswith(".json"):
         from .serialize import load
@@ -56,7 +56,7 @@ def load_file(path: str) -> tuple[dict[str, Graph], dict[str, Any]]:
         graph = load(path)
         return {graph.name: graph}, {}
     namespace = _run(path)
-    graphs: dict[str, Graph] = {}
+    graphs: dict[str, Graph | Material] = {}
     for value in namespace.values():
         if isinstance(value, Graph | Material) and value.name not in graphs:
             graphs[value.name] = value
@@ -94,12 +94,12 @@ def shipped_examples() -> Path:
     return Path(watergraph.examples.__file__).resolve().parent
 
 
-def pick_graphs(path: str, name: str | None) -> list[Graph]:
+def pick_graphs(path: str, name: str | None) -> list[Graph | Material]:
     """The graphs of ``path`` (all, or the one named ``name``); an error when there is none."""
     return pick_graphs_and_hooks(path, name)[0]
 
 
-def pick_graphs_and_hooks(path: str, name: str | None) -> tuple[list[Graph], dict[str, Any]]:
+def pick_graphs_and_hooks(path: str, name: str | None) -> tuple[list[Graph | Material], dict[str, Any]]:
     """:func:`pick_graphs`, and the file's :data:`HOOKS`."""
     graphs, hooks = load_file(path)
     if not graphs:

@@ -26,7 +26,7 @@ from .builtins import BUILTINS
 from .emit import compile_to_files
 from .errors import InputError
 from .files import write_text_atomically
-from .ir import Graph
+from .ir import Graph, Material
 from .passes import compile_graph
 from .tools import find_three
 
@@ -41,7 +41,7 @@ THREE_BACKENDS = ("webgpu", "webgl2")
 DEMO_TIME = 1.25
 
 
-def manifest(graph: Graph) -> dict[str, Any]:
+def manifest(graph: Graph | Material) -> dict[str, Any]:
     """What the raw-shader panel needs to feed the emitted GLSL ES / WGSL by itself."""
     from .backends.tsl import factory_name, uniform_keys
 

@@ -53,7 +53,7 @@ class GraphResult:
         return all(b.status == "pass" for b in self.backends)
 
 
-def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_dir: str | None,
+def conform_graph(graph: Graph | Material, backends: list[str], size: tuple[int, int], out_dir: str | None,
                   tolerance: dict[str, float] | None = None, progress: Any = None, inputs: Any = None,
                   mesh: Any = None) -> tuple[GraphResult, dict[str, np.ndarray]]:
     """Render one graph everywhere; returns its result and the images (reference under 'numpy').
@@ -123,7 +123,7 @@ def conform_graph(graph: Graph, backends: list[str], size: tuple[int, int], out_
     return graph_result, images
 
 
-def conformance_meshes(graphs: list[Graph], hook: Any) -> dict[str, Any]:
+def conformance_meshes(graphs: list[Graph | Material], hook: Any) -> dict[str, Any]:
     """The mesh each material draws, from a graph file's ``CONFORMANCE_MESH``: one mesh for every
     material, or a dict from material name to mesh; a mesh is anything with ``vertices`` (N, 8:
     position, normal, uv) and ``indices`` (a triangle list), such as ``harness.mesh.plane_mesh()``
@@ -146,7 +146,7 @@ def conformance_meshes(graphs: list[Graph], hook: Any) -> dict[str, Any]:
     return meshes
 
 
-def run_conformance(graphs: list[Graph], backends: list[str], size: tuple[int, int], out_dir: str,
+def run_conformance(graphs: list[Graph | Material], backends: list[str], size: tuple[int, int], out_dir: str,
                     tolerance: dict[str, float] | None = None, show_progress: bool | None = None,
                     inputs: Any = None, extra: dict[str, Any] | None = None,
                     meshes: dict[str, Any] | None = None) -> dict[str, Any]:

@@ -108,7 +108,7 @@ def _check_scope(values: Sequence[Value], op: str) -> _Scope | None:
     for v in values:
         if v.scope is None or v.scope in visible:
             continue
-        inner = v.scope
+        inner: _Scope | None = v.scope
         while inner is not None and inner is not scope:
             inner = inner.parent
         if inner is scope:

@@ -143,10 +143,10 @@ class Value:
     def __ge__(self, other: Any) -> Value:
         return _compare("ge", self, other)
 
-    def __eq__(self, other: Any) -> Value:  # type: ignore[override]
+    def __eq__(self, other: Any) -> Value:  # type: ignore[override]  # == traces a node (as numpy's makes an array)
         return _compare("eq", self, other)
 
-    def __ne__(self, other: Any) -> Value:  # type: ignore[override]
+    def __ne__(self, other: Any) -> Value:  # type: ignore[override]  # as __eq__
         return _compare("ne", self, other)
 
     # logic on bool

@@ -5,10 +5,11 @@ and the sampler functions."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from lark import Tree
+from lark import Token, Tree
 
 from .. import dsl as wg
 from ..dsl import bits
@@ -24,9 +25,9 @@ from .builtins import (
 from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, MatrixColumns, StructValue
 
 if TYPE_CHECKING:
-    from .lowering import Lowering
-
-    _Base = Lowering
+    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
+    # share are Any to the checker (a Protocol of them would check the calls between mixins).
+    _Base = Any
 else:
     _Base = object
 
@@ -84,7 +85,7 @@ class CallLowering(_Base):
             raise self.module.fail(node, f"bvec{size}() needs {size} components", str(size), str(len(parts)))
         return BoolVector(parts[:size])
 
-    def construct(self, name: str, args: list[Any], node: Tree | None) -> Any:
+    def construct(self, name: str, args: list[Any], node: Tree | Token | None) -> Any:
         target = VALUE_TYPES[name]
         if len(args) == 1 and isinstance(args[0], BoolVector) and target.kind == "vector":
             scalar = wg.TypeConstructor(vector_of(target.scalar, 1))
@@ -197,9 +198,10 @@ class CallLowering(_Base):
         """abs / sign / min / max / clamp on ints: folded on constants, else comparisons and
         selects (the op table's min, max and clamp are float-only)."""
         if all(isinstance(a, int) for a in args):
-            folded = {"abs": lambda x: abs(x), "sign": lambda x: int(np.sign(x)), "min": min, "max": max,
-                      "clamp": lambda x, lo, hi: min(max(x, lo), hi)}[name]
-            return folded(*args)
+            folds: dict[str, Callable[..., int]] = {
+                "abs": lambda x: abs(x), "sign": lambda x: int(np.sign(x)), "min": min, "max": max,
+                "clamp": lambda x, lo, hi: min(max(x, lo), hi)}
+            return folds[name](*args)
         kinds = {a.type.scalar for a in args if isinstance(a, wg.Value)}
         widths = {a.type.size for a in args if isinstance(a, wg.Value)}
         if len(kinds) != 1 or any(isinstance(a, float) for a in args) or not widths <= {1, max(widths)}:
@@ -372,7 +374,7 @@ class CallLowering(_Base):
     def inline(self, function: FunctionAst, args: list[Any], arg_nodes: list[Tree], node: Tree) -> Any:
         """out/inout parameters, structs, arrays and uniform readers: run the body in place (with a
         lowering of the same class as this one, which composes this mixin: no import of it needed)."""
-        callee = type(self)(self.module, function)  # type: ignore[call-arg]
+        callee = type(self)(self.module, function)
         callee.global_state = self.global_state  # global variables: one state through every inlined call
         for name in function.writes_globals:
             self.lookup(name, node)  # made now, so that a write in the callee merges with the value before it

@@ -17,9 +17,9 @@ from .calls import CallLowering
 from .values import ArrayValue, BoolVector, Lit, MatrixColumns, StructValue, TypeRef
 
 if TYPE_CHECKING:
-    from .lowering import Lowering
-
-    _Base = Lowering
+    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
+    # share are Any to the checker (a Protocol of them would check the calls between mixins).
+    _Base = Any
 else:
     _Base = object
 
@@ -189,6 +189,7 @@ class ExpressionLowering(CallLowering, _Base):
         for k in range(a.type.size):
             same = getattr(a, "xyzw"[k]) == getattr(b, "xyzw"[k])
             result = same if result is None else result & same
+        assert result is not None  # a vector has components
         return result if op == "==" else ~result
 
     def integer_remainder(self, a: Any, b: Any, node: Tree) -> Any:
@@ -223,10 +224,10 @@ class ExpressionLowering(CallLowering, _Base):
             raise self.module.fail(node, f"'{op}' needs ints or uints", "int or uint operands")
         if op == "%":
             raise self.module.fail(node, "'%' needs ints", "int % int (mod(x, y) for floats)")
-        x, y = np.float32(a.value), np.float32(b.value)
+        fx, fy = np.float32(a.value), np.float32(b.value)
         with np.errstate(all="ignore"):
-            result = ARITHMETIC[op](x, y)
-        return Lit(float(np.float32(result)), "float")
+            rounded = ARITHMETIC[op](fx, fy)
+        return Lit(float(np.float32(rounded)), "float")
 
     def x_unary(self, node: Tree) -> Any:
         op, operand = str(node.children[0]), self.expression(node.children[1])

@@ -19,9 +19,9 @@ from ..types import INT
 from .values import Lit, LoopContext, StaticBreak, StaticContinue, StaticReturn, TypeRef, Variable, both, either
 
 if TYPE_CHECKING:
-    from .lowering import Lowering
-
-    _Base = Lowering
+    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
+    # share are Any to the checker (a Protocol of them would check the calls between mixins).
+    _Base = Any
 else:
     _Base = object
 
@@ -30,6 +30,9 @@ HIDDEN_COUNTER = "wg loop"  # not a GLSL identifier, so it never meets a user's 
 
 
 class LoopLowering(_Base):
+    active: Any  # the host's (Lowering.__init__); this mixin saves and sets them
+    scopes: list[dict[str, Variable]]
+
     # -- the forms -----------------------------------------------------------------------------------
 
     def for_statement(self, node: Tree) -> None:

@@ -16,9 +16,9 @@ from ..types import FLOAT, MAT2, MAT3, MAT4, float_vector
 from .values import Lit, MatrixColumns
 
 if TYPE_CHECKING:
-    from .lowering import Lowering
-
-    _Base = Lowering
+    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
+    # share are Any to the checker (a Protocol of them would check the calls between mixins).
+    _Base = Any
 else:
     _Base = object
 
@@ -103,6 +103,7 @@ class MatrixLowering(_Base):
             for left, right in zip(self.columns_of(a), self.columns_of(b), strict=True):
                 equal = self.operate(left, "==", right, node)
                 same = equal if same is None else same & equal
+            assert same is not None  # a matrix has columns
             return same if op == "==" else ~same
         if op in ("+", "-", "*", "/"):
             if is_matrix(a) and is_matrix(b):

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import io
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from pcpp import Preprocessor
 
@@ -105,7 +106,7 @@ class _GlslPreprocessor(Preprocessor):
 
         raise OutputDirective(Action.IgnoreAndRemove)
 
-    def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):  # type: ignore[no-untyped-def]
+    def on_directive_unknown(self, directive: Any, toks: list[Any], ifpassthru: bool, precedingtoks: list[Any]) -> bool:
         text = "".join(t.value for t in toks).strip()
         if directive.value == "pragma" and text.split()[:2] == ["watergraph", "loop_limit"]:
             words = text.split()
@@ -125,16 +126,16 @@ class _GlslPreprocessor(Preprocessor):
                   "#pragma", f"#{directive.value} {text}".strip())
         return True
 
-    def on_unknown_macro_in_expr(self, ident):  # type: ignore[no-untyped-def]
+    def on_unknown_macro_in_expr(self, ident: Any) -> int:
         return 0
 
-    def on_unknown_macro_in_defined_expr(self, tok):  # type: ignore[no-untyped-def]
+    def on_unknown_macro_in_defined_expr(self, tok: Any) -> bool:
         return False
 
-    def on_unknown_macro_function_in_expr(self, ident):  # type: ignore[no-untyped-def]
+    def on_unknown_macro_function_in_expr(self, ident: Any) -> Callable[..., int]:
         return lambda *args: 0
 
-    def on_comment(self, tok):  # type: ignore[no-untyped-def]
+    def on_comment(self, tok: Any) -> bool:
         return True
 
 

@@ -13,9 +13,9 @@ from ..types import BOOL
 from .values import Lit, LoopContext, StaticBreak, StaticContinue, StaticReturn, both, either
 
 if TYPE_CHECKING:
-    from .lowering import Lowering
-
-    _Base = Lowering
+    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
+    # share are Any to the checker (a Protocol of them would check the calls between mixins).
+    _Base = Any
 else:
     _Base = object
 
@@ -30,6 +30,8 @@ UNSUPPORTED_STATEMENTS = {
 
 
 class StatementLowering(_Base):
+    active: Any  # the host's (Lowering.__init__); this mixin saves and sets it
+
     def block(self, node: Tree, new_scope: bool = True) -> None:
         if new_scope:
             self.scopes.append({})

@@ -100,7 +100,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
     textures = {name: texture for name, texture in textures.items() if name not in in_page}
     parameters = {key: value for key, value in parameters.items() if key not in hull_masks}
 
-    def job(current: Any) -> dict[str, Any]:
+    def page_job(current: Any) -> dict[str, Any]:
         return {**base, "backend": which, "module": current.publish(emit_tsl_material(program), ".tsl.js"),
                 "factory": factory_name(program.name), "uniforms": uniforms, "textures": textures,
                 "parameters": parameters, "hullMasks": hull_masks,
@@ -110,7 +110,7 @@ def render_material_browser(backend: str, program: Program, inputs: dict[str, An
                 "projection": _column_major(inputs.get("projection", np.eye(4))),
                 "model": _column_major(inputs.get("model_matrix", np.eye(4)))}
 
-    return _pixels(_call_with_restart("wgRenderMeshThree", job, backend), size)
+    return _pixels(_call_with_restart("wgRenderMeshThree", page_job, backend), size)
 
 
 def _three_textures(program: Program, inputs: dict[str, Any], backend: str) -> dict[str, Any]:
@@ -169,5 +169,5 @@ def probe_vertex_browser(backend: str, program: Program, inputs: dict[str, Any],
            "uniforms": base64.b64encode(pack_uniforms(program, inputs, (1, 1))).decode("ascii"),
            "probeVertices": _b64(probe_vertices(mesh))}
     result = _call_with_restart("wgProbeMeshWebGPU", lambda _: job, backend)
-    data = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 3, 4)
-    return {"position": data[:, 0, :3].copy(), "normal": data[:, 1, :3].copy(), "clip": data[:, 2].copy()}
+    rows = np.frombuffer(base64.b64decode(result["values"]), dtype=np.float32).reshape(count, 3, 4)
+    return {"position": rows[:, 0, :3].copy(), "normal": rows[:, 1, :3].copy(), "clip": rows[:, 2].copy()}

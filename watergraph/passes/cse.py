@@ -101,14 +101,14 @@ def _merger() -> tuple[Callable[[Node], Node], dict[Node, str]]:
         if entry is node:
             return node
         if entry.__class__ is Node:
-            if _same_apart_from_operands(entry, node):  # type: ignore[arg-type]
-                return merged(entry, node)  # type: ignore[arg-type]
-            by_operands[args] = [entry, node]  # type: ignore[list-item]
+            if _same_apart_from_operands(entry, node):
+                return merged(entry, node)
+            by_operands[args] = [entry, node]
             return node
-        for candidate in entry:  # type: ignore[union-attr]
+        for candidate in entry:  # type: ignore[union-attr]  # mypy does not narrow on ``__class__ is``
             if _same_apart_from_operands(candidate, node):
                 return merged(candidate, node)
-        entry.append(node)  # type: ignore[union-attr]
+        entry.append(node)  # type: ignore[union-attr]  # as above
         return node
 
     return visit, lent

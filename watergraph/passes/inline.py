@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ..errors import SourceLocation
 from ..ir import Function, Graph, InlinedLocation, LoopBody, Node, nodes_and_functions, topological_order
 from .rewrite import PassResult
 
@@ -131,7 +132,7 @@ class _Inliner:
         return Node(result.op, result.args, result.attrs, result.type, label, loc)
 
 
-def _located(node: Node, origin: Function | None) -> object:
+def _located(node: Node, origin: Function | None) -> SourceLocation | None:
     """``node``'s location in a copy of ``origin``'s body (the innermost origin wins)."""
     loc = node.loc
     if origin is None or loc is None or isinstance(loc, InlinedLocation):

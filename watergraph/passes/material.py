@@ -9,6 +9,8 @@ bundle is opened again before scheduling and never reaches a Program.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from ..ir import Graph, Material, Node, bundle_roots, functions_in_order, nodes_and_functions
 from ..program import FunctionDef, Program, Varying, make_stage
 from .name import name_bodies, name_globals, name_scope
@@ -39,7 +41,7 @@ def _stage_functions(roots: list[Node], definitions: dict[int, FunctionDef]) -> 
     return [definitions[id(f)] for f in functions_in_order(roots)]
 
 
-def compile_material_stages(material: Material, optimize) -> Program:
+def compile_material_stages(material: Material, optimize: Callable[[Graph], tuple[Graph, dict[str, int]]]) -> Program:
     """Split, optimise, schedule and name ``material``; returns the Program with ``vertex`` set."""
     staged = split_stages(material)
     vertex_roots = [staged.position, *([staged.normal] if staged.normal is not None else []), staged.clip,

@@ -182,6 +182,7 @@ def _rewrite(graph: Graph, visit: Visit, visit_walks: bool, merges_only: bool) -
     kept: list[Node] | None = [] if merges_only and not visit_walks and not functions else None
     try:
         if kept is not None:
+            assert isinstance(rewriter, _NotedRewriter)  # kept is only made for a noted rewrite
             output = rewriter.node(graph.output, main, kept)
         else:
             output = rewriter.node(graph.output, main)

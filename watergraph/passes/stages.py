@@ -76,7 +76,7 @@ def _builtin(name: str, type_: t.Type, like: Node) -> Node:
     return Node("builtin", (), (name,), type_, name, like.loc)
 
 
-def _to_view(vector: Node, w: float, model: Node, view: Node, label: str) -> Node:
+def _to_view(vector: Node, w: float, model: Node, view: Node, label: str | None) -> Node:
     """``(view * (model * vec4(vector, w))).xyz`` as IR nodes."""
     one = Node("const", (), ((w,),), t.FLOAT, None, vector.loc)
     homogeneous = Node("construct", (vector, one), ("vec4",), t.VEC4, None, vector.loc)
