@@ -11,6 +11,7 @@ reads per op (js's ``SCALAR``) is covered too, not only its list of op names.
 
 from __future__ import annotations
 
+import ast
 import inspect
 
 import numpy as np
@@ -154,3 +155,15 @@ def test_every_packing_row_is_a_bits_function_and_a_glsl_builtin():
         assert name in bits.__all__ and function.__doc__, name
         camel = name.split("_")[0] + "".join(part.capitalize() for part in name.split("_")[1:])
         assert BUILTIN_FUNCTIONS[camel] is function, camel
+
+
+def test_a_type_checker_sees_every_made_function_by_name():
+    """mypy cannot run builtin_functions' ``globals().update``: the module names the made functions
+    under TYPE_CHECKING, and that list is the op table's, so a new row cannot be invisible to it."""
+    tree = ast.parse(inspect.getsource(watergraph.dsl.builtin_functions))
+    [block] = [node for node in tree.body
+               if isinstance(node, ast.If) and getattr(node.test, "id", "") == "TYPE_CHECKING"]
+    spelt = [name.id for statement in block.body if isinstance(statement, ast.Assign)
+             for name in ast.walk(statement.targets[0]) if isinstance(name, ast.Name)]
+    made = [name for name, spec in OPS.items() if spec.dsl is not None and spec.dsl.params]
+    assert sorted(spelt) == sorted(made)

@@ -79,6 +79,8 @@ globals()["float"] = _dsl.float_
 globals()["int"] = _dsl.int_
 globals()["bool"] = _dsl.bool_
 globals().update(_OP_FUNCTIONS)  # the op table's DSL functions (watergraph.ops.DslFunction)
+if TYPE_CHECKING:  # the same, spelt for a type checker
+    from .dsl.builtin_functions import *  # noqa: F403
 
 
 def glsl(source: str, filename: str = "<glsl>", **options: Any) -> Any:

@@ -19,6 +19,8 @@ what the rest of watergraph (the GLSL importer, the CLI) builds graphs with.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .. import types as t
 from ..builtins import BUILTIN_STAGES, BUILTINS
 from .builtin_functions import OP_FUNCTIONS
@@ -75,6 +77,8 @@ from .scopes import global_values
 from .values import ArrayValue, TextureValue, Value, constant
 
 globals().update(OP_FUNCTIONS)  # the op table's DSL functions (watergraph.ops.DslFunction)
+if TYPE_CHECKING:  # the same, spelt for a type checker
+    from .builtin_functions import *  # noqa: F403
 
 __all__ = [
     "BUILTINS", "BUILTIN_STAGES", "MAX_LOOP_COUNT", "ShaderFunction", "TextureValue", "TypeConstructor", "Value",

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .. import types as t
 from ..ops import OPS, OpSpec
@@ -125,3 +125,8 @@ def _op_functions() -> dict[str, Callable[..., Value]]:
 OP_FUNCTIONS: dict[str, Callable[..., Value]] = _op_functions()
 """Every op's DSL function by op name (``"sin"``: ``wg.sin``), in op-table order."""
 globals().update(OP_FUNCTIONS)
+
+if TYPE_CHECKING:  # the made functions by name, for a type checker, which cannot run the update above
+    # (tests/test_backend_coverage.py checks the names against the op table)
+    (abs, sign, floor, ceil, fract, min, max, clamp, saturate, step, smoothstep, sqrt, inversesqrt, exp, exp2, log,
+     log2, sin, cos, tan, asin, acos, length, distance, dot, cross, normalize, reflect) = list(OP_FUNCTIONS.values())
