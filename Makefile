@@ -8,10 +8,11 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.watergraph-installed
 NODE_STAMP := node_modules/.watergraph-installed
 
-.PHONY: demo test docs setup system lint clean
+.PHONY: demo test docs setup system lint typecheck clean
 
 test: setup
 	$(VENV)/bin/ruff check .
+	$(MAKE) --no-print-directory typecheck
 	$(PY) -m pytest
 
 demo: setup
@@ -52,6 +53,16 @@ docs: setup
 
 lint: setup
 	$(VENV)/bin/ruff check .
+
+# mypy cannot follow pyproject's package-dir (backends/ is installed as watergraph.backends), so the
+# installed layout is rebuilt here as links and mypy checks that tree ([tool.mypy] in pyproject.toml);
+# sed prints each error at its file in this repository.
+TYPECHECK_TREE := build/typecheck/watergraph
+typecheck: setup
+	@rm -rf $(TYPECHECK_TREE) && mkdir -p $(TYPECHECK_TREE)
+	@for entry in watergraph/*; do ln -s ../../../$$entry $(TYPECHECK_TREE)/; done
+	@for folder in backends nodes examples; do ln -s ../../../$$folder $(TYPECHECK_TREE)/$$folder; done
+	@set -o pipefail; $(VENV)/bin/mypy | sed -E 's#^$(TYPECHECK_TREE)/(backends|nodes|examples)/#\1/#; s#^build/typecheck/##'
 
 clean:
 	rm -rf build .pytest_cache

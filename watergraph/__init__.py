@@ -5,7 +5,8 @@ The public API is this module: ``import watergraph as wg``.
 
 from __future__ import annotations
 
-from typing import Any
+import builtins as _builtins  # (watergraph.builtins, the submodule, would shadow a plain "builtins")
+from typing import TYPE_CHECKING, Any
 
 from . import dsl as _dsl
 from .dsl import (
@@ -75,6 +76,12 @@ from .serialize import load, loads, save
 from .version import __version__ as __version__
 
 # The shading-language type names; ``float``, ``int`` and ``bool`` shadow Python's only as attributes.
+# The same three names, spelt so that a type checker sees ``wg.float``; this module's own annotations
+# therefore say ``_builtins.int``.
+if TYPE_CHECKING:
+    from .dsl import bool_ as bool  # noqa: F401
+    from .dsl import float_ as float  # noqa: F401
+    from .dsl import int_ as int  # noqa: F401
 globals()["float"] = _dsl.float_
 globals()["int"] = _dsl.int_
 globals()["bool"] = _dsl.bool_
@@ -103,7 +110,8 @@ def sample(function: Any, **arrays: Any) -> Any:
     return sample_function(function, arrays)
 
 
-def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None, size: tuple[int, int] = (64, 64)) -> Any:
+def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None,
+             size: tuple[_builtins.int, _builtins.int] = (64, 64)) -> Any:
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
     from .backends.numpy_reference import evaluate_program
     from .harness.inputs import check_render_inputs, check_size
