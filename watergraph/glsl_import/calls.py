@@ -25,9 +25,7 @@ from .builtins import (
 from .values import VALUE_TYPES, ArrayValue, BoolVector, FunctionAst, Lit, MatrixColumns, StructValue
 
 if TYPE_CHECKING:
-    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
-    # share are Any to the checker (a Protocol of them would check the calls between mixins).
-    _Base = Any
+    from .host import LoweringHost as _Base
 else:
     _Base = object
 

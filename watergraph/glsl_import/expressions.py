@@ -17,9 +17,7 @@ from .calls import CallLowering
 from .values import ArrayValue, BoolVector, Lit, MatrixColumns, StructValue, TypeRef
 
 if TYPE_CHECKING:
-    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
-    # share are Any to the checker (a Protocol of them would check the calls between mixins).
-    _Base = Any
+    from .host import LoweringHost as _Base
 else:
     _Base = object
 
@@ -264,7 +262,7 @@ class ExpressionLowering(CallLowering, _Base):
 
     def increment(self, target: Tree, op: str, node: Tree, post: bool) -> Any:
         old = self.expression(target)
-        scalar = self.type_of_value(old).value.scalar if self.type_of_value(old).value is not None else "float"
+        scalar = value.scalar if (value := self.type_of_value(old).value) is not None else "float"
         one = Lit(1, scalar) if scalar in ("int", "uint") else Lit(1.0, "float")
         new = self.fold(old, "+" if op == "++" else "-", one, node) if isinstance(old, Lit) else (
             old + one.value if op == "++" else old - one.value)

@@ -19,9 +19,7 @@ from ..types import INT
 from .values import Lit, LoopContext, StaticBreak, StaticContinue, StaticReturn, TypeRef, Variable, both, either
 
 if TYPE_CHECKING:
-    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
-    # share are Any to the checker (a Protocol of them would check the calls between mixins).
-    _Base = Any
+    from .host import LoweringHost as _Base
 else:
     _Base = object
 
@@ -30,7 +28,7 @@ HIDDEN_COUNTER = "wg loop"  # not a GLSL identifier, so it never meets a user's 
 
 
 class LoopLowering(_Base):
-    active: Any  # the host's (Lowering.__init__); this mixin saves and sets them
+    active: Any  # LoweringHost's, declared again: through the import cycle mypy cannot infer them here
     scopes: list[dict[str, Variable]]
 
     # -- the forms -----------------------------------------------------------------------------------

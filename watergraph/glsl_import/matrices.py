@@ -16,9 +16,7 @@ from ..types import FLOAT, MAT2, MAT3, MAT4, float_vector
 from .values import Lit, MatrixColumns
 
 if TYPE_CHECKING:
-    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
-    # share are Any to the checker (a Protocol of them would check the calls between mixins).
-    _Base = Any
+    from .host import LoweringHost as _Base
 else:
     _Base = object
 

@@ -13,9 +13,7 @@ from ..types import BOOL
 from .values import Lit, LoopContext, StaticBreak, StaticContinue, StaticReturn, both, either
 
 if TYPE_CHECKING:
-    # The host, Lowering, subclasses this mixin and so cannot be its base: the members the mixins
-    # share are Any to the checker (a Protocol of them would check the calls between mixins).
-    _Base = Any
+    from .host import LoweringHost as _Base
 else:
     _Base = object
 
@@ -30,7 +28,7 @@ UNSUPPORTED_STATEMENTS = {
 
 
 class StatementLowering(_Base):
-    active: Any  # the host's (Lowering.__init__); this mixin saves and sets it
+    active: Any  # LoweringHost's, declared again: through the import cycle mypy cannot infer it here
 
     def block(self, node: Tree, new_scope: bool = True) -> None:
         if new_scope:
