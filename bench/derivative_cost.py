@@ -7,7 +7,7 @@ against float64, and the derivative pass's time on the 10,000-node bench graph.
   derived from the offset or height function. Goal: derived <= 1.2x hand-written.
 * Error: the derived Gerstner partials (``wg.derivative(gerstner_offset, "rest_xz")``) against
   the float64 closed form, max and median over 4,096 random rest points (|x|, |z| < 20 m), and
-  the wake's hand-written (WKB) slopes against its exact derived gradient.
+  the wake's hand-written slopes against the derived gradient of its height.
 * Time: ``passes.derivative.gradient`` of the bench graph's first output component with respect
   to screen_uv, and the compile of the graph showing that gradient (median of 5).
 Figures are printed, never asserted.
@@ -107,7 +107,7 @@ def print_errors() -> None:
 
     image = wg.evaluate(wake_slopes, {"time": 1.25}, (128, 128))
     gap = np.abs(image[..., :2] - image[..., 2:])
-    print(f"wake: hand-written (WKB) slopes against the exact derived gradient: max {gap.max():.3f}, median "
+    print(f"wake: hand-written slopes against the derived gradient of its height: max {gap.max():.3f}, median "
           f"{np.median(gap):.2e} (slopes up to {np.abs(image[..., 2:]).max():.3f})")
 
 

@@ -28,7 +28,9 @@ circle, whose amplitude fades with age in closed form,
 (viscous decay times the 2-D spreading of a ring's energy over its growing radius), carrying a local
 plane wave ``cos(k |x - P| - omega tau)`` with k = g / c^2 and omega = g / c. The hull filters out
 waves much shorter than itself: c is kept above 0.35 U and the steep short waves (cos theta < 0.5)
-fade out. The slope is the plane wave's (WKB): ``-a sin(phase) k n``.
+fade out. The slopes are the height's exact gradient: the envelope's and the hull filter's change
+and the phase's change with direction count as much as the plane wave's own ``-a sin(phase) k n``
+here (a ring narrower than its wavelength), so that slope alone is not the surface's.
 
 **The foam trail.** Along the path polyline, foam of half-width ``foam_width * (1 + 0.2 tau)`` (the
 turbulent wake widens as it ages) that fades as ``exp(-tau / foam_lifetime)``, broken up by a
@@ -82,12 +84,15 @@ def _sample_terms(xz: wg.Value, time: wg.Value, newer: wg.Value, sample: wg.Valu
     heading = (velocity / wg.max(speed, 1e-4)).named("heading")
     # the stationary waves' energy circle: diameter U tau / 2 along the heading
     radius = (speed * age * 0.25).named("ring_radius")
-    off_ring = ((wg.distance(xz, origin + heading * radius) - radius) / ring_width).named("off_ring")
+    to_centre = (xz - (origin + heading * radius)).named("to_ring_centre")
+    from_centre = wg.length(to_centre)
+    off_ring = ((from_centre - radius) / ring_width).named("off_ring")
     band = wg.exp(-off_ring * off_ring)
     fade = wg.exp(-age / lifetime) * wg.sqrt(ring_width / (ring_width + radius))
     offset = (xz - origin).named("offset")
     distance = wg.length(offset).named("distance")
-    direction = (offset / wg.max(distance, 1e-4)).named("direction")
+    reach = wg.max(distance, 1e-4)
+    direction = (offset / reach).named("direction")
     cos_theta = wg.dot(direction, heading).named("cos_theta")
     hull_filter = wg.smoothstep(0.25, 0.5, cos_theta)
     phase_speed = (wg.max(speed * cos_theta, speed * MIN_PHASE_SPEED) + 1e-3).named("phase_speed")
@@ -95,8 +100,19 @@ def _sample_terms(xz: wg.Value, time: wg.Value, newer: wg.Value, sample: wg.Valu
     phase = wg.mod(wavenumber * distance - GRAVITY / phase_speed * age, 2.0 * math.pi).named("phase")
     envelope = (alive * fade * band).named("ring_envelope")
     wave = (amplitude * envelope * hull_filter).named("wave_amplitude")
-    slope = direction * (-wave * wg.sin(phase) * wavenumber)
-    return wg.vec4(wave * wg.cos(phase), slope, envelope), age
+    # the exact gradient of wave * cos(phase) (see tests/test_wake_slopes.py for why the plane wave's
+    # slope alone is not enough): d band = band * -2 off_ring n_centre / ring_width, d hull_filter =
+    # smoothstep' d cos_theta, d cos_theta = (heading - cos_theta direction) / distance, and
+    # d phase = k direction + k (age - 2 distance / c) d c with d c = speed d cos_theta above the clamp
+    d_band = to_centre * (-2.0 * off_ring / (ring_width * wg.max(from_centre, 1e-4)))
+    ramp = wg.saturate((cos_theta - 0.25) / 0.25)
+    d_cos = ((heading - direction * cos_theta) / reach).named("d_cos_theta")
+    d_speed = wg.step(speed * MIN_PHASE_SPEED, speed * cos_theta) * speed
+    d_phase = direction * wavenumber + d_cos * (d_speed * wavenumber * (age - 2.0 * distance / phase_speed))
+    sine, cosine = wg.sin(phase), wg.cos(phase)
+    d_amplitude = (d_band * hull_filter + d_cos * (24.0 * ramp * (1.0 - ramp))) * (amplitude * alive * fade * band)
+    slope = (d_amplitude * cosine - d_phase * (wave * sine)).named("ring_slope")
+    return wg.vec4(wave * cosine, slope, envelope), age
 
 
 def _trail_foam(xz: wg.Value, sample: wg.Value, older: wg.Value, age: wg.Value, time: wg.Value,
