@@ -107,7 +107,7 @@ def print_errors() -> None:
 
     image = wg.evaluate(wake_slopes, {"time": 1.25}, (128, 128))
     gap = np.abs(image[..., :2] - image[..., 2:])
-    print(f"wake: hand-written slopes against the derived gradient of its height: max {gap.max():.3f}, median "
+    print(f"wake: hand-written slopes against the derived gradient of its height: max {gap.max():.2e}, median "
           f"{np.median(gap):.2e} (slopes up to {np.abs(image[..., 2:]).max():.3f})")
 
 

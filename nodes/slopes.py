@@ -38,9 +38,11 @@ def normal_from_height(height: Callable[..., wg.Value], xz: wg.Value, *arguments
 
 def _rest_tangents(offset: Callable[..., wg.Value], rest_xz: wg.Value, arguments: tuple[Any, ...]
                    ) -> tuple[wg.Value, wg.Value]:
-    """dP/dx and dP/dz of the displaced point P = (x, 0, z) + offset(rest_xz, ...)."""
+    """dP/dx and dP/dz of the displaced point P = (x, 0, z) + offset(rest_xz, ...), each built from
+    its components (the unit steps added to one component each) so a reader of some components
+    leaves the others' sums to DCE."""
     by_x, by_z = wg.partials(offset(rest_xz, *arguments), rest_xz)
-    return by_x + wg.vec3(1.0, 0.0, 0.0), by_z + wg.vec3(0.0, 0.0, 1.0)
+    return wg.vec3(by_x.x + 1.0, by_x.y, by_x.z), wg.vec3(by_z.x, by_z.y, by_z.z + 1.0)
 
 
 @documented(args=_DISPLACEMENT_ARGS)

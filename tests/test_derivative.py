@@ -340,6 +340,9 @@ CONVENTIONS = [  # (name, f(x, y), x, y, (df/dx, df/dy))
     ("normalize of the zero vector", lambda x, y: wg.normalize(wg.vec2(x, y)).x, 0.0, 0.0, (math.nan, math.nan)),
     ("refract on total reflection", lambda x, y: wg.refract(wg.normalize(wg.vec2(x, -1.0)), wg.vec2(0.0, 1.0),
                                                             1.5 + y).x, 1.0, 0.0, (0.0, 0.0)),
+    ("a constant zero factor", lambda x, y: wg.sqrt(x) * 0.0 + y, 0.0, 0.0, (0.0, 1.0)),
+    ("a constant vector's zero component", lambda x, y: (wg.vec2(0.0, 2.0) * wg.sqrt(x)).x + y, 0.0, 0.0,
+     (0.0, 1.0)),
 ]
 
 

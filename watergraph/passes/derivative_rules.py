@@ -32,6 +32,9 @@ pow(x, y)              x = 0                       d/dx: y pow(0, y - 1) (0 for 
                                                    d/dy: pow(0, y) log(0), NaN (only built where
                                                    y depends on the parameters)
 refract                total reflection (k < 0)    0, as the value
+x * c, c a constant 0  everywhere (a constant      0, even where dx is not finite: the product
+(a float, or a         vector's 0 component too)   is constant (so vec3(a, 0, b) * h has the
+component)                                         tangent vec3(a dh, 0, b dh), no 0 * dh terms)
 =====================  ==========================  ===============================================
 
 Ops with no derivative refuse the graph when a tangent reaches them (``NOT_DIFFERENTIABLE``): the
@@ -59,6 +62,9 @@ _COMPONENTWISE = frozenset({"add", "sub", "mul", "div", "neg", "abs", "sign", "f
                             "step", "mix", "sqrt", "inversesqrt", "pow", "exp", "log", "sin", "cos", "normalize"})
 """Ops whose result has their operands' type when all are one float type (the op table's rule
 for them, ``_sig_same`` over float and vecN, or mix of three equal types)."""
+_NARROWED = frozenset({"add", "sub", "mul", "div", "neg"})
+"""Componentwise ops whose one component is the op of the operands' components (exactly: each is
+computed per component), so a tangent read by one component is built as a float."""
 _FOLD_OPERANDS = frozenset({"const", "swizzle", "construct", "not"})
 """The operand ops :func:`~watergraph.passes.fold.fold_node` looks at: a node with none of them is its own fold."""
 
@@ -73,6 +79,7 @@ class Builder:
 
     def __init__(self) -> None:
         self._made: dict[tuple[Any, ...], Node] = {}
+        self._own: set[int] = set()  # ids of the nodes made here (kept alive by _made)
 
     def op(self, name: str, *args: Node, attrs: tuple[Any, ...] = (), like: Node | None = None) -> Node:
         key = (name, attrs, *map(id, args))
@@ -80,6 +87,11 @@ class Builder:
         if made is not None:
             return made
         loc = like.loc if like is not None else None
+        if name == "swizzle" and len(attrs[0]) == 1 and id(args[0]) in self._own:
+            narrowed = self._component_of(args[0], attrs[0][0], like)
+            if narrowed is not None:
+                self._made[key] = narrowed
+                return narrowed
         first = args[0].type
         if name in _COMPONENTWISE and first in FLOATY and all(a.type is first for a in args):
             type_ = first  # what the op table's rule gives operands of one float type, without asking it
@@ -94,7 +106,24 @@ class Builder:
             with contextlib.suppress(NonFiniteConstantError):  # left to the compile's fold, which names the line
                 node = fold_node(node)
         self._made[key] = node
+        self._own.add(id(node))
         return node
+
+    def _component_of(self, vector: Node, index: int, like: Node | None) -> Node | None:
+        """One component of a componentwise op this builder made (a tangent), as that op of the
+        operands' components: ``(dv * splat(k)).y`` is ``dv.y * k``, the same float operations on
+        that component, so the other components are never built. None where it does not apply."""
+        if vector.op not in _NARROWED or vector.type.kind != "vector":
+            return None
+        parts = []
+        for arg in vector.args:
+            if arg.op == "splat":
+                parts.append(arg.args[0])
+            elif arg.type is vector.type:
+                parts.append(self.op("swizzle", arg, attrs=((index,),), like=like))
+            else:
+                return None
+        return self.op(vector.op, *parts, like=like)
 
     def const(self, type_: Type, value: float) -> Node:
         return self.op_const(type_, (float(value),) * type_.components)
@@ -120,6 +149,21 @@ def is_zero(node: Tangent) -> bool:
     return node is None or (node.op == "const" and all(v == 0.0 for v in node.attrs[0]))
 
 
+def _scalar_parts(node: Node) -> bool:
+    """A vector built from float scalars (``vec3(a, 0.0, c)``), the form the tangents of constant
+    vectors take, so that adding two of them can stay per component."""
+    return node.op == "construct" and all(a.type is FLOAT for a in node.args)
+
+
+def _part(node: Node) -> Tangent:
+    return None if is_zero(node) else node
+
+
+def _has_zero_or_one(node: Node) -> bool:
+    return (node.op == "const" and node.type.kind == "vector" and node.type.scalar == "float"
+            and any(c in (0.0, 1.0) for c in node.attrs[0]))
+
+
 def _matrix_columns(b: Builder, m: Node, where: Node) -> list[Node]:
     """The columns of a matrix, as products with the unit vectors (the IR reads no column directly)."""
     n = m.type.size
@@ -141,6 +185,8 @@ class Algebra:
         assert x is not None and y is not None
         if x.type.kind == "matrix":
             return self._matrix_map(lambda cx, cy: self.b.op("add", cx, cy, like=at), at, x, y)
+        if _scalar_parts(x) and _scalar_parts(y) and x.type is y.type:
+            return self._componentwise(lambda cx, cy: self.add(cx, cy, at), at, x, y)
         return self.b.op("add", x, y, like=at)
 
     def neg(self, x: Tangent, at: Node) -> Tangent:
@@ -155,6 +201,8 @@ class Algebra:
         if is_zero(x) or is_zero(y) or x.type.kind == "matrix":  # type: ignore[union-attr]
             return self.add(x, self.neg(y, at), at)
         assert x is not None and y is not None
+        if _scalar_parts(x) and _scalar_parts(y) and x.type is y.type:
+            return self._componentwise(lambda cx, cy: self.sub(cx, cy, at), at, x, y)
         return self.b.op("sub", x, y, like=at)
 
     def scale(self, x: Tangent, factor: Node, at: Node) -> Tangent:
@@ -164,8 +212,24 @@ class Algebra:
         assert x is not None
         if x.type.kind == "matrix":
             return self._matrix_map(lambda c: self.scale(c, factor, at), at, x)  # type: ignore[arg-type,return-value]
+        scalar = x.args[0] if x.op == "splat" else x
+        if scalar.type is FLOAT and _has_zero_or_one(factor):
+            # a float tangent times a constant vector with 0 or 1 components (vec3(0, 1, 0) * h):
+            # its components, the zeros structural (the product is constant along every direction)
+            # and the ones the tangent itself, so the sums of such terms stay per component
+            parts = [self.scale(scalar, self.b.op_const(FLOAT, (c,)), at) for c in factor.attrs[0]]
+            return self.b.op("construct", *(self.materialise(t, FLOAT) for t in parts),
+                             attrs=(factor.type.name,), like=at)
+        if x.type.kind == "scalar" and factor.op == "const" and factor.type is FLOAT and factor.attrs[0][0] == 0.0:
+            return None
         wide = x.type if x.type.kind == "vector" else factor.type
         return self.b.op("mul", self.b.like(x, wide, at), self.b.like(factor, wide, at), like=at)
+
+    def _componentwise(self, f: Callable[[Tangent, Tangent], Tangent], at: Node, x: Node, y: Node) -> Node:
+        """Two vectors of float components combined per component: a component that is zero on both
+        sides stays a (literal) zero instead of a term of the vector sum."""
+        parts = [f(_part(cx), _part(cy)) for cx, cy in zip(x.args, y.args, strict=True)]
+        return self.b.op("construct", *(self.materialise(t, FLOAT) for t in parts), attrs=x.attrs, like=at)
 
     def divide(self, x: Tangent, divisor: Node, at: Node) -> Tangent:
         if is_zero(x):
