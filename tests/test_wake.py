@@ -263,10 +263,11 @@ def test_the_transverse_wavelength_is_two_pi_u_squared_over_g(backend):
 
 @pytest.mark.parametrize("age", [2.0, 5.0])
 def test_a_live_ring_carries_its_deep_water_wave(age):
-    """One live sample's height and slopes on its own ring against a cos(k d - omega tau) and
-    -a sin(k d - omega tau) k n, worked out here in float64 from the path: the velocity from the
-    neighbours, c = max(U cos theta, 0.35 U) + 1e-3, k = g / c^2, omega = g / c, the closed-form fade and
-    the hull filter smoothstep(0.25, 0.5, cos theta). On its ring the band is 1.
+    """One live sample's height and slopes on its own ring against a cos(k d - omega tau) and its
+    gradient (-a sin(k d - omega tau) k n plus the guard's term below), worked out here in float64 from
+    the path: the velocity from the neighbours, c = max(U cos theta, 0.35 U) + 1e-3, k = g / c^2,
+    omega = g / c, the closed-form fade and the hull filter smoothstep(0.25, 0.5, cos theta). On its
+    ring the band is 1.
 
     Tolerance: float32 phase (k d and omega tau up to 12 rad, each rounded to ~1e-6 rad, and the mod
     by 2 pi) leaves the height within a * 1e-5; 2e-6 m absolute covers the float32 products of a 0.06 m wave."""
@@ -296,7 +297,12 @@ def test_a_live_ring_carries_its_deep_water_wave(age):
         phase = wavenumber * distance - omega * age
         edge = min(max((cos_theta - 0.25) / 0.25, 0.0), 1.0)
         amplitude = 0.06 * math.exp(-age / 8.0) * math.sqrt(0.8 / (0.8 + radius)) * edge * edge * (3 - 2 * edge)
-        expected = np.array([amplitude * math.cos(phase), *(-amplitude * math.sin(phase) * wavenumber * direction)])
+        # the exact slope (tests/test_wake_slopes.py): on the ring's centre line the band's change is 0 and
+        # the hull filter's too (cos theta >= 0.5 here); the phase's change with direction,
+        # k (tau - 2 d / c) U d(cos theta), is 0 but for the guard, since d = U cos theta tau / 2 = (c - 1e-3) tau / 2
+        d_cos = (heading - cos_theta * direction) / distance
+        d_phase = wavenumber * direction + wavenumber * (age - 2.0 * distance / c) * speed * d_cos
+        expected = np.array([amplitude * math.cos(phase), *(-amplitude * math.sin(phase) * d_phase)])
         found = wg.evaluate(wake_at_point, {"boat_path": path, "time": path[k_sample, 2] + age, "point": point},
                             (1, 1))[0, 0, :3]
         tolerance = amplitude * 1e-5 * np.array([1.0, wavenumber, wavenumber]) + 2e-6
