@@ -28,7 +28,6 @@ the interpolation and the fragment stage are disturbed together, in each of the 
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from typing import Any
 
@@ -192,8 +191,8 @@ def rasterised_reference(program: Program, inputs: dict[str, Any], size: tuple[i
     lower = fx + fy <= 1.0  # triangle (a, b, c); else (b, d, c)
     weights = np.where(lower[:, None], np.stack([1 - fx - fy, fx, fy, 0 * fx], 1),
                        np.stack([0 * fx, 1 - fy, 1 - fx, fx + fy - 1], 1))
-    fragment = dataclasses.replace(program, builtins=[b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
-    frame = _Frame(fragment, inputs, width, height, depth_range, perturb)
+    frame = _Frame(program, inputs, width, height, depth_range, perturb,
+                   [b for b in program.builtins if b not in VERTEX_ATTRIBUTES])
     for varying in stage.varyings:
         values = outputs[varying.name].astype(np.float64)
         interpolated = sum(weights[:, k:k + 1] * values[corner] for k, corner in enumerate((a, b, c, d)))
