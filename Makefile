@@ -8,12 +8,24 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.watergraph-installed
 NODE_STAMP := node_modules/.watergraph-installed
 
-.PHONY: demo test docs setup system lint typecheck clean
+# The suite runs on WORKERS processes (pytest-xdist; auto: one per core). Tests that share a module
+# fixture stay on one worker (--dist loadgroup, groups set in tests/markers.py); each worker keeps
+# its own Chromium. `make test WORKERS=1` runs them one after another.
+WORKERS ?= auto
+PYTEST := $(PY) -m pytest -n $(WORKERS) --dist loadgroup --durations=15
+
+.PHONY: demo test check docs setup system lint typecheck clean
 
 test: setup
 	$(VENV)/bin/ruff check .
 	$(MAKE) --no-print-directory typecheck
-	$(PY) -m pytest
+	$(PYTEST)
+
+# Everything but the browser tests (no Chromium): the quick loop while editing; CI runs `make test`.
+check: setup
+	$(VENV)/bin/ruff check .
+	$(MAKE) --no-print-directory typecheck
+	$(PYTEST) -m "not browser"
 
 demo: setup
 	$(PY) -m watergraph demo --out build/demo

@@ -11,6 +11,9 @@ import pytest
 from watergraph.errors import BackendUnavailable
 
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+# tests.markers: the browser and gpu marks, their check and the xdist groups; pytester: test_markers.py and
+# test_shard.py run small suites of their own through those plugins
+pytest_plugins = ["tests.markers", "pytester"]
 
 
 def need(probe: Callable[[], Any], what: str) -> Any:
@@ -75,5 +78,20 @@ def build_wheel(out_dir: Any) -> Any:
 
 @pytest.fixture(scope="session")
 def watergraph_wheel(tmp_path_factory: Any) -> Any:
-    """The wheel of this checkout (its source files, no build output: :func:`build_wheel`), built once per session."""
-    return build_wheel(tmp_path_factory.mktemp("wheel"))
+    """The wheel of this checkout (its source files, no build output: :func:`build_wheel`), built once per
+    test run: under xdist the first worker to ask builds it in the run's shared temporary folder, under a
+    file lock, and the others wait and take that wheel (a build is 4-5 s of two cores)."""
+    import fcntl
+
+    shared = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = shared.parent  # the run's folder, above each worker's own (popen-gw0, ...)
+    folder = shared / "watergraph-wheel"
+    with open(shared / "watergraph-wheel.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes, also if the build fails
+        built = sorted(folder.glob("watergraph-*.whl"))
+        if built:
+            return built[0]
+        folder.mkdir(exist_ok=True)
+        return build_wheel(folder)
+

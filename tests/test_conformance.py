@@ -82,6 +82,7 @@ def test_metrics_against_hand_computed_values():
     assert compare(a, b).nan_mismatch == 1
 
 
+@pytest.mark.gpu
 def test_report_files_and_tolerance_override(tmp_path):
     from watergraph.conformance.run import run_conformance
 
@@ -102,6 +103,7 @@ def test_report_files_and_tolerance_override(tmp_path):
     assert "moderngl" in (tmp_path / "index.html").read_text()
 
 
+@pytest.mark.gpu
 def test_cli_conformance_exit_codes(tmp_path):
     source = tmp_path / "graphs.py"
     source.write_text(
@@ -125,6 +127,7 @@ def test_cli_conformance_exit_codes(tmp_path):
     assert wrong.returncode == 2 and "unknown backend" in wrong.stderr
 
 
+@pytest.mark.gpu
 def test_pytest_plugin_fixture(pytester_like_tmp):
     """Run the plugin the way a user would: a test file in its own pytest process."""
     tmp_path = pytester_like_tmp
@@ -155,6 +158,7 @@ def _command_lines(processes: set[tuple[int, int]]) -> list[str]:
     return lines
 
 
+@pytest.mark.browser
 def test_browser_restarts_after_a_crash_and_leaves_no_process():
     # Only the processes the harness launched count: each session marks its Chromium with a token of
     # its own (BrowserSession.processes: the marked browser and its descendants), so that the

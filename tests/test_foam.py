@@ -426,6 +426,7 @@ def test_foam_agrees_on_every_backend(backend, foam_reference):
     assert failures(compare(foam_reference, image), tolerance_for(foam_family.tolerance)) == []
 
 
+@pytest.mark.browser
 def test_the_demo_loads_the_foam_texture_texel_for_texel():
     """examples/web/foam.js in Chromium, served as the demo serves examples/web: the loader resolves to
     a texture node whose texture repeats, has no colour-space conversion, and holds the PNG's texels."""

@@ -67,6 +67,7 @@ def test_the_chain_module_renders_the_reference_chain(programs, backend):
     assert compare(by_pass, image).max_abs <= MAX_ABS
 
 
+@pytest.mark.browser
 def test_a_half_float_intermediate_is_caught(programs, monkeypatch):
     """The check can fail: the module with three's default intermediate (half float, not RGBA8)."""
     emit = three_frame.emit_frame
@@ -85,6 +86,7 @@ def test_a_half_float_intermediate_is_caught(programs, monkeypatch):
     assert result.max_abs > MAX_ABS and result.mean_abs > MEAN_ABS, result.to_dict()
 
 
+@pytest.mark.browser
 def test_a_pass_reading_what_the_module_takes_from_three_is_refused():
     with pytest.raises(wg.WatergraphError, match=r"'lake_water' reads .*time.*which the frame module takes from three"):
         three_frame.render_frame_module(lake_frame.lake_frame, "three-webgpu", None, SIZE)

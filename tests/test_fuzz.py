@@ -103,6 +103,7 @@ def test_random_materials_agree_on_the_cpu_backends(cpu_backends, data):
     assert verdict.failures == [], _report(verdict)
 
 
+@pytest.mark.browser
 @settings(max_examples=MATERIAL_BROWSER_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_materials_agree_in_the_browsers(browser, data):
@@ -114,6 +115,7 @@ def test_random_materials_agree_in_the_browsers(browser, data):
     assert verdict.failures == [], _report(verdict)
 
 
+@pytest.mark.browser
 @settings(max_examples=BROWSER_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_graphs_agree_in_the_browsers(browser, data):
@@ -400,6 +402,7 @@ def test_random_frames_agree_on_the_cpu_backends(cpu_backends, data):
     assert verdict.failures == [], _report(verdict)
 
 
+@pytest.mark.browser
 @settings(max_examples=FRAME_BROWSER_EXAMPLES, **_settings)
 @given(st.data())
 def test_random_frames_agree_in_the_browsers(browser, data):
@@ -507,6 +510,7 @@ def test_each_pass_is_judged_on_the_image_its_own_backend_wrote(gl_context):
     assert len(found) == 1 and "row 1 col 2" in found[0].message
 
 
+@pytest.mark.browser
 def test_the_chain_module_oracle_catches_a_module_that_hands_on_another_image(browser, monkeypatch):
     """Oracle 5 on three.js WebGPU: the .frame.tsl.js renders the chain, and a module whose intermediate
     target holds anything but what the pass wrote (here its colour halved, as a wrong target or a

@@ -83,6 +83,8 @@ def select_between_matrices() -> wg.Value:
     return wg.vec4(chosen @ wg.vec3(uv, 1.0), 1.0) * 0.5 + 0.5
 
 
+@pytest.mark.gpu
+@pytest.mark.browser
 def test_select_between_matrices_compiles_and_agrees():
     all_valid(select_between_matrices)
     wgsl = emit_all(compile_graph(select_between_matrices))["wgsl"]
@@ -180,6 +182,7 @@ def chained_comparisons() -> wg.Value:
     return wg.vec4(wg.select(either, 1.0, 0.0), wg.select(odd, 1.0, 0.0), 0.0, 1.0)
 
 
+@pytest.mark.browser
 def test_wgsl_parenthesises_what_its_grammar_requires():
     wgsl = emit_all(compile_graph(chained_comparisons))["wgsl"]
     assert "== (" in wgsl or ") ==" in wgsl

@@ -41,6 +41,8 @@ def test_harbour_agrees_on_every_backend(backend):
     assert failures(compare(reference(), image), tolerance_for(harbour.harbour.tolerance)) == []
 
 
+@pytest.mark.gpu
+@pytest.mark.browser
 def test_the_harbour_material_agrees_on_every_backend_on_its_clipmap():
     """harbour_water through conformance as ``watergraph conformance examples/harbour.py`` runs it: on
     the clipmap of CONFORMANCE_MESH, seen by the mesh camera, compared on the pixels its reference

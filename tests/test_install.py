@@ -15,6 +15,8 @@ import re
 import shutil
 import subprocess
 
+import pytest
+
 from .conftest import ROOT, need
 
 SECTION = "## Install into your own project"
@@ -54,6 +56,8 @@ def run_steps(lines: list[str], cwd, env) -> list[tuple[str, int, str]]:
     return steps
 
 
+@pytest.mark.gpu
+@pytest.mark.browser
 def test_readme_install_into_your_own_project(tmp_path, watergraph_wheel):
     for command in ("npm", "node", "glslangValidator"):
         need(lambda c=command: shutil.which(c) or (_ for _ in ()).throw(

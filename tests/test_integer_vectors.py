@@ -194,6 +194,8 @@ def uniform_graph() -> wg.Graph:
     return wg.trace_graph(lambda: module.uniformShow(wg.screen_uv()), name="uniform_types")
 
 
+@pytest.mark.gpu
+@pytest.mark.browser
 def test_every_new_type_is_a_uniform_on_every_backend(uniform_graph, gl_context):
     truth = uniform_truth(gl_context)
     assert truth[0, 0, 2] == pytest.approx((178 / 255 + 14 / 16) * 0.5 + (6 / 16 + 15 / 64) * 0.1, abs=1e-6)

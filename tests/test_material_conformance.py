@@ -61,6 +61,8 @@ def test_a_full_screen_graph_takes_no_mesh():
         render(convention_probe, "numpy", size=(8, 8), mesh=plane_mesh(2))
 
 
+@pytest.mark.gpu
+@pytest.mark.browser
 def test_boat_passes_watergraph_conformance_on_every_backend(tmp_path):
     result = subprocess.run([sys.executable, "-m", "watergraph", "conformance", str(ROOT / "examples" / "boat.py"),
                              "--out", str(tmp_path), "--size", "96x72", "--json"],

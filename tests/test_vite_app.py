@@ -103,6 +103,7 @@ def served(app):
     server.server_close()
 
 
+@pytest.mark.browser
 @pytest.mark.parametrize("backend", ["webgpu", "webgl2"])
 def test_the_bundle_renders_the_formula_on_both_three_backends(served, backend):
     from watergraph.harness.browser import session

@@ -13,6 +13,8 @@ from watergraph.harness import browser
 
 from .conftest import ROOT, need
 
+pytestmark = pytest.mark.browser  # every test here loads the demo page in Chromium
+
 
 @pytest.fixture(scope="module")
 def site():

@@ -1,0 +1,235 @@
+"""The suite's ``browser`` and ``gpu`` marks, the check that keeps them true, and the xdist groups.
+
+pyproject.toml registers the marks; ``make check`` runs ``-m "not browser"``. Collection marks what it
+can see (a browser or GPU backend as a parameter, the ``gl_context`` / ``wgpu_device`` fixtures); a
+test that uses Chromium or a GPU context some other way carries the mark in its file, and an
+unmarked one that uses it fails, saying what it used, so a deselection never lets one through:
+
+- Chromium in this process: every use goes through ``watergraph.harness.browser.session()``,
+  which is wrapped here to count its calls (the real function runs);
+- Chromium in a subprocess (``watergraph conformance`` on every backend): the Chromium processes
+  that appear below this process while the test runs, looked for on a thread;
+- moderngl and wgpu in this process: ``gl_context()`` and ``wgpu_device()`` are the harness's one
+  way to a context, and their ``functools.cache`` counts every call.
+
+Loaded by ``tests/conftest.py`` (``pytest_plugins``).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from typing import Any
+
+import pytest
+
+BROWSER_BACKENDS = frozenset({"chromium-webgl2", "chromium-webgpu", "three-webgl2", "three-webgpu"})
+GPU_BACKENDS = frozenset({"moderngl", "wgpu"})
+GPU_FIXTURES = frozenset({"gl_context", "wgpu_device"})
+CHROMIUM_NAMES = frozenset({"chromium", "chrome", "headless_shell", "chrome-headless-shell"})
+
+
+# --- marking at collection, and the xdist groups ---------------------------------------------------
+
+
+def _parameters(item: Any) -> set[str]:
+    """The string values a parametrized test runs with (a backend's name, say), also inside tuples."""
+    values: set[str] = set()
+    for value in getattr(getattr(item, "callspec", None), "params", {}).values():
+        for part in value if isinstance(value, tuple | list) else (value,):
+            if isinstance(part, str):
+                values.add(part)
+    return values
+
+
+def _shared_fixtures(item: Any) -> set[str]:
+    """The module-, class- or package-scoped fixtures a test uses (directly or through others)."""
+    definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+    return {name for name, defs in definitions.items() if defs and defs[-1].scope in ("module", "class", "package")}
+
+
+def _group_by_shared_fixtures(items: list[Any]) -> None:
+    """Tests of one file that share a module-scoped fixture (an ``npm ci``d app, a built site, a
+    frame compiled for three.js) go to one xdist worker as one ``xdist_group``, so the fixture is
+    built once per run, not once per worker; the other tests spread one by one (``--dist loadgroup``).
+    Tests linked through any chain of shared fixtures form one group."""
+    parent: dict[str, str] = {}
+
+    def root(key: str) -> str:
+        while parent.setdefault(key, key) != key:
+            key = parent[key]
+        return key
+
+    uses = {}
+    for item in items:
+        keys = [f"{item.path.name}::{name}" for name in sorted(_shared_fixtures(item))]
+        uses[item] = keys
+        for key in keys[1:]:
+            parent[root(key)] = root(keys[0])
+    members: dict[str, set[str]] = {}
+    for keys in uses.values():
+        for key in keys:
+            members.setdefault(root(key), set()).add(key)
+    for item, keys in uses.items():
+        if keys and item.get_closest_marker("xdist_group") is None:
+            item.add_marker(pytest.mark.xdist_group("+".join(sorted(members[root(keys[0])]))))
+
+
+def pytest_collection_modifyitems(config: Any, items: list[Any]) -> None:
+    """Mark what collection can see: a test run with a browser backend is ``browser``, one that takes
+    ``gl_context`` or ``wgpu_device`` (also through another fixture) or runs with moderngl or wgpu is
+    ``gpu``; then the xdist groups."""
+    for item in items:
+        parameters = _parameters(item)
+        if parameters & BROWSER_BACKENDS:
+            item.add_marker(pytest.mark.browser)
+        if parameters & GPU_BACKENDS or GPU_FIXTURES.intersection(item.fixturenames):
+            item.add_marker(pytest.mark.gpu)
+    _group_by_shared_fixtures(items)
+
+
+# --- what a test used ------------------------------------------------------------------------------
+
+_browser_calls = [0]
+"""How often this process asked the harness for its browser (watergraph.harness.browser.session)."""
+
+
+def _count_browser_calls() -> None:
+    """Count the harness's ``session()`` calls: the real function still runs, wrapped where it is
+    looked up (the module, and the harness modules that imported it by name before this ran)."""
+    from watergraph.harness import browser
+
+    real = browser.session
+    if getattr(real, "counted", False):
+        return
+
+    def session() -> Any:
+        _browser_calls[0] += 1
+        return real()
+
+    session.counted = True  # type: ignore[attr-defined]
+    session.__doc__ = real.__doc__
+    for module in list(sys.modules.values()):
+        if getattr(module, "__name__", "").startswith("watergraph") and getattr(module, "session", None) is real:
+            module.session = session  # type: ignore[attr-defined]
+
+
+_count_browser_calls()
+
+
+def _gpu_calls() -> dict[str, int]:
+    """How often this process asked for its OpenGL context and its wgpu device (hits and misses)."""
+    from watergraph.backends import validate
+
+    return {name: (info := getattr(validate, name).cache_info()).hits + info.misses for name in sorted(GPU_FIXTURES)}
+
+
+def _children(pid: int) -> list[int]:
+    """The direct children of ``pid`` (``/proc/PID/task/*/children``; none once it has exited)."""
+    found: list[int] = []
+    try:
+        for task in os.scandir(f"/proc/{pid}/task"):
+            with open(f"{task.path}/children") as handle:
+                found.extend(int(child) for child in handle.read().split())
+    except OSError:
+        pass
+    return found
+
+
+def chromium_below(pid: int) -> set[tuple[int, str]]:
+    """The Chromium processes started, directly or not, by process ``pid`` (their own children left
+    out: renderers and GPU processes are the browser's), as (pid, command line)."""
+    found: set[tuple[int, str]] = set()
+    pending = _children(pid)
+    while pending:
+        child = pending.pop()
+        try:
+            name = os.path.basename(os.readlink(f"/proc/{child}/exe"))
+            if name in CHROMIUM_NAMES:
+                with open(f"/proc/{child}/cmdline", "rb") as handle:
+                    found.add((child, handle.read().replace(b"\0", b" ").decode(errors="replace")[:160]))
+                continue
+        except OSError:  # exited meanwhile, or a zombie
+            continue
+        pending.extend(_children(child))
+    return found
+
+
+class UseWatch:
+    """What one test uses that its marks do not declare. For a test not marked ``browser``: its calls
+    of the harness's ``session()`` and the Chromium processes that appear below this process while it
+    runs and were not there when it began (the harness browser an earlier browser test left open
+    was), looked for every 0.2 s on a thread: a subprocess's browser lives for seconds, far longer.
+    For a test not marked ``gpu``: its calls for this process's GL context or wgpu device."""
+
+    PERIOD_S = 0.2
+
+    def __init__(self, browser: bool, gpu: bool) -> None:
+        self.browser_calls = None if browser else _browser_calls[0]
+        self.gpu_calls = None if gpu else _gpu_calls()
+        self.started: set[tuple[int, str]] = set()
+        self.done = threading.Event()
+        self.thread = None
+        if not browser:
+            self.before = chromium_below(os.getpid())
+            self.thread = threading.Thread(target=self._watch, daemon=True)
+            self.thread.start()
+
+    def _look(self) -> None:
+        self.started |= chromium_below(os.getpid()) - self.before
+
+    def _watch(self) -> None:
+        while not self.done.wait(self.PERIOD_S):
+            self._look()
+
+    def finish(self) -> list[tuple[str, str]]:
+        """Stop watching; the marks the test lacks, each with what it used."""
+        if self.thread is not None and not self.done.is_set():
+            self.done.set()
+            self.thread.join()
+            self._look()
+        missing = []
+        if self.browser_calls is not None:
+            why = [f"Chromium started below it: pid {pid}: {command}" for pid, command in sorted(self.started)]
+            if _browser_calls[0] > self.browser_calls:
+                calls = _browser_calls[0] - self.browser_calls
+                why.insert(0, f"{calls} call(s) of watergraph.harness.browser.session()")
+            if why:
+                missing.append(("browser", "; ".join(why)))
+        if self.gpu_calls is not None:
+            now = _gpu_calls()
+            used = [f"{now[name] - self.gpu_calls[name]} call(s) of {name}()" for name in now
+                    if now[name] > self.gpu_calls[name]]
+            if used:
+                missing.append(("gpu", ", ".join(used)))
+        return missing
+
+
+_watch_key = pytest.StashKey[UseWatch]()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item: Any) -> None:
+    browser, gpu = (item.get_closest_marker(name) is not None for name in ("browser", "gpu"))
+    if not (browser and gpu):
+        item.stash[_watch_key] = UseWatch(browser, gpu)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: Any, call: Any) -> Any:
+    """A test that used Chromium or a GPU context (in its setup or body) without the mark fails,
+    saying how to mark it, so that ``-m "not browser"`` (``make check``) never starts a browser."""
+    outcome = yield
+    report = outcome.get_result()
+    watch = item.stash.get(_watch_key, None)
+    if watch is None or (call.when == "setup" and report.passed):
+        return
+    del item.stash[_watch_key]
+    missing = watch.finish()
+    if missing and call.when == "call" and report.passed:
+        report.outcome = "failed"
+        report.longrepr = "\n".join(
+            f"{item.nodeid} uses {'Chromium' if mark == 'browser' else 'moderngl or wgpu'} but is not marked "
+            f"`{mark}` ({why}): mark it @pytest.mark.{mark}, or its module (pytestmark = pytest.mark.{mark})"
+            for mark, why in missing)
