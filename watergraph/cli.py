@@ -29,6 +29,15 @@ def parse_size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def parse_shard_argument(text: str) -> tuple[int, int]:
+    from .conformance.shard import parse_shard
+
+    try:
+        return parse_shard(text)
+    except WatergraphError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
 def parse_assignment(text: str) -> tuple[str, Any]:
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"expected NAME=VALUE, not {text!r}")
@@ -346,6 +355,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"comma-separated, from {', '.join(BACKENDS)} (default: all of them)")
     p.add_argument("--size", type=parse_size, default=(256, 256), help=SIZE_HELP)
     p.add_argument("--out", required=True, help="the report's folder: report.json, index.html and the images")
+    p.add_argument("--shard", type=parse_shard_argument, metavar="I/N",
+                   help="run only shard I of N (the sorted graph names dealt round-robin): N machines running "
+                   "1/N .. N/N run every graph once")
     add_output_flags(p)
     p.set_defaults(run=cmd_conformance)
 

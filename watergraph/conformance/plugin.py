@@ -10,6 +10,10 @@ On a failure it writes the full report (JSON, PNGs, difference maps, index.html)
 message gives its path. A backend that cannot start on the machine fails the test when the ``CI``
 environment variable is true, and skips with the reason otherwise. ``--watergraph-backends=a,b``
 restricts every check to some backends.
+
+``--shard I/N`` runs one part of the collected tests, so that a CI matrix of N machines runs each
+test exactly once (the sorted test ids dealt round-robin; an ``xdist_group`` goes whole to one
+shard); within a machine, pytest-xdist's ``-n`` spreads that part over its cores.
 """
 
 from __future__ import annotations
@@ -25,6 +29,45 @@ import pytest
 def pytest_addoption(parser: Any) -> None:
     group = parser.getgroup("watergraph")
     group.addoption("--watergraph-backends", default=None, help="comma-separated backends for assert_backends_agree")
+    group.addoption("--shard", default=None, metavar="I/N",
+                    help="run only shard I of N of the collected tests (N CI machines running 1/N .. N/N run each "
+                    "test once; tests of one xdist_group stay together)")
+
+
+def pytest_configure(config: Any) -> None:
+    text = config.getoption("--shard")
+    if text is not None:
+        from ..errors import WatergraphError
+        from .shard import parse_shard
+
+        try:
+            parse_shard(text)
+        except WatergraphError as error:
+            raise pytest.UsageError(f"--shard: {error}") from None
+
+
+def shard_key(item: Any) -> str:
+    """What a shard takes whole: an ``xdist_group`` (tests that share a browser or a fixture; named
+    as pytest-xdist names it, its marks' names joined), else the test."""
+    names = {str(mark.args[0] if mark.args else mark.kwargs.get("name", "default"))
+             for mark in item.iter_markers("xdist_group")}
+    return "group:" + "_".join(sorted(names)) if names else item.nodeid
+
+
+@pytest.hookimpl(trylast=True)  # after the suite's own hooks have marked and grouped the tests
+def pytest_collection_modifyitems(config: Any, items: list[Any]) -> None:
+    """``--shard I/N``: keep the tests of shard I (:func:`~watergraph.conformance.shard.shard_names`
+    over :func:`shard_key`), deselect the others; the same on every machine and every xdist worker."""
+    text = config.getoption("--shard")
+    if text is None:
+        return
+    from .shard import parse_shard, shard_names
+
+    chosen = shard_names([shard_key(item) for item in items], *parse_shard(text))
+    kept = [item for item in items if shard_key(item) in chosen]
+    if len(kept) < len(items):
+        config.hook.pytest_deselected(items=[item for item in items if shard_key(item) not in chosen])
+        items[:] = kept
 
 
 def pytest_sessionfinish(session: Any, exitstatus: int) -> None:

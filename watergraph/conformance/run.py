@@ -252,6 +252,14 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     from ..loader import pick_graphs_and_hooks
 
     graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
+    shard, listed = getattr(args, "shard", None), len(graphs)
+    extra = None
+    if shard is not None:
+        from .shard import shard_names
+
+        chosen = shard_names([g.name for g in graphs], *shard)
+        graphs = [g for g in graphs if g.name in chosen]
+        extra = {"shard": f"{shard[0]}/{shard[1]}"}  # the report says which part of the file it covers
     meshes = conformance_meshes(graphs, hooks.get("CONFORMANCE_MESH"))
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
     unknown = [b for b in backends if b not in BACKENDS]
@@ -262,7 +270,7 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
         report = run_conformance(graphs, backends, args.size, args.out,
-                                 show_progress=False if quiet or as_json else None, meshes=meshes)
+                                 show_progress=False if quiet or as_json else None, extra=extra, meshes=meshes)
     finally:
         from ..harness.browser import shutdown_browser
 
@@ -274,5 +282,7 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
         if not quiet or not line.startswith("pass "):
             print(line)
     if not quiet:
+        if shard is not None:
+            print(f"shard {shard[0]}/{shard[1]}: {len(graphs)} of the file's {listed} graphs")
         print(f"report: {os.path.join(args.out, 'index.html')}")
     return 0 if report["ok"] else 1
