@@ -1,16 +1,19 @@
-"""The suite's ``browser`` and ``gpu`` marks, the check that keeps them true, and the xdist groups.
+"""The suite's ``browser`` and ``gpu`` marks, the check that keeps ``browser`` true, and the xdist groups.
 
 pyproject.toml registers the marks; ``make check`` runs ``-m "not browser"``. Collection marks what it
 can see (a browser or GPU backend as a parameter, the ``gl_context`` / ``wgpu_device`` fixtures); a
-test that uses Chromium or a GPU context some other way carries the mark in its file, and an
-unmarked one that uses it fails, saying what it used, so a deselection never lets one through:
+test that uses Chromium some other way carries the mark in its file, and an unmarked one that uses
+it fails, saying what it used, so ``-m "not browser"`` never lets one through:
 
 - Chromium in this process: every use goes through ``watergraph.harness.browser.session()``,
   which is wrapped here to count its calls (the real function runs);
 - Chromium in a subprocess (``watergraph conformance`` on every backend): the Chromium processes
-  that appear below this process while the test runs, looked for on a thread;
-- moderngl and wgpu in this process: ``gl_context()`` and ``wgpu_device()`` are the harness's one
-  way to a context, and their ``functools.cache`` counts every call.
+  that appear below this process while the test runs, looked for on a thread.
+
+``gpu`` is not checked that way: the harness renders and validates on moderngl and wgpu from so
+many helpers (44 rows of the bad-input table render) that a check would ask for
+marks on tests that are about something else; ``gpu`` marks the tests that name a GPU backend
+or fixture, so ``-m gpu`` selects what is about the GPU backends.
 
 Loaded by ``tests/conftest.py`` (``pytest_plugins``).
 """
@@ -118,13 +121,6 @@ def _count_browser_calls() -> None:
 _count_browser_calls()
 
 
-def _gpu_calls() -> dict[str, int]:
-    """How often this process asked for its OpenGL context and its wgpu device (hits and misses)."""
-    from watergraph.backends import validate
-
-    return {name: (info := getattr(validate, name).cache_info()).hits + info.misses for name in sorted(GPU_FIXTURES)}
-
-
 def _children(pid: int) -> list[int]:
     """The direct children of ``pid`` (``/proc/PID/task/*/children``; none once it has exited)."""
     found: list[int] = []
@@ -156,25 +152,21 @@ def chromium_below(pid: int) -> set[tuple[int, str]]:
     return found
 
 
-class UseWatch:
-    """What one test uses that its marks do not declare. For a test not marked ``browser``: its calls
-    of the harness's ``session()`` and the Chromium processes that appear below this process while it
-    runs and were not there when it began (the harness browser an earlier browser test left open
-    was), looked for every 0.2 s on a thread: a subprocess's browser lives for seconds, far longer.
-    For a test not marked ``gpu``: its calls for this process's GL context or wgpu device."""
+class ChromiumWatch:
+    """The Chromium a test not marked ``browser`` uses: its calls of the harness's ``session()``, and
+    the Chromium processes that appear below this process while it runs and were not there when it
+    began (the harness browser an earlier browser test left open was), looked for every 0.2 s on a
+    thread: a subprocess's browser lives for seconds, far longer."""
 
     PERIOD_S = 0.2
 
-    def __init__(self, browser: bool, gpu: bool) -> None:
-        self.browser_calls = None if browser else _browser_calls[0]
-        self.gpu_calls = None if gpu else _gpu_calls()
+    def __init__(self) -> None:
+        self.calls = _browser_calls[0]
+        self.before = chromium_below(os.getpid())
         self.started: set[tuple[int, str]] = set()
         self.done = threading.Event()
-        self.thread = None
-        if not browser:
-            self.before = chromium_below(os.getpid())
-            self.thread = threading.Thread(target=self._watch, daemon=True)
-            self.thread.start()
+        self.thread = threading.Thread(target=self._watch, daemon=True)
+        self.thread.start()
 
     def _look(self) -> None:
         self.started |= chromium_below(os.getpid()) - self.before
@@ -183,53 +175,39 @@ class UseWatch:
         while not self.done.wait(self.PERIOD_S):
             self._look()
 
-    def finish(self) -> list[tuple[str, str]]:
-        """Stop watching; the marks the test lacks, each with what it used."""
-        if self.thread is not None and not self.done.is_set():
+    def finish(self) -> str | None:
+        """Stop watching; what the test used of Chromium, or None."""
+        if not self.done.is_set():
             self.done.set()
             self.thread.join()
             self._look()
-        missing = []
-        if self.browser_calls is not None:
-            why = [f"Chromium started below it: pid {pid}: {command}" for pid, command in sorted(self.started)]
-            if _browser_calls[0] > self.browser_calls:
-                calls = _browser_calls[0] - self.browser_calls
-                why.insert(0, f"{calls} call(s) of watergraph.harness.browser.session()")
-            if why:
-                missing.append(("browser", "; ".join(why)))
-        if self.gpu_calls is not None:
-            now = _gpu_calls()
-            used = [f"{now[name] - self.gpu_calls[name]} call(s) of {name}()" for name in now
-                    if now[name] > self.gpu_calls[name]]
-            if used:
-                missing.append(("gpu", ", ".join(used)))
-        return missing
+        why = [f"Chromium started below it: pid {pid}: {command}" for pid, command in sorted(self.started)]
+        if _browser_calls[0] > self.calls:
+            why.insert(0, f"{_browser_calls[0] - self.calls} call(s) of watergraph.harness.browser.session()")
+        return "; ".join(why) or None
 
 
-_watch_key = pytest.StashKey[UseWatch]()
+_watch_key = pytest.StashKey[ChromiumWatch]()
 
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item: Any) -> None:
-    browser, gpu = (item.get_closest_marker(name) is not None for name in ("browser", "gpu"))
-    if not (browser and gpu):
-        item.stash[_watch_key] = UseWatch(browser, gpu)
+    if item.get_closest_marker("browser") is None:
+        item.stash[_watch_key] = ChromiumWatch()
 
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item: Any, call: Any) -> Any:
-    """A test that used Chromium or a GPU context (in its setup or body) without the mark fails,
-    saying how to mark it, so that ``-m "not browser"`` (``make check``) never starts a browser."""
+    """A test not marked ``browser`` that used Chromium (in its setup or body) fails, saying how to
+    mark it, so that ``-m "not browser"`` (``make check``) never starts a browser."""
     outcome = yield
     report = outcome.get_result()
     watch = item.stash.get(_watch_key, None)
     if watch is None or (call.when == "setup" and report.passed):
         return
     del item.stash[_watch_key]
-    missing = watch.finish()
-    if missing and call.when == "call" and report.passed:
+    why = watch.finish()
+    if why and call.when == "call" and report.passed:
         report.outcome = "failed"
-        report.longrepr = "\n".join(
-            f"{item.nodeid} uses {'Chromium' if mark == 'browser' else 'moderngl or wgpu'} but is not marked "
-            f"`{mark}` ({why}): mark it @pytest.mark.{mark}, or its module (pytestmark = pytest.mark.{mark})"
-            for mark, why in missing)
+        report.longrepr = (f"{item.nodeid} uses Chromium but is not marked `browser` ({why}): mark it "
+                           "@pytest.mark.browser, or its module (pytestmark = pytest.mark.browser)")

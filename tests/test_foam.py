@@ -481,6 +481,7 @@ def foam_sea():
 
 
 
+@pytest.mark.browser
 def test_a_foamed_gerstner_material_renders_alike_on_every_gpu_backend():
     """The textured material on the mesh harness. Tolerance as tests/test_mesh_render.py's (at most
     0.5% of the pixels over 2/255: rasterisers differ on silhouette coverage). The foam texture is

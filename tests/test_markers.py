@@ -1,6 +1,7 @@
-"""The ``browser`` and ``gpu`` marks are checked (tests/markers.py): a test that uses Chromium or a
-GPU context without its mark fails and says what it used, so ``make check`` (``-m "not browser"``)
-never starts a browser. Run on a small suite of its own, with the suite's plugin, in this process."""
+"""The ``browser`` mark is checked (tests/markers.py): a test that uses Chromium without it fails
+and says what it used, so ``make check`` (``-m "not browser"``) never starts a browser; the marks
+from collection select what they say. Run on small suites of their own, with the suite's plugin,
+in this process."""
 
 from __future__ import annotations
 
@@ -31,24 +32,11 @@ def test_starts_chromium_in_a_subprocess():
     subprocess.run([sys.executable, "-c", START_IN_A_SUBPROCESS], check=True, timeout=300)
 
 
-def test_asks_for_a_gl_context():
-    from watergraph.backends.validate import gl_context
-
-    gl_context()
-
-
 @pytest.mark.browser
 def test_marked_browser():
     from watergraph.harness.browser import session
 
     session()
-
-
-@pytest.mark.gpu
-def test_marked_gpu():
-    from watergraph.backends.validate import wgpu_device
-
-    wgpu_device()
 
 
 def test_pure_python():
@@ -63,7 +51,7 @@ def outcomes(pytester, *options: str) -> dict[str, tuple[str, str]]:
 
 
 @pytest.mark.browser
-def test_an_unmarked_test_that_uses_chromium_or_a_gpu_context_fails(pytester, gl_context, wgpu_device):
+def test_an_unmarked_test_that_uses_chromium_fails(pytester):
     need(browser.session, "headless Chromium")  # already open: the first inner test reuses it
     pytester.makepyfile(test_inner=INNER)
     found = outcomes(pytester)
@@ -72,10 +60,7 @@ def test_an_unmarked_test_that_uses_chromium_or_a_gpu_context_fails(pytester, gl
     assert "1 call(s) of watergraph.harness.browser.session()" in why
     outcome, why = found["test_starts_chromium_in_a_subprocess"]
     assert outcome == "failed" and "Chromium started below it" in why and "session()" not in why
-    outcome, why = found["test_asks_for_a_gl_context"]
-    assert outcome == "failed" and "uses moderngl or wgpu but is not marked `gpu` (1 call(s) of gl_context())" in why
-    assert {name: found[name][0] for name in ("test_marked_browser", "test_marked_gpu", "test_pure_python")} == \
-        dict.fromkeys(("test_marked_browser", "test_marked_gpu", "test_pure_python"), "passed")
+    assert (found["test_marked_browser"][0], found["test_pure_python"][0]) == ("passed", "passed")
 
 
 def test_the_marks_from_collection_deselect_what_they_say(pytester):

@@ -129,6 +129,7 @@ def unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
+@pytest.mark.browser
 @pytest.mark.parametrize("backend", ["webgpu", "webgl2"])
 def test_node_matches_three_skymesh(backend):
     renders = skymesh_renders(backend)
