@@ -36,6 +36,7 @@ def lake_results() -> dict:
     return {r.backend: r for r in results}
 
 
+@pytest.mark.browser  # its lake_results fixture renders on every backend
 @pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "numpy"])
 def test_the_lake_frame_agrees_pass_by_pass(lake_results, backend):
     result = lake_results[backend]

@@ -347,6 +347,7 @@ def rasterise(positions: np.ndarray, colours: np.ndarray, indices: np.ndarray) -
     return image, np.isfinite(height)
 
 
+@pytest.mark.browser
 def test_the_clipmap_sea_renders_like_the_numpy_rasteriser_on_every_gpu_backend(sea, gl_context, wgpu_device):
     reference = evaluate_vertex_stage(sea, MESH.attributes, probe_inputs("gl"))
     (colour,) = [varying.name for varying in sea.vertex.varyings]  # the colour is made per vertex

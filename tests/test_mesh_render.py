@@ -110,6 +110,7 @@ def image_disagreement(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     return float((difference > 2.0 / 255.0).mean()), float(difference.max())
 
 
+@pytest.mark.browser
 def test_the_displaced_surface_renders_alike_on_every_gpu_backend(sea, gl_context, wgpu_device):
     mesh = plane_mesh(128, 16.0)
     images = {}
