@@ -78,24 +78,24 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def standard_inputs(program: Any, size: tuple[int, int]) -> dict[str, Any]:
-    """Inputs for a graph when the user gives none: the conformance fixture scene."""
-    from .harness.fixtures import scene_inputs
-
-    return scene_inputs(program, size, convention="gl")
+def parse_texture(text: str) -> tuple[str, str]:
+    """``--texture NAME=IMAGE``: a texture by its Python name and the image file that holds it."""
+    name, _, path = text.partition("=")
+    if not name or not path:
+        raise argparse.ArgumentTypeError(f"expected NAME=IMAGE (flow_map=flow.png), not {text!r}")
+    return name, path
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
     from . import evaluate
+    from .harness.given_inputs import SceneWith, user_inputs
     from .passes import compile_graph
 
-    (graph,) = pick_graphs(args.file, args.graph) if args.graph else pick_graphs(args.file, None)[:1]
+    graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
+    graph = graphs[0]
     program = compile_graph(graph)
-    inputs = standard_inputs(program, args.size)
-    if args.inputs:
-        from .arguments import load_npz_inputs
-
-        inputs.update(load_npz_inputs(args.inputs))
+    given = user_inputs(args.file, args.inputs, args.texture, [program], hooks.get("CONFORMANCE_INPUTS"))
+    inputs = SceneWith(given)(program, args.size, "gl")
     arrays = {u.name: u.type for u in program.uniforms if u.type.kind == "array"}
     for name, value in args.set or []:  # a uniform array's components come flat, element after element
         flat = np.asarray(value, dtype=np.float64).reshape(-1)
@@ -275,6 +275,18 @@ def add_output_flags(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--json", action="store_true", help="print one JSON document on stdout, nothing else")
 
 
+def add_input_flags(parser: argparse.ArgumentParser) -> None:
+    """--texture / --inputs for eval and conformance: laid over the test scene, which stands in for
+    no texture it does not define (``harness/given_inputs.py``)."""
+    parser.add_argument("--texture", type=parse_texture, action="append", metavar="NAME=IMAGE",
+                        help="a texture from an image file: PNG (its 8- or 16-bit values as stored, scaled to "
+                        "0..1, no sRGB decoding) or NPY (numpy.save of an (H, W[, C]) array); top row first; "
+                        "EXR needs a reader watergraph does not install (save it as NPY); repeatable")
+    parser.add_argument("--inputs", metavar="FILE.npz",
+                        help="an .npz file of textures / uniforms by input name (numpy.savez), laid over the "
+                        "test scene; --texture wins over it, it over the file's CONFORMANCE_INPUTS")
+
+
 GRAPH_FILE = "a Python file defining graphs with @wg.graph (or @wg.material)"
 ONE_GRAPH = "only this graph, by name (default: every graph of the file)"
 OUT_FOLDER = "the folder to write into (created if missing)"
@@ -307,7 +319,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", type=parse_assignment, action="append", metavar="NAME=VALUE",
                    help="override a uniform by its Python name, as `watergraph list` prints it; a vector's or "
                    "array's components separated by commas (--set extinction=0.3,0.05,0.01); repeatable")
-    p.add_argument("--inputs", help="an .npz file of textures / uniforms by input name")
+    add_input_flags(p)
     p.set_defaults(run=cmd_eval)
 
     p = commands.add_parser("compile", help="emit shader code for one or all targets")
@@ -358,6 +370,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--shard", type=parse_shard_argument, metavar="I/N",
                    help="run only shard I of N (the sorted graph names dealt round-robin): N machines running "
                    "1/N .. N/N run every graph once")
+    add_input_flags(p)
     add_output_flags(p)
     p.set_defaults(run=cmd_conformance)
 

@@ -16,9 +16,11 @@ from typing import Any
 from .errors import InputError, WatergraphError
 from .ir import Graph, Material
 
-HOOKS = ("CONFORMANCE_MESH", "CPU_FUNCTIONS")
+HOOKS = ("CONFORMANCE_MESH", "CONFORMANCE_INPUTS", "CPU_FUNCTIONS")
 """Module-level names a graph file may define for the tools: ``CONFORMANCE_MESH``, the geometry
-``watergraph conformance`` draws the file's materials on (see ``conformance/run.py``), and
+``watergraph conformance`` draws the file's materials on (see ``conformance/run.py``),
+``CONFORMANCE_INPUTS``, inputs by name laid over the test scene by ``conformance`` and ``eval``
+(see ``harness/given_inputs.py``), and
 ``CPU_FUNCTIONS``, the ``@wg.function`` s it exports on the ``js`` target (read through
 :func:`cpu_functions`, which checks them)."""
 

@@ -47,6 +47,7 @@ class GraphResult:
     reference_seconds: float
     backends: list[BackendResult]
     inputs: dict[str, str] = field(default_factory=dict)  # Python name -> JavaScript spelling
+    from_scene: list[str] = field(default_factory=list)  # the inputs the test scene gave (not the user)
 
     @property
     def ok(self) -> bool:
@@ -59,10 +60,18 @@ def conform_graph(graph: Graph | Material, backends: list[str], size: tuple[int,
     """Render one graph everywhere; returns its result and the images (reference under 'numpy').
 
     A material draws ``mesh`` (default: the harness's plane mesh) and is compared only on the pixels
-    its reference raster marks reliable (``backends/numpy_raster.py``), at the same tolerance."""
+    its reference raster marks reliable (``backends/numpy_raster.py``), at the same tolerance.
+    ``inputs``: a dict is laid over the test scene (``harness/given_inputs.py``: the scene stands in
+    for no texture it does not define), a callable ``(program, size, convention)`` gives them all."""
+    from ..harness.given_inputs import SceneWith
     from ..harness.render import DEPTH_CONVENTION, SUBPIXEL_BITS, reference_image, reference_raster, render
 
     program = compile_graph(graph)
+    from_scene: list[str] = []
+    if not callable(inputs):
+        inputs = SceneWith(inputs)
+    if isinstance(inputs, SceneWith):
+        from_scene = inputs.from_scene(program, size)
     applied = tolerance_for(graph.tolerance, tolerance)
     start = time.perf_counter()
     references: dict[str, np.ndarray] = {}
@@ -119,7 +128,7 @@ def conform_graph(graph: Graph | Material, backends: list[str], size: tuple[int,
 
     graph_result = GraphResult(graph.name, str(graph.loc), applied,
                                f"{graph.name}/numpy.png" if folder else "", reference_seconds, results,
-                               javascript_names(program))
+                               javascript_names(program), from_scene)
     return graph_result, images
 
 
@@ -212,6 +221,7 @@ def _graph_dict(result: GraphResult) -> dict[str, Any]:
         "reference_image": result.reference_image,
         "reference_seconds": round(result.reference_seconds, 4),
         "inputs": [{"python": name, "javascript": js} for name, js in result.inputs.items()],
+        "inputs_from_scene": result.from_scene,
         "backends": [
             {"backend": b.backend, "status": b.status, "seconds": round(b.seconds, 4),
              "metrics": {k: (v if not isinstance(v, float) or np.isfinite(v) else str(v))
@@ -248,6 +258,7 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
 
 
 def run_conformance_cli(args: argparse.Namespace) -> int:
+    from ..harness.given_inputs import user_inputs
     from ..harness.render import BACKENDS
     from ..loader import pick_graphs_and_hooks
 
@@ -261,6 +272,8 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
         graphs = [g for g in graphs if g.name in chosen]
         extra = {"shard": f"{shard[0]}/{shard[1]}"}  # the report says which part of the file it covers
     meshes = conformance_meshes(graphs, hooks.get("CONFORMANCE_MESH"))
+    given = user_inputs(args.file, args.inputs, args.texture, [compile_graph(g) for g in graphs],
+                        hooks.get("CONFORMANCE_INPUTS"))
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
     unknown = [b for b in backends if b not in BACKENDS]
     if unknown:
@@ -270,7 +283,8 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     quiet, as_json = getattr(args, "quiet", False), getattr(args, "json", False)
     try:
         report = run_conformance(graphs, backends, args.size, args.out,
-                                 show_progress=False if quiet or as_json else None, extra=extra, meshes=meshes)
+                                 show_progress=False if quiet or as_json else None, extra=extra, meshes=meshes,
+                                 inputs=given)
     finally:
         from ..harness.browser import shutdown_browser
 

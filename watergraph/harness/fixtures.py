@@ -12,7 +12,8 @@ both; only the depth values and the projection matrices differ, which is the poi
 Textures the scene knows by name: ``scene_color``, ``scene_depth``, ``reflection``,
 ``water_normals`` (a tileable normal map), ``gradient`` and ``tiles`` (convention probes) and
 ``foam_texture`` (the procedural foam of :mod:`.foam_texture`). Any other texture gets the scene's
-image of its kind as a stand-in, unless it is declared ``required=True``: then it must be given.
+image of its kind as a stand-in, unless it is declared ``required=True`` or the caller asks for no
+stand-ins (``eval`` and ``conformance`` do, ``given_inputs.py``): then it must be given.
 
 Images follow the watergraph convention: (H, W, C) arrays, top row first. Colour textures are
 quantised to 8 bits here, because every renderer uploads them as RGBA8.
@@ -281,8 +282,12 @@ def gradient_texture(width: int = 16, height: int = 8) -> np.ndarray:
 
 
 def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl",
-                 time: float = DEFAULT_TIME) -> dict[str, Any]:
-    """Every input ``program`` declares, for the standard scene at ``size`` in one depth convention."""
+                 time: float = DEFAULT_TIME, stand_ins: bool = True) -> dict[str, Any]:
+    """Every input ``program`` declares, for the standard scene at ``size`` in one depth convention.
+
+    ``stand_ins=False`` leaves out every texture the scene does not define by name (what ``eval``
+    and ``conformance`` ask for: a user's texture must be the user's); the harness's own tests
+    keep the stand-ins, which give any texture something real to sample."""
     width, height = size
     scene = render_scene(width, height)
     projection = scene.camera.projection(width / height, convention)
@@ -300,7 +305,7 @@ def scene_inputs(program: Program, size: tuple[int, int], convention: str = "gl"
         "foam_texture": foam_texture,
     }
     for texture in program.textures:
-        if texture.required and texture.name not in textures:
+        if (texture.required or not stand_ins) and texture.name not in textures:
             continue  # no stand-in: its author's image, and only that, will do (inputs.require_textures says so)
         # A texture the fixtures do not know gets the scene's image of its kind: something real to sample.
         fallback = textures["scene_depth"] if texture.kind == "depth" else (lambda: scene.scene_color)

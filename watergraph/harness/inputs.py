@@ -48,6 +48,9 @@ EVALUATION_BUDGET = 1.6e10
 FLOAT_KINDS = "f"
 _PER_PIXEL = ("view_position", "view_normal", "world_position")
 _DERIVED = ("screen_uv", "frag_coord", "resolution")  # computed by every renderer, never given
+HOW_TO_GIVE = ("give it: --texture {name}=IMAGE (PNG or NPY) or --inputs FILE.npz to watergraph eval / conformance, "
+               "CONFORMANCE_INPUTS = {{'{name}': ...}} in the graph file, or inputs={{'{name}': array}} in Python")
+"""How a texture is given, in the error about a missing one (``{name}``: the texture)."""
 
 
 def _describe(value: Any) -> str:
@@ -235,7 +238,8 @@ def require_textures(program: Program, inputs: Mapping[str, Any]) -> None:
                              expected=("an (H, W, 4) or (H, W) array" if texture.kind == "color" else
                                        "an (H, W) array of window depths") +
                              (" (a required texture has no stand-in, not even in the test scene)"
-                              if texture.required else ""), found="nothing")
+                              if texture.required else "") + "; " + HOW_TO_GIVE.format(name=texture.name),
+                             found="nothing")
 
 
 def check_render_inputs(program: Program, inputs: Mapping[str, Any] | None, size: Any) -> dict[str, Any]:

@@ -100,13 +100,15 @@ def _raster(program: Program, inputs: dict[str, Any], size: tuple[int, int], mes
     return masked_raster(program, mesh.attributes, mesh.indices, inputs, size, convention, subpixel_bits)
 
 
-def material_scene_inputs(program: Program, size: tuple[int, int], convention: str) -> dict[str, Any]:
+def material_scene_inputs(program: Program, size: tuple[int, int], convention: str, stand_ins: bool = True
+                          ) -> dict[str, Any]:
     """A material's inputs when none are given: the fixture scene's textures and uniforms, seen
-    through :data:`~watergraph.harness.mesh.MESH_CAMERA` (its matrices in ``convention``)."""
+    through :data:`~watergraph.harness.mesh.MESH_CAMERA` (its matrices in ``convention``);
+    ``stand_ins`` as for ``fixtures.scene_inputs``."""
     from .fixtures import scene_inputs
     from .mesh import mesh_inputs
 
-    given = scene_inputs(program, size, convention)
+    given = scene_inputs(program, size, convention, stand_ins=stand_ins)
     camera = mesh_inputs(size, convention, time=float(given.get("time", 1.25)))
     given.update({name: value for name, value in camera.items() if name in program.builtins})
     return given
