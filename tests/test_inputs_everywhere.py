@@ -201,3 +201,23 @@ def test_grey_16_bit_and_palette_pngs_read_their_stored_values(tmp_path):
     palette.save(tmp_path / "palette.png")
     colours = np.array([[10, 20, 30], [200, 150, 100]], np.float32)[indices] / np.float32(255.0)
     np.testing.assert_array_equal(read_texture_file(str(tmp_path / "palette.png"), "p"), colours)
+
+
+def test_a_texture_for_a_graph_of_another_shard_is_no_typo(tmp_path):
+    """--texture is checked against every graph the file defines, not the shard's: the graphs are dealt
+    in sorted order, so 'aaa_plain' (no texture) is shard 1 of 2 and 'flowy' (reads flow_map) shard 2."""
+    path = graph_file(tmp_path, '''
+
+@wg.graph
+def aaa_plain():
+    return wg.vec3(wg.screen_uv(), 0.0)
+''')
+    image = tmp_path / "flow.npy"
+    np.save(image, texels().astype(np.float32) / 255.0)
+    for shard, graph in (("1/2", "aaa_plain"), ("2/2", "flowy")):
+        out = tmp_path / f"conf{shard[0]}"
+        result = run("conformance", str(path), "--backends", "numpy", "--size", "8x4", "--shard", shard,
+                     "--texture", f"flow_map={image}", "--out", str(out))
+        assert result.returncode == 0, (shard, result.stdout, result.stderr)
+        report = json.loads((out / "report.json").read_text())
+        assert [g["graph"] for g in report["graphs"]] == [graph]

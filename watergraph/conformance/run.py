@@ -263,6 +263,10 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
     from ..loader import pick_graphs_and_hooks
 
     graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
+    # what the user gives is checked against every picked graph, before sharding: an input the
+    # graphs of another shard read is no typo
+    given = user_inputs(args.file, args.inputs, args.texture, [compile_graph(g) for g in graphs],
+                        hooks.get("CONFORMANCE_INPUTS"))
     shard, listed = getattr(args, "shard", None), len(graphs)
     extra = None
     if shard is not None:
@@ -272,8 +276,6 @@ def run_conformance_cli(args: argparse.Namespace) -> int:
         graphs = [g for g in graphs if g.name in chosen]
         extra = {"shard": f"{shard[0]}/{shard[1]}"}  # the report says which part of the file it covers
     meshes = conformance_meshes(graphs, hooks.get("CONFORMANCE_MESH"))
-    given = user_inputs(args.file, args.inputs, args.texture, [compile_graph(g) for g in graphs],
-                        hooks.get("CONFORMANCE_INPUTS"))
     backends = list(BACKENDS) if not args.backends else [b.strip() for b in args.backends.split(",") if b.strip()]
     unknown = [b for b in backends if b not in BACKENDS]
     if unknown:
