@@ -111,12 +111,16 @@ def sample(function: Any, **arrays: Any) -> Any:
 
 
 def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None,
-             size: tuple[_builtins.int, _builtins.int] = (64, 64)) -> Any:
-    """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first."""
+             size: tuple[_builtins.int, _builtins.int] = (64, 64), node: str | None = None) -> Any:
+    """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first.
+
+    ``node``: show that node's value instead of the colour, a label or ``"FILE:LINE"`` (selection
+    and encoding: :mod:`watergraph.passes.probe`); it needs the graph, not a compiled Program."""
     from .backends.numpy_reference import evaluate_program
     from .harness.inputs import check_render_inputs, check_size
+    from .passes.probe import probed
 
-    program = graph if isinstance(graph, Program) else compile_graph(graph)
+    program = probed(graph, node)
     size = check_size(size)
     return evaluate_program(program, check_render_inputs(program, inputs, size), size)
 

@@ -7,6 +7,7 @@ written atomically, so a failed command never leaves a half-written file.
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
 from collections.abc import Callable, Sequence
@@ -93,6 +94,10 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
     graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
     graph = graphs[0]
+    if args.node:
+        from .passes.probe import probe
+
+        graph = probe(graph, args.node)
     program = compile_graph(graph)
     given = user_inputs(args.file, args.inputs, args.texture, [program], hooks.get("CONFORMANCE_INPUTS"))
     inputs = SceneWith(given)(program, args.size, "gl")
@@ -102,9 +107,16 @@ def cmd_eval(args: argparse.Namespace) -> int:
         fits = name in arrays and flat.size == arrays[name].components and arrays[name].components > arrays[name].size
         inputs[name] = flat.reshape(arrays[name].size, -1) if fits else value
     image = evaluate(program, inputs, args.size)
-    write_bytes_atomically(args.out, png_bytes(image))
+    write_bytes_atomically(args.out, npy_bytes(image) if args.out.endswith(".npy") else png_bytes(image))
     print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, graph {graph.name})")
     return 0
+
+
+def npy_bytes(image: np.ndarray) -> bytes:
+    """An image as a .npy file: float32, (H, W, 4), top row first, every value as rendered."""
+    buffer = io.BytesIO()
+    np.save(buffer, np.asarray(image, dtype=np.float32))
+    return buffer.getvalue()
 
 
 CPU_TARGET = "js"
@@ -320,6 +332,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a uniform by its Python name, as `watergraph list` prints it; a vector's or "
                    "array's components separated by commas (--set extinction=0.3,0.05,0.01); repeatable")
     add_input_flags(p)
+    p.add_argument("--node", metavar="LABEL", help="render this node's value instead of the colour: a label "
+                   "(.named) or FILE:LINE; its encoding is in watergraph.passes.probe (an --out ending .npy "
+                   "keeps the float32 values, a PNG clamps them to 0..1)")
     p.set_defaults(run=cmd_eval)
 
     p = commands.add_parser("compile", help="emit shader code for one or all targets")

@@ -31,6 +31,7 @@ import numpy as np
 from ..errors import InputError
 from ..ir import Graph
 from ..passes import compile_graph
+from ..passes.probe import probed
 from ..program import Program
 from .inputs import check_render_inputs, check_size
 
@@ -170,15 +171,16 @@ def inputs_in_convention(program: Program, convention: str, size: tuple[int, int
 
 
 def render(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tuple[int, int] = (256, 256),
-           mesh: Mesh | None = None) -> np.ndarray:
+           mesh: Mesh | None = None, node: str | None = None) -> np.ndarray:
     """Render ``graph`` on ``backend``: (H, W, 4) float32, top row first, whatever the API's habits.
 
     ``inputs`` may be a dict (given to the backend as is), a callable
     ``(program, size, depth_convention) -> dict``, or None for the standard fixture scene (for a
     material: :func:`material_scene_inputs`). A material draws ``mesh`` (default: the plane mesh);
-    a full-screen graph takes none.
+    a full-screen graph takes none. ``node`` renders that node's value instead of the colour (a
+    label or ``"FILE:LINE"``, see :mod:`watergraph.passes.probe`).
     """
-    program = graph if isinstance(graph, Program) else compile_graph(graph)
+    program = probed(graph, node)
     size = check_size(size)
     if program.vertex is None:
         if mesh is not None:
