@@ -162,6 +162,24 @@ def test_a_matrix_and_a_loop_body_are_refused() -> None:
         probe(with_loop, "partial")
 
 
+def test_the_whole_graphs_inputs_serve_any_probe() -> None:
+    @wg.graph
+    def gained() -> wg.vec4:
+        uv = wg.screen_uv()
+        base = (uv.x + 1.0).named("base")
+        gain = wg.uniform("gain", wg.float, 1.0)
+        scaled = (base * gain).named("scaled")
+        return wg.vec4(scaled, 0.0, 0.0, 1.0)
+
+    x, _ = _uv()
+    base = wg.evaluate(gained, {"gain": 3.0}, SIZE, node="base")  # the probe reads no gain
+    np.testing.assert_allclose(base[..., 0], x + np.float32(1.0), rtol=0, atol=EXACT)
+    scaled = render(gained, "numpy", {"gain": 3.0}, SIZE, node="scaled")
+    np.testing.assert_allclose(scaled[..., 0], (x + np.float32(1.0)) * np.float32(3.0), rtol=0, atol=EXACT)
+    with pytest.raises(wg.WatergraphError, match="unknown input"):  # a name the graph lacks is still refused
+        wg.evaluate(gained, {"gian": 3.0}, SIZE, node="base")
+
+
 def test_a_compiled_program_is_refused() -> None:
     with pytest.raises(ProbeError, match="cannot be probed"):
         wg.evaluate(wg.compile_graph(layered), None, SIZE, node="height")
@@ -211,7 +229,8 @@ import watergraph as wg
 def tilted() -> wg.vec4:
     uv = wg.screen_uv()
     slope = (uv.x * 3.0 - uv.y).named("slope")
-    return wg.vec4(wg.saturate(slope), 0.0, 0.0, 1.0)
+    gain = wg.uniform("gain", wg.float, 1.0)
+    return wg.vec4(wg.saturate(slope) * gain, 0.0, 0.0, 1.0)
 '''
 
 
@@ -226,7 +245,8 @@ def test_cli_eval_node_writes_the_value(tmp_path: Path) -> None:
     slope = x * np.float32(3.0) - y  # unclamped: 3x - y spans -1..3 here, the colour clamps it
     for selector in ("slope", "tilted.py:8"):
         out = tmp_path / "slope.npy"
-        result = _cli("eval", str(source), "--node", selector, "--out", str(out), "--size", "24x16")
+        # --set names a uniform of the graph that the probe does not read: accepted, not used
+        result = _cli("eval", str(source), "--node", selector, "--out", str(out), "--size", "24x16", "--set", "gain=2")
         assert result.returncode == 0, result.stderr
         image = np.load(out)
         np.testing.assert_allclose(image[..., 0], slope, rtol=0, atol=EXACT)

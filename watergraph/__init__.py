@@ -115,12 +115,13 @@ def evaluate(graph: Graph | Program, inputs: dict[str, Any] | None = None,
     """Render a graph with the NumPy reference evaluator: ``(H, W, 4)`` float32, top row first.
 
     ``node``: show that node's value instead of the colour, a label or ``"FILE:LINE"`` (selection
-    and encoding: :mod:`watergraph.passes.probe`); it needs the graph, not a compiled Program."""
+    and encoding: :mod:`watergraph.passes.probe`); it needs the graph, not a compiled Program, and
+    takes the graph's inputs (those the node does not read are left out)."""
     from .backends.numpy_reference import evaluate_program
     from .harness.inputs import check_render_inputs, check_size
     from .passes.probe import probed
 
-    program = probed(graph, node)
+    program, inputs = probed(graph, node, inputs)
     size = check_size(size)
     return evaluate_program(program, check_render_inputs(program, inputs, size), size)
 

@@ -91,21 +91,24 @@ def cmd_eval(args: argparse.Namespace) -> int:
     from . import evaluate
     from .harness.given_inputs import SceneWith, user_inputs
     from .passes import compile_graph
+    from .passes.probe import probe, unread_inputs
 
     graphs, hooks = pick_graphs_and_hooks(args.file, args.graph)
     graph = graphs[0]
-    if args.node:
-        from .passes.probe import probe
-
-        graph = probe(graph, args.node)
-    program = compile_graph(graph)
-    given = user_inputs(args.file, args.inputs, args.texture, [program], hooks.get("CONFORMANCE_INPUTS"))
+    probed = probe(graph, args.node) if args.node else graph
+    program = compile_graph(probed)
+    # what the user gives is checked against the whole graph: a probe of it takes all of the graph's inputs
+    whole = compile_graph(graph) if args.node else program
+    given = user_inputs(args.file, args.inputs, args.texture, [whole], hooks.get("CONFORMANCE_INPUTS"))
     inputs = SceneWith(given)(program, args.size, "gl")
     arrays = {u.name: u.type for u in program.uniforms if u.type.kind == "array"}
     for name, value in args.set or []:  # a uniform array's components come flat, element after element
         flat = np.asarray(value, dtype=np.float64).reshape(-1)
         fits = name in arrays and flat.size == arrays[name].components and arrays[name].components > arrays[name].size
         inputs[name] = flat.reshape(arrays[name].size, -1) if fits else value
+    if args.node:  # the whole graph's --set and --inputs work for any of its probes
+        unread = unread_inputs(graph, program)
+        inputs = {name: value for name, value in inputs.items() if name not in unread}
     image = evaluate(program, inputs, args.size)
     write_bytes_atomically(args.out, npy_bytes(image) if args.out.endswith(".npy") else png_bytes(image))
     print(f"wrote {args.out} ({args.size[0]}x{args.size[1]}, graph {graph.name})")

@@ -180,7 +180,7 @@ def render(graph: Graph | Program, backend: str, inputs: Inputs = None, size: tu
     a full-screen graph takes none. ``node`` renders that node's value instead of the colour (a
     label or ``"FILE:LINE"``, see :mod:`watergraph.passes.probe`).
     """
-    program = probed(graph, node)
+    program, inputs = probed(graph, node, inputs)
     size = check_size(size)
     if program.vertex is None:
         if mesh is not None:

@@ -42,8 +42,11 @@ that extension falls back to RGBA8, where a probe reads back clamped to 0..1 in 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 from ..errors import SourceLocation, WatergraphError
-from ..ir import Graph, Material, Node, topological_order
+from ..ir import Graph, Material, Node, nodes_and_functions, topological_order
 from ..program import Program
 from ..types import FLOAT, VEC3, VEC4, vector_of
 from .inline import inline_where
@@ -76,17 +79,35 @@ def probe(graph: Graph | Material, selector: str) -> Graph | Material:
     return Graph(graph.name, color, graph.doc, graph.loc, graph.traced_node_count, dict(graph.tolerance))
 
 
-def probed(graph: Graph | Material | Program, selector: str | None) -> Program:
-    """``graph`` compiled, probed at ``selector`` first unless it is None (what evaluate and render
-    take: a compiled Program has lost its labels' nodes, so it cannot be probed)."""
+def probed(graph: Graph | Material | Program, selector: str | None, inputs: Any = None) -> tuple[Program, Any]:
+    """``graph`` compiled, probed at ``selector`` first unless it is None, and ``inputs`` for it.
+
+    What evaluate and render take: a compiled Program has lost its labels' nodes, so it cannot be
+    probed. A probe reads fewer inputs than its graph, and the renderers refuse an input a program
+    does not declare; so a mapping of inputs loses those the graph declares and the probe does not
+    read (the caller's inputs for the whole graph work for any of its probes), while a name the
+    graph does not declare either stays, to be refused as a typo. Other ``inputs`` pass as they are.
+    """
     from . import compile_graph
 
     if selector is None:
-        return graph if isinstance(graph, Program) else compile_graph(graph)
+        return (graph if isinstance(graph, Program) else compile_graph(graph)), inputs
     if isinstance(graph, Program):
         raise ProbeError(f"a compiled Program ('{graph.name}') cannot be probed", expected="the Graph or Material",
                          found="a Program", hint="pass the graph itself with node=...")
-    return compile_graph(probe(graph, selector))
+    program = compile_graph(probe(graph, selector))
+    if isinstance(inputs, Mapping):
+        unread = unread_inputs(graph, program)
+        inputs = {name: value for name, value in inputs.items() if name not in unread}
+    return program, inputs
+
+
+def unread_inputs(graph: Graph | Material, program: Program) -> set[str]:
+    """The uniforms and textures ``graph`` declares (function bodies included) that ``program``,
+    a probe of it, does not read."""
+    nodes, _ = nodes_and_functions(_roots(graph))
+    declared = {node.attrs[0] for node in nodes if node.op in ("uniform", "texture")}
+    return declared - {u.name for u in program.uniforms} - {t.name for t in program.textures}
 
 
 def encode(node: Node) -> Node:
