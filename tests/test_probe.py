@@ -118,6 +118,13 @@ def test_unknown_label_lists_the_labels_and_their_lines() -> None:
     assert f"height (tests/test_probe.py:{layered_line('height = ')})" in text
 
 
+def test_a_function_parameter_is_refused_naming_the_function() -> None:
+    with pytest.raises(ProbeError) as error:
+        probe(layered, "p")
+    assert "'p' is a parameter of @wg.function 'ripple', not a node" in str(error.value)
+    assert "test_probe.py:" in str(error.value)  # where ripple is defined
+
+
 def test_a_label_on_two_nodes_is_refused_with_both() -> None:
     @wg.graph
     def doubled() -> wg.vec4:

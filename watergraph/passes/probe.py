@@ -209,17 +209,25 @@ def _holds(root: Node, selector: str) -> bool:
 
 
 def _unknown(roots: list[Node], selector: str) -> ProbeError:
-    """The error for a selector that names nothing: every label there is, with where it is made."""
+    """The error for a selector that names nothing: every label there is, with where it is made.
+    A function's parameter is named apart: inlining binds it to each call's argument, so it is no
+    node of its own (the argument, at the call, is)."""
     seen: dict[str, str] = {}
     pending = [roots]
     visited: set[int] = set()
     while pending:  # the main body, then every function body
         for node in topological_order(pending.pop()):
-            if node.label is not None and node.label not in seen:
-                seen[node.label] = str(node.loc) if node.loc is not None else "no source line"
             if node.op == "call" and id(node.function) not in visited:
-                visited.add(id(node.function))
-                pending.append([node.function.result])
+                function = node.function
+                visited.add(id(function))
+                pending.append([function.result])
+                if selector in function.param_names:
+                    return ProbeError(f"'{selector}' is a parameter of @wg.function '{function.name}', not a node",
+                                      label=selector, location=function.loc, expected="a node's label or FILE:LINE",
+                                      found=f"a parameter of {function.name}",
+                                      hint=f"probe the argument given to {function.name} at its call")
+            if node.label is not None and node.label not in seen and node.op != "param":
+                seen[node.label] = str(node.loc) if node.loc is not None else "no source line"
     labels = ", ".join(f"{label} ({where})" for label, where in list(seen.items())[:_LISTED])
     if len(seen) > _LISTED:
         labels += f", and {len(seen) - _LISTED} more"
@@ -227,4 +235,3 @@ def _unknown(roots: list[Node], selector: str) -> ProbeError:
     return ProbeError(f"no node has the {kind} '{selector}'", expected="one of the graph's labels, or FILE:LINE",
                       found=labels or "the graph has no labelled node",
                       hint="label a value with .named('...') to probe it")
-
