@@ -21,6 +21,11 @@ to keep it. ``uniform`` says whether the expression is evaluated in uniform cont
 top of a fragment stage before its first loop (see :attr:`Stage.uniform_prefix`)."""
 
 
+NONE_UNIFORM = -1
+"""A block's ``uniform_prefix`` when no statement of it, not even the first loop's inits, is in
+uniform control flow."""
+
+
 class _Mapper:
     def __init__(self, rule: Rule) -> None:
         self.rule = rule
@@ -38,7 +43,8 @@ class _Mapper:
 
     def block(self, stmts: list[Stmt], uniform_prefix: int) -> list[Stmt]:
         """``stmts`` rewritten; the first ``uniform_prefix`` of them (and the inits of the loop that
-        follows them) are in uniform control flow, a loop's body never is."""
+        follows them) are in uniform control flow, a loop's body never is. ``NONE_UNIFORM``: none is
+        (a function's body, a loop's, a vertex stage's)."""
         result: list[Stmt] = []
         for index, stmt in enumerate(stmts):
             uniform = index < uniform_prefix
@@ -47,7 +53,7 @@ class _Mapper:
                 result.append(stmt if value is stmt.value else Let(stmt.temp, value, stmt.loc))
                 continue
             inits = [self.expr(e, index <= uniform_prefix) for e in stmt.inits]
-            body = self.block(stmt.body, 0)
+            body = self.block(stmt.body, NONE_UNIFORM)
             updates = [self.expr(e, False) for e in stmt.updates]
             stop = self.expr(stmt.stop, False) if stmt.stop is not None else None
             same = (all(a is b for a, b in zip(inits, stmt.inits, strict=True))
@@ -58,14 +64,14 @@ class _Mapper:
         return result
 
     def function(self, function: FunctionDef) -> FunctionDef:
-        body = self.block(function.body, 0)
+        body = self.block(function.body, NONE_UNIFORM)
         result = self.expr(function.result, False)
         if result is function.result and all(a is b for a, b in zip(body, function.body, strict=True)):
             return function
         return dataclasses.replace(function, body=body, result=result)
 
     def stage(self, stage: Stage) -> Stage:
-        prefix = stage.uniform_prefix if stage.kind == "fragment" else 0
+        prefix = stage.uniform_prefix if stage.kind == "fragment" else NONE_UNIFORM
         uniform_outputs = stage.uniform_outputs()
         body = self.block(stage.body, prefix)
         outputs = {name: self.expr(e, uniform_outputs) for name, e in stage.outputs.items()}
