@@ -23,8 +23,6 @@ from . import glsl, glsl_stages, tsl, tsl_stages, tsl_types, wgsl, wgsl_stages
 Maker = Callable[[Program, str], str]
 """``maker(program, stem)``: one file's text."""
 
-PROGRAM_KINDS = ("graph", "material")
-
 
 @dataclass(frozen=True)
 class Target:
